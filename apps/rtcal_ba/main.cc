@@ -1,0 +1,54 @@
+// rtcal_ba: the batch front end of the rtcal library. The only code of rtcal that parses flags,
+// prints and exits; all work is done by the library.
+
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "rtcal/core/version.h"
+
+#include "exit_codes.h"
+#include "run_guarded.h"
+
+namespace {
+
+constexpr const char* kExitCodeHelp =
+    "Exit codes:\n"
+    "  0   success\n"
+    "  2   usage error (bad command line)\n"
+    "  3   bad input (missing, malformed or invalid project, calibration or data file)\n"
+    "  4   solve failed (degenerate geometry, rank defect, divergence)\n"
+    "  5   device error (capture hardware missing, access denied, failed)\n"
+    "  70  internal error (a bug in rtcal; please report it)\n";
+
+int Main(int argc, char** argv) {
+  CLI::App app{fmt::format(
+      "rtcal_ba {}: photogrammetric bundle adjustment and reflector surface calibration",
+      rtcal::VersionString())};
+  app.set_version_flag("--version", std::string("rtcal_ba ") + rtcal::VersionString());
+  app.footer(kExitCodeHelp);
+  app.require_subcommand(0, 1);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return rtcal::app::kExitUsage;
+  }
+
+  std::cout << app.help();
+  return rtcal::app::kExitSuccess;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return rtcal::app::RunGuarded([&] { return Main(argc, argv); }, std::cerr);
+}

@@ -1,0 +1,47 @@
+#include "run_guarded.h"
+
+#include <exception>
+
+#include <fmt/ostream.h>
+
+#include "rtcal/core/error.h"
+
+#include "exit_codes.h"
+
+namespace rtcal::app {
+namespace {
+
+int ExitCodeFor(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::kInvalidArgument:
+    case ErrorKind::kInput:
+      return kExitBadInput;
+    case ErrorKind::kGeometry:
+    case ErrorKind::kSolve:
+      return kExitSolveFailed;
+    case ErrorKind::kDevice:
+      return kExitDeviceError;
+    case ErrorKind::kInternal:
+      return kExitInternalError;
+  }
+  return kExitInternalError;
+}
+
+}  // namespace
+
+int RunGuarded(const std::function<int()>& command, std::ostream& err) {
+  try {
+    return command();
+  } catch (const Error& e) {
+    fmt::print(err, "rtcal_ba: {} error: {}\n", ErrorKindName(e.kind()), e.what());
+    return ExitCodeFor(e.kind());
+  } catch (const std::exception& e) {
+    fmt::print(err, "rtcal_ba: internal error: {}\n", e.what());
+    return kExitInternalError;
+  } catch (...) {
+    fmt::print(err, "rtcal_ba: internal error: unknown exception\n");
+    return kExitInternalError;
+  }
+}
+
+}  // namespace rtcal::app

@@ -1,0 +1,7 @@
+#include "rtcal/core/version.h"
+
+namespace rtcal {
+
+const char* VersionString() noexcept { return RTCAL_VERSION_STRING; }
+
+}  // namespace rtcal

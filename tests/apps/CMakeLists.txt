@@ -1,0 +1,32 @@
+# rtcal_expect_exit(<name> EXIT <code> [STDOUT <regex>] [STDERR <regex>] COMMAND <args…>)
+# A ctest "apps/<name>" that runs a command and checks its exit code and output.
+function(rtcal_expect_exit name)
+  cmake_parse_arguments(ARG "" "EXIT;STDOUT;STDERR" "COMMAND" ${ARGN})
+  set(defines -DEXPECTED_EXIT=${ARG_EXIT})
+  if(DEFINED ARG_STDOUT)
+    list(APPEND defines "-DEXPECTED_OUTPUT=${ARG_STDOUT}")
+  endif()
+  if(DEFINED ARG_STDERR)
+    list(APPEND defines "-DEXPECTED_ERROR=${ARG_STDERR}")
+  endif()
+  string(JOIN "|" command ${ARG_COMMAND})  # expect_exit.cmake splits it again
+  add_test(NAME "apps/${name}"
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${command}" ${defines}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake")
+  set_tests_properties("apps/${name}" PROPERTIES LABELS apps)
+endfunction()
+
+set(ba $<TARGET_FILE:rtcal_ba>)
+rtcal_expect_exit(rtcal_ba.version EXIT 0 STDOUT "^rtcal_ba ${PROJECT_VERSION}\n$"
+                  COMMAND ${ba} --version)
+rtcal_expect_exit(rtcal_ba.help EXIT 0 STDOUT "Usage:.*Exit codes:.*bad input.*internal error"
+                  COMMAND ${ba} --help)
+rtcal_expect_exit(rtcal_ba.unknown_option EXIT 2 STDERR "--no-such-option"
+                  COMMAND ${ba} --no-such-option)
+
+# The mapping from rtcal::Error kinds to exit codes, for every kind (the CLI tests above reach only
+# some of them).
+rtcal_add_gtest(apps exit_codes
+  SOURCES run_guarded_test.cc ${PROJECT_SOURCE_DIR}/apps/rtcal_ba/run_guarded.cc
+  LIBS fmt::fmt)
+target_include_directories(test_apps_exit_codes PRIVATE ${PROJECT_SOURCE_DIR}/apps/rtcal_ba)

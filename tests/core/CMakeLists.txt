@@ -1,0 +1,3 @@
+rtcal_add_gtest(core errors SOURCES error_test.cc)
+rtcal_add_gtest(core units SOURCES units_test.cc)
+rtcal_add_gtest(core progress SOURCES progress_test.cc)
