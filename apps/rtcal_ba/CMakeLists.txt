@@ -1,5 +1,5 @@
-add_executable(rtcal_ba main.cc run_guarded.cc)
-target_link_libraries(rtcal_ba PRIVATE rtcal::rtcal CLI11::CLI11 fmt::fmt)
+add_executable(rtcal_ba main.cc)
+target_link_libraries(rtcal_ba PRIVATE rtcal_app_common rtcal::rtcal CLI11::CLI11 fmt::fmt)
 rtcal_target_warnings(rtcal_ba)
 # Found next to the library after `cmake --install`, and in the build tree before it.
 set_target_properties(rtcal_ba PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

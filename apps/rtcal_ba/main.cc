@@ -50,5 +50,6 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return rtcal::app::RunGuarded([&] { return Main(argc, argv); }, std::cerr);
+  return rtcal::app::RunGuarded(
+      "rtcal_ba", [&] { return Main(argc, argv); }, std::cerr);
 }

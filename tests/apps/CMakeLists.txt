@@ -26,7 +26,4 @@ rtcal_expect_exit(rtcal_ba.unknown_option EXIT 2 STDERR "--no-such-option"
 
 # The mapping from rtcal::Error kinds to exit codes, for every kind (the CLI tests above reach only
 # some of them).
-rtcal_add_gtest(apps exit_codes
-  SOURCES run_guarded_test.cc ${PROJECT_SOURCE_DIR}/apps/rtcal_ba/run_guarded.cc
-  LIBS fmt::fmt)
-target_include_directories(test_apps_exit_codes PRIVATE ${PROJECT_SOURCE_DIR}/apps/rtcal_ba)
+rtcal_add_gtest(apps exit_codes SOURCES run_guarded_test.cc LIBS rtcal_app_common)

@@ -16,6 +16,7 @@ template <typename Thrower>
 int ExitCodeOf(Thrower thrower, std::string* message = nullptr) {
   std::ostringstream err;
   const int code = RunGuarded(
+      "rtcal_ba",
       [&]() -> int {
         thrower();
         return kExitSuccess;
@@ -27,8 +28,12 @@ int ExitCodeOf(Thrower thrower, std::string* message = nullptr) {
 
 TEST(RunGuarded, PassesThroughTheCommandsOwnCode) {
   std::ostringstream err;
-  EXPECT_EQ(RunGuarded([] { return 0; }, err), kExitSuccess);
-  EXPECT_EQ(RunGuarded([] { return kExitUsage; }, err), kExitUsage);
+  EXPECT_EQ(RunGuarded(
+                "rtcal_ba", [] { return 0; }, err),
+            kExitSuccess);
+  EXPECT_EQ(RunGuarded(
+                "rtcal_ba", [] { return kExitUsage; }, err),
+            kExitUsage);
   EXPECT_TRUE(err.str().empty());
 }
 

@@ -29,17 +29,17 @@ int ExitCodeFor(ErrorKind kind) {
 
 }  // namespace
 
-int RunGuarded(const std::function<int()>& command, std::ostream& err) {
+int RunGuarded(std::string_view program, const std::function<int()>& command, std::ostream& err) {
   try {
     return command();
   } catch (const Error& e) {
-    fmt::print(err, "rtcal_ba: {} error: {}\n", ErrorKindName(e.kind()), e.what());
+    fmt::print(err, "{}: {} error: {}\n", program, ErrorKindName(e.kind()), e.what());
     return ExitCodeFor(e.kind());
   } catch (const std::exception& e) {
-    fmt::print(err, "rtcal_ba: internal error: {}\n", e.what());
+    fmt::print(err, "{}: internal error: {}\n", program, e.what());
     return kExitInternalError;
   } catch (...) {
-    fmt::print(err, "rtcal_ba: internal error: unknown exception\n");
+    fmt::print(err, "{}: internal error: unknown exception\n", program);
     return kExitInternalError;
   }
 }

@@ -1,8 +1,8 @@
 #pragma once
 
 /// \file
-/// The exit codes of `rtcal_ba`, documented in README.md and `rtcal_ba --help`. Scripts rely on
-/// them: never renumber, only add.
+/// The exit codes of rtcal's command-line tools, documented in README.md and each `--help`. Scripts
+/// rely on them: never renumber, only add.
 
 namespace rtcal::app {
 
