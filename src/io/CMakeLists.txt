@@ -1,0 +1,1 @@
+target_sources(rtcal PRIVATE points_file.cc)

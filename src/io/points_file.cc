@@ -1,0 +1,301 @@
+#include "rtcal/io/points_file.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string_view>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include "rtcal/core/error.h"
+
+namespace rtcal::io {
+namespace {
+
+std::vector<std::string> SplitFields(const std::string& line, char separator) {
+  std::vector<std::string> fields;
+  if (separator == ' ') {
+    std::istringstream words(line);
+    std::string word;
+    while (words >> word) fields.push_back(word);
+    return fields;
+  }
+  std::string field;
+  std::istringstream stream(line);
+  while (std::getline(stream, field, separator)) {
+    const auto begin = field.find_first_not_of(" \t\r");
+    const auto end = field.find_last_not_of(" \t\r");
+    fields.push_back(begin == std::string::npos ? "" : field.substr(begin, end - begin + 1));
+  }
+  return fields;
+}
+
+char DetectSeparator(const std::string& header) {
+  if (header.find('\t') != std::string::npos) return '\t';
+  if (header.find(',') != std::string::npos) return ',';
+  return ' ';
+}
+
+bool IsBlankOrComment(const std::string& line) {
+  const auto first = line.find_first_not_of(" \t\r");
+  return first == std::string::npos || line[first] == '#';
+}
+
+// A column name split into its base ("x", "sx", "cxy") and optional unit suffix ("mm").
+struct ColumnName {
+  std::string base;
+  std::optional<LengthUnit> unit;
+};
+
+ColumnName SplitColumnName(const std::string& name, const InputLocation& where) {
+  const auto underscore = name.rfind('_');
+  if (underscore == std::string::npos) return {name, std::nullopt};
+  const std::string suffix = name.substr(underscore + 1);
+  try {
+    return {name.substr(0, underscore), ParseLengthUnit(suffix)};
+  } catch (const InvalidArgumentError&) {
+    throw InputError(fmt::format("column '{}' has unit suffix '{}', expected one of m, mm, um, "
+                                 "ft, in",
+                                 name, suffix),
+                     where);
+  }
+}
+
+constexpr const char* kCoordinateColumns[] = {"x", "y", "z"};
+constexpr const char* kSigmaColumns[] = {"sx", "sy", "sz"};
+constexpr const char* kCovarianceColumns[] = {"cxx", "cxy", "cxz", "cyy", "cyz", "czz"};
+
+struct Layout {
+  int id = -1;
+  int xyz[3] = {-1, -1, -1};
+  int sigma[3] = {-1, -1, -1};
+  int covariance[6] = {-1, -1, -1, -1, -1, -1};
+  std::vector<std::string> names;
+};
+
+bool HasAll(const int* columns, int count) {
+  for (int i = 0; i < count; ++i)
+    if (columns[i] < 0) return false;
+  return true;
+}
+
+bool HasAny(const int* columns, int count) {
+  for (int i = 0; i < count; ++i)
+    if (columns[i] >= 0) return true;
+  return false;
+}
+
+// Finds every known column, checks that units agree, and returns the unit of the coordinates.
+Layout ParseHeader(const std::vector<std::string>& names, const PointsFileOptions& options,
+                   const std::string& path, int line, LengthUnit* unit) {
+  Layout layout;
+  layout.names = names;
+  std::optional<LengthUnit> found_unit;
+  std::string unit_column;
+  auto assign = [&](int* slot, int index) {
+    if (*slot >= 0) {
+      throw InputError(
+          fmt::format("column '{}' given twice (also column {})", names[index], *slot + 1),
+          {path, line, index + 1, names[index]});
+    }
+    *slot = index;
+  };
+  for (int i = 0; i < static_cast<int>(names.size()); ++i) {
+    const InputLocation where{path, line, i + 1, names[i]};
+    if (names[i] == "point" || names[i] == "id" || names[i] == "name") {
+      assign(&layout.id, i);
+      continue;
+    }
+    const ColumnName column = SplitColumnName(names[i], where);
+    int* slot = nullptr;
+    for (int k = 0; k < 3; ++k) {
+      if (column.base == kCoordinateColumns[k]) slot = &layout.xyz[k];
+      if (column.base == kSigmaColumns[k]) slot = &layout.sigma[k];
+    }
+    for (int k = 0; k < 6; ++k)
+      if (column.base == kCovarianceColumns[k]) slot = &layout.covariance[k];
+    if (slot == nullptr) continue;  // other columns (comments, codes) are carried by nobody
+    assign(slot, i);
+    if (column.unit) {
+      if (found_unit && *found_unit != *column.unit) {
+        throw InputError(
+            fmt::format("column '{}' is in {}, but column '{}' is in {}", names[i],
+                        LengthUnitSymbol(*column.unit), unit_column, LengthUnitSymbol(*found_unit)),
+            where);
+      }
+      found_unit = column.unit;
+      unit_column = names[i];
+    }
+  }
+  const InputLocation header{path, line, 0, ""};
+  if (layout.id < 0) {
+    throw InputError("header has no point id column, expected one named 'point', 'id' or 'name'",
+                     header);
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (layout.xyz[k] < 0) {
+      throw InputError(fmt::format("header has no '{0}' coordinate column, expected '{0}' or "
+                                   "'{0}_<unit>' such as '{0}_mm'",
+                                   kCoordinateColumns[k]),
+                       header);
+    }
+  }
+  if (HasAny(layout.sigma, 3) && !HasAll(layout.sigma, 3)) {
+    throw InputError("header has some but not all of the sigma columns sx, sy, sz", header);
+  }
+  if (HasAny(layout.covariance, 6) && !HasAll(layout.covariance, 6)) {
+    throw InputError(
+        "header has some but not all of the covariance columns cxx cxy cxz cyy cyz "
+        "czz",
+        header);
+  }
+  if (HasAll(layout.sigma, 3) && HasAll(layout.covariance, 6)) {
+    throw InputError("header has both sigma (sx sy sz) and covariance (cxx …) columns; give one",
+                     header);
+  }
+  if (found_unit && options.unit && *found_unit != *options.unit) {
+    throw InputError(
+        fmt::format("columns are in {} (column '{}'), but the unit was given as {}",
+                    LengthUnitSymbol(*found_unit), unit_column, LengthUnitSymbol(*options.unit)),
+        header);
+  }
+  if (!found_unit && !options.unit) {
+    throw InputError(
+        "the coordinates' unit is not stated: add a suffix to the column names "
+        "(x_mm, …) or give the unit explicitly",
+        header);
+  }
+  *unit = found_unit ? *found_unit : *options.unit;
+  return layout;
+}
+
+double ParseNumber(const std::vector<std::string>& fields, int column, const Layout& layout,
+                   const std::string& path, int line) {
+  const InputLocation where{path, line, column + 1, layout.names[column]};
+  if (column >= static_cast<int>(fields.size())) {
+    throw InputError(
+        fmt::format("row has {} fields, expected at least {}", fields.size(), column + 1), where);
+  }
+  const std::string& text = fields[column];
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE ||
+      !std::isfinite(value)) {
+    throw InputError(fmt::format("'{}' is not a finite number", text), where);
+  }
+  return value;
+}
+
+}  // namespace
+
+Handedness ParseHandedness(const std::string& text, const std::string& what) {
+  if (text == "right") return Handedness::kRight;
+  if (text == "left") return Handedness::kLeft;
+  throw InvalidArgumentError(what, "'right' or 'left'", fmt::format("'{}'", text));
+}
+
+PointsTable ReadPointsTable(const std::filesystem::path& path, const PointsFileOptions& options) {
+  const std::string name = path.string();
+  if (!(options.scale_denominator > 0.0) || !std::isfinite(options.scale_denominator)) {
+    throw InvalidArgumentError("scale denominator", "a finite number > 0",
+                               fmt::format("{}", options.scale_denominator));
+  }
+  std::ifstream in(path);
+  if (!in) {
+    throw InputError(fmt::format("cannot open points file: {}", std::strerror(errno)),
+                     {name, 0, 0, ""});
+  }
+  PointsTable table;
+  table.path = name;
+  table.options = options;
+
+  std::string line_text;
+  int line = 0;
+  char separator = ' ';
+  std::optional<Layout> layout;
+  std::map<std::string, int> line_of_id;
+  while (std::getline(in, line_text)) {
+    ++line;
+    if (IsBlankOrComment(line_text)) continue;
+    if (!layout) {
+      separator = DetectSeparator(line_text);
+      layout = ParseHeader(SplitFields(line_text, separator), options, name, line, &table.unit);
+      continue;
+    }
+    const std::vector<std::string> fields = SplitFields(line_text, separator);
+    PointRecord record;
+    record.line = line;
+    if (layout->id >= static_cast<int>(fields.size()) || fields[layout->id].empty()) {
+      throw InputError("row has no point id", {name, line, layout->id + 1, "point"});
+    }
+    record.id = fields[layout->id];
+    for (int k = 0; k < 3; ++k)
+      record.xyz[k] = ParseNumber(fields, layout->xyz[k], *layout, name, line);
+    if (HasAll(layout->sigma, 3)) {
+      Eigen::Vector3d sigma;
+      for (int k = 0; k < 3; ++k) {
+        sigma[k] = ParseNumber(fields, layout->sigma[k], *layout, name, line);
+        if (sigma[k] < 0) {
+          throw InputError(fmt::format("sigma must be >= 0, got {}", sigma[k]),
+                           {name, line, layout->sigma[k] + 1, layout->names[layout->sigma[k]]});
+        }
+      }
+      record.covariance = sigma.cwiseAbs2().asDiagonal().toDenseMatrix();
+    } else if (HasAll(layout->covariance, 6)) {
+      double c[6];
+      for (int k = 0; k < 6; ++k)
+        c[k] = ParseNumber(fields, layout->covariance[k], *layout, name, line);
+      Eigen::Matrix3d covariance;
+      covariance << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
+      const double smallest =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvalues().minCoeff();
+      if (smallest < -1e-12 * covariance.norm()) {
+        throw InputError(fmt::format("covariance is not positive semi-definite (smallest "
+                                     "eigenvalue {:.3g})",
+                                     smallest),
+                         {name, line, layout->covariance[0] + 1, "cxx"});
+      }
+      record.covariance = covariance;
+    }
+    const auto [it, inserted] = line_of_id.emplace(record.id, line);
+    if (!inserted) {
+      throw InputError(
+          fmt::format("point id '{}' appears twice (first on line {})", record.id, it->second),
+          {name, line, layout->id + 1, "point"});
+    }
+    table.records.push_back(std::move(record));
+  }
+  if (!layout) throw InputError("file has no header row", {name, line, 0, ""});
+  if (table.records.empty()) throw InputError("file has no points", {name, line, 0, ""});
+  return table;
+}
+
+MeasuredPoints ToRightHandedMetres(const PointsTable& table) {
+  const double metres_per_unit = MetresPer(table.unit) * table.options.scale_denominator;
+  // A left-handed frame becomes right-handed by reflecting y; the covariance transforms as
+  // S C Sᵀ with S = diag(1, -1, 1).
+  Eigen::Matrix3d reflect = Eigen::Matrix3d::Identity();
+  if (table.options.handedness == Handedness::kLeft) reflect(1, 1) = -1.0;
+  MeasuredPoints points;
+  points.reserve(table.records.size());
+  for (const PointRecord& record : table.records) {
+    MeasuredPoint point;
+    point.id = record.id;
+    point.position_m = reflect * record.xyz * metres_per_unit;
+    if (record.covariance) {
+      point.covariance_m2 =
+          reflect * *record.covariance * reflect.transpose() * (metres_per_unit * metres_per_unit);
+    }
+    points.push_back(std::move(point));
+  }
+  return points;
+}
+
+}  // namespace rtcal::io
