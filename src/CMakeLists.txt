@@ -32,3 +32,4 @@ target_link_libraries(rtcal PRIVATE fmt::fmt)
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(surface)

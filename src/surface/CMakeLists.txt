@@ -1,0 +1,1 @@
+target_sources(rtcal PRIVATE paper_quadric.cc quadric.cc)
