@@ -1,5 +1,9 @@
 #include "rtcal/surface/quadric.h"
 
+#include <cmath>
+
+#include <Eigen/LU>
+
 namespace rtcal::surface {
 
 double Quadric::Evaluate(const Eigen::Vector3d& p) const {
@@ -17,6 +21,13 @@ Eigen::Matrix3d Quadric::QuadraticForm() const {
 
 Eigen::Vector3d Quadric::Gradient(const Eigen::Vector3d& p) const {
   return 2.0 * QuadraticForm() * p + LinearPart();
+}
+
+std::optional<Eigen::Vector3d> Quadric::Centre(double relative_tolerance) const {
+  const Eigen::Matrix3d m = QuadraticForm();
+  const double norm = m.norm();
+  if (!(std::abs(m.determinant()) > relative_tolerance * norm * norm * norm)) return std::nullopt;
+  return Eigen::Vector3d(-0.5 * m.partialPivLu().solve(LinearPart()));
 }
 
 Quadric Quadric::InFrame(const Eigen::Vector3d& origin, double scale) const {

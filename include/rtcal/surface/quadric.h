@@ -43,6 +43,10 @@ struct RTCAL_EXPORT Quadric {
   Eigen::Vector3d LinearPart() const { return coefficients.segment<3>(6); }
   double Constant() const { return coefficients[9]; }
 
+  /// The centre from the full quadratic form, the solution of ∇f = 2 M c + b = 0, when M is
+  /// invertible (|det M| above `relative_tolerance` × ‖M‖³); none for paraboloids and cylinders.
+  std::optional<Eigen::Vector3d> Centre(double relative_tolerance = 1e-12) const;
+
   /// The same surface in coordinates p' = scale · (p − origin): the coefficients of f expressed
   /// in p', so that quadric.Evaluate(p) ∝ transformed.Evaluate(scale · (p − origin)).
   Quadric InFrame(const Eigen::Vector3d& origin, double scale) const;

@@ -1,0 +1,150 @@
+#pragma once
+
+/// \file
+/// Paraboloid-constrained best fit of a reflector surface.
+///
+/// The model is a paraboloid of revolution in its own dish frame (origin at the vertex, +z along
+/// the axis towards the focus):
+///
+///     z = (x² + y²) / (4 f),    p_data = vertex + R · p_dish,
+///
+/// with R the rotation data ← dish. Six parameters are estimated (any of them can be held):
+/// the vertex (3 translations, metres), two tilts of the axis about the dish x and y axes
+/// (radians; small rotations applied to the starting frame) and the focal length f (metres). The
+/// rotation about the axis is not a parameter: a paraboloid of revolution does not fix it.
+///
+/// Residuals are signed, positive when a point lies on the focus side of the surface:
+/// - axial: along the axis, z_dish − r²/(4f) (Ockert's "ordinate" errors of Table IV);
+/// - normal: exact orthogonal distance to the paraboloid (foot point solved per point);
+/// - half-path-length: the change in the reflected path's half length from the focus, normal ×
+///   cos(ψ/2) = normal / √(1 + (r/2f)²) (Ruze 1966), the quantity that sets gain loss.
+///
+/// Blunders are found by data snooping (Baarda, with Pope's studentised residuals): after each fit
+/// the point with the largest studentised residual beyond the critical value is set aside and the
+/// fit repeated; set-aside points are listed in `blunders` with their test values, never silently
+/// absorbed. On a shallow dish a lateral vertex shift and an axis tilt are nearly collinear: their
+/// correlation is reported and either can be held on request.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rtcal/core/measured_point.h"
+#include "rtcal/core/progress.h"
+#include "rtcal/export.h"
+
+namespace rtcal::surface {
+
+/// A paraboloid of revolution placed in a data frame.
+struct RTCAL_EXPORT Paraboloid {
+  Eigen::Vector3d vertex_m = Eigen::Vector3d::Zero();
+  /// Rotation data ← dish; its third column is the axis (towards the focus) in the data frame.
+  Eigen::Matrix3d data_from_dish = Eigen::Matrix3d::Identity();
+  double focal_length_m = 1.0;
+
+  Eigen::Vector3d Axis() const { return data_from_dish.col(2); }
+  Eigen::Vector3d ToDish(const Eigen::Vector3d& point_in_data) const {
+    return data_from_dish.transpose() * (point_in_data - vertex_m);
+  }
+};
+
+/// Signed deviations of one point from a paraboloid, metres (positive towards the focus).
+struct SurfaceDeviation {
+  double axial_m = 0;
+  double normal_m = 0;
+  double half_path_m = 0;
+  double radius_m = 0;  ///< Distance from the axis.
+};
+
+/// Deviations of `point_in_data` from `paraboloid`.
+RTCAL_EXPORT SurfaceDeviation DeviationFrom(const Paraboloid& paraboloid,
+                                            const Eigen::Vector3d& point_in_data);
+
+/// The quantity minimised by the fit.
+enum class ParaboloidResidual { kNormal, kAxial };
+
+/// Aperture-illumination taper used as weights: a parabolic-on-pedestal amplitude
+/// E(r) = C + (1 − C)(1 − (r/a)²)^p with C = 10^(−edge_taper_db / 20). 0 dB is uniform.
+struct IlluminationTaper {
+  double edge_taper_db = 0.0;      ///< ≥ 0; 10–12 dB is typical of a feed horn.
+  double exponent = 2.0;           ///< p > 0.
+  double aperture_radius_m = 0.0;  ///< a; 0 = the largest point radius.
+
+  /// Relative amplitude at `radius_m` for an aperture of `aperture_radius_m` (resolved).
+  double Amplitude(double radius_m, double aperture_radius_m_resolved) const;
+  bool IsUniform() const { return edge_taper_db == 0.0; }
+};
+
+/// Parameter indices of `ParaboloidFit::covariance` and friends.
+enum ParaboloidParameter : int {
+  kVertexX = 0,
+  kVertexY,
+  kVertexZ,
+  kTiltX,
+  kTiltY,
+  kFocalLength,
+  kParaboloidParameters
+};
+
+/// Name of a parameter for reports: "vertex_x", …, "focal_length".
+RTCAL_EXPORT const char* ParaboloidParameterName(int parameter);
+
+struct ParaboloidFitOptions {
+  /// Hold the focal length at the design value (metres) instead of estimating it.
+  std::optional<double> fixed_focal_length_m;
+  bool fix_tilts = false;  ///< Hold the axis direction at its start (e.g. a levelled model).
+  bool fix_lateral_shift = false;  ///< Hold the vertex's x and y (dish frame) at their start.
+  ParaboloidResidual minimise = ParaboloidResidual::kNormal;
+  IlluminationTaper taper;
+  /// Weight by each point's covariance (variance along the surface normal) when points carry one;
+  /// otherwise all points are weighted alike and σ0 is estimated.
+  bool use_point_covariances = true;
+  /// Significance level of each data-snooping test (two-sided); 0 switches snooping off.
+  double snooping_alpha = 0.001;
+  /// At most this many points are set aside; negative = a quarter of the points.
+  int max_blunders = -1;
+  /// Starting paraboloid; by default found from the points (plane fit for the axis, then a linear
+  /// fit of z = c r² + b·x + d in that frame).
+  std::optional<Paraboloid> initial;
+};
+
+/// One point's outcome.
+struct ParaboloidPointResult {
+  std::string id;
+  SurfaceDeviation deviation;
+  double weight = 1.0;      ///< Weight of the minimised residual (1/m²), taper included.
+  double redundancy = 0.0;  ///< Redundancy number r_i ∈ [0, 1] (0 for set-aside points).
+  double test_value = 0.0;  ///< Studentised residual (Pope's τ with σ0 from the other points).
+  bool blunder = false;     ///< Set aside by data snooping.
+};
+
+struct ParaboloidFit {
+  Paraboloid paraboloid;
+  /// A-posteriori covariance (σ0² · N⁻¹) in the order of `ParaboloidParameter`; rows and columns
+  /// of held parameters are zero.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  std::array<double, 6> standard_errors{};
+  Eigen::Matrix<double, 6, 6> correlation = Eigen::Matrix<double, 6, 6>::Zero();
+  std::array<bool, 6> estimated{};  ///< Which parameters were free.
+  double sigma0 = 0.0;              ///< √(Σ w v² / redundancy): metres when unweighted.
+  int observations = 0;             ///< Points used (blunders excluded).
+  int redundancy = 0;               ///< observations − free parameters.
+  double critical_value = 0.0;      ///< Of the snooping test.
+  std::vector<ParaboloidPointResult> points;  ///< Every input point, in input order.
+  std::vector<std::string> blunders;          ///< Ids set aside, in the order found.
+  std::vector<std::string> warnings;          ///< E.g. near-collinear parameters.
+  int iterations = 0;                         ///< Solver iterations over all rounds.
+};
+
+/// Fits a paraboloid to `points` (metres, right-handed). Throws `GeometryError` for fewer than 7
+/// usable points, points that do not span a surface (collinear/coplanar with no curvature), or
+/// normal equations with a rank defect (naming the undetermined parameters); `SolveError` when
+/// Ceres fails.
+RTCAL_EXPORT ParaboloidFit FitParaboloid(const MeasuredPoints& points,
+                                         const ParaboloidFitOptions& options = {},
+                                         const Reporter& reporter = {});
+
+}  // namespace rtcal::surface

@@ -1,0 +1,1 @@
+rtcal_add_gtest(surface paper_quadric SOURCES paper_quadric_test.cc)
