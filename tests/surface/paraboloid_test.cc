@@ -1,0 +1,202 @@
+#include "rtcal/surface/paraboloid.h"
+
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "rtcal/core/error.h"
+#include "rtcal/core/units.h"
+
+#include "synthetic_dish.h"
+
+namespace rtcal::surface {
+namespace {
+
+using testing::DishScenario;
+using testing::MakeDish;
+using testing::TruthOf;
+
+// The fitted parameters against the truth, in units of their predicted standard errors.
+void ExpectWithinPredictedErrors(const ParaboloidFit& fit, const Paraboloid& truth,
+                                 double sigmas = 4.0) {
+  const Eigen::Vector3d axis_error = fit.paraboloid.Axis() - truth.Axis();
+  const double tilt_error = axis_error.norm();
+  const double tilt_se = std::hypot(fit.standard_errors[kTiltX], fit.standard_errors[kTiltY]);
+  EXPECT_LT(tilt_error, sigmas * tilt_se + 1e-12) << "axis off by " << tilt_error << " rad";
+  EXPECT_LT(std::abs(fit.paraboloid.focal_length_m - truth.focal_length_m),
+            sigmas * fit.standard_errors[kFocalLength] + 1e-12);
+  // The vertex in the true dish frame, each axis against its standard error.
+  const Eigen::Vector3d vertex_error =
+      truth.data_from_dish.transpose() * (fit.paraboloid.vertex_m - truth.vertex_m);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LT(std::abs(vertex_error[k]), sigmas * fit.standard_errors[kVertexX + k] + 1e-12)
+        << "vertex axis " << k;
+  }
+}
+
+struct Case {
+  const char* name;
+  DishScenario scenario;
+};
+
+class SyntheticParaboloid : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SyntheticParaboloid, RecoversParametersWithinPredictedErrors) {
+  std::mt19937 rng(20261214);
+  const DishScenario& s = GetParam().scenario;
+  const MeasuredPoints points = MakeDish(s, rng);
+  const ParaboloidFit fit = FitParaboloid(points);
+  ExpectWithinPredictedErrors(fit, TruthOf(s));
+  // Points carry their covariance: σ0 is the a-posteriori variance factor, ≈ 1.
+  EXPECT_NEAR(fit.sigma0, 1.0, 0.2);
+  // Every planted blunder is found; good points are set aside only at the test's false-alarm
+  // rate: at α = 0.1 % on n ≤ 300 points the expected count is ≤ 0.3, and more than 2 has
+  // probability below 0.4 %.
+  const std::set<std::string> flagged(fit.blunders.begin(), fit.blunders.end());
+  int false_alarms = static_cast<int>(flagged.size());
+  for (int i = 0; i < s.blunders; ++i) {
+    EXPECT_TRUE(flagged.count(points[i].id)) << "planted blunder " << points[i].id << " missed";
+    false_alarms -= static_cast<int>(flagged.count(points[i].id));
+  }
+  EXPECT_LE(false_alarms, 2);
+}
+
+DishScenario Full() { return {}; }
+DishScenario OffAxis() {
+  DishScenario s;
+  s.min_x_m = 2.0;  // an off-axis patch of a 12 m dish
+  s.points = 200;
+  return s;
+}
+DishScenario Tilted() {
+  DishScenario s;
+  s.tilt_x_rad = 0.05;
+  s.tilt_y_rad = -0.03;
+  return s;
+}
+DishScenario Sideways() {
+  // Seen from the side: the axis along the data y axis.
+  DishScenario s;
+  s.tilt_x_rad = -kPi / 2;
+  s.vertex_m = {10, 20, 30};
+  return s;
+}
+DishScenario Noisy() {
+  DishScenario s;
+  s.noise_m = 5e-3;
+  return s;
+}
+DishScenario WithBlunders() {
+  DishScenario s;
+  s.blunders = 12;
+  return s;
+}
+DishScenario Annulus() {
+  DishScenario s;
+  s.inner_radius_m = 1.0;
+  return s;
+}
+
+INSTANTIATE_TEST_SUITE_P(Dishes, SyntheticParaboloid,
+                         ::testing::Values(Case{"full", Full()}, Case{"off_axis", OffAxis()},
+                                           Case{"tilted", Tilted()}, Case{"sideways", Sideways()},
+                                           Case{"noisy", Noisy()}, Case{"blunders", WithBlunders()},
+                                           Case{"annulus", Annulus()}),
+                         [](const auto& test) { return std::string(test.param.name); });
+
+// Monte Carlo: the scatter of the estimates over many noisy copies matches the standard errors
+// the fit predicts (the statistical consistency a user relies on).
+TEST(ParaboloidMonteCarlo, ScatterMatchesPredictedStandardErrors) {
+  std::mt19937 rng(1959);
+  DishScenario s;
+  s.points = 150;
+  const int trials = 200;
+  std::vector<double> focal;
+  double predicted = 0;
+  for (int t = 0; t < trials; ++t) {
+    ParaboloidFitOptions options;
+    options.snooping_alpha = 0;  // pure least squares
+    const ParaboloidFit fit = FitParaboloid(MakeDish(s, rng), options);
+    focal.push_back(fit.paraboloid.focal_length_m);
+    predicted += fit.standard_errors[kFocalLength] * fit.standard_errors[kFocalLength];
+  }
+  predicted = std::sqrt(predicted / trials);
+  double mean = 0;
+  for (double f : focal) mean += f;
+  mean /= trials;
+  double ss = 0;
+  for (double f : focal) ss += (f - mean) * (f - mean);
+  const double observed = std::sqrt(ss / (trials - 1));
+  RecordProperty("observed_over_predicted", std::to_string(observed / predicted));
+  // With 200 trials the sample standard deviation is within ±15 % of the truth at ~3σ.
+  EXPECT_NEAR(observed / predicted, 1.0, 0.15);
+  EXPECT_NEAR(mean, s.focal_length_m, 4 * predicted / std::sqrt(trials));
+}
+
+TEST(ParaboloidDeviation, NormalDistanceIsExact) {
+  Paraboloid p;
+  p.focal_length_m = 2.0;
+  p.vertex_m = {1, 2, 3};
+  p.data_from_dish =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 0).normalized()).toRotationMatrix();
+  for (double r : {0.0, 0.5, 2.0, 5.0}) {
+    for (double d : {-0.05, 0.0, 0.01, 0.2}) {
+      const double f = p.focal_length_m;
+      const Eigen::Vector3d foot(r, 0, r * r / (4 * f));
+      const Eigen::Vector3d normal = Eigen::Vector3d(-r / (2 * f), 0, 1).normalized();
+      const SurfaceDeviation dev =
+          DeviationFrom(p, p.vertex_m + p.data_from_dish * (foot + d * normal));
+      EXPECT_NEAR(dev.normal_m, d, 1e-12) << "r " << r << " d " << d;
+      // Half-path error = normal · cos(ψ/2), cos(ψ/2) = 1/√(1 + (r/2f)²).
+      EXPECT_NEAR(dev.half_path_m, d / std::sqrt(1 + r * r / (4 * f * f)), 1e-12);
+      if (d == 0) {
+        EXPECT_NEAR(dev.axial_m, 0, 1e-12);
+      }
+    }
+  }
+}
+
+TEST(ParaboloidFit, HeldParametersStayAndAreNotEstimated) {
+  std::mt19937 rng(7);
+  DishScenario s;
+  const MeasuredPoints points = MakeDish(s, rng);
+  ParaboloidFitOptions options;
+  options.fixed_focal_length_m = 4.0;  // wrong on purpose
+  options.fix_tilts = true;
+  options.initial = TruthOf(s);
+  const ParaboloidFit fit = FitParaboloid(points, options);
+  EXPECT_EQ(fit.paraboloid.focal_length_m, 4.0);
+  EXPECT_EQ(fit.standard_errors[kFocalLength], 0.0);
+  EXPECT_FALSE(fit.estimated[kTiltX]);
+  EXPECT_NEAR((fit.paraboloid.Axis() - TruthOf(s).Axis()).norm(), 0, 1e-12);
+  EXPECT_EQ(fit.redundancy, fit.observations - 3);
+}
+
+TEST(ParaboloidFit, ReportsTheShiftTiltCorrelationOfAShallowDish) {
+  std::mt19937 rng(11);
+  DishScenario s;
+  s.focal_length_m = 20;  // f/D ≈ 1.7: very shallow
+  const ParaboloidFit fit = FitParaboloid(MakeDish(s, rng));
+  EXPECT_GT(std::abs(fit.correlation(kVertexX, kTiltY)), 0.95);
+  EXPECT_FALSE(fit.warnings.empty());
+}
+
+TEST(ParaboloidFit, DegenerateInputIsAnError) {
+  MeasuredPoints line;
+  for (int i = 0; i < 20; ++i) line.push_back({std::to_string(i), {i * 0.1, 0, 0}, std::nullopt});
+  EXPECT_THROW(FitParaboloid(line), GeometryError);
+  MeasuredPoints plane;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      plane.push_back({std::to_string(i * 10 + j), {i * 0.1, j * 0.1, 0}, std::nullopt});
+  EXPECT_THROW(FitParaboloid(plane), GeometryError);
+  EXPECT_THROW(FitParaboloid(MeasuredPoints(3)), GeometryError);
+  ParaboloidFitOptions bad;
+  bad.fixed_focal_length_m = -1;
+  std::mt19937 rng(3);
+  EXPECT_THROW(FitParaboloid(MakeDish({}, rng), bad), InvalidArgumentError);
+}
+
+}  // namespace
+}  // namespace rtcal::surface
