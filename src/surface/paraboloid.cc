@@ -12,16 +12,14 @@
 #include "rtcal/core/error.h"
 #include "rtcal/core/statistics.h"
 
+#include "data_snooping.h"
 #include "paraboloid_model.h"
-#include "studentized.h"
 
 namespace rtcal::surface {
 namespace {
 
 using internal::DeviationInDish;
 using internal::RotateIntoDish;
-using Vector6d = Eigen::Matrix<double, 6, 1>;
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 // One point's weighted residual. Parameters: the vertex offset in the starting dish frame (3), the
 // tilts (2) and the focal length (1). The point is stored in the starting dish frame.
@@ -145,18 +143,8 @@ SurfaceDeviation DeviationFrom(const Paraboloid& paraboloid, const Eigen::Vector
 
 namespace {
 
-// The state after one least-squares solve over the active points.
-struct Solution {
-  std::vector<double> residuals;         // weighted, every point
-  std::vector<Vector6d> rows;            // weighted Jacobian rows (free columns), every point
-  Matrix6d cofactor = Matrix6d::Zero();  // N⁻¹ over the free parameters
-  double weighted_square_sum = 0;
-  int used = 0;
-  int iterations = 0;
-};
-
 // Everything fixed for a whole fit: the points in the starting frame, weights and held parameters.
-class ParaboloidProblem {
+class ParaboloidProblem : public internal::SnoopableProblem {
  public:
   ParaboloidProblem(const MeasuredPoints& points, const ParaboloidFitOptions& options)
       : points_(points), options_(options) {
@@ -174,7 +162,7 @@ class ParaboloidProblem {
                                    "a non-finite coordinate");
       }
     }
-    if (static_cast<int>(points.size()) < Unknowns() + 1) {
+    if (Size() < Unknowns() + 1) {
       throw GeometryError(
           fmt::format("a paraboloid fit with {} free parameters needs at least {} points, got {}",
                       Unknowns(), Unknowns() + 1, points.size()));
@@ -191,15 +179,17 @@ class ParaboloidProblem {
     sqrt_weights_.assign(points.size(), 1.0);
   }
 
-  int Size() const { return static_cast<int>(points_.size()); }
-  int Unknowns() const { return static_cast<int>(columns_.size()); }
+  int Size() const override { return static_cast<int>(points_.size()); }
+  int Unknowns() const override { return static_cast<int>(columns_.size()); }
+  std::string Name(int i) const override { return points_[i].id; }
   const std::array<bool, 6>& Free() const { return free_; }
+  const std::vector<int>& Columns() const { return columns_; }
   Paraboloid Current() const { return ToParaboloid(start_, round_); }
   const Eigen::Vector3d& Position(int i) const { return positions_[i]; }
   double Weight(int i) const { return sqrt_weights_[i] * sqrt_weights_[i]; }
 
   // Weights from the current model: taper × 1/σ² along the minimised direction.
-  void UpdateWeights() {
+  void UpdateWeights() override {
     const Paraboloid current = Current();
     for (int i = 0; i < Size(); ++i) {
       const Eigen::Vector3d dish = current.ToDish(positions_[i]);
@@ -226,15 +216,14 @@ class ParaboloidProblem {
     }
   }
 
-  // Least squares over the active points (with `loss_scale` > 0: Cauchy loss of that scale).
-  Solution Solve(const std::vector<bool>& active, double loss_scale) {
+  internal::LeastSquaresState Solve(const std::vector<bool>& active, double cauchy_scale) override {
     ceres::Problem problem;
     for (int i = 0; i < Size(); ++i) {
       if (!active[i]) continue;
       problem.AddResidualBlock(
           ParaboloidError::Create(in_start_[i], sqrt_weights_[i], options_.minimise),
-          loss_scale > 0 ? new ceres::CauchyLoss(loss_scale) : nullptr, round_.vertex, round_.tilts,
-          &round_.focal);
+          cauchy_scale > 0 ? new ceres::CauchyLoss(cauchy_scale) : nullptr, round_.vertex,
+          round_.tilts, &round_.focal);
     }
     if (options_.fix_lateral_shift) {
       problem.SetManifold(round_.vertex, new ceres::SubsetManifold(3, {0, 1}));
@@ -256,60 +245,38 @@ class ParaboloidProblem {
     if (!summary.IsSolutionUsable()) {
       throw SolveError(fmt::format("paraboloid fit failed: {}", summary.message));
     }
-    Solution solution = Evaluate(active);
-    solution.iterations = static_cast<int>(summary.iterations.size());
-    return solution;
+    internal::LeastSquaresState state = Evaluate(active);
+    state.iterations = static_cast<int>(summary.iterations.size());
+    return state;
   }
 
  private:
-  // Residuals and Jacobian rows of every point at the current parameters, and the cofactor
-  // matrix of the active ones. Throws GeometryError naming the parameters of a rank defect.
-  Solution Evaluate(const std::vector<bool>& active) const {
-    Solution s;
+  // Residuals and Jacobian rows (free columns) of every point at the current parameters, and the
+  // cofactor matrix of the active ones.
+  internal::LeastSquaresState Evaluate(const std::vector<bool>& active) const {
+    internal::LeastSquaresState s;
+    const int u = Unknowns();
     s.residuals.assign(points_.size(), 0.0);
-    s.rows.assign(points_.size(), Vector6d::Zero());
-    Matrix6d normal = Matrix6d::Zero();
+    s.rows.assign(points_.size(), Eigen::VectorXd::Zero(u));
+    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(u, u);
     for (int i = 0; i < Size(); ++i) {
       const std::unique_ptr<ceres::CostFunction> cost(
           ParaboloidError::Create(in_start_[i], sqrt_weights_[i], options_.minimise));
       const double* parameters[] = {round_.vertex, round_.tilts, &round_.focal};
-      double jv[3], jt[2], jf[1];
-      double* jacobians[] = {jv, jt, jf};
+      double full[6];
+      double* jacobians[] = {full, full + 3, full + 5};
       cost->Evaluate(parameters, &s.residuals[i], jacobians);
-      s.rows[i] << jv[0], jv[1], jv[2], jt[0], jt[1], jf[0];
-      for (int k = 0; k < 6; ++k)
-        if (!free_[k]) s.rows[i][k] = 0;
+      for (int a = 0; a < u; ++a) s.rows[i][a] = full[columns_[a]];
       if (!active[i]) continue;
-      normal += s.rows[i] * s.rows[i].transpose();
+      normal.noalias() += s.rows[i] * s.rows[i].transpose();
       s.weighted_square_sum += s.residuals[i] * s.residuals[i];
       ++s.used;
     }
-    const int u = Unknowns();
-    Eigen::MatrixXd reduced(u, u);
-    for (int a = 0; a < u; ++a)
-      for (int b = 0; b < u; ++b) reduced(a, b) = normal(columns_[a], columns_[b]);
-    // Equilibrate before the eigen-decomposition so that the rank test does not depend on units.
-    const Eigen::VectorXd scale = reduced.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scale.asDiagonal() * reduced *
-                                                               scale.asDiagonal());
-    if (!(eigen.eigenvalues().minCoeff() > 1e-12 * eigen.eigenvalues().maxCoeff())) {
-      const Eigen::VectorXd null = eigen.eigenvectors().col(0);
-      std::string names;
-      for (int k = 0; k < u; ++k) {
-        if (std::abs(null[k]) > 0.1) {
-          names += (names.empty() ? "" : ", ") + std::string(ParaboloidParameterName(columns_[k]));
-        }
-      }
-      throw GeometryError(fmt::format(
-          "paraboloid normal equations have a rank defect: the points do not determine {}; hold "
-          "some of them (fix_tilts, fix_lateral_shift, fixed focal length)",
-          names));
-    }
-    const Eigen::MatrixXd inverse = scale.asDiagonal() * eigen.eigenvectors() *
-                                    eigen.eigenvalues().cwiseInverse().asDiagonal() *
-                                    eigen.eigenvectors().transpose() * scale.asDiagonal();
-    for (int a = 0; a < u; ++a)
-      for (int b = 0; b < u; ++b) s.cofactor(columns_[a], columns_[b]) = inverse(a, b);
+    std::vector<std::string> names;
+    for (int k : columns_) names.push_back(ParaboloidParameterName(k));
+    s.cofactor = internal::InvertNormalEquations(normal, names, "paraboloid",
+                                                 "hold some of them (fix_tilts, "
+                                                 "fix_lateral_shift, fixed focal length)");
     return s;
   }
 
@@ -324,17 +291,6 @@ class ParaboloidProblem {
   Round round_;
   double aperture_ = 0;
 };
-
-// 1.4826 · median |e|: the standard deviation of normal errors, robust to outliers.
-double RobustSigma(const std::vector<double>& residuals, const std::vector<bool>& active) {
-  std::vector<double> magnitudes;
-  for (size_t i = 0; i < residuals.size(); ++i)
-    if (active[i]) magnitudes.push_back(std::abs(residuals[i]));
-  if (magnitudes.empty()) return 0;
-  std::nth_element(magnitudes.begin(), magnitudes.begin() + magnitudes.size() / 2,
-                   magnitudes.end());
-  return 1.4826 * magnitudes[magnitudes.size() / 2];
-}
 
 void ValidateOptions(const ParaboloidFitOptions& options) {
   if (options.fixed_focal_length_m && !(*options.fixed_focal_length_m > 0)) {
@@ -358,116 +314,37 @@ ParaboloidFit FitParaboloid(const MeasuredPoints& points, const ParaboloidFitOpt
                             const Reporter& reporter) {
   ValidateOptions(options);
   ParaboloidProblem problem(points, options);
-  const int n = problem.Size();
-  const int unknowns = problem.Unknowns();
-  const bool snooping = options.snooping_alpha > 0;
-  const int max_blunders =
-      !snooping ? 0 : (options.max_blunders >= 0 ? options.max_blunders : n / 4);
-  std::vector<bool> active(points.size(), true);
+  const internal::SnoopingOutcome outcome = internal::RunDataSnooping(
+      problem, options.snooping_alpha, options.max_blunders, reporter, "paraboloid fit");
+
   ParaboloidFit fit;
-
-  problem.UpdateWeights();
-  Solution solution;
-  if (snooping) {
-    // A robust start, so that a group of blunders cannot drag the least-squares fit towards
-    // itself and hide (mask) one another: Cauchy loss at the robust scale of the residuals,
-    // rescaled twice as the fit settles; points beyond the critical value are set aside.
-    const double z = NormalQuantile(1 - options.snooping_alpha / 2);
-    solution = problem.Solve(active, 0.0);
-    for (int pass = 0; pass < 3; ++pass) {
-      const double sigma = RobustSigma(solution.residuals, active);
-      if (!(sigma > 0)) break;
-      solution = problem.Solve(active, 2.385 * sigma);  // 95 % efficiency constant of Cauchy
-      fit.iterations += solution.iterations;
-    }
-    const double sigma = RobustSigma(solution.residuals, active);
-    std::vector<std::pair<double, int>> suspects;
-    for (int i = 0; i < n; ++i)
-      if (std::abs(solution.residuals[i]) > z * sigma)
-        suspects.push_back({-std::abs(solution.residuals[i]), i});
-    std::sort(suspects.begin(), suspects.end());
-    for (const auto& [magnitude, i] : suspects) {
-      if (static_cast<int>(fit.blunders.size()) >= max_blunders) break;
-      active[i] = false;
-      fit.blunders.push_back(points[i].id);
-    }
-  }
-
-  double critical = 0;
-  for (int round = 1;; ++round) {
-    problem.UpdateWeights();
-    solution = problem.Solve(active, 0.0);
-    fit.iterations += solution.iterations;
-    const int redundancy = solution.used - unknowns;
-    critical = snooping && redundancy > 1
-                   ? StudentTQuantile(1 - options.snooping_alpha / 2, redundancy - 1)
-                   : 0.0;
-    std::vector<double> redundancy_numbers(points.size(), 0.0);
-    for (int i = 0; i < n; ++i)
-      if (active[i])
-        redundancy_numbers[i] = 1 - solution.rows[i].dot(solution.cofactor * solution.rows[i]);
-    const StudentizedResiduals tests = Studentize(solution.residuals, redundancy_numbers, active,
-                                                  solution.weighted_square_sum, redundancy);
-    const double variance = redundancy > 0 ? solution.weighted_square_sum / redundancy : 0.0;
-    fit.points.assign(points.size(), {});
-    for (int i = 0; i < n; ++i) {
-      ParaboloidPointResult& result = fit.points[i];
-      result.id = points[i].id;
-      result.weight = problem.Weight(i);
-      result.blunder = !active[i];
-      if (active[i]) {
-        result.redundancy = redundancy_numbers[i];
-        result.test_value = tests.values[i];
-      } else if (variance > 0) {
-        // A set-aside point is tested against the fit it took no part in: its residual's
-        // variance is that of a prediction, σ0² (1 + jᵀ N⁻¹ j).
-        result.test_value =
-            solution.residuals[i] /
-            std::sqrt(variance * (1 + solution.rows[i].dot(solution.cofactor * solution.rows[i])));
-      }
-    }
-    reporter.Report({"paraboloid fit", round, 0,
-                     fmt::format("sigma0 {:.4g}, {} points set aside", std::sqrt(variance),
-                                 fit.blunders.size())});
-    if (!snooping) break;
-
-    // Re-admit the set-aside point that fits best, if it passes; otherwise set aside the worst
-    // active point, if it fails; otherwise done.
-    int readmit = -1;
-    for (int i = 0; i < n; ++i) {
-      if (!active[i] && std::abs(fit.points[i].test_value) <= critical &&
-          (readmit < 0 ||
-           std::abs(fit.points[i].test_value) < std::abs(fit.points[readmit].test_value))) {
-        readmit = i;
-      }
-    }
-    if (readmit >= 0 && round < 4 * n) {
-      active[readmit] = true;
-      fit.blunders.erase(std::find(fit.blunders.begin(), fit.blunders.end(), points[readmit].id));
-      continue;
-    }
-    const bool can_remove = static_cast<int>(fit.blunders.size()) < max_blunders &&
-                            solution.used - 1 > unknowns + 1 && tests.largest >= 0;
-    if (!can_remove || std::abs(tests.values[tests.largest]) <= critical) break;
-    active[tests.largest] = false;
-    fit.blunders.push_back(points[tests.largest].id);
-    reporter.Log(LogLevel::kInfo,
-                 fmt::format("paraboloid fit: point {} set aside (test value {:.2f} > {:.2f})",
-                             points[tests.largest].id, tests.values[tests.largest], critical));
-  }
-
   fit.paraboloid = problem.Current();
   fit.estimated = problem.Free();
-  fit.observations = solution.used;
-  fit.redundancy = solution.used - unknowns;
-  fit.sigma0 = fit.redundancy > 0 ? std::sqrt(solution.weighted_square_sum / fit.redundancy) : 0.0;
-  fit.critical_value = critical;
-  fit.covariance = fit.sigma0 * fit.sigma0 * solution.cofactor;
-  for (int i = 0; i < n; ++i)
-    fit.points[i].deviation = DeviationFrom(fit.paraboloid, problem.Position(i));
-
-  for (int k = 0; k < 6; ++k)
+  fit.observations = outcome.state.used;
+  fit.redundancy = outcome.redundancy_total;
+  fit.sigma0 =
+      fit.redundancy > 0 ? std::sqrt(outcome.state.weighted_square_sum / fit.redundancy) : 0.0;
+  fit.critical_value = outcome.critical_value;
+  fit.iterations = outcome.iterations;
+  for (int i : outcome.set_aside) fit.blunders.push_back(points[i].id);
+  const std::vector<int>& columns = problem.Columns();
+  for (size_t a = 0; a < columns.size(); ++a)
+    for (size_t b = 0; b < columns.size(); ++b)
+      fit.covariance(columns[a], columns[b]) =
+          fit.sigma0 * fit.sigma0 * outcome.state.cofactor(a, b);
+  fit.points.resize(points.size());
+  for (int i = 0; i < problem.Size(); ++i) {
+    ParaboloidPointResult& result = fit.points[i];
+    result.id = points[i].id;
+    result.deviation = DeviationFrom(fit.paraboloid, problem.Position(i));
+    result.weight = problem.Weight(i);
+    result.redundancy = outcome.redundancy[i];
+    result.test_value = outcome.test_values[i];
+    result.blunder = !outcome.active[i];
+  }
+  for (int k = 0; k < 6; ++k) {
     fit.standard_errors[k] = std::sqrt(std::max(0.0, fit.covariance(k, k)));
+  }
   for (int a = 0; a < 6; ++a) {
     for (int b = 0; b < 6; ++b) {
       const double denominator = fit.standard_errors[a] * fit.standard_errors[b];

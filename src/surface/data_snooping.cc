@@ -1,0 +1,167 @@
+#include "data_snooping.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include "rtcal/core/error.h"
+#include "rtcal/core/statistics.h"
+
+namespace rtcal::surface::internal {
+namespace {
+
+// 1.4826 · median |e| of the active residuals: σ of normal errors, robust to outliers.
+double RobustSigma(const std::vector<double>& residuals, const std::vector<bool>& active) {
+  std::vector<double> magnitudes;
+  for (size_t i = 0; i < residuals.size(); ++i)
+    if (active[i]) magnitudes.push_back(std::abs(residuals[i]));
+  if (magnitudes.empty()) return 0;
+  std::nth_element(magnitudes.begin(), magnitudes.begin() + magnitudes.size() / 2,
+                   magnitudes.end());
+  return 1.4826 * magnitudes[magnitudes.size() / 2];
+}
+
+// Pope's externally studentised residuals t_i = e_i / (s_(i) √r_i) for the active observations,
+// with s_(i)² = (Σe² − e_i²/r_i)/(redundancy − 1) the variance factor without observation i
+// (Student t with redundancy − 1 dof); for set-aside ones the prediction statistic
+// e_i / (s √(1 + jᵀ N⁻¹ j)).
+void TestValues(const LeastSquaresState& s, const std::vector<bool>& active, int redundancy,
+                std::vector<double>* values, std::vector<double>* redundancy_numbers) {
+  const size_t n = s.residuals.size();
+  values->assign(n, 0.0);
+  redundancy_numbers->assign(n, 0.0);
+  const double variance = redundancy > 0 ? s.weighted_square_sum / redundancy : 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    const double leverage = s.rows[i].dot(s.cofactor * s.rows[i]);
+    const double e = s.residuals[i];
+    if (!active[i]) {
+      if (variance > 0) (*values)[i] = e / std::sqrt(variance * (1 + leverage));
+      continue;
+    }
+    const double r = 1 - leverage;
+    (*redundancy_numbers)[i] = r;
+    // An observation with (almost) no redundancy controls itself: its residual says nothing.
+    if (redundancy < 2 || r < 1e-6) continue;
+    const double without = (s.weighted_square_sum - e * e / r) / (redundancy - 1);
+    if (without > 0) (*values)[i] = e / std::sqrt(without * r);
+  }
+}
+
+}  // namespace
+
+Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
+                                      const std::vector<std::string>& names,
+                                      const std::string& what, const std::string& remedy) {
+  const Eigen::VectorXd scale = normal.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scale.asDiagonal() * normal *
+                                                             scale.asDiagonal());
+  const Eigen::VectorXd& values = eigen.eigenvalues();
+  if (!(values.minCoeff() > 1e-12 * values.maxCoeff())) {
+    std::string undetermined;
+    for (Eigen::Index k = 0; k < values.size(); ++k) {
+      if (values[k] > 1e-12 * values.maxCoeff()) continue;
+      for (Eigen::Index j = 0; j < values.size(); ++j) {
+        if (std::abs(eigen.eigenvectors()(j, k)) > 0.1 &&
+            undetermined.find(names[j]) == std::string::npos) {
+          undetermined += (undetermined.empty() ? "" : ", ") + names[j];
+        }
+      }
+    }
+    throw GeometryError(
+        fmt::format("{} normal equations have a rank defect: the points do not "
+                    "determine {}; {}",
+                    what, undetermined, remedy));
+  }
+  return scale.asDiagonal() * eigen.eigenvectors() * values.cwiseInverse().asDiagonal() *
+         eigen.eigenvectors().transpose() * scale.asDiagonal();
+}
+
+SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max_blunders,
+                                const Reporter& reporter, const std::string& stage) {
+  const int n = problem.Size();
+  const int unknowns = problem.Unknowns();
+  const bool snooping = alpha > 0;
+  if (max_blunders < 0) max_blunders = n / 4;
+  if (!snooping) max_blunders = 0;
+  SnoopingOutcome out;
+  out.active.assign(n, true);
+
+  problem.UpdateWeights();
+  if (snooping) {
+    // A robust start, so that a group of blunders cannot drag the least-squares fit towards
+    // itself and hide (mask) one another: Cauchy loss at the robust scale of the residuals,
+    // rescaled as the fit settles; observations beyond the critical value are set aside first.
+    LeastSquaresState start = problem.Solve(out.active, 0.0);
+    out.iterations += start.iterations;
+    for (int pass = 0; pass < 3; ++pass) {
+      const double sigma = RobustSigma(start.residuals, out.active);
+      if (!(sigma > 0)) break;
+      start = problem.Solve(out.active, 2.385 * sigma);  // Cauchy's 95 %-efficiency constant
+      out.iterations += start.iterations;
+    }
+    const double z = NormalQuantile(1 - alpha / 2);
+    const double sigma = RobustSigma(start.residuals, out.active);
+    std::vector<std::pair<double, int>> suspects;
+    for (int i = 0; i < n; ++i) {
+      if (std::abs(start.residuals[i]) > z * sigma) {
+        suspects.push_back({-std::abs(start.residuals[i]), i});
+      }
+    }
+    std::sort(suspects.begin(), suspects.end());
+    for (const auto& suspect : suspects) {
+      if (static_cast<int>(out.set_aside.size()) >= max_blunders) break;
+      out.active[suspect.second] = false;
+      out.set_aside.push_back(suspect.second);
+    }
+  }
+
+  for (int round = 1;; ++round) {
+    problem.UpdateWeights();
+    out.state = problem.Solve(out.active, 0.0);
+    out.iterations += out.state.iterations;
+    out.redundancy_total = out.state.used - unknowns;
+    out.critical_value = snooping && out.redundancy_total > 1
+                             ? StudentTQuantile(1 - alpha / 2, out.redundancy_total - 1)
+                             : 0.0;
+    TestValues(out.state, out.active, out.redundancy_total, &out.test_values, &out.redundancy);
+    reporter.Report(
+        {stage, round, 0,
+         fmt::format("sigma0 {:.4g}, {} set aside",
+                     out.redundancy_total > 0
+                         ? std::sqrt(out.state.weighted_square_sum / out.redundancy_total)
+                         : 0.0,
+                     out.set_aside.size())});
+    if (!snooping || round > 4 * n) break;
+
+    // Re-admit the set-aside observation that fits best, if it passes; else set aside the worst
+    // active one, if it fails; else done.
+    int readmit = -1;
+    int worst = -1;
+    for (int i = 0; i < n; ++i) {
+      const double t = std::abs(out.test_values[i]);
+      if (!out.active[i] && t <= out.critical_value &&
+          (readmit < 0 || t < std::abs(out.test_values[readmit]))) {
+        readmit = i;
+      }
+      if (out.active[i] && (worst < 0 || t > std::abs(out.test_values[worst]))) worst = i;
+    }
+    if (readmit >= 0) {
+      out.active[readmit] = true;
+      out.set_aside.erase(std::find(out.set_aside.begin(), out.set_aside.end(), readmit));
+      continue;
+    }
+    const bool can_remove = static_cast<int>(out.set_aside.size()) < max_blunders &&
+                            out.state.used - 1 > unknowns + 1 && worst >= 0;
+    if (!can_remove || std::abs(out.test_values[worst]) <= out.critical_value) break;
+    out.active[worst] = false;
+    out.set_aside.push_back(worst);
+    reporter.Log(LogLevel::kInfo,
+                 fmt::format("{}: {} set aside (test value {:.2f} > {:.2f})", stage,
+                             problem.Name(worst), out.test_values[worst], out.critical_value));
+  }
+  return out;
+}
+
+}  // namespace rtcal::surface::internal

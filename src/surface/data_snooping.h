@@ -1,0 +1,63 @@
+#pragma once
+
+// Data snooping shared by the surface fits (private header): a robust start, then Baarda's
+// iterative data snooping with Pope's studentised residuals, with re-admission of set-aside points
+// that fit the final solution.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rtcal/core/progress.h"
+
+namespace rtcal::surface::internal {
+
+// The state after one least-squares solve over the active observations.
+struct LeastSquaresState {
+  std::vector<double> residuals;      // weighted (unit variance × σ0), every observation
+  std::vector<Eigen::VectorXd> rows;  // weighted Jacobian rows over the free parameters
+  Eigen::MatrixXd cofactor;           // N⁻¹ over the free parameters
+  double weighted_square_sum = 0;     // over the active observations
+  int used = 0;                       // active observations
+  int iterations = 0;                 // solver iterations of this solve
+};
+
+// What data snooping needs from a fit.
+class SnoopableProblem {
+ public:
+  virtual ~SnoopableProblem() = default;
+  virtual int Size() const = 0;
+  virtual int Unknowns() const = 0;
+  // The observation's name for messages (a point id).
+  virtual std::string Name(int observation) const = 0;
+  // Called before each solve: recompute weights from the current estimate.
+  virtual void UpdateWeights() {}
+  // Solves over the active observations (Cauchy loss of that scale when > 0, else plain least
+  // squares) starting from the current estimate, which it updates.
+  virtual LeastSquaresState Solve(const std::vector<bool>& active, double cauchy_scale) = 0;
+};
+
+struct SnoopingOutcome {
+  LeastSquaresState state;          // of the final plain least-squares solve
+  std::vector<bool> active;         // false for set-aside observations
+  std::vector<int> set_aside;       // indices, in the order found
+  std::vector<double> test_values;  // studentised (active) or predicted (set aside)
+  std::vector<double> redundancy;   // redundancy numbers (0 when set aside)
+  double critical_value = 0;        // two-sided Student t at α with redundancy − 1 dof
+  int redundancy_total = 0;
+  int iterations = 0;
+};
+
+// N⁻¹ of symmetric positive-definite normal equations, equilibrated first so that the rank test
+// does not depend on units. Throws GeometryError naming the parameters (`names`, one per row) that
+// a rank defect leaves undetermined, with `remedy` appended.
+Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
+                                      const std::vector<std::string>& names,
+                                      const std::string& what, const std::string& remedy);
+
+// alpha = 0: one plain least-squares solve, no tests. max_blunders < 0: a quarter of the points.
+SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max_blunders,
+                                const Reporter& reporter, const std::string& stage);
+
+}  // namespace rtcal::surface::internal
