@@ -1,2 +1,8 @@
-target_sources(rtcal PRIVATE analysis.cc paper_quadric.cc paraboloid.cc quadric.cc data_snooping.cc)
+target_sources(rtcal PRIVATE
+  analysis.cc
+  data_snooping.cc
+  paper_quadric.cc
+  paraboloid.cc
+  quadric.cc
+  quadric_fit.cc)
 target_link_libraries(rtcal PRIVATE Ceres::ceres)

@@ -93,8 +93,9 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
     // A robust start, so that a group of blunders cannot drag the least-squares fit towards
     // itself and hide (mask) one another: Cauchy loss at the robust scale of the residuals,
     // rescaled as the fit settles; observations beyond the critical value are set aside first.
-    LeastSquaresState start = problem.Solve(out.active, 0.0);
-    out.iterations += start.iterations;
+    // Starting from the caller's estimate, not from a plain least-squares solve, which the
+    // blunders would already have dragged away.
+    LeastSquaresState start = problem.Evaluate(out.active);
     for (int pass = 0; pass < 3; ++pass) {
       const double sigma = RobustSigma(start.residuals, out.active);
       if (!(sigma > 0)) break;

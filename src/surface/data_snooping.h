@@ -36,6 +36,8 @@ class SnoopableProblem {
   // Solves over the active observations (Cauchy loss of that scale when > 0, else plain least
   // squares) starting from the current estimate, which it updates.
   virtual LeastSquaresState Solve(const std::vector<bool>& active, double cauchy_scale) = 0;
+  // Residuals and cofactor at the current estimate, without solving.
+  virtual LeastSquaresState Evaluate(const std::vector<bool>& active) const = 0;
 };
 
 struct SnoopingOutcome {

@@ -250,10 +250,9 @@ class ParaboloidProblem : public internal::SnoopableProblem {
     return state;
   }
 
- private:
   // Residuals and Jacobian rows (free columns) of every point at the current parameters, and the
   // cofactor matrix of the active ones.
-  internal::LeastSquaresState Evaluate(const std::vector<bool>& active) const {
+  internal::LeastSquaresState Evaluate(const std::vector<bool>& active) const override {
     internal::LeastSquaresState s;
     const int u = Unknowns();
     s.residuals.assign(points_.size(), 0.0);
@@ -280,6 +279,7 @@ class ParaboloidProblem : public internal::SnoopableProblem {
     return s;
   }
 
+ private:
   const MeasuredPoints& points_;
   const ParaboloidFitOptions& options_;
   std::array<bool, 6> free_{};
