@@ -4,5 +4,6 @@ target_sources(rtcal PRIVATE
   paper_quadric.cc
   paraboloid.cc
   quadric.cc
-  quadric_fit.cc)
+  quadric_fit.cc
+  small_solve.cc)
 target_link_libraries(rtcal PRIVATE Ceres::ceres)

@@ -14,6 +14,7 @@
 
 #include "data_snooping.h"
 #include "paraboloid_model.h"
+#include "small_solve.h"
 
 namespace rtcal::surface {
 namespace {
@@ -234,19 +235,9 @@ class ParaboloidProblem : public internal::SnoopableProblem {
     } else {
       problem.SetParameterLowerBound(&round_.focal, 0, 1e-9);
     }
-    ceres::Solver::Options solver_options;
-    solver_options.linear_solver_type = ceres::DENSE_QR;
-    solver_options.max_num_iterations = 100;
-    solver_options.function_tolerance = 1e-14;
-    solver_options.parameter_tolerance = 1e-14;
-    solver_options.gradient_tolerance = 1e-16;
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver_options, &problem, &summary);
-    if (!summary.IsSolutionUsable()) {
-      throw SolveError(fmt::format("paraboloid fit failed: {}", summary.message));
-    }
+    const int iterations = internal::SolveSmallProblem(problem, "paraboloid fit");
     internal::LeastSquaresState state = Evaluate(active);
-    state.iterations = static_cast<int>(summary.iterations.size());
+    state.iterations = iterations;
     return state;
   }
 

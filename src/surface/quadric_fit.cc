@@ -13,6 +13,7 @@
 #include "rtcal/surface/paraboloid.h"
 
 #include "data_snooping.h"
+#include "small_solve.h"
 
 namespace rtcal::surface {
 namespace {
@@ -83,20 +84,10 @@ class QuadricProblem : public internal::SnoopableProblem {
                                coefficients_.data());
     }
     problem.SetManifold(coefficients_.data(), new ceres::SphereManifold<10>());
-    ceres::Solver::Options options;
-    options.linear_solver_type = ceres::DENSE_QR;
-    options.max_num_iterations = 100;
-    options.function_tolerance = 1e-14;
-    options.parameter_tolerance = 1e-14;
-    options.gradient_tolerance = 1e-16;
-    ceres::Solver::Summary summary;
-    ceres::Solve(options, &problem, &summary);
-    if (!summary.IsSolutionUsable()) {
-      throw SolveError(fmt::format("quadric fit failed: {}", summary.message));
-    }
+    const int iterations = internal::SolveSmallProblem(problem, "quadric fit");
     coefficients_.normalize();
     internal::LeastSquaresState state = Evaluate(active);
-    state.iterations = static_cast<int>(summary.iterations.size());
+    state.iterations = iterations;
     return state;
   }
 
