@@ -1,0 +1,155 @@
+#pragma once
+
+/// \file
+/// Error maps: the deviations of a surface from its design, drawn over the aperture as a contour
+/// map with iso-error lines, like Fig. 5 of Ockert (1959) for the Ohio State 40-ft reflector
+/// (iso-error lines every 10 mm, point numbers, rim outline).
+///
+/// Frame and units. The points are given in the aperture plane of the reflector, in metres: `x_m`
+/// and `y_m` are coordinates in a plane perpendicular to the reference axis with the axis at
+/// (0, 0), and `deviation_m` is the deviation at that point (axial, normal or half path length —
+/// whatever the caller computed; the map does not care). Every number in `ErrorMap` is in metres;
+/// only the pictures and the CSV use `ErrorMapOptions::display_unit`.
+///
+/// How the map is made
+/// 1. The scattered deviations of the points that are not flagged are interpolated over the
+///    aperture by a thin-plate spline (Duchon 1976; Wahba 1990, ch. 2), with a small smoothing term
+///    so that noisy or duplicated points do not make it oscillate. More than 2000 points are first
+///    averaged into at most 44 × 44 square bins, which keeps the dense solve small.
+/// 2. The spline is sampled on a square grid of `grid_size` × `grid_size` nodes over
+///    [-R, R] × [-R, R], R the aperture radius.
+/// 3. Iso-error lines are traced on that grid at every multiple of `iso_interval_m` between the
+///    smallest and largest deviation inside the aperture (marching squares with linear
+///    interpolation along the cell edges), and clipped to the rim circle.
+///
+///     rtcal::surface::ErrorMapOptions options;
+///     options.title = "Ohio State 40-ft reflector: axial error";
+///     const rtcal::surface::ErrorMap map = rtcal::surface::ComputeErrorMap(points, options);
+///     rtcal::surface::WriteDeviationsCsv(points, rtcal::LengthUnit::kMillimetres, "dev.csv");
+///
+/// Errors. Nothing here prints or aborts. Bad options and non-finite values throw
+/// `rtcal::InvalidArgumentError`; fewer than 3 usable points or points that all lie on one line
+/// throw `rtcal::GeometryError`; a file that cannot be written throws `rtcal::InputError` (from
+/// `WriteFileAtomically`) and leaves an earlier file of that name as it was.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rtcal/core/units.h"
+#include "rtcal/export.h"
+
+namespace rtcal::surface {
+
+/// One measured point of the map.
+struct ErrorMapPoint {
+  std::string id;            ///< Point name as printed beside its dot ("17").
+  double x_m = 0.0;          ///< Aperture-plane x, metres, reference axis at 0.
+  double y_m = 0.0;          ///< Aperture-plane y, metres, reference axis at 0.
+  double deviation_m = 0.0;  ///< Deviation from the design surface, metres (positive: red).
+  /// A blunder: drawn as a red cross and left out of the interpolation.
+  bool flagged = false;
+};
+
+/// How the map is computed and drawn.
+struct ErrorMapOptions {
+  /// Spacing of the iso-error lines, metres, > 0 (Fig. 5 of the paper: 10 mm).
+  double iso_interval_m = 0.010;
+  /// Rim radius around (0, 0), metres, >= 0; 0 takes the largest radius among the points.
+  double aperture_radius_m = 0.0;
+  /// Unit of every number in the pictures (labels, legend, axes) and in the CSV.
+  LengthUnit display_unit = LengthUnit::kMillimetres;
+  /// Title printed above the map, e.g. "Ohio State 40-ft reflector: axial error"; may be empty.
+  /// The PNG draws text with OpenCV's Hershey font, which has ASCII characters only.
+  std::string title;
+  /// Width = height of the PNG and of the SVG canvas, pixels, in [200, 8000].
+  int image_size_px = 1000;
+  /// Nodes per side of the interpolation grid over the aperture's bounding square, in [11, 2001].
+  int grid_size = 201;
+  /// Smoothing weight of the thin-plate spline, >= 0, dimensionless (added to the kernel's
+  /// diagonal with coordinates scaled by the aperture radius). 0 interpolates the points exactly;
+  /// 1e-4 (the default) leaves exact data within a few micrometres of exact interpolation and keeps
+  /// the solve well conditioned; around 1e-2 visibly smooths noise of the order of the interval.
+  double smoothing = 1e-4;
+};
+
+/// One iso-error line: a polyline in the aperture plane, metres, clipped to the rim.
+struct IsoPolyline {
+  /// (x, y) vertices in metres, same frame as `ErrorMapPoint`. A closed line does not repeat its
+  /// first vertex at the end.
+  std::vector<Eigen::Vector2d> vertices_m;
+  bool closed = false;  ///< True when the last vertex joins the first (a loop inside the rim).
+};
+
+/// Every iso-error line of one level.
+struct IsoLevel {
+  double level_m = 0.0;                ///< A multiple of `iso_interval_m`, metres.
+  std::vector<IsoPolyline> polylines;  ///< May be empty when the level only touches the grid.
+};
+
+/// The computed map. Plain data: copy it, inspect it, draw it.
+///
+/// The grid holds finite numbers everywhere. Nodes outside the aperture carry the spline's
+/// extrapolation (used only to trace iso-lines up to the rim) and are marked by `grid_inside` = 0;
+/// the pictures never show them.
+struct ErrorMap {
+  /// The options used, with `aperture_radius_m` resolved (never 0).
+  ErrorMapOptions options;
+  /// The points as given (flagged ones included).
+  std::vector<ErrorMapPoint> points;
+  /// Points that entered the spline (not flagged) and spline nodes after binning (equal when no
+  /// binning was needed).
+  int fitted_point_count = 0;
+  int spline_node_count = 0;
+  /// RMS of (point deviation − spline value) over the fitted points, metres: the smoothing's cost.
+  double spline_rms_residual_m = 0.0;
+
+  /// Node spacing of the grid, metres: 2 R / (grid_size − 1).
+  double grid_spacing_m = 0.0;
+  /// Interpolated deviations, metres, row-major: `grid_deviation_m[j * grid_size + i]` belongs to
+  /// the node (NodeX(i), NodeY(j)).
+  std::vector<double> grid_deviation_m;
+  /// 1 where the node lies inside the aperture (x² + y² <= R²), else 0; same layout.
+  std::vector<std::uint8_t> grid_inside;
+  /// Smallest and largest grid deviation inside the aperture, metres.
+  double min_deviation_m = 0.0;
+  double max_deviation_m = 0.0;
+
+  /// Every multiple of `options.iso_interval_m` in [min_deviation_m, max_deviation_m], ascending.
+  std::vector<IsoLevel> levels;
+
+  /// x of grid column i, metres: −R + i · grid_spacing_m.
+  double NodeX(int i) const { return -options.aperture_radius_m + i * grid_spacing_m; }
+  /// y of grid row j, metres: −R + j · grid_spacing_m.
+  double NodeY(int j) const { return -options.aperture_radius_m + j * grid_spacing_m; }
+  /// The grid deviation at node (i, j), metres.
+  double NodeDeviation(int i, int j) const {
+    return grid_deviation_m[static_cast<std::size_t>(j) * options.grid_size + i];
+  }
+};
+
+/// Interpolates the deviations of `points` over the aperture and traces the iso-error lines.
+///
+/// Throws `InvalidArgumentError` for an option outside its documented range, for a non-finite
+/// coordinate or deviation (the message names the point), or when `iso_interval_m` is so small
+/// that more than 200 levels would be drawn; `GeometryError` when fewer than 3 points are not
+/// flagged, when those points all lie on one line (or at one place), or when the aperture radius
+/// resolves to 0; `SolveError` when the spline system is singular (with `smoothing` = 0 and two
+/// points at one position).
+RTCAL_EXPORT ErrorMap ComputeErrorMap(const std::vector<ErrorMapPoint>& points,
+                                      const ErrorMapOptions& options);
+
+/// The per-point deviations as CSV: a header `id,x_<u>,y_<u>,deviation_<u>,flagged` (u the unit's
+/// symbol, e.g. `x_mm`), then one row per point in the given order, lengths in `unit` to 9
+/// significant digits, `flagged` as `true`/`false`; ids with a comma, quote or line break are
+/// quoted as RFC 4180 says. Throws `InvalidArgumentError` for a non-finite value.
+RTCAL_EXPORT std::string DeviationsCsv(const std::vector<ErrorMapPoint>& points, LengthUnit unit);
+
+/// Writes `DeviationsCsv(points, unit)` to `path` through `WriteFileAtomically`.
+RTCAL_EXPORT void WriteDeviationsCsv(const std::vector<ErrorMapPoint>& points, LengthUnit unit,
+                                     const std::filesystem::path& path);
+
+}  // namespace rtcal::surface

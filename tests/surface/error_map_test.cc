@@ -1,0 +1,344 @@
+#include "rtcal/surface/error_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rtcal/core/error.h"
+#include "rtcal/core/units.h"
+
+namespace rtcal::surface {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The synthetic dish: 6 m rim radius (a 40-ft reflector is 6.096 m), a tilt of 5 mm/m and a
+// focal-length error that grows as r²: deviation = a x + b (x² + y²). Over the aperture it runs
+// from -a²/(4b) = -5.2 mm (at x = -2.08 m) to a R + b R² = 73.2 mm (at x = R), clear of the 10 mm
+// levels, so the expected levels are 0, 10, …, 70 mm.
+constexpr double kRadius = 6.0;
+constexpr double kTilt = 5e-3;
+constexpr double kCurvature = 1.2e-3;
+double Field(double x, double y) { return kTilt * x + kCurvature * (x * x + y * y); }
+
+// The thin-plate spline through ~170 points 0.8 m apart cannot follow the quadratic exactly: the
+// measured worst node error is 0.57 mm (seed 7), so 1 mm bounds it with margin while still
+// catching a wrong kernel, scaling or grid orientation (those give centimetres).
+constexpr double kInterpolationTolerance = 1e-3;
+// Iso-line vertices carry the spline error plus linear interpolation along a 6 cm cell edge
+// (b h² / 8 ~ 0.5 µm): the same bound.
+constexpr double kLevelTolerance = 1e-3;
+
+// 16 points on the rim (as on the real dish's outer ring) and `inner` points uniform over the disc.
+std::vector<ErrorMapPoint> SyntheticPoints(int inner, unsigned seed,
+                                           double (*field)(double, double) = Field) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<ErrorMapPoint> points;
+  for (int k = 0; k < 16; ++k) {
+    const double angle = 2.0 * kPi * k / 16;
+    const double x = kRadius * std::cos(angle), y = kRadius * std::sin(angle);
+    points.push_back({"R" + std::to_string(k + 1), x, y, field(x, y), false});
+  }
+  for (int k = 0; k < inner; ++k) {
+    const double r = kRadius * std::sqrt(unit(rng)) * 0.98;
+    const double angle = 2.0 * kPi * unit(rng);
+    const double x = r * std::cos(angle), y = r * std::sin(angle);
+    points.push_back({std::to_string(k + 1), x, y, field(x, y), false});
+  }
+  return points;
+}
+
+ErrorMapOptions SyntheticOptions() {
+  ErrorMapOptions options;
+  options.aperture_radius_m = kRadius;
+  options.title = "synthetic dish: tilt + focus error";
+  return options;
+}
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int Count(const std::string& text, const std::string& what) {
+  int count = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
+    ++count;
+  }
+  return count;
+}
+
+// The message of `call`'s exception of type E must contain every string in `parts`.
+template <typename E, typename Call>
+void ExpectThrowMentioning(Call call, const std::vector<std::string>& parts) {
+  try {
+    call();
+    ADD_FAILURE() << "expected an exception";
+  } catch (const E& e) {
+    for (const std::string& part : parts) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
+          << "'" << part << "' missing from: " << e.what();
+    }
+  }
+}
+
+class ErrorMapFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("rtcal_error_map_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST(ErrorMap, GridMatchesAnalyticFieldInsideAperture) {
+  const ErrorMap map = ComputeErrorMap(SyntheticPoints(150, 7), SyntheticOptions());
+  ASSERT_EQ(map.options.grid_size, 201);
+  ASSERT_EQ(map.grid_deviation_m.size(), 201u * 201u);
+  double worst = 0.0;
+  int inside = 0;
+  for (int j = 0; j < map.options.grid_size; ++j) {
+    for (int i = 0; i < map.options.grid_size; ++i) {
+      ASSERT_TRUE(std::isfinite(map.NodeDeviation(i, j)));
+      const bool in_disc = std::hypot(map.NodeX(i), map.NodeY(j)) <= kRadius;
+      ASSERT_EQ(map.grid_inside[static_cast<std::size_t>(j) * 201 + i], in_disc ? 1 : 0);
+      if (!in_disc) continue;
+      ++inside;
+      worst =
+          std::max(worst, std::abs(map.NodeDeviation(i, j) - Field(map.NodeX(i), map.NodeY(j))));
+    }
+  }
+  std::cout << "[ measured ] worst |grid - analytic| inside the aperture: " << worst * 1e3
+            << " mm over " << inside << " nodes; spline RMS residual at the points "
+            << map.spline_rms_residual_m * 1e6 << " um\n";
+  EXPECT_LT(worst, kInterpolationTolerance);
+  EXPECT_EQ(map.fitted_point_count, 166);
+  EXPECT_EQ(map.spline_node_count, 166);
+  EXPECT_NEAR(map.min_deviation_m, -kTilt * kTilt / (4 * kCurvature), kInterpolationTolerance);
+  EXPECT_NEAR(map.max_deviation_m, kTilt * kRadius + kCurvature * kRadius * kRadius,
+              kInterpolationTolerance);
+}
+
+TEST(ErrorMap, IsoLinesLieOnTheirLevels) {
+  const ErrorMap map = ComputeErrorMap(SyntheticPoints(150, 11), SyntheticOptions());
+  ASSERT_EQ(map.levels.size(), 8u);  // 0, 10, …, 70 mm
+  double worst = 0.0;
+  std::size_t vertices = 0;
+  for (std::size_t k = 0; k < map.levels.size(); ++k) {
+    const IsoLevel& level = map.levels[k];
+    EXPECT_NEAR(level.level_m, 0.010 * static_cast<double>(k), 1e-12);
+    EXPECT_FALSE(level.polylines.empty()) << "level " << level.level_m;
+    for (const IsoPolyline& line : level.polylines) {
+      ASSERT_GE(line.vertices_m.size(), 2u);
+      for (const Eigen::Vector2d& v : line.vertices_m) {
+        EXPECT_LE(v.norm(), kRadius * (1 + 1e-9));  // clipped to the rim
+        worst = std::max(worst, std::abs(Field(v.x(), v.y()) - level.level_m));
+        ++vertices;
+      }
+    }
+  }
+  std::cout << "[ measured ] worst |field(vertex) - level| over " << vertices
+            << " iso-line vertices: " << worst * 1e3 << " mm\n";
+  EXPECT_LT(worst, kLevelTolerance);
+}
+
+// An affine field is in the spline's null space, so it is reproduced to rounding: every iso-line
+// is one straight chord of the rim, open, with both ends on the rim.
+TEST(ErrorMap, AffineFieldGivesStraightChordsEndingOnTheRim) {
+  const auto tilt = [](double x, double y) { return 0.004 * x - 0.002 * y + 0.001; };
+  std::vector<ErrorMapPoint> points = SyntheticPoints(60, 3, tilt);
+  ErrorMapOptions options = SyntheticOptions();
+  options.smoothing = 0.0;
+  const ErrorMap map = ComputeErrorMap(points, options);
+  // Range ±R·|(0.004, -0.002)| + 1 mm = -25.8 .. 27.8 mm: levels -20 .. 20 mm.
+  ASSERT_EQ(map.levels.size(), 5u);
+  for (const IsoLevel& level : map.levels) {
+    ASSERT_EQ(level.polylines.size(), 1u) << "level " << level.level_m;
+    const IsoPolyline& line = level.polylines.front();
+    EXPECT_FALSE(line.closed);
+    EXPECT_NEAR(line.vertices_m.front().norm(), kRadius, 1e-9);
+    EXPECT_NEAR(line.vertices_m.back().norm(), kRadius, 1e-9);
+    for (const Eigen::Vector2d& v : line.vertices_m) {
+      EXPECT_NEAR(tilt(v.x(), v.y()), level.level_m, 1e-9);
+    }
+  }
+}
+
+// A paraboloid error b r² has circular iso-lines: closed loops inside the rim.
+TEST(ErrorMap, CircularIsoLinesAreClosedLoops) {
+  const auto bowl = [](double x, double y) { return kCurvature * (x * x + y * y); };
+  const ErrorMap map = ComputeErrorMap(SyntheticPoints(150, 5, bowl), SyntheticOptions());
+  // 0 .. 43.2 mm: levels 10, 20, 30, 40 mm are circles of radius sqrt(level / b) < R (the zero
+  // level touches the minimum only, if at all).
+  int loops = 0;
+  for (const IsoLevel& level : map.levels) {
+    if (level.level_m < 0.005) continue;
+    ASSERT_EQ(level.polylines.size(), 1u) << "level " << level.level_m;
+    EXPECT_TRUE(level.polylines.front().closed);
+    const double expected_radius = std::sqrt(level.level_m / kCurvature);
+    for (const Eigen::Vector2d& v : level.polylines.front().vertices_m) {
+      // A level error e moves the circle by e / |grad| = e / (2 b r).
+      EXPECT_NEAR(v.norm(), expected_radius, kLevelTolerance / (2 * kCurvature * expected_radius));
+    }
+    ++loops;
+  }
+  EXPECT_EQ(loops, 4);
+}
+
+TEST(ErrorMap, ManyPointsAreBinnedBeforeTheSolve) {
+  ErrorMapOptions options = SyntheticOptions();
+  options.grid_size = 51;
+  const ErrorMap map = ComputeErrorMap(SyntheticPoints(4000, 13), options);
+  EXPECT_EQ(map.fitted_point_count, 4016);
+  EXPECT_LE(map.spline_node_count, 2000);
+  EXPECT_GT(map.spline_node_count, 1000);
+  double worst = 0.0;
+  for (int j = 0; j < map.options.grid_size; ++j) {
+    for (int i = 0; i < map.options.grid_size; ++i) {
+      if (map.grid_inside[static_cast<std::size_t>(j) * 51 + i] == 0) continue;
+      worst =
+          std::max(worst, std::abs(map.NodeDeviation(i, j) - Field(map.NodeX(i), map.NodeY(j))));
+    }
+  }
+  std::cout << "[ measured ] binned " << map.fitted_point_count << " points to "
+            << map.spline_node_count << " nodes; worst |grid - analytic| " << worst * 1e3
+            << " mm\n";
+  EXPECT_LT(worst, kInterpolationTolerance);
+}
+
+// Two points at one place are fine with the default smoothing (the spline averages them) and make
+// the interpolating system singular without it.
+TEST(ErrorMap, DuplicatePositionsNeedSmoothing) {
+  std::vector<ErrorMapPoint> points = SyntheticPoints(30, 43);
+  points.push_back(points[20]);
+  points.back().id = "again";
+  points.back().deviation_m += 0.004;
+  const ErrorMap smoothed = ComputeErrorMap(points, SyntheticOptions());
+  EXPECT_LT(smoothed.spline_rms_residual_m, 1e-3);
+  ErrorMapOptions exact = SyntheticOptions();
+  exact.smoothing = 0.0;
+  ExpectThrowMentioning<SolveError>([&] { ComputeErrorMap(points, exact); }, {"singular"});
+}
+
+TEST(ErrorMap, ApertureDefaultsToTheLargestPointRadius) {
+  std::vector<ErrorMapPoint> points = SyntheticPoints(30, 17);
+  points.push_back({"far", 0.0, -7.5, 0.0, true});  // flagged points count for the rim too
+  ErrorMapOptions options;
+  const ErrorMap map = ComputeErrorMap(points, options);
+  EXPECT_DOUBLE_EQ(map.options.aperture_radius_m, 7.5);
+  EXPECT_EQ(map.fitted_point_count, 46);
+  EXPECT_EQ(map.points.size(), points.size());
+}
+
+TEST(ErrorMap, CsvHasUnitsInTheHeaderAndOneRowPerPoint) {
+  const std::vector<ErrorMapPoint> points{{"1", 0.5, -0.25, 0.012, false},
+                                          {"2", -1.5, 2.0, -0.003, true},
+                                          {"ring, \"outer\"", 0.0, 0.0, 0.0, false}};
+  const std::string csv = DeviationsCsv(points, LengthUnit::kMillimetres);
+  EXPECT_EQ(csv,
+            "id,x_mm,y_mm,deviation_mm,flagged\n"
+            "1,500,-250,12,false\n"
+            "2,-1500,2000,-3,true\n"
+            "\"ring, \"\"outer\"\"\",0,0,0,false\n");
+  const std::string in_feet = DeviationsCsv(points, LengthUnit::kFeet);
+  EXPECT_EQ(in_feet.substr(0, in_feet.find('\n')), "id,x_ft,y_ft,deviation_ft,flagged");
+  EXPECT_EQ(Count(in_feet, "\n"), 4);
+  std::vector<ErrorMapPoint> bad = points;
+  bad[1].deviation_m = std::nan("");
+  EXPECT_THROW(DeviationsCsv(bad, LengthUnit::kMillimetres), InvalidArgumentError);
+}
+
+TEST_F(ErrorMapFiles, CsvWriteFailureLeavesTheEarlierFile) {
+  const std::vector<ErrorMapPoint> points = SyntheticPoints(10, 29);
+  WriteDeviationsCsv(points, LengthUnit::kMillimetres, dir_ / "deviations.csv");
+  const std::string csv = ReadAll(dir_ / "deviations.csv");
+  EXPECT_EQ(csv, DeviationsCsv(points, LengthUnit::kMillimetres));
+  // A directory where the destination should be: the final rename fails after the data was written.
+  const fs::path blocked = dir_ / "blocked";
+  fs::create_directories(blocked / "child");
+  EXPECT_THROW(WriteDeviationsCsv(points, LengthUnit::kMillimetres, blocked), InputError);
+  EXPECT_TRUE(fs::is_directory(blocked / "child"));
+  EXPECT_EQ(ReadAll(dir_ / "deviations.csv"), csv);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 2);
+}
+
+TEST(ErrorMap, BadOptionsThrowNamingTheFieldAndValue) {
+  const std::vector<ErrorMapPoint> points = SyntheticPoints(20, 31);
+  const auto with = [&points](auto change) {
+    return [&points, change]() {
+      ErrorMapOptions options = SyntheticOptions();
+      change(options);
+      ComputeErrorMap(points, options);
+    };
+  };
+  ExpectThrowMentioning<InvalidArgumentError>(
+      with([](ErrorMapOptions& o) { o.iso_interval_m = 0.0; }),
+      {"iso_interval_m", "> 0 m", "got 0 m"});
+  ExpectThrowMentioning<InvalidArgumentError>(
+      with([](ErrorMapOptions& o) { o.iso_interval_m = std::nan(""); }), {"iso_interval_m", "nan"});
+  ExpectThrowMentioning<InvalidArgumentError>(
+      with([](ErrorMapOptions& o) { o.iso_interval_m = 1e-6; }),
+      {"iso_interval_m", "at most 200 iso-lines", "got 1e-06 m"});
+  ExpectThrowMentioning<InvalidArgumentError>(
+      with([](ErrorMapOptions& o) { o.aperture_radius_m = -1.0; }),
+      {"aperture_radius_m", ">= 0 m", "got -1 m"});
+  ExpectThrowMentioning<InvalidArgumentError>(
+      with([](ErrorMapOptions& o) { o.image_size_px = 50; }),
+      {"image_size_px", "[200, 8000]", "got 50"});
+  ExpectThrowMentioning<InvalidArgumentError>(with([](ErrorMapOptions& o) { o.grid_size = 3; }),
+                                              {"grid_size", "[11, 2001]", "got 3"});
+  ExpectThrowMentioning<InvalidArgumentError>(with([](ErrorMapOptions& o) { o.smoothing = -1.0; }),
+                                              {"smoothing", ">= 0", "got -1"});
+  ExpectThrowMentioning<InvalidArgumentError>(
+      with([](ErrorMapOptions& o) { o.display_unit = static_cast<LengthUnit>(42); }),
+      {"display_unit", "got 42"});
+}
+
+TEST(ErrorMap, DegeneratePointsThrow) {
+  const ErrorMapOptions options = SyntheticOptions();
+  std::vector<ErrorMapPoint> points = SyntheticPoints(20, 37);
+
+  std::vector<ErrorMapPoint> not_finite = points;
+  not_finite[17].y_m = std::numeric_limits<double>::infinity();
+  ExpectThrowMentioning<InvalidArgumentError>([&] { ComputeErrorMap(not_finite, options); },
+                                              {"points[17].y_m", "id '2'", "finite", "got inf"});
+
+  const std::vector<ErrorMapPoint> two(points.begin(), points.begin() + 2);
+  ExpectThrowMentioning<GeometryError>([&] { ComputeErrorMap(two, options); },
+                                       {"at least 3", "got 2"});
+  std::vector<ErrorMapPoint> mostly_flagged = points;
+  for (std::size_t k = 2; k < mostly_flagged.size(); ++k) mostly_flagged[k].flagged = true;
+  ExpectThrowMentioning<GeometryError>([&] { ComputeErrorMap(mostly_flagged, options); },
+                                       {"at least 3", "got 2", "34 flagged"});
+
+  std::vector<ErrorMapPoint> collinear;
+  for (int k = 0; k < 10; ++k)
+    collinear.push_back({std::to_string(k), 0.5 * k, 0.25 * k, 0.001 * k});
+  ExpectThrowMentioning<GeometryError>([&] { ComputeErrorMap(collinear, options); },
+                                       {"one line", "two directions"});
+
+  const std::vector<ErrorMapPoint> at_centre{
+      {"a", 0, 0, 0.001}, {"b", 0, 0, 0.002}, {"c", 0, 0, 0}};
+  ExpectThrowMentioning<GeometryError>([&] { ComputeErrorMap(at_centre, ErrorMapOptions()); },
+                                       {"aperture radius", "0 m"});
+  ExpectThrowMentioning<GeometryError>([&] { ComputeErrorMap(at_centre, options); }, {"one line"});
+}
+
+}  // namespace
+}  // namespace rtcal::surface
