@@ -209,6 +209,16 @@ std::string DeviationsCsv(const std::vector<ErrorMapPoint>& points, LengthUnit u
   return csv;
 }
 
+void WriteErrorMapSvg(const ErrorMap& map, const std::filesystem::path& path) {
+  WriteFileAtomically(path, RenderErrorMapSvg(map));
+}
+
+void WriteErrorMapPng(const ErrorMap& map, const std::filesystem::path& path) {
+  const std::vector<std::uint8_t> png = RenderErrorMapPng(map);
+  WriteFileAtomically(path,
+                      std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
 void WriteDeviationsCsv(const std::vector<ErrorMapPoint>& points, LengthUnit unit,
                         const std::filesystem::path& path) {
   WriteFileAtomically(path, DeviationsCsv(points, unit));

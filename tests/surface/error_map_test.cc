@@ -12,6 +12,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
@@ -222,6 +224,17 @@ TEST(ErrorMap, ManyPointsAreBinnedBeforeTheSolve) {
   EXPECT_LT(worst, kInterpolationTolerance);
 }
 
+TEST(ErrorMap, ManyPointsAreDrawnWithoutIds) {
+  ErrorMapOptions options = SyntheticOptions();
+  options.grid_size = 51;
+  options.image_size_px = 400;
+  const std::vector<ErrorMapPoint> points = SyntheticPoints(1200, 41);
+  const std::string svg = RenderErrorMapSvg(ComputeErrorMap(points, options));
+  EXPECT_NE(svg.find("too many to print ids"), std::string::npos);
+  EXPECT_EQ(svg.find(">R1</text>"), std::string::npos);
+  EXPECT_GE(Count(svg, "<circle"), 1216);  // every dot is still drawn
+}
+
 // Two points at one place are fine with the default smoothing (the spline averages them) and make
 // the interpolating system singular without it.
 TEST(ErrorMap, DuplicatePositionsNeedSmoothing) {
@@ -246,6 +259,64 @@ TEST(ErrorMap, ApertureDefaultsToTheLargestPointRadius) {
   EXPECT_EQ(map.points.size(), points.size());
 }
 
+TEST(ErrorMap, SvgHasOnePolylinePerIsoLineTheIdsAndTheUnit) {
+  std::vector<ErrorMapPoint> points = SyntheticPoints(60, 19);
+  points[20].flagged = true;
+  points[20].id = "B<1>";  // escaped in the XML
+  const ErrorMap map = ComputeErrorMap(points, SyntheticOptions());
+  const std::string svg = RenderErrorMapSvg(map);
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("<svg xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);
+  EXPECT_EQ(svg.substr(svg.size() - 7), "</svg>\n");
+  int polylines = 0;
+  for (const IsoLevel& level : map.levels) polylines += static_cast<int>(level.polylines.size());
+  ASSERT_GT(polylines, 0);
+  EXPECT_EQ(Count(svg, "class=\"iso-line\""), polylines);
+  for (const ErrorMapPoint& p : points) {
+    if (p.flagged) continue;
+    EXPECT_NE(svg.find(">" + p.id + "</text>"), std::string::npos) << p.id;
+  }
+  EXPECT_NE(svg.find(">B&lt;1&gt;</text>"), std::string::npos);
+  EXPECT_EQ(svg.find("B<1>"), std::string::npos);
+  EXPECT_NE(svg.find("[mm]"), std::string::npos);
+  EXPECT_NE(svg.find(">synthetic dish: tilt + focus error</text>"), std::string::npos);
+  EXPECT_NE(svg.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_EQ(Count(svg, "<text"), Count(svg, "</text>"));
+
+  ErrorMapOptions in_feet = SyntheticOptions();
+  in_feet.display_unit = LengthUnit::kFeet;
+  in_feet.iso_interval_m = 0.05 * kFoot;
+  const std::string svg_ft = RenderErrorMapSvg(ComputeErrorMap(points, in_feet));
+  EXPECT_NE(svg_ft.find("[ft]"), std::string::npos);
+  EXPECT_NE(svg_ft.find(">0.05</text>"), std::string::npos);  // an iso-line or legend label
+}
+
+TEST(ErrorMap, PngDecodesToTheRequestedSizeWithColourInsideAndBackgroundOutside) {
+  const auto tilt = [](double x, double) { return 0.004 * x; };  // ±24 mm: blue left, red right
+  ErrorMapOptions options = SyntheticOptions();
+  options.image_size_px = 640;
+  const ErrorMap map = ComputeErrorMap(SyntheticPoints(60, 23, tilt), options);
+  const std::vector<std::uint8_t> png = RenderErrorMapPng(map);
+  const cv::Mat image = cv::imdecode(png, cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 640);
+  EXPECT_EQ(image.rows, 640);
+  int red = 0, blue = 0;
+  for (int r = 0; r < image.rows; ++r) {
+    for (int c = 0; c < image.cols; ++c) {
+      const cv::Vec3b bgr = image.at<cv::Vec3b>(r, c);
+      if (bgr[2] > bgr[0] + 60) ++red;
+      if (bgr[0] > bgr[2] + 60) ++blue;
+    }
+  }
+  const int total = image.rows * image.cols;
+  EXPECT_GT(red, total / 20);
+  EXPECT_GT(blue, total / 20);
+  for (const cv::Point corner : {cv::Point(2, 2), cv::Point(637, 2), cv::Point(2, 637)}) {
+    EXPECT_EQ(image.at<cv::Vec3b>(corner), cv::Vec3b(255, 255, 255)) << corner;
+  }
+}
+
 TEST(ErrorMap, CsvHasUnitsInTheHeaderAndOneRowPerPoint) {
   const std::vector<ErrorMapPoint> points{{"1", 0.5, -0.25, 0.012, false},
                                           {"2", -1.5, 2.0, -0.003, true},
@@ -264,18 +335,29 @@ TEST(ErrorMap, CsvHasUnitsInTheHeaderAndOneRowPerPoint) {
   EXPECT_THROW(DeviationsCsv(bad, LengthUnit::kMillimetres), InvalidArgumentError);
 }
 
-TEST_F(ErrorMapFiles, CsvWriteFailureLeavesTheEarlierFile) {
-  const std::vector<ErrorMapPoint> points = SyntheticPoints(10, 29);
+TEST_F(ErrorMapFiles, WritesEveryOutputAndAFailedWriteLeavesTheEarlierFile) {
+  const std::vector<ErrorMapPoint> points = SyntheticPoints(40, 29);
+  const ErrorMap map = ComputeErrorMap(points, SyntheticOptions());
+  WriteErrorMapSvg(map, dir_ / "map.svg");
+  WriteErrorMapPng(map, dir_ / "map.png");
   WriteDeviationsCsv(points, LengthUnit::kMillimetres, dir_ / "deviations.csv");
-  const std::string csv = ReadAll(dir_ / "deviations.csv");
-  EXPECT_EQ(csv, DeviationsCsv(points, LengthUnit::kMillimetres));
+  const std::string svg = ReadAll(dir_ / "map.svg");
+  const std::string png = ReadAll(dir_ / "map.png");
+  EXPECT_EQ(svg, RenderErrorMapSvg(map));
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_EQ(ReadAll(dir_ / "deviations.csv"), DeviationsCsv(points, LengthUnit::kMillimetres));
+
   // A directory where the destination should be: the final rename fails after the data was written.
   const fs::path blocked = dir_ / "blocked";
   fs::create_directories(blocked / "child");
+  EXPECT_THROW(WriteErrorMapPng(map, blocked), InputError);
+  EXPECT_THROW(WriteErrorMapSvg(map, blocked), InputError);
   EXPECT_THROW(WriteDeviationsCsv(points, LengthUnit::kMillimetres, blocked), InputError);
   EXPECT_TRUE(fs::is_directory(blocked / "child"));
-  EXPECT_EQ(ReadAll(dir_ / "deviations.csv"), csv);
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 2);
+  EXPECT_EQ(ReadAll(dir_ / "map.svg"), svg);
+  EXPECT_EQ(ReadAll(dir_ / "map.png"), png);
+  // No temporary files are left behind: map.svg, map.png, deviations.csv, blocked.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 4);
 }
 
 TEST(ErrorMap, BadOptionsThrowNamingTheFieldAndValue) {
@@ -338,6 +420,89 @@ TEST(ErrorMap, DegeneratePointsThrow) {
   ExpectThrowMentioning<GeometryError>([&] { ComputeErrorMap(at_centre, ErrorMapOptions()); },
                                        {"aperture radius", "0 m"});
   ExpectThrowMentioning<GeometryError>([&] { ComputeErrorMap(at_centre, options); }, {"one line"});
+}
+
+// ---------------------------------------------------------------------------------------------
+// The 1959 data: Table IV's z errors at Table II's positions.
+
+// Rows of a tab-separated table with a header line; '#' lines are comments.
+std::vector<std::map<std::string, std::string>> ReadTsv(const fs::path& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream split(line);
+    for (std::string cell; std::getline(split, cell, '\t');) cells.push_back(cell);
+    if (header.empty()) {
+      header = cells;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < cells.size() && k < header.size(); ++k) row[header[k]] = cells[k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Table II is at model scale 1:60 in the A-7's left-handed machine frame with the centre at
+// (200, 200) mm; the map keeps the machine's x and y as printed (so it is the paper's view, a
+// mirror image of a right-handed view from the feed) and converts to full-scale metres.
+std::vector<ErrorMapPoint> OckertPoints() {
+  const fs::path dir = fs::path(RTCAL_SHARED_DATA_DIR) / "ockert1959";
+  std::map<std::string, double> dz_mm;
+  for (const auto& row : ReadTsv(dir / "table4_z_errors.tsv")) {
+    dz_mm[row.at("point")] = std::stod(row.at("dz_mm"));
+  }
+  constexpr double kModelScale = 60.0;
+  std::vector<ErrorMapPoint> points;
+  for (const auto& row : ReadTsv(dir / "table2_model_coordinates.tsv")) {
+    const std::string& id = row.at("point");
+    if (dz_mm.count(id) == 0) continue;
+    points.push_back({id, (std::stod(row.at("x_mm")) - 200.0) * kModelScale * kMillimetre,
+                      (std::stod(row.at("y_mm")) - 200.0) * kModelScale * kMillimetre,
+                      dz_mm.at(id) * kMillimetre, false});
+  }
+  return points;
+}
+
+ErrorMapOptions OckertOptions() {
+  ErrorMapOptions options;
+  options.aperture_radius_m = 20.0 * kFoot;  // the 40-ft dish
+  options.title = "Ohio State 40-ft reflector (Ockert 1959, Table IV): z error";
+  return options;
+}
+
+TEST_F(ErrorMapFiles, OckertTableFourMapsOverTheFortyFootDish) {
+  const std::vector<ErrorMapPoint> points = OckertPoints();
+  ASSERT_EQ(points.size(), 62u);
+  const ErrorMap map = ComputeErrorMap(points, OckertOptions());
+  // Table IV runs from -15 mm (point 53) to 83 mm (point 16), so the 10 mm levels from -10 to 80
+  // must all be there (the spline may overshoot a little between points, never by an interval).
+  ASSERT_GE(map.levels.size(), 10u);
+  EXPECT_LE(map.levels.front().level_m, -0.010 + 1e-12);
+  EXPECT_GE(map.levels.back().level_m, 0.080 - 1e-12);
+  EXPECT_LT(map.levels.size(), 14u);
+  // The default smoothing stays far below the table's 1 mm printing resolution.
+  EXPECT_LT(map.spline_rms_residual_m, 0.5 * kMillimetre);
+  std::cout << "[ measured ] Ockert: " << map.levels.size() << " levels "
+            << map.levels.front().level_m * 1e3 << " .. " << map.levels.back().level_m * 1e3
+            << " mm; grid range " << map.min_deviation_m * 1e3 << " .. "
+            << map.max_deviation_m * 1e3 << " mm; spline RMS residual "
+            << map.spline_rms_residual_m * 1e6 << " um\n";
+
+  WriteErrorMapPng(map, dir_ / "ockert1959_error_map.png");
+  WriteErrorMapSvg(map, dir_ / "ockert1959_error_map.svg");
+  WriteDeviationsCsv(points, LengthUnit::kMillimetres, dir_ / "ockert1959_deviations.csv");
+  const std::string png = ReadAll(dir_ / "ockert1959_error_map.png");
+  const cv::Mat image =
+      cv::imdecode(std::vector<std::uint8_t>(png.begin(), png.end()), cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 1000);
+  EXPECT_EQ(Count(ReadAll(dir_ / "ockert1959_deviations.csv"), "\n"), 63);
 }
 
 }  // namespace

@@ -25,7 +25,8 @@
 ///     rtcal::surface::ErrorMapOptions options;
 ///     options.title = "Ohio State 40-ft reflector: axial error";
 ///     const rtcal::surface::ErrorMap map = rtcal::surface::ComputeErrorMap(points, options);
-///     rtcal::surface::WriteDeviationsCsv(points, rtcal::LengthUnit::kMillimetres, "dev.csv");
+///     rtcal::surface::WriteErrorMapPng(map, "error-map.png");
+///     rtcal::surface::WriteErrorMapSvg(map, "error-map.svg");
 ///
 /// Errors. Nothing here prints or aborts. Bad options and non-finite values throw
 /// `rtcal::InvalidArgumentError`; fewer than 3 usable points or points that all lie on one line
@@ -141,6 +142,23 @@ struct ErrorMap {
 /// points at one position).
 RTCAL_EXPORT ErrorMap ComputeErrorMap(const std::vector<ErrorMapPoint>& points,
                                       const ErrorMapOptions& options);
+
+/// The map as a complete, standalone SVG document of `image_size_px` square: the coloured
+/// aperture (an embedded PNG image), one `<polyline class="iso-line" data-level-mm="10" …>` per
+/// iso-line (the attribute names the display unit), their labels, the rim, the points with their
+/// ids (flagged ones as red crosses; ids are left out beyond 500 points, where they would only hide
+/// each other), axes in the display unit, the colour legend and the title. Throws
+/// `InvalidArgumentError` for a map whose grid does not match its options (a hand-edited one).
+RTCAL_EXPORT std::string RenderErrorMapSvg(const ErrorMap& map);
+
+/// The same picture as an 8-bit RGB PNG file's bytes, `image_size_px` square.
+RTCAL_EXPORT std::vector<std::uint8_t> RenderErrorMapPng(const ErrorMap& map);
+
+/// Writes `RenderErrorMapSvg(map)` to `path` through `WriteFileAtomically`.
+RTCAL_EXPORT void WriteErrorMapSvg(const ErrorMap& map, const std::filesystem::path& path);
+
+/// Writes `RenderErrorMapPng(map)` to `path` through `WriteFileAtomically`.
+RTCAL_EXPORT void WriteErrorMapPng(const ErrorMap& map, const std::filesystem::path& path);
 
 /// The per-point deviations as CSV: a header `id,x_<u>,y_<u>,deviation_<u>,flagged` (u the unit's
 /// symbol, e.g. `x_mm`), then one row per point in the given order, lengths in `unit` to 9
