@@ -1,9 +1,13 @@
 target_sources(rtcal PRIVATE
   analysis.cc
   data_snooping.cc
+  error_map.cc
+  error_map_render.cc
+  iso_lines.cc
   paper_quadric.cc
   paraboloid.cc
   quadric.cc
   quadric_fit.cc
-  small_solve.cc)
-target_link_libraries(rtcal PRIVATE Ceres::ceres)
+  small_solve.cc
+  thin_plate_spline.cc)
+target_link_libraries(rtcal PRIVATE Ceres::ceres ${OpenCV_LIBS})
