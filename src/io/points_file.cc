@@ -195,6 +195,13 @@ double ParseNumber(const std::vector<std::string>& fields, int column, const Lay
 
 }  // namespace
 
+Eigen::Vector3d ToRightHandedMetres(const Eigen::Vector3d& xyz_in_file, LengthUnit unit,
+                                    const PointsFileOptions& options) {
+  Eigen::Vector3d out = xyz_in_file * MetresPer(unit) * options.scale_denominator;
+  if (options.handedness == Handedness::kLeft) out.y() = -out.y();
+  return out;
+}
+
 Handedness ParseHandedness(const std::string& text, const std::string& what) {
   if (text == "right") return Handedness::kRight;
   if (text == "left") return Handedness::kLeft;
@@ -278,9 +285,9 @@ PointsTable ReadPointsTable(const std::filesystem::path& path, const PointsFileO
 }
 
 MeasuredPoints ToRightHandedMetres(const PointsTable& table) {
-  const double metres_per_unit = MetresPer(table.unit) * table.options.scale_denominator;
+  const double scale = MetresPer(table.unit) * table.options.scale_denominator;
   // A left-handed frame becomes right-handed by reflecting y; the covariance transforms as
-  // S C Sᵀ with S = diag(1, -1, 1).
+  // S C Sᵀ with S = diag(1, −1, 1).
   Eigen::Matrix3d reflect = Eigen::Matrix3d::Identity();
   if (table.options.handedness == Handedness::kLeft) reflect(1, 1) = -1.0;
   MeasuredPoints points;
@@ -288,10 +295,9 @@ MeasuredPoints ToRightHandedMetres(const PointsTable& table) {
   for (const PointRecord& record : table.records) {
     MeasuredPoint point;
     point.id = record.id;
-    point.position_m = reflect * record.xyz * metres_per_unit;
+    point.position_m = ToRightHandedMetres(record.xyz, table.unit, table.options);
     if (record.covariance) {
-      point.covariance_m2 =
-          reflect * *record.covariance * reflect.transpose() * (metres_per_unit * metres_per_unit);
+      point.covariance_m2 = reflect * *record.covariance * reflect.transpose() * (scale * scale);
     }
     points.push_back(std::move(point));
   }

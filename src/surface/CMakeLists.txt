@@ -9,5 +9,6 @@ target_sources(rtcal PRIVATE
   quadric.cc
   quadric_fit.cc
   small_solve.cc
+  surface_analysis.cc
   thin_plate_spline.cc)
 target_link_libraries(rtcal PRIVATE Ceres::ceres ${OpenCV_LIBS})

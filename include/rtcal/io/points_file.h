@@ -80,4 +80,8 @@ RTCAL_EXPORT PointsTable ReadPointsTable(const std::filesystem::path& path,
 /// The table's points at full scale, in metres, in a right-handed frame.
 RTCAL_EXPORT MeasuredPoints ToRightHandedMetres(const PointsTable& table);
 
+/// One position given in a points file's `unit`, scale and handedness, in right-handed metres.
+RTCAL_EXPORT Eigen::Vector3d ToRightHandedMetres(const Eigen::Vector3d& xyz_in_file,
+                                                 LengthUnit unit, const PointsFileOptions& options);
+
 }  // namespace rtcal::io
