@@ -19,5 +19,6 @@ function(rtcal_add_gtest module name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(camera)
 add_subdirectory(apps)
 add_subdirectory(consumer)

@@ -1,0 +1,155 @@
+#include "rtcal/camera/collinearity_model.h"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include "rtcal/core/error.h"
+
+namespace rtcal::camera {
+
+namespace {
+
+constexpr const char* kParameterNames[CollinearityModel::kNumParameters] = {
+    "c_m",       "x0_m",     "y0_m",     "k1_per_m2", "k2_per_m4",
+    "k3_per_m6", "p1_per_m", "p2_per_m", "b1",        "b2"};
+
+// The 2×2 Jacobian d(x_d, y_d)/d(x_u, y_u) of CollinearityModel::Distort. Written out rather than
+// taken from ceres::Jet so that the library does not depend on Ceres; the tests check the inverse
+// it drives through round trips, and Distort itself against autodiff.
+Eigen::Matrix2d DistortionJacobian(const double* p, double x, double y) {
+  using M = CollinearityModel;
+  const double r2 = x * x + y * y;
+  const double radial = r2 * (p[M::kK1] + r2 * (p[M::kK2] + r2 * p[M::kK3]));
+  // d(radial)/d(r²)
+  const double dradial = p[M::kK1] + r2 * (2.0 * p[M::kK2] + 3.0 * r2 * p[M::kK3]);
+  const double p1 = p[M::kP1];
+  const double p2 = p[M::kP2];
+  Eigen::Matrix2d jacobian;
+  jacobian(0, 0) = 1.0 + radial + 2.0 * x * x * dradial + 6.0 * p1 * x + 2.0 * p2 * y;
+  jacobian(0, 1) = 2.0 * x * y * dradial + 2.0 * p1 * y + 2.0 * p2 * x;
+  jacobian(1, 0) = 2.0 * x * y * dradial + 2.0 * p2 * x + 2.0 * p1 * y;
+  jacobian(1, 1) = 1.0 + radial + 2.0 * y * y * dradial + 6.0 * p2 * y + 2.0 * p1 * x;
+  return jacobian;
+}
+
+Eigen::Vector2d Distorted(const double* p, const Eigen::Vector2d& ideal) {
+  Eigen::Vector2d distorted;
+  CollinearityModel::Distort(p, ideal.x(), ideal.y(), &distorted.x(), &distorted.y());
+  return distorted;
+}
+
+}  // namespace
+
+const char* UndistortStatusName(UndistortStatus status) noexcept {
+  switch (status) {
+    case UndistortStatus::kConverged:
+      return "converged";
+    case UndistortStatus::kNotConverged:
+      return "not-converged";
+    case UndistortStatus::kOutsideValidRegion:
+      return "outside-valid-region";
+    case UndistortStatus::kNonFinite:
+      return "non-finite";
+  }
+  return "unknown";
+}
+
+CollinearityModel::CollinearityModel() : parameters_{} { parameters_[kC] = 1.0; }
+
+CollinearityModel::CollinearityModel(const ParameterVector& parameters) : parameters_(parameters) {
+  for (int i = 0; i < kNumParameters; ++i) {
+    if (!std::isfinite(parameters_[i])) {
+      throw InvalidArgumentError(fmt::format("collinearity model parameter {}", kParameterNames[i]),
+                                 "finite", fmt::format("{}", parameters_[i]));
+    }
+  }
+  if (!(parameters_[kC] > 0.0)) {
+    throw InvalidArgumentError("principal distance c_m", "> 0 m",
+                               fmt::format("{}", parameters_[kC]));
+  }
+  if (!(1.0 + parameters_[kB1] > 0.0)) {
+    throw InvalidArgumentError("affinity b1", "> -1 (1 + b1 is the x scale of the image axes)",
+                               fmt::format("{}", parameters_[kB1]));
+  }
+}
+
+CollinearityModel CollinearityModel::Ideal(double c_m, double x0_m, double y0_m) {
+  ParameterVector parameters{};
+  parameters[kC] = c_m;
+  parameters[kX0] = x0_m;
+  parameters[kY0] = y0_m;
+  return CollinearityModel(parameters);
+}
+
+std::optional<Eigen::Vector2d> CollinearityModel::ImageFromCam(
+    const Eigen::Vector3d& point_in_cam) const {
+  Eigen::Vector2d point_in_image;
+  if (!ImageFromCam(parameters_.data(), point_in_cam.data(), point_in_image.data())) {
+    return std::nullopt;
+  }
+  return point_in_image;
+}
+
+RayResult CollinearityModel::CamFromImage(const Eigen::Vector2d& point_in_image,
+                                          const UndistortOptions& options) const {
+  const double* p = parameters_.data();
+  RayResult result;
+  if (!point_in_image.allFinite()) return result;  // status kNonFinite
+
+  // The affinity is linear and triangular: invert it exactly.
+  Eigen::Vector2d distorted;
+  distorted.y() = point_in_image.y() - p[kY0];
+  distorted.x() = (point_in_image.x() - p[kX0] - p[kB2] * distorted.y()) / (1.0 + p[kB1]);
+
+  // Newton's method on distort(ideal) = distorted, started at the distorted point. Its quadratic
+  // convergence reaches rounding level in a few steps even where the distortion is hundreds of
+  // pixels, which the fixed-point iteration of OpenCV's undistortPoints does not. Each step is
+  // halved until the residual decreases, so that an overshoot near a fold cannot run away.
+  const double eps = std::numeric_limits<double>::epsilon();
+  Eigen::Vector2d ideal = distorted;
+  Eigen::Vector2d residual = Distorted(p, ideal) - distorted;
+  int iteration = 0;
+  while (iteration < options.max_iterations && residual.norm() > 0.0) {
+    const Eigen::Matrix2d jacobian = DistortionJacobian(p, ideal.x(), ideal.y());
+    if (!(jacobian.determinant() > 0.0)) break;
+    Eigen::Vector2d step = jacobian.partialPivLu().solve(residual);
+    if (!step.allFinite()) break;
+    ++iteration;
+    bool improved = false;
+    for (int halving = 0; halving < 30; ++halving) {
+      const Eigen::Vector2d candidate = ideal - step;
+      const Eigen::Vector2d candidate_residual = Distorted(p, candidate) - distorted;
+      if (candidate_residual.norm() < residual.norm()) {
+        ideal = candidate;
+        residual = candidate_residual;
+        improved = true;
+        break;
+      }
+      step *= 0.5;
+    }
+    // No step decreases the residual: it is at rounding level (or the iteration is stuck; the
+    // acceptance test below tells which).
+    if (!improved || step.norm() <= 4.0 * eps * (ideal.norm() + p[kC])) break;
+  }
+
+  result.iterations = iteration;
+  result.residual_m = residual.norm();
+  result.ray_in_cam = Eigen::Vector3d(ideal.x() / p[kC], ideal.y() / p[kC], 1.0);
+  if (!ideal.allFinite() || !std::isfinite(result.residual_m)) {
+    result.status = UndistortStatus::kNonFinite;
+  } else if (!(DistortionJacobian(p, ideal.x(), ideal.y()).determinant() > 0.0)) {
+    // Beyond the fold the mapping reverses orientation: a "solution" there is a second preimage,
+    // not the ray the lens imaged.
+    result.status = UndistortStatus::kOutsideValidRegion;
+  } else if (result.residual_m > options.acceptance_rel * p[kC]) {
+    result.status = UndistortStatus::kNotConverged;
+  } else {
+    result.status = UndistortStatus::kConverged;
+  }
+  return result;
+}
+
+}  // namespace rtcal::camera
