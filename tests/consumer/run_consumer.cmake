@@ -15,7 +15,7 @@ file(REMOVE_RECURSE "${WORK_DIR}")
 run_step("install rtcal" ${CMAKE_COMMAND} --install "${RTCAL_BUILD_DIR}" --prefix "${prefix}")
 foreach(installed
     "include/rtcal/core/error.h" "include/rtcal/export.h" "include/rtcal/version_config.h"
-    "include/rtcal/camera/collinearity_model.h"
+    "include/rtcal/camera/collinearity_model.h" "include/rtcal/camera/opencv.h"
     "share/rtcal/calib/cameras/wild-p30.yaml"
     "lib/cmake/rtcal/rtcalConfig.cmake" "lib/cmake/rtcal/rtcalConfigVersion.cmake")
   if(NOT EXISTS "${prefix}/${installed}")
