@@ -83,6 +83,9 @@ struct RayResult {
 /// The affinity is inverted in closed form, the distortion by Newton's method. The result says
 /// whether it converged (`RayResult`); a point beyond the fold of a strong distortion polynomial,
 /// where the mapping is not one-to-one, is reported as `kOutsideValidRegion`, never as a ray.
+/// The projection itself evaluates the polynomial for any ray in front of the camera, also for
+/// rays so oblique that they land beyond that fold; such image points have no valid inverse, so
+/// keep observations inside the format the coefficients were calibrated over.
 ///
 ///     CollinearityModel model({0.024, 0, 0, -350.0, 0, 0, 0, 0, 0, 0});
 ///     std::optional<Eigen::Vector2d> xy = model.ImageFromCam({0.1, -0.2, 3.0});
