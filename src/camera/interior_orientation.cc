@@ -45,11 +45,11 @@ Eigen::Matrix3d Normaliser(const std::vector<Eigen::Vector2d>& points) {
 Eigen::Matrix3d FitLinear(FiducialTransform transform, const std::vector<Eigen::Vector2d>& from,
                           const std::vector<Eigen::Vector2d>& to) {
   const bool affine = transform == FiducialTransform::kAffine;
-  const int n = static_cast<int>(from.size());
+  const Eigen::Index n = static_cast<Eigen::Index>(from.size());
   const int unknowns = affine ? 6 : 4;
   Eigen::MatrixXd design = Eigen::MatrixXd::Zero(2 * n, unknowns);
   Eigen::VectorXd observed(2 * n);
-  for (int i = 0; i < n; ++i) {
+  for (Eigen::Index i = 0; i < n; ++i) {
     const double x = from[i].x();
     const double y = from[i].y();
     if (affine) {  // x' = a·x + b·y + e,  y' = c·x + d·y + f
@@ -91,10 +91,10 @@ Eigen::Vector2d Apply(const Eigen::Matrix3d& matrix, const Eigen::Vector2d& poin
 // negligible beside a noise-free check or a well-measured plate.
 Eigen::Matrix3d FitProjective(const std::vector<Eigen::Vector2d>& from,
                               const std::vector<Eigen::Vector2d>& to) {
-  const int n = static_cast<int>(from.size());
+  const Eigen::Index n = static_cast<Eigen::Index>(from.size());
   const Eigen::Matrix3d to_normaliser = Normaliser(to);
   Eigen::MatrixXd design(2 * n, 9);
-  for (int i = 0; i < n; ++i) {
+  for (Eigen::Index i = 0; i < n; ++i) {
     const double x = from[i].x();
     const double y = from[i].y();
     const Eigen::Vector2d target = Apply(to_normaliser, to[i]);
@@ -121,7 +121,7 @@ Eigen::Matrix3d FitProjective(const std::vector<Eigen::Vector2d>& from,
   for (int iteration = 0; iteration < 20; ++iteration) {
     Eigen::MatrixXd jacobian(2 * n, 8);
     Eigen::VectorXd residual(2 * n);
-    for (int i = 0; i < n; ++i) {
+    for (Eigen::Index i = 0; i < n; ++i) {
       const double x = from[i].x();
       const double y = from[i].y();
       const Eigen::Vector3d mapped = matrix * Eigen::Vector3d(x, y, 1.0);
@@ -225,6 +225,7 @@ InteriorOrientation InteriorOrientation::Fit(const std::vector<Fiducial>& calibr
 
   const Eigen::Matrix3d normaliser = Normaliser(from);
   std::vector<Eigen::Vector2d> normalised;
+  normalised.reserve(from.size());
   for (const auto& point : from) normalised.push_back(Apply(normaliser, point));
   Eigen::Matrix3d image_from_normalised;
   if (result.transform_ == FiducialTransform::kProjective) {

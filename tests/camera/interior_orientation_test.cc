@@ -204,6 +204,18 @@ TEST(InteriorOrientation, WorksWithTheWildP30FiducialsAndTolerance) {
       p30.FiducialOptions());
   EXPECT_EQ(io.transform(), FiducialTransform::kAffine);  // four marks
   EXPECT_LT(io.rms_m(), p30.plate->fiducial_tolerance_m);
+
+  // A plate measurement, comparator → image frame → ray → image frame → comparator, closes to
+  // rounding (the round-trip bound of the camera suite, 1e-10 mm).
+  for (const Eigen::Vector2d& point_in_image :
+       {Eigen::Vector2d(0.0683, 0.0442), Eigen::Vector2d(-0.0683, -0.0442),
+        Eigen::Vector2d(0.01, -0.03)}) {
+    const Eigen::Vector2d comparator = io.ComparatorFromImage(point_in_image);
+    const RayResult ray = p30.model.CamFromImage(io.ImageFromComparator(comparator));
+    ASSERT_TRUE(ray.ok());
+    const Eigen::Vector2d back = io.ComparatorFromImage(*p30.model.ImageFromCam(ray.ray_in_cam));
+    EXPECT_LT((back - comparator).norm(), 1e-10 * kMillimetre);
+  }
 }
 
 }  // namespace
