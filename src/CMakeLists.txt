@@ -31,5 +31,6 @@ target_link_libraries(rtcal PUBLIC Eigen3::Eigen)
 target_link_libraries(rtcal PRIVATE fmt::fmt)
 
 add_subdirectory(core)
+add_subdirectory(camera)
 add_subdirectory(io)
 add_subdirectory(surface)
