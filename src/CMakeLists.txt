@@ -31,3 +31,4 @@ target_link_libraries(rtcal PUBLIC Eigen3::Eigen)
 target_link_libraries(rtcal PRIVATE fmt::fmt)
 
 add_subdirectory(core)
+add_subdirectory(capture)
