@@ -1,2 +1,3 @@
 add_subdirectory(common)
 add_subdirectory(rtcal_ba)
+add_subdirectory(rtcal_capture)

@@ -27,3 +27,11 @@ rtcal_expect_exit(rtcal_ba.unknown_option EXIT 2 STDERR "--no-such-option"
 # The mapping from rtcal::Error kinds to exit codes, for every kind (the CLI tests above reach only
 # some of them).
 rtcal_add_gtest(apps exit_codes SOURCES run_guarded_test.cc LIBS rtcal_app_common)
+
+set(capture $<TARGET_FILE:rtcal_capture>)
+rtcal_expect_exit(rtcal_capture.help EXIT 0
+                  STDOUT "Usage: rtcal_capture.*list.*fire.*stereo.*sequence.*Exit codes:"
+                  COMMAND ${capture} --help)
+rtcal_expect_exit(rtcal_capture.no_subcommand EXIT 2 COMMAND ${capture})
+rtcal_expect_exit(rtcal_capture.bad_camera EXIT 2 STDERR "NAME=BOARD:RELAY"
+                  COMMAND ${capture} fire --camera left)

@@ -11,3 +11,9 @@ rtcal_add_gtest(capture libusb_relay
   SOURCES libusb_relay_test.cc umockdev_relay.cc
   LIBS PkgConfig::umockdev fmt::fmt
        "-Wl,--push-state,--no-as-needed" "${RTCAL_UMOCKDEV_PRELOAD_LIBRARY}" "-Wl,--pop-state")
+
+# The rtcal_capture command line, driven in-process against the same emulated boards.
+rtcal_add_gtest(capture cli
+  SOURCES capture_cli_test.cc umockdev_relay.cc
+  LIBS rtcal_capture_cli PkgConfig::umockdev fmt::fmt
+       "-Wl,--push-state,--no-as-needed" "${RTCAL_UMOCKDEV_PRELOAD_LIBRARY}" "-Wl,--pop-state")

@@ -65,6 +65,10 @@ void FakeRelayBoard::SetUnplugged() {
   std::lock_guard<std::mutex> lock(mutex_);
   unplugged_ = true;
 }
+void FakeRelayBoard::SetUnplugAfterSwitches(int count) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  switches_until_unplug_ = count;
+}
 std::vector<RelaySwitch> FakeRelayBoard::switches() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return switches_;
@@ -122,6 +126,11 @@ bool FakeRelayBoard::Answer(const std::uint8_t* setup, const std::uint8_t* paylo
       return false;
     }
     if (command.relay > channels_) return false;
+    if (switches_until_unplug_ == 0) {
+      unplugged_ = true;  // this URB and every later one fail with ENODEV
+      return true;
+    }
+    if (switches_until_unplug_ > 0) --switches_until_unplug_;
     switches_.push_back(command);
     if (hang_switches_) {
       hang = true;
@@ -194,6 +203,11 @@ bool FakeRelayBoard::HandleIoctl(UMockdevIoctlClient* client) {
           hang = false;
         }
         umockdev_ioctl_data_unref(buffer);
+      }
+      if (unplugged_) {  // pulled out by this very command
+        umockdev_ioctl_data_unref(urb_data);
+        Complete(client, ENODEV);
+        return true;
       }
       (hang ? hanging_ : ready_).push_back(std::move(pending));
       Complete(client, 0);

@@ -40,6 +40,8 @@ class FakeRelayBoard {
   void SetStuckRelay(int relay);
   /// Every URB from now on fails with ENODEV.
   void SetUnplugged();
+  /// After `count` more switch commands, the board behaves as unplugged (as SetUnplugged).
+  void SetUnplugAfterSwitches(int count);
 
   /// The switch commands received, in order.
   std::vector<RelaySwitch> switches() const;
@@ -76,6 +78,7 @@ class FakeRelayBoard {
   bool hang_switches_ = false;
   int stuck_relay_ = 0;
   bool unplugged_ = false;
+  int switches_until_unplug_ = -1;  // < 0: never
   int discards_ = 0;
   std::vector<RelaySwitch> switches_;
   std::vector<Pending> ready_;
