@@ -1,6 +1,8 @@
 # Pure protocol and file tests: no USB at all.
 rtcal_add_gtest(capture relay_protocol SOURCES relay_protocol_test.cc)
 rtcal_add_gtest(capture exposure_log SOURCES exposure_log_test.cc)
+# The trigger protocol over the transport seam, with an in-memory transport.
+rtcal_add_gtest(capture relay_trigger SOURCES relay_trigger_test.cc)
 
 # The real libusb code path against umockdev-emulated boards. libumockdev-preload is linked into
 # the test binary (kept by --no-as-needed although nothing references it), as libusb's own
