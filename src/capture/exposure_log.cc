@@ -7,6 +7,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -105,31 +106,32 @@ ExposureLog::~ExposureLog() {
 ExposureLog ExposureLog::Open(const std::string& path) {
   // A new file gets the header; an existing one is only ever appended to.
   int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd >= 0) {
-    try {
+  const bool created = fd >= 0;
+  if (!created) {
+    if (errno != EEXIST) throw internal::SystemError(fmt::format("create {}", path), errno);
+    fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd < 0) throw internal::SystemError(fmt::format("open {} for appending", path), errno);
+  }
+  try {
+    // One writer at a time: two programs appending would interleave their counters.
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      throw internal::SystemError(
+          fmt::format("lock {} (is another rtcal_capture writing to it?)", path), errno);
+    }
+    if (created) {
       internal::WriteAll(fd, fmt::format("{}\n{}\n", kMagic, ColumnsLine()), path);
       internal::Sync(fd, path);
       internal::SyncParentDirectory(path);
-    } catch (...) {
-      ::close(fd);
-      throw;
+      return ExposureLog(path, fd, 1);
     }
-    return ExposureLog(path, fd, 1);
-  }
-  if (errno != EEXIST) throw internal::SystemError(fmt::format("create {}", path), errno);
-
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && st.st_size == 0) {
-    throw InputError("an empty file is not an exposure log (remove it, or name another file)",
-                     {path, 0, 0, ""});
-  }
-  const ExposureLogContents contents = ReadExposureLog(path);
-  std::int64_t next = 1;
-  for (const auto& r : contents.records) next = std::max(next, r.counter + 1);
-
-  fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (fd < 0) throw internal::SystemError(fmt::format("open {} for appending", path), errno);
-  try {
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && st.st_size == 0) {
+      throw InputError("an empty file is not an exposure log (remove it, or name another file)",
+                       {path, 0, 0, ""});
+    }
+    const ExposureLogContents contents = ReadExposureLog(path);
+    std::int64_t next = 1;
+    for (const auto& r : contents.records) next = std::max(next, r.counter + 1);
     // A line torn by a crash must not run into the first new record.
     std::ifstream tail(path, std::ios::binary);
     tail.seekg(-1, std::ios::end);
@@ -138,11 +140,11 @@ ExposureLog ExposureLog::Open(const std::string& path) {
       internal::WriteAll(fd, "\n", path);
       internal::Sync(fd, path);
     }
+    return ExposureLog(path, fd, next);
   } catch (...) {
     ::close(fd);
     throw;
   }
-  return ExposureLog(path, fd, next);
 }
 
 void ExposureLog::UseCounter(std::int64_t counter) noexcept {

@@ -161,6 +161,14 @@ TEST_F(ExposureLogTest, RefusesFilesThatAreNotLogs) {
   }
 }
 
+TEST_F(ExposureLogTest, OneWriterAtATime) {
+  auto log = ExposureLog::Open(Path("log.tsv"));
+  EXPECT_THROW(ExposureLog::Open(Path("log.tsv")), DeviceError);
+  ExposureLog moved = std::move(log);
+  moved.Append(Record(1, "left", 10));
+  EXPECT_EQ(ReadExposureLog(Path("log.tsv")).records.size(), 1u);
+}
+
 TEST_F(ExposureLogTest, RejectsFieldsThatWouldBreakTheFormat) {
   auto log = ExposureLog::Open(Path("log.tsv"));
   ExposureRecord r = Record(1, "left", 10);

@@ -51,7 +51,7 @@ class MemoryDevice : public UsbDevice {
 // as with real asynchronous submission.
 class MemoryTransport : public UsbTransport {
  public:
-  std::vector<UsbDeviceInfo> List(const UsbMatch&) override { return {}; }
+  std::vector<UsbDeviceInfo> List(const UsbMatch&) override { return listed; }
   std::unique_ptr<UsbDevice> Open(const UsbDeviceInfo&, int) override { return nullptr; }
   UsbDevice* FindOpen(const UsbDeviceInfo&) override { return nullptr; }
   std::unique_ptr<UsbDevice> OpenBoard(MemoryBoard& board) {
@@ -82,6 +82,8 @@ class MemoryTransport : public UsbTransport {
       }
     }
   }
+
+  std::vector<UsbDeviceInfo> listed;  // what List reports
 
  private:
   std::int64_t clock_ = 0;
@@ -158,6 +160,30 @@ TEST_F(RelayTriggerTest, RejectsBadConfigurations) {
   EXPECT_THROW(RelayTrigger({{"a\tb", a.get(), 1}}), InvalidArgumentError);
   EXPECT_THROW(RelayTrigger({{"left", nullptr, 1}}), InvalidArgumentError);
   EXPECT_THROW(RelayTrigger({{"left", a.get(), 1}}, {0}), InvalidArgumentError);
+}
+
+TEST_F(RelayTriggerTest, ABoardWithoutPermissionIsAccessDenied) {
+  UsbDeviceInfo denied;
+  denied.vendor_id = kDcttechVendorId;
+  denied.product_id = kDcttechProductId;
+  denied.bus = 1;
+  denied.port_path = "1-4";
+  denied.open_error = static_cast<int>(UsbErrorCode::kAccess);
+  denied.open_error_text = "LIBUSB_ERROR_ACCESS: Access denied (insufficient permissions)";
+  transport_.listed.push_back(denied);
+
+  const auto boards = FindRelayBoards(transport_);
+  ASSERT_EQ(boards.size(), 1u);
+  EXPECT_TRUE(boards[0].board_id.empty());
+  try {
+    OpenRelayBoard(transport_, {});
+    ADD_FAILURE() << "no error";
+  } catch (const DeviceError& e) {
+    EXPECT_EQ(e.code(), static_cast<int>(UsbErrorCode::kAccess));
+    EXPECT_EQ(e.code_name(), "LIBUSB_ERROR_ACCESS");
+    EXPECT_THAT(e.what(), HasSubstr("1-4"));
+  }
+  EXPECT_THAT(UdevRuleHint(), HasSubstr("ATTRS{idVendor}==\"16c0\""));
 }
 
 }  // namespace

@@ -51,7 +51,9 @@ class RTCAL_EXPORT ExposureLog {
  public:
   /// Opens `path` for appending, creating it (with the header, and its directory entry fsync'ed)
   /// when it does not exist. An existing log is read first to continue its counter; it must be a
-  /// valid log (else `InputError`). Throws `DeviceError` with errno when the system refuses.
+  /// valid log (else `InputError`). The file is locked (flock) while the log is open: a second
+  /// writer gets `DeviceError` EWOULDBLOCK. Throws `DeviceError` with errno when the system
+  /// refuses.
   static ExposureLog Open(const std::string& path);
 
   ExposureLog(ExposureLog&& other) noexcept;
