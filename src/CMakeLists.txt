@@ -32,5 +32,6 @@ target_link_libraries(rtcal PRIVATE fmt::fmt)
 
 add_subdirectory(core)
 add_subdirectory(camera)
+add_subdirectory(capture)
 add_subdirectory(io)
 add_subdirectory(surface)
