@@ -10,6 +10,7 @@
 
 #include "exit_codes.h"
 #include "run_guarded.h"
+#include "surface_command.h"
 
 namespace {
 
@@ -29,6 +30,8 @@ int Main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("rtcal_ba ") + rtcal::VersionString());
   app.footer(kExitCodeHelp);
   app.require_subcommand(0, 1);
+  std::function<int()> run;
+  rtcal::app::AddSurfaceCommand(app, run);
 
   try {
     app.parse(argc, argv);
@@ -43,6 +46,7 @@ int Main(int argc, char** argv) {
     return rtcal::app::kExitUsage;
   }
 
+  if (run) return run();
   std::cout << app.help();
   return rtcal::app::kExitSuccess;
 }

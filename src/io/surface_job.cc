@@ -74,8 +74,13 @@ class Field {
   void OnlyKeys(std::initializer_list<const char*> known) const {
     if (!node_.IsMap()) Fail("must be a mapping");
     const std::set<std::string> allowed(known.begin(), known.end());
+    std::set<std::string> seen;
     for (const auto& entry : node_) {
       const std::string key = entry.first.as<std::string>();
+      // yaml-cpp keeps one of two equal keys silently; a job that says a thing twice is wrong.
+      if (!seen.insert(key).second) {
+        Field(entry.first, name_.empty() ? key : name_ + "." + key, file_).Fail("is given twice");
+      }
       if (!allowed.count(key)) {
         std::string list;
         for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
@@ -181,6 +186,7 @@ SurfaceJob ReadSurfaceJob(const std::filesystem::path& path) {
   }
 
   auto& fit = job.analysis.best_fit;
+  bool weight_fit_by_taper = false;
   if (root.Has("best_fit")) {
     const Field b = root["best_fit"];
     b.OnlyKeys(
@@ -209,10 +215,12 @@ SurfaceJob ReadSurfaceJob(const std::filesystem::path& path) {
   if (root.Has("taper")) {
     const Field t = root["taper"];
     t.OnlyKeys({"edge_db", "exponent"});
-    fit.taper.edge_taper_db = t["edge_db"].Number();
-    if (fit.taper.edge_taper_db < 0) t["edge_db"].Fail("must be >= 0");
-    if (t.Has("exponent")) fit.taper.exponent = t["exponent"].Positive();
+    auto& taper = job.analysis.figures_taper;
+    taper.edge_taper_db = t["edge_db"].Number();
+    if (taper.edge_taper_db < 0) t["edge_db"].Fail("must be >= 0");
+    if (t.Has("exponent")) taper.exponent = t["exponent"].Positive();
   }
+  if (weight_fit_by_taper) fit.taper = job.analysis.figures_taper;
   if (root.Has("focal_zones")) {
     const Field zones = root["focal_zones"];
     job.analysis.focal_lengths.zones = zones.As<int>("a whole number");

@@ -42,7 +42,7 @@ SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalys
     reporter.Log(LogLevel::kInfo, "general quadric fit");
     out.quadric = FitQuadric(points, {}, reporter);
   }
-  const IlluminationTaper& taper = options.best_fit.taper;
+  const IlluminationTaper& taper = options.figures_taper;
   // B: the best-fit vertex and axis, with the design focal length; the vertex height is the fit's.
   out.best_fit_axes = DeviationsFor(out.best_fit.paraboloid, points, options.design_focal_length_m,
                                     false, taper, blunders);

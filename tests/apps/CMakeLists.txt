@@ -35,3 +35,14 @@ rtcal_expect_exit(rtcal_capture.help EXIT 0
 rtcal_expect_exit(rtcal_capture.no_subcommand EXIT 2 COMMAND ${capture})
 rtcal_expect_exit(rtcal_capture.bad_camera EXIT 2 STDERR "NAME=BOARD:RELAY"
                   COMMAND ${capture} fire --camera left)
+
+# rtcal_ba surface on the bundled 1959 job, into the build tree.
+set(ohio ${PROJECT_SOURCE_DIR}/calib/projects/ohio-state-1959/surface.yaml)
+rtcal_expect_exit(rtcal_ba.surface_ohio_state EXIT 0
+  STDOUT "best-fit focal length +5\\.3[0-9]+ m.*blunders set aside +[0-9].*hyperboloid.*wrote .*surface\\.json"
+  COMMAND ${ba} surface ${ohio} --quiet --output ${CMAKE_CURRENT_BINARY_DIR}/ohio-state-1959)
+rtcal_expect_exit(rtcal_ba.surface_missing_job EXIT 2 STDERR "does not exist"
+  COMMAND ${ba} surface ${CMAKE_CURRENT_SOURCE_DIR}/data/no-such-job.yaml)
+rtcal_expect_exit(rtcal_ba.surface_bad_job EXIT 3
+  STDERR "input error: snooping_alfa is not a known field.*unknown_field\\.yaml: line 6"
+  COMMAND ${ba} surface ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_field.yaml --quiet)

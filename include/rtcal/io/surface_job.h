@@ -25,10 +25,11 @@
 ///   fix_lateral_shift: false
 ///   residual: normal                    # normal | axial
 ///   use_point_covariances: true
+///   weight_by_taper: false              # weight the fit by the taper below too
 /// general_quadric: true                 # also fit and classify the general quadric
 /// paper_mode: true                      # also run the 1959 computation on the file's numbers
 /// snooping_alpha: 0.001                 # per-test significance; 0 = off
-/// taper: {edge_db: 10, exponent: 2}     # illumination taper for the weighted figures
+/// taper: {edge_db: 10, exponent: 2}     # illumination taper of the weighted RMS figures
 /// focal_zones: 4
 /// ruze_frequencies: {values: [1.4, 5, 10], unit: GHz}   # GHz or Hz
 /// error_map: {interval: {value: 10, unit: mm}, axes: construction}  # construction | best_fit

@@ -36,7 +36,8 @@ struct ConstructionAxes {
 struct SurfaceAnalysisOptions {
   double design_focal_length_m = 0;  ///< > 0: the designed paraboloid x² + y² = 4 f z.
   ConstructionAxes construction_axes;
-  ParaboloidFitOptions best_fit;  ///< Its taper is used for the weighted figures too.
+  ParaboloidFitOptions best_fit;    ///< Its taper weights the fit itself (default uniform).
+  IlluminationTaper figures_taper;  ///< Weights of `rms_half_path_weighted_m`.
   bool fit_general_quadric = true;
   FocalLengthOptions focal_lengths;  ///< Blunders are added to its exclusions.
   std::vector<double> ruze_frequencies_hz;

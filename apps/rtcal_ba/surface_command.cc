@@ -1,0 +1,119 @@
+#include "surface_command.h"
+
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include "rtcal/core/units.h"
+#include "rtcal/io/points_file.h"
+#include "rtcal/io/surface_job.h"
+#include "rtcal/io/surface_results.h"
+#include "rtcal/surface/surface_analysis.h"
+
+#include "exit_codes.h"
+
+namespace rtcal::app {
+namespace {
+
+struct SurfaceArguments {
+  std::string job;
+  std::string output;
+  bool quiet = false;
+};
+
+// Length in the job's output unit, for the terminal.
+std::string Show(double metres, LengthUnit unit, int decimals = 1) {
+  return fmt::format("{:.{}f} {}", metres / MetresPer(unit), decimals, LengthUnitSymbol(unit));
+}
+
+int RunSurface(const SurfaceArguments& args) {
+  io::SurfaceJob job = io::ReadSurfaceJob(args.job);
+  if (!args.output.empty()) job.output_directory = args.output;
+  const io::PointsTable table = io::ReadPointsTable(job.points_file, job.points_options);
+  const MeasuredPoints points = io::ToRightHandedMetres(table);
+  if (job.given_vertex_in_file) {
+    job.analysis.construction_axes.given.vertex_m =
+        io::ToRightHandedMetres(*job.given_vertex_in_file, table.unit, job.points_options);
+  }
+
+  Reporter reporter;
+  if (!args.quiet) {
+    reporter.OnLog([](LogLevel level, std::string_view text) {
+      fmt::print(std::cerr, "{}{}\n", level == LogLevel::kWarning ? "warning: " : "  ", text);
+    });
+    reporter.OnProgress([](const Progress& p) {
+      fmt::print(std::cerr, "  {} round {}: {}\n", p.stage, p.done, p.message);
+      return ProgressAction::kContinue;
+    });
+    fmt::print(std::cerr, "rtcal_ba surface: {} ({} points from {})\n", job.name, points.size(),
+               job.points_file.string());
+  }
+  const surface::SurfaceAnalysis analysis = surface::AnalyseSurface(points, job.analysis, reporter);
+  std::optional<io::PaperModeResult> paper;
+  if (job.paper_mode) paper = io::RunPaperMode(table);
+  const auto written = io::WriteSurfaceResults(job.output_directory, job, points, analysis, paper);
+
+  const auto& fit = analysis.best_fit;
+  const LengthUnit unit = job.output_unit;
+  std::string blunders;
+  for (const auto& id : fit.blunders) blunders += (blunders.empty() ? "" : " ") + id;
+  fmt::print("{}\n", job.name);
+  fmt::print(
+      "  best-fit focal length   {:.4f} m ± {:.4f} m  ({:.3f} ft ± {:.3f} ft), design {:.4f} m\n",
+      fit.paraboloid.focal_length_m, fit.standard_errors[surface::kFocalLength],
+      fit.paraboloid.focal_length_m / kFoot, fit.standard_errors[surface::kFocalLength] / kFoot,
+      job.analysis.design_focal_length_m);
+  bool weighted = false;
+  for (const auto& p : points) weighted |= p.covariance_m2.has_value();
+  weighted &= job.analysis.best_fit.use_point_covariances;
+  fmt::print("  sigma0                  {} ({} points, redundancy {})\n",
+             weighted
+                 ? fmt::format("{:.3f} (variance factor of the points' covariances)", fit.sigma0)
+                 : fmt::format("{} (normal residual, unit weights)", Show(fit.sigma0, unit)),
+             fit.observations, fit.redundancy);
+  fmt::print("  blunders set aside      {}\n", blunders.empty() ? "none" : blunders);
+  auto figures = [&](const char* name, const surface::AxesDeviations& a) {
+    fmt::print("  {:<24}RMS axial {}, normal {}, half-path {}; D/RMS {:.0f}\n", name,
+               Show(a.figures.rms_axial_m, unit), Show(a.figures.rms_normal_m, unit),
+               Show(a.figures.rms_half_path_m, unit), a.figures.diameter_over_rms);
+  };
+  figures("design, best-fit axes", analysis.best_fit_axes);
+  if (analysis.construction_axes) figures("design, construction", *analysis.construction_axes);
+  if (analysis.quadric) {
+    const auto& c = analysis.quadric->classification;
+    std::string consistent;
+    for (auto type : c.consistent_types) {
+      consistent += (consistent.empty() ? "" : ", ") + std::string(surface::QuadricTypeName(type));
+    }
+    fmt::print("  general quadric         {}{}\n", surface::QuadricTypeName(c.type),
+               c.Ambiguous() ? fmt::format(" (the shape cannot rule out: {})", consistent) : "");
+  }
+  for (const auto& r : analysis.ruze) {
+    fmt::print("  Ruze at {:>6.2f} GHz       gain loss {:.2f} dB\n", r.frequency_hz / 1e9,
+               r.loss_db);
+  }
+  for (const auto& w : fit.warnings) fmt::print("  note: {}\n", w);
+  for (const auto& path : written) fmt::print("  wrote {}\n", path.string());
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void AddSurfaceCommand(CLI::App& app, std::function<int()>& run) {
+  auto args = std::make_shared<SurfaceArguments>();
+  CLI::App* command = app.add_subcommand(
+      "surface", "Fit and analyse a measured reflector surface described by a job file (YAML)");
+  command->add_option("job", args->job, "surface job file (schema: rtcal/io/surface_job.h)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("-o,--output", args->output,
+                      "output directory (default: the job's output.directory)");
+  command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
+  command->callback([args, &run] { run = [args] { return RunSurface(*args); }; });
+}
+
+}  // namespace rtcal::app

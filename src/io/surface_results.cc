@@ -1,0 +1,270 @@
+#include "rtcal/io/surface_results.h"
+
+#include <cmath>
+#include <system_error>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "rtcal/core/atomic_file.h"
+#include "rtcal/core/error.h"
+#include "rtcal/core/version.h"
+#include "rtcal/surface/error_map.h"
+
+namespace rtcal::io {
+namespace {
+
+using nlohmann::json;
+
+json Vector(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json Matrix(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    json row = json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json Figures(const surface::SurfaceFigures& f) {
+  return {{"points", f.points},
+          {"rms_axial_m", f.rms_axial_m},
+          {"rms_normal_m", f.rms_normal_m},
+          {"rms_half_path_m", f.rms_half_path_m},
+          {"rms_half_path_weighted_m", f.rms_half_path_weighted_m},
+          {"diameter_m", f.diameter_m},
+          {"diameter_over_rms", f.diameter_over_rms}};
+}
+
+json Axes(const surface::AxesDeviations& a) {
+  return {{"vertex_m", Vector(a.design.vertex_m)},
+          {"axis", Vector(a.design.Axis())},
+          {"design_focal_length_m", a.design.focal_length_m},
+          {"vertex_height_offset_m", a.vertex_height_offset_m},
+          {"figures", Figures(a.figures)}};
+}
+
+json Paraboloid(const surface::ParaboloidFit& fit) {
+  json parameters = json::object();
+  for (int k = 0; k < surface::kParaboloidParameters; ++k) {
+    parameters[surface::ParaboloidParameterName(k)] = {{"estimated", fit.estimated[k]},
+                                                       {"standard_error", fit.standard_errors[k]}};
+  }
+  json names = json::array();
+  for (int k = 0; k < surface::kParaboloidParameters; ++k) {
+    names.push_back(surface::ParaboloidParameterName(k));
+  }
+  return {{"focal_length_m", fit.paraboloid.focal_length_m},
+          {"focal_length_se_m", fit.standard_errors[surface::kFocalLength]},
+          {"vertex_m", Vector(fit.paraboloid.vertex_m)},
+          {"axis", Vector(fit.paraboloid.Axis())},
+          {"data_from_dish", Matrix(fit.paraboloid.data_from_dish)},
+          {"parameters", parameters},
+          {"parameter_order", names},
+          {"correlation", Matrix(fit.correlation)},
+          {"sigma0", fit.sigma0},
+          {"observations", fit.observations},
+          {"redundancy", fit.redundancy},
+          {"critical_value", fit.critical_value},
+          {"iterations", fit.iterations},
+          {"warnings", fit.warnings}};
+}
+
+json Quadric(const surface::QuadricFit& fit) {
+  json consistent = json::array();
+  for (auto type : fit.classification.consistent_types) {
+    consistent.push_back(surface::QuadricTypeName(type));
+  }
+  json out = {{"coefficients", std::vector<double>(fit.quadric.coefficients.data(),
+                                                   fit.quadric.coefficients.data() + 10)},
+              {"type", surface::QuadricTypeName(fit.classification.type)},
+              {"consistent_types", consistent},
+              {"shape_decides_type", !fit.classification.Ambiguous()},
+              {"eigenvalues", Vector(fit.classification.eigenvalues)},
+              {"eigenvalue_standard_errors", Vector(fit.classification.eigenvalue_standard_errors)},
+              {"axes", Matrix(fit.classification.axes)},
+              {"sigma0_m", fit.sigma0_m},
+              {"redundancy", fit.redundancy},
+              {"blunders", fit.blunders}};
+  out["centre_m"] = fit.classification.centre ? Vector(*fit.classification.centre) : json(nullptr);
+  return out;
+}
+
+json Paper(const PaperModeResult& paper) {
+  const auto& n = paper.fit.normal_equations;
+  json rows = json::array();
+  for (int r = 0; r < 10; ++r) {
+    json normal = json::array(), reduced = json::array(), divided = json::array();
+    for (int c = r; c < 10; ++c) {
+      const double scale = surface::PaperNormalEquations::PrintedScale(r, c);
+      normal.push_back(n.augmented(r, c) * scale);
+      reduced.push_back(n.reduced(r, c) * scale);
+      divided.push_back(n.divided(r, c));
+    }
+    rows.push_back({{"unknown", std::string(1, "ABCDEFGHIJ"[r])},
+                    {"normal", normal},
+                    {"reduced", reduced},
+                    {"divided", divided}});
+  }
+  json out = {{"note",
+               "the 1959 computation on the points file's own numbers (its unit and "
+               "frame, before scaling or change of handedness)"},
+              {"unit", LengthUnitSymbol(paper.unit)},
+              {"table_iii", rows},
+              {"table_iii_scaling", "entries among A-F x 1e-6, between A-F and G-J x 1e-3"},
+              {"coefficients", std::vector<double>(paper.fit.quadric.coefficients.data(),
+                                                   paper.fit.quadric.coefficients.data() + 10)}};
+  if (paper.standard_position) {
+    const auto& s = *paper.standard_position;
+    out["standard_position"] = {{"translation", Vector(s.translation)},
+                                {"constant_k", s.constant_k},
+                                {"characteristic_polynomial", Vector(s.characteristic_polynomial)},
+                                {"eigenvalues", Vector(s.eigenvalues)},
+                                {"p", Matrix(s.p)},
+                                {"determinant", s.determinant},
+                                {"reflection_corrected", s.reflection_corrected}};
+  } else {
+    out["standard_position"] = nullptr;
+    out["failure"] = paper.failure;
+  }
+  return out;
+}
+
+std::vector<surface::ErrorMapPoint> MapPoints(const MeasuredPoints& points,
+                                              const surface::AxesDeviations& axes,
+                                              const surface::ParaboloidFit& fit) {
+  std::vector<surface::ErrorMapPoint> out;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d dish = axes.design.ToDish(points[i].position_m);
+    out.push_back(
+        {points[i].id, dish.x(), dish.y(), axes.deviations[i].axial_m, fit.points[i].blunder});
+  }
+  return out;
+}
+
+}  // namespace
+
+PaperModeResult RunPaperMode(const PointsTable& table) {
+  std::vector<Eigen::Vector3d> raw;
+  for (const auto& record : table.records) raw.push_back(record.xyz);
+  PaperModeResult out;
+  out.unit = table.unit;
+  out.fit = surface::FitQuadricPaper(raw);
+  try {
+    out.standard_position = surface::StandardPositionPaper(out.fit.quadric);
+  } catch (const Error& e) {
+    out.failure = e.what();
+  }
+  return out;
+}
+
+std::string SurfaceResultsJson(const SurfaceJob& job, const MeasuredPoints& points,
+                               const surface::SurfaceAnalysis& analysis,
+                               const std::optional<PaperModeResult>& paper) {
+  const surface::ParaboloidFit& fit = analysis.best_fit;
+  json doc;
+  doc["schema"] = "rtcal.surface/1";
+  doc["rtcal_version"] = VersionString();
+  doc["units"] = {{"length", "m"},
+                  {"angle", "rad"},
+                  {"frequency", "Hz"},
+                  {"frame",
+                   "right-handed; the points file's frame scaled to full size, y "
+                   "negated if the file was left-handed"}};
+  doc["job"] = {
+      {"name", job.name},
+      {"file", job.path.string()},
+      {"points_file", job.points_file.string()},
+      {"scale_denominator", job.points_options.scale_denominator},
+      {"file_handedness", job.points_options.handedness == Handedness::kLeft ? "left" : "right"},
+      {"design_focal_length_m", job.analysis.design_focal_length_m},
+      {"snooping_alpha", job.analysis.best_fit.snooping_alpha}};
+  doc["paraboloid"] = Paraboloid(fit);
+  doc["quadric"] = analysis.quadric ? Quadric(*analysis.quadric) : json(nullptr);
+  doc["blunders"] = fit.blunders;
+  const auto& focal = analysis.focal_lengths;
+  json zones = json::array();
+  for (const auto& z : focal.zones) {
+    zones.push_back({{"inner_radius_m", z.inner_radius_m},
+                     {"outer_radius_m", z.outer_radius_m},
+                     {"points", z.points},
+                     {"mean_m", z.mean_m},
+                     {"standard_error_m", z.standard_error_m}});
+  }
+  doc["focal_length"] = {{"best_fit_m", fit.paraboloid.focal_length_m},
+                         {"best_fit_se_m", fit.standard_errors[surface::kFocalLength]},
+                         {"per_point_mean_m", focal.mean_m},
+                         {"per_point_se_m", focal.standard_error_m},
+                         {"per_point_count", focal.points},
+                         {"zones", zones}};
+  doc["axes"] = {{"best_fit", Axes(analysis.best_fit_axes)}};
+  doc["axes"]["construction"] =
+      analysis.construction_axes ? Axes(*analysis.construction_axes) : json(nullptr);
+  json ruze = json::array();
+  for (const auto& r : analysis.ruze) {
+    ruze.push_back(
+        {{"frequency_hz", r.frequency_hz}, {"gain_factor", r.gain_factor}, {"loss_db", r.loss_db}});
+  }
+  doc["ruze"] = ruze;
+  json rows = json::array();
+  for (size_t i = 0; i < points.size(); ++i) {
+    const auto& p = fit.points[i];
+    json row = {{"id", points[i].id},
+                {"position_m", Vector(points[i].position_m)},
+                {"best_fit",
+                 {{"axial_m", p.deviation.axial_m},
+                  {"normal_m", p.deviation.normal_m},
+                  {"half_path_m", p.deviation.half_path_m},
+                  {"radius_m", p.deviation.radius_m}}},
+                {"design_on_best_fit_axes_axial_m", analysis.best_fit_axes.deviations[i].axial_m},
+                {"test_value", p.test_value},
+                {"redundancy", p.redundancy},
+                {"blunder", p.blunder}};
+    row["design_on_construction_axes_axial_m"] =
+        analysis.construction_axes ? json(analysis.construction_axes->deviations[i].axial_m)
+                                   : json(nullptr);
+    const auto& f = focal.per_point_m[i];
+    row["focal_length_m"] = f ? json(*f) : json(nullptr);
+    rows.push_back(row);
+  }
+  doc["points"] = rows;
+  doc["paper_mode"] = paper ? Paper(*paper) : json(nullptr);
+  return doc.dump(2) + "\n";
+}
+
+std::vector<std::filesystem::path> WriteSurfaceResults(
+    const std::filesystem::path& directory, const SurfaceJob& job, const MeasuredPoints& points,
+    const surface::SurfaceAnalysis& analysis, const std::optional<PaperModeResult>& paper) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) {
+    throw InputError(fmt::format("cannot create the output directory: {}", error.message()),
+                     {directory.string(), 0, 0, ""});
+  }
+  const surface::AxesDeviations& axes =
+      job.error_map_on_construction_axes && analysis.construction_axes ? *analysis.construction_axes
+                                                                       : analysis.best_fit_axes;
+  const std::vector<surface::ErrorMapPoint> map_points = MapPoints(points, axes, analysis.best_fit);
+  surface::ErrorMapOptions map_options;
+  map_options.iso_interval_m = job.error_map_interval_m;
+  map_options.display_unit = job.output_unit;
+  map_options.title = fmt::format("{}: axial deviation from design ({} axes)", job.name,
+                                  &axes == &analysis.best_fit_axes ? "best-fit" : "construction");
+  const surface::ErrorMap map = surface::ComputeErrorMap(map_points, map_options);
+
+  std::vector<std::filesystem::path> written;
+  const auto json_path = directory / "surface.json";
+  WriteFileAtomically(json_path, SurfaceResultsJson(job, points, analysis, paper));
+  written.push_back(json_path);
+  written.push_back(directory / "deviations.csv");
+  surface::WriteDeviationsCsv(map_points, job.output_unit, written.back());
+  written.push_back(directory / "error-map.svg");
+  surface::WriteErrorMapSvg(map, written.back());
+  written.push_back(directory / "error-map.png");
+  surface::WriteErrorMapPng(map, written.back());
+  return written;
+}
+
+}  // namespace rtcal::io
