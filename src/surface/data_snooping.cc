@@ -49,6 +49,12 @@ void TestValues(const LeastSquaresState& s, const std::vector<bool>& active, int
   }
 }
 
+// Observations per unknown above which a round's decisions are taken together (redundancy numbers
+// are then ≥ 1 − 1/kBatchRatio).
+constexpr int kBatchRatio = 20;
+// A bound on snooping rounds; each one re-solves the whole problem.
+constexpr int kMaxRounds = 200;
+
 }  // namespace
 
 Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
@@ -134,33 +140,54 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
                          ? std::sqrt(out.state.weighted_square_sum / out.redundancy_total)
                          : 0.0,
                      out.set_aside.size())});
-    if (!snooping || round > 4 * n) break;
+    if (!snooping || round >= kMaxRounds) break;
 
-    // Re-admit the set-aside observation that fits best, if it passes; else set aside the worst
-    // active one, if it fails; else done.
-    int readmit = -1;
-    int worst = -1;
+    // With many more observations than unknowns (redundancy numbers all near 1) the residuals
+    // are nearly uncorrelated, so every decision of a round can be taken at once; otherwise one
+    // at a time, as Baarda's iteration prescribes: re-admit the set-aside observation that fits
+    // best if it passes, else set aside the worst active one if it fails, else stop.
+    const bool batch = n >= kBatchRatio * unknowns;
+    std::vector<int> readmit, reject;
+    int best_readmit = -1, worst = -1;
     for (int i = 0; i < n; ++i) {
       const double t = std::abs(out.test_values[i]);
-      if (!out.active[i] && t <= out.critical_value &&
-          (readmit < 0 || t < std::abs(out.test_values[readmit]))) {
-        readmit = i;
+      if (!out.active[i] && t <= out.critical_value) {
+        readmit.push_back(i);
+        if (best_readmit < 0 || t < std::abs(out.test_values[best_readmit])) best_readmit = i;
       }
+      if (out.active[i] && t > out.critical_value) reject.push_back(i);
       if (out.active[i] && (worst < 0 || t > std::abs(out.test_values[worst]))) worst = i;
     }
-    if (readmit >= 0) {
-      out.active[readmit] = true;
-      out.set_aside.erase(std::find(out.set_aside.begin(), out.set_aside.end(), readmit));
+    if (!readmit.empty()) {
+      if (!batch) readmit = {best_readmit};
+      for (int i : readmit) {
+        out.active[i] = true;
+        out.set_aside.erase(std::find(out.set_aside.begin(), out.set_aside.end(), i));
+      }
       continue;
     }
-    const bool can_remove = static_cast<int>(out.set_aside.size()) < max_blunders &&
-                            out.state.used - 1 > unknowns + 1 && worst >= 0;
-    if (!can_remove || std::abs(out.test_values[worst]) <= out.critical_value) break;
-    out.active[worst] = false;
-    out.set_aside.push_back(worst);
-    reporter.Log(LogLevel::kInfo,
-                 fmt::format("{}: {} set aside (test value {:.2f} > {:.2f})", stage,
-                             problem.Name(worst), out.test_values[worst], out.critical_value));
+    if (reject.empty() || worst < 0) break;
+    if (!batch) {
+      reject = {worst};
+    } else {
+      std::sort(reject.begin(), reject.end(), [&](int a, int b) {
+        return std::abs(out.test_values[a]) > std::abs(out.test_values[b]);
+      });
+    }
+    bool removed = false;
+    for (int i : reject) {
+      if (static_cast<int>(out.set_aside.size()) >= max_blunders ||
+          out.state.used - static_cast<int>(out.set_aside.size()) <= unknowns + 2) {
+        break;
+      }
+      out.active[i] = false;
+      out.set_aside.push_back(i);
+      removed = true;
+      reporter.Log(LogLevel::kInfo,
+                   fmt::format("{}: {} set aside (test value {:.2f} > {:.2f})", stage,
+                               problem.Name(i), out.test_values[i], out.critical_value));
+    }
+    if (!removed) break;
   }
   return out;
 }

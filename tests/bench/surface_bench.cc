@@ -1,0 +1,71 @@
+// Benchmarks of the surface solvers on large point sets (not tests: no assertions).
+//   build/release/tests/bench/rtcal_surface_bench --benchmark_counters_tabular=true
+
+#include <cmath>
+#include <random>
+
+#include <benchmark/benchmark.h>
+
+#include "rtcal/core/measured_point.h"
+#include "rtcal/surface/paraboloid.h"
+#include "rtcal/surface/quadric_fit.h"
+
+namespace {
+
+// A 12 m dish (f = 4.8 m) with 0.5 mm normal noise, tilted and shifted.
+rtcal::MeasuredPoints Dish(int n) {
+  std::mt19937 rng(1959);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::normal_distribution<double> noise(0, 0.5e-3);
+  rtcal::MeasuredPoints points(n);
+  const double f = 4.8, c = std::cos(0.02), s = std::sin(0.02);
+  for (int i = 0; i < n; ++i) {
+    const double r = 6 * std::sqrt(unit(rng)), phi = 2 * M_PI * unit(rng);
+    const double x = r * std::cos(phi), y = r * std::sin(phi), z = r * r / (4 * f) + noise(rng);
+    points[i].id = std::to_string(i);
+    points[i].position_m = Eigen::Vector3d(x, c * y - s * z + 0.1, s * y + c * z + 2.0);
+  }
+  return points;
+}
+
+void BM_AlgebraicQuadricFit(benchmark::State& state) {
+  const rtcal::MeasuredPoints points = Dish(static_cast<int>(state.range(0)));
+  rtcal::surface::QuadricFitOptions options;
+  options.geometric_refinement = false;
+  for (auto _ : state) benchmark::DoNotOptimize(rtcal::surface::FitQuadric(points, options));
+  state.counters["points/s"] = benchmark::Counter(static_cast<double>(points.size()),
+                                                  benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_GeometricQuadricFit(benchmark::State& state) {
+  const rtcal::MeasuredPoints points = Dish(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(rtcal::surface::FitQuadric(points));
+  state.counters["points/s"] = benchmark::Counter(static_cast<double>(points.size()),
+                                                  benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_ParaboloidFit(benchmark::State& state) {
+  const rtcal::MeasuredPoints points = Dish(static_cast<int>(state.range(0)));
+  rtcal::surface::ParaboloidFitOptions options;
+  options.snooping_alpha = state.range(1) ? 0.001 : 0.0;
+  for (auto _ : state) benchmark::DoNotOptimize(rtcal::surface::FitParaboloid(points, options));
+  state.counters["points/s"] = benchmark::Counter(static_cast<double>(points.size()),
+                                                  benchmark::Counter::kIsIterationInvariantRate);
+}
+
+BENCHMARK(BM_AlgebraicQuadricFit)->Arg(10000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeometricQuadricFit)
+    ->Arg(10000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK(BM_ParaboloidFit)
+    ->Args({10000, 0})
+    ->Args({1000000, 0})
+    ->Args({1000000, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
