@@ -71,6 +71,16 @@ constexpr const char* kCoordinateColumns[] = {"x", "y", "z"};
 constexpr const char* kSigmaColumns[] = {"sx", "sy", "sz"};
 constexpr const char* kCovarianceColumns[] = {"cxx", "cxy", "cxz", "cyy", "cyz", "czz"};
 
+bool IsKnownColumn(const std::string& base) {
+  for (const char* c : kCoordinateColumns)
+    if (base == c) return true;
+  for (const char* c : kSigmaColumns)
+    if (base == c) return true;
+  for (const char* c : kCovarianceColumns)
+    if (base == c) return true;
+  return false;
+}
+
 struct Layout {
   int id = -1;
   int xyz[3] = {-1, -1, -1};
@@ -112,6 +122,10 @@ Layout ParseHeader(const std::vector<std::string>& names, const PointsFileOption
       assign(&layout.id, i);
       continue;
     }
+    // Only known columns carry a unit suffix; others ("point_code", "std_dev") are ignored.
+    const auto underscore = names[i].rfind('_');
+    const std::string base = names[i].substr(0, underscore);
+    if (!IsKnownColumn(base) && !IsKnownColumn(names[i])) continue;
     const ColumnName column = SplitColumnName(names[i], where);
     int* slot = nullptr;
     for (int k = 0; k < 3; ++k) {

@@ -76,7 +76,9 @@ class Field {
     const std::set<std::string> allowed(known.begin(), known.end());
     std::set<std::string> seen;
     for (const auto& entry : node_) {
-      const std::string key = entry.first.as<std::string>();
+      if (!entry.first.IsScalar())
+        Field(entry.first, name_, file_).Fail("has a key that is not a name");
+      const std::string key = entry.first.Scalar();
       // yaml-cpp keeps one of two equal keys silently; a job that says a thing twice is wrong.
       if (!seen.insert(key).second) {
         Field(entry.first, name_.empty() ? key : name_ + "." + key, file_).Fail("is given twice");
@@ -189,8 +191,9 @@ SurfaceJob ReadSurfaceJob(const std::filesystem::path& path) {
   bool weight_fit_by_taper = false;
   if (root.Has("best_fit")) {
     const Field b = root["best_fit"];
-    b.OnlyKeys(
-        {"focal_length", "fix_tilts", "fix_lateral_shift", "residual", "use_point_covariances"});
+    b.OnlyKeys({"focal_length", "fix_tilts", "fix_lateral_shift", "residual",
+                "use_point_covariances", "weight_by_taper"});
+    if (b.Has("weight_by_taper")) weight_fit_by_taper = b["weight_by_taper"].Bool();
     if (b.Has("focal_length") && b["focal_length"].Choice({"free", "design"}) == "design") {
       fit.fixed_focal_length_m = job.analysis.design_focal_length_m;
     }

@@ -231,7 +231,8 @@ std::string SurfaceResultsJson(const SurfaceJob& job, const MeasuredPoints& poin
   }
   doc["points"] = rows;
   doc["paper_mode"] = paper ? Paper(*paper) : json(nullptr);
-  return doc.dump(2) + "\n";
+  // Ids and names come from user files: invalid UTF-8 is replaced rather than thrown on.
+  return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::vector<std::filesystem::path> WriteSurfaceResults(

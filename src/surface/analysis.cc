@@ -23,6 +23,13 @@ double Median(std::vector<double> values) {
   return 0.5 * (*middle + *std::max_element(values.begin(), middle));
 }
 
+void CheckSameSize(const std::vector<SurfaceDeviation>& deviations, const MeasuredPoints& points) {
+  if (deviations.size() != points.size()) {
+    throw InvalidArgumentError("deviations", fmt::format("one per point ({})", points.size()),
+                               fmt::format("{}", deviations.size()));
+  }
+}
+
 }  // namespace
 
 Paraboloid AxesFromRim(const MeasuredPoints& points, const std::vector<std::string>& rim_ids,
@@ -97,6 +104,7 @@ std::vector<SurfaceDeviation> DeviationsFrom(const Paraboloid& design,
 
 double VertexHeightOffset(const std::vector<SurfaceDeviation>& deviations,
                           const MeasuredPoints& points, const std::set<std::string>& exclude) {
+  CheckSameSize(deviations, points);
   std::vector<double> axial;
   for (size_t i = 0; i < deviations.size(); ++i)
     if (!exclude.count(points[i].id)) axial.push_back(deviations[i].axial_m);
@@ -114,6 +122,9 @@ FocalLengths FocalLengthsFrom(const Paraboloid& axes, const MeasuredPoints& poin
   for (const auto& p : points) {
     dish.push_back(axes.ToDish(p.position_m));
     max_radius = std::max(max_radius, std::hypot(dish.back().x(), dish.back().y()));
+  }
+  if (!(max_radius > 0)) {
+    throw GeometryError("every point lies on the axis: p = r²/z cannot give a focal length");
   }
   out.zones.resize(options.zones);
   for (int z = 0; z < options.zones; ++z) {
@@ -158,6 +169,8 @@ FocalLengths FocalLengthsFrom(const Paraboloid& axes, const MeasuredPoints& poin
 SurfaceFigures FiguresOf(const std::vector<SurfaceDeviation>& deviations,
                          const MeasuredPoints& points, const IlluminationTaper& taper,
                          const std::set<std::string>& exclude) {
+  CheckSameSize(deviations, points);
+  taper.Validate();
   SurfaceFigures figures;
   double max_radius = 0;
   for (const auto& d : deviations) max_radius = std::max(max_radius, d.radius_m);
@@ -185,14 +198,27 @@ SurfaceFigures FiguresOf(const std::vector<SurfaceDeviation>& deviations,
   return figures;
 }
 
-double RuzeGainFactor(double rms_half_path_m, double frequency_hz) {
-  if (!(frequency_hz > 0) || !(rms_half_path_m >= 0)) {
-    throw InvalidArgumentError("Ruze gain loss", "frequency > 0 Hz and RMS >= 0 m",
+namespace {
+
+// (4π ε / λ)², the exponent of Ruze's formula.
+double RuzeExponent(double rms_half_path_m, double frequency_hz) {
+  if (!(frequency_hz > 0) || !std::isfinite(frequency_hz) || !(rms_half_path_m >= 0) ||
+      !std::isfinite(rms_half_path_m)) {
+    throw InvalidArgumentError("Ruze gain loss", "a finite frequency > 0 Hz and RMS >= 0 m",
                                fmt::format("{} Hz, {} m", frequency_hz, rms_half_path_m));
   }
-  const double wavelength = kSpeedOfLight / frequency_hz;
-  const double phase = 4 * kPi * rms_half_path_m / wavelength;
-  return std::exp(-phase * phase);
+  const double phase = 4 * kPi * rms_half_path_m * frequency_hz / kSpeedOfLight;
+  return phase * phase;
+}
+
+}  // namespace
+
+double RuzeGainFactor(double rms_half_path_m, double frequency_hz) {
+  return std::exp(-RuzeExponent(rms_half_path_m, frequency_hz));
+}
+
+double RuzeLossDb(double rms_half_path_m, double frequency_hz) {
+  return 10 * std::log10(std::exp(1.0)) * RuzeExponent(rms_half_path_m, frequency_hz);
 }
 
 }  // namespace rtcal::surface

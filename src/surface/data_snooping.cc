@@ -89,7 +89,7 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
   const int n = problem.Size();
   const int unknowns = problem.Unknowns();
   const bool snooping = alpha > 0;
-  if (max_blunders < 0) max_blunders = n / 4;
+  if (max_blunders < 0 || max_blunders > n / 2) max_blunders = max_blunders < 0 ? n / 4 : n / 2;
   if (!snooping) max_blunders = 0;
   SnoopingOutcome out;
   out.active.assign(n, true);
@@ -174,20 +174,21 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
         return std::abs(out.test_values[a]) > std::abs(out.test_values[b]);
       });
     }
-    bool removed = false;
+    int removed = 0;
     for (int i : reject) {
+      // Keep at least two degrees of freedom so that the tests stay defined.
       if (static_cast<int>(out.set_aside.size()) >= max_blunders ||
-          out.state.used - static_cast<int>(out.set_aside.size()) <= unknowns + 2) {
+          out.state.used - removed <= unknowns + 2) {
         break;
       }
       out.active[i] = false;
       out.set_aside.push_back(i);
-      removed = true;
+      ++removed;
       reporter.Log(LogLevel::kInfo,
                    fmt::format("{}: {} set aside (test value {:.2f} > {:.2f})", stage,
                                problem.Name(i), out.test_values[i], out.critical_value));
     }
-    if (!removed) break;
+    if (removed == 0) break;
   }
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <Eigen/Eigenvalues>
@@ -165,7 +166,7 @@ ErrorMap ComputeErrorMap(const std::vector<ErrorMapPoint>& points, const ErrorMa
   const double interval = options.iso_interval_m;
   const double first = std::ceil(lo / interval);
   const double last = std::floor(hi / interval);
-  if (last - first + 1 > kMaxLevels) {
+  if (!std::isfinite(first) || !std::isfinite(last) || last - first + 1 > kMaxLevels) {
     throw InvalidArgumentError(
         "ErrorMapOptions::iso_interval_m",
         fmt::format("large enough for at most {} iso-lines over the deviations {:.6g} .. {:.6g} m "
@@ -174,7 +175,10 @@ ErrorMap ComputeErrorMap(const std::vector<ErrorMapPoint>& points, const ErrorMa
         fmt::format("{} m", interval));
   }
   const internal::SquareGrid grid{map.grid_deviation_m, n, -radius_m, map.grid_spacing_m};
-  for (double k = first; k <= last; k += 1.0) {
+  // Counted in integers: a double stepping by 1 stalls beyond 2^53.
+  const auto level_count = static_cast<std::int64_t>(last - first) + 1;
+  for (std::int64_t step = 0; step < level_count; ++step) {
+    const double k = first + static_cast<double>(step);
     IsoLevel level;
     level.level_m = k * interval;
     level.polylines = internal::TraceIsoLines(grid, level.level_m, radius_m);

@@ -31,7 +31,7 @@ void GaussDoolittle(PaperNormalEquations& equations) {
       for (int i = 0; i < k; ++i) value -= reduced(i, k) * divided(i, j);
       reduced(k, j) = value;
     }
-    if (k < kUnknowns && reduced(k, k) <= 0.0) {
+    if (k < kUnknowns && !(reduced(k, k) > 1e-13 * n(k, k))) {
       throw GeometryError(fmt::format(
           "quadric normal equations are singular at unknown {} (pivot {:.3g}): the points do not "
           "determine a general quadric with constant term 1 (too few, coplanar, on a conic, or a "
@@ -86,7 +86,12 @@ Eigen::Vector3d CharacteristicCubicRoots(const Eigen::Vector3d& abc) {
                                fmt::format("λ³ + {} λ² + {} λ + {}", a, b, c));
   }
   const double radius = 2 * std::sqrt(-p / 3);
-  const double cos_theta = p < 0 ? std::clamp(3 * q / (2 * p) * std::sqrt(-3 / p), -1.0, 1.0) : 1.0;
+  const double raw_cos_theta = p < 0 ? 3 * q / (2 * p) * std::sqrt(-3 / p) : 1.0;
+  if (std::abs(raw_cos_theta) > 1 + 1e-9) {  // negative discriminant: one real root
+    throw InvalidArgumentError("characteristic cubic", "one with three real roots",
+                               fmt::format("λ³ + {} λ² + {} λ + {}", a, b, c));
+  }
+  const double cos_theta = std::clamp(raw_cos_theta, -1.0, 1.0);
   const double theta = std::acos(cos_theta);
   Eigen::Vector3d roots;
   for (int k = 0; k < 3; ++k) {
@@ -118,6 +123,11 @@ PaperQuadricFit FitQuadricPaper(const std::vector<Eigen::Vector3d>& points) {
     throw GeometryError(
         fmt::format("the paper's quadric fit needs at least 9 points for its 9 unknowns, got {}",
                     points.size()));
+  }
+  for (const Eigen::Vector3d& p : points) {
+    if (!p.allFinite()) {
+      throw InvalidArgumentError("point coordinates", "finite", "a non-finite coordinate");
+    }
   }
   PaperQuadricFit fit;
   auto& augmented = fit.normal_equations.augmented;

@@ -130,6 +130,15 @@ double IlluminationTaper::Amplitude(double radius_m, double aperture_radius_m_re
   return pedestal + (1 - pedestal) * std::pow(1 - u * u, exponent);
 }
 
+void IlluminationTaper::Validate() const {
+  if (!(edge_taper_db >= 0) || !std::isfinite(edge_taper_db) || !(exponent > 0) ||
+      !std::isfinite(exponent) || !(aperture_radius_m >= 0) || !std::isfinite(aperture_radius_m)) {
+    throw InvalidArgumentError(
+        "illumination taper", "edge taper >= 0 dB, exponent > 0 and aperture radius >= 0 m",
+        fmt::format("{} dB, exponent {}, radius {} m", edge_taper_db, exponent, aperture_radius_m));
+  }
+}
+
 const char* ParaboloidParameterName(int parameter) {
   static constexpr const char* kNames[] = {"vertex_x", "vertex_y", "vertex_z",
                                            "tilt_x",   "tilt_y",   "focal_length"};
@@ -137,6 +146,10 @@ const char* ParaboloidParameterName(int parameter) {
 }
 
 SurfaceDeviation DeviationFrom(const Paraboloid& paraboloid, const Eigen::Vector3d& point_in_data) {
+  if (!(paraboloid.focal_length_m > 0) || !std::isfinite(paraboloid.focal_length_m)) {
+    throw InvalidArgumentError("paraboloid focal length", "finite and > 0 m",
+                               fmt::format("{} m", paraboloid.focal_length_m));
+  }
   const Eigen::Vector3d dish = paraboloid.ToDish(point_in_data);
   const auto d = DeviationInDish(dish.x(), dish.y(), dish.z(), paraboloid.focal_length_m);
   return {d.axial, d.normal, d.half_path, std::hypot(dish.x(), dish.y())};
@@ -288,11 +301,7 @@ void ValidateOptions(const ParaboloidFitOptions& options) {
     throw InvalidArgumentError("fixed focal length", "> 0 m",
                                fmt::format("{} m", *options.fixed_focal_length_m));
   }
-  if (options.taper.edge_taper_db < 0 || !(options.taper.exponent > 0)) {
-    throw InvalidArgumentError(
-        "illumination taper", "edge taper >= 0 dB and exponent > 0",
-        fmt::format("{} dB, exponent {}", options.taper.edge_taper_db, options.taper.exponent));
-  }
+  options.taper.Validate();
   if (!(options.snooping_alpha >= 0 && options.snooping_alpha < 1)) {
     throw InvalidArgumentError("snooping alpha", "in [0, 1)",
                                fmt::format("{}", options.snooping_alpha));

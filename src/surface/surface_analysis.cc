@@ -34,6 +34,7 @@ SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalys
     throw InvalidArgumentError("design focal length", "> 0 m",
                                fmt::format("{} m", options.design_focal_length_m));
   }
+  options.figures_taper.Validate();
   SurfaceAnalysis out;
   reporter.Log(LogLevel::kInfo, fmt::format("paraboloid fit of {} points", points.size()));
   out.best_fit = FitParaboloid(points, options.best_fit, reporter);
@@ -61,7 +62,8 @@ SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalys
     RuzeLoss loss;
     loss.frequency_hz = frequency;
     loss.gain_factor = RuzeGainFactor(out.best_fit_axes.figures.rms_half_path_m, frequency);
-    loss.loss_db = -10 * std::log10(loss.gain_factor);
+    // 10 log10(e) · (4π ε/λ)²: the same as −10 log10(gain) but finite when exp() underflows.
+    loss.loss_db = RuzeLossDb(out.best_fit_axes.figures.rms_half_path_m, frequency);
     out.ruze.push_back(loss);
   }
   return out;

@@ -87,6 +87,13 @@ TEST_F(PointsFileTest, SigmaAndCovarianceColumnsAreConvertedWithTheReflection) {
   EXPECT_EQ((*p[0].covariance_m2)(0, 1), 0.0);
 }
 
+TEST_F(PointsFileTest, OtherColumnsAreIgnoredEvenWithUnderscores) {
+  const fs::path path = Write("id,point_code,x_mm,y_mm,z_mm,std_dev\na,rim,1,2,3,0.1\n");
+  const PointsTable table = ReadPointsTable(path, {});
+  ASSERT_EQ(table.records.size(), 1u);
+  EXPECT_EQ(table.records[0].xyz, Eigen::Vector3d(1, 2, 3));
+}
+
 TEST_F(PointsFileTest, UnstatedUnitIsRejected) {
   EXPECT_THAT(ErrorFor("id,x,y,z\na,1,2,3\n").what(), HasSubstr("unit is not stated"));
 }

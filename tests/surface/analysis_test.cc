@@ -116,6 +116,11 @@ TEST(Ruze, GainLossOfTheStandardFormula) {
   // ε = λ/16, the usual "good enough" surface, loses 2.68 dB (factor exp(−π²/16)).
   EXPECT_NEAR(-10 * std::log10(RuzeGainFactor(wavelength / 16, frequency)), 2.68, 0.01);
   EXPECT_THROW(RuzeGainFactor(1e-3, 0), InvalidArgumentError);
+  // A surface far too rough for the frequency: the factor underflows to 0, the loss stays finite.
+  EXPECT_EQ(RuzeGainFactor(0.1, 100e9), 0.0);
+  const double loss_db = RuzeLossDb(0.1, 100e9);
+  EXPECT_TRUE(std::isfinite(loss_db));
+  EXPECT_NEAR(RuzeLossDb(wavelength / (4 * kPi), frequency), 10 * std::log10(std::exp(1.0)), 1e-12);
 }
 
 }  // namespace

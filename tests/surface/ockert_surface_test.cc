@@ -13,7 +13,7 @@
 namespace rtcal::surface {
 namespace {
 
-constexpr double kDesignFocalLength = 18 * kFoot;  // x² + y² = 72 z (feet)
+constexpr double kDesignFocalLength = 18 * kFoot;  // Ockert's equation 1: x² + y² = 72 z (feet)
 
 std::set<std::string> Flagged(const ParaboloidFit& fit) {
   return {fit.blunders.begin(), fit.blunders.end()};
@@ -23,6 +23,9 @@ TEST(OckertSurface, BestFitFocalLengthIsThePapers17_70Feet) {
   const ParaboloidFit fit = FitParaboloid(testing::OckertTable2FullScale());
   RecordProperty("focal_length_ft", std::to_string(fit.paraboloid.focal_length_m / kFoot));
   RecordProperty("focal_length_se_ft", std::to_string(fit.standard_errors[kFocalLength] / kFoot));
+  // "The average focal length determined in this way for the Ohio State 40 foot dish is 17.70
+  // feet … the focal-lengths for all of the surfaces fitted by least squares were 17.70 feet
+  // ± .02 feet" (Ockert 1959, after equation 19).
   EXPECT_NEAR(fit.paraboloid.focal_length_m / kFoot, 17.70, 0.05);
   // The paper's ±0.02 ft spread over its fits is of the order of this fit's standard error.
   EXPECT_LT(fit.standard_errors[kFocalLength] / kFoot, 0.1);
@@ -89,16 +92,30 @@ TEST(OckertSurface, FocalLengthByZonesAndFigures) {
   for (const auto& zone : focal.zones) used += zone.points;
   EXPECT_EQ(used, focal.points);
 
-  // Deviations from the design with the best-fit axes (B): the RMS the paper's Table IV shows is
-  // a few centimetres; D/RMS of a 40-ft dish then is a few hundred.
-  Paraboloid design = fit.paraboloid;
-  design.focal_length_m = kDesignFocalLength;
-  const auto deviations = DeviationsFrom(design, points);
-  const SurfaceFigures figures = FiguresOf(deviations, points, {}, Flagged(fit));
-  EXPECT_GT(figures.rms_axial_m, 0.005);
-  EXPECT_LT(figures.rms_axial_m, 0.06);
-  EXPECT_LE(figures.rms_half_path_m, figures.rms_normal_m);
-  EXPECT_LE(figures.rms_normal_m, figures.rms_axial_m);
+  // On the levelled model's axes (A) the spread of the deviations is that of Table IV: the
+  // standard deviation about the mean, which no vertex-height offset changes, agrees with the
+  // printed table's (rounded to 1 mm) over the points not flagged.
+  Paraboloid levelled;
+  levelled.vertex_m = Eigen::Vector3d(200, -200, 166.70) * 60 * kMillimetre;
+  levelled.focal_length_m = kDesignFocalLength;
+  const auto deviations = DeviationsFrom(levelled, points);
+  const std::map<std::string, double> table4 = testing::OckertTable4Mm();
+  std::vector<double> ours, printed;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (options.exclude.count(points[i].id)) continue;
+    ours.push_back(deviations[i].axial_m / kMillimetre);
+    printed.push_back(table4.at(points[i].id));
+  }
+  auto spread = [](const std::vector<double>& v) {
+    double mean = 0, ss = 0;
+    for (double x : v) mean += x;
+    mean /= v.size();
+    for (double x : v) ss += (x - mean) * (x - mean);
+    return std::sqrt(ss / (v.size() - 1));
+  };
+  RecordProperty("table4_spread_mm", std::to_string(spread(printed)));
+  EXPECT_NEAR(spread(ours), spread(printed), 0.5);
+  const SurfaceFigures figures = FiguresOf(deviations, points, {}, options.exclude);
   EXPECT_NEAR(figures.diameter_m, 40 * kFoot, 2 * kFoot);
 }
 

@@ -206,6 +206,8 @@ TEST(PaperQuadric, DegenerateInputIsAGeometryError) {
   no_square.coefficients << 0, 1, 1, 0, 0, 0, 1, 1, 1, 1;
   EXPECT_THROW(StandardPositionPaper(no_square), GeometryError);
   EXPECT_THROW(CharacteristicCubicRoots(Eigen::Vector3d(0, 1, 0)), InvalidArgumentError);
+  // λ³ − λ + 10: p < 0 but only one real root.
+  EXPECT_THROW(CharacteristicCubicRoots(Eigen::Vector3d(0, -1, 10)), InvalidArgumentError);
 }
 
 }  // namespace

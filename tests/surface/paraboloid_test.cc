@@ -157,6 +157,14 @@ TEST(ParaboloidDeviation, NormalDistanceIsExact) {
   }
 }
 
+TEST(ParaboloidDeviation, ImpossibleFocalLengthIsAnError) {
+  Paraboloid p;
+  p.focal_length_m = 0;
+  EXPECT_THROW(DeviationFrom(p, Eigen::Vector3d(1, 2, 3)), InvalidArgumentError);
+  p.focal_length_m = std::nan("");
+  EXPECT_THROW(DeviationFrom(p, Eigen::Vector3d(1, 2, 3)), InvalidArgumentError);
+}
+
 TEST(ParaboloidFit, HeldParametersStayAndAreNotEstimated) {
   std::mt19937 rng(7);
   DishScenario s;

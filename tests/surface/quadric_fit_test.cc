@@ -102,7 +102,8 @@ TEST(FitQuadric, HandlesASurfaceThroughTheOriginWhereThePapersFitFails) {
   const QuadricFit fit = FitQuadric(points);
   EXPECT_NEAR(fit.sigma0_m, s.noise_m, 0.3 * s.noise_m);
   // J vanishes to within the vertex's noise-level uncertainty (J ≈ −I · δz).
-  EXPECT_LT(std::abs(fit.quadric.Constant()), 10 * s.noise_m * std::abs(fit.quadric.coefficients[8]));
+  EXPECT_LT(std::abs(fit.quadric.Constant()),
+            10 * s.noise_m * std::abs(fit.quadric.coefficients[8]));
   // A paraboloid: the axial eigenvalue is zero within its error, so paraboloid is among the
   // consistent types, and the two lateral eigenvalues are equal (surface of revolution).
   const auto& types = fit.classification.consistent_types;

@@ -92,4 +92,7 @@ RTCAL_EXPORT SurfaceFigures FiguresOf(const std::vector<SurfaceDeviation>& devia
 /// G/G₀ = exp(−(4π ε / λ)²). Returns the factor (≤ 1); in dB it is 10 log₁₀ of it.
 RTCAL_EXPORT double RuzeGainFactor(double rms_half_path_m, double frequency_hz);
 
+/// The same loss in decibels, −10 log₁₀ G/G₀ = 10 log₁₀(e) (4π ε / λ)², finite however large.
+RTCAL_EXPORT double RuzeLossDb(double rms_half_path_m, double frequency_hz);
+
 }  // namespace rtcal::surface

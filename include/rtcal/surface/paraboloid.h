@@ -76,6 +76,9 @@ struct IlluminationTaper {
   /// Relative amplitude at `radius_m` for an aperture of `aperture_radius_m` (resolved).
   double Amplitude(double radius_m, double aperture_radius_m_resolved) const;
   bool IsUniform() const { return edge_taper_db == 0.0; }
+  /// Throws `InvalidArgumentError` unless edge_taper_db ≥ 0, exponent > 0 and the radius ≥ 0,
+  /// all finite.
+  void Validate() const;
 };
 
 /// Parameter indices of `ParaboloidFit::covariance` and friends.
