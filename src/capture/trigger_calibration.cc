@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
 
 #include "file_io.h"
@@ -99,23 +100,7 @@ void TriggerCalibration::Save(const std::string& path) const {
     text += fmt::format("{}\t{:.3f}\t{:.3f}\n", camera, delay.delay_ns / 1000.0,
                         delay.uncertainty_ns / 1000.0);
   }
-  const std::string temporary = path + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw internal::SystemError(fmt::format("open {}", temporary), errno);
-  try {
-    internal::WriteAll(fd, text, temporary);
-    internal::Sync(fd, temporary);
-  } catch (...) {
-    ::close(fd);
-    ::unlink(temporary.c_str());
-    throw;
-  }
-  ::close(fd);
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    const int saved = errno;
-    ::unlink(temporary.c_str());
-    throw internal::SystemError(fmt::format("rename {} to {}", temporary, path), saved);
-  }
+  WriteFileAtomically(path, text);
   internal::SyncParentDirectory(path);
 }
 

@@ -54,7 +54,8 @@ class RTCAL_EXPORT TriggerCalibration {
   /// file.
   static TriggerCalibration Load(const std::string& path);
   /// Writes the file through a temporary and a rename, fsync'ed, so that a crash leaves either the
-  /// old or the new file. Throws `DeviceError` with errno when the system refuses.
+  /// old or the new file (`rtcal::WriteFileAtomically`). Throws `InputError` naming the path and
+  /// the system's reason when it cannot be written.
   void Save(const std::string& path) const;
 
  private:
