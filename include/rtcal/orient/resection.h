@@ -1,0 +1,66 @@
+#pragma once
+
+/// \file
+/// Spatial resection: the exterior orientation of one image from control points seen in it.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rtcal/camera/collinearity_model.h"
+#include "rtcal/export.h"
+#include "rtcal/orient/image_observation.h"
+#include "rtcal/orient/rigid.h"
+
+namespace rtcal::orient {
+
+/// A control point (known world coordinates, held fixed) and its image.
+struct ResectionPoint {
+  std::string id;
+  Eigen::Vector3d point_in_world = Eigen::Vector3d::Zero();  ///< World frame, metres.
+  ImagePoint image;
+};
+
+/// Controls of `Resect`.
+struct ResectionOptions {
+  /// Use RANSAC (cv::solvePnPRansac) for the start and drop the outliers it finds; otherwise every
+  /// point takes part (cv::solvePnP).
+  bool use_ransac = false;
+  /// RANSAC inlier threshold on the image residual, image-frame metres.
+  double ransac_threshold_m = 5e-6;
+  double ransac_confidence = 0.9999;
+  int ransac_max_iterations = 1000;
+  LeastSquaresOptions least_squares;
+};
+
+/// The resected image.
+struct ResectionResult {
+  Rigid3 cam_from_world;  ///< World → camera.
+  /// The projection centre in the world frame, metres.
+  Eigen::Vector3d centre_in_world = Eigen::Vector3d::Zero();
+  /// Standard errors of the projection centre, metres (world x, y, z), from the stated sigmas.
+  Eigen::Vector3d centre_sigma_m = Eigen::Vector3d::Zero();
+  /// Standard errors of the rotation, radians: small rotations about the camera's x, y, z axes
+  /// applied after cam_from_world (R ← exp([δ]×)·R).
+  Eigen::Vector3d rotation_sigma_rad = Eigen::Vector3d::Zero();
+  /// A-priori 6×6 covariance of (δ rotation [rad], centre [m]) in that order.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  /// Whether each input point took part (false: rejected as a RANSAC outlier).
+  std::vector<bool> inliers;
+  /// Image residuals (measured − computed), image-frame metres, for every input point.
+  std::vector<Eigen::Vector2d> residuals_m;
+  LeastSquaresSummary summary;
+};
+
+/// Resects one image: OpenCV's PnP (SQPnP on the undistorted, normalised image points; with RANSAC
+/// when `options.use_ransac`) for the start, then a least-squares refinement of the six exterior
+/// orientation parameters on the collinearity equations (Ceres) with their standard errors.
+///
+/// Throws `GeometryError` for fewer than 4 points (or fewer than 4 inliers), collinear control
+/// points, or a start that PnP could not find; `InvalidArgumentError` for sigma ≤ 0.
+RTCAL_EXPORT ResectionResult Resect(const camera::CollinearityModel& camera,
+                                    const std::vector<ResectionPoint>& points,
+                                    const ResectionOptions& options = {});
+
+}  // namespace rtcal::orient

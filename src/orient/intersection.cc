@@ -1,0 +1,95 @@
+#include "rtcal/orient/intersection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "rtcal/core/error.h"
+#include "rtcal/core/units.h"
+
+#include "orient/least_squares.h"
+
+namespace rtcal::orient {
+
+IntersectionResult IntersectPoint(const std::vector<IntersectionRay>& rays,
+                                  const IntersectionOptions& options) {
+  if (rays.size() < 2) {
+    throw GeometryError(
+        fmt::format("forward intersection needs at least 2 rays, got {}", rays.size()));
+  }
+  // Rays in the world: centre and unit direction.
+  std::vector<Eigen::Vector3d> centres;
+  std::vector<Eigen::Vector3d> directions;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    internal::CheckSigma(rays[i].image.sigma_m, fmt::format("rays[{}].image.sigma_m", i));
+    const camera::RayResult ray = rays[i].camera.CamFromImage(rays[i].image.point_in_image_m);
+    if (!ray.ok()) {
+      throw GeometryError(fmt::format("rays[{}]: the image point has no ray ({})", i,
+                                      camera::UndistortStatusName(ray.status)));
+    }
+    centres.push_back(rays[i].cam_from_world.OriginOfBInA());
+    directions.push_back(
+        (rays[i].cam_from_world.rotation.conjugate() * ray.ray_in_cam).normalized());
+  }
+  double max_angle_rad = 0.0;
+  for (std::size_t i = 0; i < directions.size(); ++i) {
+    for (std::size_t j = i + 1; j < directions.size(); ++j) {
+      const double angle =
+          std::atan2(directions[i].cross(directions[j]).norm(), directions[i].dot(directions[j]));
+      max_angle_rad = std::max(max_angle_rad, angle);
+    }
+  }
+  if (max_angle_rad < options.min_intersection_angle_rad) {
+    throw GeometryError(fmt::format(
+        "near-parallel rays: the largest intersection angle is {:.6g} deg, below the limit of "
+        "{:.6g} deg (IntersectionOptions::min_intersection_angle_rad)",
+        max_angle_rad / kDegree, options.min_intersection_angle_rad / kDegree));
+  }
+
+  // Linear start: the point with the least sum of squared distances to the rays,
+  // Σ (I − d·dᵀ)(X − C) = 0. Written here because cv::triangulatePoints takes exactly two views
+  // and works on projection matrices without the distortion model.
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d right = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const Eigen::Matrix3d projector =
+        Eigen::Matrix3d::Identity() - directions[i] * directions[i].transpose();
+    normal += projector;
+    right += projector * centres[i];
+  }
+  Eigen::Vector3d point_in_world = normal.ldlt().solve(right);
+
+  // Refinement on the collinearity equations; the cameras are held.
+  std::vector<Eigen::Quaterniond> rotations;
+  rotations.reserve(rays.size());
+  for (const IntersectionRay& ray : rays) rotations.push_back(ray.cam_from_world.rotation);
+  ceres::Problem problem;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    if (!((rays[i].cam_from_world * point_in_world).z() > 0.0)) {
+      throw GeometryError(fmt::format("the intersected point lies behind camera of rays[{}]", i));
+    }
+    problem.AddResidualBlock(internal::CollinearityError::Create(rays[i].camera, rays[i].image),
+                             nullptr, rotations[i].coeffs().data(), centres[i].data(),
+                             point_in_world.data());
+    problem.SetParameterBlockConstant(rotations[i].coeffs().data());
+    problem.SetParameterBlockConstant(centres[i].data());
+  }
+  IntersectionResult result;
+  result.summary = internal::Solve(options.least_squares, &problem);
+  result.point_in_world = point_in_world;
+  result.max_intersection_angle_rad = max_angle_rad;
+  result.covariance_m2 = internal::CovarianceBlocks(
+      &problem, {{point_in_world.data(), point_in_world.data()}}, "forward intersection")[0];
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const auto projected = rays[i].camera.ImageFromCam(rays[i].cam_from_world * point_in_world);
+    result.residuals_m.push_back(projected
+                                     ? Eigen::Vector2d(rays[i].image.point_in_image_m - *projected)
+                                     : Eigen::Vector2d::Constant(std::nan("")));
+  }
+  return result;
+}
+
+}  // namespace rtcal::orient

@@ -1,0 +1,150 @@
+#pragma once
+
+// Private pieces shared by the orientation solvers: the collinearity cost functor, the Ceres
+// solve with rtcal's options, the σ0 / χ² summary and covariance extraction. Only the orient
+// sources include this (Ceres is heavy to compile; see ../shared/notes/deps.md).
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/error.h"
+#include "rtcal/core/statistics.h"
+#include "rtcal/orient/image_observation.h"
+
+namespace rtcal::orient::internal {
+
+// Image residual of one observation, in units of its sigma. Parameters: the camera's rotation
+// cam_from_world as an Eigen quaternion (x, y, z, w), its projection centre in the world and the
+// world point; p_cam = R · (X − C), so that the centre's covariance comes out directly in world
+// metres.
+struct CollinearityError {
+  CollinearityError(const camera::CollinearityModel& camera, const ImagePoint& image)
+      : intrinsics_(camera.parameters()), image_(image) {}
+
+  template <typename T>
+  bool operator()(const T* rotation_xyzw, const T* centre_in_world, const T* point_in_world,
+                  T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> cam_from_world(rotation_xyzw);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> centre(centre_in_world);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> point(point_in_world);
+    const Eigen::Matrix<T, 3, 1> point_in_cam = cam_from_world * (point - centre);
+    std::array<T, camera::CollinearityModel::kNumParameters> intrinsics;
+    for (int i = 0; i < camera::CollinearityModel::kNumParameters; ++i) {
+      intrinsics[static_cast<std::size_t>(i)] = T(intrinsics_[static_cast<std::size_t>(i)]);
+    }
+    T xy[2];
+    if (!camera::CollinearityModel::ImageFromCam(intrinsics.data(), point_in_cam.data(), xy)) {
+      return false;
+    }
+    residual[0] = (T(image_.point_in_image_m.x()) - xy[0]) / T(image_.sigma_m);
+    residual[1] = (T(image_.point_in_image_m.y()) - xy[1]) / T(image_.sigma_m);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const camera::CollinearityModel& camera,
+                                     const ImagePoint& image) {
+    return new ceres::AutoDiffCostFunction<CollinearityError, 2, 4, 3, 3>(
+        new CollinearityError(camera, image));
+  }
+
+ private:
+  camera::CollinearityModel::ParameterVector intrinsics_;
+  ImagePoint image_;
+};
+
+// Spread across the principal axis, relative to the spread along it, below which points count as
+// collinear (well above rounding of exactly collinear input, well below any usable geometry).
+constexpr double kCollinearRatio = 1e-6;
+
+// Whether `points` (fewer than 3, coincident or on one line) leave a rotation about their line
+// undetermined.
+inline bool IsCollinear(const std::vector<Eigen::Vector3d>& points) {
+  if (points.size() < 3) return true;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::Vector3d singular = Eigen::JacobiSVD<Eigen::Matrix3d>(scatter).singularValues();
+  return !(singular(1) > kCollinearRatio * kCollinearRatio * singular(0));
+}
+
+inline void CheckSigma(double sigma, const std::string& name) {
+  if (!(sigma > 0.0) || !std::isfinite(sigma)) {
+    throw InvalidArgumentError(name, "> 0 and finite", fmt::format("{}", sigma));
+  }
+}
+
+// Solves `problem` to rounding level and fills the summary's solver part.
+inline LeastSquaresSummary Solve(const LeastSquaresOptions& options, ceres::Problem* problem) {
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.parameter_tolerance = options.parameter_tolerance;
+  solver_options.gradient_tolerance = 1e-20;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  solver_options.num_threads = 1;
+  ceres::Solver::Summary solver_summary;
+  ceres::Solve(solver_options, problem, &solver_summary);
+  if (solver_summary.termination_type == ceres::FAILURE ||
+      !std::isfinite(solver_summary.final_cost)) {
+    throw SolveError("least-squares refinement failed: " + solver_summary.message);
+  }
+  LeastSquaresSummary summary;
+  summary.converged = solver_summary.termination_type == ceres::CONVERGENCE;
+  summary.iterations = static_cast<int>(solver_summary.iterations.size());
+  summary.observations = problem->NumResiduals();
+  summary.unknowns = solver_summary.num_effective_parameters_reduced;
+  summary.redundancy = summary.observations - summary.unknowns;
+  // Ceres' cost is ½·vᵀPv with the residuals already whitened by their sigmas.
+  const double weighted_square_sum = 2.0 * solver_summary.final_cost;
+  if (summary.redundancy > 0) {
+    summary.sigma0 = std::sqrt(weighted_square_sum / summary.redundancy);
+    const double alpha = options.chi_square_alpha;
+    const double lower = ChiSquareQuantile(alpha / 2.0, summary.redundancy);
+    const double upper = ChiSquareQuantile(1.0 - alpha / 2.0, summary.redundancy);
+    summary.chi_square_passed = weighted_square_sum >= lower && weighted_square_sum <= upper;
+  }
+  return summary;
+}
+
+// Covariance blocks (tangent space) of the listed parameter blocks; throws GeometryError naming
+// `what` when the normal equations are rank deficient.
+inline std::vector<Eigen::MatrixXd> CovarianceBlocks(
+    ceres::Problem* problem, const std::vector<std::pair<const double*, const double*>>& blocks,
+    const std::string& what) {
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;
+  covariance_options.null_space_rank = 0;
+  covariance_options.min_reciprocal_condition_number = 1e-14;
+  covariance_options.num_threads = 1;
+  ceres::Covariance covariance(covariance_options);
+  if (!covariance.Compute(blocks, problem)) {
+    throw GeometryError(what +
+                        ": the normal equations are rank deficient (the observations do "
+                        "not determine every parameter)");
+  }
+  std::vector<Eigen::MatrixXd> result;
+  for (const auto& [a, b] : blocks) {
+    const int rows = problem->ParameterBlockTangentSize(a);
+    const int cols = problem->ParameterBlockTangentSize(b);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> block(rows, cols);
+    covariance.GetCovarianceBlockInTangentSpace(a, b, block.data());
+    result.emplace_back(block);
+  }
+  return result;
+}
+
+}  // namespace rtcal::orient::internal
