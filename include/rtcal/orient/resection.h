@@ -28,7 +28,8 @@ struct ResectionOptions {
   /// point takes part (cv::solvePnP).
   bool use_ransac = false;
   /// RANSAC inlier threshold on the image residual, image-frame metres.
-  double ransac_threshold_m = 5e-6;
+  /// Set it to a few (4–5) image sigmas: tighter, and good points are dropped as outliers.
+  double ransac_threshold_m = 1e-5;
   double ransac_confidence = 0.9999;
   int ransac_max_iterations = 1000;
   LeastSquaresOptions least_squares;

@@ -1,0 +1,194 @@
+#include "rtcal/orient/relative_orientation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <ceres/sphere_manifold.h>
+#include <fmt/format.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "rtcal/core/error.h"
+#include "rtcal/orient/intersection.h"
+
+#include "orient/least_squares.h"
+
+namespace rtcal::orient {
+namespace {
+
+// Five parameters need five pairs; one more gives the redundancy that makes σ0 and the standard
+// errors meaningful.
+constexpr std::size_t kMinPairs = 6;
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
+
+}  // namespace
+
+RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left_camera,
+                                           const camera::CollinearityModel& right_camera,
+                                           const std::vector<PointPair>& pairs,
+                                           const RelativeOrientationOptions& options) {
+  if (pairs.size() < kMinPairs) {
+    throw GeometryError(fmt::format("relative orientation needs at least {} point pairs, got {}",
+                                    kMinPairs, pairs.size()));
+  }
+  std::vector<Eigen::Vector3d> left_rays;
+  std::vector<Eigen::Vector3d> right_rays;
+  std::vector<cv::Point2d> left_points;
+  std::vector<cv::Point2d> right_points;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    internal::CheckSigma(pairs[i].left.sigma_m, fmt::format("pairs[{}].left.sigma_m", i));
+    internal::CheckSigma(pairs[i].right.sigma_m, fmt::format("pairs[{}].right.sigma_m", i));
+    const camera::RayResult left = left_camera.CamFromImage(pairs[i].left.point_in_image_m);
+    const camera::RayResult right = right_camera.CamFromImage(pairs[i].right.point_in_image_m);
+    if (!left.ok() || !right.ok()) {
+      throw GeometryError(fmt::format("pairs[{}] ('{}'): an image point has no ray ({}, {})", i,
+                                      pairs[i].id, camera::UndistortStatusName(left.status),
+                                      camera::UndistortStatusName(right.status)));
+    }
+    left_rays.push_back(left.ray_in_cam);
+    right_rays.push_back(right.ray_in_cam);
+    left_points.emplace_back(left.ray_in_cam.x(), left.ray_in_cam.y());
+    right_points.emplace_back(right.ray_in_cam.x(), right.ray_in_cam.y());
+  }
+
+  // Start: five-point RANSAC on normalised coordinates (identity camera matrix, so OpenCV never
+  // sees rtcal's distortion model), then the cheirality test of recoverPose.
+  cv::Mat inlier_mask;
+  cv::Mat rotation_cv;
+  cv::Mat translation_cv;
+  int good = 0;
+  try {
+    const cv::Mat essential = cv::findEssentialMat(
+        left_points, right_points, cv::Mat::eye(3, 3, CV_64F), cv::RANSAC,
+        options.ransac_confidence, options.ransac_threshold_m / left_camera.c_m(), inlier_mask);
+    if (essential.rows != 3 || essential.cols != 3) {
+      throw GeometryError(fmt::format(
+          "relative orientation: the five-point algorithm found no essential matrix for the {} "
+          "pairs (no base, or the points lie on a critical surface)",
+          pairs.size()));
+    }
+    good = cv::recoverPose(essential, left_points, right_points, cv::Mat::eye(3, 3, CV_64F),
+                           rotation_cv, translation_cv, inlier_mask);
+  } catch (const cv::Exception& e) {
+    // OpenCV asserts on degenerate input; for rtcal's callers that is a geometry fault.
+    throw GeometryError(
+        fmt::format("relative orientation: the five-point start failed: {}", e.what()));
+  }
+  if (good < static_cast<int>(kMinPairs)) {
+    throw GeometryError(fmt::format(
+        "relative orientation: only {} of {} pairs agree with one orientation (need {})", good,
+        pairs.size(), kMinPairs));
+  }
+  Eigen::Matrix3d rotation_matrix;
+  cv::cv2eigen(rotation_cv, rotation_matrix);
+  Eigen::Vector3d translation;
+  cv::cv2eigen(translation_cv, translation);
+
+  Eigen::Quaterniond right_from_left(rotation_matrix);
+  Eigen::Vector3d right_centre = -(rotation_matrix.transpose() * translation).normalized();
+  Eigen::Quaterniond left_rotation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d left_centre = Eigen::Vector3d::Zero();
+
+  RelativeOrientationResult result;
+  std::vector<bool> candidates(pairs.size(), false);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    candidates[i] = inlier_mask.at<unsigned char>(static_cast<int>(i)) != 0;
+  }
+  std::vector<Eigen::Vector3d> points(pairs.size(), Eigen::Vector3d::Zero());
+  std::unique_ptr<ceres::Problem> problem;
+  IntersectionOptions start_options;
+  start_options.min_intersection_angle_rad = 0.0;
+  start_options.least_squares.max_iterations = 5;
+  // Two passes: RANSAC judges the pairs against a minimal-sample orientation, which drops good
+  // pairs near the threshold; the second pass re-admits every pair that the refined orientation
+  // puts within the threshold of its epipolar line.
+  for (int pass = 0; pass < 2; ++pass) {
+    result.inliers.assign(pairs.size(), false);
+    problem = std::make_unique<ceres::Problem>();
+    const Rigid3 start_right = Rigid3::FromRotationAndCentre(right_from_left, right_centre);
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      if (!candidates[i]) continue;
+      try {
+        points[i] = IntersectPoint({{left_camera, Rigid3{}, pairs[i].left},
+                                    {right_camera, start_right, pairs[i].right}},
+                                   start_options)
+                        .point_in_world;
+      } catch (const GeometryError&) {
+        continue;  // behind a camera: an outlier
+      }
+      result.inliers[i] = true;
+      problem->AddResidualBlock(internal::CollinearityError::Create(left_camera, pairs[i].left),
+                                nullptr, left_rotation.coeffs().data(), left_centre.data(),
+                                points[i].data());
+      problem->AddResidualBlock(internal::CollinearityError::Create(right_camera, pairs[i].right),
+                                nullptr, right_from_left.coeffs().data(), right_centre.data(),
+                                points[i].data());
+    }
+    const auto used =
+        static_cast<std::size_t>(std::count(result.inliers.begin(), result.inliers.end(), true));
+    if (used < kMinPairs) {
+      throw GeometryError(fmt::format(
+          "relative orientation: only {} of {} pairs agree with one orientation (need {})", used,
+          pairs.size(), kMinPairs));
+    }
+    problem->SetParameterBlockConstant(left_rotation.coeffs().data());
+    problem->SetParameterBlockConstant(left_centre.data());
+    problem->SetManifold(right_from_left.coeffs().data(), new ceres::EigenQuaternionManifold);
+    // The base is fixed in length (the model's unit), free in direction: two parameters.
+    problem->SetManifold(right_centre.data(), new ceres::SphereManifold<3>);
+    result.summary = internal::Solve(options.least_squares, problem.get());
+    right_from_left.normalize();
+    right_centre.normalize();
+    if (pass == 1) break;
+    const Rigid3 refined = Rigid3::FromRotationAndCentre(right_from_left, right_centre);
+    const Eigen::Matrix3d essential =
+        Skew(refined.translation) * refined.rotation.toRotationMatrix();
+    std::vector<bool> readmitted(pairs.size(), false);
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const Eigen::Vector3d line = essential * left_rays[i];
+      const double parallax_m =
+          std::abs(right_rays[i].dot(line) / line.head<2>().norm()) * right_camera.c_m();
+      readmitted[i] = parallax_m <= options.ransac_threshold_m;
+    }
+    if (readmitted == result.inliers) break;
+    candidates = readmitted;
+  }
+  const std::vector<Eigen::MatrixXd> blocks = internal::CovarianceBlocks(
+      problem.get(),
+      {{right_from_left.coeffs().data(), right_from_left.coeffs().data()},
+       {right_from_left.coeffs().data(), right_centre.data()},
+       {right_centre.data(), right_centre.data()}},
+      "relative orientation");
+  result.covariance.topLeftCorner<3, 3>() = blocks[0];
+  result.covariance.topRightCorner<3, 2>() = blocks[1];
+  result.covariance.bottomLeftCorner<2, 3>() = blocks[1].transpose();
+  result.covariance.bottomRightCorner<2, 2>() = blocks[2];
+  result.rotation_sigma_rad = blocks[0].diagonal().cwiseSqrt();
+  result.base_direction_sigma_rad = blocks[2].diagonal().cwiseSqrt();
+  result.right_from_left = Rigid3::FromRotationAndCentre(right_from_left, right_centre);
+  result.right_centre_in_model = right_centre;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (result.inliers[i]) result.model_points.push_back({pairs[i].id, points[i]});
+  }
+  // y-parallax: distance from the epipolar line x2ᵀ·E·x1 = 0, E = [t]×·R, scaled to the right
+  // image by its principal distance.
+  const Eigen::Matrix3d essential =
+      Skew(result.right_from_left.translation) * result.right_from_left.rotation.toRotationMatrix();
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const Eigen::Vector3d line = essential * left_rays[i];
+    const double distance = right_rays[i].dot(line) / line.head<2>().norm();
+    result.y_parallax_m.push_back(distance * right_camera.c_m());
+  }
+  return result;
+}
+
+}  // namespace rtcal::orient
