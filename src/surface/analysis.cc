@@ -10,18 +10,12 @@
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
 
+#include "data_snooping.h"
+
 namespace rtcal::surface {
 namespace {
 
 constexpr double kSpeedOfLight = 299792458.0;  // m/s, exact
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto middle = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), middle, values.end());
-  if (values.size() % 2 == 1) return *middle;
-  return 0.5 * (*middle + *std::max_element(values.begin(), middle));
-}
 
 void CheckSameSize(const std::vector<SurfaceDeviation>& deviations, const MeasuredPoints& points) {
   if (deviations.size() != points.size()) {
@@ -108,7 +102,7 @@ double VertexHeightOffset(const std::vector<SurfaceDeviation>& deviations,
   std::vector<double> axial;
   for (size_t i = 0; i < deviations.size(); ++i)
     if (!exclude.count(points[i].id)) axial.push_back(deviations[i].axial_m);
-  return Median(axial);
+  return internal::Median(std::move(axial));
 }
 
 FocalLengths FocalLengthsFrom(const Paraboloid& axes, const MeasuredPoints& points,

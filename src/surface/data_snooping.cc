@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -17,10 +18,7 @@ double RobustSigma(const std::vector<double>& residuals, const std::vector<bool>
   std::vector<double> magnitudes;
   for (size_t i = 0; i < residuals.size(); ++i)
     if (active[i]) magnitudes.push_back(std::abs(residuals[i]));
-  if (magnitudes.empty()) return 0;
-  std::nth_element(magnitudes.begin(), magnitudes.begin() + magnitudes.size() / 2,
-                   magnitudes.end());
-  return 1.4826 * magnitudes[magnitudes.size() / 2];
+  return 1.4826 * Median(std::move(magnitudes));
 }
 
 // Pope's externally studentised residuals t_i = e_i / (s_(i) √r_i) for the active observations,
@@ -56,6 +54,14 @@ constexpr int kBatchRatio = 20;
 constexpr int kMaxRounds = 200;
 
 }  // namespace
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const auto middle = values.begin() + values.size() / 2;
+  std::nth_element(values.begin(), middle, values.end());
+  if (values.size() % 2 == 1) return *middle;
+  return 0.5 * (*middle + *std::max_element(values.begin(), middle));
+}
 
 Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
                                       const std::vector<std::string>& names,

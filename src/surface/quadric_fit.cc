@@ -70,8 +70,7 @@ class QuadricProblem : public internal::SnoopableProblem {
     const internal::LeastSquaresState s = Evaluate(std::vector<bool>(normalised_.size(), true));
     std::vector<double> d;
     for (double r : s.residuals) d.push_back(std::abs(r));
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    return d[d.size() / 2];
+    return internal::Median(std::move(d));
   }
   void SetCoefficients(const Vector10d& c) { coefficients_ = c.normalized(); }
 
