@@ -12,10 +12,7 @@ install(TARGETS rtcal
   INCLUDES DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/rtcal" "${PROJECT_BINARY_DIR}/include/rtcal"
   DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
-  FILES_MATCHING PATTERN "*.h"
-  # Merged but not yet built (src/orient/README.md): their headers would promise missing symbols.
-  PATTERN "orient" EXCLUDE
-  PATTERN "geo" EXCLUDE)
+  FILES_MATCHING PATTERN "*.h")
 install(TARGETS rtcal_ba rtcal_capture RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/calib/"
   DESTINATION "${CMAKE_INSTALL_DATADIR}/rtcal/calib")

@@ -1,0 +1,82 @@
+#pragma once
+
+/// \file
+/// How a bundle adjustment runs: datum, robust loss, solver, data snooping and variance
+/// components. Defaults suit a photogrammetric network of up to a few hundred images.
+
+#include <string>
+#include <vector>
+
+namespace rtcal::adjust {
+
+/// How the network's position, orientation and scale are fixed.
+enum class DatumKind {
+  /// By the control points' fixed or weighted coordinates (and distances for the scale). Too
+  /// little control is a rank defect (`RankDefectError`).
+  kControl,
+  /// By holding the listed point coordinates at their start values (`Datum::fixed_coordinates`),
+  /// exactly as many as the datum defect; weighted control and distances still take part.
+  kMinimalConstraints,
+  /// Free network: the datum defect (7, or 6 when distances give the scale) is removed by inner
+  /// constraints over `Datum::inner_constraint_points` (all object points when empty): the
+  /// adjusted coordinates of those points keep the centroid, orientation and (when free) the scale
+  /// of their start values, and their covariance has minimal trace.
+  kInnerConstraints,
+};
+
+/// One coordinate held fixed for minimal constraints.
+struct FixedCoordinate {
+  std::string point_id;
+  int axis = 0;  ///< 0: x, 1: y, 2: z.
+};
+
+struct Datum {
+  DatumKind kind = DatumKind::kControl;
+  std::vector<FixedCoordinate> fixed_coordinates;     ///< For kMinimalConstraints.
+  std::vector<std::string> inner_constraint_points;  ///< For kInnerConstraints.
+};
+
+/// Robust loss on the whitened residuals (Ceres' loss functions). Statistics (σ0, χ², w-tests)
+/// are computed without it, from the final solution's residuals; data snooping is the rigorous
+/// alternative.
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+/// The linear solver of the normal equations; kAutomatic picks by size (dense Schur up to 100
+/// images, sparse Schur up to 1000, iterative Schur with Schur–Jacobi preconditioning beyond).
+enum class LinearSolver { kAutomatic, kDenseSchur, kSparseSchur, kIterativeSchur };
+
+/// Baarda's data snooping: w-test of every observation, removal of the worst one beyond the
+/// critical value, re-adjustment, until none is left.
+struct DataSnoopingOptions {
+  bool enabled = false;
+  double alpha = 0.001;  ///< Significance level of each two-sided w-test.
+  double power = 0.80;   ///< Power of the test, for the minimal detectable blunder.
+  int max_removals = 1000;
+};
+
+struct AdjustmentOptions {
+  Datum datum;
+  RobustLoss robust_loss = RobustLoss::kNone;
+  double robust_loss_scale = 3.0;  ///< In units of the observation's sigma.
+  LinearSolver linear_solver = LinearSolver::kAutomatic;
+  int num_threads = 0;  ///< 0: all hardware threads.
+  int max_iterations = 100;
+  double function_tolerance = 1e-12;   ///< Ceres' relative cost change at convergence.
+  double parameter_tolerance = 1e-12;  ///< Ceres' relative step at convergence.
+  double gradient_tolerance = 1e-14;
+  /// Significance level of the global two-sided χ² test of σ0.
+  double chi_square_alpha = 0.01;
+  DataSnoopingOptions data_snooping;
+  /// Estimate one variance factor per observation group (image points per camera, control,
+  /// distances, directions, zenith angles) by Förstner's iteration and reweight.
+  bool estimate_variance_components = false;
+  int max_variance_component_iterations = 10;
+  /// Covariance of points, images and cameras (and redundancy numbers, w-tests). Off for raw
+  /// speed when only the estimates are wanted.
+  bool compute_covariance = true;
+  /// Eigenvalues of the Jacobi-scaled reduced normal matrix below this fraction of the largest
+  /// count as a rank defect.
+  double rank_tolerance = 1e-12;
+};
+
+}  // namespace rtcal::adjust
