@@ -32,7 +32,7 @@ struct FixedCoordinate {
 
 struct Datum {
   DatumKind kind = DatumKind::kControl;
-  std::vector<FixedCoordinate> fixed_coordinates;     ///< For kMinimalConstraints.
+  std::vector<FixedCoordinate> fixed_coordinates;    ///< For kMinimalConstraints.
   std::vector<std::string> inner_constraint_points;  ///< For kInnerConstraints.
 };
 

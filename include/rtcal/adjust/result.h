@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/export.h"
 #include "rtcal/orient/rigid.h"
 
 namespace rtcal::adjust {
@@ -24,7 +25,7 @@ struct ErrorEllipsoid {
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();     ///< Column k: direction of axis k.
 };
 
-struct AdjustedPoint {
+struct RTCAL_EXPORT AdjustedPoint {
   std::string id;
   Eigen::Vector3d point_in_world = Eigen::Vector3d::Zero();  ///< Metres.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();      ///< m², a priori.
@@ -45,7 +46,7 @@ struct AdjustedImage {
   Eigen::Vector3d centre_in_world() const { return cam_from_world.OriginOfBInA(); }
 };
 
-struct AdjustedCamera {
+struct RTCAL_EXPORT AdjustedCamera {
   std::string id;
   camera::CollinearityModel model;
   std::vector<camera::CollinearityModel::Parameter> free_parameters;
@@ -67,7 +68,7 @@ struct AdjustedStation {
 /// Which kind of observation a residual belongs to.
 enum class ObservationKind { kImagePoint, kControl, kDistance, kDirection, kZenithAngle };
 /// "image point", "control", "distance", "direction", "zenith angle".
-const char* ObservationKindName(ObservationKind kind) noexcept;
+RTCAL_EXPORT const char* ObservationKindName(ObservationKind kind) noexcept;
 
 /// One scalar observation's outcome.
 struct Residual {
@@ -96,7 +97,7 @@ struct RemovedObservation {
 
 /// A variance component: the estimated factor of one observation group's sigmas.
 struct VarianceComponent {
-  std::string group;   ///< "image points (camera p30)", "control", "distances", …
+  std::string group;  ///< "image points (camera p30)", "control", "distances", …
   int observations = 0;
   double redundancy = 0.0;  ///< Sum of the group's redundancy numbers.
   /// Estimated σ0 of the group relative to its a-priori sigmas (1: as stated); the sigmas in
@@ -115,7 +116,7 @@ struct Statistics {
   int observations = 0;  ///< Scalar observations used.
   int unknowns = 0;      ///< Free parameters after the datum.
   int redundancy = 0;
-  double sigma0 = 0.0;  ///< A posteriori √(vᵀPv / redundancy); 1 when the sigmas are right.
+  double sigma0 = 0.0;      ///< A posteriori √(vᵀPv / redundancy); 1 when the sigmas are right.
   double chi_square = 0.0;  ///< vᵀPv.
   double chi_square_lower = 0.0;
   double chi_square_upper = 0.0;
@@ -130,7 +131,7 @@ struct Statistics {
 
 struct SolverSummary {
   bool converged = false;
-  bool cancelled = false;  ///< The progress callback asked to stop.
+  bool cancelled = false;   ///< The progress callback asked to stop.
   std::string termination;  ///< Ceres' termination message.
   std::string linear_solver;
   int solves = 0;  ///< Ceres solves (one per data snooping or variance-component round).

@@ -1,0 +1,682 @@
+#include "rtcal/adjust/bundle_adjustment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <thread>
+
+#include <Eigen/Eigenvalues>
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include "rtcal/core/statistics.h"
+
+#include "adjust/datum.h"
+#include "adjust/normal_equations.h"
+#include "adjust/problem_builder.h"
+
+namespace rtcal::adjust {
+namespace {
+
+using internal::AdjustmentModel;
+using internal::BlockCovariance;
+using internal::BlockKind;
+using internal::ObservationBlock;
+using internal::RankAnalysis;
+using internal::ReducedNormalEquations;
+using Clock = std::chrono::steady_clock;
+
+std::string JoinLines(const std::vector<std::string>& lines) {
+  std::string joined;
+  for (const std::string& line : lines) joined += "\n  " + line;
+  return joined;
+}
+
+/// Records iterations and passes them to the reporter; stops the solve when asked to.
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  ProgressCallback(const Reporter& reporter, int max_iterations, SolverSummary* summary)
+      : reporter_(reporter), max_iterations_(max_iterations), summary_(summary) {}
+
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& iteration) override {
+    summary_->iterations.push_back({iteration.iteration, iteration.cost, iteration.step_norm,
+                                    iteration.cumulative_time_in_seconds});
+    const std::string message =
+        fmt::format("cost {:.6e}, step {:.3e}, {:.2f} s", iteration.cost, iteration.step_norm,
+                    iteration.cumulative_time_in_seconds);
+    if (reporter_.Report({"bundle adjustment", iteration.iteration, max_iterations_, message}) ==
+        ProgressAction::kCancel) {
+      summary_->cancelled = true;
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const Reporter& reporter_;
+  int max_iterations_;
+  SolverSummary* summary_;
+};
+
+std::unique_ptr<ceres::LossFunction> MakeLoss(const AdjustmentOptions& options) {
+  if (!(options.robust_loss_scale > 0.0) || !std::isfinite(options.robust_loss_scale)) {
+    throw InvalidArgumentError("robust_loss_scale", "> 0 and finite",
+                               fmt::format("{}", options.robust_loss_scale));
+  }
+  switch (options.robust_loss) {
+    case RobustLoss::kNone:
+      return nullptr;
+    case RobustLoss::kHuber:
+      return std::make_unique<ceres::HuberLoss>(options.robust_loss_scale);
+    case RobustLoss::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(options.robust_loss_scale);
+  }
+  return nullptr;
+}
+
+ceres::LinearSolverType ChooseLinearSolver(const AdjustmentOptions& options, int images,
+                                           std::string* name) {
+  LinearSolver choice = options.linear_solver;
+  if (choice == LinearSolver::kAutomatic) {
+    choice = images <= 100    ? LinearSolver::kDenseSchur
+             : images <= 1000 ? LinearSolver::kSparseSchur
+                              : LinearSolver::kIterativeSchur;
+  }
+  switch (choice) {
+    case LinearSolver::kDenseSchur:
+      *name = "dense Schur";
+      return ceres::DENSE_SCHUR;
+    case LinearSolver::kSparseSchur:
+      *name = "sparse Schur";
+      return ceres::SPARSE_SCHUR;
+    default:
+      *name = "iterative Schur (Schur-Jacobi)";
+      return ceres::ITERATIVE_SCHUR;
+  }
+}
+
+/// The object points' largest extent along their principal axes.
+double ObjectSize(const std::vector<Eigen::Vector3d>& points) {
+  if (points.size() < 2) return 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::Matrix3d axes =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors();
+  double extent = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    double low = INFINITY;
+    double high = -INFINITY;
+    for (const Eigen::Vector3d& p : points) {
+      const double t = axes.col(k).dot(p - mean);
+      low = std::min(low, t);
+      high = std::max(high, t);
+    }
+    extent = std::max(extent, high - low);
+  }
+  return extent;
+}
+
+/// Embeds a tangent covariance of a subset-manifold block into its ambient coordinates.
+Eigen::MatrixXd Embed(const Eigen::MatrixXd& tangent, const std::vector<int>& free, int ambient) {
+  Eigen::MatrixXd full = Eigen::MatrixXd::Zero(ambient, ambient);
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    for (std::size_t j = 0; j < free.size(); ++j) {
+      full(free[i], free[j]) = tangent(static_cast<int>(i), static_cast<int>(j));
+    }
+  }
+  return full;
+}
+
+/// Everything one adjustment keeps between its rounds.
+class Adjustment {
+ public:
+  Adjustment(const Network& network, const AdjustmentOptions& options, const Reporter& reporter)
+      : options_(options),
+        reporter_(reporter),
+        model_(network, ResolveFixedCoordinates(network, options)),
+        loss_(MakeLoss(options)) {
+    SelectDatumPoints();
+  }
+
+  AdjustmentResult Run();
+
+ private:
+  static std::vector<std::pair<int, int>> ResolveFixedCoordinates(const Network& network,
+                                                                  const AdjustmentOptions& options);
+  void SelectDatumPoints();
+  RankAnalysis CheckRank(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids);
+  void Solve(ceres::Problem& problem, AdjustmentResult* result);
+  void ComputeResiduals(const ReducedNormalEquations& normal, const BlockCovariance& covariance,
+                        AdjustmentResult* result) const;
+  bool UpdateVarianceComponents(AdjustmentResult* result);
+  bool RemoveWorstObservation(AdjustmentResult* result);
+  void FillEstimates(AdjustmentResult* result) const;
+  void FillCovariance(const ReducedNormalEquations& normal, const BlockCovariance& covariance,
+                      const internal::InnerConstraintTransform* transform,
+                      AdjustmentResult* result) const;
+  void FillStatistics(const ReducedNormalEquations& normal, AdjustmentResult* result) const;
+
+  const AdjustmentOptions& options_;
+  const Reporter& reporter_;
+  AdjustmentModel model_;
+  std::unique_ptr<ceres::LossFunction> loss_;
+  std::vector<int> datum_points_;
+  std::vector<Eigen::Vector3d> datum_start_;
+  Eigen::Vector3d centroid_ = Eigen::Vector3d::Zero();
+  RankAnalysis rank_;
+  int variance_rounds_ = 0;
+};
+
+std::vector<std::pair<int, int>> Adjustment::ResolveFixedCoordinates(
+    const Network& network, const AdjustmentOptions& options) {
+  std::vector<std::pair<int, int>> fixed;
+  if (options.datum.kind != DatumKind::kMinimalConstraints) return fixed;
+  if (options.datum.fixed_coordinates.empty()) {
+    throw InvalidArgumentError("datum.fixed_coordinates",
+                               "the coordinates minimal constraints hold", "none");
+  }
+  for (std::size_t k = 0; k < options.datum.fixed_coordinates.size(); ++k) {
+    const FixedCoordinate& coordinate = options.datum.fixed_coordinates[k];
+    const auto it = std::find_if(network.points.begin(), network.points.end(),
+                                 [&](const ObjectPoint& p) { return p.id == coordinate.point_id; });
+    if (it == network.points.end()) {
+      throw InvalidArgumentError(fmt::format("datum.fixed_coordinates[{}].point_id", k),
+                                 "the id of one of the network's points",
+                                 "'" + coordinate.point_id + "'");
+    }
+    if (coordinate.axis < 0 || coordinate.axis > 2) {
+      throw InvalidArgumentError(fmt::format("datum.fixed_coordinates[{}].axis", k), "0, 1 or 2",
+                                 fmt::format("{}", coordinate.axis));
+    }
+    fixed.emplace_back(static_cast<int>(it - network.points.begin()), coordinate.axis);
+  }
+  return fixed;
+}
+
+void Adjustment::SelectDatumPoints() {
+  const Network& network = model_.network();
+  if (options_.datum.kind == DatumKind::kInnerConstraints &&
+      !options_.datum.inner_constraint_points.empty()) {
+    for (std::size_t k = 0; k < options_.datum.inner_constraint_points.size(); ++k) {
+      const std::string& id = options_.datum.inner_constraint_points[k];
+      const auto it = std::find_if(network.points.begin(), network.points.end(),
+                                   [&](const ObjectPoint& p) { return p.id == id; });
+      if (it == network.points.end()) {
+        throw InvalidArgumentError(fmt::format("datum.inner_constraint_points[{}]", k),
+                                   "the id of one of the network's points", "'" + id + "'");
+      }
+      datum_points_.push_back(static_cast<int>(it - network.points.begin()));
+    }
+  } else {
+    for (std::size_t p = 0; p < network.points.size(); ++p) {
+      datum_points_.push_back(static_cast<int>(p));
+    }
+  }
+  datum_points_.erase(std::remove_if(datum_points_.begin(), datum_points_.end(),
+                                     [this](int p) { return model_.PointBlock(p) < 0; }),
+                      datum_points_.end());
+  for (const int p : datum_points_) {
+    datum_start_.push_back(model_.Point(p));
+    centroid_ += datum_start_.back();
+  }
+  if (!datum_points_.empty()) centroid_ /= static_cast<double>(datum_points_.size());
+}
+
+RankAnalysis Adjustment::CheckRank(ceres::Problem& problem,
+                                   const std::vector<ceres::ResidualBlockId>& ids) {
+  const ReducedNormalEquations normal(model_, problem, ids);
+  RankAnalysis rank = internal::AnalyseRank(model_, normal, centroid_, options_.rank_tolerance);
+  const bool free_network = options_.datum.kind == DatumKind::kInnerConstraints;
+  if (rank.singular_points > 0 || (rank.defect > 0 && (!free_network || !rank.datum_only))) {
+    throw RankDefectError(rank.defect + rank.singular_points, rank.undetermined);
+  }
+  return rank;
+}
+
+void Adjustment::Solve(ceres::Problem& problem, AdjustmentResult* result) {
+  ceres::Solver::Options solver;
+  int images = 0;
+  for (const internal::ParameterBlock& block : model_.blocks()) {
+    images += block.kind == BlockKind::kRotation ? 1 : 0;
+  }
+  solver.linear_solver_type = ChooseLinearSolver(options_, images, &result->solver.linear_solver);
+  if (solver.linear_solver_type == ceres::ITERATIVE_SCHUR) {
+    solver.preconditioner_type = ceres::SCHUR_JACOBI;
+  }
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (const internal::ParameterBlock& block : model_.blocks()) {
+    if (problem.HasParameterBlock(block.data)) {
+      ordering->AddElementToGroup(block.data, block.eliminated ? 0 : 1);
+    }
+  }
+  solver.linear_solver_ordering = ordering;
+  solver.max_num_iterations = options_.max_iterations;
+  solver.function_tolerance = options_.function_tolerance;
+  solver.parameter_tolerance = options_.parameter_tolerance;
+  solver.gradient_tolerance = options_.gradient_tolerance;
+  solver.num_threads = options_.num_threads > 0
+                           ? options_.num_threads
+                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  solver.logging_type = ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  result->solver.iterations.clear();
+  ProgressCallback callback(reporter_, options_.max_iterations, &result->solver);
+  solver.callbacks.push_back(&callback);
+  ceres::Solver::Summary summary;
+  const auto start = Clock::now();
+  ceres::Solve(solver, &problem, &summary);
+  result->solver.solve_seconds += std::chrono::duration<double>(Clock::now() - start).count();
+  if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost)) {
+    throw SolveError("the bundle adjustment failed: " + summary.message);
+  }
+  if (result->solver.solves == 0) result->solver.initial_cost = summary.initial_cost;
+  ++result->solver.solves;
+  result->solver.final_cost = summary.final_cost;
+  result->solver.termination = summary.message;
+  result->solver.converged =
+      summary.termination_type == ceres::CONVERGENCE && !result->solver.cancelled;
+}
+
+void Adjustment::ComputeResiduals(const ReducedNormalEquations& normal,
+                                  const BlockCovariance& covariance,
+                                  AdjustmentResult* result) const {
+  const double alpha = options_.data_snooping.alpha;
+  const double delta0 =
+      NormalQuantile(1.0 - alpha / 2.0) + NormalQuantile(options_.data_snooping.power);
+  result->residuals.clear();
+  const auto& observations = model_.observations();
+  for (std::size_t k = 0; k < observations.size(); ++k) {
+    const ObservationBlock& o = observations[k];
+    if (!o.active) continue;
+    const Eigen::VectorXd v = model_.WhitenedResidual(o);
+    const Eigen::MatrixXd predicted = covariance.Predicted(normal.jacobians()[k]);
+    for (int c = 0; c < o.size; ++c) {
+      Residual r;
+      r.kind =
+          o.kind == ObservationKind::kDirection && c == 1 ? ObservationKind::kZenithAngle : o.kind;
+      r.index = o.index;
+      r.component = o.kind == ObservationKind::kControl      ? o.axis
+                    : o.kind == ObservationKind::kImagePoint ? c
+                                                             : 0;
+      r.sigma = model_.Sigma(o, c);
+      r.residual = v(c) * r.sigma;
+      const double p = predicted.size() > 0 ? predicted(c, c) : 0.0;
+      r.redundancy = std::clamp(1.0 - p, 0.0, 1.0);
+      // Below this the residual carries no information about the observation.
+      constexpr double kRedundancyFloor = 1e-9;
+      if (r.redundancy > kRedundancyFloor) {
+        r.standardised = v(c) / std::sqrt(r.redundancy);
+        r.minimal_detectable_blunder = r.sigma * delta0 / std::sqrt(r.redundancy);
+      } else {
+        r.standardised = 0.0;
+        r.minimal_detectable_blunder = INFINITY;
+      }
+      result->residuals.push_back(r);
+    }
+  }
+}
+
+bool Adjustment::UpdateVarianceComponents(AdjustmentResult* result) {
+  const std::size_t groups = model_.group_names().size();
+  std::vector<double> square_sum(groups, 0.0);
+  std::vector<double> redundancy(groups, 0.0);
+  std::vector<int> count(groups, 0);
+  std::size_t r = 0;
+  for (const ObservationBlock& o : model_.observations()) {
+    if (!o.active) continue;
+    for (int c = 0; c < o.size; ++c, ++r) {
+      const Residual& residual = result->residuals[r];
+      const std::size_t g = static_cast<std::size_t>(o.group);
+      square_sum[g] += std::pow(residual.residual / residual.sigma, 2);
+      redundancy[g] += residual.redundancy;
+      ++count[g];
+    }
+  }
+  result->variance_components.clear();
+  bool changed = false;
+  for (std::size_t g = 0; g < groups; ++g) {
+    if (count[g] == 0) continue;
+    // Förstner's estimate: the group's σ0² = vᵀPv / Σr over its observations.
+    constexpr double kMinimumRedundancy = 1.0;
+    double factor = model_.group_factors()[g];
+    if (redundancy[g] >= kMinimumRedundancy) {
+      const double group_sigma0 = std::sqrt(square_sum[g] / redundancy[g]);
+      constexpr double kConvergence = 1e-3;
+      if (std::abs(group_sigma0 - 1.0) > kConvergence) changed = true;
+      factor *= group_sigma0;
+    }
+    result->variance_components.push_back(
+        {model_.group_names()[g], count[g], redundancy[g], factor});
+  }
+  if (!changed) return false;
+  for (const VarianceComponent& component : result->variance_components) {
+    const auto it =
+        std::find(model_.group_names().begin(), model_.group_names().end(), component.group);
+    model_.group_factors()[static_cast<std::size_t>(it - model_.group_names().begin())] =
+        component.factor;
+  }
+  return true;
+}
+
+bool Adjustment::RemoveWorstObservation(AdjustmentResult* result) {
+  const double critical = NormalQuantile(1.0 - options_.data_snooping.alpha / 2.0);
+  double worst = critical;
+  std::size_t worst_block = 0;
+  bool found = false;
+  std::size_t r = 0;
+  auto& observations = model_.observations();
+  for (std::size_t k = 0; k < observations.size(); ++k) {
+    if (!observations[k].active) continue;
+    for (int c = 0; c < observations[k].size; ++c, ++r) {
+      const double w = std::abs(result->residuals[r].standardised);
+      if (w > worst) {
+        worst = w;
+        worst_block = k;
+        found = true;
+      }
+    }
+  }
+  if (!found || static_cast<int>(result->removed.size()) >= options_.data_snooping.max_removals) {
+    return false;
+  }
+  ObservationBlock& removed = observations[worst_block];
+  removed.active = false;
+  result->removed.push_back({removed.kind, removed.index, worst, model_.Describe(removed)});
+  reporter_.Log(LogLevel::kInfo, fmt::format("data snooping: removed {} (|w| = {:.1f})",
+                                             model_.Describe(removed), worst));
+  // A point left in one image with nothing else fixing it is no longer determined: its last
+  // observation goes too.
+  if (removed.kind == ObservationKind::kImagePoint) {
+    const int point_block = removed.blocks[3];
+    const internal::ParameterBlock& block = model_.blocks()[static_cast<std::size_t>(point_block)];
+    const int images = model_.ImageCounts()[static_cast<std::size_t>(block.owner)];
+    bool other = false;
+    for (const ObservationBlock& o : observations) {
+      if (o.active && o.kind != ObservationKind::kImagePoint &&
+          std::find(o.blocks.begin(), o.blocks.end(), point_block) != o.blocks.end()) {
+        other = true;
+      }
+    }
+    if (images == 1 && !other && block.eliminated && block.tangent_size == 3) {
+      for (ObservationBlock& o : observations) {
+        if (o.active && o.kind == ObservationKind::kImagePoint && o.blocks[3] == point_block) {
+          o.active = false;
+          result->removed.push_back(
+              {o.kind, o.index, 0.0, model_.Describe(o) + " (its point was left in one image)"});
+        }
+      }
+    }
+  }
+  return true;
+}
+
+void Adjustment::FillEstimates(AdjustmentResult* result) const {
+  const Network& network = model_.network();
+  const std::vector<int> image_counts = model_.ImageCounts();
+  result->cameras.clear();
+  for (std::size_t c = 0; c < network.cameras.size(); ++c) {
+    AdjustedCamera camera;
+    camera.id = network.cameras[c].id;
+    camera.model = model_.CameraModel(static_cast<int>(c));
+    camera.free_parameters = network.cameras[c].free_parameters;
+    result->cameras.push_back(std::move(camera));
+  }
+  result->images.clear();
+  for (std::size_t i = 0; i < network.images.size(); ++i) {
+    AdjustedImage image;
+    image.id = network.images[i].id;
+    image.cam_from_world = model_.RotationBlock(static_cast<int>(i)) >= 0
+                               ? model_.CamFromWorld(static_cast<int>(i))
+                               : network.images[i].cam_from_world;
+    result->images.push_back(image);
+  }
+  result->points.clear();
+  for (std::size_t p = 0; p < network.points.size(); ++p) {
+    AdjustedPoint point;
+    point.id = network.points[p].id;
+    point.point_in_world = model_.Point(static_cast<int>(p));
+    point.image_count = image_counts[p];
+    result->points.push_back(point);
+  }
+  result->stations.clear();
+  for (std::size_t s = 0; s < network.stations.size(); ++s) {
+    result->stations.push_back(
+        {network.stations[s].id, model_.Orientation(static_cast<int>(s)), 0.0});
+  }
+}
+
+void Adjustment::FillCovariance(const ReducedNormalEquations& normal,
+                                const BlockCovariance& covariance,
+                                const internal::InnerConstraintTransform* transform,
+                                AdjustmentResult* result) const {
+  const auto block_covariance = [&](int a, int b) {
+    Eigen::MatrixXd q = covariance.Block(a, b);
+    return transform != nullptr ? transform->Transform(a, b, q) : q;
+  };
+  const Network& network = model_.network();
+  for (std::size_t c = 0; c < network.cameras.size(); ++c) {
+    const int b = model_.IntrinsicsBlock(static_cast<int>(c));
+    AdjustedCamera& camera = result->cameras[c];
+    const std::size_t n = camera.free_parameters.size();
+    camera.covariance = Eigen::MatrixXd::Zero(static_cast<int>(n), static_cast<int>(n));
+    if (normal.BlockSize(b) == 0) continue;
+    const Eigen::MatrixXd q = block_covariance(b, b);
+    const std::vector<int>& sorted = model_.blocks()[static_cast<std::size_t>(b)].free_indices;
+    const auto position = [&](int parameter) {
+      return static_cast<int>(std::find(sorted.begin(), sorted.end(), parameter) - sorted.begin());
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        camera.covariance(static_cast<int>(i), static_cast<int>(j)) =
+            q(position(camera.free_parameters[i]), position(camera.free_parameters[j]));
+      }
+    }
+    camera.has_covariance = true;
+  }
+  for (std::size_t i = 0; i < network.images.size(); ++i) {
+    const int rotation = model_.RotationBlock(static_cast<int>(i));
+    const int centre = model_.CentreBlock(static_cast<int>(i));
+    if (rotation < 0 || normal.BlockSize(rotation) == 0) continue;
+    // Ceres' quaternion tangent is half the rotation vector.
+    Eigen::Matrix<double, 6, 6> q;
+    q.topLeftCorner<3, 3>() = 4.0 * block_covariance(rotation, rotation);
+    q.topRightCorner<3, 3>() = 2.0 * block_covariance(rotation, centre);
+    q.bottomLeftCorner<3, 3>() = q.topRightCorner<3, 3>().transpose();
+    q.bottomRightCorner<3, 3>() = block_covariance(centre, centre);
+    result->images[i].covariance = q;
+    result->images[i].has_covariance = true;
+  }
+  for (std::size_t p = 0; p < network.points.size(); ++p) {
+    const int b = model_.PointBlock(static_cast<int>(p));
+    if (b < 0 || (normal.BlockSize(b) == 0 &&
+                  model_.blocks()[static_cast<std::size_t>(b)].tangent_size != 0)) {
+      continue;
+    }
+    AdjustedPoint& point = result->points[p];
+    if (normal.BlockSize(b) > 0) {
+      point.covariance = Embed(block_covariance(b, b),
+                               model_.blocks()[static_cast<std::size_t>(b)].free_indices, 3);
+    }
+    point.has_covariance = true;
+  }
+  for (std::size_t s = 0; s < network.stations.size(); ++s) {
+    const int b = model_.OrientationBlock(static_cast<int>(s));
+    if (normal.BlockSize(b) == 0) continue;
+    result->stations[s].orientation_sigma_rad = std::sqrt(block_covariance(b, b)(0, 0));
+  }
+  for (const ControlPoint& control : network.control) {
+    if (!control.check_only) continue;
+    const AdjustedPoint& point =
+        result->points[static_cast<std::size_t>(model_.PointIndex(control.point_id))];
+    if (!point.has_covariance) continue;
+    result->check_points.push_back(
+        {control.point_id, point.point_in_world - control.point_in_world, point.StandardErrors()});
+  }
+}
+
+void Adjustment::FillStatistics(const ReducedNormalEquations& normal,
+                                AdjustmentResult* result) const {
+  Statistics& statistics = result->statistics;
+  statistics.observations = static_cast<int>(result->residuals.size());
+  int unknowns = normal.reduced_size();
+  for (const internal::EliminatedPoint& point : normal.eliminated()) {
+    unknowns += static_cast<int>(point.v.rows());
+  }
+  statistics.unknowns = unknowns - rank_.defect;
+  statistics.redundancy = statistics.observations - statistics.unknowns;
+  double square_sum = 0.0;
+  for (const Residual& r : result->residuals) square_sum += std::pow(r.residual / r.sigma, 2);
+  statistics.chi_square = square_sum;
+  if (statistics.redundancy > 0) {
+    statistics.sigma0 = std::sqrt(square_sum / statistics.redundancy);
+    const double alpha = options_.chi_square_alpha;
+    statistics.chi_square_lower = ChiSquareQuantile(alpha / 2.0, statistics.redundancy);
+    statistics.chi_square_upper = ChiSquareQuantile(1.0 - alpha / 2.0, statistics.redundancy);
+    statistics.chi_square_passed =
+        square_sum >= statistics.chi_square_lower && square_sum <= statistics.chi_square_upper;
+  }
+  std::vector<Eigen::Vector3d> positions;
+  double variance_sum = 0.0;
+  int with_covariance = 0;
+  for (const AdjustedPoint& point : result->points) {
+    if (point.image_count == 0 && !point.has_covariance) continue;
+    positions.push_back(point.point_in_world);
+    if (point.has_covariance) {
+      variance_sum += point.covariance.trace() / 3.0;
+      ++with_covariance;
+    }
+  }
+  statistics.object_size_m = ObjectSize(positions);
+  if (with_covariance > 0) {
+    statistics.rms_point_sigma_m = std::sqrt(variance_sum / with_covariance);
+    if (statistics.rms_point_sigma_m > 0.0) {
+      statistics.relative_precision = statistics.object_size_m / statistics.rms_point_sigma_m;
+    }
+  }
+}
+
+AdjustmentResult Adjustment::Run() {
+  AdjustmentResult result;
+  const bool free_network = options_.datum.kind == DatumKind::kInnerConstraints;
+  const bool need_statistics = options_.compute_covariance || options_.data_snooping.enabled ||
+                               options_.estimate_variance_components;
+  while (true) {
+    std::vector<ceres::ResidualBlockId> ids;
+    std::unique_ptr<ceres::Problem> problem = model_.BuildProblem(loss_.get(), &ids);
+    rank_ = CheckRank(*problem, ids);
+    Solve(*problem, &result);
+    if (free_network && rank_.defect > 0) {
+      internal::ApplyInnerConstraints(&model_, datum_points_, datum_start_, centroid_,
+                                      rank_.similarity_coefficients);
+    }
+    FillEstimates(&result);
+    if (result.solver.cancelled || !need_statistics) break;
+
+    const auto covariance_start = Clock::now();
+    const ReducedNormalEquations normal(model_, *problem, ids);
+    const BlockCovariance covariance(
+        normal, internal::ReducedInverse(normal.schur(), rank_.held_coordinates));
+    ComputeResiduals(normal, covariance, &result);
+    bool again = false;
+    if (options_.estimate_variance_components &&
+        variance_rounds_ < options_.max_variance_component_iterations) {
+      ++variance_rounds_;
+      again = UpdateVarianceComponents(&result);
+    }
+    if (!again && options_.data_snooping.enabled) again = RemoveWorstObservation(&result);
+    if (!again) {
+      FillStatistics(normal, &result);
+      if (options_.compute_covariance) {
+        std::unique_ptr<internal::InnerConstraintTransform> transform;
+        if (free_network && rank_.defect > 0) {
+          std::vector<int> datum_blocks;
+          for (const int p : datum_points_) datum_blocks.push_back(model_.PointBlock(p));
+          transform = std::make_unique<internal::InnerConstraintTransform>(
+              model_, normal, covariance, datum_blocks, centroid_, rank_.similarity_coefficients);
+        }
+        FillCovariance(normal, covariance, transform.get(), &result);
+        FillStatistics(normal, &result);
+      }
+      result.solver.covariance_seconds +=
+          std::chrono::duration<double>(Clock::now() - covariance_start).count();
+      break;
+    }
+    result.solver.covariance_seconds +=
+        std::chrono::duration<double>(Clock::now() - covariance_start).count();
+  }
+  switch (options_.datum.kind) {
+    case DatumKind::kControl:
+      result.datum = "control points and distances";
+      break;
+    case DatumKind::kMinimalConstraints:
+      result.datum = fmt::format("minimal constraints ({} coordinates held)",
+                                 options_.datum.fixed_coordinates.size());
+      break;
+    case DatumKind::kInnerConstraints:
+      result.datum = rank_.defect == 0
+                         ? "free network requested, but the observations fix the datum"
+                         : fmt::format("free network: inner constraints over {} points (defect {})",
+                                       datum_points_.size(), rank_.defect);
+      break;
+  }
+  return result;
+}
+
+}  // namespace
+
+RankDefectError::RankDefectError(int defect, std::vector<std::string> undetermined)
+    : GeometryError(fmt::format("the normal equations have a rank defect of {}; the observations "
+                                "and the datum leave undetermined:{}",
+                                defect, JoinLines(undetermined))),
+      defect_(defect),
+      undetermined_(std::move(undetermined)) {}
+
+const char* ObservationKindName(ObservationKind kind) noexcept {
+  switch (kind) {
+    case ObservationKind::kImagePoint:
+      return "image point";
+    case ObservationKind::kControl:
+      return "control";
+    case ObservationKind::kDistance:
+      return "distance";
+    case ObservationKind::kDirection:
+      return "direction";
+    case ObservationKind::kZenithAngle:
+      return "zenith angle";
+  }
+  return "unknown";
+}
+
+ErrorEllipsoid AdjustedPoint::Ellipsoid() const {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
+  ErrorEllipsoid ellipsoid;
+  for (int k = 0; k < 3; ++k) {
+    ellipsoid.semi_axes_m(k) = std::sqrt(std::max(eigen.eigenvalues()(2 - k), 0.0));
+    ellipsoid.axes.col(k) = eigen.eigenvectors().col(2 - k);
+  }
+  return ellipsoid;
+}
+
+Eigen::MatrixXd AdjustedCamera::Correlation() const {
+  const Eigen::VectorXd sigma = StandardErrors();
+  Eigen::MatrixXd correlation = covariance;
+  for (int i = 0; i < correlation.rows(); ++i) {
+    for (int j = 0; j < correlation.cols(); ++j) {
+      const double denominator = sigma(i) * sigma(j);
+      correlation(i, j) = denominator > 0.0 ? covariance(i, j) / denominator : (i == j ? 1.0 : 0.0);
+    }
+  }
+  return correlation;
+}
+
+AdjustmentResult AdjustBundle(const Network& network, const AdjustmentOptions& options,
+                              const Reporter& reporter) {
+  Adjustment adjustment(network, options, reporter);
+  return adjustment.Run();
+}
+
+}  // namespace rtcal::adjust

@@ -1,0 +1,307 @@
+#include "adjust/datum.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/QR>
+#include <fmt/format.h>
+
+#include "rtcal/core/error.h"
+
+namespace rtcal::adjust::internal {
+namespace {
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
+  Eigen::Matrix3d s;
+  s << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
+  return s;
+}
+
+/// Generators of a point-like 3-vector x: dx = t + ω × (x − centroid) + s (x − centroid).
+Eigen::Matrix<double, 3, 7> PointGenerators(const Eigen::Vector3d& x,
+                                            const Eigen::Vector3d& centroid) {
+  Eigen::Matrix<double, 3, 7> g;
+  g.leftCols<3>().setIdentity();
+  g.middleCols<3>(3) = -Skew(x - centroid);
+  g.col(6) = x - centroid;
+  return g;
+}
+
+/// A null direction below this relative residual after projection onto the similarity
+/// generators counts as a datum direction.
+constexpr double kDatumResidualLimit = 1e-6;
+
+}  // namespace
+
+const char* SimilarityName(int k) {
+  static constexpr const char* kNames[kSimilarityDimension] = {
+      "translation x",    "translation y",    "translation z", "rotation about x",
+      "rotation about y", "rotation about z", "scale"};
+  return kNames[k];
+}
+
+Eigen::MatrixXd SimilarityGenerators(const AdjustmentModel& model, int b,
+                                     const Eigen::Vector3d& centroid) {
+  const ParameterBlock& block = model.blocks()[static_cast<std::size_t>(b)];
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(block.tangent_size, kSimilarityDimension);
+  if (block.tangent_size == 0) return g;
+  switch (block.kind) {
+    case BlockKind::kRotation: {
+      // World rotation ω changes R to R·exp(−[ω]×) = exp(−[Rω]×)·R; Ceres' quaternion tangent δ
+      // is half the rotation vector applied on the left, so δ = −R ω / 2.
+      const Eigen::Matrix3d r = model.CamFromWorld(block.owner).rotation.toRotationMatrix();
+      g.middleCols<3>(3) = -0.5 * r;
+      break;
+    }
+    case BlockKind::kCentre:
+      g = PointGenerators(model.CamFromWorld(block.owner).OriginOfBInA(), centroid);
+      break;
+    case BlockKind::kIntrinsics:
+      break;
+    case BlockKind::kPoint: {
+      const Eigen::Matrix<double, 3, 7> full = PointGenerators(model.Point(block.owner), centroid);
+      for (std::size_t k = 0; k < block.free_indices.size(); ++k) {
+        g.row(static_cast<int>(k)) = full.row(block.free_indices[k]);
+      }
+      break;
+    }
+    case BlockKind::kOrientation:
+      // A rotation about +z by ω turns every azimuth by −ω; the circle orientation follows.
+      g(0, 5) = -1.0;
+      break;
+  }
+  return g;
+}
+
+RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquations& normal,
+                         const Eigen::Vector3d& centroid, double tolerance) {
+  RankAnalysis analysis;
+  const std::vector<int> image_counts = model.ImageCounts();
+  for (const EliminatedPoint& point : normal.eliminated()) {
+    if (point.v_inverse.size() != 0) continue;
+    const int owner = model.blocks()[static_cast<std::size_t>(point.block)].owner;
+    analysis.undetermined.push_back(
+        fmt::format("point {} (measured in {} image{}, rays too close to parallel or too few)",
+                    model.network().points[static_cast<std::size_t>(owner)].id,
+                    image_counts[static_cast<std::size_t>(owner)],
+                    image_counts[static_cast<std::size_t>(owner)] == 1 ? "" : "s"));
+    ++analysis.singular_points;
+  }
+  const int n = normal.reduced_size();
+  if (n == 0) return analysis;
+
+  // Jacobi scaling makes the eigenvalues comparable across units (radians, metres, m⁻²).
+  const Eigen::MatrixXd& schur = normal.schur();
+  Eigen::VectorXd scale(n);
+  for (int i = 0; i < n; ++i) {
+    scale(i) = schur(i, i) > 0.0 ? 1.0 / std::sqrt(schur(i, i)) : 1.0;
+  }
+  const Eigen::MatrixXd scaled = scale.asDiagonal() * schur * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+  const Eigen::VectorXd& values = eigen.eigenvalues();  // ascending
+  const double limit = tolerance * std::max(values(n - 1), 0.0);
+  int defect = 0;
+  while (defect < n && values(defect) <= limit) ++defect;
+  analysis.defect = defect;
+  if (defect == 0) return analysis;
+  const Eigen::MatrixXd null_scaled = eigen.eigenvectors().leftCols(defect);
+
+  // Similarity generators on the reduced coordinates, scaled like the matrix (x̃ = x / scale).
+  Eigen::MatrixXd generators = Eigen::MatrixXd::Zero(n, kSimilarityDimension);
+  for (const int b : normal.reduced_blocks()) {
+    generators.middleRows(normal.ReducedOffset(b), normal.BlockSize(b)) =
+        SimilarityGenerators(model, b, centroid);
+  }
+  const Eigen::MatrixXd generators_scaled = scale.cwiseInverse().asDiagonal() * generators;
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> generator_qr(generators_scaled);
+  analysis.similarity_coefficients = generator_qr.solve(null_scaled);
+  const double residual =
+      (generators_scaled * analysis.similarity_coefficients - null_scaled).norm() /
+      std::sqrt(static_cast<double>(defect));
+  analysis.datum_only = residual < kDatumResidualLimit;
+
+  // Name the pure similarity motions that lie in the null space, then, for what is left, the
+  // coordinates that move most.
+  Eigen::MatrixXd named(n, 0);
+  for (int k = 0; k < kSimilarityDimension; ++k) {
+    const Eigen::VectorXd g = generators_scaled.col(k);
+    if (!(g.norm() > 0.0)) continue;
+    const Eigen::VectorXd unit = g.normalized();
+    const double outside = (unit - null_scaled * (null_scaled.transpose() * unit)).norm();
+    if (outside < kDatumResidualLimit) {
+      analysis.undetermined.push_back(std::string("datum: ") + SimilarityName(k));
+      named.conservativeResize(n, named.cols() + 1);
+      named.col(named.cols() - 1) = unit;
+    }
+  }
+  if (named.cols() < defect) {
+    Eigen::MatrixXd rest = null_scaled;
+    if (named.cols() > 0) {
+      const Eigen::HouseholderQR<Eigen::MatrixXd> named_qr(named);
+      const Eigen::MatrixXd q =
+          named_qr.householderQ() * Eigen::MatrixXd::Identity(n, named.cols());
+      rest -= q * (q.transpose() * rest);
+    }
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(rest, Eigen::ComputeThinU);
+    for (int k = 0; k < defect - static_cast<int>(named.cols()); ++k) {
+      const Eigen::VectorXd direction = svd.matrixU().col(k);
+      std::vector<int> order(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+      std::partial_sort(
+          order.begin(), order.begin() + std::min(n, 3), order.end(),
+          [&](int a, int b) { return std::abs(direction(a)) > std::abs(direction(b)); });
+      std::string names;
+      for (int j = 0; j < std::min(n, 3); ++j) {
+        const int coordinate = order[static_cast<std::size_t>(j)];
+        if (std::abs(direction(coordinate)) < 0.1 * std::abs(direction(order[0]))) break;
+        for (const int b : normal.reduced_blocks()) {
+          const int offset = normal.ReducedOffset(b);
+          if (coordinate >= offset && coordinate < offset + normal.BlockSize(b)) {
+            names += (names.empty() ? "" : ", ") + model.CoordinateName(b, coordinate - offset);
+          }
+        }
+      }
+      analysis.undetermined.push_back("undetermined combination of " + names);
+    }
+  }
+
+  // The coordinates to hold for a minimal-constraint generalised inverse: those a pivoted QR of
+  // the null space's transpose picks (the largest independent components).
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> null_qr(null_scaled.transpose());
+  for (int k = 0; k < defect; ++k) {
+    analysis.held_coordinates.push_back(null_qr.colsPermutation().indices()(k));
+  }
+  std::sort(analysis.held_coordinates.begin(), analysis.held_coordinates.end());
+  return analysis;
+}
+
+Eigen::MatrixXd ReducedInverse(const Eigen::MatrixXd& schur, const std::vector<int>& held) {
+  const int n = static_cast<int>(schur.rows());
+  std::vector<int> kept;
+  for (int i = 0; i < n; ++i) {
+    if (!std::binary_search(held.begin(), held.end(), i)) kept.push_back(i);
+  }
+  const int m = static_cast<int>(kept.size());
+  Eigen::MatrixXd sub(m, m);
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j < m; ++j)
+      sub(i, j) = schur(kept[static_cast<std::size_t>(i)], kept[static_cast<std::size_t>(j)]);
+  }
+  // Scaled Cholesky: the unscaled matrix mixes units over many orders of magnitude.
+  Eigen::VectorXd scale(m);
+  for (int i = 0; i < m; ++i) scale(i) = sub(i, i) > 0.0 ? 1.0 / std::sqrt(sub(i, i)) : 1.0;
+  const Eigen::MatrixXd scaled = scale.asDiagonal() * sub * scale.asDiagonal();
+  const Eigen::LLT<Eigen::MatrixXd> llt(scaled);
+  if (llt.info() != Eigen::Success) {
+    throw SolveError("the reduced normal matrix is not positive definite after the datum");
+  }
+  const Eigen::MatrixXd inverse_scaled = llt.solve(Eigen::MatrixXd::Identity(m, m));
+  Eigen::MatrixXd inverse = Eigen::MatrixXd::Zero(n, n);
+  const Eigen::MatrixXd sub_inverse = scale.asDiagonal() * inverse_scaled * scale.asDiagonal();
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j < m; ++j) {
+      inverse(kept[static_cast<std::size_t>(i)], kept[static_cast<std::size_t>(j)]) =
+          sub_inverse(i, j);
+    }
+  }
+  return inverse;
+}
+
+InnerConstraintTransform::InnerConstraintTransform(const AdjustmentModel& model,
+                                                   const ReducedNormalEquations& normal,
+                                                   const BlockCovariance& covariance,
+                                                   const std::vector<int>& datum_blocks,
+                                                   const Eigen::Vector3d& centroid,
+                                                   const Eigen::MatrixXd& similarity_coefficients)
+    : model_(model), normal_(normal), centroid_(centroid), coefficients_(similarity_coefficients) {
+  const int d = static_cast<int>(coefficients_.cols());
+  // E: the null-space generators on the datum points' coordinates only.
+  Eigen::MatrixXd e_reduced = Eigen::MatrixXd::Zero(normal_.reduced_size(), d);
+  std::vector<Eigen::MatrixXd> e_eliminated;
+  for (const EliminatedPoint& point : normal_.eliminated()) {
+    e_eliminated.push_back(Eigen::MatrixXd::Zero(point.v.rows(), d));
+  }
+  Eigen::MatrixXd etg = Eigen::MatrixXd::Zero(d, d);
+  for (const int b : datum_blocks) {
+    if (normal_.BlockSize(b) == 0) continue;
+    const Eigen::MatrixXd g = Generators(b);
+    etg.noalias() += g.transpose() * g;
+    if (normal_.ReducedOffset(b) >= 0) {
+      e_reduced.middleRows(normal_.ReducedOffset(b), g.rows()) = g;
+    } else {
+      e_eliminated[static_cast<std::size_t>(normal_.EliminatedIndex(b))] = g;
+    }
+  }
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(etg);
+  if (!lu.isInvertible()) {
+    throw GeometryError("the inner-constraint points do not fix the datum (too few, or collinear)");
+  }
+  h_ = lu.inverse();
+  normal_.Solve(covariance.reduced_inverse(), e_reduced, e_eliminated, &k_reduced_, &k_eliminated_);
+  m_ = Eigen::MatrixXd::Zero(d, d);
+  for (const int b : datum_blocks) {
+    if (normal_.BlockSize(b) == 0) continue;
+    m_.noalias() += Generators(b).transpose() * K(b);
+  }
+}
+
+Eigen::MatrixXd InnerConstraintTransform::Generators(int b) const {
+  return SimilarityGenerators(model_, b, centroid_) * coefficients_;
+}
+
+Eigen::MatrixXd InnerConstraintTransform::K(int b) const {
+  if (normal_.ReducedOffset(b) >= 0) {
+    return k_reduced_.middleRows(normal_.ReducedOffset(b), normal_.BlockSize(b));
+  }
+  const int point = normal_.EliminatedIndex(b);
+  if (point >= 0) return k_eliminated_[static_cast<std::size_t>(point)];
+  return Eigen::MatrixXd::Zero(0, coefficients_.cols());
+}
+
+Eigen::MatrixXd InnerConstraintTransform::Transform(int a, int b,
+                                                    const Eigen::MatrixXd& q_ab) const {
+  if (q_ab.size() == 0) return q_ab;
+  const Eigen::MatrixXd ga = Generators(a);
+  const Eigen::MatrixXd gb = Generators(b);
+  const Eigen::MatrixXd ka = K(a);
+  const Eigen::MatrixXd kb = K(b);
+  return q_ab - ga * h_ * kb.transpose() - ka * h_ * gb.transpose() +
+         ga * h_ * m_ * h_ * gb.transpose();
+}
+
+void ApplyInnerConstraints(AdjustmentModel* model, const std::vector<int>& datum_points,
+                           const std::vector<Eigen::Vector3d>& start,
+                           const Eigen::Vector3d& centroid,
+                           const Eigen::MatrixXd& similarity_coefficients) {
+  const int d = static_cast<int>(similarity_coefficients.cols());
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    // a = (EᵀG)⁻¹ Eᵀ (x − x0): the datum points' departure from their start along the null
+    // directions; remove it by the similarity −C a.
+    Eigen::MatrixXd etg = Eigen::MatrixXd::Zero(d, d);
+    Eigen::VectorXd etx = Eigen::VectorXd::Zero(d);
+    double size = 0.0;
+    for (std::size_t k = 0; k < datum_points.size(); ++k) {
+      const Eigen::Vector3d x = model->Point(datum_points[k]);
+      const Eigen::MatrixXd g = PointGenerators(x, centroid) * similarity_coefficients;
+      etg.noalias() += g.transpose() * g;
+      etx.noalias() += g.transpose() * (x - start[k]);
+      size = std::max(size, (x - centroid).norm());
+    }
+    const Eigen::VectorXd a = etg.fullPivLu().solve(etx);
+    const Eigen::VectorXd motion = similarity_coefficients * a;  // t, ω, s
+    const Eigen::Vector3d omega = motion.segment<3>(3);
+    const double rotation_angle = omega.norm();
+    const Eigen::Matrix3d rotation =
+        rotation_angle > 0.0
+            ? Eigen::AngleAxisd(-rotation_angle, omega / rotation_angle).toRotationMatrix()
+            : Eigen::Matrix3d::Identity();
+    model->ApplySimilarity(centroid, 1.0 - motion(6), rotation, -motion.head<3>());
+    const double change = motion.head<3>().norm() + size * (rotation_angle + std::abs(motion(6)));
+    if (!(change > 1e-13 * std::max(size, 1.0))) break;
+  }
+}
+
+}  // namespace rtcal::adjust::internal

@@ -1,0 +1,512 @@
+#include "adjust/problem_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "rtcal/core/error.h"
+
+#include "adjust/cost_functions.h"
+
+namespace rtcal::adjust::internal {
+namespace {
+
+using Model = camera::CollinearityModel;
+
+constexpr const char* kParameterNames[Model::kNumParameters] = {"c",  "x0", "y0", "K1", "K2",
+                                                                "K3", "P1", "P2", "B1", "B2"};
+constexpr const char* kAxisNames[3] = {"x", "y", "z"};
+
+template <typename Items, typename IdOf>
+std::unordered_map<std::string, int> IndexIds(const Items& items, const char* what, IdOf id_of) {
+  std::unordered_map<std::string, int> index;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string& id = id_of(items[i]);
+    const std::string field = fmt::format("{}[{}].id", what, i);
+    if (id.empty()) throw InvalidArgumentError(field, "a non-empty id", "an empty one");
+    if (!index.emplace(id, static_cast<int>(i)).second) {
+      throw InvalidArgumentError(field, "an id unique among the " + std::string(what),
+                                 "'" + id + "' a second time");
+    }
+  }
+  return index;
+}
+
+int Resolve(const std::unordered_map<std::string, int>& index, const std::string& id,
+            const std::string& field, const char* kind) {
+  const auto it = index.find(id);
+  if (it == index.end()) {
+    throw InvalidArgumentError(field, fmt::format("the id of one of the network's {}", kind),
+                               "'" + id + "'");
+  }
+  return it->second;
+}
+
+void CheckFinite(const Eigen::Ref<const Eigen::VectorXd>& values, const std::string& field) {
+  if (!values.allFinite()) {
+    throw InvalidArgumentError(field, "finite values", "a non-finite one");
+  }
+}
+
+void CheckSigma(double sigma, const std::string& field) {
+  if (!(sigma > 0.0) || !std::isfinite(sigma)) {
+    throw InvalidArgumentError(field, "> 0 and finite", fmt::format("{}", sigma));
+  }
+}
+
+}  // namespace
+
+AdjustmentModel::AdjustmentModel(const Network& network,
+                                 const std::vector<std::pair<int, int>>& fixed_coordinates)
+    : network_(network) {
+  const auto id = [](const auto& item) -> const std::string& { return item.id; };
+  camera_index_ = IndexIds(network_.cameras, "cameras", id);
+  image_index_ = IndexIds(network_.images, "images", id);
+  point_index_ = IndexIds(network_.points, "points", id);
+  station_index_ = IndexIds(network_.stations, "stations", id);
+
+  intrinsics_.resize(network_.cameras.size());
+  for (std::size_t c = 0; c < network_.cameras.size(); ++c) {
+    const Camera& camera = network_.cameras[c];
+    intrinsics_[c] = camera.model.parameters();
+    std::set<int> seen;
+    for (const Model::Parameter parameter : camera.free_parameters) {
+      if (parameter < 0 || parameter >= Model::kNumParameters || !seen.insert(parameter).second) {
+        throw InvalidArgumentError(fmt::format("cameras[{}].free_parameters", c),
+                                   "distinct CollinearityModel parameter indices 0..9",
+                                   fmt::format("{}{}", static_cast<int>(parameter),
+                                               seen.count(parameter) != 0 ? " twice" : ""));
+      }
+    }
+  }
+
+  rotations_.resize(network_.images.size());
+  centres_.resize(network_.images.size());
+  for (std::size_t i = 0; i < network_.images.size(); ++i) {
+    const Image& image = network_.images[i];
+    const std::string field = fmt::format("images[{}]", i);
+    camera_of_image_.push_back(
+        Resolve(camera_index_, image.camera_id, field + ".camera_id", "cameras"));
+    const Eigen::Vector4d q = image.cam_from_world.rotation.coeffs();
+    CheckFinite(q, field + ".cam_from_world.rotation");
+    CheckFinite(image.cam_from_world.translation, field + ".cam_from_world.translation");
+    if (!(q.norm() > 1e-6)) {
+      throw InvalidArgumentError(field + ".cam_from_world.rotation", "a unit quaternion",
+                                 fmt::format("norm {}", q.norm()));
+    }
+    const Eigen::Quaterniond rotation = image.cam_from_world.rotation.normalized();
+    std::copy(rotation.coeffs().data(), rotation.coeffs().data() + 4, rotations_[i].begin());
+    const Eigen::Vector3d centre =
+        orient::Rigid3{rotation, image.cam_from_world.translation}.OriginOfBInA();
+    std::copy(centre.data(), centre.data() + 3, centres_[i].begin());
+  }
+
+  points_.resize(network_.points.size());
+  for (std::size_t p = 0; p < network_.points.size(); ++p) {
+    CheckFinite(network_.points[p].point_in_world, fmt::format("points[{}].point_in_world", p));
+    const Eigen::Vector3d& x = network_.points[p].point_in_world;
+    points_[p] = {x.x(), x.y(), x.z()};
+  }
+
+  for (std::size_t k = 0; k < network_.image_points.size(); ++k) {
+    const ImagePointObservation& o = network_.image_points[k];
+    const std::string field = fmt::format("image_points[{}]", k);
+    Resolve(image_index_, o.image_id, field + ".image_id", "images");
+    Resolve(point_index_, o.point_id, field + ".point_id", "points");
+    CheckFinite(o.point_in_image_m, field + ".point_in_image_m");
+    CheckSigma(o.sigma_m, field + ".sigma_m");
+  }
+  std::set<int> controlled;
+  for (std::size_t k = 0; k < network_.control.size(); ++k) {
+    const ControlPoint& control = network_.control[k];
+    const std::string field = fmt::format("control[{}]", k);
+    const int point = Resolve(point_index_, control.point_id, field + ".point_id", "points");
+    CheckFinite(control.point_in_world, field + ".point_in_world");
+    for (int axis = 0; axis < 3; ++axis) {
+      const double sigma = control.sigma_m[axis];
+      if (!(sigma >= 0.0) || std::isnan(sigma)) {
+        throw InvalidArgumentError(fmt::format("{}.sigma_m[{}]", field, axis),
+                                   "0 (fixed), > 0 (weighted) or kFreeAxis",
+                                   fmt::format("{}", sigma));
+      }
+    }
+    if (!control.check_only && !controlled.insert(point).second) {
+      throw InvalidArgumentError(field + ".point_id", "at most one control entry per point",
+                                 "'" + control.point_id + "' a second time");
+    }
+  }
+  for (std::size_t k = 0; k < network_.distances.size(); ++k) {
+    const DistanceObservation& d = network_.distances[k];
+    const std::string field = fmt::format("distances[{}]", k);
+    const int a = Resolve(point_index_, d.point_a, field + ".point_a", "points");
+    const int b = Resolve(point_index_, d.point_b, field + ".point_b", "points");
+    if (a == b)
+      throw InvalidArgumentError(field + ".point_b", "a point other than point_a", d.point_b);
+    if (!(d.distance_m > 0.0) || !std::isfinite(d.distance_m)) {
+      throw InvalidArgumentError(field + ".distance_m", "> 0 and finite",
+                                 fmt::format("{}", d.distance_m));
+    }
+    CheckSigma(d.sigma_m, field + ".sigma_m");
+  }
+  for (std::size_t s = 0; s < network_.stations.size(); ++s) {
+    const TheodoliteStation& station = network_.stations[s];
+    station_point_.push_back(
+        Resolve(point_index_, station.point_id, fmt::format("stations[{}].point_id", s), "points"));
+    if (!std::isfinite(station.orientation_start_rad)) {
+      throw InvalidArgumentError(fmt::format("stations[{}].orientation_start_rad", s),
+                                 "a finite angle", "a non-finite one");
+    }
+    orientations_.push_back(station.orientation_start_rad);
+  }
+  for (std::size_t k = 0; k < network_.theodolite.size(); ++k) {
+    const TheodoliteObservation& t = network_.theodolite[k];
+    const std::string field = fmt::format("theodolite[{}]", k);
+    const int station = Resolve(station_index_, t.station_id, field + ".station_id", "stations");
+    const int target = Resolve(point_index_, t.target_id, field + ".target_id", "points");
+    if (target == station_point_[static_cast<std::size_t>(station)]) {
+      throw InvalidArgumentError(field + ".target_id", "a point other than the station's",
+                                 t.target_id);
+    }
+    CheckFinite(Eigen::Vector2d(t.direction_rad, t.zenith_angle_rad), field + ".direction_rad");
+    CheckSigma(t.sigma_direction_rad, field + ".sigma_direction_rad");
+    CheckSigma(t.sigma_zenith_rad, field + ".sigma_zenith_rad");
+  }
+
+  // Which points and images take part, which points are linked to others (not eliminated), and
+  // which point axes are held fixed.
+  std::vector<bool> point_used(network_.points.size(), false);
+  std::vector<bool> point_linked(network_.points.size(), false);
+  std::vector<std::array<bool, 3>> axis_fixed(network_.points.size(), {false, false, false});
+  std::vector<bool> image_used(network_.images.size(), false);
+  for (const ImagePointObservation& o : network_.image_points) {
+    point_used[static_cast<std::size_t>(point_index_.at(o.point_id))] = true;
+    image_used[static_cast<std::size_t>(image_index_.at(o.image_id))] = true;
+  }
+  for (const ControlPoint& control : network_.control) {
+    if (control.check_only) continue;
+    const std::size_t p = static_cast<std::size_t>(point_index_.at(control.point_id));
+    for (int axis = 0; axis < 3; ++axis) {
+      const double sigma = control.sigma_m[axis];
+      if (sigma == 0.0) {
+        axis_fixed[p][static_cast<std::size_t>(axis)] = true;
+        points_[p][static_cast<std::size_t>(axis)] = control.point_in_world[axis];
+      }
+      if (std::isfinite(sigma)) point_used[p] = true;
+    }
+  }
+  for (const auto& [point, axis] : fixed_coordinates) {
+    axis_fixed[static_cast<std::size_t>(point)][static_cast<std::size_t>(axis)] = true;
+  }
+  for (const DistanceObservation& d : network_.distances) {
+    for (const std::string* end : {&d.point_a, &d.point_b}) {
+      const std::size_t p = static_cast<std::size_t>(point_index_.at(*end));
+      point_used[p] = point_linked[p] = true;
+    }
+  }
+  for (const TheodoliteObservation& t : network_.theodolite) {
+    const std::size_t station = static_cast<std::size_t>(station_index_.at(t.station_id));
+    for (const std::size_t p : {static_cast<std::size_t>(station_point_[station]),
+                                static_cast<std::size_t>(point_index_.at(t.target_id))}) {
+      point_used[p] = point_linked[p] = true;
+    }
+  }
+
+  // Parameter blocks: the reduced (kept) ones first in a fixed order, then eliminated points.
+  const auto add_block = [this](BlockKind kind, int owner, double* data, int tangent,
+                                std::vector<int> free_indices, bool eliminated) {
+    blocks_.push_back({kind, owner, data, tangent, std::move(free_indices), eliminated});
+    return static_cast<int>(blocks_.size()) - 1;
+  };
+  rotation_block_.assign(network_.images.size(), -1);
+  centre_block_.assign(network_.images.size(), -1);
+  for (std::size_t i = 0; i < network_.images.size(); ++i) {
+    if (!image_used[i]) continue;
+    const int tangent = network_.images[i].fixed ? 0 : 3;
+    rotation_block_[i] = add_block(BlockKind::kRotation, static_cast<int>(i), rotations_[i].data(),
+                                   tangent, {}, false);
+    centre_block_[i] =
+        add_block(BlockKind::kCentre, static_cast<int>(i), centres_[i].data(), tangent,
+                  tangent == 0 ? std::vector<int>{} : std::vector<int>{0, 1, 2}, false);
+  }
+  intrinsics_block_.assign(network_.cameras.size(), -1);
+  for (std::size_t c = 0; c < network_.cameras.size(); ++c) {
+    std::vector<int> free(network_.cameras[c].free_parameters.begin(),
+                          network_.cameras[c].free_parameters.end());
+    std::sort(free.begin(), free.end());
+    const int tangent = static_cast<int>(free.size());
+    intrinsics_block_[c] = add_block(BlockKind::kIntrinsics, static_cast<int>(c),
+                                     intrinsics_[c].data(), tangent, free, false);
+  }
+  orientation_block_.assign(network_.stations.size(), -1);
+  for (std::size_t s = 0; s < network_.stations.size(); ++s) {
+    orientation_block_[s] =
+        add_block(BlockKind::kOrientation, static_cast<int>(s), &orientations_[s], 1, {0}, false);
+  }
+  point_block_.assign(network_.points.size(), -1);
+  for (const bool eliminated : {false, true}) {
+    for (std::size_t p = 0; p < network_.points.size(); ++p) {
+      if (!point_used[p] || point_linked[p] == eliminated) continue;
+      std::vector<int> free;
+      for (int axis = 0; axis < 3; ++axis) {
+        if (!axis_fixed[p][static_cast<std::size_t>(axis)]) free.push_back(axis);
+      }
+      const int tangent = static_cast<int>(free.size());
+      point_block_[p] = add_block(BlockKind::kPoint, static_cast<int>(p), points_[p].data(),
+                                  tangent, std::move(free), eliminated);
+    }
+  }
+  AddObservationBlocks();
+}
+
+void AdjustmentModel::AddObservationBlocks() {
+  // Variance-component groups: image points per camera, then one group per other kind.
+  for (const Camera& camera : network_.cameras) {
+    group_names_.push_back("image points (camera " + camera.id + ")");
+  }
+  const int control_group = static_cast<int>(group_names_.size());
+  group_names_.insert(group_names_.end(), {"control", "distances", "directions and zenith angles"});
+
+  for (std::size_t k = 0; k < network_.image_points.size(); ++k) {
+    const ImagePointObservation& o = network_.image_points[k];
+    const int image = image_index_.at(o.image_id);
+    const int camera = CameraOfImage(image);
+    observations_.push_back({ObservationKind::kImagePoint,
+                             static_cast<int>(k),
+                             0,
+                             2,
+                             camera,
+                             {RotationBlock(image), CentreBlock(image), IntrinsicsBlock(camera),
+                              PointBlock(point_index_.at(o.point_id))},
+                             true});
+  }
+  for (std::size_t k = 0; k < network_.control.size(); ++k) {
+    const ControlPoint& control = network_.control[k];
+    if (control.check_only) continue;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double sigma = control.sigma_m[axis];
+      if (!(sigma > 0.0) || !std::isfinite(sigma)) continue;
+      observations_.push_back({ObservationKind::kControl,
+                               static_cast<int>(k),
+                               axis,
+                               1,
+                               control_group,
+                               {PointBlock(point_index_.at(control.point_id))},
+                               true});
+    }
+  }
+  for (std::size_t k = 0; k < network_.distances.size(); ++k) {
+    const DistanceObservation& d = network_.distances[k];
+    observations_.push_back(
+        {ObservationKind::kDistance,
+         static_cast<int>(k),
+         0,
+         1,
+         control_group + 1,
+         {PointBlock(point_index_.at(d.point_a)), PointBlock(point_index_.at(d.point_b))},
+         true});
+  }
+  for (std::size_t k = 0; k < network_.theodolite.size(); ++k) {
+    const TheodoliteObservation& t = network_.theodolite[k];
+    const std::size_t station = static_cast<std::size_t>(station_index_.at(t.station_id));
+    observations_.push_back(
+        {ObservationKind::kDirection,
+         static_cast<int>(k),
+         0,
+         2,
+         control_group + 2,
+         {PointBlock(station_point_[station]), PointBlock(point_index_.at(t.target_id)),
+          OrientationBlock(static_cast<int>(station))},
+         true});
+  }
+  group_factors_.assign(group_names_.size(), 1.0);
+}
+
+int AdjustmentModel::PointIndex(const std::string& id) const {
+  return Resolve(point_index_, id, "point id", "points");
+}
+
+std::vector<int> AdjustmentModel::ImageCounts() const {
+  std::vector<int> counts(network_.points.size(), 0);
+  for (const ObservationBlock& o : observations_) {
+    if (o.active && o.kind == ObservationKind::kImagePoint) {
+      ++counts[static_cast<std::size_t>(blocks_[static_cast<std::size_t>(o.blocks[3])].owner)];
+    }
+  }
+  return counts;
+}
+
+std::string AdjustmentModel::CoordinateName(int b, int k) const {
+  const ParameterBlock& block = blocks_[static_cast<std::size_t>(b)];
+  const std::size_t owner = static_cast<std::size_t>(block.owner);
+  switch (block.kind) {
+    case BlockKind::kRotation:
+      return fmt::format("image {} rotation about camera {}", network_.images[owner].id,
+                         kAxisNames[k]);
+    case BlockKind::kCentre:
+      return fmt::format("image {} centre {}", network_.images[owner].id, kAxisNames[k]);
+    case BlockKind::kIntrinsics:
+      return fmt::format("camera {} {}", network_.cameras[owner].id,
+                         kParameterNames[block.free_indices[static_cast<std::size_t>(k)]]);
+    case BlockKind::kPoint:
+      return fmt::format("point {} {}", network_.points[owner].id,
+                         kAxisNames[block.free_indices[static_cast<std::size_t>(k)]]);
+    case BlockKind::kOrientation:
+      return fmt::format("station {} orientation", network_.stations[owner].id);
+  }
+  return "?";
+}
+
+std::string AdjustmentModel::Describe(const ObservationBlock& o) const {
+  const std::size_t i = static_cast<std::size_t>(o.index);
+  switch (o.kind) {
+    case ObservationKind::kImagePoint:
+      return fmt::format("image point {} in image {}", network_.image_points[i].point_id,
+                         network_.image_points[i].image_id);
+    case ObservationKind::kControl:
+      return fmt::format("control {} {}", network_.control[i].point_id, kAxisNames[o.axis]);
+    case ObservationKind::kDistance:
+      return fmt::format("distance {}–{}", network_.distances[i].point_a,
+                         network_.distances[i].point_b);
+    case ObservationKind::kDirection:
+    case ObservationKind::kZenithAngle:
+      return fmt::format("direction and zenith angle {} → {}", network_.theodolite[i].station_id,
+                         network_.theodolite[i].target_id);
+  }
+  return "?";
+}
+
+double AdjustmentModel::Sigma(const ObservationBlock& o, int k) const {
+  const std::size_t i = static_cast<std::size_t>(o.index);
+  const double factor = group_factors_[static_cast<std::size_t>(o.group)];
+  switch (o.kind) {
+    case ObservationKind::kImagePoint:
+      return network_.image_points[i].sigma_m * factor;
+    case ObservationKind::kControl:
+      return network_.control[i].sigma_m[o.axis] * factor;
+    case ObservationKind::kDistance:
+      return network_.distances[i].sigma_m * factor;
+    case ObservationKind::kDirection:
+    case ObservationKind::kZenithAngle:
+      return (k == 0 ? network_.theodolite[i].sigma_direction_rad
+                     : network_.theodolite[i].sigma_zenith_rad) *
+             factor;
+  }
+  return 0.0;
+}
+
+ceres::CostFunction* AdjustmentModel::MakeCost(const ObservationBlock& o) const {
+  const std::size_t i = static_cast<std::size_t>(o.index);
+  switch (o.kind) {
+    case ObservationKind::kImagePoint:
+      return new ImagePointCost(network_.image_points[i].point_in_image_m, Sigma(o, 0));
+    case ObservationKind::kControl:
+      return new ControlCoordinateCost(o.axis, network_.control[i].point_in_world[o.axis],
+                                       Sigma(o, 0));
+    case ObservationKind::kDistance:
+      return new DistanceCost(network_.distances[i].distance_m, Sigma(o, 0));
+    case ObservationKind::kDirection:
+    case ObservationKind::kZenithAngle:
+      return new TheodoliteCost(network_.theodolite[i].direction_rad,
+                                network_.theodolite[i].zenith_angle_rad, Sigma(o, 0), Sigma(o, 1));
+  }
+  return nullptr;
+}
+
+std::unique_ptr<ceres::Problem> AdjustmentModel::BuildProblem(
+    const ceres::LossFunction* loss, std::vector<ceres::ResidualBlockId>* ids) const {
+  ceres::Problem::Options problem_options;
+  // The loss is shared by every residual block and owned by the caller.
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.manifold_ownership = ceres::TAKE_OWNERSHIP;
+  auto problem = std::make_unique<ceres::Problem>(problem_options);
+  ids->assign(observations_.size(), nullptr);
+  std::vector<bool> added(blocks_.size(), false);
+  std::vector<double*> parameters;
+  for (std::size_t k = 0; k < observations_.size(); ++k) {
+    const ObservationBlock& o = observations_[k];
+    if (!o.active) continue;
+    parameters.clear();
+    for (const int b : o.blocks) parameters.push_back(blocks_[static_cast<std::size_t>(b)].data);
+    (*ids)[k] =
+        problem->AddResidualBlock(MakeCost(o), const_cast<ceres::LossFunction*>(loss), parameters);
+    for (const int b : o.blocks) added[static_cast<std::size_t>(b)] = true;
+  }
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    if (!added[b]) continue;
+    const ParameterBlock& block = blocks_[b];
+    if (block.kind == BlockKind::kRotation) {
+      problem->SetManifold(block.data, new ceres::EigenQuaternionManifold);
+    }
+    if (block.tangent_size == 0) {
+      problem->SetParameterBlockConstant(block.data);
+      continue;
+    }
+    const int ambient = problem->ParameterBlockSize(block.data);
+    if (block.kind != BlockKind::kRotation &&
+        static_cast<int>(block.free_indices.size()) < ambient) {
+      std::vector<int> constant;
+      for (int a = 0; a < ambient; ++a) {
+        if (std::find(block.free_indices.begin(), block.free_indices.end(), a) ==
+            block.free_indices.end()) {
+          constant.push_back(a);
+        }
+      }
+      problem->SetManifold(block.data, new ceres::SubsetManifold(ambient, constant));
+    }
+  }
+  return problem;
+}
+
+Eigen::VectorXd AdjustmentModel::WhitenedResidual(const ObservationBlock& o) const {
+  std::unique_ptr<ceres::CostFunction> cost(MakeCost(o));
+  std::vector<const double*> parameters;
+  for (const int b : o.blocks) parameters.push_back(blocks_[static_cast<std::size_t>(b)].data);
+  Eigen::VectorXd residual(o.size);
+  if (!cost->Evaluate(parameters.data(), residual.data(), nullptr)) {
+    residual.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  return residual;
+}
+
+orient::Rigid3 AdjustmentModel::CamFromWorld(int image) const {
+  const std::size_t i = static_cast<std::size_t>(image);
+  const Eigen::Quaterniond rotation(Eigen::Map<const Eigen::Vector4d>(rotations_[i].data()));
+  return orient::Rigid3::FromRotationAndCentre(
+      rotation.normalized(), Eigen::Map<const Eigen::Vector3d>(centres_[i].data()));
+}
+
+Eigen::Vector3d AdjustmentModel::Point(int point) const {
+  return Eigen::Map<const Eigen::Vector3d>(points_[static_cast<std::size_t>(point)].data());
+}
+
+camera::CollinearityModel AdjustmentModel::CameraModel(int camera) const {
+  return camera::CollinearityModel(intrinsics_[static_cast<std::size_t>(camera)]);
+}
+
+double AdjustmentModel::Orientation(int station) const {
+  return orientations_[static_cast<std::size_t>(station)];
+}
+
+void AdjustmentModel::ApplySimilarity(const Eigen::Vector3d& centroid, double scale,
+                                      const Eigen::Matrix3d& rotation,
+                                      const Eigen::Vector3d& shift) {
+  const auto move = [&](double* x) {
+    Eigen::Map<Eigen::Vector3d> point(x);
+    point = centroid + scale * rotation * (point - centroid) + shift;
+  };
+  for (std::size_t p = 0; p < points_.size(); ++p) move(points_[p].data());
+  const Eigen::Quaterniond world_rotation(rotation);
+  for (std::size_t i = 0; i < rotations_.size(); ++i) {
+    move(centres_[i].data());
+    Eigen::Map<Eigen::Quaterniond> q(rotations_[i].data());
+    // R_cam_from_world' = R_cam_from_world · rotationᵀ.
+    q = (q * world_rotation.conjugate()).normalized();
+  }
+  // A rotation about the vertical by θ turns every azimuth by −θ; the circle turns with it.
+  const double vertical_turn = std::atan2(rotation(1, 0), rotation(0, 0));
+  for (double& orientation : orientations_) orientation -= vertical_turn;
+}
+
+}  // namespace rtcal::adjust::internal

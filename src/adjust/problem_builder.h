@@ -1,0 +1,131 @@
+#pragma once
+
+// The bundle adjustment's unknowns and observations, and the Ceres problem built from them.
+//
+// `AdjustmentModel` checks a `Network` once (ids, references, sigmas), holds the parameter
+// values across the solves of one adjustment (data snooping and variance-component rounds start
+// from the previous solution) and records, for every residual block, which observation it is and
+// which parameter blocks it touches, so that the normal equations can be assembled from it
+// (normal_equations.h) and residuals reported per observation.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/ceres.h>
+
+#include "rtcal/adjust/network.h"
+#include "rtcal/adjust/result.h"
+
+namespace rtcal::adjust::internal {
+
+/// What a parameter block is, for naming it in messages and mapping covariance back.
+enum class BlockKind { kRotation, kCentre, kIntrinsics, kPoint, kOrientation };
+
+struct ParameterBlock {
+  BlockKind kind = BlockKind::kPoint;
+  int owner = 0;  ///< Index of the image, camera, point or station.
+  double* data = nullptr;
+  int tangent_size = 0;  ///< 0 when constant.
+  /// Ambient indices of the tangent coordinates, for blocks on a subset manifold (points,
+  /// intrinsics); empty for rotations (quaternion tangent) and full blocks.
+  std::vector<int> free_indices;
+  /// Eliminated in the Schur complement (object points not linked to other points).
+  bool eliminated = false;
+};
+
+/// One residual block: an observation of a given kind.
+struct ObservationBlock {
+  ObservationKind kind = ObservationKind::kImagePoint;
+  int index = 0;            ///< Into the network's vector of that kind.
+  int axis = 0;             ///< Control: the axis.
+  int size = 0;             ///< Scalar residuals.
+  int group = 0;            ///< Variance-component group.
+  std::vector<int> blocks;  ///< Parameter block indices, in the cost function's order.
+  bool active = true;       ///< False once data snooping removed it.
+};
+
+class AdjustmentModel {
+ public:
+  /// Validates `network` (throws InvalidArgumentError naming the element and field) and takes
+  /// its start values. `fixed_coordinates` (minimal constraints) hold point axes at their start.
+  AdjustmentModel(const Network& network,
+                  const std::vector<std::pair<int, int>>& fixed_coordinates);
+
+  const Network& network() const { return network_; }
+  const std::vector<ParameterBlock>& blocks() const { return blocks_; }
+  std::vector<ObservationBlock>& observations() { return observations_; }
+  const std::vector<ObservationBlock>& observations() const { return observations_; }
+  const std::vector<std::string>& group_names() const { return group_names_; }
+  std::vector<double>& group_factors() { return group_factors_; }
+  const std::vector<double>& group_factors() const { return group_factors_; }
+
+  int PointIndex(const std::string& id) const;
+  /// Block index of each point (−1 for points outside the problem: unobserved or check only).
+  int PointBlock(int point) const { return point_block_[static_cast<std::size_t>(point)]; }
+  int RotationBlock(int image) const { return rotation_block_[static_cast<std::size_t>(image)]; }
+  int CentreBlock(int image) const { return centre_block_[static_cast<std::size_t>(image)]; }
+  int IntrinsicsBlock(int camera) const {
+    return intrinsics_block_[static_cast<std::size_t>(camera)];
+  }
+  int OrientationBlock(int station) const {
+    return orientation_block_[static_cast<std::size_t>(station)];
+  }
+  int CameraOfImage(int image) const { return camera_of_image_[static_cast<std::size_t>(image)]; }
+  /// Images each point is measured in, counting active observations only.
+  std::vector<int> ImageCounts() const;
+
+  /// A readable name of tangent coordinate `k` of block `b`: "image left rotation about x",
+  /// "point P7 z", "camera p30 K3", "station T1 orientation".
+  std::string CoordinateName(int b, int k) const;
+  /// "image point P12 in image left", "control rim1 z", …
+  std::string Describe(const ObservationBlock& observation) const;
+
+  /// Builds a Ceres problem over the active observations with the current values and group
+  /// factors; the loss (null: none) applies to every residual block, in units of σ. `ids`
+  /// receives the residual block of each observation (nullptr for inactive ones).
+  std::unique_ptr<ceres::Problem> BuildProblem(const ceres::LossFunction* loss,
+                                               std::vector<ceres::ResidualBlockId>* ids) const;
+
+  /// Whitened residuals (predicted − observed)/σ of one observation at the current values.
+  Eigen::VectorXd WhitenedResidual(const ObservationBlock& observation) const;
+  /// The scalar sigma of component `k` of an observation, including its group factor.
+  double Sigma(const ObservationBlock& observation, int k) const;
+
+  /// Current values.
+  orient::Rigid3 CamFromWorld(int image) const;
+  Eigen::Vector3d Point(int point) const;
+  camera::CollinearityModel CameraModel(int camera) const;
+  double Orientation(int station) const;
+  /// Moves every parameter by the similarity x → centroid + scale·R·(x − centroid) + shift.
+  void ApplySimilarity(const Eigen::Vector3d& centroid, double scale,
+                       const Eigen::Matrix3d& rotation, const Eigen::Vector3d& shift);
+
+ private:
+  ceres::CostFunction* MakeCost(const ObservationBlock& observation) const;
+  void AddObservationBlocks();
+
+  Network network_;
+  std::unordered_map<std::string, int> camera_index_, image_index_, point_index_, station_index_;
+  std::vector<int> camera_of_image_;
+  std::vector<int> station_point_;
+
+  // Parameter values (stable storage: never resized after construction).
+  std::vector<std::array<double, 4>> rotations_;  // Eigen order x, y, z, w
+  std::vector<std::array<double, 3>> centres_;
+  std::vector<std::array<double, camera::CollinearityModel::kNumParameters>> intrinsics_;
+  std::vector<std::array<double, 3>> points_;
+  std::vector<double> orientations_;
+
+  std::vector<ParameterBlock> blocks_;
+  std::vector<int> rotation_block_, centre_block_, intrinsics_block_, point_block_,
+      orientation_block_;
+  std::vector<ObservationBlock> observations_;
+  std::vector<std::string> group_names_;
+  std::vector<double> group_factors_;
+};
+
+}  // namespace rtcal::adjust::internal

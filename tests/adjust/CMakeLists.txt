@@ -1,0 +1,7 @@
+# cost_functions_test includes the private src/adjust/cost_functions.h and uses Ceres directly.
+rtcal_add_gtest(adjust cost_functions SOURCES cost_functions_test.cc LIBS Ceres::ceres)
+target_include_directories(test_adjust_cost_functions PRIVATE "${PROJECT_SOURCE_DIR}/src")
+rtcal_add_gtest(adjust bundle_adjustment
+  SOURCES bundle_adjustment_test.cc simulated_network.cc LIBS fmt::fmt)
+# Ceres' numeric-differentiation templates trip GCC 12's -Wmaybe-uninitialized inside Ceres.
+target_compile_options(test_adjust_cost_functions PRIVATE -Wno-maybe-uninitialized)

@@ -1,0 +1,274 @@
+// The bundle adjustment on simulated networks with known truth: convergence from perturbed
+// starts, datum choices, rank defects, robust loss, theodolite and distance observations, input
+// validation and progress.
+
+#include "rtcal/adjust/bundle_adjustment.h"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "simulated_network.h"
+
+namespace rtcal::adjust {
+namespace {
+
+using test::NetworkSpec;
+using test::SimulateConvergentNetwork;
+using ::testing::Contains;
+using ::testing::HasSubstr;
+
+/// Noise-free observations (the truth's) with the perturbed start values of `simulated`.
+Network NoiseFree(const test::SimulatedNetwork& simulated) {
+  Network network = simulated.network;
+  network.image_points = simulated.truth.image_points;
+  network.control = simulated.truth.control;
+  return network;
+}
+
+double MaxPointError(const AdjustmentResult& result, const std::vector<Eigen::Vector3d>& truth) {
+  double worst = 0.0;
+  for (std::size_t p = 0; p < truth.size(); ++p) {
+    worst = std::max(worst, (result.points[p].point_in_world - truth[p]).norm());
+  }
+  return worst;
+}
+
+TEST(BundleAdjustment, NoiseFreeNetworkWithControlConvergesToTheTruth) {
+  NetworkSpec spec;
+  spec.self_calibration = true;
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  AdjustmentOptions options;
+  options.compute_covariance = false;
+  const AdjustmentResult result = AdjustBundle(NoiseFree(simulated), options);
+  EXPECT_TRUE(result.solver.converged) << result.solver.termination;
+  // 1e-9 relative to the 12 m object.
+  EXPECT_LT(MaxPointError(result, simulated.true_points), 1e-9 * spec.diameter_m);
+  // The interior orientation: the same image of every ray over the format (the parameters
+  // themselves are compared through their effect, K3 moving a corner point by only r⁷·K3).
+  const camera::CollinearityModel truth = test::SimulatedCamera();
+  for (double x = -0.7; x <= 0.7; x += 0.1) {
+    for (double y = -0.45; y <= 0.45; y += 0.1) {
+      const Eigen::Vector3d ray(x, y, 1.0);
+      EXPECT_LT((*result.cameras[0].model.ImageFromCam(ray) - *truth.ImageFromCam(ray)).norm(),
+                1e-12);
+    }
+  }
+  for (std::size_t i = 0; i < simulated.truth.images.size(); ++i) {
+    EXPECT_LT((result.images[i].centre_in_world() -
+               simulated.truth.images[i].cam_from_world.OriginOfBInA())
+                  .norm(),
+              1e-9 * spec.diameter_m);
+  }
+}
+
+TEST(BundleAdjustment, WeightedControlAndNoiseGiveSigma0NearOne) {
+  NetworkSpec spec;
+  spec.control_points = 6;
+  spec.control_sigma_m = 0.002;
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  const AdjustmentResult result = AdjustBundle(simulated.network);
+  EXPECT_TRUE(result.solver.converged);
+  EXPECT_GT(result.statistics.redundancy, 100);
+  EXPECT_TRUE(result.statistics.chi_square_passed) << "sigma0 " << result.statistics.sigma0;
+  EXPECT_NEAR(result.statistics.sigma0, 1.0, 0.15);
+  // Every point has a covariance; the relative precision is object size over RMS sigma.
+  for (const AdjustedPoint& point : result.points) EXPECT_TRUE(point.has_covariance);
+  EXPECT_NEAR(result.statistics.relative_precision,
+              result.statistics.object_size_m / result.statistics.rms_point_sigma_m, 1e-9);
+  const ErrorEllipsoid ellipsoid = result.points[0].Ellipsoid();
+  EXPECT_NEAR(ellipsoid.semi_axes_m.squaredNorm(), result.points[0].covariance.trace(), 1e-20);
+}
+
+TEST(BundleAdjustment, NetworkWithoutDatumIsARankDefectNamingTheSimilarity) {
+  NetworkSpec spec;
+  spec.control_points = 0;
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  try {
+    AdjustBundle(simulated.network);
+    FAIL() << "a network without datum was solved";
+  } catch (const RankDefectError& e) {
+    EXPECT_EQ(e.defect(), 7);
+    for (const char* name : {"datum: translation x", "datum: translation y", "datum: translation z",
+                             "datum: rotation about x", "datum: rotation about y",
+                             "datum: rotation about z", "datum: scale"}) {
+      EXPECT_THAT(e.undetermined(), Contains(std::string(name)));
+    }
+    EXPECT_THAT(e.what(), HasSubstr("rank defect of 7"));
+  }
+  // A taped distance fixes the scale: six remain.
+  Network with_distance = simulated.network;
+  with_distance.distances.push_back(
+      {"T0", "T5", (simulated.true_points[0] - simulated.true_points[5]).norm(), 1e-4});
+  try {
+    AdjustBundle(with_distance);
+    FAIL() << "a network without position and orientation was solved";
+  } catch (const RankDefectError& e) {
+    EXPECT_EQ(e.defect(), 6);
+    EXPECT_THAT(e.undetermined(), ::testing::Not(Contains(std::string("datum: scale"))));
+  }
+}
+
+TEST(BundleAdjustment, PointInOneImageIsNamedNotSolved) {
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(NetworkSpec{});
+  Network network = simulated.network;
+  network.points.push_back({"lonely", {0.0, 0.0, 1.0}});
+  network.image_points.push_back({network.images[0].id, "lonely", {0.001, 0.001}, 1e-6});
+  try {
+    AdjustBundle(network);
+    FAIL() << "a point seen in one image was solved";
+  } catch (const RankDefectError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("point lonely (measured in 1 image"));
+  }
+}
+
+TEST(BundleAdjustment, FreeNetworkKeepsTheStartCentroidAndRecoversTheShape) {
+  NetworkSpec spec;
+  spec.control_points = 0;
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  const Network network = NoiseFree(simulated);
+  AdjustmentOptions options;
+  options.datum.kind = DatumKind::kInnerConstraints;
+  const AdjustmentResult result = AdjustBundle(network, options);
+  EXPECT_THAT(result.datum, HasSubstr("defect 7"));
+  EXPECT_EQ(result.statistics.unknowns,
+            6 * spec.images + 3 * static_cast<int>(network.points.size()) - 7);
+
+  // Inner constraints: centroid, orientation and scale of the start values are kept.
+  const std::size_t n = network.points.size();
+  Eigen::Matrix3Xd start(3, n), adjusted(3, n), truth(3, n);
+  for (std::size_t p = 0; p < n; ++p) {
+    start.col(static_cast<int>(p)) = network.points[p].point_in_world;
+    adjusted.col(static_cast<int>(p)) = result.points[p].point_in_world;
+    truth.col(static_cast<int>(p)) = simulated.true_points[p];
+  }
+  EXPECT_LT((start.rowwise().mean() - adjusted.rowwise().mean()).norm(), 1e-9);
+  const Eigen::Matrix4d start_from_adjusted = Eigen::umeyama(adjusted, start, true);
+  const double start_scale = std::cbrt(start_from_adjusted.topLeftCorner(3, 3).determinant());
+  EXPECT_NEAR(start_scale, 1.0, 1e-9);
+  // The shape is the truth's up to a similarity.
+  const Eigen::Matrix4d truth_from_adjusted = Eigen::umeyama(adjusted, truth, true);
+  const Eigen::Matrix3Xd mapped = (truth_from_adjusted.topLeftCorner<3, 3>() * adjusted).colwise() +
+                                  truth_from_adjusted.topRightCorner<3, 1>();
+  EXPECT_LT((mapped - truth).colwise().norm().maxCoeff(), 1e-9 * spec.diameter_m);
+}
+
+TEST(BundleAdjustment, MinimalConstraintsMustRemoveTheWholeDefect) {
+  NetworkSpec spec;
+  spec.control_points = 0;
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  AdjustmentOptions options;
+  options.datum.kind = DatumKind::kMinimalConstraints;
+  // Seven coordinates of three points: a classical minimal datum.
+  options.datum.fixed_coordinates = {{"T0", 0},  {"T0", 1},  {"T0", 2}, {"T40", 0},
+                                     {"T40", 1}, {"T40", 2}, {"T79", 2}};
+  const AdjustmentResult result = AdjustBundle(NoiseFree(simulated), options);
+  EXPECT_TRUE(result.solver.converged);
+  EXPECT_EQ(result.points[0].covariance.norm(), 0.0);
+  // Six only: the scale is left.
+  options.datum.fixed_coordinates.pop_back();
+  try {
+    AdjustBundle(NoiseFree(simulated), options);
+    FAIL();
+  } catch (const RankDefectError& e) {
+    EXPECT_EQ(e.defect(), 1);
+  }
+}
+
+TEST(BundleAdjustment, TheodoliteAndTapeFixTheDatumWithOneControlPoint) {
+  // The P-30's T-2 theodolite measures directions and zenith angles at two stations; with one
+  // station's position fixed, zenith angles fix the tilt, a taped distance the scale, and one
+  // known azimuth-free direction set leaves only the rotation about the vertical: fixed by a
+  // second control coordinate.
+  NetworkSpec spec;
+  spec.control_points = 0;
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  Network network = NoiseFree(simulated);
+  const Eigen::Vector3d s1(-12.0, -10.0, 1.5);
+  const Eigen::Vector3d s2(14.0, -9.0, 1.4);
+  network.points.push_back({"S1", s1});
+  network.points.push_back({"S2", s2 + Eigen::Vector3d(0.03, -0.02, 0.01)});
+  network.control.push_back({"S1", s1, Eigen::Vector3d::Zero(), false});
+  network.control.push_back({"S2", s2, {0.0, kFreeAxis, kFreeAxis}, false});
+  network.stations.push_back({"T1", "S1", 0.1});
+  network.stations.push_back({"T2", "S2", -0.2});
+  const double truth_orientation[2] = {0.05, -0.3};
+  for (int s = 0; s < 2; ++s) {
+    const Eigen::Vector3d station = s == 0 ? s1 : s2;
+    for (const int p : {0, 10, 30, 50, 79}) {
+      const Eigen::Vector3d d = simulated.true_points[static_cast<std::size_t>(p)] - station;
+      network.theodolite.push_back(
+          {s == 0 ? "T1" : "T2", network.points[static_cast<std::size_t>(p)].id,
+           std::remainder(std::atan2(d.x(), d.y()) - truth_orientation[s], 2.0 * M_PI),
+           std::atan2(std::hypot(d.x(), d.y()), d.z()), 5e-6, 5e-6});
+    }
+  }
+  network.distances.push_back({"S1", "S2", (s2 - s1).norm(), 1e-4});
+  const AdjustmentResult result = AdjustBundle(network);
+  EXPECT_TRUE(result.solver.converged);
+  EXPECT_LT(MaxPointError(result, simulated.true_points), 1e-8);
+  EXPECT_NEAR(result.stations[0].orientation_rad, truth_orientation[0], 1e-9);
+  EXPECT_NEAR(result.stations[1].orientation_rad, truth_orientation[1], 1e-9);
+  EXPECT_GT(result.stations[0].orientation_sigma_rad, 0.0);
+}
+
+TEST(BundleAdjustment, RobustLossResistsABlunder) {
+  NetworkSpec spec;
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  Network network = simulated.network;
+  network.image_points[17].point_in_image_m.x() += 100.0 * spec.image_sigma_m;
+  AdjustmentOptions plain;
+  AdjustmentOptions robust;
+  robust.robust_loss = RobustLoss::kCauchy;
+  const AdjustmentResult plain_result = AdjustBundle(network, plain);
+  const AdjustmentResult robust_result = AdjustBundle(network, robust);
+  EXPECT_LT(MaxPointError(robust_result, simulated.true_points),
+            0.5 * MaxPointError(plain_result, simulated.true_points));
+}
+
+TEST(BundleAdjustment, InvalidInputNamesTheField) {
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(NetworkSpec{});
+  Network network = simulated.network;
+  network.image_points[3].sigma_m = -1.0;
+  EXPECT_THAT([&] { AdjustBundle(network); },
+              ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("image_points[3].sigma_m")));
+  network = simulated.network;
+  network.image_points[2].point_id = "nowhere";
+  EXPECT_THAT([&] { AdjustBundle(network); },
+              ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("'nowhere'")));
+  network = simulated.network;
+  network.images.push_back(network.images[0]);
+  EXPECT_THAT([&] { AdjustBundle(network); },
+              ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("a second time")));
+  network = simulated.network;
+  network.distances.push_back({"T1", "T1", 1.0, 1e-3});
+  EXPECT_THROW(AdjustBundle(network), InvalidArgumentError);
+}
+
+TEST(BundleAdjustment, ReportsEveryIterationAndCanBeCancelled) {
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(NetworkSpec{});
+  Reporter reporter;
+  int reports = 0;
+  reporter.OnProgress([&](const Progress& progress) {
+    EXPECT_EQ(progress.stage, "bundle adjustment");
+    EXPECT_THAT(std::string(progress.message), HasSubstr("cost"));
+    ++reports;
+    return ProgressAction::kContinue;
+  });
+  const AdjustmentResult result = AdjustBundle(simulated.network, {}, reporter);
+  EXPECT_EQ(reports, static_cast<int>(result.solver.iterations.size()));
+  EXPECT_GT(reports, 1);
+
+  reporter.OnProgress([](const Progress& progress) {
+    return progress.done >= 1 ? ProgressAction::kCancel : ProgressAction::kContinue;
+  });
+  const AdjustmentResult cancelled = AdjustBundle(simulated.network, {}, reporter);
+  EXPECT_TRUE(cancelled.solver.cancelled);
+  EXPECT_FALSE(cancelled.solver.converged);
+  EXPECT_FALSE(cancelled.points[0].has_covariance);
+}
+
+}  // namespace
+}  // namespace rtcal::adjust
