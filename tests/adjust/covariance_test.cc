@@ -1,0 +1,132 @@
+// The covariance computed through the reduced (Schur-complement) system against
+// ceres::Covariance on the same problem with a fixed datum: both must give the same numbers.
+
+#include <memory>
+
+#include <ceres/ceres.h>
+#include <gtest/gtest.h>
+
+#include "rtcal/adjust/bundle_adjustment.h"
+
+#include "adjust/cost_functions.h"
+#include "simulated_network.h"
+
+namespace rtcal::adjust {
+namespace {
+
+/// The adjusted network as an independent Ceres problem built from the observation equations,
+/// with its parameter values at the adjustment's solution.
+struct CeresReference {
+  std::vector<std::array<double, 4>> rotations;
+  std::vector<std::array<double, 3>> centres;
+  std::array<double, camera::CollinearityModel::kNumParameters> intrinsics{};
+  std::vector<std::array<double, 3>> points;
+  ceres::Problem problem;
+
+  CeresReference(const Network& network, const AdjustmentResult& result) {
+    rotations.resize(network.images.size());
+    centres.resize(network.images.size());
+    points.resize(network.points.size());
+    for (std::size_t i = 0; i < network.images.size(); ++i) {
+      const Eigen::Quaterniond q = result.images[i].cam_from_world.rotation;
+      rotations[i] = {q.x(), q.y(), q.z(), q.w()};
+      const Eigen::Vector3d c = result.images[i].centre_in_world();
+      centres[i] = {c.x(), c.y(), c.z()};
+    }
+    intrinsics = result.cameras[0].model.parameters();
+    std::map<std::string, std::size_t> point_index;
+    for (std::size_t p = 0; p < network.points.size(); ++p) {
+      const Eigen::Vector3d& x = result.points[p].point_in_world;
+      points[p] = {x.x(), x.y(), x.z()};
+      point_index[network.points[p].id] = p;
+    }
+    std::map<std::string, std::size_t> image_index;
+    for (std::size_t i = 0; i < network.images.size(); ++i) image_index[network.images[i].id] = i;
+    for (const ImagePointObservation& o : network.image_points) {
+      const std::size_t i = image_index.at(o.image_id);
+      problem.AddResidualBlock(new internal::ImagePointCost(o.point_in_image_m, o.sigma_m), nullptr,
+                               {rotations[i].data(), centres[i].data(), intrinsics.data(),
+                                points[point_index.at(o.point_id)].data()});
+    }
+    for (auto& rotation : rotations) {
+      problem.SetManifold(rotation.data(), new ceres::EigenQuaternionManifold);
+    }
+    std::vector<int> held;
+    for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
+      const auto& free = network.cameras[0].free_parameters;
+      if (std::find(free.begin(), free.end(), k) == free.end()) held.push_back(k);
+    }
+    problem.SetManifold(intrinsics.data(),
+                        new ceres::SubsetManifold(camera::CollinearityModel::kNumParameters, held));
+    for (const ControlPoint& control : network.control) {
+      problem.SetParameterBlockConstant(points[point_index.at(control.point_id)].data());
+    }
+  }
+};
+
+double RelativeDifference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).norm() / b.norm();
+}
+
+TEST(SchurCovariance, EqualsCeresCovarianceOnAFixedDatumNetwork) {
+  test::NetworkSpec spec;
+  spec.images = 10;
+  spec.targets = 60;
+  spec.self_calibration = true;
+  test::SimulatedNetwork simulated = test::SimulateConvergentNetwork(spec);
+  // K2 and K3 stay fixed here: their Jacobian columns are 10⁻⁸ of the others', below the rank
+  // threshold of SuiteSparseQR on the unscaled Jacobian that ceres::Covariance factorises
+  // (rtcal's own rank test is Jacobi-scaled and keeps them).
+  using Parameter = camera::CollinearityModel::Parameter;
+  simulated.network.cameras[0].free_parameters = {Parameter::kC,  Parameter::kX0, Parameter::kY0,
+                                                  Parameter::kK1, Parameter::kP1, Parameter::kP2};
+  const AdjustmentResult result = AdjustBundle(simulated.network);
+  ASSERT_TRUE(result.solver.converged);
+
+  CeresReference reference(simulated.network, result);
+  ceres::Covariance::Options options;
+  options.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance covariance(options);
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (std::size_t p = 0; p < static_cast<std::size_t>(spec.targets); ++p) {
+    blocks.emplace_back(reference.points[p].data(), reference.points[p].data());
+  }
+  for (std::size_t i = 0; i < reference.centres.size(); ++i) {
+    blocks.emplace_back(reference.centres[i].data(), reference.centres[i].data());
+    blocks.emplace_back(reference.rotations[i].data(), reference.rotations[i].data());
+    blocks.emplace_back(reference.rotations[i].data(), reference.centres[i].data());
+  }
+  blocks.emplace_back(reference.intrinsics.data(), reference.intrinsics.data());
+  ASSERT_TRUE(covariance.Compute(blocks, &reference.problem));
+
+  for (std::size_t p = 0; p < static_cast<std::size_t>(spec.targets); ++p) {
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> expected;
+    covariance.GetCovarianceBlock(reference.points[p].data(), reference.points[p].data(),
+                                  expected.data());
+    EXPECT_LT(RelativeDifference(result.points[p].covariance, expected), 1e-8) << "point " << p;
+  }
+  for (std::size_t i = 0; i < reference.centres.size(); ++i) {
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> centre, rotation, cross;
+    covariance.GetCovarianceBlock(reference.centres[i].data(), reference.centres[i].data(),
+                                  centre.data());
+    covariance.GetCovarianceBlockInTangentSpace(reference.rotations[i].data(),
+                                                reference.rotations[i].data(), rotation.data());
+    covariance.GetCovarianceBlockInTangentSpace(reference.rotations[i].data(),
+                                                reference.centres[i].data(), cross.data());
+    // rtcal reports rotation angles; Ceres' quaternion tangent is half the rotation vector.
+    Eigen::Matrix<double, 6, 6> expected;
+    expected << 4.0 * rotation, 2.0 * cross, 2.0 * cross.transpose(), centre;
+    EXPECT_LT(RelativeDifference(result.images[i].covariance, expected), 1e-8) << "image " << i;
+  }
+  Eigen::Matrix<double, 6, 6, Eigen::RowMajor> intrinsics;
+  covariance.GetCovarianceBlockInTangentSpace(reference.intrinsics.data(),
+                                              reference.intrinsics.data(), intrinsics.data());
+  // Both in ascending parameter order (the simulated free set is listed in that order).
+  EXPECT_LT(RelativeDifference(result.cameras[0].covariance, intrinsics), 1e-8);
+  const Eigen::MatrixXd correlation = result.cameras[0].Correlation();
+  EXPECT_NEAR(correlation(0, 0), 1.0, 1e-12);
+  EXPECT_LE(correlation.cwiseAbs().maxCoeff(), 1.0 + 1e-12);
+}
+
+}  // namespace
+}  // namespace rtcal::adjust
