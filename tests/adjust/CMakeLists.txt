@@ -9,3 +9,4 @@ rtcal_add_gtest(adjust covariance
   SOURCES covariance_test.cc simulated_network.cc LIBS Ceres::ceres fmt::fmt)
 target_include_directories(test_adjust_covariance PRIVATE "${PROJECT_SOURCE_DIR}/src")
 rtcal_add_gtest(adjust statistics SOURCES statistics_test.cc simulated_network.cc LIBS fmt::fmt)
+rtcal_add_gtest(adjust pipeline SOURCES pipeline_test.cc simulated_network.cc LIBS fmt::fmt)

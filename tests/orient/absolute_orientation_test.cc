@@ -19,8 +19,7 @@ namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-
-constexpr double kNoiseFreeRelative = 1e-9;
+using testing::kNoiseFreeRelative;
 
 // A model at model scale (≈ 1:60, millimetre-ish numbers in metres), tilted and turned.
 Similarity3 TrueWorldFromModel() {

@@ -17,12 +17,10 @@ namespace rtcal::orient {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::kNoiseFreeRelative;
 using testing::LookAt;
 using testing::Project;
 using testing::TestCamera;
-
-// The requirement for noise-free scenes.
-constexpr double kNoiseFreeRelative = 1e-9;
 
 std::vector<IntersectionRay> Rays(const std::vector<Rigid3>& cameras, const Eigen::Vector3d& point,
                                   double sigma_m, std::mt19937* rng) {

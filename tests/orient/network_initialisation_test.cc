@@ -15,8 +15,7 @@ namespace rtcal::orient {
 namespace {
 
 using ::testing::HasSubstr;
-
-constexpr double kNoiseFreeRelative = 1e-9;
+using testing::kNoiseFreeRelative;
 
 struct Network {
   std::vector<Rigid3> poses;

@@ -14,6 +14,9 @@
 
 namespace rtcal::orient::testing {
 
+// The orientation issue's requirement for noise-free scenes: the truth within 1e-9 (relative).
+constexpr double kNoiseFreeRelative = 1e-9;
+
 // A Wild P-30-like principal distance with a little distortion, so that the solvers have to go
 // through the full collinearity model.
 inline camera::CollinearityModel TestCamera() {

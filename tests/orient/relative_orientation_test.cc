@@ -20,11 +20,10 @@ namespace rtcal::orient {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::kNoiseFreeRelative;
 using testing::LookAt;
 using testing::Project;
 using testing::TestCamera;
-
-constexpr double kNoiseFreeRelative = 1e-9;
 
 struct Pair {
   Rigid3 left_from_world;

@@ -18,11 +18,10 @@ namespace rtcal::orient {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::kNoiseFreeRelative;
 using testing::LookAt;
 using testing::Project;
 using testing::TestCamera;
-
-constexpr double kNoiseFreeRelative = 1e-9;
 
 const Rigid3& TruePose() {
   static const Rigid3 pose = LookAt({2.0, -14.0, 2.5}, {0.3, 0.2, 3.0});

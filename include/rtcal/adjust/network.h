@@ -21,11 +21,13 @@
 
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/camera/digital_sensor.h"
 #include "rtcal/orient/rigid.h"
 
 namespace rtcal::adjust {
@@ -77,6 +79,15 @@ struct ImagePointObservation {
   Eigen::Vector2d point_in_image_m = Eigen::Vector2d::Zero();  ///< Image frame, metres.
   double sigma_m = 1e-6;  ///< Standard error of each coordinate (uncorrelated), metres, > 0.
 };
+
+/// An image point measured in pixels of a digital camera (rtcal/camera/conventions.h), converted
+/// into the image frame; the sigma in pixels becomes metres through the mean pixel pitch.
+inline ImagePointObservation ImagePointFromPixels(std::string image_id, std::string point_id,
+                                                  const Eigen::Vector2d& pixel, double sigma_px,
+                                                  const camera::DigitalSensor& sensor) {
+  return {std::move(image_id), std::move(point_id), sensor.ImageFromPixel(pixel),
+          sigma_px * 0.5 * (sensor.pitch_x_m() + sensor.pitch_y_m())};
+}
 
 /// A measured distance between two object points (scale bar, taped chaining pins).
 struct DistanceObservation {
