@@ -21,6 +21,7 @@ packages=(
   nlohmann-json3-dev   # results.json
   libcli11-dev         # command-line parsing in apps/
   libfmt-dev           # message formatting
+  libbz2-dev           # bzip2-compressed BAL problems
 )
 
 missing=()

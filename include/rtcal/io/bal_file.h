@@ -1,0 +1,154 @@
+#pragma once
+
+/// \file
+/// Reading "Bundle Adjustment in the Large" problems (BAL; Agarwal, Snavely, Seitz and Szeliski,
+/// "Bundle Adjustment in the Large", ECCV 2010), the standard benchmark of bundle adjusters, and
+/// turning them into an rtcal network so that rtcal's own engine solves them.
+///
+/// ## The file format
+/// Plain text, numbers separated by white space (one per line in the camera and point sections,
+/// but any white space is accepted), optionally bzip2-compressed (recognised by its "BZh" magic,
+/// whatever the file is called):
+///
+///     <num_cameras> <num_points> <num_observations>
+///     <camera_index> <point_index> <x> <y>           num_observations lines
+///     <9 camera parameters>                          num_cameras times
+///     <3 point coordinates>                          num_points times
+///
+/// Camera parameters, in this order (`BalCamera` indices): Rodrigues rotation vector (rx, ry, rz;
+/// radians), translation (tx, ty, tz), focal length f (pixels), radial distortion k1, k2
+/// (dimensionless, on the normalised image point). Points and translations are in the problem's
+/// own, arbitrary length unit.
+///
+/// ## BAL's camera model (not rtcal's conventions)
+/// The camera looks down its −z axis (x right, y up):
+///
+///     P = R·X + t                    R from the Rodrigues vector, world → camera
+///     p = −P / P.z                   (p.x, p.y): the normalised image point
+///     predicted = f · (1 + k1·‖p‖² + k2·‖p‖⁴) · p
+///     residual  = predicted − observed      pixels, origin at the image centre
+///
+/// A point is in front of the camera when P.z < 0. `BalCost` is ½·Σ‖residual‖² over every
+/// observation, in front or not, as the published initial costs are.
+///
+/// ## Reading and solving
+///
+///     rtcal::io::BalProblem problem = rtcal::io::ReadBalProblem("problem-49-7776-pre.txt.bz2");
+///     double initial = rtcal::io::BalCost(problem);           // 8.509125e+05
+///     rtcal::io::BalNetwork converted = rtcal::io::ToNetwork(problem);
+///     rtcal::adjust::AdjustmentOptions options;
+///     options.datum.kind = rtcal::adjust::DatumKind::kInnerConstraints;   // BAL has no datum
+///     auto result = rtcal::adjust::AdjustBundle(converted.network, options);
+///     rtcal::io::BalProblem adjusted = rtcal::io::FromAdjustment(problem, converted, result);
+///     double final_cost = rtcal::io::BalCost(adjusted);
+
+#include <array>
+#include <filesystem>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rtcal/adjust/network.h"
+#include "rtcal/adjust/result.h"
+#include "rtcal/export.h"
+
+namespace rtcal::io {
+
+/// One BAL camera's nine parameters, in the file's order (see the file comment). A contiguous
+/// block, so that it can serve as a Ceres parameter block as it is.
+using BalCamera = std::array<double, 9>;
+
+/// Indices into a `BalCamera`.
+enum BalCameraParameter : int {
+  kBalRx = 0,
+  kBalRy,
+  kBalRz,
+  kBalTx,
+  kBalTy,
+  kBalTz,
+  kBalF,
+  kBalK1,
+  kBalK2
+};
+
+/// One image measurement: point `point_index` seen by camera `camera_index`.
+struct BalObservation {
+  int camera_index = 0;  ///< Into `BalProblem::cameras`.
+  int point_index = 0;   ///< Into `BalProblem::points`.
+  /// BAL image coordinates, pixels: origin at the image centre, x right, y up.
+  Eigen::Vector2d xy_px = Eigen::Vector2d::Zero();
+};
+
+/// A BAL problem as the file states it, in BAL's conventions and units.
+struct BalProblem {
+  std::vector<BalCamera> cameras;
+  std::vector<Eigen::Vector3d> points;  ///< World frame, the problem's length unit.
+  std::vector<BalObservation> observations;
+};
+
+/// Reads a BAL problem, plain text or bzip2-compressed (detected by its "BZh" magic). Throws
+/// `InputError` naming the file, line, column and field ("observations[12].point",
+/// "cameras[3].f", "points[7].z", "point count") for: a file that cannot be opened, corrupt or
+/// truncated bzip2 data, a count that is not an integer ≥ 1 (observations ≥ 1 too), a file that
+/// ends before every value was read, a camera or point index out of range, a value that is not a
+/// finite number, and anything but white space after the last point.
+RTCAL_EXPORT BalProblem ReadBalProblem(const std::filesystem::path& path);
+
+/// `P = R·point + t`: `point_in_world` in BAL's camera frame of `camera` (camera looking down −z).
+RTCAL_EXPORT Eigen::Vector3d BalPointInCamera(const BalCamera& camera,
+                                              const Eigen::Vector3d& point_in_world);
+
+/// BAL's predicted image point of `point_in_world` (pixels, x right, y up), by the formula in the
+/// file comment; for any point with P.z ≠ 0, in front of the camera or not.
+RTCAL_EXPORT Eigen::Vector2d BalProject(const BalCamera& camera,
+                                        const Eigen::Vector3d& point_in_world);
+
+/// ½·Σ‖predicted − observed‖² over all observations, pixels² (BAL's cost; no normalisation).
+RTCAL_EXPORT double BalCost(const BalProblem& problem);
+
+/// A BAL problem as an rtcal network, and how the two correspond.
+struct BalNetwork {
+  adjust::Network network;
+  /// Observations left out because their point lies behind (or in the plane of) their camera,
+  /// P.z ≥ 0; rtcal's collinearity model has no projection for them.
+  int dropped_behind_camera = 0;
+  /// Points left out because fewer than two observations in front of a camera remained (an
+  /// adjustment could not determine them); their remaining observations are left out too and
+  /// counted here, not in `dropped_behind_camera`.
+  int dropped_points = 0;
+  int dropped_observations_of_dropped_points = 0;
+  /// For each network point, its index in `BalProblem::points`.
+  std::vector<int> point_index;
+  /// For each network image point, its index in `BalProblem::observations`.
+  std::vector<int> observation_index;
+};
+
+/// Converts `problem` into an rtcal network:
+/// - one `adjust::Camera` ("camera 0", …) per BAL camera with the collinearity model c = f,
+///   K1 = k1/f², K2 = k2/f⁴ and every other parameter 0, free parameters {kC, kK1, kK2};
+/// - one `adjust::Image` per BAL camera, id equal to its camera's id, with the pose converted to
+///   rtcal's camera frame (z into the scene, y down; rtcal/camera/conventions.h): BAL's frame is
+///   rtcal's rotated by 180° about x, M = diag(1, −1, −1), so R' = M·R and t' = M·t;
+/// - one `adjust::ObjectPoint` ("point 0", … with the BAL index) per point;
+/// - one image point per observation in front of its camera, with y negated (rtcal's image y points
+///   down) and sigma 1, so that rtcal's cost ½·Σ(v/σ)² is BAL's cost over the same observations.
+///
+/// Units: the network's "metres" are BAL's units. Image coordinates, the principal distance and
+/// the sigmas are in pixels, used as the model's length unit (K1 in px⁻², K2 in px⁻⁴); object
+/// coordinates are in the problem's own unit. rtcal's projection then reproduces BAL's exactly
+/// (x_rtcal = x_BAL, y_rtcal = −y_BAL) for every point in front of its camera.
+///
+/// The network has no control: adjust it as a free network (`DatumKind::kInnerConstraints`).
+/// Throws `InvalidArgumentError` when a camera's focal length is not > 0 (rtcal's model needs
+/// c > 0) or an index is out of range (a problem not from `ReadBalProblem`).
+RTCAL_EXPORT BalNetwork ToNetwork(const BalProblem& problem);
+
+/// `problem` with the adjusted cameras and points of `result` (an adjustment of
+/// `converted.network`, `converted` = `ToNetwork(problem)`), converted back to BAL's conventions;
+/// dropped points keep their values. Observations are unchanged, so `BalCost` of the result is
+/// BAL's cost of rtcal's solution (over every observation, the dropped ones included). Throws
+/// `InvalidArgumentError` when `result` does not have the network's cameras, images and points.
+RTCAL_EXPORT BalProblem FromAdjustment(const BalProblem& problem, const BalNetwork& converted,
+                                       const adjust::AdjustmentResult& result);
+
+}  // namespace rtcal::io

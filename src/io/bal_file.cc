@@ -1,0 +1,388 @@
+#include "rtcal/io/bal_file.h"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Geometry>
+#include <bzlib.h>
+#include <fmt/format.h>
+
+#include "rtcal/core/error.h"
+
+namespace rtcal::io {
+namespace {
+
+constexpr const char* kCameraFieldNames[9] = {"rx", "ry", "rz", "tx", "ty", "tz", "f", "k1", "k2"};
+constexpr const char* kAxisNames[3] = {"x", "y", "z"};
+
+std::string ReadWholeFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError(fmt::format("cannot open BAL file: {}", std::strerror(errno)),
+                     {path.string(), 0, 0, ""});
+  }
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    throw InputError(fmt::format("cannot read BAL file: {}", std::strerror(errno)),
+                     {path.string(), 0, 0, ""});
+  }
+  return bytes;
+}
+
+bool IsBzip2(const std::string& bytes) { return bytes.compare(0, 3, "BZh") == 0; }
+
+// Decompresses every concatenated bzip2 stream of `compressed` (what `bzip2 -c a b` writes).
+std::string Bunzip2(const std::string& compressed, const std::string& name) {
+  std::string text;
+  std::array<char, 1 << 16> chunk;
+  std::size_t consumed = 0;
+  while (consumed < compressed.size()) {
+    bz_stream stream;
+    std::memset(&stream, 0, sizeof(stream));
+    if (BZ2_bzDecompressInit(&stream, 0, 0) != BZ_OK) {
+      throw InputError("cannot start bzip2 decompression (out of memory)", {name, 0, 0, ""});
+    }
+    // bzlib's interface is not const-correct; it never writes through next_in.
+    stream.next_in = const_cast<char*>(compressed.data() + consumed);
+    stream.avail_in = static_cast<unsigned>(
+        std::min<std::size_t>(compressed.size() - consumed, std::numeric_limits<unsigned>::max()));
+    int status = BZ_OK;
+    while (status == BZ_OK) {
+      stream.next_out = chunk.data();
+      stream.avail_out = static_cast<unsigned>(chunk.size());
+      const unsigned in_before = stream.avail_in;
+      status = BZ2_bzDecompress(&stream);
+      text.append(chunk.data(), chunk.size() - stream.avail_out);
+      consumed += in_before - stream.avail_in;
+      if (status == BZ_OK && stream.avail_in == 0 && stream.avail_out != 0) {
+        if (consumed < compressed.size()) {
+          stream.next_in = const_cast<char*>(compressed.data() + consumed);
+          stream.avail_in = static_cast<unsigned>(std::min<std::size_t>(
+              compressed.size() - consumed, std::numeric_limits<unsigned>::max()));
+          continue;
+        }
+        BZ2_bzDecompressEnd(&stream);
+        throw InputError(
+            fmt::format("bzip2 data is truncated (ends after {} bytes)", compressed.size()),
+            {name, 0, 0, ""});
+      }
+    }
+    BZ2_bzDecompressEnd(&stream);
+    if (status != BZ_STREAM_END) {
+      throw InputError(
+          fmt::format("bzip2 data is corrupt near byte {} (libbz2 error {})", consumed, status),
+          {name, 0, 0, ""});
+    }
+    // Another stream may follow; anything else after the last one is garbage.
+    if (consumed < compressed.size() && !IsBzip2(compressed.substr(consumed, 3))) {
+      throw InputError(
+          fmt::format("{} bytes after the end of the bzip2 data", compressed.size() - consumed),
+          {name, 0, 0, ""});
+    }
+  }
+  return text;
+}
+
+// Splits the text into white-space separated tokens, keeping track of line and column.
+class Scanner {
+ public:
+  Scanner(std::string_view text, std::string name) : text_(text), name_(std::move(name)) {}
+
+  // The next token; throws when the text ends first, saying what was expected.
+  std::string_view Next(const std::string& field) {
+    SkipSpace();
+    if (pos_ >= text_.size()) {
+      throw InputError(fmt::format("file ends early, expected {}", field), Here(field));
+    }
+    token_line_ = line_;
+    token_column_ = static_cast<int>(pos_ - line_start_) + 1;
+    const std::size_t begin = pos_;
+    while (pos_ < text_.size() && !IsSpace(text_[pos_])) ++pos_;
+    return text_.substr(begin, pos_ - begin);
+  }
+
+  double NextDouble(const std::string& field) {
+    std::string_view token = Next(field);
+    std::string_view digits = token;
+    if (digits.size() > 1 && digits[0] == '+') digits.remove_prefix(1);  // from_chars takes no '+'
+    double value = 0.0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+    if (error != std::errc() || end != digits.data() + digits.size() || !std::isfinite(value)) {
+      throw InputError(fmt::format("'{}' is not a finite number", token), TokenLocation(field));
+    }
+    return value;
+  }
+
+  // An integer in [minimum, maximum].
+  int NextInt(const std::string& field, long long minimum, long long maximum) {
+    std::string_view token = Next(field);
+    long long value = 0;
+    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+    if (error == std::errc::result_out_of_range ||
+        (error == std::errc() && end == token.data() + token.size() &&
+         (value < minimum || value > maximum))) {
+      throw InputError(
+          fmt::format("{} must be in [{}, {}], got {}", field, minimum, maximum, token),
+          TokenLocation(field));
+    }
+    if (error != std::errc() || end != token.data() + token.size()) {
+      throw InputError(fmt::format("'{}' is not an integer", token), TokenLocation(field));
+    }
+    return static_cast<int>(value);
+  }
+
+  void ExpectEnd() {
+    SkipSpace();
+    if (pos_ < text_.size()) {
+      const std::string_view rest = Next("");
+      throw InputError(fmt::format("unexpected '{}' after the last point",
+                                   rest.substr(0, std::min<std::size_t>(rest.size(), 32))),
+                       TokenLocation(""));
+    }
+  }
+
+  // A location for an error about the value just read.
+  InputLocation TokenLocation(const std::string& field) const {
+    return {name_, token_line_, token_column_, field};
+  }
+
+ private:
+  static bool IsSpace(char c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+  }
+  void SkipSpace() {
+    while (pos_ < text_.size() && IsSpace(text_[pos_])) {
+      if (text_[pos_] == '\n') {
+        ++line_;
+        line_start_ = pos_ + 1;
+      }
+      ++pos_;
+    }
+  }
+  InputLocation Here(const std::string& field) const {
+    return {name_, line_, static_cast<int>(pos_ - line_start_) + 1, field};
+  }
+
+  std::string_view text_;
+  std::string name_;
+  std::size_t pos_ = 0;
+  std::size_t line_start_ = 0;
+  int line_ = 1;
+  int token_line_ = 0;
+  int token_column_ = 0;
+};
+
+// A reservation no larger than what `text` could hold (each value takes at least two characters),
+// so that a corrupt count cannot make the reader allocate gigabytes before it fails.
+std::size_t SafeReserve(long long count, std::size_t values_each, std::size_t text_size) {
+  return static_cast<std::size_t>(
+      std::min<long long>(count, static_cast<long long>(text_size / (2 * values_each) + 1)));
+}
+
+Eigen::Quaterniond BalRotation(const BalCamera& camera) {
+  const Eigen::Vector3d rodrigues(camera[kBalRx], camera[kBalRy], camera[kBalRz]);
+  const double angle = rodrigues.norm();
+  if (angle == 0.0) return Eigen::Quaterniond::Identity();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, rodrigues / angle));
+}
+
+// BAL's camera frame is rtcal's rotated by 180° about x: M = diag(1, −1, −1) as a quaternion.
+const Eigen::Quaterniond kRtcalFromBalCam(0.0, 1.0, 0.0, 0.0);
+
+std::string CameraId(int index) { return fmt::format("camera {}", index); }
+std::string PointId(int index) { return fmt::format("point {}", index); }
+
+}  // namespace
+
+BalProblem ReadBalProblem(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::string text = ReadWholeFile(path);
+  if (IsBzip2(text)) text = Bunzip2(text, name);
+  Scanner scanner(text, name);
+
+  const int num_cameras = scanner.NextInt("camera count", 1, INT_MAX);
+  const int num_points = scanner.NextInt("point count", 1, INT_MAX);
+  const int num_observations = scanner.NextInt("observation count", 1, INT_MAX);
+
+  BalProblem problem;
+  problem.observations.reserve(SafeReserve(num_observations, 4, text.size()));
+  for (int i = 0; i < num_observations; ++i) {
+    BalObservation observation;
+    const std::string field = fmt::format("observations[{}]", i);
+    observation.camera_index = scanner.NextInt(field + ".camera", 0, num_cameras - 1);
+    observation.point_index = scanner.NextInt(field + ".point", 0, num_points - 1);
+    observation.xy_px.x() = scanner.NextDouble(field + ".x");
+    observation.xy_px.y() = scanner.NextDouble(field + ".y");
+    problem.observations.push_back(observation);
+  }
+  problem.cameras.reserve(SafeReserve(num_cameras, 9, text.size()));
+  for (int i = 0; i < num_cameras; ++i) {
+    BalCamera camera;
+    for (int k = 0; k < 9; ++k) {
+      camera[k] = scanner.NextDouble(fmt::format("cameras[{}].{}", i, kCameraFieldNames[k]));
+    }
+    problem.cameras.push_back(camera);
+  }
+  problem.points.reserve(SafeReserve(num_points, 3, text.size()));
+  for (int i = 0; i < num_points; ++i) {
+    Eigen::Vector3d point;
+    for (int k = 0; k < 3; ++k) {
+      point[k] = scanner.NextDouble(fmt::format("points[{}].{}", i, kAxisNames[k]));
+    }
+    problem.points.push_back(point);
+  }
+  scanner.ExpectEnd();
+  return problem;
+}
+
+Eigen::Vector3d BalPointInCamera(const BalCamera& camera, const Eigen::Vector3d& point_in_world) {
+  return BalRotation(camera) * point_in_world +
+         Eigen::Vector3d(camera[kBalTx], camera[kBalTy], camera[kBalTz]);
+}
+
+Eigen::Vector2d BalProject(const BalCamera& camera, const Eigen::Vector3d& point_in_world) {
+  const Eigen::Vector3d p_cam = BalPointInCamera(camera, point_in_world);
+  const Eigen::Vector2d p = -p_cam.head<2>() / p_cam.z();
+  const double r2 = p.squaredNorm();
+  return camera[kBalF] * (1.0 + r2 * (camera[kBalK1] + r2 * camera[kBalK2])) * p;
+}
+
+double BalCost(const BalProblem& problem) {
+  double sum = 0.0;
+  for (const BalObservation& observation : problem.observations) {
+    const Eigen::Vector2d predicted = BalProject(problem.cameras.at(observation.camera_index),
+                                                 problem.points.at(observation.point_index));
+    sum += (predicted - observation.xy_px).squaredNorm();
+  }
+  return 0.5 * sum;
+}
+
+BalNetwork ToNetwork(const BalProblem& problem) {
+  using Parameter = camera::CollinearityModel::Parameter;
+  const int num_cameras = static_cast<int>(problem.cameras.size());
+  const int num_points = static_cast<int>(problem.points.size());
+  BalNetwork converted;
+  adjust::Network& network = converted.network;
+
+  network.cameras.reserve(problem.cameras.size());
+  network.images.reserve(problem.cameras.size());
+  for (int i = 0; i < num_cameras; ++i) {
+    const BalCamera& bal = problem.cameras[i];
+    const double f = bal[kBalF];
+    if (!(f > 0.0) || !std::isfinite(f)) {
+      throw InvalidArgumentError(fmt::format("BAL camera {} focal length", i), "a number > 0",
+                                 fmt::format("{}", f));
+    }
+    camera::CollinearityModel::ParameterVector parameters{};
+    parameters[Parameter::kC] = f;
+    parameters[Parameter::kK1] = bal[kBalK1] / (f * f);
+    parameters[Parameter::kK2] = bal[kBalK2] / (f * f * f * f);
+    network.cameras.push_back({CameraId(i),
+                               camera::CollinearityModel(parameters),
+                               {Parameter::kC, Parameter::kK1, Parameter::kK2}});
+    orient::Rigid3 cam_from_world;
+    cam_from_world.rotation = (kRtcalFromBalCam * BalRotation(bal)).normalized();
+    cam_from_world.translation =
+        kRtcalFromBalCam * Eigen::Vector3d(bal[kBalTx], bal[kBalTy], bal[kBalTz]);
+    network.images.push_back({CameraId(i), CameraId(i), cam_from_world});
+  }
+
+  // Observations in front of their camera, counted per point.
+  std::vector<int> in_front;
+  in_front.reserve(problem.observations.size());
+  std::vector<int> count(problem.points.size(), 0);
+  for (int i = 0; i < static_cast<int>(problem.observations.size()); ++i) {
+    const BalObservation& observation = problem.observations[i];
+    if (observation.camera_index < 0 || observation.camera_index >= num_cameras ||
+        observation.point_index < 0 || observation.point_index >= num_points) {
+      throw InvalidArgumentError(
+          fmt::format("BAL observation {}", i),
+          fmt::format("camera index < {} and point index < {}", num_cameras, num_points),
+          fmt::format("camera {}, point {}", observation.camera_index, observation.point_index));
+    }
+    const Eigen::Vector3d p_cam = BalPointInCamera(problem.cameras[observation.camera_index],
+                                                   problem.points[observation.point_index]);
+    if (!(p_cam.z() < 0.0)) {
+      ++converted.dropped_behind_camera;
+      continue;
+    }
+    in_front.push_back(i);
+    ++count[observation.point_index];
+  }
+
+  std::vector<int> network_index(problem.points.size(), -1);
+  for (int i = 0; i < num_points; ++i) {
+    if (count[i] < 2) {  // also a point no camera sees in front
+      ++converted.dropped_points;
+      converted.dropped_observations_of_dropped_points += count[i];
+      continue;
+    }
+    network_index[i] = static_cast<int>(network.points.size());
+    converted.point_index.push_back(i);
+    network.points.push_back({PointId(i), problem.points[i]});
+  }
+
+  network.image_points.reserve(in_front.size());
+  converted.observation_index.reserve(in_front.size());
+  for (const int i : in_front) {
+    const BalObservation& observation = problem.observations[i];
+    if (network_index[observation.point_index] < 0) continue;
+    network.image_points.push_back({CameraId(observation.camera_index),
+                                    PointId(observation.point_index),
+                                    {observation.xy_px.x(), -observation.xy_px.y()},
+                                    1.0});
+    converted.observation_index.push_back(i);
+  }
+  return converted;
+}
+
+BalProblem FromAdjustment(const BalProblem& problem, const BalNetwork& converted,
+                          const adjust::AdjustmentResult& result) {
+  using Parameter = camera::CollinearityModel::Parameter;
+  const adjust::Network& network = converted.network;
+  if (result.cameras.size() != network.cameras.size() ||
+      result.images.size() != network.images.size() ||
+      result.points.size() != network.points.size() ||
+      network.cameras.size() != problem.cameras.size() ||
+      converted.point_index.size() != network.points.size()) {
+    throw InvalidArgumentError(
+        "result", "an adjustment of ToNetwork(problem)",
+        fmt::format("{} cameras, {} images, {} points for a network of {}, {}, {}",
+                    result.cameras.size(), result.images.size(), result.points.size(),
+                    network.cameras.size(), network.images.size(), network.points.size()));
+  }
+  BalProblem adjusted = problem;
+  for (std::size_t i = 0; i < problem.cameras.size(); ++i) {
+    BalCamera& bal = adjusted.cameras[i];
+    const auto& parameters = result.cameras[i].model.parameters();
+    const double f = parameters[Parameter::kC];
+    bal[kBalF] = f;
+    bal[kBalK1] = parameters[Parameter::kK1] * f * f;
+    bal[kBalK2] = parameters[Parameter::kK2] * f * f * f * f;
+    // Back to BAL's frame: R = M⁻¹·R', t = M⁻¹·t' (M is its own inverse).
+    const orient::Rigid3& pose = result.images[i].cam_from_world;
+    const Eigen::AngleAxisd rotation(kRtcalFromBalCam.conjugate() * pose.rotation);
+    const Eigen::Vector3d rodrigues = rotation.angle() * rotation.axis();
+    const Eigen::Vector3d translation = kRtcalFromBalCam.conjugate() * pose.translation;
+    for (int k = 0; k < 3; ++k) {
+      bal[kBalRx + k] = rodrigues[k];
+      bal[kBalTx + k] = translation[k];
+    }
+  }
+  for (std::size_t i = 0; i < result.points.size(); ++i) {
+    adjusted.points[converted.point_index[i]] = result.points[i].point_in_world;
+  }
+  return adjusted;
+}
+
+}  // namespace rtcal::io
