@@ -2,3 +2,23 @@
 add_executable(rtcal_surface_bench surface_bench.cc)
 target_link_libraries(rtcal_surface_bench PRIVATE rtcal::rtcal benchmark::benchmark)
 rtcal_target_warnings(rtcal_surface_bench)
+
+# rtcal's bundle adjustment against plain Ceres on the BAL problems (adjust_bench.cc says how).
+add_executable(rtcal_adjust_bench adjust_bench.cc network_covariance_baseline.cc)
+target_link_libraries(rtcal_adjust_bench PRIVATE rtcal::rtcal Ceres::ceres)
+target_compile_definitions(rtcal_adjust_bench PRIVATE
+  RTCAL_SHARED_DATA_DIR="${RTCAL_SHARED_DATA_DIR}")
+rtcal_target_warnings(rtcal_adjust_bench)
+# The parts that need code still being written elsewhere come in when it exists (re-run CMake).
+if(EXISTS "${PROJECT_SOURCE_DIR}/src/adjust/CMakeLists.txt")
+  target_compile_definitions(rtcal_adjust_bench PRIVATE RTCAL_BENCH_HAVE_ADJUST=1)
+endif()
+set(simulator_dir "${PROJECT_SOURCE_DIR}/tests/adjust")
+if(EXISTS "${simulator_dir}/simulated_network.h")
+  target_sources(rtcal_adjust_bench PRIVATE simulated_covariance_network.cc)
+  if(EXISTS "${simulator_dir}/simulated_network.cc")
+    target_sources(rtcal_adjust_bench PRIVATE "${simulator_dir}/simulated_network.cc")
+  endif()
+  target_include_directories(rtcal_adjust_bench PRIVATE "${simulator_dir}")
+  target_compile_definitions(rtcal_adjust_bench PRIVATE RTCAL_BENCH_HAVE_SIMULATOR=1)
+endif()

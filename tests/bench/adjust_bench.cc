@@ -1,0 +1,355 @@
+// Bundle adjustment on the standard BAL problems: rtcal's engine against plain Ceres (not a test:
+// no assertions, run by hand).
+//
+//   build/release/tests/bench/rtcal_adjust_bench [--threads N] [--max-iterations N]
+//       [--function-tolerance T] [--problem FILE]... [--covariance-bal]
+//
+// Both solvers get the same problem: the observations of ToNetwork(problem) (those in front of
+// their camera), Levenberg–Marquardt, SPARSE_SCHUR with the points eliminated, the same
+// tolerances and threads:
+//   function_tolerance 1e-6, parameter_tolerance 1e-8, gradient_tolerance 1e-10 (Ceres' defaults,
+//   which its bundle_adjuster example uses), max_iterations 100. With rtcal's default 1e-12
+//   (--function-tolerance 1e-12) plain Ceres runs problem-49-7776 into the 100-iteration limit
+//   for a final cost lower in the 6th digit, and takes up to twice as long on the others.
+// The baseline ("plain Ceres") is the classic BAL functor: 9-parameter angle-axis camera, 3-parameter
+// point, automatic differentiation, no normalisation or perturbation of the problem.
+//
+// rtcal's side needs AdjustBundle (src/adjust); it is compiled in when src/adjust exists
+// (RTCAL_BENCH_HAVE_ADJUST). The covariance comparison on a simulated 50-image / 2000-target network
+// needs tests/adjust/simulated_network.h (RTCAL_BENCH_HAVE_SIMULATOR,
+// simulated_covariance_network.cc); it runs after the BAL problems when none is named.
+// --covariance-bal runs the same comparison on the shrunk Ladybug problem meanwhile.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include "rtcal/core/error.h"
+#include "rtcal/io/bal_file.h"
+
+#include "network_covariance_baseline.h"
+#ifdef RTCAL_BENCH_HAVE_ADJUST
+#include "rtcal/adjust/bundle_adjustment.h"
+#endif
+
+namespace rtcal::bench {
+#ifdef RTCAL_BENCH_HAVE_SIMULATOR
+// The simulated 50-image / 2000-target convergent network (simulated_covariance_network.cc).
+adjust::Network SimulatedCovarianceNetwork();
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The classic BAL reprojection error (Snavely's camera model, as in the file comment of
+// rtcal/io/bal_file.h): camera = angle-axis, translation, f, k1, k2.
+struct BalReprojectionError {
+  explicit BalReprojectionError(const Eigen::Vector2d& observed) : observed_(observed) {}
+
+  template <typename T>
+  bool operator()(const T* camera, const T* point, T* residuals) const {
+    T p[3];
+    ceres::AngleAxisRotatePoint(camera, point, p);
+    p[0] += camera[3];
+    p[1] += camera[4];
+    p[2] += camera[5];
+    const T xp = -p[0] / p[2];
+    const T yp = -p[1] / p[2];
+    const T r2 = xp * xp + yp * yp;
+    const T distortion = T(1) + r2 * (camera[7] + r2 * camera[8]);
+    residuals[0] = camera[6] * distortion * xp - observed_.x();
+    residuals[1] = camera[6] * distortion * yp - observed_.y();
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector2d& observed) {
+    return new ceres::AutoDiffCostFunction<BalReprojectionError, 2, 9, 3>(
+        new BalReprojectionError(observed));
+  }
+
+ private:
+  Eigen::Vector2d observed_;
+};
+
+struct Settings {
+  int num_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int max_iterations = 100;
+  double function_tolerance = 1e-6;
+  double parameter_tolerance = 1e-8;
+  double gradient_tolerance = 1e-10;
+};
+
+struct Run {
+  bool ok = false;
+  std::string note;
+  double wall_seconds = 0.0;   // building the problem and solving
+  double solve_seconds = 0.0;  // the solver alone
+  int iterations = 0;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;      // the solver's own
+  double final_bal_cost = 0.0;  // BalCost of the solution over the same observations
+};
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// `problem` reduced to the observations the network kept.
+io::BalProblem KeptObservations(const io::BalProblem& problem, const io::BalNetwork& converted) {
+  io::BalProblem kept;
+  kept.cameras = problem.cameras;
+  kept.points = problem.points;
+  kept.observations.reserve(converted.observation_index.size());
+  for (const int i : converted.observation_index)
+    kept.observations.push_back(problem.observations[i]);
+  return kept;
+}
+
+Run SolvePlainCeres(io::BalProblem problem, const Settings& settings) {
+  Run run;
+  const auto start = std::chrono::steady_clock::now();
+  ceres::Problem ceres_problem;
+  for (const io::BalObservation& observation : problem.observations) {
+    ceres_problem.AddResidualBlock(BalReprojectionError::Create(observation.xy_px), nullptr,
+                                   problem.cameras[observation.camera_index].data(),
+                                   problem.points[observation.point_index].data());
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::SPARSE_SCHUR;
+  auto* ordering = new ceres::ParameterBlockOrdering;
+  for (Eigen::Vector3d& point : problem.points) {
+    if (ceres_problem.HasParameterBlock(point.data())) ordering->AddElementToGroup(point.data(), 0);
+  }
+  for (io::BalCamera& camera : problem.cameras) {
+    if (ceres_problem.HasParameterBlock(camera.data()))
+      ordering->AddElementToGroup(camera.data(), 1);
+  }
+  options.linear_solver_ordering.reset(ordering);
+  options.num_threads = settings.num_threads;
+  options.max_num_iterations = settings.max_iterations;
+  options.function_tolerance = settings.function_tolerance;
+  options.parameter_tolerance = settings.parameter_tolerance;
+  options.gradient_tolerance = settings.gradient_tolerance;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &ceres_problem, &summary);
+  run.wall_seconds = SecondsSince(start);
+  run.solve_seconds = summary.total_time_in_seconds;
+  run.ok = summary.IsSolutionUsable();
+  run.note = ceres::TerminationTypeToString(summary.termination_type);
+  run.iterations = static_cast<int>(summary.iterations.size()) - 1;  // iteration 0 is the start
+  run.initial_cost = summary.initial_cost;
+  run.final_cost = summary.final_cost;
+  run.final_bal_cost = io::BalCost(problem);
+  return run;
+}
+
+#ifdef RTCAL_BENCH_HAVE_ADJUST
+adjust::AdjustmentOptions RtcalOptions(const Settings& settings) {
+  adjust::AdjustmentOptions options;
+  // BAL problems have no control: a free network, its 7-parameter gauge removed by inner
+  // constraints over all points.
+  options.datum.kind = adjust::DatumKind::kInnerConstraints;
+  options.compute_covariance = false;
+  options.linear_solver = adjust::LinearSolver::kSparseSchur;
+  options.num_threads = settings.num_threads;
+  options.max_iterations = settings.max_iterations;
+  options.function_tolerance = settings.function_tolerance;
+  options.parameter_tolerance = settings.parameter_tolerance;
+  options.gradient_tolerance = settings.gradient_tolerance;
+  return options;
+}
+
+Run SolveRtcal(const io::BalProblem& problem, const io::BalNetwork& converted,
+               const Settings& settings) {
+  Run run;
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    const adjust::AdjustmentResult result =
+        adjust::AdjustBundle(converted.network, RtcalOptions(settings));
+    run.wall_seconds = SecondsSince(start);
+    run.solve_seconds = result.solver.solve_seconds;
+    run.ok = true;
+    run.note = result.solver.termination;
+    run.iterations = static_cast<int>(result.solver.iterations.size()) - 1;
+    run.initial_cost = result.solver.initial_cost;
+    run.final_cost = result.solver.final_cost;
+    run.final_bal_cost =
+        io::BalCost(KeptObservations(io::FromAdjustment(problem, converted, result), converted));
+  } catch (const Error& e) {
+    run.note = e.what();
+  }
+  return run;
+}
+#endif
+
+void PrintRun(const char* solver, const Run& run) {
+  if (!run.ok && run.iterations == 0) {
+    std::printf("  %-11s failed: %s\n", solver, run.note.c_str());
+    return;
+  }
+  std::printf(
+      "  %-11s wall %8.3f s  solve %8.3f s  iterations %3d  %7.1f ms/iteration  "
+      "cost %.6e -> %.6e (BAL cost %.6e)  %s\n",
+      solver, run.wall_seconds, run.solve_seconds, run.iterations,
+      run.iterations > 0 ? 1e3 * run.solve_seconds / run.iterations : 0.0, run.initial_cost,
+      run.final_cost, run.final_bal_cost, run.note.c_str());
+}
+
+void BenchBalProblem(const fs::path& path, const Settings& settings) {
+  const io::BalProblem problem = io::ReadBalProblem(path);
+  const io::BalNetwork converted = io::ToNetwork(problem);
+  const io::BalProblem kept = KeptObservations(problem, converted);
+  std::printf(
+      "%s: %zu cameras, %zu points, %zu observations; left out: %d observations behind their "
+      "camera, %d points seen in front of fewer than 2 cameras (with %d observations); initial "
+      "BAL cost %.6e (of the kept observations: %.6e)\n",
+      path.filename().c_str(), problem.cameras.size(), problem.points.size(),
+      problem.observations.size(), converted.dropped_behind_camera, converted.dropped_points,
+      converted.dropped_observations_of_dropped_points, io::BalCost(problem), io::BalCost(kept));
+  std::fflush(stdout);
+  const Run ceres_run = SolvePlainCeres(kept, settings);
+  PrintRun("plain Ceres", ceres_run);
+  std::fflush(stdout);
+#ifdef RTCAL_BENCH_HAVE_ADJUST
+  const Run rtcal_run = SolveRtcal(problem, converted, settings);
+  PrintRun("rtcal", rtcal_run);
+  if (rtcal_run.ok && ceres_run.ok) {
+    std::printf(
+        "  rtcal / plain Ceres: wall %.2f, solve %.2f, time per iteration %.2f; final BAL "
+        "cost %.6e vs %.6e (ratio %.6f)\n",
+        rtcal_run.wall_seconds / ceres_run.wall_seconds,
+        rtcal_run.solve_seconds / ceres_run.solve_seconds,
+        (rtcal_run.solve_seconds / std::max(1, rtcal_run.iterations)) /
+            (ceres_run.solve_seconds / std::max(1, ceres_run.iterations)),
+        rtcal_run.final_bal_cost, ceres_run.final_bal_cost,
+        rtcal_run.final_bal_cost / ceres_run.final_bal_cost);
+  }
+#else
+  std::printf("  rtcal       not built: AdjustBundle (src/adjust) is not in this tree\n");
+#endif
+  std::fflush(stdout);
+}
+
+// The covariance comparison on a network at hand (the shrunk Ladybug until the simulator exists).
+void BenchCovariance(const char* name, const adjust::Network& network, const Settings& settings) {
+  std::printf("covariance, %s: %zu images, %zu points, %zu image points\n", name,
+              network.images.size(), network.points.size(), network.image_points.size());
+  std::fflush(stdout);
+  const CeresCovarianceTiming ceres_timing =
+      TimeCeresPointCovariance(network, settings.num_threads);
+  std::printf(
+      "  ceres::Covariance (SPARSE_QR, first two images fixed): %s, %.3f s for %d point "
+      "blocks (Σ trace %.6e)\n",
+      ceres_timing.ok ? "ok" : "FAILED", ceres_timing.seconds, ceres_timing.points,
+      ceres_timing.trace_sum_m2);
+#ifdef RTCAL_BENCH_HAVE_ADJUST
+  try {
+    adjust::AdjustmentOptions options = RtcalOptions(settings);
+    options.compute_covariance = true;
+    const adjust::AdjustmentResult result = adjust::AdjustBundle(network, options);
+    std::printf(
+        "  rtcal AdjustBundle covariance (inner constraints): %.3f s (solve %.3f s); "
+        "ratio to Ceres %.2f\n",
+        result.solver.covariance_seconds, result.solver.solve_seconds,
+        result.solver.covariance_seconds / ceres_timing.seconds);
+  } catch (const Error& e) {
+    std::printf("  rtcal AdjustBundle failed: %s\n", e.what());
+  }
+#endif
+  std::fflush(stdout);
+}
+
+int ParsePositive(const char* flag, const char* text) {
+  char* end = nullptr;
+  const long value = std::strtol(text, &end, 10);
+  if (end == text || *end != '\0' || value < 1 || value > 100000) {
+    std::fprintf(stderr, "%s needs a positive integer, got '%s'\n", flag, text);
+    std::exit(2);
+  }
+  return static_cast<int>(value);
+}
+
+double ParseTolerance(const char* flag, const char* text) {
+  char* end = nullptr;
+  const double value = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(value > 0.0) || !(value < 1.0)) {
+    std::fprintf(stderr, "%s needs a number in (0, 1), got '%s'\n", flag, text);
+    std::exit(2);
+  }
+  return value;
+}
+
+}  // namespace
+}  // namespace rtcal::bench
+
+int main(int argc, char** argv) {
+  using namespace rtcal::bench;
+  namespace fs = std::filesystem;
+  Settings settings;
+  std::vector<fs::path> problems;
+  bool covariance_bal = false;
+  for (int i = 1; i < argc; ++i) {
+    const bool has_value = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--threads") && has_value) {
+      settings.num_threads = ParsePositive(argv[i], argv[i + 1]);
+      ++i;
+    } else if (!std::strcmp(argv[i], "--max-iterations") && has_value) {
+      settings.max_iterations = ParsePositive(argv[i], argv[i + 1]);
+      ++i;
+    } else if (!std::strcmp(argv[i], "--function-tolerance") && has_value) {
+      settings.function_tolerance = ParseTolerance(argv[i], argv[i + 1]);
+      ++i;
+    } else if (!std::strcmp(argv[i], "--problem") && has_value) {
+      problems.emplace_back(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--covariance-bal")) {
+      covariance_bal = true;
+    } else {
+      std::fprintf(stderr,
+                   "usage: %s [--threads N] [--max-iterations N] [--function-tolerance T] "
+                   "[--problem FILE]... "
+                   "[--covariance-bal]\n",
+                   argv[0]);
+      return 2;
+    }
+  }
+  const fs::path bal_dir = fs::path(RTCAL_SHARED_DATA_DIR) / "bal";
+  if (problems.empty() && !covariance_bal) {
+    for (const char* file :
+         {"bal-ladybug-problem-49-7776-pre-shrink-1800.txt.bz2", "problem-49-7776-pre.txt.bz2",
+          "problem-21-11315-pre.txt.bz2", "problem-39-18060-pre.txt.bz2"}) {
+      problems.push_back(bal_dir / file);
+    }
+  }
+  std::printf(
+      "threads %d, max iterations %d, function/parameter/gradient tolerance %g/%g/%g, "
+      "SPARSE_SCHUR\n",
+      settings.num_threads, settings.max_iterations, settings.function_tolerance,
+      settings.parameter_tolerance, settings.gradient_tolerance);
+  try {
+    for (const fs::path& path : problems) BenchBalProblem(path, settings);
+    if (covariance_bal) {
+      const rtcal::io::BalProblem problem = rtcal::io::ReadBalProblem(
+          bal_dir / "bal-ladybug-problem-49-7776-pre-shrink-1800.txt.bz2");
+      BenchCovariance("shrunk Ladybug (BAL)", rtcal::io::ToNetwork(problem).network, settings);
+    }
+#ifdef RTCAL_BENCH_HAVE_SIMULATOR
+    if (problems.empty() || covariance_bal) {
+      BenchCovariance("simulated convergent network", SimulatedCovarianceNetwork(), settings);
+    }
+#endif
+  } catch (const rtcal::Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

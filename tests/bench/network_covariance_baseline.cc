@@ -1,0 +1,154 @@
+#include "network_covariance_baseline.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include "rtcal/camera/collinearity_model.h"
+
+namespace rtcal::bench {
+namespace {
+
+using camera::CollinearityModel;
+
+// The Ceres block of a camera holds its parameters divided by these scales (powers of the start
+// value of c), so that every column of the Jacobian has a comparable norm: unscaled, K2 in px⁻⁴ or
+// m⁻⁴ differs from the poses by 20 orders of magnitude and SPARSE_QR reports a rank defect.
+CollinearityModel::ParameterVector ParameterScales(double c) {
+  return {c,     c,     c,   1 / (c * c), 1 / (c * c * c * c), 1 / (c * c * c * c * c * c),
+          1 / c, 1 / c, 1.0, 1.0};
+}
+
+// One image point through rtcal's collinearity model, whitened by its sigma.
+struct NetworkReprojectionError {
+  NetworkReprojectionError(const Eigen::Vector2d& observed, double sigma,
+                           const CollinearityModel::ParameterVector& scales)
+      : observed_(observed), sigma_(sigma), scales_(scales) {}
+
+  template <typename T>
+  bool operator()(const T* scaled_intrinsics, const T* cam_from_world, const T* point_in_world,
+                  T* residuals) const {
+    T intrinsics[CollinearityModel::kNumParameters];
+    for (int k = 0; k < CollinearityModel::kNumParameters; ++k) {
+      intrinsics[k] = scaled_intrinsics[k] * scales_[k];
+    }
+    T point_in_cam[3];
+    ceres::AngleAxisRotatePoint(cam_from_world, point_in_world, point_in_cam);
+    for (int k = 0; k < 3; ++k) point_in_cam[k] += cam_from_world[3 + k];
+    T predicted[2];
+    if (!CollinearityModel::ImageFromCam(intrinsics, point_in_cam, predicted)) return false;
+    residuals[0] = (predicted[0] - observed_.x()) / sigma_;
+    residuals[1] = (predicted[1] - observed_.y()) / sigma_;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector2d& observed, double sigma,
+                                     const CollinearityModel::ParameterVector& scales) {
+    return new ceres::AutoDiffCostFunction<NetworkReprojectionError, 2,
+                                           CollinearityModel::kNumParameters, 6, 3>(
+        new NetworkReprojectionError(observed, sigma, scales));
+  }
+
+ private:
+  Eigen::Vector2d observed_;
+  double sigma_;
+  CollinearityModel::ParameterVector scales_;
+};
+
+template <typename T>
+std::map<std::string, int> IndexById(const std::vector<T>& items) {
+  std::map<std::string, int> index;
+  for (int i = 0; i < static_cast<int>(items.size()); ++i) index.emplace(items[i].id, i);
+  return index;
+}
+
+}  // namespace
+
+CeresCovarianceTiming TimeCeresPointCovariance(const adjust::Network& network, int num_threads) {
+  const auto camera_index = IndexById(network.cameras);
+  const auto image_index = IndexById(network.images);
+  const auto point_index = IndexById(network.points);
+
+  std::vector<CollinearityModel::ParameterVector> scales;
+  std::vector<CollinearityModel::ParameterVector> intrinsics;
+  for (const adjust::Camera& camera : network.cameras) {
+    scales.push_back(ParameterScales(camera.model.c_m()));
+    intrinsics.push_back(camera.model.parameters());
+    for (int k = 0; k < CollinearityModel::kNumParameters; ++k) {
+      intrinsics.back()[k] /= scales.back()[k];
+    }
+  }
+  std::vector<std::array<double, 6>> poses;
+  for (const adjust::Image& image : network.images) {
+    const Eigen::Quaterniond& q = image.cam_from_world.rotation;
+    const double wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
+    std::array<double, 6> pose;
+    ceres::QuaternionToAngleAxis(wxyz, pose.data());
+    for (int k = 0; k < 3; ++k) pose[3 + k] = image.cam_from_world.translation[k];
+    poses.push_back(pose);
+  }
+  std::vector<Eigen::Vector3d> points;
+  for (const adjust::ObjectPoint& point : network.points) points.push_back(point.point_in_world);
+
+  ceres::Problem problem;
+  CeresCovarianceTiming timing;
+  for (const adjust::ImagePointObservation& observation : network.image_points) {
+    const int image = image_index.at(observation.image_id);
+    const int camera = camera_index.at(network.images[image].camera_id);
+    problem.AddResidualBlock(NetworkReprojectionError::Create(observation.point_in_image_m,
+                                                              observation.sigma_m, scales[camera]),
+                             nullptr, intrinsics[camera].data(), poses[image].data(),
+                             points[point_index.at(observation.point_id)].data());
+    ++timing.residuals;
+  }
+  for (std::size_t i = 0; i < network.cameras.size(); ++i) {
+    double* block = intrinsics[i].data();
+    if (!problem.HasParameterBlock(block)) continue;
+    const auto& free = network.cameras[i].free_parameters;
+    std::vector<int> constant;
+    for (int k = 0; k < CollinearityModel::kNumParameters; ++k) {
+      if (std::find(free.begin(), free.end(), k) == free.end()) constant.push_back(k);
+    }
+    if (free.empty()) {
+      problem.SetParameterBlockConstant(block);
+    } else if (!constant.empty()) {
+      problem.SetManifold(block,
+                          new ceres::SubsetManifold(CollinearityModel::kNumParameters, constant));
+    }
+  }
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (!problem.HasParameterBlock(poses[i].data())) continue;
+    if (i < 2 || network.images[i].fixed) problem.SetParameterBlockConstant(poses[i].data());
+  }
+
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (const Eigen::Vector3d& point : points) {
+    if (problem.HasParameterBlock(point.data())) blocks.emplace_back(point.data(), point.data());
+  }
+  timing.points = static_cast<int>(blocks.size());
+
+  ceres::Covariance::Options options;
+  options.algorithm_type = ceres::SPARSE_QR;
+  options.num_threads = num_threads;
+  ceres::Covariance covariance(options);
+  const auto start = std::chrono::steady_clock::now();
+  timing.ok = covariance.Compute(blocks, &problem);
+  timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (timing.ok) {
+    for (const auto& [block, same] : blocks) {
+      double c[9];
+      covariance.GetCovarianceBlock(block, same, c);
+      timing.trace_sum_m2 += c[0] + c[4] + c[8];
+    }
+  }
+  return timing;
+}
+
+}  // namespace rtcal::bench
