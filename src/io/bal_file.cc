@@ -199,6 +199,23 @@ Eigen::Quaterniond BalRotation(const BalCamera& camera) {
 // BAL's camera frame is rtcal's rotated by 180° about x: M = diag(1, −1, −1) as a quaternion.
 const Eigen::Quaterniond kRtcalFromBalCam(0.0, 1.0, 0.0, 0.0);
 
+// Throws InvalidArgumentError for an observation whose indices do not resolve (a problem built by
+// hand rather than read).
+void CheckIndices(const BalProblem& problem) {
+  const auto num_cameras = static_cast<int>(problem.cameras.size());
+  const auto num_points = static_cast<int>(problem.points.size());
+  for (std::size_t i = 0; i < problem.observations.size(); ++i) {
+    const BalObservation& observation = problem.observations[i];
+    if (observation.camera_index < 0 || observation.camera_index >= num_cameras ||
+        observation.point_index < 0 || observation.point_index >= num_points) {
+      throw InvalidArgumentError(
+          fmt::format("BAL observation {}", i),
+          fmt::format("camera index < {} and point index < {}", num_cameras, num_points),
+          fmt::format("camera {}, point {}", observation.camera_index, observation.point_index));
+    }
+  }
+}
+
 std::string CameraId(int index) { return fmt::format("camera {}", index); }
 std::string PointId(int index) { return fmt::format("point {}", index); }
 
@@ -258,10 +275,11 @@ Eigen::Vector2d BalProject(const BalCamera& camera, const Eigen::Vector3d& point
 }
 
 double BalCost(const BalProblem& problem) {
+  CheckIndices(problem);
   double sum = 0.0;
   for (const BalObservation& observation : problem.observations) {
-    const Eigen::Vector2d predicted = BalProject(problem.cameras.at(observation.camera_index),
-                                                 problem.points.at(observation.point_index));
+    const Eigen::Vector2d predicted = BalProject(problem.cameras[observation.camera_index],
+                                                 problem.points[observation.point_index]);
     sum += (predicted - observation.xy_px).squaredNorm();
   }
   return 0.5 * sum;
@@ -298,18 +316,12 @@ BalNetwork ToNetwork(const BalProblem& problem) {
   }
 
   // Observations in front of their camera, counted per point.
+  CheckIndices(problem);
   std::vector<int> in_front;
   in_front.reserve(problem.observations.size());
   std::vector<int> count(problem.points.size(), 0);
   for (int i = 0; i < static_cast<int>(problem.observations.size()); ++i) {
     const BalObservation& observation = problem.observations[i];
-    if (observation.camera_index < 0 || observation.camera_index >= num_cameras ||
-        observation.point_index < 0 || observation.point_index >= num_points) {
-      throw InvalidArgumentError(
-          fmt::format("BAL observation {}", i),
-          fmt::format("camera index < {} and point index < {}", num_cameras, num_points),
-          fmt::format("camera {}, point {}", observation.camera_index, observation.point_index));
-    }
     const Eigen::Vector3d p_cam = BalPointInCamera(problem.cameras[observation.camera_index],
                                                    problem.points[observation.point_index]);
     if (!(p_cam.z() < 0.0)) {

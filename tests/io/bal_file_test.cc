@@ -204,6 +204,29 @@ TEST_F(BalFileTest, RejectsATruncatedFile) {
   EXPECT_EQ(e.location().line, 6);
 }
 
+// Every cut of a file, plain or compressed, is read or rejected as an InputError; none crashes or
+// throws anything else.
+TEST_F(BalFileTest, EveryPrefixOfAFileIsReadOrRejected) {
+  const std::string text = kSmallProblem;
+  const std::size_t last_value_end = text.find_last_not_of('\n') + 1;
+  for (std::size_t size = 0; size < text.size(); ++size) {
+    try {
+      ReadBalProblem(Write(text.substr(0, size)));
+      // Only the end of the last value may go: "-9." and "-9" are numbers too (a cut inside the
+      // last number cannot be told from a shorter number; the format has no end marker).
+      EXPECT_GE(size + 2, last_value_end) << "accepted a cut at byte " << size;
+    } catch (const InputError&) {
+    }
+  }
+  const std::string compressed = Bzip2(text);
+  for (std::size_t size = 0; size < compressed.size(); ++size) {
+    EXPECT_THROW(ReadBalProblem(Write(compressed.substr(0, size))), InputError)
+        << "cut at byte " << size;
+  }
+  for (const fs::path& path : written_) fs::remove(path);
+  written_.clear();
+}
+
 TEST_F(BalFileTest, RejectsTrailingGarbage) {
   InputError e = ErrorFor(std::string(kSmallProblem) + "\n  0.5 extra\n");
   EXPECT_EQ(e.location().line, 6 + 18 + 9 + 2);
@@ -307,6 +330,15 @@ TEST(BalNetwork, RejectsANonPositiveFocalLength) {
   BalProblem problem;
   problem.cameras.push_back({0, 0, 0, 0, 0, 0, -500.0, 0, 0});
   EXPECT_THROW(ToNetwork(problem), InvalidArgumentError);
+}
+
+TEST(BalNetwork, RejectsAHandBuiltProblemWithAnIndexOutOfRange) {
+  BalProblem problem;
+  problem.cameras.push_back({0, 0, 0, 0, 0, 0, 500.0, 0, 0});
+  problem.points.push_back({0, 0, -10});
+  problem.observations.push_back({0, 1, {0, 0}});
+  EXPECT_THROW(ToNetwork(problem), InvalidArgumentError);
+  EXPECT_THROW(BalCost(problem), InvalidArgumentError);
 }
 
 // An adjustment result that changed nothing: converting it back gives the problem again.

@@ -104,6 +104,8 @@ RTCAL_EXPORT Eigen::Vector2d BalProject(const BalCamera& camera,
                                         const Eigen::Vector3d& point_in_world);
 
 /// ½·Σ‖predicted − observed‖² over all observations, pixels² (BAL's cost; no normalisation).
+/// Throws `InvalidArgumentError` when an observation's index is out of range (a problem built by
+/// hand; `ReadBalProblem` never returns one).
 RTCAL_EXPORT double BalCost(const BalProblem& problem);
 
 /// A BAL problem as an rtcal network, and how the two correspond.
