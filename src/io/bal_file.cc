@@ -216,8 +216,8 @@ void CheckIndices(const BalProblem& problem) {
   }
 }
 
-std::string CameraId(int index) { return fmt::format("camera {}", index); }
-std::string PointId(int index) { return fmt::format("point {}", index); }
+std::string CameraId(int index) { return fmt::format("c{}", index); }
+std::string PointId(int index) { return fmt::format("p{}", index); }
 
 }  // namespace
 

@@ -320,8 +320,10 @@ TEST(BalNetwork, DropsTheLadybugsObservationsBehindTheCamera) {
                 converted.dropped_observations_of_dropped_points,
             problem.observations.size());
   EXPECT_EQ(converted.network.points.size() + converted.dropped_points, problem.points.size());
-  for (const adjust::ImagePointObservation& image_point : converted.network.image_points) {
-    ASSERT_EQ(image_point.point_id.rfind("point ", 0), 0u);
+  EXPECT_EQ(converted.network.cameras[48].id, "c48");
+  EXPECT_EQ(converted.network.images[48].camera_id, "c48");
+  for (std::size_t i = 0; i < converted.network.points.size(); ++i) {
+    ASSERT_EQ(converted.network.points[i].id, "p" + std::to_string(converted.point_index[i]));
   }
   ExpectRtcalProjectionIsBals(problem, converted);
 }

@@ -126,12 +126,12 @@ struct BalNetwork {
 };
 
 /// Converts `problem` into an rtcal network:
-/// - one `adjust::Camera` ("camera 0", …) per BAL camera with the collinearity model c = f,
-///   K1 = k1/f², K2 = k2/f⁴ and every other parameter 0, free parameters {kC, kK1, kK2};
+/// - one `adjust::Camera` ("c0", "c1", … by BAL index) per BAL camera with the collinearity model
+///   c = f, K1 = k1/f², K2 = k2/f⁴ and every other parameter 0, free parameters {kC, kK1, kK2};
 /// - one `adjust::Image` per BAL camera, id equal to its camera's id, with the pose converted to
 ///   rtcal's camera frame (z into the scene, y down; rtcal/camera/conventions.h): BAL's frame is
 ///   rtcal's rotated by 180° about x, M = diag(1, −1, −1), so R' = M·R and t' = M·t;
-/// - one `adjust::ObjectPoint` ("point 0", … with the BAL index) per point;
+/// - one `adjust::ObjectPoint` ("p0", "p1", … by BAL index) per point;
 /// - one image point per observation in front of its camera, with y negated (rtcal's image y points
 ///   down) and sigma 1, so that rtcal's cost ½·Σ(v/σ)² is BAL's cost over the same observations.
 ///
