@@ -9,16 +9,8 @@ target_link_libraries(rtcal_adjust_bench PRIVATE rtcal::rtcal Ceres::ceres)
 target_compile_definitions(rtcal_adjust_bench PRIVATE
   RTCAL_SHARED_DATA_DIR="${RTCAL_SHARED_DATA_DIR}")
 rtcal_target_warnings(rtcal_adjust_bench)
-# The parts that need code still being written elsewhere come in when it exists (re-run CMake).
-if(EXISTS "${PROJECT_SOURCE_DIR}/src/adjust/CMakeLists.txt")
-  target_compile_definitions(rtcal_adjust_bench PRIVATE RTCAL_BENCH_HAVE_ADJUST=1)
-endif()
-set(simulator_dir "${PROJECT_SOURCE_DIR}/tests/adjust")
-if(EXISTS "${simulator_dir}/simulated_network.h")
-  target_sources(rtcal_adjust_bench PRIVATE simulated_covariance_network.cc)
-  if(EXISTS "${simulator_dir}/simulated_network.cc")
-    target_sources(rtcal_adjust_bench PRIVATE "${simulator_dir}/simulated_network.cc")
-  endif()
-  target_include_directories(rtcal_adjust_bench PRIVATE "${simulator_dir}")
-  target_compile_definitions(rtcal_adjust_bench PRIVATE RTCAL_BENCH_HAVE_SIMULATOR=1)
-endif()
+# The covariance benchmark's network comes from the tests' simulator.
+target_sources(rtcal_adjust_bench PRIVATE
+  simulated_covariance_network.cc "${PROJECT_SOURCE_DIR}/tests/adjust/simulated_network.cc")
+target_include_directories(rtcal_adjust_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests/adjust")
+target_link_libraries(rtcal_adjust_bench PRIVATE fmt::fmt)

@@ -14,11 +14,9 @@
 // The baseline ("plain Ceres") is the classic BAL functor: 9-parameter angle-axis camera, 3-parameter
 // point, automatic differentiation, no normalisation or perturbation of the problem.
 //
-// rtcal's side needs AdjustBundle (src/adjust); it is compiled in when src/adjust exists
-// (RTCAL_BENCH_HAVE_ADJUST). The covariance comparison on a simulated 50-image / 2000-target network
-// needs tests/adjust/simulated_network.h (RTCAL_BENCH_HAVE_SIMULATOR,
-// simulated_covariance_network.cc); it runs after the BAL problems when none is named.
-// --covariance-bal runs the same comparison on the shrunk Ladybug problem meanwhile.
+// The covariance comparison on a simulated 50-image / 2000-target network
+// (simulated_covariance_network.cc) runs after the BAL problems when none is named;
+// --covariance-bal runs it on the shrunk Ladybug problem as well.
 
 #include <algorithm>
 #include <chrono>
@@ -37,15 +35,11 @@
 #include "rtcal/io/bal_file.h"
 
 #include "network_covariance_baseline.h"
-#ifdef RTCAL_BENCH_HAVE_ADJUST
 #include "rtcal/adjust/bundle_adjustment.h"
-#endif
 
 namespace rtcal::bench {
-#ifdef RTCAL_BENCH_HAVE_SIMULATOR
 // The simulated 50-image / 2000-target convergent network (simulated_covariance_network.cc).
 adjust::Network SimulatedCovarianceNetwork();
-#endif
 
 namespace {
 
@@ -142,6 +136,7 @@ Run SolvePlainCeres(io::BalProblem problem, const Settings& settings) {
   options.gradient_tolerance = settings.gradient_tolerance;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &ceres_problem, &summary);
+  if (std::getenv("RTCAL_DEBUG_CERES")) fprintf(stderr, "%s\n", summary.FullReport().c_str());
   run.wall_seconds = SecondsSince(start);
   run.solve_seconds = summary.total_time_in_seconds;
   run.ok = summary.IsSolutionUsable();
@@ -153,7 +148,6 @@ Run SolvePlainCeres(io::BalProblem problem, const Settings& settings) {
   return run;
 }
 
-#ifdef RTCAL_BENCH_HAVE_ADJUST
 adjust::AdjustmentOptions RtcalOptions(const Settings& settings) {
   adjust::AdjustmentOptions options;
   // BAL problems have no control: a free network, its 7-parameter gauge removed by inner
@@ -190,7 +184,6 @@ Run SolveRtcal(const io::BalProblem& problem, const io::BalNetwork& converted,
   }
   return run;
 }
-#endif
 
 void PrintRun(const char* solver, const Run& run) {
   if (!run.ok && run.iterations == 0) {
@@ -220,7 +213,6 @@ void BenchBalProblem(const fs::path& path, const Settings& settings) {
   const Run ceres_run = SolvePlainCeres(kept, settings);
   PrintRun("plain Ceres", ceres_run);
   std::fflush(stdout);
-#ifdef RTCAL_BENCH_HAVE_ADJUST
   const Run rtcal_run = SolveRtcal(problem, converted, settings);
   PrintRun("rtcal", rtcal_run);
   if (rtcal_run.ok && ceres_run.ok) {
@@ -234,38 +226,57 @@ void BenchBalProblem(const fs::path& path, const Settings& settings) {
         rtcal_run.final_bal_cost, ceres_run.final_bal_cost,
         rtcal_run.final_bal_cost / ceres_run.final_bal_cost);
   }
-#else
-  std::printf("  rtcal       not built: AdjustBundle (src/adjust) is not in this tree\n");
-#endif
   std::fflush(stdout);
 }
 
-// The covariance comparison on a network at hand (the shrunk Ladybug until the simulator exists).
+// The covariance of every point of `network`: rtcal's reduced-system route against
+// ceres::Covariance on the same fixed datum (the network's fixed control, or for a network without
+// control rtcal's free network against Ceres with two images held), at rtcal's solution.
 void BenchCovariance(const char* name, const adjust::Network& network, const Settings& settings) {
   std::printf("covariance, %s: %zu images, %zu points, %zu image points\n", name,
               network.images.size(), network.points.size(), network.image_points.size());
   std::fflush(stdout);
-  const CeresCovarianceTiming ceres_timing =
-      TimeCeresPointCovariance(network, settings.num_threads);
-  std::printf(
-      "  ceres::Covariance (SPARSE_QR, first two images fixed): %s, %.3f s for %d point "
-      "blocks (Σ trace %.6e)\n",
-      ceres_timing.ok ? "ok" : "FAILED", ceres_timing.seconds, ceres_timing.points,
-      ceres_timing.trace_sum_m2);
-#ifdef RTCAL_BENCH_HAVE_ADJUST
+  adjust::AdjustmentOptions options = RtcalOptions(settings);
+  options.compute_covariance = true;
+  if (!network.control.empty()) options.datum.kind = adjust::DatumKind::kControl;
+  adjust::AdjustmentResult result;
   try {
-    adjust::AdjustmentOptions options = RtcalOptions(settings);
-    options.compute_covariance = true;
-    const adjust::AdjustmentResult result = adjust::AdjustBundle(network, options);
-    std::printf(
-        "  rtcal AdjustBundle covariance (inner constraints): %.3f s (solve %.3f s); "
-        "ratio to Ceres %.2f\n",
-        result.solver.covariance_seconds, result.solver.solve_seconds,
-        result.solver.covariance_seconds / ceres_timing.seconds);
+    result = adjust::AdjustBundle(network, options);
   } catch (const Error& e) {
     std::printf("  rtcal AdjustBundle failed: %s\n", e.what());
+    return;
   }
-#endif
+  adjust::Network adjusted = network;
+  for (std::size_t i = 0; i < adjusted.images.size(); ++i) {
+    adjusted.images[i].cam_from_world = result.images[i].cam_from_world;
+  }
+  for (std::size_t p = 0; p < adjusted.points.size(); ++p) {
+    adjusted.points[p].point_in_world = result.points[p].point_in_world;
+  }
+  for (std::size_t c = 0; c < adjusted.cameras.size(); ++c) {
+    adjusted.cameras[c].model = result.cameras[c].model;
+  }
+  const CeresCovarianceTiming ceres_timing =
+      TimeCeresPointCovariance(adjusted, settings.num_threads);
+  double worst = 0.0;
+  double rtcal_trace = 0.0;
+  for (std::size_t p = 0; p < adjusted.points.size(); ++p) {
+    const Eigen::Matrix3d& expected = ceres_timing.point_covariance[p];
+    rtcal_trace += result.points[p].covariance.trace();
+    if (expected.norm() > 0.0) {
+      worst = std::max(worst, (result.points[p].covariance - expected).norm() / expected.norm());
+    }
+  }
+  std::printf(
+      "  ceres::Covariance (SPARSE_QR): %s, %.3f s for %d point blocks (sum of traces %.6e m2)\n",
+      ceres_timing.ok ? "ok" : "FAILED", ceres_timing.seconds, ceres_timing.points,
+      ceres_timing.trace_sum_m2);
+  std::printf(
+      "  rtcal (%s): covariance of everything %.3f s (solve %.3f s), sum of point traces %.6e "
+      "m2; largest relative difference of a point covariance from Ceres' %.2e; Ceres / rtcal "
+      "time %.1f\n",
+      result.datum.c_str(), result.solver.covariance_seconds, result.solver.solve_seconds,
+      rtcal_trace, worst, ceres_timing.seconds / result.solver.covariance_seconds);
   std::fflush(stdout);
 }
 
@@ -342,11 +353,9 @@ int main(int argc, char** argv) {
           bal_dir / "bal-ladybug-problem-49-7776-pre-shrink-1800.txt.bz2");
       BenchCovariance("shrunk Ladybug (BAL)", rtcal::io::ToNetwork(problem).network, settings);
     }
-#ifdef RTCAL_BENCH_HAVE_SIMULATOR
     if (problems.empty() || covariance_bal) {
       BenchCovariance("simulated convergent network", SimulatedCovarianceNetwork(), settings);
     }
-#endif
   } catch (const rtcal::Error& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

@@ -123,14 +123,27 @@ CeresCovarianceTiming TimeCeresPointCovariance(const adjust::Network& network, i
                           new ceres::SubsetManifold(CollinearityModel::kNumParameters, constant));
     }
   }
+  bool control_datum = false;
+  for (const adjust::ControlPoint& control : network.control) {
+    const double* point = points[point_index.at(control.point_id)].data();
+    if (control.check_only || control.sigma_m.norm() != 0.0 || !problem.HasParameterBlock(point)) {
+      continue;
+    }
+    problem.SetParameterBlockConstant(point);
+    control_datum = true;
+  }
   for (std::size_t i = 0; i < poses.size(); ++i) {
     if (!problem.HasParameterBlock(poses[i].data())) continue;
-    if (i < 2 || network.images[i].fixed) problem.SetParameterBlockConstant(poses[i].data());
+    if ((i < 2 && !control_datum) || network.images[i].fixed) {
+      problem.SetParameterBlockConstant(poses[i].data());
+    }
   }
 
   std::vector<std::pair<const double*, const double*>> blocks;
   for (const Eigen::Vector3d& point : points) {
-    if (problem.HasParameterBlock(point.data())) blocks.emplace_back(point.data(), point.data());
+    if (problem.HasParameterBlock(point.data()) && !problem.IsParameterBlockConstant(point.data())) {
+      blocks.emplace_back(point.data(), point.data());
+    }
   }
   timing.points = static_cast<int>(blocks.size());
 
@@ -141,11 +154,15 @@ CeresCovarianceTiming TimeCeresPointCovariance(const adjust::Network& network, i
   const auto start = std::chrono::steady_clock::now();
   timing.ok = covariance.Compute(blocks, &problem);
   timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  timing.point_covariance.assign(points.size(), Eigen::Matrix3d::Zero());
   if (timing.ok) {
-    for (const auto& [block, same] : blocks) {
-      double c[9];
-      covariance.GetCovarianceBlock(block, same, c);
-      timing.trace_sum_m2 += c[0] + c[4] + c[8];
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      const double* block = points[p].data();
+      if (!problem.HasParameterBlock(block) || problem.IsParameterBlockConstant(block)) continue;
+      Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c;
+      covariance.GetCovarianceBlock(block, block, c.data());
+      timing.point_covariance[p] = c;
+      timing.trace_sum_m2 += c.trace();
     }
   }
   return timing;

@@ -1,5 +1,5 @@
-// The network of the covariance benchmark: compiled into rtcal_adjust_bench only when the
-// simulator tests/adjust/simulated_network.h exists (see CMakeLists.txt).
+// The network of the covariance benchmark: a convergent network of 50 images and 2000 targets on
+// a 12 m reflector, self-calibrating, datum by four fixed rim points.
 
 #include "rtcal/adjust/network.h"
 
@@ -8,9 +8,8 @@
 namespace rtcal::bench {
 
 adjust::Network SimulatedCovarianceNetwork() {
-  // TODO(integration): field names of NetworkSpec and SimulatedNetwork as the simulator defines
-  // them; the benchmark wants a convergent network of 50 images and 2000 targets.
   rtcal::test::NetworkSpec spec;
+  spec.self_calibration = true;
   spec.images = 50;
   spec.targets = 2000;
   return rtcal::test::SimulateConvergentNetwork(spec).network;
