@@ -228,7 +228,7 @@ void Adjustment::SelectDatumPoints() {
 
 RankAnalysis Adjustment::CheckRank(ceres::Problem& problem,
                                    const std::vector<ceres::ResidualBlockId>& ids) {
-  const ReducedNormalEquations normal(model_, problem, ids);
+  const ReducedNormalEquations normal(model_, problem, ids, false);
   RankAnalysis rank = internal::AnalyseRank(model_, normal, centroid_, options_.rank_tolerance);
   const bool free_network = options_.datum.kind == DatumKind::kInnerConstraints;
   if (rank.singular_points > 0 || (rank.defect > 0 && (!free_network || !rank.datum_only))) {
@@ -241,7 +241,7 @@ void Adjustment::Solve(ceres::Problem& problem, AdjustmentResult* result) {
   ceres::Solver::Options solver;
   int images = 0;
   for (const internal::ParameterBlock& block : model_.blocks()) {
-    images += block.kind == BlockKind::kRotation ? 1 : 0;
+    images += block.kind == BlockKind::kPose ? 1 : 0;
   }
   solver.linear_solver_type = ChooseLinearSolver(options_, images, &result->solver.linear_solver);
   if (solver.linear_solver_type == ceres::ITERATIVE_SCHUR) {
@@ -391,7 +391,7 @@ bool Adjustment::RemoveWorstObservation(AdjustmentResult* result) {
   // A point left in one image with nothing else fixing it is no longer determined: its last
   // observation goes too.
   if (removed.kind == ObservationKind::kImagePoint) {
-    const int point_block = removed.blocks[3];
+    const int point_block = removed.blocks.back();
     const internal::ParameterBlock& block = model_.blocks()[static_cast<std::size_t>(point_block)];
     const int images = model_.ImageCounts()[static_cast<std::size_t>(block.owner)];
     bool other = false;
@@ -403,7 +403,7 @@ bool Adjustment::RemoveWorstObservation(AdjustmentResult* result) {
     }
     if (images == 1 && !other && block.eliminated && block.tangent_size == 3) {
       for (ObservationBlock& o : observations) {
-        if (o.active && o.kind == ObservationKind::kImagePoint && o.blocks[3] == point_block) {
+        if (o.active && o.kind == ObservationKind::kImagePoint && o.blocks.back() == point_block) {
           o.active = false;
           result->removed.push_back(
               {o.kind, o.index, 0.0, model_.Describe(o) + " (its point was left in one image)"});
@@ -429,7 +429,7 @@ void Adjustment::FillEstimates(AdjustmentResult* result) const {
   for (std::size_t i = 0; i < network.images.size(); ++i) {
     AdjustedImage image;
     image.id = network.images[i].id;
-    image.cam_from_world = model_.RotationBlock(static_cast<int>(i)) >= 0
+    image.cam_from_world = model_.PoseBlock(static_cast<int>(i)) >= 0
                                ? model_.CamFromWorld(static_cast<int>(i))
                                : network.images[i].cam_from_world;
     result->images.push_back(image);
@@ -459,15 +459,20 @@ void Adjustment::FillCovariance(const ReducedNormalEquations& normal,
   };
   const Network& network = model_.network();
   for (std::size_t c = 0; c < network.cameras.size(); ++c) {
-    const int b = model_.IntrinsicsBlock(static_cast<int>(c));
+    // The camera's free parameters: a block of their own, or the tail of the one image's pose.
+    const int folded = model_.FoldedImage(static_cast<int>(c));
+    const int b =
+        folded >= 0 ? model_.PoseBlock(folded) : model_.IntrinsicsBlock(static_cast<int>(c));
+    const int first = folded >= 0 ? 6 : 0;
     AdjustedCamera& camera = result->cameras[c];
     const std::size_t n = camera.free_parameters.size();
     camera.covariance = Eigen::MatrixXd::Zero(static_cast<int>(n), static_cast<int>(n));
-    if (normal.BlockSize(b) == 0) continue;
+    if (b < 0 || normal.BlockSize(b) == 0) continue;
     const Eigen::MatrixXd q = block_covariance(b, b);
     const std::vector<int>& sorted = model_.blocks()[static_cast<std::size_t>(b)].free_indices;
     const auto position = [&](int parameter) {
-      return static_cast<int>(std::find(sorted.begin(), sorted.end(), parameter) - sorted.begin());
+      return first +
+             static_cast<int>(std::find(sorted.begin(), sorted.end(), parameter) - sorted.begin());
     };
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = 0; j < n; ++j) {
@@ -478,15 +483,12 @@ void Adjustment::FillCovariance(const ReducedNormalEquations& normal,
     camera.has_covariance = true;
   }
   for (std::size_t i = 0; i < network.images.size(); ++i) {
-    const int rotation = model_.RotationBlock(static_cast<int>(i));
-    const int centre = model_.CentreBlock(static_cast<int>(i));
-    if (rotation < 0 || normal.BlockSize(rotation) == 0) continue;
-    // Ceres' quaternion tangent is half the rotation vector.
-    Eigen::Matrix<double, 6, 6> q;
-    q.topLeftCorner<3, 3>() = 4.0 * block_covariance(rotation, rotation);
-    q.topRightCorner<3, 3>() = 2.0 * block_covariance(rotation, centre);
-    q.bottomLeftCorner<3, 3>() = q.topRightCorner<3, 3>().transpose();
-    q.bottomRightCorner<3, 3>() = block_covariance(centre, centre);
+    const int pose = model_.PoseBlock(static_cast<int>(i));
+    if (pose < 0 || normal.BlockSize(pose) == 0) continue;
+    // Ceres' quaternion tangent is half the rotation vector: rotation rows and columns double.
+    Eigen::Matrix<double, 6, 6> q = block_covariance(pose, pose).topLeftCorner<6, 6>();
+    q.topRows<3>() *= 2.0;
+    q.leftCols<3>() *= 2.0;
     result->images[i].covariance = q;
     result->images[i].has_covariance = true;
   }
@@ -577,7 +579,7 @@ AdjustmentResult Adjustment::Run() {
     if (result.solver.cancelled || !need_statistics) break;
 
     const auto covariance_start = Clock::now();
-    const ReducedNormalEquations normal(model_, *problem, ids);
+    const ReducedNormalEquations normal(model_, *problem, ids, true);
     const BlockCovariance covariance(
         normal, internal::ReducedInverse(normal.schur(), rank_.held_coordinates));
     ComputeResiduals(normal, covariance, &result);

@@ -28,20 +28,31 @@ JacobianBlock(double* data) {
       Eigen::Matrix<double, Rows, Cols, Cols == 1 ? Eigen::ColMajor : Eigen::RowMajor>>(data);
 }
 
-/// Image point: parameter blocks cam_from_world rotation (Eigen quaternion x, y, z, w), projection
-/// centre in the world (3), interior parameters (10, CollinearityModel order), object point (3).
-class ImagePointCost final : public ceres::SizedCostFunction<2, 4, 3, Model::kNumParameters, 3> {
+/// The ambient layout of an image's parameter block: Eigen quaternion cam_from_world (x, y, z, w),
+/// projection centre in the world (3) and, for a camera used by this image alone, its interior
+/// parameters (10, CollinearityModel order).
+constexpr int kPoseSize = 7;
+constexpr int kPoseWithIntrinsicsSize = kPoseSize + Model::kNumParameters;
+
+/// Image point. Parameter blocks: the image's pose (7) or pose with interior parameters (17, when
+/// `kWithIntrinsics`), the interior parameters (10, only when not `kWithIntrinsics`), the object
+/// point (3). One block per image keeps the reduced system as coarse as the camera model allows,
+/// which is what Ceres' Schur elimination is fastest on.
+template <bool kWithIntrinsics>
+class ImagePointCostT;
+
+/// The image point equation and its analytic Jacobian on raw pointers; the two layouts share it.
+class ImagePointEquation {
  public:
-  ImagePointCost(const Eigen::Vector2d& observed_m, double sigma_m)
+  ImagePointEquation(const Eigen::Vector2d& observed_m, double sigma_m)
       : observed_(observed_m), inverse_sigma_(1.0 / sigma_m) {}
 
   /// The same residual as a template, for automatic differentiation in the tests.
   template <typename T>
-  static bool Residual(const T* rotation, const T* centre, const T* intrinsics, const T* point,
+  static bool Residual(const T* pose, const T* intrinsics, const T* point,
                        const Eigen::Vector2d& observed, double inverse_sigma, T* residual) {
-    const Eigen::Map<const Eigen::Quaternion<T>> cam_from_world(rotation);
-    const Eigen::Matrix<T, 3, 1> offset(point[0] - centre[0], point[1] - centre[1],
-                                        point[2] - centre[2]);
+    const Eigen::Map<const Eigen::Quaternion<T>> cam_from_world(pose);
+    const Eigen::Matrix<T, 3, 1> offset(point[0] - pose[4], point[1] - pose[5], point[2] - pose[6]);
     const Eigen::Matrix<T, 3, 1> in_cam = cam_from_world * offset;
     T xy[2];
     if (!Model::ImageFromCam(intrinsics, in_cam.data(), xy)) return false;
@@ -50,14 +61,15 @@ class ImagePointCost final : public ceres::SizedCostFunction<2, 4, 3, Model::kNu
     return true;
   }
 
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    const double* q = parameters[0];
-    const double* centre = parameters[1];
-    const double* k = parameters[2];
-    const double* point = parameters[3];
-    const Eigen::Vector3d v(point[0] - centre[0], point[1] - centre[1], point[2] - centre[2]);
-    const Eigen::Map<const Eigen::Quaterniond> cam_from_world(q);
+  /// Residuals and, where the pointers are not null, the row-major Jacobians: `d_pose` 2 × 7
+  /// with row stride `pose_stride`, `d_intrinsics` 2 × 10 with row stride `intrinsics_stride`,
+  /// `d_point` 2 × 3.
+  bool Evaluate(const double* pose, const double* k, const double* point, double* residuals,
+                double* d_pose, int pose_stride, double* d_intrinsics, int intrinsics_stride,
+                double* d_point) const {
+    using Stride = Eigen::OuterStride<>;
+    const Eigen::Vector3d v(point[0] - pose[4], point[1] - pose[5], point[2] - pose[6]);
+    const Eigen::Map<const Eigen::Quaterniond> cam_from_world(pose);
     const Eigen::Matrix3d rotation = cam_from_world.toRotationMatrix();
     const Eigen::Vector3d p = rotation * v;
     if (!(p.z() > 0.0)) return false;
@@ -81,7 +93,7 @@ class ImagePointCost final : public ceres::SizedCostFunction<2, 4, 3, Model::kNu
     const double yd = yu * (1.0 + radial) + p2 * (r2 + 2.0 * yu * yu) + 2.0 * p1 * xu * yu;
     residuals[0] = (k[Model::kX0] + (1.0 + b1) * xd + b2 * yd - observed_.x()) * inverse_sigma_;
     residuals[1] = (k[Model::kY0] + yd - observed_.y()) * inverse_sigma_;
-    if (jacobians == nullptr) return true;
+    if (d_pose == nullptr && d_intrinsics == nullptr && d_point == nullptr) return true;
 
     // d(x, y)/d(x_d, y_d): the affinity, whitened.
     Eigen::Matrix2d affinity;
@@ -100,22 +112,23 @@ class ImagePointCost final : public ceres::SizedCostFunction<2, 4, 3, Model::kNu
     const Eigen::Matrix<double, 2, 3> image_from_cam = image_from_ideal * ideal_from_cam;
     const Eigen::Matrix<double, 2, 3> image_from_world = image_from_cam * rotation;
 
-    if (jacobians[0] != nullptr) {
+    if (d_pose != nullptr) {
+      Eigen::Map<Eigen::Matrix<double, 2, kPoseSize, Eigen::RowMajor>, 0, Stride> d(
+          d_pose, Stride(pose_stride));
       // d(R v)/dq for a unit quaternion q = (u, w): R v = v + 2w (u × v) + 2 u × (u × v).
-      const Eigen::Vector3d u(q[0], q[1], q[2]);
-      const double w = q[3];
+      const Eigen::Vector3d u(pose[0], pose[1], pose[2]);
+      const double w = pose[3];
       Eigen::Matrix<double, 3, 4> rotated_from_q;
       rotated_from_q.leftCols<3>() =
           -2.0 * w * Skew(v) + 2.0 * (u.dot(v) * Eigen::Matrix3d::Identity() + u * v.transpose() -
                                       2.0 * v * u.transpose());
       rotated_from_q.col(3) = 2.0 * u.cross(v);
-      JacobianBlock<2, 4>(jacobians[0]) = image_from_cam * rotated_from_q;
+      d.leftCols<4>() = image_from_cam * rotated_from_q;
+      d.rightCols<3>() = -image_from_world;
     }
-    if (jacobians[1] != nullptr) {
-      JacobianBlock<2, 3>(jacobians[1]) = -image_from_world;
-    }
-    if (jacobians[2] != nullptr) {
-      auto d = JacobianBlock<2, Model::kNumParameters>(jacobians[2]);
+    if (d_intrinsics != nullptr) {
+      Eigen::Map<Eigen::Matrix<double, 2, Model::kNumParameters, Eigen::RowMajor>, 0, Stride> d(
+          d_intrinsics, Stride(intrinsics_stride));
       d.col(Model::kC) = image_from_ideal * Eigen::Vector2d(nx, ny);
       d.col(Model::kX0) << inverse_sigma_, 0.0;
       d.col(Model::kY0) << 0.0, inverse_sigma_;
@@ -128,9 +141,7 @@ class ImagePointCost final : public ceres::SizedCostFunction<2, 4, 3, Model::kNu
       d.col(Model::kB1) << xd * inverse_sigma_, 0.0;
       d.col(Model::kB2) << yd * inverse_sigma_, 0.0;
     }
-    if (jacobians[3] != nullptr) {
-      JacobianBlock<2, 3>(jacobians[3]) = image_from_world;
-    }
+    if (d_point != nullptr) JacobianBlock<2, 3>(d_point) = image_from_world;
     return true;
   }
 
@@ -147,6 +158,48 @@ class ImagePointCost final : public ceres::SizedCostFunction<2, 4, 3, Model::kNu
   Eigen::Vector2d observed_;
   double inverse_sigma_;
 };
+
+/// Image point of an image whose camera is shared: blocks pose (7), interior parameters (10),
+/// point (3).
+template <>
+class ImagePointCostT<false> final
+    : public ceres::SizedCostFunction<2, kPoseSize, Model::kNumParameters, 3> {
+ public:
+  ImagePointCostT(const Eigen::Vector2d& observed_m, double sigma_m)
+      : equation_(observed_m, sigma_m) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const auto jacobian = [jacobians](int i) { return jacobians ? jacobians[i] : nullptr; };
+    return equation_.Evaluate(parameters[0], parameters[1], parameters[2], residuals, jacobian(0),
+                              kPoseSize, jacobian(1), Model::kNumParameters, jacobian(2));
+  }
+
+ private:
+  ImagePointEquation equation_;
+};
+
+/// Image point of an image with a camera of its own: blocks pose and interior parameters (17),
+/// point (3).
+template <>
+class ImagePointCostT<true> final : public ceres::SizedCostFunction<2, kPoseWithIntrinsicsSize, 3> {
+ public:
+  ImagePointCostT(const Eigen::Vector2d& observed_m, double sigma_m)
+      : equation_(observed_m, sigma_m) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    double* d_image = jacobians ? jacobians[0] : nullptr;
+    return equation_.Evaluate(parameters[0], parameters[0] + kPoseSize, parameters[1], residuals,
+                              d_image, kPoseWithIntrinsicsSize,
+                              d_image ? d_image + kPoseSize : nullptr, kPoseWithIntrinsicsSize,
+                              jacobians ? jacobians[1] : nullptr);
+  }
+
+ private:
+  ImagePointEquation equation_;
+};
+
+using ImagePointCost = ImagePointCostT<false>;
+using ImagePointWithIntrinsicsCost = ImagePointCostT<true>;
 
 /// One weighted coordinate of a control point: parameter block the point (3).
 class ControlCoordinateCost final : public ceres::SizedCostFunction<1, 3> {

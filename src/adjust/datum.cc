@@ -49,16 +49,15 @@ Eigen::MatrixXd SimilarityGenerators(const AdjustmentModel& model, int b,
   Eigen::MatrixXd g = Eigen::MatrixXd::Zero(block.tangent_size, kSimilarityDimension);
   if (block.tangent_size == 0) return g;
   switch (block.kind) {
-    case BlockKind::kRotation: {
+    case BlockKind::kPose: {
       // World rotation ω changes R to R·exp(−[ω]×) = exp(−[Rω]×)·R; Ceres' quaternion tangent δ
-      // is half the rotation vector applied on the left, so δ = −R ω / 2.
-      const Eigen::Matrix3d r = model.CamFromWorld(block.owner).rotation.toRotationMatrix();
-      g.middleCols<3>(3) = -0.5 * r;
+      // is half the rotation vector applied on the left, so δ = −R ω / 2. The centre moves like
+      // a point; interior parameters folded into the block do not move.
+      const orient::Rigid3 pose = model.CamFromWorld(block.owner);
+      g.block<3, 3>(0, 3) = -0.5 * pose.rotation.toRotationMatrix();
+      g.middleRows<3>(3) = PointGenerators(pose.OriginOfBInA(), centroid);
       break;
     }
-    case BlockKind::kCentre:
-      g = PointGenerators(model.CamFromWorld(block.owner).OriginOfBInA(), centroid);
-      break;
     case BlockKind::kIntrinsics:
       break;
     case BlockKind::kPoint: {
@@ -81,7 +80,7 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
   RankAnalysis analysis;
   const std::vector<int> image_counts = model.ImageCounts();
   for (const EliminatedPoint& point : normal.eliminated()) {
-    if (point.v_inverse.size() != 0) continue;
+    if (point.invertible) continue;
     const int owner = model.blocks()[static_cast<std::size_t>(point.block)].owner;
     analysis.undetermined.push_back(
         fmt::format("point {} (measured in {} image{}, rays too close to parallel or too few)",

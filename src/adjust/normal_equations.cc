@@ -8,15 +8,6 @@
 namespace rtcal::adjust::internal {
 namespace {
 
-/// The W block of point `point` for reduced block `a`, created on first use.
-Eigen::MatrixXd& WBlock(EliminatedPoint& point, int a, int rows) {
-  for (auto& [block, w] : point.w) {
-    if (block == a) return w;
-  }
-  point.w.emplace_back(a, Eigen::MatrixXd::Zero(rows, point.v.rows()));
-  return point.w.back().second;
-}
-
 /// Relative smallest-eigenvalue bound below which a point's 3×3 normal block counts as singular
 /// (a point seen along one ray, or by rays meeting at a vanishing angle).
 constexpr double kPointConditionLimit = 1e-12;
@@ -25,92 +16,192 @@ constexpr double kPointConditionLimit = 1e-12;
 
 ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
                                                ceres::Problem& problem,
-                                               const std::vector<ceres::ResidualBlockId>& ids) {
+                                               const std::vector<ceres::ResidualBlockId>& ids,
+                                               bool store_jacobians) {
   const std::vector<ParameterBlock>& blocks = model.blocks();
+  const std::vector<ObservationBlock>& observations = model.observations();
   reduced_offset_.assign(blocks.size(), -1);
   eliminated_index_.assign(blocks.size(), -1);
   block_size_.assign(blocks.size(), 0);
   std::vector<bool> present(blocks.size(), false);
   for (std::size_t k = 0; k < ids.size(); ++k) {
     if (ids[k] == nullptr) continue;
-    for (const int b : model.observations()[k].blocks) present[static_cast<std::size_t>(b)] = true;
+    for (const int b : observations[k].blocks) present[static_cast<std::size_t>(b)] = true;
   }
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     if (!present[b] || blocks[b].tangent_size == 0) continue;
     block_size_[b] = blocks[b].tangent_size;
     if (blocks[b].eliminated) {
       eliminated_index_[b] = static_cast<int>(eliminated_.size());
-      EliminatedPoint point;
-      point.block = static_cast<int>(b);
-      point.v = Eigen::MatrixXd::Zero(blocks[b].tangent_size, blocks[b].tangent_size);
-      eliminated_.push_back(std::move(point));
+      eliminated_.emplace_back();
+      eliminated_.back().block = static_cast<int>(b);
     } else {
       reduced_offset_[b] = reduced_size_;
       reduced_blocks_.push_back(static_cast<int>(b));
       reduced_size_ += blocks[b].tangent_size;
     }
   }
-  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(reduced_size_, reduced_size_);
+  schur_ = Eigen::MatrixXd::Zero(reduced_size_, reduced_size_);
+  if (store_jacobians) jacobians_.assign(ids.size(), {});
 
-  jacobians_.assign(ids.size(), {});
+  // The observations grouped by the eliminated point they touch (−1: none), so that each point's
+  // V and W are accumulated in scratch space and eliminated at once.
+  const auto eliminated_of = [&](const ObservationBlock& o) {
+    for (const int b : o.blocks) {
+      const int point = eliminated_index_[static_cast<std::size_t>(b)];
+      if (point >= 0) return point;
+    }
+    return -1;
+  };
+  std::vector<int> group_start(eliminated_.size() + 2, 0);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (ids[k] != nullptr)
+      ++group_start[static_cast<std::size_t>(eliminated_of(observations[k]) + 2)];
+  }
+  for (std::size_t g = 1; g < group_start.size(); ++g) group_start[g] += group_start[g - 1];
+  std::vector<int> order(static_cast<std::size_t>(group_start.back()));
+  {
+    std::vector<int> next(group_start.begin(), group_start.end() - 1);
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      if (ids[k] == nullptr) continue;
+      order[static_cast<std::size_t>(
+          next[static_cast<std::size_t>(eliminated_of(observations[k]) + 1)]++)] =
+          static_cast<int>(k);
+    }
+  }
+
+  // Scratch, reused: the raw Jacobians of one observation, and V and W of one point.
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> raw;
   std::vector<double*> raw_pointers;
   Eigen::VectorXd residual;
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    if (ids[k] == nullptr) continue;
-    const ObservationBlock& o = model.observations()[k];
+  SmallMatrix v;
+  std::vector<std::pair<int, WMatrix>> w;
+  const auto evaluate = [&](int k) {
+    const ObservationBlock& o = observations[static_cast<std::size_t>(k)];
     raw.resize(o.blocks.size());
     raw_pointers.assign(o.blocks.size(), nullptr);
     for (std::size_t j = 0; j < o.blocks.size(); ++j) {
-      const ParameterBlock& block = blocks[static_cast<std::size_t>(o.blocks[j])];
-      if (block.tangent_size == 0) continue;
-      raw[j].resize(o.size, block.tangent_size);
+      const int tangent = block_size_[static_cast<std::size_t>(o.blocks[j])];
+      if (tangent == 0) continue;
+      raw[j].resize(o.size, tangent);
       raw_pointers[j] = raw[j].data();
     }
     residual.resize(o.size);
     double cost = 0.0;
-    if (!problem.EvaluateResidualBlock(ids[k], false, &cost, residual.data(),
-                                       raw_pointers.data())) {
+    if (!problem.EvaluateResidualBlock(ids[static_cast<std::size_t>(k)], false, &cost,
+                                       residual.data(), raw_pointers.data())) {
       throw SolveError("the Jacobian of " + model.Describe(o) +
                        " could not be evaluated (point behind the camera?)");
     }
-    ObservationJacobian& jacobian = jacobians_[k];
-    for (std::size_t j = 0; j < o.blocks.size(); ++j) {
-      if (raw_pointers[j] != nullptr) jacobian.blocks.emplace_back(o.blocks[j], raw[j]);
+    if (store_jacobians) {
+      ObservationJacobian& jacobian = jacobians_[static_cast<std::size_t>(k)];
+      for (std::size_t j = 0; j < o.blocks.size(); ++j) {
+        if (raw_pointers[j] != nullptr) jacobian.blocks.emplace_back(o.blocks[j], raw[j]);
+      }
     }
-    // Accumulate U, V and W.
-    for (const auto& [a, ja] : jacobian.blocks) {
-      const int point_a = eliminated_index_[static_cast<std::size_t>(a)];
-      for (const auto& [b, jb] : jacobian.blocks) {
-        const int point_b = eliminated_index_[static_cast<std::size_t>(b)];
-        if (point_a >= 0 && point_b >= 0) {
-          eliminated_[static_cast<std::size_t>(point_a)].v.noalias() += ja.transpose() * jb;
-        } else if (point_a < 0 && point_b < 0) {
-          u.block(reduced_offset_[static_cast<std::size_t>(a)],
-                  reduced_offset_[static_cast<std::size_t>(b)], ja.cols(), jb.cols())
-              .noalias() += ja.transpose() * jb;
-        } else if (point_a < 0) {
-          WBlock(eliminated_[static_cast<std::size_t>(point_b)], a, static_cast<int>(ja.cols()))
-              .noalias() += ja.transpose() * jb;
+  };
+  // target(i, j) += Σ_r a(r, i) b(r, j) for row-major a (rows × ca) and b (rows × cb) into a
+  // column-major target with leading dimension `stride` (plain loops: the blocks are tiny and
+  // Eigen's dynamic-size products spend more on dispatch than on arithmetic here).
+  const auto accumulate = [](const double* a, int ca, const double* b, int cb, int rows,
+                             double* target, int stride) {
+    for (int r = 0; r < rows; ++r) {
+      const double* ra = a + r * ca;
+      const double* rb = b + r * cb;
+      for (int j = 0; j < cb; ++j) {
+        double* column = target + static_cast<std::ptrdiff_t>(j) * stride;
+        const double bj = rb[j];
+        for (int i = 0; i < ca; ++i) column[i] += ra[i] * bj;
+      }
+    }
+  };
+
+  for (std::size_t g = 0; g + 1 < group_start.size(); ++g) {
+    const int point_index = static_cast<int>(g) - 1;
+    const int t = point_index >= 0 ? block_size_[static_cast<std::size_t>(
+                                         eliminated_[static_cast<std::size_t>(point_index)].block)]
+                                   : 0;
+    v.setZero(t, t);
+    w.clear();
+    for (int n = group_start[g]; n < group_start[g + 1]; ++n) {
+      const int k = order[static_cast<std::size_t>(n)];
+      const ObservationBlock& o = observations[static_cast<std::size_t>(k)];
+      evaluate(k);
+      for (std::size_t ja = 0; ja < o.blocks.size(); ++ja) {
+        if (raw_pointers[ja] == nullptr) continue;
+        const int a = o.blocks[ja];
+        const bool a_eliminated = eliminated_index_[static_cast<std::size_t>(a)] >= 0;
+        const int ca = static_cast<int>(raw[ja].cols());
+        // The W block of this point for reduced block a.
+        WMatrix* wa = nullptr;
+        if (!a_eliminated && point_index >= 0) {
+          for (auto& [block, matrix] : w) {
+            if (block == a) wa = &matrix;
+          }
+          if (wa == nullptr) {
+            w.emplace_back(a, WMatrix::Zero(ca, t));
+            wa = &w.back().second;
+          }
+        }
+        for (std::size_t jb = 0; jb < o.blocks.size(); ++jb) {
+          if (raw_pointers[jb] == nullptr) continue;
+          const int b = o.blocks[jb];
+          const bool b_eliminated = eliminated_index_[static_cast<std::size_t>(b)] >= 0;
+          const int cb = static_cast<int>(raw[jb].cols());
+          if (a_eliminated && b_eliminated) {
+            accumulate(raw[ja].data(), ca, raw[jb].data(), cb, o.size, v.data(), t);
+          } else if (!a_eliminated && !b_eliminated) {
+            accumulate(
+                raw[ja].data(), ca, raw[jb].data(), cb, o.size,
+                schur_.data() + reduced_offset_[static_cast<std::size_t>(a)] +
+                    static_cast<std::ptrdiff_t>(reduced_offset_[static_cast<std::size_t>(b)]) *
+                        reduced_size_,
+                reduced_size_);
+          } else if (!a_eliminated) {
+            accumulate(raw[ja].data(), ca, raw[jb].data(), cb, o.size, wa->data(), ca);
+          }
         }
       }
     }
-  }
+    if (point_index < 0) continue;
 
-  schur_ = std::move(u);
-  for (EliminatedPoint& point : eliminated_) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(point.v);
-    const Eigen::VectorXd values = eigen.eigenvalues();
-    if (!(values.minCoeff() > kPointConditionLimit * values.maxCoeff())) continue;
-    point.v_inverse = eigen.eigenvectors() * values.cwiseInverse().asDiagonal() *
-                      eigen.eigenvectors().transpose();
-    for (const auto& [a, wa] : point.w) {
-      const Eigen::MatrixXd y = wa * point.v_inverse;
+    // Eliminate the point: S −= W V⁻¹ Wᵀ over the pairs of reduced blocks it connects.
+    EliminatedPoint& point = eliminated_[static_cast<std::size_t>(point_index)];
+    point.v = v;
+    Eigen::VectorXd values;
+    SmallMatrix vectors;
+    if (t == 3) {  // the common case, in closed form
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+      eigen.computeDirect(Eigen::Matrix3d(v));
+      values = eigen.eigenvalues();
+      vectors = eigen.eigenvectors();
+    } else {
+      const Eigen::SelfAdjointEigenSolver<SmallMatrix> eigen(v);
+      values = eigen.eigenvalues();
+      vectors = eigen.eigenvectors();
+    }
+    point.invertible = t > 0 && values.minCoeff() > kPointConditionLimit * values.maxCoeff();
+    if (!point.invertible) continue;
+    point.v_inverse = vectors * values.cwiseInverse().asDiagonal() * vectors.transpose();
+    for (const auto& [a, wa] : w) {
+      const WMatrix y = wa * point.v_inverse;
       const int oa = reduced_offset_[static_cast<std::size_t>(a)];
-      for (const auto& [b, wb] : point.w) {
+      const int na = static_cast<int>(wa.rows());
+      for (const auto& [b, wb] : w) {
         const int ob = reduced_offset_[static_cast<std::size_t>(b)];
-        schur_.block(oa, ob, wa.rows(), wb.rows()).noalias() -= y * wb.transpose();
+        const int nb = static_cast<int>(wb.rows());
+        for (int j = 0; j < nb; ++j) {
+          double* column = schur_.data() + oa + static_cast<std::ptrdiff_t>(ob + j) * reduced_size_;
+          for (int k = 0; k < t; ++k) {
+            const double wbk = wb(j, k);
+            const double* yk = y.data() + static_cast<std::ptrdiff_t>(k) * na;
+            for (int i = 0; i < na; ++i) column[i] -= yk[i] * wbk;
+          }
+        }
       }
+    }
+    if (store_jacobians) {
+      for (const auto& [a, wa] : w) point.w.emplace_back(a, wa);
     }
   }
 }

@@ -32,19 +32,26 @@ struct ObservationJacobian {
   std::vector<std::pair<int, Eigen::MatrixXd>> blocks;
 };
 
+/// A point's block (t ≤ 3) and its W blocks (a reduced block's tangent, at most 16, × t), with
+/// fixed maximum sizes so that the assembly allocates nothing per observation.
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 3, 3>;
+using WMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 16, 3>;
+
 struct EliminatedPoint {
   int block = -1;
-  Eigen::MatrixXd v;          ///< t × t, t = the point's tangent size.
-  Eigen::MatrixXd v_inverse;  ///< Empty when V is singular.
-  /// Reduced block index → W block (n_a × t).
+  SmallMatrix v;          ///< t × t, t = the point's tangent size.
+  SmallMatrix v_inverse;  ///< Meaningful when `invertible`.
+  bool invertible = false;
+  /// Reduced block index → W block (n_a × t); kept only when the Jacobians are.
   std::vector<std::pair<int, Eigen::MatrixXd>> w;
 };
 
 class ReducedNormalEquations {
  public:
-  /// Evaluates every active observation's Jacobian at the current values and assembles S.
+  /// Evaluates every active observation's Jacobian at the current values and assembles S;
+  /// keeps the Jacobians (`jacobians()`) when asked, for the residual statistics.
   ReducedNormalEquations(const AdjustmentModel& model, ceres::Problem& problem,
-                         const std::vector<ceres::ResidualBlockId>& ids);
+                         const std::vector<ceres::ResidualBlockId>& ids, bool store_jacobians);
 
   int reduced_size() const { return reduced_size_; }
   /// Offset of block `b` in the reduced vector, −1 when b is eliminated or constant.
@@ -55,7 +62,8 @@ class ReducedNormalEquations {
   int EliminatedIndex(int b) const { return eliminated_index_[static_cast<std::size_t>(b)]; }
   const Eigen::MatrixXd& schur() const { return schur_; }
   const std::vector<EliminatedPoint>& eliminated() const { return eliminated_; }
-  /// Jacobians of the observations, parallel to model.observations() (empty for inactive ones).
+  /// Jacobians of the observations, parallel to model.observations() (empty for inactive ones;
+  /// empty altogether unless stored).
   const std::vector<ObservationJacobian>& jacobians() const { return jacobians_; }
   /// The reduced blocks, in offset order.
   const std::vector<int>& reduced_blocks() const { return reduced_blocks_; }

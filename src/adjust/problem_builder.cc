@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include <ceres/product_manifold.h>
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
@@ -82,8 +83,7 @@ AdjustmentModel::AdjustmentModel(const Network& network,
     }
   }
 
-  rotations_.resize(network_.images.size());
-  centres_.resize(network_.images.size());
+  images_.resize(network_.images.size());
   for (std::size_t i = 0; i < network_.images.size(); ++i) {
     const Image& image = network_.images[i];
     const std::string field = fmt::format("images[{}]", i);
@@ -97,10 +97,10 @@ AdjustmentModel::AdjustmentModel(const Network& network,
                                  fmt::format("norm {}", q.norm()));
     }
     const Eigen::Quaterniond rotation = image.cam_from_world.rotation.normalized();
-    std::copy(rotation.coeffs().data(), rotation.coeffs().data() + 4, rotations_[i].begin());
+    std::copy(rotation.coeffs().data(), rotation.coeffs().data() + 4, images_[i].begin());
     const Eigen::Vector3d centre =
         orient::Rigid3{rotation, image.cam_from_world.translation}.OriginOfBInA();
-    std::copy(centre.data(), centre.data() + 3, centres_[i].begin());
+    std::copy(centre.data(), centre.data() + 3, images_[i].begin() + kPoseSize - 3);
   }
 
   points_.resize(network_.points.size());
@@ -219,25 +219,45 @@ AdjustmentModel::AdjustmentModel(const Network& network,
     blocks_.push_back({kind, owner, data, tangent, std::move(free_indices), eliminated});
     return static_cast<int>(blocks_.size()) - 1;
   };
-  rotation_block_.assign(network_.images.size(), -1);
-  centre_block_.assign(network_.images.size(), -1);
+  // A self-calibrating camera used by one free image alone (BAL problems, zoom lenses) goes into
+  // that image's block: one block per image, as coarse as Ceres' Schur elimination likes it.
+  std::vector<std::vector<int>> free_of_camera(network_.cameras.size());
+  std::vector<std::vector<int>> images_of_camera(network_.cameras.size());
+  for (std::size_t c = 0; c < network_.cameras.size(); ++c) {
+    free_of_camera[c].assign(network_.cameras[c].free_parameters.begin(),
+                             network_.cameras[c].free_parameters.end());
+    std::sort(free_of_camera[c].begin(), free_of_camera[c].end());
+  }
+  for (std::size_t i = 0; i < network_.images.size(); ++i) {
+    if (image_used[i])
+      images_of_camera[static_cast<std::size_t>(camera_of_image_[i])].push_back(
+          static_cast<int>(i));
+  }
+  folded_image_.assign(network_.cameras.size(), -1);
+  for (std::size_t c = 0; c < network_.cameras.size(); ++c) {
+    if (images_of_camera[c].size() != 1 || free_of_camera[c].empty()) continue;
+    const int image = images_of_camera[c][0];
+    if (network_.images[static_cast<std::size_t>(image)].fixed) continue;
+    folded_image_[c] = image;
+    std::copy(intrinsics_[c].begin(), intrinsics_[c].end(),
+              images_[static_cast<std::size_t>(image)].begin() + kPoseSize);
+  }
+  pose_block_.assign(network_.images.size(), -1);
   for (std::size_t i = 0; i < network_.images.size(); ++i) {
     if (!image_used[i]) continue;
-    const int tangent = network_.images[i].fixed ? 0 : 3;
-    rotation_block_[i] = add_block(BlockKind::kRotation, static_cast<int>(i), rotations_[i].data(),
-                                   tangent, {}, false);
-    centre_block_[i] =
-        add_block(BlockKind::kCentre, static_cast<int>(i), centres_[i].data(), tangent,
-                  tangent == 0 ? std::vector<int>{} : std::vector<int>{0, 1, 2}, false);
+    const std::size_t c = static_cast<std::size_t>(camera_of_image_[i]);
+    const bool folded = folded_image_[c] == static_cast<int>(i);
+    const std::vector<int> free = folded ? free_of_camera[c] : std::vector<int>{};
+    const int tangent = network_.images[i].fixed ? 0 : 6 + static_cast<int>(free.size());
+    pose_block_[i] =
+        add_block(BlockKind::kPose, static_cast<int>(i), images_[i].data(), tangent, free, false);
   }
   intrinsics_block_.assign(network_.cameras.size(), -1);
   for (std::size_t c = 0; c < network_.cameras.size(); ++c) {
-    std::vector<int> free(network_.cameras[c].free_parameters.begin(),
-                          network_.cameras[c].free_parameters.end());
-    std::sort(free.begin(), free.end());
-    const int tangent = static_cast<int>(free.size());
+    if (folded_image_[c] >= 0) continue;
+    const int tangent = static_cast<int>(free_of_camera[c].size());
     intrinsics_block_[c] = add_block(BlockKind::kIntrinsics, static_cast<int>(c),
-                                     intrinsics_[c].data(), tangent, free, false);
+                                     intrinsics_[c].data(), tangent, free_of_camera[c], false);
   }
   orientation_block_.assign(network_.stations.size(), -1);
   for (std::size_t s = 0; s < network_.stations.size(); ++s) {
@@ -272,14 +292,11 @@ void AdjustmentModel::AddObservationBlocks() {
     const ImagePointObservation& o = network_.image_points[k];
     const int image = image_index_.at(o.image_id);
     const int camera = CameraOfImage(image);
-    observations_.push_back({ObservationKind::kImagePoint,
-                             static_cast<int>(k),
-                             0,
-                             2,
-                             camera,
-                             {RotationBlock(image), CentreBlock(image), IntrinsicsBlock(camera),
-                              PointBlock(point_index_.at(o.point_id))},
-                             true});
+    std::vector<int> blocks = {PoseBlock(image)};
+    if (FoldedImage(camera) != image) blocks.push_back(IntrinsicsBlock(camera));
+    blocks.push_back(PointBlock(point_index_.at(o.point_id)));
+    observations_.push_back(
+        {ObservationKind::kImagePoint, static_cast<int>(k), 0, 2, camera, std::move(blocks), true});
   }
   for (std::size_t k = 0; k < network_.control.size(); ++k) {
     const ControlPoint& control = network_.control[k];
@@ -331,7 +348,7 @@ std::vector<int> AdjustmentModel::ImageCounts() const {
   std::vector<int> counts(network_.points.size(), 0);
   for (const ObservationBlock& o : observations_) {
     if (o.active && o.kind == ObservationKind::kImagePoint) {
-      ++counts[static_cast<std::size_t>(blocks_[static_cast<std::size_t>(o.blocks[3])].owner)];
+      ++counts[static_cast<std::size_t>(blocks_[static_cast<std::size_t>(o.blocks.back())].owner)];
     }
   }
   return counts;
@@ -341,11 +358,16 @@ std::string AdjustmentModel::CoordinateName(int b, int k) const {
   const ParameterBlock& block = blocks_[static_cast<std::size_t>(b)];
   const std::size_t owner = static_cast<std::size_t>(block.owner);
   switch (block.kind) {
-    case BlockKind::kRotation:
-      return fmt::format("image {} rotation about camera {}", network_.images[owner].id,
-                         kAxisNames[k]);
-    case BlockKind::kCentre:
-      return fmt::format("image {} centre {}", network_.images[owner].id, kAxisNames[k]);
+    case BlockKind::kPose:
+      if (k < 3) {
+        return fmt::format("image {} rotation about camera {}", network_.images[owner].id,
+                           kAxisNames[k]);
+      }
+      if (k < 6)
+        return fmt::format("image {} centre {}", network_.images[owner].id, kAxisNames[k - 3]);
+      return fmt::format("camera {} {}",
+                         network_.cameras[static_cast<std::size_t>(camera_of_image_[owner])].id,
+                         kParameterNames[block.free_indices[static_cast<std::size_t>(k - 6)]]);
     case BlockKind::kIntrinsics:
       return fmt::format("camera {} {}", network_.cameras[owner].id,
                          kParameterNames[block.free_indices[static_cast<std::size_t>(k)]]);
@@ -400,6 +422,10 @@ ceres::CostFunction* AdjustmentModel::MakeCost(const ObservationBlock& o) const 
   const std::size_t i = static_cast<std::size_t>(o.index);
   switch (o.kind) {
     case ObservationKind::kImagePoint:
+      if (o.blocks.size() == 2) {
+        return new ImagePointWithIntrinsicsCost(network_.image_points[i].point_in_image_m,
+                                                Sigma(o, 0));
+      }
       return new ImagePointCost(network_.image_points[i].point_in_image_m, Sigma(o, 0));
     case ObservationKind::kControl:
       return new ControlCoordinateCost(o.axis, network_.control[i].point_in_world[o.axis],
@@ -436,24 +462,39 @@ std::unique_ptr<ceres::Problem> AdjustmentModel::BuildProblem(
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     if (!added[b]) continue;
     const ParameterBlock& block = blocks_[b];
-    if (block.kind == BlockKind::kRotation) {
-      problem->SetManifold(block.data, new ceres::EigenQuaternionManifold);
-    }
-    if (block.tangent_size == 0) {
-      problem->SetParameterBlockConstant(block.data);
-      continue;
-    }
     const int ambient = problem->ParameterBlockSize(block.data);
-    if (block.kind != BlockKind::kRotation &&
-        static_cast<int>(block.free_indices.size()) < ambient) {
+    const auto held = [&block](int size) {
       std::vector<int> constant;
-      for (int a = 0; a < ambient; ++a) {
+      for (int a = 0; a < size; ++a) {
         if (std::find(block.free_indices.begin(), block.free_indices.end(), a) ==
             block.free_indices.end()) {
           constant.push_back(a);
         }
       }
-      problem->SetManifold(block.data, new ceres::SubsetManifold(ambient, constant));
+      return constant;
+    };
+    if (block.kind == BlockKind::kPose) {
+      using Pose =
+          ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>;
+      using PoseWithIntrinsics =
+          ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>,
+                                 ceres::SubsetManifold>;
+      if (ambient == kPoseSize) {
+        problem->SetManifold(block.data, new Pose);
+      } else {
+        problem->SetManifold(
+            block.data,
+            new PoseWithIntrinsics(
+                ceres::EigenQuaternionManifold{}, ceres::EuclideanManifold<3>{},
+                ceres::SubsetManifold(Model::kNumParameters, held(Model::kNumParameters))));
+      }
+    }
+    if (block.tangent_size == 0) {
+      problem->SetParameterBlockConstant(block.data);
+      continue;
+    }
+    if (block.kind != BlockKind::kPose && static_cast<int>(block.free_indices.size()) < ambient) {
+      problem->SetManifold(block.data, new ceres::SubsetManifold(ambient, held(ambient)));
     }
   }
   return problem;
@@ -472,9 +513,9 @@ Eigen::VectorXd AdjustmentModel::WhitenedResidual(const ObservationBlock& o) con
 
 orient::Rigid3 AdjustmentModel::CamFromWorld(int image) const {
   const std::size_t i = static_cast<std::size_t>(image);
-  const Eigen::Quaterniond rotation(Eigen::Map<const Eigen::Vector4d>(rotations_[i].data()));
+  const Eigen::Quaterniond rotation(Eigen::Map<const Eigen::Vector4d>(images_[i].data()));
   return orient::Rigid3::FromRotationAndCentre(
-      rotation.normalized(), Eigen::Map<const Eigen::Vector3d>(centres_[i].data()));
+      rotation.normalized(), Eigen::Map<const Eigen::Vector3d>(images_[i].data() + 4));
 }
 
 Eigen::Vector3d AdjustmentModel::Point(int point) const {
@@ -482,7 +523,12 @@ Eigen::Vector3d AdjustmentModel::Point(int point) const {
 }
 
 camera::CollinearityModel AdjustmentModel::CameraModel(int camera) const {
-  return camera::CollinearityModel(intrinsics_[static_cast<std::size_t>(camera)]);
+  const int image = FoldedImage(camera);
+  if (image < 0) return camera::CollinearityModel(intrinsics_[static_cast<std::size_t>(camera)]);
+  Model::ParameterVector parameters;
+  const double* folded = images_[static_cast<std::size_t>(image)].data() + kPoseSize;
+  std::copy(folded, folded + Model::kNumParameters, parameters.begin());
+  return camera::CollinearityModel(parameters);
 }
 
 double AdjustmentModel::Orientation(int station) const {
@@ -498,9 +544,9 @@ void AdjustmentModel::ApplySimilarity(const Eigen::Vector3d& centroid, double sc
   };
   for (std::size_t p = 0; p < points_.size(); ++p) move(points_[p].data());
   const Eigen::Quaterniond world_rotation(rotation);
-  for (std::size_t i = 0; i < rotations_.size(); ++i) {
-    move(centres_[i].data());
-    Eigen::Map<Eigen::Quaterniond> q(rotations_[i].data());
+  for (std::size_t i = 0; i < images_.size(); ++i) {
+    move(images_[i].data() + 4);
+    Eigen::Map<Eigen::Quaterniond> q(images_[i].data());
     // R_cam_from_world' = R_cam_from_world · rotationᵀ.
     q = (q * world_rotation.conjugate()).normalized();
   }

@@ -23,15 +23,17 @@
 namespace rtcal::adjust::internal {
 
 /// What a parameter block is, for naming it in messages and mapping covariance back.
-enum class BlockKind { kRotation, kCentre, kIntrinsics, kPoint, kOrientation };
+/// kPose: an image's rotation (quaternion tangent, 3) and projection centre (3), followed, for a
+/// camera used by that image alone, by the camera's free interior parameters.
+enum class BlockKind { kPose, kIntrinsics, kPoint, kOrientation };
 
 struct ParameterBlock {
   BlockKind kind = BlockKind::kPoint;
   int owner = 0;  ///< Index of the image, camera, point or station.
   double* data = nullptr;
   int tangent_size = 0;  ///< 0 when constant.
-  /// Ambient indices of the tangent coordinates, for blocks on a subset manifold (points,
-  /// intrinsics); empty for rotations (quaternion tangent) and full blocks.
+  /// Points: the free axes; intrinsics: the free parameter indices; poses: the free indices of
+  /// the interior parameters folded into the block (tangent coordinates 6, 7, …).
   std::vector<int> free_indices;
   /// Eliminated in the Schur complement (object points not linked to other points).
   bool eliminated = false;
@@ -66,11 +68,14 @@ class AdjustmentModel {
   int PointIndex(const std::string& id) const;
   /// Block index of each point (−1 for points outside the problem: unobserved or check only).
   int PointBlock(int point) const { return point_block_[static_cast<std::size_t>(point)]; }
-  int RotationBlock(int image) const { return rotation_block_[static_cast<std::size_t>(image)]; }
-  int CentreBlock(int image) const { return centre_block_[static_cast<std::size_t>(image)]; }
+  /// Block index of each image's pose (−1 for images without observations).
+  int PoseBlock(int image) const { return pose_block_[static_cast<std::size_t>(image)]; }
+  /// Block index of a camera's own interior parameters; −1 when they are folded into the pose
+  /// block of the one image that uses the camera (`FoldedImage`), or the camera is unused.
   int IntrinsicsBlock(int camera) const {
     return intrinsics_block_[static_cast<std::size_t>(camera)];
   }
+  int FoldedImage(int camera) const { return folded_image_[static_cast<std::size_t>(camera)]; }
   int OrientationBlock(int station) const {
     return orientation_block_[static_cast<std::size_t>(station)];
   }
@@ -113,16 +118,16 @@ class AdjustmentModel {
   std::vector<int> camera_of_image_;
   std::vector<int> station_point_;
 
-  // Parameter values (stable storage: never resized after construction).
-  std::vector<std::array<double, 4>> rotations_;  // Eigen order x, y, z, w
-  std::vector<std::array<double, 3>> centres_;
+  // Parameter values (stable storage: never resized after construction). Per image: quaternion
+  // (Eigen order x, y, z, w), centre, and the interior parameters when its camera is folded in.
+  std::vector<std::array<double, 17>> images_;
   std::vector<std::array<double, camera::CollinearityModel::kNumParameters>> intrinsics_;
+  std::vector<int> folded_image_;
   std::vector<std::array<double, 3>> points_;
   std::vector<double> orientations_;
 
   std::vector<ParameterBlock> blocks_;
-  std::vector<int> rotation_block_, centre_block_, intrinsics_block_, point_block_,
-      orientation_block_;
+  std::vector<int> pose_block_, intrinsics_block_, point_block_, orientation_block_;
   std::vector<ObservationBlock> observations_;
   std::vector<std::string> group_names_;
   std::vector<double> group_factors_;

@@ -278,9 +278,8 @@ namespace {
 
 TEST(ImagePointFromPixels, ConvertsPixelsAndSigmaToTheImageFrame) {
   const camera::DigitalSensor sensor(6000, 4000, 6e-6, 6e-6);
-  const ImagePointObservation o =
-      ImagePointFromPixels("I0", "T1", sensor.centre_px() + Eigen::Vector2d(100.0, -50.0), 0.02,
-                           sensor);
+  const ImagePointObservation o = ImagePointFromPixels(
+      "I0", "T1", sensor.centre_px() + Eigen::Vector2d(100.0, -50.0), 0.02, sensor);
   EXPECT_EQ(o.image_id, "I0");
   EXPECT_EQ(o.point_id, "T1");
   EXPECT_NEAR(o.point_in_image_m.x(), 100.0 * 6e-6, 1e-15);

@@ -14,8 +14,17 @@ struct AutoDiffImagePoint {
   Eigen::Vector2d observed;
   double inverse_sigma;
   template <typename T>
-  bool operator()(const T* q, const T* c, const T* k, const T* x, T* r) const {
-    return ImagePointCost::Residual(q, c, k, x, observed, inverse_sigma, r);
+  bool operator()(const T* pose, const T* k, const T* x, T* r) const {
+    return ImagePointEquation::Residual(pose, k, x, observed, inverse_sigma, r);
+  }
+};
+
+struct AutoDiffImagePointWithIntrinsics {
+  Eigen::Vector2d observed;
+  double inverse_sigma;
+  template <typename T>
+  bool operator()(const T* image, const T* x, T* r) const {
+    return ImagePointEquation::Residual(image, image + kPoseSize, x, observed, inverse_sigma, r);
   }
 };
 
@@ -83,23 +92,28 @@ TEST(ImagePointCost, AnalyticJacobianMatchesAutomaticDifferentiation) {
                                             1e-4 * uniform(random)};
     const Eigen::Vector2d observed(0.01 * uniform(random), 0.01 * uniform(random));
     const double sigma = 1e-6;
+    const std::vector<double> pose = {q.x(),      q.y(),      q.z(),     q.w(),
+                                      centre.x(), centre.y(), centre.z()};
+    const std::vector<double> x = {point.x(), point.y(), point.z()};
     const ImagePointCost analytic(observed, sigma);
-    const ceres::AutoDiffCostFunction<AutoDiffImagePoint, 2, 4, 3, 10, 3> reference(
+    const ceres::AutoDiffCostFunction<AutoDiffImagePoint, 2, 7, 10, 3> reference(
         new AutoDiffImagePoint{observed, 1.0 / sigma});
-    ExpectSameEvaluation(analytic, reference,
-                         {{q.x(), q.y(), q.z(), q.w()},
-                          {centre.x(), centre.y(), centre.z()},
-                          intrinsics,
-                          {point.x(), point.y(), point.z()}},
-                         1e-10);
+    ExpectSameEvaluation(analytic, reference, {pose, intrinsics, x}, 1e-10);
+    // The layout with the interior parameters in the image's block.
+    std::vector<double> image = pose;
+    image.insert(image.end(), intrinsics.begin(), intrinsics.end());
+    const ImagePointWithIntrinsicsCost folded(observed, sigma);
+    const ceres::AutoDiffCostFunction<AutoDiffImagePointWithIntrinsics, 2, 17, 3> folded_reference(
+        new AutoDiffImagePointWithIntrinsics{observed, 1.0 / sigma});
+    ExpectSameEvaluation(folded, folded_reference, {image, x}, 1e-10);
   }
 }
 
 TEST(ImagePointCost, PointBehindTheCameraHasNoResidual) {
   const ImagePointCost cost({0.0, 0.0}, 1e-6);
-  const std::vector<double> q = {0, 0, 0, 1}, c = {0, 0, 0}, x = {0, 0, -1};
+  const std::vector<double> pose = {0, 0, 0, 1, 0, 0, 0}, x = {0, 0, -1};
   const std::vector<double> k = {0.024, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  const double* blocks[] = {q.data(), c.data(), k.data(), x.data()};
+  const double* blocks[] = {pose.data(), k.data(), x.data()};
   double residuals[2];
   EXPECT_FALSE(cost.Evaluate(blocks, residuals, nullptr));
 }

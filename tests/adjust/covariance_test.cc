@@ -4,6 +4,7 @@
 #include <memory>
 
 #include <ceres/ceres.h>
+#include <ceres/product_manifold.h>
 #include <gtest/gtest.h>
 
 #include "rtcal/adjust/bundle_adjustment.h"
@@ -17,21 +18,18 @@ namespace {
 /// The adjusted network as an independent Ceres problem built from the observation equations,
 /// with its parameter values at the adjustment's solution.
 struct CeresReference {
-  std::vector<std::array<double, 4>> rotations;
-  std::vector<std::array<double, 3>> centres;
+  std::vector<std::array<double, internal::kPoseSize>> poses;  // quaternion x, y, z, w; centre
   std::array<double, camera::CollinearityModel::kNumParameters> intrinsics{};
   std::vector<std::array<double, 3>> points;
   ceres::Problem problem;
 
   CeresReference(const Network& network, const AdjustmentResult& result) {
-    rotations.resize(network.images.size());
-    centres.resize(network.images.size());
+    poses.resize(network.images.size());
     points.resize(network.points.size());
     for (std::size_t i = 0; i < network.images.size(); ++i) {
       const Eigen::Quaterniond q = result.images[i].cam_from_world.rotation;
-      rotations[i] = {q.x(), q.y(), q.z(), q.w()};
       const Eigen::Vector3d c = result.images[i].centre_in_world();
-      centres[i] = {c.x(), c.y(), c.z()};
+      poses[i] = {q.x(), q.y(), q.z(), q.w(), c.x(), c.y(), c.z()};
     }
     intrinsics = result.cameras[0].model.parameters();
     std::map<std::string, std::size_t> point_index;
@@ -44,12 +42,14 @@ struct CeresReference {
     for (std::size_t i = 0; i < network.images.size(); ++i) image_index[network.images[i].id] = i;
     for (const ImagePointObservation& o : network.image_points) {
       const std::size_t i = image_index.at(o.image_id);
-      problem.AddResidualBlock(new internal::ImagePointCost(o.point_in_image_m, o.sigma_m), nullptr,
-                               {rotations[i].data(), centres[i].data(), intrinsics.data(),
-                                points[point_index.at(o.point_id)].data()});
+      problem.AddResidualBlock(
+          new internal::ImagePointCost(o.point_in_image_m, o.sigma_m), nullptr,
+          {poses[i].data(), intrinsics.data(), points[point_index.at(o.point_id)].data()});
     }
-    for (auto& rotation : rotations) {
-      problem.SetManifold(rotation.data(), new ceres::EigenQuaternionManifold);
+    for (auto& pose : poses) {
+      problem.SetManifold(
+          pose.data(),
+          new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>);
     }
     std::vector<int> held;
     for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
@@ -91,11 +91,7 @@ TEST(SchurCovariance, EqualsCeresCovarianceOnAFixedDatumNetwork) {
   for (std::size_t p = 0; p < static_cast<std::size_t>(spec.targets); ++p) {
     blocks.emplace_back(reference.points[p].data(), reference.points[p].data());
   }
-  for (std::size_t i = 0; i < reference.centres.size(); ++i) {
-    blocks.emplace_back(reference.centres[i].data(), reference.centres[i].data());
-    blocks.emplace_back(reference.rotations[i].data(), reference.rotations[i].data());
-    blocks.emplace_back(reference.rotations[i].data(), reference.centres[i].data());
-  }
+  for (const auto& pose : reference.poses) blocks.emplace_back(pose.data(), pose.data());
   blocks.emplace_back(reference.intrinsics.data(), reference.intrinsics.data());
   ASSERT_TRUE(covariance.Compute(blocks, &reference.problem));
 
@@ -105,17 +101,13 @@ TEST(SchurCovariance, EqualsCeresCovarianceOnAFixedDatumNetwork) {
                                   expected.data());
     EXPECT_LT(RelativeDifference(result.points[p].covariance, expected), 1e-8) << "point " << p;
   }
-  for (std::size_t i = 0; i < reference.centres.size(); ++i) {
-    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> centre, rotation, cross;
-    covariance.GetCovarianceBlock(reference.centres[i].data(), reference.centres[i].data(),
-                                  centre.data());
-    covariance.GetCovarianceBlockInTangentSpace(reference.rotations[i].data(),
-                                                reference.rotations[i].data(), rotation.data());
-    covariance.GetCovarianceBlockInTangentSpace(reference.rotations[i].data(),
-                                                reference.centres[i].data(), cross.data());
+  for (std::size_t i = 0; i < reference.poses.size(); ++i) {
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> expected;
+    covariance.GetCovarianceBlockInTangentSpace(reference.poses[i].data(),
+                                                reference.poses[i].data(), expected.data());
     // rtcal reports rotation angles; Ceres' quaternion tangent is half the rotation vector.
-    Eigen::Matrix<double, 6, 6> expected;
-    expected << 4.0 * rotation, 2.0 * cross, 2.0 * cross.transpose(), centre;
+    expected.topRows<3>() *= 2.0;
+    expected.leftCols<3>() *= 2.0;
     EXPECT_LT(RelativeDifference(result.images[i].covariance, expected), 1e-8) << "image " << i;
   }
   Eigen::Matrix<double, 6, 6, Eigen::RowMajor> intrinsics;

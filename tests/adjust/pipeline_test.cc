@@ -6,6 +6,7 @@
 
 #include "rtcal/adjust/bundle_adjustment.h"
 #include "rtcal/orient/network_initialisation.h"
+
 #include "simulated_network.h"
 
 namespace rtcal::adjust {
@@ -17,7 +18,8 @@ Network Initialised(const Network& network) {
   for (const Image& image : network.images) {
     orient::NetworkImage initial{image.id, network.cameras[0].model, {}};
     for (const ImagePointObservation& o : network.image_points) {
-      if (o.image_id == image.id) initial.measurements.push_back({o.point_id, {o.point_in_image_m, o.sigma_m}});
+      if (o.image_id == image.id)
+        initial.measurements.push_back({o.point_id, {o.point_in_image_m, o.sigma_m}});
     }
     images.push_back(std::move(initial));
   }
@@ -28,7 +30,8 @@ Network Initialised(const Network& network) {
   EXPECT_FALSE(start.model_frame_only);
   Network initialised = network;
   for (Image& image : initialised.images) image.cam_from_world = start.cam_from_world.at(image.id);
-  for (ObjectPoint& point : initialised.points) point.point_in_world = start.points_in_world.at(point.id);
+  for (ObjectPoint& point : initialised.points)
+    point.point_in_world = start.points_in_world.at(point.id);
   return initialised;
 }
 

@@ -1,7 +1,7 @@
 // Bundle adjustment on the standard BAL problems: rtcal's engine against plain Ceres (not a test:
 // no assertions, run by hand).
 //
-//   build/release/tests/bench/rtcal_adjust_bench [--threads N] [--max-iterations N]
+//   build/release/tests/bench/rtcal_adjust_bench [--threads N] [--repeats N] [--max-iterations N]
 //       [--function-tolerance T] [--problem FILE]... [--covariance-bal]
 //
 // Both solvers get the same problem: the observations of ToNetwork(problem) (those in front of
@@ -31,11 +31,11 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include "rtcal/adjust/bundle_adjustment.h"
 #include "rtcal/core/error.h"
 #include "rtcal/io/bal_file.h"
 
 #include "network_covariance_baseline.h"
-#include "rtcal/adjust/bundle_adjustment.h"
 
 namespace rtcal::bench {
 // The simulated 50-image / 2000-target convergent network (simulated_covariance_network.cc).
@@ -81,7 +81,16 @@ struct Settings {
   double function_tolerance = 1e-6;
   double parameter_tolerance = 1e-8;
   double gradient_tolerance = 1e-10;
+  int repeats = 3;  // each solver runs this often, alternating; the run of median wall time counts
 };
+
+// The run of median wall time among `runs` (this machine's timings scatter by tens of per cent).
+template <typename Run>
+Run Median(std::vector<Run> runs) {
+  std::sort(runs.begin(), runs.end(),
+            [](const Run& a, const Run& b) { return a.wall_seconds < b.wall_seconds; });
+  return runs[runs.size() / 2];
+}
 
 struct Run {
   bool ok = false;
@@ -136,7 +145,6 @@ Run SolvePlainCeres(io::BalProblem problem, const Settings& settings) {
   options.gradient_tolerance = settings.gradient_tolerance;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &ceres_problem, &summary);
-  if (std::getenv("RTCAL_DEBUG_CERES")) fprintf(stderr, "%s\n", summary.FullReport().c_str());
   run.wall_seconds = SecondsSince(start);
   run.solve_seconds = summary.total_time_in_seconds;
   run.ok = summary.IsSolutionUsable();
@@ -210,10 +218,16 @@ void BenchBalProblem(const fs::path& path, const Settings& settings) {
       problem.observations.size(), converted.dropped_behind_camera, converted.dropped_points,
       converted.dropped_observations_of_dropped_points, io::BalCost(problem), io::BalCost(kept));
   std::fflush(stdout);
-  const Run ceres_run = SolvePlainCeres(kept, settings);
+  std::vector<Run> ceres_runs;
+  std::vector<Run> rtcal_runs;
+  for (int r = 0; r < settings.repeats; ++r) {
+    ceres_runs.push_back(SolvePlainCeres(kept, settings));
+    rtcal_runs.push_back(SolveRtcal(problem, converted, settings));
+  }
+  const Run ceres_run = Median(ceres_runs);
   PrintRun("plain Ceres", ceres_run);
   std::fflush(stdout);
-  const Run rtcal_run = SolveRtcal(problem, converted, settings);
+  const Run rtcal_run = Median(rtcal_runs);
   PrintRun("rtcal", rtcal_run);
   if (rtcal_run.ok && ceres_run.ok) {
     std::printf(
@@ -320,16 +334,20 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--function-tolerance") && has_value) {
       settings.function_tolerance = ParseTolerance(argv[i], argv[i + 1]);
       ++i;
+    } else if (!std::strcmp(argv[i], "--repeats") && has_value) {
+      settings.repeats = ParsePositive(argv[i], argv[i + 1]);
+      ++i;
     } else if (!std::strcmp(argv[i], "--problem") && has_value) {
       problems.emplace_back(argv[++i]);
     } else if (!std::strcmp(argv[i], "--covariance-bal")) {
       covariance_bal = true;
     } else {
-      std::fprintf(stderr,
-                   "usage: %s [--threads N] [--max-iterations N] [--function-tolerance T] "
-                   "[--problem FILE]... "
-                   "[--covariance-bal]\n",
-                   argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--threads N] [--repeats N] [--max-iterations N] [--function-tolerance T] "
+          "[--problem FILE]... "
+          "[--covariance-bal]\n",
+          argv[0]);
       return 2;
     }
   }

@@ -141,7 +141,8 @@ CeresCovarianceTiming TimeCeresPointCovariance(const adjust::Network& network, i
 
   std::vector<std::pair<const double*, const double*>> blocks;
   for (const Eigen::Vector3d& point : points) {
-    if (problem.HasParameterBlock(point.data()) && !problem.IsParameterBlockConstant(point.data())) {
+    if (problem.HasParameterBlock(point.data()) &&
+        !problem.IsParameterBlockConstant(point.data())) {
       blocks.emplace_back(point.data(), point.data());
     }
   }
