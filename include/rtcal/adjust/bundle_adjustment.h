@@ -14,9 +14,10 @@
 /// ## What it does
 /// 1. Checks the network: ids unique and resolved, sigmas positive, every point determinable
 ///    (measured in ≥ 2 images, or in one image with control or a theodolite fixing the rest).
-/// 2. Builds the Ceres problem: poses on the quaternion manifold with the projection centre in
-///    the world, the free interior parameters of each camera on a subset manifold, points, station
-///    orientations; analytic Jacobians (verified against automatic differentiation in the tests).
+/// 2. Builds the Ceres problem: one block per image (quaternion × projection centre in the
+///    world), the free interior parameters of each camera on a subset manifold (in the image's
+///    block when the camera has one image), points, station orientations; analytic Jacobians
+///    (verified against automatic differentiation in the tests).
 /// 3. Checks the rank of the reduced (Schur-complement) normal matrix and throws
 ///    `RankDefectError` naming what the observations leave undetermined, unless the datum is
 ///    a free network, whose defect is removed by inner constraints.

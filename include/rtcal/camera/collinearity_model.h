@@ -67,10 +67,12 @@ struct RayResult {
 /// ## Projection (camera frame → image frame)
 /// For a point (X, Y, Z) in the camera frame with Z > 0:
 ///
-///     x_u = c·X/Z,  y_u = c·Y/Z,  r² = x_u² + y_u²                      ideal, relative to (x0,
-///     y0) radial  = K1·r² + K2·r⁴ + K3·r⁶ x_d = x_u·(1 + radial) + P1·(r² + 2·x_u²) + 2·P2·x_u·y_u
-///     distorted y_d = y_u·(1 + radial) + P2·(r² + 2·y_u²) + 2·P1·x_u·y_u x   = x0 + (1 + B1)·x_d +
-///     B2·y_d                                            image frame y   = y0 + y_d
+///     x_u = c·X/Z,  y_u = c·Y/Z,  r² = x_u² + y_u²        ideal, relative to (x0, y0)
+///     radial = K1·r² + K2·r⁴ + K3·r⁶
+///     x_d = x_u·(1 + radial) + P1·(r² + 2·x_u²) + 2·P2·x_u·y_u   distorted
+///     y_d = y_u·(1 + radial) + P2·(r² + 2·y_u²) + 2·P1·x_u·y_u
+///     x   = x0 + (1 + B1)·x_d + B2·y_d                          image frame
+///     y   = y0 + y_d
 ///
 /// Signs: distortion is what the lens *adds* to the ideal image point (barrel distortion has
 /// K1 < 0). The affinity acts on the distorted point, as the sensor or comparator axes do.

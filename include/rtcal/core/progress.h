@@ -9,8 +9,10 @@
 /// passing one costs nothing.
 ///
 ///     rtcal::Reporter reporter;
-///     reporter.OnLog([](rtcal::LogLevel level, std::string_view text) { std::cerr << text << '\n';
-///     }); reporter.OnProgress([](const rtcal::Progress& p) {
+///     reporter.OnLog([](rtcal::LogLevel level, std::string_view text) {
+///       std::cerr << text << '\n';
+///     });
+///     reporter.OnProgress([](const rtcal::Progress& p) {
 ///       std::cerr << p.stage << ' ' << p.done << '/' << p.total << '\n';
 ///       return rtcal::ProgressAction::kContinue;
 ///     });
