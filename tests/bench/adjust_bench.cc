@@ -352,7 +352,8 @@ int main(int argc, char** argv) {
     }
   }
   const fs::path bal_dir = fs::path(RTCAL_SHARED_DATA_DIR) / "bal";
-  if (problems.empty() && !covariance_bal) {
+  const bool default_run = problems.empty() && !covariance_bal;
+  if (default_run) {
     for (const char* file :
          {"bal-ladybug-problem-49-7776-pre-shrink-1800.txt.bz2", "problem-49-7776-pre.txt.bz2",
           "problem-21-11315-pre.txt.bz2", "problem-39-18060-pre.txt.bz2"}) {
@@ -371,7 +372,7 @@ int main(int argc, char** argv) {
           bal_dir / "bal-ladybug-problem-49-7776-pre-shrink-1800.txt.bz2");
       BenchCovariance("shrunk Ladybug (BAL)", rtcal::io::ToNetwork(problem).network, settings);
     }
-    if (problems.empty() || covariance_bal) {
+    if (default_run || covariance_bal) {
       BenchCovariance("simulated convergent network", SimulatedCovarianceNetwork(), settings);
     }
   } catch (const rtcal::Error& e) {
