@@ -99,14 +99,6 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
     scale(i) = schur(i, i) > 0.0 ? 1.0 / std::sqrt(schur(i, i)) : 1.0;
   }
   const Eigen::MatrixXd scaled = scale.asDiagonal() * schur * scale.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
-  const Eigen::VectorXd& values = eigen.eigenvalues();  // ascending
-  const double limit = tolerance * std::max(values(n - 1), 0.0);
-  int defect = 0;
-  while (defect < n && values(defect) <= limit) ++defect;
-  analysis.defect = defect;
-  if (defect == 0) return analysis;
-  const Eigen::MatrixXd null_scaled = eigen.eigenvectors().leftCols(defect);
 
   // Similarity generators on the reduced coordinates, scaled like the matrix (x̃ = x / scale).
   Eigen::MatrixXd generators = Eigen::MatrixXd::Zero(n, kSimilarityDimension);
@@ -115,6 +107,43 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
         SimilarityGenerators(model, b, centroid);
   }
   const Eigen::MatrixXd generators_scaled = scale.cwiseInverse().asDiagonal() * generators;
+
+  // Fast path: the null directions of a photogrammetric network are as a rule similarity
+  // motions, known in advance. Find the null combinations of the generators (a 7 × 7
+  // eigenproblem), then confirm that the matrix is regular on the rest with one Cholesky
+  // factorisation of S̃ + N₀N₀ᵀ: n³/3 operations instead of the ~9n³ of a full
+  // eigendecomposition (seconds instead of minutes at a thousand images). Only when that fails
+  // is the full eigendecomposition computed, to find and name the other null directions.
+  const double limit = tolerance * scaled.norm();  // ‖S̃‖_F bounds the largest eigenvalue
+  Eigen::MatrixXd null_scaled;
+  {
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(generators_scaled);
+    const int rank = static_cast<int>(qr.rank());
+    Eigen::MatrixXd candidate(n, 0);
+    if (rank > 0) {
+      const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(n, rank);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> small(q.transpose() * scaled * q);
+      int d = 0;
+      while (d < rank && small.eigenvalues()(d) <= limit) ++d;
+      candidate = q * small.eigenvectors().leftCols(d);
+    }
+    const Eigen::MatrixXd completed = scaled + candidate * candidate.transpose();
+    const Eigen::LLT<Eigen::MatrixXd> llt(completed);
+    const bool regular_elsewhere =
+        llt.info() == Eigen::Success && llt.matrixLLT().diagonal().cwiseAbs2().minCoeff() > limit;
+    if (regular_elsewhere) null_scaled = candidate;
+  }
+  if (null_scaled.rows() == 0) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+    const Eigen::VectorXd& values = eigen.eigenvalues();  // ascending
+    int d = 0;
+    while (d < n && values(d) <= limit) ++d;
+    null_scaled = eigen.eigenvectors().leftCols(d);
+  }
+  const int defect = static_cast<int>(null_scaled.cols());
+  analysis.defect = defect;
+  if (defect == 0) return analysis;
+
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> generator_qr(generators_scaled);
   analysis.similarity_coefficients = generator_qr.solve(null_scaled);
   const double residual =
