@@ -159,7 +159,7 @@ TEST(DataSnooping, FindsInjectedBlundersWithoutFalseRemovals) {
     }
     AdjustmentOptions options;
     options.data_snooping.enabled = true;
-    // Per-test α for ~1300 tests: a family-wise false-alarm probability of about 1 %.
+    // Per-test α for ~2000 tests: a family-wise false-alarm probability of about 2 %.
     options.data_snooping.alpha = 1e-5;
     const AdjustmentResult result = AdjustBundle(network, options);
     std::set<std::size_t> removed;
