@@ -292,7 +292,8 @@ void Adjustment::ComputeResiduals(const ReducedNormalEquations& normal,
   for (std::size_t k = 0; k < observations.size(); ++k) {
     const ObservationBlock& o = observations[k];
     if (!o.active) continue;
-    const Eigen::VectorXd v = model_.WhitenedResidual(o);
+    // The whitened residuals at the solution, as the Jacobian pass evaluated them.
+    const Eigen::VectorXd& v = normal.jacobians()[k].residual;
     const Eigen::MatrixXd predicted = covariance.Predicted(normal.jacobians()[k]);
     for (int c = 0; c < o.size; ++c) {
       Residual r;
@@ -337,12 +338,13 @@ bool Adjustment::UpdateVarianceComponents(AdjustmentResult* result) {
     }
   }
   result->variance_components.clear();
+  std::vector<double> factors = model_.group_factors();
   bool changed = false;
   for (std::size_t g = 0; g < groups; ++g) {
     if (count[g] == 0) continue;
     // Förstner's estimate: the group's σ0² = vᵀPv / Σr over its observations.
     constexpr double kMinimumRedundancy = 1.0;
-    double factor = model_.group_factors()[g];
+    double& factor = factors[g];
     if (redundancy[g] >= kMinimumRedundancy) {
       const double group_sigma0 = std::sqrt(square_sum[g] / redundancy[g]);
       constexpr double kConvergence = 1e-3;
@@ -353,12 +355,7 @@ bool Adjustment::UpdateVarianceComponents(AdjustmentResult* result) {
         {model_.group_names()[g], count[g], redundancy[g], factor});
   }
   if (!changed) return false;
-  for (const VarianceComponent& component : result->variance_components) {
-    const auto it =
-        std::find(model_.group_names().begin(), model_.group_names().end(), component.group);
-    model_.group_factors()[static_cast<std::size_t>(it - model_.group_names().begin())] =
-        component.factor;
-  }
+  model_.group_factors() = factors;
   return true;
 }
 
@@ -591,7 +588,6 @@ AdjustmentResult Adjustment::Run() {
     }
     if (!again && options_.data_snooping.enabled) again = RemoveWorstObservation(&result);
     if (!again) {
-      FillStatistics(normal, &result);
       if (options_.compute_covariance) {
         std::unique_ptr<internal::InnerConstraintTransform> transform;
         if (free_network && rank_.defect > 0) {
@@ -601,8 +597,8 @@ AdjustmentResult Adjustment::Run() {
               model_, normal, covariance, datum_blocks, centroid_, rank_.similarity_coefficients);
         }
         FillCovariance(normal, covariance, transform.get(), &result);
-        FillStatistics(normal, &result);
       }
+      FillStatistics(normal, &result);
       result.solver.covariance_seconds +=
           std::chrono::duration<double>(Clock::now() - covariance_start).count();
       break;

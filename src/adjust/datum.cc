@@ -116,8 +116,9 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
   // is the full eigendecomposition computed, to find and name the other null directions.
   const double limit = tolerance * scaled.norm();  // ‖S̃‖_F bounds the largest eigenvalue
   Eigen::MatrixXd null_scaled;
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> generator_qr(generators_scaled);
   {
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(generators_scaled);
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr = generator_qr;
     const int rank = static_cast<int>(qr.rank());
     Eigen::MatrixXd candidate(n, 0);
     if (rank > 0) {
@@ -144,7 +145,6 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
   analysis.defect = defect;
   if (defect == 0) return analysis;
 
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> generator_qr(generators_scaled);
   analysis.similarity_coefficients = generator_qr.solve(null_scaled);
   const double residual =
       (generators_scaled * analysis.similarity_coefficients - null_scaled).norm() /

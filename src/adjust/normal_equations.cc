@@ -95,6 +95,7 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
     }
     if (store_jacobians) {
       ObservationJacobian& jacobian = jacobians_[static_cast<std::size_t>(k)];
+      jacobian.residual = residual;
       for (std::size_t j = 0; j < o.blocks.size(); ++j) {
         if (raw_pointers[j] != nullptr) jacobian.blocks.emplace_back(o.blocks[j], raw[j]);
       }

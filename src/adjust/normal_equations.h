@@ -30,6 +30,7 @@ namespace rtcal::adjust::internal {
 /// parameter block, whitened.
 struct ObservationJacobian {
   std::vector<std::pair<int, Eigen::MatrixXd>> blocks;
+  Eigen::VectorXd residual;  ///< Whitened residuals (predicted − observed) / σ.
 };
 
 /// A point's block (t ≤ 3) and its W blocks (a reduced block's tangent, at most 16, × t), with

@@ -500,17 +500,6 @@ std::unique_ptr<ceres::Problem> AdjustmentModel::BuildProblem(
   return problem;
 }
 
-Eigen::VectorXd AdjustmentModel::WhitenedResidual(const ObservationBlock& o) const {
-  std::unique_ptr<ceres::CostFunction> cost(MakeCost(o));
-  std::vector<const double*> parameters;
-  for (const int b : o.blocks) parameters.push_back(blocks_[static_cast<std::size_t>(b)].data);
-  Eigen::VectorXd residual(o.size);
-  if (!cost->Evaluate(parameters.data(), residual.data(), nullptr)) {
-    residual.setConstant(std::numeric_limits<double>::quiet_NaN());
-  }
-  return residual;
-}
-
 orient::Rigid3 AdjustmentModel::CamFromWorld(int image) const {
   const std::size_t i = static_cast<std::size_t>(image);
   const Eigen::Quaterniond rotation(Eigen::Map<const Eigen::Vector4d>(images_[i].data()));

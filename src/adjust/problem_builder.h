@@ -95,8 +95,6 @@ class AdjustmentModel {
   std::unique_ptr<ceres::Problem> BuildProblem(const ceres::LossFunction* loss,
                                                std::vector<ceres::ResidualBlockId>* ids) const;
 
-  /// Whitened residuals (predicted − observed)/σ of one observation at the current values.
-  Eigen::VectorXd WhitenedResidual(const ObservationBlock& observation) const;
   /// The scalar sigma of component `k` of an observation, including its group factor.
   double Sigma(const ObservationBlock& observation, int k) const;
 
