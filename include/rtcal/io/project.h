@@ -1,0 +1,176 @@
+#pragma once
+
+/// \file
+/// The calibration project that `rtcal_ba PROJECT` runs: a YAML file (schema `rtcal_project: 1`)
+/// and the CSV/TSV measurement files beside it. Everything a calibration needs is stated here:
+/// cameras, images and their measurements, control, distances, the adjustment options and the
+/// surface analysis. The schema with every field is in docs/project-format.md.
+///
+/// ```yaml
+/// rtcal_project: 1                      # schema version (required)
+/// name: Ohio State 40-ft reflector      # free text (required)
+/// description: "…"                      # optional
+/// frame: {handedness: right, unit: m}   # of every coordinate in this file and the control file
+/// site:                                 # optional: the site frame's WGS84 origin (geodetic control)
+///   origin: {latitude_deg: 40.0, longitude_deg: -83.0, height_m: 250.0}
+/// cameras:
+///   - id: p30
+///     calibration: ../../cameras/wild-p30.yaml   # relative to this file
+///     self_calibration: [c, x0, y0]              # free interior parameters (default none)
+/// images:
+///   - id: left
+///     camera: p30
+///     measurements: left.csv            # point, x_mm, y_mm [, sigma_mm]   (or _px for pixels)
+///     frame: comparator                 # comparator | image | pixels
+///     fiducials: left-fiducials.csv     # comparator only: fiducial, x_mm, y_mm
+///     fiducial_transform: auto          # auto | similarity | affine | projective
+///     sigma: {value: 0.002, unit: mm}   # per coordinate, rows without a sigma (px: unit px)
+/// control:                              # optional
+///   file: control.csv                   # point, x_m, y_m, z_m, sx_m, sy_m, sz_m [, role]
+///   frame: site                         # site (this file's frame) | geodetic
+/// distances:                            # optional
+///   - {from: pin1, to: pin2, distance: {value: 9.144, unit: m}, sigma: {value: 1, unit: mm}}
+/// adjustment:
+///   datum: control                      # control | minimal_constraints | free_network
+///   fixed_coordinates: [{point: C, axis: x}]   # minimal_constraints
+///   inner_constraint_points: [...]      # free_network (default all points)
+///   robust_loss: {kind: none, scale: 3} # none | huber | cauchy; scale in sigmas
+///   data_snooping: {alpha: 0.001, power: 0.8}  # or false
+///   variance_components: false
+///   chi_square_alpha: 0.01
+///   max_iterations: 100
+/// surface:                              # optional: the reflector analysis of the adjusted points
+///   exclude_points: [F1, F2]            # adjusted points not on the reflector
+///   design: {focal_length: {value: 18, unit: ft}}   # the keys of a surface job (surface_job.h),
+///   construction_axes: {kind: rim, rim_points: [R1, R2, …]}   # without points and output
+///   …
+/// output: {directory: results, unit: mm}
+/// ```
+///
+/// ## Measurement files
+/// One header row naming the columns, then one row per point; `#` starts a comment line; columns
+/// separated by tabs, commas or spaces. Units are column suffixes: `x_mm`, `y_um`, `x_px`.
+///   - image measurements: `point`, `x_<u>`, `y_<u>`, optional `sigma_<u>` (per coordinate);
+///     `<u>` is a length unit for comparator and image frames, `px` for pixels;
+///   - fiducials: `fiducial`, `x_<u>`, `y_<u>`;
+///   - control: `point`, `x_<u>`, `y_<u>`, `z_<u>` (or `latitude_deg`, `longitude_deg`,
+///     `height_<u>` for geodetic control), `sx_<u>`, `sy_<u>`, `sz_<u>` (0 or `fixed`: held,
+///     `free` or empty: not observed; geodetic sigmas are east, north, up), optional `role`
+///     (`control` or `check`).
+///
+/// Everything is converted to SI and right-handed site coordinates on reading; a left-handed
+/// `frame` negates y. Errors throw `InputError` naming the file, line and field.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rtcal/adjust/network.h"
+#include "rtcal/adjust/options.h"
+#include "rtcal/camera/camera_calibration.h"
+#include "rtcal/camera/interior_orientation.h"
+#include "rtcal/core/units.h"
+#include "rtcal/export.h"
+#include "rtcal/geo/geodetic.h"
+#include "rtcal/io/points_file.h"
+#include "rtcal/surface/surface_analysis.h"
+
+namespace rtcal::io {
+
+/// The schema version this library reads and writes.
+inline constexpr int kProjectSchemaVersion = 1;
+
+/// How an image's measured coordinates are given.
+enum class MeasurementFrame {
+  kComparator,  ///< Plate comparator coordinates; reduced to the image frame by the fiducials.
+  kImage,       ///< Already in the image frame (conventions.h), e.g. after interior orientation.
+  kPixels,      ///< Pixel coordinates of a digital camera (conventions.h).
+};
+
+/// "comparator", "image" or "pixels".
+RTCAL_EXPORT const char* MeasurementFrameName(MeasurementFrame frame) noexcept;
+
+/// One measured image point as read.
+struct ImagePointRecord {
+  std::string point_id;
+  /// Metres in the comparator or image frame; pixels for `MeasurementFrame::kPixels`.
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+  /// Per-coordinate sigma of this row (metres, or pixels); empty: the image's default.
+  std::optional<double> sigma;
+  int line = 0;  ///< 1-based line in the measurement file; 0 when not read from a file.
+};
+
+struct ProjectCamera {
+  std::string id;
+  std::filesystem::path calibration_path;  ///< Resolved against the project file's directory.
+  camera::CameraCalibration calibration;
+  std::vector<camera::CollinearityModel::Parameter> self_calibration;
+};
+
+struct ProjectImage {
+  std::string id;
+  std::string camera_id;
+  MeasurementFrame frame = MeasurementFrame::kImage;
+  std::filesystem::path measurements_path;  ///< Resolved against the project file's directory.
+  std::vector<ImagePointRecord> points;
+  /// Comparator frame only: the fiducial marks as measured on this plate, metres.
+  std::filesystem::path fiducials_path;
+  std::vector<camera::FiducialObservation> fiducials;
+  camera::FiducialTransform fiducial_transform = camera::FiducialTransform::kAuto;
+  /// Default per-coordinate sigma, metres (pixels for kPixels); > 0.
+  double sigma = 0.0;
+};
+
+/// A control or check point with the line it came from.
+struct ProjectControlPoint {
+  adjust::ControlPoint control;  ///< Site frame, metres; per-axis sigmas as in network.h.
+  int line = 0;
+};
+
+/// The surface analysis of the adjusted points.
+struct ProjectSurface {
+  surface::SurfaceAnalysisOptions analysis;  ///< A given construction-axes vertex is in the site frame.
+  /// Adjusted points that are not on the reflector (foreground control, stations, …).
+  std::vector<std::string> exclude_points;
+  double error_map_interval_m = 0.010;
+  bool error_map_on_construction_axes = true;
+};
+
+struct Project {
+  std::filesystem::path path;  ///< Of the project file.
+  std::string name;
+  std::string description;
+  /// Of the coordinates in the project and control files (written back the same way).
+  Handedness handedness = Handedness::kRight;
+  LengthUnit unit = LengthUnit::kMetres;
+  std::optional<geo::Geodetic> site_origin;  ///< The site frame's WGS84 origin, when given.
+  std::vector<ProjectCamera> cameras;
+  std::vector<ProjectImage> images;
+  std::filesystem::path control_path;  ///< Empty: no control file.
+  bool control_geodetic = false;       ///< The control file gives WGS84 latitude/longitude/height.
+  std::vector<ProjectControlPoint> control;
+  std::vector<adjust::DistanceObservation> distances;
+  adjust::AdjustmentOptions adjustment;
+  std::optional<ProjectSurface> surface;
+  std::filesystem::path output_directory;  ///< Resolved against the project file's directory.
+  LengthUnit output_unit = LengthUnit::kMillimetres;
+};
+
+/// Reads and validates a project and every file it names (cameras, measurements, control).
+/// Throws `InputError` naming file, line and field for a missing or unreadable file, YAML or CSV
+/// syntax, missing or unknown fields, wrong types or units, impossible values, duplicate ids and
+/// references that do not resolve (an image's unknown camera, a distance to an unknown point).
+RTCAL_EXPORT Project ReadProject(const std::filesystem::path& path);
+
+/// Writes `project` as `project_file` plus its measurement, fiducial and control files (at the
+/// paths the project holds, made relative to the project file's directory; empty paths get
+/// `<image id>.csv`, `<image id>-fiducials.csv` and `control.csv`), each atomically. Camera
+/// calibration files are referenced, not copied. Coordinates are written in the project's
+/// `unit` and `handedness`; image measurements in mm (comparator, image) or px.
+/// `ReadProject(project_file)` gives back the same project to the printed precision.
+RTCAL_EXPORT void WriteProject(const Project& project, const std::filesystem::path& project_file);
+
+}  // namespace rtcal::io
