@@ -10,6 +10,7 @@
 
 #include "exit_codes.h"
 #include "run_guarded.h"
+#include "sim_command.h"
 #include "surface_command.h"
 
 namespace {
@@ -32,6 +33,7 @@ int Main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   std::function<int()> run;
   rtcal::app::AddSurfaceCommand(app, run);
+  rtcal::app::AddSimCommand(app, run);
 
   try {
     app.parse(argc, argv);

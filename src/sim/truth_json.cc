@@ -1,0 +1,130 @@
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "rtcal/sim/simulate.h"
+
+namespace rtcal::sim {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Rounded so that truth.json states what is meaningful and reads the same on every run:
+// 1e-10 m is far below any measurement the simulator makes.
+double Round(double value, double quantum) {
+  const double rounded = std::round(value / quantum) * quantum;
+  return rounded == 0.0 ? 0.0 : rounded;  // no "-0.0"
+}
+Json Vector(const Eigen::VectorXd& v, double quantum) {
+  Json array = Json::array();
+  for (Eigen::Index k = 0; k < v.size(); ++k) array.push_back(Round(v[k], quantum));
+  return array;
+}
+constexpr double kLengthQuantum = 1e-10;  // metres
+constexpr double kUnitQuantum = 1e-12;    // quaternions, affine coefficients
+
+const char* DeviationName(DeviationKind kind) {
+  switch (kind) {
+    case DeviationKind::kTable:
+      return "table";
+    case DeviationKind::kRandom:
+      return "random";
+    case DeviationKind::kNone:
+      break;
+  }
+  return "none";
+}
+
+}  // namespace
+
+std::string TruthJson(const Truth& truth) {
+  Json root;
+  root["schema"] = "rtcal.truth/1";
+  root["scenario"] = truth.scenario_name;
+  root["seed"] = truth.seed;
+  root["frame"] = "world: right-handed, metres, origin at the design vertex, z along the axis";
+  Json reflector;
+  reflector["design_focal_length_m"] = Round(truth.design_focal_length_m, kLengthQuantum);
+  reflector["diameter_m"] = Round(truth.diameter_m, kLengthQuantum);
+  reflector["best_fit_focal_length_m"] =
+      truth.best_fit_focal_length_m ? Json(Round(*truth.best_fit_focal_length_m, 1e-9))
+                                    : Json(nullptr);
+  reflector["deviations"] = DeviationName(truth.deviations);
+  root["reflector"] = reflector;
+
+  Json points = Json::array();
+  for (const TruePoint& p : truth.points) {
+    Json point;
+    point["id"] = p.id;
+    point["role"] = p.role == PointRole::kTarget ? "target" : "foreground";
+    point["position_m"] = Vector(p.position_m, kLengthQuantum);
+    point["dz_m"] = Round(p.dz_m, kLengthQuantum);
+    points.push_back(point);
+  }
+  root["points"] = points;
+
+  static const char* const kParameterNames[] = {"c",  "x0", "y0", "k1", "k2",
+                                                "k3", "p1", "p2", "b1", "b2"};
+  Json cameras = Json::array();
+  for (const TrueCamera& c : truth.cameras) {
+    Json parameters;
+    for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
+      parameters[kParameterNames[k]] = c.model.parameters()[k];
+    }
+    cameras.push_back({{"id", c.id}, {"parameters", parameters}});
+  }
+  root["cameras"] = cameras;
+
+  Json images = Json::array();
+  for (const TrueImage& i : truth.images) {
+    Json image;
+    image["id"] = i.id;
+    image["camera"] = i.camera_id;
+    Eigen::Quaterniond q = i.cam_from_world.rotation.normalized();
+    if (q.w() < 0) q.coeffs() = -q.coeffs();  // one of the two signs, always the same
+    image["cam_from_world"] = {
+        {"quaternion_wxyz", Vector(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()), kUnitQuantum)},
+        {"translation_m", Vector(i.cam_from_world.translation, kLengthQuantum)}};
+    image["centre_m"] = Vector(i.cam_from_world.OriginOfBInA(), kLengthQuantum);
+    if (i.comparator_from_image) {
+      const auto& a = *i.comparator_from_image;
+      image["comparator_from_image"] = {
+          {Round(a(0, 0), kUnitQuantum), Round(a(0, 1), kUnitQuantum), Round(a(0, 2), kLengthQuantum)},
+          {Round(a(1, 0), kUnitQuantum), Round(a(1, 1), kUnitQuantum), Round(a(1, 2), kLengthQuantum)}};
+    }
+    images.push_back(image);
+  }
+  root["images"] = images;
+
+  Json control;
+  control["rim"] = truth.rim_ids;
+  control["centre"] = truth.centre_id.empty() ? Json(nullptr) : Json(truth.centre_id);
+  control["azimuth"] = truth.azimuth_id.empty()
+                           ? Json(nullptr)
+                           : Json({{"point", truth.azimuth_id},
+                                   {"axis", truth.azimuth_axis == 0 ? "x" : "y"}});
+  root["control"] = control;
+
+  Json distances = Json::array();
+  for (const TrueDistance& d : truth.distances) {
+    distances.push_back({{"from", d.from},
+                         {"to", d.to},
+                         {"role", d.check ? "check" : "scale"},
+                         {"true_m", Round(d.true_m, kLengthQuantum)},
+                         {"taped_m", Round(d.taped_m, kLengthQuantum)},
+                         {"sigma_m", Round(d.sigma_m, kLengthQuantum)}});
+  }
+  root["distances"] = distances;
+
+  Json blunders = Json::array();
+  for (const Blunder& b : truth.blunders) {
+    blunders.push_back({{"image", b.image_id},
+                        {"point", b.point_id},
+                        {"offset_m", Vector(b.offset_m, kLengthQuantum)},
+                        {"size_sigmas", Round(b.size_sigmas, 1e-6)}});
+  }
+  root["blunders"] = blunders;
+  return root.dump(2) + "\n";
+}
+
+}  // namespace rtcal::sim

@@ -1,0 +1,170 @@
+// Reading scenario files: a valid one, and errors that name file, line and field.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "rtcal/core/error.h"
+#include "rtcal/sim/scenario.h"
+
+namespace rtcal {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A scenario in a fresh directory beside a copy of nothing: it names the bundled camera by an
+// absolute path, so that it can live in the temporary directory.
+class ScenarioFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = fs::temp_directory_path() /
+                 ("rtcal_sim_scenario_" + std::string(::testing::UnitTest::GetInstance()
+                                                           ->current_test_info()
+                                                           ->name()));
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+
+  fs::path Write(const std::string& name, const std::string& text) {
+    const fs::path path = directory_ / name;
+    std::ofstream(path) << text;
+    return path;
+  }
+  // A valid scenario with `replace` substituted for `original` (must occur).
+  fs::path Scenario(const std::string& original = "", const std::string& replacement = "") {
+    std::string text = std::string(R"(rtcal_scenario: 1
+name: small
+seed: 3
+reflector:
+  focal_length: {value: 18, unit: ft}
+  diameter: {value: 40, unit: ft}
+  deviations: {kind: table, file: dz.tsv}
+targets:
+  kind: rings
+  rings:
+    - {radius: {value: 3, unit: m}, count: 8}
+    - {radius: {value: 6, unit: m}, count: 12}
+  centre_target: C
+cameras:
+  - {id: p30, calibration: )") + RTCAL_SOURCE_DIR + R"(/calib/cameras/wild-p30.yaml}
+stations:
+  kind: stereo_normal
+  camera: p30
+  base: {value: 7, unit: m}
+  distance: {value: 25.5, unit: m}
+noise:
+  image_sigma: {value: 0.008, unit: mm}
+  fiducial_sigma: {value: 0.002, unit: mm}
+control:
+  rim_levelling: {points: auto, sigma: {value: 1, unit: mm}}
+  centre: C
+  azimuth: {point: R2-01, axis: y}
+  chaining_pins: {from: R2-04, to: R2-10, sigma: {value: 1, unit: mm}}
+adjustment:
+  data_snooping: {alpha: 0.001}
+blunders: {fraction: 0.02, size_sigmas: [10, 50]}
+)";
+    if (!original.empty()) {
+      const auto at = text.find(original);
+      EXPECT_NE(at, std::string::npos) << original;
+      if (at != std::string::npos) text.replace(at, original.size(), replacement);
+    }
+    Write("dz.tsv", "# test\npoint\tdz_mm\nR2-01\t12\nC\t-3\n");
+    return Write("scenario.yaml", text);
+  }
+
+  // Reads `path` expecting an InputError at `line` in `field`; returns its message.
+  std::string ExpectError(const fs::path& path, int line, const std::string& field) {
+    try {
+      sim::ReadScenario(path);
+      ADD_FAILURE() << "expected InputError";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.location().file, path.string()) << e.what();
+      EXPECT_EQ(e.location().line, line) << e.what();
+      EXPECT_EQ(e.location().field, field) << e.what();
+      return e.what();
+    }
+    return "";
+  }
+
+  fs::path directory_;
+};
+
+TEST_F(ScenarioFile, ReadsAValidScenario) {
+  const sim::Scenario s = sim::ReadScenario(Scenario());
+  EXPECT_EQ(s.name, "small");
+  EXPECT_EQ(s.seed, 3u);
+  EXPECT_DOUBLE_EQ(s.reflector.focal_length_m, 18 * 0.3048);
+  EXPECT_EQ(s.reflector.deviations, sim::DeviationKind::kTable);
+  EXPECT_DOUBLE_EQ(s.reflector.table_dz_m.at("R2-01"), 0.012);
+  EXPECT_EQ(sim::PlanTargets(s.targets, s.reflector.diameter_m).size(), 21u);
+  EXPECT_EQ(s.stations.layout, sim::StationLayout::kStereoNormal);
+  EXPECT_DOUBLE_EQ(s.stations.base_m, 7.0);
+  EXPECT_DOUBLE_EQ(s.noise.image_sigma, 8e-6);
+  EXPECT_EQ(s.control.azimuth_axis, 1);
+  ASSERT_TRUE(s.control.chaining_pins.has_value());
+  EXPECT_EQ(s.control.chaining_pins->to, "R2-10");
+  EXPECT_TRUE(s.data_snooping);
+  EXPECT_DOUBLE_EQ(s.blunders.fraction, 0.02);
+}
+
+TEST_F(ScenarioFile, UnknownFieldNamesItsLine) {
+  const std::string message =
+      ExpectError(Scenario("seed: 3", "seed: 3\nsede: 4"), 4, "sede");
+  EXPECT_NE(message.find("not a known field"), std::string::npos);
+}
+
+TEST_F(ScenarioFile, LengthWithoutAKnownUnit) {
+  ExpectError(Scenario("{value: 7, unit: m}", "{value: 7, unit: yards}"), 19, "stations.base.unit");
+}
+
+TEST_F(ScenarioFile, PinThatIsNoTarget) {
+  const std::string message = ExpectError(
+      Scenario("to: R2-10", "to: R9-10"), 28, "control.chaining_pins.to");
+  EXPECT_NE(message.find("R9-10"), std::string::npos);
+}
+
+TEST_F(ScenarioFile, NegativeSigma) {
+  ExpectError(Scenario("image_sigma: {value: 0.008", "image_sigma: {value: -0.008"), 22,
+              "noise.image_sigma");
+}
+
+TEST_F(ScenarioFile, MissingRequiredField) {
+  ExpectError(Scenario("  camera: p30\n", ""), 17, "stations");
+}
+
+TEST_F(ScenarioFile, StationCameraNotListed) {
+  ExpectError(Scenario("  camera: p30", "  camera: p31"), 18, "stations.camera");
+}
+
+TEST_F(ScenarioFile, PixelSigmaForAPlateCamera) {
+  ExpectError(Scenario("{value: 0.008, unit: mm}", "{value: 0.3, unit: px}"), 22,
+              "noise.image_sigma.unit");
+}
+
+TEST_F(ScenarioFile, BadDeviationTableNamesItsFileAndLine) {
+  const fs::path path = Scenario();
+  Write("dz.tsv", "point\tdz_mm\nR2-01\t12\nC\tabc\n");
+  try {
+    sim::ReadScenario(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location().file, (directory_ / "dz.tsv").string());
+    EXPECT_EQ(e.location().line, 3);
+    EXPECT_EQ(e.location().field, "dz");
+  }
+}
+
+TEST_F(ScenarioFile, MissingFileIsAnInputError) {
+  ExpectError(directory_ / "nothing.yaml", 0, "");
+}
+
+TEST_F(ScenarioFile, WrongSchemaVersion) {
+  ExpectError(Scenario("rtcal_scenario: 1", "rtcal_scenario: 2"), 1, "rtcal_scenario");
+}
+
+}  // namespace
+}  // namespace rtcal
