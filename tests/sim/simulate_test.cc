@@ -3,11 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <set>
 
 #include <gtest/gtest.h>
 
 #include "rtcal/adjust/bundle_adjustment.h"
+#include "rtcal/core/units.h"
+#include "rtcal/sim/scenario.h"
 #include "rtcal/sim/simulate.h"
 #include "sim_test_util.h"
 
@@ -248,6 +251,51 @@ TEST(SimulateProject, APointSeenOnceIsAScenarioError) {
     EXPECT_EQ(e.location().field, "stations");
     EXPECT_NE(std::string(e.what()).find("seen in"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace rtcal
+
+namespace rtcal {
+namespace {
+
+// The bundled default: every target on both plates, and the 1959 datum determines it.
+TEST(SimulateProject, TheOhio40ScenarioIsADeterminedPlatePair) {
+  const sim::Scenario scenario =
+      sim::ReadScenario(std::string(RTCAL_SOURCE_DIR) + "/calib/ohio40/scenario.yaml");
+  const sim::SimulatedProject simulated = sim::SimulateProject(scenario);
+  ASSERT_EQ(simulated.truth.points.size(), 63u);  // Table II's 62 and the centre
+  ASSERT_EQ(simulated.project.images.size(), 2u);
+  for (const io::ProjectImage& image : simulated.project.images) {
+    EXPECT_EQ(image.points.size(), 63u) << image.id;
+  }
+  EXPECT_EQ(simulated.truth.rim_ids.size(), 16u);
+  EXPECT_TRUE(simulated.truth.blunders.empty());
+  // Table IV's point 16 (+83 mm).
+  for (const sim::TruePoint& p : simulated.truth.points) {
+    if (p.id == "16") {
+      EXPECT_DOUBLE_EQ(p.dz_m, 0.083);
+    }
+  }
+  const adjust::Network network = test::NetworkOf(simulated);
+  adjust::AdjustmentOptions options = simulated.project.adjustment;
+  options.num_threads = 1;
+  const adjust::AdjustmentResult result = adjust::AdjustBundle(network, options);
+  EXPECT_TRUE(result.solver.converged);
+  EXPECT_GT(result.statistics.sigma0, 0.6);
+  EXPECT_LT(result.statistics.sigma0, 1.4);
+  const auto positions = TruePositions(simulated.truth);
+  double sum_squares = 0.0;
+  for (const adjust::AdjustedPoint& point : result.points) {
+    sum_squares += (point.point_in_world - positions.at(point.id)).squaredNorm();
+  }
+  const double rms = std::sqrt(sum_squares / result.points.size());
+  // The paper's ±10 mm per point including orientation, for a 1:3.7 base and 1.2 mm readings.
+  EXPECT_LT(rms, 0.015) << "rms 3-D point error " << rms << " m";
+  std::cout << "ohio40: rms 3-D point error " << rms * 1e3 << " mm, rms point sigma "
+            << result.statistics.rms_point_sigma_m * 1e3 << " mm, sigma0 "
+            << result.statistics.sigma0 << ", best-fit f of the truth "
+            << *simulated.truth.best_fit_focal_length_m / kFoot << " ft\n";
 }
 
 }  // namespace
