@@ -16,20 +16,16 @@ void WriteSimulatedProject(const SimulatedProject& simulated,
     throw InputError(fmt::format("cannot create the output directory: {}", error.message()),
                      {directory.string(), 0, 0, ""});
   }
-  // The simulator states the measurement files relative to where the project will live; here
-  // that place is known.
+  // Measurement and control paths stay relative: io::WriteProject takes them relative to the
+  // project file. A camera's calibration path was resolved against the scenario as the caller
+  // named it (possibly relative to the working directory); made absolute, io::WriteProject can
+  // state it relative to the project file.
   io::Project project = simulated.project;
   const std::filesystem::path project_file = directory / "project.yaml";
   project.path = project_file;
-  auto place = [&](std::filesystem::path& path) {
-    if (!path.empty() && path.is_relative()) path = directory / path;
-  };
-  for (io::ProjectImage& image : project.images) {
-    place(image.measurements_path);
-    place(image.fiducials_path);
+  for (io::ProjectCamera& camera : project.cameras) {
+    camera.calibration_path = std::filesystem::absolute(camera.calibration_path);
   }
-  place(project.control_path);
-  place(project.output_directory);
   io::WriteProject(project, project_file);
   WriteFileAtomically(directory / "truth.json", TruthJson(simulated.truth));
 }

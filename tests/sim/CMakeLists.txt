@@ -4,3 +4,19 @@ rtcal_add_gtest(sim simulate SOURCES simulate_test.cc sim_test_util.cc)
 if(EXISTS "${PROJECT_SOURCE_DIR}/src/io/project.cc")
   rtcal_add_gtest(sim ohio40 SOURCES ohio40_test.cc)
 endif()
+
+# rtcal_ba sim: a bad scenario is bad input (exit 3) with file, line and field; the bundled
+# scenario runs (into the build tree).
+set(ba $<TARGET_FILE:rtcal_ba>)
+add_test(NAME "sim/rtcal_ba.sim_bad_scenario"
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${ba}|sim|${CMAKE_CURRENT_SOURCE_DIR}/data/bad_unit.yaml"
+          -DEXPECTED_EXIT=3
+          "-DEXPECTED_ERROR=input error: reflector.diameter.unit must be one of m, mm, um, ft, in, got 'feet'.*bad_unit\\.yaml: line 6"
+          -P "${PROJECT_SOURCE_DIR}/tests/apps/expect_exit.cmake")
+add_test(NAME "sim/rtcal_ba.sim_ohio40"
+  COMMAND ${CMAKE_COMMAND}
+          "-DCOMMAND=${ba}|sim|${PROJECT_SOURCE_DIR}/calib/ohio40/scenario.yaml|--quiet|--output|${CMAKE_CURRENT_BINARY_DIR}/ohio40"
+          -DEXPECTED_EXIT=0
+          "-DEXPECTED_OUTPUT=images 2, object points 63, image points 126.*wrote .*project\\.yaml and truth\\.json"
+          -P "${PROJECT_SOURCE_DIR}/tests/apps/expect_exit.cmake")
+set_tests_properties("sim/rtcal_ba.sim_bad_scenario" "sim/rtcal_ba.sim_ohio40" PROPERTIES LABELS sim)
