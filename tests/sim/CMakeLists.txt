@@ -19,4 +19,12 @@ add_test(NAME "sim/rtcal_ba.sim_ohio40"
           -DEXPECTED_EXIT=0
           "-DEXPECTED_OUTPUT=images 2, object points 63, image points 126.*wrote .*project\\.yaml and truth\\.json"
           -P "${PROJECT_SOURCE_DIR}/tests/apps/expect_exit.cmake")
-set_tests_properties("sim/rtcal_ba.sim_bad_scenario" "sim/rtcal_ba.sim_ohio40" PROPERTIES LABELS sim)
+foreach(scenario plate_pair convergent_digital)
+  add_test(NAME "sim/rtcal_ba.sim_${scenario}"
+    COMMAND ${CMAKE_COMMAND}
+            "-DCOMMAND=${ba}|sim|${CMAKE_CURRENT_SOURCE_DIR}/data/${scenario}.yaml|--quiet|--output|${CMAKE_CURRENT_BINARY_DIR}/${scenario}"
+            -DEXPECTED_EXIT=0 "-DEXPECTED_OUTPUT=blunders injected [1-9]"
+            -P "${PROJECT_SOURCE_DIR}/tests/apps/expect_exit.cmake")
+endforeach()
+set_tests_properties("sim/rtcal_ba.sim_bad_scenario" "sim/rtcal_ba.sim_ohio40"
+  "sim/rtcal_ba.sim_plate_pair" "sim/rtcal_ba.sim_convergent_digital" PROPERTIES LABELS sim)

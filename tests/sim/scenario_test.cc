@@ -166,5 +166,20 @@ TEST_F(ScenarioFile, WrongSchemaVersion) {
   ExpectError(Scenario("rtcal_scenario: 1", "rtcal_scenario: 2"), 1, "rtcal_scenario");
 }
 
+// The scenarios bundled for end-to-end tests read, and say what the in-memory ones of the
+// simulator tests say.
+TEST(BundledScenarios, Read) {
+  const std::string data = std::string(RTCAL_SOURCE_DIR) + "/tests/sim/data/";
+  const sim::Scenario plate = sim::ReadScenario(data + "plate_pair.yaml");
+  EXPECT_EQ(plate.stations.layout, sim::StationLayout::kStereoNormal);
+  EXPECT_EQ(sim::PlanTargets(plate.targets, plate.reflector.diameter_m).size(), 29u);
+  EXPECT_DOUBLE_EQ(plate.blunders.fraction, 0.03);
+  const sim::Scenario digital = sim::ReadScenario(data + "convergent_digital.yaml");
+  EXPECT_EQ(digital.stations.layout, sim::StationLayout::kConvergent);
+  EXPECT_TRUE(digital.noise.image_sigma_in_pixels);
+  EXPECT_EQ(digital.control.foreground.size(), 2u);
+  EXPECT_DOUBLE_EQ(digital.stations.elevation_rad, 60 * 3.14159265358979323846 / 180);
+}
+
 }  // namespace
 }  // namespace rtcal
