@@ -1,5 +1,7 @@
 #include <cmath>
+#include <string>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "rtcal/sim/simulate.h"
@@ -9,19 +11,26 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-// Rounded so that truth.json states what is meaningful and reads the same on every run:
-// 1e-10 m is far below any measurement the simulator makes.
-double Round(double value, double quantum) {
-  const double rounded = std::round(value / quantum) * quantum;
+// Rounded to `decimals` places so that truth.json states what is meaningful and reads the same
+// on every run: 1e-10 m is far below any measurement the simulator makes. Rounded through the
+// decimal text, so that the JSON writer's shortest form is that text ("6.0078", not
+// "6.0078000000000005").
+double Round(double value, int decimals) {
+  const double rounded = std::stod(fmt::format("{:.{}f}", value, decimals));
   return rounded == 0.0 ? 0.0 : rounded;  // no "-0.0"
 }
-Json Vector(const Eigen::VectorXd& v, double quantum) {
+// To 12 significant digits (camera parameters span 1e-3 m to 1e2 m⁻²).
+double Significant(double value) {
+  const double rounded = std::stod(fmt::format("{:.12g}", value));
+  return rounded == 0.0 ? 0.0 : rounded;
+}
+Json Vector(const Eigen::VectorXd& v, int decimals) {
   Json array = Json::array();
-  for (Eigen::Index k = 0; k < v.size(); ++k) array.push_back(Round(v[k], quantum));
+  for (Eigen::Index k = 0; k < v.size(); ++k) array.push_back(Round(v[k], decimals));
   return array;
 }
-constexpr double kLengthQuantum = 1e-10;  // metres
-constexpr double kUnitQuantum = 1e-12;    // quaternions, affine coefficients
+constexpr int kLengthQuantum = 10;  // decimals of metres
+constexpr int kUnitQuantum = 12;    // decimals of quaternions and affine coefficients
 
 const char* DeviationName(DeviationKind kind) {
   switch (kind) {
@@ -47,7 +56,7 @@ std::string TruthJson(const Truth& truth) {
   reflector["design_focal_length_m"] = Round(truth.design_focal_length_m, kLengthQuantum);
   reflector["diameter_m"] = Round(truth.diameter_m, kLengthQuantum);
   reflector["best_fit_focal_length_m"] =
-      truth.best_fit_focal_length_m ? Json(Round(*truth.best_fit_focal_length_m, 1e-9))
+      truth.best_fit_focal_length_m ? Json(Round(*truth.best_fit_focal_length_m, 9))
                                     : Json(nullptr);
   reflector["deviations"] = DeviationName(truth.deviations);
   root["reflector"] = reflector;
@@ -69,7 +78,7 @@ std::string TruthJson(const Truth& truth) {
   for (const TrueCamera& c : truth.cameras) {
     Json parameters;
     for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
-      parameters[kParameterNames[k]] = c.model.parameters()[k];
+      parameters[kParameterNames[k]] = Significant(c.model.parameters()[k]);
     }
     cameras.push_back({{"id", c.id}, {"parameters", parameters}});
   }
@@ -121,7 +130,7 @@ std::string TruthJson(const Truth& truth) {
     blunders.push_back({{"image", b.image_id},
                         {"point", b.point_id},
                         {"offset_m", Vector(b.offset_m, kLengthQuantum)},
-                        {"size_sigmas", Round(b.size_sigmas, 1e-6)}});
+                        {"size_sigmas", Round(b.size_sigmas, 6)}});
   }
   root["blunders"] = blunders;
   return root.dump(2) + "\n";
