@@ -16,8 +16,6 @@ namespace {
 
 using Model = camera::CollinearityModel;
 
-constexpr const char* kParameterNames[Model::kNumParameters] = {"c",  "x0", "y0", "K1", "K2",
-                                                                "K3", "P1", "P2", "B1", "B2"};
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 
 template <typename Items, typename IdOf>
@@ -365,12 +363,14 @@ std::string AdjustmentModel::CoordinateName(int b, int k) const {
       }
       if (k < 6)
         return fmt::format("image {} centre {}", network_.images[owner].id, kAxisNames[k - 3]);
-      return fmt::format("camera {} {}",
-                         network_.cameras[static_cast<std::size_t>(camera_of_image_[owner])].id,
-                         kParameterNames[block.free_indices[static_cast<std::size_t>(k - 6)]]);
+      return fmt::format(
+          "camera {} {}", network_.cameras[static_cast<std::size_t>(camera_of_image_[owner])].id,
+          Model::ParameterName(
+              static_cast<Model::Parameter>(block.free_indices[static_cast<std::size_t>(k - 6)])));
     case BlockKind::kIntrinsics:
       return fmt::format("camera {} {}", network_.cameras[owner].id,
-                         kParameterNames[block.free_indices[static_cast<std::size_t>(k)]]);
+                         Model::ParameterName(static_cast<Model::Parameter>(
+                             block.free_indices[static_cast<std::size_t>(k)])));
     case BlockKind::kPoint:
       return fmt::format("point {} {}", network_.points[owner].id,
                          kAxisNames[block.free_indices[static_cast<std::size_t>(k)]]);

@@ -43,6 +43,12 @@ Eigen::Vector2d Distorted(const double* p, const Eigen::Vector2d& ideal) {
 
 }  // namespace
 
+const char* CollinearityModel::ParameterName(Parameter parameter) noexcept {
+  constexpr const char* kNames[kNumParameters] = {"c",  "x0", "y0", "K1", "K2",
+                                                  "K3", "P1", "P2", "B1", "B2"};
+  return parameter >= 0 && parameter < kNumParameters ? kNames[parameter] : "?";
+}
+
 const char* UndistortStatusName(UndistortStatus status) noexcept {
   switch (status) {
     case UndistortStatus::kConverged:

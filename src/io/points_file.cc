@@ -15,37 +15,10 @@
 
 #include "rtcal/core/error.h"
 
+#include "io/text_table.h"
+
 namespace rtcal::io {
 namespace {
-
-std::vector<std::string> SplitFields(const std::string& line, char separator) {
-  std::vector<std::string> fields;
-  if (separator == ' ') {
-    std::istringstream words(line);
-    std::string word;
-    while (words >> word) fields.push_back(word);
-    return fields;
-  }
-  std::string field;
-  std::istringstream stream(line);
-  while (std::getline(stream, field, separator)) {
-    const auto begin = field.find_first_not_of(" \t\r");
-    const auto end = field.find_last_not_of(" \t\r");
-    fields.push_back(begin == std::string::npos ? "" : field.substr(begin, end - begin + 1));
-  }
-  return fields;
-}
-
-char DetectSeparator(const std::string& header) {
-  if (header.find('\t') != std::string::npos) return '\t';
-  if (header.find(',') != std::string::npos) return ',';
-  return ' ';
-}
-
-bool IsBlankOrComment(const std::string& line) {
-  const auto first = line.find_first_not_of(" \t\r");
-  return first == std::string::npos || line[first] == '#';
-}
 
 // A column name split into its base ("x", "sx", "cxy") and optional unit suffix ("mm").
 struct ColumnName {

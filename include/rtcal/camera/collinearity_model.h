@@ -106,6 +106,8 @@ class RTCAL_EXPORT CollinearityModel {
   enum Parameter : int { kC = 0, kX0, kY0, kK1, kK2, kK3, kP1, kP2, kB1, kB2 };
   static constexpr int kNumParameters = 10;
   using ParameterVector = std::array<double, kNumParameters>;
+  /// The parameter's name as files and reports write it: "c", "x0", "y0", "K1", …, "B2".
+  static const char* ParameterName(Parameter parameter) noexcept;
 
   /// The normalised ideal camera: c = 1 m, no distortion. Mostly a placeholder to assign to.
   CollinearityModel();

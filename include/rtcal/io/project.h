@@ -132,7 +132,8 @@ struct ProjectControlPoint {
 
 /// The surface analysis of the adjusted points.
 struct ProjectSurface {
-  surface::SurfaceAnalysisOptions analysis;  ///< A given construction-axes vertex is in the site frame.
+  surface::SurfaceAnalysisOptions
+      analysis;  ///< A given construction-axes vertex is in the site frame.
   /// Adjusted points that are not on the reflector (foreground control, stations, …).
   std::vector<std::string> exclude_points;
   double error_map_interval_m = 0.010;

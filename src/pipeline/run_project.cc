@@ -1,0 +1,308 @@
+#include "rtcal/pipeline/run_project.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include "rtcal/core/error.h"
+#include "rtcal/orient/absolute_orientation.h"
+
+namespace rtcal::pipeline {
+namespace {
+
+using adjust::kFreeAxis;
+
+constexpr int kStages = 4;
+
+// Reports the start of a stage; false when the caller asked to stop.
+bool BeginStage(const Reporter& reporter, int index, std::string_view name) {
+  reporter.Log(LogLevel::kInfo, fmt::format("stage {}/{}: {}", index + 1, kStages, name));
+  return reporter.Report({"project", index, kStages, name}) == ProgressAction::kContinue;
+}
+
+void Warn(ProjectRun& run, const Reporter& reporter, std::string text) {
+  reporter.Log(LogLevel::kWarning, text);
+  run.warnings.push_back(std::move(text));
+}
+
+// Stage 1: every image's measurements in the image frame (metres), with their sigmas.
+std::vector<adjust::ImagePointObservation> ReduceImages(const io::Project& project,
+                                                        ProjectRun& run) {
+  std::map<std::string, const io::ProjectCamera*> cameras;
+  for (const auto& c : project.cameras) cameras[c.id] = &c;
+  std::vector<adjust::ImagePointObservation> observations;
+  for (const auto& image : project.images) {
+    const camera::CameraCalibration& calibration = cameras.at(image.camera_id)->calibration;
+    ImageReduction reduction;
+    reduction.image_id = image.id;
+    reduction.frame = image.frame;
+    double sigma_scale = 1.0;  // measurement unit → image-frame metres
+    std::function<Eigen::Vector2d(const Eigen::Vector2d&)> to_image =
+        [](const Eigen::Vector2d& xy) { return xy; };
+    switch (image.frame) {
+      case io::MeasurementFrame::kComparator: {
+        camera::InteriorOrientationOptions options = calibration.FiducialOptions();
+        options.transform = image.fiducial_transform;
+        options.measurement_source = image.fiducials_path.string();
+        reduction.fiducial_fit = camera::InteriorOrientation::Fit(calibration.plate->fiducials,
+                                                                  image.fiducials, options);
+        const camera::InteriorOrientation& fit = *reduction.fiducial_fit;
+        to_image = [&fit](const Eigen::Vector2d& xy) { return fit.ImageFromComparator(xy); };
+        // The sigma of a comparator reading maps with the transformation's mean scale.
+        sigma_scale =
+            std::sqrt(std::abs(fit.image_from_comparator().topLeftCorner<2, 2>().determinant()));
+        break;
+      }
+      case io::MeasurementFrame::kPixels: {
+        const camera::DigitalSensor& sensor = *calibration.sensor;
+        to_image = [&sensor](const Eigen::Vector2d& xy) { return sensor.ImageFromPixel(xy); };
+        sigma_scale = 0.5 * (sensor.pitch_x_m() + sensor.pitch_y_m());
+        break;
+      }
+      case io::MeasurementFrame::kImage:
+        break;
+    }
+    for (const auto& point : image.points) {
+      observations.push_back({image.id, point.point_id, to_image(point.xy),
+                              point.sigma.value_or(image.sigma) * sigma_scale});
+    }
+    run.interior.push_back(std::move(reduction));
+  }
+  return observations;
+}
+
+orient::ControlPoint StartControl(const adjust::ControlPoint& c, bool* usable) {
+  // Fixed axes get a small sigma: the start only needs them as heavily weighted.
+  constexpr double kHeld = 1e-4;
+  orient::ControlPoint out;
+  out.id = c.point_id;
+  out.point_in_world = c.point_in_world;
+  for (int k = 0; k < 3; ++k) out.sigma_m[k] = c.sigma_m[k] == 0.0 ? kHeld : c.sigma_m[k];
+  const bool x = c.sigma_m.x() != kFreeAxis, y = c.sigma_m.y() != kFreeAxis,
+             z = c.sigma_m.z() != kFreeAxis;
+  *usable = !c.check_only && ((x && y) || z);
+  out.kind = x && y && z ? orient::ControlKind::kFull
+             : x && y    ? orient::ControlKind::kPlan
+                         : orient::ControlKind::kHeight;
+  for (int k = 0; k < 3; ++k)
+    if (out.sigma_m[k] == kFreeAxis) out.sigma_m[k] = 1.0;
+  return out;
+}
+
+// Stage 2: start values of every image and point. The initialisation works from the fully
+// controlled points; when it can only build a model frame (the 1959 case: rim levelling, a
+// taped distance and plan control), the model is taken into the world by an absolute
+// orientation from whatever partial control and distances the project has.
+void InitialOrientation(const io::Project& project,
+                        const std::vector<adjust::ImagePointObservation>& observations,
+                        ProjectRun& run, const Reporter& reporter) {
+  std::map<std::string, camera::CollinearityModel> models;
+  for (const auto& c : project.cameras) models[c.id] = c.calibration.model;
+  std::vector<orient::NetworkImage> images;
+  std::map<std::string, std::size_t> image_index;
+  for (const auto& image : project.images) {
+    image_index[image.id] = images.size();
+    images.push_back({image.id, models.at(image.camera_id), {}});
+  }
+  for (const auto& o : observations) {
+    images[image_index.at(o.image_id)].measurements.push_back(
+        {o.point_id, {o.point_in_image_m, o.sigma_m}});
+  }
+  std::vector<orient::NetworkControlPoint> full_control;
+  for (const auto& c : project.control) {
+    const auto& s = c.control.sigma_m;
+    if (!c.control.check_only && s.x() != kFreeAxis && s.y() != kFreeAxis && s.z() != kFreeAxis)
+      full_control.push_back({c.control.point_id, c.control.point_in_world});
+  }
+  run.initialisation = orient::InitialiseNetwork(images, full_control);
+  auto& start = run.initialisation;
+  if (!start.undetermined.empty()) {
+    std::string list;
+    for (const auto& u : start.undetermined) {
+      list += fmt::format("\n  {} {}: {}",
+                          u.kind == orient::Undetermined::Kind::kImage ? "image" : "point", u.id,
+                          u.reason);
+    }
+    throw GeometryError(
+        fmt::format("the initial orientation could not determine {} image(s) or point(s):{}",
+                    start.undetermined.size(), list));
+  }
+  if (!start.model_frame_only) return;
+
+  bool any_control = false;
+  orient::AbsoluteOrientationProblem problem;
+  for (const auto& [id, point] : start.points_in_world) problem.model_points.push_back({id, point});
+  for (const auto& c : project.control) {
+    if (!start.points_in_world.count(c.control.point_id)) continue;
+    bool usable = false;
+    orient::ControlPoint control = StartControl(c.control, &usable);
+    if (usable) problem.control.push_back(control);
+    any_control |= usable;
+  }
+  for (const auto& d : project.distances) {
+    if (start.points_in_world.count(d.point_a) && start.points_in_world.count(d.point_b))
+      problem.distances.push_back({d.point_a, d.point_b, d.distance_m, d.sigma_m});
+  }
+  if (!any_control && problem.distances.empty()) {
+    if (project.adjustment.datum.kind != adjust::DatumKind::kInnerConstraints) {
+      Warn(run, reporter,
+           "no control or distance reaches the model: the start values stay in the relative "
+           "orientation's model frame");
+    }
+    return;
+  }
+  // Which side of a levelled plane is up, when no full control says it: the side the cameras
+  // are on (a reflector is photographed from in front of its concave side).
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& [id, point] : start.points_in_world) centroid += point;
+  centroid /= static_cast<double>(start.points_in_world.size());
+  Eigen::Vector3d cameras_side = Eigen::Vector3d::Zero();
+  for (const auto& [id, pose] : start.cam_from_world)
+    cameras_side += pose.OriginOfBInA() - centroid;
+  orient::AbsoluteOrientationOptions options;
+  if (cameras_side.norm() > 0) options.up_hint_in_model = cameras_side.normalized();
+  if (problem.distances.empty() && problem.control.size() < 3) {
+    throw GeometryError(
+        "the project's control cannot take the relative orientation's model into the world: "
+        "it needs 3 full control points, or levelling/height control with a distance");
+  }
+  const orient::AbsoluteOrientationResult absolute = orient::OrientAbsolutely(problem, options);
+  for (const auto& held : absolute.datum_defined) {
+    reporter.Log(LogLevel::kInfo,
+                 fmt::format("start values: {} held at a definition (the adjustment's control "
+                             "fixes it)",
+                             held));
+  }
+  const orient::Similarity3& world_from_model = absolute.world_from_model;
+  for (auto& [id, point] : start.points_in_world) point = world_from_model * point;
+  for (auto& [id, pose] : start.cam_from_world) {
+    const Eigen::Vector3d centre = world_from_model * pose.OriginOfBInA();
+    const Eigen::Quaterniond rotation = pose.rotation * world_from_model.rotation.conjugate();
+    pose = orient::Rigid3::FromRotationAndCentre(rotation.normalized(), centre);
+  }
+  start.model_frame_only = false;
+}
+
+adjust::Network BuildNetwork(const io::Project& project,
+                             std::vector<adjust::ImagePointObservation> observations,
+                             const orient::NetworkInitialisation& start) {
+  adjust::Network network;
+  for (const auto& c : project.cameras) {
+    network.cameras.push_back({c.id, c.calibration.model, c.self_calibration});
+  }
+  for (const auto& image : project.images) {
+    network.images.push_back({image.id, image.camera_id, start.cam_from_world.at(image.id)});
+  }
+  std::set<std::string> added;
+  auto add_point = [&](const std::string& id, const Eigen::Vector3d& fallback) {
+    if (!added.insert(id).second) return;
+    const auto it = start.points_in_world.find(id);
+    network.points.push_back({id, it != start.points_in_world.end() ? it->second : fallback});
+  };
+  for (const auto& o : observations) add_point(o.point_id, Eigen::Vector3d::Zero());
+  for (const auto& c : project.control) {
+    add_point(c.control.point_id, c.control.point_in_world);
+    network.control.push_back(c.control);
+  }
+  network.image_points = std::move(observations);
+  network.distances = project.distances;
+  return network;
+}
+
+SurfaceStage AnalyseAdjustedSurface(const io::Project& project,
+                                    const adjust::AdjustmentResult& adjustment,
+                                    const Reporter& reporter) {
+  const io::ProjectSurface& options = *project.surface;
+  const std::set<std::string> excluded(options.exclude_points.begin(),
+                                       options.exclude_points.end());
+  SurfaceStage stage;
+  std::vector<double> variances;
+  for (const auto& p : adjustment.points) {
+    if (excluded.count(p.id)) continue;
+    MeasuredPoint point{p.id, p.point_in_world, std::nullopt};
+    if (p.has_covariance) {
+      point.covariance_m2 = p.covariance;
+      variances.push_back(p.covariance.trace() / 3);
+    }
+    stage.points.push_back(std::move(point));
+  }
+  // A held control point has zero covariance: its coordinates define the datum, they are not a
+  // measurement of the surface without error. It enters the fit with the median variance of the
+  // adjusted points instead of an infinite weight.
+  if (!variances.empty()) {
+    std::nth_element(variances.begin(), variances.begin() + variances.size() / 2, variances.end());
+    const double median = variances[variances.size() / 2];
+    for (auto& point : stage.points) {
+      if (!point.covariance_m2) continue;
+      const double smallest =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(*point.covariance_m2).eigenvalues()[0];
+      if (smallest < 1e-6 * median) *point.covariance_m2 += median * Eigen::Matrix3d::Identity();
+    }
+  }
+  stage.analysis = surface::AnalyseSurface(stage.points, options.analysis, reporter);
+  return stage;
+}
+
+}  // namespace
+
+ProjectRun RunProject(const io::Project& project, const Reporter& reporter) {
+  ProjectRun run;
+  run.project = project;
+  run.adjustment_options = project.adjustment;
+
+  if (!BeginStage(reporter, 0, "interior orientation")) {
+    run.cancelled = true;
+    return run;
+  }
+  std::vector<adjust::ImagePointObservation> observations = ReduceImages(project, run);
+  for (const auto& r : run.interior) {
+    if (r.fiducial_fit) {
+      reporter.Log(LogLevel::kInfo,
+                   fmt::format("  image {}: {} fiducial transformation, rms {:.1f} µm", r.image_id,
+                               camera::FiducialTransformName(r.fiducial_fit->transform()),
+                               r.fiducial_fit->rms_m() / kMicrometre));
+    }
+  }
+
+  if (!BeginStage(reporter, 1, "initial orientation")) {
+    run.cancelled = true;
+    return run;
+  }
+  InitialOrientation(project, observations, run, reporter);
+  run.network = BuildNetwork(project, std::move(observations), run.initialisation);
+
+  if (!BeginStage(reporter, 2, "bundle adjustment")) {
+    run.cancelled = true;
+    return run;
+  }
+  run.adjustment = adjust::AdjustBundle(run.network, run.adjustment_options, reporter);
+  if (run.adjustment.solver.cancelled) {
+    run.cancelled = true;
+    return run;
+  }
+  if (!run.adjustment.solver.converged) {
+    Warn(run, reporter,
+         fmt::format("the bundle adjustment did not converge: {}",
+                     run.adjustment.solver.termination));
+  }
+  if (!run.adjustment.statistics.chi_square_passed) {
+    Warn(run, reporter,
+         fmt::format("the global χ² test rejects the a-priori sigmas (σ0 = {:.3f})",
+                     run.adjustment.statistics.sigma0));
+  }
+
+  if (project.surface) {
+    if (!BeginStage(reporter, 3, "surface analysis")) {
+      run.cancelled = true;
+      return run;
+    }
+    run.surface = AnalyseAdjustedSurface(project, run.adjustment, reporter);
+  }
+  reporter.Report({"project", kStages, kStages, "done"});
+  return run;
+}
+
+}  // namespace rtcal::pipeline

@@ -1,0 +1,177 @@
+// The main job's stages on in-memory projects built from simulated networks with known truth:
+// from measurements in the comparator, image or pixel frame, without start values, to adjusted
+// points within their standard errors of the truth and a surface fit of the design focal length.
+
+#include "rtcal/pipeline/run_project.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "rtcal/core/error.h"
+
+#include "../adjust/simulated_network.h"
+
+namespace rtcal::pipeline {
+namespace {
+
+std::string Calib(const std::string& name) {
+  return std::string(RTCAL_SOURCE_DIR) + "/calib/cameras/" + name;
+}
+
+// A project from a simulated network: every image's points in `frame` (comparator coordinates
+// through a known affine plate placement per image, with the plate's fiducials measured through
+// the same placement), the network's control and a surface section.
+io::Project ProjectFrom(const test::SimulatedNetwork& sim, io::MeasurementFrame frame) {
+  io::Project project;
+  project.name = "simulated";
+  io::ProjectCamera camera;
+  camera.id = sim.network.cameras[0].id;
+  camera.calibration = camera::LoadCameraCalibration(
+      Calib(frame == io::MeasurementFrame::kComparator ? "wild-p30.yaml" : "fullframe-24mm.yaml"));
+  camera.calibration.model = sim.truth.cameras[0].model;  // the simulation's camera
+  project.cameras.push_back(camera);
+  std::mt19937_64 random(3);
+  std::normal_distribution<double> small(0.0, 1.0);
+  for (const auto& image : sim.network.images) {
+    io::ProjectImage out;
+    out.id = image.id;
+    out.camera_id = image.camera_id;
+    out.frame = frame;
+    // comparator_from_image: the plate placed on the comparator, shifted, turned and sheared.
+    Eigen::Matrix2d a = Eigen::Rotation2Dd(0.02 * small(random)).toRotationMatrix();
+    a(0, 1) += 1e-4 * small(random);
+    const Eigen::Vector2d shift(0.1 + 0.001 * small(random), 0.08 + 0.001 * small(random));
+    const camera::DigitalSensor* sensor =
+        camera.calibration.sensor ? &*camera.calibration.sensor : nullptr;
+    for (const auto& o : sim.network.image_points) {
+      if (o.image_id != image.id) continue;
+      io::ImagePointRecord r;
+      r.point_id = o.point_id;
+      switch (frame) {
+        case io::MeasurementFrame::kComparator:
+          r.xy = a * o.point_in_image_m + shift;
+          break;
+        case io::MeasurementFrame::kPixels: {
+          const Eigen::Vector2d origin = sensor->ImageFromPixel({0.0, 0.0});
+          r.xy = {(o.point_in_image_m.x() - origin.x()) / sensor->pitch_x_m(),
+                  (o.point_in_image_m.y() - origin.y()) / sensor->pitch_y_m()};
+          break;
+        }
+        case io::MeasurementFrame::kImage:
+          r.xy = o.point_in_image_m;
+          break;
+      }
+      out.points.push_back(r);
+    }
+    out.sigma = frame == io::MeasurementFrame::kPixels
+                    ? sim.network.image_points[0].sigma_m / sensor->pitch_x_m()
+                    : sim.network.image_points[0].sigma_m;
+    if (frame == io::MeasurementFrame::kComparator) {
+      for (const auto& f : camera.calibration.plate->fiducials)
+        out.fiducials.push_back({f.id, a * f.point_in_image + shift});
+    }
+    project.images.push_back(out);
+  }
+  for (const auto& c : sim.network.control) project.control.push_back({c, 0});
+  io::ProjectSurface surface;
+  surface.analysis.design_focal_length_m = 0.4 * 12.0;  // NetworkSpec: focal length 0.4 D
+  project.surface = surface;
+  return project;
+}
+
+void ExpectTruthRecovered(const ProjectRun& run, const test::SimulatedNetwork& sim) {
+  ASSERT_EQ(run.adjustment.points.size(), sim.network.points.size());
+  std::map<std::string, Eigen::Vector3d> truth;
+  for (std::size_t i = 0; i < sim.network.points.size(); ++i)
+    truth[sim.network.points[i].id] = sim.true_points[i];
+  for (const auto& p : run.adjustment.points) {
+    ASSERT_TRUE(p.has_covariance);
+    const Eigen::Vector3d error = p.point_in_world - truth.at(p.id);
+    const Eigen::Vector3d sigma = p.StandardErrors();
+    for (int k = 0; k < 3; ++k) {
+      if (sigma[k] == 0.0) {
+        EXPECT_NEAR(error[k], 0.0, 1e-9) << p.id;  // fixed control
+      } else {
+        EXPECT_LT(std::abs(error[k]), 4.5 * sigma[k]) << p.id << " axis " << k;
+      }
+    }
+  }
+  EXPECT_TRUE(run.adjustment.statistics.chi_square_passed) << run.adjustment.statistics.sigma0;
+  ASSERT_TRUE(run.surface.has_value());
+  const auto& fit = run.surface->analysis.best_fit;
+  EXPECT_LT(std::abs(fit.paraboloid.focal_length_m - 4.8),
+            3.0 * fit.standard_errors[surface::kFocalLength]);
+}
+
+class RunProjectTest : public ::testing::TestWithParam<io::MeasurementFrame> {};
+
+TEST_P(RunProjectTest, RecoversTheTruthFromMeasurementsAlone) {
+  test::NetworkSpec spec;
+  spec.images = 8;
+  spec.targets = 60;
+  spec.seed = 11;
+  const test::SimulatedNetwork sim = test::SimulateConvergentNetwork(spec);
+  const io::Project project = ProjectFrom(sim, GetParam());
+  std::vector<std::string> stages;
+  Reporter reporter;
+  reporter.OnProgress([&](const Progress& p) {
+    if (p.stage == "project") stages.emplace_back(p.message);
+    return ProgressAction::kContinue;
+  });
+  const ProjectRun run = RunProject(project, reporter);
+  EXPECT_FALSE(run.cancelled);
+  ASSERT_EQ(run.interior.size(), project.images.size());
+  if (GetParam() == io::MeasurementFrame::kComparator) {
+    ASSERT_TRUE(run.interior[0].fiducial_fit.has_value());
+    EXPECT_LT(run.interior[0].fiducial_fit->rms_m(), 1e-12);
+  }
+  ExpectTruthRecovered(run, sim);
+  EXPECT_EQ(stages, (std::vector<std::string>{"interior orientation", "initial orientation",
+                                              "bundle adjustment", "surface analysis", "done"}));
+}
+
+INSTANTIATE_TEST_SUITE_P(Frames, RunProjectTest,
+                         ::testing::Values(io::MeasurementFrame::kComparator,
+                                           io::MeasurementFrame::kImage,
+                                           io::MeasurementFrame::kPixels),
+                         [](const auto& frame_info) {
+                           return io::MeasurementFrameName(frame_info.param);
+                         });
+
+TEST(RunProject, CancelledAfterTheFirstStage) {
+  test::NetworkSpec spec;
+  spec.images = 6;
+  spec.targets = 30;
+  const test::SimulatedNetwork sim = test::SimulateConvergentNetwork(spec);
+  Reporter reporter;
+  reporter.OnProgress([](const Progress& p) {
+    return p.stage == "project" && p.done == 1 ? ProgressAction::kCancel
+                                               : ProgressAction::kContinue;
+  });
+  const ProjectRun run = RunProject(ProjectFrom(sim, io::MeasurementFrame::kImage), reporter);
+  EXPECT_TRUE(run.cancelled);
+  EXPECT_EQ(run.interior.size(), 6u);
+  EXPECT_TRUE(run.adjustment.points.empty());
+  EXPECT_FALSE(run.surface.has_value());
+}
+
+TEST(RunProject, NoDatumIsARankDefectNamingTheDatum) {
+  test::NetworkSpec spec;
+  spec.images = 6;
+  spec.targets = 30;
+  spec.control_points = 0;
+  const test::SimulatedNetwork sim = test::SimulateConvergentNetwork(spec);
+  io::Project project = ProjectFrom(sim, io::MeasurementFrame::kImage);
+  project.surface.reset();
+  try {
+    RunProject(project);
+    FAIL() << "a network without datum was solved";
+  } catch (const adjust::RankDefectError& e) {
+    EXPECT_EQ(e.defect(), 7);
+    EXPECT_EQ(e.undetermined()[0].rfind("datum:", 0), 0u) << e.undetermined()[0];
+  }
+}
+
+}  // namespace
+}  // namespace rtcal::pipeline
