@@ -130,7 +130,6 @@ class Field {
   std::string file_;
 };
 
-
 /// Loads a YAML file; `what` names it in the errors ("project file").
 inline YAML::Node LoadYamlFile(const std::filesystem::path& path, const char* what) {
   const std::string file = path.string();

@@ -1,6 +1,7 @@
 #include "rtcal/sim/scenario.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -17,15 +18,21 @@ namespace {
 
 using io::Field;
 
-// The parameter names of calibration files and projects ("c", "x0", …, "b2").
+// A camera parameter by its name (camera::CollinearityModel::ParameterName: "c", "x0", "K1", …),
+// as projects name them; lower case accepted.
 camera::CollinearityModel::Parameter ParseParameter(const Field& field) {
-  static const char* const kNames[] = {"c", "x0", "y0", "k1", "k2", "k3", "p1", "p2", "b1", "b2"};
-  const std::string name = field.Choice(
-      {"c", "x0", "y0", "k1", "k2", "k3", "p1", "p2", "b1", "b2"});
+  const std::string text = field.String();
+  std::string list;
   for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
-    if (name == kNames[k]) return static_cast<camera::CollinearityModel::Parameter>(k);
+    const auto parameter = static_cast<camera::CollinearityModel::Parameter>(k);
+    const std::string name = camera::CollinearityModel::ParameterName(parameter);
+    list += (list.empty() ? "" : ", ") + name;
+    std::string lower = name;
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (text == name || text == lower) return parameter;
   }
-  field.Fail("is not a camera parameter");
+  field.Fail(fmt::format("must be a camera parameter ({}), got '{}'", list, text));
 }
 
 // A deviation table: columns point and dz_<unit>, '#' comments, tabs/commas/spaces.

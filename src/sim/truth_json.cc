@@ -72,13 +72,13 @@ std::string TruthJson(const Truth& truth) {
   }
   root["points"] = points;
 
-  static const char* const kParameterNames[] = {"c",  "x0", "y0", "k1", "k2",
-                                                "k3", "p1", "p2", "b1", "b2"};
   Json cameras = Json::array();
   for (const TrueCamera& c : truth.cameras) {
     Json parameters;
     for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
-      parameters[kParameterNames[k]] = Significant(c.model.parameters()[k]);
+      parameters[camera::CollinearityModel::ParameterName(
+          static_cast<camera::CollinearityModel::Parameter>(k))] =
+          Significant(c.model.parameters()[k]);
     }
     cameras.push_back({{"id", c.id}, {"parameters", parameters}});
   }

@@ -1,9 +1,6 @@
 rtcal_add_gtest(sim scenario SOURCES scenario_test.cc)
 rtcal_add_gtest(sim simulate SOURCES simulate_test.cc sim_test_util.cc)
-# Needs io::WriteProject (src/io/project.cc).
-if(EXISTS "${PROJECT_SOURCE_DIR}/src/io/project.cc")
-  rtcal_add_gtest(sim ohio40 SOURCES ohio40_test.cc)
-endif()
+rtcal_add_gtest(sim ohio40 SOURCES ohio40_test.cc)
 
 # rtcal_ba sim: a bad scenario is bad input (exit 3) with file, line and field; the bundled
 # scenario runs (into the build tree).

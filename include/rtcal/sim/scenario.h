@@ -30,7 +30,7 @@
 ///   axis: [200, 200]                    #   the file's x, y of the dish axis (default 0, 0)
 ///   centre_target: C                    # optional: one more target at the vertex
 /// cameras:                              # calibration files (camera_calibration.h)
-///   - {id: p30, calibration: ../cameras/wild-p30.yaml, self_calibration: [c, x0, y0]}
+///   - {id: p30, calibration: ../cameras/wild-p30.yaml, self_calibration: [c, x0, y0, K1]}
 /// stations:
 ///   kind: stereo_normal                 # stereo_normal | convergent
 ///   camera: p30

@@ -32,7 +32,7 @@
 ///                 "deviations": "table"},
 ///   "points": [{"id": "1", "role": "target", "position_m": [x, y, z], "dz_m": 0.049}, …],
 ///                                     // role: target | foreground
-///   "cameras": [{"id": "p30", "parameters": {"c": 0.165, "x0": 0, …, "b2": 0}}],
+///   "cameras": [{"id": "p30", "parameters": {"c": 0.165, "x0": 0, …, "B2": 0}}],
 ///   "images": [{"id": "left", "camera": "p30",
 ///               "cam_from_world": {"quaternion_wxyz": [w, x, y, z], "translation_m": [x, y, z]},
 ///               "centre_m": [x, y, z],
