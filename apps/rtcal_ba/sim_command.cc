@@ -25,13 +25,15 @@ struct SimArguments {
 
 int RunSim(const SimArguments& args) {
   const sim::Scenario scenario = sim::ReadScenario(args.scenario);
-  const std::filesystem::path directory =
-      args.output.empty() ? std::filesystem::path(args.scenario).parent_path() : args.output;
+  std::filesystem::path directory = args.output.empty()
+                                        ? std::filesystem::path(args.scenario).parent_path()
+                                        : std::filesystem::path(args.output);
+  if (directory.empty()) directory = ".";
   if (!args.quiet) {
     fmt::print(std::cerr, "rtcal_ba sim: {} (seed {})\n", scenario.name, scenario.seed);
   }
   const sim::SimulatedProject simulated = sim::SimulateProject(scenario);
-  sim::WriteSimulatedProject(simulated, directory.empty() ? "." : directory);
+  sim::WriteSimulatedProject(simulated, directory);
 
   const sim::Truth& truth = simulated.truth;
   std::size_t observations = 0;

@@ -66,3 +66,8 @@ control:
 adjustment:
   data_snooping: {alpha: 0.001}
 blunders: {fraction: 0.0, size_sigmas: [10, 50]}   # the printed tables carry their own
+surface:                                   # the project's analysis; design from the reflector
+  taper: {edge_db: 10, exponent: 2}
+  focal_zones: 4
+  ruze_frequencies: {values: [1.42, 5.0, 10.0], unit: GHz}
+  error_map: {interval: {value: 10, unit: mm}, axes: construction}   # the paper's Fig. 5

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "io/surface_fields.h"
 #include "io/yaml_field.h"
 #include "rtcal/core/units.h"
 #include "rtcal/io/points_file.h"
@@ -161,10 +162,10 @@ std::vector<PlannedTarget> PlanTargets(const TargetSpec& targets, double diamete
 
 Scenario ReadScenario(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const YAML::Node document = io::LoadYamlFile(path, "scenario file");
+  YAML::Node document = io::LoadYamlFile(path, "scenario file");
   const Field root(document, "", file);
   root.OnlyKeys({"rtcal_scenario", "name", "description", "seed", "reflector", "targets",
-                 "cameras", "stations", "noise", "control", "adjustment", "blunders"});
+                 "cameras", "stations", "noise", "control", "adjustment", "blunders", "surface"});
   const Field version = root["rtcal_scenario"];
   if (version.As<int>("the schema version 1") != kScenarioSchemaVersion) {
     version.Fail(fmt::format("must be 1 (the schema this rtcal reads), got {}",
@@ -453,6 +454,36 @@ Scenario ReadScenario(const std::filesystem::path& path) {
       if (s.blunders.max_sigmas < s.blunders.min_sigmas) size.Fail("must have min <= max");
     }
   }
+  if (root.Has("surface")) {
+    const Field section = root["surface"];
+    section.OnlyKeys({"construction_axes", "best_fit", "general_quadric", "snooping_alpha",
+                      "taper", "focal_zones", "ruze_frequencies", "error_map"});
+    // The design is the reflector's: stated for the shared reader, which requires it.
+    YAML::Node node = document["surface"];
+    node["design"]["focal_length"]["value"] = fmt::format("{}", s.reflector.focal_length_m);
+    node["design"]["focal_length"]["unit"] = "m";
+    io::SurfaceAnalysisFields fields = io::ReadSurfaceAnalysisFields(Field(node, "surface", file));
+    if (fields.given_vertex) {
+      section["construction_axes"].Fail("must be rim or none in a scenario (the vertex is known)");
+    }
+    s.surface.construction_axes_given = section.Has("construction_axes");
+    for (const std::string& id : fields.analysis.construction_axes.rim_ids) {
+      if (!target_ids.count(id)) {
+        section["construction_axes"]["rim_points"].Fail(
+            fmt::format("names '{}', which is no target", id));
+      }
+    }
+    s.surface.analysis = std::move(fields.analysis);
+    s.surface.error_map_interval_m = fields.error_map_interval_m;
+    // The shared reader falls back to the best-fit axes without construction axes; a scenario
+    // gets them from the rim unless it says otherwise, so the choice as written stands.
+    s.surface.error_map_on_construction_axes =
+        s.surface.construction_axes_given ? fields.error_map_on_construction_axes
+        : section.Has("error_map") && section["error_map"].Has("axes")
+            ? section["error_map"]["axes"].String() == "construction"
+            : true;
+  }
+  s.surface.analysis.design_focal_length_m = s.reflector.focal_length_m;
   return s;
 }
 

@@ -383,11 +383,16 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
   project.adjustment.data_snooping.enabled = scenario.data_snooping;
   project.adjustment.data_snooping.alpha = scenario.snooping_alpha;
   io::ProjectSurface analysis;
+  analysis.analysis = scenario.surface.analysis;
   analysis.analysis.design_focal_length_m = f;
-  if (rim_ids.size() >= 3) {
+  if (!scenario.surface.construction_axes_given && rim_ids.size() >= 3) {
     analysis.analysis.construction_axes.kind = surface::ConstructionAxes::Kind::kRim;
     analysis.analysis.construction_axes.rim_ids = rim_ids;
   }
+  analysis.error_map_interval_m = scenario.surface.error_map_interval_m;
+  analysis.error_map_on_construction_axes =
+      scenario.surface.error_map_on_construction_axes &&
+      analysis.analysis.construction_axes.kind != surface::ConstructionAxes::Kind::kNone;
   for (const ForegroundPoint& point : control.foreground) {
     analysis.exclude_points.push_back(point.id);
   }

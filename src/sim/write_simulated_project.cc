@@ -9,12 +9,19 @@
 namespace rtcal::sim {
 
 void WriteSimulatedProject(const SimulatedProject& simulated,
-                           const std::filesystem::path& directory) {
+                           const std::filesystem::path& output_directory) {
   std::error_code error;
+  // Absolute, so that io::WriteProject states every file relative to the project file
+  // ("left.csv", "../cameras/wild-p30.yaml") whatever the working directory.
+  const std::filesystem::path directory = std::filesystem::absolute(output_directory, error);
+  if (error) {
+    throw InputError(fmt::format("cannot resolve the output directory: {}", error.message()),
+                     {output_directory.string(), 0, 0, ""});
+  }
   std::filesystem::create_directories(directory, error);
   if (error) {
     throw InputError(fmt::format("cannot create the output directory: {}", error.message()),
-                     {directory.string(), 0, 0, ""});
+                     {output_directory.string(), 0, 0, ""});
   }
   // Measurement and control paths stay relative: io::WriteProject takes them relative to the
   // project file. A camera's calibration path was resolved against the scenario as the caller

@@ -66,6 +66,9 @@ control:
 adjustment:
   data_snooping: {alpha: 0.001}
 blunders: {fraction: 0.02, size_sigmas: [10, 50]}
+surface:
+  ruze_frequencies: {values: [1.42, 5.0], unit: GHz}
+  error_map: {interval: {value: 5, unit: mm}, axes: construction}
 )";
     if (!original.empty()) {
       const auto at = text.find(original);
@@ -109,6 +112,24 @@ TEST_F(ScenarioFile, ReadsAValidScenario) {
   EXPECT_EQ(s.control.chaining_pins->to, "R2-10");
   EXPECT_TRUE(s.data_snooping);
   EXPECT_DOUBLE_EQ(s.blunders.fraction, 0.02);
+  ASSERT_EQ(s.surface.analysis.ruze_frequencies_hz.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.surface.analysis.ruze_frequencies_hz[0], 1.42e9);
+  EXPECT_DOUBLE_EQ(s.surface.analysis.design_focal_length_m, 18 * 0.3048);
+  EXPECT_DOUBLE_EQ(s.surface.error_map_interval_m, 0.005);
+  EXPECT_FALSE(s.surface.construction_axes_given);
+}
+
+TEST_F(ScenarioFile, SurfaceDesignComesFromTheReflector) {
+  const std::string message = ExpectError(
+      Scenario("surface:\n", "surface:\n  design: {focal_length: {value: 5, unit: m}}\n"), 33,
+      "surface.design");
+  EXPECT_NE(message.find("not a known field"), std::string::npos);
+}
+
+TEST_F(ScenarioFile, SurfaceRimPointThatIsNoTarget) {
+  ExpectError(Scenario("surface:\n", "surface:\n  construction_axes: {kind: rim, rim_points: "
+                                      "[R2-01, R2-02, X]}\n"),
+              33, "surface.construction_axes.rim_points");
 }
 
 TEST_F(ScenarioFile, UnknownFieldNamesItsLine) {

@@ -60,6 +60,11 @@
 /// adjustment:
 ///   data_snooping: {alpha: 0.001}       # or false
 /// blunders: {fraction: 0.02, size_sigmas: [10, 50]}   # of the image points; recorded in truth
+/// surface:                              # optional: the project's surface analysis (project.h),
+///   ruze_frequencies: {values: [1.42, 5, 10], unit: GHz}  # its keys but design (the
+///   taper: {edge_db: 10, exponent: 2}   # reflector's) and exclude_points (the foreground);
+///   error_map: {interval: {value: 10, unit: mm}, axes: construction}
+///                                       # construction_axes default: rim, the levelled rim
 /// ```
 ///
 /// World frame of the simulation (and of the project it makes): right-handed metres, origin at
@@ -78,6 +83,7 @@
 #include "rtcal/camera/collinearity_model.h"
 #include "rtcal/core/error.h"
 #include "rtcal/export.h"
+#include "rtcal/surface/surface_analysis.h"
 
 namespace rtcal::sim {
 
@@ -190,6 +196,15 @@ struct BlunderSpec {
   double max_sigmas = 50.0;
 };
 
+/// The project's surface analysis; its design focal length is the reflector's.
+struct SurfaceSpec {
+  surface::SurfaceAnalysisOptions analysis;
+  /// Whether the scenario chose the construction axes; if not, they come from the rim targets.
+  bool construction_axes_given = false;
+  double error_map_interval_m = 0.010;
+  bool error_map_on_construction_axes = true;
+};
+
 struct Scenario {
   std::filesystem::path path;  ///< Of the scenario file (empty when built in memory).
   std::string name;
@@ -204,6 +219,7 @@ struct Scenario {
   bool data_snooping = true;
   double snooping_alpha = 0.001;
   BlunderSpec blunders;
+  SurfaceSpec surface;
 };
 
 /// Reads and validates a scenario and the files it names (calibrations, points and deviation
