@@ -23,7 +23,7 @@ images:
     sigma: {value: 0.0079, unit: mm}
 control: {file: control.csv, frame: site}
 distances:
-  - {from: 5, to: 13, distance: {value: 12.15945482812829, unit: m}, sigma: {value: 2, unit: mm}}
+  - {from: 5, to: 13, distance: {value: 12.161517968333513, unit: m}, sigma: {value: 2, unit: mm}}
 adjustment:
   datum: control
   robust_loss: {kind: none, scale: 3}

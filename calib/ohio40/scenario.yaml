@@ -20,7 +20,8 @@
 # centre target C at the vertex. True z: the design paraboloid (f = 18 ft) plus the Table IV
 # dz of that point (C: 0).
 # Datum as in 1959: levelled by the rim (heights of the 16 rim targets 1–16, ±1 mm), the
-# centre's x, y assigned, the azimuth by target 1's x (it lies on the +y side), the scale by the
+# centre's x, y assigned, the azimuth by target 1's x (it lies on the +y side; its y, known to
+# ±0.1 m, only says which of the two rotations that hold that x is meant), the scale by the
 # taped distance between two chaining pins (targets 5 and 13, across the dish, ±2 mm). Two more
 # taped distances, centre ring to rim, are checks (truth.json only).
 # The two tables are copies of shared/data/ockert1959 (see their headers).
@@ -58,7 +59,7 @@ control:
     points: ["1", "2", "3", "4", "5", "6", "7", "8", "9", "10", "11", "12", "13", "14", "15", "16"]
     sigma: {value: 1, unit: mm}
   centre: C
-  azimuth: {point: "1", axis: x}
+  azimuth: {point: "1", axis: x, approximate: {value: 0.1, unit: m}}
   chaining_pins: {from: "5", to: "13", sigma: {value: 2, unit: mm}}
   check_distances:
     - {from: "57", to: "1", sigma: {value: 2, unit: mm}}

@@ -396,9 +396,10 @@ Scenario ReadScenario(const std::filesystem::path& path) {
   if (control.Has("centre")) s.control.centre_id = require_target(control["centre"]);
   if (control.Has("azimuth")) {
     const Field a = control["azimuth"];
-    a.OnlyKeys({"point", "axis"});
+    a.OnlyKeys({"point", "axis", "approximate"});
     s.control.azimuth_id = require_target(a["point"]);
     s.control.azimuth_axis = a["axis"].Choice({"x", "y"}) == "x" ? 0 : 1;
+    if (a.Has("approximate")) s.control.azimuth_approximate_sigma_m = Sigma(a["approximate"], false);
   }
   auto require_object = [&](const Field& field, const std::string& id) {
     if (!object_ids.count(id)) field.Fail(fmt::format("names '{}', which is no point", id));

@@ -348,7 +348,15 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     c.sigma_m.x() = 0.0;
     c.sigma_m.y() = 0.0;
   }
-  if (!control.azimuth_id.empty()) control_of(control.azimuth_id).sigma_m[control.azimuth_axis] = 0.0;
+  if (!control.azimuth_id.empty()) {
+    adjust::ControlPoint& c = control_of(control.azimuth_id);
+    c.sigma_m[control.azimuth_axis] = 0.0;
+    if (control.azimuth_approximate_sigma_m > 0.0) {
+      const int other = 1 - control.azimuth_axis;
+      c.sigma_m[other] = control.azimuth_approximate_sigma_m;
+      c.point_in_world[other] += draw * control.azimuth_approximate_sigma_m * random.Gaussian();
+    }
+  }
   for (const ForegroundPoint& point : control.foreground) {
     adjust::ControlPoint& c = control_of(point.id);
     c.sigma_m = Eigen::Vector3d::Constant(control.foreground_sigma_m);

@@ -53,6 +53,7 @@ sim::Scenario PlatePairScenario() {
   s.control.centre_id = "C";
   s.control.azimuth_id = "R3-01";  // on +x: its y holds the azimuth
   s.control.azimuth_axis = 1;
+  s.control.azimuth_approximate_sigma_m = 0.1;
   s.control.chaining_pins = sim::TapedDistance{"R3-04", "R3-10", 1e-3};
   s.control.check_distances = {{"C", "R3-01", 1e-3}};
   s.blunders.fraction = 0.0;
@@ -80,6 +81,7 @@ sim::Scenario ConvergentDigitalScenario() {
   s.control.centre_id = "C";
   s.control.azimuth_id = "G1";
   s.control.azimuth_axis = 0;
+  s.control.azimuth_approximate_sigma_m = 0.1;
   s.control.foreground_sigma_m = 1e-3;
   s.control.foreground = {{"F1", {0.0, -8.0, -0.5}}, {"F2", {8.0, 0.0, -0.5}}};
   s.control.chaining_pins = sim::TapedDistance{"F1", "F2", 1e-3};

@@ -49,7 +49,10 @@
 /// control:                              # the datum: DatumKind::kControl
 ///   rim_levelling: {points: auto, sigma: {value: 1, unit: mm}}  # auto: r ≥ 0.95 r_max; or ids
 ///   centre: C                           # x, y held fixed
-///   azimuth: {point: "1", axis: x}      # one coordinate of a rim target held fixed
+///   azimuth: {point: "1", axis: x,      # one coordinate of a rim target held fixed; that
+///             approximate: {value: 0.1, unit: m}}   # alone holds it at two rotations about
+///                                       # the axis: its other coordinate, weighted this loosely
+///                                       # (optional), says which one (and the start values)
 ///   chaining_pins: {from: "5", to: "13", sigma: {value: 1, unit: mm}}   # the taped scale
 ///   check_distances:                    # taped too, but only written to the truth
 ///     - {from: "57", to: "1", sigma: {value: 1, unit: mm}}
@@ -184,6 +187,8 @@ struct ControlSpec {
   std::string centre_id;              ///< x, y held (empty: none).
   std::string azimuth_id;             ///< One coordinate held (empty: none).
   int azimuth_axis = 0;               ///< 0: x, 1: y.
+  /// > 0: the azimuth point's other plan coordinate is observed with this sigma (0: free).
+  double azimuth_approximate_sigma_m = 0.0;
   std::optional<TapedDistance> chaining_pins;
   std::vector<TapedDistance> check_distances;
   double foreground_sigma_m = 0.0;    ///< Per axis, > 0 when there are foreground points.

@@ -25,7 +25,7 @@ noise:
 control:
   rim_levelling: {points: auto, sigma: {value: 1, unit: mm}}
   centre: C
-  azimuth: {point: G1, axis: x}         # G1 lies on −y
+  azimuth: {point: G1, axis: x, approximate: {value: 0.1, unit: m}}   # G1 lies on −y
   chaining_pins: {from: F1, to: F2, sigma: {value: 1, unit: mm}}
   foreground:
     sigma: {value: 1, unit: mm}

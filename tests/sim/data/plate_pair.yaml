@@ -30,7 +30,7 @@ noise:
 control:
   rim_levelling: {points: auto, sigma: {value: 1, unit: mm}}
   centre: C
-  azimuth: {point: R3-01, axis: y}      # R3-01 lies on +x
+  azimuth: {point: R3-01, axis: y, approximate: {value: 0.1, unit: m}}   # R3-01 lies on +x
   chaining_pins: {from: R3-04, to: R3-10, sigma: {value: 1, unit: mm}}
   check_distances:
     - {from: C, to: R3-01, sigma: {value: 1, unit: mm}}
