@@ -6,7 +6,12 @@
 /// metres (origin at the design vertex, z along the axis), poses `cam_from_world`, image frame x
 /// right y down. Every random draw comes from one std::mt19937_64 seeded with `Scenario::seed`
 /// (Gaussians by Box–Muller on its raw 64-bit output, so that the numbers do not depend on the
-/// standard library's distributions): the same scenario gives the same project and truth.
+/// standard library's distributions): the same scenario gives the same project and truth. The
+/// draws come in this order, so that a change to one part shows up in everything after it:
+/// random surface deviations (per target), plate placement and deformation (per plate: rotation,
+/// shift x, y, scale difference, shear), the blunders (which points, then size and direction of
+/// each), image noise (per image point, in image order), fiducial noise, control (rim heights,
+/// the azimuth point's approximate coordinate, foreground points), taped distances.
 ///
 /// How a measured image point is made:
 ///   1. true object point → camera frame by the true pose → image frame by the true
@@ -105,8 +110,8 @@ struct Truth {
   double design_focal_length_m = 0.0;
   double diameter_m = 0.0;
   DeviationKind deviations = DeviationKind::kNone;
-  /// Focal length of the paraboloid best fitting the true targets (normal residuals, free axis);
-  /// empty with fewer than 7 targets.
+  /// Focal length of the paraboloid best fitting all true targets (normal residuals, free axis,
+  /// unweighted, no snooping); empty with fewer than 7 targets.
   std::optional<double> best_fit_focal_length_m;
   std::vector<TruePoint> points;
   std::vector<TrueCamera> cameras;
