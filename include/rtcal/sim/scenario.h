@@ -20,9 +20,11 @@
 ///     rms: {value: 2, unit: mm}         # random: a seeded Gaussian dz per target
 /// targets:                              # one of three layouts
 ///   kind: file                          # rings | grid | file
-///   rings:                              # rings: ids R<ring>-<k>, ring 1 innermost
+///   rings:                              # rings: ids R1-01, R1-02, …, ring 1 first, target
+///                                       # 01 on +x (R2, R4, …: half a step on)
 ///     - {radius: {value: 2, unit: m}, count: 8}
-///   spacing: {value: 1, unit: m}        # grid: ids G<k>, the points inside the diameter
+///   spacing: {value: 1, unit: m}        # grid: ids G1, G2, … row by row from −y, inside
+///                                       # the diameter
 ///   file: table2_model_coordinates.tsv  # file: its x, y (z ignored); io::ReadPointsTable
 ///   unit: mm                            #   when the columns carry no unit suffix
 ///   scale: 60                           #   model 1:N → full scale (default 1)
