@@ -11,22 +11,17 @@
 #include "rtcal/core/version.h"
 #include "rtcal/surface/error_map.h"
 
+#include "surface_output.h"
+
 namespace rtcal::io {
 namespace {
 
+using detail::JsonMatrix;
+using detail::JsonVector;
 using nlohmann::json;
 
-json Vector(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-json Matrix(const Eigen::MatrixXd& m) {
-  json rows = json::array();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    json row = json::array();
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
+json Vector(const Eigen::Vector3d& v) { return JsonVector(v); }
+json Matrix(const Eigen::MatrixXd& m) { return JsonMatrix(m); }
 
 json Figures(const surface::SurfaceFigures& f) {
   return {{"points", f.points},
@@ -146,41 +141,32 @@ std::vector<surface::ErrorMapPoint> MapPoints(const MeasuredPoints& points,
 
 }  // namespace
 
-PaperModeResult RunPaperMode(const PointsTable& table) {
-  std::vector<Eigen::Vector3d> raw;
-  for (const auto& record : table.records) raw.push_back(record.xyz);
-  PaperModeResult out;
-  out.unit = table.unit;
-  out.fit = surface::FitQuadricPaper(raw);
-  try {
-    out.standard_position = surface::StandardPositionPaper(out.fit.quadric);
-  } catch (const Error& e) {
-    out.failure = e.what();
+namespace detail {
+
+json JsonVector(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json JsonMatrix(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    json row = json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    rows.push_back(row);
   }
-  return out;
+  return rows;
 }
 
-std::string SurfaceResultsJson(const SurfaceJob& job, const MeasuredPoints& points,
-                               const surface::SurfaceAnalysis& analysis,
-                               const std::optional<PaperModeResult>& paper) {
+json SurfaceAnalysisJson(const MeasuredPoints& points, const surface::SurfaceAnalysis& analysis) {
   const surface::ParaboloidFit& fit = analysis.best_fit;
+  if (fit.points.size() != points.size() ||
+      analysis.best_fit_axes.deviations.size() != points.size() ||
+      analysis.focal_lengths.per_point_m.size() != points.size() ||
+      (analysis.construction_axes &&
+       analysis.construction_axes->deviations.size() != points.size())) {
+    throw InvalidArgumentError(
+        "surface analysis", "one result per analysed point",
+        fmt::format("{} points, {} fitted", points.size(), fit.points.size()));
+  }
   json doc;
-  doc["schema"] = "rtcal.surface/1";
-  doc["rtcal_version"] = VersionString();
-  doc["units"] = {{"length", "m"},
-                  {"angle", "rad"},
-                  {"frequency", "Hz"},
-                  {"frame",
-                   "right-handed; the points file's frame scaled to full size, y "
-                   "negated if the file was left-handed"}};
-  doc["job"] = {
-      {"name", job.name},
-      {"file", job.path.string()},
-      {"points_file", job.points_file.string()},
-      {"scale_denominator", job.points_options.scale_denominator},
-      {"file_handedness", job.points_options.handedness == Handedness::kLeft ? "left" : "right"},
-      {"design_focal_length_m", job.analysis.design_focal_length_m},
-      {"snooping_alpha", job.analysis.best_fit.snooping_alpha}};
   doc["paraboloid"] = Paraboloid(fit);
   doc["quadric"] = analysis.quadric ? Quadric(*analysis.quadric) : json(nullptr);
   doc["blunders"] = fit.blunders;
@@ -230,6 +216,68 @@ std::string SurfaceResultsJson(const SurfaceJob& job, const MeasuredPoints& poin
     rows.push_back(row);
   }
   doc["points"] = rows;
+  return doc;
+}
+
+SurfaceErrorMap ComputeSurfaceErrorMap(const std::string& name, const MeasuredPoints& points,
+                                       const surface::SurfaceAnalysis& analysis, double interval_m,
+                                       bool on_construction_axes, LengthUnit display_unit) {
+  SurfaceErrorMap out;
+  out.construction_axes = on_construction_axes && analysis.construction_axes.has_value();
+  const surface::AxesDeviations& axes =
+      out.construction_axes ? *analysis.construction_axes : analysis.best_fit_axes;
+  if (axes.deviations.size() != points.size() || analysis.best_fit.points.size() != points.size()) {
+    throw InvalidArgumentError(
+        "surface analysis", "one deviation per analysed point",
+        fmt::format("{} points, {} deviations", points.size(), axes.deviations.size()));
+  }
+  out.points = MapPoints(points, axes, analysis.best_fit);
+  surface::ErrorMapOptions map_options;
+  map_options.iso_interval_m = interval_m;
+  map_options.display_unit = display_unit;
+  map_options.title = fmt::format("{}: axial deviation from design ({} axes)", name,
+                                  out.construction_axes ? "construction" : "best-fit");
+  out.map = surface::ComputeErrorMap(out.points, map_options);
+  return out;
+}
+
+}  // namespace detail
+
+PaperModeResult RunPaperMode(const PointsTable& table) {
+  std::vector<Eigen::Vector3d> raw;
+  for (const auto& record : table.records) raw.push_back(record.xyz);
+  PaperModeResult out;
+  out.unit = table.unit;
+  out.fit = surface::FitQuadricPaper(raw);
+  try {
+    out.standard_position = surface::StandardPositionPaper(out.fit.quadric);
+  } catch (const Error& e) {
+    out.failure = e.what();
+  }
+  return out;
+}
+
+std::string SurfaceResultsJson(const SurfaceJob& job, const MeasuredPoints& points,
+                               const surface::SurfaceAnalysis& analysis,
+                               const std::optional<PaperModeResult>& paper) {
+  json doc;
+  doc["schema"] = "rtcal.surface/1";
+  doc["rtcal_version"] = VersionString();
+  doc["units"] = {{"length", "m"},
+                  {"angle", "rad"},
+                  {"frequency", "Hz"},
+                  {"frame",
+                   "right-handed; the points file's frame scaled to full size, y "
+                   "negated if the file was left-handed"}};
+  doc["job"] = {
+      {"name", job.name},
+      {"file", job.path.string()},
+      {"points_file", job.points_file.string()},
+      {"scale_denominator", job.points_options.scale_denominator},
+      {"file_handedness", job.points_options.handedness == Handedness::kLeft ? "left" : "right"},
+      {"design_focal_length_m", job.analysis.design_focal_length_m},
+      {"snooping_alpha", job.analysis.best_fit.snooping_alpha}};
+  doc.update(detail::SurfaceAnalysisJson(points, analysis));
   doc["paper_mode"] = paper ? Paper(*paper) : json(nullptr);
   // Ids and names come from user files: invalid UTF-8 is replaced rather than thrown on.
   return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
@@ -244,16 +292,11 @@ std::vector<std::filesystem::path> WriteSurfaceResults(
     throw InputError(fmt::format("cannot create the output directory: {}", error.message()),
                      {directory.string(), 0, 0, ""});
   }
-  const surface::AxesDeviations& axes =
-      job.error_map_on_construction_axes && analysis.construction_axes ? *analysis.construction_axes
-                                                                       : analysis.best_fit_axes;
-  const std::vector<surface::ErrorMapPoint> map_points = MapPoints(points, axes, analysis.best_fit);
-  surface::ErrorMapOptions map_options;
-  map_options.iso_interval_m = job.error_map_interval_m;
-  map_options.display_unit = job.output_unit;
-  map_options.title = fmt::format("{}: axial deviation from design ({} axes)", job.name,
-                                  &axes == &analysis.best_fit_axes ? "best-fit" : "construction");
-  const surface::ErrorMap map = surface::ComputeErrorMap(map_points, map_options);
+  const detail::SurfaceErrorMap error_map =
+      detail::ComputeSurfaceErrorMap(job.name, points, analysis, job.error_map_interval_m,
+                                     job.error_map_on_construction_axes, job.output_unit);
+  const std::vector<surface::ErrorMapPoint>& map_points = error_map.points;
+  const surface::ErrorMap& map = error_map.map;
 
   std::vector<std::filesystem::path> written;
   const auto json_path = directory / "surface.json";

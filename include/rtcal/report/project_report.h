@@ -1,0 +1,88 @@
+#pragma once
+
+/// \file
+/// The outputs of `rtcal_ba PROJECT`: everything a calibration run produced, written into one
+/// output directory, atomically as a whole.
+///
+/// | file | content |
+/// |---|---|
+/// | `results.json` | everything, SI units, schema `rtcal.results/1` (docs/results-format.md) |
+/// | `points.csv` | the adjusted points with standard errors and error ellipsoids, output unit |
+/// | `report.md`, `report.html` | the tables an antenna engineer asks for (HTML self-contained) |
+/// | `residuals.svg` | image residual vectors per image, magnified, and the histogram of w |
+/// | `error-map.svg`, `error-map.png`, `deviations.csv` | the surface error map (surface stage only) |
+///
+///     report::CheckOutputDirectory(project.output_directory, force);   // before any work
+///     pipeline::ProjectRun run = pipeline::RunProject(project, reporter);
+///     report::ReportOptions options;
+///     options.force = force;
+///     auto written = report::WriteProjectReport(run, project.output_directory, options);
+///
+/// Atomicity. Every file is written into a fresh sibling directory `<dir>.tmp-XXXXXX`, flushed,
+/// and the directory is then moved into place in one rename (with `force`, an existing `dir` is
+/// exchanged with it in one step — `renameat2(RENAME_EXCHANGE)`, or renamed aside where the file
+/// system cannot exchange — and the old one removed). A failure at any point removes the
+/// temporary directory and leaves an earlier `dir` exactly as it was.
+///
+/// Units and frames. `results.json` is SI (metres, radians, seconds, hertz) in the project's
+/// site (world) frame, right-handed. `points.csv`, the report and the pictures use
+/// `ReportOptions::output_unit` for lengths. Standard errors are a priori (σ0 = 1, what the
+/// stated observation sigmas predict) unless `ReportOptions::aposteriori_sigmas` asks for them
+/// scaled by the estimated σ0.
+///
+/// Nothing here prints or exits; failures are `rtcal::Error` subclasses naming the file.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rtcal/core/units.h"
+#include "rtcal/export.h"
+#include "rtcal/pipeline/run_project.h"
+
+namespace rtcal::report {
+
+/// The schema name written into results.json.
+inline constexpr const char* kResultsSchema = "rtcal.results/1";
+
+struct ReportOptions {
+  /// Replace an existing, non-empty output directory.
+  bool force = false;
+  /// Length unit of points.csv, the report tables and the pictures; empty: the project's
+  /// `output_unit`. results.json is always in metres.
+  std::optional<LengthUnit> output_unit;
+  /// Title of the report; empty: the project's name.
+  std::string title;
+  /// Scale every standard error, ellipsoid and correlation-free covariance by the estimated σ0
+  /// (a-posteriori figures), as is customary when the χ² test rejects the a-priori sigmas.
+  bool aposteriori_sigmas = false;
+};
+
+/// Called before any work: throws `InputError` naming `dir` when it exists and is not an empty
+/// directory ("output directory … exists; use --force to replace it"), unless `force`. Also
+/// throws `InputError` when `dir` exists and cannot be inspected.
+RTCAL_EXPORT void CheckOutputDirectory(const std::filesystem::path& dir, bool force);
+
+/// Writes the files listed in the file comment into `dir` (its parent is created when missing).
+/// Returns the paths written, inside `dir`. Throws `InputError` (naming `dir` or the file) when
+/// `dir` is occupied and `options.force` is false, or when a file or directory cannot be written
+/// or moved; the errors of the surface error map (`GeometryError`, `InvalidArgumentError`,
+/// `SolveError`) when the surface stage's map cannot be computed; `InvalidArgumentError` when the
+/// run is inconsistent (a residual indexing a missing observation). After any throw an earlier
+/// `dir` is unchanged and no temporary directory is left.
+RTCAL_EXPORT std::vector<std::filesystem::path> WriteProjectReport(
+    const pipeline::ProjectRun& run, const std::filesystem::path& dir,
+    const ReportOptions& options = {});
+
+/// The results.json document (schema `rtcal.results/1`, docs/results-format.md).
+RTCAL_EXPORT std::string ProjectResultsJson(const pipeline::ProjectRun& run,
+                                            const ReportOptions& options = {});
+
+/// The points.csv text: `#` comment lines (frame, handedness, unit, sigma scale), a header
+/// `id,x_<u>,y_<u>,z_<u>,sx_<u>,sy_<u>,sz_<u>,a_<u>,b_<u>,c_<u>,images,role`, then one row per
+/// adjusted point in the result's order; sigma columns empty where there is no covariance.
+RTCAL_EXPORT std::string PointsCsv(const pipeline::ProjectRun& run,
+                                   const ReportOptions& options = {});
+
+}  // namespace rtcal::report

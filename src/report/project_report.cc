@@ -1,0 +1,364 @@
+#include "rtcal/report/project_report.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <system_error>
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <stdio.h>   // renameat2 (glibc ≥ 2.28)
+#include <stdlib.h>  // mkdtemp
+#include <unistd.h>
+
+#include "rtcal/core/atomic_file.h"
+#include "rtcal/core/error.h"
+#include "rtcal/core/version.h"
+#include "rtcal/surface/error_map.h"
+
+#include "io/surface_output.h"
+#include "report_internal.h"
+
+namespace rtcal::report {
+namespace fs = std::filesystem;
+
+namespace detail {
+
+std::string Context::Role(const std::string& point_id) const {
+  const auto it = roles.find(point_id);
+  return it == roles.end() ? "target" : it->second;
+}
+
+Context MakeContext(const pipeline::ProjectRun& run, const ReportOptions& options) {
+  Context c;
+  c.run = &run;
+  c.unit = options.output_unit.value_or(run.project.output_unit);
+  c.metres_per_unit = MetresPer(c.unit);
+  c.unit_symbol = LengthUnitSymbol(c.unit);
+  c.aposteriori = options.aposteriori_sigmas;
+  const double sigma0 = run.adjustment.statistics.sigma0;
+  c.sigma_scale = options.aposteriori_sigmas && std::isfinite(sigma0) && sigma0 > 0 ? sigma0 : 1.0;
+  c.title = options.title.empty() ? run.project.name : options.title;
+  if (c.title.empty()) c.title = "rtcal calibration";
+  // A point that is weighted or fixed control anywhere is control; check-only otherwise.
+  for (const auto& control : run.network.control) {
+    auto& role = c.roles[control.point_id];
+    if (!control.check_only) {
+      role = "control";
+    } else if (role.empty()) {
+      role = "check";
+    }
+  }
+  return c;
+}
+
+std::vector<ImagePointResidual> ImagePointResiduals(const pipeline::ProjectRun& run) {
+  const auto& observations = run.network.image_points;
+  std::vector<int> slot(observations.size(), -1);
+  std::vector<ImagePointResidual> out;
+  for (const auto& r : run.adjustment.residuals) {
+    if (r.kind != adjust::ObservationKind::kImagePoint) continue;
+    if (r.index < 0 || static_cast<size_t>(r.index) >= observations.size() || r.component < 0 ||
+        r.component > 1) {
+      throw InvalidArgumentError("adjustment.residuals",
+                                 fmt::format("image-point indices below {}", observations.size()),
+                                 fmt::format("index {} component {}", r.index, r.component));
+    }
+    int& s = slot[static_cast<size_t>(r.index)];
+    if (s < 0) {
+      const auto& o = observations[static_cast<size_t>(r.index)];
+      s = static_cast<int>(out.size());
+      out.push_back({o.image_id, o.point_id, o.point_in_image_m, Eigen::Vector2d::Zero(),
+                     Eigen::Vector2d::Zero()});
+    }
+    out[static_cast<size_t>(s)].residual_m[r.component] = r.residual;
+    out[static_cast<size_t>(s)].standardised[r.component] = r.standardised;
+  }
+  return out;
+}
+
+double NormalCriticalValue(double alpha) {
+  if (!(alpha > 0.0 && alpha < 1.0)) return 0.0;
+  // Solve erfc(k/√2) = α by bisection: exact to rounding, and no table needed.
+  double lo = 0.0, hi = 40.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (std::erfc(mid / std::sqrt(2.0)) > alpha) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::optional<Eigen::Vector2d> FormatSize(const pipeline::ProjectRun& run,
+                                          const std::string& image_id) {
+  std::string camera_id;
+  for (const auto& image : run.network.images) {
+    if (image.id == image_id) camera_id = image.camera_id;
+  }
+  for (const auto& camera : run.project.cameras) {
+    if (camera.id != camera_id) continue;
+    const Eigen::Vector2d size = camera.calibration.format_size_m();
+    if (size.x() > 0 && size.y() > 0 && size.allFinite()) return size;
+  }
+  return std::nullopt;
+}
+
+std::string RelativePrecisionText(double n) {
+  if (!(std::isfinite(n) && n > 0)) return "–";
+  const auto rounded = static_cast<long long>(std::llround(n));
+  std::string digits = std::to_string(rounded);
+  std::string grouped;
+  for (size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) grouped += ' ';
+    grouped += digits[i];
+  }
+  return "1:" + grouped;
+}
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    switch (ch) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += ch;
+    }
+  }
+  return out;
+}
+
+}  // namespace detail
+
+namespace {
+
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char ch : text) {
+    if (ch == '"') out += '"';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+std::string Number(double value) {
+  return std::isfinite(value) ? fmt::format("{:.12g}", value) : std::string();
+}
+
+[[noreturn]] void ThrowFileError(const fs::path& path, const std::string& what, int error) {
+  throw InputError(fmt::format("cannot {}: {}", what, std::strerror(error)),
+                   {path.string(), 0, 0, ""});
+}
+
+/// fsync of a directory, so that the renames inside it survive a crash. Best effort: some file
+/// systems refuse fsync on directories, which loses durability, not correctness.
+void SyncDirectory(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+/// `dir` without a trailing separator ("out/" → "out").
+fs::path Normalised(const fs::path& dir) {
+  fs::path out = dir.lexically_normal();
+  if (out.filename().empty() && out.has_parent_path()) out = out.parent_path();
+  return out;
+}
+
+fs::path MakeSiblingDirectory(const fs::path& dir, const char* tag) {
+  std::string pattern = dir.string() + tag + "XXXXXX";
+  if (::mkdtemp(pattern.data()) == nullptr) {
+    ThrowFileError(dir, fmt::format("create a temporary directory beside it ({}XXXXXX)", tag),
+                   errno);
+  }
+  return fs::path(pattern);
+}
+
+/// Puts the finished `temp` at `dir`. Without an earlier `dir`: one rename. With one: one
+/// exchange (the old contents end up at `temp`), or, where the file system has no exchange, the
+/// old one renamed into an aside directory first and back again if the second rename fails.
+/// Returns what is to be removed afterwards (temp after an exchange, or the aside directory).
+fs::path MoveIntoPlace(const fs::path& temp, const fs::path& dir) {
+  std::error_code error;
+  const bool occupied = fs::symlink_status(dir, error).type() != fs::file_type::not_found;
+  if (!occupied) {
+    if (::rename(temp.c_str(), dir.c_str()) != 0)
+      ThrowFileError(dir, "move the results into place", errno);
+    return {};
+  }
+  if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, dir.c_str(), RENAME_EXCHANGE) == 0) return temp;
+  if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP) {
+    ThrowFileError(dir, "replace the earlier output directory", errno);
+  }
+  const fs::path aside = MakeSiblingDirectory(dir, ".old-");
+  const fs::path old = aside / "old";
+  if (::rename(dir.c_str(), old.c_str()) != 0) {
+    const int e = errno;
+    fs::remove(aside, error);
+    ThrowFileError(dir, "move the earlier output directory aside", e);
+  }
+  if (::rename(temp.c_str(), dir.c_str()) != 0) {
+    const int e = errno;
+    (void)::rename(old.c_str(), dir.c_str());
+    fs::remove(aside, error);
+    ThrowFileError(dir, "move the results into place", e);
+  }
+  return aside;
+}
+
+void WriteText(const fs::path& path, const std::string& text, std::vector<fs::path>* written) {
+  WriteFileAtomically(path, text);
+  written->push_back(path.filename());
+}
+
+std::vector<fs::path> WriteFiles(const pipeline::ProjectRun& run, const fs::path& temp,
+                                 const ReportOptions& options) {
+  const detail::Context context = detail::MakeContext(run, options);
+  std::vector<fs::path> written;
+  WriteText(temp / "results.json", ProjectResultsJson(run, options), &written);
+  WriteText(temp / "points.csv", PointsCsv(run, options), &written);
+
+  std::optional<io::detail::SurfaceErrorMap> map;
+  std::string map_svg;
+  if (run.surface && run.project.surface) {
+    const auto& s = *run.project.surface;
+    map = io::detail::ComputeSurfaceErrorMap(context.title, run.surface->points,
+                                             run.surface->analysis, s.error_map_interval_m,
+                                             s.error_map_on_construction_axes, context.unit);
+    map_svg = surface::RenderErrorMapSvg(map->map);
+    WriteText(temp / "error-map.svg", map_svg, &written);
+    surface::WriteErrorMapPng(map->map, temp / "error-map.png");
+    written.push_back("error-map.png");
+    surface::WriteDeviationsCsv(map->points, context.unit, temp / "deviations.csv");
+    written.push_back("deviations.csv");
+  }
+  const std::string residuals_svg = detail::ResidualPlotSvg(context);
+  WriteText(temp / "residuals.svg", residuals_svg, &written);
+  WriteText(temp / "report.md", detail::ReportMarkdown(context, map), &written);
+  WriteText(temp / "report.html", detail::ReportHtml(context, map, map_svg, residuals_svg),
+            &written);
+  return written;
+}
+
+}  // namespace
+
+void CheckOutputDirectory(const fs::path& dir, bool force) {
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(dir, error);
+  if (status.type() == fs::file_type::not_found) return;
+  if (error) {
+    throw InputError(fmt::format("cannot inspect the output directory: {}", error.message()),
+                     {dir.string(), 0, 0, ""});
+  }
+  if (force) return;
+  if (status.type() != fs::file_type::directory) {
+    throw InputError("output directory exists and is not a directory; use --force to replace it",
+                     {dir.string(), 0, 0, ""});
+  }
+  const bool empty = fs::is_empty(dir, error);
+  if (error) {
+    throw InputError(fmt::format("cannot inspect the output directory: {}", error.message()),
+                     {dir.string(), 0, 0, ""});
+  }
+  if (!empty) {
+    throw InputError("output directory exists and is not empty; use --force to replace it",
+                     {dir.string(), 0, 0, ""});
+  }
+}
+
+std::vector<fs::path> WriteProjectReport(const pipeline::ProjectRun& run, const fs::path& dir_in,
+                                         const ReportOptions& options) {
+  if (dir_in.empty()) throw InvalidArgumentError("dir", "an output directory", "an empty path");
+  const fs::path dir = Normalised(dir_in);
+  CheckOutputDirectory(dir, options.force);
+  std::error_code error;
+  if (dir.has_parent_path()) {
+    fs::create_directories(dir.parent_path(), error);
+    if (error) {
+      throw InputError(fmt::format("cannot create the parent directory: {}", error.message()),
+                       {dir.parent_path().string(), 0, 0, ""});
+    }
+  }
+  const fs::path temp = MakeSiblingDirectory(dir, ".tmp-");
+  std::vector<fs::path> names;
+  fs::path leftover;
+  try {
+    try {
+      names = WriteFiles(run, temp, options);
+      SyncDirectory(temp);
+      leftover = MoveIntoPlace(temp, dir);
+    } catch (const Error&) {
+      throw;
+    } catch (const fs::filesystem_error& e) {
+      throw InputError(e.code().message(), {e.path1().string(), 0, 0, ""});
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw InternalError(fmt::format("writing the report into {}: {}", dir.string(), e.what()));
+    }
+  } catch (...) {
+    fs::remove_all(temp, error);
+    throw;
+  }
+  SyncDirectory(dir.has_parent_path() ? dir.parent_path() : fs::path("."));
+  // The earlier results, now at `leftover`: their removal failing leaves a stray directory, not
+  // a wrong result, so it is not an error.
+  if (!leftover.empty()) fs::remove_all(leftover, error);
+  std::vector<fs::path> written;
+  for (const auto& name : names) written.push_back(dir / name);
+  return written;
+}
+
+std::string PointsCsv(const pipeline::ProjectRun& run, const ReportOptions& options) {
+  const detail::Context c = detail::MakeContext(run, options);
+  const std::string& u = c.unit_symbol;
+  std::string out;
+  out += fmt::format("# rtcal {} adjusted points: {}\n", VersionString(), c.title);
+  out += fmt::format("# frame: the project's site (world) frame, right-handed{}; lengths in {}\n",
+                     run.project.handedness == io::Handedness::kLeft
+                         ? " (the project files are left-handed: y here is their -y)"
+                         : "",
+                     u);
+  out += fmt::format(
+      "# sx, sy, sz: standard errors; a >= b >= c: semi-axes of the 1-sigma error ellipsoid; {}\n",
+      c.aposteriori ? "a posteriori (a priori x sigma0)" : "a priori (sigma0 = 1)");
+  out += fmt::format("# datum: {}\n", run.adjustment.datum);
+  out +=
+      fmt::format("id,x_{0},y_{0},z_{0},sx_{0},sy_{0},sz_{0},a_{0},b_{0},c_{0},images,role\n", u);
+  for (const auto& p : run.adjustment.points) {
+    std::string row = CsvField(p.id);
+    for (int k = 0; k < 3; ++k) row += "," + Number(c.L(p.point_in_world[k]));
+    if (p.has_covariance) {
+      const Eigen::Vector3d s = p.StandardErrors() * c.sigma_scale;
+      const Eigen::Vector3d axes = p.Ellipsoid().semi_axes_m * c.sigma_scale;
+      for (int k = 0; k < 3; ++k) row += "," + Number(c.L(s[k]));
+      for (int k = 0; k < 3; ++k) row += "," + Number(c.L(axes[k]));
+    } else {
+      row += ",,,,,,";
+    }
+    row += fmt::format(",{},{}\n", p.image_count, c.Role(p.id));
+    out += row;
+  }
+  return out;
+}
+
+}  // namespace rtcal::report

@@ -1,0 +1,424 @@
+// results.json, schema rtcal.results/1 (docs/results-format.md).
+
+#include <cmath>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "rtcal/core/version.h"
+#include "rtcal/report/project_report.h"
+
+#include "io/surface_output.h"
+#include "report_internal.h"
+
+namespace rtcal::report {
+namespace {
+
+using io::detail::JsonMatrix;
+using io::detail::JsonVector;
+using nlohmann::json;
+
+constexpr const char* kCameraParameterNames[camera::CollinearityModel::kNumParameters] = {
+    "c", "x0", "y0", "K1", "K2", "K3", "P1", "P2", "B1", "B2"};
+constexpr const char* kCameraParameterUnits[camera::CollinearityModel::kNumParameters] = {
+    "m", "m", "m", "m^-2", "m^-4", "m^-6", "m^-1", "m^-1", "1", "1"};
+
+/// A number, or null where it is not finite (nlohmann would write null anyway; this says so).
+json Finite(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+
+const char* DatumKindName(adjust::DatumKind kind) {
+  switch (kind) {
+    case adjust::DatumKind::kControl:
+      return "control";
+    case adjust::DatumKind::kMinimalConstraints:
+      return "minimal_constraints";
+    case adjust::DatumKind::kInnerConstraints:
+      return "free_network";
+  }
+  return "unknown";
+}
+
+// Local rather than io::MeasurementFrameName, whose definition lives with the project reader.
+const char* FrameName(io::MeasurementFrame frame) {
+  switch (frame) {
+    case io::MeasurementFrame::kComparator:
+      return "comparator";
+    case io::MeasurementFrame::kImage:
+      return "image";
+    case io::MeasurementFrame::kPixels:
+      return "pixels";
+  }
+  return "unknown";
+}
+
+json Project(const pipeline::ProjectRun& run, const detail::Context& c) {
+  const io::Project& p = run.project;
+  json out = {{"name", p.name},
+              {"description", p.description},
+              {"file", p.path.string()},
+              {"file_handedness", p.handedness == io::Handedness::kLeft ? "left" : "right"},
+              {"file_unit", LengthUnitSymbol(p.unit)},
+              {"output_unit", c.unit_symbol},
+              {"cameras", p.cameras.size()},
+              {"images", p.images.size()},
+              {"control_points", p.control.size()},
+              {"distances", p.distances.size()}};
+  if (p.site_origin) {
+    out["site_origin"] = {{"latitude_rad", p.site_origin->latitude_rad},
+                          {"longitude_rad", p.site_origin->longitude_rad},
+                          {"height_m", p.site_origin->height_m}};
+  } else {
+    out["site_origin"] = nullptr;
+  }
+  return out;
+}
+
+json Statistics(const pipeline::ProjectRun& run) {
+  const adjust::Statistics& s = run.adjustment.statistics;
+  const char* verdict = s.chi_square_passed
+                            ? "passed: the residuals agree with the a-priori sigmas"
+                            : (s.chi_square > s.chi_square_upper
+                                   ? "failed: residuals larger than the a-priori sigmas predict"
+                                   : "failed: residuals smaller than the a-priori sigmas predict");
+  return {{"observations", s.observations},
+          {"unknowns", s.unknowns},
+          {"redundancy", s.redundancy},
+          {"sigma0", Finite(s.sigma0)},
+          {"chi_square", Finite(s.chi_square)},
+          {"chi_square_lower", Finite(s.chi_square_lower)},
+          {"chi_square_upper", Finite(s.chi_square_upper)},
+          {"chi_square_alpha", run.adjustment_options.chi_square_alpha},
+          {"chi_square_passed", s.chi_square_passed},
+          {"verdict", verdict},
+          {"rms_point_sigma_m", Finite(s.rms_point_sigma_m)},
+          {"object_size_m", Finite(s.object_size_m)},
+          {"relative_precision", Finite(s.relative_precision)},
+          {"relative_precision_text", detail::RelativePrecisionText(s.relative_precision)}};
+}
+
+json Orientations(const pipeline::ProjectRun& run, const detail::Context& c,
+                  const std::vector<detail::ImagePointResidual>& residuals) {
+  json out = json::array();
+  for (const auto& image : run.adjustment.images) {
+    const Eigen::Quaterniond q = image.cam_from_world.rotation.normalized();
+    json row = {{"id", image.id},
+                {"rotation_quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                {"rotation_matrix", JsonMatrix(q.toRotationMatrix())},
+                {"translation_m", JsonVector(image.cam_from_world.translation)},
+                {"projection_centre_m", JsonVector(image.centre_in_world())}};
+    std::string camera_id;
+    bool fixed = false;
+    for (const auto& i : run.network.images) {
+      if (i.id == image.id) {
+        camera_id = i.camera_id;
+        fixed = i.fixed;
+      }
+    }
+    row["camera"] = camera_id;
+    row["fixed"] = fixed;
+    if (image.has_covariance) {
+      const Eigen::Matrix<double, 6, 6> cov = image.covariance * c.sigma_scale * c.sigma_scale;
+      const Eigen::Matrix<double, 6, 1> s = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+      row["rotation_sigma_rad"] = JsonVector(s.head<3>());
+      row["projection_centre_sigma_m"] = JsonVector(s.tail<3>());
+      row["covariance"] = JsonMatrix(cov);
+    } else {
+      row["rotation_sigma_rad"] = nullptr;
+      row["projection_centre_sigma_m"] = nullptr;
+      row["covariance"] = nullptr;
+    }
+    int n = 0;
+    double sum2 = 0;
+    for (const auto& r : residuals) {
+      if (r.image_id != image.id) continue;
+      ++n;
+      sum2 += r.residual_m.squaredNorm();
+    }
+    row["image_points"] = n;
+    row["rms_residual_m"] = n > 0 ? json(std::sqrt(sum2 / (2.0 * n))) : json(nullptr);
+    out.push_back(row);
+  }
+  return out;
+}
+
+json Cameras(const pipeline::ProjectRun& run, const detail::Context& c) {
+  json out = json::array();
+  for (const auto& camera : run.adjustment.cameras) {
+    const auto& values = camera.model.parameters();
+    const Eigen::VectorXd sigma = camera.has_covariance
+                                      ? Eigen::VectorXd(camera.StandardErrors() * c.sigma_scale)
+                                      : Eigen::VectorXd();
+    const camera::CameraCalibration* calibration = nullptr;
+    for (const auto& pc : run.project.cameras) {
+      if (pc.id == camera.id) calibration = &pc.calibration;
+    }
+    json parameters = json::object();
+    for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
+      json entry = {{"value", values[static_cast<size_t>(k)]},
+                    {"unit", kCameraParameterUnits[k]},
+                    {"free", false},
+                    {"sigma", nullptr}};
+      for (size_t f = 0; f < camera.free_parameters.size(); ++f) {
+        if (camera.free_parameters[f] != k) continue;
+        entry["free"] = true;
+        if (camera.has_covariance && static_cast<Eigen::Index>(f) < sigma.size()) {
+          entry["sigma"] = Finite(sigma[static_cast<Eigen::Index>(f)]);
+        }
+      }
+      entry["calibration_value"] =
+          calibration ? json(calibration->model.parameters()[static_cast<size_t>(k)])
+                      : json(nullptr);
+      parameters[kCameraParameterNames[k]] = entry;
+    }
+    json free = json::array();
+    for (const auto p : camera.free_parameters) free.push_back(kCameraParameterNames[p]);
+    json row = {{"id", camera.id},
+                {"parameters", parameters},
+                {"parameter_order", kCameraParameterNames},
+                {"free_parameters", free}};
+    row["calibration_file"] = calibration ? json(calibration->source) : json(nullptr);
+    row["correlation"] = camera.has_covariance && !camera.free_parameters.empty()
+                             ? JsonMatrix(camera.Correlation())
+                             : json(nullptr);
+    out.push_back(row);
+  }
+  return out;
+}
+
+json Points(const pipeline::ProjectRun& run, const detail::Context& c) {
+  json out = json::array();
+  for (const auto& p : run.adjustment.points) {
+    json row = {{"id", p.id},
+                {"role", c.Role(p.id)},
+                {"position_m", JsonVector(p.point_in_world)},
+                {"image_count", p.image_count}};
+    if (p.has_covariance) {
+      const adjust::ErrorEllipsoid e = p.Ellipsoid();
+      row["sigma_m"] = JsonVector(p.StandardErrors() * c.sigma_scale);
+      row["covariance_m2"] = JsonMatrix(p.covariance * c.sigma_scale * c.sigma_scale);
+      row["ellipsoid"] = {{"semi_axes_m", JsonVector(e.semi_axes_m * c.sigma_scale)},
+                          {"axes", JsonMatrix(e.axes)}};
+    } else {
+      row["sigma_m"] = nullptr;
+      row["covariance_m2"] = nullptr;
+      row["ellipsoid"] = nullptr;
+    }
+    out.push_back(row);
+  }
+  return out;
+}
+
+json ResidualSummary(const pipeline::ProjectRun& run, double critical) {
+  constexpr adjust::ObservationKind kKinds[] = {
+      adjust::ObservationKind::kImagePoint, adjust::ObservationKind::kControl,
+      adjust::ObservationKind::kDistance, adjust::ObservationKind::kDirection,
+      adjust::ObservationKind::kZenithAngle};
+  json out = json::array();
+  for (const auto kind : kKinds) {
+    int n = 0, beyond = 0;
+    double sum2 = 0, sumw2 = 0, max_w = 0, redundancy = 0;
+    for (const auto& r : run.adjustment.residuals) {
+      if (r.kind != kind) continue;
+      ++n;
+      sum2 += r.residual * r.residual;
+      sumw2 += r.standardised * r.standardised;
+      redundancy += r.redundancy;
+      max_w = std::max(max_w, std::abs(r.standardised));
+      if (std::abs(r.standardised) > critical) ++beyond;
+    }
+    if (n == 0) continue;
+    out.push_back({{"kind", adjust::ObservationKindName(kind)},
+                   {"unit", kind == adjust::ObservationKind::kDirection ||
+                                    kind == adjust::ObservationKind::kZenithAngle
+                                ? "rad"
+                                : "m"},
+                   {"count", n},
+                   {"rms_residual", std::sqrt(sum2 / n)},
+                   {"rms_standardised", std::sqrt(sumw2 / n)},
+                   {"max_abs_standardised", max_w},
+                   {"redundancy", redundancy},
+                   {"beyond_critical_value", beyond}});
+  }
+  return out;
+}
+
+std::string Describe(const pipeline::ProjectRun& run, const adjust::Residual& r) {
+  const auto i = static_cast<size_t>(r.index);
+  switch (r.kind) {
+    case adjust::ObservationKind::kImagePoint:
+      if (i < run.network.image_points.size()) {
+        const auto& o = run.network.image_points[i];
+        return fmt::format("image point {} in image {} ({})", o.point_id, o.image_id,
+                           r.component == 0 ? "x" : "y");
+      }
+      break;
+    case adjust::ObservationKind::kControl:
+      if (i < run.network.control.size()) {
+        return fmt::format("control {} {}", run.network.control[i].point_id,
+                           "xyz"[r.component % 3]);
+      }
+      break;
+    case adjust::ObservationKind::kDistance:
+      if (i < run.network.distances.size()) {
+        return fmt::format("distance {}–{}", run.network.distances[i].point_a,
+                           run.network.distances[i].point_b);
+      }
+      break;
+    case adjust::ObservationKind::kDirection:
+    case adjust::ObservationKind::kZenithAngle:
+      if (i < run.network.theodolite.size()) {
+        return fmt::format("{} {} → {}", adjust::ObservationKindName(r.kind),
+                           run.network.theodolite[i].station_id,
+                           run.network.theodolite[i].target_id);
+      }
+      break;
+  }
+  return fmt::format("{} #{}", adjust::ObservationKindName(r.kind), r.index);
+}
+
+json Blunders(const pipeline::ProjectRun& run, double critical) {
+  const auto& snooping = run.adjustment_options.data_snooping;
+  json removed = json::array();
+  for (const auto& r : run.adjustment.removed) {
+    removed.push_back({{"kind", adjust::ObservationKindName(r.kind)},
+                       {"index", r.index},
+                       {"w", r.standardised},
+                       {"description", r.description}});
+  }
+  json flagged = json::array();
+  for (const auto& r : run.adjustment.residuals) {
+    if (!(std::abs(r.standardised) > critical)) continue;
+    flagged.push_back({{"kind", adjust::ObservationKindName(r.kind)},
+                       {"index", r.index},
+                       {"component", r.component},
+                       {"w", r.standardised},
+                       {"residual", r.residual},
+                       {"description", Describe(run, r)}});
+  }
+  return {{"data_snooping",
+           {{"enabled", snooping.enabled}, {"alpha", snooping.alpha}, {"power", snooping.power}}},
+          {"critical_value", critical},
+          {"removed", removed},
+          {"flagged", flagged}};
+}
+
+json InteriorOrientations(const pipeline::ProjectRun& run) {
+  json out = json::array();
+  for (const auto& reduction : run.interior) {
+    json row = {{"image", reduction.image_id},
+                {"frame", FrameName(reduction.frame)}};
+    if (reduction.fiducial_fit) {
+      const auto& fit = *reduction.fiducial_fit;
+      json residuals = json::array();
+      for (const auto& r : fit.residuals()) {
+        residuals.push_back({{"fiducial", r.id},
+                             {"residual_m", {r.residual_m.x(), r.residual_m.y()}},
+                             {"length_m", r.residual_m.norm()}});
+      }
+      row["transform"] = camera::FiducialTransformName(fit.transform());
+      row["image_from_comparator"] = JsonMatrix(fit.image_from_comparator());
+      row["rms_m"] = fit.rms_m();
+      row["redundancy"] = fit.redundancy();
+      row["sigma0_m"] = fit.sigma0_m() ? json(*fit.sigma0_m()) : json(nullptr);
+      row["residuals"] = residuals;
+    } else {
+      row["transform"] = nullptr;
+    }
+    out.push_back(row);
+  }
+  return out;
+}
+
+json Solver(const pipeline::ProjectRun& run) {
+  const adjust::SolverSummary& s = run.adjustment.solver;
+  json iterations = json::array();
+  for (const auto& i : s.iterations) {
+    iterations.push_back({{"iteration", i.iteration},
+                          {"cost", i.cost},
+                          {"step_norm", i.step_norm},
+                          {"seconds", i.seconds}});
+  }
+  return {{"converged", s.converged},
+          {"cancelled", s.cancelled},
+          {"termination", s.termination},
+          {"linear_solver", s.linear_solver},
+          {"solves", s.solves},
+          {"iterations", s.iterations.size()},
+          {"initial_cost", Finite(s.initial_cost)},
+          {"final_cost", Finite(s.final_cost)},
+          {"solve_seconds", s.solve_seconds},
+          {"covariance_seconds", s.covariance_seconds},
+          {"iteration_log", iterations}};
+}
+
+json Surface(const pipeline::ProjectRun& run) {
+  if (!run.surface) return nullptr;
+  json out = io::detail::SurfaceAnalysisJson(run.surface->points, run.surface->analysis);
+  out["design_focal_length_m"] = nullptr;
+  if (run.project.surface) {
+    const auto& s = *run.project.surface;
+    out["design_focal_length_m"] = s.analysis.design_focal_length_m;
+    out["exclude_points"] = s.exclude_points;
+    out["error_map"] = {
+        {"interval_m", s.error_map_interval_m},
+        {"axes", s.error_map_on_construction_axes && run.surface->analysis.construction_axes
+                     ? "construction"
+                     : "best_fit"}};
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string ProjectResultsJson(const pipeline::ProjectRun& run, const ReportOptions& options) {
+  const detail::Context c = detail::MakeContext(run, options);
+  const auto residuals = detail::ImagePointResiduals(run);
+  const double critical = detail::NormalCriticalValue(run.adjustment_options.data_snooping.alpha);
+  json doc;
+  doc["schema"] = kResultsSchema;
+  doc["rtcal_version"] = VersionString();
+  doc["title"] = c.title;
+  doc["units"] = {{"length", "m"},
+                  {"angle", "rad"},
+                  {"time", "s"},
+                  {"frequency", "Hz"},
+                  {"frame",
+                   "the project's site (world) frame, right-handed; y negated against the "
+                   "project files when they are left-handed"},
+                  {"covariance",
+                   c.aposteriori ? "a posteriori (a priori x sigma0^2)" : "a priori (sigma0 = 1)"}};
+  doc["project"] = Project(run, c);
+  doc["cancelled"] = run.cancelled;
+  doc["warnings"] = run.warnings;
+  doc["datum"] = {{"kind", DatumKindName(run.adjustment_options.datum.kind)},
+                  {"description", run.adjustment.datum}};
+  doc["statistics"] = Statistics(run);
+  doc["orientations"] = Orientations(run, c, residuals);
+  doc["cameras"] = Cameras(run, c);
+  doc["points"] = Points(run, c);
+  json components = json::array();
+  for (const auto& v : run.adjustment.variance_components) {
+    components.push_back({{"group", v.group},
+                          {"observations", v.observations},
+                          {"redundancy", v.redundancy},
+                          {"factor", v.factor}});
+  }
+  doc["variance_components"] = components;
+  doc["residuals"] = ResidualSummary(run, critical);
+  doc["blunders"] = Blunders(run, critical);
+  json checks = json::array();
+  for (const auto& cp : run.adjustment.check_points) {
+    checks.push_back({{"id", cp.point_id},
+                      {"difference_m", JsonVector(cp.difference_m)},
+                      {"sigma_m", JsonVector(cp.sigma_m * c.sigma_scale)},
+                      {"distance_m", cp.difference_m.norm()}});
+  }
+  doc["check_points"] = checks;
+  doc["interior_orientation"] = InteriorOrientations(run);
+  doc["surface"] = Surface(run);
+  doc["solver"] = Solver(run);
+  // Ids and names come from user files: invalid UTF-8 is replaced rather than thrown on.
+  return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+}  // namespace rtcal::report

@@ -1,0 +1,449 @@
+#include "rtcal/report/project_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "rtcal/adjust/bundle_adjustment.h"
+#include "rtcal/core/error.h"
+#include "rtcal/core/units.h"
+#include "rtcal/surface/surface_analysis.h"
+
+#include "../adjust/simulated_network.h"
+
+namespace rtcal::report {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// The report writes numbers as nlohmann writes doubles (round trip) in results.json and with 12
+// significant digits in points.csv: the CSV tolerance is that rounding.
+constexpr double kCsvRelativeTolerance = 1e-11;
+constexpr double kInjectedBlunderM = 20e-6;  // 40 σ of the simulated 0.5 µm image noise
+
+/// A run filled without the pipeline: a simulated convergent network with self-calibration, one
+/// blunder injected, adjusted with data snooping; the surface analysis of the adjusted points;
+/// one plate-style interior orientation so that its table has something to show.
+pipeline::ProjectRun MakeRun(bool with_surface) {
+  test::NetworkSpec spec;
+  spec.images = 6;
+  spec.targets = 40;
+  spec.self_calibration = true;
+  spec.seed = 7;
+  test::SimulatedNetwork simulated = test::SimulateConvergentNetwork(spec);
+
+  pipeline::ProjectRun run;
+  run.network = simulated.network;
+  run.network.image_points[5].point_in_image_m.x() += kInjectedBlunderM;
+  // The last control point becomes a check point.
+  run.network.control.back().check_only = true;
+  run.adjustment_options.data_snooping.enabled = true;
+  run.adjustment_options.num_threads = 1;
+  run.adjustment = adjust::AdjustBundle(run.network, run.adjustment_options);
+
+  run.project.name = "Simulated 12-m reflector";
+  run.project.output_unit = LengthUnit::kMillimetres;
+  io::ProjectCamera camera;
+  camera.id = "fullframe";
+  camera.calibration.source = "simulated-fullframe.yaml";
+  camera.calibration.kind = camera::CameraKind::kDigital;
+  camera.calibration.model = test::SimulatedCamera();
+  camera.calibration.sensor = camera::DigitalSensor(7200, 4800, 5e-6, 5e-6);
+  run.project.cameras.push_back(camera);
+
+  const std::vector<camera::Fiducial> calibrated = {{"1", {-0.017, -0.011}},
+                                                    {"2", {0.017, -0.011}},
+                                                    {"3", {0.017, 0.011}},
+                                                    {"4", {-0.017, 0.011}}};
+  std::vector<camera::FiducialObservation> measured;
+  for (size_t k = 0; k < calibrated.size(); ++k) {
+    const double e = (k % 2 == 0 ? 1.0 : -1.0) * 1.5e-6;
+    measured.push_back({calibrated[k].id, calibrated[k].point_in_image + Eigen::Vector2d(e, -e)});
+  }
+  pipeline::ImageReduction reduction;
+  reduction.image_id = "I0";
+  reduction.frame = io::MeasurementFrame::kComparator;
+  reduction.fiducial_fit = camera::InteriorOrientation::Fit(calibrated, measured);
+  run.interior.push_back(reduction);
+  for (size_t i = 1; i < run.network.images.size(); ++i) {
+    run.interior.push_back({run.network.images[i].id, io::MeasurementFrame::kImage, std::nullopt});
+  }
+
+  if (with_surface) {
+    io::ProjectSurface surface;
+    surface.analysis.design_focal_length_m = 0.4 * spec.diameter_m;
+    surface.analysis.construction_axes.kind = surface::ConstructionAxes::Kind::kRim;
+    surface.analysis.construction_axes.rim_ids = {"C0", "C1", "C2", "C3"};
+    surface.analysis.ruze_frequencies_hz = {1.4e9, 10e9};
+    surface.error_map_interval_m = 0.0002;
+    run.project.surface = surface;
+    pipeline::SurfaceStage stage;
+    for (const auto& p : run.adjustment.points) {
+      stage.points.push_back({p.id, p.point_in_world, p.covariance});
+    }
+    stage.analysis = surface::AnalyseSurface(stage.points, surface.analysis);
+    run.surface = stage;
+  }
+  return run;
+}
+
+const pipeline::ProjectRun& Run() {
+  static const pipeline::ProjectRun run = MakeRun(true);
+  return run;
+}
+
+const pipeline::ProjectRun& RunWithoutSurface() {
+  static const pipeline::ProjectRun run = [] {
+    pipeline::ProjectRun r = Run();
+    r.surface.reset();
+    r.project.surface.reset();
+    return r;
+  }();
+  return run;
+}
+
+/// A fresh, empty scratch directory for one test (removed again at the end of the test).
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name)
+      : path_(fs::temp_directory_path() / ("rtcal_report_test_" + name)) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code error;
+    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, error);
+    fs::remove_all(path_, error);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Relative path → content of every file under `dir`.
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file()) {
+      out[fs::relative(entry.path(), dir).string()] = ReadFile(entry.path());
+    }
+  }
+  return out;
+}
+
+/// Entries of `parent` whose name contains ".tmp-" or ".old-".
+std::vector<std::string> Leftovers(const fs::path& parent) {
+  std::vector<std::string> out;
+  for (const auto& entry : fs::directory_iterator(parent)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find(".tmp-") != std::string::npos || name.find(".old-") != std::string::npos) {
+      out.push_back(name);
+    }
+  }
+  return out;
+}
+
+std::vector<std::vector<std::string>> CsvRows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream fields(line);
+    while (std::getline(fields, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(ProjectReport, TheSimulatedRunIsWhatTheTestsExpect) {
+  const auto& run = Run();
+  ASSERT_FALSE(run.adjustment.points.empty());
+  ASSERT_TRUE(run.adjustment.points[0].has_covariance);
+  ASSERT_FALSE(run.adjustment.removed.empty()) << "the injected blunder is snooped";
+  ASSERT_TRUE(run.surface.has_value());
+  ASSERT_FALSE(run.adjustment.check_points.empty());
+}
+
+TEST(ProjectReport, WritesEveryFile) {
+  ScratchDir scratch("every_file");
+  const fs::path dir = scratch.path() / "results";
+  const auto written = WriteProjectReport(Run(), dir);
+  const std::vector<std::string> expected = {"results.json",  "points.csv",     "error-map.svg",
+                                             "error-map.png", "deviations.csv", "residuals.svg",
+                                             "report.md",     "report.html"};
+  ASSERT_EQ(written.size(), expected.size());
+  for (const auto& name : expected) {
+    EXPECT_NE(std::find(written.begin(), written.end(), dir / name), written.end()) << name;
+    ASSERT_TRUE(fs::is_regular_file(dir / name)) << name;
+    EXPECT_GT(fs::file_size(dir / name), 200u) << name;
+  }
+  EXPECT_EQ(Snapshot(dir).size(), expected.size()) << "nothing else in the directory";
+  EXPECT_TRUE(Leftovers(scratch.path()).empty());
+  const std::string png = ReadFile(dir / "error-map.png");
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+TEST(ProjectReport, ResultsJsonCarriesTheResultsNumbers) {
+  const auto& run = Run();
+  const json doc = json::parse(ProjectResultsJson(run));
+  EXPECT_EQ(doc["schema"], kResultsSchema);
+  EXPECT_EQ(doc["units"]["length"], "m");
+  EXPECT_DOUBLE_EQ(doc["statistics"]["sigma0"].get<double>(), run.adjustment.statistics.sigma0);
+  EXPECT_EQ(doc["statistics"]["redundancy"].get<int>(), run.adjustment.statistics.redundancy);
+  EXPECT_DOUBLE_EQ(doc["statistics"]["relative_precision"].get<double>(),
+                   run.adjustment.statistics.relative_precision);
+
+  ASSERT_EQ(doc["points"].size(), run.adjustment.points.size());
+  for (size_t i : {size_t{0}, run.adjustment.points.size() - 1}) {
+    const auto& p = run.adjustment.points[i];
+    const json& row = doc["points"][i];
+    EXPECT_EQ(row["id"], p.id);
+    const Eigen::Vector3d s = p.StandardErrors();
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_DOUBLE_EQ(row["position_m"][k].get<double>(), p.point_in_world[k]);
+      EXPECT_DOUBLE_EQ(row["sigma_m"][k].get<double>(), s[k]);
+      EXPECT_DOUBLE_EQ(row["ellipsoid"]["semi_axes_m"][k].get<double>(),
+                       p.Ellipsoid().semi_axes_m[k]);
+    }
+    EXPECT_EQ(row["image_count"].get<int>(), p.image_count);
+  }
+  EXPECT_EQ(doc["points"].back()["role"], "check");
+
+  const auto& fit = run.surface->analysis.best_fit;
+  EXPECT_DOUBLE_EQ(doc["surface"]["paraboloid"]["focal_length_m"].get<double>(),
+                   fit.paraboloid.focal_length_m);
+  EXPECT_DOUBLE_EQ(doc["surface"]["focal_length"]["best_fit_se_m"].get<double>(),
+                   fit.standard_errors[surface::kFocalLength]);
+  EXPECT_EQ(doc["surface"]["ruze"].size(), 2u);
+
+  // The camera's principal distance, free in the self-calibration, with its σ.
+  const auto& camera = run.adjustment.cameras[0];
+  const json& c = doc["cameras"][0]["parameters"]["c"];
+  EXPECT_DOUBLE_EQ(c["value"].get<double>(), camera.model.c_m());
+  EXPECT_TRUE(c["free"].get<bool>());
+  EXPECT_DOUBLE_EQ(c["sigma"].get<double>(), camera.StandardErrors()[0]);
+  EXPECT_EQ(doc["cameras"][0]["correlation"].size(), camera.free_parameters.size());
+
+  ASSERT_EQ(doc["orientations"].size(), run.adjustment.images.size());
+  const auto& image = run.adjustment.images[2];
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_DOUBLE_EQ(doc["orientations"][2]["projection_centre_m"][k].get<double>(),
+                     image.centre_in_world()[k]);
+  }
+  EXPECT_EQ(doc["blunders"]["removed"].size(), run.adjustment.removed.size());
+  EXPECT_EQ(doc["check_points"].size(), run.adjustment.check_points.size());
+  EXPECT_EQ(doc["interior_orientation"][0]["transform"], "affine");
+  EXPECT_EQ(doc["interior_orientation"][0]["residuals"].size(), 4u);
+  EXPECT_FALSE(doc["solver"]["termination"].get<std::string>().empty());
+}
+
+TEST(ProjectReport, APosterioriSigmasAreScaledBySigma0) {
+  const auto& run = Run();
+  ReportOptions options;
+  options.aposteriori_sigmas = true;
+  const json doc = json::parse(ProjectResultsJson(run, options));
+  const auto& p = run.adjustment.points[0];
+  EXPECT_DOUBLE_EQ(doc["points"][0]["sigma_m"][0].get<double>(),
+                   p.StandardErrors()[0] * run.adjustment.statistics.sigma0);
+}
+
+TEST(ProjectReport, PointsCsvRowsAreTheAdjustedPointsInTheOutputUnit) {
+  const auto& run = Run();
+  for (const LengthUnit unit : {LengthUnit::kMillimetres, LengthUnit::kFeet}) {
+    ReportOptions options;
+    options.output_unit = unit;
+    const std::string text = PointsCsv(run, options);
+    EXPECT_NE(text.find("right-handed"), std::string::npos);
+    const auto rows = CsvRows(text);
+    ASSERT_EQ(rows.size(), run.adjustment.points.size() + 1);
+    const std::string u = LengthUnitSymbol(unit);
+    EXPECT_EQ(rows[0][1], "x_" + u);
+    EXPECT_EQ(rows[0][4], "sx_" + u);
+    for (size_t i = 0; i < run.adjustment.points.size(); ++i) {
+      const auto& p = run.adjustment.points[i];
+      const auto& row = rows[i + 1];
+      ASSERT_EQ(row.size(), 12u) << i;
+      EXPECT_EQ(row[0], p.id);
+      const Eigen::Vector3d s = p.StandardErrors();
+      const Eigen::Vector3d a = p.Ellipsoid().semi_axes_m;
+      for (int k = 0; k < 3; ++k) {
+        const double x = p.point_in_world[k] / MetresPer(unit);
+        EXPECT_NEAR(std::stod(row[1 + k]), x, kCsvRelativeTolerance * std::max(1.0, std::abs(x)));
+        EXPECT_NEAR(std::stod(row[4 + k]), s[k] / MetresPer(unit),
+                    kCsvRelativeTolerance * s[k] / MetresPer(unit));
+        EXPECT_NEAR(std::stod(row[7 + k]), a[k] / MetresPer(unit),
+                    kCsvRelativeTolerance * a[k] / MetresPer(unit));
+      }
+      EXPECT_EQ(std::stoi(row[10]), p.image_count);
+      EXPECT_EQ(row[11], p.id.rfind("C", 0) == 0 ? (p.id == "C3" ? "check" : "control") : "target");
+    }
+  }
+}
+
+TEST(ProjectReport, ReportHasTheTablesAnEngineerAsksFor) {
+  ScratchDir scratch("tables");
+  const fs::path dir = scratch.path() / "out";
+  WriteProjectReport(Run(), dir);
+  const std::string md = ReadFile(dir / "report.md");
+  for (const char* needle :
+       {"Focal length", "| design |", "Surface RMS", "RMS half-path", "D/RMS", "Ruze", "σ0",
+        "χ² test", "Removed by data snooping", "relative precision", "1:", "Fiducial residuals",
+        "Exterior orientation", "Camera fullframe", "Correlations", "Check points", "Solver",
+        "![error-map](error-map.svg)", "![residuals](residuals.svg)"}) {
+    EXPECT_NE(md.find(needle), std::string::npos) << needle;
+  }
+  const std::string html = ReadFile(dir / "report.html");
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(html.find("<table>"), std::string::npos);
+  // Self-contained: both pictures inline, nothing fetched.
+  size_t svgs = 0;
+  for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
+    ++svgs;
+  EXPECT_EQ(svgs, 2u);
+  EXPECT_EQ(html.find("<?xml"), std::string::npos);
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(html.find("href=\"http"), std::string::npos);
+}
+
+TEST(ProjectReport, ResidualPlotHasAPanelPerImageAScaleBarAndTheHistogram) {
+  ScratchDir scratch("residuals");
+  const fs::path dir = scratch.path() / "out";
+  WriteProjectReport(Run(), dir);
+  const std::string svg = ReadFile(dir / "residuals.svg");
+  size_t panels = 0;
+  for (size_t at = svg.find("class=\"panel\""); at != std::string::npos;
+       at = svg.find("class=\"panel\"", at + 1)) {
+    ++panels;
+  }
+  EXPECT_EQ(panels, Run().network.images.size());
+  EXPECT_NE(svg.find("µm residual (×"), std::string::npos);
+  EXPECT_NE(svg.find("class=\"normal\""), std::string::npos);
+  EXPECT_NE(svg.find("class=\"bin\""), std::string::npos);
+  EXPECT_NE(svg.find("vec large"), std::string::npos) << "the blunder's neighbours show";
+}
+
+TEST(ProjectReport, WithoutASurfaceStageTheSurfacePartsAreOmitted) {
+  ScratchDir scratch("no_surface");
+  const fs::path dir = scratch.path() / "out";
+  const auto written = WriteProjectReport(RunWithoutSurface(), dir);
+  EXPECT_EQ(written.size(), 5u);
+  EXPECT_FALSE(fs::exists(dir / "error-map.svg"));
+  EXPECT_FALSE(fs::exists(dir / "error-map.png"));
+  const std::string md = ReadFile(dir / "report.md");
+  EXPECT_EQ(md.find("Reflector surface"), std::string::npos);
+  EXPECT_EQ(md.find("Ruze"), std::string::npos);
+  EXPECT_EQ(md.find("error-map"), std::string::npos);
+  const std::string html = ReadFile(dir / "report.html");
+  EXPECT_EQ(html.find("Ruze"), std::string::npos);
+  const json doc = json::parse(ReadFile(dir / "results.json"));
+  EXPECT_TRUE(doc["surface"].is_null());
+}
+
+TEST(CheckOutputDirectory, AcceptsAMissingOrEmptyDirectoryAndRefusesAFullOne) {
+  ScratchDir scratch("check");
+  EXPECT_NO_THROW(CheckOutputDirectory(scratch.path() / "missing", false));
+  fs::create_directories(scratch.path() / "empty");
+  EXPECT_NO_THROW(CheckOutputDirectory(scratch.path() / "empty", false));
+  fs::create_directories(scratch.path() / "full");
+  std::ofstream(scratch.path() / "full" / "old.txt") << "old";
+  try {
+    CheckOutputDirectory(scratch.path() / "full", false);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("use --force to replace it"), std::string::npos);
+    EXPECT_EQ(e.location().file, (scratch.path() / "full").string());
+  }
+  EXPECT_NO_THROW(CheckOutputDirectory(scratch.path() / "full", true));
+}
+
+TEST(ProjectReport, RefusesToOverwriteWithoutForce) {
+  ScratchDir scratch("no_force");
+  const fs::path dir = scratch.path() / "out";
+  fs::create_directories(dir);
+  std::ofstream(dir / "keep.txt") << "earlier results";
+  const auto before = Snapshot(dir);
+  EXPECT_THROW(WriteProjectReport(Run(), dir), InputError);
+  EXPECT_EQ(Snapshot(dir), before);
+  EXPECT_TRUE(Leftovers(scratch.path()).empty());
+}
+
+TEST(ProjectReport, ForceReplacesTheEarlierDirectory) {
+  ScratchDir scratch("force");
+  const fs::path dir = scratch.path() / "out";
+  fs::create_directories(dir / "sub");
+  std::ofstream(dir / "sub" / "stale.txt") << "stale";
+  ReportOptions options;
+  options.force = true;
+  WriteProjectReport(RunWithoutSurface(), dir, options);
+  EXPECT_FALSE(fs::exists(dir / "sub"));
+  EXPECT_TRUE(fs::exists(dir / "results.json"));
+  // Again over the report just written, now with the surface stage.
+  WriteProjectReport(Run(), dir, options);
+  EXPECT_TRUE(fs::exists(dir / "error-map.png"));
+  EXPECT_EQ(Snapshot(dir).size(), 8u);
+  EXPECT_TRUE(Leftovers(scratch.path()).empty());
+}
+
+TEST(ProjectReport, AFailureLeavesTheEarlierDirectoryUnchangedAndNoTemporaryDirectory) {
+  ScratchDir scratch("failure");
+  const fs::path dir = scratch.path() / "out";
+  WriteProjectReport(RunWithoutSurface(), dir);
+  const auto before = Snapshot(dir);
+  ASSERT_FALSE(before.empty());
+
+  // A surface stage whose error map cannot be computed: every point set aside as a blunder
+  // leaves no point to interpolate (GeometryError), after results.json and points.csv were
+  // already written into the temporary directory.
+  pipeline::ProjectRun broken = Run();
+  for (auto& p : broken.surface->analysis.best_fit.points) p.blunder = true;
+  ReportOptions options;
+  options.force = true;
+  EXPECT_THROW(WriteProjectReport(broken, dir, options), GeometryError);
+  EXPECT_EQ(Snapshot(dir), before);
+  EXPECT_TRUE(Leftovers(scratch.path()).empty());
+
+  // The same without an earlier directory: nothing at all is left.
+  const fs::path fresh = scratch.path() / "fresh";
+  EXPECT_THROW(WriteProjectReport(broken, fresh, options), GeometryError);
+  EXPECT_FALSE(fs::exists(fresh));
+  EXPECT_TRUE(Leftovers(scratch.path()).empty());
+}
+
+TEST(ProjectReport, AnUnwritableParentIsAnInputErrorNamingIt) {
+  ScratchDir scratch("unwritable");
+  // The parent is a plain file: nothing can be created below it (this holds for root too, for
+  // whom permission bits would not).
+  const fs::path parent = scratch.path() / "file";
+  std::ofstream(parent) << "not a directory";
+  try {
+    WriteProjectReport(Run(), parent / "out");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.location().file.find("file"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ReadFile(parent), "not a directory");
+}
+
+}  // namespace
+}  // namespace rtcal::report
