@@ -2,13 +2,15 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <random>
 #include <system_error>
 
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <stdio.h>   // renameat2 (glibc ≥ 2.28)
-#include <stdlib.h>  // mkdtemp
+#include <stdio.h>     // renameat2 (glibc ≥ 2.28)
+#include <sys/stat.h>  // mkdir
 #include <unistd.h>
 
 #include "rtcal/core/atomic_file.h"
@@ -184,13 +186,27 @@ fs::path Normalised(const fs::path& dir) {
   return out;
 }
 
+/// A new, empty directory `<dir><tag>XXXXXX` (six random letters and digits). Made with mkdir
+/// rather than mkdtemp so that it gets the permissions the umask gives an ordinary directory
+/// (mkdtemp's are 0700, which the finished output directory would keep).
 fs::path MakeSiblingDirectory(const fs::path& dir, const char* tag) {
-  std::string pattern = dir.string() + tag + "XXXXXX";
-  if (::mkdtemp(pattern.data()) == nullptr) {
-    ThrowFileError(dir, fmt::format("create a temporary directory beside it ({}XXXXXX)", tag),
-                   errno);
+  static constexpr char kLetters[] =
+      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  std::random_device device;
+  std::mt19937_64 random((static_cast<std::uint64_t>(device()) << 32) ^ device() ^
+                         static_cast<std::uint64_t>(::getpid()));
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(sizeof(kLetters)) - 2);
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::string name = dir.string() + tag;
+    for (int k = 0; k < 6; ++k) name += kLetters[pick(random)];
+    if (::mkdir(name.c_str(), 0777) == 0) return fs::path(name);
+    if (errno != EEXIST) {
+      ThrowFileError(dir, fmt::format("create a temporary directory beside it ({}XXXXXX)", tag),
+                     errno);
+    }
   }
-  return fs::path(pattern);
+  ThrowFileError(dir, fmt::format("create a temporary directory beside it ({}XXXXXX)", tag),
+                 EEXIST);
 }
 
 /// Puts the finished `temp` at `dir`. Without an earlier `dir`: one rename. With one: one

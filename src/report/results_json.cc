@@ -305,8 +305,7 @@ json Blunders(const pipeline::ProjectRun& run, double critical) {
 json InteriorOrientations(const pipeline::ProjectRun& run) {
   json out = json::array();
   for (const auto& reduction : run.interior) {
-    json row = {{"image", reduction.image_id},
-                {"frame", FrameName(reduction.frame)}};
+    json row = {{"image", reduction.image_id}, {"frame", FrameName(reduction.frame)}};
     if (reduction.fiducial_fit) {
       const auto& fit = *reduction.fiducial_fit;
       json residuals = json::array();
