@@ -20,9 +20,6 @@ using detail::JsonMatrix;
 using detail::JsonVector;
 using nlohmann::json;
 
-json Vector(const Eigen::Vector3d& v) { return JsonVector(v); }
-json Matrix(const Eigen::MatrixXd& m) { return JsonMatrix(m); }
-
 json Figures(const surface::SurfaceFigures& f) {
   return {{"points", f.points},
           {"rms_axial_m", f.rms_axial_m},
@@ -34,8 +31,8 @@ json Figures(const surface::SurfaceFigures& f) {
 }
 
 json Axes(const surface::AxesDeviations& a) {
-  return {{"vertex_m", Vector(a.design.vertex_m)},
-          {"axis", Vector(a.design.Axis())},
+  return {{"vertex_m", JsonVector(a.design.vertex_m)},
+          {"axis", JsonVector(a.design.Axis())},
           {"design_focal_length_m", a.design.focal_length_m},
           {"vertex_height_offset_m", a.vertex_height_offset_m},
           {"figures", Figures(a.figures)}};
@@ -53,12 +50,12 @@ json Paraboloid(const surface::ParaboloidFit& fit) {
   }
   return {{"focal_length_m", fit.paraboloid.focal_length_m},
           {"focal_length_se_m", fit.standard_errors[surface::kFocalLength]},
-          {"vertex_m", Vector(fit.paraboloid.vertex_m)},
-          {"axis", Vector(fit.paraboloid.Axis())},
-          {"data_from_dish", Matrix(fit.paraboloid.data_from_dish)},
+          {"vertex_m", JsonVector(fit.paraboloid.vertex_m)},
+          {"axis", JsonVector(fit.paraboloid.Axis())},
+          {"data_from_dish", JsonMatrix(fit.paraboloid.data_from_dish)},
           {"parameters", parameters},
           {"parameter_order", names},
-          {"correlation", Matrix(fit.correlation)},
+          {"correlation", JsonMatrix(fit.correlation)},
           {"sigma0", fit.sigma0},
           {"observations", fit.observations},
           {"redundancy", fit.redundancy},
@@ -72,18 +69,20 @@ json Quadric(const surface::QuadricFit& fit) {
   for (auto type : fit.classification.consistent_types) {
     consistent.push_back(surface::QuadricTypeName(type));
   }
-  json out = {{"coefficients", std::vector<double>(fit.quadric.coefficients.data(),
-                                                   fit.quadric.coefficients.data() + 10)},
-              {"type", surface::QuadricTypeName(fit.classification.type)},
-              {"consistent_types", consistent},
-              {"shape_decides_type", !fit.classification.Ambiguous()},
-              {"eigenvalues", Vector(fit.classification.eigenvalues)},
-              {"eigenvalue_standard_errors", Vector(fit.classification.eigenvalue_standard_errors)},
-              {"axes", Matrix(fit.classification.axes)},
-              {"sigma0_m", fit.sigma0_m},
-              {"redundancy", fit.redundancy},
-              {"blunders", fit.blunders}};
-  out["centre_m"] = fit.classification.centre ? Vector(*fit.classification.centre) : json(nullptr);
+  json out = {
+      {"coefficients",
+       std::vector<double>(fit.quadric.coefficients.data(), fit.quadric.coefficients.data() + 10)},
+      {"type", surface::QuadricTypeName(fit.classification.type)},
+      {"consistent_types", consistent},
+      {"shape_decides_type", !fit.classification.Ambiguous()},
+      {"eigenvalues", JsonVector(fit.classification.eigenvalues)},
+      {"eigenvalue_standard_errors", JsonVector(fit.classification.eigenvalue_standard_errors)},
+      {"axes", JsonMatrix(fit.classification.axes)},
+      {"sigma0_m", fit.sigma0_m},
+      {"redundancy", fit.redundancy},
+      {"blunders", fit.blunders}};
+  out["centre_m"] =
+      fit.classification.centre ? JsonVector(*fit.classification.centre) : json(nullptr);
   return out;
 }
 
@@ -113,13 +112,14 @@ json Paper(const PaperModeResult& paper) {
                                                    paper.fit.quadric.coefficients.data() + 10)}};
   if (paper.standard_position) {
     const auto& s = *paper.standard_position;
-    out["standard_position"] = {{"translation", Vector(s.translation)},
-                                {"constant_k", s.constant_k},
-                                {"characteristic_polynomial", Vector(s.characteristic_polynomial)},
-                                {"eigenvalues", Vector(s.eigenvalues)},
-                                {"p", Matrix(s.p)},
-                                {"determinant", s.determinant},
-                                {"reflection_corrected", s.reflection_corrected}};
+    out["standard_position"] = {
+        {"translation", JsonVector(s.translation)},
+        {"constant_k", s.constant_k},
+        {"characteristic_polynomial", JsonVector(s.characteristic_polynomial)},
+        {"eigenvalues", JsonVector(s.eigenvalues)},
+        {"p", JsonMatrix(s.p)},
+        {"determinant", s.determinant},
+        {"reflection_corrected", s.reflection_corrected}};
   } else {
     out["standard_position"] = nullptr;
     out["failure"] = paper.failure;
@@ -198,7 +198,7 @@ json SurfaceAnalysisJson(const MeasuredPoints& points, const surface::SurfaceAna
   for (size_t i = 0; i < points.size(); ++i) {
     const auto& p = fit.points[i];
     json row = {{"id", points[i].id},
-                {"position_m", Vector(points[i].position_m)},
+                {"position_m", JsonVector(points[i].position_m)},
                 {"best_fit",
                  {{"axial_m", p.deviation.axial_m},
                   {"normal_m", p.deviation.normal_m},

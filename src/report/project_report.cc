@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <system_error>
 
@@ -80,7 +81,8 @@ std::vector<ImagePointResidual> ImagePointResiduals(const pipeline::ProjectRun& 
 }
 
 double NormalCriticalValue(double alpha) {
-  if (!(alpha > 0.0 && alpha < 1.0)) return 0.0;
+  if (!(alpha > 0.0)) return std::numeric_limits<double>::infinity();  // nothing is significant
+  if (!(alpha < 1.0)) return 0.0;
   // Solve erfc(k/√2) = α by bisection: exact to rounding, and no table needed.
   double lo = 0.0, hi = 40.0;
   for (int i = 0; i < 200; ++i) {
@@ -152,7 +154,10 @@ std::string Escape(const std::string& text) {
 namespace {
 
 std::string CsvField(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  // Quoted as RFC 4180 says; also an id starting with '#', which would read as a comment line.
+  if (text.find_first_of(",\"\r\n") == std::string::npos && (text.empty() || text[0] != '#')) {
+    return text;
+  }
   std::string out = "\"";
   for (const char ch : text) {
     if (ch == '"') out += '"';
@@ -241,6 +246,21 @@ fs::path MoveIntoPlace(const fs::path& temp, const fs::path& dir) {
   return aside;
 }
 
+/// Rethrows `e` as the same kind of error with the output file it stopped named in front.
+[[noreturn]] void RethrowNamingFile(const Error& e, const std::string& file) {
+  const std::string message = fmt::format("{}: {}", file, e.what());
+  switch (e.kind()) {
+    case ErrorKind::kGeometry:
+      throw GeometryError(message);
+    case ErrorKind::kInvalidArgument:
+      throw InvalidArgumentError(message);
+    case ErrorKind::kSolve:
+      throw SolveError(message);
+    default:
+      throw;
+  }
+}
+
 void WriteText(const fs::path& path, const std::string& text, std::vector<fs::path>* written) {
   WriteFileAtomically(path, text);
   written->push_back(path.filename());
@@ -257,9 +277,13 @@ std::vector<fs::path> WriteFiles(const pipeline::ProjectRun& run, const fs::path
   std::string map_svg;
   if (run.surface && run.project.surface) {
     const auto& s = *run.project.surface;
-    map = io::detail::ComputeSurfaceErrorMap(context.title, run.surface->points,
-                                             run.surface->analysis, s.error_map_interval_m,
-                                             s.error_map_on_construction_axes, context.unit);
+    try {
+      map = io::detail::ComputeSurfaceErrorMap(context.title, run.surface->points,
+                                               run.surface->analysis, s.error_map_interval_m,
+                                               s.error_map_on_construction_axes, context.unit);
+    } catch (const Error& e) {
+      RethrowNamingFile(e, "error-map.svg");
+    }
     map_svg = surface::RenderErrorMapSvg(map->map);
     WriteText(temp / "error-map.svg", map_svg, &written);
     surface::WriteErrorMapPng(map->map, temp / "error-map.png");

@@ -102,7 +102,7 @@ std::string ResidualPlotSvg(const Context& context) {
   std::string body;
   double y = kMargin + 30;
   body += fmt::format(
-      "<text x=\"{}\" y=\"{}\" class=\"title\">{}: image residuals, magnified {} times (vectors "
+      "<text x=\"{}\" y=\"{}\" class=\"rp-title\">{}: image residuals, magnified {} times (vectors "
       "from the measured point)</text>\n",
       kMargin, kMargin + 6, Escape(context.title), MagnificationText(magnification));
   for (size_t row = 0; row < row_heights.size(); ++row) {
@@ -115,9 +115,10 @@ std::string ResidualPlotSvg(const Context& context) {
       const double height = panel.size_m.y() * scale;
       const double cx = x0 + 0.5 * panel_width;
       const double cy = y + 0.5 * height;
-      body += fmt::format("<g class=\"panel\" data-image=\"{}\">\n", Escape(panel.image_id));
+      body += fmt::format("<g class=\"rp-panel\" data-image=\"{}\">\n", Escape(panel.image_id));
       body += fmt::format(
-          "<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" class=\"format\"/>\n",
+          "<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" "
+          "class=\"rp-format\"/>\n",
           x0, y, panel_width, height);
       // Image frame: x to the right, y downward, as SVG's.
       for (const auto* r : panel.residuals) {
@@ -127,23 +128,25 @@ std::string ResidualPlotSvg(const Context& context) {
         const double qy = py + r->residual_m.y() * magnification * scale;
         const bool large = std::max(std::abs(r->standardised.x()), std::abs(r->standardised.y())) >
                            NormalCriticalValue(run.adjustment_options.data_snooping.alpha);
-        body += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"1.5\" class=\"pt\"/>", px, py);
+        body +=
+            fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"1.5\" class=\"rp-pt\"/>", px, py);
         body += fmt::format(
             "<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" class=\"{}\"><title>{}: "
             "{:.2f}, {:.2f} µm</title></line>\n",
-            px, py, qx, qy, large ? "vec large" : "vec", Escape(r->point_id),
+            px, py, qx, qy, large ? "rp-vec rp-large" : "rp-vec", Escape(r->point_id),
             r->residual_m.x() / kMicrometre, r->residual_m.y() / kMicrometre);
       }
       body += "</g>\n";
       const double bar_px = bar_m * magnification * scale;
       const double by = y + height + 16;
       body += fmt::format(
-          "<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" class=\"bar\"/>"
-          "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"small\">{:g} µm residual (×{})</text>\n",
+          "<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" class=\"rp-bar\"/>"
+          "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"rp-small\">{:g} µm residual (×{})</text>\n",
           x0, by, x0 + bar_px, by, x0 + bar_px + 6, by + 4, bar_m / kMicrometre,
           MagnificationText(magnification));
       body += fmt::format(
-          "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"label\">{} — {} points, format {:.1f} × {:.1f} "
+          "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"rp-label\">{} — {} points, format {:.1f} × "
+          "{:.1f} "
           "mm{}</text>\n",
           x0, by + 22, Escape(panel.image_id), panel.residuals.size(),
           panel.size_m.x() / kMillimetre, panel.size_m.y() / kMillimetre,
@@ -176,16 +179,16 @@ std::string ResidualPlotSvg(const Context& context) {
   auto X = [&](double v) { return hx0 + (v + range) / (2 * range) * hw; };
   auto Y = [&](double c) { return hy0 + hh - c / top * hh; };
   body += fmt::format(
-      "<text x=\"{}\" y=\"{:.2f}\" class=\"title\">Standardised residuals w ({} observations) "
+      "<text x=\"{}\" y=\"{:.2f}\" class=\"rp-title\">Standardised residuals w ({} observations) "
       "against N(0, 1)</text>\n",
       kMargin, y + 10, w.size());
-  body += "<g class=\"histogram\">\n";
+  body += "<g class=\"rp-histogram\">\n";
   for (int b = 0; b < bins; ++b) {
     const int c = counts[static_cast<size_t>(b)];
     if (c == 0) continue;
     const double v0 = -range + b * kBin;
     body += fmt::format(
-        "<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" class=\"bin\"/>\n",
+        "<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" class=\"rp-bin\"/>\n",
         X(v0), Y(c), X(v0 + kBin) - X(v0), Y(0) - Y(c));
   }
   std::string curve;
@@ -193,31 +196,31 @@ std::string ResidualPlotSvg(const Context& context) {
     const double v = -range + 2 * range * k / 400.0;
     curve += fmt::format("{:.2f},{:.2f} ", X(v), Y(peak_normal * std::exp(-0.5 * v * v)));
   }
-  body += fmt::format("<polyline points=\"{}\" class=\"normal\"/>\n", curve);
+  body += fmt::format("<polyline points=\"{}\" class=\"rp-normal\"/>\n", curve);
   const double critical = NormalCriticalValue(run.adjustment_options.data_snooping.alpha);
   if (critical > 0 && critical < range) {
     for (const double v : {-critical, critical}) {
       body += fmt::format(
           "<line x1=\"{0:.2f}\" y1=\"{1:.2f}\" x2=\"{0:.2f}\" y2=\"{2:.2f}\" "
-          "class=\"critical\"/>\n",
+          "class=\"rp-critical\"/>\n",
           X(v), hy0, hy0 + hh);
     }
     body += fmt::format(
-        "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"small\">critical value ±{:.2f} (α = "
+        "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"rp-small\">critical value ±{:.2f} (α = "
         "{:g})</text>\n",
         X(critical) + 4, hy0 + 12, critical, run.adjustment_options.data_snooping.alpha);
   }
   body += fmt::format(
-      "<line x1=\"{0:.2f}\" y1=\"{1:.2f}\" x2=\"{2:.2f}\" y2=\"{1:.2f}\" class=\"axis\"/>\n", hx0,
-      Y(0), hx0 + hw);
+      "<line x1=\"{0:.2f}\" y1=\"{1:.2f}\" x2=\"{2:.2f}\" y2=\"{1:.2f}\" class=\"rp-axis\"/>\n",
+      hx0, Y(0), hx0 + hw);
   for (int t = static_cast<int>(-range); t <= static_cast<int>(range); ++t) {
     body += fmt::format(
-        "<line x1=\"{0:.2f}\" y1=\"{1:.2f}\" x2=\"{0:.2f}\" y2=\"{2:.2f}\" class=\"axis\"/>"
-        "<text x=\"{0:.2f}\" y=\"{3:.2f}\" class=\"tick\">{4}</text>\n",
+        "<line x1=\"{0:.2f}\" y1=\"{1:.2f}\" x2=\"{0:.2f}\" y2=\"{2:.2f}\" class=\"rp-axis\"/>"
+        "<text x=\"{0:.2f}\" y=\"{3:.2f}\" class=\"rp-tick\">{4}</text>\n",
         X(t), Y(0), Y(0) + 5, Y(0) + 18, t);
   }
   body += fmt::format(
-      "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"small\">bars: counts per {:g}-wide bin (beyond "
+      "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"rp-small\">bars: counts per {:g}-wide bin (beyond "
       "±{:g} in the end bins); line: N(0, 1) × n × bin</text>\n",
       hx0, Y(0) + 36, kBin, range);
   body += "</g>\n";
@@ -227,13 +230,15 @@ std::string ResidualPlotSvg(const Context& context) {
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0:.0f}\" height=\"{1:.0f}\" "
       "viewBox=\"0 0 {0:.0f} {1:.0f}\" font-family=\"sans-serif\">\n"
-      "<style>.title{{font-size:15px;font-weight:bold}} .label{{font-size:12px}} "
-      ".small,.tick{{font-size:11px}} .tick{{text-anchor:middle}} "
-      ".format{{fill:#f8f8f8;stroke:#555;stroke-width:1}} .pt{{fill:#333}} "
-      ".vec{{stroke:#1f5fbf;stroke-width:1.2}} .vec.large{{stroke:#d62728;stroke-width:1.8}} "
-      ".bar{{stroke:#000;stroke-width:2}} .bin{{fill:#9ecae1;stroke:#3182bd;stroke-width:0.5}} "
-      ".normal{{fill:none;stroke:#d62728;stroke-width:1.5}} .axis{{stroke:#000;stroke-width:1}} "
-      ".critical{{stroke:#555;stroke-dasharray:4 3}}</style>\n"
+      "<style>.rp-title{{font-size:15px;font-weight:bold}} .rp-label{{font-size:12px}} "
+      ".rp-small,.rp-tick{{font-size:11px}} .rp-tick{{text-anchor:middle}} "
+      ".rp-format{{fill:#f8f8f8;stroke:#555;stroke-width:1}} .rp-pt{{fill:#333}} "
+      ".rp-vec{{stroke:#1f5fbf;stroke-width:1.2}} .vec.rp-large{{stroke:#d62728;stroke-width:1.8}} "
+      ".rp-bar{{stroke:#000;stroke-width:2}} "
+      ".rp-bin{{fill:#9ecae1;stroke:#3182bd;stroke-width:0.5}} "
+      ".rp-normal{{fill:none;stroke:#d62728;stroke-width:1.5}} "
+      ".rp-axis{{stroke:#000;stroke-width:1}} "
+      ".rp-critical{{stroke:#555;stroke-dasharray:4 3}}</style>\n"
       "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n{2}</svg>\n",
       kCanvasWidth, height, body);
 }

@@ -73,7 +73,7 @@ json Project(const pipeline::ProjectRun& run, const detail::Context& c) {
   return out;
 }
 
-json Statistics(const pipeline::ProjectRun& run) {
+json Statistics(const pipeline::ProjectRun& run, const detail::Context& c) {
   const adjust::Statistics& s = run.adjustment.statistics;
   const char* verdict = s.chi_square_passed
                             ? "passed: the residuals agree with the a-priori sigmas"
@@ -90,10 +90,12 @@ json Statistics(const pipeline::ProjectRun& run) {
           {"chi_square_alpha", run.adjustment_options.chi_square_alpha},
           {"chi_square_passed", s.chi_square_passed},
           {"verdict", verdict},
-          {"rms_point_sigma_m", Finite(s.rms_point_sigma_m)},
+          // Scaled with the other standard errors when a-posteriori figures are asked for.
+          {"rms_point_sigma_m", Finite(s.rms_point_sigma_m * c.sigma_scale)},
           {"object_size_m", Finite(s.object_size_m)},
-          {"relative_precision", Finite(s.relative_precision)},
-          {"relative_precision_text", detail::RelativePrecisionText(s.relative_precision)}};
+          {"relative_precision", Finite(s.relative_precision / c.sigma_scale)},
+          {"relative_precision_text",
+           detail::RelativePrecisionText(s.relative_precision / c.sigma_scale)}};
 }
 
 json Orientations(const pipeline::ProjectRun& run, const detail::Context& c,
@@ -391,7 +393,7 @@ std::string ProjectResultsJson(const pipeline::ProjectRun& run, const ReportOpti
   doc["warnings"] = run.warnings;
   doc["datum"] = {{"kind", DatumKindName(run.adjustment_options.datum.kind)},
                   {"description", run.adjustment.datum}};
-  doc["statistics"] = Statistics(run);
+  doc["statistics"] = Statistics(run, c);
   doc["orientations"] = Orientations(run, c, residuals);
   doc["cameras"] = Cameras(run, c);
   doc["points"] = Points(run, c);

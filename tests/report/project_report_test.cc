@@ -201,6 +201,10 @@ TEST(ProjectReport, WritesEveryFile) {
   }
   EXPECT_EQ(Snapshot(dir).size(), expected.size()) << "nothing else in the directory";
   EXPECT_TRUE(Leftovers(scratch.path()).empty());
+  // The directory has an ordinary directory's permissions (what the umask gives), not a
+  // temporary directory's 0700.
+  fs::create_directory(scratch.path() / "ordinary");
+  EXPECT_EQ(fs::status(dir).permissions(), fs::status(scratch.path() / "ordinary").permissions());
   const std::string png = ReadFile(dir / "error-map.png");
   EXPECT_EQ(png.substr(1, 3), "PNG");
 }
@@ -333,14 +337,14 @@ TEST(ProjectReport, ResidualPlotHasAPanelPerImageAScaleBarAndTheHistogram) {
   WriteProjectReport(SimulatedRun(), dir);
   const std::string svg = ReadFile(dir / "residuals.svg");
   size_t panels = 0;
-  for (size_t at = svg.find("class=\"panel\""); at != std::string::npos;
-       at = svg.find("class=\"panel\"", at + 1)) {
+  for (size_t at = svg.find("class=\"rp-panel\""); at != std::string::npos;
+       at = svg.find("class=\"rp-panel\"", at + 1)) {
     ++panels;
   }
   EXPECT_EQ(panels, SimulatedRun().network.images.size());
   EXPECT_NE(svg.find("µm residual (×"), std::string::npos);
-  EXPECT_NE(svg.find("class=\"normal\""), std::string::npos);
-  EXPECT_NE(svg.find("class=\"bin\""), std::string::npos);
+  EXPECT_NE(svg.find("class=\"rp-normal\""), std::string::npos);
+  EXPECT_NE(svg.find("class=\"rp-bin\""), std::string::npos);
 }
 
 TEST(ProjectReport, WithoutASurfaceStageTheSurfacePartsAreOmitted) {
@@ -419,7 +423,12 @@ TEST(ProjectReport, AFailureLeavesTheEarlierDirectoryUnchangedAndNoTemporaryDire
   for (auto& p : broken.surface->analysis.best_fit.points) p.blunder = true;
   ReportOptions options;
   options.force = true;
-  EXPECT_THROW(WriteProjectReport(broken, dir, options), GeometryError);
+  try {
+    WriteProjectReport(broken, dir, options);
+    FAIL() << "no throw";
+  } catch (const GeometryError& e) {
+    EXPECT_NE(std::string(e.what()).find("error-map.svg"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(Snapshot(dir), before);
   EXPECT_TRUE(Leftovers(scratch.path()).empty());
 

@@ -54,8 +54,9 @@ struct ReportOptions {
   std::optional<LengthUnit> output_unit;
   /// Title of the report; empty: the project's name.
   std::string title;
-  /// Scale every standard error, ellipsoid and correlation-free covariance by the estimated σ0
-  /// (a-posteriori figures), as is customary when the χ² test rejects the a-priori sigmas.
+  /// Scale every standard error, covariance and error ellipsoid by the estimated σ0 (σ0² for
+  /// covariances; correlations are unchanged): the a-posteriori figures, as is customary when
+  /// the χ² test rejects the a-priori sigmas.
   bool aposteriori_sigmas = false;
 };
 
