@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -48,6 +49,7 @@ pipeline::ProjectRun MakeRun(bool with_surface) {
   // The last control point becomes a check point.
   run.network.control.back().check_only = true;
   run.adjustment_options.data_snooping.enabled = true;
+  run.adjustment_options.estimate_variance_components = true;
   run.adjustment_options.num_threads = 1;
   run.adjustment = adjust::AdjustBundle(run.network, run.adjustment_options);
 
@@ -112,7 +114,8 @@ const pipeline::ProjectRun& SimulatedRunWithoutSurface() {
   return run;
 }
 
-/// A fresh, empty scratch directory for one test (removed again at the end of the test).
+/// A fresh, empty scratch directory for one test, removed again at its end (kept when the
+/// environment sets RTCAL_REPORT_TEST_KEEP, to look at the files).
 class ScratchDir {
  public:
   explicit ScratchDir(const std::string& name)
@@ -123,7 +126,7 @@ class ScratchDir {
   ~ScratchDir() {
     std::error_code error;
     fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, error);
-    fs::remove_all(path_, error);
+    if (std::getenv("RTCAL_REPORT_TEST_KEEP") == nullptr) fs::remove_all(path_, error);
   }
   const fs::path& path() const { return path_; }
 
@@ -311,11 +314,26 @@ TEST(ProjectReport, ReportHasTheTablesAnEngineerAsksFor) {
   const fs::path dir = scratch.path() / "out";
   WriteProjectReport(SimulatedRun(), dir);
   const std::string md = ReadFile(dir / "report.md");
-  for (const char* needle :
-       {"Focal length", "| design |", "Surface RMS", "RMS half-path", "D/RMS", "Ruze", "σ0",
-        "χ² test", "Removed by data snooping", "relative precision", "1:", "Fiducial residuals",
-        "Exterior orientation", "Camera fullframe", "Correlations", "Check points", "Solver",
-        "![error-map](error-map.svg)", "![residuals](residuals.svg)"}) {
+  for (const char* needle : {"Focal length",
+                             "| design |",
+                             "Surface RMS",
+                             "RMS half-path",
+                             "D/RMS",
+                             "Ruze",
+                             "σ0",
+                             "χ² test",
+                             "Removed by data snooping",
+                             "relative precision",
+                             "1:",
+                             "Fiducial residuals",
+                             "Exterior orientation",
+                             "Camera fullframe",
+                             "Correlations",
+                             "Check points",
+                             "Variance components",
+                             "Solver",
+                             "![error-map](error-map.svg)",
+                             "![residuals](residuals.svg)"}) {
     EXPECT_NE(md.find(needle), std::string::npos) << needle;
   }
   const std::string html = ReadFile(dir / "report.html");
