@@ -275,8 +275,9 @@ std::vector<fs::path> WriteFiles(const pipeline::ProjectRun& run, const fs::path
 
   std::optional<io::detail::SurfaceErrorMap> map;
   std::string map_svg;
-  if (run.surface && run.project.surface) {
-    const auto& s = *run.project.surface;
+  if (run.surface) {
+    // A surface stage without the project's section (a run put together by hand): its defaults.
+    const io::ProjectSurface s = run.project.surface.value_or(io::ProjectSurface{});
     try {
       map = io::detail::ComputeSurfaceErrorMap(context.title, run.surface->points,
                                                run.surface->analysis, s.error_map_interval_m,

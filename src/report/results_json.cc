@@ -355,17 +355,17 @@ json Solver(const pipeline::ProjectRun& run) {
 json Surface(const pipeline::ProjectRun& run) {
   if (!run.surface) return nullptr;
   json out = io::detail::SurfaceAnalysisJson(run.surface->points, run.surface->analysis);
-  out["design_focal_length_m"] = nullptr;
-  if (run.project.surface) {
-    const auto& s = *run.project.surface;
-    out["design_focal_length_m"] = s.analysis.design_focal_length_m;
-    out["exclude_points"] = s.exclude_points;
-    out["error_map"] = {
-        {"interval_m", s.error_map_interval_m},
-        {"axes", s.error_map_on_construction_axes && run.surface->analysis.construction_axes
-                     ? "construction"
-                     : "best_fit"}};
-  }
+  // A surface stage without the project's section (a run put together by hand): its defaults.
+  const io::ProjectSurface s = run.project.surface.value_or(io::ProjectSurface{});
+  out["design_focal_length_m"] = run.project.surface
+                                     ? s.analysis.design_focal_length_m
+                                     : run.surface->analysis.best_fit_axes.design.focal_length_m;
+  out["exclude_points"] = s.exclude_points;
+  out["error_map"] = {
+      {"interval_m", s.error_map_interval_m},
+      {"axes", s.error_map_on_construction_axes && run.surface->analysis.construction_axes
+                   ? "construction"
+                   : "best_fit"}};
   return out;
 }
 

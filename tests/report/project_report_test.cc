@@ -382,6 +382,17 @@ TEST(ProjectReport, WithoutASurfaceStageTheSurfacePartsAreOmitted) {
   EXPECT_TRUE(doc["surface"].is_null());
 }
 
+TEST(ProjectReport, ASurfaceStageWithoutTheProjectSectionUsesItsDefaults) {
+  ScratchDir scratch("surface_defaults");
+  pipeline::ProjectRun run = SimulatedRun();
+  run.project.surface.reset();
+  const auto written = WriteProjectReport(run, scratch.path() / "out");
+  EXPECT_EQ(written.size(), 8u);
+  const json doc = json::parse(ReadFile(scratch.path() / "out" / "results.json"));
+  EXPECT_DOUBLE_EQ(doc["surface"]["error_map"]["interval_m"].get<double>(),
+                   io::ProjectSurface{}.error_map_interval_m);
+}
+
 TEST(CheckOutputDirectory, AcceptsAMissingOrEmptyDirectoryAndRefusesAFullOne) {
   ScratchDir scratch("check");
   EXPECT_NO_THROW(CheckOutputDirectory(scratch.path() / "missing", false));
