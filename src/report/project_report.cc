@@ -3,7 +3,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <system_error>
@@ -171,7 +170,7 @@ std::string Number(double value) {
 }
 
 [[noreturn]] void ThrowFileError(const fs::path& path, const std::string& what, int error) {
-  throw InputError(fmt::format("cannot {}: {}", what, std::strerror(error)),
+  throw InputError(fmt::format("cannot {}: {}", what, std::generic_category().message(error)),
                    {path.string(), 0, 0, ""});
 }
 
@@ -222,15 +221,16 @@ fs::path MoveIntoPlace(const fs::path& temp, const fs::path& dir) {
   std::error_code error;
   const bool occupied = fs::symlink_status(dir, error).type() != fs::file_type::not_found;
   if (!occupied) {
-    if (::rename(temp.c_str(), dir.c_str()) != 0)
+    if (::rename(temp.c_str(), dir.c_str()) != 0) {
       ThrowFileError(dir, "move the results into place", errno);
+    }
     return {};
   }
   if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, dir.c_str(), RENAME_EXCHANGE) == 0) return temp;
   if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP) {
     ThrowFileError(dir, "replace the earlier output directory", errno);
   }
-  const fs::path aside = MakeSiblingDirectory(dir, ".old-");
+  fs::path aside = MakeSiblingDirectory(dir, ".old-");
   const fs::path old = aside / "old";
   if (::rename(dir.c_str(), old.c_str()) != 0) {
     const int e = errno;

@@ -223,8 +223,9 @@ Section Blunders(const Context& c) {
     section.Paragraph("Removed by data snooping: none.");
   } else {
     Table t{"Removed by data snooping, in the order found", {"observation", "w"}, {}};
-    for (const auto& r : run.adjustment.removed)
+    for (const auto& r : run.adjustment.removed) {
       t.rows.push_back({r.description, Fixed(r.standardised, 2)});
+    }
     section.Add(t);
   }
   Table flagged{"Flagged: still in the adjustment with |w| beyond the critical value",
@@ -488,12 +489,13 @@ std::vector<Section> Build(const Context& c, bool with_surface) {
 std::string MdCell(const std::string& text) {
   std::string out;
   for (const char ch : text) {
-    if (ch == '|')
+    if (ch == '|') {
       out += "\\|";
-    else if (ch == '\n')
+    } else if (ch == '\n') {
       out += ' ';
-    else
+    } else {
       out += ch;
+    }
   }
   return out.empty() ? " " : out;
 }
@@ -545,7 +547,10 @@ std::string ReportMarkdown(const Context& c,
             head += " " + MdCell(h) + " |";
             rule += "---|";
           }
-          out += head + "\n" + rule + "\n";
+          out += head;
+          out += "\n";
+          out += rule;
+          out += "\n";
           for (const auto& row : t.rows) {
             std::string line = "|";
             for (const auto& cell : row) line += " " + MdCell(cell) + " |";
