@@ -304,7 +304,7 @@ TEST(ProjectReport, PointsCsvRowsAreTheAdjustedPointsInTheOutputUnit) {
                     kCsvRelativeTolerance * a[k] / MetresPer(unit));
       }
       EXPECT_EQ(std::stoi(row[10]), p.image_count);
-      EXPECT_EQ(row[11], p.id.rfind("C", 0) == 0 ? (p.id == "C3" ? "check" : "control") : "target");
+      EXPECT_EQ(row[11], p.id.rfind('C', 0) == 0 ? (p.id == "C3" ? "check" : "control") : "target");
     }
   }
 }
@@ -341,8 +341,9 @@ TEST(ProjectReport, ReportHasTheTablesAnEngineerAsksFor) {
   EXPECT_NE(html.find("<table>"), std::string::npos);
   // Self-contained: both pictures inline, nothing fetched.
   size_t svgs = 0;
-  for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
+  for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) {
     ++svgs;
+  }
   EXPECT_EQ(svgs, 2u);
   EXPECT_EQ(html.find("<?xml"), std::string::npos);
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
