@@ -38,8 +38,5 @@ add_subdirectory(surface)
 add_subdirectory(geo)
 add_subdirectory(orient)
 add_subdirectory(adjust)
-<<<<<<< HEAD
 add_subdirectory(pipeline)
-=======
 add_subdirectory(report)
->>>>>>> report

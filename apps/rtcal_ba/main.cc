@@ -9,6 +9,7 @@
 #include "rtcal/core/version.h"
 
 #include "exit_codes.h"
+#include "project_command.h"
 #include "run_guarded.h"
 #include "surface_command.h"
 
@@ -31,6 +32,7 @@ int Main(int argc, char** argv) {
   app.footer(kExitCodeHelp);
   app.require_subcommand(0, 1);
   std::function<int()> run;
+  rtcal::app::AddProjectCommand(app, run);
   rtcal::app::AddSurfaceCommand(app, run);
 
   try {

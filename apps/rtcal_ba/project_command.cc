@@ -62,17 +62,18 @@ void PrintSummary(const pipeline::ProjectRun& run) {
   fmt::print("  observations            {} (redundancy {}), {} points, {} images\n", s.observations,
              s.redundancy, a.points.size(), a.images.size());
   fmt::print("  blunders removed        {}\n", a.removed.size());
-  for (const auto& r : a.removed) fmt::print("    {} (w = {:.1f})\n", r.description, r.standardised);
+  for (const auto& r : a.removed)
+    fmt::print("    {} (w = {:.1f})\n", r.description, r.standardised);
   fmt::print("  RMS point sigma         {}  (relative precision 1 : {:.0f})\n",
              Show(s.rms_point_sigma_m, unit, 2), s.relative_precision);
   if (run.surface) {
     const auto& analysis = run.surface->analysis;
     const auto& fit = analysis.best_fit;
-    fmt::print("  best-fit focal length   {:.4f} m ± {:.4f} m  ({:.3f} ft ± {:.3f} ft), design {:.4f} m\n",
-               fit.paraboloid.focal_length_m, fit.standard_errors[surface::kFocalLength],
-               fit.paraboloid.focal_length_m / kFoot,
-               fit.standard_errors[surface::kFocalLength] / kFoot,
-               run.project.surface->analysis.design_focal_length_m);
+    fmt::print(
+        "  best-fit focal length   {:.4f} m ± {:.4f} m  ({:.3f} ft ± {:.3f} ft), design {:.4f} m\n",
+        fit.paraboloid.focal_length_m, fit.standard_errors[surface::kFocalLength],
+        fit.paraboloid.focal_length_m / kFoot, fit.standard_errors[surface::kFocalLength] / kFoot,
+        run.project.surface->analysis.design_focal_length_m);
     auto figures = [&](const char* name, const surface::AxesDeviations& d) {
       fmt::print("  {:<24}RMS axial {}, normal {}, half-path {}; D/RMS {:.0f}\n", name,
                  Show(d.figures.rms_axial_m, unit), Show(d.figures.rms_normal_m, unit),

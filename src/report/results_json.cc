@@ -38,19 +38,6 @@ const char* DatumKindName(adjust::DatumKind kind) {
   return "unknown";
 }
 
-// Local rather than io::MeasurementFrameName, whose definition lives with the project reader.
-const char* FrameName(io::MeasurementFrame frame) {
-  switch (frame) {
-    case io::MeasurementFrame::kComparator:
-      return "comparator";
-    case io::MeasurementFrame::kImage:
-      return "image";
-    case io::MeasurementFrame::kPixels:
-      return "pixels";
-  }
-  return "unknown";
-}
-
 json Project(const pipeline::ProjectRun& run, const detail::Context& c) {
   const io::Project& p = run.project;
   json out = {{"name", p.name},
@@ -307,7 +294,8 @@ json Blunders(const pipeline::ProjectRun& run, double critical) {
 json InteriorOrientations(const pipeline::ProjectRun& run) {
   json out = json::array();
   for (const auto& reduction : run.interior) {
-    json row = {{"image", reduction.image_id}, {"frame", FrameName(reduction.frame)}};
+    json row = {{"image", reduction.image_id},
+                {"frame", io::MeasurementFrameName(reduction.frame)}};
     if (reduction.fiducial_fit) {
       const auto& fit = *reduction.fiducial_fit;
       json residuals = json::array();
