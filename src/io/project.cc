@@ -395,7 +395,9 @@ Project ReadProject(const std::filesystem::path& path) {
     version.Fail(fmt::format("must be {} (the schema this rtcal reads), got {}",
                              kProjectSchemaVersion, version.As<int>("")));
   }
-  const std::filesystem::path base = path.parent_path();
+  // Every path the project names is held absolute, so that the project means the same files
+  // wherever it is used from (and WriteProject can state them relative to a new location).
+  const std::filesystem::path base = std::filesystem::absolute(path).parent_path();
   Project project;
   project.path = path;
   project.name = root["name"].String();
@@ -581,9 +583,9 @@ std::string Num(double value) { return fmt::format("{}", value); }
 
 std::filesystem::path RelativeTo(const std::filesystem::path& path,
                                  const std::filesystem::path& directory) {
-  if (path.is_relative()) return path;
-  const auto relative = std::filesystem::weakly_canonical(path).lexically_relative(
-      std::filesystem::weakly_canonical(directory));
+  const auto relative = std::filesystem::weakly_canonical(std::filesystem::absolute(path))
+                            .lexically_relative(std::filesystem::weakly_canonical(
+                                std::filesystem::absolute(directory)));
   return relative.empty() ? path : relative;
 }
 
@@ -856,9 +858,8 @@ void WriteProject(const Project& project, const std::filesystem::path& project_f
   }
   out << YAML::Key << "output" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
       << "directory" << YAML::Value
-      << (project.output_directory.empty()
-              ? std::string("results")
-              : RelativeTo(project.output_directory, directory).generic_string())
+      << RelativeTo(Resolve(project.output_directory, "results", directory), directory)
+             .generic_string()
       << YAML::Key << "unit" << YAML::Value << LengthUnitSymbol(project.output_unit)
       << YAML::EndMap;
   out << YAML::EndMap;

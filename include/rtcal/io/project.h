@@ -105,7 +105,7 @@ struct ImagePointRecord {
 
 struct ProjectCamera {
   std::string id;
-  std::filesystem::path calibration_path;  ///< Resolved against the project file's directory.
+  std::filesystem::path calibration_path;  ///< Absolute once read (see `WriteProject`).
   camera::CameraCalibration calibration;
   std::vector<camera::CollinearityModel::Parameter> self_calibration;
 };
@@ -114,7 +114,7 @@ struct ProjectImage {
   std::string id;
   std::string camera_id;
   MeasurementFrame frame = MeasurementFrame::kImage;
-  std::filesystem::path measurements_path;  ///< Resolved against the project file's directory.
+  std::filesystem::path measurements_path;  ///< Absolute once read (see `WriteProject`).
   std::vector<ImagePointRecord> points;
   /// Comparator frame only: the fiducial marks as measured on this plate, metres.
   std::filesystem::path fiducials_path;
@@ -156,7 +156,7 @@ struct Project {
   std::vector<adjust::DistanceObservation> distances;
   adjust::AdjustmentOptions adjustment;
   std::optional<ProjectSurface> surface;
-  std::filesystem::path output_directory;  ///< Resolved against the project file's directory.
+  std::filesystem::path output_directory;  ///< Absolute once read (see `WriteProject`).
   LengthUnit output_unit = LengthUnit::kMillimetres;
 };
 
@@ -166,9 +166,10 @@ struct Project {
 /// references that do not resolve (an image's unknown camera, a distance to an unknown point).
 RTCAL_EXPORT Project ReadProject(const std::filesystem::path& path);
 
-/// Writes `project` as `project_file` plus its measurement, fiducial and control files (at the
-/// paths the project holds, made relative to the project file's directory; empty paths get
-/// `<image id>.csv`, `<image id>-fiducials.csv` and `control.csv`), each atomically. Camera
+/// Writes `project` as `project_file` plus its measurement, fiducial and control files, each
+/// atomically. Paths: absolute ones (what `ReadProject` holds) are stated relative to the project
+/// file's directory; relative ones are taken as relative to that directory already; empty
+/// measurement paths get `<image id>.csv`, `<image id>-fiducials.csv` and `control.csv`. Camera
 /// calibration files are referenced, not copied. Coordinates are written in the project's
 /// `unit` and `handedness`; image measurements in mm (comparator, image) or px.
 /// `ReadProject(project_file)` gives back the same project to the printed precision.
