@@ -38,7 +38,7 @@ Reporter TerminalReporter() {
     if (p.stage == "project") return ProgressAction::kContinue;  // the log names the stages
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    fmt::print(std::cerr, "  {:>7.1f} s  {} {}{}{}\n", seconds, p.stage, p.done,
+    fmt::print(std::cerr, "  {:>7.1f} s  {} {}{}{}{}\n", seconds, p.stage, p.done,
                p.total > 0 ? fmt::format("/{}", p.total) : "", p.message.empty() ? "" : ": ",
                p.message);
     return ProgressAction::kContinue;
@@ -74,6 +74,13 @@ void PrintSummary(const pipeline::ProjectRun& run) {
         fit.paraboloid.focal_length_m, fit.standard_errors[surface::kFocalLength],
         fit.paraboloid.focal_length_m / kFoot, fit.standard_errors[surface::kFocalLength] / kFoot,
         run.project.surface->analysis.design_focal_length_m);
+    if (run.project.surface->reference_focal_length_m) {
+      const double reference = *run.project.surface->reference_focal_length_m;
+      fmt::print("  published focal length  {:.4f} m ({:.3f} ft){}\n", reference, reference / kFoot,
+                 run.project.surface->reference_source.empty()
+                     ? ""
+                     : ", " + run.project.surface->reference_source);
+    }
     auto figures = [&](const char* name, const surface::AxesDeviations& d) {
       fmt::print("  {:<24}RMS axial {}, normal {}, half-path {}; D/RMS {:.0f}\n", name,
                  Show(d.figures.rms_axial_m, unit), Show(d.figures.rms_normal_m, unit),

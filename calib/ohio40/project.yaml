@@ -23,7 +23,7 @@ images:
     sigma: {value: 0.0079, unit: mm}
 control: {file: control.csv, frame: site}
 distances:
-  - {from: 5, to: 13, distance: {value: 12.161517968333513, unit: m}, sigma: {value: 2, unit: mm}}
+  - {from: 5, to: 13, distance: {value: 12.1615179683, unit: m}, sigma: {value: 2, unit: mm}}
 adjustment:
   datum: control
   robust_loss: {kind: none, scale: 3}
@@ -32,8 +32,9 @@ adjustment:
   chi_square_alpha: 0.01
   max_iterations: 100
 surface:
+  reference: {focal_length: {value: 17.7, unit: ft}, source: "Ockert (1959), all least-squares surfaces 17.70 +- 0.02 ft"}
   design:
-    focal_length: {value: 5.486400000000001, unit: m}
+    focal_length: {value: 5.4864, unit: m}
   construction_axes:
     kind: rim
     rim_points: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]
@@ -43,7 +44,7 @@ surface:
     fix_tilts: false
     fix_lateral_shift: false
     residual: normal
-    use_point_covariances: true
+    use_point_covariances: false
   general_quadric: true
   snooping_alpha: 0.001
   taper: {edge_db: 10, exponent: 2}

@@ -70,5 +70,10 @@ blunders: {fraction: 0.0, size_sigmas: [10, 50]}   # the printed tables carry th
 surface:                                   # the project's analysis; design from the reflector
   taper: {edge_db: 10, exponent: 2}
   focal_zones: 4
+  # Unit weights, as the paper fitted: the surface's own deviations (tens of mm, Table IV) dwarf
+  # the points' measurement errors (~3 mm), so weighting by the adjustment's covariances would
+  # let the best-measured points' bumps decide the focal length.
+  best_fit: {focal_length: free, residual: normal, use_point_covariances: false}
+  reference: {focal_length: {value: 17.70, unit: ft}, source: "Ockert (1959), all least-squares surfaces 17.70 +- 0.02 ft"}
   ruze_frequencies: {values: [1.42, 5.0, 10.0], unit: GHz}
   error_map: {interval: {value: 10, unit: mm}, axes: construction}   # the paper's Fig. 5

@@ -548,7 +548,7 @@ Project ReadProject(const std::filesystem::path& path) {
 
   if (root.Has("surface")) {
     const Field s = root["surface"];
-    s.OnlyKeys({"exclude_points", RTCAL_SURFACE_ANALYSIS_KEYS});
+    s.OnlyKeys({"exclude_points", "reference", RTCAL_SURFACE_ANALYSIS_KEYS});
     SurfaceAnalysisFields fields = ReadSurfaceAnalysisFields(s);
     ProjectSurface surface;
     surface.analysis = std::move(fields.analysis);
@@ -560,6 +560,11 @@ Project ReadProject(const std::filesystem::path& path) {
     surface.error_map_interval_m = fields.error_map_interval_m;
     surface.error_map_on_construction_axes = fields.error_map_on_construction_axes;
     if (s.Has("exclude_points")) surface.exclude_points = IdList(s["exclude_points"]);
+    if (s.Has("reference")) {
+      const ReferenceFocalLength reference = ReadReferenceFocalLength(s["reference"]);
+      surface.reference_focal_length_m = reference.focal_length_m;
+      surface.reference_source = reference.source;
+    }
     project.surface = std::move(surface);
   }
   project.output_directory = base / "results";
@@ -596,9 +601,11 @@ std::filesystem::path Resolve(const std::filesystem::path& path, const std::stri
   return path.is_relative() ? directory / path : path;
 }
 
+// Lengths given in YAML (design, distances, sigmas) to 12 significant digits: picometres on a
+// dish, and a file a person can read (5.4864 m rather than 5.486400000000001 m).
 void EmitLength(YAML::Emitter& out, double metres, LengthUnit unit) {
   out << YAML::Flow << YAML::BeginMap << YAML::Key << "value" << YAML::Value
-      << Num(metres / MetresPer(unit)) << YAML::Key << "unit" << YAML::Value
+      << fmt::format("{:.12g}", metres / MetresPer(unit)) << YAML::Key << "unit" << YAML::Value
       << LengthUnitSymbol(unit) << YAML::EndMap;
 }
 
@@ -808,6 +815,12 @@ void WriteProject(const Project& project, const std::filesystem::path& project_f
       out << YAML::Key << "exclude_points" << YAML::Value << YAML::Flow << YAML::BeginSeq;
       for (const auto& id : s.exclude_points) out << id;
       out << YAML::EndSeq;
+    }
+    if (s.reference_focal_length_m) {
+      out << YAML::Key << "reference" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+          << "focal_length" << YAML::Value;
+      EmitLength(out, *s.reference_focal_length_m, LengthUnit::kFeet);
+      out << YAML::Key << "source" << YAML::Value << s.reference_source << YAML::EndMap;
     }
     out << YAML::Key << "design" << YAML::Value << YAML::BeginMap << YAML::Key << "focal_length"
         << YAML::Value;

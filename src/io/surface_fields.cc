@@ -105,4 +105,13 @@ SurfaceAnalysisFields ReadSurfaceAnalysisFields(const Field& section) {
   return out;
 }
 
+ReferenceFocalLength ReadReferenceFocalLength(const Field& reference) {
+  reference.OnlyKeys({"focal_length", "source"});
+  ReferenceFocalLength out;
+  out.focal_length_m = reference["focal_length"].Length();
+  if (!(out.focal_length_m > 0)) reference["focal_length"]["value"].Fail("must be > 0");
+  if (reference.Has("source")) out.source = reference["source"].String();
+  return out;
+}
+
 }  // namespace rtcal::io

@@ -31,4 +31,12 @@ struct SurfaceAnalysisFields {
 // Reads those keys of `section` (a mapping; unknown keys are the caller's check).
 SurfaceAnalysisFields ReadSurfaceAnalysisFields(const Field& section);
 
+// A published focal length to report beside the fit: `reference: {focal_length: LENGTH,
+// source: TEXT}` (projects and scenarios).
+struct ReferenceFocalLength {
+  double focal_length_m = 0.0;
+  std::string source;
+};
+ReferenceFocalLength ReadReferenceFocalLength(const Field& reference);
+
 }  // namespace rtcal::io

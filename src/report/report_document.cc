@@ -109,6 +109,14 @@ Section Surface(const Context& c) {
   focal.rows.push_back(
       {"best-fit paraboloid (axes B)", WithSigma(f, sf), WithSigma(f / kFoot, sf / kFoot)});
   focal.rows.push_back({"design", Fixed(design, 4), Fixed(design / kFoot, 3)});
+  if (run.project.surface && run.project.surface->reference_focal_length_m) {
+    const double reference = *run.project.surface->reference_focal_length_m;
+    const std::string& source = run.project.surface->reference_source;
+    focal.rows.push_back({source.empty() ? std::string("published") : "published: " + source,
+                          Fixed(reference, 4), Fixed(reference / kFoot, 3)});
+    focal.rows.push_back({"best fit − published", WithSigma(f - reference, sf),
+                          WithSigma((f - reference) / kFoot, sf / kFoot)});
+  }
   focal.rows.push_back({"best fit − design", WithSigma(f - design, sf),
                         WithSigma((f - design) / kFoot, sf / kFoot)});
   const auto& fl = a.focal_lengths;

@@ -349,6 +349,10 @@ json Surface(const pipeline::ProjectRun& run) {
                                      ? s.analysis.design_focal_length_m
                                      : run.surface->analysis.best_fit_axes.design.focal_length_m;
   out["exclude_points"] = s.exclude_points;
+  out["reference_focal_length"] =
+      s.reference_focal_length_m
+          ? json{{"focal_length_m", *s.reference_focal_length_m}, {"source", s.reference_source}}
+          : json(nullptr);
   out["error_map"] = {
       {"interval_m", s.error_map_interval_m},
       {"axes", s.error_map_on_construction_axes && run.surface->analysis.construction_axes

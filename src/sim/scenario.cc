@@ -9,10 +9,11 @@
 
 #include <fmt/format.h>
 
-#include "io/surface_fields.h"
-#include "io/yaml_field.h"
 #include "rtcal/core/units.h"
 #include "rtcal/io/points_file.h"
+
+#include "io/surface_fields.h"
+#include "io/yaml_field.h"
 
 namespace rtcal::sim {
 namespace {
@@ -164,12 +165,12 @@ Scenario ReadScenario(const std::filesystem::path& path) {
   const std::string file = path.string();
   YAML::Node document = io::LoadYamlFile(path, "scenario file");
   const Field root(document, "", file);
-  root.OnlyKeys({"rtcal_scenario", "name", "description", "seed", "reflector", "targets",
-                 "cameras", "stations", "noise", "control", "adjustment", "blunders", "surface"});
+  root.OnlyKeys({"rtcal_scenario", "name", "description", "seed", "reflector", "targets", "cameras",
+                 "stations", "noise", "control", "adjustment", "blunders", "surface"});
   const Field version = root["rtcal_scenario"];
   if (version.As<int>("the schema version 1") != kScenarioSchemaVersion) {
-    version.Fail(fmt::format("must be 1 (the schema this rtcal reads), got {}",
-                             version.As<int>("")));
+    version.Fail(
+        fmt::format("must be 1 (the schema this rtcal reads), got {}", version.As<int>("")));
   }
   const std::filesystem::path base = path.parent_path();
   Scenario s;
@@ -201,8 +202,8 @@ Scenario ReadScenario(const std::filesystem::path& path) {
 
   // Targets.
   const Field targets = root["targets"];
-  targets.OnlyKeys({"kind", "rings", "spacing", "file", "unit", "scale", "handedness", "axis",
-                    "centre_target"});
+  targets.OnlyKeys(
+      {"kind", "rings", "spacing", "file", "unit", "scale", "handedness", "axis", "centre_target"});
   const std::string layout = targets["kind"].Choice({"rings", "grid", "file"});
   if (layout == "rings") {
     s.targets.layout = TargetLayout::kRings;
@@ -284,12 +285,12 @@ Scenario ReadScenario(const std::filesystem::path& path) {
 
   // Stations.
   const Field stations = root["stations"];
-  stations.OnlyKeys({"kind", "camera", "base", "distance", "images", "elevation_deg",
-                     "aim_height"});
+  stations.OnlyKeys(
+      {"kind", "camera", "base", "distance", "images", "elevation_deg", "aim_height"});
   s.stations.camera_id = stations["camera"].String();
   if (!camera_ids.count(s.stations.camera_id)) {
-    stations["camera"].Fail(fmt::format("names '{}', which is not in cameras",
-                                        s.stations.camera_id));
+    stations["camera"].Fail(
+        fmt::format("names '{}', which is not in cameras", s.stations.camera_id));
   }
   s.stations.distance_m = stations["distance"].Length();
   if (!(s.stations.distance_m > 0)) stations["distance"].Fail("must be > 0");
@@ -308,13 +309,13 @@ Scenario ReadScenario(const std::filesystem::path& path) {
   }
 
   // Noise.
-  const ScenarioCamera& station_camera = *std::find_if(
-      s.cameras.begin(), s.cameras.end(),
-      [&](const ScenarioCamera& c) { return c.id == s.stations.camera_id; });
+  const ScenarioCamera& station_camera =
+      *std::find_if(s.cameras.begin(), s.cameras.end(),
+                    [&](const ScenarioCamera& c) { return c.id == s.stations.camera_id; });
   const bool plate = station_camera.calibration.kind == camera::CameraKind::kPlate;
   const Field noise = root["noise"];
-  noise.OnlyKeys({"image_sigma", "fiducial_sigma", "noise_free", "plate_placement",
-                  "plate_deformation"});
+  noise.OnlyKeys(
+      {"image_sigma", "fiducial_sigma", "noise_free", "plate_placement", "plate_deformation"});
   {
     const Field sigma = noise["image_sigma"];
     sigma.OnlyKeys({"value", "unit"});
@@ -352,8 +353,8 @@ Scenario ReadScenario(const std::filesystem::path& path) {
 
   // Control.
   const Field control = root["control"];
-  control.OnlyKeys({"rim_levelling", "centre", "azimuth", "chaining_pins", "check_distances",
-                    "foreground"});
+  control.OnlyKeys(
+      {"rim_levelling", "centre", "azimuth", "chaining_pins", "check_distances", "foreground"});
   std::set<std::string> object_ids = target_ids;
   if (control.Has("foreground")) {
     const Field f = control["foreground"];
@@ -369,9 +370,9 @@ Scenario ReadScenario(const std::filesystem::path& path) {
       if (!position.IsSequence() || position.size() != 3) {
         position.Fail("must be a list of 3 numbers (x, y, z)");
       }
-      ForegroundPoint point{p["id"].String(),
-                            unit * Eigen::Vector3d(position[0].Number(), position[1].Number(),
-                                                   position[2].Number())};
+      ForegroundPoint point{
+          p["id"].String(),
+          unit * Eigen::Vector3d(position[0].Number(), position[1].Number(), position[2].Number())};
       if (!object_ids.insert(point.id).second) p["id"].Fail("is already a target or point id");
       s.control.foreground.push_back(point);
     }
@@ -399,7 +400,8 @@ Scenario ReadScenario(const std::filesystem::path& path) {
     a.OnlyKeys({"point", "axis", "approximate"});
     s.control.azimuth_id = require_target(a["point"]);
     s.control.azimuth_axis = a["axis"].Choice({"x", "y"}) == "x" ? 0 : 1;
-    if (a.Has("approximate")) s.control.azimuth_approximate_sigma_m = Sigma(a["approximate"], false);
+    if (a.Has("approximate"))
+      s.control.azimuth_approximate_sigma_m = Sigma(a["approximate"], false);
   }
   auto require_object = [&](const Field& field, const std::string& id) {
     if (!object_ids.count(id)) field.Fail(fmt::format("names '{}', which is no point", id));
@@ -457,10 +459,16 @@ Scenario ReadScenario(const std::filesystem::path& path) {
   }
   if (root.Has("surface")) {
     const Field section = root["surface"];
-    section.OnlyKeys({"construction_axes", "best_fit", "general_quadric", "snooping_alpha",
-                      "taper", "focal_zones", "ruze_frequencies", "error_map"});
+    section.OnlyKeys({"construction_axes", "best_fit", "general_quadric", "snooping_alpha", "taper",
+                      "focal_zones", "ruze_frequencies", "error_map", "reference"});
     // The design is the reflector's: stated for the shared reader, which requires it.
     YAML::Node node = document["surface"];
+    if (section.Has("reference")) {
+      const io::ReferenceFocalLength reference = io::ReadReferenceFocalLength(section["reference"]);
+      s.surface.reference_focal_length_m = reference.focal_length_m;
+      s.surface.reference_source = reference.source;
+      node.remove("reference");
+    }
     node["design"]["focal_length"]["value"] = fmt::format("{}", s.reflector.focal_length_m);
     node["design"]["focal_length"]["unit"] = "m";
     io::SurfaceAnalysisFields fields = io::ReadSurfaceAnalysisFields(Field(node, "surface", file));

@@ -70,8 +70,8 @@ orient::Rigid3 LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& aim,
   cam_from_world.row(0) = x.transpose();
   cam_from_world.row(1) = y.transpose();
   cam_from_world.row(2) = z.transpose();
-  cam_from_world = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                   cam_from_world;
+  cam_from_world =
+      Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix() * cam_from_world;
   return orient::Rigid3::FromRotationAndCentre(Eigen::Quaterniond(cam_from_world), centre);
 }
 
@@ -138,7 +138,8 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
   if (planned.size() >= 7) {
     MeasuredPoints surface_points;
     for (const TruePoint& point : truth.points) {
-      if (point.role == PointRole::kTarget) surface_points.push_back({point.id, point.position_m, {}});
+      if (point.role == PointRole::kTarget)
+        surface_points.push_back({point.id, point.position_m, {}});
     }
     surface::ParaboloidFitOptions options;
     options.snooping_alpha = 0.0;
@@ -170,8 +171,10 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     for (int k = 0; k < 2; ++k) {
       const Eigen::Vector3d centre((k == 0 ? -0.5 : 0.5) * stations.base_m, 0.0,
                                    stations.distance_m);
-      truth.images.push_back({names[k], station_camera.id,
-                              orient::Rigid3::FromRotationAndCentre(rotation, centre), {}});
+      truth.images.push_back({names[k],
+                              station_camera.id,
+                              orient::Rigid3::FromRotationAndCentre(rotation, centre),
+                              {}});
     }
   } else {
     const double radius = 0.5 * reflector.diameter_m;
@@ -184,8 +187,10 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
                     Eigen::Vector3d(std::cos(stations.elevation_rad) * std::cos(azimuth),
                                     std::cos(stations.elevation_rad) * std::sin(azimuth),
                                     std::sin(stations.elevation_rad));
-      truth.images.push_back({fmt::format("I{:02}", i + 1), station_camera.id,
-                              LookAt(centre, aim, i % 2 == 0 ? 0.0 : 0.5 * kPi), {}});
+      truth.images.push_back({fmt::format("I{:02}", i + 1),
+                              station_camera.id,
+                              LookAt(centre, aim, i % 2 == 0 ? 0.0 : 0.5 * kPi),
+                              {}});
     }
   }
 
@@ -259,9 +264,9 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     std::vector<std::size_t> chosen(order.begin(), order.begin() + count);
     std::sort(chosen.begin(), chosen.end());
     for (std::size_t k : chosen) {
-      const double size = scenario.blunders.min_sigmas +
-                          (scenario.blunders.max_sigmas - scenario.blunders.min_sigmas) *
-                              random.Uniform();
+      const double size =
+          scenario.blunders.min_sigmas +
+          (scenario.blunders.max_sigmas - scenario.blunders.min_sigmas) * random.Uniform();
       const double angle = 2.0 * kPi * random.Uniform();
       offsets[k] = size * image_sigma_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
       truth.blunders.push_back(
@@ -292,11 +297,11 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     record.point_id = measured[k].point_id;
     if (plate) {
       xy += draw * image_sigma_m * random.Gaussian2();
-      record.xy = image.comparator_from_image->leftCols<2>() * xy +
-                  image.comparator_from_image->col(2);
+      record.xy =
+          image.comparator_from_image->leftCols<2>() * xy + image.comparator_from_image->col(2);
     } else {
-      record.xy = calibration.sensor->PixelFromImage(xy) +
-                  draw * image_sigma_px * random.Gaussian2();
+      record.xy =
+          calibration.sensor->PixelFromImage(xy) + draw * image_sigma_px * random.Gaussian2();
     }
     project_image.points.push_back(record);
   }
@@ -334,8 +339,8 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     for (adjust::ControlPoint& c : points) {
       if (c.point_id == id) return c;
     }
-    points.push_back({id, true_position.at(id), Eigen::Vector3d::Constant(adjust::kFreeAxis),
-                      false});
+    points.push_back(
+        {id, true_position.at(id), Eigen::Vector3d::Constant(adjust::kFreeAxis), false});
     return points.back();
   };
   for (const std::string& id : rim_ids) {
@@ -398,6 +403,8 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     analysis.analysis.construction_axes.rim_ids = rim_ids;
   }
   analysis.error_map_interval_m = scenario.surface.error_map_interval_m;
+  analysis.reference_focal_length_m = scenario.surface.reference_focal_length_m;
+  analysis.reference_source = scenario.surface.reference_source;
   analysis.error_map_on_construction_axes =
       scenario.surface.error_map_on_construction_axes &&
       analysis.analysis.construction_axes.kind != surface::ConstructionAxes::Kind::kNone;

@@ -55,9 +55,9 @@ std::string TruthJson(const Truth& truth) {
   Json reflector;
   reflector["design_focal_length_m"] = Round(truth.design_focal_length_m, kLengthQuantum);
   reflector["diameter_m"] = Round(truth.diameter_m, kLengthQuantum);
-  reflector["best_fit_focal_length_m"] =
-      truth.best_fit_focal_length_m ? Json(Round(*truth.best_fit_focal_length_m, 9))
-                                    : Json(nullptr);
+  reflector["best_fit_focal_length_m"] = truth.best_fit_focal_length_m
+                                             ? Json(Round(*truth.best_fit_focal_length_m, 9))
+                                             : Json(nullptr);
   reflector["deviations"] = DeviationName(truth.deviations);
   root["reflector"] = reflector;
 
@@ -97,9 +97,10 @@ std::string TruthJson(const Truth& truth) {
     image["centre_m"] = Vector(i.cam_from_world.OriginOfBInA(), kLengthQuantum);
     if (i.comparator_from_image) {
       const auto& a = *i.comparator_from_image;
-      image["comparator_from_image"] = {
-          {Round(a(0, 0), kUnitQuantum), Round(a(0, 1), kUnitQuantum), Round(a(0, 2), kLengthQuantum)},
-          {Round(a(1, 0), kUnitQuantum), Round(a(1, 1), kUnitQuantum), Round(a(1, 2), kLengthQuantum)}};
+      image["comparator_from_image"] = {{Round(a(0, 0), kUnitQuantum), Round(a(0, 1), kUnitQuantum),
+                                         Round(a(0, 2), kLengthQuantum)},
+                                        {Round(a(1, 0), kUnitQuantum), Round(a(1, 1), kUnitQuantum),
+                                         Round(a(1, 2), kLengthQuantum)}};
     }
     images.push_back(image);
   }
@@ -108,10 +109,10 @@ std::string TruthJson(const Truth& truth) {
   Json control;
   control["rim"] = truth.rim_ids;
   control["centre"] = truth.centre_id.empty() ? Json(nullptr) : Json(truth.centre_id);
-  control["azimuth"] = truth.azimuth_id.empty()
-                           ? Json(nullptr)
-                           : Json({{"point", truth.azimuth_id},
-                                   {"axis", truth.azimuth_axis == 0 ? "x" : "y"}});
+  control["azimuth"] =
+      truth.azimuth_id.empty()
+          ? Json(nullptr)
+          : Json({{"point", truth.azimuth_id}, {"axis", truth.azimuth_axis == 0 ? "x" : "y"}});
   root["control"] = control;
 
   Json distances = Json::array();

@@ -46,3 +46,17 @@ rtcal_expect_exit(rtcal_ba.surface_missing_job EXIT 2 STDERR "does not exist"
 rtcal_expect_exit(rtcal_ba.surface_bad_job EXIT 3
   STDERR "input error: snooping_alfa is not a known field.*unknown_field\\.yaml: line 6"
   COMMAND ${ba} surface ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_field.yaml --quiet)
+
+# rtcal_ba PROJECT: the bundled default, then each kind of bad input on a broken copy of it (one
+# message with file, line and field; its exit code; the earlier output directory unchanged).
+rtcal_expect_exit(rtcal_ba.project_ohio40 EXIT 0
+  STDOUT "best-fit focal length +5\\.3[0-9]+ m.*published focal length.*17\\.700 ft.*wrote [0-9]+ files"
+  COMMAND ${ba} ${PROJECT_SOURCE_DIR}/calib/ohio40/project.yaml --quiet --force
+          --output ${CMAKE_CURRENT_BINARY_DIR}/ohio40)
+foreach(case missing_file malformed_row unknown_camera point_in_one_image no_datum output_exists)
+  add_test(NAME "apps/rtcal_ba.project_${case}"
+           COMMAND ${CMAKE_COMMAND} -DBA=$<TARGET_FILE:rtcal_ba> -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/project_${case} -DCASE=${case}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/project_case.cmake")
+  set_tests_properties("apps/rtcal_ba.project_${case}" PROPERTIES LABELS apps)
+endforeach()

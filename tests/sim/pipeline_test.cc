@@ -95,7 +95,8 @@ TEST(SimulatedPipeline, Ohio40RecoversThePointsAndTheFocalLength) {
       true_surface.push_back({p.id, truth.at(p.id), p.covariance_m2});
     }
   }
-  surface::ParaboloidFitOptions options;
+  // The truth fitted as the project fits (its weights), on the points the fit kept.
+  surface::ParaboloidFitOptions options = outcome.run.project.surface->analysis.best_fit;
   options.snooping_alpha = 0.0;
   const double true_f_same_points =
       surface::FitParaboloid(true_surface, options).paraboloid.focal_length_m;

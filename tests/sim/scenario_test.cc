@@ -1,5 +1,7 @@
 // Reading scenario files: a valid one, and errors that name file, line and field.
 
+#include "rtcal/sim/scenario.h"
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -7,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
-#include "rtcal/sim/scenario.h"
 
 namespace rtcal {
 namespace {
@@ -20,9 +21,8 @@ class ScenarioFile : public ::testing::Test {
  protected:
   void SetUp() override {
     directory_ = fs::temp_directory_path() /
-                 ("rtcal_sim_scenario_" + std::string(::testing::UnitTest::GetInstance()
-                                                           ->current_test_info()
-                                                           ->name()));
+                 ("rtcal_sim_scenario_" +
+                  std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(directory_);
     fs::create_directories(directory_);
   }
@@ -49,7 +49,8 @@ targets:
     - {radius: {value: 6, unit: m}, count: 12}
   centre_target: C
 cameras:
-  - {id: p30, calibration: )") + RTCAL_SOURCE_DIR + R"(/calib/cameras/wild-p30.yaml}
+  - {id: p30, calibration: )") +
+                       RTCAL_SOURCE_DIR + R"(/calib/cameras/wild-p30.yaml}
 stations:
   kind: stereo_normal
   camera: p30
@@ -127,14 +128,14 @@ TEST_F(ScenarioFile, SurfaceDesignComesFromTheReflector) {
 }
 
 TEST_F(ScenarioFile, SurfaceRimPointThatIsNoTarget) {
-  ExpectError(Scenario("surface:\n", "surface:\n  construction_axes: {kind: rim, rim_points: "
-                                      "[R2-01, R2-02, X]}\n"),
+  ExpectError(Scenario("surface:\n",
+                       "surface:\n  construction_axes: {kind: rim, rim_points: "
+                       "[R2-01, R2-02, X]}\n"),
               33, "surface.construction_axes.rim_points");
 }
 
 TEST_F(ScenarioFile, UnknownFieldNamesItsLine) {
-  const std::string message =
-      ExpectError(Scenario("seed: 3", "seed: 3\nsede: 4"), 4, "sede");
+  const std::string message = ExpectError(Scenario("seed: 3", "seed: 3\nsede: 4"), 4, "sede");
   EXPECT_NE(message.find("not a known field"), std::string::npos);
 }
 
@@ -143,8 +144,8 @@ TEST_F(ScenarioFile, LengthWithoutAKnownUnit) {
 }
 
 TEST_F(ScenarioFile, PinThatIsNoTarget) {
-  const std::string message = ExpectError(
-      Scenario("to: R2-10", "to: R9-10"), 28, "control.chaining_pins.to");
+  const std::string message =
+      ExpectError(Scenario("to: R2-10", "to: R9-10"), 28, "control.chaining_pins.to");
   EXPECT_NE(message.find("R9-10"), std::string::npos);
 }
 
@@ -179,9 +180,7 @@ TEST_F(ScenarioFile, BadDeviationTableNamesItsFileAndLine) {
   }
 }
 
-TEST_F(ScenarioFile, MissingFileIsAnInputError) {
-  ExpectError(directory_ / "nothing.yaml", 0, "");
-}
+TEST_F(ScenarioFile, MissingFileIsAnInputError) { ExpectError(directory_ / "nothing.yaml", 0, ""); }
 
 TEST_F(ScenarioFile, WrongSchemaVersion) {
   ExpectError(Scenario("rtcal_scenario: 1", "rtcal_scenario: 2"), 1, "rtcal_scenario");

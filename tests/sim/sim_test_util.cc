@@ -125,7 +125,8 @@ adjust::Network NetworkOf(const sim::SimulatedProject& simulated) {
     const camera::CameraCalibration& calibration = CalibrationOf(project, image.camera_id);
     const double sigma_m =
         image.frame == io::MeasurementFrame::kPixels
-            ? image.sigma * 0.5 * (calibration.sensor->pitch_x_m() + calibration.sensor->pitch_y_m())
+            ? image.sigma * 0.5 *
+                  (calibration.sensor->pitch_x_m() + calibration.sensor->pitch_y_m())
             : image.sigma;
     for (std::size_t k = 0; k < xy.size(); ++k) {
       network.image_points.push_back({image.id, image.points[k].point_id, xy[k], sigma_m});

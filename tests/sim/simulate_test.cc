@@ -1,6 +1,8 @@
 // The simulator: determinism, the projection conventions (comparator → fiducial transform → image
 // frame, pixels → image frame), blunders, and a determined network.
 
+#include "rtcal/sim/simulate.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -11,7 +13,7 @@
 #include "rtcal/adjust/bundle_adjustment.h"
 #include "rtcal/core/units.h"
 #include "rtcal/sim/scenario.h"
-#include "rtcal/sim/simulate.h"
+
 #include "sim_test_util.h"
 
 namespace rtcal {
@@ -126,7 +128,8 @@ TEST(SimulateProject, BlundersAreRecordedWhereTheyWereAdded) {
   scenario.blunders = {0.05, 10.0, 50.0};
   const sim::SimulatedProject simulated = sim::SimulateProject(scenario);
   std::size_t observations = 0;
-  for (const io::ProjectImage& image : simulated.project.images) observations += image.points.size();
+  for (const io::ProjectImage& image : simulated.project.images)
+    observations += image.points.size();
   ASSERT_EQ(simulated.truth.blunders.size(),
             static_cast<std::size_t>(std::llround(0.05 * observations)));
   const auto positions = TruePositions(simulated.truth);
@@ -146,11 +149,11 @@ TEST(SimulateProject, BlundersAreRecordedWhereTheyWereAdded) {
       const Eigen::Vector2d error =
           xy[k] - *model.ImageFromCam(simulated.truth.images[i].cam_from_world *
                                       positions.at(image.points[k].point_id));
-      const auto it = std::find_if(
-          simulated.truth.blunders.begin(), simulated.truth.blunders.end(),
-          [&](const sim::Blunder& b) {
-            return b.image_id == image.id && b.point_id == image.points[k].point_id;
-          });
+      const auto it =
+          std::find_if(simulated.truth.blunders.begin(), simulated.truth.blunders.end(),
+                       [&](const sim::Blunder& b) {
+                         return b.image_id == image.id && b.point_id == image.points[k].point_id;
+                       });
       if (it == simulated.truth.blunders.end()) {
         EXPECT_LT(error.norm(), kExactM);
       } else {
@@ -230,7 +233,8 @@ TEST(SimulateProject, TheControlDeterminesTheConvergentNetworkAndSnoopingFindsTh
   std::set<std::pair<std::string, std::string>> removed;
   for (const adjust::RemovedObservation& r : result.removed) {
     if (r.kind != adjust::ObservationKind::kImagePoint) continue;
-    removed.insert({network.image_points[r.index].image_id, network.image_points[r.index].point_id});
+    removed.insert(
+        {network.image_points[r.index].image_id, network.image_points[r.index].point_id});
   }
   ASSERT_FALSE(simulated.truth.blunders.empty());
   for (const sim::Blunder& blunder : simulated.truth.blunders) {

@@ -105,9 +105,9 @@ struct ReflectorSpec {
   double focal_length_m = 0.0;  ///< Design f, > 0.
   double diameter_m = 0.0;      ///< > 0.
   DeviationKind deviations = DeviationKind::kNone;
-  std::filesystem::path deviation_file;          ///< Where the table came from (kTable).
-  std::map<std::string, double> table_dz_m;      ///< kTable: dz along +z, metres.
-  double random_rms_m = 0.0;                     ///< kRandom.
+  std::filesystem::path deviation_file;      ///< Where the table came from (kTable).
+  std::map<std::string, double> table_dz_m;  ///< kTable: dz along +z, metres.
+  double random_rms_m = 0.0;                 ///< kRandom.
 };
 
 /// A target position on the dish before its height is known: dish frame x, y, metres.
@@ -151,21 +151,21 @@ enum class StationLayout {
 struct StationSpec {
   StationLayout layout = StationLayout::kStereoNormal;
   std::string camera_id;
-  double base_m = 0.0;      ///< kStereoNormal, > 0.
-  double distance_m = 0.0;  ///< > 0, see `StationLayout`.
-  int images = 0;           ///< kConvergent, ≥ 2.
-  double elevation_rad = 0.0;              ///< kConvergent.
-  std::optional<double> aim_height_m;      ///< kConvergent; default half the dish depth.
+  double base_m = 0.0;                 ///< kStereoNormal, > 0.
+  double distance_m = 0.0;             ///< > 0, see `StationLayout`.
+  int images = 0;                      ///< kConvergent, ≥ 2.
+  double elevation_rad = 0.0;          ///< kConvergent.
+  std::optional<double> aim_height_m;  ///< kConvergent; default half the dish depth.
 };
 
 struct NoiseSpec {
   /// Per image coordinate: metres, or pixels when `image_sigma_in_pixels`. > 0.
   double image_sigma = 0.0;
   bool image_sigma_in_pixels = false;
-  double fiducial_sigma_m = 0.0;  ///< Per fiducial coordinate, ≥ 0 (plate cameras).
-  bool noise_free = false;        ///< Draw no noise (the stated sigmas remain in the project).
-  double plate_shift_m = 0.0;           ///< σ of each shift component on the comparator.
-  double plate_rotation_rad = 0.0;      ///< σ of the plate's rotation on the comparator.
+  double fiducial_sigma_m = 0.0;    ///< Per fiducial coordinate, ≥ 0 (plate cameras).
+  bool noise_free = false;          ///< Draw no noise (the stated sigmas remain in the project).
+  double plate_shift_m = 0.0;       ///< σ of each shift component on the comparator.
+  double plate_rotation_rad = 0.0;  ///< σ of the plate's rotation on the comparator.
   double plate_scale_difference = 0.0;  ///< σ of the plate's x/y scale difference.
   double plate_shear = 0.0;             ///< σ of the plate's shear.
 };
@@ -183,17 +183,17 @@ struct ForegroundPoint {
 };
 
 struct ControlSpec {
-  bool rim_auto = true;               ///< Rim = targets with r ≥ 0.95 × the largest r.
-  std::vector<std::string> rim_ids;   ///< When not `rim_auto`.
-  double rim_sigma_m = 0.0;           ///< Of the levelled heights, > 0.
-  std::string centre_id;              ///< x, y held (empty: none).
-  std::string azimuth_id;             ///< One coordinate held (empty: none).
-  int azimuth_axis = 0;               ///< 0: x, 1: y.
+  bool rim_auto = true;              ///< Rim = targets with r ≥ 0.95 × the largest r.
+  std::vector<std::string> rim_ids;  ///< When not `rim_auto`.
+  double rim_sigma_m = 0.0;          ///< Of the levelled heights, > 0.
+  std::string centre_id;             ///< x, y held (empty: none).
+  std::string azimuth_id;            ///< One coordinate held (empty: none).
+  int azimuth_axis = 0;              ///< 0: x, 1: y.
   /// > 0: the azimuth point's other plan coordinate is observed with this sigma (0: free).
   double azimuth_approximate_sigma_m = 0.0;
   std::optional<TapedDistance> chaining_pins;
   std::vector<TapedDistance> check_distances;
-  double foreground_sigma_m = 0.0;    ///< Per axis, > 0 when there are foreground points.
+  double foreground_sigma_m = 0.0;  ///< Per axis, > 0 when there are foreground points.
   std::vector<ForegroundPoint> foreground;
 };
 
@@ -210,6 +210,9 @@ struct SurfaceSpec {
   bool construction_axes_given = false;
   double error_map_interval_m = 0.010;
   bool error_map_on_construction_axes = true;
+  /// A published focal length the report shows beside the recovered one (`reference:`).
+  std::optional<double> reference_focal_length_m;
+  std::string reference_source;
 };
 
 struct Scenario {
@@ -238,7 +241,6 @@ RTCAL_EXPORT Scenario ReadScenario(const std::filesystem::path& path);
 /// The targets of `targets` in the dish frame (x, y; heights come from the reflector), in a
 /// fixed order: the layout's, then the centre target. Throws `InvalidArgumentError` for a
 /// layout without targets or duplicate ids.
-RTCAL_EXPORT std::vector<PlannedTarget> PlanTargets(const TargetSpec& targets,
-                                                    double diameter_m);
+RTCAL_EXPORT std::vector<PlannedTarget> PlanTargets(const TargetSpec& targets, double diameter_m);
 
 }  // namespace rtcal::sim

@@ -90,7 +90,7 @@ struct TrueImage {
 struct TrueDistance {
   std::string from;
   std::string to;
-  bool check = false;   ///< A check distance (not in the project).
+  bool check = false;  ///< A check distance (not in the project).
   double true_m = 0.0;
   double taped_m = 0.0;  ///< As written to the project (with noise).
   double sigma_m = 0.0;
