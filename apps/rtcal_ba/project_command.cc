@@ -14,6 +14,7 @@
 #include "rtcal/report/project_report.h"
 
 #include "exit_codes.h"
+#include "surface_summary.h"
 
 namespace rtcal::app {
 namespace {
@@ -46,10 +47,6 @@ Reporter TerminalReporter() {
   return reporter;
 }
 
-std::string Show(double metres, LengthUnit unit, int decimals = 1) {
-  return fmt::format("{:.{}f} {}", metres / MetresPer(unit), decimals, LengthUnitSymbol(unit));
-}
-
 void PrintSummary(const pipeline::ProjectRun& run) {
   const auto& a = run.adjustment;
   const auto& s = a.statistics;
@@ -65,7 +62,7 @@ void PrintSummary(const pipeline::ProjectRun& run) {
   for (const auto& r : a.removed)
     fmt::print("    {} (w = {:.1f})\n", r.description, r.standardised);
   fmt::print("  RMS point sigma         {}  (relative precision 1 : {:.0f})\n",
-             Show(s.rms_point_sigma_m, unit, 2), s.relative_precision);
+             ShowLength(s.rms_point_sigma_m, unit, 2), s.relative_precision);
   if (run.surface) {
     const auto& analysis = run.surface->analysis;
     const auto& fit = analysis.best_fit;
@@ -81,17 +78,7 @@ void PrintSummary(const pipeline::ProjectRun& run) {
                      ? ""
                      : ", " + run.project.surface->reference_source);
     }
-    auto figures = [&](const char* name, const surface::AxesDeviations& d) {
-      fmt::print("  {:<24}RMS axial {}, normal {}, half-path {}; D/RMS {:.0f}\n", name,
-                 Show(d.figures.rms_axial_m, unit), Show(d.figures.rms_normal_m, unit),
-                 Show(d.figures.rms_half_path_m, unit), d.figures.diameter_over_rms);
-    };
-    figures("design, best-fit axes", analysis.best_fit_axes);
-    if (analysis.construction_axes) figures("design, construction", *analysis.construction_axes);
-    for (const auto& r : analysis.ruze) {
-      fmt::print("  Ruze at {:>6.2f} GHz       gain loss {:.2f} dB\n", r.frequency_hz / 1e9,
-                 r.loss_db);
-    }
+    PrintSurfaceFigures(analysis, unit);
   }
   for (const auto& w : run.warnings) fmt::print("  note: {}\n", w);
 }

@@ -15,6 +15,7 @@
 #include "rtcal/surface/surface_analysis.h"
 
 #include "exit_codes.h"
+#include "surface_summary.h"
 
 namespace rtcal::app {
 namespace {
@@ -24,11 +25,6 @@ struct SurfaceArguments {
   std::string output;
   bool quiet = false;
 };
-
-// Length in the job's output unit, for the terminal.
-std::string Show(double metres, LengthUnit unit, int decimals = 1) {
-  return fmt::format("{:.{}f} {}", metres / MetresPer(unit), decimals, LengthUnitSymbol(unit));
-}
 
 int RunSurface(const SurfaceArguments& args) {
   io::SurfaceJob job = io::ReadSurfaceJob(args.job);
@@ -73,16 +69,10 @@ int RunSurface(const SurfaceArguments& args) {
   fmt::print("  sigma0                  {} ({} points, redundancy {})\n",
              weighted
                  ? fmt::format("{:.3f} (variance factor of the points' covariances)", fit.sigma0)
-                 : fmt::format("{} (normal residual, unit weights)", Show(fit.sigma0, unit)),
+                 : fmt::format("{} (normal residual, unit weights)", ShowLength(fit.sigma0, unit)),
              fit.observations, fit.redundancy);
   fmt::print("  blunders set aside      {}\n", blunders.empty() ? "none" : blunders);
-  auto figures = [&](const char* name, const surface::AxesDeviations& a) {
-    fmt::print("  {:<24}RMS axial {}, normal {}, half-path {}; D/RMS {:.0f}\n", name,
-               Show(a.figures.rms_axial_m, unit), Show(a.figures.rms_normal_m, unit),
-               Show(a.figures.rms_half_path_m, unit), a.figures.diameter_over_rms);
-  };
-  figures("design, best-fit axes", analysis.best_fit_axes);
-  if (analysis.construction_axes) figures("design, construction", *analysis.construction_axes);
+  PrintSurfaceFigures(analysis, unit);
   if (analysis.quadric) {
     const auto& c = analysis.quadric->classification;
     std::string consistent;
@@ -91,10 +81,6 @@ int RunSurface(const SurfaceArguments& args) {
     }
     fmt::print("  general quadric         {}{}\n", surface::QuadricTypeName(c.type),
                c.Ambiguous() ? fmt::format(" (the shape cannot rule out: {})", consistent) : "");
-  }
-  for (const auto& r : analysis.ruze) {
-    fmt::print("  Ruze at {:>6.2f} GHz       gain loss {:.2f} dB\n", r.frequency_hz / 1e9,
-               r.loss_db);
   }
   for (const auto& w : fit.warnings) fmt::print("  note: {}\n", w);
   for (const auto& path : written) fmt::print("  wrote {}\n", path.string());

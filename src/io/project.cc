@@ -26,21 +26,6 @@ using adjust::kFreeAxis;
 // ---------------------------------------------------------------------------------------------
 // Reading
 
-Parameter ParseParameter(const Field& field) {
-  const std::string text = field.String();
-  std::string list;
-  for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
-    const auto parameter = static_cast<Parameter>(k);
-    std::string name = camera::CollinearityModel::ParameterName(parameter);
-    list += (list.empty() ? "" : ", ") + name;
-    std::string lower = name;
-    std::transform(lower.begin(), lower.end(), lower.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (text == name || text == lower) return parameter;
-  }
-  field.Fail(fmt::format("must be a camera parameter ({}), got '{}'", list, text));
-}
-
 // The unit of a suffixed coordinate column: a length unit, or "px" when `pixels`.
 double UnitFactor(const TextTable& table, int column, const std::string& suffix, bool pixels) {
   const InputLocation where{table.path, table.header_line, column + 1,
@@ -386,6 +371,18 @@ const char* MeasurementFrameName(MeasurementFrame frame) noexcept {
   return "?";
 }
 
+const char* DatumKeyword(adjust::DatumKind kind) noexcept {
+  switch (kind) {
+    case adjust::DatumKind::kControl:
+      return "control";
+    case adjust::DatumKind::kMinimalConstraints:
+      return "minimal_constraints";
+    case adjust::DatumKind::kInnerConstraints:
+      return "free_network";
+  }
+  return "control";
+}
+
 Project ReadProject(const std::filesystem::path& path) {
   const Field root(LoadYamlFile(path, "project file"), "", path.string());
   root.OnlyKeys({"rtcal_project", "name", "description", "frame", "site", "cameras", "images",
@@ -443,7 +440,7 @@ Project ReadProject(const std::filesystem::path& path) {
       const Field list = c["self_calibration"];
       if (!list.IsSequence()) list.Fail("must be a list of camera parameters");
       for (std::size_t k = 0; k < list.size(); ++k) {
-        const Parameter parameter = ParseParameter(list[k]);
+        const Parameter parameter = CameraParameter(list[k]);
         if (std::find(camera.self_calibration.begin(), camera.self_calibration.end(), parameter) !=
             camera.self_calibration.end()) {
           list[k].Fail("repeats a parameter");
@@ -609,18 +606,6 @@ void EmitLength(YAML::Emitter& out, double metres, LengthUnit unit) {
       << LengthUnitSymbol(unit) << YAML::EndMap;
 }
 
-const char* DatumName(adjust::DatumKind kind) {
-  switch (kind) {
-    case adjust::DatumKind::kControl:
-      return "control";
-    case adjust::DatumKind::kMinimalConstraints:
-      return "minimal_constraints";
-    case adjust::DatumKind::kInnerConstraints:
-      return "free_network";
-  }
-  return "control";
-}
-
 std::string SigmaText(double sigma_m, double unit) {
   if (sigma_m == adjust::kFreeAxis) return "free";
   if (sigma_m == 0.0) return "fixed";
@@ -772,7 +757,7 @@ void WriteProject(const Project& project, const std::filesystem::path& project_f
 
   const auto& a = project.adjustment;
   out << YAML::Key << "adjustment" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "datum" << YAML::Value << DatumName(a.datum.kind);
+  out << YAML::Key << "datum" << YAML::Value << DatumKeyword(a.datum.kind);
   if (!a.datum.fixed_coordinates.empty()) {
     out << YAML::Key << "fixed_coordinates" << YAML::Value << YAML::BeginSeq;
     for (const auto& f : a.datum.fixed_coordinates) {

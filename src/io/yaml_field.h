@@ -4,6 +4,8 @@
 // jobs, projects, scenarios): every error names file, line and field. yaml-cpp reports positions
 // but knows nothing of a schema; this is the thin layer that turns its nodes into validated values.
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
@@ -13,6 +15,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "rtcal/camera/collinearity_model.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
 
@@ -129,6 +132,24 @@ class Field {
   std::string name_;
   std::string file_;
 };
+
+/// A camera parameter by its name (`CollinearityModel::ParameterName`: "c", "x0", "K1", …), as
+/// projects and scenarios list a self-calibration set; lower case accepted.
+inline camera::CollinearityModel::Parameter CameraParameter(const Field& field) {
+  using Model = camera::CollinearityModel;
+  const std::string text = field.String();
+  std::string list;
+  for (int k = 0; k < Model::kNumParameters; ++k) {
+    const auto parameter = static_cast<Model::Parameter>(k);
+    const std::string name = Model::ParameterName(parameter);
+    list += (list.empty() ? "" : ", ") + name;
+    std::string lower = name;
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (text == name || text == lower) return parameter;
+  }
+  field.Fail(fmt::format("must be a camera parameter ({}), got '{}'", list, text));
+}
 
 /// Loads a YAML file; `what` names it in the errors ("project file").
 inline YAML::Node LoadYamlFile(const std::filesystem::path& path, const char* what) {

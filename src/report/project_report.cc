@@ -18,6 +18,7 @@
 #include "rtcal/core/version.h"
 #include "rtcal/surface/error_map.h"
 
+#include "core/xml_escape.h"
 #include "io/surface_output.h"
 #include "report_internal.h"
 
@@ -121,32 +122,7 @@ std::string RelativePrecisionText(double n) {
   return "1:" + grouped;
 }
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
+std::string Escape(const std::string& text) { return XmlEscaped(text); }
 
 }  // namespace detail
 

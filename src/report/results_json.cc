@@ -18,25 +18,11 @@ using io::detail::JsonMatrix;
 using io::detail::JsonVector;
 using nlohmann::json;
 
-constexpr const char* kCameraParameterNames[camera::CollinearityModel::kNumParameters] = {
-    "c", "x0", "y0", "K1", "K2", "K3", "P1", "P2", "B1", "B2"};
 constexpr const char* kCameraParameterUnits[camera::CollinearityModel::kNumParameters] = {
     "m", "m", "m", "m^-2", "m^-4", "m^-6", "m^-1", "m^-1", "1", "1"};
 
 /// A number, or null where it is not finite (nlohmann would write null anyway; this says so).
 json Finite(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
-
-const char* DatumKindName(adjust::DatumKind kind) {
-  switch (kind) {
-    case adjust::DatumKind::kControl:
-      return "control";
-    case adjust::DatumKind::kMinimalConstraints:
-      return "minimal_constraints";
-    case adjust::DatumKind::kInnerConstraints:
-      return "free_network";
-  }
-  return "unknown";
-}
 
 json Project(const pipeline::ProjectRun& run, const detail::Context& c) {
   const io::Project& p = run.project;
@@ -157,13 +143,20 @@ json Cameras(const pipeline::ProjectRun& run, const detail::Context& c) {
       entry["calibration_value"] =
           calibration ? json(calibration->model.parameters()[static_cast<size_t>(k)])
                       : json(nullptr);
-      parameters[kCameraParameterNames[k]] = entry;
+      parameters[camera::CollinearityModel::ParameterName(
+          static_cast<camera::CollinearityModel::Parameter>(k))] = entry;
     }
     json free = json::array();
-    for (const auto p : camera.free_parameters) free.push_back(kCameraParameterNames[p]);
+    for (const auto p : camera.free_parameters)
+      free.push_back(camera::CollinearityModel::ParameterName(p));
+    json order = json::array();
+    for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
+      order.push_back(camera::CollinearityModel::ParameterName(
+          static_cast<camera::CollinearityModel::Parameter>(k)));
+    }
     json row = {{"id", camera.id},
                 {"parameters", parameters},
-                {"parameter_order", kCameraParameterNames},
+                {"parameter_order", order},
                 {"free_parameters", free}};
     row["calibration_file"] = calibration ? json(calibration->source) : json(nullptr);
     row["correlation"] = camera.has_covariance && !camera.free_parameters.empty()
@@ -383,7 +376,7 @@ std::string ProjectResultsJson(const pipeline::ProjectRun& run, const ReportOpti
   doc["project"] = Project(run, c);
   doc["cancelled"] = run.cancelled;
   doc["warnings"] = run.warnings;
-  doc["datum"] = {{"kind", DatumKindName(run.adjustment_options.datum.kind)},
+  doc["datum"] = {{"kind", io::DatumKeyword(run.adjustment_options.datum.kind)},
                   {"description", run.adjustment.datum}};
   doc["statistics"] = Statistics(run, c);
   doc["orientations"] = Orientations(run, c, residuals);

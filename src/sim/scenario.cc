@@ -20,23 +20,6 @@ namespace {
 
 using io::Field;
 
-// A camera parameter by its name (camera::CollinearityModel::ParameterName: "c", "x0", "K1", …),
-// as projects name them; lower case accepted.
-camera::CollinearityModel::Parameter ParseParameter(const Field& field) {
-  const std::string text = field.String();
-  std::string list;
-  for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
-    const auto parameter = static_cast<camera::CollinearityModel::Parameter>(k);
-    const std::string name = camera::CollinearityModel::ParameterName(parameter);
-    list += (list.empty() ? "" : ", ") + name;
-    std::string lower = name;
-    std::transform(lower.begin(), lower.end(), lower.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (text == name || text == lower) return parameter;
-  }
-  field.Fail(fmt::format("must be a camera parameter ({}), got '{}'", list, text));
-}
-
 // A deviation table: columns point and dz_<unit>, '#' comments, tabs/commas/spaces.
 std::map<std::string, double> ReadDeviationTable(const std::filesystem::path& path,
                                                  const Field& where) {
@@ -277,7 +260,7 @@ Scenario ReadScenario(const std::filesystem::path& path) {
       const Field free = c["self_calibration"];
       if (!free.IsSequence()) free.Fail("must be a list of parameter names");
       for (std::size_t j = 0; j < free.size(); ++j) {
-        camera.self_calibration.push_back(ParseParameter(free[j]));
+        camera.self_calibration.push_back(io::CameraParameter(free[j]));
       }
     }
     s.cameras.push_back(std::move(camera));

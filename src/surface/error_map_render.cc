@@ -19,6 +19,8 @@
 #include "rtcal/core/error.h"
 #include "rtcal/surface/error_map.h"
 
+#include "core/xml_escape.h"
+
 namespace rtcal::surface {
 namespace {
 
@@ -113,32 +115,6 @@ class Canvas {
 
 // ---------------------------------------------------------------------------------------------
 // SVG back end.
-
-std::string XmlEscaped(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string Base64(const std::vector<std::uint8_t>& bytes) {
   static constexpr char kAlphabet[] =

@@ -94,6 +94,9 @@ enum class MeasurementFrame {
 /// "comparator", "image" or "pixels".
 RTCAL_EXPORT const char* MeasurementFrameName(MeasurementFrame frame) noexcept;
 
+/// The project file's word for a datum: "control", "minimal_constraints" or "free_network".
+RTCAL_EXPORT const char* DatumKeyword(adjust::DatumKind kind) noexcept;
+
 /// One measured image point as read.
 struct ImagePointRecord {
   std::string point_id;
