@@ -92,11 +92,19 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
   const int n = normal.reduced_size();
   if (n == 0) return analysis;
 
-  // Jacobi scaling makes the eigenvalues comparable across units (radians, metres, m⁻²).
+  // Scaled by the reduced parameters' own information before the points were eliminated (the
+  // diagonal of U), the eigenvalues are comparable across units (radians, metres, m⁻²) and say
+  // what share of its information a direction keeps after the elimination. Scaling by S's own
+  // diagonal instead would divide by the result of the elimination's cancellation: in a two-image
+  // network almost all of a centre's information is datum, and the roundoff of S ≈ 0 along it
+  // (~1e-9 of U) would be magnified above any sensible tolerance.
   const Eigen::MatrixXd& schur = normal.schur();
+  const Eigen::VectorXd& information = normal.unreduced_diagonal();
   Eigen::VectorXd scale(n);
   for (int i = 0; i < n; ++i) {
-    scale(i) = schur(i, i) > 0.0 ? 1.0 / std::sqrt(schur(i, i)) : 1.0;
+    scale(i) = information(i) > 0.0 ? 1.0 / std::sqrt(information(i))
+               : schur(i, i) > 0.0  ? 1.0 / std::sqrt(schur(i, i))
+                                    : 1.0;
   }
   const Eigen::MatrixXd scaled = scale.asDiagonal() * schur * scale.asDiagonal();
 

@@ -42,6 +42,7 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
     }
   }
   schur_ = Eigen::MatrixXd::Zero(reduced_size_, reduced_size_);
+  unreduced_diagonal_ = Eigen::VectorXd::Zero(reduced_size_);
   if (store_jacobians) jacobians_.assign(ids.size(), {});
 
   // The observations grouped by the eliminated point they touch (−1: none), so that each point's
@@ -158,6 +159,10 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
                     static_cast<std::ptrdiff_t>(reduced_offset_[static_cast<std::size_t>(b)]) *
                         reduced_size_,
                 reduced_size_);
+            if (ja == jb) {
+              unreduced_diagonal_.segment(reduced_offset_[static_cast<std::size_t>(a)], ca) +=
+                  raw[ja].colwise().squaredNorm().transpose();
+            }
           } else if (!a_eliminated) {
             accumulate(raw[ja].data(), ca, raw[jb].data(), cb, o.size, wa->data(), ca);
           }
@@ -183,7 +188,11 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
     }
     point.invertible = t > 0 && values.minCoeff() > kPointConditionLimit * values.maxCoeff();
     if (!point.invertible) continue;
-    point.v_inverse = vectors * values.cwiseInverse().asDiagonal() * vectors.transpose();
+    // The inverse by Cholesky, not from the eigenvectors: Eigen's closed-form 3 × 3 eigensolver
+    // is accurate enough for the condition test above but not for V⁻¹, whose errors (~1e-9
+    // relative) would survive the cancellation in S = U − W V⁻¹ Wᵀ and lift the datum's null
+    // eigenvalues of a two-image network above the rank tolerance.
+    point.v_inverse = v.llt().solve(SmallMatrix::Identity(t, t));
     for (const auto& [a, wa] : w) {
       const WMatrix y = wa * point.v_inverse;
       const int oa = reduced_offset_[static_cast<std::size_t>(a)];

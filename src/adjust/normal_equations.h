@@ -62,6 +62,9 @@ class ReducedNormalEquations {
   /// Index into `eliminated()` of block `b`, −1 when it is not an eliminated point.
   int EliminatedIndex(int b) const { return eliminated_index_[static_cast<std::size_t>(b)]; }
   const Eigen::MatrixXd& schur() const { return schur_; }
+  /// The diagonal of U (the reduced blocks' own information, before the points are eliminated):
+  /// the scale against which the rank analysis measures what the elimination leaves.
+  const Eigen::VectorXd& unreduced_diagonal() const { return unreduced_diagonal_; }
   const std::vector<EliminatedPoint>& eliminated() const { return eliminated_; }
   /// Jacobians of the observations, parallel to model.observations() (empty for inactive ones;
   /// empty altogether unless stored).
@@ -83,6 +86,7 @@ class ReducedNormalEquations {
   std::vector<int> block_size_;
   std::vector<int> reduced_blocks_;
   Eigen::MatrixXd schur_;
+  Eigen::VectorXd unreduced_diagonal_;
   std::vector<EliminatedPoint> eliminated_;
   std::vector<ObservationJacobian> jacobians_;
 };

@@ -175,3 +175,48 @@ TEST(RunProject, NoDatumIsARankDefectNamingTheDatum) {
 
 }  // namespace
 }  // namespace rtcal::pipeline
+
+namespace rtcal::pipeline {
+namespace {
+
+// The bundled 1959 plate pair without its control and distance: the stereo model alone, whose
+// datum defect (all seven similarity motions) must be found whole — in a two-image network
+// almost all of a projection centre's information is datum, which tests the rank analysis'
+// numerics — and a free network then solves with finite precision figures.
+io::Project StereoModelAlone(adjust::DatumKind datum) {
+  io::Project project =
+      io::ReadProject(std::string(RTCAL_SOURCE_DIR) + "/calib/ohio40/project.yaml");
+  project.control.clear();
+  project.distances.clear();
+  project.surface.reset();
+  project.adjustment.datum.kind = datum;
+  return project;
+}
+
+TEST(RunProject, StereoPairWithoutControlHasTheWholeSimilarityDefect) {
+  try {
+    RunProject(StereoModelAlone(adjust::DatumKind::kControl));
+    FAIL() << "a stereo model without datum was solved";
+  } catch (const adjust::RankDefectError& e) {
+    EXPECT_EQ(e.defect(), 7) << e.what();
+    EXPECT_EQ(e.undetermined().front(), "datum: translation x") << e.what();
+    EXPECT_EQ(e.undetermined().back(), "datum: scale") << e.what();
+  }
+}
+
+TEST(RunProject, StereoPairAsAFreeNetworkHasFinitePrecision) {
+  const ProjectRun run = RunProject(StereoModelAlone(adjust::DatumKind::kInnerConstraints));
+  EXPECT_NE(run.adjustment.datum.find("defect 7"), std::string::npos) << run.adjustment.datum;
+  EXPECT_TRUE(run.adjustment.statistics.chi_square_passed);
+  // The model frame of the relative orientation: base 1, so the points' sigmas are a small
+  // fraction of the base (the P-30 pair: ~3.4 mm on a 6.8 m base).
+  for (const auto& p : run.adjustment.points) {
+    ASSERT_TRUE(p.has_covariance) << p.id;
+    const Eigen::Vector3d sigma = p.StandardErrors();
+    EXPECT_TRUE(sigma.allFinite()) << p.id;
+    EXPECT_LT(sigma.maxCoeff(), 0.01) << p.id;
+  }
+}
+
+}  // namespace
+}  // namespace rtcal::pipeline
