@@ -233,7 +233,7 @@ std::string ResidualPlotSvg(const Context& context) {
       "<style>.rp-title{{font-size:15px;font-weight:bold}} .rp-label{{font-size:12px}} "
       ".rp-small,.rp-tick{{font-size:11px}} .rp-tick{{text-anchor:middle}} "
       ".rp-format{{fill:#f8f8f8;stroke:#555;stroke-width:1}} .rp-pt{{fill:#333}} "
-      ".rp-vec{{stroke:#1f5fbf;stroke-width:1.2}} .vec.rp-large{{stroke:#d62728;stroke-width:1.8}} "
+      ".rp-vec{{stroke:#1f5fbf;stroke-width:1.2}} .rp-vec.rp-large{{stroke:#d62728;stroke-width:1.8}} "
       ".rp-bar{{stroke:#000;stroke-width:2}} "
       ".rp-bin{{fill:#9ecae1;stroke:#3182bd;stroke-width:0.5}} "
       ".rp-normal{{fill:none;stroke:#d62728;stroke-width:1.5}} "
