@@ -239,22 +239,41 @@ class Session {
     return capture::TriggerCalibration::Load(options_.calibration_path);
   }
 
+  // The board of a camera, opened once however the cameras name it: boards are kept by their
+  // real id, so "-c A=BITFT:1 -c B=2" (B on the only board, unnamed) shares one open device
+  // instead of opening BITFT twice.
   capture::RelayBoard& Board(const std::string& id) {
     const std::string key = id.empty() ? options_.board : id;
+    if (key.empty() && unnamed_board_) return *unnamed_board_;
     auto it = boards_.find(key);
+    if (it != boards_.end()) return *it->second;
+    std::unique_ptr<capture::RelayBoard> opened =
+        capture::OpenRelayBoard(transport(), {key, ""}, {options_.timeout_ms});
+    const std::string real_id = opened->board_id();
+    it = boards_.find(real_id);
     if (it == boards_.end()) {
-      it = boards_
-               .emplace(key, capture::OpenRelayBoard(transport(), {key, ""}, {options_.timeout_ms}))
-               .first;
-      reporter_.Log(LogLevel::kInfo, fmt::format("opened {}", it->second->Describe()));
-    }
+      reporter_.Log(LogLevel::kInfo, fmt::format("opened {}", opened->Describe()));
+      it = boards_.emplace(real_id, std::move(opened)).first;
+    }  // else: the unnamed board is one already open; the second handle closes here
+    if (key.empty()) unnamed_board_ = it->second.get();
     return *it->second;
   }
 
   std::unique_ptr<capture::RelayTrigger> MakeTrigger(const std::vector<CameraSpec>& specs) {
+    // Cameras without a board id use the only board attached. When others name boards, find
+    // that board's id before anything is opened, so that a board named by one camera and
+    // implied by another is opened once (a second handle on an open device may be refused).
+    bool unnamed = false, named = false;
+    for (const auto& spec : specs) (spec.board_id.empty() ? unnamed : named) = true;
+    std::string implied = options_.board;
+    if (implied.empty() && unnamed && named) {
+      const auto attached = capture::FindRelayBoards(transport(), {options_.timeout_ms});
+      if (attached.size() == 1) implied = attached.front().board_id;
+    }
     std::vector<capture::TriggerChannel> channels;
     for (const auto& spec : specs) {
-      channels.push_back({spec.camera, &Board(spec.board_id), spec.relay});
+      channels.push_back(
+          {spec.camera, &Board(spec.board_id.empty() ? implied : spec.board_id), spec.relay});
     }
     capture::RelayTriggerOptions trigger;
     trigger.pulse_us = static_cast<std::int64_t>(options_.pulse_ms * 1000.0);
@@ -280,7 +299,8 @@ class Session {
   std::ostream& err_;
   Reporter reporter_;
   std::unique_ptr<capture::UsbTransport> transport_;  // outlives boards_: declared first
-  std::map<std::string, std::unique_ptr<capture::RelayBoard>> boards_;
+  std::map<std::string, std::unique_ptr<capture::RelayBoard>> boards_;  // by real board id
+  capture::RelayBoard* unnamed_board_ = nullptr;  // the board a camera without an id uses
 };
 
 void AddFiringOptions(CLI::App& command, Options& options) {

@@ -179,6 +179,12 @@ ExposureLogContents ReadExposureLog(const std::string& path) {
       continue;
     }
     if (line.empty() || line[0] == '#') continue;
+    // Every record is written with its newline in one write(): a last line without one was cut
+    // short, even when the cut fell inside its last field (a mask "f" of "ff" would parse).
+    if (in.eof()) {
+      contents.torn_lines.push_back(number);
+      continue;
+    }
     const std::vector<std::string> f = internal::SplitTabs(line);
     if (f.size() < kColumnCount) {
       contents.torn_lines.push_back(number);

@@ -85,6 +85,15 @@ TriggerCalibration TriggerCalibration::Load(const std::string& path) {
                                    delay_us, uncertainty_us),
                        {path, number, 0, camera});
     }
+    // A trigger delay is milliseconds at most; beyond an hour the number is a unit mistake, and
+    // beyond ~9e12 µs the nanosecond count would not fit std::llround's long long.
+    constexpr double kLongestDelayUs = 3.6e9;
+    if (delay_us > kLongestDelayUs || uncertainty_us > kLongestDelayUs) {
+      throw InputError(fmt::format("delay_us and uncertainty_us must be at most {:.0f} (an hour), "
+                                   "got {} and {}",
+                                   kLongestDelayUs, delay_us, uncertainty_us),
+                       {path, number, 0, camera});
+    }
     if (calibration.delays_.count(camera) != 0) {
       throw InputError(fmt::format("camera {} is calibrated twice", camera),
                        {path, number, 0, camera});

@@ -79,6 +79,19 @@ TEST_F(CaptureCli, FiresAStereoPair) {
   EXPECT_EQ(Run({"stereo", "-c", "left=1", "--log", Log()}), kExitUsage);
 }
 
+TEST_F(CaptureCli, ABoardNamedByOneCameraAndImpliedByAnotherIsOpenedOnce) {
+  bench_.AddRelayBoard("USBRelay2", "BITFT", 2);
+  EXPECT_EQ(Run({"stereo", "-c", "left=BITFT:1", "-c", "right=2", "--pulse-ms", "1", "--verbose",
+                 "--log", Log()}),
+            kExitSuccess)
+      << err_.str();
+  const std::string err = err_.str();
+  const auto first = err.find("opened");
+  ASSERT_NE(first, std::string::npos) << err;
+  EXPECT_EQ(err.find("opened", first + 1), std::string::npos) << err;
+  EXPECT_EQ(capture::ReadExposureLog(Log()).records.size(), 2u);
+}
+
 TEST_F(CaptureCli, UnplugMidSequenceSaysHowFarItGot) {
   auto& board = bench_.AddRelayBoard("USBRelay1", "UNPLG", 1);
   board.SetUnplugAfterSwitches(4 * 2);  // four fires (on and off each), then pulled out

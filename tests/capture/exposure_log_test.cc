@@ -2,12 +2,14 @@
 
 #include "rtcal/capture/exposure_log.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include <fcntl.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -135,6 +137,26 @@ TEST_F(ExposureLogTest, ATornLastLineIsSkippedAndNotJoinedToTheNext) {
   EXPECT_EQ(listed.torn_lines.size(), 1u);
 }
 
+TEST_F(ExposureLogTest, ALastLineCutInsideItsLastFieldIsTorn) {
+  {
+    auto log = ExposureLog::Open(Path("log.tsv"));
+    log.Append(Record(1, "left", 10));
+    log.Append(Record(2, "left", 20));
+  }
+  // The crash took the newline and the last character of the relay mask: every field is there
+  // and would parse, but the record is incomplete.
+  std::string text = Slurp(Path("log.tsv"));
+  ASSERT_EQ(text.back(), '\n');
+  text.resize(text.size() - 2);
+  std::ofstream(Path("log.tsv"), std::ios::binary | std::ios::trunc) << text;
+  const auto contents = ReadExposureLog(Path("log.tsv"));
+  ASSERT_EQ(contents.records.size(), 1u);
+  EXPECT_EQ(contents.records[0].counter, 1);
+  ASSERT_EQ(contents.torn_lines.size(), 1u);
+  EXPECT_EQ(contents.torn_lines[0],
+            static_cast<int>(std::count(text.begin(), text.end(), '\n')) + 1);
+}
+
 TEST_F(ExposureLogTest, RefusesFilesThatAreNotLogs) {
   {
     std::ofstream other(Path("notes.txt"));
@@ -212,6 +234,20 @@ TEST_F(ExposureLogTest, CalibrationFileRoundTripsAndReportsBadLines) {
     EXPECT_EQ(e.location().line, 3);
   }
   EXPECT_THROW(TriggerCalibration::Load(Path("missing.txt")), InputError);
+
+  // A delay too large for a nanosecond count (and far beyond any trigger) is an error naming
+  // the line, not undefined behaviour in the conversion.
+  {
+    std::ofstream huge(Path("huge.txt"));
+    huge << "left 62000 3000\nright 1e300 10\n";
+  }
+  try {
+    TriggerCalibration::Load(Path("huge.txt"));
+    ADD_FAILURE() << "a delay of 1e300 µs accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location().line, 2);
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("at most"));
+  }
 }
 
 }  // namespace
