@@ -300,6 +300,10 @@ ProjectRun RunProject(const io::Project& project, const Reporter& reporter) {
       return run;
     }
     run.surface = AnalyseAdjustedSurface(project, run.adjustment, reporter);
+    if (run.surface->analysis.cancelled) {
+      run.cancelled = true;
+      return run;
+    }
   }
   reporter.Report({"project", kStages, kStages, "done"});
   return run;

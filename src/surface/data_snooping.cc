@@ -139,13 +139,17 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
                              ? StudentTQuantile(1 - alpha / 2, out.redundancy_total - 1)
                              : 0.0;
     TestValues(out.state, out.active, out.redundancy_total, &out.test_values, &out.redundancy);
-    reporter.Report(
+    const ProgressAction action = reporter.Report(
         {stage, round, 0,
          fmt::format("sigma0 {:.4g}, {} set aside",
                      out.redundancy_total > 0
                          ? std::sqrt(out.state.weighted_square_sum / out.redundancy_total)
                          : 0.0,
                      out.set_aside.size())});
+    if (action == ProgressAction::kCancel) {
+      out.cancelled = true;
+      break;
+    }
     if (!snooping || round >= kMaxRounds) break;
 
     // With many more observations than unknowns (redundancy numbers all near 1) the residuals

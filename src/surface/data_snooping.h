@@ -49,6 +49,7 @@ struct SnoopingOutcome {
   double critical_value = 0;        // two-sided Student t at α with redundancy − 1 dof
   int redundancy_total = 0;
   int iterations = 0;
+  bool cancelled = false;  // the reporter asked to stop: the last round's solution, unfinished
 };
 
 // The median (mean of the two middle values for an even count); 0 for none.

@@ -326,6 +326,7 @@ ParaboloidFit FitParaboloid(const MeasuredPoints& points, const ParaboloidFitOpt
       fit.redundancy > 0 ? std::sqrt(outcome.state.weighted_square_sum / fit.redundancy) : 0.0;
   fit.critical_value = outcome.critical_value;
   fit.iterations = outcome.iterations;
+  fit.cancelled = outcome.cancelled;
   for (int i : outcome.set_aside) fit.blunders.push_back(points[i].id);
   const std::vector<int>& columns = problem.Columns();
   for (size_t a = 0; a < columns.size(); ++a)

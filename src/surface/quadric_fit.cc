@@ -381,6 +381,7 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
                  problem.TangentBasis().transpose();
     fit.sigma0_m = sigma0 / scale;
     fit.critical_value = outcome.critical_value;
+    fit.cancelled = outcome.cancelled;
     for (int i = 0; i < n; ++i) {
       fit.distances_m[i] = outcome.state.residuals[i] / scale;
       fit.test_values[i] = outcome.test_values[i];

@@ -39,9 +39,11 @@ SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalys
   reporter.Log(LogLevel::kInfo, fmt::format("paraboloid fit of {} points", points.size()));
   out.best_fit = FitParaboloid(points, options.best_fit, reporter);
   const std::set<std::string> blunders(out.best_fit.blunders.begin(), out.best_fit.blunders.end());
-  if (options.fit_general_quadric) {
+  out.cancelled = out.best_fit.cancelled;
+  if (options.fit_general_quadric && !out.cancelled) {
     reporter.Log(LogLevel::kInfo, "general quadric fit");
     out.quadric = FitQuadric(points, {}, reporter);
+    out.cancelled = out.quadric->cancelled;
   }
   const IlluminationTaper& taper = options.figures_taper;
   // B: the best-fit vertex and axis, with the design focal length; the vertex height is the fit's.

@@ -156,6 +156,28 @@ TEST(RunProject, CancelledAfterTheFirstStage) {
   EXPECT_FALSE(run.surface.has_value());
 }
 
+TEST(RunProject, CancelledDuringTheSurfaceFit) {
+  test::NetworkSpec spec;
+  spec.images = 6;
+  spec.targets = 30;
+  const test::SimulatedNetwork sim = test::SimulateConvergentNetwork(spec);
+  Reporter reporter;
+  int rounds = 0;
+  reporter.OnProgress([&](const Progress& p) {
+    if (p.stage != "paraboloid fit") return ProgressAction::kContinue;
+    ++rounds;
+    return ProgressAction::kCancel;
+  });
+  const ProjectRun run = RunProject(ProjectFrom(sim, io::MeasurementFrame::kImage), reporter);
+  EXPECT_TRUE(run.cancelled);
+  EXPECT_EQ(rounds, 1);  // the fit stopped when asked, not after its snooping rounds
+  ASSERT_TRUE(run.surface.has_value());
+  EXPECT_TRUE(run.surface->analysis.cancelled);
+  EXPECT_TRUE(run.surface->analysis.best_fit.cancelled);
+  EXPECT_FALSE(run.surface->analysis.quadric.has_value());
+  EXPECT_GT(run.surface->analysis.best_fit.paraboloid.focal_length_m, 0.0);
+}
+
 TEST(RunProject, NoDatumIsARankDefectNamingTheDatum) {
   test::NetworkSpec spec;
   spec.images = 6;

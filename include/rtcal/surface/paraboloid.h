@@ -140,6 +140,8 @@ struct ParaboloidFit {
   std::vector<std::string> blunders;          ///< Ids set aside, in the order found.
   std::vector<std::string> warnings;          ///< E.g. near-collinear parameters.
   int iterations = 0;                         ///< Solver iterations over all rounds.
+  /// The progress callback asked to stop: the fit of the round reached, snooping unfinished.
+  bool cancelled = false;
 };
 
 /// Fits a paraboloid to `points` (metres, right-handed). Throws `GeometryError` for fewer than 7

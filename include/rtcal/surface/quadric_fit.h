@@ -92,6 +92,8 @@ struct QuadricFit {
   std::vector<double> distances_m;    ///< Signed first-order orthogonal distance per point.
   std::vector<double> test_values;    ///< Studentised distances per point.
   std::vector<std::string> blunders;  ///< Ids set aside, in the order found.
+  /// The progress callback asked to stop: the fit of the round reached, snooping unfinished.
+  bool cancelled = false;
 };
 
 /// Fits a general quadric to `points`. Throws `GeometryError` for fewer than 10 points or points

@@ -64,6 +64,9 @@ struct SurfaceAnalysis {
   std::optional<AxesDeviations> construction_axes;  ///< A.
   FocalLengths focal_lengths;                       ///< p = r²/z per point, in the best-fit axes.
   std::vector<RuzeLoss> ruze;
+  /// The progress callback asked to stop: the fits hold the round they reached (their own
+  /// `cancelled` says which), and the general quadric is not fitted after a cancelled best fit.
+  bool cancelled = false;
 };
 
 /// Runs the analysis. Throws what the fits throw, and `InvalidArgumentError` for a non-positive
