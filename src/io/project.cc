@@ -434,7 +434,7 @@ Project ReadProject(const std::filesystem::path& path) {
     if (!camera_index.emplace(camera.id, i).second) {
       c["id"].Fail(fmt::format("repeats camera id '{}'", camera.id));
     }
-    camera.calibration_path = base / c["calibration"].String();
+    camera.calibration_path = (base / c["calibration"].String()).lexically_normal();
     camera.calibration = camera::LoadCameraCalibration(camera.calibration_path.string());
     if (c.Has("self_calibration")) {
       const Field list = c["self_calibration"];
@@ -493,10 +493,10 @@ Project ReadProject(const std::filesystem::path& path) {
       image.sigma = sigma.Length();
       if (!(image.sigma > 0)) sigma["value"].Fail("must be > 0");
     }
-    image.measurements_path = base / m["measurements"].String();
+    image.measurements_path = (base / m["measurements"].String()).lexically_normal();
     image.points = ReadImageMeasurements(image.measurements_path, pixels);
     if (image.frame == MeasurementFrame::kComparator) {
-      image.fiducials_path = base / m["fiducials"].String();
+      image.fiducials_path = (base / m["fiducials"].String()).lexically_normal();
       image.fiducials = ReadFiducials(image.fiducials_path);
       if (m.Has("fiducial_transform")) {
         const std::string t =
@@ -515,7 +515,7 @@ Project ReadProject(const std::filesystem::path& path) {
   if (root.Has("control")) {
     const Field c = root["control"];
     c.OnlyKeys({"file", "frame"});
-    project.control_path = base / c["file"].String();
+    project.control_path = (base / c["file"].String()).lexically_normal();
     if (c.Has("frame"))
       project.control_geodetic = c["frame"].Choice({"site", "geodetic"}) == "geodetic";
     if (project.control_geodetic && !site) {
@@ -564,11 +564,12 @@ Project ReadProject(const std::filesystem::path& path) {
     }
     project.surface = std::move(surface);
   }
-  project.output_directory = base / "results";
+  project.output_directory = (base / "results").lexically_normal();
   if (root.Has("output")) {
     const Field o = root["output"];
     o.OnlyKeys({"directory", "unit"});
-    if (o.Has("directory")) project.output_directory = base / o["directory"].String();
+    if (o.Has("directory"))
+      project.output_directory = (base / o["directory"].String()).lexically_normal();
     if (o.Has("unit")) project.output_unit = o["unit"].Unit();
   }
   CheckReferences(project, root);
