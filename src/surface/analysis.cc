@@ -11,6 +11,7 @@
 #include "rtcal/core/units.h"
 
 #include "data_snooping.h"
+#include "plane_fit.h"
 
 namespace rtcal::surface {
 namespace {
@@ -52,16 +53,10 @@ Paraboloid AxesFromRim(const MeasuredPoints& points, const std::vector<std::stri
     }
     rim.push_back(it->second);
   }
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : rim) centroid += p;
-  centroid /= static_cast<double>(rim.size());
-  Eigen::MatrixXd centred(rim.size(), 3);
-  for (size_t i = 0; i < rim.size(); ++i) centred.row(i) = (rim[i] - centroid).transpose();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinV);
-  if (svd.singularValues()[1] <= 1e-9 * svd.singularValues()[0]) {
-    throw GeometryError("the rim points are collinear: they do not define a plane");
-  }
-  Eigen::Matrix3d frame = svd.matrixV();
+  const internal::PlaneFit plane =
+      internal::FitPlane(rim, "the rim points are collinear: they do not define a plane");
+  const Eigen::Vector3d& centroid = plane.centroid;
+  Eigen::Matrix3d frame = plane.frame;
   // The axis points from the dish's interior points towards the rim plane (the open side).
   if (frame.col(2).dot(centroid - centroid_all) < 0) frame.col(2) = -frame.col(2);
   if (frame.determinant() < 0) frame.col(1) = -frame.col(1);

@@ -14,6 +14,7 @@
 
 #include "data_snooping.h"
 #include "paraboloid_model.h"
+#include "plane_fit.h"
 #include "small_solve.h"
 
 namespace rtcal::surface {
@@ -55,18 +56,10 @@ struct ParaboloidError {
 // dish opens towards +z; a linear fit of z = c r² + b·(x, y) + d in that frame gives f and vertex.
 Paraboloid InitialParaboloid(const std::vector<Eigen::Vector3d>& points) {
   const Eigen::Index n = static_cast<Eigen::Index>(points.size());
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : points) centroid += p;
-  centroid /= static_cast<double>(n);
-  Eigen::MatrixXd centred(n, 3);
-  for (Eigen::Index i = 0; i < n; ++i) centred.row(i) = (points[i] - centroid).transpose();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinV);
-  const Eigen::Vector3d spread = svd.singularValues();
-  if (spread[1] <= 1e-9 * spread[0]) {
-    throw GeometryError("the surface points are collinear: they do not determine a paraboloid");
-  }
-  Eigen::Matrix3d frame = svd.matrixV();
-  if (frame.determinant() < 0) frame.col(1) = -frame.col(1);
+  const internal::PlaneFit plane = internal::FitPlane(
+      points, "the surface points are collinear: they do not determine a paraboloid");
+  const Eigen::Vector3d& centroid = plane.centroid;
+  Eigen::Matrix3d frame = plane.frame;
 
   auto fit_in = [&](const Eigen::Matrix3d& start_from_data_t) {
     Eigen::MatrixXd design(n, 4);
