@@ -25,4 +25,4 @@ foreach(scenario plate_pair convergent_digital)
 endforeach()
 set_tests_properties("sim/rtcal_ba.sim_bad_scenario" "sim/rtcal_ba.sim_ohio40"
   "sim/rtcal_ba.sim_plate_pair" "sim/rtcal_ba.sim_convergent_digital" PROPERTIES LABELS sim)
-rtcal_add_gtest(sim pipeline SOURCES pipeline_test.cc)
+rtcal_add_gtest(sim pipeline SOURCES pipeline_test.cc sim_test_util.cc)

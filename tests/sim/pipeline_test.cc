@@ -21,6 +21,8 @@
 #include "rtcal/sim/simulate.h"
 #include "rtcal/surface/paraboloid.h"
 
+#include "sim_test_util.h"
+
 namespace rtcal {
 namespace {
 
@@ -105,15 +107,8 @@ TEST(SimulatedPipeline, Ohio40RecoversThePointsAndTheFocalLength) {
   EXPECT_LT(std::abs(f - true_f_same_points), 3.0 * sigma_f);
 }
 
-// Every injected blunder of `outcome` that the adjustment removed, as (image, point).
 std::set<std::pair<std::string, std::string>> Removed(const Outcome& outcome) {
-  std::set<std::pair<std::string, std::string>> removed;
-  for (const adjust::RemovedObservation& r : outcome.run.adjustment.removed) {
-    if (r.kind != adjust::ObservationKind::kImagePoint) continue;
-    const auto& o = outcome.run.network.image_points[r.index];
-    removed.insert({o.image_id, o.point_id});
-  }
-  return removed;
+  return test::RemovedImagePoints(outcome.run.network, outcome.run.adjustment);
 }
 
 TEST(SimulatedPipeline, PlatePairFlagsTheDetectableBlunders) {

@@ -139,4 +139,15 @@ adjust::Network NetworkOf(const sim::SimulatedProject& simulated) {
   return network;
 }
 
+std::set<std::pair<std::string, std::string>> RemovedImagePoints(
+    const adjust::Network& network, const adjust::AdjustmentResult& result) {
+  std::set<std::pair<std::string, std::string>> removed;
+  for (const adjust::RemovedObservation& r : result.removed) {
+    if (r.kind != adjust::ObservationKind::kImagePoint) continue;
+    const auto& o = network.image_points[static_cast<std::size_t>(r.index)];
+    removed.insert({o.image_id, o.point_id});
+  }
+  return removed;
+}
+
 }  // namespace rtcal::test

@@ -4,9 +4,12 @@
 // an adjust::Network (what the pipeline does: interior orientation of each plate, pixels to the
 // image frame).
 
+#include <set>
 #include <string>
+#include <utility>
 
 #include "rtcal/adjust/network.h"
+#include "rtcal/adjust/result.h"
 #include "rtcal/sim/scenario.h"
 #include "rtcal/sim/simulate.h"
 
@@ -25,5 +28,10 @@ std::vector<Eigen::Vector2d> ImageFramePoints(const io::Project& project,
 
 /// The project as a network with the truth as start values (cameras held fixed).
 adjust::Network NetworkOf(const sim::SimulatedProject& simulated);
+
+/// The image points data snooping removed, as (image id, point id), to compare with the truth's
+/// injected blunders.
+std::set<std::pair<std::string, std::string>> RemovedImagePoints(
+    const adjust::Network& network, const adjust::AdjustmentResult& result);
 
 }  // namespace rtcal::test

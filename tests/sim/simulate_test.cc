@@ -178,12 +178,7 @@ TEST(SimulateProject, TheControlDeterminesThePlatePairAndSnoopingFindsTheBlunder
   EXPECT_GT(result.statistics.sigma0, 0.7);
   EXPECT_LT(result.statistics.sigma0, 1.3);
 
-  std::set<std::pair<std::string, std::string>> removed;
-  for (const adjust::RemovedObservation& r : result.removed) {
-    if (r.kind != adjust::ObservationKind::kImagePoint) continue;
-    const auto& observation = network.image_points[r.index];
-    removed.insert({observation.image_id, observation.point_id});
-  }
+  const auto removed = test::RemovedImagePoints(network, result);
   // In a stereo pair only the y-parallax part of a blunder is redundant (an x error moves the
   // point in depth): each image y has redundancy ~1/2, a minimal detectable blunder of
   // 4.13 / √(1/2) ≈ 5.8 σ at α = 0.001 and 80 % power. Those beyond 8 σ in y must be found.
@@ -230,12 +225,7 @@ TEST(SimulateProject, TheControlDeterminesTheConvergentNetworkAndSnoopingFindsTh
   EXPECT_TRUE(result.solver.converged);
   EXPECT_GT(result.statistics.sigma0, 0.8);
   EXPECT_LT(result.statistics.sigma0, 1.2);
-  std::set<std::pair<std::string, std::string>> removed;
-  for (const adjust::RemovedObservation& r : result.removed) {
-    if (r.kind != adjust::ObservationKind::kImagePoint) continue;
-    removed.insert(
-        {network.image_points[r.index].image_id, network.image_points[r.index].point_id});
-  }
+  const auto removed = test::RemovedImagePoints(network, result);
   ASSERT_FALSE(simulated.truth.blunders.empty());
   for (const sim::Blunder& blunder : simulated.truth.blunders) {
     EXPECT_TRUE(removed.count({blunder.image_id, blunder.point_id}))
