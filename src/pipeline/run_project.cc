@@ -35,7 +35,22 @@ std::vector<adjust::ImagePointObservation> ReduceImages(const io::Project& proje
   for (const auto& c : project.cameras) cameras[c.id] = &c;
   std::vector<adjust::ImagePointObservation> observations;
   for (const auto& image : project.images) {
-    const camera::CameraCalibration& calibration = cameras.at(image.camera_id)->calibration;
+    // RunProject takes hand-built projects too: what ReadProject checks is checked again here,
+    // so that a wrong one is an error, not an out-of-range lookup or an empty optional.
+    const auto camera = cameras.find(image.camera_id);
+    if (camera == cameras.end()) {
+      throw InvalidArgumentError(fmt::format("image {} camera", image.id),
+                                 "one of the project's cameras", "'" + image.camera_id + "'");
+    }
+    const camera::CameraCalibration& calibration = camera->second->calibration;
+    if (image.frame == io::MeasurementFrame::kComparator && !calibration.plate) {
+      throw InvalidArgumentError(fmt::format("image {} frame", image.id),
+                                 "comparator only for a plate camera", "a digital camera");
+    }
+    if (image.frame == io::MeasurementFrame::kPixels && !calibration.sensor) {
+      throw InvalidArgumentError(fmt::format("image {} frame", image.id),
+                                 "pixels only for a digital camera", "a plate camera");
+    }
     ImageReduction reduction;
     reduction.image_id = image.id;
     reduction.frame = image.frame;

@@ -178,6 +178,19 @@ TEST(RunProject, CancelledDuringTheSurfaceFit) {
   EXPECT_GT(run.surface->analysis.best_fit.paraboloid.focal_length_m, 0.0);
 }
 
+TEST(RunProject, AHandBuiltProjectThatReadProjectWouldRejectIsAnError) {
+  test::NetworkSpec spec;
+  spec.images = 6;
+  spec.targets = 30;
+  const test::SimulatedNetwork sim = test::SimulateConvergentNetwork(spec);
+  io::Project unknown_camera = ProjectFrom(sim, io::MeasurementFrame::kImage);
+  unknown_camera.images[0].camera_id = "nikon";
+  EXPECT_THROW(RunProject(unknown_camera), InvalidArgumentError);
+  io::Project pixels_on_a_plate = ProjectFrom(sim, io::MeasurementFrame::kComparator);
+  pixels_on_a_plate.images[0].frame = io::MeasurementFrame::kPixels;
+  EXPECT_THROW(RunProject(pixels_on_a_plate), InvalidArgumentError);
+}
+
 TEST(RunProject, NoDatumIsARankDefectNamingTheDatum) {
   test::NetworkSpec spec;
   spec.images = 6;
