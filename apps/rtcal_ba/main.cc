@@ -12,6 +12,7 @@
 #include "project_command.h"
 #include "run_guarded.h"
 #include "sim_command.h"
+#include "study_command.h"
 #include "surface_command.h"
 
 namespace {
@@ -36,6 +37,7 @@ int Main(int argc, char** argv) {
   rtcal::app::AddProjectCommand(app, run);
   rtcal::app::AddSurfaceCommand(app, run);
   rtcal::app::AddSimCommand(app, run);
+  rtcal::app::AddStudyCommand(app, run);
 
   try {
     app.parse(argc, argv);

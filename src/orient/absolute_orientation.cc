@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,43 @@ struct ControlAxisError {
   double value_;
   double sigma_;
 };
+
+// The model's up direction from points of known world height, z_world ≈ s (up · x) + c. Points
+// spread in all three directions give it by regression. Points nearly coplanar in the model —
+// the levelled rim of a reflector, the usual case — leave the regression's component along their
+// plane's normal to the noise of the heights (and its sign to chance: the start could put the
+// cameras under the dish). Then the plane's normal is up, its side the hint's, tilted only by the
+// heights' gradient within the plane, which needs the scale s (from distances) to become an
+// angle; without it the plane is taken as level and the adjustment tilts it.
+Eigen::Vector3d UpFromHeights(const std::vector<Eigen::Vector3d>& points,
+                              const std::vector<double>& heights, std::optional<double> scale,
+                              const Eigen::Vector3d& hint) {
+  const auto n = static_cast<Eigen::Index>(points.size());
+  const Eigen::Vector3d centroid = Centroid(points);
+  Eigen::MatrixXd centred(n, 3);
+  Eigen::VectorXd h(n);
+  double mean_height = 0.0;
+  for (double z : heights) mean_height += z / static_cast<double>(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    centred.row(i) = (points[static_cast<std::size_t>(i)] - centroid).transpose();
+    h(i) = heights[static_cast<std::size_t>(i)] - mean_height;
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeFullV);
+  const Eigen::Vector3d spread = svd.singularValues();
+  constexpr double kFlat = 0.05;  // thinner than 5 % of their extent: a plane
+  if (spread(2) > kFlat * spread(0)) {
+    return centred.colPivHouseholderQr().solve(h).normalized();
+  }
+  Eigen::Vector3d normal = svd.matrixV().col(2);
+  if (normal.dot(hint) < 0.0) normal = -normal;
+  if (!scale) return normal;
+  const Eigen::Matrix<double, 3, 2> in_plane = svd.matrixV().leftCols<2>();
+  const Eigen::Vector2d gradient =
+      (centred * in_plane).colPivHouseholderQr().solve(h) / *scale;  // up's in-plane part
+  const double in_plane_share = std::min(gradient.norm(), 1.0);
+  return (in_plane * gradient + std::sqrt(1.0 - in_plane_share * in_plane_share) * normal)
+      .normalized();
+}
 
 // A levelled point's height against its plane's.
 struct LevellingError {
@@ -289,15 +327,16 @@ AbsoluteOrientationResult OrientAbsolutely(const AbsoluteOrientationProblem& pro
       up_in_model = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
       if (up_in_model.dot(options.up_hint_in_model) < 0.0) up_in_model = -up_in_model;
     } else {
-      Eigen::MatrixXd design(static_cast<Eigen::Index>(height_model.size()), 4);
-      Eigen::VectorXd heights(static_cast<Eigen::Index>(height_model.size()));
-      for (std::size_t i = 0; i < height_model.size(); ++i) {
-        const auto row = static_cast<Eigen::Index>(i);
-        design.row(row) << height_model[i].transpose(), 1.0;
-        heights(row) = height_world[i];
+      std::optional<double> distance_scale;
+      if (!problem.distances.empty()) {
+        double sum = 0.0;
+        for (std::size_t i = 0; i < problem.distances.size(); ++i) {
+          sum += problem.distances[i].distance_m / model_lengths[i];
+        }
+        distance_scale = sum / static_cast<double>(problem.distances.size());
       }
-      const Eigen::Vector4d solution = design.colPivHouseholderQr().solve(heights);
-      up_in_model = solution.head<3>().normalized();
+      up_in_model =
+          UpFromHeights(height_model, height_world, distance_scale, options.up_hint_in_model);
     }
     const Eigen::Matrix3d tilt =
         Eigen::Quaterniond::FromTwoVectors(up_in_model, Eigen::Vector3d::UnitZ())

@@ -74,7 +74,7 @@ std::vector<adjust::ImagePointObservation> ReduceImages(const io::Project& proje
       case io::MeasurementFrame::kPixels: {
         const camera::DigitalSensor& sensor = *calibration.sensor;
         to_image = [&sensor](const Eigen::Vector2d& xy) { return sensor.ImageFromPixel(xy); };
-        sigma_scale = 0.5 * (sensor.pitch_x_m() + sensor.pitch_y_m());
+        sigma_scale = sensor.mean_pitch_m();
         break;
       }
       case io::MeasurementFrame::kImage:

@@ -244,13 +244,9 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
   if (noise.image_sigma_in_pixels && plate) {
     throw InvalidArgumentError("noise.image_sigma", "a length for a plate camera", "pixels");
   }
+  const double mean_pitch_m = plate ? 0.0 : calibration.sensor->mean_pitch_m();
   const double image_sigma_m =
-      noise.image_sigma_in_pixels
-          ? noise.image_sigma * 0.5 *
-                (calibration.sensor->pitch_x_m() + calibration.sensor->pitch_y_m())
-          : noise.image_sigma;
-  const double mean_pitch_m =
-      plate ? 0.0 : 0.5 * (calibration.sensor->pitch_x_m() + calibration.sensor->pitch_y_m());
+      noise.image_sigma_in_pixels ? noise.image_sigma * mean_pitch_m : noise.image_sigma;
   const double image_sigma_px = plate ? 0.0 : image_sigma_m / mean_pitch_m;
   std::vector<Eigen::Vector2d> offsets(measured.size(), Eigen::Vector2d::Zero());
   {

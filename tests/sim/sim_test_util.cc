@@ -123,11 +123,9 @@ adjust::Network NetworkOf(const sim::SimulatedProject& simulated) {
   for (const io::ProjectImage& image : project.images) {
     const std::vector<Eigen::Vector2d> xy = ImageFramePoints(project, image);
     const camera::CameraCalibration& calibration = CalibrationOf(project, image.camera_id);
-    const double sigma_m =
-        image.frame == io::MeasurementFrame::kPixels
-            ? image.sigma * 0.5 *
-                  (calibration.sensor->pitch_x_m() + calibration.sensor->pitch_y_m())
-            : image.sigma;
+    const double sigma_m = image.frame == io::MeasurementFrame::kPixels
+                               ? image.sigma * calibration.sensor->mean_pitch_m()
+                               : image.sigma;
     for (std::size_t k = 0; k < xy.size(); ++k) {
       network.image_points.push_back({image.id, image.points[k].point_id, xy[k], sigma_m});
     }

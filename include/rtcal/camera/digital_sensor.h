@@ -30,6 +30,9 @@ class RTCAL_EXPORT DigitalSensor {
   int height_px() const noexcept { return height_px_; }
   double pitch_x_m() const noexcept { return pitch_x_m_; }
   double pitch_y_m() const noexcept { return pitch_y_m_; }
+  /// The mean of the two pitches: how a sigma given in pixels becomes one in metres (the image
+  /// frame's) when the pixels are not quite square.
+  double mean_pitch_m() const noexcept { return 0.5 * (pitch_x_m_ + pitch_y_m_); }
   /// Physical size of the array (outer edges of the edge pixels), metres.
   double width_m() const noexcept { return width_px_ * pitch_x_m_; }
   double height_m() const noexcept { return height_px_ * pitch_y_m_; }

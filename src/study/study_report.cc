@@ -1,0 +1,342 @@
+#include "rtcal/study/study_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "rtcal/core/atomic_file.h"
+#include "rtcal/core/error.h"
+#include "rtcal/core/units.h"
+
+#include "core/xml_escape.h"
+
+namespace rtcal::study {
+namespace {
+
+constexpr double kArcSecond = kPi / (180.0 * 3600.0);
+
+std::string Millimetres(double metres, double standard_error_m = -1.0, int digits = 2) {
+  if (standard_error_m < 0.0) return fmt::format("{:.{}f}", metres * 1e3, digits);
+  return fmt::format("{:.{}f} ± {:.{}f}", metres * 1e3, digits, standard_error_m * 1e3, digits);
+}
+
+std::string Ratio(double ratio, double standard_error) {
+  return fmt::format("{:.3f} ± {:.3f}", ratio, standard_error);
+}
+
+// 1 : N with N to three significant digits, grouped ("1 : 412,000").
+std::string OneIn(double n) {
+  const double rounded = [&] {
+    if (!(n > 0.0) || !std::isfinite(n)) return 0.0;
+    const double magnitude = std::pow(10.0, std::floor(std::log10(n)) - 2.0);
+    return std::round(n / magnitude) * magnitude;
+  }();
+  std::string digits = fmt::format("{:.0f}", rounded);
+  for (int k = static_cast<int>(digits.size()) - 3; k > 0; k -= 3) digits.insert(k, ",");
+  return "1 : " + digits;
+}
+
+std::string TrialsLine(int trials, const std::string& command) {
+  return fmt::format(
+      "Regenerate with `{}` ({} seeded trials per configuration, seeds 1 … {}). Lengths in mm; "
+      "every Monte Carlo figure carries its standard error (±). \"Per coordinate\" is the RMS over "
+      "the targets of √((e_x² + e_y² + e_z²) / 3); predicted figures come from the adjustment's "
+      "a-priori covariances, empirical ones from the adjusted points against the truth.\n\n",
+      command, trials, trials);
+}
+
+std::string PrecisionCsvColumns() {
+  return "trials,points,predicted_rms_m,empirical_rms_m,empirical_rms_se_m,predicted_rms_z_m,"
+         "empirical_rms_z_m,empirical_rms_z_se_m,ratio,ratio_se,ratio_z,ratio_z_se,mean_sigma0,"
+         "chi_square_pass_share,object_size_m";
+}
+
+std::string PrecisionCsv(const PointPrecision& p) {
+  return fmt::format(
+      "{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6f},{:.6f},{:.6f},{:.6f},"
+      "{:.6f},{:.4f},{:.6f}",
+      p.trials, p.points, p.predicted.rms_m, p.empirical.rms_m, p.empirical.rms_standard_error_m,
+      p.predicted.rms_z_m, p.empirical.rms_z_m, p.empirical.rms_z_standard_error_m, p.ratio,
+      p.ratio_standard_error, p.ratio_z, p.ratio_z_standard_error, p.mean_sigma0,
+      p.chi_square_passed, p.object_size_m);
+}
+
+// ---- The modern network's scaling plot --------------------------------------------------------
+
+struct Series {
+  std::vector<double> x;
+  std::vector<double> empirical;                      // relative precision N of 1 : N
+  std::vector<double> empirical_low, empirical_high;  // ± one Monte Carlo standard error
+  std::vector<double> predicted;
+};
+
+Series SeriesOf(const std::vector<ModernResult>& results, double ModernConfiguration::*x_int,
+                int ModernConfiguration::*x_count) {
+  Series series;
+  for (const ModernResult& r : results) {
+    series.x.push_back(x_int ? r.configuration.*x_int
+                             : static_cast<double>(r.configuration.*x_count));
+    const PointPrecision& p = r.precision;
+    series.empirical.push_back(r.relative_precision);
+    series.empirical_low.push_back(p.object_size_m /
+                                   (p.empirical.rms_m + p.empirical.rms_standard_error_m));
+    series.empirical_high.push_back(
+        p.object_size_m / std::max(p.empirical.rms_m - p.empirical.rms_standard_error_m, 1e-300));
+    series.predicted.push_back(r.predicted_relative_precision);
+  }
+  return series;
+}
+
+// One panel: log-log axes, predicted precision as a line, empirical as dots with error bars.
+std::string PanelSvg(const Series& series, const std::string& x_label, double left, double top,
+                     double width, double height, double y_low, double y_high) {
+  if (series.x.empty()) return {};
+  const auto [x_min_it, x_max_it] = std::minmax_element(series.x.begin(), series.x.end());
+  const double x_low = std::log10(*x_min_it) - 0.08;
+  const double x_high = std::log10(*x_max_it) + 0.08;
+  auto sx = [&](double x) { return left + (std::log10(x) - x_low) / (x_high - x_low) * width; };
+  auto sy = [&](double y) {
+    return top + height - (std::log10(y) - y_low) / (y_high - y_low) * height;
+  };
+  std::string svg = fmt::format(
+      "<rect x='{:.1f}' y='{:.1f}' width='{:.1f}' height='{:.1f}' fill='none' stroke='#444'/>\n",
+      left, top, width, height);
+  for (int decade = static_cast<int>(std::ceil(y_low)); decade <= std::floor(y_high); ++decade) {
+    const double y = sy(std::pow(10.0, decade));
+    svg += fmt::format(
+        "<line x1='{:.1f}' y1='{:.1f}' x2='{:.1f}' y2='{:.1f}' stroke='#ddd'/>"
+        "<text x='{:.1f}' y='{:.1f}' font-size='11' text-anchor='end'>1:10<tspan dy='-5' "
+        "font-size='8'>{}</tspan></text>\n",
+        left, y, left + width, y, left - 4, y + 4, decade);
+  }
+  for (double x : series.x) {
+    svg +=
+        fmt::format("<text x='{:.1f}' y='{:.1f}' font-size='11' text-anchor='middle'>{:g}</text>\n",
+                    sx(x), top + height + 14, x);
+  }
+  svg += fmt::format("<text x='{:.1f}' y='{:.1f}' font-size='12' text-anchor='middle'>{}</text>\n",
+                     left + width / 2, top + height + 32, XmlEscaped(x_label));
+  std::string line;
+  for (std::size_t k = 0; k < series.x.size(); ++k) {
+    line +=
+        fmt::format("{}{:.1f},{:.1f}", k == 0 ? "" : " ", sx(series.x[k]), sy(series.predicted[k]));
+  }
+  svg +=
+      fmt::format("<polyline points='{}' fill='none' stroke='#1f77b4' stroke-width='2'/>\n", line);
+  for (std::size_t k = 0; k < series.x.size(); ++k) {
+    const double x = sx(series.x[k]);
+    svg += fmt::format(
+        "<line x1='{0:.1f}' y1='{1:.1f}' x2='{0:.1f}' y2='{2:.1f}' stroke='#d62728'/>"
+        "<circle cx='{0:.1f}' cy='{3:.1f}' r='3.5' fill='#d62728'/>\n",
+        x, sy(series.empirical_low[k]), sy(series.empirical_high[k]), sy(series.empirical[k]));
+  }
+  return svg;
+}
+
+std::string ScalingPlotSvg(const ModernStudy& study) {
+  const Series images = SeriesOf(study.by_images, nullptr, &ModernConfiguration::images);
+  const Series targets = SeriesOf(study.by_targets, nullptr, &ModernConfiguration::targets);
+  const Series noise = SeriesOf(study.by_noise, &ModernConfiguration::noise_px, nullptr);
+  double low = 1e300, high = 0;
+  for (const Series* s : {&images, &targets, &noise}) {
+    for (std::size_t k = 0; k < s->x.size(); ++k) {
+      low = std::min({low, s->empirical_low[k], s->predicted[k]});
+      high = std::max({high, s->empirical_high[k], s->predicted[k]});
+    }
+  }
+  const double y_low = std::floor(std::log10(std::max(low, 1.0)) * 4.0) / 4.0;
+  const double y_high = std::ceil(std::log10(std::max(high, 10.0)) * 4.0) / 4.0;
+  std::string svg =
+      "<svg xmlns='http://www.w3.org/2000/svg' width='960' height='330' "
+      "font-family='sans-serif'>\n<rect width='960' height='330' fill='white'/>\n"
+      "<text x='480' y='20' font-size='14' text-anchor='middle'>Relative precision 1 : (D / RMS "
+      "point error) of the simulated 12 m network — line: predicted by the adjustment; dots: "
+      "Monte Carlo, ±1 standard error</text>\n";
+  svg += PanelSvg(images, "images", 70, 40, 250, 230, y_low, y_high);
+  svg += PanelSvg(targets, "targets", 385, 40, 250, 230, y_low, y_high);
+  svg += PanelSvg(noise, "image noise (px)", 700, 40, 250, 230, y_low, y_high);
+  svg += "</svg>\n";
+  return svg;
+}
+
+std::string ModernRow(const ModernResult& r) {
+  const PointPrecision& p = r.precision;
+  return fmt::format("| {} | {} | {:g} | {} | {} | {} | {} | {} |\n", r.configuration.images,
+                     p.points, r.configuration.noise_px, Millimetres(p.predicted.rms_m, -1, 4),
+                     Millimetres(p.empirical.rms_m, p.empirical.rms_standard_error_m, 4),
+                     OneIn(r.relative_precision), OneIn(r.predicted_relative_precision),
+                     Ratio(p.ratio, p.ratio_standard_error));
+}
+
+std::string ModernTable(const std::string& title, const std::vector<ModernResult>& results) {
+  std::string text = fmt::format(
+      "### {}\n\n| images | targets | noise (px) | predicted RMS (mm) | empirical RMS (mm) | "
+      "relative precision | predicted | empirical / predicted "
+      "|\n|---|---|---|---|---|---|---|---|\n",
+      title);
+  for (const ModernResult& r : results) text += ModernRow(r);
+  return text + "\n";
+}
+
+std::string ModernCsvRows(const std::string& series, const std::vector<ModernResult>& results) {
+  std::string csv;
+  for (const ModernResult& r : results) {
+    csv += fmt::format("{},{},{},{:g},{:.1f},{:.1f},{}\n", series, r.configuration.images,
+                       r.configuration.targets, r.configuration.noise_px, r.relative_precision,
+                       r.predicted_relative_precision, PrecisionCsv(r.precision));
+  }
+  return csv;
+}
+
+}  // namespace
+
+std::vector<StudyFile> PaperStudyFiles(const PaperStudy& study) {
+  std::string md =
+      "# The 1959 paper's accuracy claims, by simulation\n\n"
+      "Ockert (1959) gives the standard error of a surface point on the 40-ft reflector as ±10 mm "
+      "(reading error ±1.2 mm on the dish, the rest from relative and absolute orientation), "
+      "expects foreground control to cut it by more than 50 %, and a wide-angle, larger-format "
+      "camera with foreground control to reach ±3 mm. Each set-up below is simulated and "
+      "adjusted rigorously (`calib/ohio40/scenario.yaml`: P-30 plates in the stereo normal case, "
+      "image noise 7.9 µm = the operator's ±0.02 mm at model scale, rim levelling ±1 mm, the "
+      "chaining-pin scale ±2 mm, data snooping off).\n\n";
+  md += TrialsLine(study.options.trials,
+                   fmt::format("rtcal_ba study paper-1959 --trials {}", study.options.trials));
+  md +=
+      "| set-up | camera | distance / base (m) | foreground control | paper | reading error "
+      "alone per coordinate / z | predicted σ per coordinate | empirical RMS per coordinate | "
+      "predicted σ_z | empirical RMS z | empirical / predicted | mean σ0 |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const PaperVariant& v : study.variants) {
+    const PointPrecision& p = v.precision;
+    md += fmt::format(
+        "| {} | {} | {:.2f} / {:.2f} | {} | {} | {} / {} | {} | {} | {} | {} | {} | "
+        "{:.3f} |\n",
+        v.name, v.camera, v.geometry.distance_m, v.geometry.base_m,
+        v.foreground_points == 0 ? std::string("none")
+                                 : fmt::format("{} points ±{:.1f} mm", v.foreground_points,
+                                               study.options.foreground_sigma_m * 1e3),
+        v.paper_claim, Millimetres(v.reading_error_alone.rms_m),
+        Millimetres(v.reading_error_alone.rms_z_m), Millimetres(p.predicted.rms_m),
+        Millimetres(p.empirical.rms_m, p.empirical.rms_standard_error_m),
+        Millimetres(p.predicted.rms_z_m),
+        Millimetres(p.empirical.rms_z_m, p.empirical.rms_z_standard_error_m),
+        Ratio(p.ratio, p.ratio_standard_error), p.mean_sigma0);
+  }
+  md += fmt::format(
+      "\nReduction of the point error by foreground control: {:.1f} % ± {:.1f} % empirical, "
+      "{:.1f} % predicted (the paper: \"more than 50 %\").\n",
+      study.foreground_reduction * 100, study.foreground_reduction_standard_error * 100,
+      study.foreground_reduction_predicted * 100);
+  std::string csv =
+      "variant,camera,distance_m,base_m,foreground_points,reading_error_alone_m,"
+      "reading_error_alone_z_m," +
+      PrecisionCsvColumns() + "\n";
+  for (const PaperVariant& v : study.variants) {
+    csv += fmt::format("\"{}\",{},{:.4f},{:.4f},{},{:.6e},{:.6e},{}\n", v.name, v.camera,
+                       v.geometry.distance_m, v.geometry.base_m, v.foreground_points,
+                       v.reading_error_alone.rms_m, v.reading_error_alone.rms_z_m,
+                       PrecisionCsv(v.precision));
+  }
+  return {{"paper-1959.md", md}, {"paper-1959.csv", csv}};
+}
+
+std::vector<StudyFile> AxesStudyFiles(const AxesStudy& study) {
+  std::string md =
+      "# Axes from shape: does the best-fit surface fix the reflector's axes?\n\n"
+      "Ockert (1959) found that the least-squares second-degree surface did not fix the axes of "
+      "the 40-ft dish from its shape alone (too little of the paraboloid exists; other quadrics, "
+      "even a sphere, nearly fit) and that the levelled model was the better reference. Here the "
+      "1959 set-up is simulated trial after trial and the axes found three ways: the general "
+      "quadric (its axis the eigenvector of the smallest eigenvalue, its vertex where the normal "
+      "is parallel to that axis), the paraboloid-constrained fit (free axis and focal length) and "
+      "the levelled rim (the construction axes: the rim targets' best-fit plane and circle). "
+      "Tilts are of the axis from the design axis (world z), in arc seconds; the vertex is in mm "
+      "in the world frame (design vertex at the origin).\n\n";
+  md += TrialsLine(study.options.trials,
+                   fmt::format("rtcal_ba study axes-from-shape --trials {}", study.options.trials));
+  std::string csv =
+      "surface,method,trials,tilt_bias_rad,tilt_spread_rad,vertex_x_m,vertex_y_m,vertex_z_m,"
+      "vertex_lateral_spread_m,vertex_axial_spread_m\n";
+  for (const AxesStudyCase& c : study.cases) {
+    md += fmt::format(
+        "## {}\n\n| method | trials | mean tilt (″) | tilt spread (″) | mean vertex "
+        "x, y, z (mm) | vertex spread across (mm) | vertex spread along (mm) |\n"
+        "|---|---|---|---|---|---|---|\n",
+        c.surface);
+    for (const AxisSpread& m : c.methods) {
+      md += fmt::format(
+          "| {} | {} | {:.0f} | {:.0f} | {:.1f}, {:.1f}, {:.1f} | {:.1f} | {:.1f} |\n", m.method,
+          m.trials, m.tilt_bias_rad / kArcSecond, m.tilt_spread_rad / kArcSecond,
+          m.vertex_bias_m.x() * 1e3, m.vertex_bias_m.y() * 1e3, m.vertex_bias_m.z() * 1e3,
+          m.vertex_lateral_spread_m * 1e3, m.vertex_axial_spread_m * 1e3);
+      csv += fmt::format("\"{}\",{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n",
+                         c.surface, m.method, m.trials, m.tilt_bias_rad, m.tilt_spread_rad,
+                         m.vertex_bias_m.x(), m.vertex_bias_m.y(), m.vertex_bias_m.z(),
+                         m.vertex_lateral_spread_m, m.vertex_axial_spread_m);
+    }
+    md += "\n";
+  }
+  return {{"axes-from-shape.md", md}, {"axes-from-shape.csv", csv}};
+}
+
+std::vector<StudyFile> ModernStudyFiles(const ModernStudy& study) {
+  const ModernResult& main = study.main;
+  std::string md = fmt::format(
+      "# A modern network: how far does the rigorous adjustment go?\n\n"
+      "A 12 m reflector with retro-reflective targets in rings, a calibrated full-frame camera "
+      "(calib/cameras/fullframe-24mm.yaml, 8256 × 5504 px of 4.35 µm, self-calibrated: c, x0, y0, "
+      "K1–K3, P1, P2), convergent images on a ring, every other one rolled 90°, image noise in "
+      "pixels (1/50 px is the commercial systems' target-centring figure), the scenario "
+      "`calib/studies/modern-12m.yaml`. Free network: inner constraints over all targets; the "
+      "adjusted points are compared with the truth after the similarity transformation over the "
+      "same points, so the figures are of shape, without a scale bar's error. Relative precision "
+      "is 1 : (D / RMS), D = {:.2f} m (the largest distance between targets), RMS per "
+      "coordinate. No systematic errors are simulated (target eccentricity, unmodelled "
+      "distortion, refraction): these are the limits the geometry and the centring noise set.\n\n",
+      main.precision.object_size_m);
+  md += fmt::format(
+      "Regenerate with `rtcal_ba study modern-network --modern-trials {} --scaling-trials {}`; "
+      "seeds 1 … N; lengths in mm; ± is one Monte Carlo standard error.\n\n",
+      study.options.trials, study.options.scaling_trials);
+  md += ModernTable(fmt::format("Main configuration ({} trials)", main.precision.trials), {main});
+  md += fmt::format(
+      "Against the claims: the commercial systems about 1 : 100,000, the 1959 range "
+      "triangulation system 1 : 200,000; this network reaches {} (predicted {}).\n\n",
+      OneIn(main.relative_precision), OneIn(main.predicted_relative_precision));
+  if (!study.by_images.empty() || !study.by_targets.empty() || !study.by_noise.empty()) {
+    md += fmt::format(
+        "## Scaling ({} trials per configuration)\n\n![relative precision against "
+        "images, targets and noise](modern-network-scaling.svg)\n\n",
+        study.options.scaling_trials);
+    md += ModernTable("Images varied", study.by_images);
+    md += ModernTable("Targets varied", study.by_targets);
+    md += ModernTable("Noise varied", study.by_noise);
+  }
+  std::string csv =
+      "series,images,targets_requested,noise_px,relative_precision,predicted_relative_precision," +
+      PrecisionCsvColumns() + "\n";
+  csv += ModernCsvRows("main", {main});
+  csv += ModernCsvRows("images", study.by_images);
+  csv += ModernCsvRows("targets", study.by_targets);
+  csv += ModernCsvRows("noise", study.by_noise);
+  std::vector<StudyFile> files = {{"modern-network.md", md}, {"modern-network.csv", csv}};
+  if (!study.by_images.empty() || !study.by_targets.empty() || !study.by_noise.empty()) {
+    files.push_back({"modern-network-scaling.svg", ScalingPlotSvg(study)});
+  }
+  return files;
+}
+
+void WriteStudyFiles(const std::vector<StudyFile>& files, const std::filesystem::path& directory) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) {
+    throw InputError(fmt::format("cannot create the output directory: {}", error.message()),
+                     {directory.string(), 0, 0, ""});
+  }
+  for (const StudyFile& file : files) WriteFileAtomically(directory / file.name, file.content);
+}
+
+}  // namespace rtcal::study
