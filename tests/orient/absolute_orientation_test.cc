@@ -171,6 +171,55 @@ TEST(OrientAbsolutely, LevellingAndOneDistanceFixScaleAndTiltOnly) {
   EXPECT_EQ(result.covariance(3, 3), 0.0);  // azimuth held
 }
 
+// A reflector's control as the main job has it: rim targets with a height each (not a levelling
+// plane), the centre's plan position, one plan coordinate for the azimuth, a taped distance. The
+// rim is a plane in the model; `tilt` turns it in the world about x (0: level).
+AbsoluteOrientationProblem RimHeightControl(double tilt) {
+  AbsoluteOrientationProblem problem;
+  const Similarity3 model_from_world = TrueWorldFromModel().Inverse();
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Vector3d centre(120.0, -40.0, 230.0);
+  auto add = [&](const std::string& id, const Eigen::Vector3d& world, ControlKind kind) {
+    problem.model_points.push_back({id, model_from_world * world});
+    problem.control.push_back({id, world, Eigen::Vector3d::Constant(1e-3), kind});
+  };
+  add("centre", centre, ControlKind::kPlan);
+  for (int i = 0; i < 12; ++i) {
+    const double angle = 2.0 * kPi * i / 12.0;
+    const Eigen::Vector3d on_rim =
+        centre + turn * Eigen::Vector3d(6.0 * std::cos(angle), 6.0 * std::sin(angle), 1.64);
+    add("rim" + std::to_string(i), on_rim, i == 3 ? ControlKind::kFull : ControlKind::kHeight);
+  }
+  const Eigen::Vector3d a = problem.control[1].point_in_world;
+  const Eigen::Vector3d b = problem.control[7].point_in_world;
+  problem.distances.push_back({"rim0", "rim6", (a - b).norm(), 0.002});
+  return problem;
+}
+
+TEST(OrientAbsolutely, ALevelRimsHeightsTakeTheUpSideFromTheHint) {
+  // Equal heights on a plane leave a height regression nothing but noise (here: nothing) along
+  // the plane's normal; the side the hint points to is up.
+  const Similarity3 model_from_world = TrueWorldFromModel().Inverse();
+  const Eigen::Vector3d model_up = model_from_world.rotation * Eigen::Vector3d::UnitZ();
+  for (const double hint_sign : {1.0, -1.0}) {
+    SCOPED_TRACE(hint_sign);
+    AbsoluteOrientationOptions options;
+    // A rough hint (as the cameras' side gives it): 30° off the true up.
+    options.up_hint_in_model =
+        hint_sign * (model_up + 0.6 * model_up.unitOrthogonal()).normalized();
+    const AbsoluteOrientationResult result = OrientAbsolutely(RimHeightControl(0.0), options);
+    const Eigen::Vector3d up = result.world_from_model.rotation * model_up;
+    EXPECT_NEAR(up.z(), hint_sign, 1e-9);
+    if (hint_sign > 0) ExpectTruth(result.world_from_model, 1e-9);
+  }
+}
+
+TEST(OrientAbsolutely, ATiltedPlanarRimIsTiltedByItsHeightsWithTheDistancesScale) {
+  AbsoluteOrientationOptions options;
+  options.up_hint_in_model = TrueWorldFromModel().Inverse().rotation * Eigen::Vector3d::UnitZ();
+  ExpectTruth(OrientAbsolutely(RimHeightControl(0.4), options).world_from_model, 1e-9);
+}
+
 TEST(OrientAbsolutely, UnknownScaleIsAnError) {
   std::mt19937 rng(36);
   const Scene scene = MakeScene(6, rng);
