@@ -100,11 +100,14 @@ std::string ResidualPlotSvg(const Context& context) {
   }
 
   std::string body;
-  double y = kMargin + 30;
+  // The project's name on a line of its own: a long one ran off the canvas with the rest.
+  double y = kMargin + 46;
   body += fmt::format(
-      "<text x=\"{}\" y=\"{}\" class=\"rp-title\">{}: image residuals, magnified {} times (vectors "
-      "from the measured point)</text>\n",
-      kMargin, kMargin + 6, Escape(context.title), MagnificationText(magnification));
+      "<text x=\"{}\" y=\"{}\" class=\"rp-title\">{}</text>\n<text x=\"{}\" y=\"{}\" "
+      "class=\"rp-label\">Image residuals, magnified {} times (vectors from the measured "
+      "point)</text>\n",
+      kMargin, kMargin + 6, Escape(context.title), kMargin, kMargin + 26,
+      MagnificationText(magnification));
   for (size_t row = 0; row < row_heights.size(); ++row) {
     for (size_t col = 0; col < kColumns; ++col) {
       const size_t i = row * kColumns + col;
@@ -172,8 +175,10 @@ std::string ResidualPlotSvg(const Context& context) {
   }
   const double n = static_cast<double>(w.size());
   const double peak_normal = n * kBin / std::sqrt(2 * kPi);
-  const double top = std::max(
-      {1.0, peak_normal, static_cast<double>(*std::max_element(counts.begin(), counts.end()))});
+  // A tenth of headroom, so that the tallest bar does not look cut off by the plot's top.
+  const double top =
+      1.1 * std::max({1.0, peak_normal,
+                      static_cast<double>(*std::max_element(counts.begin(), counts.end()))});
   const double hx0 = kMargin + 40, hw = kCanvasWidth - 2 * kMargin - 60, hh = 260;
   const double hy0 = y + 30;  // top of the plot area
   auto X = [&](double v) { return hx0 + (v + range) / (2 * range) * hw; };
@@ -206,9 +211,9 @@ std::string ResidualPlotSvg(const Context& context) {
           X(v), hy0, hy0 + hh);
     }
     body += fmt::format(
-        "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"rp-small\">critical value ±{:.2f} (α = "
-        "{:g})</text>\n",
-        X(critical) + 4, hy0 + 12, critical, run.adjustment_options.data_snooping.alpha);
+        "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"rp-small\" text-anchor=\"end\">critical value "
+        "±{:.2f} (α = {:g})</text>\n",
+        X(critical) - 4, hy0 + 12, critical, run.adjustment_options.data_snooping.alpha);
   }
   body += fmt::format(
       "<line x1=\"{0:.2f}\" y1=\"{1:.2f}\" x2=\"{2:.2f}\" y2=\"{1:.2f}\" class=\"rp-axis\"/>\n",
