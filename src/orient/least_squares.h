@@ -88,7 +88,13 @@ inline void CheckSigma(double sigma, const std::string& name) {
 // Solves `problem` to rounding level and fills the summary's solver part.
 inline LeastSquaresSummary Solve(const LeastSquaresOptions& options, ceres::Problem* problem) {
   ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
+  // A pose or a point alone: a dense QR of the few columns. A relative orientation carries every
+  // model point as a block: with hundreds of points the dense QR of all their columns took
+  // seconds per iteration, where eliminating the points (Ceres picks them as the independent set)
+  // leaves a 5 × 5 system.
+  constexpr int kBlocksForSchur = 8;
+  solver_options.linear_solver_type =
+      problem->NumParameterBlocks() > kBlocksForSchur ? ceres::DENSE_SCHUR : ceres::DENSE_QR;
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.function_tolerance = options.function_tolerance;
   solver_options.parameter_tolerance = options.parameter_tolerance;
