@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/format.h>
@@ -67,6 +68,9 @@ int RunStudy(const StudyArguments& args) {
   const fs::path output(args.output);
   const Reporter reporter = ProgressReporter(args.quiet);
   const bool all = args.name == "all";
+  std::optional<study::PaperStudy> paper;
+  std::optional<study::AxesStudy> axes;
+  std::optional<study::ModernStudy> modern;
   if (all || args.name == "paper-1959") {
     study::PaperStudyOptions options;
     options.scenario = sim::ReadScenario(calib / "ohio40" / "scenario.yaml");
@@ -76,7 +80,8 @@ int RunStudy(const StudyArguments& args) {
         camera::LoadCameraCalibration(options.wide_angle_camera.calibration_path.string());
     options.trials = args.trials;
     options.threads = args.threads;
-    const study::PaperStudy result = study::RunPaperStudy(options, reporter);
+    paper = study::RunPaperStudy(options, reporter);
+    const study::PaperStudy& result = *paper;
     fmt::print("paper-1959\n");
     for (const study::PaperVariant& v : result.variants) {
       fmt::print(
@@ -95,7 +100,8 @@ int RunStudy(const StudyArguments& args) {
     options.scenario = sim::ReadScenario(calib / "ohio40" / "scenario.yaml");
     options.trials = args.trials;
     options.threads = args.threads;
-    const study::AxesStudy result = study::RunAxesStudy(options, reporter);
+    axes = study::RunAxesStudy(options, reporter);
+    const study::AxesStudy& result = *axes;
     fmt::print("axes-from-shape\n");
     for (const study::AxesStudyCase& c : result.cases) {
       for (const study::AxisSpread& m : c.methods) {
@@ -119,7 +125,8 @@ int RunStudy(const StudyArguments& args) {
       options.noise_px.clear();
     }
     options.threads = args.threads;
-    const study::ModernStudy result = study::RunModernStudy(options, reporter);
+    modern = study::RunModernStudy(options, reporter);
+    const study::ModernStudy& result = *modern;
     fmt::print(
         "modern-network\n  {} images, {} targets, {} px: RMS {:.4f} mm, relative "
         "precision 1 : {:.0f} (predicted 1 : {:.0f}), ratio {:.3f} ± {:.3f}\n",
@@ -129,6 +136,7 @@ int RunStudy(const StudyArguments& args) {
         result.main.precision.ratio, result.main.precision.ratio_standard_error);
     Write(study::ModernStudyFiles(result), output);
   }
+  if (paper && axes && modern) Write({study::HonestPrecisionFile(*paper, *axes, *modern)}, output);
   return kExitSuccess;
 }
 

@@ -98,76 +98,92 @@ std::optional<Eigen::Vector3d> QuadricVertex(const surface::Quadric& quadric,
   return across + (gamma / q) * u3;
 }
 
-// Axes (unit direction towards the focus, vertex) gathered per method over the trials.
-struct AxisSamples {
-  std::vector<Eigen::Vector3d> directions;
-  std::vector<Eigen::Vector3d> vertices;
+// One way's axes in one trial: the unit direction towards the focus, the vertex, and the
+// standard errors the fit itself reported for them, when it reports any (tilt, vertex across).
+struct AxisSample {
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d vertex = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector2d> reported_sigma;
+};
 
-  void Add(Eigen::Vector3d direction, const Eigen::Vector3d& vertex) {
-    if (direction.z() < 0.0) direction = -direction;
-    directions.push_back(direction.normalized());
-    vertices.push_back(vertex);
+// Axes gathered per method over the trials.
+struct AxisSamples {
+  std::vector<AxisSample> samples;
+
+  void Add(AxisSample sample) {
+    if (sample.direction.z() < 0.0) sample.direction = -sample.direction;
+    sample.direction.normalize();
+    samples.push_back(sample);
   }
 
   AxisSpread Spread(std::string method) const {
     AxisSpread spread;
     spread.method = std::move(method);
-    spread.trials = static_cast<int>(directions.size());
-    if (directions.size() < 2) return spread;
-    const auto n = static_cast<double>(directions.size());
+    spread.trials = static_cast<int>(samples.size());
+    if (samples.size() < 2) return spread;
+    const auto n = static_cast<double>(samples.size());
     Eigen::Vector2d mean_tilt = Eigen::Vector2d::Zero();
     Eigen::Vector3d mean_vertex = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < directions.size(); ++i) {
-      mean_tilt += directions[i].head<2>() / n;
-      mean_vertex += vertices[i] / n;
+    for (const AxisSample& s : samples) {
+      mean_tilt += s.direction.head<2>() / n;
+      mean_vertex += s.vertex / n;
     }
     double tilt_square = 0, lateral_square = 0, axial_square = 0;
-    for (std::size_t i = 0; i < directions.size(); ++i) {
-      tilt_square += (directions[i].head<2>() - mean_tilt).squaredNorm();
-      lateral_square += (vertices[i].head<2>() - mean_vertex.head<2>()).squaredNorm();
-      axial_square += std::pow(vertices[i].z() - mean_vertex.z(), 2);
+    Eigen::Vector2d reported_square = Eigen::Vector2d::Zero();
+    bool reported = true;
+    for (const AxisSample& s : samples) {
+      tilt_square += (s.direction.head<2>() - mean_tilt).squaredNorm();
+      lateral_square += (s.vertex.head<2>() - mean_vertex.head<2>()).squaredNorm();
+      axial_square += std::pow(s.vertex.z() - mean_vertex.z(), 2);
+      reported = reported && s.reported_sigma.has_value();
+      if (s.reported_sigma) reported_square += s.reported_sigma->cwiseAbs2() / n;
     }
     spread.tilt_bias_rad = mean_tilt.norm();
     spread.tilt_spread_rad = std::sqrt(tilt_square / (n - 1.0));
     spread.vertex_bias_m = mean_vertex;
     spread.vertex_lateral_spread_m = std::sqrt(lateral_square / (n - 1.0));
     spread.vertex_axial_spread_m = std::sqrt(axial_square / (n - 1.0));
+    if (reported) {
+      spread.reported_tilt_sigma_rad = std::sqrt(reported_square.x());
+      spread.reported_vertex_lateral_sigma_m = std::sqrt(reported_square.y());
+    }
     return spread;
   }
 };
 
 AxesStudyCase MeasureAxes(const sim::Scenario& scenario, std::string surface_name,
                           const AxesStudyOptions& options, const Reporter& reporter) {
-  std::vector<
-      std::optional<std::array<std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>>, 3>>>
-      per_trial(static_cast<std::size_t>(options.trials));
+  std::vector<std::array<std::optional<AxisSample>, 3>> per_trial(
+      static_cast<std::size_t>(options.trials));
   RunTrials(
       Plan(scenario, options.trials, options.threads, "axes, " + surface_name),
       [&](int trial, const pipeline::ProjectRun& run, const sim::Truth&) {
         if (!run.surface)
           throw InvalidArgumentError("the axes study's scenario has no surface analysis");
         const surface::SurfaceAnalysis& analysis = run.surface->analysis;
-        std::array<std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>>, 3> axes;
+        std::array<std::optional<AxisSample>, 3>& axes = per_trial[static_cast<std::size_t>(trial)];
         if (analysis.quadric) {
           const Eigen::Matrix3d& eigen = analysis.quadric->classification.axes;
           if (const auto vertex = QuadricVertex(analysis.quadric->quadric, eigen)) {
-            axes[0] = std::make_pair(Eigen::Vector3d(eigen.col(2)), *vertex);
+            axes[0] = AxisSample{eigen.col(2), *vertex, std::nullopt};
           }
         }
-        const surface::Paraboloid& best = analysis.best_fit.paraboloid;
-        axes[1] = std::make_pair(Eigen::Vector3d(best.data_from_dish.col(2)), best.vertex_m);
+        const surface::ParaboloidFit& best = analysis.best_fit;
+        const auto& se = best.standard_errors;
+        using P = surface::ParaboloidParameter;
+        axes[1] = AxisSample{best.paraboloid.data_from_dish.col(2), best.paraboloid.vertex_m,
+                             Eigen::Vector2d(std::hypot(se[P::kTiltX], se[P::kTiltY]),
+                                             std::hypot(se[P::kVertexX], se[P::kVertexY]))};
         if (analysis.construction_axes) {
           const surface::Paraboloid& rim = analysis.construction_axes->design;
-          axes[2] = std::make_pair(Eigen::Vector3d(rim.data_from_dish.col(2)), rim.vertex_m);
+          axes[2] = AxisSample{rim.data_from_dish.col(2), rim.vertex_m, std::nullopt};
         }
-        per_trial[static_cast<std::size_t>(trial)] = axes;
       },
       reporter);
   std::array<AxisSamples, 3> samples;
   for (const auto& trial : per_trial) {
-    if (!trial) continue;
     for (std::size_t k = 0; k < 3; ++k) {
-      if ((*trial)[k]) samples[k].Add((*trial)[k]->first, (*trial)[k]->second);
+      if (trial[k]) samples[k].Add(*trial[k]);
     }
   }
   AxesStudyCase result;

@@ -259,23 +259,29 @@ std::vector<StudyFile> AxesStudyFiles(const AxesStudy& study) {
                    fmt::format("rtcal_ba study axes-from-shape --trials {}", study.options.trials));
   std::string csv =
       "surface,method,trials,tilt_bias_rad,tilt_spread_rad,vertex_x_m,vertex_y_m,vertex_z_m,"
-      "vertex_lateral_spread_m,vertex_axial_spread_m\n";
+      "vertex_lateral_spread_m,vertex_axial_spread_m,reported_tilt_sigma_rad,"
+      "reported_vertex_lateral_sigma_m\n";
   for (const AxesStudyCase& c : study.cases) {
     md += fmt::format(
-        "## {}\n\n| method | trials | mean tilt (″) | tilt spread (″) | mean vertex "
-        "x, y, z (mm) | vertex spread across (mm) | vertex spread along (mm) |\n"
-        "|---|---|---|---|---|---|---|\n",
+        "## {}\n\n| method | trials | mean tilt (″) | tilt spread (″) | the fit's own tilt σ (″) "
+        "| mean vertex x, y, z (mm) | vertex spread across (mm) | the fit's own σ across (mm) | "
+        "vertex spread along (mm) |\n|---|---|---|---|---|---|---|---|---|\n",
         c.surface);
     for (const AxisSpread& m : c.methods) {
+      const bool reported = m.reported_tilt_sigma_rad > 0.0;
       md += fmt::format(
-          "| {} | {} | {:.0f} | {:.0f} | {:.1f}, {:.1f}, {:.1f} | {:.1f} | {:.1f} |\n", m.method,
-          m.trials, m.tilt_bias_rad / kArcSecond, m.tilt_spread_rad / kArcSecond,
+          "| {} | {} | {:.0f} | {:.0f} | {} | {:.1f}, {:.1f}, {:.1f} | {:.1f} | {} | {:.1f} |\n",
+          m.method, m.trials, m.tilt_bias_rad / kArcSecond, m.tilt_spread_rad / kArcSecond,
+          reported ? fmt::format("{:.0f}", m.reported_tilt_sigma_rad / kArcSecond) : "—",
           m.vertex_bias_m.x() * 1e3, m.vertex_bias_m.y() * 1e3, m.vertex_bias_m.z() * 1e3,
-          m.vertex_lateral_spread_m * 1e3, m.vertex_axial_spread_m * 1e3);
-      csv += fmt::format("\"{}\",{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n",
-                         c.surface, m.method, m.trials, m.tilt_bias_rad, m.tilt_spread_rad,
-                         m.vertex_bias_m.x(), m.vertex_bias_m.y(), m.vertex_bias_m.z(),
-                         m.vertex_lateral_spread_m, m.vertex_axial_spread_m);
+          m.vertex_lateral_spread_m * 1e3,
+          reported ? fmt::format("{:.1f}", m.reported_vertex_lateral_sigma_m * 1e3) : "—",
+          m.vertex_axial_spread_m * 1e3);
+      csv += fmt::format(
+          "\"{}\",{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n",
+          c.surface, m.method, m.trials, m.tilt_bias_rad, m.tilt_spread_rad, m.vertex_bias_m.x(),
+          m.vertex_bias_m.y(), m.vertex_bias_m.z(), m.vertex_lateral_spread_m,
+          m.vertex_axial_spread_m, m.reported_tilt_sigma_rad, m.reported_vertex_lateral_sigma_m);
     }
     md += "\n";
   }
@@ -327,6 +333,52 @@ std::vector<StudyFile> ModernStudyFiles(const ModernStudy& study) {
     files.push_back({"modern-network-scaling.svg", ScalingPlotSvg(study)});
   }
   return files;
+}
+
+StudyFile HonestPrecisionFile(const PaperStudy& paper, const AxesStudy& axes,
+                              const ModernStudy& modern) {
+  std::string md =
+      "# Honest precision: empirical error against predicted standard error\n\n"
+      "For every configuration of the accuracy studies, the RMS of the errors against the truth "
+      "divided by the standard error the adjustment (or fit) predicted, with its Monte Carlo "
+      "standard error. 1 within that uncertainty: the stated precision is the real one.\n\n"
+      "| study | configuration | trials | per coordinate | z (along the axis) |\n"
+      "|---|---|---|---|---|\n";
+  auto row = [&](const std::string& name, const std::string& configuration,
+                 const PointPrecision& p) {
+    md += fmt::format("| {} | {} | {} | {} | {} |\n", name, configuration, p.trials,
+                      Ratio(p.ratio, p.ratio_standard_error),
+                      Ratio(p.ratio_z, p.ratio_z_standard_error));
+  };
+  for (const PaperVariant& v : paper.variants) row("paper-1959", v.name, v.precision);
+  for (const AxesStudyCase& c : axes.cases) {
+    for (const AxisSpread& m : c.methods) {
+      if (!(m.reported_tilt_sigma_rad > 0.0) || m.trials < 2) continue;
+      // The spread of a standard deviation from n samples of a 2-D quantity: 1 / √(2 (2n − 2)).
+      const double standard_error = 1.0 / std::sqrt(4.0 * (m.trials - 1.0));
+      md += fmt::format(
+          "| axes-from-shape | {}, {}: tilt spread / the fit's tilt σ | {} | {} | vertex across: "
+          "{} |\n",
+          c.surface, m.method, m.trials,
+          Ratio(m.tilt_spread_rad / m.reported_tilt_sigma_rad, standard_error),
+          Ratio(m.vertex_lateral_spread_m / m.reported_vertex_lateral_sigma_m, standard_error));
+    }
+  }
+  auto modern_row = [&](const ModernResult& r) {
+    row("modern-network",
+        fmt::format("{} images, {} targets, {:g} px", r.configuration.images, r.precision.points,
+                    r.configuration.noise_px),
+        r.precision);
+  };
+  modern_row(modern.main);
+  for (const auto* series : {&modern.by_images, &modern.by_targets, &modern.by_noise}) {
+    for (const ModernResult& r : *series) modern_row(r);
+  }
+  md +=
+      "\nThe axes study's fixed Table IV surface is left out: there the surface's errors are the "
+      "same in every trial, which the fit's residual-based σ cannot know "
+      "(docs/accuracy-studies.md).\n";
+  return {"honest-precision.md", md};
 }
 
 void WriteStudyFiles(const std::vector<StudyFile>& files, const std::filesystem::path& directory) {

@@ -208,7 +208,15 @@ TEST(AxesStudy, ReducedFormShowsTheShapeAloneDoesNotFixTheAxes) {
     EXPECT_LT(5.0 * rim.tilt_spread_rad, quadric.tilt_spread_rad);
     EXPECT_LT(5.0 * rim.tilt_spread_rad, paraboloid.tilt_spread_rad);
     EXPECT_LT(5.0 * rim.vertex_lateral_spread_m, paraboloid.vertex_lateral_spread_m);
+    EXPECT_GT(paraboloid.reported_tilt_sigma_rad, 0.0);
+    EXPECT_EQ(quadric.reported_tilt_sigma_rad, 0.0);
   }
+  // A surface drawn afresh per trial is what the paraboloid fit's a-posteriori standard errors
+  // assume: they then match the spread (20 trials: ±12 % for a spread, 3.5 of those allowed).
+  const study::AxisSpread& random_fit = axes.cases[1].methods[1];
+  EXPECT_NEAR(random_fit.tilt_spread_rad / random_fit.reported_tilt_sigma_rad, 1.0, 0.4);
+  EXPECT_NEAR(random_fit.vertex_lateral_spread_m / random_fit.reported_vertex_lateral_sigma_m, 1.0,
+              0.4);
   EXPECT_EQ(study::AxesStudyFiles(axes).size(), 2u);
 }
 
@@ -265,6 +273,54 @@ TEST(ModernStudy, ConfigurationScalesTheRingsAndRejectsNonsense) {
   EXPECT_THROW(study::ConfigureModernScenario(file, {12, 100, 0.0}), InvalidArgumentError);
   EXPECT_THROW(study::ConfigureModernScenario(test::ConvergentDigitalScenario(), {12, 100, 0.02}),
                InvalidArgumentError);
+}
+
+}  // namespace
+}  // namespace rtcal
+
+namespace rtcal {
+namespace {
+
+TEST(HonestPrecisionFile, ListsEveryConfigurationWithItsRatio) {
+  study::PaperStudy paper;
+  paper.variants.resize(2);
+  paper.variants[0].name = "one";
+  paper.variants[0].precision.trials = 10;
+  paper.variants[0].precision.ratio = 1.012;
+  paper.variants[0].precision.ratio_standard_error = 0.02;
+  paper.variants[1].name = "two";
+  study::AxesStudy axes;
+  axes.cases.resize(1);
+  axes.cases[0].surface = "random";
+  study::AxisSpread fit;
+  fit.method = "paraboloid fit";
+  fit.trials = 26;  // a spread's relative standard error 1 / √(4 · 25) = 0.1
+  fit.tilt_spread_rad = 1.1e-3;
+  fit.reported_tilt_sigma_rad = 1e-3;
+  fit.vertex_lateral_spread_m = 0.3;
+  fit.reported_vertex_lateral_sigma_m = 0.3;
+  study::AxisSpread rim;  // reports no σ: no row
+  rim.method = "levelled rim";
+  rim.trials = 26;
+  axes.cases[0].methods = {fit, rim};
+  study::ModernStudy modern;
+  modern.main.configuration = {40, 289, 0.02};
+  modern.by_noise.resize(2);
+  const study::StudyFile file = study::HonestPrecisionFile(paper, axes, modern);
+  EXPECT_EQ(file.name, "honest-precision.md");
+  EXPECT_NE(file.content.find("| paper-1959 | one | 10 | 1.012 ± 0.020 |"), std::string::npos)
+      << file.content;
+  EXPECT_NE(file.content.find("paraboloid fit: tilt spread / the fit's tilt σ | 26 | 1.100 ± 0.100 "
+                              "| vertex across: 1.000 ± 0.100 |"),
+            std::string::npos)
+      << file.content;
+  EXPECT_EQ(file.content.find("levelled rim"), std::string::npos);
+  std::size_t rows = 0;
+  for (std::size_t at = file.content.find("\n| "); at != std::string::npos;
+       at = file.content.find("\n| ", at + 1)) {
+    ++rows;
+  }
+  EXPECT_EQ(rows, 1u + 2u + 1u + 1u + 2u);  // header, paper, axes, modern main and noise series
 }
 
 }  // namespace

@@ -120,6 +120,12 @@ struct AxisSpread {
   Eigen::Vector3d vertex_bias_m = Eigen::Vector3d::Zero();  ///< Mean vertex.
   double vertex_lateral_spread_m = 0;  ///< RMS spread of the vertex's x, y about their mean.
   double vertex_axial_spread_m = 0;    ///< Standard deviation of its z.
+  /// The RMS over the trials of the standard errors the fit reported for the tilt (both
+  /// components together) and the vertex across the axis; 0 for a way that reports none (the
+  /// quadric's axis, the rim's). Against the spreads they say whether the fit knows its
+  /// precision — when the surface is drawn afresh per trial, as a fit's residuals assume.
+  double reported_tilt_sigma_rad = 0;
+  double reported_vertex_lateral_sigma_m = 0;
 };
 
 struct AxesStudyCase {

@@ -29,6 +29,11 @@ RTCAL_EXPORT std::vector<StudyFile> AxesStudyFiles(const AxesStudy& study);
 /// modern-network.md, modern-network.csv, modern-network-scaling.svg.
 RTCAL_EXPORT std::vector<StudyFile> ModernStudyFiles(const ModernStudy& study);
 
+/// honest-precision.md: every configuration's empirical / predicted ratio from the three studies
+/// in one table (requirement: 1 within its Monte Carlo uncertainty).
+RTCAL_EXPORT StudyFile HonestPrecisionFile(const PaperStudy& paper, const AxesStudy& axes,
+                                           const ModernStudy& modern);
+
 /// Writes each file atomically into `directory` (created when missing); files of other names
 /// there are left alone. Throws `InputError` when a file cannot be written.
 RTCAL_EXPORT void WriteStudyFiles(const std::vector<StudyFile>& files,
