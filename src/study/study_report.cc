@@ -103,13 +103,26 @@ std::string PanelSvg(const Series& series, const std::string& x_label, double le
   std::string svg = fmt::format(
       "<rect x='{:.1f}' y='{:.1f}' width='{:.1f}' height='{:.1f}' fill='none' stroke='#444'/>\n",
       left, top, width, height);
-  for (int decade = static_cast<int>(std::ceil(y_low)); decade <= std::floor(y_high); ++decade) {
-    const double y = sy(std::pow(10.0, decade));
+  // Gridlines at 1, 2 and 5 per decade, labelled as the ratios they are.
+  for (int decade = static_cast<int>(std::floor(y_low)); decade <= std::ceil(y_high); ++decade) {
+    for (const double mantissa : {1.0, 2.0, 5.0}) {
+      const double n = mantissa * std::pow(10.0, decade);
+      if (std::log10(n) < y_low || std::log10(n) > y_high) continue;
+      svg += fmt::format(
+          "<line x1='{:.1f}' y1='{:.1f}' x2='{:.1f}' y2='{:.1f}' stroke='#e4e4e4'/>"
+          "<text x='{:.1f}' y='{:.1f}' font-size='10' text-anchor='end'>{}</text>\n",
+          left, sy(n), left + width, sy(n), left - 4, sy(n) + 3.5, OneIn(n));
+    }
+  }
+  // The claims the study measures itself against.
+  for (const auto& [n, claim] : {std::pair<double, const char*>{1e5, "commercial systems"},
+                                 std::pair<double, const char*>{2e5, "1959 range system"}}) {
+    if (std::log10(n) < y_low || std::log10(n) > y_high) continue;
     svg += fmt::format(
-        "<line x1='{:.1f}' y1='{:.1f}' x2='{:.1f}' y2='{:.1f}' stroke='#ddd'/>"
-        "<text x='{:.1f}' y='{:.1f}' font-size='11' text-anchor='end'>1:10<tspan dy='-5' "
-        "font-size='8'>{}</tspan></text>\n",
-        left, y, left + width, y, left - 4, y + 4, decade);
+        "<line x1='{0:.1f}' y1='{1:.1f}' x2='{2:.1f}' y2='{1:.1f}' stroke='#888' "
+        "stroke-dasharray='5,3'/><text x='{3:.1f}' y='{4:.1f}' font-size='10' fill='#555' "
+        "text-anchor='end'>{5}</text>\n",
+        left, sy(n), left + width, left + width - 3, sy(n) - 3, claim);
   }
   for (double x : series.x) {
     svg +=
@@ -146,33 +159,37 @@ std::string ScalingPlotSvg(const ModernStudy& study) {
       high = std::max({high, s->empirical_high[k], s->predicted[k]});
     }
   }
-  const double y_low = std::floor(std::log10(std::max(low, 1.0)) * 4.0) / 4.0;
+  // The range reaches down to the commercial systems' 1 : 100,000, so that the claims show.
+  const double y_low = std::floor(std::log10(std::clamp(low, 1.0, 0.9e5)) * 4.0) / 4.0;
   const double y_high = std::ceil(std::log10(std::max(high, 10.0)) * 4.0) / 4.0;
   std::string svg =
-      "<svg xmlns='http://www.w3.org/2000/svg' width='960' height='330' "
-      "font-family='sans-serif'>\n<rect width='960' height='330' fill='white'/>\n"
-      "<text x='480' y='20' font-size='14' text-anchor='middle'>Relative precision 1 : (D / RMS "
-      "point error) of the simulated 12 m network — line: predicted by the adjustment; dots: "
-      "Monte Carlo, ±1 standard error</text>\n";
-  svg += PanelSvg(images, "images", 70, 40, 250, 230, y_low, y_high);
-  svg += PanelSvg(targets, "targets", 385, 40, 250, 230, y_low, y_high);
-  svg += PanelSvg(noise, "image noise (px)", 700, 40, 250, 230, y_low, y_high);
+      "<svg xmlns='http://www.w3.org/2000/svg' width='980' height='350' "
+      "font-family='sans-serif'>\n<rect width='980' height='350' fill='white'/>\n"
+      "<text x='490' y='20' font-size='14' text-anchor='middle'>Relative precision 1 : (D / RMS "
+      "point error) of the simulated 12 m network</text>\n"
+      "<text x='490' y='38' font-size='11' text-anchor='middle'>line: predicted by the "
+      "adjustment; dots: Monte Carlo, ±1 standard error; the main configuration's other two "
+      "numbers held</text>\n";
+  svg += PanelSvg(images, "images", 95, 55, 220, 230, y_low, y_high);
+  svg += PanelSvg(targets, "targets", 420, 55, 220, 230, y_low, y_high);
+  svg += PanelSvg(noise, "image noise (px)", 745, 55, 220, 230, y_low, y_high);
   svg += "</svg>\n";
   return svg;
 }
 
 std::string ModernRow(const ModernResult& r) {
   const PointPrecision& p = r.precision;
-  return fmt::format("| {} | {} | {:g} | {} | {} | {} | {} | {} |\n", r.configuration.images,
-                     p.points, r.configuration.noise_px, Millimetres(p.predicted.rms_m, -1, 4),
-                     Millimetres(p.empirical.rms_m, p.empirical.rms_standard_error_m, 4),
+  return fmt::format("| {} | {} | {:g} | {:.2f} | {:.2f} ± {:.2f} | {} | {} | {} |\n",
+                     r.configuration.images, p.points, r.configuration.noise_px,
+                     p.predicted.rms_m * 1e6, p.empirical.rms_m * 1e6,
+                     p.empirical.rms_standard_error_m * 1e6,
                      OneIn(r.relative_precision), OneIn(r.predicted_relative_precision),
                      Ratio(p.ratio, p.ratio_standard_error));
 }
 
 std::string ModernTable(const std::string& title, const std::vector<ModernResult>& results) {
   std::string text = fmt::format(
-      "### {}\n\n| images | targets | noise (px) | predicted RMS (mm) | empirical RMS (mm) | "
+      "### {}\n\n| images | targets | noise (px) | predicted RMS (µm) | empirical RMS (µm) | "
       "relative precision | predicted | empirical / predicted "
       "|\n|---|---|---|---|---|---|---|---|\n",
       title);
@@ -305,7 +322,7 @@ std::vector<StudyFile> ModernStudyFiles(const ModernStudy& study) {
       main.precision.object_size_m);
   md += fmt::format(
       "Regenerate with `rtcal_ba study modern-network --modern-trials {} --scaling-trials {}`; "
-      "seeds 1 … N; lengths in mm; ± is one Monte Carlo standard error.\n\n",
+      "seeds 1 … N; RMS in µm; ± is one Monte Carlo standard error.\n\n",
       study.options.trials, study.options.scaling_trials);
   md += ModernTable(fmt::format("Main configuration ({} trials)", main.precision.trials), {main});
   md += fmt::format(
