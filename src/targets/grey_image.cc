@@ -1,0 +1,85 @@
+#include "rtcal/targets/grey_image.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "rtcal/core/atomic_file.h"
+#include "rtcal/core/error.h"
+
+#include "targets/grey_image_cv.h"
+
+namespace rtcal::targets {
+
+GreyImage ReadGreyImage(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  cv::Mat raw;
+  try {
+    raw = cv::imread(file, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  } catch (const cv::Exception& e) {
+    throw InputError(fmt::format("cannot decode the image: {}", e.what()), {file, 0, 0, ""});
+  }
+  if (raw.empty()) {
+    throw InputError(
+        std::filesystem::exists(path)
+            ? "cannot read the image: not a format OpenCV decodes (PNG, TIFF, JPEG, PGM, …)"
+            : "cannot read the image: no such file",
+        {file, 0, 0, ""});
+  }
+  double full_scale = 1.0;
+  switch (raw.depth()) {
+    case CV_8U:
+      full_scale = 255.0;
+      break;
+    case CV_16U:
+      full_scale = 65535.0;
+      break;
+    case CV_32F:
+      break;
+    default:
+      throw InputError(fmt::format("image pixels must be 8- or 16-bit unsigned or 32-bit float, "
+                                   "got OpenCV depth {}",
+                                   raw.depth()),
+                       {file, 0, 0, ""});
+  }
+  cv::Mat grey;
+  if (raw.channels() == 3) {
+    cv::cvtColor(raw, grey, cv::COLOR_BGR2GRAY);
+  } else if (raw.channels() == 4) {
+    cv::cvtColor(raw, grey, cv::COLOR_BGRA2GRAY);
+  } else if (raw.channels() == 1) {
+    grey = raw;
+  } else {
+    throw InputError(fmt::format("image must have 1, 3 or 4 channels, got {}", raw.channels()),
+                     {file, 0, 0, ""});
+  }
+  cv::Mat scaled;
+  grey.convertTo(scaled, CV_32F, 1.0 / full_scale);
+  return internal::FromMat(scaled);
+}
+
+void WriteGreyImage(const std::filesystem::path& path, const GreyImage& image, int bit_depth) {
+  if (bit_depth != 8 && bit_depth != 16) {
+    throw InvalidArgumentError("bit_depth", "8 or 16", std::to_string(bit_depth));
+  }
+  if (image.empty()) throw InvalidArgumentError("image", "not empty", "an empty image");
+  const double full_scale = bit_depth == 8 ? 255.0 : 65535.0;
+  cv::Mat out;
+  internal::AsMat(image).convertTo(out, bit_depth == 8 ? CV_8U : CV_16U, full_scale);
+  std::vector<unsigned char> bytes;
+  std::string extension = path.extension().string();
+  if (extension.empty()) extension = ".png";
+  try {
+    if (!cv::imencode(extension, out, bytes)) throw cv::Exception();
+  } catch (const cv::Exception&) {
+    throw InputError(fmt::format("cannot encode a {}-bit grey image as '{}'", bit_depth, extension),
+                     {path.string(), 0, 0, ""});
+  }
+  WriteFileAtomically(path,
+                      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+}  // namespace rtcal::targets

@@ -1,0 +1,238 @@
+#include "rtcal/targets/target_field.h"
+
+#include <set>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "rtcal/core/error.h"
+
+#include "io/yaml_field.h"
+#include "targets/tag_family.h"
+
+namespace rtcal::targets {
+namespace {
+
+using io::Field;
+
+std::string Substitute(std::string pattern, int id, int corner) {
+  auto replace = [&pattern](const std::string& key, const std::string& value) {
+    for (std::size_t at = pattern.find(key); at != std::string::npos;
+         at = pattern.find(key, at + value.size())) {
+      pattern.replace(at, key.size(), value);
+    }
+  };
+  replace("{id}", std::to_string(id));
+  if (corner >= 0) replace("{k}", std::to_string(corner));
+  return pattern;
+}
+
+Eigen::Vector3d ReadPoint(const Field& f, double metres, bool left_handed) {
+  if (!f.IsSequence() || f.size() != 3) f.Fail("must be a list of three coordinates [x, y, z]");
+  Eigen::Vector3d p(f[0].Number(), f[1].Number(), f[2].Number());
+  p *= metres;
+  if (left_handed) p.y() = -p.y();
+  return p;
+}
+
+// Corner k of a tag centred at `centre` with the field's axes, tag_detector.h's numbering.
+Eigen::Vector3d BoardCorner(const Eigen::Vector3d& centre, double size_m, int k) {
+  constexpr double kSign[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  return centre + Eigen::Vector3d(kSign[k][0], kSign[k][1], 0.0) * (0.5 * size_m);
+}
+
+TargetField ParseField(const YAML::Node& node, const std::filesystem::path& source) {
+  const Field root(node, "", source.string());
+  root.OnlyKeys({"rtcal_targets", "name", "description", "family", "tag_size", "measure",
+                 "point_names", "only_listed", "coordinates", "board", "tags"});
+  const Field version = root["rtcal_targets"];
+  if (version.As<int>("the schema version 1") != kTargetFieldSchemaVersion) {
+    version.Fail(
+        fmt::format("must be {} (the schema this rtcal reads)", kTargetFieldSchemaVersion));
+  }
+  TargetField field;
+  field.path = source;
+  field.name = root["name"].String();
+  if (root.Has("family")) field.family = root["family"].String();
+  internal::FamilyPtr family;
+  try {
+    family = internal::CreateFamily(field.family);
+  } catch (const InvalidArgumentError& e) {
+    root["family"].Fail(fmt::format("is not an apriltag family: {}", e.what()));
+  }
+  const int ncodes = static_cast<int>(family->ncodes);
+  field.tag_size_m = root["tag_size"].Length();
+  if (!(field.tag_size_m > 0)) root["tag_size"]["value"].Fail("must be > 0");
+  if (root.Has("measure")) {
+    const std::string m = root["measure"].Choice({"centre", "corners", "centre_and_corners"});
+    field.measure = m == "centre"    ? TagFeatures::kCentre
+                    : m == "corners" ? TagFeatures::kCorners
+                                     : TagFeatures::kCentreAndCorners;
+  }
+  if (root.Has("point_names")) {
+    const Field names = root["point_names"];
+    names.OnlyKeys({"centre", "corner"});
+    if (names.Has("centre")) field.centre_name = names["centre"].String();
+    if (names.Has("corner")) field.corner_name = names["corner"].String();
+    if (field.centre_name.find("{id}") == std::string::npos)
+      names["centre"].Fail("must contain {id}, or every tag's centre would have one name");
+    if (field.corner_name.find("{id}") == std::string::npos ||
+        field.corner_name.find("{k}") == std::string::npos)
+      names["corner"].Fail("must contain {id} and {k}, or corners would share names");
+  }
+  if (root.Has("only_listed")) field.only_listed = root["only_listed"].Bool();
+  double metres = 1.0;
+  bool left = false;
+  if (root.Has("coordinates")) {
+    const Field c = root["coordinates"];
+    c.OnlyKeys({"unit", "handedness", "sigma"});
+    metres = MetresPer(c["unit"].Unit());
+    if (c.Has("handedness")) left = c["handedness"].Choice({"right", "left"}) == "left";
+    if (c.Has("sigma")) {
+      field.sigma_m = c["sigma"].Length();
+      if (!(field.sigma_m >= 0)) c["sigma"]["value"].Fail("must be >= 0");
+    }
+  }
+  auto default_tag = [&field](int id) {
+    FieldTag tag;
+    tag.id = id;
+    tag.centre_point = Substitute(field.centre_name, id, -1);
+    for (int k = 0; k < 4; ++k) tag.corner_points[k] = Substitute(field.corner_name, id, k);
+    return tag;
+  };
+  auto check_id = [ncodes, &field](const Field& f) {
+    const int id = f.As<int>("a whole number");
+    if (id < 0 || id >= ncodes)
+      f.Fail(fmt::format("must be a tag id of {} (0 … {}), got {}", field.family, ncodes - 1, id));
+    return id;
+  };
+  std::set<int> board_ids;
+  if (root.Has("board")) {
+    const Field b = root["board"];
+    b.OnlyKeys({"columns", "rows", "first_id", "pitch", "origin"});
+    const int columns = b["columns"].As<int>("a whole number");
+    const int rows = b["rows"].As<int>("a whole number");
+    if (columns < 1) b["columns"].Fail("must be >= 1");
+    if (rows < 1) b["rows"].Fail("must be >= 1");
+    const int first = b.Has("first_id") ? check_id(b["first_id"]) : 0;
+    if (first + columns * rows > ncodes)
+      b.Fail(fmt::format("needs ids {} … {}, beyond the family's {}", first,
+                         first + columns * rows - 1, ncodes - 1));
+    const double pitch = b["pitch"].Length();
+    if (!(pitch > field.tag_size_m)) b["pitch"].Fail("must be larger than the tag size");
+    const Eigen::Vector3d origin =
+        b.Has("origin") ? ReadPoint(b["origin"], metres, left) : Eigen::Vector3d::Zero();
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < columns; ++c) {
+        FieldTag tag = default_tag(first + r * columns + c);
+        tag.centre_m = origin + Eigen::Vector3d(c * pitch, r * pitch, 0.0);
+        std::array<Eigen::Vector3d, 4> corners;
+        for (int k = 0; k < 4; ++k) corners[k] = BoardCorner(*tag.centre_m, field.tag_size_m, k);
+        tag.corners_m = corners;
+        board_ids.insert(tag.id);
+        field.tags[tag.id] = tag;
+      }
+    }
+  }
+  if (root.Has("tags")) {
+    const Field list = root["tags"];
+    if (!list.IsSequence()) list.Fail("must be a list of tags");
+    std::set<int> listed;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Field t = list[i];
+      t.OnlyKeys({"id", "point", "corner_points", "centre", "corners"});
+      const int id = check_id(t["id"]);
+      if (!listed.insert(id).second) t["id"].Fail(fmt::format("repeats tag id {}", id));
+      FieldTag tag = field.tags.count(id) ? field.tags[id] : default_tag(id);
+      if (t.Has("point")) tag.centre_point = t["point"].String();
+      if (t.Has("corner_points")) {
+        const Field names = t["corner_points"];
+        if (!names.IsSequence() || names.size() != 4)
+          names.Fail("must list four point names, corners 0…3");
+        for (int k = 0; k < 4; ++k) tag.corner_points[k] = names[k].String();
+      }
+      if ((t.Has("centre") || t.Has("corners")) && board_ids.count(id))
+        t["id"].Fail(fmt::format("is on the board, which gives its coordinates already", id));
+      if (t.Has("centre")) tag.centre_m = ReadPoint(t["centre"], metres, left);
+      if (t.Has("corners")) {
+        const Field c = t["corners"];
+        if (!c.IsSequence() || c.size() != 4) c.Fail("must list the four corners 0…3");
+        std::array<Eigen::Vector3d, 4> corners;
+        for (int k = 0; k < 4; ++k) corners[k] = ReadPoint(c[k], metres, left);
+        tag.corners_m = corners;
+        // A tag's known centre is where its diagonals cross; the corners fix it.
+        if (!tag.centre_m)
+          tag.centre_m = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
+      }
+      field.tags[id] = tag;
+    }
+  }
+  std::map<std::string, int> names;
+  for (const auto& [id, tag] : field.tags) {
+    std::vector<std::string> mine;
+    if (field.measure != TagFeatures::kCorners) mine.push_back(tag.centre_point);
+    if (field.measure != TagFeatures::kCentre)
+      mine.insert(mine.end(), tag.corner_points.begin(), tag.corner_points.end());
+    for (const auto& n : mine) {
+      const auto [it, inserted] = names.emplace(n, id);
+      if (!inserted) {
+        root.Fail(fmt::format("names point '{}' twice (tags {} and {})", n, it->second, id));
+      }
+    }
+  }
+  return field;
+}
+
+}  // namespace
+
+const char* TagFeaturesName(TagFeatures features) noexcept {
+  switch (features) {
+    case TagFeatures::kCentre:
+      return "centre";
+    case TagFeatures::kCorners:
+      return "corners";
+    case TagFeatures::kCentreAndCorners:
+      return "centre_and_corners";
+  }
+  return "?";
+}
+
+std::optional<FieldTag> TargetField::Tag(int id) const {
+  const auto it = tags.find(id);
+  if (it != tags.end()) return it->second;
+  if (only_listed) return std::nullopt;
+  FieldTag tag;
+  tag.id = id;
+  tag.centre_point = Substitute(centre_name, id, -1);
+  for (int k = 0; k < 4; ++k) tag.corner_points[k] = Substitute(corner_name, id, k);
+  return tag;
+}
+
+std::vector<KnownPoint> TargetField::KnownPoints() const {
+  std::vector<KnownPoint> known;
+  for (const auto& [id, tag] : tags) {
+    if (measure != TagFeatures::kCorners && tag.centre_m)
+      known.push_back({tag.centre_point, *tag.centre_m});
+    if (measure != TagFeatures::kCentre && tag.corners_m) {
+      for (int k = 0; k < 4; ++k) known.push_back({tag.corner_points[k], (*tag.corners_m)[k]});
+    }
+  }
+  return known;
+}
+
+TargetField ReadTargetField(const std::filesystem::path& path) {
+  return ParseField(io::LoadYamlFile(path, "target definition file"), path);
+}
+
+TargetField ParseTargetField(const std::string& yaml_text, const std::filesystem::path& source) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(fmt::format("YAML syntax error: {}", e.msg),
+                     {source.string(), e.mark.line + 1, e.mark.column + 1, ""});
+  }
+  return ParseField(node, source);
+}
+
+}  // namespace rtcal::targets
