@@ -294,6 +294,10 @@ void CheckReferences(const Project& project, const Field& root) {
     int control_axes = 0;
   };
   std::map<std::string, Seen> points;
+  // Photographs are measured later (pipeline::RunProject): what they will measure is not known.
+  const bool photographs = std::any_of(project.images.begin(), project.images.end(),
+                                       [](const ProjectImage& i) { return !i.image_path.empty(); });
+  if (photographs) return;
   for (const auto& image : project.images) {
     for (const auto& record : image.points) {
       Seen& seen = points[record.point_id];
@@ -386,7 +390,7 @@ const char* DatumKeyword(adjust::DatumKind kind) noexcept {
 Project ReadProject(const std::filesystem::path& path) {
   const Field root(LoadYamlFile(path, "project file"), "", path.string());
   root.OnlyKeys({"rtcal_project", "name", "description", "frame", "site", "cameras", "images",
-                 "control", "distances", "adjustment", "surface", "output"});
+                 "targets", "control", "distances", "adjustment", "surface", "output"});
   const Field version = root["rtcal_project"];
   if (version.As<int>("the schema version 1") != kProjectSchemaVersion) {
     version.Fail(fmt::format("must be {} (the schema this rtcal reads), got {}",
@@ -451,13 +455,17 @@ Project ReadProject(const std::filesystem::path& path) {
     project.cameras.push_back(std::move(camera));
   }
 
+  if (root.Has("targets")) {
+    project.targets_path = (base / root["targets"].String()).lexically_normal();
+    project.targets = targets::ReadTargetField(project.targets_path);
+  }
   const Field images = root["images"];
   if (!images.IsSequence() || images.size() == 0) images.Fail("must be a list of images");
   std::set<std::string> image_ids;
   for (std::size_t i = 0; i < images.size(); ++i) {
     const Field m = images[i];
-    m.OnlyKeys(
-        {"id", "camera", "measurements", "frame", "fiducials", "fiducial_transform", "sigma"});
+    m.OnlyKeys({"id", "camera", "measurements", "image", "frame", "fiducials", "fiducial_transform",
+                "sigma"});
     ProjectImage image;
     image.id = m["id"].String();
     if (!image_ids.insert(image.id).second)
@@ -484,6 +492,20 @@ Project ReadProject(const std::filesystem::path& path) {
       m["frame"].Fail("is pixels, but the camera is a plate camera (no sensor)");
     }
     const bool pixels = image.frame == MeasurementFrame::kPixels;
+    if (m.Has("image")) {
+      if (m.Has("measurements")) m["image"].Fail("and measurements exclude each other");
+      if (!pixels) m["image"].Fail("is for digital cameras, measured in pixels");
+      if (!project.targets) m["image"].Fail("needs the project's targets (the target definition)");
+      image.image_path = (base / m["image"].String()).lexically_normal();
+      if (m.Has("sigma")) {
+        const Field sigma = m["sigma"];
+        sigma.OnlyKeys({"value", "unit"});
+        if (sigma["unit"].String() != "px") sigma["unit"].Fail("must be px for pixel measurements");
+        image.sigma = sigma["value"].Positive();
+      }
+      project.images.push_back(std::move(image));
+      continue;
+    }
     const Field sigma = m["sigma"];
     sigma.OnlyKeys({"value", "unit"});
     if (pixels) {
@@ -655,10 +677,26 @@ void WriteProject(const Project& project, const std::filesystem::path& project_f
   }
   out << YAML::EndSeq;
 
+  if (!project.targets_path.empty()) {
+    out << YAML::Key << "targets" << YAML::Value
+        << RelativeTo(project.targets_path, directory).generic_string();
+  }
   std::vector<std::pair<std::filesystem::path, std::string>> files;
   out << YAML::Key << "images" << YAML::Value << YAML::BeginSeq;
   for (const auto& image : project.images) {
     const bool pixels = image.frame == MeasurementFrame::kPixels;
+    if (!image.image_path.empty()) {
+      out << YAML::BeginMap << YAML::Key << "id" << YAML::Value << image.id << YAML::Key << "camera"
+          << YAML::Value << image.camera_id << YAML::Key << "image" << YAML::Value
+          << RelativeTo(image.image_path, directory).generic_string();
+      if (image.sigma > 0) {
+        out << YAML::Key << "sigma" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+            << "value" << YAML::Value << Num(image.sigma) << YAML::Key << "unit" << YAML::Value
+            << "px" << YAML::EndMap;
+      }
+      out << YAML::EndMap;
+      continue;
+    }
     const std::filesystem::path measurements =
         Resolve(image.measurements_path, image.id + ".csv", directory);
     out << YAML::BeginMap << YAML::Key << "id" << YAML::Value << image.id << YAML::Key << "camera"

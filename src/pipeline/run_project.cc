@@ -9,6 +9,7 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/orient/absolute_orientation.h"
+#include "rtcal/targets/image_targets.h"
 
 namespace rtcal::pipeline {
 namespace {
@@ -26,6 +27,91 @@ bool BeginStage(const Reporter& reporter, int index, std::string_view name) {
 void Warn(ProjectRun& run, const Reporter& reporter, std::string text) {
   reporter.Log(LogLevel::kWarning, text);
   run.warnings.push_back(std::move(text));
+}
+
+// Before stage 1, for a project that lists photographs: their targets, detected and measured,
+// become the images' points, as if measured by hand. What cannot be used is left out with a
+// warning and the run goes on: an unreadable photograph or one without targets (an image
+// without points cannot be oriented), tags seen twice in one photograph, and points that only
+// one image sees and no control holds (they would make the network undetermined). The target
+// field's known coordinates join the control, unless the control file gives that point.
+void MeasurePhotographs(ProjectRun& run, const Reporter& reporter) {
+  io::Project& project = run.project;
+  if (!project.targets) {
+    throw InvalidArgumentError("project targets", "a target definition for its photographs",
+                               "none");
+  }
+  const targets::TargetField& field = *project.targets;
+  targets::TagDetectorOptions options;
+  options.family = field.family;
+  const targets::TagDetector detector(options);
+  std::vector<io::ProjectImage> kept;
+  const auto total = static_cast<std::int64_t>(project.images.size());
+  for (std::size_t i = 0; i < project.images.size(); ++i) {
+    io::ProjectImage image = project.images[i];
+    reporter.Report({"target detection", static_cast<std::int64_t>(i), total, image.id});
+    if (image.image_path.empty()) {
+      kept.push_back(std::move(image));
+      continue;
+    }
+    const std::string name = fmt::format("image {} ({})", image.id, image.image_path.string());
+    targets::ImageTargets found;
+    try {
+      found = targets::MeasureTargets(targets::ReadGreyImage(image.image_path), field, detector);
+    } catch (const InputError& e) {
+      Warn(run, reporter, fmt::format("{}: {}; left out", name, e.problem()));
+      continue;
+    }
+    for (const auto& w : found.warnings) Warn(run, reporter, fmt::format("{}: {}", name, w));
+    for (const auto& m : found.points) {
+      io::ImagePointRecord record;
+      record.point_id = m.point_id;
+      record.xy = m.pixel;
+      if (!(image.sigma > 0)) record.sigma = m.sigma_px;
+      image.points.push_back(std::move(record));
+    }
+    reporter.Log(LogLevel::kInfo, fmt::format("  {}: {} tags, {} points", name, found.tags_detected,
+                                              image.points.size()));
+    if (image.points.empty()) {
+      Warn(run, reporter, fmt::format("{}: no target points measured; left out", name));
+      continue;
+    }
+    if (!(image.sigma > 0)) image.sigma = 1.0;  // unused: every point has its own sigma
+    kept.push_back(std::move(image));
+  }
+  project.images = std::move(kept);
+
+  std::map<std::string, int> seen;
+  for (const auto& image : project.images)
+    for (const auto& p : image.points) ++seen[p.point_id];
+  std::set<std::string> in_control;
+  for (const auto& c : project.control) in_control.insert(c.control.point_id);
+  for (const targets::KnownPoint& known : field.KnownPoints()) {
+    // Known points no photograph sees would only be unknowns that nothing but control fixes.
+    if (in_control.count(known.id) || !seen.count(known.id)) continue;
+    io::ProjectControlPoint control;
+    control.control = {known.id, known.position_m, Eigen::Vector3d::Constant(field.sigma_m)};
+    project.control.push_back(control);
+    in_control.insert(known.id);
+  }
+  for (auto& image : project.images) {
+    auto& points = image.points;
+    points.erase(std::remove_if(points.begin(), points.end(),
+                                [&](const io::ImagePointRecord& p) {
+                                  if (seen[p.point_id] > 1 || in_control.count(p.point_id))
+                                    return false;
+                                  Warn(run, reporter,
+                                       fmt::format("point {} is seen in image {} only and has no "
+                                                   "control; left out",
+                                                   p.point_id, image.id));
+                                  return true;
+                                }),
+                 points.end());
+  }
+  if (project.images.empty()) {
+    throw InputError("none of the project's photographs gave target measurements",
+                     {project.path.string(), 0, 0, "images"});
+  }
 }
 
 // Stage 1: every image's measurements in the image frame (metres), with their sigmas.
@@ -263,9 +349,14 @@ SurfaceStage AnalyseAdjustedSurface(const io::Project& project,
 
 }  // namespace
 
-ProjectRun RunProject(const io::Project& project, const Reporter& reporter) {
+ProjectRun RunProject(const io::Project& input, const Reporter& reporter) {
   ProjectRun run;
-  run.project = project;
+  run.project = input;
+  if (std::any_of(input.images.begin(), input.images.end(),
+                  [](const io::ProjectImage& i) { return !i.image_path.empty(); })) {
+    MeasurePhotographs(run, reporter);
+  }
+  const io::Project& project = run.project;  // with the photographs' measurements
   run.adjustment_options = project.adjustment;
 
   if (!BeginStage(reporter, 0, "interior orientation")) {

@@ -17,7 +17,11 @@
 ///   - id: p30
 ///     calibration: ../../cameras/wild-p30.yaml   # relative to this file
 ///     self_calibration: [c, x0, y0]              # free interior parameters (default none)
+/// targets: ../targets/board-9x6.yaml     # optional: the target definition (targets/target_field.h)
 /// images:
+///   - id: photo1                        # a photograph instead of measurements: its targets are
+///     camera: ff                        # detected (digital cameras, pixels; `targets` needed);
+///     image: photos/IMG_0001.tif        # sigma optional (default: each point's own estimate)
 ///   - id: left
 ///     camera: p30
 ///     measurements: left.csv            # point, x_mm, y_mm [, sigma_mm]   (or _px for pixels)
@@ -78,6 +82,7 @@
 #include "rtcal/geo/geodetic.h"
 #include "rtcal/io/points_file.h"
 #include "rtcal/surface/surface_analysis.h"
+#include "rtcal/targets/target_field.h"
 
 namespace rtcal::io {
 
@@ -124,8 +129,12 @@ struct ProjectImage {
   std::filesystem::path fiducials_path;
   std::vector<camera::FiducialObservation> fiducials;
   camera::FiducialTransform fiducial_transform = camera::FiducialTransform::kAuto;
-  /// Default per-coordinate sigma, metres (pixels for kPixels); > 0.
+  /// Default per-coordinate sigma, metres (pixels for kPixels); > 0. For a photograph (below)
+  /// 0 when not given: each detected point then has its own estimated sigma.
   double sigma = 0.0;
+  /// A photograph whose targets are detected (instead of `measurements_path`, which is then
+  /// empty); absolute once read. `points` stay empty until pipeline::RunProject detects them.
+  std::filesystem::path image_path;
 };
 
 /// A control or check point with the line it came from.
@@ -158,6 +167,10 @@ struct Project {
   std::optional<geo::Geodetic> site_origin;  ///< The site frame's WGS84 origin, when given.
   std::vector<ProjectCamera> cameras;
   std::vector<ProjectImage> images;
+  /// The target definition the photographs are measured against (empty: none); absolute once
+  /// read. Its known coordinates join the control (in the site frame, sigma as the file says).
+  std::filesystem::path targets_path;
+  std::optional<targets::TargetField> targets;
   std::filesystem::path control_path;  ///< Empty: no control file.
   bool control_geodetic = false;       ///< The control file gives WGS84 latitude/longitude/height.
   std::vector<ProjectControlPoint> control;
@@ -172,6 +185,8 @@ struct Project {
 /// Throws `InputError` naming file, line and field for a missing or unreadable file, YAML or CSV
 /// syntax, missing or unknown fields, wrong types or units, impossible values, duplicate ids and
 /// references that do not resolve (an image's unknown camera, a distance to an unknown point).
+/// Photographs are not read here (RunProject detects their targets), so with photographs the
+/// checks that every point is measured often enough wait until the detection.
 RTCAL_EXPORT Project ReadProject(const std::filesystem::path& path);
 
 /// Writes `project` as `project_file` plus its measurement, fiducial and control files, each

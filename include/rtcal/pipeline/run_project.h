@@ -2,6 +2,12 @@
 
 /// \file
 /// The main job: a calibration project run end to end, stage by stage —
+///   0. for a project that lists photographs (io::ProjectImage::image_path): their targets
+///      detected and measured (targets::MeasureTargets), the points they give put into the
+///      images as if measured by hand (`ProjectRun::project` holds them), the target field's
+///      known coordinates added to the control; progress stage "target detection", one step
+///      per image. An unreadable photograph, one without targets, tags seen twice and points
+///      only one image sees (without control) are left out with a warning;
 ///   1. interior orientation of every plate from its fiducials (comparator → image frame), pixels
 ///      of digital cameras into the image frame;
 ///   2. initial orientation (`orient::InitialiseNetwork`: resection, or relative + absolute
