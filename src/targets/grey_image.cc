@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <vector>
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -16,18 +19,25 @@ namespace rtcal::targets {
 
 GreyImage ReadGreyImage(const std::filesystem::path& path) {
   const std::string file = path.string();
+  // The bytes are read here and decoded from memory: cv::imread logs to stderr about a file
+  // it cannot open, and the library never prints.
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError(std::filesystem::exists(path) ? "cannot read the image: cannot open the file"
+                                                   : "cannot read the image: no such file",
+                     {file, 0, 0, ""});
+  }
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
   cv::Mat raw;
   try {
-    raw = cv::imread(file, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+    if (!bytes.empty()) raw = cv::imdecode(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("cannot decode the image: {}", e.what()), {file, 0, 0, ""});
   }
   if (raw.empty()) {
-    throw InputError(
-        std::filesystem::exists(path)
-            ? "cannot read the image: not a format OpenCV decodes (PNG, TIFF, JPEG, PGM, …)"
-            : "cannot read the image: no such file",
-        {file, 0, 0, ""});
+    throw InputError("cannot read the image: not a format OpenCV decodes (PNG, TIFF, JPEG, PGM, …)",
+                     {file, 0, 0, ""});
   }
   double full_scale = 1.0;
   switch (raw.depth()) {

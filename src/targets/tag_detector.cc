@@ -93,10 +93,16 @@ std::optional<EdgeFit> FitEdge(const cv::Mat& image, const cv::Mat& gx, const cv
       for (int u = u0; u <= u1; ++u) {
         const Eigen::Vector2d p(u, v);
         const double d = n.dot(p - line.point);
-        if (std::abs(d) > half_width) continue;
+        if (std::abs(d) > half_width + 0.5) continue;
         const double s = t.dot(p - a);
         if (s < 0 || s >= bins) continue;
-        const double w = n.x() * row_x[u] + n.y() * row_y[u];
+        // Each pixel counts with the share of its width inside the strip, not all or nothing:
+        // with a hard cut, which pixels fall inside depends on the edge's phase to the pixel
+        // grid, and an edge along a row or column (all its pixels in one phase) would be biased
+        // by up to 0.2 px. A taper across the whole strip would bias it too (by the sampled
+        // profile's asymmetry); this one is flat where the gradient is.
+        const double share = std::clamp(half_width + 0.5 - std::abs(d), 0.0, 1.0);
+        const double w = (n.x() * row_x[u] + n.y() * row_y[u]) * share;
         const int k = static_cast<int>(s);
         sum_w[k] += w;
         sum_wd[k] += w * d;
@@ -173,12 +179,16 @@ std::optional<Refined> RefineEdgeLines(const cv::Mat& image, const cv::Mat& gx, 
                                        int cells_at_border) {
   double perimeter = 0;
   for (int k = 0; k < 4; ++k) perimeter += (corners[(k + 1) % 4] - corners[k]).norm();
-  // The black border is one cell wide and the white one outside it too: beyond a cell the data
-  // bits and the background would bias the centroid, so the strip stays within half a cell.
   const double cell_px = perimeter / 4 / cells_at_border;
-  const double half_width = std::clamp(0.5 * cell_px, 1.5, 5.0);
   std::array<EdgeFit, 4> edges;
   for (int k = 0; k < 4; ++k) {
+    // The black border is one cell wide and the white one outside it too: beyond a cell the
+    // data bits and the background would bias the centroid, so the strip stays within half a
+    // cell — measured across this edge, along its neighbours, which a foreshortened tag shortens.
+    const double across_px = std::min((corners[k] - corners[(k + 3) % 4]).norm(),
+                                      (corners[(k + 2) % 4] - corners[(k + 1) % 4]).norm()) /
+                             cells_at_border;
+    const double half_width = std::clamp(0.5 * across_px, 1.5, 5.0);
     const auto fit = FitEdge(image, gx, gy, corners[k], corners[(k + 1) % 4], half_width);
     if (!fit) return std::nullopt;
     edges[k] = *fit;

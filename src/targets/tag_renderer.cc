@@ -193,7 +193,17 @@ RenderedTags RenderTags(const std::vector<SceneTag>& tags, const TagRenderCamera
   RenderedTags out;
   out.image = GreyImage(width, height, static_cast<float>(options.background));
   const Sampler sampler(camera, options.background);
-  const int s = options.supersampling;
+  // The S² samples of a pixel on a Fibonacci lattice, not an S × S grid: every sample has its
+  // own column and its own row (steps of 1/S²), so that an edge along a pixel row or column is
+  // quantised by 1/S² of a pixel, not 1/S (a grid's samples share S columns, and an aligned
+  // edge keeps the same phase in every pixel along it, so nothing averages its error out).
+  const int n = options.supersampling * options.supersampling;
+  std::vector<Eigen::Vector2d> pattern;
+  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < n; ++i) {
+    const double y = (i + 0.5) * golden;
+    pattern.emplace_back((i + 0.5) / n, y - std::floor(y));
+  }
 
   for (const SceneTag& tag : tags) {
     if (tag.id < 0 || static_cast<std::uint32_t>(tag.id) >= family->ncodes) {
@@ -273,12 +283,10 @@ RenderedTags RenderTags(const std::vector<SceneTag>& tags, const TagRenderCamera
         double value = centre;
         if (a != centre || b != centre || c != centre || d != centre) {
           double sum = 0;
-          for (int y = 0; y < s; ++y) {
-            for (int x = 0; x < s; ++x) {
-              sum += sampler.Value(t, u - 0.5 + (x + 0.5) / s, v - 0.5 + (y + 0.5) / s);
-            }
+          for (const Eigen::Vector2d& offset : pattern) {
+            sum += sampler.Value(t, u - 0.5 + offset.x(), v - 0.5 + offset.y());
           }
-          value = sum / (s * s);
+          value = sum / static_cast<double>(pattern.size());
         }
         // Additive over the background, so that neighbouring tags' boxes may overlap.
         out.image.at(u, v) += static_cast<float>(value - options.background);

@@ -96,7 +96,7 @@ const Calibration& Calibrated() {
   return calibration;
 }
 
-TEST(BoardCalibration, RecoversTheCameraWithinItsStandardErrors) {
+TEST(BoardCalibration, RecoversTheCameraWithinItsErrorsAndAgreesWithOpenCv) {
   const Calibration& c = Calibrated();
   // Nothing left out (the χ² test may still note that 0.025 px is not the exact sigma).
   for (const auto& w : c.run.warnings) EXPECT_EQ(w.find("left out"), std::string::npos) << w;
@@ -122,10 +122,8 @@ TEST(BoardCalibration, RecoversTheCameraWithinItsStandardErrors) {
   // (σ0 within a factor of 2 of 1).
   EXPECT_GT(sigma0, 0.5);
   EXPECT_LT(sigma0, 2.0);
-}
 
-TEST(BoardCalibration, AgreesWithOpenCvOnTheSameDetections) {
-  const Calibration& c = Calibrated();
+  // cv::calibrateCamera on the same detections (one test: the rendering is the expensive part).
   const auto& field = *c.run.project.targets;
   std::map<std::string, Eigen::Vector3d> board;
   for (const auto& k : field.KnownPoints()) board[k.id] = k.position_m;
@@ -158,8 +156,6 @@ TEST(BoardCalibration, AgreesWithOpenCvOnTheSameDetections) {
   intrinsics.cy_px = k.at<double>(1, 2);
   for (int i = 0; i < 5; ++i) intrinsics.dist_coeffs[i] = dist.at<double>(i);
   const Model opencv = camera::ModelFromOpenCvIntrinsics(intrinsics, sensor);
-  const adjust::AdjustedCamera& camera = c.run.adjustment.cameras.at(0);
-  const Eigen::VectorXd sigmas = camera.StandardErrors() * c.run.adjustment.statistics.sigma0;
   std::printf(
       "cv::calibrateCamera rms %.4f px\n| parameter | rtcal | OpenCV | sigma | "
       "(rtcal - OpenCV)/sigma |\n|---|---|---|---|---|\n",

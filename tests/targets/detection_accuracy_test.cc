@@ -56,7 +56,7 @@ void Score(const RenderedTags& truth, const GreyImage& image, const TagDetector&
   }
 }
 
-// Two oblique views of the board (about 45 px tags, 6 px cells), distortion included.
+// Three views of the board (about 45 px tags, 6 px cells), distortion included.
 std::vector<RenderedTags> CleanViews() {
   TagRenderCamera camera{testing::TestModel(), testing::TestSensor(), {}};
   TagRenderOptions clean;
@@ -68,6 +68,11 @@ std::vector<RenderedTags> CleanViews() {
   views.push_back(RenderTags(AccuracyBoard(), camera, clean));
   camera.cam_from_world =
       LookAt(target + Eigen::Vector3d(-0.3, 0.3, -0.9), target, -Eigen::Vector3d::UnitY(), -0.5);
+  views.push_back(RenderTags(AccuracyBoard(), camera, clean));
+  // Unrolled, nearly frontal: edges along the pixel rows and columns, the hard case for any
+  // estimator that samples the edge at one phase to the pixel grid.
+  camera.cam_from_world =
+      LookAt(target + Eigen::Vector3d(0.0, 0.05, -1.0), target, -Eigen::Vector3d::UnitY(), 0.0);
   views.push_back(RenderTags(AccuracyBoard(), camera, clean));
   return views;
 }

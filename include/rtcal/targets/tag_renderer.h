@@ -14,9 +14,11 @@
 /// model (`CamFromImage`, converged to rounding) to its ray, intersected with the tag's plane
 /// and looked up in the tag's bitmap, so the edges in the picture are where the model puts
 /// them. Each pixel is the mean of its samples (box filter over the pixel's area): pixels whose
-/// four corners and centre fall in one cell take that cell's value, the others are sampled on an
-/// S × S grid (`TagRenderOptions::supersampling`), so the edge position a pixel row encodes is
-/// quantised by 1/S² of coverage per pixel, which averages out along an edge at a general angle.
+/// four corners and centre fall in one cell take that cell's value, the others are sampled at
+/// S² points of a Fibonacci lattice (`TagRenderOptions::supersampling` = S), each with its own
+/// column and row, so that the coverage of a straight edge, and with it the edge position each
+/// pixel encodes, is off by at most 1/(2·S²) px (0.008 px at S = 8) even for an edge along a
+/// pixel row, and averages out further along an edge at a general angle.
 /// Blur (a symmetric Gaussian, cv::GaussianBlur) moves no edge; noise is zero-mean; uneven
 /// illumination multiplies by a smooth field (a gradient across one edge shifts its centroid by
 /// a second-order amount, measurable in the tests as its own condition).
@@ -82,7 +84,7 @@ struct TagRenderCamera {
 
 struct TagRenderOptions {
   std::string family = "tag36h11";  ///< Bitmaps from apriltag's family (tag_detector.h names).
-  int supersampling = 8;            ///< S: S × S samples in a pixel an edge crosses, 1 … 32.
+  int supersampling = 8;            ///< S: S² samples in a pixel an edge crosses, 1 … 32.
   double black = 0.08;              ///< Grey values of the tag's cells and the background.
   double white = 0.92;
   double background = 0.45;
