@@ -14,3 +14,8 @@ target_sources(rtcal_adjust_bench PRIVATE
   simulated_covariance_network.cc "${PROJECT_SOURCE_DIR}/tests/adjust/simulated_network.cc")
 target_include_directories(rtcal_adjust_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests/adjust")
 target_link_libraries(rtcal_adjust_bench PRIVATE fmt::fmt)
+
+# Tag detection on a 24-megapixel image with 200 tags.
+add_executable(rtcal_targets_bench targets_bench.cc)
+target_link_libraries(rtcal_targets_bench PRIVATE rtcal::rtcal benchmark::benchmark)
+rtcal_target_warnings(rtcal_targets_bench)

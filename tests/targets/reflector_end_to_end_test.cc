@@ -23,6 +23,7 @@
 #include "rtcal/targets/tag_renderer.h"
 
 #include "photo_project.h"
+#include "sim_test_util.h"
 #include "tag_scenes.h"
 
 namespace rtcal::targets {
@@ -32,37 +33,25 @@ namespace fs = std::filesystem;
 
 constexpr double kTagSize = 0.2;  // m: about 35 px from 8 m
 
+// The sim tests' convergent digital network (rim levelling, centre, azimuth, two foreground
+// points with a taped distance between them) scaled to a 4 m dish and the tests' camera.
 sim::Scenario ReflectorScenario(const fs::path& camera_file) {
-  sim::Scenario s;
+  sim::Scenario s = rtcal::test::ConvergentDigitalScenario();
   s.name = "tagged 4 m reflector";
   s.seed = 7;
   s.reflector.focal_length_m = 1.6;
   s.reflector.diameter_m = 4.0;
   s.reflector.deviations = sim::DeviationKind::kRandom;
   s.reflector.random_rms_m = 1e-3;
-  s.targets.layout = sim::TargetLayout::kGrid;
   s.targets.grid_spacing_m = 0.5;
-  s.targets.centre_target = "C";
-  sim::ScenarioCamera camera;
+  sim::ScenarioCamera& camera = s.cameras.at(0);
   camera.id = "cam";
   camera.calibration_path = camera_file;
   camera.calibration = camera::LoadCameraCalibration(camera_file.string());
-  s.cameras.push_back(camera);
-  s.stations.layout = sim::StationLayout::kConvergent;
   s.stations.camera_id = "cam";
-  s.stations.images = 8;
   s.stations.distance_m = 8.0;
-  s.stations.elevation_rad = 60 * kDegree;
   s.noise.image_sigma = 0.03;  // of the sim's own measurements, which the photographs replace
-  s.noise.image_sigma_in_pixels = true;
-  s.control.rim_sigma_m = 1e-3;
-  s.control.centre_id = "C";
-  s.control.azimuth_id = "G1";
-  s.control.azimuth_axis = 0;
-  s.control.azimuth_approximate_sigma_m = 0.1;
-  s.control.foreground_sigma_m = 1e-3;
   s.control.foreground = {{"F1", {0.0, -2.4, -0.2}}, {"F2", {2.4, 0.0, -0.2}}};
-  s.control.chaining_pins = sim::TapedDistance{"F1", "F2", 1e-3};
   return s;
 }
 

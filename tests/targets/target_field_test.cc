@@ -139,3 +139,17 @@ tags: [{id: 1, point: ONE}, {id: 2, point: TWO}]
 
 }  // namespace
 }  // namespace rtcal::targets
+
+namespace rtcal::targets {
+namespace {
+
+TEST(TargetField, BundledBoardReads) {
+  const TargetField field =
+      ReadTargetField(std::string(RTCAL_SOURCE_DIR) + "/calib/targets/board-10x7-30mm.yaml");
+  EXPECT_EQ(field.tags.size(), 70u);
+  EXPECT_EQ(field.KnownPoints().size(), 280u);
+  EXPECT_TRUE(field.tags.at(69).centre_m->isApprox(Eigen::Vector3d(0.36, 0.24, 0.0)));
+}
+
+}  // namespace
+}  // namespace rtcal::targets
