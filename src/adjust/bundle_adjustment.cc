@@ -13,6 +13,7 @@
 #include "rtcal/core/statistics.h"
 
 #include "adjust/datum.h"
+#include "adjust/levenberg_marquardt.h"
 #include "adjust/normal_equations.h"
 #include "adjust/problem_builder.h"
 
@@ -33,30 +34,45 @@ std::string JoinLines(const std::vector<std::string>& lines) {
   return joined;
 }
 
-/// Records iterations and passes them to the reporter; stops the solve when asked to.
-class ProgressCallback final : public ceres::IterationCallback {
+/// Records iterations and passes them to the reporter; says when the reporter asks to stop.
+class IterationReporter {
  public:
-  ProgressCallback(const Reporter& reporter, int max_iterations, SolverSummary* summary)
+  IterationReporter(const Reporter& reporter, int max_iterations, SolverSummary* summary)
       : reporter_(reporter), max_iterations_(max_iterations), summary_(summary) {}
 
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& iteration) override {
-    summary_->iterations.push_back({iteration.iteration, iteration.cost, iteration.step_norm,
-                                    iteration.cumulative_time_in_seconds});
-    const std::string message =
-        fmt::format("cost {:.6e}, step {:.3e}, {:.2f} s", iteration.cost, iteration.step_norm,
-                    iteration.cumulative_time_in_seconds);
+  /// False when the reporter cancels.
+  bool operator()(const IterationRecord& iteration) const {
+    summary_->iterations.push_back(iteration);
+    const std::string message = fmt::format("cost {:.6e}, step {:.3e}, {:.2f} s", iteration.cost,
+                                            iteration.step_norm, iteration.seconds);
     if (reporter_.Report({"bundle adjustment", iteration.iteration, max_iterations_, message}) ==
         ProgressAction::kCancel) {
       summary_->cancelled = true;
-      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      return false;
     }
-    return ceres::SOLVER_CONTINUE;
+    return true;
   }
 
  private:
   const Reporter& reporter_;
   int max_iterations_;
   SolverSummary* summary_;
+};
+
+/// The iteration reporter as a Ceres callback.
+class CeresProgressCallback final : public ceres::IterationCallback {
+ public:
+  explicit CeresProgressCallback(const IterationReporter& reporter) : reporter_(reporter) {}
+
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& iteration) override {
+    return reporter_({iteration.iteration, iteration.cost, iteration.step_norm,
+                      iteration.cumulative_time_in_seconds})
+               ? ceres::SOLVER_CONTINUE
+               : ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  }
+
+ private:
+  const IterationReporter& reporter_;
 };
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const AdjustmentOptions& options) {
@@ -75,25 +91,21 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const AdjustmentOptions& options) 
   return nullptr;
 }
 
-ceres::LinearSolverType ChooseLinearSolver(const AdjustmentOptions& options, int images,
-                                           std::string* name) {
-  LinearSolver choice = options.linear_solver;
-  if (choice == LinearSolver::kAutomatic) {
-    choice = images <= 100    ? LinearSolver::kDenseSchur
-             : images <= 1000 ? LinearSolver::kSparseSchur
-                              : LinearSolver::kIterativeSchur;
-  }
-  switch (choice) {
-    case LinearSolver::kDenseSchur:
-      *name = "dense Schur";
-      return ceres::DENSE_SCHUR;
-    case LinearSolver::kSparseSchur:
-      *name = "sparse Schur";
-      return ceres::SPARSE_SCHUR;
-    default:
-      *name = "iterative Schur (Schur-Jacobi)";
-      return ceres::ITERATIVE_SCHUR;
-  }
+/// The linear solver `options` ask for, kAutomatic resolved by the number of images.
+LinearSolver ChooseLinearSolver(const AdjustmentOptions& options, int images) {
+  if (options.linear_solver != LinearSolver::kAutomatic) return options.linear_solver;
+  // Dense Schur while the reduced system stays small enough to factorise densely every iteration
+  // (100 images: at most 100 × 16 reduced unknowns, a 1600² Cholesky); Ceres' sparse Schur
+  // beyond, and its iterative Schur where even the sparse factorisation grows too large.
+  return images <= 100    ? LinearSolver::kDenseSchur
+         : images <= 1000 ? LinearSolver::kSparseSchur
+                          : LinearSolver::kIterativeSchur;
+}
+
+int NumThreads(const AdjustmentOptions& options) {
+  return options.num_threads > 0
+             ? options.num_threads
+             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 /// The object points' largest extent along their principal axes.
@@ -148,8 +160,16 @@ class Adjustment {
   static std::vector<std::pair<int, int>> ResolveFixedCoordinates(const Network& network,
                                                                   const AdjustmentOptions& options);
   void SelectDatumPoints();
-  RankAnalysis CheckRank(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids);
-  void Solve(ceres::Problem& problem, AdjustmentResult* result);
+  RankAnalysis CheckRank(const ReducedNormalEquations& normal) const;
+  /// rtcal's own Levenberg–Marquardt (levenberg_marquardt.h) from `start`, the normal
+  /// equations at the start values, for dense Schur without a robust loss; ceres::Solve else.
+  void Solve(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
+             ReducedNormalEquations* start, AdjustmentResult* result);
+  void SolveWithCeres(ceres::Problem& problem, LinearSolver linear_solver,
+                      const IterationReporter& reporter, AdjustmentResult* result) const;
+  void SolveReduced(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
+                    ReducedNormalEquations* start, const IterationReporter& reporter,
+                    AdjustmentResult* result) const;
   void ComputeResiduals(const ReducedNormalEquations& normal, const BlockCovariance& covariance,
                         AdjustmentResult* result) const;
   bool UpdateVarianceComponents(AdjustmentResult* result);
@@ -226,9 +246,7 @@ void Adjustment::SelectDatumPoints() {
   if (!datum_points_.empty()) centroid_ /= static_cast<double>(datum_points_.size());
 }
 
-RankAnalysis Adjustment::CheckRank(ceres::Problem& problem,
-                                   const std::vector<ceres::ResidualBlockId>& ids) {
-  const ReducedNormalEquations normal(model_, problem, ids, false);
+RankAnalysis Adjustment::CheckRank(const ReducedNormalEquations& normal) const {
   RankAnalysis rank = internal::AnalyseRank(model_, normal, centroid_, options_.rank_tolerance);
   const bool free_network = options_.datum.kind == DatumKind::kInnerConstraints;
   if (rank.singular_points > 0 || (rank.defect > 0 && (!free_network || !rank.datum_only))) {
@@ -237,15 +255,65 @@ RankAnalysis Adjustment::CheckRank(ceres::Problem& problem,
   return rank;
 }
 
-void Adjustment::Solve(ceres::Problem& problem, AdjustmentResult* result) {
-  ceres::Solver::Options solver;
+void Adjustment::Solve(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
+                       ReducedNormalEquations* start, AdjustmentResult* result) {
   int images = 0;
   for (const internal::ParameterBlock& block : model_.blocks()) {
     images += block.kind == BlockKind::kPose ? 1 : 0;
   }
-  solver.linear_solver_type = ChooseLinearSolver(options_, images, &result->solver.linear_solver);
-  if (solver.linear_solver_type == ceres::ITERATIVE_SCHUR) {
-    solver.preconditioner_type = ceres::SCHUR_JACOBI;
+  const LinearSolver linear_solver = ChooseLinearSolver(options_, images);
+  result->solver.iterations.clear();
+  const IterationReporter reporter(reporter_, options_.max_iterations, &result->solver);
+  const auto start_time = Clock::now();
+  // rtcal's minimiser has no loss function (Triggs' correction is Ceres' business).
+  if (linear_solver == LinearSolver::kDenseSchur && loss_ == nullptr) {
+    SolveReduced(problem, ids, start, reporter, result);
+  } else {
+    SolveWithCeres(problem, linear_solver, reporter, result);
+  }
+  result->solver.solve_seconds += std::chrono::duration<double>(Clock::now() - start_time).count();
+  ++result->solver.solves;
+}
+
+void Adjustment::SolveReduced(ceres::Problem& problem,
+                              const std::vector<ceres::ResidualBlockId>& ids,
+                              ReducedNormalEquations* start, const IterationReporter& reporter,
+                              AdjustmentResult* result) const {
+  result->solver.linear_solver = "dense Schur";
+  internal::LevenbergMarquardtOptions minimiser;
+  minimiser.max_iterations = options_.max_iterations;
+  minimiser.function_tolerance = options_.function_tolerance;
+  minimiser.parameter_tolerance = options_.parameter_tolerance;
+  minimiser.gradient_tolerance = options_.gradient_tolerance;
+  const internal::LevenbergMarquardtSummary summary =
+      internal::MinimiseLevenbergMarquardt(model_, problem, ids, start, minimiser, reporter);
+  if (summary.termination == internal::Termination::kFailure ||
+      !std::isfinite(summary.final_cost)) {
+    throw SolveError("the bundle adjustment failed: " + summary.message);
+  }
+  if (result->solver.solves == 0) result->solver.initial_cost = summary.initial_cost;
+  result->solver.final_cost = summary.final_cost;
+  result->solver.termination = summary.message;
+  result->solver.converged =
+      summary.termination == internal::Termination::kConvergence && !result->solver.cancelled;
+}
+
+void Adjustment::SolveWithCeres(ceres::Problem& problem, LinearSolver linear_solver,
+                                const IterationReporter& reporter, AdjustmentResult* result) const {
+  ceres::Solver::Options solver;
+  switch (linear_solver) {
+    case LinearSolver::kDenseSchur:
+      result->solver.linear_solver = "dense Schur";
+      solver.linear_solver_type = ceres::DENSE_SCHUR;
+      break;
+    case LinearSolver::kSparseSchur:
+      result->solver.linear_solver = "sparse Schur";
+      solver.linear_solver_type = ceres::SPARSE_SCHUR;
+      break;
+    default:
+      result->solver.linear_solver = "iterative Schur (Schur-Jacobi)";
+      solver.linear_solver_type = ceres::ITERATIVE_SCHUR;
+      solver.preconditioner_type = ceres::SCHUR_JACOBI;
   }
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   for (const internal::ParameterBlock& block : model_.blocks()) {
@@ -258,23 +326,17 @@ void Adjustment::Solve(ceres::Problem& problem, AdjustmentResult* result) {
   solver.function_tolerance = options_.function_tolerance;
   solver.parameter_tolerance = options_.parameter_tolerance;
   solver.gradient_tolerance = options_.gradient_tolerance;
-  solver.num_threads = options_.num_threads > 0
-                           ? options_.num_threads
-                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  solver.num_threads = NumThreads(options_);
   solver.logging_type = ceres::SILENT;
   solver.minimizer_progress_to_stdout = false;
-  result->solver.iterations.clear();
-  ProgressCallback callback(reporter_, options_.max_iterations, &result->solver);
+  CeresProgressCallback callback(reporter);
   solver.callbacks.push_back(&callback);
   ceres::Solver::Summary summary;
-  const auto start = Clock::now();
   ceres::Solve(solver, &problem, &summary);
-  result->solver.solve_seconds += std::chrono::duration<double>(Clock::now() - start).count();
   if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost)) {
     throw SolveError("the bundle adjustment failed: " + summary.message);
   }
   if (result->solver.solves == 0) result->solver.initial_cost = summary.initial_cost;
-  ++result->solver.solves;
   result->solver.final_cost = summary.final_cost;
   result->solver.termination = summary.message;
   result->solver.converged =
@@ -566,8 +628,11 @@ AdjustmentResult Adjustment::Run() {
   while (true) {
     std::vector<ceres::ResidualBlockId> ids;
     std::unique_ptr<ceres::Problem> problem = model_.BuildProblem(loss_.get(), &ids);
-    rank_ = CheckRank(*problem, ids);
-    Solve(*problem, &result);
+    // The start values' normal equations: the rank check's, and rtcal's minimiser's first
+    // iteration.
+    ReducedNormalEquations start(model_, *problem, ids, false, NumThreads(options_));
+    rank_ = CheckRank(start);
+    Solve(*problem, ids, &start, &result);
     if (free_network && rank_.defect > 0) {
       internal::ApplyInnerConstraints(&model_, datum_points_, datum_start_, centroid_,
                                       rank_.similarity_coefficients);
@@ -576,7 +641,7 @@ AdjustmentResult Adjustment::Run() {
     if (result.solver.cancelled || !need_statistics) break;
 
     const auto covariance_start = Clock::now();
-    const ReducedNormalEquations normal(model_, *problem, ids, true);
+    const ReducedNormalEquations normal(model_, *problem, ids, true, NumThreads(options_));
     const BlockCovariance covariance(
         normal, internal::ReducedInverse(normal.schur(), rank_.held_coordinates));
     ComputeResiduals(normal, covariance, &result);

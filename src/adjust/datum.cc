@@ -321,7 +321,9 @@ void ApplyInnerConstraints(AdjustmentModel* model, const std::vector<int>& datum
     double size = 0.0;
     for (std::size_t k = 0; k < datum_points.size(); ++k) {
       const Eigen::Vector3d x = model->Point(datum_points[k]);
-      const Eigen::MatrixXd g = PointGenerators(x, centroid) * similarity_coefficients;
+      // Fixed maximum size (d ≤ 7): no allocation per point.
+      const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kSimilarityDimension> g =
+          PointGenerators(x, centroid) * similarity_coefficients;
       etg.noalias() += g.transpose() * g;
       etx.noalias() += g.transpose() * (x - start[k]);
       size = std::max(size, (x - centroid).norm());

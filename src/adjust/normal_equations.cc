@@ -1,5 +1,9 @@
 #include "adjust/normal_equations.h"
 
+#include <algorithm>
+#include <exception>
+#include <thread>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
@@ -12,17 +16,187 @@ namespace {
 /// (a point seen along one ray, or by rays meeting at a vanishing angle).
 constexpr double kPointConditionLimit = 1e-12;
 
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// Runs work(thread, begin, end) over `count` items split into `threads` contiguous ranges at
+/// the `bounds` positions (bounds(t) for t = 0 … threads), on std::threads; rethrows the first
+/// exception of any range after all have ended (a throwing std::thread would terminate).
+template <typename Bounds, typename Work>
+void ParallelRanges(int threads, const Bounds& bounds, const Work& work) {
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  const auto run = [&](int t) {
+    try {
+      work(t, bounds(t), bounds(t + 1));
+    } catch (...) {
+      errors[static_cast<std::size_t>(t)] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(run, t);
+  run(0);
+  for (std::thread& worker : workers) worker.join();
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+}
+
+/// `count` items in `threads` equal ranges.
+template <typename Work>
+void ParallelFor(int threads, std::size_t count, const Work& work) {
+  threads = std::max(1, std::min(threads, static_cast<int>(count)));
+  ParallelRanges(
+      threads, [&](int t) { return count * static_cast<std::size_t>(t) / threads; }, work);
+}
+
+// target(i, j) += Σ_r a(r, i) b(r, j) for row-major a (rows × ca) and b (rows × cb) into a
+// column-major target with leading dimension `stride` (plain loops: the blocks are tiny and
+// Eigen's dynamic-size products spend more on dispatch than on arithmetic here). CA, CB > 0 fix
+// the sizes at compile time, so that the common blocks' loops unroll and vectorise.
+template <int CA, int CB>
+void AccumulateSized(const double* a, int ca, const double* b, int cb, int rows, double* target,
+                     int stride) {
+  if constexpr (CA > 0) ca = CA;
+  if constexpr (CB > 0) cb = CB;
+  for (int r = 0; r < rows; ++r) {
+    const double* ra = a + r * ca;
+    const double* rb = b + r * cb;
+    for (int j = 0; j < cb; ++j) {
+      double* column = target + static_cast<std::ptrdiff_t>(j) * stride;
+      const double bj = rb[j];
+      for (int i = 0; i < ca; ++i) column[i] += ra[i] * bj;
+    }
+  }
+}
+
+// target(i, j) −= Σ_k y(i, k) w(j, k) for column-major y (na × t) and w (nb × t), target as
+// above; sized like AccumulateSized.
+template <int NA, int NB>
+void SubtractSized(const double* y, int na, const double* w, int nb, int t, double* target,
+                   int stride) {
+  if constexpr (NA > 0) na = NA;
+  if constexpr (NB > 0) nb = NB;
+  for (int j = 0; j < nb; ++j) {
+    double* column = target + static_cast<std::ptrdiff_t>(j) * stride;
+    for (int k = 0; k < t; ++k) {
+      const double wjk = w[k * nb + j];
+      const double* yk = y + k * na;
+      for (int i = 0; i < na; ++i) column[i] -= yk[i] * wjk;
+    }
+  }
+}
+
+// Calls Kernel<A, B> with the sizes fixed for the blocks of poses (6), poses with BAL's interior
+// parameters (9) and points (3), Kernel<0, 0> (run-time sizes) otherwise.
+template <template <int, int> class Kernel, int A, typename... Args>
+void DispatchSecond(int b, Args... args) {
+  switch (b) {
+    case 3:
+      return Kernel<A, 3>::Run(args...);
+    case 6:
+      return Kernel<A, 6>::Run(args...);
+    case 9:
+      return Kernel<A, 9>::Run(args...);
+    default:
+      return Kernel<A, 0>::Run(args...);
+  }
+}
+
+template <template <int, int> class Kernel, typename... Args>
+void Dispatch(int a, int b, Args... args) {
+  switch (a) {
+    case 3:
+      return DispatchSecond<Kernel, 3>(b, args...);
+    case 6:
+      return DispatchSecond<Kernel, 6>(b, args...);
+    case 9:
+      return DispatchSecond<Kernel, 9>(b, args...);
+    default:
+      return DispatchSecond<Kernel, 0>(b, args...);
+  }
+}
+
+template <int CA, int CB>
+struct AccumulateKernel {
+  static void Run(const double* a, int ca, const double* b, int cb, int rows, double* target,
+                  int stride) {
+    AccumulateSized<CA, CB>(a, ca, b, cb, rows, target, stride);
+  }
+};
+
+template <int NA, int NB>
+struct SubtractKernel {
+  static void Run(const double* y, int na, const double* w, int nb, int t, double* target,
+                  int stride) {
+    SubtractSized<NA, NB>(y, na, w, nb, t, target, stride);
+  }
+};
+
+void Accumulate(const double* a, int ca, const double* b, int cb, int rows, double* target,
+                int stride) {
+  Dispatch<AccumulateKernel>(ca, cb, a, ca, b, cb, rows, target, stride);
+}
+
+void Subtract(const double* y, int na, const double* w, int nb, int t, double* target, int stride) {
+  Dispatch<SubtractKernel>(na, nb, y, na, w, nb, t, target, stride);
+}
+
+/// Decides whether a point's block V is invertible and, when it is, stores V⁻¹.
+void InvertPoint(EliminatedPoint* point) {
+  const int t = static_cast<int>(point->v.rows());
+  Eigen::VectorXd values;
+  if (t == 3) {  // the common case, in closed form
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+    eigen.computeDirect(Eigen::Matrix3d(point->v), Eigen::EigenvaluesOnly);
+    values = eigen.eigenvalues();
+  } else if (t > 0) {
+    // (Dynamic-size: the fixed-maximum one trips g++ 12's maybe-uninitialized warning.)
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(Eigen::MatrixXd(point->v),
+                                                               Eigen::EigenvaluesOnly);
+    values = eigen.eigenvalues();
+  }
+  point->invertible = t > 0 && values.minCoeff() > kPointConditionLimit * values.maxCoeff();
+  if (!point->invertible) return;
+  // The inverse by Cholesky, not from the eigenvectors: Eigen's closed-form 3 × 3 eigensolver is
+  // accurate enough for the condition test above but not for V⁻¹, whose errors (~1e-9 relative)
+  // would survive the cancellation in S = U − W V⁻¹ Wᵀ and lift the datum's null eigenvalues of a
+  // two-image network above the rank tolerance.
+  point->v_inverse = point->v.llt().solve(SmallMatrix::Identity(t, t));
+}
+
 }  // namespace
+
+/// One thread's share of an evaluation: its sums and its scratch space (reused, so that the
+/// assembly allocates nothing per observation once warm).
+struct ReducedNormalEquations::Partial {
+  Eigen::MatrixXd unreduced;
+  Eigen::VectorXd diagonal;
+  Eigen::VectorXd gradient;
+  double cost = 0.0;
+  std::vector<RowMatrix> ambient;  // the cost function's Jacobians, ambient coordinates
+  std::vector<RowMatrix> raw;      // the same in tangent coordinates
+  std::vector<double*> ambient_pointers;
+  std::vector<const double*> parameters;
+  Eigen::VectorXd residual;
+};
 
 ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
                                                ceres::Problem& problem,
                                                const std::vector<ceres::ResidualBlockId>& ids,
-                                               bool store_jacobians) {
+                                               bool store_jacobians, int num_threads)
+    : model_(model),
+      problem_(problem),
+      ids_(ids),
+      store_jacobians_(store_jacobians),
+      num_threads_(std::max(1, num_threads)) {
   const std::vector<ParameterBlock>& blocks = model.blocks();
   const std::vector<ObservationBlock>& observations = model.observations();
   reduced_offset_.assign(blocks.size(), -1);
   eliminated_index_.assign(blocks.size(), -1);
   block_size_.assign(blocks.size(), 0);
+  ambient_size_.assign(blocks.size(), 0);
+  manifolds_.assign(blocks.size(), nullptr);
+  eliminated_.reserve(blocks.size());
+  plus_jacobian_.resize(blocks.size());
   std::vector<bool> present(blocks.size(), false);
   for (std::size_t k = 0; k < ids.size(); ++k) {
     if (ids[k] == nullptr) continue;
@@ -31,6 +205,8 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     if (!present[b] || blocks[b].tangent_size == 0) continue;
     block_size_[b] = blocks[b].tangent_size;
+    ambient_size_[b] = problem.ParameterBlockSize(blocks[b].data);
+    manifolds_[b] = problem.GetManifold(blocks[b].data);
     if (blocks[b].eliminated) {
       eliminated_index_[b] = static_cast<int>(eliminated_.size());
       eliminated_.emplace_back();
@@ -41,9 +217,6 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
       reduced_size_ += blocks[b].tangent_size;
     }
   }
-  schur_ = Eigen::MatrixXd::Zero(reduced_size_, reduced_size_);
-  unreduced_diagonal_ = Eigen::VectorXd::Zero(reduced_size_);
-  if (store_jacobians) jacobians_.assign(ids.size(), {});
 
   // The observations grouped by the eliminated point they touch (−1: none), so that each point's
   // V and W are accumulated in scratch space and eliminated at once.
@@ -54,166 +227,348 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
     }
     return -1;
   };
-  std::vector<int> group_start(eliminated_.size() + 2, 0);
+  group_start_.assign(eliminated_.size() + 2, 0);
   for (std::size_t k = 0; k < ids.size(); ++k) {
     if (ids[k] != nullptr)
-      ++group_start[static_cast<std::size_t>(eliminated_of(observations[k]) + 2)];
+      ++group_start_[static_cast<std::size_t>(eliminated_of(observations[k]) + 2)];
   }
-  for (std::size_t g = 1; g < group_start.size(); ++g) group_start[g] += group_start[g - 1];
-  std::vector<int> order(static_cast<std::size_t>(group_start.back()));
-  {
-    std::vector<int> next(group_start.begin(), group_start.end() - 1);
-    for (std::size_t k = 0; k < ids.size(); ++k) {
-      if (ids[k] == nullptr) continue;
-      order[static_cast<std::size_t>(
-          next[static_cast<std::size_t>(eliminated_of(observations[k]) + 1)]++)] =
-          static_cast<int>(k);
+  for (std::size_t g = 1; g < group_start_.size(); ++g) group_start_[g] += group_start_[g - 1];
+  order_.resize(static_cast<std::size_t>(group_start_.back()));
+  std::vector<int> next(group_start_.begin(), group_start_.end() - 1);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (ids[k] == nullptr) continue;
+    order_[static_cast<std::size_t>(
+        next[static_cast<std::size_t>(eliminated_of(observations[k]) + 1)]++)] =
+        static_cast<int>(k);
+  }
+  // Each point's W blocks: the reduced blocks its observations touch, in order of appearance.
+  std::size_t w_size = 0;
+  for (std::size_t i = 0; i < eliminated_.size(); ++i) {
+    EliminatedPoint& point = eliminated_[i];
+    const int t = block_size_[static_cast<std::size_t>(point.block)];
+    point.w_begin = static_cast<int>(w_blocks_.size());
+    for (int n = group_start_[i + 1]; n < group_start_[i + 2]; ++n) {
+      for (const int b :
+           observations[static_cast<std::size_t>(order_[static_cast<std::size_t>(n)])].blocks) {
+        if (reduced_offset_[static_cast<std::size_t>(b)] < 0) continue;
+        const auto known = std::find_if(w_blocks_.begin() + point.w_begin, w_blocks_.end(),
+                                        [b](const WEntry& entry) { return entry.block == b; });
+        if (known != w_blocks_.end()) continue;
+        w_blocks_.push_back({b, block_size_[static_cast<std::size_t>(b)], t, w_size});
+        w_size += static_cast<std::size_t>(block_size_[static_cast<std::size_t>(b)] * t);
+      }
+    }
+    point.w_end = static_cast<int>(w_blocks_.size());
+  }
+  w_values_.resize(w_size);
+  Evaluate(true);
+}
+
+void ReducedNormalEquations::Evaluate(bool reduce) {
+  const std::vector<ParameterBlock>& blocks = model_.blocks();
+  std::vector<double> dense;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    if (block_size_[b] == 0) continue;
+    const ceres::Manifold* manifold = manifolds_[b];
+    if (manifold == nullptr) continue;  // Euclidean: the identity
+    dense.resize(static_cast<std::size_t>(ambient_size_[b] * block_size_[b]));
+    manifold->PlusJacobian(blocks[b].data, dense.data());
+    plus_jacobian_[b].clear();
+    for (int r = 0; r < ambient_size_[b]; ++r) {
+      for (int c = 0; c < block_size_[b]; ++c) {
+        const double value = dense[static_cast<std::size_t>(r * block_size_[b] + c)];
+        if (value != 0.0) plus_jacobian_[b].push_back({r, c, value});
+      }
     }
   }
+  if (store_jacobians_) jacobians_.assign(ids_.size(), {});
 
-  // Scratch, reused: the raw Jacobians of one observation, and V and W of one point.
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> raw;
+  // The threads take contiguous runs of groups with about equal numbers of observations.
+  const std::size_t groups = group_start_.size() - 1;
+  const int threads = std::max(1, std::min(num_threads_, static_cast<int>(groups)));
+  const auto bounds = [&](int t) {
+    const int target = static_cast<int>(static_cast<std::size_t>(group_start_.back()) *
+                                        static_cast<std::size_t>(t) / threads);
+    return t == threads
+               ? groups
+               : static_cast<std::size_t>(
+                     std::lower_bound(group_start_.begin(), group_start_.end() - 1, target) -
+                     group_start_.begin());
+  };
+  std::vector<Partial> partials(static_cast<std::size_t>(threads));
+  ParallelRanges(threads, bounds, [&](int t, std::size_t begin, std::size_t end) {
+    AssembleGroups(begin, end, &partials[static_cast<std::size_t>(t)]);
+  });
+  unreduced_ = std::move(partials[0].unreduced);
+  unreduced_diagonal_ = std::move(partials[0].diagonal);
+  reduced_gradient_ = std::move(partials[0].gradient);
+  cost_ = partials[0].cost;
+  for (std::size_t t = 1; t < partials.size(); ++t) {
+    unreduced_ += partials[t].unreduced;
+    unreduced_diagonal_ += partials[t].diagonal;
+    reduced_gradient_ += partials[t].gradient;
+    cost_ += partials[t].cost;
+  }
+  if (!reduce) return;
+
+  // S = U − Σ W V⁻¹ Wᵀ, undamped, for the rank analysis and the covariance.
+  schur_ = unreduced_;
+  std::vector<Eigen::MatrixXd> schur_parts(static_cast<std::size_t>(num_threads_));
+  ParallelFor(num_threads_, eliminated_.size(), [&](int t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) InvertPoint(&eliminated_[i]);
+    Eigen::MatrixXd& part = schur_parts[static_cast<std::size_t>(t)];
+    if (t > 0) part = Eigen::MatrixXd::Zero(reduced_size_, reduced_size_);
+    EliminatePoints(begin, end, nullptr, t == 0 ? &schur_ : &part, nullptr, nullptr);
+  });
+  for (std::size_t t = 1; t < schur_parts.size(); ++t) {
+    if (schur_parts[t].size() > 0) schur_ += schur_parts[t];
+  }
+  schur_.triangularView<Eigen::StrictlyLower>() = schur_.transpose().eval();
+}
+
+void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, Partial* partial) {
+  const std::vector<ParameterBlock>& blocks = model_.blocks();
+  const std::vector<ObservationBlock>& observations = model_.observations();
+  Partial& s = *partial;
+  s.unreduced = Eigen::MatrixXd::Zero(reduced_size_, reduced_size_);
+  s.diagonal = Eigen::VectorXd::Zero(reduced_size_);
+  s.gradient = Eigen::VectorXd::Zero(reduced_size_);
+  double* const u = s.unreduced.data();
+
+  // The tangent Jacobians (row-major, into s.raw; null pointers for constant blocks) and the
+  // residuals of observation k.
   std::vector<double*> raw_pointers;
-  Eigen::VectorXd residual;
-  SmallMatrix v;
-  std::vector<std::pair<int, WMatrix>> w;
   const auto evaluate = [&](int k) {
     const ObservationBlock& o = observations[static_cast<std::size_t>(k)];
-    raw.resize(o.blocks.size());
-    raw_pointers.assign(o.blocks.size(), nullptr);
-    for (std::size_t j = 0; j < o.blocks.size(); ++j) {
-      const int tangent = block_size_[static_cast<std::size_t>(o.blocks[j])];
-      if (tangent == 0) continue;
-      raw[j].resize(o.size, tangent);
-      raw_pointers[j] = raw[j].data();
+    const std::size_t n = o.blocks.size();
+    s.raw.resize(n);
+    s.ambient.resize(n);
+    raw_pointers.assign(n, nullptr);
+    s.ambient_pointers.assign(n, nullptr);
+    s.parameters.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t b = static_cast<std::size_t>(o.blocks[j]);
+      s.parameters[j] = blocks[b].data;
+      if (block_size_[b] == 0) continue;
+      s.raw[j].resize(o.size, block_size_[b]);
+      raw_pointers[j] = s.raw[j].data();
+      // Euclidean blocks are evaluated straight into the tangent Jacobian.
+      RowMatrix& target = plus_jacobian_[b].empty() ? s.raw[j] : s.ambient[j];
+      target.resize(o.size, ambient_size_[b]);
+      s.ambient_pointers[j] = target.data();
     }
-    residual.resize(o.size);
-    double cost = 0.0;
-    if (!problem.EvaluateResidualBlock(ids[static_cast<std::size_t>(k)], false, &cost,
-                                       residual.data(), raw_pointers.data())) {
-      throw SolveError("the Jacobian of " + model.Describe(o) +
+    s.residual.resize(o.size);
+    const ceres::CostFunction* cost =
+        problem_.GetCostFunctionForResidualBlock(ids_[static_cast<std::size_t>(k)]);
+    if (!cost->Evaluate(s.parameters.data(), s.residual.data(), s.ambient_pointers.data()) ||
+        !s.residual.allFinite()) {
+      throw SolveError("the Jacobian of " + model_.Describe(o) +
                        " could not be evaluated (point behind the camera?)");
     }
-    if (store_jacobians) {
-      ObservationJacobian& jacobian = jacobians_[static_cast<std::size_t>(k)];
-      jacobian.residual = residual;
-      for (std::size_t j = 0; j < o.blocks.size(); ++j) {
-        if (raw_pointers[j] != nullptr) jacobian.blocks.emplace_back(o.blocks[j], raw[j]);
+    // J_tangent = J_ambient · (plus Jacobian), over the plus Jacobian's few nonzeros.
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t b = static_cast<std::size_t>(o.blocks[j]);
+      if (raw_pointers[j] == nullptr || plus_jacobian_[b].empty()) continue;
+      s.raw[j].setZero();
+      for (const PlusEntry& entry : plus_jacobian_[b]) {
+        s.raw[j].col(entry.column) += entry.value * s.ambient[j].col(entry.row);
       }
     }
-  };
-  // target(i, j) += Σ_r a(r, i) b(r, j) for row-major a (rows × ca) and b (rows × cb) into a
-  // column-major target with leading dimension `stride` (plain loops: the blocks are tiny and
-  // Eigen's dynamic-size products spend more on dispatch than on arithmetic here).
-  const auto accumulate = [](const double* a, int ca, const double* b, int cb, int rows,
-                             double* target, int stride) {
-    for (int r = 0; r < rows; ++r) {
-      const double* ra = a + r * ca;
-      const double* rb = b + r * cb;
-      for (int j = 0; j < cb; ++j) {
-        double* column = target + static_cast<std::ptrdiff_t>(j) * stride;
-        const double bj = rb[j];
-        for (int i = 0; i < ca; ++i) column[i] += ra[i] * bj;
+    s.cost += 0.5 * s.residual.squaredNorm();
+    if (store_jacobians_) {
+      ObservationJacobian& jacobian = jacobians_[static_cast<std::size_t>(k)];
+      jacobian.residual = s.residual;
+      for (std::size_t j = 0; j < n; ++j) {
+        if (raw_pointers[j] != nullptr) jacobian.blocks.emplace_back(o.blocks[j], s.raw[j]);
       }
     }
   };
 
-  for (std::size_t g = 0; g + 1 < group_start.size(); ++g) {
+  for (std::size_t g = begin; g < end; ++g) {
     const int point_index = static_cast<int>(g) - 1;
-    const int t = point_index >= 0 ? block_size_[static_cast<std::size_t>(
-                                         eliminated_[static_cast<std::size_t>(point_index)].block)]
-                                   : 0;
-    v.setZero(t, t);
-    w.clear();
-    for (int n = group_start[g]; n < group_start[g + 1]; ++n) {
-      const int k = order[static_cast<std::size_t>(n)];
+    EliminatedPoint* point =
+        point_index >= 0 ? &eliminated_[static_cast<std::size_t>(point_index)] : nullptr;
+    const int t = point != nullptr ? block_size_[static_cast<std::size_t>(point->block)] : 0;
+    SmallMatrix v = SmallMatrix::Zero(t, t);
+    SmallVector point_gradient = SmallVector::Zero(t);
+    if (point != nullptr && point->w_end > point->w_begin) {
+      const WEntry& last = w_blocks_[static_cast<std::size_t>(point->w_end - 1)];
+      const std::size_t first = w_blocks_[static_cast<std::size_t>(point->w_begin)].offset;
+      std::fill(w_values_.begin() + static_cast<std::ptrdiff_t>(first),
+                w_values_.begin() + static_cast<std::ptrdiff_t>(last.offset + last.rows * t), 0.0);
+    }
+    for (int n = group_start_[g]; n < group_start_[g + 1]; ++n) {
+      const int k = order_[static_cast<std::size_t>(n)];
       const ObservationBlock& o = observations[static_cast<std::size_t>(k)];
       evaluate(k);
       for (std::size_t ja = 0; ja < o.blocks.size(); ++ja) {
         if (raw_pointers[ja] == nullptr) continue;
         const int a = o.blocks[ja];
         const bool a_eliminated = eliminated_index_[static_cast<std::size_t>(a)] >= 0;
-        const int ca = static_cast<int>(raw[ja].cols());
+        const RowMatrix& ja_matrix = s.raw[ja];
+        const int ca = static_cast<int>(ja_matrix.cols());
+        const int oa = reduced_offset_[static_cast<std::size_t>(a)];
+        if (a_eliminated) {
+          point_gradient.noalias() += ja_matrix.transpose() * s.residual;
+        } else {
+          s.gradient.segment(oa, ca).noalias() += ja_matrix.transpose() * s.residual;
+        }
         // The W block of this point for reduced block a.
-        WMatrix* wa = nullptr;
-        if (!a_eliminated && point_index >= 0) {
-          for (auto& [block, matrix] : w) {
-            if (block == a) wa = &matrix;
-          }
-          if (wa == nullptr) {
-            w.emplace_back(a, WMatrix::Zero(ca, t));
-            wa = &w.back().second;
+        double* wa = nullptr;
+        if (!a_eliminated && point != nullptr) {
+          for (int e = point->w_begin; e < point->w_end; ++e) {
+            const WEntry& entry = w_blocks_[static_cast<std::size_t>(e)];
+            if (entry.block == a) wa = w_values_.data() + entry.offset;
           }
         }
         for (std::size_t jb = 0; jb < o.blocks.size(); ++jb) {
           if (raw_pointers[jb] == nullptr) continue;
           const int b = o.blocks[jb];
           const bool b_eliminated = eliminated_index_[static_cast<std::size_t>(b)] >= 0;
-          const int cb = static_cast<int>(raw[jb].cols());
+          const int cb = static_cast<int>(s.raw[jb].cols());
           if (a_eliminated && b_eliminated) {
-            accumulate(raw[ja].data(), ca, raw[jb].data(), cb, o.size, v.data(), t);
+            Accumulate(ja_matrix.data(), ca, s.raw[jb].data(), cb, o.size, v.data(), t);
           } else if (!a_eliminated && !b_eliminated) {
-            accumulate(
-                raw[ja].data(), ca, raw[jb].data(), cb, o.size,
-                schur_.data() + reduced_offset_[static_cast<std::size_t>(a)] +
+            Accumulate(
+                ja_matrix.data(), ca, s.raw[jb].data(), cb, o.size,
+                u + oa +
                     static_cast<std::ptrdiff_t>(reduced_offset_[static_cast<std::size_t>(b)]) *
                         reduced_size_,
                 reduced_size_);
-            if (ja == jb) {
-              unreduced_diagonal_.segment(reduced_offset_[static_cast<std::size_t>(a)], ca) +=
-                  raw[ja].colwise().squaredNorm().transpose();
-            }
+            if (ja == jb)
+              s.diagonal.segment(oa, ca) += ja_matrix.colwise().squaredNorm().transpose();
           } else if (!a_eliminated) {
-            accumulate(raw[ja].data(), ca, raw[jb].data(), cb, o.size, wa->data(), ca);
+            Accumulate(ja_matrix.data(), ca, s.raw[jb].data(), cb, o.size, wa, ca);
           }
         }
       }
     }
-    if (point_index < 0) continue;
+    if (point == nullptr) continue;
+    point->v = v;
+    point->gradient = point_gradient;
+  }
+}
 
-    // Eliminate the point: S −= W V⁻¹ Wᵀ over the pairs of reduced blocks it connects.
-    EliminatedPoint& point = eliminated_[static_cast<std::size_t>(point_index)];
-    point.v = v;
-    Eigen::VectorXd values;
-    SmallMatrix vectors;
-    if (t == 3) {  // the common case, in closed form
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
-      eigen.computeDirect(Eigen::Matrix3d(v));
-      values = eigen.eigenvalues();
-      vectors = eigen.eigenvectors();
+void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
+                                             const TangentStep* damping, Eigen::MatrixXd* schur,
+                                             Eigen::VectorXd* rhs,
+                                             std::vector<SmallMatrix>* inverses) const {
+  double y[16 * 3];  // W_a V⁻¹, n_a × t column-major (n_a ≤ 16: pose and interior parameters)
+  for (std::size_t i = begin; i < end; ++i) {
+    const EliminatedPoint& point = eliminated_[i];
+    const int t = static_cast<int>(point.v.rows());
+    const SmallMatrix* inverse = nullptr;
+    if (damping != nullptr) {
+      SmallMatrix damped = point.v;
+      damped.diagonal() += damping->eliminated[i];
+      // Damped, V is safely positive definite: the closed-form 3 × 3 inverse is accurate enough
+      // for a step (the undamped inverse of the rank analysis is by Cholesky, InvertPoint).
+      (*inverses)[i] = t == 3 ? SmallMatrix(Eigen::Matrix3d(damped).inverse())
+                              : SmallMatrix(damped.llt().solve(SmallMatrix::Identity(t, t)));
+      inverse = &(*inverses)[i];
     } else {
-      const Eigen::SelfAdjointEigenSolver<SmallMatrix> eigen(v);
-      values = eigen.eigenvalues();
-      vectors = eigen.eigenvectors();
+      if (!point.invertible) continue;
+      inverse = &point.v_inverse;
     }
-    point.invertible = t > 0 && values.minCoeff() > kPointConditionLimit * values.maxCoeff();
-    if (!point.invertible) continue;
-    // The inverse by Cholesky, not from the eigenvectors: Eigen's closed-form 3 × 3 eigensolver
-    // is accurate enough for the condition test above but not for V⁻¹, whose errors (~1e-9
-    // relative) would survive the cancellation in S = U − W V⁻¹ Wᵀ and lift the datum's null
-    // eigenvalues of a two-image network above the rank tolerance.
-    point.v_inverse = v.llt().solve(SmallMatrix::Identity(t, t));
-    for (const auto& [a, wa] : w) {
-      const WMatrix y = wa * point.v_inverse;
-      const int oa = reduced_offset_[static_cast<std::size_t>(a)];
-      const int na = static_cast<int>(wa.rows());
-      for (const auto& [b, wb] : w) {
-        const int ob = reduced_offset_[static_cast<std::size_t>(b)];
-        const int nb = static_cast<int>(wb.rows());
-        for (int j = 0; j < nb; ++j) {
-          double* column = schur_.data() + oa + static_cast<std::ptrdiff_t>(ob + j) * reduced_size_;
-          for (int k = 0; k < t; ++k) {
-            const double wbk = wb(j, k);
-            const double* yk = y.data() + static_cast<std::ptrdiff_t>(k) * na;
-            for (int i = 0; i < na; ++i) column[i] -= yk[i] * wbk;
-          }
+    // S −= W V⁻¹ Wᵀ over the pairs of reduced blocks the point connects, upper triangle.
+    for (int ea = point.w_begin; ea < point.w_end; ++ea) {
+      const WEntry& a = w_blocks_[static_cast<std::size_t>(ea)];
+      const double* wa = w_values_.data() + a.offset;
+      const int na = a.rows;
+      for (int k = 0; k < t; ++k) {
+        double* yk = y + k * na;
+        for (int r = 0; r < na; ++r) yk[r] = 0.0;
+        for (int l = 0; l < t; ++l) {
+          const double inverse_lk = (*inverse)(l, k);
+          const double* wl = wa + l * na;
+          for (int r = 0; r < na; ++r) yk[r] += wl[r] * inverse_lk;
         }
       }
-    }
-    if (store_jacobians) {
-      for (const auto& [a, wa] : w) point.w.emplace_back(a, wa);
+      const int oa = reduced_offset_[static_cast<std::size_t>(a.block)];
+      if (rhs != nullptr) {
+        for (int k = 0; k < t; ++k) {
+          for (int r = 0; r < na; ++r) (*rhs)(oa + r) += y[k * na + r] * point.gradient(k);
+        }
+      }
+      for (int eb = point.w_begin; eb < point.w_end; ++eb) {
+        const WEntry& b = w_blocks_[static_cast<std::size_t>(eb)];
+        const int ob = reduced_offset_[static_cast<std::size_t>(b.block)];
+        if (ob < oa) continue;
+        Subtract(y, na, w_values_.data() + b.offset, b.rows, t,
+                 schur->data() + oa + static_cast<std::ptrdiff_t>(ob) * reduced_size_,
+                 reduced_size_);
+      }
     }
   }
+}
+
+bool ReducedNormalEquations::SolveDamped(const TangentStep& damping, TangentStep* step) const {
+  Eigen::MatrixXd s = unreduced_;
+  s.diagonal() += damping.reduced;
+  Eigen::VectorXd rhs = -reduced_gradient_;
+  std::vector<SmallMatrix> inverses(eliminated_.size());
+  std::vector<Eigen::MatrixXd> s_parts(static_cast<std::size_t>(num_threads_));
+  std::vector<Eigen::VectorXd> rhs_parts(static_cast<std::size_t>(num_threads_));
+  ParallelFor(num_threads_, eliminated_.size(), [&](int t, std::size_t begin, std::size_t end) {
+    const std::size_t k = static_cast<std::size_t>(t);
+    if (t > 0) {
+      s_parts[k] = Eigen::MatrixXd::Zero(reduced_size_, reduced_size_);
+      rhs_parts[k] = Eigen::VectorXd::Zero(reduced_size_);
+    }
+    EliminatePoints(begin, end, &damping, t == 0 ? &s : &s_parts[k], t == 0 ? &rhs : &rhs_parts[k],
+                    &inverses);
+  });
+  for (std::size_t t = 1; t < s_parts.size(); ++t) {
+    if (s_parts[t].size() == 0) continue;
+    s += s_parts[t];
+    rhs += rhs_parts[t];
+  }
+  const Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> cholesky(s);
+  if (cholesky.info() != Eigen::Success) return false;
+  step->reduced = cholesky.solve(rhs);
+  if (!step->reduced.allFinite()) return false;
+  // δ_p = (V + D_p)⁻¹ (−g_p − Wᵀ δ_c).
+  step->eliminated.resize(eliminated_.size());
+  ParallelFor(num_threads_, eliminated_.size(), [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const EliminatedPoint& point = eliminated_[i];
+      SmallVector r = -point.gradient;
+      for (int e = point.w_begin; e < point.w_end; ++e) {
+        const Eigen::Map<const Eigen::MatrixXd> wa = W(e);
+        r.noalias() -=
+            wa.transpose() *
+            step->reduced.segment(reduced_offset_[static_cast<std::size_t>(WBlock(e))], wa.rows());
+      }
+      step->eliminated[i] = inverses[i] * r;
+    }
+  });
+  return true;
+}
+
+bool EvaluateCost(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
+                  int num_threads, double* cost) {
+  std::vector<double> costs(static_cast<std::size_t>(std::max(1, num_threads)), 0.0);
+  std::vector<char> ok(costs.size(), 1);
+  ParallelFor(num_threads, ids.size(), [&](int t, std::size_t begin, std::size_t end) {
+    std::vector<double*> parameters;
+    Eigen::VectorXd residual;
+    const std::size_t k = static_cast<std::size_t>(t);
+    for (std::size_t i = begin; i < end && ok[k]; ++i) {
+      if (ids[i] == nullptr) continue;
+      problem.GetParameterBlocksForResidualBlock(ids[i], &parameters);
+      const ceres::CostFunction* function = problem.GetCostFunctionForResidualBlock(ids[i]);
+      residual.resize(function->num_residuals());
+      ok[k] =
+          function->Evaluate(parameters.data(), residual.data(), nullptr) && residual.allFinite();
+      costs[k] += 0.5 * residual.squaredNorm();
+    }
+  });
+  *cost = 0.0;
+  for (std::size_t t = 0; t < costs.size(); ++t) {
+    if (!ok[t]) return false;
+    *cost += costs[t];
+  }
+  return true;
 }
 
 void ReducedNormalEquations::Solve(const Eigen::MatrixXd& reduced_inverse,
@@ -226,8 +581,10 @@ void ReducedNormalEquations::Solve(const Eigen::MatrixXd& reduced_inverse,
   for (std::size_t i = 0; i < eliminated_.size(); ++i) {
     const EliminatedPoint& point = eliminated_[i];
     const Eigen::MatrixXd vb = point.v_inverse * b_eliminated[i];
-    for (const auto& [a, wa] : point.w) {
-      rhs.middleRows(reduced_offset_[static_cast<std::size_t>(a)], wa.rows()).noalias() -= wa * vb;
+    for (int e = point.w_begin; e < point.w_end; ++e) {
+      const Eigen::Map<const Eigen::MatrixXd> wa = W(e);
+      rhs.middleRows(reduced_offset_[static_cast<std::size_t>(WBlock(e))], wa.rows()).noalias() -=
+          wa * vb;
     }
   }
   *x_reduced = reduced_inverse * rhs;
@@ -235,9 +592,11 @@ void ReducedNormalEquations::Solve(const Eigen::MatrixXd& reduced_inverse,
   for (std::size_t i = 0; i < eliminated_.size(); ++i) {
     const EliminatedPoint& point = eliminated_[i];
     Eigen::MatrixXd r = b_eliminated[i];
-    for (const auto& [a, wa] : point.w) {
-      r.noalias() -= wa.transpose() *
-                     x_reduced->middleRows(reduced_offset_[static_cast<std::size_t>(a)], wa.rows());
+    for (int e = point.w_begin; e < point.w_end; ++e) {
+      const Eigen::Map<const Eigen::MatrixXd> wa = W(e);
+      r.noalias() -=
+          wa.transpose() *
+          x_reduced->middleRows(reduced_offset_[static_cast<std::size_t>(WBlock(e))], wa.rows());
     }
     (*x_eliminated)[i] = point.v_inverse * r;
   }
@@ -254,19 +613,21 @@ BlockCovariance::BlockCovariance(const ReducedNormalEquations& normal,
     // T_a = Σ_b Q_cc[a, b] W_b V⁻¹ over the reduced blocks b connected to the point; then
     // Q_cp[a] = −T_a and Q_pp = V⁻¹ + Σ_a (W_a V⁻¹)ᵀ T_a.
     std::vector<Eigen::MatrixXd> y;
-    y.reserve(point.w.size());
-    for (const auto& [b, wb] : point.w) y.push_back(wb * point.v_inverse);
+    y.reserve(static_cast<std::size_t>(point.w_end - point.w_begin));
+    for (int e = point.w_begin; e < point.w_end; ++e) y.push_back(normal_.W(e) * point.v_inverse);
     Eigen::MatrixXd q_pp = point.v_inverse;
-    for (std::size_t ia = 0; ia < point.w.size(); ++ia) {
-      const auto& [a, wa] = point.w[ia];
+    for (int ea = point.w_begin; ea < point.w_end; ++ea) {
+      const int a = normal_.WBlock(ea);
       const int oa = normal_.ReducedOffset(a);
-      Eigen::MatrixXd t = Eigen::MatrixXd::Zero(wa.rows(), point.v.rows());
-      for (std::size_t ib = 0; ib < point.w.size(); ++ib) {
-        const int b = point.w[ib].first;
+      const int na = normal_.BlockSize(a);
+      Eigen::MatrixXd t = Eigen::MatrixXd::Zero(na, point.v.rows());
+      for (int eb = point.w_begin; eb < point.w_end; ++eb) {
+        const Eigen::MatrixXd& yb = y[static_cast<std::size_t>(eb - point.w_begin)];
         t.noalias() +=
-            reduced_inverse_.block(oa, normal_.ReducedOffset(b), wa.rows(), y[ib].rows()) * y[ib];
+            reduced_inverse_.block(oa, normal_.ReducedOffset(normal_.WBlock(eb)), na, yb.rows()) *
+            yb;
       }
-      q_pp.noalias() += y[ia].transpose() * t;
+      q_pp.noalias() += y[static_cast<std::size_t>(ea - point.w_begin)].transpose() * t;
       cross_[i].emplace_back(a, -t);
     }
     point_covariance_[i] = std::move(q_pp);

@@ -33,27 +33,44 @@ struct ObservationJacobian {
   Eigen::VectorXd residual;  ///< Whitened residuals (predicted − observed) / σ.
 };
 
-/// A point's block (t ≤ 3) and its W blocks (a reduced block's tangent, at most 16, × t), with
-/// fixed maximum sizes so that the assembly allocates nothing per observation.
+/// A point's block (t ≤ 3) and its part of a step, with fixed maximum sizes so that the assembly
+/// allocates nothing per point.
 using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 3, 3>;
-using WMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 16, 3>;
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 3, 1>;
 
 struct EliminatedPoint {
   int block = -1;
   SmallMatrix v;          ///< t × t, t = the point's tangent size.
   SmallMatrix v_inverse;  ///< Meaningful when `invertible`.
   bool invertible = false;
-  /// Reduced block index → W block (n_a × t); kept only when the Jacobians are.
-  std::vector<std::pair<int, Eigen::MatrixXd>> w;
+  SmallVector gradient;  ///< The point's part of the gradient Jᵀv.
+  /// Its W blocks: [w_begin, w_end) in ReducedNormalEquations' list (`W`, `WBlock`).
+  int w_begin = 0;
+  int w_end = 0;
+};
+
+/// A step of the unknowns in tangent coordinates: the reduced vector and one vector per
+/// eliminated point (in `eliminated()` order).
+struct TangentStep {
+  Eigen::VectorXd reduced;
+  std::vector<SmallVector> eliminated;
 };
 
 class ReducedNormalEquations {
  public:
   /// Evaluates every active observation's Jacobian at the current values and assembles S;
-  /// keeps the Jacobians (`jacobians()`) when asked, for the residual statistics.
+  /// keeps the Jacobians (`jacobians()`) when asked, for the residual statistics. The Jacobians
+  /// are the cost functions' own, taken to tangent coordinates by the problem's manifolds; the
+  /// observations are split over `num_threads` threads (the loss function is not applied).
   ReducedNormalEquations(const AdjustmentModel& model, ceres::Problem& problem,
-                         const std::vector<ceres::ResidualBlockId>& ids, bool store_jacobians);
+                         const std::vector<ceres::ResidualBlockId>& ids, bool store_jacobians,
+                         int num_threads = 1);
 
+  /// Evaluates and assembles again at the current parameter values (same observations); forms
+  /// the undamped S (`schur()`) only when `reduce`.
+  void Evaluate(bool reduce);
+
+  int num_threads() const { return num_threads_; }
   int reduced_size() const { return reduced_size_; }
   /// Offset of block `b` in the reduced vector, −1 when b is eliminated or constant.
   int ReducedOffset(int b) const { return reduced_offset_[static_cast<std::size_t>(b)]; }
@@ -65,12 +82,28 @@ class ReducedNormalEquations {
   /// The diagonal of U (the reduced blocks' own information, before the points are eliminated):
   /// the scale against which the rank analysis measures what the elimination leaves.
   const Eigen::VectorXd& unreduced_diagonal() const { return unreduced_diagonal_; }
+  /// The reduced part of the gradient Jᵀv (the eliminated points' parts are in `eliminated()`).
+  const Eigen::VectorXd& reduced_gradient() const { return reduced_gradient_; }
+  /// ½ vᵀv over the whitened residuals at the values of the last evaluation.
+  double cost() const { return cost_; }
   const std::vector<EliminatedPoint>& eliminated() const { return eliminated_; }
   /// Jacobians of the observations, parallel to model.observations() (empty for inactive ones;
   /// empty altogether unless stored).
   const std::vector<ObservationJacobian>& jacobians() const { return jacobians_; }
   /// The reduced blocks, in offset order.
   const std::vector<int>& reduced_blocks() const { return reduced_blocks_; }
+  /// W block k of the list (an eliminated point's are [w_begin, w_end)): the reduced block it
+  /// connects the point to, and the matrix (n_a × t).
+  int WBlock(int k) const { return w_blocks_[static_cast<std::size_t>(k)].block; }
+  Eigen::Map<const Eigen::MatrixXd> W(int k) const {
+    const WEntry& entry = w_blocks_[static_cast<std::size_t>(k)];
+    return {w_values_.data() + entry.offset, entry.rows, entry.cols};
+  }
+
+  /// The Levenberg–Marquardt step: solves (N + diag(d)) δ = −Jᵀv through the reduced system
+  /// S_d = U + diag(d_c) − Σ W (V + diag(d_p))⁻¹ Wᵀ, with `damping` d given in the layout of a
+  /// step. False when S_d is not numerically positive definite.
+  bool SolveDamped(const TangentStep& damping, TangentStep* step) const;
 
   /// Multiplies the full normal matrix's generalised inverse (given by its reduced part
   /// `reduced_inverse`) with right-hand sides given per block: returns x = N⁻ b, both as
@@ -80,16 +113,60 @@ class ReducedNormalEquations {
              std::vector<Eigen::MatrixXd>* x_eliminated) const;
 
  private:
+  struct Partial;
+  void AssembleGroups(std::size_t begin, std::size_t end, Partial* partial);
+  /// S += Σ over the points [begin, end) of −W (V + diag(d))⁻¹ Wᵀ (upper triangle of each block
+  /// pair), and rhs += W (V + diag(d))⁻¹ g_p; stores the inverses when `inverses` is not null.
+  void EliminatePoints(std::size_t begin, std::size_t end, const TangentStep* damping,
+                       Eigen::MatrixXd* schur, Eigen::VectorXd* rhs,
+                       std::vector<SmallMatrix>* inverses) const;
+
+  const AdjustmentModel& model_;
+  ceres::Problem& problem_;
+  const std::vector<ceres::ResidualBlockId>& ids_;
+  bool store_jacobians_ = false;
+  int num_threads_ = 1;
   int reduced_size_ = 0;
   std::vector<int> reduced_offset_;
   std::vector<int> eliminated_index_;
   std::vector<int> block_size_;
   std::vector<int> reduced_blocks_;
+  /// Observations grouped by the eliminated point they touch: group 0 none, group i + 1 point i.
+  std::vector<int> group_start_;
+  std::vector<int> order_;
+  /// A nonzero of a manifold's plus Jacobian (ambient row, tangent column).
+  struct PlusEntry {
+    int row;
+    int column;
+    double value;
+  };
+  /// Per block: the nonzeros of its manifold's plus Jacobian at the current values (empty for
+  /// Euclidean blocks: the identity), and the ambient size.
+  std::vector<std::vector<PlusEntry>> plus_jacobian_;
+  std::vector<const ceres::Manifold*> manifolds_;  ///< Per block; null: Euclidean.
+  std::vector<int> ambient_size_;
+  /// The W blocks of all eliminated points, in one allocation (column-major, rows × cols).
+  struct WEntry {
+    int block;
+    int rows;
+    int cols;
+    std::size_t offset;
+  };
+  std::vector<WEntry> w_blocks_;
+  std::vector<double> w_values_;
+  Eigen::MatrixXd unreduced_;  ///< U.
   Eigen::MatrixXd schur_;
   Eigen::VectorXd unreduced_diagonal_;
+  Eigen::VectorXd reduced_gradient_;
+  double cost_ = 0.0;
   std::vector<EliminatedPoint> eliminated_;
   std::vector<ObservationJacobian> jacobians_;
 };
+
+/// ½ Σ vᵀv over the residual blocks `ids` (null ones skipped) at the current values, split over
+/// `num_threads` threads; false when a cost function fails or returns a non-finite residual.
+bool EvaluateCost(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
+                  int num_threads, double* cost);
 
 /// The covariance of every parameter block in tangent coordinates, from the reduced inverse.
 class BlockCovariance {

@@ -103,13 +103,19 @@ AdjustmentModel::AdjustmentModel(const Network& network,
 
   points_.resize(network_.points.size());
   for (std::size_t p = 0; p < network_.points.size(); ++p) {
-    CheckFinite(network_.points[p].point_in_world, fmt::format("points[{}].point_in_world", p));
+    if (!network_.points[p].point_in_world.allFinite()) {
+      CheckFinite(network_.points[p].point_in_world, fmt::format("points[{}].point_in_world", p));
+    }
     const Eigen::Vector3d& x = network_.points[p].point_in_world;
     points_[p] = {x.x(), x.y(), x.z()};
   }
 
   for (std::size_t k = 0; k < network_.image_points.size(); ++k) {
     const ImagePointObservation& o = network_.image_points[k];
+    const bool valid = image_index_.count(o.image_id) != 0 && point_index_.count(o.point_id) != 0 &&
+                       o.point_in_image_m.allFinite() && o.sigma_m > 0.0 &&
+                       std::isfinite(o.sigma_m);
+    if (valid) continue;  // the field names only for the message: this runs per observation
     const std::string field = fmt::format("image_points[{}]", k);
     Resolve(image_index_, o.image_id, field + ".image_id", "images");
     Resolve(point_index_, o.point_id, field + ".point_id", "points");

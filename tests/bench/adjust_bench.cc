@@ -1,22 +1,26 @@
-// Bundle adjustment on the standard BAL problems: rtcal's engine against plain Ceres (not a test:
-// no assertions, run by hand).
+// Bundle adjustment on the standard BAL problems and a simulated photogrammetric network:
+// rtcal's engine against plain Ceres (not a test: no assertions, run by hand).
 //
 //   build/release/tests/bench/rtcal_adjust_bench [--threads N] [--repeats N] [--max-iterations N]
-//       [--function-tolerance T] [--problem FILE]... [--covariance-bal]
+//       [--function-tolerance T] [--sparse] [--problem FILE]... [--covariance-bal]
 //
 // Both solvers get the same problem: the observations of ToNetwork(problem) (those in front of
-// their camera), Levenberg–Marquardt, SPARSE_SCHUR with the points eliminated, the same
-// tolerances and threads:
+// their camera), Levenberg–Marquardt, the same linear solver class with the points eliminated
+// (DENSE_SCHUR, the dense reduced system rtcal's own minimiser factorises; --sparse:
+// SPARSE_SCHUR for both, rtcal then on ceres::Solve), the same tolerances and threads:
 //   function_tolerance 1e-6, parameter_tolerance 1e-8, gradient_tolerance 1e-10 (Ceres' defaults,
 //   which its bundle_adjuster example uses), max_iterations 100. With rtcal's default 1e-12
 //   (--function-tolerance 1e-12) plain Ceres runs problem-49-7776 into the 100-iteration limit
 //   for a final cost lower in the 6th digit, and takes up to twice as long on the others.
 // The baseline ("plain Ceres") is the classic BAL functor: 9-parameter angle-axis camera, 3-parameter
-// point, automatic differentiation, no normalisation or perturbation of the problem.
+// point, automatic differentiation, no normalisation or perturbation of the problem. Wall times
+// include building the problem (and for rtcal checking the network, the rank and the datum).
 //
-// The covariance comparison on a simulated 50-image / 2000-target network
-// (simulated_covariance_network.cc) runs after the BAL problems when none is named;
-// --covariance-bal runs it on the shrunk Ladybug problem as well.
+// The simulated 50-image / 2000-target network (simulated_covariance_network.cc) runs after the
+// BAL problems when none is named: time to convergence against plain Ceres on the same network
+// (network_covariance_baseline.h: autodiff collinearity, the same fixed control points), and the
+// covariance of all points against ceres::Covariance on the same fixed datum; --covariance-bal
+// runs the covariance comparison on the shrunk Ladybug problem as well.
 
 #include <algorithm>
 #include <chrono>
@@ -82,6 +86,7 @@ struct Settings {
   double parameter_tolerance = 1e-8;
   double gradient_tolerance = 1e-10;
   int repeats = 3;  // each solver runs this often, alternating; the run of median wall time counts
+  bool sparse = false;  // SPARSE_SCHUR instead of DENSE_SCHUR for both
 };
 
 // The run of median wall time among `runs` (this machine's timings scatter by tens of per cent).
@@ -118,25 +123,15 @@ io::BalProblem KeptObservations(const io::BalProblem& problem, const io::BalNetw
   return kept;
 }
 
-Run SolvePlainCeres(io::BalProblem problem, const Settings& settings) {
-  Run run;
-  const auto start = std::chrono::steady_clock::now();
-  ceres::Problem ceres_problem;
-  for (const io::BalObservation& observation : problem.observations) {
-    ceres_problem.AddResidualBlock(BalReprojectionError::Create(observation.xy_px), nullptr,
-                                   problem.cameras[observation.camera_index].data(),
-                                   problem.points[observation.point_index].data());
-  }
+// ceres::Solve with the benchmark's settings, `eliminated` in the first elimination group; the
+// run's times and costs from its summary.
+Run SolveWithCeres(ceres::Problem* problem, const std::vector<double*>& eliminated,
+                   const std::vector<double*>& reduced, const Settings& settings) {
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::SPARSE_SCHUR;
+  options.linear_solver_type = settings.sparse ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
   auto* ordering = new ceres::ParameterBlockOrdering;
-  for (Eigen::Vector3d& point : problem.points) {
-    if (ceres_problem.HasParameterBlock(point.data())) ordering->AddElementToGroup(point.data(), 0);
-  }
-  for (io::BalCamera& camera : problem.cameras) {
-    if (ceres_problem.HasParameterBlock(camera.data()))
-      ordering->AddElementToGroup(camera.data(), 1);
-  }
+  for (double* block : eliminated) ordering->AddElementToGroup(block, 0);
+  for (double* block : reduced) ordering->AddElementToGroup(block, 1);
   options.linear_solver_ordering.reset(ordering);
   options.num_threads = settings.num_threads;
   options.max_num_iterations = settings.max_iterations;
@@ -144,15 +139,47 @@ Run SolvePlainCeres(io::BalProblem problem, const Settings& settings) {
   options.parameter_tolerance = settings.parameter_tolerance;
   options.gradient_tolerance = settings.gradient_tolerance;
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &ceres_problem, &summary);
-  run.wall_seconds = SecondsSince(start);
+  ceres::Solve(options, problem, &summary);
+  Run run;
   run.solve_seconds = summary.total_time_in_seconds;
   run.ok = summary.IsSolutionUsable();
   run.note = ceres::TerminationTypeToString(summary.termination_type);
   run.iterations = static_cast<int>(summary.iterations.size()) - 1;  // iteration 0 is the start
   run.initial_cost = summary.initial_cost;
   run.final_cost = summary.final_cost;
+  return run;
+}
+
+Run SolvePlainCeres(io::BalProblem problem, const Settings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  ceres::Problem ceres_problem;
+  for (const io::BalObservation& observation : problem.observations) {
+    ceres_problem.AddResidualBlock(BalReprojectionError::Create(observation.xy_px), nullptr,
+                                   problem.cameras[observation.camera_index].data(),
+                                   problem.points[observation.point_index].data());
+  }
+  std::vector<double*> points;
+  std::vector<double*> cameras;
+  for (Eigen::Vector3d& point : problem.points) {
+    if (ceres_problem.HasParameterBlock(point.data())) points.push_back(point.data());
+  }
+  for (io::BalCamera& camera : problem.cameras) {
+    if (ceres_problem.HasParameterBlock(camera.data())) cameras.push_back(camera.data());
+  }
+  Run run = SolveWithCeres(&ceres_problem, points, cameras, settings);
+  run.wall_seconds = SecondsSince(start);
   run.final_bal_cost = io::BalCost(problem);
+  return run;
+}
+
+// Plain Ceres on the simulated network (CeresNetworkProblem: the same image points and fixed
+// control points as rtcal's adjustment, autodiff collinearity).
+Run SolvePlainCeresNetwork(const adjust::Network& network, const Settings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  CeresNetworkProblem ceres_network(network);
+  Run run = SolveWithCeres(&ceres_network.problem(), ceres_network.VariablePoints(),
+                           ceres_network.ReducedBlocks(), settings);
+  run.wall_seconds = SecondsSince(start);
   return run;
 }
 
@@ -162,7 +189,8 @@ adjust::AdjustmentOptions RtcalOptions(const Settings& settings) {
   // constraints over all points.
   options.datum.kind = adjust::DatumKind::kInnerConstraints;
   options.compute_covariance = false;
-  options.linear_solver = adjust::LinearSolver::kSparseSchur;
+  options.linear_solver =
+      settings.sparse ? adjust::LinearSolver::kSparseSchur : adjust::LinearSolver::kDenseSchur;
   options.num_threads = settings.num_threads;
   options.max_iterations = settings.max_iterations;
   options.function_tolerance = settings.function_tolerance;
@@ -171,26 +199,42 @@ adjust::AdjustmentOptions RtcalOptions(const Settings& settings) {
   return options;
 }
 
-Run SolveRtcal(const io::BalProblem& problem, const io::BalNetwork& converted,
-               const Settings& settings) {
+// AdjustBundle's run; `result` receives the adjustment.
+Run SolveRtcal(const adjust::Network& network, const adjust::AdjustmentOptions& options,
+               adjust::AdjustmentResult* result) {
   Run run;
   try {
     const auto start = std::chrono::steady_clock::now();
-    const adjust::AdjustmentResult result =
-        adjust::AdjustBundle(converted.network, RtcalOptions(settings));
+    *result = adjust::AdjustBundle(network, options);
     run.wall_seconds = SecondsSince(start);
-    run.solve_seconds = result.solver.solve_seconds;
+    run.solve_seconds = result->solver.solve_seconds;
     run.ok = true;
-    run.note = result.solver.termination;
-    run.iterations = static_cast<int>(result.solver.iterations.size()) - 1;
-    run.initial_cost = result.solver.initial_cost;
-    run.final_cost = result.solver.final_cost;
-    run.final_bal_cost =
-        io::BalCost(KeptObservations(io::FromAdjustment(problem, converted, result), converted));
+    run.note = result->solver.termination;
+    run.iterations = static_cast<int>(result->solver.iterations.size()) - 1;
+    run.initial_cost = result->solver.initial_cost;
+    run.final_cost = result->solver.final_cost;
   } catch (const Error& e) {
     run.note = e.what();
   }
   return run;
+}
+
+Run SolveRtcalBal(const io::BalProblem& problem, const io::BalNetwork& converted,
+                  const Settings& settings) {
+  adjust::AdjustmentResult result;
+  Run run = SolveRtcal(converted.network, RtcalOptions(settings), &result);
+  if (run.ok) {
+    run.final_bal_cost =
+        io::BalCost(KeptObservations(io::FromAdjustment(problem, converted, result), converted));
+  }
+  return run;
+}
+
+// The simulated network's adjustment as the speed comparison runs it: datum by its fixed control.
+adjust::AdjustmentOptions RtcalNetworkOptions(const Settings& settings) {
+  adjust::AdjustmentOptions options = RtcalOptions(settings);
+  options.datum.kind = adjust::DatumKind::kControl;
+  return options;
 }
 
 void PrintRun(const char* solver, const Run& run) {
@@ -204,6 +248,31 @@ void PrintRun(const char* solver, const Run& run) {
       solver, run.wall_seconds, run.solve_seconds, run.iterations,
       run.iterations > 0 ? 1e3 * run.solve_seconds / run.iterations : 0.0, run.initial_cost,
       run.final_cost, run.final_bal_cost, run.note.c_str());
+}
+
+// Prints the median runs of both solvers and their ratios.
+void Compare(const std::vector<Run>& ceres_runs, const std::vector<Run>& rtcal_runs) {
+  const Run ceres_run = Median(ceres_runs);
+  PrintRun("plain Ceres", ceres_run);
+  std::fflush(stdout);
+  const Run rtcal_run = Median(rtcal_runs);
+  PrintRun("rtcal", rtcal_run);
+  if (rtcal_run.ok && ceres_run.ok) {
+    std::printf(
+        "  rtcal / plain Ceres: wall %.2f, solve %.2f, time per iteration %.2f; final cost "
+        "ratio %.6f",
+        rtcal_run.wall_seconds / ceres_run.wall_seconds,
+        rtcal_run.solve_seconds / ceres_run.solve_seconds,
+        (rtcal_run.solve_seconds / std::max(1, rtcal_run.iterations)) /
+            (ceres_run.solve_seconds / std::max(1, ceres_run.iterations)),
+        rtcal_run.final_cost / ceres_run.final_cost);
+    if (ceres_run.final_bal_cost > 0.0) {
+      std::printf("; final BAL cost %.6e vs %.6e (ratio %.6f)", rtcal_run.final_bal_cost,
+                  ceres_run.final_bal_cost, rtcal_run.final_bal_cost / ceres_run.final_bal_cost);
+    }
+    std::printf("\n");
+  }
+  std::fflush(stdout);
 }
 
 void BenchBalProblem(const fs::path& path, const Settings& settings) {
@@ -222,25 +291,24 @@ void BenchBalProblem(const fs::path& path, const Settings& settings) {
   std::vector<Run> rtcal_runs;
   for (int r = 0; r < settings.repeats; ++r) {
     ceres_runs.push_back(SolvePlainCeres(kept, settings));
-    rtcal_runs.push_back(SolveRtcal(problem, converted, settings));
+    rtcal_runs.push_back(SolveRtcalBal(problem, converted, settings));
   }
-  const Run ceres_run = Median(ceres_runs);
-  PrintRun("plain Ceres", ceres_run);
+  Compare(ceres_runs, rtcal_runs);
+}
+
+// Time to convergence on a photogrammetric network, alternating the solvers.
+void BenchNetworkSpeed(const char* name, const adjust::Network& network, const Settings& settings) {
+  std::printf("bundle adjustment, %s: %zu images, %zu points, %zu image points\n", name,
+              network.images.size(), network.points.size(), network.image_points.size());
   std::fflush(stdout);
-  const Run rtcal_run = Median(rtcal_runs);
-  PrintRun("rtcal", rtcal_run);
-  if (rtcal_run.ok && ceres_run.ok) {
-    std::printf(
-        "  rtcal / plain Ceres: wall %.2f, solve %.2f, time per iteration %.2f; final BAL "
-        "cost %.6e vs %.6e (ratio %.6f)\n",
-        rtcal_run.wall_seconds / ceres_run.wall_seconds,
-        rtcal_run.solve_seconds / ceres_run.solve_seconds,
-        (rtcal_run.solve_seconds / std::max(1, rtcal_run.iterations)) /
-            (ceres_run.solve_seconds / std::max(1, ceres_run.iterations)),
-        rtcal_run.final_bal_cost, ceres_run.final_bal_cost,
-        rtcal_run.final_bal_cost / ceres_run.final_bal_cost);
+  std::vector<Run> ceres_runs;
+  std::vector<Run> rtcal_runs;
+  adjust::AdjustmentResult result;
+  for (int r = 0; r < settings.repeats; ++r) {
+    ceres_runs.push_back(SolvePlainCeresNetwork(network, settings));
+    rtcal_runs.push_back(SolveRtcal(network, RtcalNetworkOptions(settings), &result));
   }
-  std::fflush(stdout);
+  Compare(ceres_runs, rtcal_runs);
 }
 
 // The covariance of every point of `network`: rtcal's reduced-system route against
@@ -250,9 +318,9 @@ void BenchCovariance(const char* name, const adjust::Network& network, const Set
   std::printf("covariance, %s: %zu images, %zu points, %zu image points\n", name,
               network.images.size(), network.points.size(), network.image_points.size());
   std::fflush(stdout);
-  adjust::AdjustmentOptions options = RtcalOptions(settings);
+  adjust::AdjustmentOptions options =
+      network.control.empty() ? RtcalOptions(settings) : RtcalNetworkOptions(settings);
   options.compute_covariance = true;
-  if (!network.control.empty()) options.datum.kind = adjust::DatumKind::kControl;
   adjust::AdjustmentResult result;
   try {
     result = adjust::AdjustBundle(network, options);
@@ -339,6 +407,8 @@ int main(int argc, char** argv) {
       ++i;
     } else if (!std::strcmp(argv[i], "--problem") && has_value) {
       problems.emplace_back(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--sparse")) {
+      settings.sparse = true;
     } else if (!std::strcmp(argv[i], "--covariance-bal")) {
       covariance_bal = true;
     } else {
@@ -360,11 +430,10 @@ int main(int argc, char** argv) {
       problems.push_back(bal_dir / file);
     }
   }
-  std::printf(
-      "threads %d, max iterations %d, function/parameter/gradient tolerance %g/%g/%g, "
-      "SPARSE_SCHUR\n",
-      settings.num_threads, settings.max_iterations, settings.function_tolerance,
-      settings.parameter_tolerance, settings.gradient_tolerance);
+  std::printf("threads %d, max iterations %d, function/parameter/gradient tolerance %g/%g/%g, %s\n",
+              settings.num_threads, settings.max_iterations, settings.function_tolerance,
+              settings.parameter_tolerance, settings.gradient_tolerance,
+              settings.sparse ? "SPARSE_SCHUR" : "DENSE_SCHUR");
   try {
     for (const fs::path& path : problems) BenchBalProblem(path, settings);
     if (covariance_bal) {
@@ -373,7 +442,9 @@ int main(int argc, char** argv) {
       BenchCovariance("shrunk Ladybug (BAL)", rtcal::io::ToNetwork(problem).network, settings);
     }
     if (default_run || covariance_bal) {
-      BenchCovariance("simulated convergent network", SimulatedCovarianceNetwork(), settings);
+      const rtcal::adjust::Network network = SimulatedCovarianceNetwork();
+      if (default_run) BenchNetworkSpeed("simulated convergent network", network, settings);
+      BenchCovariance("simulated convergent network", network, settings);
     }
   } catch (const rtcal::Error& e) {
     std::fprintf(stderr, "%s\n", e.what());

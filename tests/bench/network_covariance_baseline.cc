@@ -71,45 +71,42 @@ std::map<std::string, int> IndexById(const std::vector<T>& items) {
 
 }  // namespace
 
-CeresCovarianceTiming TimeCeresPointCovariance(const adjust::Network& network, int num_threads) {
+CeresNetworkProblem::CeresNetworkProblem(const adjust::Network& network)
+    : problem_(std::make_unique<ceres::Problem>()) {
   const auto camera_index = IndexById(network.cameras);
   const auto image_index = IndexById(network.images);
   const auto point_index = IndexById(network.points);
 
   std::vector<CollinearityModel::ParameterVector> scales;
-  std::vector<CollinearityModel::ParameterVector> intrinsics;
   for (const adjust::Camera& camera : network.cameras) {
     scales.push_back(ParameterScales(camera.model.c_m()));
-    intrinsics.push_back(camera.model.parameters());
+    intrinsics_.push_back(camera.model.parameters());
     for (int k = 0; k < CollinearityModel::kNumParameters; ++k) {
-      intrinsics.back()[k] /= scales.back()[k];
+      intrinsics_.back()[k] /= scales.back()[k];
     }
   }
-  std::vector<std::array<double, 6>> poses;
   for (const adjust::Image& image : network.images) {
     const Eigen::Quaterniond& q = image.cam_from_world.rotation;
     const double wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
     std::array<double, 6> pose;
     ceres::QuaternionToAngleAxis(wxyz, pose.data());
     for (int k = 0; k < 3; ++k) pose[3 + k] = image.cam_from_world.translation[k];
-    poses.push_back(pose);
+    poses_.push_back(pose);
   }
-  std::vector<Eigen::Vector3d> points;
-  for (const adjust::ObjectPoint& point : network.points) points.push_back(point.point_in_world);
+  for (const adjust::ObjectPoint& point : network.points) points_.push_back(point.point_in_world);
 
-  ceres::Problem problem;
-  CeresCovarianceTiming timing;
+  ceres::Problem& problem = *problem_;
   for (const adjust::ImagePointObservation& observation : network.image_points) {
     const int image = image_index.at(observation.image_id);
     const int camera = camera_index.at(network.images[image].camera_id);
     problem.AddResidualBlock(NetworkReprojectionError::Create(observation.point_in_image_m,
                                                               observation.sigma_m, scales[camera]),
-                             nullptr, intrinsics[camera].data(), poses[image].data(),
-                             points[point_index.at(observation.point_id)].data());
-    ++timing.residuals;
+                             nullptr, intrinsics_[camera].data(), poses_[image].data(),
+                             points_[point_index.at(observation.point_id)].data());
+    ++residuals_;
   }
   for (std::size_t i = 0; i < network.cameras.size(); ++i) {
-    double* block = intrinsics[i].data();
+    double* block = intrinsics_[i].data();
     if (!problem.HasParameterBlock(block)) continue;
     const auto& free = network.cameras[i].free_parameters;
     std::vector<int> constant;
@@ -125,27 +122,50 @@ CeresCovarianceTiming TimeCeresPointCovariance(const adjust::Network& network, i
   }
   bool control_datum = false;
   for (const adjust::ControlPoint& control : network.control) {
-    const double* point = points[point_index.at(control.point_id)].data();
+    const double* point = points_[point_index.at(control.point_id)].data();
     if (control.check_only || control.sigma_m.norm() != 0.0 || !problem.HasParameterBlock(point)) {
       continue;
     }
     problem.SetParameterBlockConstant(point);
     control_datum = true;
   }
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (!problem.HasParameterBlock(poses[i].data())) continue;
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    if (!problem.HasParameterBlock(poses_[i].data())) continue;
     if ((i < 2 && !control_datum) || network.images[i].fixed) {
-      problem.SetParameterBlockConstant(poses[i].data());
+      problem.SetParameterBlockConstant(poses_[i].data());
     }
   }
+  for (Eigen::Vector3d& point : points_) {
+    point_blocks_.push_back(problem.HasParameterBlock(point.data()) ? point.data() : nullptr);
+  }
+}
 
-  std::vector<std::pair<const double*, const double*>> blocks;
-  for (const Eigen::Vector3d& point : points) {
-    if (problem.HasParameterBlock(point.data()) &&
-        !problem.IsParameterBlockConstant(point.data())) {
-      blocks.emplace_back(point.data(), point.data());
-    }
+std::vector<double*> CeresNetworkProblem::VariablePoints() {
+  std::vector<double*> variable;
+  for (double* point : point_blocks_) {
+    if (point != nullptr && !problem_->IsParameterBlockConstant(point)) variable.push_back(point);
   }
+  return variable;
+}
+
+std::vector<double*> CeresNetworkProblem::ReducedBlocks() {
+  std::vector<double*> reduced;
+  for (auto& pose : poses_) {
+    if (problem_->HasParameterBlock(pose.data())) reduced.push_back(pose.data());
+  }
+  for (auto& intrinsics : intrinsics_) {
+    if (problem_->HasParameterBlock(intrinsics.data())) reduced.push_back(intrinsics.data());
+  }
+  return reduced;
+}
+
+CeresCovarianceTiming TimeCeresPointCovariance(const adjust::Network& network, int num_threads) {
+  CeresNetworkProblem ceres_network(network);
+  ceres::Problem& problem = ceres_network.problem();
+  CeresCovarianceTiming timing;
+  timing.residuals = ceres_network.residuals();
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (const double* point : ceres_network.VariablePoints()) blocks.emplace_back(point, point);
   timing.points = static_cast<int>(blocks.size());
 
   ceres::Covariance::Options options;
@@ -155,11 +175,12 @@ CeresCovarianceTiming TimeCeresPointCovariance(const adjust::Network& network, i
   const auto start = std::chrono::steady_clock::now();
   timing.ok = covariance.Compute(blocks, &problem);
   timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::vector<double*>& points = ceres_network.point_blocks();
   timing.point_covariance.assign(points.size(), Eigen::Matrix3d::Zero());
   if (timing.ok) {
     for (std::size_t p = 0; p < points.size(); ++p) {
-      const double* block = points[p].data();
-      if (!problem.HasParameterBlock(block) || problem.IsParameterBlockConstant(block)) continue;
+      const double* block = points[p];
+      if (block == nullptr || problem.IsParameterBlockConstant(block)) continue;
       Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c;
       covariance.GetCovarianceBlock(block, block, c.data());
       timing.point_covariance[p] = c;

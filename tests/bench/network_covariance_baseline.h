@@ -1,14 +1,18 @@
 #pragma once
 
-// The plain-Ceres baseline of the covariance benchmark: the covariance of every object point of an
-// rtcal network by `ceres::Covariance` (SPARSE_QR) on a fixed-datum Ceres problem of the same
-// network. Benchmark code, not library code: no checks beyond what the timing needs.
+// The plain-Ceres baselines of the network benchmarks: an rtcal network as a fixed-datum Ceres
+// problem (for ceres::Solve), and the covariance of every object point by `ceres::Covariance`
+// (SPARSE_QR) on it. Benchmark code, not library code: no checks beyond what the timing needs.
 
+#include <array>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
+#include <ceres/ceres.h>
 
 #include "rtcal/adjust/network.h"
+#include "rtcal/camera/collinearity_model.h"
 
 namespace rtcal::bench {
 
@@ -22,12 +26,37 @@ struct CeresCovarianceTiming {
   std::vector<Eigen::Matrix3d> point_covariance;
 };
 
-// Builds a Ceres problem of `network`'s image points (collinearity model, each camera's free
-// parameters free on a subset manifold, poses as angle-axis + translation, points free) and times
-// the covariance of all point blocks at the network's start values. The datum: the fully fixed
-// control points held constant when the network has any (weighted control, distances and
-// theodolite observations are ignored), otherwise the first two images held fixed (12 ≥ 7
-// constraints). `num_threads` as Ceres takes it.
+// `network`'s image points as a plain Ceres problem: collinearity model by automatic
+// differentiation, each camera's free parameters free on a subset manifold, poses as angle-axis +
+// translation, points free. The datum: the fully fixed control points held constant when the
+// network has any (weighted control, distances and theodolite observations are ignored),
+// otherwise the first two images held fixed (12 ≥ 7 constraints).
+class CeresNetworkProblem {
+ public:
+  explicit CeresNetworkProblem(const adjust::Network& network);
+  CeresNetworkProblem(const CeresNetworkProblem&) = delete;
+  CeresNetworkProblem& operator=(const CeresNetworkProblem&) = delete;
+
+  ceres::Problem& problem() { return *problem_; }
+  int residuals() const { return residuals_; }
+  /// The variable point blocks (to eliminate, or to take the covariance of), in network order.
+  std::vector<double*> VariablePoints();
+  /// Parallel to network.points; null for points outside the problem.
+  const std::vector<double*>& point_blocks() const { return point_blocks_; }
+  /// The reduced blocks: poses and interior parameters in the problem.
+  std::vector<double*> ReducedBlocks();
+
+ private:
+  std::unique_ptr<ceres::Problem> problem_;
+  std::vector<camera::CollinearityModel::ParameterVector> intrinsics_;
+  std::vector<std::array<double, 6>> poses_;
+  std::vector<Eigen::Vector3d> points_;
+  std::vector<double*> point_blocks_;
+  int residuals_ = 0;
+};
+
+// Times the covariance of all point blocks of CeresNetworkProblem(network) at the network's
+// values. `num_threads` as Ceres takes it.
 CeresCovarianceTiming TimeCeresPointCovariance(const adjust::Network& network, int num_threads);
 
 }  // namespace rtcal::bench
