@@ -64,6 +64,44 @@ TEST(BundleAdjustment, NoiseFreeNetworkWithControlConvergesToTheTruth) {
   }
 }
 
+// Dense Schur runs rtcal's own Levenberg–Marquardt (on threads here), sparse Schur ceres::Solve:
+// the same minimum, the same statistics, and a max-iterations stop reported as not converged.
+TEST(BundleAdjustment, OwnMinimiserAndCeresReachTheSameSolution) {
+  NetworkSpec spec;
+  spec.self_calibration = true;
+  spec.control_points = 6;
+  spec.control_sigma_m = 0.002;
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  AdjustmentOptions options;
+  options.num_threads = 2;
+  options.linear_solver = LinearSolver::kDenseSchur;
+  const AdjustmentResult own = AdjustBundle(simulated.network, options);
+  options.num_threads = 1;
+  options.linear_solver = LinearSolver::kSparseSchur;
+  const AdjustmentResult ceres = AdjustBundle(simulated.network, options);
+  ASSERT_TRUE(own.solver.converged) << own.solver.termination;
+  ASSERT_TRUE(ceres.solver.converged) << ceres.solver.termination;
+  EXPECT_NEAR(own.solver.final_cost, ceres.solver.final_cost, 1e-9 * ceres.solver.final_cost);
+  EXPECT_NEAR(own.solver.initial_cost, ceres.solver.initial_cost,
+              1e-12 * ceres.solver.initial_cost);
+  for (std::size_t p = 0; p < own.points.size(); ++p) {
+    EXPECT_LT((own.points[p].point_in_world - ceres.points[p].point_in_world).norm(), 1e-9);
+    EXPECT_LT((own.points[p].covariance - ceres.points[p].covariance).norm(),
+              1e-6 * ceres.points[p].covariance.norm());
+  }
+  EXPECT_NEAR(own.statistics.sigma0, ceres.statistics.sigma0, 1e-9);
+  EXPECT_EQ(own.solver.iterations.front().iteration, 0);
+  EXPECT_EQ(own.solver.iterations.back().iteration,
+            static_cast<int>(own.solver.iterations.size()) - 1);
+
+  options.linear_solver = LinearSolver::kDenseSchur;
+  options.max_iterations = 1;
+  const AdjustmentResult stopped = AdjustBundle(simulated.network, options);
+  EXPECT_FALSE(stopped.solver.converged);
+  EXPECT_THAT(stopped.solver.termination, HasSubstr("Maximum number of iterations"));
+  EXPECT_LE(stopped.solver.final_cost, stopped.solver.initial_cost);
+}
+
 TEST(BundleAdjustment, WeightedControlAndNoiseGiveSigma0NearOne) {
   NetworkSpec spec;
   spec.control_points = 6;

@@ -43,6 +43,9 @@ enum class RobustLoss { kNone, kHuber, kCauchy };
 
 /// The linear solver of the normal equations; kAutomatic picks by size (dense Schur up to 100
 /// images, sparse Schur up to 1000, iterative Schur with Schur–Jacobi preconditioning beyond).
+/// Dense Schur runs rtcal's own Levenberg–Marquardt on the reduced normal equations it also
+/// analyses the rank and computes the covariance with (Ceres' DENSE_SCHUR when a robust loss is
+/// set); the others run ceres::Solve. All follow Ceres' definitions of the tolerances below.
 enum class LinearSolver { kAutomatic, kDenseSchur, kSparseSchur, kIterativeSchur };
 
 /// Baarda's data snooping: w-test of every observation, removal of the worst one beyond the

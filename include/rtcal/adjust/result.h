@@ -132,9 +132,9 @@ struct Statistics {
 struct SolverSummary {
   bool converged = false;
   bool cancelled = false;   ///< The progress callback asked to stop.
-  std::string termination;  ///< Ceres' termination message.
+  std::string termination;  ///< Why the minimiser stopped (Ceres' wording).
   std::string linear_solver;
-  int solves = 0;  ///< Ceres solves (one per data snooping or variance-component round).
+  int solves = 0;  ///< Minimisations (one per data snooping or variance-component round).
   double initial_cost = 0.0;
   double final_cost = 0.0;
   double solve_seconds = 0.0;
