@@ -244,10 +244,12 @@ void PrintRun(const char* solver, const Run& run) {
   }
   std::printf(
       "  %-11s wall %8.3f s  solve %8.3f s  iterations %3d  %7.1f ms/iteration  "
-      "cost %.6e -> %.6e (BAL cost %.6e)  %s\n",
+      "cost %.6e -> %.6e",
       solver, run.wall_seconds, run.solve_seconds, run.iterations,
       run.iterations > 0 ? 1e3 * run.solve_seconds / run.iterations : 0.0, run.initial_cost,
-      run.final_cost, run.final_bal_cost, run.note.c_str());
+      run.final_cost);
+  if (run.final_bal_cost > 0.0) std::printf(" (BAL cost %.6e)", run.final_bal_cost);
+  std::printf("  %s\n", run.note.c_str());
 }
 
 // Prints the median runs of both solvers and their ratios.

@@ -122,11 +122,14 @@ CeresNetworkProblem::CeresNetworkProblem(const adjust::Network& network)
   }
   bool control_datum = false;
   for (const adjust::ControlPoint& control : network.control) {
-    const double* point = points_[point_index.at(control.point_id)].data();
-    if (control.check_only || control.sigma_m.norm() != 0.0 || !problem.HasParameterBlock(point)) {
+    Eigen::Vector3d& point = points_[point_index.at(control.point_id)];
+    if (control.check_only || control.sigma_m.norm() != 0.0 ||
+        !problem.HasParameterBlock(point.data())) {
       continue;
     }
-    problem.SetParameterBlockConstant(point);
+    // Held at its control coordinates, as rtcal holds a fixed control point.
+    point = control.point_in_world;
+    problem.SetParameterBlockConstant(point.data());
     control_datum = true;
   }
   for (std::size_t i = 0; i < poses_.size(); ++i) {

@@ -28,8 +28,8 @@ struct CeresCovarianceTiming {
 
 // `network`'s image points as a plain Ceres problem: collinearity model by automatic
 // differentiation, each camera's free parameters free on a subset manifold, poses as angle-axis +
-// translation, points free. The datum: the fully fixed control points held constant when the
-// network has any (weighted control, distances and theodolite observations are ignored),
+// translation, points free. The datum: the fully fixed control points held constant at their
+// control coordinates when the network has any (weighted control, distances and theodolite observations are ignored),
 // otherwise the first two images held fixed (12 ≥ 7 constraints).
 class CeresNetworkProblem {
  public:
