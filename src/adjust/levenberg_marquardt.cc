@@ -182,6 +182,11 @@ class Minimiser {
   }
   /// The tests Ceres makes after every iteration; true when one of them ends the minimisation.
   bool Finished(int iteration);
+  /// One iteration after the start: solve, try the step, take or reject it; true when the
+  /// minimisation ends here (`step_norm` receives the step's length).
+  bool Iterate(double* step_norm);
+  /// The trust region after a rejected or invalid step.
+  void Shrink();
 
   ceres::Problem& problem_;
   const std::vector<ceres::ResidualBlockId>& ids_;
@@ -198,6 +203,7 @@ class Minimiser {
   TangentStep jacobi_scaling_;  // c_i = 1 / (1 + √N_ii) at the start
   double radius_ = kInitialRadius;
   double decrease_factor_ = 2.0;
+  int invalid_steps_ = 0;  // consecutive
 };
 
 void Minimiser::TakeEvaluation() {
@@ -241,74 +247,74 @@ bool Minimiser::Finished(int iteration) {
   return false;
 }
 
+void Minimiser::Shrink() {
+  radius_ /= decrease_factor_;
+  decrease_factor_ *= 2.0;
+}
+
+bool Minimiser::Iterate(double* step_norm) {
+  const TangentStep damping = Damping();
+  TangentStep step;
+  const bool solved = normal_.SolveDamped(damping, &step);
+  // The decrease the linearised model predicts, ½ (−gᵀδ + δᵀDδ) for the exact solution of
+  // (N + D) δ = −g.
+  const double model_decrease =
+      solved ? 0.5 * (-Dot(gradient_, step) + WeightedSquare(damping, step)) : 0.0;
+  if (!(model_decrease > 0.0)) {
+    // Ceres' invalid step: shrink the region and try again, a few times at most.
+    successful_ = false;
+    Shrink();
+    return ++invalid_steps_ >= kMaxConsecutiveInvalidSteps &&
+           Stop(Termination::kFailure,
+                fmt::format("Number of consecutive invalid steps more than {}", invalid_steps_));
+  }
+  invalid_steps_ = 0;
+  const double x_norm = state_.Norm();
+  *step_norm = state_.Move(step);
+  double candidate_cost = std::numeric_limits<double>::max();
+  if (!std::isfinite(*step_norm) ||
+      !EvaluateCost(problem_, ids_, normal_.num_threads(), &candidate_cost)) {
+    candidate_cost = std::numeric_limits<double>::max();
+  }
+  if (*step_norm <= options_.parameter_tolerance * (x_norm + options_.parameter_tolerance)) {
+    return Stop(Termination::kConvergence,
+                fmt::format("Parameter tolerance reached. Relative step_norm: {:e} <= {:e}.",
+                            *step_norm / (x_norm + options_.parameter_tolerance),
+                            options_.parameter_tolerance));
+  }
+  const double cost_change = cost_ - candidate_cost;
+  if (std::abs(cost_change) <= options_.function_tolerance * cost_) {
+    return Stop(Termination::kConvergence,
+                fmt::format("Function tolerance reached. |cost_change|/cost: {:e} <= {:e}",
+                            std::abs(cost_change) / cost_, options_.function_tolerance));
+  }
+  const double gain = cost_change / model_decrease;
+  successful_ = gain > kMinRelativeDecrease;
+  if (successful_) {
+    normal_.Evaluate(false);
+    TakeEvaluation();
+    radius_ =
+        std::min(kMaxRadius, radius_ / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3)));
+    decrease_factor_ = 2.0;
+  } else {
+    state_.Restore();
+    Shrink();
+  }
+  return false;
+}
+
 LevenbergMarquardtSummary Minimiser::Run() {
   TakeEvaluation();
   summary_.initial_cost = cost_;
   jacobi_scaling_ = NormalDiagonal(normal_);
   ForEachCoordinate(&jacobi_scaling_, jacobi_scaling_,
                     [](double n, double) { return 1.0 / (1.0 + std::sqrt(n)); });
-  int invalid_steps = 0;
+  // Iteration 0 is the start; every later one is reported whether its step was taken or not.
   for (int iteration = 0;; ++iteration) {
-    // Iteration 0 is the start; every later one is reported whether its step was taken or not.
     double step_norm = 0.0;
-    if (iteration > 0) {
-      const TangentStep damping = Damping();
-      TangentStep step;
-      const bool solved = normal_.SolveDamped(damping, &step);
-      // The decrease the linearised model predicts, ½ (−gᵀδ + δᵀDδ) for the exact solution of
-      // (N + D) δ = −g.
-      const double model_decrease =
-          solved ? 0.5 * (-Dot(gradient_, step) + WeightedSquare(damping, step)) : 0.0;
-      if (!(model_decrease > 0.0)) {
-        // Ceres' invalid step: shrink the region and try again, a few times at most.
-        if (++invalid_steps >= kMaxConsecutiveInvalidSteps) {
-          Stop(Termination::kFailure,
-               fmt::format("Number of consecutive invalid steps more than {}", invalid_steps));
-          break;
-        }
-        successful_ = false;
-        radius_ /= decrease_factor_;
-        decrease_factor_ *= 2.0;
-      } else {
-        invalid_steps = 0;
-        const double x_norm = state_.Norm();
-        step_norm = state_.Move(step);
-        double candidate_cost = std::numeric_limits<double>::max();
-        if (!std::isfinite(step_norm) ||
-            !EvaluateCost(problem_, ids_, normal_.num_threads(), &candidate_cost)) {
-          candidate_cost = std::numeric_limits<double>::max();
-        }
-        if (step_norm <= options_.parameter_tolerance * (x_norm + options_.parameter_tolerance)) {
-          Stop(Termination::kConvergence,
-               fmt::format("Parameter tolerance reached. Relative step_norm: {:e} <= {:e}.",
-                           step_norm / (x_norm + options_.parameter_tolerance),
-                           options_.parameter_tolerance));
-          break;
-        }
-        const double cost_change = cost_ - candidate_cost;
-        if (std::abs(cost_change) <= options_.function_tolerance * cost_) {
-          Stop(Termination::kConvergence,
-               fmt::format("Function tolerance reached. |cost_change|/cost: {:e} <= {:e}",
-                           std::abs(cost_change) / cost_, options_.function_tolerance));
-          break;
-        }
-        const double gain = cost_change / model_decrease;
-        successful_ = gain > kMinRelativeDecrease;
-        if (successful_) {
-          normal_.Evaluate(false);
-          TakeEvaluation();
-          radius_ = std::min(kMaxRadius,
-                             radius_ / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3)));
-          decrease_factor_ = 2.0;
-        } else {
-          state_.Restore();
-          radius_ /= decrease_factor_;
-          decrease_factor_ *= 2.0;
-        }
-      }
-    }
+    if (iteration > 0 && Iterate(&step_norm)) break;
     if (!Report(iteration, step_norm)) {
-      Stop(Termination::kUserStop, "User callback returned SOLVER_TERMINATE_SUCCESSFULLY.");
+      Stop(Termination::kUserStop, "Cancelled by the progress callback.");
       break;
     }
     if (Finished(iteration)) break;

@@ -323,7 +323,11 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
   for (std::size_t t = 1; t < schur_parts.size(); ++t) {
     if (schur_parts[t].size() > 0) schur_ += schur_parts[t];
   }
-  schur_.triangularView<Eigen::StrictlyLower>() = schur_.transpose().eval();
+  // The lower triangle from the upper, in place (a transposed copy would cost a page-faulting
+  // allocation of n² doubles).
+  for (int j = 0; j < reduced_size_; ++j) {
+    for (int i = j + 1; i < reduced_size_; ++i) schur_(i, j) = schur_(j, i);
+  }
 }
 
 void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, Partial* partial) {
