@@ -16,8 +16,6 @@ namespace {
 /// (a point seen along one ray, or by rays meeting at a vanishing angle).
 constexpr double kPointConditionLimit = 1e-12;
 
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
 /// Runs work(thread, begin, end) over `count` items split into `threads` contiguous ranges at
 /// the `bounds` positions (bounds(t) for t = 0 … threads), on std::threads; rethrows the first
 /// exception of any range after all have ended (a throwing std::thread would terminate).
@@ -165,20 +163,6 @@ void InvertPoint(EliminatedPoint* point) {
 
 }  // namespace
 
-/// One thread's share of an evaluation: its sums and its scratch space (reused, so that the
-/// assembly allocates nothing per observation once warm).
-struct ReducedNormalEquations::Partial {
-  Eigen::MatrixXd unreduced;
-  Eigen::VectorXd diagonal;
-  Eigen::VectorXd gradient;
-  double cost = 0.0;
-  std::vector<RowMatrix> ambient;  // the cost function's Jacobians, ambient coordinates
-  std::vector<RowMatrix> raw;      // the same in tangent coordinates
-  std::vector<double*> ambient_pointers;
-  std::vector<const double*> parameters;
-  Eigen::VectorXd residual;
-};
-
 ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
                                                ceres::Problem& problem,
                                                const std::vector<ceres::ResidualBlockId>& ids,
@@ -196,6 +180,7 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
   ambient_size_.assign(blocks.size(), 0);
   manifolds_.assign(blocks.size(), nullptr);
   eliminated_.reserve(blocks.size());
+  w_blocks_.reserve(ids.size());
   plus_jacobian_.resize(blocks.size());
   std::vector<bool> present(blocks.size(), false);
   for (std::size_t k = 0; k < ids.size(); ++k) {
@@ -260,7 +245,9 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
     }
     point.w_end = static_cast<int>(w_blocks_.size());
   }
-  w_values_.resize(w_size);
+  // Not value-initialised: the assembly zeroes each point's blocks where it first writes them,
+  // so the pages are touched once, by the thread that fills them.
+  w_values_.reset(new double[w_size]);
   Evaluate(true);
 }
 
@@ -295,19 +282,21 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
                      std::lower_bound(group_start_.begin(), group_start_.end() - 1, target) -
                      group_start_.begin());
   };
-  std::vector<Partial> partials(static_cast<std::size_t>(threads));
+  // The partials are kept between evaluations, and swapped rather than moved, so that a later
+  // evaluation allocates (and page-faults) nothing.
+  partials_.resize(static_cast<std::size_t>(threads));
   ParallelRanges(threads, bounds, [&](int t, std::size_t begin, std::size_t end) {
-    AssembleGroups(begin, end, &partials[static_cast<std::size_t>(t)]);
+    AssembleGroups(begin, end, &partials_[static_cast<std::size_t>(t)]);
   });
-  unreduced_ = std::move(partials[0].unreduced);
-  unreduced_diagonal_ = std::move(partials[0].diagonal);
-  reduced_gradient_ = std::move(partials[0].gradient);
-  cost_ = partials[0].cost;
-  for (std::size_t t = 1; t < partials.size(); ++t) {
-    unreduced_ += partials[t].unreduced;
-    unreduced_diagonal_ += partials[t].diagonal;
-    reduced_gradient_ += partials[t].gradient;
-    cost_ += partials[t].cost;
+  unreduced_.swap(partials_[0].unreduced);
+  unreduced_diagonal_.swap(partials_[0].diagonal);
+  reduced_gradient_.swap(partials_[0].gradient);
+  cost_ = partials_[0].cost;
+  for (std::size_t t = 1; t < partials_.size(); ++t) {
+    unreduced_ += partials_[t].unreduced;
+    unreduced_diagonal_ += partials_[t].diagonal;
+    reduced_gradient_ += partials_[t].gradient;
+    cost_ += partials_[t].cost;
   }
   if (!reduce) return;
 
@@ -334,9 +323,10 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
   const std::vector<ParameterBlock>& blocks = model_.blocks();
   const std::vector<ObservationBlock>& observations = model_.observations();
   Partial& s = *partial;
-  s.unreduced = Eigen::MatrixXd::Zero(reduced_size_, reduced_size_);
-  s.diagonal = Eigen::VectorXd::Zero(reduced_size_);
-  s.gradient = Eigen::VectorXd::Zero(reduced_size_);
+  s.unreduced.setZero(reduced_size_, reduced_size_);
+  s.diagonal.setZero(reduced_size_);
+  s.gradient.setZero(reduced_size_);
+  s.cost = 0.0;
   double* const u = s.unreduced.data();
 
   // The tangent Jacobians (row-major, into s.raw; null pointers for constant blocks) and the
@@ -357,7 +347,7 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
       s.raw[j].resize(o.size, block_size_[b]);
       raw_pointers[j] = s.raw[j].data();
       // Euclidean blocks are evaluated straight into the tangent Jacobian.
-      RowMatrix& target = plus_jacobian_[b].empty() ? s.raw[j] : s.ambient[j];
+      Partial::RowMatrix& target = plus_jacobian_[b].empty() ? s.raw[j] : s.ambient[j];
       target.resize(o.size, ambient_size_[b]);
       s.ambient_pointers[j] = target.data();
     }
@@ -398,8 +388,7 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
     if (point != nullptr && point->w_end > point->w_begin) {
       const WEntry& last = w_blocks_[static_cast<std::size_t>(point->w_end - 1)];
       const std::size_t first = w_blocks_[static_cast<std::size_t>(point->w_begin)].offset;
-      std::fill(w_values_.begin() + static_cast<std::ptrdiff_t>(first),
-                w_values_.begin() + static_cast<std::ptrdiff_t>(last.offset + last.rows * t), 0.0);
+      std::fill(w_values_.get() + first, w_values_.get() + last.offset + last.rows * t, 0.0);
     }
     for (int n = group_start_[g]; n < group_start_[g + 1]; ++n) {
       const int k = order_[static_cast<std::size_t>(n)];
@@ -409,7 +398,7 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
         if (raw_pointers[ja] == nullptr) continue;
         const int a = o.blocks[ja];
         const bool a_eliminated = eliminated_index_[static_cast<std::size_t>(a)] >= 0;
-        const RowMatrix& ja_matrix = s.raw[ja];
+        const Partial::RowMatrix& ja_matrix = s.raw[ja];
         const int ca = static_cast<int>(ja_matrix.cols());
         const int oa = reduced_offset_[static_cast<std::size_t>(a)];
         if (a_eliminated) {
@@ -422,7 +411,7 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
         if (!a_eliminated && point != nullptr) {
           for (int e = point->w_begin; e < point->w_end; ++e) {
             const WEntry& entry = w_blocks_[static_cast<std::size_t>(e)];
-            if (entry.block == a) wa = w_values_.data() + entry.offset;
+            if (entry.block == a) wa = w_values_.get() + entry.offset;
           }
         }
         for (std::size_t jb = 0; jb < o.blocks.size(); ++jb) {
@@ -477,7 +466,7 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
     // S −= W V⁻¹ Wᵀ over the pairs of reduced blocks the point connects, upper triangle.
     for (int ea = point.w_begin; ea < point.w_end; ++ea) {
       const WEntry& a = w_blocks_[static_cast<std::size_t>(ea)];
-      const double* wa = w_values_.data() + a.offset;
+      const double* wa = w_values_.get() + a.offset;
       const int na = a.rows;
       for (int k = 0; k < t; ++k) {
         double* yk = y + k * na;
@@ -498,7 +487,7 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
         const WEntry& b = w_blocks_[static_cast<std::size_t>(eb)];
         const int ob = reduced_offset_[static_cast<std::size_t>(b.block)];
         if (ob < oa) continue;
-        Subtract(y, na, w_values_.data() + b.offset, b.rows, t,
+        Subtract(y, na, w_values_.get() + b.offset, b.rows, t,
                  schur->data() + oa + static_cast<std::ptrdiff_t>(ob) * reduced_size_,
                  reduced_size_);
       }

@@ -17,6 +17,7 @@
 // Jacobian; here only S (n_c × n_c) is factorised, once, and each point costs a few small
 // products over the images that see it.
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -97,7 +98,7 @@ class ReducedNormalEquations {
   int WBlock(int k) const { return w_blocks_[static_cast<std::size_t>(k)].block; }
   Eigen::Map<const Eigen::MatrixXd> W(int k) const {
     const WEntry& entry = w_blocks_[static_cast<std::size_t>(k)];
-    return {w_values_.data() + entry.offset, entry.rows, entry.cols};
+    return {w_values_.get() + entry.offset, entry.rows, entry.cols};
   }
 
   /// The Levenberg–Marquardt step: solves (N + diag(d)) δ = −Jᵀv through the reduced system
@@ -113,7 +114,20 @@ class ReducedNormalEquations {
              std::vector<Eigen::MatrixXd>* x_eliminated) const;
 
  private:
-  struct Partial;
+  /// One thread's share of an evaluation: its sums and its scratch space (reused, so that the
+  /// assembly allocates nothing per observation once warm).
+  struct Partial {
+    using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    Eigen::MatrixXd unreduced;
+    Eigen::VectorXd diagonal;
+    Eigen::VectorXd gradient;
+    double cost = 0.0;
+    std::vector<RowMatrix> ambient;  ///< The cost function's Jacobians, ambient coordinates.
+    std::vector<RowMatrix> raw;      ///< The same in tangent coordinates.
+    std::vector<double*> ambient_pointers;
+    std::vector<const double*> parameters;
+    Eigen::VectorXd residual;
+  };
   void AssembleGroups(std::size_t begin, std::size_t end, Partial* partial);
   /// S += Σ over the points [begin, end) of −W (V + diag(d))⁻¹ Wᵀ (upper triangle of each block
   /// pair), and rhs += W (V + diag(d))⁻¹ g_p; stores the inverses when `inverses` is not null.
@@ -153,7 +167,7 @@ class ReducedNormalEquations {
     std::size_t offset;
   };
   std::vector<WEntry> w_blocks_;
-  std::vector<double> w_values_;
+  std::unique_ptr<double[]> w_values_;
   Eigen::MatrixXd unreduced_;  ///< U.
   Eigen::MatrixXd schur_;
   Eigen::VectorXd unreduced_diagonal_;
@@ -161,6 +175,7 @@ class ReducedNormalEquations {
   double cost_ = 0.0;
   std::vector<EliminatedPoint> eliminated_;
   std::vector<ObservationJacobian> jacobians_;
+  std::vector<Partial> partials_;  ///< One per thread.
 };
 
 /// ½ Σ vᵀv over the residual blocks `ids` (null ones skipped) at the current values, split over
