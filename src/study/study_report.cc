@@ -182,9 +182,8 @@ std::string ModernRow(const ModernResult& r) {
   return fmt::format("| {} | {} | {:g} | {:.2f} | {:.2f} ± {:.2f} | {} | {} | {} |\n",
                      r.configuration.images, p.points, r.configuration.noise_px,
                      p.predicted.rms_m * 1e6, p.empirical.rms_m * 1e6,
-                     p.empirical.rms_standard_error_m * 1e6,
-                     OneIn(r.relative_precision), OneIn(r.predicted_relative_precision),
-                     Ratio(p.ratio, p.ratio_standard_error));
+                     p.empirical.rms_standard_error_m * 1e6, OneIn(r.relative_precision),
+                     OneIn(r.predicted_relative_precision), Ratio(p.ratio, p.ratio_standard_error));
 }
 
 std::string ModernTable(const std::string& title, const std::vector<ModernResult>& results) {
@@ -392,9 +391,11 @@ StudyFile HonestPrecisionFile(const PaperStudy& paper, const AxesStudy& axes,
     for (const ModernResult& r : *series) modern_row(r);
   }
   md +=
-      "\nThe axes study's fixed Table IV surface is left out: there the surface's errors are the "
-      "same in every trial, which the fit's residual-based σ cannot know "
-      "(docs/accuracy-studies.md).\n";
+      "\nThe axes study's Table IV row is below 1 by construction: that surface's errors are the "
+      "same in every trial, so they shift the fitted axis alike each time (a bias) instead of "
+      "spreading it, while the fit's σ, from its residuals, counts them as random. The modern "
+      "network's noise series share their seeds, so their ratios coincide: the adjustment is "
+      "linear in the image noise to this precision (docs/accuracy-studies.md).\n";
   return {"honest-precision.md", md};
 }
 
