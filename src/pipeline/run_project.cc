@@ -49,7 +49,12 @@ void MeasurePhotographs(ProjectRun& run, const Reporter& reporter) {
   const auto total = static_cast<std::int64_t>(project.images.size());
   for (std::size_t i = 0; i < project.images.size(); ++i) {
     io::ProjectImage image = project.images[i];
-    reporter.Report({"target detection", static_cast<std::int64_t>(i), total, image.id});
+    // A cancel here stops before the stages, like one during any stage (run_project.h).
+    if (reporter.Report({"target detection", static_cast<std::int64_t>(i), total, image.id}) ==
+        ProgressAction::kCancel) {
+      run.cancelled = true;
+      return;
+    }
     if (image.image_path.empty()) {
       kept.push_back(std::move(image));
       continue;
@@ -355,6 +360,7 @@ ProjectRun RunProject(const io::Project& input, const Reporter& reporter) {
   if (std::any_of(input.images.begin(), input.images.end(),
                   [](const io::ProjectImage& i) { return !i.image_path.empty(); })) {
     MeasurePhotographs(run, reporter);
+    if (run.cancelled) return run;
   }
   const io::Project& project = run.project;  // with the photographs' measurements
   run.adjustment_options = project.adjustment;

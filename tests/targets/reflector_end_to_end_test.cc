@@ -193,6 +193,23 @@ TEST(ReflectorFromPhotographs, PointsSurfaceAndReportMatchTheTruth) {
   std::ifstream md(fs::temp_directory_path() / "rtcal_targets_reflector" / "results" / "report.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("tagged 4 m reflector"), std::string::npos);
+
+  // A cancel during the detection stops before the stages (the same photographs: rendering them
+  // again, or in a test process of its own, would double this test's cost).
+  Reporter reporter;
+  int detected = 0;
+  reporter.OnProgress([&](const Progress& p) {
+    if (p.stage != "target detection") return ProgressAction::kContinue;
+    return ++detected > 2 ? ProgressAction::kCancel : ProgressAction::kContinue;
+  });
+  const pipeline::ProjectRun cancelled = pipeline::RunProject(
+      io::ReadProject(fs::temp_directory_path() / "rtcal_targets_reflector" / "photos.yaml"),
+      reporter);
+  EXPECT_TRUE(cancelled.cancelled);
+  EXPECT_EQ(detected, 3);
+  EXPECT_TRUE(cancelled.interior.empty());
+  EXPECT_TRUE(cancelled.adjustment.points.empty());
+  EXPECT_FALSE(cancelled.surface.has_value());
 }
 
 }  // namespace
