@@ -339,11 +339,11 @@ PaperStudy RunPaperStudy(const PaperStudyOptions& options, const Reporter& repor
   // noise scaled (everything is linear in it) until the reading error alone is ±1.2 mm per
   // coordinate, z included, instead of in plan only.
   {
-    const double planimetric_reading_m = 1.2e-3;
-    const PooledErrors reading = IntersectionPrecision(sim::SimulateProject(base));
+    const double reading_error_m = 1.2e-3;
+    const double factor = reading_error_m / study.variants[0].reading_error_alone.rms_m;
     sim::Scenario all_directions = base;
-    all_directions.noise.image_sigma *= planimetric_reading_m / reading.rms_m;
-    all_directions.noise.fiducial_sigma_m *= planimetric_reading_m / reading.rms_m;
+    all_directions.noise.image_sigma *= factor;
+    all_directions.noise.fiducial_sigma_m *= factor;
     study.variants.push_back(MeasureVariant(
         all_directions,
         fmt::format("1959 set-up, image noise {:.1f} µm (±1.2 mm in all three directions)",

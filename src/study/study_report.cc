@@ -72,18 +72,21 @@ struct Series {
   std::vector<double> predicted;
 };
 
-Series SeriesOf(const std::vector<ModernResult>& results, double ModernConfiguration::*x_int,
-                int ModernConfiguration::*x_count) {
+// `x` picks the varied number of each configuration.
+template <typename X>
+Series SeriesOf(const std::vector<ModernResult>& results, X x) {
   Series series;
   for (const ModernResult& r : results) {
-    series.x.push_back(x_int ? r.configuration.*x_int
-                             : static_cast<double>(r.configuration.*x_count));
+    series.x.push_back(static_cast<double>(x(r.configuration)));
     const PointPrecision& p = r.precision;
     series.empirical.push_back(r.relative_precision);
     series.empirical_low.push_back(p.object_size_m /
                                    (p.empirical.rms_m + p.empirical.rms_standard_error_m));
+    // An error bar reaching down to zero error would reach up to infinite precision (and the
+    // plot's range with it): with very few trials the bar stops at half the RMS.
     series.empirical_high.push_back(
-        p.object_size_m / std::max(p.empirical.rms_m - p.empirical.rms_standard_error_m, 1e-300));
+        p.object_size_m /
+        std::max(p.empirical.rms_m - p.empirical.rms_standard_error_m, 0.5 * p.empirical.rms_m));
     series.predicted.push_back(r.predicted_relative_precision);
   }
   return series;
@@ -149,9 +152,12 @@ std::string PanelSvg(const Series& series, const std::string& x_label, double le
 }
 
 std::string ScalingPlotSvg(const ModernStudy& study) {
-  const Series images = SeriesOf(study.by_images, nullptr, &ModernConfiguration::images);
-  const Series targets = SeriesOf(study.by_targets, nullptr, &ModernConfiguration::targets);
-  const Series noise = SeriesOf(study.by_noise, &ModernConfiguration::noise_px, nullptr);
+  const Series images =
+      SeriesOf(study.by_images, [](const ModernConfiguration& c) { return c.images; });
+  const Series targets =
+      SeriesOf(study.by_targets, [](const ModernConfiguration& c) { return c.targets; });
+  const Series noise =
+      SeriesOf(study.by_noise, [](const ModernConfiguration& c) { return c.noise_px; });
   double low = 1e300, high = 0;
   for (const Series* s : {&images, &targets, &noise}) {
     for (std::size_t k = 0; k < s->x.size(); ++k) {

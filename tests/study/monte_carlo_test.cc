@@ -81,13 +81,11 @@ TEST(RunTrials, RejectsAPlanWithoutTrials) {
                InvalidArgumentError);
 }
 
-// A run whose adjusted targets are the truth moved by a similarity, plus `offsets` (world frame
-// metres before the similarity), each with covariance (scale · sigma)² I.
-pipeline::ProjectRun FakeRun(const sim::Truth& truth, double scale,
+// A run whose adjusted targets are the truth plus `offsets` (world frame metres), moved by the
+// similarity (scale, rotation, shift), each with covariance (scale · sigma)² I.
+pipeline::ProjectRun FakeRun(const sim::Truth& truth, double scale, const Eigen::Matrix3d& rotation,
+                             const Eigen::Vector3d& shift,
                              const std::vector<Eigen::Vector3d>& offsets, double sigma) {
-  const Eigen::Matrix3d rotation =
-      Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  const Eigen::Vector3d shift(10, -4, 2);
   pipeline::ProjectRun run;
   for (std::size_t k = 0; k < truth.points.size(); ++k) {
     adjust::AdjustedPoint point;
@@ -101,6 +99,13 @@ pipeline::ProjectRun FakeRun(const sim::Truth& truth, double scale,
   return run;
 }
 
+pipeline::ProjectRun MovedRun(const sim::Truth& truth, double scale,
+                              const std::vector<Eigen::Vector3d>& offsets, double sigma) {
+  const Eigen::Matrix3d rotation =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  return FakeRun(truth, scale, rotation, Eigen::Vector3d(10, -4, 2), offsets, sigma);
+}
+
 TEST(PointPrecisionAccumulator, ASimilarityCopyOfTheTruthHasNoShapeError) {
   sim::Truth truth;
   for (int k = 0; k < 6; ++k) {
@@ -109,8 +114,8 @@ TEST(PointPrecisionAccumulator, ASimilarityCopyOfTheTruthHasNoShapeError) {
   }
   study::PointPrecisionAccumulator similarity(study::Alignment::kSimilarity);
   const std::vector<Eigen::Vector3d> none(truth.points.size(), Eigen::Vector3d::Zero());
-  similarity.Add(FakeRun(truth, 0.25, none, 2e-3), truth);
-  similarity.Add(FakeRun(truth, 4.0, none, 2e-3), truth);
+  similarity.Add(MovedRun(truth, 0.25, none, 2e-3), truth);
+  similarity.Add(MovedRun(truth, 4.0, none, 2e-3), truth);
   const study::PointPrecision result = similarity.Result();
   EXPECT_NEAR(result.empirical.rms_m, 0.0, 1e-12);
   // Covariances in the adjustment's units come back in metres through the similarity's scale.
@@ -129,11 +134,8 @@ TEST(PointPrecisionAccumulator, DirectComparisonMeasuresTheOffsets) {
   // not a target and must not count).
   std::vector<Eigen::Vector3d> offsets(truth.points.size(), Eigen::Vector3d(0, 0, 3e-3));
   offsets.back() = Eigen::Vector3d(1, 1, 1);
-  pipeline::ProjectRun run = FakeRun(truth, 1.0, offsets, 1e-3);
-  for (adjust::AdjustedPoint& point : run.adjustment.points) {
-    point.point_in_world = truth.points[&point - &run.adjustment.points[0]].position_m +
-                           offsets[&point - &run.adjustment.points[0]];
-  }
+  const pipeline::ProjectRun run =
+      FakeRun(truth, 1.0, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), offsets, 1e-3);
   study::PointPrecisionAccumulator direct(study::Alignment::kNone);
   direct.Add(run, truth);
   direct.Add(run, truth);
@@ -151,7 +153,7 @@ TEST(PointPrecisionAccumulator, NeedsTwoTrialsAndEnoughTargets) {
   truth.points.push_back({"A", sim::PointRole::kTarget, Eigen::Vector3d(0, 0, 0), 0.0});
   study::PointPrecisionAccumulator accumulator(study::Alignment::kNone);
   EXPECT_THROW(accumulator.Result(), InvalidArgumentError);
-  EXPECT_THROW(accumulator.Add(FakeRun(truth, 1.0, {Eigen::Vector3d::Zero()}, 1e-3), truth),
+  EXPECT_THROW(accumulator.Add(MovedRun(truth, 1.0, {Eigen::Vector3d::Zero()}, 1e-3), truth),
                InvalidArgumentError);
 }
 
