@@ -14,49 +14,10 @@
 #include "rtcal/core/units.h"
 #include "rtcal/surface/paraboloid.h"
 
+#include "core/seeded_random.h"
+
 namespace rtcal::sim {
 namespace {
-
-// Uniform and Gaussian numbers from the engine's raw output. std::normal_distribution's
-// algorithm is left to the standard library; this one is fixed, so a scenario regenerates the
-// same numbers wherever mt19937_64 is mt19937_64 (it is fully specified by the standard).
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  // In [0, 1): the top 53 bits.
-  double Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  // Box–Muller; both values of a pair are used.
-  double Gaussian() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    const double u = 1.0 - Uniform();  // (0, 1]: the logarithm stays finite
-    const double v = Uniform();
-    const double radius = std::sqrt(-2.0 * std::log(u));
-    spare_ = radius * std::sin(2.0 * kPi * v);
-    has_spare_ = true;
-    return radius * std::cos(2.0 * kPi * v);
-  }
-  Eigen::Vector2d Gaussian2() {
-    const double x = Gaussian();
-    return {x, Gaussian()};
-  }
-  Eigen::Vector3d Gaussian3() {
-    const double x = Gaussian();
-    const double y = Gaussian();
-    return {x, y, Gaussian()};
-  }
-  // In [0, n).
-  std::size_t Index(std::size_t n) {
-    return std::min(n - 1, static_cast<std::size_t>(Uniform() * static_cast<double>(n)));
-  }
-
- private:
-  std::mt19937_64 engine_;
-  bool has_spare_ = false;
-  double spare_ = 0.0;
-};
 
 // A camera at `centre` looking at `aim`, its image x horizontal (perpendicular to the world z
 // axis) before `roll` about the optical axis.
@@ -102,7 +63,7 @@ bool OnFormat(const camera::CameraCalibration& calibration, const Eigen::Vector2
 }  // namespace
 
 SimulatedProject SimulateProject(const Scenario& scenario) {
-  Random random(scenario.seed);
+  SeededRandom random(scenario.seed);
   SimulatedProject simulated;
   io::Project& project = simulated.project;
   Truth& truth = simulated.truth;

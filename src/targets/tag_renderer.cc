@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <random>
 
 #include <apriltag/apriltag.h>
 #include <fmt/format.h>
@@ -11,6 +10,7 @@
 
 #include "rtcal/core/error.h"
 
+#include "core/seeded_random.h"
 #include "targets/grey_image_cv.h"
 #include "targets/tag_family.h"
 
@@ -96,31 +96,6 @@ void CheckOptions(const TagRenderOptions& o) {
   require(o.bit_depth == 0 || o.bit_depth == 8 || o.bit_depth == 16, "bit_depth", "0, 8 or 16",
           o.bit_depth);
 }
-
-// Standard normal draws from the raw 64-bit output (Box–Muller), so that the noise does not
-// depend on the standard library's distributions (as in the sim module).
-class Gaussian {
- public:
-  explicit Gaussian(std::uint64_t seed) : engine_(seed) {}
-  double operator()() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    constexpr double kScale = 1.0 / 18446744073709551616.0;  // 2^-64
-    const double u1 = (static_cast<double>(engine_()) + 1.0) * kScale;
-    const double u2 = static_cast<double>(engine_()) * kScale;
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2 * M_PI * u2);
-    has_spare_ = true;
-    return r * std::cos(2 * M_PI * u2);
-  }
-
- private:
-  std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
 
 }  // namespace
 
@@ -309,7 +284,7 @@ void DegradeImage(GreyImage& image, const TagRenderOptions& options) {
   }
   const double cu = 0.5 * (width - 1), cv_ = 0.5 * (height - 1);
   const double half_diagonal2 = cu * cu + cv_ * cv_;
-  Gaussian gaussian(options.seed);
+  SeededRandom random(options.seed);  // the same picture for a seed anywhere
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {
       double value = image.at(u, v);
@@ -317,7 +292,7 @@ void DegradeImage(GreyImage& image, const TagRenderOptions& options) {
         const double r2 = ((u - cu) * (u - cu) + (v - cv_) * (v - cv_)) / half_diagonal2;
         value *= 1.0 + options.illumination_gradient * (u - cu) / width - options.vignetting * r2;
       }
-      if (options.noise_sigma > 0) value += options.noise_sigma * gaussian();
+      if (options.noise_sigma > 0) value += options.noise_sigma * random.Gaussian();
       if (options.bit_depth > 0) {
         const double levels = options.bit_depth == 8 ? 255.0 : 65535.0;
         value = std::round(std::clamp(value, 0.0, 1.0) * levels) / levels;
