@@ -229,6 +229,14 @@ PointPrecision PointPrecisionAccumulator::Result() const {
       root(column(&Trial::mean_square_z), &result.empirical.rms_z_standard_error_m);
   result.predicted.rms_m = root(column(&Trial::predicted_mean_square), nullptr);
   result.predicted.rms_z_m = root(column(&Trial::predicted_mean_square_z), nullptr);
+  // Every compared coordinate held (z alone may be, by levelling): no ratio to state, rather
+  // than a NaN or an infinity in the tables.
+  if (!(result.predicted.rms_m > 0.0) || !(result.predicted.rms_z_m > 0.0)) {
+    throw InvalidArgumentError("the compared targets",
+                               "coordinates the adjustment estimates (a predicted error > 0)",
+                               fmt::format("predicted RMS {:.3g} m, along z {:.3g} m",
+                                           result.predicted.rms_m, result.predicted.rms_z_m));
+  }
   // The predictions hardly vary between trials; the ratio's uncertainty is the empirical one's.
   result.ratio = result.empirical.rms_m / result.predicted.rms_m;
   result.ratio_standard_error = result.empirical.rms_standard_error_m / result.predicted.rms_m;

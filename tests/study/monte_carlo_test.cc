@@ -148,6 +148,21 @@ TEST(PointPrecisionAccumulator, DirectComparisonMeasuresTheOffsets) {
               1e-12);
 }
 
+TEST(PointPrecisionAccumulator, HeldTargetsGiveNoRatioRatherThanNaN) {
+  sim::Truth truth;
+  for (int k = 0; k < 4; ++k) {
+    truth.points.push_back(
+        {std::to_string(k), sim::PointRole::kTarget, Eigen::Vector3d(k, k * k, 1.0), 0.0});
+  }
+  const std::vector<Eigen::Vector3d> none(truth.points.size(), Eigen::Vector3d::Zero());
+  study::PointPrecisionAccumulator held(study::Alignment::kNone);
+  for (int trial = 0; trial < 2; ++trial) {
+    held.Add(FakeRun(truth, 1.0, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), none, 0.0),
+             truth);
+  }
+  EXPECT_THROW(held.Result(), InvalidArgumentError);
+}
+
 TEST(PointPrecisionAccumulator, NeedsTwoTrialsAndEnoughTargets) {
   sim::Truth truth;
   truth.points.push_back({"A", sim::PointRole::kTarget, Eigen::Vector3d(0, 0, 0), 0.0});
