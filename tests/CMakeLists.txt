@@ -1,5 +1,13 @@
 include(GoogleTest)
 
+# What every test-side target gets: where the reference data and the checkout are, and warnings.
+function(rtcal_test_target target)
+  target_compile_definitions(${target} PRIVATE
+    RTCAL_SHARED_DATA_DIR="${RTCAL_SHARED_DATA_DIR}"
+    RTCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  rtcal_target_warnings(${target})
+endfunction()
+
 # rtcal_add_gtest(<module> <name> SOURCES <files…> [LIBS <targets…>])
 # Builds tests/<module>/<name> and registers each TEST as ctest "<module>/<Suite.Test>".
 function(rtcal_add_gtest module name)
@@ -8,15 +16,24 @@ function(rtcal_add_gtest module name)
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE rtcal::rtcal GTest::gtest GTest::gmock GTest::gtest_main
                                           ${ARG_LIBS})
-  target_compile_definitions(${target} PRIVATE
-    RTCAL_SHARED_DATA_DIR="${RTCAL_SHARED_DATA_DIR}"
-    RTCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  rtcal_target_warnings(${target})
+  rtcal_test_target(${target})
   gtest_discover_tests(${target}
     TEST_PREFIX "${module}/"
     DISCOVERY_MODE PRE_TEST
     PROPERTIES LABELS "${module}")
 endfunction()
+
+# Simulators shared by several modules' tests (and the adjust benchmark), compiled once:
+# rtcal_test_network — a simulated network straight into adjust:: (tests/adjust/simulated_network.h);
+# rtcal_test_sim — scenarios through sim:: and the pipeline (tests/sim/sim_test_util.h).
+add_library(rtcal_test_network STATIC adjust/simulated_network.cc)
+target_link_libraries(rtcal_test_network PUBLIC rtcal::rtcal PRIVATE fmt::fmt)
+target_include_directories(rtcal_test_network PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/adjust")
+rtcal_test_target(rtcal_test_network)
+add_library(rtcal_test_sim STATIC sim/sim_test_util.cc)
+target_link_libraries(rtcal_test_sim PUBLIC rtcal::rtcal)
+target_include_directories(rtcal_test_sim PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/sim")
+rtcal_test_target(rtcal_test_sim)
 
 add_subdirectory(core)
 add_subdirectory(camera)

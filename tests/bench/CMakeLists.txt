@@ -10,10 +10,8 @@ target_compile_definitions(rtcal_adjust_bench PRIVATE
   RTCAL_SHARED_DATA_DIR="${RTCAL_SHARED_DATA_DIR}")
 rtcal_target_warnings(rtcal_adjust_bench)
 # The covariance benchmark's network comes from the tests' simulator.
-target_sources(rtcal_adjust_bench PRIVATE
-  simulated_covariance_network.cc "${PROJECT_SOURCE_DIR}/tests/adjust/simulated_network.cc")
-target_include_directories(rtcal_adjust_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests/adjust")
-target_link_libraries(rtcal_adjust_bench PRIVATE fmt::fmt)
+target_sources(rtcal_adjust_bench PRIVATE simulated_covariance_network.cc)
+target_link_libraries(rtcal_adjust_bench PRIVATE rtcal_test_network fmt::fmt)
 
 # Tag detection on a 24-megapixel image with 200 tags.
 add_executable(rtcal_targets_bench targets_bench.cc)

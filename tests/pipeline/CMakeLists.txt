@@ -1,2 +1,2 @@
 rtcal_add_gtest(pipeline run_project
-  SOURCES run_project_test.cc ../adjust/simulated_network.cc LIBS fmt::fmt)
+  SOURCES run_project_test.cc LIBS rtcal_test_network fmt::fmt)

@@ -1,5 +1,5 @@
 rtcal_add_gtest(sim scenario SOURCES scenario_test.cc)
-rtcal_add_gtest(sim simulate SOURCES simulate_test.cc sim_test_util.cc)
+rtcal_add_gtest(sim simulate SOURCES simulate_test.cc LIBS rtcal_test_sim)
 rtcal_add_gtest(sim ohio40 SOURCES ohio40_test.cc)
 
 # rtcal_ba sim: a bad scenario is bad input (exit 3) with file, line and field; the bundled
@@ -25,4 +25,4 @@ foreach(scenario plate_pair convergent_digital)
 endforeach()
 set_tests_properties("sim/rtcal_ba.sim_bad_scenario" "sim/rtcal_ba.sim_ohio40"
   "sim/rtcal_ba.sim_plate_pair" "sim/rtcal_ba.sim_convergent_digital" PROPERTIES LABELS sim)
-rtcal_add_gtest(sim pipeline SOURCES pipeline_test.cc sim_test_util.cc)
+rtcal_add_gtest(sim pipeline SOURCES pipeline_test.cc LIBS rtcal_test_sim)

@@ -3,6 +3,5 @@ rtcal_add_gtest(targets target_field SOURCES target_field_test.cc)
 rtcal_add_gtest(targets detection_accuracy SOURCES detection_accuracy_test.cc LIBS fmt::fmt)
 rtcal_add_gtest(targets calibration SOURCES calibration_test.cc LIBS fmt::fmt ${OpenCV_LIBS})
 rtcal_add_gtest(targets reflector_end_to_end
-  SOURCES reflector_end_to_end_test.cc ../sim/sim_test_util.cc LIBS fmt::fmt)
-target_include_directories(test_targets_reflector_end_to_end PRIVATE "${PROJECT_SOURCE_DIR}/tests/sim")
+  SOURCES reflector_end_to_end_test.cc LIBS rtcal_test_sim fmt::fmt)
 rtcal_add_gtest(targets photo_project SOURCES photo_project_test.cc LIBS fmt::fmt)
