@@ -49,10 +49,11 @@ void ParallelFor(int threads, std::size_t count, const Work& work) {
 // target(i, j) += Σ_r a(r, i) b(r, j) for row-major a (rows × ca) and b (rows × cb) into a
 // column-major target with leading dimension `stride` (plain loops: the blocks are tiny and
 // Eigen's dynamic-size products spend more on dispatch than on arithmetic here). CA, CB > 0 fix
-// the sizes at compile time, so that the common blocks' loops unroll and vectorise.
+// the sizes at compile time, so that the common blocks' loops unroll and vectorise; the pointers
+// never alias (__restrict__, which lets the compiler keep the blocks in registers).
 template <int CA, int CB>
-void AccumulateSized(const double* a, int ca, const double* b, int cb, int rows, double* target,
-                     int stride) {
+void AccumulateSized(const double* __restrict__ a, int ca, const double* __restrict__ b, int cb,
+                     int rows, double* __restrict__ target, int stride) {
   if constexpr (CA > 0) ca = CA;
   if constexpr (CB > 0) cb = CB;
   for (int r = 0; r < rows; ++r) {
@@ -67,18 +68,37 @@ void AccumulateSized(const double* a, int ca, const double* b, int cb, int rows,
 }
 
 // target(i, j) −= Σ_k y(i, k) w(j, k) for column-major y (na × t) and w (nb × t), target as
-// above; sized like AccumulateSized.
-template <int NA, int NB>
-void SubtractSized(const double* y, int na, const double* w, int nb, int t, double* target,
-                   int stride) {
+// above; sized like AccumulateSized, T > 0 fixing the point's tangent size t as well.
+template <int NA, int NB, int T>
+void SubtractSized(const double* __restrict__ y, int na, const double* __restrict__ w, int nb,
+                   int t, double* __restrict__ target, int stride) {
   if constexpr (NA > 0) na = NA;
   if constexpr (NB > 0) nb = NB;
+  if constexpr (T > 0) t = T;
   for (int j = 0; j < nb; ++j) {
     double* column = target + static_cast<std::ptrdiff_t>(j) * stride;
     for (int k = 0; k < t; ++k) {
       const double wjk = w[k * nb + j];
       const double* yk = y + k * na;
       for (int i = 0; i < na; ++i) column[i] -= yk[i] * wjk;
+    }
+  }
+}
+
+// y = w V⁻¹ for column-major w (na × t) and V⁻¹ (t × t), y column-major na × t; sized like
+// SubtractSized.
+template <int NA, int T>
+void TimesInverseSized(const double* __restrict__ w, int na, const double* __restrict__ inverse,
+                       int t, double* __restrict__ y) {
+  if constexpr (NA > 0) na = NA;
+  if constexpr (T > 0) t = T;
+  for (int k = 0; k < t; ++k) {
+    double* yk = y + k * na;
+    for (int r = 0; r < na; ++r) yk[r] = 0.0;
+    for (int l = 0; l < t; ++l) {
+      const double inverse_lk = inverse[k * t + l];
+      const double* wl = w + l * na;
+      for (int r = 0; r < na; ++r) yk[r] += wl[r] * inverse_lk;
     }
   }
 }
@@ -121,21 +141,29 @@ struct AccumulateKernel {
   }
 };
 
-template <int NA, int NB>
-struct SubtractKernel {
-  static void Run(const double* y, int na, const double* w, int nb, int t, double* target,
-                  int stride) {
-    SubtractSized<NA, NB>(y, na, w, nb, t, target, stride);
-  }
+// The elimination's kernels for a point of tangent size T (3, a free point: the common case
+// fixed at compile time; 0: run-time size).
+template <int T>
+struct PointKernels {
+  template <int NA, int NB>
+  struct Subtract {
+    static void Run(const double* y, int na, const double* w, int nb, int t, double* target,
+                    int stride) {
+      SubtractSized<NA, NB, T>(y, na, w, nb, t, target, stride);
+    }
+  };
+  // Only NA is used; the second size is the dispatch's and always 0 here.
+  template <int NA, int>
+  struct TimesInverse {
+    static void Run(const double* w, int na, const double* inverse, int t, double* y) {
+      TimesInverseSized<NA, T>(w, na, inverse, t, y);
+    }
+  };
 };
 
 void Accumulate(const double* a, int ca, const double* b, int cb, int rows, double* target,
                 int stride) {
   Dispatch<AccumulateKernel>(ca, cb, a, ca, b, cb, rows, target, stride);
-}
-
-void Subtract(const double* y, int na, const double* w, int nb, int t, double* target, int stride) {
-  Dispatch<SubtractKernel>(na, nb, y, na, w, nb, t, target, stride);
 }
 
 /// Decides whether a point's block V is invertible and, when it is, stores V⁻¹.
@@ -463,34 +491,35 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
       if (!point.invertible) continue;
       inverse = &point.v_inverse;
     }
-    // S −= W V⁻¹ Wᵀ over the pairs of reduced blocks the point connects, upper triangle.
-    for (int ea = point.w_begin; ea < point.w_end; ++ea) {
-      const WEntry& a = w_blocks_[static_cast<std::size_t>(ea)];
-      const double* wa = w_values_.get() + a.offset;
-      const int na = a.rows;
-      for (int k = 0; k < t; ++k) {
-        double* yk = y + k * na;
-        for (int r = 0; r < na; ++r) yk[r] = 0.0;
-        for (int l = 0; l < t; ++l) {
-          const double inverse_lk = (*inverse)(l, k);
-          const double* wl = wa + l * na;
-          for (int r = 0; r < na; ++r) yk[r] += wl[r] * inverse_lk;
+    // S −= W V⁻¹ Wᵀ over the pairs of reduced blocks the point connects, upper triangle; a
+    // free point's tangent size (3) fixed at compile time.
+    const auto eliminate = [&](auto kernels) {
+      using Kernels = decltype(kernels);
+      for (int ea = point.w_begin; ea < point.w_end; ++ea) {
+        const WEntry& a = w_blocks_[static_cast<std::size_t>(ea)];
+        const int na = a.rows;
+        Dispatch<Kernels::template TimesInverse>(na, 0, w_values_.get() + a.offset, na,
+                                                 inverse->data(), t, y);
+        const int oa = reduced_offset_[static_cast<std::size_t>(a.block)];
+        if (rhs != nullptr) {
+          for (int k = 0; k < t; ++k) {
+            for (int r = 0; r < na; ++r) (*rhs)(oa + r) += y[k * na + r] * point.gradient(k);
+          }
+        }
+        for (int eb = point.w_begin; eb < point.w_end; ++eb) {
+          const WEntry& b = w_blocks_[static_cast<std::size_t>(eb)];
+          const int ob = reduced_offset_[static_cast<std::size_t>(b.block)];
+          if (ob < oa) continue;
+          Dispatch<Kernels::template Subtract>(
+              na, b.rows, y, na, w_values_.get() + b.offset, b.rows, t,
+              schur->data() + oa + static_cast<std::ptrdiff_t>(ob) * reduced_size_, reduced_size_);
         }
       }
-      const int oa = reduced_offset_[static_cast<std::size_t>(a.block)];
-      if (rhs != nullptr) {
-        for (int k = 0; k < t; ++k) {
-          for (int r = 0; r < na; ++r) (*rhs)(oa + r) += y[k * na + r] * point.gradient(k);
-        }
-      }
-      for (int eb = point.w_begin; eb < point.w_end; ++eb) {
-        const WEntry& b = w_blocks_[static_cast<std::size_t>(eb)];
-        const int ob = reduced_offset_[static_cast<std::size_t>(b.block)];
-        if (ob < oa) continue;
-        Subtract(y, na, w_values_.get() + b.offset, b.rows, t,
-                 schur->data() + oa + static_cast<std::ptrdiff_t>(ob) * reduced_size_,
-                 reduced_size_);
-      }
+    };
+    if (t == 3) {
+      eliminate(PointKernels<3>{});
+    } else {
+      eliminate(PointKernels<0>{});
     }
   }
 }
