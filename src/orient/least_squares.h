@@ -154,4 +154,9 @@ inline std::vector<Eigen::MatrixXd> CovarianceBlocks(
   return result;
 }
 
+// Ceres' quaternion tangent δ is half the rotation vector (EigenQuaternionManifold::Plus is
+// [cos|δ|, sin|δ|·δ/|δ|] ⊗ q, a turn by 2|δ|): a tangent covariance's rotation rows and columns
+// scale by this to radians of rotation.
+inline constexpr double kRotationPerQuaternionTangent = 2.0;
+
 }  // namespace rtcal::orient::internal

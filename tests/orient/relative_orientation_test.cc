@@ -253,5 +253,33 @@ TEST(OrientRelatively, NormalCaseParaboloidThroughAbsoluteOrientation) {
   EXPECT_LT(plan_rms_m, 2.0 * predicted_plan_m);
 }
 
+// The scatter of the relative rotation over seeded noisy pairs against its predicted covariance —
+// in radians of rotation, as the header states (it was Ceres' half-angle quaternion tangent, a
+// quarter of the variance: this test fails by a factor 4 on that).
+TEST(RelativeOrientationMonteCarlo, RotationScatterMatchesItsCovariance) {
+  std::mt19937 rng(43);
+  RelativeOrientationOptions options;
+  options.ransac_threshold_m = 5.0 * std::sqrt(2.0) * 3e-6;
+  constexpr int kTrials = 150;
+  Eigen::Vector3d normalised_square_sum = Eigen::Vector3d::Zero();
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Pair pair = ConvergentPair(25, 3e-6, rng);
+    const RelativeOrientationResult result =
+        OrientRelatively(TestCamera(), TestCamera(), pair.pairs, options);
+    // The error as the header defines it: R̂ = exp([δ]×)·R, about the right camera's axes.
+    const Eigen::AngleAxisd error(result.right_from_left.rotation.toRotationMatrix() *
+                                  TrueRightFromLeft(pair).rotation.toRotationMatrix().transpose());
+    const Eigen::Vector3d delta = error.angle() * error.axis();
+    normalised_square_sum += delta.cwiseAbs2().cwiseQuotient(result.rotation_sigma_rad.cwiseAbs2());
+  }
+  // Each axis's mean normalised square (χ²(1) per trial) against its interval, 0.1 % each side.
+  const double low = ChiSquareQuantile(0.001, kTrials) / kTrials;
+  const double high = ChiSquareQuantile(0.999, kTrials) / kTrials;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_GT(normalised_square_sum(k) / kTrials, low) << "axis " << k;
+    EXPECT_LT(normalised_square_sum(k) / kTrials, high) << "axis " << k;
+  }
+}
+
 }  // namespace
 }  // namespace rtcal::orient
