@@ -8,6 +8,7 @@
 
 #include "rtcal/core/version.h"
 
+#include "deflection_command.h"
 #include "exit_codes.h"
 #include "project_command.h"
 #include "run_guarded.h"
@@ -38,6 +39,7 @@ int Main(int argc, char** argv) {
   rtcal::app::AddSurfaceCommand(app, run);
   rtcal::app::AddSimCommand(app, run);
   rtcal::app::AddStudyCommand(app, run);
+  rtcal::app::AddDeflectionCommands(app, run);
 
   try {
     app.parse(argc, argv);

@@ -86,7 +86,7 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     } else if (reflector.deviations == DeviationKind::kRandom) {
       dz = reflector.random_rms_m * random.Gaussian();
     }
-    const double design_z = target.xy_m.squaredNorm() / (4.0 * f);
+    const double design_z = reflector.flat ? 0.0 : target.xy_m.squaredNorm() / (4.0 * f);
     truth.points.push_back({target.id, PointRole::kTarget,
                             Eigen::Vector3d(target.xy_m.x(), target.xy_m.y(), design_z + dz), dz});
   }
@@ -96,7 +96,7 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
   std::map<std::string, Eigen::Vector3d> true_position;
   for (const TruePoint& point : truth.points) true_position[point.id] = point.position_m;
 
-  if (planned.size() >= 7) {
+  if (planned.size() >= 7 && !reflector.flat) {
     MeasuredPoints surface_points;
     for (const TruePoint& point : truth.points) {
       if (point.role == PointRole::kTarget)
@@ -139,7 +139,7 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     }
   } else {
     const double radius = 0.5 * reflector.diameter_m;
-    const double depth = radius * radius / (4.0 * f);
+    const double depth = reflector.flat ? 0.0 : radius * radius / (4.0 * f);
     const Eigen::Vector3d aim(0.0, 0.0, stations.aim_height_m.value_or(0.5 * depth));
     for (int i = 0; i < stations.images; ++i) {
       const double azimuth = 2.0 * kPi * i / stations.images;
@@ -368,7 +368,7 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
   for (const ForegroundPoint& point : control.foreground) {
     analysis.exclude_points.push_back(point.id);
   }
-  project.surface = analysis;
+  if (!reflector.flat) project.surface = analysis;
   project.output_directory = "results";
   project.output_unit = LengthUnit::kMillimetres;
   return simulated;

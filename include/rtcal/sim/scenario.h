@@ -102,8 +102,13 @@ enum class DeviationKind {
 };
 
 struct ReflectorSpec {
-  double focal_length_m = 0.0;  ///< Design f, > 0.
-  double diameter_m = 0.0;      ///< > 0.
+  double focal_length_m = 0.0;  ///< Design f, > 0 (ignored when `flat`).
+  /// A flat model instead of a reflector (deflection measurements, rtcal/deflection/): the design
+  /// surface is the plane z = 0 and the deviations are the model's displacements along z. The
+  /// project then has no surface analysis and the truth no best-fit focal length. Set in memory
+  /// only (the scenario file describes reflectors).
+  bool flat = false;
+  double diameter_m = 0.0;  ///< > 0.
   DeviationKind deviations = DeviationKind::kNone;
   std::filesystem::path deviation_file;      ///< Where the table came from (kTable).
   std::map<std::string, double> table_dz_m;  ///< kTable: dz along +z, metres.

@@ -1,0 +1,114 @@
+#include "deflection_command.h"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+#include <fmt/ranges.h>
+
+#include "rtcal/deflection/deflection_analysis.h"
+#include "rtcal/deflection/deflection_report.h"
+#include "rtcal/deflection/epoch_set.h"
+#include "rtcal/deflection/wing_simulation.h"
+
+#include "exit_codes.h"
+
+namespace rtcal::app {
+namespace {
+
+struct DeflectionArguments {
+  std::string epochs;
+  std::string output;
+  std::optional<double> alpha;
+  bool quiet = false;
+};
+
+int RunDeflection(const DeflectionArguments& args) {
+  deflection::EpochSet set = deflection::ReadEpochSet(args.epochs);
+  if (args.alpha) set.alpha = *args.alpha;
+  const std::filesystem::path directory =
+      args.output.empty() ? std::filesystem::path(args.epochs).parent_path() / "deflection"
+                          : std::filesystem::path(args.output);
+  Reporter reporter;
+  if (!args.quiet) {
+    reporter.OnProgress([](const Progress& p) {
+      fmt::print(std::cerr, "rtcal_ba deflection: {}/{} {}\n", p.done, p.total, p.message);
+      return ProgressAction::kContinue;
+    });
+  }
+  const deflection::DeflectionAnalysis analysis = deflection::AnalyseDeflection(set, {}, reporter);
+  deflection::WriteDeflectionReport(analysis, directory);
+
+  fmt::print("{}: {} epochs, reference {}, α = {}\n", analysis.name, analysis.epochs.size(),
+             analysis.reference_id, analysis.alpha);
+  for (const deflection::EpochComparison& c : analysis.comparisons) {
+    double max_dz = 0.0;
+    for (const auto& d : c.points) {
+      if (std::abs(d.displacement_m.z()) > std::abs(max_dz)) max_dz = d.displacement_m.z();
+    }
+    fmt::print("  {}: {} of {} points displaced, largest dz {:+.3f} mm, control {}\n", c.epoch_id,
+               c.significant, c.points.size(), 1e3 * max_dz,
+               c.congruence.congruent
+                   ? "congruent"
+                   : fmt::format("moved: {}", fmt::join(c.congruence.moved, ", ")));
+  }
+  int within = 0;
+  for (const auto& p : analysis.plugs) within += p.within ? 1 : 0;
+  fmt::print("  plugs: {} of {} heights within their predicted precision\n", within,
+             analysis.plugs.size());
+  fmt::print("  wrote {}\n", (directory / "report.md").string());
+  return kExitSuccess;
+}
+
+int RunDeflectionSim(const std::string& scenario_path, const std::string& output) {
+  const deflection::WingScenario scenario = deflection::ReadWingScenario(scenario_path);
+  std::filesystem::path directory = output.empty()
+                                        ? std::filesystem::path(scenario_path).parent_path()
+                                        : std::filesystem::path(output);
+  if (directory.empty()) directory = ".";
+  const deflection::SimulatedWing wing = deflection::SimulateWing(scenario);
+  deflection::WriteSimulatedWing(wing, directory);
+  fmt::print("{}: {} epochs ({} dynamic), {} points per epoch\n", scenario.name,
+             wing.set.epochs.size(), scenario.dynamic ? scenario.dynamic->samples : 0,
+             wing.projects.front().truth.points.size());
+  fmt::print("  wrote {}\n", (directory / "epochs.yaml").string());
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void AddDeflectionCommands(CLI::App& app, std::function<int()>& run) {
+  auto args = std::make_shared<DeflectionArguments>();
+  CLI::App* command = app.add_subcommand(
+      "deflection", "Deflection measurement: displacements between epochs of a model under load");
+  command->add_option("epochs", args->epochs, "epoch file (schema: rtcal/deflection/epoch_set.h)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("-o,--output", args->output,
+                      "report directory (default: 'deflection' beside the epoch file)");
+  command
+      ->add_option("--alpha", args->alpha, "significance level of the tests (default: the file's)")
+      ->check(CLI::Range(1e-6, 0.5));
+  command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
+  command->callback([args, &run] { run = [args] { return RunDeflection(*args); }; });
+
+  auto scenario = std::make_shared<std::pair<std::string, std::string>>();
+  CLI::App* sim = app.add_subcommand(
+      "deflection-sim", "Simulate the epochs of a wing-deflection scenario with known truth");
+  sim->add_option("scenario", scenario->first,
+                  "scenario file (schema: rtcal/deflection/wing_simulation.h)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sim->add_option("-o,--output", scenario->second,
+                  "output directory (default: the scenario's directory)");
+  sim->callback([scenario, &run] {
+    run = [scenario] { return RunDeflectionSim(scenario->first, scenario->second); };
+  });
+}
+
+}  // namespace rtcal::app

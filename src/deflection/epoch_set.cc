@@ -1,0 +1,179 @@
+#include "rtcal/deflection/epoch_set.h"
+
+#include <set>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "rtcal/core/atomic_file.h"
+#include "rtcal/core/error.h"
+#include "rtcal/core/units.h"
+
+#include "deflection/analysis_field.h"
+#include "io/yaml_field.h"
+
+namespace rtcal::deflection {
+namespace {
+
+using io::Field;
+
+// The shortest text that reads back as the same double (yaml-cpp prints 17 digits).
+std::string Number(double value) { return fmt::format("{}", value); }
+
+std::filesystem::path Resolve(const std::filesystem::path& base, const std::string& relative) {
+  return (base / relative).lexically_normal();
+}
+
+ModelGeometry ReadModel(const Field& model) {
+  model.OnlyKeys({"unit", "outline", "span_axis", "root", "series_points"});
+  ModelGeometry geometry;
+  geometry.unit = model["unit"].Unit();
+  const double scale = MetresPer(geometry.unit);
+  if (model.Has("outline")) {
+    const Field outline = model["outline"];
+    if (!outline.IsSequence()) outline.Fail("must be a list of [x, y] pairs");
+    for (std::size_t k = 0; k < outline.size(); ++k) {
+      const Field vertex = outline[k];
+      if (!vertex.IsSequence() || vertex.size() != 2) vertex.Fail("must be a pair [x, y]");
+      geometry.outline_m.emplace_back(scale * vertex[0].Number(), scale * vertex[1].Number());
+    }
+    if (geometry.outline_m.size() < 3) outline.Fail("must have at least 3 vertices");
+  }
+  if (model.Has("span_axis")) {
+    geometry.span_axis = model["span_axis"].Choice({"x", "y"}) == "x" ? 0 : 1;
+  }
+  if (model.Has("root")) geometry.root_m = scale * model["root"].Number();
+  if (model.Has("series_points")) {
+    const Field points = model["series_points"];
+    if (!points.IsSequence()) points.Fail("must be a list of point ids");
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      geometry.series_points.push_back(points[k].String());
+    }
+  }
+  return geometry;
+}
+
+// An epoch's exposure must be in the log with exactly the project's images.
+void CheckExposure(const Epoch& epoch, const EpochSet& set, const Field& field) {
+  std::set<std::string> logged;
+  for (const capture::ExposureRecord& record : set.exposures) {
+    if (record.counter == *epoch.exposure) logged.insert(record.image_id);
+  }
+  if (logged.empty()) {
+    field.Fail(fmt::format("is exposure {}, which the exposure log {} does not hold",
+                           *epoch.exposure, set.exposure_log_path.string()));
+  }
+  std::set<std::string> images;
+  for (const io::ProjectImage& image : epoch.project.images) images.insert(image.id);
+  if (logged != images) {
+    std::string list;
+    for (const std::string& id : logged) list += (list.empty() ? "" : ", ") + id;
+    field.Fail(fmt::format("is exposure {}, whose logged images ({}) are not the project's",
+                           *epoch.exposure, list));
+  }
+}
+
+}  // namespace
+
+const Epoch& EpochSet::Find(const std::string& id) const {
+  for (const Epoch& epoch : epochs) {
+    if (epoch.id == id) return epoch;
+  }
+  throw InvalidArgumentError("epoch id", "an epoch of the set", "'" + id + "'");
+}
+
+EpochSet ReadEpochSet(const std::filesystem::path& path) {
+  const Field root(io::LoadYamlFile(path, "epoch file"), "", path.string());
+  root.OnlyKeys(
+      {"rtcal_epochs", "name", "reference", "exposure_log", "model", "analysis", "epochs"});
+  const Field version = root["rtcal_epochs"];
+  if (version.As<int>("an integer") != kEpochSchemaVersion) {
+    version.Fail(fmt::format("must be {}, got {}", kEpochSchemaVersion, version.Number()));
+  }
+  const std::filesystem::path base = path.parent_path();
+  EpochSet set;
+  set.path = path;
+  set.name = root["name"].String();
+  set.reference_id = root["reference"].String();
+  if (root.Has("exposure_log")) {
+    set.exposure_log_path = Resolve(base, root["exposure_log"].String());
+    set.exposures = capture::ReadExposureLog(set.exposure_log_path.string()).records;
+  }
+  if (root.Has("model")) set.model = ReadModel(root["model"]);
+  if (root.Has("analysis")) set.alpha = ReadAlpha(root["analysis"], set.alpha);
+  const Field epochs = root["epochs"];
+  if (!epochs.IsSequence() || epochs.size() < 2) {
+    epochs.Fail("must be a list of at least two epochs (the reference and one more)");
+  }
+  std::set<std::string> ids;
+  for (std::size_t k = 0; k < epochs.size(); ++k) {
+    const Field item = epochs[k];
+    item.OnlyKeys({"id", "load", "project", "exposure"});
+    Epoch epoch;
+    epoch.id = item["id"].String();
+    if (!ids.insert(epoch.id).second) item["id"].Fail("is given to two epochs");
+    if (item.Has("load")) epoch.load = item["load"].String();
+    epoch.project_path = Resolve(base, item["project"].String());
+    epoch.project = io::ReadProject(epoch.project_path);
+    if (item.Has("exposure")) {
+      if (set.exposure_log_path.empty()) {
+        item["exposure"].Fail("needs the exposure_log the set does not name");
+      }
+      epoch.exposure = item["exposure"].As<std::int64_t>("an exposure counter");
+      CheckExposure(epoch, set, item["exposure"]);
+    }
+    set.epochs.push_back(std::move(epoch));
+  }
+  if (!ids.count(set.reference_id)) {
+    root["reference"].Fail(fmt::format("is '{}', which is no epoch of the set", set.reference_id));
+  }
+  return set;
+}
+
+void WriteEpochSet(const EpochSet& set, const std::filesystem::path& path) {
+  const std::filesystem::path base = path.parent_path();
+  auto relative = [&](const std::filesystem::path& p) {
+    return p.is_absolute() ? p.lexically_relative(base).generic_string() : p.generic_string();
+  };
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "rtcal_epochs" << YAML::Value << kEpochSchemaVersion;
+  out << YAML::Key << "name" << YAML::Value << set.name;
+  out << YAML::Key << "reference" << YAML::Value << set.reference_id;
+  if (!set.exposure_log_path.empty()) {
+    out << YAML::Key << "exposure_log" << YAML::Value << relative(set.exposure_log_path);
+  }
+  const ModelGeometry& model = set.model;
+  const double scale = 1.0 / MetresPer(model.unit);
+  out << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "unit" << YAML::Value << LengthUnitSymbol(model.unit);
+  if (!model.outline_m.empty()) {
+    out << YAML::Key << "outline" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const Eigen::Vector2d& v : model.outline_m) {
+      out << YAML::Flow << YAML::BeginSeq << Number(scale * v.x()) << Number(scale * v.y())
+          << YAML::EndSeq;
+    }
+    out << YAML::EndSeq;
+  }
+  out << YAML::Key << "span_axis" << YAML::Value << (model.span_axis == 0 ? "x" : "y");
+  out << YAML::Key << "root" << YAML::Value << Number(scale * model.root_m);
+  if (!model.series_points.empty()) {
+    out << YAML::Key << "series_points" << YAML::Value << YAML::Flow << model.series_points;
+  }
+  out << YAML::EndMap;
+  out << YAML::Key << "analysis" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+      << "alpha" << YAML::Value << Number(set.alpha) << YAML::EndMap;
+  out << YAML::Key << "epochs" << YAML::Value << YAML::BeginSeq;
+  for (const Epoch& epoch : set.epochs) {
+    out << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "id" << YAML::Value << epoch.id;
+    out << YAML::Key << "load" << YAML::Value << epoch.load;
+    out << YAML::Key << "project" << YAML::Value << relative(epoch.project_path);
+    if (epoch.exposure) out << YAML::Key << "exposure" << YAML::Value << *epoch.exposure;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  WriteFileAtomically(path, std::string(out.c_str()) + "\n");
+}
+
+}  // namespace rtcal::deflection

@@ -1,0 +1,11 @@
+# deflection: epochs, displacements and their tests, congruence, plugs, series, report, simulation.
+rtcal_add_gtest(deflection epoch_set SOURCES epoch_set_test.cc)
+rtcal_add_gtest(deflection analysis SOURCES deflection_analysis_test.cc wing_test_util.cc)
+rtcal_add_gtest(deflection monte_carlo SOURCES deflection_monte_carlo_test.cc wing_test_util.cc)
+
+# The CLI: the bundled example regenerates byte for byte and its report is written.
+add_test(NAME deflection/cli_regenerates_and_reports
+         COMMAND ${CMAKE_COMMAND} -DBA=$<TARGET_FILE:rtcal_ba> -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_report.cmake)
+set_tests_properties(deflection/cli_regenerates_and_reports PROPERTIES LABELS deflection)

@@ -1,0 +1,33 @@
+# rtcal_ba deflection-sim regenerates calib/wing exactly, and rtcal_ba deflection writes the report.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK}/wing)
+file(COPY ${SOURCE}/calib/wing/scenario.yaml DESTINATION ${WORK}/wing)
+# The scenario names its camera relative to itself: give the copy the same neighbourhood.
+file(COPY ${SOURCE}/calib/cameras DESTINATION ${WORK})
+execute_process(COMMAND ${BA} deflection-sim ${WORK}/wing/scenario.yaml RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "rtcal_ba deflection-sim exited with ${rc}")
+endif()
+foreach(file epochs.yaml exposures.tsv ref/project.yaml ref/I01.csv ref/control.csv ref/truth.json
+        P3/I02.csv T05/I02.csv T05/truth.json)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/wing/${file}
+                          ${SOURCE}/calib/wing/${file} RESULT_VARIABLE different)
+  if(different)
+    message(FATAL_ERROR "calib/wing/${file} differs from what the scenario regenerates")
+  endif()
+endforeach()
+execute_process(COMMAND ${BA} deflection ${WORK}/wing/epochs.yaml --output ${WORK}/report --quiet
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "rtcal_ba deflection exited with ${rc}: ${out}")
+endif()
+foreach(file report.md displacements.csv deflection-curve.svg time-series.svg
+        displacements-P3.svg)
+  if(NOT EXISTS ${WORK}/report/${file})
+    message(FATAL_ERROR "rtcal_ba deflection did not write ${file}")
+  endif()
+endforeach()
+file(READ ${WORK}/report/report.md report)
+if(NOT report MATCHES "## Plug heights" OR NOT report MATCHES "Simultaneity")
+  message(FATAL_ERROR "report.md lacks its plug or simultaneity section")
+endif()

@@ -1,0 +1,161 @@
+#include "rtcal/deflection/deflection_analysis.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "rtcal/core/statistics.h"
+#include "rtcal/core/units.h"
+#include "rtcal/deflection/epoch_set.h"
+#include "rtcal/deflection/wing_simulation.h"
+
+#include "wing_test_util.h"
+
+namespace rtcal::deflection {
+namespace {
+
+using testing::TestScenario;
+using testing::TrueDisplacements;
+
+TEST(ChiSquare, DistributionFunctionMatchesClosedForms) {
+  // χ²(2): 1 − e^(−x/2); χ²(1): erf(√(x/2)); χ²(3): erf(√(x/2)) − √(2x/π)·e^(−x/2).
+  for (const double x : {0.1, 1.0, 3.0, 7.8, 20.0}) {
+    EXPECT_NEAR(ChiSquareCdf(x, 2), 1.0 - std::exp(-0.5 * x), 1e-12) << x;
+    EXPECT_NEAR(ChiSquareCdf(x, 1), std::erf(std::sqrt(0.5 * x)), 1e-12) << x;
+    EXPECT_NEAR(ChiSquareCdf(x, 3),
+                std::erf(std::sqrt(0.5 * x)) - std::sqrt(2.0 * x / kPi) * std::exp(-0.5 * x), 1e-12)
+        << x;
+  }
+}
+
+TEST(ChiSquare, QuantileInvertsTheDistributionFunction) {
+  for (const double dof : {1.0, 3.0, 10.0, 75.0}) {
+    for (const double p : {0.01, 0.5, 0.95, 0.999}) {
+      EXPECT_NEAR(ChiSquareCdf(ChiSquareQuantileExact(p, dof), dof), p, 1e-10);
+    }
+  }
+  // χ²(1) quantile is the squared normal quantile.
+  const double z = NormalQuantile(0.975);
+  EXPECT_NEAR(ChiSquareQuantileExact(0.95, 1), z * z, 1e-8);
+  EXPECT_THROW(ChiSquareQuantileExact(1.0, 3), InvalidArgumentError);
+}
+
+TEST(FisherDistribution, MatchesClosedFormsAndInverts) {
+  // F(2, 2): x / (1 + x); F(1, ν) = t(ν)²; F(h, ∞) → χ²(h) / h.
+  for (const double x : {0.2, 1.0, 4.0}) {
+    EXPECT_NEAR(FisherCdf(x, 2, 2), x / (1.0 + x), 1e-12) << x;
+  }
+  const double t = StudentTQuantile(0.975, 30);
+  EXPECT_NEAR(FisherQuantile(0.95, 1, 30), t * t, 1e-4);  // Hill's t is good to 1e-6
+  EXPECT_NEAR(FisherQuantile(0.95, 77, 1e7), ChiSquareQuantileExact(0.95, 77) / 77, 1e-4);
+  for (const double p : {0.05, 0.5, 0.99}) {
+    EXPECT_NEAR(FisherCdf(FisherQuantile(p, 77, 122), 77, 122), p, 1e-10);
+  }
+}
+
+// One simulated load case against the reference: the deflections are found, within their
+// standard errors, and the undeflected control stays congruent.
+TEST(DeflectionAnalysis, RecoversSimulatedDeflectionsWithinTheirStandardErrors) {
+  const SimulatedWing wing = SimulateWing(TestScenario({{"ref", 0.0}, {"P", -1.0e-3}}, 11));
+  const DeflectionAnalysis analysis = AnalyseDeflection(wing.set);
+  ASSERT_EQ(analysis.comparisons.size(), 1u);
+  const EpochComparison& comparison = analysis.comparisons.front();
+  EXPECT_TRUE(comparison.congruence.congruent) << comparison.congruence.f_statistic;
+  EXPECT_TRUE(comparison.congruence.moved.empty());
+  const auto truth = TrueDisplacements(wing, 1);
+  double sum_w2 = 0.0;
+  int n = 0;
+  int displaced_tip = 0;
+  for (const PointDisplacement& d : comparison.points) {
+    const Eigen::Vector3d error = d.displacement_m - truth.at(d.point_id);
+    const Eigen::Vector3d sigma = d.StandardErrors();
+    for (int axis = 0; axis < 3; ++axis) {
+      // 4σ per coordinate: with ~120 coordinates one beyond 4σ has a probability below 1 %.
+      EXPECT_LT(std::abs(error[axis]), 4.0 * sigma[axis]) << d.point_id << " axis " << axis;
+      sum_w2 += error[axis] * error[axis] / (sigma[axis] * sigma[axis]);
+      ++n;
+    }
+    // The two outer rows deflect by 0.78 mm or more, above 8σ of a displacement: every one
+    // must be displaced (the test's power there is 1 to many digits).
+    if (truth.at(d.point_id).z() < -0.7e-3) {
+      EXPECT_TRUE(d.significant) << d.point_id;
+      ++displaced_tip;
+    }
+  }
+  EXPECT_EQ(displaced_tip, 10);
+  // Mean squared standardised error ≈ 1: its χ²(n)/n 99.9 % interval.
+  const double mean_w2 = sum_w2 / n;
+  EXPECT_GT(mean_w2, ChiSquareQuantileExact(0.0005, n) / n);
+  EXPECT_LT(mean_w2, ChiSquareQuantileExact(0.9995, n) / n);
+}
+
+TEST(DeflectionAnalysis, CongruenceTestCatchesAndLocalisesAMovedControlPoint) {
+  WingScenario scenario = TestScenario({{"ref", 0.0}, {"P", -0.5e-3}}, 12);
+  // 1 mm up, a corner of the board that lifted: ~10σ of a control point's height difference
+  // between two free networks, which raises the global statistic's mean (h = 77) by ~100.
+  scenario.moved_control.push_back({"P", "G1-5", Eigen::Vector3d(0.0, 0.0, 1.0e-3)});
+  const SimulatedWing wing = SimulateWing(scenario);
+  const DeflectionAnalysis analysis = AnalyseDeflection(wing.set);
+  const CongruenceTest& test = analysis.comparisons.front().congruence;
+  EXPECT_FALSE(test.congruent) << test.f_statistic << " ≤ " << test.critical;
+  ASSERT_EQ(test.moved.size(), 1u);
+  EXPECT_EQ(test.moved.front(), "G1-5");
+  EXPECT_LE(
+      test.remaining_f_statistic,
+      FisherQuantile(1.0 - analysis.alpha, test.remaining_degrees_of_freedom, test.redundancy));
+  EXPECT_EQ(test.stable.size() + 1, static_cast<std::size_t>(test.control_points));
+  EXPECT_NE(analysis.comparisons.front().datum.find("G1-5"), std::string::npos);
+}
+
+TEST(DeflectionAnalysis, DynamicSeriesTakesTimesAndSimultaneityFromTheLog) {
+  WingScenario scenario = TestScenario({{"ref", 0.0}, {"P", -0.5e-3}}, 13, true);
+  scenario.dynamic->samples = 3;
+  const SimulatedWing wing = SimulateWing(scenario);
+  const DeflectionAnalysis analysis = AnalyseDeflection(wing.set);
+  ASSERT_EQ(analysis.series.size(), 3u);
+  ASSERT_TRUE(analysis.simultaneity.has_value());
+  for (std::size_t i = 0; i < analysis.series.size(); ++i) {
+    const SeriesSample& sample = analysis.series[i];
+    // The log's instants: pair i's first exposure at i·interval, its second Δt later.
+    const double dt = 1e-9 * static_cast<double>(wing.exposures[2 * i + 1].instant.mid_ns -
+                                                 wing.exposures[2 * i].instant.mid_ns);
+    EXPECT_NEAR(sample.simultaneity_s, dt, 1e-12);
+    EXPECT_NEAR(sample.time_s,
+                i * scenario.dynamic->interval_s + 0.5 * dt -
+                    0.5 * (1e-9 * static_cast<double>(wing.exposures[1].instant.mid_ns -
+                                                      wing.exposures[0].instant.mid_ns)),
+                1e-9);
+    ASSERT_FALSE(analysis.series_points.empty());
+    // The tip row's deflection is the truth's of the first exposure within 4σ plus the motion
+    // during Δt (the bound the analysis states).
+    const auto truth = TrueDisplacements(wing, 2 + i);
+    for (std::size_t p = 0; p < analysis.series_points.size(); ++p) {
+      const double true_dz = truth.at(analysis.series_points[p]).z();
+      EXPECT_LT(std::abs(sample.dz_m[p] - true_dz),
+                4.0 * sample.sigma_m[p] + analysis.simultaneity->error_bound_m)
+          << sample.epoch_id << " " << analysis.series_points[p];
+    }
+  }
+  EXPECT_NEAR(analysis.simultaneity->error_bound_m,
+              analysis.simultaneity->max_speed_m_per_s * analysis.simultaneity->max_offset_s,
+              1e-15);
+}
+
+// The bundled example: the plugs' heights within their predicted precision.
+TEST(DeflectionAnalysis, BundledExamplePlugHeightsWithinPredictedPrecision) {
+  EpochSet set = ReadEpochSet(RTCAL_SOURCE_DIR "/calib/wing/epochs.yaml");
+  // The static epochs suffice for the plugs (the dynamic ones are the CLI test's).
+  set.epochs.erase(std::remove_if(set.epochs.begin(), set.epochs.end(),
+                                  [](const Epoch& e) { return e.exposure.has_value(); }),
+                   set.epochs.end());
+  const DeflectionAnalysis analysis = AnalyseDeflection(set);
+  ASSERT_EQ(analysis.plugs.size(), 3 * set.epochs.size());
+  for (const PlugCheck& plug : analysis.plugs) {
+    EXPECT_TRUE(plug.within) << plug.epoch_id << " " << plug.point_id << " w " << plug.w;
+    EXPECT_GT(plug.sigma_m, 0.0);
+    EXPECT_LT(plug.sigma_m, 0.1e-3);  // the design's ~40 µm, far below the plugs' steps
+  }
+}
+
+}  // namespace
+}  // namespace rtcal::deflection
