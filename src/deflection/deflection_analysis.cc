@@ -242,6 +242,7 @@ DeflectionAnalysis AnalyseDeflection(const EpochSet& set, const DeflectionOption
     return reporter.Report({"deflection", ++done, total, message}) == ProgressAction::kContinue;
   };
 
+  set.Find(set.reference_id);  // throws for a reference that is no epoch of the set
   std::vector<EpochWork> work(set.epochs.size());
   std::size_t reference = 0;
   std::set<std::string> excluded;  // control and check points: not series points

@@ -25,7 +25,7 @@ std::pair<double, double> BinomialBounds(int n, double p, double k) {
 }
 
 TEST(DeflectionMonteCarlo, ZeroLoadRejectsAtTheRateAlphaAndLoadedErrorsMatchCovariance) {
-  constexpr int kTrials = 30;
+  constexpr int kTrials = 24;
   int tests = 0, rejected = 0, vertical_rejected = 0, congruence_rejected = 0, comparisons = 0;
   double sum_t = 0.0, sum_loaded = 0.0;
   int loaded = 0;

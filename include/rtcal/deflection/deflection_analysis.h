@@ -167,8 +167,8 @@ struct DeflectionOptions {
 };
 
 /// Runs the analysis the file comment describes. Throws what the adjustments throw
-/// (`GeometryError`, `RankDefectError`, `SolveError`), `InvalidArgumentError` when the epochs
-/// share fewer than 3 control points or a series point is no point of the dynamic epochs.
+/// (`GeometryError`, `RankDefectError`, `SolveError`), `InvalidArgumentError` when the reference is
+/// no epoch of the set, the epochs share fewer than 3 control points or a series point is no point of the dynamic epochs.
 RTCAL_EXPORT DeflectionAnalysis AnalyseDeflection(const EpochSet& set,
                                                   const DeflectionOptions& options = {},
                                                   const Reporter& reporter = {});
