@@ -53,9 +53,9 @@ int RunDeflection(const DeflectionArguments& args) {
     }
     fmt::print("  {}: {} of {} points displaced, largest dz {:+.3f} mm, control {}\n", c.epoch_id,
                c.significant, c.points.size(), 1e3 * max_dz,
-               c.congruence.congruent
-                   ? "congruent"
-                   : fmt::format("moved: {}", fmt::join(c.congruence.moved, ", ")));
+               c.congruence.congruent ? "congruent"
+                                      : fmt::format("not congruent at α, released {}",
+                                                    fmt::join(c.congruence.moved, ", ")));
   }
   int within = 0;
   for (const auto& p : analysis.plugs) within += p.within ? 1 : 0;

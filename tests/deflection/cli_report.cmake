@@ -1,4 +1,5 @@
-# rtcal_ba deflection-sim regenerates calib/wing exactly, and rtcal_ba deflection writes the report.
+# rtcal_ba deflection-sim regenerates calib/wing exactly, rtcal_ba deflection writes the report
+# and refuses a malformed epoch file.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK}/wing)
 file(COPY ${SOURCE}/calib/wing/scenario.yaml DESTINATION ${WORK}/wing)
@@ -30,4 +31,10 @@ endforeach()
 file(READ ${WORK}/report/report.md report)
 if(NOT report MATCHES "## Plug heights" OR NOT report MATCHES "Simultaneity")
   message(FATAL_ERROR "report.md lacks its plug or simultaneity section")
+endif()
+# A malformed epoch file: bad input (exit 3), the message naming the field.
+file(WRITE ${WORK}/bad.yaml "rtcal_epochs: 1\nname: bad\nreference: ref\nepochs: 3\n")
+execute_process(COMMAND ${BA} deflection ${WORK}/bad.yaml RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 3 OR NOT err MATCHES "field epochs")
+  message(FATAL_ERROR "a malformed epoch file gave exit ${rc}: ${err}")
 endif()
