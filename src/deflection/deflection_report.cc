@@ -189,7 +189,7 @@ std::string DeflectionCurveSvg(const DeflectionAnalysis& a,
     if (IsDynamic(a, c.epoch_id)) continue;
     PlotSeries s;
     s.label = c.epoch_id;
-    s.colour = Colour(series.size());
+    s.colour = Colour(series.size() / 2);  // two series per epoch: points and curve
     s.joined = false;
     std::vector<const PointDisplacement*> points;
     for (const PointDisplacement& d : c.points) {
@@ -197,15 +197,31 @@ std::string DeflectionCurveSvg(const DeflectionAnalysis& a,
     }
     std::sort(points.begin(), points.end(),
               [&](auto* p, auto* q) { return SpanDistance(a, *p) < SpanDistance(a, *q); });
+    // The curve: the mean d_z of each span station (the points at one span distance), joined.
+    const double kStation = 1e-3 / MetresPer(a.model.unit);
+    PlotSeries mean;
+    mean.colour = s.colour;
+    int at_station = 0;
     for (const PointDisplacement* d : points) {
-      s.x.push_back(SpanDistance(a, *d));
-      s.y.push_back(kMm * d->displacement_m.z());
+      const double span = SpanDistance(a, *d);
+      const double dz = kMm * d->displacement_m.z();
+      s.x.push_back(span);
+      s.y.push_back(dz);
       s.error.push_back(kMm * d->StandardErrors().z());
+      // One station: adjusted span positions within 1 mm of each other.
+      if (mean.x.empty() || std::abs(span - mean.x.back()) > kStation) {
+        mean.x.push_back(span);
+        mean.y.push_back(dz);
+        at_station = 1;
+      } else {
+        mean.y.back() += (dz - mean.y.back()) / ++at_station;
+      }
     }
     series.push_back(std::move(s));
+    series.push_back(std::move(mean));
   }
   return LinePlotSvg(
-      {"Deflection along the span (±1σ)",
+      {"Deflection along the span (points ±1σ, line: mean per span station)",
        fmt::format("distance from the root ({})", LengthUnitSymbol(a.model.unit)), "dz (mm)"},
       series);
 }

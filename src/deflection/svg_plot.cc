@@ -78,8 +78,8 @@ std::string LinePlotSvg(const PlotFrame& frame, const std::vector<PlotSeries>& s
       "transform='rotate(-90 16 {:.1f})'>{}</text>\n",
       kLeft + w / 2, frame.height - 12, XmlEscaped(frame.x_label), kTop + h / 2, kTop + h / 2,
       XmlEscaped(frame.y_label));
-  for (std::size_t i = 0; i < series.size(); ++i) {
-    const PlotSeries& s = series[i];
+  int legend = 0;
+  for (const PlotSeries& s : series) {
     if (s.joined && s.x.size() > 1) {
       std::string points;
       for (std::size_t k = 0; k < s.x.size(); ++k) {
@@ -97,7 +97,8 @@ std::string LinePlotSvg(const PlotFrame& frame, const std::vector<PlotSeries>& s
       svg += fmt::format("<circle cx='{:.1f}' cy='{:.1f}' r='3' fill='{}'/>\n", sx(s.x[k]),
                          sy(s.y[k]), s.colour);
     }
-    const double ly = kTop + 12 + 18 * static_cast<double>(i);
+    if (s.label.empty()) continue;  // an unlabelled series shares its colour's legend entry
+    const double ly = kTop + 12 + 18 * static_cast<double>(legend++);
     svg += fmt::format(
         "<line x1='{0:.1f}' y1='{1:.1f}' x2='{2:.1f}' y2='{1:.1f}' stroke='{3}' stroke-width='2'/>"
         "<text x='{4:.1f}' y='{5:.1f}' font-size='11'>{6}</text>\n",

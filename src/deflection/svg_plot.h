@@ -10,7 +10,7 @@
 namespace rtcal::deflection {
 
 struct PlotSeries {
-  std::string label;
+  std::string label;   // empty: no legend entry
   std::string colour;  // SVG colour
   std::vector<double> x, y;
   std::vector<double> error;  // ± half-length of each error bar in y; empty: none

@@ -8,7 +8,8 @@
 ///     series and the simultaneity's effect;
 ///   - `displacements-<epoch>.svg`: plan view over the model outline, horizontal displacements as
 ///     exaggerated arrows and vertical ones as circles (scales stated on the plot);
-///   - `deflection-curve.svg`: d_z along the span for every static epoch, ±1σ error bars;
+///   - `deflection-curve.svg`: d_z along the span for every static epoch, ±1σ error bars, the
+///     mean of each span station joined;
 ///   - `time-series.svg`: d_z of the series points against time (dynamic epochs only);
 ///   - `displacements.csv`: epoch, point, displacement and standard errors (mm), test values.
 /// Lengths in the report: displacements in mm, positions in the model's unit (`ModelGeometry`).
