@@ -75,6 +75,7 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
   truth.design_focal_length_m = f;
   truth.diameter_m = reflector.diameter_m;
   truth.deviations = reflector.deviations;
+  truth.flat = reflector.flat;
 
   // 1. The true surface: the design paraboloid plus the deviation of each target.
   const std::vector<PlannedTarget> planned = PlanTargets(scenario.targets, reflector.diameter_m);

@@ -51,7 +51,9 @@ std::string TruthJson(const Truth& truth) {
   root["schema"] = "rtcal.truth/1";
   root["scenario"] = truth.scenario_name;
   root["seed"] = truth.seed;
-  root["frame"] = "world: right-handed, metres, origin at the design vertex, z along the axis";
+  root["frame"] =
+      truth.flat ? "world: right-handed, metres, the model's plane z = 0, z up out of it"
+                 : "world: right-handed, metres, origin at the design vertex, z along the axis";
   Json reflector;
   reflector["design_focal_length_m"] = Round(truth.design_focal_length_m, kLengthQuantum);
   reflector["diameter_m"] = Round(truth.diameter_m, kLengthQuantum);

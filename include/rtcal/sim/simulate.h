@@ -110,6 +110,7 @@ struct Truth {
   double design_focal_length_m = 0.0;
   double diameter_m = 0.0;
   DeviationKind deviations = DeviationKind::kNone;
+  bool flat = false;  ///< A flat model (`ReflectorSpec::flat`): truth.json says so in its frame.
   /// Focal length of the paraboloid best fitting all true targets (normal residuals, free axis,
   /// unweighted, no snooping); empty with fewer than 7 targets.
   std::optional<double> best_fit_focal_length_m;
