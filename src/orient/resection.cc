@@ -112,11 +112,13 @@ ResectionResult Resect(const camera::CollinearityModel& camera,
                                   {cam_from_world.coeffs().data(), centre_in_world.data()},
                                   {centre_in_world.data(), centre_in_world.data()}},
                                  "resection");
-  result.covariance.topLeftCorner<3, 3>() = blocks[0];
-  result.covariance.topRightCorner<3, 3>() = blocks[1];
-  result.covariance.bottomLeftCorner<3, 3>() = blocks[1].transpose();
+  // Ceres' quaternion tangent is half the rotation vector (Plus: [cos|δ|, sin|δ|·δ/|δ|] ⊗ q
+  // turns by 2|δ|): the rotation's covariance is 4× the tangent's, its cross terms 2×.
+  result.covariance.topLeftCorner<3, 3>() = 4.0 * blocks[0];
+  result.covariance.topRightCorner<3, 3>() = 2.0 * blocks[1];
+  result.covariance.bottomLeftCorner<3, 3>() = 2.0 * blocks[1].transpose();
   result.covariance.bottomRightCorner<3, 3>() = blocks[2];
-  result.rotation_sigma_rad = blocks[0].diagonal().cwiseSqrt();
+  result.rotation_sigma_rad = result.covariance.diagonal().head<3>().cwiseSqrt();
   result.centre_sigma_m = blocks[2].diagonal().cwiseSqrt();
   result.cam_from_world = Rigid3::FromRotationAndCentre(cam_from_world, centre_in_world);
   result.centre_in_world = centre_in_world;
