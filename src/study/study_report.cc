@@ -10,6 +10,7 @@
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
 
+#include "core/one_in.h"
 #include "core/xml_escape.h"
 
 namespace rtcal::study {
@@ -24,18 +25,6 @@ std::string Millimetres(double metres, double standard_error_m = -1.0, int digit
 
 std::string Ratio(double ratio, double standard_error) {
   return fmt::format("{:.3f} ± {:.3f}", ratio, standard_error);
-}
-
-// 1 : N with N to three significant digits, grouped ("1 : 412,000").
-std::string OneIn(double n) {
-  const double rounded = [&] {
-    if (!(n > 0.0) || !std::isfinite(n)) return 0.0;
-    const double magnitude = std::pow(10.0, std::floor(std::log10(n)) - 2.0);
-    return std::round(n / magnitude) * magnitude;
-  }();
-  std::string digits = fmt::format("{:.0f}", rounded);
-  for (int k = static_cast<int>(digits.size()) - 3; k > 0; k -= 3) digits.insert(k, ",");
-  return "1 : " + digits;
 }
 
 std::string TrialsLine(int trials, const std::string& command) {
