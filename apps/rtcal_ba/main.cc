@@ -10,6 +10,7 @@
 
 #include "exit_codes.h"
 #include "project_command.h"
+#include "range_command.h"
 #include "run_guarded.h"
 #include "sim_command.h"
 #include "study_command.h"
@@ -38,6 +39,7 @@ int Main(int argc, char** argv) {
   rtcal::app::AddSurfaceCommand(app, run);
   rtcal::app::AddSimCommand(app, run);
   rtcal::app::AddStudyCommand(app, run);
+  rtcal::app::AddRangeCommands(app, run);
 
   try {
     app.parse(argc, argv);

@@ -33,3 +33,5 @@ run_step("configure consumer" ${CMAKE_COMMAND} -S "${CONSUMER_SOURCE_DIR}" -B "$
   "-DEXPECTED_VERSION=${EXPECTED_VERSION}")
 run_step("build consumer" ${CMAKE_COMMAND} --build "${consumer_build}")
 run_step("run consumer" "${consumer_build}/rtcal_consumer")
+run_step("run range example" "${consumer_build}/rtcal_range_example"
+         "${prefix}/share/rtcal/calib/range/range.yaml")

@@ -10,3 +10,8 @@ endif()
 add_executable(rtcal_consumer main.cc)
 target_link_libraries(rtcal_consumer PRIVATE rtcal::rtcal)
 target_compile_definitions(rtcal_consumer PRIVATE EXPECTED_VERSION="${EXPECTED_VERSION}")
+
+# The range example (docs/range.md): multi-station triangulation through the installed API.
+find_package(Threads REQUIRED)
+add_executable(rtcal_range_example range_example.cc)
+target_link_libraries(rtcal_range_example PRIVATE rtcal::rtcal Threads::Threads)

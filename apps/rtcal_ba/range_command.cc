@@ -1,0 +1,116 @@
+#include "range_command.h"
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include "rtcal/core/units.h"
+#include "rtcal/range/range_file.h"
+#include "rtcal/range/range_simulation.h"
+
+#include "exit_codes.h"
+
+namespace rtcal::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RangeArguments {
+  std::string file;
+  std::string output = "range-report";
+  bool quiet = false;
+};
+
+struct RangeSimArguments {
+  std::string scenario;
+  std::string output;
+  std::optional<std::uint64_t> seed;
+};
+
+void PrintTruth(const char* what, const range::TruthComparison& t) {
+  fmt::print(
+      "  {} against the truth: RMS error {:.4f} m per coordinate, predicted {:.4f} m, "
+      "ratio {:.3f}\n",
+      what, t.rms_error_m, t.rms_predicted_m, t.ratio);
+}
+
+int RunRange(const RangeArguments& args) {
+  const range::RangeJob job = range::ReadRangeFile(args.file);
+  Reporter reporter;
+  if (!args.quiet) {
+    reporter.OnProgress([](const Progress& p) {
+      fmt::print(std::cerr, "  {} {}/{}: {}\n", p.stage, p.done, p.total, p.message);
+      return ProgressAction::kContinue;
+    });
+  }
+  const range::RangeRun run = range::RunRangeJob(job, reporter);
+  const auto written = range::WriteRangeReport(job, run, args.output);
+  fmt::print("{}\n  {} stations, {} epochs, relative precision 1 : {:.0f} (median)\n", args.file,
+             run.stations.size(), run.track.points.size(), run.precision.median);
+  if (run.smoothed_precision) {
+    fmt::print("  smoothed: relative precision 1 : {:.0f} (median)\n",
+               run.smoothed_precision->median);
+  }
+  if (run.truth) PrintTruth("per epoch", *run.truth);
+  if (run.smoothed_truth) PrintTruth("smoothed", *run.smoothed_truth);
+  for (const range::Evaluation& e : run.evaluations) {
+    fmt::print("  {}:", e.instrument_id);
+    for (const range::ComponentBias& c : e.components) {
+      const double scale = c.unit == "rad" ? 1.0 / kArcSecond : 1.0;
+      fmt::print(" {} bias {:.3f} ± {:.3f} {}{};", c.name, c.bias * scale, c.standard_error * scale,
+                 c.unit == "rad" ? "\"" : "m", c.significant ? " (significant)" : "");
+    }
+    fmt::print("\n");
+  }
+  for (const fs::path& path : written) fmt::print("  wrote {}\n", path.string());
+  return kExitSuccess;
+}
+
+int RunRangeSim(const RangeSimArguments& args) {
+  const range::RangeScenario scenario = range::ReadRangeScenario(args.scenario);
+  fs::path directory =
+      args.output.empty() ? fs::path(args.scenario).parent_path() : fs::path(args.output);
+  if (directory.empty()) directory = ".";
+  const std::uint64_t seed = args.seed.value_or(scenario.seed);
+  const range::SimulatedRange simulated = range::SimulateRange(scenario, seed);
+  const auto written = range::WriteSimulatedRange(scenario, simulated, directory);
+  fmt::print("{} (seed {}): {} theodolite and {} camera stations, {} instrument(s)\n",
+             args.scenario, seed, simulated.job.theodolites.size(), simulated.job.cameras.size(),
+             simulated.job.instruments.size());
+  for (const fs::path& path : written) fmt::print("  wrote {}\n", path.string());
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void AddRangeCommands(CLI::App& app, std::function<int()>& run) {
+  auto args = std::make_shared<RangeArguments>();
+  CLI::App* command = app.add_subcommand(
+      "range",
+      "Triangulate a moving target from a range file (rtcal_range: 1), smooth the "
+      "track, evaluate other instruments and write the report");
+  command->add_option("range_file", args->file, "range file (schema: docs/range.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("-o,--output", args->output, "report directory (default: range-report)");
+  command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
+  command->callback([args, &run] { run = [args] { return RunRange(*args); }; });
+
+  auto sim = std::make_shared<RangeSimArguments>();
+  CLI::App* sim_command = app.add_subcommand(
+      "range-sim", "Write the simulated range of a scenario (rtcal_range_scenario: 1)");
+  sim_command->add_option("scenario", sim->scenario, "scenario file (see docs/range.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sim_command->add_option("-o,--output", sim->output,
+                          "output directory (default: the scenario's directory)");
+  sim_command->add_option("--seed", sim->seed, "seed (default: the scenario's)");
+  sim_command->callback([sim, &run] { run = [sim] { return RunRangeSim(*sim); }; });
+}
+
+}  // namespace rtcal::app

@@ -1,0 +1,118 @@
+// The bundled simulated range (calib/range): read from its files as a user would, triangulated,
+// smoothed and evaluated; the relative precision of the network as 1 : N and the radar's known
+// bias.
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <gtest/gtest.h>
+
+#include "rtcal/core/error.h"
+#include "rtcal/core/units.h"
+#include "rtcal/range/range_file.h"
+#include "rtcal/range/range_simulation.h"
+
+namespace rtcal::range {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kExample = fs::path(RTCAL_SOURCE_DIR) / "calib" / "range";
+
+TEST(RangeExample, FilesRunAndGiveTheNetworksRelativePrecision) {
+  const RangeJob job = ReadRangeFile(kExample / "range.yaml");
+  ASSERT_EQ(job.theodolites.size(), 2u);
+  ASSERT_EQ(job.cameras.size(), 2u);
+  ASSERT_EQ(job.instruments.size(), 1u);
+  ASSERT_FALSE(job.truth.empty());
+  // T2 is given in UTM, so its position went through GeographicLib's UTM as well.
+  EXPECT_EQ(job.theodolites[1].position.system, SurveyedPosition::System::kUtmUps);
+  const RangeRun run = RunRangeJob(job);
+  ASSERT_TRUE(run.smoothed && run.truth && run.smoothed_truth);
+  EXPECT_GT(run.track.points.size(), 500u);
+  int interpolated = 0;
+  for (const TrackPoint& p : run.track.points) interpolated += p.interpolated;
+  EXPECT_GT(interpolated, 0);  // T2 and C2 are not simultaneous with the epochs
+
+  // The relative precision: computed, recorded, not compared with a number no code computed.
+  const double n = run.precision.median;
+  EXPECT_TRUE(std::isfinite(n) && n > 1.0);
+  EXPECT_GT(run.smoothed_precision->median, n);  // smoothing averages the random part down
+  RecordProperty("relative_precision_per_epoch_1_to_N", std::to_string(n));
+  RecordProperty("relative_precision_smoothed_1_to_N",
+                 std::to_string(run.smoothed_precision->median));
+  std::printf(
+      "calib/range: relative precision 1 : %.0f per epoch (worst 1 : %.0f, best 1 : %.0f), "
+      "1 : %.0f smoothed; against the truth RMS %.4f m (predicted %.4f m), smoothed "
+      "%.4f m (predicted %.4f m)\n",
+      n, run.precision.worst, run.precision.best, run.smoothed_precision->median,
+      run.truth->rms_error_m, run.truth->rms_predicted_m, run.smoothed_truth->rms_error_m,
+      run.smoothed_truth->rms_predicted_m);
+
+  // The radar's bias, known from the scenario that generated the files, within three of its
+  // standard errors (a 99.7 % check of one realisation; TrackMonteCarlo checks the standard
+  // error itself over many).
+  const RangeScenario scenario = ReadRangeScenario(kExample / "scenario.yaml");
+  const Evaluation& radar = run.evaluations.front();
+  for (int axis = 0; axis < 3; ++axis) {
+    const ComponentBias& c = radar.components[axis];
+    std::printf("  radar %s bias %.4g ± %.2g %s (true %.4g)\n", c.name.c_str(), c.bias,
+                c.standard_error, c.unit.c_str(), scenario.instrument->bias[axis]);
+    EXPECT_LT(std::abs(c.bias - scenario.instrument->bias[axis]), 3.0 * c.standard_error) << c.name;
+    EXPECT_TRUE(c.significant) << c.name;  // the bias is many standard errors from zero
+  }
+
+  const fs::path out = fs::temp_directory_path() / "rtcal-range-example-test";
+  fs::remove_all(out);
+  const std::vector<fs::path> written = WriteRangeReport(job, run, out);
+  for (const char* name :
+       {"report.md", "track.csv", "plan.svg", "errors-radar.svg", "evaluation-radar.csv"}) {
+    EXPECT_TRUE(fs::exists(out / name)) << name;
+  }
+  EXPECT_EQ(written.size(), 5u);
+  fs::remove_all(out);
+}
+
+TEST(RangeExample, SimulationRegeneratesTheCommittedFiles) {
+  // The committed range files are the scenario's simulation with its seed: regenerating them
+  // gives the same tables, byte for byte.
+  // C1's exposure log (one fsync per record, by design of capture::ExposureLog) is left out to
+  // keep the test fast; its tables are compared instead (C1.csv then holds times, not ids).
+  RangeScenario scenario = ReadRangeScenario(kExample / "scenario.yaml");
+  for (SimulatedStation& s : scenario.stations) s.exposure_log = false;
+  const fs::path out = fs::temp_directory_path() / "rtcal-range-regenerate-test" / "range";
+  fs::remove_all(out.parent_path());
+  WriteSimulatedRange(scenario, SimulateRange(scenario, scenario.seed), out);
+  for (const char* name : {"T1.csv", "T2.csv", "C2.csv", "C1-control.csv", "C2-control.csv",
+                           "radar.csv", "truth.csv"}) {
+    std::ifstream a(out / name), b(kExample / name);
+    const std::string generated((std::istreambuf_iterator<char>(a)), {});
+    const std::string committed((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_EQ(generated, committed) << name;
+  }
+  fs::remove_all(out.parent_path());
+}
+
+TEST(RangeFile, MissingAndWrongFieldsNameTheFileAndField) {
+  const fs::path dir = fs::temp_directory_path() / "rtcal-range-file-test";
+  fs::create_directories(dir);
+  const fs::path file = dir / "range.yaml";
+  {
+    std::ofstream f(file);
+    f << "rtcal_range: 1\nunits: {length: ft, angle: deg, time: s}\n";
+  }
+  try {
+    ReadRangeFile(file);
+    ADD_FAILURE() << "feet were accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location().field, "units.length");
+    EXPECT_EQ(e.location().line, 2);
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace rtcal::range
