@@ -61,6 +61,12 @@ std::string ErrorPanel(const Evaluation& e, int axis, double left, double top, d
       "<line x1='{0:.1f}' y1='{3:.1f}' x2='{2:.1f}' y2='{3:.1f}' stroke='#d62728' "
       "stroke-dasharray='6,3'/>\n",
       left, sy(0.0), left + width, sy(c.bias));
+  for (const double t : {t0, 0.5 * (t0 + t1), t1}) {
+    svg += fmt::format(
+        "<text x='{:.1f}' y='{:.1f}' font-size='10' text-anchor='middle'>{:.1f} s"
+        "</text>",
+        sx(t), top + height + 12, t);
+  }
   for (const EvaluationEpoch& p : e.epochs) {
     svg += fmt::format("<circle cx='{:.1f}' cy='{:.1f}' r='1.3' fill='#222'/>", sx(p.time_s),
                        sy(p.error[axis]));
