@@ -11,6 +11,7 @@
 #include "deflection_command.h"
 #include "exit_codes.h"
 #include "project_command.h"
+#include "range_command.h"
 #include "run_guarded.h"
 #include "sim_command.h"
 #include "study_command.h"
@@ -40,6 +41,7 @@ int Main(int argc, char** argv) {
   rtcal::app::AddSimCommand(app, run);
   rtcal::app::AddStudyCommand(app, run);
   rtcal::app::AddDeflectionCommands(app, run);
+  rtcal::app::AddRangeCommands(app, run);
 
   try {
     app.parse(argc, argv);

@@ -112,11 +112,13 @@ ResectionResult Resect(const camera::CollinearityModel& camera,
                                   {cam_from_world.coeffs().data(), centre_in_world.data()},
                                   {centre_in_world.data(), centre_in_world.data()}},
                                  "resection");
-  result.covariance.topLeftCorner<3, 3>() = blocks[0];
-  result.covariance.topRightCorner<3, 3>() = blocks[1];
-  result.covariance.bottomLeftCorner<3, 3>() = blocks[1].transpose();
+  // Rotation in radians of rotation (the quaternion tangent is half of it).
+  constexpr double kToRotation = internal::kRotationPerQuaternionTangent;
+  result.covariance.topLeftCorner<3, 3>() = kToRotation * kToRotation * blocks[0];
+  result.covariance.topRightCorner<3, 3>() = kToRotation * blocks[1];
+  result.covariance.bottomLeftCorner<3, 3>() = kToRotation * blocks[1].transpose();
   result.covariance.bottomRightCorner<3, 3>() = blocks[2];
-  result.rotation_sigma_rad = blocks[0].diagonal().cwiseSqrt();
+  result.rotation_sigma_rad = result.covariance.diagonal().head<3>().cwiseSqrt();
   result.centre_sigma_m = blocks[2].diagonal().cwiseSqrt();
   result.cam_from_world = Rigid3::FromRotationAndCentre(cam_from_world, centre_in_world);
   result.centre_in_world = centre_in_world;

@@ -1,7 +1,11 @@
 # deflection: epochs, displacements and their tests, congruence, plugs, series, report, simulation.
 rtcal_add_gtest(deflection epoch_set SOURCES epoch_set_test.cc)
-rtcal_add_gtest(deflection analysis SOURCES deflection_analysis_test.cc wing_test_util.cc)
-rtcal_add_gtest(deflection monte_carlo SOURCES deflection_monte_carlo_test.cc wing_test_util.cc)
+# The simulated wing of both suites, compiled once.
+add_library(rtcal_test_wing STATIC wing_test_util.cc)
+target_link_libraries(rtcal_test_wing PUBLIC rtcal::rtcal)
+rtcal_test_target(rtcal_test_wing)
+rtcal_add_gtest(deflection analysis SOURCES deflection_analysis_test.cc LIBS rtcal_test_wing)
+rtcal_add_gtest(deflection monte_carlo SOURCES deflection_monte_carlo_test.cc LIBS rtcal_test_wing)
 
 # The CLI: the bundled example regenerates byte for byte and its report is written.
 add_test(NAME deflection/cli_regenerates_and_reports
