@@ -10,6 +10,7 @@
 
 #include "rtcal/adjust/bundle_adjustment.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/statistics.h"
 #include "rtcal/deflection/deflection_analysis.h"
 
 #include "deflection/free_network.h"

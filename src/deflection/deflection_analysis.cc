@@ -139,7 +139,7 @@ EpochComparison Compare(const EpochWork& reference, const EpochWork& epoch,
   const adjust::AdjustmentResult ref = AdjustFreeNetwork(reference.free, stable, options, true);
   const adjust::AdjustmentResult now = AdjustFreeNetwork(epoch.free, stable, options, true);
   const std::set<std::string> control(common.begin(), common.end());
-  const double chi_critical = ChiSquareQuantileExact(1.0 - alpha, 3.0);
+  const double chi_critical = ChiSquareQuantile(1.0 - alpha, 3.0);
   const double normal_critical = NormalQuantile(1.0 - 0.5 * alpha);
   for (const adjust::AdjustedPoint& point : now.points) {
     if (control.count(point.id)) continue;

@@ -1,8 +1,11 @@
 #include "rtcal/core/statistics.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/units.h"
 
 namespace rtcal {
 namespace {
@@ -37,6 +40,53 @@ TEST(ChiSquareQuantile, MatchesTables) {
   EXPECT_NEAR(ChiSquareQuantile(0.95, 10), 18.307038, 18.307 * 1e-3);
   EXPECT_NEAR(ChiSquareQuantile(0.05, 10), 3.940299, 3.94 * 3e-3);
   EXPECT_NEAR(ChiSquareQuantile(0.975, 100), 129.561197, 129.56 * 1e-4);
+}
+
+TEST(ChiSquare, DistributionFunctionMatchesClosedForms) {
+  // χ²(2): 1 − e^(−x/2); χ²(1): erf(√(x/2)); χ²(3): erf(√(x/2)) − √(2x/π)·e^(−x/2).
+  for (const double x : {0.1, 1.0, 3.0, 7.8, 20.0}) {
+    EXPECT_NEAR(ChiSquareCdf(x, 2), 1.0 - std::exp(-0.5 * x), 1e-12) << x;
+    EXPECT_NEAR(ChiSquareCdf(x, 1), std::erf(std::sqrt(0.5 * x)), 1e-12) << x;
+    EXPECT_NEAR(ChiSquareCdf(x, 3),
+                std::erf(std::sqrt(0.5 * x)) - std::sqrt(2.0 * x / kPi) * std::exp(-0.5 * x), 1e-12)
+        << x;
+  }
+}
+
+TEST(ChiSquare, QuantileInvertsTheDistributionFunction) {
+  // Exact up to kExactChiSquareDof; the Wilson–Hilferty branch above it within its stated 3e-4.
+  for (const double dof : {1.0, 3.0, 10.0, 75.0, kExactChiSquareDof}) {
+    for (const double p : {0.01, 0.5, 0.95, 0.999}) {
+      EXPECT_NEAR(ChiSquareCdf(ChiSquareQuantile(p, dof), dof), p, 1e-10);
+    }
+  }
+  // χ²(1) quantile is the squared normal quantile.
+  const double z = NormalQuantile(0.975);
+  EXPECT_NEAR(ChiSquareQuantile(0.95, 1), z * z, 1e-8);
+  EXPECT_THROW(ChiSquareQuantile(1.0, 3), InvalidArgumentError);
+}
+
+TEST(FisherDistribution, MatchesClosedFormsAndInverts) {
+  // F(2, 2): x / (1 + x); F(1, ν) = t(ν)²; F(h, ∞) → χ²(h) / h.
+  for (const double x : {0.2, 1.0, 4.0}) {
+    EXPECT_NEAR(FisherCdf(x, 2, 2), x / (1.0 + x), 1e-12) << x;
+  }
+  const double t = StudentTQuantile(0.975, 30);
+  EXPECT_NEAR(FisherQuantile(0.95, 1, 30), t * t, 1e-4);  // Hill's t is good to 1e-6
+  EXPECT_NEAR(FisherQuantile(0.95, 77, 1e7), ChiSquareQuantile(0.95, 77) / 77, 1e-4);
+  for (const double p : {0.05, 0.5, 0.99}) {
+    EXPECT_NEAR(FisherCdf(FisherQuantile(p, 77, 122), 77, 122), p, 1e-10);
+  }
+}
+
+TEST(ChiSquare, ApproximationAboveTheExactRangeAgreesWithTheDistributionFunction) {
+  for (const double dof : {101.0, 500.0, 5000.0}) {
+    for (const double p : {0.005, 0.5, 0.995}) {
+      const double q = ChiSquareQuantile(p, dof);
+      // dF/dx · Δx: a relative error e in x moves F by about e · x · density ≤ e · √dof.
+      EXPECT_NEAR(ChiSquareCdf(q, dof), p, 3e-4 * std::sqrt(dof)) << dof << " " << p;
+    }
+  }
 }
 
 TEST(Statistics, RejectsImpossibleArguments) {

@@ -17,42 +17,6 @@ namespace {
 using testing::TestScenario;
 using testing::TrueDisplacements;
 
-TEST(ChiSquare, DistributionFunctionMatchesClosedForms) {
-  // χ²(2): 1 − e^(−x/2); χ²(1): erf(√(x/2)); χ²(3): erf(√(x/2)) − √(2x/π)·e^(−x/2).
-  for (const double x : {0.1, 1.0, 3.0, 7.8, 20.0}) {
-    EXPECT_NEAR(ChiSquareCdf(x, 2), 1.0 - std::exp(-0.5 * x), 1e-12) << x;
-    EXPECT_NEAR(ChiSquareCdf(x, 1), std::erf(std::sqrt(0.5 * x)), 1e-12) << x;
-    EXPECT_NEAR(ChiSquareCdf(x, 3),
-                std::erf(std::sqrt(0.5 * x)) - std::sqrt(2.0 * x / kPi) * std::exp(-0.5 * x), 1e-12)
-        << x;
-  }
-}
-
-TEST(ChiSquare, QuantileInvertsTheDistributionFunction) {
-  for (const double dof : {1.0, 3.0, 10.0, 75.0}) {
-    for (const double p : {0.01, 0.5, 0.95, 0.999}) {
-      EXPECT_NEAR(ChiSquareCdf(ChiSquareQuantileExact(p, dof), dof), p, 1e-10);
-    }
-  }
-  // χ²(1) quantile is the squared normal quantile.
-  const double z = NormalQuantile(0.975);
-  EXPECT_NEAR(ChiSquareQuantileExact(0.95, 1), z * z, 1e-8);
-  EXPECT_THROW(ChiSquareQuantileExact(1.0, 3), InvalidArgumentError);
-}
-
-TEST(FisherDistribution, MatchesClosedFormsAndInverts) {
-  // F(2, 2): x / (1 + x); F(1, ν) = t(ν)²; F(h, ∞) → χ²(h) / h.
-  for (const double x : {0.2, 1.0, 4.0}) {
-    EXPECT_NEAR(FisherCdf(x, 2, 2), x / (1.0 + x), 1e-12) << x;
-  }
-  const double t = StudentTQuantile(0.975, 30);
-  EXPECT_NEAR(FisherQuantile(0.95, 1, 30), t * t, 1e-4);  // Hill's t is good to 1e-6
-  EXPECT_NEAR(FisherQuantile(0.95, 77, 1e7), ChiSquareQuantileExact(0.95, 77) / 77, 1e-4);
-  for (const double p : {0.05, 0.5, 0.99}) {
-    EXPECT_NEAR(FisherCdf(FisherQuantile(p, 77, 122), 77, 122), p, 1e-10);
-  }
-}
-
 // One simulated load case against the reference: the deflections are found, within their
 // standard errors, and the undeflected control stays congruent.
 TEST(DeflectionAnalysis, RecoversSimulatedDeflectionsWithinTheirStandardErrors) {
@@ -85,8 +49,8 @@ TEST(DeflectionAnalysis, RecoversSimulatedDeflectionsWithinTheirStandardErrors) 
   EXPECT_EQ(displaced_tip, 10);
   // Mean squared standardised error ≈ 1: its χ²(n)/n 99.9 % interval.
   const double mean_w2 = sum_w2 / n;
-  EXPECT_GT(mean_w2, ChiSquareQuantileExact(0.0005, n) / n);
-  EXPECT_LT(mean_w2, ChiSquareQuantileExact(0.9995, n) / n);
+  EXPECT_GT(mean_w2, ChiSquareQuantile(0.0005, n) / n);
+  EXPECT_LT(mean_w2, ChiSquareQuantile(0.9995, n) / n);
 }
 
 TEST(DeflectionAnalysis, CongruenceTestCatchesAndLocalisesAMovedControlPoint) {

@@ -2,7 +2,7 @@
 
 /// \file
 /// Quantiles of the distributions the statistical tests of rtcal use (data snooping, the χ² test of
-/// the variance factor). Written here because none of rtcal's dependencies provides them
+/// the variance factor, the deflection tests). Written here because none of rtcal's dependencies provides them
 /// (Boost.Math would, but is not a dependency); accuracy is stated per function and checked in the
 /// tests against tabulated values.
 
@@ -22,9 +22,23 @@ RTCAL_EXPORT double NormalCdf(double x);
 /// algorithm 396; absolute error below 1e-6 for dof ≥ 3, well inside what a test decision needs).
 RTCAL_EXPORT double StudentTQuantile(double p, double dof);
 
-/// Quantile of the χ² distribution with `dof` > 0 degrees of freedom (Wilson–Hilferty cube-root
-/// normal approximation: relative error below 3e-3 for dof ≥ 10 and falling as 1/dof, ample for
-/// the variance-factor test of adjustments with tens of degrees of freedom or more).
+/// The χ² distribution function P(χ²(dof) ≤ x): the regularised lower incomplete gamma by its
+/// series and continued fraction (Numerical Recipes §6.2), relative error below 1e-12.
+RTCAL_EXPORT double ChiSquareCdf(double x, double dof);
+
+/// Up to this many degrees of freedom ChiSquareQuantile inverts ChiSquareCdf.
+inline constexpr double kExactChiSquareDof = 100.0;
+
+/// Quantile of the χ² distribution with `dof` > 0 degrees of freedom: by bisection on
+/// ChiSquareCdf (relative error below 1e-12) up to kExactChiSquareDof — the per-point tests with
+/// 1–3 dof need it, the Wilson–Hilferty approximation being a few per cent off there — and by
+/// Wilson–Hilferty's cube-root normal approximation above (relative error below 3e-4 at 100 dof,
+/// falling as 1/dof).
 RTCAL_EXPORT double ChiSquareQuantile(double p, double dof);
+
+/// Fisher's F distribution function P(F(dof1, dof2) ≤ x) (the regularised incomplete beta by
+/// its continued fraction, Numerical Recipes §6.4) and its quantile (by bisection on it).
+RTCAL_EXPORT double FisherCdf(double x, double dof1, double dof2);
+RTCAL_EXPORT double FisherQuantile(double p, double dof1, double dof2);
 
 }  // namespace rtcal

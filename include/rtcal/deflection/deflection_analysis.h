@@ -181,17 +181,4 @@ RTCAL_EXPORT CongruenceTest TestCongruence(const adjust::Network& reference,
                                            const std::vector<std::string>& control_ids,
                                            const adjust::AdjustmentOptions& options, double alpha);
 
-/// The χ² distribution function P(χ²(dof) ≤ x) (regularised lower incomplete gamma by its series
-/// and continued fraction, Numerical Recipes §6.2; relative error below 1e-12) and its quantile
-/// (by bisection on it); exact for the small dof of the per-point tests, where the
-/// Wilson–Hilferty approximation of rtcal/core/statistics.h is a few per cent off.
-RTCAL_EXPORT double ChiSquareCdf(double x, double dof);
-RTCAL_EXPORT double ChiSquareQuantileExact(double p, double dof);
-
-/// Fisher's F distribution function P(F(dof1, dof2) ≤ x) (regularised incomplete beta by its
-/// continued fraction, Numerical Recipes §6.4) and its quantile (bisection). Throws
-/// `InvalidArgumentError` for dof ≤ 0 or p outside (0, 1).
-RTCAL_EXPORT double FisherCdf(double x, double dof1, double dof2);
-RTCAL_EXPORT double FisherQuantile(double p, double dof1, double dof2);
-
 }  // namespace rtcal::deflection
