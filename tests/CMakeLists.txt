@@ -2,19 +2,12 @@ include(GoogleTest)
 
 # What every test-side target gets: where the reference data and the checkout are, and warnings.
 # Test code is compiled at -O1 in the release tree: the tests' time is spent in the library (still
-# -O3), and -O3 on the test bodies cost about a fifth more build time for nothing they measure.
-# RTCAL_TESTS_WITHOUT_UBSAN (the asan preset) leaves the test programs' own code out of
-# UndefinedBehaviorSanitizer's instrumentation — the library and the apps keep it, and ASan covers
-# everything — which saves a quarter of the sanitizer tree's compile time.
-option(RTCAL_TESTS_WITHOUT_UBSAN "Compile test code without -fsanitize=undefined" OFF)
+# -O3), and -O3 on a test body costs up to a fifth more compile time for nothing it measures.
 function(rtcal_test_target target)
   target_compile_definitions(${target} PRIVATE
     RTCAL_SHARED_DATA_DIR="${RTCAL_SHARED_DATA_DIR}"
     RTCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
-  if(RTCAL_TESTS_WITHOUT_UBSAN)
-    target_compile_options(${target} PRIVATE -fno-sanitize=undefined)
-  endif()
   rtcal_target_warnings(${target})
 endfunction()
 
