@@ -30,6 +30,7 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(RtcalDependencies)
 include(RtcalWarnings)
+include(RtcalModules)
 
 add_subdirectory(src)
 add_subdirectory(apps)

@@ -1,10 +1,11 @@
-# Installs the library, its headers and a relocatable CMake package:
-#   find_package(rtcal CONFIG REQUIRED)  ->  target rtcal::rtcal
+# Installs the libraries, their headers and a relocatable CMake package:
+#   find_package(rtcal CONFIG REQUIRED)                   ->  rtcal::rtcal (every module)
+#   find_package(rtcal CONFIG REQUIRED COMPONENTS range)  ->  rtcal::range (the range component)
 include(CMakePackageConfigHelpers)
 
 set(RTCAL_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/rtcal")
 
-install(TARGETS rtcal
+install(TARGETS rtcal rtcal_range
   EXPORT rtcalTargets
   LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"
   ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}"

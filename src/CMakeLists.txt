@@ -1,47 +1,129 @@
-# The one library target. Each module folder adds its sources with target_sources(rtcal PRIVATE …)
-# and links what it needs; headers live under include/rtcal/<module>/.
-add_library(rtcal SHARED)  # shared: one copy of the error types for every program linking it
-add_library(rtcal::rtcal ALIAS rtcal)
-set_target_properties(rtcal PROPERTIES
-  VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}
-  EXPORT_NAME rtcal)
-rtcal_target_warnings(rtcal)
+# The modules of rtcal, bottom-up: a module may depend only on modules above it in this file
+# (rtcal_module refuses any other), so the graph has no cycles. docs/architecture.md gives the
+# same table with what each module owns and why it leans on what it does. Sources are paths in
+# src/<DIR>/, public headers in include/rtcal/<DIR>/.
 
 set(RTCAL_GENERATED_INCLUDE_DIR "${PROJECT_BINARY_DIR}/include")
 include(GenerateExportHeader)
-generate_export_header(rtcal
+file(REMOVE_RECURSE "${RTCAL_STAGE_DIR}")  # headers deleted since the last configure go too
+
+# --- Foundation ------------------------------------------------------------------------------
+rtcal_module(core
+  SOURCES atomic_file.cc error.cc progress.cc statistics.cc units.cc version.cc
+  PUBLIC_LIBS Eigen3::Eigen)
+# export.h and version_config.h are generated; every module sees them through core.
+target_include_directories(rtcal_mod_core PUBLIC "$<BUILD_INTERFACE:${RTCAL_GENERATED_INCLUDE_DIR}>")
+generate_export_header(rtcal_mod_core
   BASE_NAME RTCAL
   EXPORT_FILE_NAME "${RTCAL_GENERATED_INCLUDE_DIR}/rtcal/export.h")
 configure_file("${PROJECT_SOURCE_DIR}/cmake/version_config.h.in"
                "${RTCAL_GENERATED_INCLUDE_DIR}/rtcal/version_config.h" @ONLY)
 
-target_include_directories(rtcal
-  PUBLIC
-    "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
-    "$<BUILD_INTERFACE:${RTCAL_GENERATED_INCLUDE_DIR}>"
-    "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>"
-  PRIVATE
-    "${CMAKE_CURRENT_SOURCE_DIR}")
-target_compile_features(rtcal PUBLIC cxx_std_17)
+# io, the toolkit: the files every module reads and writes (YAML fields, tables, point lists).
+rtcal_module(io
+  HEADERS points_file.h
+  SOURCES points_file.cc text_table.cc
+  DEPENDS core)
 
-# Public dependencies: their types appear in rtcal's headers.
-target_link_libraries(rtcal PUBLIC Eigen3::Eigen)
-# Private dependencies: kept out of public headers.
-target_link_libraries(rtcal PRIVATE fmt::fmt)
+# --- Models and instruments ----------------------------------------------------------------------
+rtcal_module(camera
+  SOURCES camera_calibration.cc collinearity_model.cc digital_sensor.cc interior_orientation.cc
+          opencv_intrinsics.cc
+  DEPENDS core
+  LIBS yaml-cpp)
+rtcal_module(geo
+  SOURCES geodetic.cc site_frame.cc
+  DEPENDS core
+  LIBS PkgConfig::GeographicLib)
+# capture: the trigger protocol over an abstract transport and the exposure log; the libusb
+# transport is a module of its own so that nothing else links libusb.
+rtcal_module(capture
+  HEADERS exposure_log.h exposure_sequence.h exposure_trigger.h relay_board.h relay_protocol.h
+          trigger_calibration.h usb_transport.h
+  SOURCES exposure_log.cc exposure_sequence.cc exposure_trigger.cc file_io.cc relay_board.cc
+          relay_protocol.cc trigger_calibration.cc usb_transport.cc
+  DEPENDS core)
+rtcal_module(capture_libusb DIR capture
+  HEADERS libusb_transport.h
+  SOURCES libusb_transport.cc
+  DEPENDS capture
+  LIBS PkgConfig::libusb)
 
-add_subdirectory(core)
-add_subdirectory(camera)
-add_subdirectory(capture)
-add_subdirectory(io)
-add_subdirectory(surface)
-add_subdirectory(geo)
-add_subdirectory(orient)
-add_subdirectory(adjust)
-add_subdirectory(pipeline)
-add_subdirectory(report)
-add_subdirectory(sim)
-add_subdirectory(targets)
-add_subdirectory(study)
-add_subdirectory(deflection)
-add_subdirectory(range)
+# --- Computation ---------------------------------------------------------------------------------
+rtcal_module(surface
+  SOURCES analysis.cc data_snooping.cc error_map.cc error_map_render.cc iso_lines.cc
+          paper_quadric.cc paraboloid.cc quadric.cc quadric_fit.cc small_solve.cc
+          surface_analysis.cc thin_plate_spline.cc
+  DEPENDS core
+  BORROWS core
+  LIBS Ceres::ceres opencv_core opencv_imgproc opencv_imgcodecs)
+# orient: the Ceres and OpenCV code sits in the four solver translation units; least_squares.h
+# is their private shared part.
+rtcal_module(orient
+  SOURCES absolute_orientation.cc intersection.cc network_initialisation.cc
+          relative_orientation.cc resection.cc
+  DEPENDS core camera
+  LIBS Ceres::ceres opencv_core opencv_calib3d)
+# adjust: cost_functions.h is header-only so that the tests can check its analytic Jacobians
+# against automatic differentiation.
+rtcal_module(adjust
+  SOURCES bundle_adjustment.cc datum.cc levenberg_marquardt.cc normal_equations.cc
+          problem_builder.cc
+  DEPENDS core camera orient
+  LIBS Ceres::ceres)
+# targets: apriltag and OpenCV stay private: no public header of this module includes them.
+rtcal_module(targets
+  SOURCES grey_image.cc image_targets.cc tag_detector.cc tag_family.cc tag_renderer.cc
+          target_field.cc
+  DEPENDS core camera io orient
+  BORROWS io
+  LIBS apriltag::apriltag opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
+
+# --- The main job ----------------------------------------------------------------------------------
+# io, the formats of the main job (project files, surface jobs and results, BAL problems): they
+# are made of the upper modules' types, so they sit above them.
+rtcal_module(io_formats DIR io
+  HEADERS bal_file.h project.h surface_job.h surface_results.h
+  SOURCES bal_file.cc project.cc surface_fields.cc surface_job.cc surface_results.cc
+  DEPENDS io camera geo surface adjust targets
+  LIBS yaml-cpp nlohmann_json::nlohmann_json BZip2::BZip2)
+rtcal_module(pipeline
+  SOURCES run_project.cc
+  DEPENDS io_formats orient adjust surface targets)
+rtcal_module(report
+  SOURCES project_report.cc report_document.cc residual_plot.cc results_json.cc
+  DEPENDS io_formats pipeline
+  BORROWS core io
+  LIBS nlohmann_json::nlohmann_json)
+
+# --- Applications of the engine ------------------------------------------------------------------
+rtcal_module(sim
+  SOURCES scenario.cc simulate.cc truth_json.cc write_simulated_project.cc
+  DEPENDS io_formats orient surface
+  BORROWS io
+  LIBS nlohmann_json::nlohmann_json)
+rtcal_module(study
+  SOURCES accuracy_studies.cc monte_carlo.cc study_report.cc
+  DEPENDS sim pipeline
+  BORROWS core)
+rtcal_module(deflection
+  SOURCES congruence.cc deflection_analysis.cc deflection_report.cc epoch_set.cc
+          free_network.cc svg_plot.cc wing_scenario.cc wing_simulation.cc
+  DEPENDS capture sim pipeline
+  BORROWS core io)
+rtcal_module(range
+  SOURCES evaluation.cc intersect.cc range_file.cc range_report.cc range_run.cc
+          range_scenario_file.cc range_session.cc range_simulation.cc smoother.cc
+          station_model.cc
+  DEPENDS core camera geo io orient capture
+  BORROWS core io)
+
+rtcal_check_headers_claimed()
+
+# --- The libraries ---------------------------------------------------------------------------------
+# librtcal: every module (shared, so that a program has one copy of the error types).
+rtcal_shared_library(rtcal rtcal MODULES ALL)
+# librtcal_range, the component range-instrumentation software links: triangulation, stations,
+# range files, without libusb, apriltag or OpenCV's image codecs (find_package(rtcal COMPONENTS
+# range), target rtcal::range). A program links either it or rtcal::rtcal, not both.
+rtcal_shared_library(rtcal_range range MODULES range)

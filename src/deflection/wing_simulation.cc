@@ -12,7 +12,7 @@
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
 
-#include "core/seeded_random.h"
+#include "rtcal/core/seeded_random.h"
 
 namespace rtcal::deflection {
 namespace {

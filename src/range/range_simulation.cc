@@ -9,7 +9,7 @@
 #include "rtcal/core/units.h"
 #include "rtcal/geo/site_frame.h"
 
-#include "core/seeded_random.h"
+#include "rtcal/core/seeded_random.h"
 #include "range/direction_math.h"
 #include "range/station_model.h"
 

@@ -14,7 +14,7 @@
 #include "rtcal/core/units.h"
 #include "rtcal/surface/paraboloid.h"
 
-#include "core/seeded_random.h"
+#include "rtcal/core/seeded_random.h"
 
 namespace rtcal::sim {
 namespace {

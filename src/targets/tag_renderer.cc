@@ -10,7 +10,7 @@
 
 #include "rtcal/core/error.h"
 
-#include "core/seeded_random.h"
+#include "rtcal/core/seeded_random.h"
 #include "targets/grey_image_cv.h"
 #include "targets/tag_family.h"
 

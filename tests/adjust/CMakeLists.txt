@@ -1,12 +1,12 @@
 # cost_functions_test includes the private src/adjust/cost_functions.h and uses Ceres directly.
 rtcal_add_gtest(adjust cost_functions SOURCES cost_functions_test.cc LIBS Ceres::ceres)
-target_include_directories(test_adjust_cost_functions PRIVATE "${PROJECT_SOURCE_DIR}/src")
+target_include_directories(test_adjust_cost_functions PRIVATE "${RTCAL_STAGE_DIR}/private/adjust")
 rtcal_add_gtest(adjust bundle_adjustment
   SOURCES bundle_adjustment_test.cc LIBS rtcal_test_network fmt::fmt)
 # Ceres' numeric-differentiation templates trip GCC 12's -Wmaybe-uninitialized inside Ceres.
 target_compile_options(test_adjust_cost_functions PRIVATE -Wno-maybe-uninitialized)
 rtcal_add_gtest(adjust covariance
   SOURCES covariance_test.cc LIBS rtcal_test_network Ceres::ceres fmt::fmt)
-target_include_directories(test_adjust_covariance PRIVATE "${PROJECT_SOURCE_DIR}/src")
+target_include_directories(test_adjust_covariance PRIVATE "${RTCAL_STAGE_DIR}/private/adjust")
 rtcal_add_gtest(adjust statistics SOURCES statistics_test.cc LIBS rtcal_test_network fmt::fmt)
 rtcal_add_gtest(adjust pipeline SOURCES pipeline_test.cc LIBS rtcal_test_network fmt::fmt)

@@ -6,6 +6,7 @@ function(run_step description)
     message(FATAL_ERROR "${description} failed (${result}):\n${out}\n${err}")
   endif()
   message(STATUS "${description}: ok\n${out}")
+  set(out "${out}" PARENT_SCOPE)
 endfunction()
 
 set(prefix "${WORK_DIR}/prefix")
@@ -35,3 +36,44 @@ run_step("build consumer" ${CMAKE_COMMAND} --build "${consumer_build}")
 run_step("run consumer" "${consumer_build}/rtcal_consumer")
 run_step("run range example" "${consumer_build}/rtcal_range_example"
          "${prefix}/share/rtcal/calib/range/range.yaml")
+
+# The range component: configured, built and run apart, then its link line and the component
+# library checked for what range software must not need (libusb, apriltag, OpenCV on the link line;
+# libusb, apriltag and OpenCV's image codecs, with GDAL and the rest, anywhere).
+set(range_build "${WORK_DIR}/range-build")
+run_step("configure range component consumer" ${CMAKE_COMMAND}
+  -S "${CONSUMER_SOURCE_DIR}/../range_component" -B "${range_build}"
+  -G "${CMAKE_GENERATOR}"
+  "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}"
+  "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}"
+  "-DCMAKE_EXE_LINKER_FLAGS=${EXE_LINKER_FLAGS}"
+  "-DCMAKE_PREFIX_PATH=${prefix}"
+  "-DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF")
+run_step("build range component consumer" ${CMAKE_COMMAND} --build "${range_build}" --verbose)
+set(link_line "${out}")  # run_step leaves the step's output in `out`
+string(REGEX MATCH "[^\n]*-o rtcal_range_component[^\n]*" link_command "${link_line}")
+if(NOT link_command)
+  message(FATAL_ERROR "no link command for rtcal_range_component in the verbose build:\n${link_line}")
+endif()
+foreach(unwanted opencv usb apriltag "rtcal\\.so")
+  if(link_command MATCHES "${unwanted}")
+    message(FATAL_ERROR "the range component's consumer links '${unwanted}':\n${link_command}")
+  endif()
+endforeach()
+if(NOT link_command MATCHES "librtcal_range\\.so")
+  message(FATAL_ERROR "the range component's consumer does not link librtcal_range:\n${link_command}")
+endif()
+message(STATUS "range component link line: ${link_command}")
+run_step("run range component consumer" "${range_build}/rtcal_range_component"
+         "${prefix}/share/rtcal/calib/range/range.yaml")
+
+find_program(READELF readelf REQUIRED)
+file(GLOB range_library "${prefix}/lib*/librtcal_range.so.*.*")
+run_step("dynamic section of librtcal_range" "${READELF}" -d ${range_library})
+string(REGEX MATCHALL "\\[lib[^]]*\\]" needed "${out}")
+foreach(unwanted usb apriltag imgcodecs highgui gdal rtcal\\.so)
+  if(needed MATCHES "${unwanted}")
+    message(FATAL_ERROR "librtcal_range needs '${unwanted}': ${needed}")
+  endif()
+endforeach()
+message(STATUS "librtcal_range needs: ${needed}")

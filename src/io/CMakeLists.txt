@@ -1,2 +1,0 @@
-target_sources(rtcal PRIVATE bal_file.cc points_file.cc project.cc surface_fields.cc text_table.cc surface_job.cc surface_results.cc)
-target_link_libraries(rtcal PRIVATE yaml-cpp nlohmann_json::nlohmann_json BZip2::BZip2)

@@ -1,0 +1,3 @@
+// Compiled as a source of surface, which does not depend on orient: orient's public headers are
+// not on its include path.
+#include "rtcal/orient/resection.h"
