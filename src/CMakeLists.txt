@@ -124,6 +124,7 @@ rtcal_check_headers_claimed()
 # librtcal: every module (shared, so that a program has one copy of the error types).
 rtcal_shared_library(rtcal rtcal MODULES ALL)
 # librtcal_range, the component range-instrumentation software links: triangulation, stations,
-# range files, without libusb, apriltag or OpenCV's image codecs (find_package(rtcal COMPONENTS
-# range), target rtcal::range). A program links either it or rtcal::rtcal, not both.
-rtcal_shared_library(rtcal_range range MODULES range)
+# range files, and the bundle adjustment for orienting its cameras, without libusb, apriltag or
+# OpenCV's image codecs (find_package(rtcal COMPONENTS range), target rtcal::range). A program
+# links either it or rtcal::rtcal, not both.
+rtcal_shared_library(rtcal_range range MODULES range adjust)
