@@ -12,6 +12,7 @@
 #include "rtcal/io/points_file.h"
 #include "rtcal/io/surface_job.h"
 #include "rtcal/io/surface_results.h"
+#include "rtcal/report/surface_report.h"
 #include "rtcal/surface/surface_analysis.h"
 
 #include "exit_codes.h"
@@ -51,7 +52,8 @@ int RunSurface(const SurfaceArguments& args) {
   const surface::SurfaceAnalysis analysis = surface::AnalyseSurface(points, job.analysis, reporter);
   std::optional<io::PaperModeResult> paper;
   if (job.paper_mode) paper = io::RunPaperMode(table);
-  const auto written = io::WriteSurfaceResults(job.output_directory, job, points, analysis, paper);
+  const auto written =
+      report::WriteSurfaceResults(job.output_directory, job, points, analysis, paper);
 
   const auto& fit = analysis.best_fit;
   const LengthUnit unit = job.output_unit;

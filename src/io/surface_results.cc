@@ -1,15 +1,12 @@
 #include "rtcal/io/surface_results.h"
 
 #include <cmath>
-#include <system_error>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/version.h"
-#include "rtcal/surface/error_map.h"
 
 #include "surface_output.h"
 
@@ -127,18 +124,6 @@ json Paper(const PaperModeResult& paper) {
   return out;
 }
 
-std::vector<surface::ErrorMapPoint> MapPoints(const MeasuredPoints& points,
-                                              const surface::AxesDeviations& axes,
-                                              const surface::ParaboloidFit& fit) {
-  std::vector<surface::ErrorMapPoint> out;
-  for (size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d dish = axes.design.ToDish(points[i].position_m);
-    out.push_back(
-        {points[i].id, dish.x(), dish.y(), axes.deviations[i].axial_m, fit.points[i].blunder});
-  }
-  return out;
-}
-
 }  // namespace
 
 namespace detail {
@@ -219,28 +204,6 @@ json SurfaceAnalysisJson(const MeasuredPoints& points, const surface::SurfaceAna
   return doc;
 }
 
-SurfaceErrorMap ComputeSurfaceErrorMap(const std::string& name, const MeasuredPoints& points,
-                                       const surface::SurfaceAnalysis& analysis, double interval_m,
-                                       bool on_construction_axes, LengthUnit display_unit) {
-  SurfaceErrorMap out;
-  out.construction_axes = on_construction_axes && analysis.construction_axes.has_value();
-  const surface::AxesDeviations& axes =
-      out.construction_axes ? *analysis.construction_axes : analysis.best_fit_axes;
-  if (axes.deviations.size() != points.size() || analysis.best_fit.points.size() != points.size()) {
-    throw InvalidArgumentError(
-        "surface analysis", "one deviation per analysed point",
-        fmt::format("{} points, {} deviations", points.size(), axes.deviations.size()));
-  }
-  out.points = MapPoints(points, axes, analysis.best_fit);
-  surface::ErrorMapOptions map_options;
-  map_options.iso_interval_m = interval_m;
-  map_options.display_unit = display_unit;
-  map_options.title = fmt::format("{}: axial deviation from design ({} axes)", name,
-                                  out.construction_axes ? "construction" : "best-fit");
-  out.map = surface::ComputeErrorMap(out.points, map_options);
-  return out;
-}
-
 }  // namespace detail
 
 PaperModeResult RunPaperMode(const PointsTable& table) {
@@ -281,34 +244,6 @@ std::string SurfaceResultsJson(const SurfaceJob& job, const MeasuredPoints& poin
   doc["paper_mode"] = paper ? Paper(*paper) : json(nullptr);
   // Ids and names come from user files: invalid UTF-8 is replaced rather than thrown on.
   return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
-}
-
-std::vector<std::filesystem::path> WriteSurfaceResults(
-    const std::filesystem::path& directory, const SurfaceJob& job, const MeasuredPoints& points,
-    const surface::SurfaceAnalysis& analysis, const std::optional<PaperModeResult>& paper) {
-  std::error_code error;
-  std::filesystem::create_directories(directory, error);
-  if (error) {
-    throw InputError(fmt::format("cannot create the output directory: {}", error.message()),
-                     {directory.string(), 0, 0, ""});
-  }
-  const detail::SurfaceErrorMap error_map =
-      detail::ComputeSurfaceErrorMap(job.name, points, analysis, job.error_map_interval_m,
-                                     job.error_map_on_construction_axes, job.output_unit);
-  const std::vector<surface::ErrorMapPoint>& map_points = error_map.points;
-  const surface::ErrorMap& map = error_map.map;
-
-  std::vector<std::filesystem::path> written;
-  const auto json_path = directory / "surface.json";
-  WriteFileAtomically(json_path, SurfaceResultsJson(job, points, analysis, paper));
-  written.push_back(json_path);
-  written.push_back(directory / "deviations.csv");
-  surface::WriteDeviationsCsv(map_points, job.output_unit, written.back());
-  written.push_back(directory / "error-map.svg");
-  surface::WriteErrorMapSvg(map, written.back());
-  written.push_back(directory / "error-map.png");
-  surface::WriteErrorMapPng(map, written.back());
-  return written;
 }
 
 }  // namespace rtcal::io

@@ -13,13 +13,11 @@
 #include <sys/stat.h>  // mkdir
 #include <unistd.h>
 
-#include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/version.h"
+#include "rtcal/report/error_map_figure.h"
 #include "rtcal/surface/error_map.h"
 
-#include "core/xml_escape.h"
-#include "io/surface_output.h"
 #include "report_internal.h"
 
 namespace rtcal::report {
@@ -121,8 +119,6 @@ std::string RelativePrecisionText(double n) {
   }
   return "1:" + grouped;
 }
-
-std::string Escape(const std::string& text) { return XmlEscaped(text); }
 
 }  // namespace detail
 
@@ -237,42 +233,36 @@ fs::path MoveIntoPlace(const fs::path& temp, const fs::path& dir) {
   }
 }
 
-void WriteText(const fs::path& path, const std::string& text, std::vector<fs::path>* written) {
-  WriteFileAtomically(path, text);
-  written->push_back(path.filename());
-}
-
-std::vector<fs::path> WriteFiles(const pipeline::ProjectRun& run, const fs::path& temp,
-                                 const ReportOptions& options) {
+std::vector<fs::path> WriteReportFiles(const pipeline::ProjectRun& run, const fs::path& temp,
+                                       const ReportOptions& options) {
   const detail::Context context = detail::MakeContext(run, options);
-  std::vector<fs::path> written;
-  WriteText(temp / "results.json", ProjectResultsJson(run, options), &written);
-  WriteText(temp / "points.csv", PointsCsv(run, options), &written);
-
-  std::optional<io::detail::SurfaceErrorMap> map;
+  std::vector<OutputFile> files{{"results.json", ProjectResultsJson(run, options)},
+                                {"points.csv", PointsCsv(run, options)}};
   std::string map_svg;
   if (run.surface) {
     // A surface stage without the project's section (a run put together by hand): its defaults.
     const io::ProjectSurface s = run.project.surface.value_or(io::ProjectSurface{});
+    std::optional<surface::SurfaceErrorMap> map;
     try {
-      map = io::detail::ComputeSurfaceErrorMap(context.title, run.surface->points,
-                                               run.surface->analysis, s.error_map_interval_m,
-                                               s.error_map_on_construction_axes, context.unit);
+      map = surface::ComputeSurfaceErrorMap(context.title, run.surface->points,
+                                            run.surface->analysis, s.error_map_interval_m,
+                                            s.error_map_on_construction_axes, context.unit);
     } catch (const Error& e) {
       RethrowNamingFile(e, "error-map.svg");
     }
-    map_svg = surface::RenderErrorMapSvg(map->map);
-    WriteText(temp / "error-map.svg", map_svg, &written);
-    surface::WriteErrorMapPng(map->map, temp / "error-map.png");
-    written.push_back("error-map.png");
-    surface::WriteDeviationsCsv(map->points, context.unit, temp / "deviations.csv");
-    written.push_back("deviations.csv");
+    for (OutputFile& file : ErrorMapFiles(map->map, context.unit)) {
+      if (file.name == "error-map.svg") map_svg = file.content;
+      files.push_back(std::move(file));
+    }
   }
   const std::string residuals_svg = detail::ResidualPlotSvg(context);
-  WriteText(temp / "residuals.svg", residuals_svg, &written);
-  WriteText(temp / "report.md", detail::ReportMarkdown(context, map), &written);
-  WriteText(temp / "report.html", detail::ReportHtml(context, map, map_svg, residuals_svg),
-            &written);
+  files.push_back({"residuals.svg", residuals_svg});
+  const Document document =
+      detail::ProjectDocument(context, run.surface.has_value(), map_svg, residuals_svg);
+  files.push_back({"report.md", document.Markdown()});
+  files.push_back({"report.html", document.Html()});
+  std::vector<fs::path> written;
+  for (const fs::path& path : WriteFiles(temp, files)) written.push_back(path.filename());
   return written;
 }
 
@@ -320,7 +310,7 @@ std::vector<fs::path> WriteProjectReport(const pipeline::ProjectRun& run, const 
   fs::path leftover;
   try {
     try {
-      names = WriteFiles(run, temp, options);
+      names = WriteReportFiles(run, temp, options);
       SyncDirectory(temp);
       leftover = MoveIntoPlace(temp, dir);
     } catch (const Error&) {

@@ -11,9 +11,8 @@
 
 #include "rtcal/core/units.h"
 #include "rtcal/pipeline/run_project.h"
+#include "rtcal/report/document.h"
 #include "rtcal/report/project_report.h"
-
-#include "io/surface_output.h"
 
 namespace rtcal::report::detail {
 
@@ -65,15 +64,9 @@ std::string RelativePrecisionText(double n);
 /// The residual plot (standalone SVG document).
 std::string ResidualPlotSvg(const Context& context);
 
-/// report.md and report.html. `error_map_svg` and `residuals_svg` are inlined into the HTML
-/// (the error map only with a surface stage); the Markdown links the files.
-std::string ReportMarkdown(const Context& context,
-                           const std::optional<io::detail::SurfaceErrorMap>& map);
-std::string ReportHtml(const Context& context,
-                       const std::optional<io::detail::SurfaceErrorMap>& map,
-                       const std::string& error_map_svg, const std::string& residuals_svg);
-
-/// XML/HTML text escaping.
-std::string Escape(const std::string& text);
+/// The document of report.md and report.html; `error_map_svg` and `residuals_svg` are inlined
+/// into the HTML (the error map's section only `with_surface`); the Markdown links the files.
+Document ProjectDocument(const Context& context, bool with_surface,
+                         const std::string& error_map_svg, const std::string& residuals_svg);
 
 }  // namespace rtcal::report::detail

@@ -1,5 +1,4 @@
-// residuals.svg. There is no plotting library in rtcal's dependencies, so the plot is hand-written
-// SVG: simple enough (lines, circles, rectangles, text) and it stays a self-contained file.
+// residuals.svg: the image panels drawn with report's Svg, the histogram of w a report Plot.
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,8 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/units.h"
+#include "rtcal/report/plot.h"
+#include "rtcal/report/svg.h"
 
 #include "report_internal.h"
 
@@ -99,15 +100,22 @@ std::string ResidualPlotSvg(const Context& context) {
     row_heights.back() = std::max(row_heights.back(), h);
   }
 
-  std::string body;
+  // Every panel's height, with its caption, and the histogram's.
+  double height = kMargin + 46;
+  for (const double h : row_heights) height += h + kCaptionHeight + 10;
+  constexpr double kHistogramHeight = 260;
+  height += 30 + kHistogramHeight + 60;
+  Svg svg(kCanvasWidth, std::round(height));
+  TextStyle title = Font(15);
+  title.bold = true;
   // The project's name on a line of its own: a long one ran off the canvas with the rest.
+  svg.Text(kMargin, kMargin + 6, context.title, title);
+  svg.Text(kMargin, kMargin + 26,
+           fmt::format("Image residuals, magnified {} times (vectors from the measured point)",
+                       MagnificationText(magnification)),
+           Font(12));
+  const double critical = NormalCriticalValue(run.adjustment_options.data_snooping.alpha);
   double y = kMargin + 46;
-  body += fmt::format(
-      "<text x=\"{}\" y=\"{}\" class=\"rp-title\">{}</text>\n<text x=\"{}\" y=\"{}\" "
-      "class=\"rp-label\">Image residuals, magnified {} times (vectors from the measured "
-      "point)</text>\n",
-      kMargin, kMargin + 6, Escape(context.title), kMargin, kMargin + 26,
-      MagnificationText(magnification));
   for (size_t row = 0; row < row_heights.size(); ++row) {
     for (size_t col = 0; col < kColumns; ++col) {
       const size_t i = row * kColumns + col;
@@ -115,45 +123,44 @@ std::string ResidualPlotSvg(const Context& context) {
       const Panel& panel = panels[i];
       const double x0 = kMargin + static_cast<double>(col) * (panel_width + kPanelGap);
       const double scale = panel_width / panel.size_m.x();  // px per metre of format
-      const double height = panel.size_m.y() * scale;
+      const double panel_height = panel.size_m.y() * scale;
       const double cx = x0 + 0.5 * panel_width;
-      const double cy = y + 0.5 * height;
-      body += fmt::format("<g class=\"rp-panel\" data-image=\"{}\">\n", Escape(panel.image_id));
-      body += fmt::format(
-          "<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" "
-          "class=\"rp-format\"/>\n",
-          x0, y, panel_width, height);
+      const double cy = y + 0.5 * panel_height;
+      svg.BeginGroup(
+          fmt::format("class=\"rp-panel\" data-image=\"{}\"", XmlEscaped(panel.image_id)));
+      Style format = Stroke("#555555");
+      format.fill = "#f8f8f8";
+      svg.Rect(x0, y, panel_width, panel_height, format);
       // Image frame: x to the right, y downward, as SVG's.
       for (const auto* r : panel.residuals) {
         const double px = cx + r->point_in_image_m.x() * scale;
         const double py = cy + r->point_in_image_m.y() * scale;
         const double qx = px + r->residual_m.x() * magnification * scale;
         const double qy = py + r->residual_m.y() * magnification * scale;
-        const bool large = std::max(std::abs(r->standardised.x()), std::abs(r->standardised.y())) >
-                           NormalCriticalValue(run.adjustment_options.data_snooping.alpha);
-        body +=
-            fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"1.5\" class=\"rp-pt\"/>", px, py);
-        body += fmt::format(
-            "<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" class=\"{}\"><title>{}: "
-            "{:.2f}, {:.2f} µm</title></line>\n",
-            px, py, qx, qy, large ? "rp-vec rp-large" : "rp-vec", Escape(r->point_id),
-            r->residual_m.x() / kMicrometre, r->residual_m.y() / kMicrometre);
+        const bool large =
+            std::max(std::abs(r->standardised.x()), std::abs(r->standardised.y())) > critical;
+        svg.Circle(px, py, 1.5, Fill("#333333"));
+        Style vector = large ? Stroke("#d62728", 1.8) : Stroke("#1f5fbf", 1.2);
+        vector.attributes = large ? "class=\"rp-vec rp-large\"" : "class=\"rp-vec\"";
+        svg.LineWithTitle(
+            px, py, qx, qy, vector,
+            fmt::format("{}: {:.2f}, {:.2f} µm", r->point_id, r->residual_m.x() / kMicrometre,
+                        r->residual_m.y() / kMicrometre));
       }
-      body += "</g>\n";
+      svg.EndGroup();
       const double bar_px = bar_m * magnification * scale;
-      const double by = y + height + 16;
-      body += fmt::format(
-          "<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" class=\"rp-bar\"/>"
-          "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"rp-small\">{:g} µm residual (×{})</text>\n",
-          x0, by, x0 + bar_px, by, x0 + bar_px + 6, by + 4, bar_m / kMicrometre,
-          MagnificationText(magnification));
-      body += fmt::format(
-          "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"rp-label\">{} — {} points, format {:.1f} × "
-          "{:.1f} "
-          "mm{}</text>\n",
-          x0, by + 22, Escape(panel.image_id), panel.residuals.size(),
-          panel.size_m.x() / kMillimetre, panel.size_m.y() / kMillimetre,
-          panel.format_known ? "" : " (extent of the points)");
+      const double by = y + panel_height + 16;
+      svg.Line(x0, by, x0 + bar_px, by, Stroke("#000000", 2));
+      svg.Text(x0 + bar_px + 6, by + 4,
+               fmt::format("{:g} µm residual (×{})", bar_m / kMicrometre,
+                           MagnificationText(magnification)),
+               Font(11));
+      svg.Text(x0, by + 22,
+               fmt::format("{} — {} points, format {:.1f} × {:.1f} mm{}", panel.image_id,
+                           panel.residuals.size(), panel.size_m.x() / kMillimetre,
+                           panel.size_m.y() / kMillimetre,
+                           panel.format_known ? "" : " (extent of the points)"),
+               Font(12));
     }
     y += row_heights[row] + kCaptionHeight + 10;
   }
@@ -175,78 +182,54 @@ std::string ResidualPlotSvg(const Context& context) {
   }
   const double n = static_cast<double>(w.size());
   const double peak_normal = n * kBin / std::sqrt(2 * kPi);
+  Plot histogram;
+  histogram.title =
+      fmt::format("Standardised residuals w ({} observations) against N(0, 1)", w.size());
+  histogram.x.label =
+      fmt::format("w (counts per {:g}-wide bin; beyond ±{:g} in the end bins)", kBin, range);
+  histogram.y.label = "count";
+  histogram.x.low = -range;
+  histogram.x.high = range;
+  for (int t = static_cast<int>(-range); t <= static_cast<int>(range); ++t)
+    histogram.x.ticks.push_back(t);
+  histogram.x.format = [](double v) { return fmt::format("{:.0f}", v); };
+  histogram.x.grid = false;
   // A tenth of headroom, so that the tallest bar does not look cut off by the plot's top.
-  const double top =
+  histogram.y.low = 0;
+  histogram.y.high =
       1.1 * std::max({1.0, peak_normal,
                       static_cast<double>(*std::max_element(counts.begin(), counts.end()))});
-  const double hx0 = kMargin + 40, hw = kCanvasWidth - 2 * kMargin - 60, hh = 260;
-  const double hy0 = y + 30;  // top of the plot area
-  auto X = [&](double v) { return hx0 + (v + range) / (2 * range) * hw; };
-  auto Y = [&](double c) { return hy0 + hh - c / top * hh; };
-  body += fmt::format(
-      "<text x=\"{}\" y=\"{:.2f}\" class=\"rp-title\">Standardised residuals w ({} observations) "
-      "against N(0, 1)</text>\n",
-      kMargin, y + 10, w.size());
-  body += "<g class=\"rp-histogram\">\n";
+  Series bars;
+  bars.kind = Series::Kind::kBars;
+  bars.label = "observations";
+  bars.colour = "#9ecae1";
+  bars.outline = "#3182bd";
+  bars.bar_width = kBin;
+  bars.attributes = "class=\"rp-bin\"";
   for (int b = 0; b < bins; ++b) {
-    const int c = counts[static_cast<size_t>(b)];
-    if (c == 0) continue;
-    const double v0 = -range + b * kBin;
-    body += fmt::format(
-        "<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" class=\"rp-bin\"/>\n",
-        X(v0), Y(c), X(v0 + kBin) - X(v0), Y(0) - Y(c));
+    bars.x.push_back(-range + (b + 0.5) * kBin);
+    bars.y.push_back(counts[static_cast<size_t>(b)]);
   }
-  std::string curve;
+  Series normal;
+  normal.label = "N(0, 1) × n × bin";
+  normal.colour = "#d62728";
+  normal.marker_radius = 0;
+  normal.attributes = "class=\"rp-normal\"";
   for (int k = 0; k <= 400; ++k) {
     const double v = -range + 2 * range * k / 400.0;
-    curve += fmt::format("{:.2f},{:.2f} ", X(v), Y(peak_normal * std::exp(-0.5 * v * v)));
+    normal.x.push_back(v);
+    normal.y.push_back(peak_normal * std::exp(-0.5 * v * v));
   }
-  body += fmt::format("<polyline points=\"{}\" class=\"rp-normal\"/>\n", curve);
-  const double critical = NormalCriticalValue(run.adjustment_options.data_snooping.alpha);
+  histogram.series = {bars, normal};
   if (critical > 0 && critical < range) {
-    for (const double v : {-critical, critical}) {
-      body += fmt::format(
-          "<line x1=\"{0:.2f}\" y1=\"{1:.2f}\" x2=\"{0:.2f}\" y2=\"{2:.2f}\" "
-          "class=\"rp-critical\"/>\n",
-          X(v), hy0, hy0 + hh);
-    }
-    body += fmt::format(
-        "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"rp-small\" text-anchor=\"end\">critical value "
-        "±{:.2f} (α = {:g})</text>\n",
-        X(critical) - 4, hy0 + 12, critical, run.adjustment_options.data_snooping.alpha);
+    for (const double v : {-critical, critical})
+      histogram.x_references.push_back({v, "", "#555555", "4 3"});
+    histogram.x_references.back().label = fmt::format("critical value ±{:.2f} (α = {:g})", critical,
+                                                      run.adjustment_options.data_snooping.alpha);
   }
-  body += fmt::format(
-      "<line x1=\"{0:.2f}\" y1=\"{1:.2f}\" x2=\"{2:.2f}\" y2=\"{1:.2f}\" class=\"rp-axis\"/>\n",
-      hx0, Y(0), hx0 + hw);
-  for (int t = static_cast<int>(-range); t <= static_cast<int>(range); ++t) {
-    body += fmt::format(
-        "<line x1=\"{0:.2f}\" y1=\"{1:.2f}\" x2=\"{0:.2f}\" y2=\"{2:.2f}\" class=\"rp-axis\"/>"
-        "<text x=\"{0:.2f}\" y=\"{3:.2f}\" class=\"rp-tick\">{4}</text>\n",
-        X(t), Y(0), Y(0) + 5, Y(0) + 18, t);
-  }
-  body += fmt::format(
-      "<text x=\"{:.2f}\" y=\"{:.2f}\" class=\"rp-small\">bars: counts per {:g}-wide bin (beyond "
-      "±{:g} in the end bins); line: N(0, 1) × n × bin</text>\n",
-      hx0, Y(0) + 36, kBin, range);
-  body += "</g>\n";
-  const double height = hy0 + hh + 50;
-
-  return fmt::format(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0:.0f}\" height=\"{1:.0f}\" "
-      "viewBox=\"0 0 {0:.0f} {1:.0f}\" font-family=\"sans-serif\">\n"
-      "<style>.rp-title{{font-size:15px;font-weight:bold}} .rp-label{{font-size:12px}} "
-      ".rp-small,.rp-tick{{font-size:11px}} .rp-tick{{text-anchor:middle}} "
-      ".rp-format{{fill:#f8f8f8;stroke:#555;stroke-width:1}} .rp-pt{{fill:#333}} "
-      ".rp-vec{{stroke:#1f5fbf;stroke-width:1.2}} "
-      ".rp-vec.rp-large{{stroke:#d62728;stroke-width:1.8}} "
-      ".rp-bar{{stroke:#000;stroke-width:2}} "
-      ".rp-bin{{fill:#9ecae1;stroke:#3182bd;stroke-width:0.5}} "
-      ".rp-normal{{fill:none;stroke:#d62728;stroke-width:1.5}} "
-      ".rp-axis{{stroke:#000;stroke-width:1}} "
-      ".rp-critical{{stroke:#555;stroke-dasharray:4 3}}</style>\n"
-      "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n{2}</svg>\n",
-      kCanvasWidth, height, body);
+  DrawPlot(svg, histogram, kMargin + 60, y + 30, kCanvasWidth - 2 * kMargin - 60 - 140,
+           kHistogramHeight);
+  return svg.Finish();
 }
 
 }  // namespace rtcal::report::detail

@@ -2,7 +2,6 @@ target_sources(rtcal PRIVATE
   analysis.cc
   data_snooping.cc
   error_map.cc
-  error_map_render.cc
   iso_lines.cc
   paper_quadric.cc
   paraboloid.cc
@@ -10,5 +9,6 @@ target_sources(rtcal PRIVATE
   quadric_fit.cc
   small_solve.cc
   surface_analysis.cc
+  surface_error_map.cc
   thin_plate_spline.cc)
-target_link_libraries(rtcal PRIVATE Ceres::ceres ${OpenCV_LIBS})
+target_link_libraries(rtcal PRIVATE Ceres::ceres)

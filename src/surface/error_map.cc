@@ -8,7 +8,6 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
-#include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
 
 #include "surface/iso_lines.h"
@@ -211,21 +210,6 @@ std::string DeviationsCsv(const std::vector<ErrorMapPoint>& points, LengthUnit u
                        point.flagged ? "true" : "false");
   }
   return csv;
-}
-
-void WriteErrorMapSvg(const ErrorMap& map, const std::filesystem::path& path) {
-  WriteFileAtomically(path, RenderErrorMapSvg(map));
-}
-
-void WriteErrorMapPng(const ErrorMap& map, const std::filesystem::path& path) {
-  const std::vector<std::uint8_t> png = RenderErrorMapPng(map);
-  WriteFileAtomically(path,
-                      std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-}
-
-void WriteDeviationsCsv(const std::vector<ErrorMapPoint>& points, LengthUnit unit,
-                        const std::filesystem::path& path) {
-  WriteFileAtomically(path, DeviationsCsv(points, unit));
 }
 
 }  // namespace rtcal::surface

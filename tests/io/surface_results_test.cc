@@ -1,4 +1,5 @@
 #include "rtcal/io/surface_results.h"
+#include "rtcal/report/surface_report.h"
 
 #include <filesystem>
 #include <fstream>
@@ -51,7 +52,7 @@ TEST(SurfaceResults, BundledJobWritesEveryOutputWithTheAnalysisValues) {
 
   const fs::path dir = fs::temp_directory_path() / "rtcal_surface_results_test";
   fs::remove_all(dir);
-  const auto written = WriteSurfaceResults(dir, job, points, analysis, paper);
+  const auto written = report::WriteSurfaceResults(dir, job, points, analysis, paper);
   ASSERT_EQ(written.size(), 4u);
   for (const auto& path : written) EXPECT_GT(fs::file_size(path), 100u) << path;
 

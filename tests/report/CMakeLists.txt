@@ -1,3 +1,6 @@
 rtcal_add_gtest(report project_report
   SOURCES project_report_test.cc
   LIBS rtcal_test_network nlohmann_json::nlohmann_json fmt::fmt)
+rtcal_add_gtest(report toolkit SOURCES toolkit_test.cc)
+rtcal_add_gtest(report error_map_figure SOURCES error_map_figure_test.cc LIBS ${OpenCV_LIBS})
+target_include_directories(test_report_error_map_figure PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../surface")

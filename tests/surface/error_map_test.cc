@@ -12,102 +12,16 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
 
+#include "error_map_fixtures.h"
+
 namespace rtcal::surface {
 namespace {
 
-namespace fs = std::filesystem;
-
-// The synthetic dish: 6 m rim radius (a 40-ft reflector is 6.096 m), a tilt of 5 mm/m and a
-// focal-length error that grows as r²: deviation = a x + b (x² + y²). Over the aperture it runs
-// from -a²/(4b) = -5.2 mm (at x = -2.08 m) to a R + b R² = 73.2 mm (at x = R), clear of the 10 mm
-// levels, so the expected levels are 0, 10, …, 70 mm.
-constexpr double kRadius = 6.0;
-constexpr double kTilt = 5e-3;
-constexpr double kCurvature = 1.2e-3;
-double Field(double x, double y) { return kTilt * x + kCurvature * (x * x + y * y); }
-
-// The thin-plate spline through ~170 points 0.8 m apart cannot follow the quadratic exactly: the
-// measured worst node error is 0.57 mm (seed 7), so 1 mm bounds it with margin while still
-// catching a wrong kernel, scaling or grid orientation (those give centimetres).
-constexpr double kInterpolationTolerance = 1e-3;
-// Iso-line vertices carry the spline error plus linear interpolation along a 6 cm cell edge
-// (b h² / 8 ~ 0.5 µm): the same bound.
-constexpr double kLevelTolerance = 1e-3;
-
-// 16 points on the rim (as on the real dish's outer ring) and `inner` points uniform over the disc.
-std::vector<ErrorMapPoint> SyntheticPoints(int inner, unsigned seed,
-                                           double (*field)(double, double) = Field) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::vector<ErrorMapPoint> points;
-  for (int k = 0; k < 16; ++k) {
-    const double angle = 2.0 * kPi * k / 16;
-    const double x = kRadius * std::cos(angle), y = kRadius * std::sin(angle);
-    points.push_back({"R" + std::to_string(k + 1), x, y, field(x, y), false});
-  }
-  for (int k = 0; k < inner; ++k) {
-    const double r = kRadius * std::sqrt(unit(rng)) * 0.98;
-    const double angle = 2.0 * kPi * unit(rng);
-    const double x = r * std::cos(angle), y = r * std::sin(angle);
-    points.push_back({std::to_string(k + 1), x, y, field(x, y), false});
-  }
-  return points;
-}
-
-ErrorMapOptions SyntheticOptions() {
-  ErrorMapOptions options;
-  options.aperture_radius_m = kRadius;
-  options.title = "synthetic dish: tilt + focus error";
-  return options;
-}
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-int Count(const std::string& text, const std::string& what) {
-  int count = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
-    ++count;
-  }
-  return count;
-}
-
-// The message of `call`'s exception of type E must contain every string in `parts`.
-template <typename E, typename Call>
-void ExpectThrowMentioning(Call call, const std::vector<std::string>& parts) {
-  try {
-    call();
-    ADD_FAILURE() << "expected an exception";
-  } catch (const E& e) {
-    for (const std::string& part : parts) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
-          << "'" << part << "' missing from: " << e.what();
-    }
-  }
-}
-
-class ErrorMapFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("rtcal_error_map_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+using namespace test;  // NOLINT: the shared points and options
 
 TEST(ErrorMap, GridMatchesAnalyticFieldInsideAperture) {
   const ErrorMap map = ComputeErrorMap(SyntheticPoints(150, 7), SyntheticOptions());
@@ -224,17 +138,6 @@ TEST(ErrorMap, ManyPointsAreBinnedBeforeTheSolve) {
   EXPECT_LT(worst, kInterpolationTolerance);
 }
 
-TEST(ErrorMap, ManyPointsAreDrawnWithoutIds) {
-  ErrorMapOptions options = SyntheticOptions();
-  options.grid_size = 51;
-  options.image_size_px = 400;
-  const std::vector<ErrorMapPoint> points = SyntheticPoints(1200, 41);
-  const std::string svg = RenderErrorMapSvg(ComputeErrorMap(points, options));
-  EXPECT_NE(svg.find("too many to print ids"), std::string::npos);
-  EXPECT_EQ(svg.find(">R1</text>"), std::string::npos);
-  EXPECT_GE(Count(svg, "<circle"), 1216);  // every dot is still drawn
-}
-
 // Two points at one place are fine with the default smoothing (the spline averages them) and make
 // the interpolating system singular without it.
 TEST(ErrorMap, DuplicatePositionsNeedSmoothing) {
@@ -259,64 +162,6 @@ TEST(ErrorMap, ApertureDefaultsToTheLargestPointRadius) {
   EXPECT_EQ(map.points.size(), points.size());
 }
 
-TEST(ErrorMap, SvgHasOnePolylinePerIsoLineTheIdsAndTheUnit) {
-  std::vector<ErrorMapPoint> points = SyntheticPoints(60, 19);
-  points[20].flagged = true;
-  points[20].id = "B<1>";  // escaped in the XML
-  const ErrorMap map = ComputeErrorMap(points, SyntheticOptions());
-  const std::string svg = RenderErrorMapSvg(map);
-  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
-  EXPECT_NE(svg.find("<svg xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);
-  EXPECT_EQ(svg.substr(svg.size() - 7), "</svg>\n");
-  int polylines = 0;
-  for (const IsoLevel& level : map.levels) polylines += static_cast<int>(level.polylines.size());
-  ASSERT_GT(polylines, 0);
-  EXPECT_EQ(Count(svg, "class=\"iso-line\""), polylines);
-  for (const ErrorMapPoint& p : points) {
-    if (p.flagged) continue;
-    EXPECT_NE(svg.find(">" + p.id + "</text>"), std::string::npos) << p.id;
-  }
-  EXPECT_NE(svg.find(">B&lt;1&gt;</text>"), std::string::npos);
-  EXPECT_EQ(svg.find("B<1>"), std::string::npos);
-  EXPECT_NE(svg.find("[mm]"), std::string::npos);
-  EXPECT_NE(svg.find(">synthetic dish: tilt + focus error</text>"), std::string::npos);
-  EXPECT_NE(svg.find("data:image/png;base64,"), std::string::npos);
-  EXPECT_EQ(Count(svg, "<text"), Count(svg, "</text>"));
-
-  ErrorMapOptions in_feet = SyntheticOptions();
-  in_feet.display_unit = LengthUnit::kFeet;
-  in_feet.iso_interval_m = 0.05 * kFoot;
-  const std::string svg_ft = RenderErrorMapSvg(ComputeErrorMap(points, in_feet));
-  EXPECT_NE(svg_ft.find("[ft]"), std::string::npos);
-  EXPECT_NE(svg_ft.find(">0.05</text>"), std::string::npos);  // an iso-line or legend label
-}
-
-TEST(ErrorMap, PngDecodesToTheRequestedSizeWithColourInsideAndBackgroundOutside) {
-  const auto tilt = [](double x, double) { return 0.004 * x; };  // ±24 mm: blue left, red right
-  ErrorMapOptions options = SyntheticOptions();
-  options.image_size_px = 640;
-  const ErrorMap map = ComputeErrorMap(SyntheticPoints(60, 23, tilt), options);
-  const std::vector<std::uint8_t> png = RenderErrorMapPng(map);
-  const cv::Mat image = cv::imdecode(png, cv::IMREAD_COLOR);
-  ASSERT_FALSE(image.empty());
-  EXPECT_EQ(image.cols, 640);
-  EXPECT_EQ(image.rows, 640);
-  int red = 0, blue = 0;
-  for (int r = 0; r < image.rows; ++r) {
-    for (int c = 0; c < image.cols; ++c) {
-      const cv::Vec3b bgr = image.at<cv::Vec3b>(r, c);
-      if (bgr[2] > bgr[0] + 60) ++red;
-      if (bgr[0] > bgr[2] + 60) ++blue;
-    }
-  }
-  const int total = image.rows * image.cols;
-  EXPECT_GT(red, total / 20);
-  EXPECT_GT(blue, total / 20);
-  for (const cv::Point corner : {cv::Point(2, 2), cv::Point(637, 2), cv::Point(2, 637)}) {
-    EXPECT_EQ(image.at<cv::Vec3b>(corner), cv::Vec3b(255, 255, 255)) << corner;
-  }
-}
-
 TEST(ErrorMap, CsvHasUnitsInTheHeaderAndOneRowPerPoint) {
   const std::vector<ErrorMapPoint> points{{"1", 0.5, -0.25, 0.012, false},
                                           {"2", -1.5, 2.0, -0.003, true},
@@ -333,31 +178,6 @@ TEST(ErrorMap, CsvHasUnitsInTheHeaderAndOneRowPerPoint) {
   std::vector<ErrorMapPoint> bad = points;
   bad[1].deviation_m = std::nan("");
   EXPECT_THROW(DeviationsCsv(bad, LengthUnit::kMillimetres), InvalidArgumentError);
-}
-
-TEST_F(ErrorMapFiles, WritesEveryOutputAndAFailedWriteLeavesTheEarlierFile) {
-  const std::vector<ErrorMapPoint> points = SyntheticPoints(40, 29);
-  const ErrorMap map = ComputeErrorMap(points, SyntheticOptions());
-  WriteErrorMapSvg(map, dir_ / "map.svg");
-  WriteErrorMapPng(map, dir_ / "map.png");
-  WriteDeviationsCsv(points, LengthUnit::kMillimetres, dir_ / "deviations.csv");
-  const std::string svg = ReadAll(dir_ / "map.svg");
-  const std::string png = ReadAll(dir_ / "map.png");
-  EXPECT_EQ(svg, RenderErrorMapSvg(map));
-  EXPECT_EQ(png.substr(1, 3), "PNG");
-  EXPECT_EQ(ReadAll(dir_ / "deviations.csv"), DeviationsCsv(points, LengthUnit::kMillimetres));
-
-  // A directory where the destination should be: the final rename fails after the data was written.
-  const fs::path blocked = dir_ / "blocked";
-  fs::create_directories(blocked / "child");
-  EXPECT_THROW(WriteErrorMapPng(map, blocked), InputError);
-  EXPECT_THROW(WriteErrorMapSvg(map, blocked), InputError);
-  EXPECT_THROW(WriteDeviationsCsv(points, LengthUnit::kMillimetres, blocked), InputError);
-  EXPECT_TRUE(fs::is_directory(blocked / "child"));
-  EXPECT_EQ(ReadAll(dir_ / "map.svg"), svg);
-  EXPECT_EQ(ReadAll(dir_ / "map.png"), png);
-  // No temporary files are left behind: map.svg, map.png, deviations.csv, blocked.
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 4);
 }
 
 TEST(ErrorMap, BadOptionsThrowNamingTheFieldAndValue) {
@@ -422,61 +242,7 @@ TEST(ErrorMap, DegeneratePointsThrow) {
   ExpectThrowMentioning<GeometryError>([&] { ComputeErrorMap(at_centre, options); }, {"one line"});
 }
 
-// ---------------------------------------------------------------------------------------------
-// The 1959 data: Table IV's z errors at Table II's positions.
-
-// Rows of a tab-separated table with a header line; '#' lines are comments.
-std::vector<std::map<std::string, std::string>> ReadTsv(const fs::path& path) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  std::vector<std::string> header;
-  std::vector<std::map<std::string, std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream split(line);
-    for (std::string cell; std::getline(split, cell, '\t');) cells.push_back(cell);
-    if (header.empty()) {
-      header = cells;
-      continue;
-    }
-    std::map<std::string, std::string> row;
-    for (std::size_t k = 0; k < cells.size() && k < header.size(); ++k) row[header[k]] = cells[k];
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-// Table II is at model scale 1:60 in the A-7's left-handed machine frame with the centre at
-// (200, 200) mm; the map keeps the machine's x and y as printed (so it is the paper's view, a
-// mirror image of a right-handed view from the feed) and converts to full-scale metres.
-std::vector<ErrorMapPoint> OckertPoints() {
-  const fs::path dir = fs::path(RTCAL_SHARED_DATA_DIR) / "ockert1959";
-  std::map<std::string, double> dz_mm;
-  for (const auto& row : ReadTsv(dir / "table4_z_errors.tsv")) {
-    dz_mm[row.at("point")] = std::stod(row.at("dz_mm"));
-  }
-  constexpr double kModelScale = 60.0;
-  std::vector<ErrorMapPoint> points;
-  for (const auto& row : ReadTsv(dir / "table2_model_coordinates.tsv")) {
-    const std::string& id = row.at("point");
-    if (dz_mm.count(id) == 0) continue;
-    points.push_back({id, (std::stod(row.at("x_mm")) - 200.0) * kModelScale * kMillimetre,
-                      (std::stod(row.at("y_mm")) - 200.0) * kModelScale * kMillimetre,
-                      dz_mm.at(id) * kMillimetre, false});
-  }
-  return points;
-}
-
-ErrorMapOptions OckertOptions() {
-  ErrorMapOptions options;
-  options.aperture_radius_m = 20.0 * kFoot;  // the 40-ft dish
-  options.title = "Ohio State 40-ft reflector (Ockert 1959, Table IV): z error";
-  return options;
-}
-
-TEST_F(ErrorMapFiles, OckertTableFourMapsOverTheFortyFootDish) {
+TEST(ErrorMap, OckertTableFourMapsOverTheFortyFootDish) {
   const std::vector<ErrorMapPoint> points = OckertPoints();
   ASSERT_EQ(points.size(), 62u);
   const ErrorMap map = ComputeErrorMap(points, OckertOptions());
@@ -493,16 +259,6 @@ TEST_F(ErrorMapFiles, OckertTableFourMapsOverTheFortyFootDish) {
             << " mm; grid range " << map.min_deviation_m * 1e3 << " .. "
             << map.max_deviation_m * 1e3 << " mm; spline RMS residual "
             << map.spline_rms_residual_m * 1e6 << " um\n";
-
-  WriteErrorMapPng(map, dir_ / "ockert1959_error_map.png");
-  WriteErrorMapSvg(map, dir_ / "ockert1959_error_map.svg");
-  WriteDeviationsCsv(points, LengthUnit::kMillimetres, dir_ / "ockert1959_deviations.csv");
-  const std::string png = ReadAll(dir_ / "ockert1959_error_map.png");
-  const cv::Mat image =
-      cv::imdecode(std::vector<std::uint8_t>(png.begin(), png.end()), cv::IMREAD_COLOR);
-  ASSERT_FALSE(image.empty());
-  EXPECT_EQ(image.cols, 1000);
-  EXPECT_EQ(Count(ReadAll(dir_ / "ockert1959_deviations.csv"), "\n"), 63);
 }
 
 }  // namespace

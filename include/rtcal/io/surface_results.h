@@ -1,17 +1,13 @@
 #pragma once
 
 /// \file
-/// The outputs of a surface analysis, written atomically into one directory:
-///
-/// - `surface.json` — everything, SI units (metres, radians, hertz), schema `rtcal.surface/1`
-///   (documented in docs/surface-results.md);
-/// - `deviations.csv` — per point, in the job's output unit;
-/// - `error-map.svg`, `error-map.png` — the contour map of the axial deviations.
+/// The data of a surface analysis' outputs: `surface.json` — everything, SI units (metres,
+/// radians, hertz), schema `rtcal.surface/1` (documented in docs/surface-results.md) — and the
+/// 1959 paper's computation. report::WriteSurfaceResults (rtcal/report/surface_report.h) writes
+/// it with the error map and the deviations.
 
-#include <filesystem>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "rtcal/core/measured_point.h"
 #include "rtcal/export.h"
@@ -37,11 +33,5 @@ RTCAL_EXPORT PaperModeResult RunPaperMode(const PointsTable& table);
 RTCAL_EXPORT std::string SurfaceResultsJson(const SurfaceJob& job, const MeasuredPoints& points,
                                             const surface::SurfaceAnalysis& analysis,
                                             const std::optional<PaperModeResult>& paper);
-
-/// Writes surface.json, deviations.csv, error-map.svg and error-map.png into `directory`
-/// (created if missing), each atomically. Returns the paths written.
-RTCAL_EXPORT std::vector<std::filesystem::path> WriteSurfaceResults(
-    const std::filesystem::path& directory, const SurfaceJob& job, const MeasuredPoints& points,
-    const surface::SurfaceAnalysis& analysis, const std::optional<PaperModeResult>& paper);
 
 }  // namespace rtcal::io

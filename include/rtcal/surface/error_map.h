@@ -1,9 +1,10 @@
 #pragma once
 
 /// \file
-/// Error maps: the deviations of a surface from its design, drawn over the aperture as a contour
-/// map with iso-error lines, like Fig. 5 of Ockert (1959) for the Ohio State 40-ft reflector
-/// (iso-error lines every 10 mm, point numbers, rim outline).
+/// Error maps: the deviations of a surface from its design, interpolated over the aperture with
+/// their iso-error lines, for a contour map like Fig. 5 of Ockert (1959) for the Ohio State 40-ft
+/// reflector (iso-error lines every 10 mm, point numbers, rim outline). Surface computes the
+/// values; the pictures and files are report's (rtcal/report/error_map_figure.h).
 ///
 /// Frame and units. The points are given in the aperture plane of the reflector, in metres: `x_m`
 /// and `y_m` are coordinates in a plane perpendicular to the reference axis with the axis at
@@ -25,23 +26,22 @@
 ///     rtcal::surface::ErrorMapOptions options;
 ///     options.title = "Ohio State 40-ft reflector: axial error";
 ///     const rtcal::surface::ErrorMap map = rtcal::surface::ComputeErrorMap(points, options);
-///     rtcal::surface::WriteErrorMapPng(map, "error-map.png");
-///     rtcal::surface::WriteErrorMapSvg(map, "error-map.svg");
+///     const std::string svg = rtcal::report::ErrorMapSvg(map);
 ///
 /// Errors. Nothing here prints or aborts. Bad options and non-finite values throw
 /// `rtcal::InvalidArgumentError`; fewer than 3 usable points or points that all lie on one line
-/// throw `rtcal::GeometryError`; a file that cannot be written throws `rtcal::InputError` (from
-/// `WriteFileAtomically`) and leaves an earlier file of that name as it was.
+/// throw `rtcal::GeometryError`.
 
 #include <cstdint>
-#include <filesystem>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "rtcal/core/measured_point.h"
 #include "rtcal/core/units.h"
 #include "rtcal/export.h"
+#include "rtcal/surface/surface_analysis.h"
 
 namespace rtcal::surface {
 
@@ -143,31 +143,29 @@ struct ErrorMap {
 RTCAL_EXPORT ErrorMap ComputeErrorMap(const std::vector<ErrorMapPoint>& points,
                                       const ErrorMapOptions& options);
 
-/// The map as a complete, standalone SVG document of `image_size_px` square: the coloured
-/// aperture (an embedded PNG image), one `<polyline class="iso-line" data-level-mm="10" …>` per
-/// iso-line (the attribute names the display unit), their labels, the rim, the points with their
-/// ids (flagged ones as red crosses; ids are left out beyond 500 points, where they would only hide
-/// each other), axes in the display unit, the colour legend and the title. Throws
-/// `InvalidArgumentError` for a map whose grid does not match its options (a hand-edited one).
-RTCAL_EXPORT std::string RenderErrorMapSvg(const ErrorMap& map);
-
-/// The same picture as an 8-bit RGB PNG file's bytes, `image_size_px` square.
-RTCAL_EXPORT std::vector<std::uint8_t> RenderErrorMapPng(const ErrorMap& map);
-
-/// Writes `RenderErrorMapSvg(map)` to `path` through `WriteFileAtomically`.
-RTCAL_EXPORT void WriteErrorMapSvg(const ErrorMap& map, const std::filesystem::path& path);
-
-/// Writes `RenderErrorMapPng(map)` to `path` through `WriteFileAtomically`.
-RTCAL_EXPORT void WriteErrorMapPng(const ErrorMap& map, const std::filesystem::path& path);
-
 /// The per-point deviations as CSV: a header `id,x_<u>,y_<u>,deviation_<u>,flagged` (u the unit's
 /// symbol, e.g. `x_mm`), then one row per point in the given order, lengths in `unit` to 9
 /// significant digits, `flagged` as `true`/`false`; ids with a comma, quote or line break are
 /// quoted as RFC 4180 says. Throws `InvalidArgumentError` for a non-finite value.
 RTCAL_EXPORT std::string DeviationsCsv(const std::vector<ErrorMapPoint>& points, LengthUnit unit);
 
-/// Writes `DeviationsCsv(points, unit)` to `path` through `WriteFileAtomically`.
-RTCAL_EXPORT void WriteDeviationsCsv(const std::vector<ErrorMapPoint>& points, LengthUnit unit,
-                                     const std::filesystem::path& path);
+/// The error map of a surface analysis' axial deviations from the design, over the aperture
+/// plane of the chosen axes (construction axes when asked for and present, else the best-fit
+/// axes); the points the paraboloid fit's data snooping set aside are flagged.
+struct SurfaceErrorMap {
+  std::vector<ErrorMapPoint> points;
+  ErrorMap map;
+  bool construction_axes = false;  ///< Which axes the map is drawn on.
+};
+
+/// The map of `analysis` over `points` (the analysed points, parallel to its per-point
+/// results), iso-lines every `interval_m`, titled "<name>: axial deviation from design (… axes)".
+/// Throws what `ComputeErrorMap` throws, and `InvalidArgumentError` when `points` and the
+/// analysis differ in length.
+RTCAL_EXPORT SurfaceErrorMap ComputeSurfaceErrorMap(const std::string& name,
+                                                    const MeasuredPoints& points,
+                                                    const SurfaceAnalysis& analysis,
+                                                    double interval_m, bool on_construction_axes,
+                                                    LengthUnit display_unit);
 
 }  // namespace rtcal::surface

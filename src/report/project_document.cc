@@ -16,32 +16,10 @@
 namespace rtcal::report::detail {
 namespace {
 
-struct Table {
-  std::string caption;
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-};
-
-struct Block {
-  enum class Kind { kParagraph, kTable, kFigure };
-  Kind kind = Kind::kParagraph;
-  std::string text;  ///< Paragraph text, or the figure's caption.
-  Table table;
-  std::string file;  ///< Figure: the file beside the report.
-  std::string svg;   ///< Figure: "error-map" or "residuals".
-};
-
-struct Section {
-  std::string title;
-  std::vector<Block> blocks;
-  void Paragraph(std::string text) {
-    blocks.push_back({Block::Kind::kParagraph, std::move(text), {}, {}, {}});
-  }
-  void Add(Table table) { blocks.push_back({Block::Kind::kTable, {}, std::move(table), {}, {}}); }
-  void Figure(std::string file, std::string svg, std::string caption) {
-    blocks.push_back(
-        {Block::Kind::kFigure, std::move(caption), {}, std::move(file), std::move(svg)});
-  }
+/// The pictures the report shows, as SVG documents (inlined into the HTML).
+struct Pictures {
+  const std::string& error_map;
+  const std::string& residuals;
 };
 
 constexpr const char* kParameterNames[camera::CollinearityModel::kNumParameters] = {
@@ -76,7 +54,7 @@ int LengthDecimals(const Context& c) {
 Section Summary(const Context& c) {
   const auto& run = c.Run();
   const auto& s = run.adjustment.statistics;
-  Section section{"Summary", {}};
+  Section section{"Summary", 2, {}};
   std::string text = fmt::format(
       "Project **{}**, written by rtcal {}. {} camera(s), {} image(s), {} adjusted point(s); "
       "{} observations, {} unknowns, redundancy {}. Datum: {}.",
@@ -96,7 +74,7 @@ Section Summary(const Context& c) {
   return section;
 }
 
-Section Surface(const Context& c) {
+Section Surface(const Context& c, const Pictures& pictures) {
   const auto& run = c.Run();
   const auto& a = run.surface->analysis;
   const auto& fit = a.best_fit;
@@ -104,8 +82,8 @@ Section Surface(const Context& c) {
   const double sf = fit.standard_errors[surface::kFocalLength];
   const double design = run.project.surface ? run.project.surface->analysis.design_focal_length_m
                                             : a.best_fit_axes.design.focal_length_m;
-  Section section{"Reflector surface", {}};
-  Table focal{"Focal length", {"", "m", "ft"}, {}};
+  Section section{"Reflector surface", 2, {}};
+  Table focal{"Focal length", {"", "m", "ft"}, {}, {}};
   focal.rows.push_back(
       {"best-fit paraboloid (axes B)", WithSigma(f, sf), WithSigma(f / kFoot, sf / kFoot)});
   focal.rows.push_back({"design", Fixed(design, 4), Fixed(design / kFoot, 3)});
@@ -140,6 +118,7 @@ Section Surface(const Context& c) {
       "Surface RMS: deviations from the design paraboloid",
       {"axes", "points", "RMS axial (" + u + ")", "RMS normal (" + u + ")",
        "RMS half-path (" + u + ")", "half-path, taper-weighted (" + u + ")", "D (m)", "D/RMS"},
+      {},
       {}};
   auto add = [&](const std::string& name, const surface::AxesDeviations& axes) {
     const auto& g = axes.figures;
@@ -155,6 +134,7 @@ Section Surface(const Context& c) {
   if (!a.ruze.empty()) {
     Table ruze{"Ruze gain loss (half-path RMS on the best-fit axes)",
                {"frequency (GHz)", "λ (mm)", "G/G₀", "loss (dB)"},
+               {},
                {}};
     for (const auto& r : a.ruze) {
       ruze.rows.push_back({Sig(r.frequency_hz / 1e9, 4),
@@ -175,6 +155,7 @@ Section Surface(const Context& c) {
   if (!fit.blunders.empty()) {
     Table t{"Surface points set aside by the best fit's data snooping",
             {"point", "test value", "axial deviation (" + u + ")"},
+            {},
             {}};
     for (const auto& p : fit.points) {
       if (!p.blunder) continue;
@@ -182,16 +163,17 @@ Section Surface(const Context& c) {
     }
     section.Add(t);
   }
-  section.Figure("error-map.svg", "error-map",
-                 "Error map: axial deviation from the design surface (error-map.svg, .png).");
+  section.Add(Figure{"error-map.svg", "error-map",
+                     "Error map: axial deviation from the design surface (error-map.svg, .png).",
+                     pictures.error_map});
   return section;
 }
 
 Section Quality(const Context& c) {
   const auto& run = c.Run();
   const auto& s = run.adjustment.statistics;
-  Section section{"Bundle adjustment", {}};
-  Table t{"Quality of the adjustment", {"figure", "value"}, {}};
+  Section section{"Bundle adjustment", 2, {}};
+  Table t{"Quality of the adjustment", {"figure", "value"}, {}, {}};
   t.rows.push_back({"σ0 (a posteriori, unit weight)", Fixed(s.sigma0, 3)});
   t.rows.push_back({"χ² = vᵀPv", Fixed(s.chi_square, 1)});
   t.rows.push_back(
@@ -217,7 +199,7 @@ Section Blunders(const Context& c) {
   const auto& run = c.Run();
   const auto& snooping = run.adjustment_options.data_snooping;
   const double critical = NormalCriticalValue(snooping.alpha);
-  Section section{"Blunders", {}};
+  Section section{"Blunders", 2, {}};
   if (snooping.enabled) {
     section.Paragraph(
         fmt::format("Data snooping (Baarda): α = {:g} per test, critical |w| = {:.2f}, power {:g}.",
@@ -230,7 +212,7 @@ Section Blunders(const Context& c) {
   if (run.adjustment.removed.empty()) {
     section.Paragraph("Removed by data snooping: none.");
   } else {
-    Table t{"Removed by data snooping, in the order found", {"observation", "w"}, {}};
+    Table t{"Removed by data snooping, in the order found", {"observation", "w"}, {}, {}};
     for (const auto& r : run.adjustment.removed) {
       t.rows.push_back({r.description, Fixed(r.standardised, 2)});
     }
@@ -238,6 +220,7 @@ Section Blunders(const Context& c) {
   }
   Table flagged{"Flagged: still in the adjustment with |w| beyond the critical value",
                 {"observation", "residual", "w", "redundancy r"},
+                {},
                 {}};
   for (const auto& r : run.adjustment.residuals) {
     if (!(std::abs(r.standardised) > critical)) continue;
@@ -265,9 +248,10 @@ Section Blunders(const Context& c) {
 std::optional<Section> VarianceComponents(const Context& c) {
   const auto& v = c.Run().adjustment.variance_components;
   if (v.empty()) return std::nullopt;
-  Section section{"Variance components", {}};
+  Section section{"Variance components", 2, {}};
   Table t{"Estimated σ0 of each observation group against its a-priori sigmas",
           {"group", "observations", "redundancy", "factor"},
+          {},
           {}};
   for (const auto& g : v) {
     t.rows.push_back(
@@ -281,9 +265,11 @@ std::optional<Section> Interior(const Context& c) {
   const auto& run = c.Run();
   Table summary{"Fiducial fit per plate",
                 {"image", "transform", "fiducials", "RMS (µm)", "σ0 (µm)", "redundancy"},
+                {},
                 {}};
   Table residuals{"Fiducial residuals (transformed measurement − calibrated)",
                   {"image", "fiducial", "vx (µm)", "vy (µm)", "|v| (µm)"},
+                  {},
                   {}};
   for (const auto& r : run.interior) {
     if (!r.fiducial_fit) continue;
@@ -298,7 +284,7 @@ std::optional<Section> Interior(const Context& c) {
     }
   }
   if (summary.rows.empty()) return std::nullopt;
-  Section section{"Interior orientation of the plates", {}};
+  Section section{"Interior orientation of the plates", 2, {}};
   section.Add(summary);
   section.Add(residuals);
   return section;
@@ -308,11 +294,12 @@ Section Exterior(const Context& c, const std::vector<ImagePointResidual>& image_
   const auto& run = c.Run();
   const std::string u = c.unit_symbol;
   const int d = LengthDecimals(c);
-  Section section{"Exterior orientation", {}};
+  Section section{"Exterior orientation", 2, {}};
   Table t{"Projection centres (site frame) and rotations cam_from_world",
           {"image", "X (" + u + ")", "Y (" + u + ")", "Z (" + u + ")", "σX, σY, σZ (" + u + ")",
            "σ rotation about camera x, y, z (″)", "quaternion w, x, y, z", "points",
            "RMS residual (µm)"},
+          {},
           {}};
   for (const auto& image : run.adjustment.images) {
     const Eigen::Vector3d centre = image.centre_in_world();
@@ -343,7 +330,7 @@ Section Exterior(const Context& c, const std::vector<ImagePointResidual>& image_
 
 Section Cameras(const Context& c) {
   const auto& run = c.Run();
-  Section section{"Camera calibration", {}};
+  Section section{"Camera calibration", 2, {}};
   for (const auto& camera : run.adjustment.cameras) {
     const camera::CameraCalibration* calibration = nullptr;
     for (const auto& pc : run.project.cameras) {
@@ -352,6 +339,7 @@ Section Cameras(const Context& c) {
     Table t{fmt::format("Camera {}{}", camera.id,
                         calibration ? " (" + calibration->source + ")" : std::string()),
             {"parameter", "unit", "calibration file", "adjusted", "free"},
+            {},
             {}};
     const Eigen::VectorXd sigma = camera.has_covariance
                                       ? Eigen::VectorXd(camera.StandardErrors() * c.sigma_scale)
@@ -383,7 +371,8 @@ Section Cameras(const Context& c) {
     section.Add(t);
     if (camera.has_covariance && camera.free_parameters.size() > 1) {
       const Eigen::MatrixXd r = camera.Correlation();
-      Table corr{fmt::format("Correlations of camera {}'s free parameters", camera.id), {""}, {}};
+      Table corr{
+          fmt::format("Correlations of camera {}'s free parameters", camera.id), {""}, {}, {}};
       for (const auto p : camera.free_parameters) corr.header.push_back(kParameterNames[p]);
       for (Eigen::Index i = 0; i < r.rows(); ++i) {
         std::vector<std::string> row{
@@ -402,10 +391,11 @@ std::optional<Section> CheckPoints(const Context& c) {
   const auto& checks = c.Run().adjustment.check_points;
   if (checks.empty()) return std::nullopt;
   const std::string u = c.unit_symbol;
-  Section section{"Check points", {}};
+  Section section{"Check points", 2, {}};
   Table t{"Adjusted − known coordinates",
           {"point", "dx (" + u + ")", "dy (" + u + ")", "dz (" + u + ")", "σx, σy, σz (" + u + ")",
            "|d| (" + u + ")"},
+          {},
           {}};
   const int d = LengthDecimals(c);
   for (const auto& p : checks) {
@@ -419,11 +409,13 @@ std::optional<Section> CheckPoints(const Context& c) {
   return section;
 }
 
-Section Residuals(const Context& c) {
+Section Residuals(const Context& c, const Pictures& pictures) {
   const auto& run = c.Run();
-  Section section{"Residuals", {}};
-  Table t{
-      "Residuals by observation kind", {"kind", "count", "RMS residual", "RMS w", "max |w|"}, {}};
+  Section section{"Residuals", 2, {}};
+  Table t{"Residuals by observation kind",
+          {"kind", "count", "RMS residual", "RMS w", "max |w|"},
+          {},
+          {}};
   constexpr adjust::ObservationKind kKinds[] = {
       adjust::ObservationKind::kImagePoint, adjust::ObservationKind::kControl,
       adjust::ObservationKind::kDistance, adjust::ObservationKind::kDirection,
@@ -456,15 +448,17 @@ Section Residuals(const Context& c) {
                       Fixed(std::sqrt(sumw2 / n), 2), Fixed(max_w, 2)});
   }
   section.Add(t);
-  section.Figure("residuals.svg", "residuals",
-                 "Image residuals per image, magnified, and the histogram of w (residuals.svg).");
+  section.Add(
+      Figure{"residuals.svg", "residuals",
+             "Image residuals per image, magnified, and the histogram of w (residuals.svg).",
+             pictures.residuals});
   return section;
 }
 
 Section Solver(const Context& c) {
   const auto& s = c.Run().adjustment.solver;
-  Section section{"Solver", {}};
-  Table t{"", {"", ""}, {}};
+  Section section{"Solver", 2, {}};
+  Table t{"", {"", ""}, {}, {}};
   t.rows.push_back({"termination", s.termination.empty() ? Dash() : s.termination});
   t.rows.push_back({"converged", s.converged ? "yes" : "no"});
   t.rows.push_back(
@@ -478,150 +472,24 @@ Section Solver(const Context& c) {
   return section;
 }
 
-std::vector<Section> Build(const Context& c, bool with_surface) {
-  std::vector<Section> out;
-  out.push_back(Summary(c));
-  if (with_surface && c.Run().surface) out.push_back(Surface(c));
-  out.push_back(Quality(c));
-  out.push_back(Blunders(c));
-  if (auto s = VarianceComponents(c)) out.push_back(*s);
-  if (auto s = CheckPoints(c)) out.push_back(*s);
-  if (auto s = Interior(c)) out.push_back(*s);
-  out.push_back(Exterior(c, ImagePointResiduals(c.Run())));
-  out.push_back(Cameras(c));
-  out.push_back(Residuals(c));
-  out.push_back(Solver(c));
-  return out;
-}
-
-std::string MdCell(const std::string& text) {
-  std::string out;
-  for (const char ch : text) {
-    if (ch == '|') {
-      out += "\\|";
-    } else if (ch == '\n') {
-      out += ' ';
-    } else {
-      out += ch;
-    }
-  }
-  return out.empty() ? " " : out;
-}
-
-/// Markdown's **bold** into <strong>, after escaping.
-std::string HtmlText(const std::string& text) {
-  std::string escaped = Escape(text);
-  std::string out;
-  bool open = false;
-  for (size_t i = 0; i < escaped.size(); ++i) {
-    if (escaped.compare(i, 2, "**") == 0) {
-      out += open ? "</strong>" : "<strong>";
-      open = !open;
-      ++i;
-    } else {
-      out += escaped[i];
-    }
-  }
-  if (open) out += "</strong>";
-  return out;
-}
-
-/// An SVG document without its XML declaration, for inlining into HTML.
-std::string InlineSvg(const std::string& svg) {
-  const auto start = svg.find("<svg");
-  return start == std::string::npos ? std::string() : svg.substr(start);
-}
-
 }  // namespace
 
-std::string ReportMarkdown(const Context& c,
-                           const std::optional<io::detail::SurfaceErrorMap>& map) {
-  std::string out = fmt::format("# {}\n\n", c.title);
-  for (const auto& section : Build(c, map.has_value())) {
-    out += fmt::format("## {}\n\n", section.title);
-    for (const auto& b : section.blocks) {
-      switch (b.kind) {
-        case Block::Kind::kParagraph:
-          out += b.text + "\n\n";
-          break;
-        case Block::Kind::kFigure:
-          out += fmt::format("![{}]({})\n\n*{}*\n\n", b.svg, b.file, b.text);
-          break;
-        case Block::Kind::kTable: {
-          const Table& t = b.table;
-          if (!t.caption.empty()) out += fmt::format("**{}**\n\n", t.caption);
-          std::string head = "|", rule = "|";
-          for (const auto& h : t.header) {
-            head += " " + MdCell(h) + " |";
-            rule += "---|";
-          }
-          out += head;
-          out += "\n";
-          out += rule;
-          out += "\n";
-          for (const auto& row : t.rows) {
-            std::string line = "|";
-            for (const auto& cell : row) line += " " + MdCell(cell) + " |";
-            out += line + "\n";
-          }
-          out += "\n";
-          break;
-        }
-      }
-    }
-  }
-  return out;
-}
-
-std::string ReportHtml(const Context& c, const std::optional<io::detail::SurfaceErrorMap>& map,
-                       const std::string& error_map_svg, const std::string& residuals_svg) {
-  std::string out = fmt::format(
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n"
-      "<style>\n"
-      "body{{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}}\n"
-      "h1{{font-size:1.6em}} h2{{font-size:1.25em;border-bottom:1px solid #ccc;margin-top:2em}}\n"
-      "table{{border-collapse:collapse;margin:0.8em 0 1.4em}}\n"
-      "caption{{text-align:left;font-weight:bold;padding-bottom:0.3em}}\n"
-      "th,td{{border:1px solid #ccc;padding:0.25em 0.6em;text-align:right}}\n"
-      "th{{background:#f0f0f0}} td:first-child,th:first-child{{text-align:left}}\n"
-      "figure{{margin:1em 0}} figure svg{{max-width:100%;height:auto}}\n"
-      "figcaption{{font-style:italic}}\n"
-      "</style>\n</head>\n<body>\n<h1>{}</h1>\n",
-      Escape(c.title), Escape(c.title));
-  for (const auto& section : Build(c, map.has_value())) {
-    out += fmt::format("<section>\n<h2>{}</h2>\n", Escape(section.title));
-    for (const auto& b : section.blocks) {
-      switch (b.kind) {
-        case Block::Kind::kParagraph:
-          out += "<p>" + HtmlText(b.text) + "</p>\n";
-          break;
-        case Block::Kind::kFigure: {
-          const std::string svg = InlineSvg(b.svg == "error-map" ? error_map_svg : residuals_svg);
-          out += fmt::format("<figure>\n{}<figcaption>{}</figcaption>\n</figure>\n", svg,
-                             Escape(b.text));
-          break;
-        }
-        case Block::Kind::kTable: {
-          const Table& t = b.table;
-          out += "<table>\n";
-          if (!t.caption.empty()) out += "<caption>" + Escape(t.caption) + "</caption>\n";
-          out += "<tr>";
-          for (const auto& h : t.header) out += "<th>" + Escape(h) + "</th>";
-          out += "</tr>\n";
-          for (const auto& row : t.rows) {
-            out += "<tr>";
-            for (const auto& cell : row) out += "<td>" + Escape(cell) + "</td>";
-            out += "</tr>\n";
-          }
-          out += "</table>\n";
-          break;
-        }
-      }
-    }
-    out += "</section>\n";
-  }
-  out += "</body>\n</html>\n";
-  return out;
+Document ProjectDocument(const Context& c, bool with_surface, const std::string& error_map_svg,
+                         const std::string& residuals_svg) {
+  const Pictures pictures{error_map_svg, residuals_svg};
+  Document doc{c.title, {}};
+  doc.sections.push_back(Summary(c));
+  if (with_surface && c.Run().surface) doc.sections.push_back(Surface(c, pictures));
+  doc.sections.push_back(Quality(c));
+  doc.sections.push_back(Blunders(c));
+  if (auto s = VarianceComponents(c)) doc.sections.push_back(*s);
+  if (auto s = CheckPoints(c)) doc.sections.push_back(*s);
+  if (auto s = Interior(c)) doc.sections.push_back(*s);
+  doc.sections.push_back(Exterior(c, ImagePointResiduals(c.Run())));
+  doc.sections.push_back(Cameras(c));
+  doc.sections.push_back(Residuals(c, pictures));
+  doc.sections.push_back(Solver(c));
+  return doc;
 }
 
 }  // namespace rtcal::report::detail

@@ -1,6 +1,8 @@
 // Drawing of the error map. One layout, two back ends: every position, size and label placement is
-// decided once in DrawErrorMap against the abstract Canvas, and the SVG and PNG canvases only
-// translate primitives, so the two pictures agree.
+// decided once in Picture against the abstract Canvas, and the SVG (report's Svg) and PNG (OpenCV)
+// canvases only translate primitives, so the two pictures agree.
+
+#include "rtcal/report/error_map_figure.h"
 
 #include <algorithm>
 #include <array>
@@ -17,16 +19,18 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rtcal/core/error.h"
-#include "rtcal/surface/error_map.h"
+#include "rtcal/report/plot.h"
+#include "rtcal/report/svg.h"
 
-#include "core/xml_escape.h"
-
-namespace rtcal::surface {
+namespace rtcal::report {
 namespace {
 
-struct Rgb {
-  std::uint8_t r, g, b;
-};
+using surface::ErrorMap;
+using surface::ErrorMapOptions;
+using surface::ErrorMapPoint;
+using surface::IsoLevel;
+using surface::IsoPolyline;
+
 constexpr Rgb kBlack{0, 0, 0};
 constexpr Rgb kWhite{255, 255, 255};
 constexpr Rgb kDarkGrey{60, 60, 60};
@@ -116,97 +120,59 @@ class Canvas {
 // ---------------------------------------------------------------------------------------------
 // SVG back end.
 
-std::string Base64(const std::vector<std::uint8_t>& bytes) {
-  static constexpr char kAlphabet[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t k = 0; k < bytes.size(); k += 3) {
-    const std::uint32_t b0 = bytes[k];
-    const std::uint32_t b1 = k + 1 < bytes.size() ? bytes[k + 1] : 0;
-    const std::uint32_t b2 = k + 2 < bytes.size() ? bytes[k + 2] : 0;
-    const std::uint32_t triple = (b0 << 16) | (b1 << 8) | b2;
-    out += kAlphabet[(triple >> 18) & 63];
-    out += kAlphabet[(triple >> 12) & 63];
-    out += k + 1 < bytes.size() ? kAlphabet[(triple >> 6) & 63] : '=';
-    out += k + 2 < bytes.size() ? kAlphabet[triple & 63] : '=';
+std::vector<std::uint8_t> EncodePng(const cv::Mat& bgr_or_bgra, const char* what) {
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", bgr_or_bgra, png)) {
+    throw InternalError(fmt::format("{}: cv::imencode could not encode the picture as PNG", what));
   }
-  return out;
+  return png;
 }
-
-std::string Hex(Rgb c) { return fmt::format("#{:02x}{:02x}{:02x}", c.r, c.g, c.b); }
 
 class SvgCanvas : public Canvas {
  public:
-  explicit SvgCanvas(int size_px) {
-    body_ = fmt::format(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" "
-        "xmlns:xlink=\"http://www.w3.org/1999/xlink\" version=\"1.1\" width=\"{0}\" "
-        "height=\"{0}\" viewBox=\"0 0 {0} {0}\">\n"
-        "<rect x=\"0\" y=\"0\" width=\"{0}\" height=\"{0}\" fill=\"#ffffff\"/>\n",
-        size_px);
-  }
+  explicit SvgCanvas(int size_px) : svg_(size_px, size_px) {}
 
   void Image(const cv::Mat& rgba, int x, int y) override {
     cv::Mat bgra;
     cv::cvtColor(rgba, bgra, cv::COLOR_RGBA2BGRA);
-    std::vector<std::uint8_t> png;
-    if (!cv::imencode(".png", bgra, png)) {
-      throw InternalError("RenderErrorMapSvg: cv::imencode could not encode the colour field");
-    }
-    body_ += fmt::format(
-        "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" "
-        "xlink:href=\"data:image/png;base64,{}\"/>\n",
-        x, y, rgba.cols, rgba.rows, Base64(png));
+    svg_.Png(x, y, rgba.cols, rgba.rows, EncodePng(bgra, "ErrorMapSvg"));
   }
 
   void Polyline(const std::vector<cv::Point2d>& points, bool closed, Rgb colour, double width,
                 const std::string& svg_attributes) override {
-    std::string list;
-    for (const cv::Point2d& p : points) list += fmt::format("{:.2f},{:.2f} ", p.x, p.y);
-    if (closed && !points.empty()) {
-      list += fmt::format("{:.2f},{:.2f}", points.front().x, points.front().y);
-    }
-    body_ += fmt::format(
-        "<polyline{}{} points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{:.2f}\" "
-        "stroke-linejoin=\"round\" stroke-linecap=\"round\"/>\n",
-        svg_attributes.empty() ? "" : " ", svg_attributes, list, Hex(colour), width);
+    std::vector<std::pair<double, double>> list;
+    for (const cv::Point2d& p : points) list.emplace_back(p.x, p.y);
+    if (closed && !points.empty()) list.emplace_back(points.front().x, points.front().y);
+    Style style = Stroke(colour.Hex(), width);
+    style.attributes = svg_attributes.empty() ? std::string("stroke-linecap=\"round\"")
+                                              : svg_attributes + " stroke-linecap=\"round\"";
+    svg_.Polyline(list, style);
   }
 
   void Circle(cv::Point2d centre, double radius, Rgb colour, double width, bool filled) override {
-    body_ += fmt::format(
-        "<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"{:.2f}\" fill=\"{}\" stroke=\"{}\" "
-        "stroke-width=\"{:.2f}\"/>\n",
-        centre.x, centre.y, radius, filled ? Hex(colour) : "none", Hex(colour), width);
+    Style style = Stroke(colour.Hex(), width);
+    if (filled) style.fill = colour.Hex();
+    svg_.Circle(centre.x, centre.y, radius, style);
   }
 
   void FillRect(const Box& box, Rgb colour, double opacity) override {
-    body_ += fmt::format(
-        "<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" fill=\"{}\" "
-        "fill-opacity=\"{:.2f}\"/>\n",
-        box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0, Hex(colour), opacity);
+    svg_.Rect(box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0, Fill(colour.Hex(), opacity));
   }
 
   void Text(cv::Point2d baseline_left, const std::string& text, double cap_height_px, Rgb colour,
             bool bold, bool halo) override {
     // Sans-serif capitals are about 0.72 em high.
-    body_ += fmt::format(
-        "<text x=\"{:.2f}\" y=\"{:.2f}\" font-family=\"DejaVu Sans, Arial, Helvetica, "
-        "sans-serif\" font-size=\"{:.2f}\"{} fill=\"{}\" textLength=\"{:.2f}\" "
-        "lengthAdjust=\"spacingAndGlyphs\"{}>{}</text>\n",
-        baseline_left.x, baseline_left.y, cap_height_px / 0.72, bold ? " font-weight=\"bold\"" : "",
-        Hex(colour), TextWidth(text, cap_height_px),
-        halo
-            ? " stroke=\"#ffffff\" stroke-width=\"3\" stroke-opacity=\"0.8\" paint-order=\"stroke\""
-            : "",
-        XmlEscaped(text));
+    TextStyle style = Font(cap_height_px / 0.72, Anchor::kStart, colour.Hex());
+    style.bold = bold;
+    style.halo = halo;
+    style.length = TextWidth(text, cap_height_px);
+    svg_.Text(baseline_left.x, baseline_left.y, text, style);
   }
 
-  std::string Finish() { return body_ + "</svg>\n"; }
+  std::string Finish() const { return svg_.Finish(); }
 
  private:
-  std::string body_;
+  Svg svg_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -289,52 +255,6 @@ class MatCanvas : public Canvas {
 
 // ---------------------------------------------------------------------------------------------
 // The picture.
-
-// Diverging blue-white-red scale (ColorBrewer RdBu, 9 classes, blue for negative), t in [-1, 1].
-Rgb Diverging(double t) {
-  static constexpr std::array<Rgb, 9> kAnchors{{{33, 102, 172},
-                                                {67, 147, 195},
-                                                {146, 197, 222},
-                                                {209, 229, 240},
-                                                {247, 247, 247},
-                                                {253, 219, 199},
-                                                {244, 165, 130},
-                                                {214, 96, 77},
-                                                {178, 24, 43}}};
-  if (!std::isfinite(t)) t = 0.0;  // a hand-edited map; ComputeErrorMap never leaves one
-  const double s = (std::clamp(t, -1.0, 1.0) + 1.0) * 0.5 * (kAnchors.size() - 1);
-  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(s), kAnchors.size() - 2);
-  const double f = s - static_cast<double>(k);
-  const auto mix = [f](std::uint8_t a, std::uint8_t b) {
-    return static_cast<std::uint8_t>(std::lround(a + f * (b - a)));
-  };
-  return {mix(kAnchors[k].r, kAnchors[k + 1].r), mix(kAnchors[k].g, kAnchors[k + 1].g),
-          mix(kAnchors[k].b, kAnchors[k + 1].b)};
-}
-
-// Decimals that show multiples of `step` exactly (up to 6).
-int DecimalsFor(double step) {
-  for (int d = 0; d < 6; ++d) {
-    const double scaled = step * std::pow(10.0, d);
-    if (std::abs(scaled - std::round(scaled)) < 1e-6 * std::max(1.0, scaled)) return d;
-  }
-  return 6;
-}
-
-std::string FormatValue(double value, int decimals) {
-  if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;  // no "-0"
-  return fmt::format("{:.{}f}", value, decimals);
-}
-
-// 1, 2 or 5 times a power of ten, giving about `target` steps over `range`.
-double NiceStep(double range, int target) {
-  const double raw = range / target;
-  const double power = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * power >= raw) return m * power;
-  }
-  return 10.0 * power;
-}
 
 class Picture {
  public:
@@ -431,7 +351,7 @@ class Picture {
 
   std::string LevelText(double level_m) const {
     const double interval = Display(map_.options.iso_interval_m);
-    return FormatValue(Display(level_m), DecimalsFor(interval));
+    return FixedLabel(Display(level_m), DecimalsFor(interval));
   }
 
   void DrawIsoLines(Canvas& canvas) const {
@@ -465,7 +385,7 @@ class Picture {
     const double tick = 6 * u_;
     const double e = Display(extent_m_);
     for (double v = std::ceil(-e / step) * step; v <= e + 1e-9 * step; v += step) {
-      const std::string text = FormatValue(v, decimals);
+      const std::string text = FixedLabel(v, decimals);
       const double w = TextWidth(text, kTickCap * u_);
       const cv::Point2d bx = ToPx(v / unit_per_metre_, -extent_m_);
       canvas.Line(bx, {bx.x, bx.y + tick}, kDarkGrey, 1.0 * u_);
@@ -627,7 +547,7 @@ class Picture {
       const double y = y_of(k * step_m);
       canvas.Line({x0, y}, {x0 + width + 5 * u_, y}, kDarkGrey, 1.0 * u_);
       canvas.Text({x0 + width + 9 * u_, y + kTickCap * u_ / 2},
-                  FormatValue(Display(k * step_m), decimals), kTickCap * u_, kBlack, false, false);
+                  FixedLabel(Display(k * step_m), decimals), kTickCap * u_, kBlack, false, false);
     }
     canvas.Text({x0 - 10 * u_, top - 36 * u_}, "deviation", 13 * u_, kBlack, false, false);
     canvas.Text({x0 - 10 * u_, top - 17 * u_}, fmt::format("[{}]", unit_), 13 * u_, kBlack, false,
@@ -635,24 +555,33 @@ class Picture {
   }
 
   void DrawTitleAndCaption(Canvas& canvas) const {
-    if (!map_.options.title.empty()) {
-      double cap = 20 * u_;
-      const double w = TextWidth(map_.options.title, cap);
-      if (w > size_ - 40 * u_) cap *= (size_ - 40 * u_) / w;  // long titles shrink to fit
-      canvas.Text({size_ / 2.0 - TextWidth(map_.options.title, cap) / 2, 38 * u_},
-                  map_.options.title, cap, kBlack, true, false);
+    const std::string& title = map_.options.title;
+    const double room = size_ - 40 * u_;
+    const std::size_t colon = title.find(": ");
+    // A title too long for one line goes on two, after its colon ("dish: what is mapped").
+    std::vector<std::string> lines{title};
+    if (TextWidth(title, 20 * u_) > room && colon != std::string::npos) {
+      lines = {title.substr(0, colon + 1), title.substr(colon + 2)};
+    }
+    for (std::size_t k = 0; k < lines.size() && !title.empty(); ++k) {
+      double cap = lines.size() == 1 ? 20 * u_ : 16 * u_;
+      const double w = TextWidth(lines[k], cap);
+      if (w > room) cap *= room / w;  // what is still too long shrinks to fit
+      const double baseline = lines.size() == 1 ? 38 * u_ : (k == 0 ? 26 * u_ : 50 * u_);
+      canvas.Text({size_ / 2.0 - TextWidth(lines[k], cap) / 2, baseline}, lines[k], cap, kBlack,
+                  true, false);
     }
     int flagged = 0;
     for (const ErrorMapPoint& p : map_.points) flagged += p.flagged ? 1 : 0;
-    const std::string interval_text = FormatValue(
-        Display(map_.options.iso_interval_m), DecimalsFor(Display(map_.options.iso_interval_m)));
+    const std::string interval_text = FixedLabel(Display(map_.options.iso_interval_m),
+                                                 DecimalsFor(Display(map_.options.iso_interval_m)));
     std::string caption = fmt::format("iso-error lines every {} {}; {} points", interval_text,
                                       unit_, map_.points.size());
     if (flagged > 0) caption += fmt::format(", {} flagged (red x, not interpolated)", flagged);
     if (map_.points.size() > kMaxLabelledPoints) caption += " (too many to print ids)";
     caption += fmt::format(
         "; rim radius {} {}",
-        FormatValue(Display(radius_m_), DecimalsFor(Display(radius_m_)) > 1 ? 1 : 0), unit_);
+        FixedLabel(Display(radius_m_), DecimalsFor(Display(radius_m_)) > 1 ? 1 : 0), unit_);
     double cap = 12 * u_;
     const double w = TextWidth(caption, cap);
     if (w > size_ - 40 * u_) cap *= (size_ - 40 * u_) / w;
@@ -711,18 +640,18 @@ Result GuardOpenCv(const char* what, Body body) {
 
 }  // namespace
 
-std::string RenderErrorMapSvg(const ErrorMap& map) {
+std::string ErrorMapSvg(const ErrorMap& map) {
   CheckDrawable(map);
-  return GuardOpenCv<std::string>("RenderErrorMapSvg", [&map]() {
+  return GuardOpenCv<std::string>("ErrorMapSvg", [&map]() {
     SvgCanvas canvas(map.options.image_size_px);
     Picture(map, map.options.image_size_px).Draw(canvas);
     return canvas.Finish();
   });
 }
 
-std::vector<std::uint8_t> RenderErrorMapPng(const ErrorMap& map) {
+std::vector<std::uint8_t> ErrorMapPng(const ErrorMap& map) {
   CheckDrawable(map);
-  return GuardOpenCv<std::vector<std::uint8_t>>("RenderErrorMapPng", [&map]() {
+  return GuardOpenCv<std::vector<std::uint8_t>>("ErrorMapPng", [&map]() {
     // OpenCV's anti-aliased polylines darken where their segments overlap, which beads the
     // iso-lines; drawing at twice the size and averaging 2 x 2 blocks gives even lines and text.
     const int size = map.options.image_size_px;
@@ -731,12 +660,15 @@ std::vector<std::uint8_t> RenderErrorMapPng(const ErrorMap& map) {
     Picture(map, size * supersampling).Draw(canvas);
     cv::Mat image;
     cv::resize(canvas.image(), image, cv::Size(size, size), 0, 0, cv::INTER_AREA);
-    std::vector<std::uint8_t> png;
-    if (!cv::imencode(".png", image, png)) {
-      throw InternalError("RenderErrorMapPng: cv::imencode could not encode the picture as PNG");
-    }
-    return png;
+    return EncodePng(image, "ErrorMapPng");
   });
 }
 
-}  // namespace rtcal::surface
+std::vector<OutputFile> ErrorMapFiles(const ErrorMap& map, LengthUnit unit) {
+  const std::vector<std::uint8_t> png = ErrorMapPng(map);
+  return {{"deviations.csv", surface::DeviationsCsv(map.points, unit)},
+          {"error-map.svg", ErrorMapSvg(map)},
+          {"error-map.png", std::string(png.begin(), png.end())}};
+}
+
+}  // namespace rtcal::report

@@ -1,0 +1,289 @@
+#include "rtcal/report/plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace rtcal::report {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kLegendWidth = 140.0;
+
+bool HasLegend(const Plot& plot) {
+  return plot.legend && std::any_of(plot.series.begin(), plot.series.end(),
+                                    [](const Series& s) { return !s.label.empty(); });
+}
+
+/// One axis mapped onto pixels [from, to].
+class Scale {
+ public:
+  Scale(const Axis& axis, bool vertical, const Plot& plot, double from, double to)
+      : axis_(axis), from_(from), to_(to) {
+    low_ = axis.low;
+    high_ = axis.high;
+    if (!(high_ > low_)) DataRange(vertical, plot);
+  }
+
+  double operator()(double v) const {
+    return from_ + (Value(v) - Value(low_)) / (Value(high_) - Value(low_)) * (to_ - from_);
+  }
+  bool Inside(double v) const {
+    const double slack = 1e-9 * (high_ - low_);
+    return v >= low_ - slack && v <= high_ + slack;
+  }
+
+  std::vector<double> Ticks() const {
+    if (!axis_.ticks.empty()) return axis_.ticks;
+    return Log() ? LogTicks(low_, high_) : NiceTicks(low_, high_);
+  }
+
+  std::string Label(double v) const {
+    if (axis_.format) return axis_.format(v);
+    if (Log()) return fmt::format("{:g}", v);
+    const std::vector<double> ticks = NiceTicks(low_, high_);
+    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+    return FixedLabel(v, DecimalsFor(step));
+  }
+
+ private:
+  bool Log() const { return axis_.scale == AxisScale::kLog; }
+  double Value(double v) const { return Log() ? std::log10(v) : v; }
+
+  void DataRange(bool vertical, const Plot& plot) {
+    double low = kInfinity, high = -kInfinity;
+    const auto take = [&](double v) {
+      if (!std::isfinite(v) || (Log() && !(v > 0))) return;
+      low = std::min(low, v);
+      high = std::max(high, v);
+    };
+    for (const Series& s : plot.series) {
+      for (const double v : vertical ? s.y : s.x) {
+        if (!(vertical && s.kind == Series::Kind::kBand)) take(v);
+      }
+      if (vertical) {
+        for (const double v : s.y_low) take(v);
+        for (const double v : s.y_high) take(v);
+        if (s.kind == Series::Kind::kBars) take(0.0);
+      } else if (s.kind == Series::Kind::kBars) {
+        for (const double v : s.x) take(v - 0.5 * s.bar_width), take(v + 0.5 * s.bar_width);
+      }
+    }
+    for (const Reference& r : vertical ? plot.y_references : plot.x_references) take(r.value);
+    if (!std::isfinite(low)) low = Log() ? 1.0 : 0.0, high = Log() ? 10.0 : 1.0;
+    if (Log()) {
+      const double pad = axis_.padding * std::max(std::log10(high / low), 0.1);
+      low_ = low * std::pow(10.0, -pad);
+      high_ = high * std::pow(10.0, pad);
+    } else {
+      const double pad = axis_.padding * std::max(high - low, 1e-12 * std::max(1.0, std::abs(low)));
+      low_ = low - pad;
+      high_ = high + pad;
+    }
+  }
+
+  const Axis& axis_;
+  double from_, to_;
+  double low_ = 0.0, high_ = 1.0;
+};
+
+/// About how wide the widest y tick label is, pixels (11 px sans-serif: 0.6 em a character).
+double TickLabelWidth(const Plot& plot) {
+  const Scale sy(plot.y, true, plot, 1, 0);
+  std::size_t widest = 0;
+  for (const double t : sy.Ticks()) {
+    if (!sy.Inside(t)) continue;
+    const std::string label = sy.Label(t);
+    // UTF-8 continuation bytes are not characters.
+    widest = std::max<std::size_t>(widest, std::count_if(label.begin(), label.end(), [](char c) {
+                                     return (c & 0xC0) != 0x80;
+                                   }));
+  }
+  return 0.6 * 11.0 * static_cast<double>(widest);
+}
+
+}  // namespace
+
+double NiceStep(double range, int target) {
+  if (!(range > 0) || !std::isfinite(range) || target < 1) return 1.0;
+  const double raw = range / target;
+  const double power = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double m : {1.0, 2.0, 5.0}) {
+    if (m * power >= raw * (1 - 1e-12)) return m * power;
+  }
+  return 10.0 * power;
+}
+
+std::vector<double> NiceTicks(double low, double high, int target) {
+  if (!(high > low)) high = low + 1.0;
+  const double step = NiceStep(high - low, target);
+  std::vector<double> ticks;
+  for (double k = std::ceil(low / step - 1e-9); k * step <= high + 1e-9 * step; k += 1.0) {
+    const double t = k * step;
+    ticks.push_back(std::abs(t) < 1e-9 * step ? 0.0 : t);
+  }
+  return ticks;
+}
+
+int DecimalsFor(double step) {
+  for (int d = 0; d < 6; ++d) {
+    const double scaled = std::abs(step) * std::pow(10.0, d);
+    if (std::abs(scaled - std::round(scaled)) < 1e-6 * std::max(1.0, scaled)) return d;
+  }
+  return 6;
+}
+
+std::string FixedLabel(double value, int decimals) {
+  if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;  // no "-0"
+  return fmt::format("{:.{}f}", value, decimals);
+}
+
+std::vector<double> LogTicks(double low, double high) {
+  std::vector<double> ticks;
+  if (!(low > 0) || !(high > low)) return ticks;
+  for (int decade = static_cast<int>(std::floor(std::log10(low)));
+       decade <= static_cast<int>(std::ceil(std::log10(high))); ++decade) {
+    for (const double mantissa : {1.0, 2.0, 5.0}) {
+      const double t = mantissa * std::pow(10.0, decade);
+      if (t >= low * (1 - 1e-12) && t <= high * (1 + 1e-12)) ticks.push_back(t);
+    }
+  }
+  return ticks;
+}
+
+void DrawPlot(Svg& svg, const Plot& plot, double left, double top, double width, double height) {
+  const Scale sx(plot.x, false, plot, left, left + width);
+  const Scale sy(plot.y, true, plot, top + height, top);
+  const double bottom = top + height, right = left + width;
+  const Style grid = Stroke("#e4e4e4");
+  for (const double t : sx.Ticks()) {
+    if (!sx.Inside(t)) continue;
+    if (plot.x.grid) svg.Line(sx(t), top, sx(t), bottom, grid);
+    svg.Line(sx(t), bottom, sx(t), bottom + 4, Stroke("#444444"));
+    svg.Text(sx(t), bottom + 16, sx.Label(t), Font(11, Anchor::kMiddle));
+  }
+  for (const double t : sy.Ticks()) {
+    if (!sy.Inside(t)) continue;
+    if (plot.y.grid) svg.Line(left, sy(t), right, sy(t), grid);
+    svg.Line(left - 4, sy(t), left, sy(t), Stroke("#444444"));
+    svg.Text(left - 7, sy(t) + 4, sy.Label(t), Font(11, Anchor::kEnd));
+  }
+  for (const Reference& r : plot.y_references) {
+    svg.Line(left, sy(r.value), right, sy(r.value), Stroke(r.colour, 1.0, r.dash));
+    if (!r.label.empty())
+      svg.Text(right - 3, sy(r.value) - 3, r.label, Font(10, Anchor::kEnd, "#555555"));
+  }
+  for (const Reference& r : plot.x_references) {
+    svg.Line(sx(r.value), top, sx(r.value), bottom, Stroke(r.colour, 1.0, r.dash));
+    if (!r.label.empty())
+      svg.Text(sx(r.value) - 4, top + 12, r.label, Font(10, Anchor::kEnd, "#555555"));
+  }
+
+  int entries = 0;
+  for (const Series& s : plot.series) {
+    Style line = Stroke(s.colour, s.line_width, s.dash);
+    line.stroke_opacity = s.opacity;
+    line.attributes = s.attributes;
+    Style fill = Fill(s.colour, s.opacity);
+    fill.attributes = s.attributes;
+    switch (s.kind) {
+      case Series::Kind::kBand: {
+        std::vector<std::pair<double, double>> outline;
+        for (std::size_t k = 0; k < s.x.size() && k < s.y_high.size(); ++k) {
+          outline.emplace_back(sx(s.x[k]), sy(s.y_high[k]));
+        }
+        for (std::size_t k = std::min(s.x.size(), s.y_low.size()); k-- > 0;) {
+          outline.emplace_back(sx(s.x[k]), sy(s.y_low[k]));
+        }
+        svg.Polygon(outline, fill);
+        break;
+      }
+      case Series::Kind::kBars:
+        for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
+          if (s.y[k] == 0.0) continue;
+          const double x0 = sx(s.x[k] - 0.5 * s.bar_width), x1 = sx(s.x[k] + 0.5 * s.bar_width);
+          const double y0 = sy(std::max(s.y[k], 0.0)), y1 = sy(std::min(s.y[k], 0.0));
+          Style bar = fill;
+          if (!s.outline.empty()) bar.stroke = s.outline, bar.stroke_width = 0.5;
+          svg.Rect(x0, y0, x1 - x0, y1 - y0, bar);
+        }
+        break;
+      case Series::Kind::kLines:
+      case Series::Kind::kPoints: {
+        if (s.kind == Series::Kind::kLines && s.x.size() > 1) {
+          std::vector<std::pair<double, double>> points;
+          for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
+            points.emplace_back(sx(s.x[k]), sy(s.y[k]));
+          }
+          svg.Polyline(points, line);
+        }
+        for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
+          if (k < s.y_low.size() && k < s.y_high.size()) {
+            Style bar = Stroke(s.colour, 1.0);
+            bar.attributes = s.attributes;
+            svg.Line(sx(s.x[k]), sy(s.y_low[k]), sx(s.x[k]), sy(s.y_high[k]), bar);
+          }
+          if (s.marker_radius > 0) svg.Circle(sx(s.x[k]), sy(s.y[k]), s.marker_radius, fill);
+        }
+        break;
+      }
+    }
+    if (s.label.empty() || !plot.legend) continue;
+    const double ly = top + 12 + 18 * static_cast<double>(entries++);
+    if (s.kind == Series::Kind::kBand || s.kind == Series::Kind::kBars) {
+      svg.Rect(right + 10, ly - 5, 18, 10, fill);
+    } else {
+      if (s.kind == Series::Kind::kLines) svg.Line(right + 10, ly, right + 28, ly, line);
+      if (s.marker_radius > 0) svg.Circle(right + 19, ly, s.marker_radius, fill);
+    }
+    svg.Text(right + 33, ly + 4, s.label, Font(11));
+  }
+  svg.Rect(left, top, width, height, Stroke("#444444"));
+  if (!plot.title.empty()) svg.Text(left, top - 7, plot.title, Font(12));
+  if (!plot.x.label.empty()) {
+    svg.Text(left + width / 2, bottom + 34, plot.x.label, Font(12, Anchor::kMiddle));
+  }
+  if (!plot.y.label.empty()) {
+    TextStyle t = Font(12, Anchor::kMiddle);
+    t.rotate = -90;
+    svg.Text(left - std::max(50.0, TickLabelWidth(plot) + 22), top + height / 2, plot.y.label, t);
+  }
+}
+
+std::string ChartSvg(const Chart& chart) {
+  const int columns = std::max(1, chart.columns);
+  const int rows =
+      std::max<int>(1, (static_cast<int>(chart.panels.size()) + columns - 1) / columns);
+  double header = 10;
+  if (!chart.title.empty()) header += 22;
+  if (!chart.subtitle.empty()) header += 18;
+  const double height = header + rows * chart.panel_height;
+  Svg svg(chart.width, height, chart.xml_declaration);
+  if (!chart.title.empty()) {
+    TextStyle t = Font(14, Anchor::kMiddle);
+    t.bold = true;
+    svg.Text(chart.width / 2, 22, chart.title, t);
+  }
+  if (!chart.subtitle.empty()) {
+    svg.Text(chart.width / 2, chart.title.empty() ? 22 : 40, chart.subtitle,
+             Font(11, Anchor::kMiddle, "#333333"));
+  }
+  const double cell = chart.width / columns;
+  for (std::size_t k = 0; k < chart.panels.size(); ++k) {
+    const Plot& plot = chart.panels[k];
+    const double x0 = cell * static_cast<double>(k % columns);
+    const double y0 = header + chart.panel_height * static_cast<double>(k / columns);
+    const double left =
+        x0 + std::max(72.0, TickLabelWidth(plot) + (plot.y.label.empty() ? 14 : 36));
+    const double top = y0 + (plot.title.empty() ? 10 : 26);
+    const double right = x0 + cell - (HasLegend(plot) ? kLegendWidth : 16);
+    const double bottom = y0 + chart.panel_height - 46;
+    DrawPlot(svg, plot, left, top, right - left, bottom - top);
+  }
+  return svg.Finish();
+}
+
+}  // namespace rtcal::report
