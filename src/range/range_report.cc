@@ -1,4 +1,5 @@
-// The report of `rtcal_ba range`: Markdown, CSV and SVG, written atomically.
+// The report of `rtcal_ba range`: Markdown, CSV and SVG, built with report's toolkit and written
+// by it (atomically).
 
 #include <algorithm>
 #include <cmath>
@@ -7,19 +8,19 @@
 
 #include <fmt/format.h>
 
-#include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
 #include "rtcal/geo/site_frame.h"
 #include "rtcal/range/range_file.h"
-
-#include "core/one_in.h"
-#include "core/xml_escape.h"
+#include "rtcal/report/document.h"
+#include "rtcal/report/plot.h"
+#include "rtcal/report/svg.h"
 
 namespace rtcal::range {
 namespace {
 
 namespace fs = std::filesystem;
+using report::OneIn;
 
 // A component in the unit a reader wants: arc seconds for angles, metres for lengths.
 double Display(const ComponentBias& c, double value) {
@@ -27,71 +28,54 @@ double Display(const ComponentBias& c, double value) {
 }
 const char* DisplayUnit(const ComponentBias& c) { return c.unit == "rad" ? "″" : "m"; }
 
-std::string TruthLine(const char* what, const TruthComparison& t) {
-  return fmt::format("| {} | {} | {:.4f} | {:.4f} | {:.3f} | {:.3f} |\n", what, t.epochs,
-                     t.rms_error_m, t.rms_predicted_m, t.ratio, t.mean_normalised_square);
+std::vector<std::string> TruthRow(const char* what, const TruthComparison& t) {
+  return {what,
+          std::to_string(t.epochs),
+          fmt::format("{:.4f}", t.rms_error_m),
+          fmt::format("{:.4f}", t.rms_predicted_m),
+          fmt::format("{:.3f}", t.ratio),
+          fmt::format("{:.3f}", t.mean_normalised_square)};
 }
 
 // One panel of the error plot: errors as dots, ±σ (combined) as a band, the bias as a line.
-std::string ErrorPanel(const Evaluation& e, int axis, double left, double top, double width,
-                       double height) {
+report::Plot ErrorPanel(const Evaluation& e, int axis) {
   const ComponentBias& c = e.components[axis];
-  const double t0 = e.epochs.front().time_s;
-  const double t1 = e.epochs.back().time_s;
-  double extent = 0.0;
+  report::Plot plot;
+  plot.title = fmt::format("{}: bias {:.3g} ± {:.2g} {} (t = {:.1f}{})", c.name, Display(c, c.bias),
+                           Display(c, c.standard_error), DisplayUnit(c), c.t,
+                           c.significant ? ", significant" : "");
+  plot.x.label = axis == 2 ? "time (s)" : "";
+  plot.x.padding = 0.0;
+  plot.y.label = fmt::format("error ({})", DisplayUnit(c));
+  report::Series band;
+  band.kind = report::Series::Kind::kBand;
+  band.opacity = 0.18;
+  report::Series errors;
+  errors.kind = report::Series::Kind::kPoints;
+  errors.colour = "#222222";
+  errors.marker_radius = 1.3;
   for (const EvaluationEpoch& p : e.epochs) {
-    extent = std::max({extent, std::abs(p.error[axis]), 2.0 * p.sigma[axis]});
+    band.x.push_back(p.time_s);
+    band.y_low.push_back(Display(c, c.bias - p.sigma[axis]));
+    band.y_high.push_back(Display(c, c.bias + p.sigma[axis]));
+    errors.x.push_back(p.time_s);
+    errors.y.push_back(Display(c, p.error[axis]));
   }
-  extent *= 1.1;
-  auto sx = [&](double t) { return left + (t - t0) / std::max(t1 - t0, 1e-9) * width; };
-  auto sy = [&](double v) { return top + height / 2.0 - v / extent * height / 2.0; };
-  std::string svg = fmt::format(
-      "<rect x='{:.1f}' y='{:.1f}' width='{:.1f}' height='{:.1f}' fill='none' stroke='#444'/>\n",
-      left, top, width, height);
-  std::string upper, lower;
-  for (const EvaluationEpoch& p : e.epochs) {
-    upper += fmt::format("{:.1f},{:.1f} ", sx(p.time_s), sy(c.bias + p.sigma[axis]));
-  }
-  for (auto p = e.epochs.rbegin(); p != e.epochs.rend(); ++p) {
-    lower += fmt::format("{:.1f},{:.1f} ", sx(p->time_s), sy(c.bias - p->sigma[axis]));
-  }
-  svg += fmt::format("<polygon points='{}{}' fill='#1f77b4' fill-opacity='0.18'/>\n", upper, lower);
-  svg += fmt::format(
-      "<line x1='{0:.1f}' y1='{1:.1f}' x2='{2:.1f}' y2='{1:.1f}' stroke='#888'/>"
-      "<line x1='{0:.1f}' y1='{3:.1f}' x2='{2:.1f}' y2='{3:.1f}' stroke='#d62728' "
-      "stroke-dasharray='6,3'/>\n",
-      left, sy(0.0), left + width, sy(c.bias));
-  for (const double t : {t0, 0.5 * (t0 + t1), t1}) {
-    svg += fmt::format(
-        "<text x='{:.1f}' y='{:.1f}' font-size='10' text-anchor='middle'>{:.1f} s"
-        "</text>",
-        sx(t), top + height + 12, t);
-  }
-  for (const EvaluationEpoch& p : e.epochs) {
-    svg += fmt::format("<circle cx='{:.1f}' cy='{:.1f}' r='1.3' fill='#222'/>", sx(p.time_s),
-                       sy(p.error[axis]));
-  }
-  svg += fmt::format(
-      "\n<text x='{:.1f}' y='{:.1f}' font-size='12'>{}: bias {:.3g} ± {:.2g} {} (t = {:.1f}{})"
-      "</text>\n<text x='{:.1f}' y='{:.1f}' font-size='10' text-anchor='end'>{:+.3g}</text>"
-      "<text x='{:.1f}' y='{:.1f}' font-size='10' text-anchor='end'>{:+.3g}</text>\n",
-      left + 4, top + 14, XmlEscaped(c.name), Display(c, c.bias), Display(c, c.standard_error),
-      DisplayUnit(c), c.t, c.significant ? ", significant" : "", left - 4, top + 10,
-      Display(c, extent), left - 4, top + height, Display(c, -extent));
-  return svg;
+  plot.series = {band, errors};
+  plot.y_references = {{0.0, "", "#888888", ""}, {Display(c, c.bias), "", "#d62728", "6 3"}};
+  return plot;
 }
 
 std::string ErrorPlotSvg(const Evaluation& e) {
-  std::string svg = fmt::format(
-      "<svg xmlns='http://www.w3.org/2000/svg' width='900' height='640' "
-      "font-family='sans-serif'>\n<rect width='900' height='640' fill='white'/>\n<text x='450' "
-      "y='22' font-size='14' text-anchor='middle'>{} − photogrammetric reference: errors against "
-      "time ({:.1f} … {:.1f} s)</text>\n<text x='450' y='40' font-size='11' "
-      "text-anchor='middle'>dots: errors; band: bias ± combined σ (instrument and reference); "
-      "dashed: bias</text>\n",
-      XmlEscaped(e.instrument_id), e.epochs.front().time_s, e.epochs.back().time_s);
-  for (int axis = 0; axis < 3; ++axis) svg += ErrorPanel(e, axis, 80, 55 + axis * 195, 790, 170);
-  return svg + "</svg>\n";
+  report::Chart chart;
+  chart.title =
+      fmt::format("{} − photogrammetric reference: errors against time ({:.1f} … {:.1f} s)",
+                  e.instrument_id, e.epochs.front().time_s, e.epochs.back().time_s);
+  chart.subtitle = "dots: errors; band: bias ± combined σ (instrument and reference); dashed: bias";
+  chart.width = 900;
+  chart.panel_height = 200;
+  for (int axis = 0; axis < 3; ++axis) chart.panels.push_back(ErrorPanel(e, axis));
+  return report::ChartSvg(chart);
 }
 
 std::string PlanSvg(const RangeJob& job, const RangeRun& run) {
@@ -108,32 +92,31 @@ std::string PlanSvg(const RangeJob& job, const RangeRun& run) {
   const double size = 600.0;
   auto sx = [&](double e) { return 50.0 + (e - centre.x() + span / 2) / span * size; };
   auto sy = [&](double n) { return 70.0 + (centre.y() + span / 2 - n) / span * size; };
-  std::string svg = fmt::format(
-      "<svg xmlns='http://www.w3.org/2000/svg' width='700' height='720' "
-      "font-family='sans-serif'>\n<rect width='700' height='720' fill='white'/>\n<text x='350' "
-      "y='22' font-size='14' text-anchor='middle'>Plan view (site frame, east → right, north ↑; "
-      "square {:.0f} m across)</text>\n<text x='350' y='40' font-size='11' "
-      "text-anchor='middle'>{}</text>\n",
-      span, XmlEscaped(fs::path(job.source).filename().string()));
-  std::string line;
+  report::Svg svg(700, 720);
+  report::TextStyle title = report::Font(14, report::Anchor::kMiddle);
+  title.bold = true;
+  svg.Text(
+      350, 22,
+      fmt::format("Plan view (site frame, east → right, north ↑; square {:.0f} m across)", span),
+      title);
+  svg.Text(350, 40, fs::path(job.source).filename().string(),
+           report::Font(11, report::Anchor::kMiddle));
+  std::vector<std::pair<double, double>> line;
   for (const TrackPoint& p : run.track.points) {
-    line += fmt::format("{:.1f},{:.1f} ", sx(p.position_in_site.x()), sy(p.position_in_site.y()));
+    line.emplace_back(sx(p.position_in_site.x()), sy(p.position_in_site.y()));
   }
-  svg +=
-      fmt::format("<polyline points='{}' fill='none' stroke='#1f77b4' stroke-width='2'/>\n", line);
+  svg.Polyline(line, report::Stroke(report::SeriesColour(0), 2));
   for (const StationInfo& s : run.stations) {
     const double x = sx(s.position_in_site.x());
     const double y = sy(s.position_in_site.y());
-    svg += fmt::format(
-        "<polygon points='{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}' fill='{}'/>"
-        "<text x='{:.1f}' y='{:.1f}' font-size='12'>{}</text>\n",
-        x, y - 7, x - 6, y + 5, x + 6, y + 5, s.camera ? "#2ca02c" : "#d62728", x + 8, y + 4,
-        XmlEscaped(s.id));
+    svg.Polygon({{x, y - 7}, {x - 6, y + 5}, {x + 6, y + 5}},
+                report::Fill(s.camera ? report::SeriesColour(2) : report::SeriesColour(1)));
+    svg.Text(x + 8, y + 4, s.id, report::Font(12));
   }
-  svg +=
-      "<text x='50' y='700' font-size='11'>red: theodolite stations; green: camera stations; "
-      "blue: the triangulated track</text>\n";
-  return svg + "</svg>\n";
+  svg.Text(50, 700,
+           "red: theodolite stations; green: camera stations; blue: the triangulated track",
+           report::Font(11));
+  return svg.Finish();
 }
 
 std::string TrackCsv(const RangeSession& session, const RangeRun& run) {
@@ -185,13 +168,19 @@ std::string EvaluationCsv(const Evaluation& e) {
 }
 
 std::string ReportMarkdown(const RangeJob& job, const RangeRun& run) {
-  std::string md = fmt::format(
-      "# Range triangulation: {}\n\nSite frame: east-north-up at {:.6f}° N, {:.6f}° E, {:.1f} m "
-      "(WGS84 ellipsoidal height); metres, seconds; covariances a priori (σ0 = 1). Model and "
-      "formulas: docs/range.md.\n\n## Stations\n\n| station | kind | east (m) | north (m) | up "
-      "(m) | samples | orientation |\n|---|---|---|---|---|---|---|\n",
-      job.source, job.site_origin.latitude_rad / kDegree, job.site_origin.longitude_rad / kDegree,
-      job.site_origin.height_m);
+  using report::Align;
+  report::Document doc{"Range triangulation: " + job.source, {}};
+  doc.Add("", 0).Paragraph(fmt::format(
+      "Site frame: east-north-up at {:.6f}° N, {:.6f}° E, {:.1f} m (WGS84 ellipsoidal height); "
+      "metres, seconds; covariances a priori (σ0 = 1). Model and formulas: docs/range.md.",
+      job.site_origin.latitude_rad / kDegree, job.site_origin.longitude_rad / kDegree,
+      job.site_origin.height_m));
+  report::Table stations{
+      "",
+      {"station", "kind", "east (m)", "north (m)", "up (m)", "samples", "orientation"},
+      {Align::kLeft, Align::kLeft, Align::kRight, Align::kRight, Align::kRight, Align::kRight,
+       Align::kLeft},
+      {}};
   std::size_t camera = 0;
   for (const StationInfo& s : run.stations) {
     std::string orientation = "surveyed; azimuth zero and level as stated";
@@ -203,10 +192,12 @@ std::string ReportMarkdown(const RangeJob& job, const RangeRun& run) {
           r.rotation_sigma_rad.x() / kArcSecond, r.rotation_sigma_rad.y() / kArcSecond,
           r.rotation_sigma_rad.z() / kArcSecond);
     }
-    md += fmt::format("| {} | {} | {:.3f} | {:.3f} | {:.3f} | {} | {} |\n", s.id,
-                      s.camera ? "camera" : "theodolite", s.position_in_site.x(),
-                      s.position_in_site.y(), s.position_in_site.z(), s.samples, orientation);
+    stations.rows.push_back(
+        {s.id, s.camera ? "camera" : "theodolite", fmt::format("{:.3f}", s.position_in_site.x()),
+         fmt::format("{:.3f}", s.position_in_site.y()),
+         fmt::format("{:.3f}", s.position_in_site.z()), std::to_string(s.samples), orientation});
   }
+  doc.Add("Stations").Add(stations);
   int interpolated = 0, rays = 0;
   double variance = 0.0, sigma0 = 0.0;
   for (const TrackPoint& p : run.track.points) {
@@ -216,83 +207,86 @@ std::string ReportMarkdown(const RangeJob& job, const RangeRun& run) {
     sigma0 += p.sigma0 * p.sigma0;
   }
   const double n = static_cast<double>(run.track.points.size());
-  md += fmt::format(
-      "\n## Track\n\n{} epochs ({:.3f} … {:.3f} s), {} rays of which {} interpolated in time, {} "
-      "epochs skipped (fewer than two stations). RMS a-priori σ per coordinate {:.4f} m; RMS "
-      "a-posteriori σ0 {:.2f}.\n\nRelative precision (range / σ per coordinate): **{}** (median "
-      "over the epochs; worst {}, best {}).\n",
+  report::Section& track = doc.Add("Track");
+  track.Paragraph(fmt::format(
+      "{} epochs ({:.3f} … {:.3f} s), {} rays of which {} interpolated in time, {} epochs skipped "
+      "(fewer than two stations). RMS a-priori σ per coordinate {:.4f} m; RMS a-posteriori σ0 "
+      "{:.2f}.",
       run.track.points.size(), run.track.points.front().time_s, run.track.points.back().time_s,
       rays, interpolated, run.track.skipped_epochs_s.size(), std::sqrt(variance / n),
-      std::sqrt(sigma0 / n), OneIn(run.precision.median), OneIn(run.precision.worst),
-      OneIn(run.precision.best));
+      std::sqrt(sigma0 / n)));
+  track.Paragraph(fmt::format(
+      "Relative precision (range / σ per coordinate): **{}** (median over the epochs; worst {}, "
+      "best {}).",
+      OneIn(run.precision.median), OneIn(run.precision.worst), OneIn(run.precision.best)));
   if (run.smoothed) {
-    md += fmt::format(
-        "\nSmoothed ({}, process noise {:g} {}): relative precision **{}** (median; the "
-        "stations' constant errors included).\n",
+    track.Paragraph(fmt::format(
+        "Smoothed ({}, process noise {:g} {}): relative precision **{}** (median; the stations' "
+        "constant errors included).",
         run.smoothed->model == MotionModel::kConstantVelocity ? "constant velocity"
                                                               : "constant acceleration",
         run.smoothed->process_noise,
         run.smoothed->model == MotionModel::kConstantVelocity ? "m²/s³" : "m²/s⁵",
-        OneIn(run.smoothed_precision->median));
+        OneIn(run.smoothed_precision->median)));
   }
+  track.Add(report::Figure{"plan.svg", "plan view", "", ""});
   if (run.truth) {
-    md +=
-        "\n### Against the truth\n\n| track | epochs | RMS error (m) | RMS predicted σ (m) | "
-        "ratio | mean eᵀC⁻¹e / 3 |\n|---|---|---|---|---|---|\n";
-    md += TruthLine("per epoch", *run.truth);
-    if (run.smoothed_truth) md += TruthLine("smoothed", *run.smoothed_truth);
+    report::Table truth{
+        "",
+        {"track", "epochs", "RMS error (m)", "RMS predicted σ (m)", "ratio", "mean eᵀC⁻¹e / 3"},
+        {Align::kLeft, Align::kRight, Align::kRight, Align::kRight, Align::kRight, Align::kRight},
+        {TruthRow("per epoch", *run.truth)}};
+    if (run.smoothed_truth) truth.rows.push_back(TruthRow("smoothed", *run.smoothed_truth));
+    doc.Add("Against the truth", 3).Add(truth);
   }
-  md += "\n![plan view](plan.svg)\n";
   for (const Evaluation& e : run.evaluations) {
-    md += fmt::format(
-        "\n## Evaluation of {}\n\n{} epochs compared ({} outside the reference left out); "
-        "errors = instrument − reference, σ combined; bias standard error √(s²/n + σ_sys²); "
-        "significant when |t| > {:.2f}.\n\n| component | bias | standard error | t | "
-        "significant | RMS | scatter | scatter / σ |\n|---|---|---|---|---|---|---|---|\n",
-        e.instrument_id, e.epochs.size(), e.outside_reference, e.critical_value);
+    report::Section& section = doc.Add("Evaluation of " + e.instrument_id);
+    section.Paragraph(fmt::format(
+        "{} epochs compared ({} outside the reference left out); errors = instrument − "
+        "reference, σ combined; bias standard error √(s²/n + σ_sys²); significant when |t| > "
+        "{:.2f}.",
+        e.epochs.size(), e.outside_reference, e.critical_value));
+    report::Table t{"",
+                    {"component", "bias", "standard error", "t", "significant", "RMS", "scatter",
+                     "scatter / σ"},
+                    {Align::kLeft, Align::kRight, Align::kRight, Align::kRight, Align::kLeft,
+                     Align::kRight, Align::kRight, Align::kRight},
+                    {}};
     for (const ComponentBias& c : e.components) {
-      md += fmt::format(
-          "| {} | {:.4g} {} | {:.3g} {} | {:.2f} | {} | {:.4g} {} | {:.4g} {} | "
-          "{:.3f} |\n",
-          c.name, Display(c, c.bias), DisplayUnit(c), Display(c, c.standard_error), DisplayUnit(c),
-          c.t, c.significant ? "yes" : "no", Display(c, c.rms), DisplayUnit(c),
-          Display(c, c.scatter), DisplayUnit(c), c.noise_ratio);
+      const char* u = DisplayUnit(c);
+      t.rows.push_back({c.name, fmt::format("{:.4g} {}", Display(c, c.bias), u),
+                        fmt::format("{:.3g} {}", Display(c, c.standard_error), u),
+                        fmt::format("{:.2f}", c.t), c.significant ? "yes" : "no",
+                        fmt::format("{:.4g} {}", Display(c, c.rms), u),
+                        fmt::format("{:.4g} {}", Display(c, c.scatter), u),
+                        fmt::format("{:.3f}", c.noise_ratio)});
     }
-    md += fmt::format("\n![errors of {0}](errors-{0}.svg)\n", e.instrument_id);
+    section.Add(t);
+    section.Add(report::Figure{"errors-" + e.instrument_id + ".svg", "errors of " + e.instrument_id,
+                               "", ""});
   }
-  md +=
-      "\nFiles: track.csv (per epoch), evaluation-<instrument>.csv, plan.svg, "
-      "errors-<instrument>.svg.\n";
-  return md;
+  doc.Add("", 0).Paragraph(
+      "Files: track.csv (per epoch), evaluation-<instrument>.csv, plan.svg, "
+      "errors-<instrument>.svg.");
+  return doc.Markdown();
 }
 
 }  // namespace
 
 std::vector<fs::path> WriteRangeReport(const RangeJob& job, const RangeRun& run,
                                        const fs::path& directory) {
-  std::error_code error;
-  fs::create_directories(directory, error);
-  if (error) {
-    throw InputError(fmt::format("cannot create the report directory: {}", error.message()),
-                     {directory.string(), 0, 0, ""});
-  }
   if (run.track.points.empty()) {
     throw InvalidArgumentError("run.track", "at least one epoch", "an empty track");
   }
   const RangeSession session(job.site_origin);
-  std::vector<fs::path> written;
-  auto write = [&](const std::string& name, const std::string& content) {
-    WriteFileAtomically(directory / name, content);
-    written.push_back(directory / name);
-  };
-  write("track.csv", TrackCsv(session, run));
-  write("plan.svg", PlanSvg(job, run));
+  std::vector<report::OutputFile> files{{"track.csv", TrackCsv(session, run)},
+                                        {"plan.svg", PlanSvg(job, run)}};
   for (const Evaluation& e : run.evaluations) {
-    write("evaluation-" + e.instrument_id + ".csv", EvaluationCsv(e));
-    write("errors-" + e.instrument_id + ".svg", ErrorPlotSvg(e));
+    files.push_back({"evaluation-" + e.instrument_id + ".csv", EvaluationCsv(e)});
+    files.push_back({"errors-" + e.instrument_id + ".svg", ErrorPlotSvg(e)});
   }
-  write("report.md", ReportMarkdown(job, run));
-  return written;
+  files.push_back({"report.md", ReportMarkdown(job, run)});
+  return report::WriteFiles(directory, files);
 }
 
 }  // namespace rtcal::range

@@ -6,17 +6,15 @@
 
 #include <fmt/format.h>
 
-#include "rtcal/core/atomic_file.h"
-#include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
-
-#include "core/one_in.h"
-#include "core/xml_escape.h"
+#include "rtcal/report/document.h"
+#include "rtcal/report/plot.h"
 
 namespace rtcal::study {
 namespace {
 
-constexpr double kArcSecond = kPi / (180.0 * 3600.0);
+using report::OneIn;
+using report::Table;
 
 std::string Millimetres(double metres, double standard_error_m = -1.0, int digits = 2) {
   if (standard_error_m < 0.0) return fmt::format("{:.{}f}", metres * 1e3, digits);
@@ -32,7 +30,7 @@ std::string TrialsLine(int trials, const std::string& command) {
       "Regenerate with `{}` ({} seeded trials per configuration, seeds 1 … {}). Lengths in mm; "
       "every Monte Carlo figure carries its standard error (±). \"Per coordinate\" is the RMS over "
       "the targets of √((e_x² + e_y² + e_z²) / 3); predicted figures come from the adjustment's "
-      "a-priori covariances, empirical ones from the adjusted points against the truth.\n\n",
+      "a-priori covariances, empirical ones from the adjusted points against the truth.",
       command, trials, trials);
 }
 
@@ -81,63 +79,42 @@ Series SeriesOf(const std::vector<ModernResult>& results, X x) {
   return series;
 }
 
-// One panel: log-log axes, predicted precision as a line, empirical as dots with error bars.
-std::string PanelSvg(const Series& series, const std::string& x_label, double left, double top,
-                     double width, double height, double y_low, double y_high) {
-  if (series.x.empty()) return {};
-  const auto [x_min_it, x_max_it] = std::minmax_element(series.x.begin(), series.x.end());
-  const double x_low = std::log10(*x_min_it) - 0.08;
-  const double x_high = std::log10(*x_max_it) + 0.08;
-  auto sx = [&](double x) { return left + (std::log10(x) - x_low) / (x_high - x_low) * width; };
-  auto sy = [&](double y) {
-    return top + height - (std::log10(y) - y_low) / (y_high - y_low) * height;
-  };
-  std::string svg = fmt::format(
-      "<rect x='{:.1f}' y='{:.1f}' width='{:.1f}' height='{:.1f}' fill='none' stroke='#444'/>\n",
-      left, top, width, height);
-  // Gridlines at 1, 2 and 5 per decade, labelled as the ratios they are.
-  for (int decade = static_cast<int>(std::floor(y_low)); decade <= std::ceil(y_high); ++decade) {
-    for (const double mantissa : {1.0, 2.0, 5.0}) {
-      const double n = mantissa * std::pow(10.0, decade);
-      if (std::log10(n) < y_low || std::log10(n) > y_high) continue;
-      svg += fmt::format(
-          "<line x1='{:.1f}' y1='{:.1f}' x2='{:.1f}' y2='{:.1f}' stroke='#e4e4e4'/>"
-          "<text x='{:.1f}' y='{:.1f}' font-size='10' text-anchor='end'>{}</text>\n",
-          left, sy(n), left + width, sy(n), left - 4, sy(n) + 3.5, OneIn(n));
-    }
-  }
-  // The claims the study measures itself against.
+// One panel: log-log axes, predicted precision as a line, empirical as dots with error bars,
+// gridlines at 1, 2 and 5 per decade labelled as the ratios they are, the claims the study
+// measures itself against as dashed lines.
+report::Plot Panel(const Series& series, const std::string& x_label, double y_low, double y_high) {
+  report::Plot plot;
+  plot.x.label = x_label;
+  plot.x.scale = report::AxisScale::kLog;
+  const auto [x_min, x_max] = std::minmax_element(series.x.begin(), series.x.end());
+  plot.x.low = *x_min * std::pow(10.0, -0.08);
+  plot.x.high = *x_max * std::pow(10.0, 0.08);
+  plot.x.ticks = series.x;
+  plot.x.grid = false;
+  plot.y.scale = report::AxisScale::kLog;
+  plot.y.low = y_low;
+  plot.y.high = y_high;
+  plot.y.format = [](double n) { return OneIn(n); };
   for (const auto& [n, claim] : {std::pair<double, const char*>{1e5, "commercial systems"},
                                  std::pair<double, const char*>{2e5, "1959 range system"}}) {
-    if (std::log10(n) < y_low || std::log10(n) > y_high) continue;
-    svg += fmt::format(
-        "<line x1='{0:.1f}' y1='{1:.1f}' x2='{2:.1f}' y2='{1:.1f}' stroke='#888' "
-        "stroke-dasharray='5,3'/><text x='{3:.1f}' y='{4:.1f}' font-size='10' fill='#555' "
-        "text-anchor='end'>{5}</text>\n",
-        left, sy(n), left + width, left + width - 3, sy(n) - 3, claim);
+    if (n >= y_low && n <= y_high) plot.y_references.push_back({n, claim, "#888888", "5 3"});
   }
-  for (double x : series.x) {
-    svg +=
-        fmt::format("<text x='{:.1f}' y='{:.1f}' font-size='11' text-anchor='middle'>{:g}</text>\n",
-                    sx(x), top + height + 14, x);
-  }
-  svg += fmt::format("<text x='{:.1f}' y='{:.1f}' font-size='12' text-anchor='middle'>{}</text>\n",
-                     left + width / 2, top + height + 32, XmlEscaped(x_label));
-  std::string line;
-  for (std::size_t k = 0; k < series.x.size(); ++k) {
-    line +=
-        fmt::format("{}{:.1f},{:.1f}", k == 0 ? "" : " ", sx(series.x[k]), sy(series.predicted[k]));
-  }
-  svg +=
-      fmt::format("<polyline points='{}' fill='none' stroke='#1f77b4' stroke-width='2'/>\n", line);
-  for (std::size_t k = 0; k < series.x.size(); ++k) {
-    const double x = sx(series.x[k]);
-    svg += fmt::format(
-        "<line x1='{0:.1f}' y1='{1:.1f}' x2='{0:.1f}' y2='{2:.1f}' stroke='#d62728'/>"
-        "<circle cx='{0:.1f}' cy='{3:.1f}' r='3.5' fill='#d62728'/>\n",
-        x, sy(series.empirical_low[k]), sy(series.empirical_high[k]), sy(series.empirical[k]));
-  }
-  return svg;
+  report::Series predicted;
+  predicted.colour = report::SeriesColour(0);
+  predicted.line_width = 2;
+  predicted.marker_radius = 0;
+  predicted.x = series.x;
+  predicted.y = series.predicted;
+  report::Series empirical;
+  empirical.kind = report::Series::Kind::kPoints;
+  empirical.colour = report::SeriesColour(1);
+  empirical.marker_radius = 3.5;
+  empirical.x = series.x;
+  empirical.y = series.empirical;
+  empirical.y_low = series.empirical_low;
+  empirical.y_high = series.empirical_high;
+  plot.series = {predicted, empirical};
+  return plot;
 }
 
 std::string ScalingPlotSvg(const ModernStudy& study) {
@@ -155,40 +132,48 @@ std::string ScalingPlotSvg(const ModernStudy& study) {
     }
   }
   // The range reaches down to the commercial systems' 1 : 100,000, so that the claims show.
-  const double y_low = std::floor(std::log10(std::clamp(low, 1.0, 0.9e5)) * 4.0) / 4.0;
-  const double y_high = std::ceil(std::log10(std::max(high, 10.0)) * 4.0) / 4.0;
-  std::string svg =
-      "<svg xmlns='http://www.w3.org/2000/svg' width='980' height='350' "
-      "font-family='sans-serif'>\n<rect width='980' height='350' fill='white'/>\n"
-      "<text x='490' y='20' font-size='14' text-anchor='middle'>Relative precision 1 : (D / RMS "
-      "point error) of the simulated 12 m network</text>\n"
-      "<text x='490' y='38' font-size='11' text-anchor='middle'>line: predicted by the "
-      "adjustment; dots: Monte Carlo, ±1 standard error; the main configuration's other two "
-      "numbers held</text>\n";
-  svg += PanelSvg(images, "images", 95, 55, 220, 230, y_low, y_high);
-  svg += PanelSvg(targets, "targets", 420, 55, 220, 230, y_low, y_high);
-  svg += PanelSvg(noise, "image noise (px)", 745, 55, 220, 230, y_low, y_high);
-  svg += "</svg>\n";
-  return svg;
+  const double y_low =
+      std::pow(10.0, std::floor(std::log10(std::clamp(low, 1.0, 0.9e5)) * 4.0) / 4.0);
+  const double y_high = std::pow(10.0, std::ceil(std::log10(std::max(high, 10.0)) * 4.0) / 4.0);
+  report::Chart chart;
+  chart.title = "Relative precision 1 : (D / RMS point error) of the simulated 12 m network";
+  chart.subtitle =
+      "line: predicted by the adjustment; dots: Monte Carlo, ±1 standard error; the main "
+      "configuration's other two numbers held";
+  chart.width = 980;
+  chart.panel_height = 300;
+  chart.xml_declaration = false;
+  for (const auto& [series, label] : {std::pair<const Series*, const char*>{&images, "images"},
+                                      {&targets, "targets"},
+                                      {&noise, "image noise (px)"}}) {
+    if (!series->x.empty()) chart.panels.push_back(Panel(*series, label, y_low, y_high));
+  }
+  chart.columns = std::max<int>(1, static_cast<int>(chart.panels.size()));
+  return report::ChartSvg(chart);
 }
 
-std::string ModernRow(const ModernResult& r) {
+std::vector<std::string> ModernRow(const ModernResult& r) {
   const PointPrecision& p = r.precision;
-  return fmt::format("| {} | {} | {:g} | {:.2f} | {:.2f} ± {:.2f} | {} | {} | {} |\n",
-                     r.configuration.images, p.points, r.configuration.noise_px,
-                     p.predicted.rms_m * 1e6, p.empirical.rms_m * 1e6,
-                     p.empirical.rms_standard_error_m * 1e6, OneIn(r.relative_precision),
-                     OneIn(r.predicted_relative_precision), Ratio(p.ratio, p.ratio_standard_error));
+  return {std::to_string(r.configuration.images),
+          std::to_string(p.points),
+          fmt::format("{:g}", r.configuration.noise_px),
+          fmt::format("{:.2f}", p.predicted.rms_m * 1e6),
+          fmt::format("{:.2f} ± {:.2f}", p.empirical.rms_m * 1e6,
+                      p.empirical.rms_standard_error_m * 1e6),
+          OneIn(r.relative_precision),
+          OneIn(r.predicted_relative_precision),
+          Ratio(p.ratio, p.ratio_standard_error)};
 }
 
-std::string ModernTable(const std::string& title, const std::vector<ModernResult>& results) {
-  std::string text = fmt::format(
-      "### {}\n\n| images | targets | noise (px) | predicted RMS (µm) | empirical RMS (µm) | "
-      "relative precision | predicted | empirical / predicted "
-      "|\n|---|---|---|---|---|---|---|---|\n",
-      title);
-  for (const ModernResult& r : results) text += ModernRow(r);
-  return text + "\n";
+void AddModernTable(report::Document& doc, const std::string& title,
+                    const std::vector<ModernResult>& results) {
+  Table t{"",
+          {"images", "targets", "noise (px)", "predicted RMS (µm)", "empirical RMS (µm)",
+           "relative precision", "predicted", "empirical / predicted"},
+          {},
+          {}};
+  for (const ModernResult& r : results) t.rows.push_back(ModernRow(r));
+  doc.Add(title, 3).Add(t);
 }
 
 std::string ModernCsvRows(const std::string& series, const std::vector<ModernResult>& results) {
@@ -204,43 +189,48 @@ std::string ModernCsvRows(const std::string& series, const std::vector<ModernRes
 }  // namespace
 
 std::vector<StudyFile> PaperStudyFiles(const PaperStudy& study) {
-  std::string md =
-      "# The 1959 paper's accuracy claims, by simulation\n\n"
+  report::Document doc{"The 1959 paper's accuracy claims, by simulation", {}};
+  report::Section& section = doc.Add("", 0);
+  section.Paragraph(
       "Ockert (1959) gives the standard error of a surface point on the 40-ft reflector as ±10 mm "
       "(reading error ±1.2 mm on the dish, the rest from relative and absolute orientation), "
       "expects foreground control to cut it by more than 50 %, and a wide-angle, larger-format "
       "camera with foreground control to reach ±3 mm. Each set-up below is simulated and "
       "adjusted rigorously (`calib/ohio40/scenario.yaml`: P-30 plates in the stereo normal case, "
       "image noise 7.9 µm = the operator's ±0.02 mm at model scale, rim levelling ±1 mm, the "
-      "chaining-pin scale ±2 mm, data snooping off).\n\n";
-  md += TrialsLine(study.options.trials,
-                   fmt::format("rtcal_ba study paper-1959 --trials {}", study.options.trials));
-  md +=
-      "| set-up | camera | distance / base (m) | foreground control | paper | reading error "
-      "alone per coordinate / z | predicted σ per coordinate | empirical RMS per coordinate | "
-      "predicted σ_z | empirical RMS z | empirical / predicted | mean σ0 |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "chaining-pin scale ±2 mm, data snooping off).");
+  section.Paragraph(
+      TrialsLine(study.options.trials,
+                 fmt::format("rtcal_ba study paper-1959 --trials {}", study.options.trials)));
+  Table t{"",
+          {"set-up", "camera", "distance / base (m)", "foreground control", "paper",
+           "reading error alone per coordinate / z", "predicted σ per coordinate",
+           "empirical RMS per coordinate", "predicted σ_z", "empirical RMS z",
+           "empirical / predicted", "mean σ0"},
+          {},
+          {}};
   for (const PaperVariant& v : study.variants) {
     const PointPrecision& p = v.precision;
-    md += fmt::format(
-        "| {} | {} | {:.2f} / {:.2f} | {} | {} | {} / {} | {} | {} | {} | {} | {} | "
-        "{:.3f} |\n",
-        v.name, v.camera, v.geometry.distance_m, v.geometry.base_m,
-        v.foreground_points == 0 ? std::string("none")
-                                 : fmt::format("{} points ±{:.1f} mm", v.foreground_points,
-                                               study.options.foreground_sigma_m * 1e3),
-        v.paper_claim, Millimetres(v.reading_error_alone.rms_m),
-        Millimetres(v.reading_error_alone.rms_z_m), Millimetres(p.predicted.rms_m),
-        Millimetres(p.empirical.rms_m, p.empirical.rms_standard_error_m),
-        Millimetres(p.predicted.rms_z_m),
-        Millimetres(p.empirical.rms_z_m, p.empirical.rms_z_standard_error_m),
-        Ratio(p.ratio, p.ratio_standard_error), p.mean_sigma0);
+    t.rows.push_back(
+        {v.name, v.camera, fmt::format("{:.2f} / {:.2f}", v.geometry.distance_m, v.geometry.base_m),
+         v.foreground_points == 0 ? std::string("none")
+                                  : fmt::format("{} points ±{:.1f} mm", v.foreground_points,
+                                                study.options.foreground_sigma_m * 1e3),
+         v.paper_claim,
+         Millimetres(v.reading_error_alone.rms_m) + " / " +
+             Millimetres(v.reading_error_alone.rms_z_m),
+         Millimetres(p.predicted.rms_m),
+         Millimetres(p.empirical.rms_m, p.empirical.rms_standard_error_m),
+         Millimetres(p.predicted.rms_z_m),
+         Millimetres(p.empirical.rms_z_m, p.empirical.rms_z_standard_error_m),
+         Ratio(p.ratio, p.ratio_standard_error), fmt::format("{:.3f}", p.mean_sigma0)});
   }
-  md += fmt::format(
-      "\nReduction of the point error by foreground control: {:.1f} % ± {:.1f} % empirical, "
-      "{:.1f} % predicted (the paper: \"more than 50 %\").\n",
+  section.Add(t);
+  section.Paragraph(fmt::format(
+      "Reduction of the point error by foreground control: {:.1f} % ± {:.1f} % empirical, "
+      "{:.1f} % predicted (the paper: \"more than 50 %\").",
       study.foreground_reduction * 100, study.foreground_reduction_standard_error * 100,
-      study.foreground_reduction_predicted * 100);
+      study.foreground_reduction_predicted * 100));
   std::string csv =
       "variant,camera,distance_m,base_m,foreground_points,reading_error_alone_m,"
       "reading_error_alone_z_m," +
@@ -251,12 +241,13 @@ std::vector<StudyFile> PaperStudyFiles(const PaperStudy& study) {
                        v.reading_error_alone.rms_m, v.reading_error_alone.rms_z_m,
                        PrecisionCsv(v.precision));
   }
-  return {{"paper-1959.md", md}, {"paper-1959.csv", csv}};
+  return {{"paper-1959.md", doc.Markdown()}, {"paper-1959.csv", csv}};
 }
 
 std::vector<StudyFile> AxesStudyFiles(const AxesStudy& study) {
-  std::string md =
-      "# Axes from shape: does the best-fit surface fix the reflector's axes?\n\n"
+  report::Document doc{"Axes from shape: does the best-fit surface fix the reflector's axes?", {}};
+  report::Section& intro = doc.Add("", 0);
+  intro.Paragraph(
       "Ockert (1959) found that the least-squares second-degree surface did not fix the axes of "
       "the 40-ft dish from its shape alone (too little of the paraboloid exists; other quadrics, "
       "even a sphere, nearly fit) and that the levelled model was the better reference. Here the "
@@ -265,44 +256,48 @@ std::vector<StudyFile> AxesStudyFiles(const AxesStudy& study) {
       "is parallel to that axis), the paraboloid-constrained fit (free axis and focal length) and "
       "the levelled rim (the construction axes: the rim targets' best-fit plane and circle). "
       "Tilts are of the axis from the design axis (world z), in arc seconds; the vertex is in mm "
-      "in the world frame (design vertex at the origin).\n\n";
-  md += TrialsLine(study.options.trials,
-                   fmt::format("rtcal_ba study axes-from-shape --trials {}", study.options.trials));
+      "in the world frame (design vertex at the origin).");
+  intro.Paragraph(
+      TrialsLine(study.options.trials,
+                 fmt::format("rtcal_ba study axes-from-shape --trials {}", study.options.trials)));
   std::string csv =
       "surface,method,trials,tilt_bias_rad,tilt_spread_rad,vertex_x_m,vertex_y_m,vertex_z_m,"
       "vertex_lateral_spread_m,vertex_axial_spread_m,reported_tilt_sigma_rad,"
       "reported_vertex_lateral_sigma_m\n";
   for (const AxesStudyCase& c : study.cases) {
-    md += fmt::format(
-        "## {}\n\n| method | trials | mean tilt (″) | tilt spread (″) | the fit's own tilt σ (″) "
-        "| mean vertex x, y, z (mm) | vertex spread across (mm) | the fit's own σ across (mm) | "
-        "vertex spread along (mm) |\n|---|---|---|---|---|---|---|---|---|\n",
-        c.surface);
+    Table t{"",
+            {"method", "trials", "mean tilt (″)", "tilt spread (″)", "the fit's own tilt σ (″)",
+             "mean vertex x, y, z (mm)", "vertex spread across (mm)", "the fit's own σ across (mm)",
+             "vertex spread along (mm)"},
+            {},
+            {}};
     for (const AxisSpread& m : c.methods) {
       const bool reported = m.reported_tilt_sigma_rad > 0.0;
-      md += fmt::format(
-          "| {} | {} | {:.0f} | {:.0f} | {} | {:.1f}, {:.1f}, {:.1f} | {:.1f} | {} | {:.1f} |\n",
-          m.method, m.trials, m.tilt_bias_rad / kArcSecond, m.tilt_spread_rad / kArcSecond,
-          reported ? fmt::format("{:.0f}", m.reported_tilt_sigma_rad / kArcSecond) : "—",
-          m.vertex_bias_m.x() * 1e3, m.vertex_bias_m.y() * 1e3, m.vertex_bias_m.z() * 1e3,
-          m.vertex_lateral_spread_m * 1e3,
-          reported ? fmt::format("{:.1f}", m.reported_vertex_lateral_sigma_m * 1e3) : "—",
-          m.vertex_axial_spread_m * 1e3);
+      t.rows.push_back(
+          {m.method, std::to_string(m.trials), fmt::format("{:.0f}", m.tilt_bias_rad / kArcSecond),
+           fmt::format("{:.0f}", m.tilt_spread_rad / kArcSecond),
+           reported ? fmt::format("{:.0f}", m.reported_tilt_sigma_rad / kArcSecond) : "—",
+           fmt::format("{:.1f}, {:.1f}, {:.1f}", m.vertex_bias_m.x() * 1e3,
+                       m.vertex_bias_m.y() * 1e3, m.vertex_bias_m.z() * 1e3),
+           fmt::format("{:.1f}", m.vertex_lateral_spread_m * 1e3),
+           reported ? fmt::format("{:.1f}", m.reported_vertex_lateral_sigma_m * 1e3) : "—",
+           fmt::format("{:.1f}", m.vertex_axial_spread_m * 1e3)});
       csv += fmt::format(
           "\"{}\",{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n",
           c.surface, m.method, m.trials, m.tilt_bias_rad, m.tilt_spread_rad, m.vertex_bias_m.x(),
           m.vertex_bias_m.y(), m.vertex_bias_m.z(), m.vertex_lateral_spread_m,
           m.vertex_axial_spread_m, m.reported_tilt_sigma_rad, m.reported_vertex_lateral_sigma_m);
     }
-    md += "\n";
+    doc.Add(c.surface).Add(t);
   }
-  return {{"axes-from-shape.md", md}, {"axes-from-shape.csv", csv}};
+  return {{"axes-from-shape.md", doc.Markdown()}, {"axes-from-shape.csv", csv}};
 }
 
 std::vector<StudyFile> ModernStudyFiles(const ModernStudy& study) {
   const ModernResult& main = study.main;
-  std::string md = fmt::format(
-      "# A modern network: how far does the rigorous adjustment go?\n\n"
+  report::Document doc{"A modern network: how far does the rigorous adjustment go?", {}};
+  report::Section& intro = doc.Add("", 0);
+  intro.Paragraph(fmt::format(
       "A 12 m reflector with retro-reflective targets in rings, a calibrated full-frame camera "
       "(calib/cameras/fullframe-24mm.yaml, 8256 × 5504 px of 4.35 µm, self-calibrated: c, x0, y0, "
       "K1–K3, P1, P2), convergent images on a ring, every other one rolled 90°, image noise in "
@@ -312,25 +307,26 @@ std::vector<StudyFile> ModernStudyFiles(const ModernStudy& study) {
       "same points, so the figures are of shape, without a scale bar's error. Relative precision "
       "is 1 : (D / RMS), D = {:.2f} m (the largest distance between targets), RMS per "
       "coordinate. No systematic errors are simulated (target eccentricity, unmodelled "
-      "distortion, refraction): these are the limits the geometry and the centring noise set.\n\n",
-      main.precision.object_size_m);
-  md += fmt::format(
+      "distortion, refraction): these are the limits the geometry and the centring noise set.",
+      main.precision.object_size_m));
+  intro.Paragraph(fmt::format(
       "Regenerate with `rtcal_ba study modern-network --modern-trials {} --scaling-trials {}`; "
-      "seeds 1 … N; RMS in µm; ± is one Monte Carlo standard error.\n\n",
-      study.options.trials, study.options.scaling_trials);
-  md += ModernTable(fmt::format("Main configuration ({} trials)", main.precision.trials), {main});
-  md += fmt::format(
-      "Against the claims: the commercial systems about 1 : 100,000, the 1959 range "
-      "triangulation system 1 : 200,000; this network reaches {} (predicted {}).\n\n",
-      OneIn(main.relative_precision), OneIn(main.predicted_relative_precision));
-  if (!study.by_images.empty() || !study.by_targets.empty() || !study.by_noise.empty()) {
-    md += fmt::format(
-        "## Scaling ({} trials per configuration)\n\n![relative precision against "
-        "images, targets and noise](modern-network-scaling.svg)\n\n",
-        study.options.scaling_trials);
-    md += ModernTable("Images varied", study.by_images);
-    md += ModernTable("Targets varied", study.by_targets);
-    md += ModernTable("Noise varied", study.by_noise);
+      "seeds 1 … N; RMS in µm; ± is one Monte Carlo standard error.",
+      study.options.trials, study.options.scaling_trials));
+  AddModernTable(doc, fmt::format("Main configuration ({} trials)", main.precision.trials), {main});
+  doc.sections.back().Paragraph(
+      fmt::format("Against the claims: the commercial systems about 1 : 100,000, the 1959 range "
+                  "triangulation system 1 : 200,000; this network reaches {} (predicted {}).",
+                  OneIn(main.relative_precision), OneIn(main.predicted_relative_precision)));
+  const bool scaling =
+      !study.by_images.empty() || !study.by_targets.empty() || !study.by_noise.empty();
+  if (scaling) {
+    doc.Add(fmt::format("Scaling ({} trials per configuration)", study.options.scaling_trials))
+        .Add(report::Figure{"modern-network-scaling.svg",
+                            "relative precision against images, targets and noise", "", ""});
+    AddModernTable(doc, "Images varied", study.by_images);
+    AddModernTable(doc, "Targets varied", study.by_targets);
+    AddModernTable(doc, "Noise varied", study.by_noise);
   }
   std::string csv =
       "series,images,targets_requested,noise_px,relative_precision,predicted_relative_precision," +
@@ -339,27 +335,26 @@ std::vector<StudyFile> ModernStudyFiles(const ModernStudy& study) {
   csv += ModernCsvRows("images", study.by_images);
   csv += ModernCsvRows("targets", study.by_targets);
   csv += ModernCsvRows("noise", study.by_noise);
-  std::vector<StudyFile> files = {{"modern-network.md", md}, {"modern-network.csv", csv}};
-  if (!study.by_images.empty() || !study.by_targets.empty() || !study.by_noise.empty()) {
-    files.push_back({"modern-network-scaling.svg", ScalingPlotSvg(study)});
-  }
+  std::vector<StudyFile> files = {{"modern-network.md", doc.Markdown()},
+                                  {"modern-network.csv", csv}};
+  if (scaling) files.push_back({"modern-network-scaling.svg", ScalingPlotSvg(study)});
   return files;
 }
 
 StudyFile HonestPrecisionFile(const PaperStudy& paper, const AxesStudy& axes,
                               const ModernStudy& modern) {
-  std::string md =
-      "# Honest precision: empirical error against predicted standard error\n\n"
+  report::Document doc{"Honest precision: empirical error against predicted standard error", {}};
+  report::Section& section = doc.Add("", 0);
+  section.Paragraph(
       "For every configuration of the accuracy studies, the RMS of the errors against the truth "
       "divided by the standard error the adjustment (or fit) predicted, with its Monte Carlo "
-      "standard error. 1 within that uncertainty: the stated precision is the real one.\n\n"
-      "| study | configuration | trials | per coordinate | z (along the axis) |\n"
-      "|---|---|---|---|---|\n";
+      "standard error. 1 within that uncertainty: the stated precision is the real one.");
+  Table t{"", {"study", "configuration", "trials", "per coordinate", "z (along the axis)"}, {}, {}};
   auto row = [&](const std::string& name, const std::string& configuration,
                  const PointPrecision& p) {
-    md += fmt::format("| {} | {} | {} | {} | {} |\n", name, configuration, p.trials,
+    t.rows.push_back({name, configuration, std::to_string(p.trials),
                       Ratio(p.ratio, p.ratio_standard_error),
-                      Ratio(p.ratio_z, p.ratio_z_standard_error));
+                      Ratio(p.ratio_z, p.ratio_z_standard_error)});
   };
   for (const PaperVariant& v : paper.variants) row("paper-1959", v.name, v.precision);
   for (const AxesStudyCase& c : axes.cases) {
@@ -367,12 +362,13 @@ StudyFile HonestPrecisionFile(const PaperStudy& paper, const AxesStudy& axes,
       if (!(m.reported_tilt_sigma_rad > 0.0) || m.trials < 2) continue;
       // The spread of a standard deviation from n samples of a 2-D quantity: 1 / √(2 (2n − 2)).
       const double standard_error = 1.0 / std::sqrt(4.0 * (m.trials - 1.0));
-      md += fmt::format(
-          "| axes-from-shape | {}, {}: tilt spread / the fit's tilt σ | {} | {} | vertex across: "
-          "{} |\n",
-          c.surface, m.method, m.trials,
-          Ratio(m.tilt_spread_rad / m.reported_tilt_sigma_rad, standard_error),
-          Ratio(m.vertex_lateral_spread_m / m.reported_vertex_lateral_sigma_m, standard_error));
+      t.rows.push_back(
+          {"axes-from-shape",
+           fmt::format("{}, {}: tilt spread / the fit's tilt σ", c.surface, m.method),
+           std::to_string(m.trials),
+           Ratio(m.tilt_spread_rad / m.reported_tilt_sigma_rad, standard_error),
+           "vertex across: " + Ratio(m.vertex_lateral_spread_m / m.reported_vertex_lateral_sigma_m,
+                                     standard_error)});
     }
   }
   auto modern_row = [&](const ModernResult& r) {
@@ -385,23 +381,18 @@ StudyFile HonestPrecisionFile(const PaperStudy& paper, const AxesStudy& axes,
   for (const auto* series : {&modern.by_images, &modern.by_targets, &modern.by_noise}) {
     for (const ModernResult& r : *series) modern_row(r);
   }
-  md +=
-      "\nThe axes study's Table IV row is below 1 by construction: that surface's errors are the "
+  section.Add(t);
+  section.Paragraph(
+      "The axes study's Table IV row is below 1 by construction: that surface's errors are the "
       "same in every trial, so they shift the fitted axis alike each time (a bias) instead of "
       "spreading it, while the fit's σ, from its residuals, counts them as random. The modern "
       "network's noise series share their seeds, so their ratios coincide: the adjustment is "
-      "linear in the image noise to this precision (docs/accuracy-studies.md).\n";
-  return {"honest-precision.md", md};
+      "linear in the image noise to this precision (docs/accuracy-studies.md).");
+  return {"honest-precision.md", doc.Markdown()};
 }
 
 void WriteStudyFiles(const std::vector<StudyFile>& files, const std::filesystem::path& directory) {
-  std::error_code error;
-  std::filesystem::create_directories(directory, error);
-  if (error) {
-    throw InputError(fmt::format("cannot create the output directory: {}", error.message()),
-                     {directory.string(), 0, 0, ""});
-  }
-  for (const StudyFile& file : files) WriteFileAtomically(directory / file.name, file.content);
+  report::WriteFiles(directory, files);
 }
 
 }  // namespace rtcal::study

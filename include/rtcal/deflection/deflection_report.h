@@ -13,6 +13,7 @@
 ///   - `time-series.svg`: d_z of the series points against time (dynamic epochs only);
 ///   - `displacements.csv`: epoch, point, displacement and standard errors (mm), test values.
 /// Lengths in the report: displacements in mm, positions in the model's unit (`ModelGeometry`).
+/// The files are built with report's document and chart toolkit and written by report.
 
 #include <filesystem>
 #include <string>
@@ -20,8 +21,13 @@
 
 #include "rtcal/deflection/deflection_analysis.h"
 #include "rtcal/export.h"
+#include "rtcal/report/document.h"
 
 namespace rtcal::deflection {
+
+/// The files above (names and contents), in the order written.
+RTCAL_EXPORT std::vector<report::OutputFile> DeflectionReportFiles(
+    const DeflectionAnalysis& analysis);
 
 /// Writes the files above into `directory` (created when missing) and returns their names.
 /// Throws `InputError` when the directory or a file cannot be written.
