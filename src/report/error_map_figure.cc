@@ -567,7 +567,7 @@ class Picture {
       double cap = lines.size() == 1 ? 20 * u_ : 16 * u_;
       const double w = TextWidth(lines[k], cap);
       if (w > room) cap *= room / w;  // what is still too long shrinks to fit
-      const double baseline = lines.size() == 1 ? 38 * u_ : (k == 0 ? 26 * u_ : 50 * u_);
+      const double baseline = lines.size() == 1 ? 38 * u_ : (k == 0 ? 24 * u_ : 46 * u_);
       canvas.Text({size_ / 2.0 - TextWidth(lines[k], cap) / 2, baseline}, lines[k], cap, kBlack,
                   true, false);
     }
