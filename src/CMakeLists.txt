@@ -25,6 +25,12 @@ rtcal_module(io
   SOURCES points_file.cc text_table.cc
   DEPENDS core)
 
+# report, the toolkit: the document model (→ Markdown, HTML), SVG, charts, atomic writing.
+rtcal_module(report
+  HEADERS document.h plot.h svg.h
+  SOURCES document.cc plot.cc svg.cc
+  DEPENDS core)
+
 # --- Models and instruments ----------------------------------------------------------------------
 rtcal_module(camera
   SOURCES camera_calibration.cc collinearity_model.cc digital_sensor.cc interior_orientation.cc
@@ -51,12 +57,11 @@ rtcal_module(capture_libusb DIR capture
 
 # --- Computation ---------------------------------------------------------------------------------
 rtcal_module(surface
-  SOURCES analysis.cc data_snooping.cc error_map.cc error_map_render.cc iso_lines.cc
-          paper_quadric.cc paraboloid.cc quadric.cc quadric_fit.cc small_solve.cc
-          surface_analysis.cc thin_plate_spline.cc
+  SOURCES analysis.cc data_snooping.cc error_map.cc iso_lines.cc paper_quadric.cc paraboloid.cc
+          quadric.cc quadric_fit.cc small_solve.cc surface_analysis.cc surface_error_map.cc
+          thin_plate_spline.cc
   DEPENDS core
-  BORROWS core
-  LIBS Ceres::ceres opencv_core opencv_imgproc opencv_imgcodecs)
+  LIBS Ceres::ceres)
 # orient: the Ceres and OpenCV code sits in the four solver translation units; least_squares.h
 # is their private shared part.
 rtcal_module(orient
@@ -90,10 +95,21 @@ rtcal_module(io_formats DIR io
 rtcal_module(pipeline
   SOURCES run_project.cc
   DEPENDS io_formats orient adjust surface targets)
-rtcal_module(report
-  SOURCES project_report.cc report_document.cc residual_plot.cc results_json.cc
-  DEPENDS io_formats pipeline
-  BORROWS core io
+# report, the pictures that need OpenCV (the error map's PNG) and the documents of the main job.
+rtcal_module(report_figures DIR report
+  HEADERS error_map_figure.h
+  SOURCES error_map_figure.cc
+  DEPENDS report surface
+  LIBS opencv_core opencv_imgproc opencv_imgcodecs)
+rtcal_module(report_surface DIR report
+  HEADERS surface_report.h
+  SOURCES surface_report.cc
+  DEPENDS report_figures io_formats)
+rtcal_module(report_project DIR report
+  HEADERS project_report.h
+  SOURCES project_document.cc project_report.cc residual_plot.cc results_json.cc
+  DEPENDS report_surface pipeline
+  BORROWS io
   LIBS nlohmann_json::nlohmann_json)
 
 # --- Applications of the engine ------------------------------------------------------------------
@@ -104,19 +120,18 @@ rtcal_module(sim
   LIBS nlohmann_json::nlohmann_json)
 rtcal_module(study
   SOURCES accuracy_studies.cc monte_carlo.cc study_report.cc
-  DEPENDS sim pipeline
-  BORROWS core)
+  DEPENDS sim pipeline report)
 rtcal_module(deflection
   SOURCES congruence.cc deflection_analysis.cc deflection_report.cc epoch_set.cc
-          free_network.cc svg_plot.cc wing_scenario.cc wing_simulation.cc
-  DEPENDS capture sim pipeline
-  BORROWS core io)
+          free_network.cc wing_scenario.cc wing_simulation.cc
+  DEPENDS capture sim pipeline report
+  BORROWS io)
 rtcal_module(range
   SOURCES evaluation.cc intersect.cc range_file.cc range_report.cc range_run.cc
           range_scenario_file.cc range_session.cc range_simulation.cc smoother.cc
           station_model.cc
-  DEPENDS core camera geo io orient capture
-  BORROWS core io)
+  DEPENDS core camera geo io orient capture report
+  BORROWS io)
 
 rtcal_check_headers_claimed()
 

@@ -1,2 +1,3 @@
-// Compiled as a source of geo, which does not link OpenCV: OpenCV's headers are not on its path.
+// Compiled as a source of surface, which links Eigen and Ceres only: OpenCV's headers are not on
+// its include path.
 #include <opencv2/core.hpp>
