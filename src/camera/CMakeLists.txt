@@ -4,6 +4,5 @@ target_sources(rtcal PRIVATE
   digital_sensor.cc
   interior_orientation.cc
   opencv_intrinsics.cc)
-# yaml-cpp reads the calibration files. OpenCV is not linked: rtcal/camera/opencv.h is an inline,
-# opt-in adapter over the plain numbers of opencv_intrinsics.h.
-target_link_libraries(rtcal PRIVATE yaml-cpp)
+# The calibration files are read through io's YAML field reader. OpenCV is not linked:
+# rtcal/camera/opencv.h is an inline, opt-in adapter over the plain numbers of opencv_intrinsics.h.

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "io/yaml_field.h"
+#include "rtcal/io/yaml_field.h"
 
 namespace rtcal::deflection {
 

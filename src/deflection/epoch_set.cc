@@ -3,22 +3,20 @@
 #include <set>
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
+#include "rtcal/io/yaml_field.h"
+#include "rtcal/io/yaml_writer.h"
 
 #include "deflection/analysis_field.h"
-#include "io/yaml_field.h"
 
 namespace rtcal::deflection {
 namespace {
 
 using io::Field;
-
-// The shortest text that reads back as the same double (yaml-cpp prints 17 digits).
-std::string Number(double value) { return fmt::format("{}", value); }
+using Style = io::YamlWriter::Style;
 
 std::filesystem::path Resolve(const std::filesystem::path& base, const std::string& relative) {
   return (base / relative).lexically_normal();
@@ -33,9 +31,7 @@ ModelGeometry ReadModel(const Field& model) {
     const Field outline = model["outline"];
     if (!outline.IsSequence()) outline.Fail("must be a list of [x, y] pairs");
     for (std::size_t k = 0; k < outline.size(); ++k) {
-      const Field vertex = outline[k];
-      if (!vertex.IsSequence() || vertex.size() != 2) vertex.Fail("must be a pair [x, y]");
-      geometry.outline_m.emplace_back(scale * vertex[0].Number(), scale * vertex[1].Number());
+      geometry.outline_m.push_back(scale * outline[k].Vector2());
     }
     if (geometry.outline_m.size() < 3) outline.Fail("must have at least 3 vertices");
   }
@@ -43,13 +39,7 @@ ModelGeometry ReadModel(const Field& model) {
     geometry.span_axis = model["span_axis"].Choice({"x", "y"}) == "x" ? 0 : 1;
   }
   if (model.Has("root")) geometry.root_m = scale * model["root"].Number();
-  if (model.Has("series_points")) {
-    const Field points = model["series_points"];
-    if (!points.IsSequence()) points.Fail("must be a list of point ids");
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      geometry.series_points.push_back(points[k].String());
-    }
-  }
+  if (model.Has("series_points")) geometry.series_points = model["series_points"].Strings();
   return geometry;
 }
 
@@ -83,11 +73,11 @@ const Epoch& EpochSet::Find(const std::string& id) const {
 }
 
 EpochSet ReadEpochSet(const std::filesystem::path& path) {
-  const Field root(io::LoadYamlFile(path, "epoch file"), "", path.string());
+  const Field root = Field::LoadFile(path, "epoch file");
   root.OnlyKeys(
       {"rtcal_epochs", "name", "reference", "exposure_log", "model", "analysis", "epochs"});
   const Field version = root["rtcal_epochs"];
-  if (version.As<int>("an integer") != kEpochSchemaVersion) {
+  if (version.Int("an integer") != kEpochSchemaVersion) {
     version.Fail(fmt::format("must be {}, got {}", kEpochSchemaVersion, version.Number()));
   }
   const std::filesystem::path base = path.parent_path();
@@ -112,14 +102,14 @@ EpochSet ReadEpochSet(const std::filesystem::path& path) {
     Epoch epoch;
     epoch.id = item["id"].String();
     if (!ids.insert(epoch.id).second) item["id"].Fail("is given to two epochs");
-    if (item.Has("load")) epoch.load = item["load"].String();
+    epoch.load = item.StringOr("load", epoch.load);
     epoch.project_path = Resolve(base, item["project"].String());
     epoch.project = io::ReadProject(epoch.project_path);
     if (item.Has("exposure")) {
       if (set.exposure_log_path.empty()) {
         item["exposure"].Fail("needs the exposure_log the set does not name");
       }
-      epoch.exposure = item["exposure"].As<std::int64_t>("an exposure counter");
+      epoch.exposure = item["exposure"].Int64("an exposure counter");
       CheckExposure(epoch, set, item["exposure"]);
     }
     set.epochs.push_back(std::move(epoch));
@@ -135,45 +125,41 @@ void WriteEpochSet(const EpochSet& set, const std::filesystem::path& path) {
   auto relative = [&](const std::filesystem::path& p) {
     return p.is_absolute() ? p.lexically_relative(base).generic_string() : p.generic_string();
   };
-  YAML::Emitter out;
-  out << YAML::BeginMap;
-  out << YAML::Key << "rtcal_epochs" << YAML::Value << kEpochSchemaVersion;
-  out << YAML::Key << "name" << YAML::Value << set.name;
-  out << YAML::Key << "reference" << YAML::Value << set.reference_id;
+  io::YamlWriter out;
+  out.BeginMap();
+  out.Key("rtcal_epochs").Value(kEpochSchemaVersion);
+  out.Key("name").Value(set.name);
+  out.Key("reference").Value(set.reference_id);
   if (!set.exposure_log_path.empty()) {
-    out << YAML::Key << "exposure_log" << YAML::Value << relative(set.exposure_log_path);
+    out.Key("exposure_log").Value(relative(set.exposure_log_path));
   }
   const ModelGeometry& model = set.model;
   const double scale = 1.0 / MetresPer(model.unit);
-  out << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "unit" << YAML::Value << LengthUnitSymbol(model.unit);
+  out.Key("model").BeginMap();
+  out.Key("unit").Value(LengthUnitSymbol(model.unit));
   if (!model.outline_m.empty()) {
-    out << YAML::Key << "outline" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    out.Key("outline").BeginList(Style::kFlow);
     for (const Eigen::Vector2d& v : model.outline_m) {
-      out << YAML::Flow << YAML::BeginSeq << Number(scale * v.x()) << Number(scale * v.y())
-          << YAML::EndSeq;
+      out.BeginList(Style::kFlow).Value(scale * v.x()).Value(scale * v.y()).EndList();
     }
-    out << YAML::EndSeq;
+    out.EndList();
   }
-  out << YAML::Key << "span_axis" << YAML::Value << (model.span_axis == 0 ? "x" : "y");
-  out << YAML::Key << "root" << YAML::Value << Number(scale * model.root_m);
-  if (!model.series_points.empty()) {
-    out << YAML::Key << "series_points" << YAML::Value << YAML::Flow << model.series_points;
-  }
-  out << YAML::EndMap;
-  out << YAML::Key << "analysis" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
-      << "alpha" << YAML::Value << Number(set.alpha) << YAML::EndMap;
-  out << YAML::Key << "epochs" << YAML::Value << YAML::BeginSeq;
+  out.Key("span_axis").Value(model.span_axis == 0 ? "x" : "y");
+  out.Key("root").Value(scale * model.root_m);
+  if (!model.series_points.empty()) out.Key("series_points").Strings(model.series_points);
+  out.EndMap();
+  out.Key("analysis").BeginMap(Style::kFlow).Key("alpha").Value(set.alpha).EndMap();
+  out.Key("epochs").BeginList();
   for (const Epoch& epoch : set.epochs) {
-    out << YAML::Flow << YAML::BeginMap;
-    out << YAML::Key << "id" << YAML::Value << epoch.id;
-    out << YAML::Key << "load" << YAML::Value << epoch.load;
-    out << YAML::Key << "project" << YAML::Value << relative(epoch.project_path);
-    if (epoch.exposure) out << YAML::Key << "exposure" << YAML::Value << *epoch.exposure;
-    out << YAML::EndMap;
+    out.BeginMap(Style::kFlow);
+    out.Key("id").Value(epoch.id);
+    out.Key("load").Value(epoch.load);
+    out.Key("project").Value(relative(epoch.project_path));
+    if (epoch.exposure) out.Key("exposure").Value(*epoch.exposure);
+    out.EndMap();
   }
-  out << YAML::EndSeq << YAML::EndMap;
-  WriteFileAtomically(path, std::string(out.c_str()) + "\n");
+  out.EndList().EndMap();
+  WriteFileAtomically(path, out.str() + "\n");
 }
 
 }  // namespace rtcal::deflection

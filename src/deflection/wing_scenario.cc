@@ -7,9 +7,9 @@
 #include "rtcal/camera/camera_calibration.h"
 #include "rtcal/core/units.h"
 #include "rtcal/deflection/wing_simulation.h"
+#include "rtcal/io/yaml_field.h"
 
 #include "deflection/analysis_field.h"
-#include "io/yaml_field.h"
 
 namespace rtcal::deflection {
 namespace {
@@ -17,14 +17,9 @@ namespace {
 using io::Field;
 
 int PositiveCount(const Field& field) {
-  const int value = field.As<int>("an integer");
+  const int value = field.Int("an integer");
   if (value < 1) field.Fail(fmt::format("must be ≥ 1, got {}", value));
   return value;
-}
-
-Eigen::Vector2d LayoutPoint(const Field& field, double scale) {
-  if (!field.IsSequence() || field.size() != 2) field.Fail("must be a pair [x, y]");
-  return scale * Eigen::Vector2d(field[0].Number(), field[1].Number());
 }
 
 void ReadNoise(const Field& noise, sim::NoiseSpec& spec) {
@@ -50,7 +45,7 @@ void ReadDynamic(const Field& dynamic, WingScenario& scenario) {
   if (series.samples < 2) dynamic["samples"].Fail("must be ≥ 2");
   series.interval_s = dynamic["interval_s"].Positive();
   series.frequency_hz = dynamic["frequency_hz"].Positive();
-  if (dynamic.Has("damping_per_s")) series.damping_per_s = dynamic["damping_per_s"].Number();
+  series.damping_per_s = dynamic.NumberOr("damping_per_s", series.damping_per_s);
   series.amplitude_m = dynamic["amplitude"].Length();
   const Field simultaneity = dynamic["simultaneity"];
   simultaneity.OnlyKeys({"bias_ms", "sigma_ms"});
@@ -63,17 +58,17 @@ void ReadDynamic(const Field& dynamic, WingScenario& scenario) {
 }  // namespace
 
 WingScenario ReadWingScenario(const std::filesystem::path& path) {
-  const Field root(io::LoadYamlFile(path, "deflection scenario"), "", path.string());
+  const Field root = Field::LoadFile(path, "deflection scenario");
   root.OnlyKeys({"rtcal_deflection_scenario", "name", "description", "seed", "unit", "camera",
                  "stations", "noise", "wing", "board", "plugs", "loads", "dynamic", "moved_control",
                  "analysis"});
   const Field version = root["rtcal_deflection_scenario"];
-  if (version.As<int>("an integer") != 1) version.Fail("must be 1");
+  if (version.Int("an integer") != 1) version.Fail("must be 1");
   WingScenario s;
   s.path = path;
   s.name = root["name"].String();
-  if (root.Has("description")) s.description = root["description"].String();
-  if (root.Has("seed")) s.seed = root["seed"].As<std::uint64_t>("a non-negative integer");
+  s.description = root.StringOr("description", s.description);
+  if (root.Has("seed")) s.seed = root["seed"].UInt64("a non-negative integer");
   s.unit = root["unit"].Unit();
   const double scale = MetresPer(s.unit);
 
@@ -117,8 +112,7 @@ WingScenario ReadWingScenario(const std::filesystem::path& path) {
     for (std::size_t k = 0; k < plugs.size(); ++k) {
       const Field p = plugs[k];
       p.OnlyKeys({"id", "height", "at"});
-      HeightPlug plug{p["id"].String(), scale * p["height"].Positive(),
-                      LayoutPoint(p["at"], scale)};
+      HeightPlug plug{p["id"].String(), scale * p["height"].Positive(), scale * p["at"].Vector2()};
       if (!ids.insert(plug.id).second) p["id"].Fail("is used twice");
       s.plugs.push_back(plug);
     }
@@ -131,7 +125,7 @@ WingScenario ReadWingScenario(const std::filesystem::path& path) {
   for (std::size_t k = 0; k < loads.size(); ++k) {
     const Field l = loads[k];
     l.OnlyKeys({"id", "load", "tip"});
-    WingLoad load{l["id"].String(), l.Has("load") ? l["load"].String() : "", l["tip"].Length()};
+    WingLoad load{l["id"].String(), l.StringOr("load", ""), l["tip"].Length()};
     if (!epochs.insert(load.id).second) l["id"].Fail("is used twice");
     s.loads.push_back(load);
   }
@@ -142,11 +136,8 @@ WingScenario ReadWingScenario(const std::filesystem::path& path) {
       const Field m = moved[k];
       m.OnlyKeys({"epoch", "point", "offset", "unit"});
       const double offset_scale = MetresPer(m["unit"].Unit());
-      const Field offset = m["offset"];
-      if (!offset.IsSequence() || offset.size() != 3) offset.Fail("must be [dx, dy, dz]");
       MovedControl c{m["epoch"].String(), m["point"].String(),
-                     offset_scale * Eigen::Vector3d(offset[0].Number(), offset[1].Number(),
-                                                    offset[2].Number())};
+                     offset_scale * m["offset"].Vector3()};
       if (!epochs.count(c.epoch_id)) m["epoch"].Fail("is no load epoch");
       s.moved_control.push_back(c);
     }

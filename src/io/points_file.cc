@@ -1,21 +1,14 @@
 #include "rtcal/io/points_file.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
-#include <fstream>
 #include <map>
-#include <set>
-#include <sstream>
 #include <string_view>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
-
-#include "io/text_table.h"
+#include "rtcal/io/text_table.h"
 
 namespace rtcal::io {
 namespace {
@@ -162,24 +155,6 @@ Layout ParseHeader(const std::vector<std::string>& names, const PointsFileOption
   return layout;
 }
 
-double ParseNumber(const std::vector<std::string>& fields, int column, const Layout& layout,
-                   const std::string& path, int line) {
-  const InputLocation where{path, line, column + 1, layout.names[column]};
-  if (column >= static_cast<int>(fields.size())) {
-    throw InputError(
-        fmt::format("row has {} fields, expected at least {}", fields.size(), column + 1), where);
-  }
-  const std::string& text = fields[column];
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE ||
-      !std::isfinite(value)) {
-    throw InputError(fmt::format("'{}' is not a finite number", text), where);
-  }
-  return value;
-}
-
 }  // namespace
 
 Eigen::Vector3d ToRightHandedMetres(const Eigen::Vector3d& xyz_in_file, LengthUnit unit,
@@ -195,57 +170,47 @@ Handedness ParseHandedness(const std::string& text, const std::string& what) {
   throw InvalidArgumentError(what, "'right' or 'left'", fmt::format("'{}'", text));
 }
 
+const char* HandednessName(Handedness handedness) noexcept {
+  return handedness == Handedness::kLeft ? "left" : "right";
+}
+
 PointsTable ReadPointsTable(const std::filesystem::path& path, const PointsFileOptions& options) {
-  const std::string name = path.string();
   if (!(options.scale_denominator > 0.0) || !std::isfinite(options.scale_denominator)) {
     throw InvalidArgumentError("scale denominator", "a finite number > 0",
                                fmt::format("{}", options.scale_denominator));
   }
-  std::ifstream in(path);
-  if (!in) {
-    throw InputError(fmt::format("cannot open points file: {}", std::strerror(errno)),
-                     {name, 0, 0, ""});
+  const TextTable file = ReadTextTable(path, "points file", /*allow_empty=*/true);
+  if (file.rows.empty()) {
+    throw InputError("file has no points", {file.path, file.header_line, 0, ""});
   }
+  const std::string& name = file.path;
   PointsTable table;
   table.path = name;
   table.options = options;
-
-  std::string line_text;
-  int line = 0;
-  char separator = ' ';
-  std::optional<Layout> layout;
+  const Layout layout = ParseHeader(file.columns, options, name, file.header_line, &table.unit);
   std::map<std::string, int> line_of_id;
-  while (std::getline(in, line_text)) {
-    ++line;
-    if (IsBlankOrComment(line_text)) continue;
-    if (!layout) {
-      separator = DetectSeparator(line_text);
-      layout = ParseHeader(SplitFields(line_text, separator), options, name, line, &table.unit);
-      continue;
-    }
-    const std::vector<std::string> fields = SplitFields(line_text, separator);
+  for (const TextTable::Row& row : file.rows) {
+    const int line = row.line;
     PointRecord record;
     record.line = line;
-    if (layout->id >= static_cast<int>(fields.size()) || fields[layout->id].empty()) {
-      throw InputError("row has no point id", {name, line, layout->id + 1, "point"});
+    if (!file.HasValue(row, layout.id)) {
+      throw InputError("row has no point id", {name, line, layout.id + 1, "point"});
     }
-    record.id = fields[layout->id];
-    for (int k = 0; k < 3; ++k)
-      record.xyz[k] = ParseNumber(fields, layout->xyz[k], *layout, name, line);
-    if (HasAll(layout->sigma, 3)) {
+    record.id = file.Text(row, layout.id);
+    for (int k = 0; k < 3; ++k) record.xyz[k] = file.Number(row, layout.xyz[k]);
+    if (HasAll(layout.sigma, 3)) {
       Eigen::Vector3d sigma;
       for (int k = 0; k < 3; ++k) {
-        sigma[k] = ParseNumber(fields, layout->sigma[k], *layout, name, line);
+        sigma[k] = file.Number(row, layout.sigma[k]);
         if (sigma[k] < 0) {
           throw InputError(fmt::format("sigma must be >= 0, got {}", sigma[k]),
-                           {name, line, layout->sigma[k] + 1, layout->names[layout->sigma[k]]});
+                           file.Where(row, layout.sigma[k]));
         }
       }
       record.covariance = sigma.cwiseAbs2().asDiagonal().toDenseMatrix();
-    } else if (HasAll(layout->covariance, 6)) {
+    } else if (HasAll(layout.covariance, 6)) {
       double c[6];
-      for (int k = 0; k < 6; ++k)
-        c[k] = ParseNumber(fields, layout->covariance[k], *layout, name, line);
+      for (int k = 0; k < 6; ++k) c[k] = file.Number(row, layout.covariance[k]);
       Eigen::Matrix3d covariance;
       covariance << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
       const double smallest =
@@ -254,7 +219,7 @@ PointsTable ReadPointsTable(const std::filesystem::path& path, const PointsFileO
         throw InputError(fmt::format("covariance is not positive semi-definite (smallest "
                                      "eigenvalue {:.3g})",
                                      smallest),
-                         {name, line, layout->covariance[0] + 1, "cxx"});
+                         {name, line, layout.covariance[0] + 1, "cxx"});
       }
       record.covariance = covariance;
     }
@@ -262,12 +227,10 @@ PointsTable ReadPointsTable(const std::filesystem::path& path, const PointsFileO
     if (!inserted) {
       throw InputError(
           fmt::format("point id '{}' appears twice (first on line {})", record.id, it->second),
-          {name, line, layout->id + 1, "point"});
+          {name, line, layout.id + 1, "point"});
     }
     table.records.push_back(std::move(record));
   }
-  if (!layout) throw InputError("file has no header row", {name, line, 0, ""});
-  if (table.records.empty()) throw InputError("file has no points", {name, line, 0, ""});
   return table;
 }
 

@@ -3,38 +3,33 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
-
-#include "io/surface_fields.h"
-#include "io/yaml_field.h"
+#include "rtcal/io/surface_fields.h"
+#include "rtcal/io/yaml_field.h"
 
 namespace rtcal::io {
 
 SurfaceJob ReadSurfaceJob(const std::filesystem::path& path) {
-  const Field root(LoadYamlFile(path, "surface job file"), "", path.string());
+  const Field root = Field::LoadFile(path, "surface job file");
   root.OnlyKeys(
-      {"rtcal_surface", "name", "points", "paper_mode", "output", RTCAL_SURFACE_ANALYSIS_KEYS});
+      WithSurfaceAnalysisKeys({"rtcal_surface", "name", "points", "paper_mode", "output"}));
   const Field version = root["rtcal_surface"];
-  if (version.As<int>("the schema version 1") != 1) {
-    version.Fail(
-        fmt::format("must be 1 (the schema this rtcal reads), got {}", version.As<int>("")));
+  if (version.Int("the schema version 1") != 1) {
+    version.Fail(fmt::format("must be 1 (the schema this rtcal reads), got {}", version.Int()));
   }
   const std::filesystem::path base = path.parent_path();
   SurfaceJob job;
   job.path = path;
-  job.name = root.Has("name") ? root["name"].String() : path.stem().string();
+  job.name = root.StringOr("name", path.stem().string());
 
   const Field points = root["points"];
   points.OnlyKeys({"file", "unit", "scale", "handedness"});
   job.points_file = base / points["file"].String();
   if (points.Has("unit")) job.points_options.unit = points["unit"].Unit();
-  if (points.Has("scale")) job.points_options.scale_denominator = points["scale"].Positive();
-  if (points.Has("handedness")) {
-    job.points_options.handedness = points["handedness"].Choice({"right", "left"}) == "left"
-                                        ? Handedness::kLeft
-                                        : Handedness::kRight;
-  }
+  job.points_options.scale_denominator =
+      points.PositiveOr("scale", job.points_options.scale_denominator);
+  if (points.Has("handedness")) job.points_options.handedness = points["handedness"].Handedness();
 
-  if (root.Has("paper_mode")) job.paper_mode = root["paper_mode"].Bool();
+  job.paper_mode = root.BoolOr("paper_mode", job.paper_mode);
   SurfaceAnalysisFields fields = ReadSurfaceAnalysisFields(root);
   job.analysis = std::move(fields.analysis);
   job.given_vertex_in_file = fields.given_vertex;

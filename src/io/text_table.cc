@@ -1,8 +1,9 @@
-#include "io/text_table.h"
+#include "rtcal/io/text_table.h"
 
+#include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -11,34 +12,153 @@
 
 namespace rtcal::io {
 
-std::vector<std::string> SplitFields(const std::string& line, char separator) {
-  std::vector<std::string> fields;
-  if (separator == ' ') {
-    std::istringstream words(line);
-    std::string word;
-    while (words >> word) fields.push_back(word);
-    return fields;
-  }
-  std::string field;
-  std::istringstream stream(line);
-  while (std::getline(stream, field, separator)) {
-    const auto begin = field.find_first_not_of(" \t\r");
-    const auto end = field.find_last_not_of(" \t\r");
-    fields.push_back(begin == std::string::npos ? "" : field.substr(begin, end - begin + 1));
-  }
-  return fields;
+namespace {
+
+template <typename T>
+std::optional<T> FromChars(std::string_view text) {
+  // from_chars takes no '+'; a number written with one is still a number.
+  if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
+  if (text.empty()) return std::nullopt;
+  T value{};
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
 }
 
-char DetectSeparator(const std::string& header) {
+}  // namespace
+
+std::optional<double> ParseNumber(std::string_view text) {
+  const std::optional<double> value = FromChars<double>(text);
+  if (!value || !std::isfinite(*value)) return std::nullopt;
+  return value;
+}
+
+std::optional<std::int64_t> ParseInteger(std::string_view text) {
+  return FromChars<std::int64_t>(text);
+}
+
+std::optional<std::uint64_t> ParseUnsigned(std::string_view text) {
+  if (!text.empty() && text[0] == '-') return std::nullopt;
+  return FromChars<std::uint64_t>(text);
+}
+
+std::string FormatNumber(double value) { return fmt::format("{}", value); }
+
+namespace {
+
+bool IsBlankOrComment(std::string_view line) {
+  const auto first = line.find_first_not_of(" \t\r");
+  return first == std::string::npos || line[first] == '#';
+}
+
+char DetectSeparator(std::string_view header) {
   if (header.find('\t') != std::string::npos) return '\t';
   if (header.find(',') != std::string::npos) return ',';
   return ' ';
 }
 
-bool IsBlankOrComment(const std::string& line) {
-  const auto first = line.find_first_not_of(" \t\r");
-  return first == std::string::npos || line[first] == '#';
+// The fields of one line. With ' ' any run of spaces and tabs separates; otherwise each separator
+// does, and the spaces around a field are not part of it. A quoted field is taken as written.
+std::vector<std::string> SplitFields(std::string_view line, char separator,
+                                     const InputLocation& where) {
+  std::vector<std::string> fields;
+  auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  std::size_t at = 0;
+  const std::size_t n = line.size();
+  while (true) {
+    if (separator == ' ') {
+      while (at < n && is_space(line[at])) ++at;
+      if (at == n) break;
+    } else {
+      while (at < n && is_space(line[at]) && line[at] != separator) ++at;
+    }
+    std::string field;
+    if (at < n && line[at] == '"') {
+      const std::size_t open = at++;
+      while (true) {
+        if (at == n) {
+          InputLocation quote = where;
+          quote.column = static_cast<int>(open) + 1;
+          throw InputError("a quoted field has no closing quote", quote);
+        }
+        if (line[at] == '"') {
+          if (at + 1 < n && line[at + 1] == '"') {
+            field += '"';
+            at += 2;
+            continue;
+          }
+          ++at;
+          break;
+        }
+        field += line[at++];
+      }
+      if (separator != ' ') {
+        while (at < n && is_space(line[at]) && line[at] != separator) ++at;
+      }
+      if (at < n && line[at] != separator && !(separator == ' ' && is_space(line[at]))) {
+        InputLocation junk = where;
+        junk.column = static_cast<int>(at) + 1;
+        throw InputError("a quoted field is followed by text before the next separator", junk);
+      }
+    } else {
+      const std::size_t begin = at;
+      while (at < n && line[at] != separator && !(separator == ' ' && is_space(line[at]))) ++at;
+      std::string_view text = line.substr(begin, at - begin);
+      while (!text.empty() && is_space(text.back())) text.remove_suffix(1);
+      field = std::string(text);
+    }
+    fields.push_back(std::move(field));
+    if (at == n) break;
+    if (separator != ' ') {
+      ++at;  // past the separator; a separator at the end of the line leaves an empty field
+      if (at == n) fields.emplace_back();
+      if (at == n) break;
+    }
+  }
+  return fields;
 }
+
+TextTable ParseTable(std::istream& in, const std::string& source, const char* what,
+                     bool allow_empty) {
+  TextTable table;
+  table.path = source;
+  std::string text;
+  int line = 0;
+  char separator = ' ';
+  while (std::getline(in, text)) {
+    ++line;
+    if (const auto nul = text.find('\0'); nul != std::string::npos) {
+      throw InputError("the line holds a NUL byte (is this a text file?)",
+                       {source, line, static_cast<int>(nul) + 1, ""});
+    }
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (IsBlankOrComment(text)) continue;
+    const InputLocation where{source, line, 0, ""};
+    if (table.header_line == 0) {
+      separator = DetectSeparator(text);
+      table.columns = SplitFields(text, separator, where);
+      table.header_line = line;
+      continue;
+    }
+    std::vector<std::string> fields = SplitFields(text, separator, where);
+    // Empty fields past the last column (a trailing separator) say nothing.
+    while (fields.size() > table.columns.size() && fields.back().empty()) fields.pop_back();
+    if (fields.size() > table.columns.size()) {
+      throw InputError(fmt::format("row has {} fields, but the header (line {}) names {} columns",
+                                   fields.size(), table.header_line, table.columns.size()),
+                       {source, line, static_cast<int>(table.columns.size()) + 1, ""});
+    }
+    table.rows.push_back({line, std::move(fields)});
+  }
+  if (table.header_line == 0)
+    throw InputError(fmt::format("{} has no header row", what), {source, line, 0, ""});
+  if (table.rows.empty() && !allow_empty) {
+    throw InputError(fmt::format("{} has no rows", what), {source, line, 0, ""});
+  }
+  return table;
+}
+
+}  // namespace
 
 int TextTable::Find(const std::string& name, std::string* suffix) const {
   int found = -1;
@@ -74,9 +194,13 @@ InputLocation TextTable::Where(const Row& row, int column) const {
               : ""};
 }
 
+bool TextTable::HasValue(const Row& row, int column) const {
+  return column >= 0 && column < static_cast<int>(row.fields.size()) &&
+         !row.fields[static_cast<std::size_t>(column)].empty();
+}
+
 const std::string& TextTable::Text(const Row& row, int column) const {
-  if (column >= static_cast<int>(row.fields.size()) ||
-      row.fields[static_cast<std::size_t>(column)].empty()) {
+  if (!HasValue(row, column)) {
     throw InputError(fmt::format("row has {} fields, expected a value in column {}",
                                  row.fields.size(), column + 1),
                      Where(row, column));
@@ -86,43 +210,74 @@ const std::string& TextTable::Text(const Row& row, int column) const {
 
 double TextTable::Number(const Row& row, int column) const {
   const std::string& text = Text(row, column);
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(value)) {
+  const std::optional<double> value = ParseNumber(text);
+  if (!value)
     throw InputError(fmt::format("'{}' is not a finite number", text), Where(row, column));
-  }
-  return value;
+  return *value;
 }
 
 TextTable ReadTextTable(const std::filesystem::path& path, const char* what, bool allow_empty) {
-  TextTable table;
-  table.path = path.string();
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError(fmt::format("cannot open {}: {}", what, std::strerror(errno)),
-                     {table.path, 0, 0, ""});
+                     {path.string(), 0, 0, ""});
   }
-  std::string text;
-  int line = 0;
-  char separator = ' ';
-  while (std::getline(in, text)) {
-    ++line;
-    if (IsBlankOrComment(text)) continue;
-    if (table.header_line == 0) {
-      separator = DetectSeparator(text);
-      table.columns = SplitFields(text, separator);
-      table.header_line = line;
+  return ParseTable(in, path.string(), what, allow_empty);
+}
+
+TextTable ParseTextTable(const std::string& text, const std::string& source, const char* what,
+                         bool allow_empty) {
+  std::istringstream in(text);
+  return ParseTable(in, source, what, allow_empty);
+}
+
+TableCell::TableCell(double value) : text(FormatNumber(value)) {}
+
+TableCell TableCell::Digits(double value, int digits) {
+  return TableCell(fmt::format("{:.{}g}", value, digits));
+}
+
+TableWriter::TableWriter(const std::vector<std::string>& columns, char separator,
+                         const std::vector<std::string>& comments)
+    : columns_(columns.size()), separator_(separator) {
+  for (const std::string& comment : comments) text_ += "# " + comment + "\n";
+  Line(columns);
+}
+
+void TableWriter::Row(const std::vector<TableCell>& cells) {
+  if (cells.size() != columns_) {
+    throw InvalidArgumentError("table row", fmt::format("{} cells", columns_),
+                               std::to_string(cells.size()));
+  }
+  std::vector<std::string> fields;
+  for (const TableCell& cell : cells) fields.push_back(cell.text);
+  Line(fields);
+}
+
+void TableWriter::Line(const std::vector<std::string>& fields) {
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const std::string& field = fields[i];
+    if (field.find_first_of(std::string("\r\n\0", 3)) != std::string::npos) {
+      throw InvalidArgumentError("table field", "text on one line without NUL bytes",
+                                 "'" + field + "'");
+    }
+    const bool spaced =
+        !field.empty() && (std::isspace(static_cast<unsigned char>(field.front())) ||
+                           std::isspace(static_cast<unsigned char>(field.back())));
+    const bool quote = field.find_first_of(std::string("\"") + separator_) != std::string::npos ||
+                       spaced || (separator_ == ' ' && field.find('\t') != std::string::npos) ||
+                       (separator_ == ' ' && field.empty()) ||
+                       (i == 0 && !field.empty() && field.front() == '#');
+    if (i > 0) text_ += separator_;
+    if (!quote) {
+      text_ += field;
       continue;
     }
-    table.rows.push_back({line, SplitFields(text, separator)});
+    text_ += '"';
+    for (const char c : field) text_ += c == '"' ? std::string("\"\"") : std::string(1, c);
+    text_ += '"';
   }
-  if (table.header_line == 0)
-    throw InputError(fmt::format("{} has no header row", what), {table.path, line, 0, ""});
-  if (table.rows.empty() && !allow_empty) {
-    throw InputError(fmt::format("{} has no rows", what), {table.path, line, 0, ""});
-  }
-  return table;
+  text_ += '\n';
 }
 
 }  // namespace rtcal::io

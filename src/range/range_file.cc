@@ -8,9 +8,9 @@
 #include "rtcal/capture/exposure_log.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
+#include "rtcal/io/text_table.h"
+#include "rtcal/io/yaml_field.h"
 
-#include "io/text_table.h"
-#include "io/yaml_field.h"
 #include "range/range_yaml.h"
 
 namespace rtcal::range {
@@ -29,7 +29,7 @@ SurveyedPosition ReadPosition(const Field& f) {
   if (f.Has("utm_zone")) {
     f.OnlyKeys({"utm_zone", "hemisphere", "easting_m", "northing_m", "height_m"});
     geo::UtmUps grid;
-    grid.zone = f["utm_zone"].As<int>("a zone number 0-60");
+    grid.zone = f["utm_zone"].Int("a zone number 0-60");
     grid.northern_hemisphere = f["hemisphere"].Choice({"north", "south"}) == "north";
     grid.easting_m = f["easting_m"].Number();
     grid.northing_m = f["northing_m"].Number();
@@ -37,9 +37,7 @@ SurveyedPosition ReadPosition(const Field& f) {
   }
   if (f.Has("ecef_m")) {
     f.OnlyKeys({"ecef_m"});
-    const Field xyz = f["ecef_m"];
-    if (!xyz.IsSequence() || xyz.size() != 3) xyz.Fail("must be a list of 3 numbers [x, y, z]");
-    return SurveyedPosition::Ecef({xyz[0].Number(), xyz[1].Number(), xyz[2].Number()});
+    return SurveyedPosition::Ecef(f["ecef_m"].Vector3());
   }
   f.Fail(
       "must give latitude_deg/longitude_deg/height_m, utm_zone/hemisphere/easting_m/"
@@ -66,7 +64,7 @@ TheodoliteStation ReadTheodolite(const Field& f, const fs::path& file) {
   TheodoliteStation s;
   s.id = f["id"].String();
   s.position = ReadPosition(f["position"]);
-  s.position_sigma_m = f.Has("position_sigma_m") ? f["position_sigma_m"].Number() : 0.0;
+  s.position_sigma_m = f.NumberOr("position_sigma_m", 0.0);
   if (s.position_sigma_m < 0.0) f["position_sigma_m"].Fail("must be >= 0");
   s.sigma_azimuth_rad = ArcSeconds(f, "sigma_azimuth_arcsec", false);
   s.sigma_elevation_rad = ArcSeconds(f, "sigma_elevation_arcsec", false);
@@ -133,7 +131,7 @@ CameraStationInput ReadCamera(const Field& f, const fs::path& file) {
   int time_column = -1;
   if (f.Has("exposure_log")) {
     const std::int64_t origin =
-        f.Has("exposure_log_origin_ns") ? f["exposure_log_origin_ns"].As<std::int64_t>("ns") : 0;
+        f.Has("exposure_log_origin_ns") ? f["exposure_log_origin_ns"].Int64("ns") : 0;
     exposure_times = ExposureTimes(Beside(file, f["exposure_log"].String()), origin);
     image_column = table.Require("image_id", "the image id of the exposure log");
   } else {
@@ -218,7 +216,7 @@ std::vector<TruthSample> ReadTruth(const fs::path& path) {
 }  // namespace
 
 RangeJob ReadRangeFile(const fs::path& path) {
-  const Field root(io::LoadYamlFile(path, "range file"), "", path.string());
+  const Field root = Field::LoadFile(path, "range file");
   root.OnlyKeys({"rtcal_range", "units", "frame", "site", "stations", "instruments", "track",
                  "smoothing", "evaluation", "truth"});
   CheckVersionAndUnits(root, "rtcal_range");
@@ -248,13 +246,11 @@ RangeJob ReadRangeFile(const fs::path& path) {
     t.OnlyKeys({"epoch_station", "simultaneity_tolerance_s", "max_interpolation_span_s",
                 "angular_fourth_derivative_deg_s4", "min_intersection_angle_deg",
                 "skip_underdetermined_epochs"});
-    if (t.Has("epoch_station")) job.track.epoch_station = t["epoch_station"].String();
-    if (t.Has("simultaneity_tolerance_s")) {
-      job.track.simultaneity_tolerance_s = t["simultaneity_tolerance_s"].Positive();
-    }
-    if (t.Has("max_interpolation_span_s")) {
-      job.track.max_interpolation_span_s = t["max_interpolation_span_s"].Positive();
-    }
+    job.track.epoch_station = t.StringOr("epoch_station", job.track.epoch_station);
+    job.track.simultaneity_tolerance_s =
+        t.PositiveOr("simultaneity_tolerance_s", job.track.simultaneity_tolerance_s);
+    job.track.max_interpolation_span_s =
+        t.PositiveOr("max_interpolation_span_s", job.track.max_interpolation_span_s);
     if (t.Has("angular_fourth_derivative_deg_s4")) {
       job.track.angular_fourth_derivative_rad_s4 =
           t["angular_fourth_derivative_deg_s4"].Number() * kDegree;
@@ -262,9 +258,8 @@ RangeJob ReadRangeFile(const fs::path& path) {
     if (t.Has("min_intersection_angle_deg")) {
       job.track.min_intersection_angle_rad = t["min_intersection_angle_deg"].Positive() * kDegree;
     }
-    if (t.Has("skip_underdetermined_epochs")) {
-      job.track.skip_underdetermined_epochs = t["skip_underdetermined_epochs"].Bool();
-    }
+    job.track.skip_underdetermined_epochs =
+        t.BoolOr("skip_underdetermined_epochs", job.track.skip_underdetermined_epochs);
   }
   if (root.Has("smoothing")) {
     const Field s = root["smoothing"];
@@ -274,15 +269,14 @@ RangeJob ReadRangeFile(const fs::path& path) {
     job.smooth = model != "none";
     job.smoothing.model = model == "constant-velocity" ? MotionModel::kConstantVelocity
                                                        : MotionModel::kConstantAcceleration;
-    if (s.Has("process_noise")) job.smoothing.process_noise = s["process_noise"].Positive();
+    job.smoothing.process_noise = s.PositiveOr("process_noise", job.smoothing.process_noise);
   }
   if (root.Has("evaluation")) {
     const Field e = root["evaluation"];
     e.OnlyKeys({"significance_level", "time_offset_s"});
-    if (e.Has("significance_level")) {
-      job.evaluation.significance_level = e["significance_level"].Positive();
-    }
-    if (e.Has("time_offset_s")) job.evaluation.time_offset_s = e["time_offset_s"].Number();
+    job.evaluation.significance_level =
+        e.PositiveOr("significance_level", job.evaluation.significance_level);
+    job.evaluation.time_offset_s = e.NumberOr("time_offset_s", job.evaluation.time_offset_s);
   }
   if (root.Has("truth")) job.truth = ReadTruth(Beside(path, root["truth"].String()));
   return job;

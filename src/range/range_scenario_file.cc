@@ -8,9 +8,10 @@
 #include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
+#include "rtcal/io/text_table.h"
+#include "rtcal/io/yaml_field.h"
 #include "rtcal/range/range_simulation.h"
 
-#include "io/yaml_field.h"
 #include "range/range_yaml.h"
 
 namespace rtcal::range {
@@ -19,36 +20,27 @@ namespace {
 namespace fs = std::filesystem;
 using io::Field;
 
-Eigen::Vector3d Vector3(const Field& f) {
-  if (!f.IsSequence() || f.size() != 3) f.Fail("must be a list of 3 numbers");
-  return {f[0].Number(), f[1].Number(), f[2].Number()};
-}
-
-double Optional(const Field& f, const char* key, double fallback) {
-  return f.Has(key) ? f[key].Number() : fallback;
-}
-
 SimulatedStation ReadStation(const Field& f, const fs::path& file) {
   SimulatedStation s;
   s.id = f["id"].String();
   s.camera = f["kind"].Choice({"theodolite", "camera"}) == "camera";
-  s.position_in_site = Vector3(f["position_m"]);
+  s.position_in_site = f["position_m"].Vector3();
   s.rate_hz = f["rate_hz"].Positive();
-  s.time_offset_s = Optional(f, "time_offset_s", 0.0);
+  s.time_offset_s = f.NumberOr("time_offset_s", 0.0);
   if (s.camera) {
     f.OnlyKeys({"id", "kind", "position_m", "rate_hz", "time_offset_s", "camera", "image_sigma_px",
                 "control_points", "control_distance_m", "exposure_log"});
     s.camera_file = f["camera"].String();
     s.calibration = camera::LoadCameraCalibration((file.parent_path() / s.camera_file).string());
     s.image_sigma_px = f["image_sigma_px"].Positive();
-    s.control_points = f["control_points"].As<int>("a whole number");
+    s.control_points = f["control_points"].Int();
     if (s.control_points < 4) f["control_points"].Fail("must be >= 4 (a resection needs 4)");
     const Field range = f["control_distance_m"];
     if (!range.IsSequence() || range.size() != 2) range.Fail("must be [min, max] in m");
     s.control_min_distance_m = range[0].Positive();
     s.control_max_distance_m = range[1].Positive();
     if (s.control_max_distance_m < s.control_min_distance_m) range.Fail("must be [min, max]");
-    s.exposure_log = f.Has("exposure_log") && f["exposure_log"].Bool();
+    s.exposure_log = f.BoolOr("exposure_log", false);
   } else {
     f.OnlyKeys({"id", "kind", "position_m", "position_system", "rate_hz", "time_offset_s",
                 "sigma_arcsec", "azimuth_zero_sigma_arcsec", "level_sigma_arcsec",
@@ -57,19 +49,15 @@ SimulatedStation ReadStation(const Field& f, const fs::path& file) {
       s.position_system = f["position_system"].Choice({"geodetic", "utm", "ecef"});
     }
     s.sigma_rad = f["sigma_arcsec"].Positive() * kArcSecond;
-    s.azimuth_zero_sigma_rad = Optional(f, "azimuth_zero_sigma_arcsec", 0.0) * kArcSecond;
-    s.level_sigma_rad = Optional(f, "level_sigma_arcsec", 0.0) * kArcSecond;
-    s.position_sigma_m = Optional(f, "position_sigma_m", 0.0);
+    s.azimuth_zero_sigma_rad = f.NumberOr("azimuth_zero_sigma_arcsec", 0.0) * kArcSecond;
+    s.level_sigma_rad = f.NumberOr("level_sigma_arcsec", 0.0) * kArcSecond;
+    s.position_sigma_m = f.NumberOr("position_sigma_m", 0.0);
   }
   return s;
 }
 
-// "a,b,c\n" rows of a CSV with enough digits for the simulated precision.
-std::string Row(std::initializer_list<double> values) {
-  std::string line;
-  for (const double v : values) line += fmt::format("{}{:.12g}", line.empty() ? "" : ",", v);
-  return line + "\n";
-}
+// A cell of a simulated CSV, with enough digits for the simulated precision.
+io::TableCell Digits(double value) { return io::TableCell::Digits(value, 12); }
 
 std::string PositionYaml(const SurveyedPosition& p) {
   switch (p.system) {
@@ -126,21 +114,21 @@ fs::path WriteExposureLog(const CameraStation& station, std::int64_t origin_ns,
 }  // namespace
 
 RangeScenario ReadRangeScenario(const fs::path& path) {
-  const Field root(io::LoadYamlFile(path, "range scenario"), "", path.string());
+  const Field root = Field::LoadFile(path, "range scenario");
   root.OnlyKeys({"rtcal_range_scenario", "units", "seed", "site", "target", "truth_rate_hz",
                  "stations", "instrument", "track", "smoothing"});
   CheckVersionAndUnits(root, "rtcal_range_scenario");
   RangeScenario scenario;
   scenario.source = path.string();
-  if (root.Has("seed")) scenario.seed = root["seed"].As<std::uint64_t>("a whole number");
+  if (root.Has("seed")) scenario.seed = root["seed"].UInt64("a whole number");
   scenario.site_origin = ReadSite(root["site"]);
   const Field target = root["target"];
   target.OnlyKeys({"start_m", "velocity_m_s", "duration_s", "gravity_m_s2"});
-  scenario.start_in_site = Vector3(target["start_m"]);
-  scenario.start_velocity = Vector3(target["velocity_m_s"]);
+  scenario.start_in_site = target["start_m"].Vector3();
+  scenario.start_velocity = target["velocity_m_s"].Vector3();
   scenario.duration_s = target["duration_s"].Positive();
-  scenario.gravity_m_s2 = Optional(target, "gravity_m_s2", scenario.gravity_m_s2);
-  scenario.truth_rate_hz = root.Has("truth_rate_hz") ? root["truth_rate_hz"].Positive() : 100.0;
+  scenario.gravity_m_s2 = target.NumberOr("gravity_m_s2", scenario.gravity_m_s2);
+  scenario.truth_rate_hz = root.PositiveOr("truth_rate_hz", 100.0);
   const Field stations = root["stations"];
   if (!stations.IsSequence() || stations.size() < 2) stations.Fail("must list >= 2 stations");
   for (std::size_t k = 0; k < stations.size(); ++k) {
@@ -151,9 +139,9 @@ RangeScenario ReadRangeScenario(const fs::path& path) {
     f.OnlyKeys({"id", "position_m", "rate_hz", "time_offset_s", "sigma", "bias"});
     SimulatedInstrument r;
     r.id = f["id"].String();
-    r.position_in_site = Vector3(f["position_m"]);
+    r.position_in_site = f["position_m"].Vector3();
     r.rate_hz = f["rate_hz"].Positive();
-    r.time_offset_s = Optional(f, "time_offset_s", 0.0);
+    r.time_offset_s = f.NumberOr("time_offset_s", 0.0);
     const Field sigma = f["sigma"];
     sigma.OnlyKeys({"azimuth_arcsec", "elevation_arcsec", "range_m"});
     r.sigma << sigma["azimuth_arcsec"].Positive() * kArcSecond,
@@ -167,10 +155,9 @@ RangeScenario ReadRangeScenario(const fs::path& path) {
   if (root.Has("track")) {
     const Field t = root["track"];
     t.OnlyKeys({"epoch_station", "skip_underdetermined_epochs"});
-    if (t.Has("epoch_station")) scenario.track.epoch_station = t["epoch_station"].String();
-    if (t.Has("skip_underdetermined_epochs")) {
-      scenario.track.skip_underdetermined_epochs = t["skip_underdetermined_epochs"].Bool();
-    }
+    scenario.track.epoch_station = t.StringOr("epoch_station", scenario.track.epoch_station);
+    scenario.track.skip_underdetermined_epochs =
+        t.BoolOr("skip_underdetermined_epochs", scenario.track.skip_underdetermined_epochs);
   }
   if (root.Has("smoothing")) {
     const Field s = root["smoothing"];
@@ -179,7 +166,8 @@ RangeScenario ReadRangeScenario(const fs::path& path) {
         s["model"].Choice({"constant-velocity", "constant-acceleration"}) == "constant-velocity"
             ? MotionModel::kConstantVelocity
             : MotionModel::kConstantAcceleration;
-    if (s.Has("process_noise")) scenario.smoothing.process_noise = s["process_noise"].Positive();
+    scenario.smoothing.process_noise =
+        s.PositiveOr("process_noise", scenario.smoothing.process_noise);
   }
   return scenario;
 }
@@ -215,13 +203,13 @@ std::vector<fs::path> WriteSimulatedRange(const RangeScenario& scenario,
           t.id, PositionYaml(t.position), t.position_sigma_m, t.sigma_azimuth_rad / kArcSecond,
           t.sigma_elevation_rad / kArcSecond, t.azimuth_zero_sigma_rad / kArcSecond,
           t.level_sigma_rad / kArcSecond, t.id);
-      std::string csv = "time_s,azimuth_deg,elevation_deg\n";
+      io::TableWriter csv({"time_s", "azimuth_deg", "elevation_deg"});
       for (const DirectionSample& d : t.samples) {
         double azimuth = d.azimuth_rad / kDegree;
         if (azimuth < 0.0) azimuth += 360.0;
-        csv += Row({d.time_s, azimuth, d.elevation_rad / kDegree});
+        csv.Row({Digits(d.time_s), Digits(azimuth), Digits(d.elevation_rad / kDegree)});
       }
-      write(t.id + ".csv", csv);
+      write(t.id + ".csv", csv.text());
       continue;
     }
     const CameraStationInput& c = job.cameras[camera++];
@@ -232,22 +220,22 @@ std::vector<fs::path> WriteSimulatedRange(const RangeScenario& scenario,
         "  - id: {}\n    kind: camera\n    camera: {}\n    image_sigma_px: {}\n"
         "    control: {}-control.csv\n    observations: {}.csv\n",
         c.station.id, camera_file.generic_string(), s.image_sigma_px, c.station.id, c.station.id);
-    std::string control = "id,east_m,north_m,up_m,u_px,v_px\n";
+    io::TableWriter control({"id", "east_m", "north_m", "up_m", "u_px", "v_px"});
     for (const orient::ResectionPoint& p : c.control) {
       const Eigen::Vector2d px = sensor.PixelFromImage(p.image.point_in_image_m);
-      control +=
-          p.id + "," +
-          Row({p.point_in_world.x(), p.point_in_world.y(), p.point_in_world.z(), px.x(), px.y()});
+      control.Row({p.id, Digits(p.point_in_world.x()), Digits(p.point_in_world.y()),
+                   Digits(p.point_in_world.z()), Digits(px.x()), Digits(px.y())});
     }
-    write(c.station.id + "-control.csv", control);
-    std::string csv = s.exposure_log ? "image_id,u_px,v_px\n" : "time_s,u_px,v_px\n";
+    write(c.station.id + "-control.csv", control.text());
+    io::TableWriter csv({s.exposure_log ? "image_id" : "time_s", "u_px", "v_px"});
     for (std::size_t k = 0; k < c.station.samples.size(); ++k) {
       const ImageSample& sample = c.station.samples[k];
       const Eigen::Vector2d px = sensor.PixelFromImage(sample.point_in_image_m);
-      csv += s.exposure_log ? fmt::format("{}-{:05d},", c.station.id, k + 1) + Row({px.x(), px.y()})
-                            : Row({sample.time_s, px.x(), px.y()});
+      csv.Row({s.exposure_log ? io::TableCell(fmt::format("{}-{:05d}", c.station.id, k + 1))
+                              : Digits(sample.time_s),
+               Digits(px.x()), Digits(px.y())});
     }
-    write(c.station.id + ".csv", csv);
+    write(c.station.id + ".csv", csv.text());
     if (s.exposure_log) {
       written.push_back(WriteExposureLog(c.station, simulated.exposure_clock_origin_ns, directory));
       yaml += fmt::format("    exposure_log: {}-exposures.tsv\n    exposure_log_origin_ns: {}\n",
@@ -262,13 +250,14 @@ std::vector<fs::path> WriteSimulatedRange(const RangeScenario& scenario,
         "    observations: {}.csv\n",
         r.id, PositionYaml(r.site), r.sigma.x() / kArcSecond, r.sigma.y() / kArcSecond, r.sigma.z(),
         r.id);
-    std::string csv = "time_s,azimuth_deg,elevation_deg,range_m\n";
+    io::TableWriter csv({"time_s", "azimuth_deg", "elevation_deg", "range_m"});
     for (const InstrumentSample& s : r.samples) {
       double azimuth = s.value.x() / kDegree;
       if (azimuth < 0.0) azimuth += 360.0;
-      csv += Row({s.time_s, azimuth, s.value.y() / kDegree, s.value.z()});
+      csv.Row(
+          {Digits(s.time_s), Digits(azimuth), Digits(s.value.y() / kDegree), Digits(s.value.z())});
     }
-    write(r.id + ".csv", csv);
+    write(r.id + ".csv", csv.text());
   }
   yaml += fmt::format(
       "track: {{epoch_station: {}, skip_underdetermined_epochs: {}}}\n"
@@ -278,12 +267,13 @@ std::vector<fs::path> WriteSimulatedRange(const RangeScenario& scenario,
       job.smoothing.model == MotionModel::kConstantVelocity ? "constant-velocity"
                                                             : "constant-acceleration",
       job.smoothing.process_noise);
-  std::string truth = "time_s,east_m,north_m,up_m,ve_m_s,vn_m_s,vu_m_s\n";
+  io::TableWriter truth({"time_s", "east_m", "north_m", "up_m", "ve_m_s", "vn_m_s", "vu_m_s"});
   for (const TruthSample& t : job.truth) {
-    truth += Row({t.time_s, t.position_in_site.x(), t.position_in_site.y(), t.position_in_site.z(),
-                  t.velocity_in_site.x(), t.velocity_in_site.y(), t.velocity_in_site.z()});
+    truth.Row({Digits(t.time_s), Digits(t.position_in_site.x()), Digits(t.position_in_site.y()),
+               Digits(t.position_in_site.z()), Digits(t.velocity_in_site.x()),
+               Digits(t.velocity_in_site.y()), Digits(t.velocity_in_site.z())});
   }
-  write("truth.csv", truth);
+  write("truth.csv", truth.text());
   if (scenario.instrument) {
     const SimulatedInstrument& r = *scenario.instrument;
     yaml += fmt::format(

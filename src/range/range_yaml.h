@@ -5,14 +5,13 @@
 
 #include "rtcal/core/units.h"
 #include "rtcal/geo/geodetic.h"
-
-#include "io/yaml_field.h"
+#include "rtcal/io/yaml_field.h"
 
 namespace rtcal::range {
 
 // Checks `version_key: 1` and `units: {length: m, angle: deg, time: s}`.
 inline void CheckVersionAndUnits(const io::Field& root, const char* version_key) {
-  if (root[version_key].As<int>("the format version 1") != 1) {
+  if (root[version_key].Int("the format version 1") != 1) {
     root[version_key].Fail("must be 1 (the only version)");
   }
   const io::Field units = root["units"];

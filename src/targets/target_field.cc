@@ -3,11 +3,10 @@
 #include <set>
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/io/yaml_field.h"
 
-#include "io/yaml_field.h"
 #include "targets/tag_family.h"
 
 namespace rtcal::targets {
@@ -28,9 +27,7 @@ std::string Substitute(std::string pattern, int id, int corner) {
 }
 
 Eigen::Vector3d ReadPoint(const Field& f, double metres, bool left_handed) {
-  if (!f.IsSequence() || f.size() != 3) f.Fail("must be a list of three coordinates [x, y, z]");
-  Eigen::Vector3d p(f[0].Number(), f[1].Number(), f[2].Number());
-  p *= metres;
+  Eigen::Vector3d p = metres * f.Vector3();
   if (left_handed) p.y() = -p.y();
   return p;
 }
@@ -41,19 +38,18 @@ Eigen::Vector3d BoardCorner(const Eigen::Vector3d& centre, double size_m, int k)
   return centre + Eigen::Vector3d(kSign[k][0], kSign[k][1], 0.0) * (0.5 * size_m);
 }
 
-TargetField ParseField(const YAML::Node& node, const std::filesystem::path& source) {
-  const Field root(node, "", source.string());
+TargetField ParseField(const Field& root, const std::filesystem::path& source) {
   root.OnlyKeys({"rtcal_targets", "name", "description", "family", "tag_size", "measure",
                  "point_names", "only_listed", "coordinates", "board", "tags"});
   const Field version = root["rtcal_targets"];
-  if (version.As<int>("the schema version 1") != kTargetFieldSchemaVersion) {
+  if (version.Int("the schema version 1") != kTargetFieldSchemaVersion) {
     version.Fail(
         fmt::format("must be {} (the schema this rtcal reads)", kTargetFieldSchemaVersion));
   }
   TargetField field;
   field.path = source;
   field.name = root["name"].String();
-  if (root.Has("family")) field.family = root["family"].String();
+  field.family = root.StringOr("family", field.family);
   internal::FamilyPtr family;
   try {
     family = internal::CreateFamily(field.family);
@@ -64,30 +60,30 @@ TargetField ParseField(const YAML::Node& node, const std::filesystem::path& sour
   field.tag_size_m = root["tag_size"].Length();
   if (!(field.tag_size_m > 0)) root["tag_size"]["value"].Fail("must be > 0");
   if (root.Has("measure")) {
-    const std::string m = root["measure"].Choice({"centre", "corners", "centre_and_corners"});
-    field.measure = m == "centre"    ? TagFeatures::kCentre
-                    : m == "corners" ? TagFeatures::kCorners
-                                     : TagFeatures::kCentreAndCorners;
+    field.measure = root["measure"].Choice<TagFeatures>(
+        {{"centre", TagFeatures::kCentre},
+         {"corners", TagFeatures::kCorners},
+         {"centre_and_corners", TagFeatures::kCentreAndCorners}});
   }
   if (root.Has("point_names")) {
     const Field names = root["point_names"];
     names.OnlyKeys({"centre", "corner"});
-    if (names.Has("centre")) field.centre_name = names["centre"].String();
-    if (names.Has("corner")) field.corner_name = names["corner"].String();
+    field.centre_name = names.StringOr("centre", field.centre_name);
+    field.corner_name = names.StringOr("corner", field.corner_name);
     if (field.centre_name.find("{id}") == std::string::npos)
       names["centre"].Fail("must contain {id}, or every tag's centre would have one name");
     if (field.corner_name.find("{id}") == std::string::npos ||
         field.corner_name.find("{k}") == std::string::npos)
       names["corner"].Fail("must contain {id} and {k}, or corners would share names");
   }
-  if (root.Has("only_listed")) field.only_listed = root["only_listed"].Bool();
+  field.only_listed = root.BoolOr("only_listed", field.only_listed);
   double metres = 1.0;
   bool left = false;
   if (root.Has("coordinates")) {
     const Field c = root["coordinates"];
     c.OnlyKeys({"unit", "handedness", "sigma"});
     metres = MetresPer(c["unit"].Unit());
-    if (c.Has("handedness")) left = c["handedness"].Choice({"right", "left"}) == "left";
+    if (c.Has("handedness")) left = c["handedness"].Handedness() == io::Handedness::kLeft;
     if (c.Has("sigma")) {
       field.sigma_m = c["sigma"].Length();
       if (!(field.sigma_m >= 0)) c["sigma"]["value"].Fail("must be >= 0");
@@ -101,7 +97,7 @@ TargetField ParseField(const YAML::Node& node, const std::filesystem::path& sour
     return tag;
   };
   auto check_id = [ncodes, &field](const Field& f) {
-    const int id = f.As<int>("a whole number");
+    const int id = f.Int();
     if (id < 0 || id >= ncodes)
       f.Fail(fmt::format("must be a tag id of {} (0 … {}), got {}", field.family, ncodes - 1, id));
     return id;
@@ -110,8 +106,8 @@ TargetField ParseField(const YAML::Node& node, const std::filesystem::path& sour
   if (root.Has("board")) {
     const Field b = root["board"];
     b.OnlyKeys({"columns", "rows", "first_id", "pitch", "origin"});
-    const int columns = b["columns"].As<int>("a whole number");
-    const int rows = b["rows"].As<int>("a whole number");
+    const int columns = b["columns"].Int();
+    const int rows = b["rows"].Int();
     if (columns < 1) b["columns"].Fail("must be >= 1");
     if (rows < 1) b["rows"].Fail("must be >= 1");
     const int first = b.Has("first_id") ? check_id(b["first_id"]) : 0;
@@ -144,7 +140,7 @@ TargetField ParseField(const YAML::Node& node, const std::filesystem::path& sour
       const int id = check_id(t["id"]);
       if (!listed.insert(id).second) t["id"].Fail(fmt::format("repeats tag id {}", id));
       FieldTag tag = field.tags.count(id) ? field.tags[id] : default_tag(id);
-      if (t.Has("point")) tag.centre_point = t["point"].String();
+      tag.centre_point = t.StringOr("point", tag.centre_point);
       if (t.Has("corner_points")) {
         const Field names = t["corner_points"];
         if (!names.IsSequence() || names.size() != 4)
@@ -221,18 +217,11 @@ std::vector<KnownPoint> TargetField::KnownPoints() const {
 }
 
 TargetField ReadTargetField(const std::filesystem::path& path) {
-  return ParseField(io::LoadYamlFile(path, "target definition file"), path);
+  return ParseField(io::Field::LoadFile(path, "target definition file"), path);
 }
 
 TargetField ParseTargetField(const std::string& yaml_text, const std::filesystem::path& source) {
-  YAML::Node node;
-  try {
-    node = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fmt::format("YAML syntax error: {}", e.msg),
-                     {source.string(), e.mark.line + 1, e.mark.column + 1, ""});
-  }
-  return ParseField(node, source);
+  return ParseField(io::Field::Parse(yaml_text, source.string()), source);
 }
 
 }  // namespace rtcal::targets

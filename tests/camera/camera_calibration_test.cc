@@ -154,22 +154,21 @@ TEST_P(BadCalibrationFile, GivesTheDocumentedInputError) {
 INSTANTIATE_TEST_SUITE_P(
     WildP30, BadCalibrationFile,
     ::testing::Values(
-        BadFile{"missing_c", "  c: 165.0\n", "", "interior.c", "required field 'c' is missing",
+        BadFile{"missing_c", "  c: 165.0\n", "", "interior.c", "is missing the required field 'c'",
                 false},
         BadFile{"negative_c", "c: 165.0", "c: -165", "interior.c",
                 "principal distance must be > 0, got -165 mm", true},
-        BadFile{"c_not_a_number", "c: 165.0", "c: abc", "interior.c",
-                "expected a number, got 'abc'", true},
-        BadFile{"c_infinite", "c: 165.0", "c: .inf", "interior.c", "expected a finite number",
+        BadFile{"c_not_a_number", "c: 165.0", "c: abc", "interior.c", "must be a number, got 'abc'",
                 true},
+        BadFile{"c_infinite", "c: 165.0", "c: .inf", "interior.c", "must be finite", true},
         BadFile{"unknown_unit", "length: mm", "length: furlong", "units.length",
-                "expected a length unit for the image plane: m, mm or um, got 'furlong'", true},
+                "must be a length unit for the image plane: m, mm or um, got 'furlong'", true},
         BadFile{"feet_on_a_plate", "length: mm", "length: ft", "units.length",
                 "m, mm or um, got 'ft'", true},
         BadFile{"metres_for_millimetres", "length: mm", "length: m", "interior.c",
                 "is outside 1 mm … 10 m; is units.length right?", false},
         BadFile{"missing_units", "units:\n  length: mm\n", "", "units",
-                "required field 'units' is missing", false},
+                "is missing the required field 'units'", false},
         BadFile{"one_fiducial",
                 "      - {id: \"right\", x: 68.0, y: 0.0}\n"
                 "      - {id: \"top\", x: 0.0, y: -44.0}\n"
@@ -182,9 +181,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"negative_tolerance", "fiducial_tolerance: 0.015", "fiducial_tolerance: -0.015",
                 "plate.fiducial_tolerance", "fiducial tolerance must be > 0", true},
         BadFile{"unknown_status", "status: nominal           #", "status: guessed #",
-                "distortion.status", "expected one of nominal, calibrated, got 'guessed'", true},
-        BadFile{"misspelt_key", "  k3: 0.0", "  kk3: 0.0", "distortion.kk3", "unknown field 'kk3'",
-                true},
+                "distortion.status", "must be one of nominal, calibrated, got 'guessed'", true},
+        BadFile{"misspelt_key", "  k3: 0.0", "  kk3: 0.0", "distortion.kk3",
+                "distortion.kk3 is not a known field", true},
         BadFile{"y_up_frame", "image_frame: x-right-y-down", "image_frame: x-right-y-up",
                 "image_frame", "expected 'x-right-y-down'", true},
         BadFile{"wrong_format", "format: rtcal-camera", "format: colmap", "format",
@@ -194,7 +193,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "a plate camera has no 'sensor' section", true},
         BadFile{"affinity_out_of_domain", "b1: 0.0", "b1: -2.0", "distortion",
                 "affinity b1 must be > -1", false},
-        BadFile{"not_yaml", "  c: 165.0", "  c: [165.0", "", "not valid YAML", false}),
+        BadFile{"not_yaml", "  c: 165.0", "  c: [165.0", "", "YAML syntax error", false}),
     BadFileName);
 
 TEST(CameraCalibration, AMissingFileNamesTheFile) {

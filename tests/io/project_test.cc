@@ -198,6 +198,283 @@ TEST_F(ProjectTest, LeftHandedFileNegatesY) {
   EXPECT_THAT(text, HasSubstr(fmt::format("1,{},{},", 1.5 / kFoot, 2.25 / kFoot)));
 }
 
+// One section at a time: what WriteProject writes, ReadProject reads back equal, for each value
+// the section can hold.
+
+// Numbers pass through the file's unit (x / unit written in the shortest exact text, then × unit
+// read): equal to the last bits that the unit conversion may change.
+void ExpectClose(double a, double b) { EXPECT_NEAR(a, b, 4e-16 * std::max(1.0, std::abs(a))); }
+
+class ProjectSectionTest : public ProjectTest {
+ protected:
+  Project RoundTrip(const Project& project) const {
+    WriteProject(project, dir_ / "project.yaml");
+    return ReadProject(dir_ / "project.yaml");
+  }
+};
+
+TEST_F(ProjectSectionTest, HeaderAndFrame) {
+  for (const Handedness handedness : {Handedness::kRight, Handedness::kLeft}) {
+    for (const LengthUnit unit : {LengthUnit::kMetres, LengthUnit::kFeet, LengthUnit::kInches}) {
+      Project p = Sample(false);
+      p.name = "a name: with a colon";
+      p.description = "";
+      p.handedness = handedness;
+      p.unit = unit;
+      const Project read = RoundTrip(p);
+      EXPECT_EQ(read.name, p.name);
+      EXPECT_EQ(read.description, "");
+      EXPECT_EQ(read.handedness, handedness);
+      EXPECT_EQ(read.unit, unit);
+    }
+  }
+}
+
+TEST_F(ProjectSectionTest, Site) {
+  Project p = Sample(true);
+  p.site_origin = geo::Geodetic{-33.8675 * kDegree, 151.207 * kDegree, 58.25};
+  const Project read = RoundTrip(p);
+  ASSERT_TRUE(read.site_origin.has_value());
+  EXPECT_DOUBLE_EQ(read.site_origin->latitude_rad, p.site_origin->latitude_rad);
+  EXPECT_DOUBLE_EQ(read.site_origin->longitude_rad, p.site_origin->longitude_rad);
+  EXPECT_EQ(read.site_origin->height_m, p.site_origin->height_m);
+  EXPECT_FALSE(RoundTrip(Sample(false)).site_origin.has_value());
+}
+
+TEST_F(ProjectSectionTest, Cameras) {
+  Project p = Sample(false);
+  p.cameras[0].self_calibration.clear();
+  for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
+    p.cameras[0].self_calibration.push_back(static_cast<camera::CollinearityModel::Parameter>(k));
+  }
+  const Project read = RoundTrip(p);
+  ASSERT_EQ(read.cameras.size(), p.cameras.size());
+  for (std::size_t i = 0; i < p.cameras.size(); ++i) {
+    EXPECT_EQ(read.cameras[i].id, p.cameras[i].id);
+    EXPECT_EQ(read.cameras[i].calibration_path, p.cameras[i].calibration_path);
+    EXPECT_EQ(read.cameras[i].self_calibration, p.cameras[i].self_calibration);
+  }
+}
+
+TEST_F(ProjectSectionTest, ImagesMeasurementsAndFiducials) {
+  using T = camera::FiducialTransform;
+  for (const T transform : {T::kAuto, T::kSimilarity, T::kAffine, T::kProjective}) {
+    Project p = Sample(false);
+    p.images[0].fiducial_transform = transform;
+    for (ProjectImage& image : p.images) {
+      image.points[2].point_id = "id, with \"quotes\"";  // quoted in the table
+    }
+    p.images[1].frame = MeasurementFrame::kComparator;
+    const Project read = RoundTrip(p);
+    ASSERT_EQ(read.images.size(), p.images.size());
+    for (std::size_t i = 0; i < p.images.size(); ++i) {
+      const ProjectImage &a = p.images[i], &b = read.images[i];
+      EXPECT_EQ(b.id, a.id);
+      EXPECT_EQ(b.camera_id, a.camera_id);
+      EXPECT_EQ(b.frame, a.frame);
+      EXPECT_EQ(b.fiducial_transform, a.fiducial_transform);
+      ExpectClose(b.sigma, a.sigma);
+      EXPECT_EQ(b.measurements_path, fs::absolute(dir_ / (a.id + ".csv")).lexically_normal());
+      ASSERT_EQ(b.points.size(), a.points.size());
+      for (std::size_t k = 0; k < a.points.size(); ++k) {
+        EXPECT_EQ(b.points[k].point_id, a.points[k].point_id);
+        ExpectClose(b.points[k].xy.x(), a.points[k].xy.x());
+        ExpectClose(b.points[k].xy.y(), a.points[k].xy.y());
+        ASSERT_EQ(b.points[k].sigma.has_value(), a.points[k].sigma.has_value());
+        if (a.points[k].sigma) ExpectClose(*b.points[k].sigma, *a.points[k].sigma);
+      }
+      ASSERT_EQ(b.fiducials.size(), a.fiducials.size());
+      for (std::size_t k = 0; k < a.fiducials.size(); ++k) {
+        EXPECT_EQ(b.fiducials[k].id, a.fiducials[k].id);
+        ExpectClose(b.fiducials[k].point_in_comparator.x(), a.fiducials[k].point_in_comparator.x());
+        ExpectClose(b.fiducials[k].point_in_comparator.y(), a.fiducials[k].point_in_comparator.y());
+      }
+    }
+  }
+}
+
+TEST_F(ProjectSectionTest, Photographs) {
+  Project p = Sample(false);
+  p.targets_path = fs::path(RTCAL_SOURCE_DIR) / "calib" / "targets" / "board-10x7-30mm.yaml";
+  ProjectImage photo;
+  photo.id = "photo";
+  photo.camera_id = "ff";
+  photo.frame = MeasurementFrame::kPixels;
+  photo.image_path = dir_ / "photo.png";
+  photo.sigma = 0.25;
+  p.images.push_back(photo);
+  const Project read = RoundTrip(p);
+  EXPECT_EQ(read.targets_path, p.targets_path);
+  ASSERT_TRUE(read.targets.has_value());
+  const ProjectImage& b = read.images.back();
+  EXPECT_EQ(b.id, "photo");
+  EXPECT_EQ(b.image_path, photo.image_path);
+  EXPECT_TRUE(b.measurements_path.empty());
+  EXPECT_EQ(b.sigma, 0.25);
+}
+
+TEST_F(ProjectSectionTest, Control) {
+  for (const bool geodetic : {false, true}) {
+    Project p = Sample(geodetic);
+    const Project read = RoundTrip(p);
+    EXPECT_EQ(read.control_geodetic, geodetic);
+    EXPECT_EQ(read.control_path, fs::absolute(dir_ / "control.csv").lexically_normal());
+    ASSERT_EQ(read.control.size(), p.control.size());
+    for (std::size_t i = 0; i < p.control.size(); ++i) {
+      const adjust::ControlPoint &a = p.control[i].control, &b = read.control[i].control;
+      EXPECT_EQ(b.point_id, a.point_id);
+      // Geodetic control passes through 12 decimals of a degree (0.1 µm).
+      for (int k = 0; k < 3; ++k) {
+        if (geodetic) {
+          EXPECT_NEAR(b.point_in_world[k], a.point_in_world[k], 1e-6);
+        } else {
+          ExpectClose(b.point_in_world[k], a.point_in_world[k]);
+        }
+        if (a.sigma_m[k] == adjust::kFreeAxis || a.sigma_m[k] == 0.0) {
+          EXPECT_EQ(b.sigma_m[k], a.sigma_m[k]);
+        } else {
+          ExpectClose(b.sigma_m[k], a.sigma_m[k]);
+        }
+      }
+      EXPECT_EQ(b.check_only, a.check_only);
+    }
+  }
+}
+
+TEST_F(ProjectSectionTest, Distances) {
+  Project p = Sample(false);
+  p.distances.push_back({"2", "3", 12.3456789012, 0.00025});
+  const Project read = RoundTrip(p);
+  ASSERT_EQ(read.distances.size(), p.distances.size());
+  for (std::size_t i = 0; i < p.distances.size(); ++i) {
+    EXPECT_EQ(read.distances[i].point_a, p.distances[i].point_a);
+    EXPECT_EQ(read.distances[i].point_b, p.distances[i].point_b);
+    // Lengths are written to 12 significant digits.
+    EXPECT_NEAR(read.distances[i].distance_m, p.distances[i].distance_m,
+                1e-12 * p.distances[i].distance_m);
+    EXPECT_NEAR(read.distances[i].sigma_m, p.distances[i].sigma_m, 1e-12 * p.distances[i].sigma_m);
+  }
+}
+
+TEST_F(ProjectSectionTest, AdjustmentOptions) {
+  using D = adjust::DatumKind;
+  using L = adjust::RobustLoss;
+  for (const D datum : {D::kControl, D::kMinimalConstraints, D::kInnerConstraints}) {
+    for (const L loss : {L::kNone, L::kHuber, L::kCauchy}) {
+      for (const bool snooping : {false, true}) {
+        Project p = Sample(false);
+        adjust::AdjustmentOptions& a = p.adjustment;
+        a.datum.kind = datum;
+        a.datum.fixed_coordinates = {{"1", 0}, {"2", 2}};
+        a.datum.inner_constraint_points = {"1", "2", "5"};
+        a.robust_loss = loss;
+        a.robust_loss_scale = 2.5;
+        a.data_snooping.enabled = snooping;
+        a.data_snooping.alpha = 0.0025;
+        a.data_snooping.power = 0.9;
+        a.data_snooping.max_removals = 7;
+        a.estimate_variance_components = snooping;
+        a.chi_square_alpha = 0.01;
+        a.max_iterations = 33;
+        const adjust::AdjustmentOptions b = RoundTrip(p).adjustment;
+        EXPECT_EQ(b.datum.kind, a.datum.kind);
+        ASSERT_EQ(b.datum.fixed_coordinates.size(), 2u);
+        for (std::size_t i = 0; i < 2; ++i) {
+          EXPECT_EQ(b.datum.fixed_coordinates[i].point_id, a.datum.fixed_coordinates[i].point_id);
+          EXPECT_EQ(b.datum.fixed_coordinates[i].axis, a.datum.fixed_coordinates[i].axis);
+        }
+        EXPECT_EQ(b.datum.inner_constraint_points, a.datum.inner_constraint_points);
+        EXPECT_EQ(b.robust_loss, a.robust_loss);
+        EXPECT_EQ(b.robust_loss_scale, a.robust_loss_scale);
+        EXPECT_EQ(b.data_snooping.enabled, snooping);
+        if (snooping) {
+          EXPECT_EQ(b.data_snooping.alpha, a.data_snooping.alpha);
+          EXPECT_EQ(b.data_snooping.power, a.data_snooping.power);
+          EXPECT_EQ(b.data_snooping.max_removals, a.data_snooping.max_removals);
+        }
+        EXPECT_EQ(b.estimate_variance_components, a.estimate_variance_components);
+        EXPECT_EQ(b.chi_square_alpha, a.chi_square_alpha);
+        EXPECT_EQ(b.max_iterations, a.max_iterations);
+      }
+    }
+  }
+}
+
+TEST_F(ProjectSectionTest, Surface) {
+  using Kind = surface::ConstructionAxes::Kind;
+  for (const Kind kind : {Kind::kNone, Kind::kRim, Kind::kGiven}) {
+    Project p = Sample(false);
+    ProjectSurface& s = *p.surface;
+    s.analysis.construction_axes.kind = kind;
+    s.analysis.construction_axes.given.vertex_m = {0.25, -0.5, 1.75};
+    s.analysis.construction_axes.estimate_vertex_height = false;
+    s.reference_focal_length_m = 17.70 * kFoot;
+    s.reference_source = "the 1959 paper";
+    auto& fit = s.analysis.best_fit;
+    fit.fixed_focal_length_m = s.analysis.design_focal_length_m;
+    fit.fix_tilts = true;
+    fit.fix_lateral_shift = true;
+    fit.minimise = surface::ParaboloidResidual::kAxial;
+    fit.use_point_covariances = false;
+    fit.snooping_alpha = 0.002;
+    s.analysis.fit_general_quadric = false;
+    s.analysis.figures_taper.edge_taper_db = 12;
+    s.analysis.figures_taper.exponent = 1.5;
+    s.analysis.focal_lengths.zones = 6;
+    s.analysis.ruze_frequencies_hz = {1.42e9, 5e9, 10.5e9};
+    s.error_map_interval_m = 0.005;
+    s.error_map_on_construction_axes = kind != Kind::kNone;
+    const ProjectSurface b = *RoundTrip(p).surface;
+    EXPECT_EQ(b.exclude_points, s.exclude_points);
+    ASSERT_TRUE(b.reference_focal_length_m.has_value());
+    EXPECT_NEAR(*b.reference_focal_length_m, *s.reference_focal_length_m, 1e-12);
+    EXPECT_EQ(b.reference_source, s.reference_source);
+    EXPECT_NEAR(b.analysis.design_focal_length_m, s.analysis.design_focal_length_m, 1e-12);
+    const auto& axes = b.analysis.construction_axes;
+    EXPECT_EQ(axes.kind, kind);
+    if (kind == Kind::kRim) {
+      EXPECT_EQ(axes.rim_ids, s.analysis.construction_axes.rim_ids);
+    }
+    if (kind == Kind::kGiven) {
+      for (int k = 0; k < 3; ++k) {
+        ExpectClose(axes.given.vertex_m[k], s.analysis.construction_axes.given.vertex_m[k]);
+      }
+    }
+    if (kind != Kind::kNone) {
+      EXPECT_FALSE(axes.estimate_vertex_height);
+    }
+    ASSERT_TRUE(b.analysis.best_fit.fixed_focal_length_m.has_value());
+    EXPECT_NEAR(*b.analysis.best_fit.fixed_focal_length_m, *fit.fixed_focal_length_m, 1e-12);
+    EXPECT_EQ(b.analysis.best_fit.fix_tilts, true);
+    EXPECT_EQ(b.analysis.best_fit.fix_lateral_shift, true);
+    EXPECT_EQ(b.analysis.best_fit.minimise, surface::ParaboloidResidual::kAxial);
+    EXPECT_EQ(b.analysis.best_fit.use_point_covariances, false);
+    EXPECT_EQ(b.analysis.best_fit.snooping_alpha, 0.002);
+    EXPECT_EQ(b.analysis.fit_general_quadric, false);
+    EXPECT_EQ(b.analysis.figures_taper.edge_taper_db, 12);
+    EXPECT_EQ(b.analysis.figures_taper.exponent, 1.5);
+    EXPECT_EQ(b.analysis.focal_lengths.zones, 6);
+    ASSERT_EQ(b.analysis.ruze_frequencies_hz.size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i) {
+      ExpectClose(b.analysis.ruze_frequencies_hz[i], s.analysis.ruze_frequencies_hz[i]);
+    }
+    EXPECT_NEAR(b.error_map_interval_m, 0.005, 1e-15);
+    EXPECT_EQ(b.error_map_on_construction_axes, s.error_map_on_construction_axes);
+  }
+  Project without = Sample(false);
+  without.surface.reset();
+  EXPECT_FALSE(RoundTrip(without).surface.has_value());
+}
+
+TEST_F(ProjectSectionTest, Output) {
+  Project p = Sample(false);
+  p.output_directory = dir_ / "elsewhere" / "results";
+  p.output_unit = LengthUnit::kMicrometres;
+  const Project read = RoundTrip(p);
+  EXPECT_EQ(fs::weakly_canonical(read.output_directory), fs::weakly_canonical(p.output_directory));
+  EXPECT_EQ(read.output_unit, LengthUnit::kMicrometres);
+}
+
 // Writes a sample, then lets `edit` break one thing; the read must fail naming `file`, `line`
 // and a message containing `message`.
 struct BadCase {

@@ -155,7 +155,7 @@ TEST_F(ScenarioFile, NegativeSigma) {
 }
 
 TEST_F(ScenarioFile, MissingRequiredField) {
-  ExpectError(Scenario("  camera: p30\n", ""), 17, "stations");
+  ExpectError(Scenario("  camera: p30\n", ""), 17, "stations.camera");
 }
 
 TEST_F(ScenarioFile, StationCameraNotListed) {

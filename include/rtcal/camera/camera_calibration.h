@@ -120,4 +120,10 @@ RTCAL_EXPORT CameraCalibration LoadCameraCalibration(const std::string& path);
 RTCAL_EXPORT CameraCalibration ParseCameraCalibration(const std::string& yaml_text,
                                                       const std::string& source);
 
+/// A camera parameter by its name (`CollinearityModel::ParameterName`: "c", "x0", "K1", …), as
+/// projects and scenarios list a self-calibration set; lower case accepted. Throws
+/// `InvalidArgumentError` ("<what> must be a camera parameter (c, x0, …), got 'q'") otherwise.
+RTCAL_EXPORT CollinearityModel::Parameter ParseCameraParameter(const std::string& name,
+                                                               const std::string& what);
+
 }  // namespace rtcal::camera

@@ -3,8 +3,9 @@
 /// \file
 /// Reading point lists (CSV/TSV) with explicit units, model scale and handedness.
 ///
-/// A points file is a table with one header row and one row per point; lines starting with `#` are
-/// comments. Columns are separated by tabs, commas or runs of spaces (whichever the header uses).
+/// A points file is a table (text_table.h) with one header row and one row per point; lines
+/// starting with `#` are comments. Columns are separated by tabs, commas or runs of spaces
+/// (whichever the header uses).
 ///
 /// | column | meaning |
 /// |---|---|
@@ -34,14 +35,9 @@
 #include "rtcal/core/measured_point.h"
 #include "rtcal/core/units.h"
 #include "rtcal/export.h"
+#include "rtcal/io/handedness.h"
 
 namespace rtcal::io {
-
-/// Handedness of the frame a file's coordinates are given in.
-enum class Handedness { kRight, kLeft };
-
-/// Parses "right" or "left"; throws `InvalidArgumentError` naming `what` otherwise.
-RTCAL_EXPORT Handedness ParseHandedness(const std::string& text, const std::string& what);
 
 struct PointsFileOptions {
   /// Length unit of the coordinates when the columns carry no suffix; must agree with the suffixes

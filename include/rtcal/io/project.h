@@ -81,6 +81,7 @@
 #include "rtcal/export.h"
 #include "rtcal/geo/geodetic.h"
 #include "rtcal/io/points_file.h"
+#include "rtcal/io/yaml_field.h"
 #include "rtcal/surface/surface_analysis.h"
 #include "rtcal/targets/target_field.h"
 
@@ -188,6 +189,12 @@ struct Project {
 /// Photographs are not read here (RunProject detects their targets), so with photographs the
 /// checks that every point is measured often enough wait until the detection.
 RTCAL_EXPORT Project ReadProject(const std::filesystem::path& path);
+
+/// The `cameras` list of a project or a scenario: `{id, calibration, self_calibration}` each, the
+/// calibration file relative to `base` (held absolute when `base` is), loaded and validated.
+/// Throws `InputError` for a repeated camera id or parameter and for a bad calibration file.
+RTCAL_EXPORT std::vector<ProjectCamera> ReadCameraList(const Field& cameras,
+                                                       const std::filesystem::path& base);
 
 /// Writes `project` as `project_file` plus its measurement, fiducial and control files, each
 /// atomically. Paths: absolute ones (what `ReadProject` holds) are stated relative to the project

@@ -1,0 +1,111 @@
+#pragma once
+
+/// \file
+/// Delimited text tables as rtcal's measurement files write them (points, image measurements,
+/// fiducials, control, range observations, deviation tables), and the numbers in them.
+///
+/// A table is one header row naming the columns and one row per record; `#` comment lines and
+/// blank lines are skipped. Columns are separated by tabs, commas or runs of spaces, whichever the
+/// header uses. A field may be quoted (`"Smith, J."`; `""` inside quotes is one `"`), so that ids
+/// and names can hold the separator. Numbers are read without regard to the locale: decimal
+/// digits with an optional sign, point and exponent, parsed by `std::from_chars`; hexadecimal
+/// floats, spaces inside a number, trailing characters, infinities and not-a-number are rejected.
+/// Every error is an `InputError` naming the file, the line and the column.
+///
+/// ```cpp
+/// const io::TextTable table = io::ReadTextTable(path, "truth file");
+/// const int t = table.Require("time_s", "the time in s");
+/// for (const io::TextTable::Row& row : table.rows) samples.push_back(table.Number(row, t));
+///
+/// io::TableWriter out({"time_s", "east_m"});
+/// out.Row({0.1, 1234.5678});   // numbers written in the shortest text that reads back exactly
+/// WriteFileAtomically(directory / "truth.csv", out.text());
+/// ```
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rtcal/core/error.h"
+#include "rtcal/export.h"
+
+namespace rtcal::io {
+
+/// `text` as a finite double, or nothing when it is not exactly such a number (see the file
+/// comment). A leading '+' is accepted.
+RTCAL_EXPORT std::optional<double> ParseNumber(std::string_view text);
+/// `text` as a decimal whole number, or nothing.
+RTCAL_EXPORT std::optional<std::int64_t> ParseInteger(std::string_view text);
+/// `text` as a decimal whole number ≥ 0, or nothing.
+RTCAL_EXPORT std::optional<std::uint64_t> ParseUnsigned(std::string_view text);
+/// The shortest text that `ParseNumber` reads back as exactly `value` ("0.1", "1e-05").
+RTCAL_EXPORT std::string FormatNumber(double value);
+
+struct RTCAL_EXPORT TextTable {
+  struct Row {
+    int line = 0;  ///< 1-based.
+    std::vector<std::string> fields;
+  };
+  std::string path;
+  int header_line = 0;
+  std::vector<std::string> columns;
+  std::vector<Row> rows;
+
+  /// The index of the column named `name`, or of one named `name_<suffix>` (its suffix returned
+  /// in `suffix`); -1 when there is none. Two matching columns are an error.
+  int Find(const std::string& name, std::string* suffix = nullptr) const;
+  /// Like Find, but a missing column is an error naming what was expected.
+  int Require(const std::string& name, const std::string& expected) const;
+  /// Whether the row has a non-empty field in `column` (-1: no such column, false).
+  bool HasValue(const Row& row, int column) const;
+  /// The text of a field; a missing or empty field is an error.
+  const std::string& Text(const Row& row, int column) const;
+  /// A finite number; anything else is an error naming the row and column.
+  double Number(const Row& row, int column) const;
+  InputLocation Where(const Row& row, int column) const;
+};
+
+/// Reads the whole table; `what` names the file's kind in errors ("measurement file"). Throws
+/// `InputError` for an unreadable file, a missing header, a NUL byte, an unterminated quote, a row
+/// with more fields than the header names and (unless `allow_empty`) no rows.
+RTCAL_EXPORT TextTable ReadTextTable(const std::filesystem::path& path, const char* what,
+                                     bool allow_empty = false);
+/// The same for a table in memory; `source` names it in errors.
+RTCAL_EXPORT TextTable ParseTextTable(const std::string& text, const std::string& source,
+                                      const char* what, bool allow_empty = false);
+
+/// One field of a row being written: text, or a number.
+struct RTCAL_EXPORT TableCell {
+  TableCell(const std::string& cell_text) : text(cell_text) {}  // NOLINT: a cell is its text
+  TableCell(const char* cell_text) : text(cell_text) {}         // NOLINT
+  /// The shortest text that reads back as exactly `value`.
+  TableCell(double value);  // NOLINT: a cell is its number
+  /// `value` to `digits` significant digits (printf's %.<digits>g), where a file's numbers are
+  /// meant to be read by people more than to round-trip.
+  static TableCell Digits(double value, int digits);
+  std::string text;
+};
+
+/// Writes a table that `ReadTextTable` reads back field for field: fields that hold the separator,
+/// a quote, a line break or surrounding spaces are quoted.
+class RTCAL_EXPORT TableWriter {
+ public:
+  /// A table with `columns`, after `comments` (each written as a `# ` line).
+  explicit TableWriter(const std::vector<std::string>& columns, char separator = ',',
+                       const std::vector<std::string>& comments = {});
+  /// Adds a row of as many cells as there are columns.
+  void Row(const std::vector<TableCell>& cells);
+  /// The table so far.
+  const std::string& text() const { return text_; }
+
+ private:
+  void Line(const std::vector<std::string>& fields);
+  std::size_t columns_;
+  char separator_;
+  std::string text_;
+};
+
+}  // namespace rtcal::io
