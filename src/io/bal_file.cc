@@ -189,6 +189,8 @@ std::size_t SafeReserve(long long count, std::size_t values_each, std::size_t te
       std::min<long long>(count, static_cast<long long>(text_size / (2 * values_each) + 1)));
 }
 
+}  // namespace
+
 Eigen::Quaterniond BalRotation(const BalCamera& camera) {
   const Eigen::Vector3d rodrigues(camera[kBalRx], camera[kBalRy], camera[kBalRz]);
   const double angle = rodrigues.norm();
@@ -196,12 +198,7 @@ Eigen::Quaterniond BalRotation(const BalCamera& camera) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, rodrigues / angle));
 }
 
-// BAL's camera frame is rtcal's rotated by 180° about x: M = diag(1, −1, −1) as a quaternion.
-const Eigen::Quaterniond kRtcalFromBalCam(0.0, 1.0, 0.0, 0.0);
-
-// Throws InvalidArgumentError for an observation whose indices do not resolve (a problem built by
-// hand rather than read).
-void CheckIndices(const BalProblem& problem) {
+void CheckBalIndices(const BalProblem& problem) {
   const auto num_cameras = static_cast<int>(problem.cameras.size());
   const auto num_points = static_cast<int>(problem.points.size());
   for (std::size_t i = 0; i < problem.observations.size(); ++i) {
@@ -215,11 +212,6 @@ void CheckIndices(const BalProblem& problem) {
     }
   }
 }
-
-std::string CameraId(int index) { return fmt::format("c{}", index); }
-std::string PointId(int index) { return fmt::format("p{}", index); }
-
-}  // namespace
 
 BalProblem ReadBalProblem(const std::filesystem::path& path) {
   const std::string name = path.string();
@@ -275,7 +267,7 @@ Eigen::Vector2d BalProject(const BalCamera& camera, const Eigen::Vector3d& point
 }
 
 double BalCost(const BalProblem& problem) {
-  CheckIndices(problem);
+  CheckBalIndices(problem);
   double sum = 0.0;
   for (const BalObservation& observation : problem.observations) {
     const Eigen::Vector2d predicted = BalProject(problem.cameras[observation.camera_index],
@@ -283,118 +275,6 @@ double BalCost(const BalProblem& problem) {
     sum += (predicted - observation.xy_px).squaredNorm();
   }
   return 0.5 * sum;
-}
-
-BalNetwork ToNetwork(const BalProblem& problem) {
-  using Parameter = camera::CollinearityModel::Parameter;
-  const int num_cameras = static_cast<int>(problem.cameras.size());
-  const int num_points = static_cast<int>(problem.points.size());
-  BalNetwork converted;
-  adjust::Network& network = converted.network;
-
-  network.cameras.reserve(problem.cameras.size());
-  network.images.reserve(problem.cameras.size());
-  for (int i = 0; i < num_cameras; ++i) {
-    const BalCamera& bal = problem.cameras[i];
-    const double f = bal[kBalF];
-    if (!(f > 0.0) || !std::isfinite(f)) {
-      throw InvalidArgumentError(fmt::format("BAL camera {} focal length", i), "a number > 0",
-                                 fmt::format("{}", f));
-    }
-    camera::CollinearityModel::ParameterVector parameters{};
-    parameters[Parameter::kC] = f;
-    parameters[Parameter::kK1] = bal[kBalK1] / (f * f);
-    parameters[Parameter::kK2] = bal[kBalK2] / (f * f * f * f);
-    network.cameras.push_back({CameraId(i),
-                               camera::CollinearityModel(parameters),
-                               {Parameter::kC, Parameter::kK1, Parameter::kK2}});
-    orient::Rigid3 cam_from_world;
-    cam_from_world.rotation = (kRtcalFromBalCam * BalRotation(bal)).normalized();
-    cam_from_world.translation =
-        kRtcalFromBalCam * Eigen::Vector3d(bal[kBalTx], bal[kBalTy], bal[kBalTz]);
-    network.images.push_back({CameraId(i), CameraId(i), cam_from_world});
-  }
-
-  // Observations in front of their camera, counted per point.
-  CheckIndices(problem);
-  std::vector<int> in_front;
-  in_front.reserve(problem.observations.size());
-  std::vector<int> count(problem.points.size(), 0);
-  for (int i = 0; i < static_cast<int>(problem.observations.size()); ++i) {
-    const BalObservation& observation = problem.observations[i];
-    const Eigen::Vector3d p_cam = BalPointInCamera(problem.cameras[observation.camera_index],
-                                                   problem.points[observation.point_index]);
-    if (!(p_cam.z() < 0.0)) {
-      ++converted.dropped_behind_camera;
-      continue;
-    }
-    in_front.push_back(i);
-    ++count[observation.point_index];
-  }
-
-  std::vector<int> network_index(problem.points.size(), -1);
-  for (int i = 0; i < num_points; ++i) {
-    if (count[i] < 2) {  // also a point no camera sees in front
-      ++converted.dropped_points;
-      converted.dropped_observations_of_dropped_points += count[i];
-      continue;
-    }
-    network_index[i] = static_cast<int>(network.points.size());
-    converted.point_index.push_back(i);
-    network.points.push_back({PointId(i), problem.points[i]});
-  }
-
-  network.image_points.reserve(in_front.size());
-  converted.observation_index.reserve(in_front.size());
-  for (const int i : in_front) {
-    const BalObservation& observation = problem.observations[i];
-    if (network_index[observation.point_index] < 0) continue;
-    network.image_points.push_back({CameraId(observation.camera_index),
-                                    PointId(observation.point_index),
-                                    {observation.xy_px.x(), -observation.xy_px.y()},
-                                    1.0});
-    converted.observation_index.push_back(i);
-  }
-  return converted;
-}
-
-BalProblem FromAdjustment(const BalProblem& problem, const BalNetwork& converted,
-                          const adjust::AdjustmentResult& result) {
-  using Parameter = camera::CollinearityModel::Parameter;
-  const adjust::Network& network = converted.network;
-  if (result.cameras.size() != network.cameras.size() ||
-      result.images.size() != network.images.size() ||
-      result.points.size() != network.points.size() ||
-      network.cameras.size() != problem.cameras.size() ||
-      converted.point_index.size() != network.points.size()) {
-    throw InvalidArgumentError(
-        "result", "an adjustment of ToNetwork(problem)",
-        fmt::format("{} cameras, {} images, {} points for a network of {}, {}, {}",
-                    result.cameras.size(), result.images.size(), result.points.size(),
-                    network.cameras.size(), network.images.size(), network.points.size()));
-  }
-  BalProblem adjusted = problem;
-  for (std::size_t i = 0; i < problem.cameras.size(); ++i) {
-    BalCamera& bal = adjusted.cameras[i];
-    const auto& parameters = result.cameras[i].model.parameters();
-    const double f = parameters[Parameter::kC];
-    bal[kBalF] = f;
-    bal[kBalK1] = parameters[Parameter::kK1] * f * f;
-    bal[kBalK2] = parameters[Parameter::kK2] * f * f * f * f;
-    // Back to BAL's frame: R = M⁻¹·R', t = M⁻¹·t' (M is its own inverse).
-    const orient::Rigid3& pose = result.images[i].cam_from_world;
-    const Eigen::AngleAxisd rotation(kRtcalFromBalCam.conjugate() * pose.rotation);
-    const Eigen::Vector3d rodrigues = rotation.angle() * rotation.axis();
-    const Eigen::Vector3d translation = kRtcalFromBalCam.conjugate() * pose.translation;
-    for (int k = 0; k < 3; ++k) {
-      bal[kBalRx + k] = rodrigues[k];
-      bal[kBalTx + k] = translation[k];
-    }
-  }
-  for (std::size_t i = 0; i < result.points.size(); ++i) {
-    adjusted.points[converted.point_index[i]] = result.points[i].point_in_world;
-  }
-  return adjusted;
 }
 
 }  // namespace rtcal::io

@@ -11,7 +11,7 @@
 #include "rtcal/io/text_table.h"
 #include "rtcal/io/yaml_field.h"
 
-#include "range/range_yaml.h"
+#include "range/range_fields.h"
 
 namespace rtcal::range {
 namespace {

@@ -12,7 +12,7 @@
 #include "rtcal/io/yaml_field.h"
 #include "rtcal/range/range_simulation.h"
 
-#include "range/range_yaml.h"
+#include "range/range_fields.h"
 
 namespace rtcal::range {
 namespace {

@@ -37,7 +37,7 @@
 
 #include "rtcal/adjust/bundle_adjustment.h"
 #include "rtcal/core/error.h"
-#include "rtcal/io/bal_file.h"
+#include "rtcal/io/bal_network.h"
 
 #include "network_covariance_baseline.h"
 

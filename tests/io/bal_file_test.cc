@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/io/bal_network.h"
 
 namespace rtcal::io {
 namespace {
