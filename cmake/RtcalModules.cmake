@@ -26,16 +26,14 @@ endfunction()
 
 # rtcal_module(<name> [DIR <folder>] [HEADERS <public headers…>] SOURCES <files…>
 #              [DEPENDS <rtcal modules…>] [LIBS <private third-party targets…>]
-#              [PUBLIC_LIBS <third-party targets whose types are in public headers>]
-#              [BORROWS <modules whose private headers it still includes>])
+#              [PUBLIC_LIBS <third-party targets whose types are in public headers>])
 #
 # <name>: the module (target rtcal_mod_<name>). DIR: its folder under include/rtcal/ and src/, when a
 # folder holds two targets (io: the toolkit and the formats). HEADERS: the public headers of
 # include/rtcal/<DIR>/ that this target owns; by default all of them. The folder's private
-# headers (src/<DIR>/*.h) are visible to every target of that folder. BORROWS is a debt, listed
-# where it is owed: another module's private headers that this one includes.
+# headers (src/<DIR>/*.h) are visible to every target of that folder.
 function(rtcal_module name)
-  cmake_parse_arguments(ARG "" "DIR" "HEADERS;SOURCES;DEPENDS;LIBS;PUBLIC_LIBS;BORROWS" ${ARGN})
+  cmake_parse_arguments(ARG "" "DIR" "HEADERS;SOURCES;DEPENDS;LIBS;PUBLIC_LIBS" ${ARGN})
   if(NOT ARG_DIR)
     set(ARG_DIR ${name})
   endif()
@@ -59,9 +57,6 @@ function(rtcal_module name)
   target_include_directories(${target}
     PUBLIC "$<BUILD_INTERFACE:${public_stage}>"
     PRIVATE "${private_stage}")
-  foreach(lender ${ARG_BORROWS})
-    target_include_directories(${target} PRIVATE "${RTCAL_STAGE_DIR}/private/${lender}")
-  endforeach()
 
   foreach(dependency ${ARG_DEPENDS})
     if(NOT TARGET rtcal_mod_${dependency})

@@ -19,11 +19,14 @@ generate_export_header(rtcal_mod_core
 configure_file("${PROJECT_SOURCE_DIR}/cmake/version_config.h.in"
                "${RTCAL_GENERATED_INCLUDE_DIR}/rtcal/version_config.h" @ONLY)
 
-# io, the toolkit: the files every module reads and writes (YAML fields, tables, point lists).
+# io, the toolkit: the files every module reads and writes — YAML fields (the one reader of
+# yaml-cpp), tables, point lists, BAL problems.
 rtcal_module(io
-  HEADERS points_file.h
-  SOURCES points_file.cc text_table.cc
-  DEPENDS core)
+  HEADERS bal_file.h handedness.h json_arrays.h points_file.h text_table.h yaml_field.h
+          yaml_writer.h
+  SOURCES bal_file.cc points_file.cc text_table.cc yaml_field.cc yaml_writer.cc
+  DEPENDS core
+  LIBS yaml-cpp BZip2::BZip2)
 
 # report, the toolkit: the document model (→ Markdown, HTML), SVG, charts, atomic writing.
 rtcal_module(report
@@ -35,8 +38,7 @@ rtcal_module(report
 rtcal_module(camera
   SOURCES camera_calibration.cc collinearity_model.cc digital_sensor.cc interior_orientation.cc
           opencv_intrinsics.cc
-  DEPENDS core
-  LIBS yaml-cpp)
+  DEPENDS io)
 rtcal_module(geo
   SOURCES geodetic.cc site_frame.cc
   DEPENDS core
@@ -80,18 +82,18 @@ rtcal_module(adjust
 rtcal_module(targets
   SOURCES grey_image.cc image_targets.cc tag_detector.cc tag_family.cc tag_renderer.cc
           target_field.cc
-  DEPENDS core camera io orient
-  BORROWS io
-  LIBS apriltag::apriltag opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
+  DEPENDS camera orient
+  LIBS apriltag::apriltag opencv_core opencv_imgproc opencv_imgcodecs)
 
 # --- The main job ----------------------------------------------------------------------------------
-# io, the formats of the main job (project files, surface jobs and results, BAL problems): they
-# are made of the upper modules' types, so they sit above them.
+# io, the formats of the main job (project files, surface jobs and results, BAL problems as
+# networks): they are made of the upper modules' types, so they sit above them.
 rtcal_module(io_formats DIR io
-  HEADERS bal_file.h project.h surface_job.h surface_results.h
-  SOURCES bal_file.cc project.cc surface_fields.cc surface_job.cc surface_results.cc
-  DEPENDS io camera geo surface adjust targets
-  LIBS yaml-cpp nlohmann_json::nlohmann_json BZip2::BZip2)
+  HEADERS bal_network.h project.h surface_fields.h surface_job.h surface_results.h
+  SOURCES bal_network.cc project.cc project_tables.cc surface_fields.cc surface_job.cc
+          surface_results.cc
+  DEPENDS geo surface adjust targets
+  LIBS nlohmann_json::nlohmann_json)
 rtcal_module(pipeline
   SOURCES run_project.cc
   DEPENDS io_formats orient adjust surface targets)
@@ -109,14 +111,12 @@ rtcal_module(report_project DIR report
   HEADERS project_report.h
   SOURCES project_document.cc project_report.cc residual_plot.cc results_json.cc
   DEPENDS report_surface pipeline
-  BORROWS io
   LIBS nlohmann_json::nlohmann_json)
 
 # --- Applications of the engine ------------------------------------------------------------------
 rtcal_module(sim
   SOURCES scenario.cc simulate.cc truth_json.cc write_simulated_project.cc
   DEPENDS io_formats orient surface
-  BORROWS io
   LIBS nlohmann_json::nlohmann_json)
 rtcal_module(study
   SOURCES accuracy_studies.cc monte_carlo.cc study_report.cc
@@ -124,14 +124,12 @@ rtcal_module(study
 rtcal_module(deflection
   SOURCES congruence.cc deflection_analysis.cc deflection_report.cc epoch_set.cc
           free_network.cc wing_scenario.cc wing_simulation.cc
-  DEPENDS capture sim pipeline report
-  BORROWS io)
+  DEPENDS capture sim pipeline report)
 rtcal_module(range
   SOURCES evaluation.cc intersect.cc range_file.cc range_report.cc range_run.cc
           range_scenario_file.cc range_session.cc range_simulation.cc smoother.cc
           station_model.cc
-  DEPENDS core camera geo io orient capture report
-  BORROWS io)
+  DEPENDS camera geo orient capture report)
 
 rtcal_check_headers_claimed()
 

@@ -7,15 +7,15 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/version.h"
-
-#include "surface_output.h"
+#include "rtcal/io/json_arrays.h"
 
 namespace rtcal::io {
 namespace {
 
-using detail::JsonMatrix;
-using detail::JsonVector;
 using nlohmann::json;
+
+json JsonVector(const Eigen::Vector3d& v) { return io::JsonVector<json>(v); }
+json JsonMatrix(const Eigen::MatrixXd& m) { return io::JsonMatrix<json>(m); }
 
 json Figures(const surface::SurfaceFigures& f) {
   return {{"points", f.points},
@@ -124,23 +124,7 @@ json Paper(const PaperModeResult& paper) {
   return out;
 }
 
-}  // namespace
-
-namespace detail {
-
-json JsonVector(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-json JsonMatrix(const Eigen::MatrixXd& m) {
-  json rows = json::array();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    json row = json::array();
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-json SurfaceAnalysisJson(const MeasuredPoints& points, const surface::SurfaceAnalysis& analysis) {
+json AnalysisJson(const MeasuredPoints& points, const surface::SurfaceAnalysis& analysis) {
   const surface::ParaboloidFit& fit = analysis.best_fit;
   if (fit.points.size() != points.size() ||
       analysis.best_fit_axes.deviations.size() != points.size() ||
@@ -204,7 +188,12 @@ json SurfaceAnalysisJson(const MeasuredPoints& points, const surface::SurfaceAna
   return doc;
 }
 
-}  // namespace detail
+}  // namespace
+
+std::string SurfaceAnalysisJson(const MeasuredPoints& points,
+                                const surface::SurfaceAnalysis& analysis) {
+  return AnalysisJson(points, analysis).dump();
+}
 
 PaperModeResult RunPaperMode(const PointsTable& table) {
   std::vector<Eigen::Vector3d> raw;
@@ -240,7 +229,7 @@ std::string SurfaceResultsJson(const SurfaceJob& job, const MeasuredPoints& poin
       {"file_handedness", job.points_options.handedness == Handedness::kLeft ? "left" : "right"},
       {"design_focal_length_m", job.analysis.design_focal_length_m},
       {"snooping_alpha", job.analysis.best_fit.snooping_alpha}};
-  doc.update(detail::SurfaceAnalysisJson(points, analysis));
+  doc.update(AnalysisJson(points, analysis));
   doc["paper_mode"] = paper ? Paper(*paper) : json(nullptr);
   // Ids and names come from user files: invalid UTF-8 is replaced rather than thrown on.
   return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";

@@ -6,17 +6,19 @@
 #include <nlohmann/json.hpp>
 
 #include "rtcal/core/version.h"
+#include "rtcal/io/json_arrays.h"
+#include "rtcal/io/surface_results.h"
 #include "rtcal/report/project_report.h"
 
-#include "io/surface_output.h"
 #include "report_internal.h"
 
 namespace rtcal::report {
 namespace {
 
-using io::detail::JsonMatrix;
-using io::detail::JsonVector;
 using nlohmann::json;
+
+json JsonVector(const Eigen::Vector3d& v) { return io::JsonVector<json>(v); }
+json JsonMatrix(const Eigen::MatrixXd& m) { return io::JsonMatrix<json>(m); }
 
 constexpr const char* kCameraParameterUnits[camera::CollinearityModel::kNumParameters] = {
     "m", "m", "m", "m^-2", "m^-4", "m^-6", "m^-1", "m^-1", "1", "1"};
@@ -335,7 +337,8 @@ json Solver(const pipeline::ProjectRun& run) {
 
 json Surface(const pipeline::ProjectRun& run) {
   if (!run.surface) return nullptr;
-  json out = io::detail::SurfaceAnalysisJson(run.surface->points, run.surface->analysis);
+  // The same object as surface.json's analysis part, from the one writer of it.
+  json out = json::parse(io::SurfaceAnalysisJson(run.surface->points, run.surface->analysis));
   // A surface stage without the project's section (a run put together by hand): its defaults.
   const io::ProjectSurface s = run.project.surface.value_or(io::ProjectSurface{});
   out["design_focal_length_m"] = run.project.surface

@@ -29,6 +29,14 @@ struct PaperModeResult {
 /// reduction (the failure is recorded instead), only for a failed fit.
 RTCAL_EXPORT PaperModeResult RunPaperMode(const PointsTable& table);
 
+/// The analysis part of schema rtcal.surface/1 (docs/surface-results.md) as the text of one JSON
+/// object: the keys `paraboloid`, `quadric`, `blunders`, `focal_length`, `axes`, `ruze` and
+/// `points`, SI units; `points` are the analysed points, parallel to the analysis' per-point
+/// results. The project report embeds it in results.json. Throws `InvalidArgumentError` when
+/// `points` and the analysis disagree in length.
+RTCAL_EXPORT std::string SurfaceAnalysisJson(const MeasuredPoints& points,
+                                             const surface::SurfaceAnalysis& analysis);
+
 /// The JSON document (schema rtcal.surface/1).
 RTCAL_EXPORT std::string SurfaceResultsJson(const SurfaceJob& job, const MeasuredPoints& points,
                                             const surface::SurfaceAnalysis& analysis,
