@@ -15,6 +15,7 @@
 #include <ceres/ceres.h>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/geometry.h"
 
 namespace rtcal::adjust::internal {
 
@@ -71,45 +72,19 @@ class ImagePointEquation {
     const Eigen::Vector3d v(point[0] - pose[4], point[1] - pose[5], point[2] - pose[6]);
     const Eigen::Map<const Eigen::Quaterniond> cam_from_world(pose);
     const Eigen::Matrix3d rotation = cam_from_world.toRotationMatrix();
-    const Eigen::Vector3d p = rotation * v;
-    if (!(p.z() > 0.0)) return false;
-
-    const double inverse_z = 1.0 / p.z();
-    const double c = k[Model::kC];
-    const double nx = p.x() * inverse_z;
-    const double ny = p.y() * inverse_z;
-    const double xu = c * nx;
-    const double yu = c * ny;
-    const double r2 = xu * xu + yu * yu;
-    const double k1 = k[Model::kK1];
-    const double k2 = k[Model::kK2];
-    const double k3 = k[Model::kK3];
-    const double p1 = k[Model::kP1];
-    const double p2 = k[Model::kP2];
-    const double b1 = k[Model::kB1];
-    const double b2 = k[Model::kB2];
-    const double radial = r2 * (k1 + r2 * (k2 + r2 * k3));
-    const double xd = xu * (1.0 + radial) + p1 * (r2 + 2.0 * xu * xu) + 2.0 * p2 * xu * yu;
-    const double yd = yu * (1.0 + radial) + p2 * (r2 + 2.0 * yu * yu) + 2.0 * p1 * xu * yu;
-    residuals[0] = (k[Model::kX0] + (1.0 + b1) * xd + b2 * yd - observed_.x()) * inverse_sigma_;
-    residuals[1] = (k[Model::kY0] + yd - observed_.y()) * inverse_sigma_;
-    if (d_pose == nullptr && d_intrinsics == nullptr && d_point == nullptr) return true;
-
-    // d(x, y)/d(x_d, y_d): the affinity, whitened.
-    Eigen::Matrix2d affinity;
-    affinity << (1.0 + b1) * inverse_sigma_, b2 * inverse_sigma_, 0.0, inverse_sigma_;
-    // d(x_d, y_d)/d(x_u, y_u).
-    const double radial_slope = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);  // d radial / d r²
-    Eigen::Matrix2d distortion;
-    distortion(0, 0) = 1.0 + radial + 2.0 * xu * xu * radial_slope + 6.0 * p1 * xu + 2.0 * p2 * yu;
-    distortion(0, 1) = 2.0 * xu * yu * radial_slope + 2.0 * p1 * yu + 2.0 * p2 * xu;
-    distortion(1, 0) = distortion(0, 1);
-    distortion(1, 1) = 1.0 + radial + 2.0 * yu * yu * radial_slope + 6.0 * p2 * yu + 2.0 * p1 * xu;
-    const Eigen::Matrix2d image_from_ideal = affinity * distortion;
-    // d(x_u, y_u)/dp.
-    Eigen::Matrix<double, 2, 3> ideal_from_cam;
-    ideal_from_cam << c * inverse_z, 0.0, -xu * inverse_z, 0.0, c * inverse_z, -yu * inverse_z;
-    const Eigen::Matrix<double, 2, 3> image_from_cam = image_from_ideal * ideal_from_cam;
+    const bool any_jacobian = d_pose != nullptr || d_intrinsics != nullptr || d_point != nullptr;
+    Eigen::Vector2d image;
+    Eigen::Matrix<double, 2, 3> image_from_cam;
+    Eigen::Matrix<double, 2, Model::kNumParameters> image_from_intrinsics;
+    if (!Model::ImageFromCamWithJacobian(k, rotation * v, &image,
+                                         any_jacobian ? &image_from_cam : nullptr,
+                                         d_intrinsics ? &image_from_intrinsics : nullptr)) {
+      return false;
+    }
+    residuals[0] = (image.x() - observed_.x()) * inverse_sigma_;
+    residuals[1] = (image.y() - observed_.y()) * inverse_sigma_;
+    if (!any_jacobian) return true;
+    image_from_cam *= inverse_sigma_;  // whitened
     const Eigen::Matrix<double, 2, 3> image_from_world = image_from_cam * rotation;
 
     if (d_pose != nullptr) {
@@ -129,17 +104,7 @@ class ImagePointEquation {
     if (d_intrinsics != nullptr) {
       Eigen::Map<Eigen::Matrix<double, 2, Model::kNumParameters, Eigen::RowMajor>, 0, Stride> d(
           d_intrinsics, Stride(intrinsics_stride));
-      d.col(Model::kC) = image_from_ideal * Eigen::Vector2d(nx, ny);
-      d.col(Model::kX0) << inverse_sigma_, 0.0;
-      d.col(Model::kY0) << 0.0, inverse_sigma_;
-      const double r4 = r2 * r2;
-      d.col(Model::kK1) = affinity * Eigen::Vector2d(xu * r2, yu * r2);
-      d.col(Model::kK2) = affinity * Eigen::Vector2d(xu * r4, yu * r4);
-      d.col(Model::kK3) = affinity * Eigen::Vector2d(xu * r4 * r2, yu * r4 * r2);
-      d.col(Model::kP1) = affinity * Eigen::Vector2d(r2 + 2.0 * xu * xu, 2.0 * xu * yu);
-      d.col(Model::kP2) = affinity * Eigen::Vector2d(2.0 * xu * yu, r2 + 2.0 * yu * yu);
-      d.col(Model::kB1) << xd * inverse_sigma_, 0.0;
-      d.col(Model::kB2) << yd * inverse_sigma_, 0.0;
+      d = image_from_intrinsics * inverse_sigma_;
     }
     if (d_point != nullptr) JacobianBlock<2, 3>(d_point) = image_from_world;
     return true;
@@ -149,12 +114,6 @@ class ImagePointEquation {
   double inverse_sigma() const { return inverse_sigma_; }
 
  private:
-  static Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
-    Eigen::Matrix3d s;
-    s << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
-    return s;
-  }
-
   Eigen::Vector2d observed_;
   double inverse_sigma_;
 };
@@ -258,9 +217,6 @@ class DistanceCost final : public ceres::SizedCostFunction<1, 3, 3> {
   double inverse_sigma_;
 };
 
-/// The angle a − b wrapped into (−π, π].
-inline double WrapAngle(double angle) { return std::remainder(angle, 2.0 * M_PI); }
-
 /// A horizontal direction and a zenith angle from a theodolite: parameter blocks station point (3),
 /// target point (3), circle orientation (1). See rtcal/adjust/network.h for the angles' sense.
 class TheodoliteCost final : public ceres::SizedCostFunction<2, 3, 3, 1> {
@@ -278,19 +234,16 @@ class TheodoliteCost final : public ceres::SizedCostFunction<2, 3, 3, 1> {
     const Eigen::Map<const Eigen::Vector3d> target(parameters[1]);
     const double orientation = parameters[2][0];
     const Eigen::Vector3d d = target - station;
-    const double horizontal2 = d.x() * d.x() + d.y() * d.y();
-    const double horizontal = std::sqrt(horizontal2);
-    const double length2 = horizontal2 + d.z() * d.z();
+    const double horizontal = std::sqrt(d.x() * d.x() + d.y() * d.y());
     if (!(horizontal > 0.0)) return false;  // a plumb line has no azimuth
-    const double azimuth = std::atan2(d.x(), d.y());
+    const double azimuth = AzimuthElevationOf(d).x();
     const double zenith = std::atan2(horizontal, d.z());
-    residuals[0] = WrapAngle(azimuth - orientation - direction_) * inverse_sigma_direction_;
+    residuals[0] = WrappedAngle(azimuth - orientation - direction_) * inverse_sigma_direction_;
     residuals[1] = (zenith - zenith_) * inverse_sigma_zenith_;
     if (jacobians == nullptr) return true;
-    Eigen::Matrix<double, 2, 3> angles_from_target;
-    angles_from_target.row(0) << d.y() / horizontal2, -d.x() / horizontal2, 0.0;
-    angles_from_target.row(1) << d.z() * d.x() / (horizontal * length2),
-        d.z() * d.y() / (horizontal * length2), -horizontal / length2;
+    // The zenith angle is π/2 − elevation.
+    Eigen::Matrix<double, 2, 3> angles_from_target = AzimuthElevationJacobian(d);
+    angles_from_target.row(1) = -angles_from_target.row(1);
     angles_from_target.row(0) *= inverse_sigma_direction_;
     angles_from_target.row(1) *= inverse_sigma_zenith_;
     if (jacobians[0] != nullptr) {

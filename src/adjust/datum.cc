@@ -10,15 +10,10 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/geometry.h"
 
 namespace rtcal::adjust::internal {
 namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
-  Eigen::Matrix3d s;
-  s << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
-  return s;
-}
 
 /// Generators of a point-like 3-vector x: dx = t + ω × (x − centroid) + s (x − centroid).
 Eigen::Matrix<double, 3, 7> PointGenerators(const Eigen::Vector3d& x,
@@ -53,7 +48,7 @@ Eigen::MatrixXd SimilarityGenerators(const AdjustmentModel& model, int b,
       // World rotation ω changes R to R·exp(−[ω]×) = exp(−[Rω]×)·R; Ceres' quaternion tangent δ
       // is half the rotation vector applied on the left, so δ = −R ω / 2. The centre moves like
       // a point; interior parameters folded into the block do not move.
-      const orient::Rigid3 pose = model.CamFromWorld(block.owner);
+      const Rigid3d pose = model.CamFromWorld(block.owner);
       g.block<3, 3>(0, 3) = -0.5 * pose.rotation.toRotationMatrix();
       g.middleRows<3>(3) = PointGenerators(pose.OriginOfBInA(), centroid);
       break;

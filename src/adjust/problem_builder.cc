@@ -97,7 +97,7 @@ AdjustmentModel::AdjustmentModel(const Network& network,
     const Eigen::Quaterniond rotation = image.cam_from_world.rotation.normalized();
     std::copy(rotation.coeffs().data(), rotation.coeffs().data() + 4, images_[i].begin());
     const Eigen::Vector3d centre =
-        orient::Rigid3{rotation, image.cam_from_world.translation}.OriginOfBInA();
+        Rigid3d{rotation, image.cam_from_world.translation}.OriginOfBInA();
     std::copy(centre.data(), centre.data() + 3, images_[i].begin() + kPoseSize - 3);
   }
 
@@ -506,11 +506,11 @@ std::unique_ptr<ceres::Problem> AdjustmentModel::BuildProblem(
   return problem;
 }
 
-orient::Rigid3 AdjustmentModel::CamFromWorld(int image) const {
+Rigid3d AdjustmentModel::CamFromWorld(int image) const {
   const std::size_t i = static_cast<std::size_t>(image);
   const Eigen::Quaterniond rotation(Eigen::Map<const Eigen::Vector4d>(images_[i].data()));
-  return orient::Rigid3::FromRotationAndCentre(
-      rotation.normalized(), Eigen::Map<const Eigen::Vector3d>(images_[i].data() + 4));
+  return Rigid3d::FromRotationAndCentre(rotation.normalized(),
+                                        Eigen::Map<const Eigen::Vector3d>(images_[i].data() + 4));
 }
 
 Eigen::Vector3d AdjustmentModel::Point(int point) const {

@@ -99,7 +99,7 @@ class AdjustmentModel {
   double Sigma(const ObservationBlock& observation, int k) const;
 
   /// Current values.
-  orient::Rigid3 CamFromWorld(int image) const;
+  Rigid3d CamFromWorld(int image) const;
   Eigen::Vector3d Point(int point) const;
   camera::CollinearityModel CameraModel(int camera) const;
   double Orientation(int station) const;

@@ -16,25 +16,6 @@ constexpr const char* kParameterNames[CollinearityModel::kNumParameters] = {
     "c_m",       "x0_m",     "y0_m",     "k1_per_m2", "k2_per_m4",
     "k3_per_m6", "p1_per_m", "p2_per_m", "b1",        "b2"};
 
-// The 2×2 Jacobian d(x_d, y_d)/d(x_u, y_u) of CollinearityModel::Distort. Written out rather than
-// taken from ceres::Jet so that the library does not depend on Ceres; the tests check the inverse
-// it drives through round trips, and Distort itself against autodiff.
-Eigen::Matrix2d DistortionJacobian(const double* p, double x, double y) {
-  using M = CollinearityModel;
-  const double r2 = x * x + y * y;
-  const double radial = r2 * (p[M::kK1] + r2 * (p[M::kK2] + r2 * p[M::kK3]));
-  // d(radial)/d(r²)
-  const double dradial = p[M::kK1] + r2 * (2.0 * p[M::kK2] + 3.0 * r2 * p[M::kK3]);
-  const double p1 = p[M::kP1];
-  const double p2 = p[M::kP2];
-  Eigen::Matrix2d jacobian;
-  jacobian(0, 0) = 1.0 + radial + 2.0 * x * x * dradial + 6.0 * p1 * x + 2.0 * p2 * y;
-  jacobian(0, 1) = 2.0 * x * y * dradial + 2.0 * p1 * y + 2.0 * p2 * x;
-  jacobian(1, 0) = 2.0 * x * y * dradial + 2.0 * p2 * x + 2.0 * p1 * y;
-  jacobian(1, 1) = 1.0 + radial + 2.0 * y * y * dradial + 6.0 * p2 * y + 2.0 * p1 * x;
-  return jacobian;
-}
-
 Eigen::Vector2d Distorted(const double* p, const Eigen::Vector2d& ideal) {
   Eigen::Vector2d distorted;
   CollinearityModel::Distort(p, ideal.x(), ideal.y(), &distorted.x(), &distorted.y());

@@ -92,28 +92,4 @@ UtmUps SiteFrame::UtmUpsFromPointInSite(const Eigen::Vector3d& point_in_site, in
   return UtmUpsFromGeodetic(geodetic, zone);
 }
 
-// Plain trigonometry: GeographicLib has no azimuth/elevation helper for a local vector.
-AzimuthElevation AzimuthElevationFromDirection(const Eigen::Vector3d& direction_in_site) {
-  const double length = direction_in_site.norm();
-  if (!std::isfinite(length) || length == 0.0) {
-    throw InvalidArgumentError("direction_in_site", "a finite, non-zero vector",
-                               fmt::format("({}, {}, {})", direction_in_site.x(),
-                                           direction_in_site.y(), direction_in_site.z()));
-  }
-  const double horizontal = std::hypot(direction_in_site.x(), direction_in_site.y());
-  AzimuthElevation result;
-  result.elevation_rad = std::atan2(direction_in_site.z(), horizontal);
-  if (horizontal > 0.0) {
-    result.azimuth_rad = std::atan2(direction_in_site.x(), direction_in_site.y());
-    if (result.azimuth_rad < 0.0) result.azimuth_rad += 2.0 * kPi;
-  }
-  return result;
-}
-
-Eigen::Vector3d DirectionFromAzimuthElevation(const AzimuthElevation& direction) {
-  const double cos_elevation = std::cos(direction.elevation_rad);
-  return {cos_elevation * std::sin(direction.azimuth_rad),
-          cos_elevation * std::cos(direction.azimuth_rad), std::sin(direction.elevation_rad)};
-}
-
 }  // namespace rtcal::geo

@@ -308,7 +308,7 @@ BalNetwork ToNetwork(const BalProblem& problem) {
     network.cameras.push_back({CameraId(i),
                                camera::CollinearityModel(parameters),
                                {Parameter::kC, Parameter::kK1, Parameter::kK2}});
-    orient::Rigid3 cam_from_world;
+    Rigid3d cam_from_world;
     cam_from_world.rotation = (kRtcalFromBalCam * BalRotation(bal)).normalized();
     cam_from_world.translation =
         kRtcalFromBalCam * Eigen::Vector3d(bal[kBalTx], bal[kBalTy], bal[kBalTz]);
@@ -382,7 +382,7 @@ BalProblem FromAdjustment(const BalProblem& problem, const BalNetwork& converted
     bal[kBalK1] = parameters[Parameter::kK1] * f * f;
     bal[kBalK2] = parameters[Parameter::kK2] * f * f * f * f;
     // Back to BAL's frame: R = M⁻¹·R', t = M⁻¹·t' (M is its own inverse).
-    const orient::Rigid3& pose = result.images[i].cam_from_world;
+    const Rigid3d& pose = result.images[i].cam_from_world;
     const Eigen::AngleAxisd rotation(kRtcalFromBalCam.conjugate() * pose.rotation);
     const Eigen::Vector3d rodrigues = rotation.angle() * rotation.axis();
     const Eigen::Vector3d translation = kRtcalFromBalCam.conjugate() * pose.translation;

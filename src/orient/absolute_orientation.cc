@@ -138,7 +138,7 @@ struct DistanceError {
 
 }  // namespace
 
-std::vector<ModelPoint> TransformModel(const Similarity3& world_from_model,
+std::vector<ModelPoint> TransformModel(const Similarity3d& world_from_model,
                                        const std::vector<ModelPoint>& points) {
   std::vector<ModelPoint> result;
   result.reserve(points.size());
@@ -148,8 +148,8 @@ std::vector<ModelPoint> TransformModel(const Similarity3& world_from_model,
   return result;
 }
 
-Similarity3 SimilarityClosedForm(const std::vector<Eigen::Vector3d>& points_in_model,
-                                 const std::vector<Eigen::Vector3d>& points_in_world) {
+Similarity3d SimilarityClosedForm(const std::vector<Eigen::Vector3d>& points_in_model,
+                                  const std::vector<Eigen::Vector3d>& points_in_world) {
   if (points_in_model.size() != points_in_world.size()) {
     throw InvalidArgumentError(
         "points_in_world", "as many points as points_in_model",
@@ -312,7 +312,7 @@ AbsoluteOrientationResult OrientAbsolutely(const AbsoluteOrientationProblem& pro
   Eigen::Matrix3d start_rotation = Eigen::Matrix3d::Identity();
   Eigen::Vector3d position = options.datum_origin_in_world;
   if (full_closed_form) {
-    const Similarity3 start = SimilarityClosedForm(full_model, full_world);
+    const Similarity3d start = SimilarityClosedForm(full_model, full_world);
     scale = start.scale;
     start_rotation = start.rotation.toRotationMatrix();
     position = start * reference;

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/geometry.h"
 #include "rtcal/core/units.h"
 
 #include "orient/least_squares.h"
@@ -34,14 +35,7 @@ IntersectionResult IntersectPoint(const std::vector<IntersectionRay>& rays,
     directions.push_back(
         (rays[i].cam_from_world.rotation.conjugate() * ray.ray_in_cam).normalized());
   }
-  double max_angle_rad = 0.0;
-  for (std::size_t i = 0; i < directions.size(); ++i) {
-    for (std::size_t j = i + 1; j < directions.size(); ++j) {
-      const double angle =
-          std::atan2(directions[i].cross(directions[j]).norm(), directions[i].dot(directions[j]));
-      max_angle_rad = std::max(max_angle_rad, angle);
-    }
-  }
+  const double max_angle_rad = LargestAngleBetween(directions);
   if (max_angle_rad < options.min_intersection_angle_rad) {
     throw GeometryError(fmt::format(
         "near-parallel rays: the largest intersection angle is {:.6g} deg, below the limit of "
@@ -49,18 +43,9 @@ IntersectionResult IntersectPoint(const std::vector<IntersectionRay>& rays,
         max_angle_rad / kDegree, options.min_intersection_angle_rad / kDegree));
   }
 
-  // Linear start: the point with the least sum of squared distances to the rays,
-  // Σ (I − d·dᵀ)(X − C) = 0. Written here because cv::triangulatePoints takes exactly two views
-  // and works on projection matrices without the distortion model.
-  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d right = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < rays.size(); ++i) {
-    const Eigen::Matrix3d projector =
-        Eigen::Matrix3d::Identity() - directions[i] * directions[i].transpose();
-    normal += projector;
-    right += projector * centres[i];
-  }
-  Eigen::Vector3d point_in_world = normal.ldlt().solve(right);
+  // Linear start: the point nearest to all rays (not cv::triangulatePoints, which takes exactly
+  // two views and works on projection matrices without the distortion model).
+  Eigen::Vector3d point_in_world = NearestPointToRays(centres, directions);
 
   // Refinement on the collinearity equations; the cameras are held.
   std::vector<Eigen::Quaterniond> rotations;

@@ -21,7 +21,7 @@ constexpr std::size_t kIntersectionMinimum = 2;
 
 // Resects `image` on the points of `known` it sees; false (reason set) when it cannot.
 bool TryResect(const NetworkImage& image, const std::map<std::string, Eigen::Vector3d>& known,
-               Rigid3* cam_from_world, std::string* reason) {
+               Rigid3d* cam_from_world, std::string* reason) {
   std::vector<ResectionPoint> points;
   for (const ImageMeasurement& m : image.measurements) {
     const auto it = known.find(m.point_id);
@@ -58,7 +58,7 @@ NetworkInitialisation InitialiseNetwork(const std::vector<NetworkImage>& images,
   // 1. Images resected on control.
   std::map<std::string, std::string> image_reasons;
   for (const NetworkImage& image : images) {
-    Rigid3 pose;
+    Rigid3d pose;
     std::string reason;
     if (TryResect(image, result.points_in_world, &pose, &reason)) {
       result.cam_from_world[image.id] = pose;
@@ -107,22 +107,15 @@ NetworkInitialisation InitialiseNetwork(const std::vector<NetworkImage>& images,
       in_model.push_back(point.point_in_model);
       in_world.push_back(it->second);
     }
-    Similarity3 world_from_model;
+    Similarity3d world_from_model;
     try {
       world_from_model = SimilarityClosedForm(in_model, in_world);
     } catch (const GeometryError&) {
       result.model_frame_only = true;
       result.points_in_world.clear();  // control that cannot be used would mix two frames
     }
-    const auto to_world = [&world_from_model](const Rigid3& cam_from_model) {
-      // The model's scale does not enter a camera frame: the rotation is R_cam_from_model ·
-      // R_world_from_modelᵀ and the projection centre is mapped into the world.
-      const Eigen::Vector3d centre_in_world = world_from_model * cam_from_model.OriginOfBInA();
-      return Rigid3::FromRotationAndCentre(
-          cam_from_model.rotation * world_from_model.rotation.conjugate(), centre_in_world);
-    };
-    result.cam_from_world[left.id] = to_world(Rigid3{});
-    result.cam_from_world[right.id] = to_world(model.right_from_left);
+    result.cam_from_world[left.id] = world_from_model.MapPose(Rigid3d{});
+    result.cam_from_world[right.id] = world_from_model.MapPose(model.right_from_left);
     for (const ModelPoint& point : model.model_points) {
       if (!result.points_in_world.count(point.id)) {
         result.points_in_world[point.id] = world_from_model * point.point_in_model;
@@ -162,7 +155,7 @@ NetworkInitialisation InitialiseNetwork(const std::vector<NetworkImage>& images,
     }
     for (const NetworkImage& image : images) {
       if (result.cam_from_world.count(image.id)) continue;
-      Rigid3 pose;
+      Rigid3d pose;
       std::string reason;
       if (TryResect(image, result.points_in_world, &pose, &reason)) {
         result.cam_from_world[image.id] = pose;

@@ -13,6 +13,7 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/geometry.h"
 #include "rtcal/orient/intersection.h"
 
 #include "orient/least_squares.h"
@@ -23,12 +24,6 @@ namespace {
 // Five parameters need five pairs; one more gives the redundancy that makes σ0 and the standard
 // errors meaningful.
 constexpr std::size_t kMinPairs = 6;
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
 
 }  // namespace
 
@@ -114,11 +109,11 @@ RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left
   for (int pass = 0; pass < 2; ++pass) {
     result.inliers.assign(pairs.size(), false);
     problem = std::make_unique<ceres::Problem>();
-    const Rigid3 start_right = Rigid3::FromRotationAndCentre(right_from_left, right_centre);
+    const Rigid3d start_right = Rigid3d::FromRotationAndCentre(right_from_left, right_centre);
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       if (!candidates[i]) continue;
       try {
-        points[i] = IntersectPoint({{left_camera, Rigid3{}, pairs[i].left},
+        points[i] = IntersectPoint({{left_camera, Rigid3d{}, pairs[i].left},
                                     {right_camera, start_right, pairs[i].right}},
                                    start_options)
                         .point_in_world;
@@ -149,7 +144,7 @@ RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left
     right_from_left.normalize();
     right_centre.normalize();
     if (pass == 1) break;
-    const Rigid3 refined = Rigid3::FromRotationAndCentre(right_from_left, right_centre);
+    const Rigid3d refined = Rigid3d::FromRotationAndCentre(right_from_left, right_centre);
     const Eigen::Matrix3d essential =
         Skew(refined.translation) * refined.rotation.toRotationMatrix();
     std::vector<bool> readmitted(pairs.size(), false);
@@ -177,7 +172,7 @@ RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left
   result.covariance.bottomRightCorner<2, 2>() = blocks[2];
   result.rotation_sigma_rad = result.covariance.diagonal().head<3>().cwiseSqrt();
   result.base_direction_sigma_rad = blocks[2].diagonal().cwiseSqrt();
-  result.right_from_left = Rigid3::FromRotationAndCentre(right_from_left, right_centre);
+  result.right_from_left = Rigid3d::FromRotationAndCentre(right_from_left, right_centre);
   result.right_centre_in_model = right_centre;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     if (result.inliers[i]) result.model_points.push_back({pairs[i].id, points[i]});

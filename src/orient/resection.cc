@@ -120,7 +120,7 @@ ResectionResult Resect(const camera::CollinearityModel& camera,
   result.covariance.bottomRightCorner<3, 3>() = blocks[2];
   result.rotation_sigma_rad = result.covariance.diagonal().head<3>().cwiseSqrt();
   result.centre_sigma_m = blocks[2].diagonal().cwiseSqrt();
-  result.cam_from_world = Rigid3::FromRotationAndCentre(cam_from_world, centre_in_world);
+  result.cam_from_world = Rigid3d::FromRotationAndCentre(cam_from_world, centre_in_world);
   result.centre_in_world = centre_in_world;
   result.inliers = inliers;
   for (const ResectionPoint& point : points) {

@@ -282,13 +282,9 @@ void InitialOrientation(const io::Project& project,
                              "fixes it)",
                              held));
   }
-  const orient::Similarity3& world_from_model = absolute.world_from_model;
+  const Similarity3d& world_from_model = absolute.world_from_model;
   for (auto& [id, point] : start.points_in_world) point = world_from_model * point;
-  for (auto& [id, pose] : start.cam_from_world) {
-    const Eigen::Vector3d centre = world_from_model * pose.OriginOfBInA();
-    const Eigen::Quaterniond rotation = pose.rotation * world_from_model.rotation.conjugate();
-    pose = orient::Rigid3::FromRotationAndCentre(rotation.normalized(), centre);
-  }
+  for (auto& [id, pose] : start.cam_from_world) pose = world_from_model.MapPose(pose);
   start.model_frame_only = false;
 }
 

@@ -4,9 +4,9 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/geometry.h"
 #include "rtcal/core/statistics.h"
 
-#include "range/direction_math.h"
 #include "range/evaluation_internal.h"
 #include "range/time_checks.h"
 

@@ -8,8 +8,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
-
-#include "range/direction_math.h"
+#include "rtcal/core/geometry.h"
 
 namespace rtcal::range {
 namespace {
@@ -19,20 +18,6 @@ namespace {
 constexpr double kMaxElevation_rad = 89.5 * kDegree;
 
 std::string Where(double time_s) { return fmt::format("epoch {:.6f} s", time_s); }
-
-// The point nearest all rays in the least-squares sense: Σ (I − uuᵀ)(X − S) = 0.
-Eigen::Vector3d NearestPoint(const std::vector<Eigen::Vector3d>& origins,
-                             const std::vector<Eigen::Vector3d>& directions) {
-  Eigen::Matrix3d n = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < origins.size(); ++k) {
-    const Eigen::Matrix3d projector =
-        Eigen::Matrix3d::Identity() - directions[k] * directions[k].transpose();
-    n += projector;
-    b += projector * origins[k];
-  }
-  return n.ldlt().solve(b);
-}
 
 }  // namespace
 
@@ -49,22 +34,16 @@ TrackPoint IntersectRays(const std::vector<StationModel>& stations, const std::v
     const StationModel& station = stations[ray.station];
     origins.push_back(station.position_in_site());
     directions.push_back(station.local_from_site().transpose() *
-                         DirectionOf(ray.azimuth_elevation));
+                         DirectionOfAzimuthElevation(ray.azimuth_elevation));
   }
-  double max_angle = 0.0;
-  for (std::size_t i = 0; i < rays.size(); ++i) {
-    for (std::size_t j = i + 1; j < rays.size(); ++j) {
-      max_angle = std::max(max_angle, std::atan2(directions[i].cross(directions[j]).norm(),
-                                                 directions[i].dot(directions[j])));
-    }
-  }
+  const double max_angle = LargestAngleBetween(directions);
   if (max_angle < options.min_intersection_angle_rad) {
     throw GeometryError(fmt::format(
         "{}: the rays are near-parallel (largest angle between two rays {:.4f}°, at least {:.4f}° "
         "needed): the distance along them is undetermined",
         Where(time_s), max_angle / kDegree, options.min_intersection_angle_rad / kDegree));
   }
-  Eigen::Vector3d point = NearestPoint(origins, directions);
+  Eigen::Vector3d point = NearestPointToRays(origins, directions);
   for (std::size_t k = 0; k < rays.size(); ++k) {
     if ((point - origins[k]).dot(directions[k]) <= 0.0) {
       throw GeometryError(fmt::format("{}: the rays meet behind station '{}'", Where(time_s),

@@ -6,11 +6,11 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/geometry.h"
 #include "rtcal/core/units.h"
 #include "rtcal/geo/site_frame.h"
 
 #include "core/seeded_random.h"
-#include "range/direction_math.h"
 #include "range/station_model.h"
 
 namespace rtcal::range {

@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/geometry.h"
 
-#include "range/direction_math.h"
 #include "range/time_checks.h"
 
 namespace rtcal::range {
@@ -193,7 +193,7 @@ Eigen::Matrix<double, 2, 3> StationModel::PointJacobian(
 Eigen::MatrixXd StationModel::SystematicJacobian(const Eigen::Vector3d& point_in_site,
                                                  const Eigen::Vector2d& azimuth_elevation) const {
   const Eigen::Matrix<double, 2, 3> point = PointJacobian(point_in_site);
-  const Eigen::Vector3d d_local = DirectionOf(azimuth_elevation);
+  const Eigen::Vector3d d_local = DirectionOfAzimuthElevation(azimuth_elevation);
   const Eigen::Matrix<double, 2, 3> direction = AzimuthElevationJacobian(d_local);
   Eigen::MatrixXd g(2, 6);
   if (camera_) {

@@ -21,7 +21,7 @@ namespace {
 
 // A camera at `centre` looking at `aim`, its image x horizontal (perpendicular to the world z
 // axis) before `roll` about the optical axis.
-orient::Rigid3 LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& aim, double roll) {
+Rigid3d LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& aim, double roll) {
   const Eigen::Vector3d z = (aim - centre).normalized();
   const Eigen::Vector3d reference =
       std::abs(z.z()) > 0.999 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
@@ -33,7 +33,7 @@ orient::Rigid3 LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& aim,
   cam_from_world.row(2) = z.transpose();
   cam_from_world =
       Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix() * cam_from_world;
-  return orient::Rigid3::FromRotationAndCentre(Eigen::Quaterniond(cam_from_world), centre);
+  return Rigid3d::FromRotationAndCentre(Eigen::Quaterniond(cam_from_world), centre);
 }
 
 const ScenarioCamera& FindCamera(const Scenario& scenario, const std::string& id) {
@@ -133,10 +133,8 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     for (int k = 0; k < 2; ++k) {
       const Eigen::Vector3d centre((k == 0 ? -0.5 : 0.5) * stations.base_m, 0.0,
                                    stations.distance_m);
-      truth.images.push_back({names[k],
-                              station_camera.id,
-                              orient::Rigid3::FromRotationAndCentre(rotation, centre),
-                              {}});
+      truth.images.push_back(
+          {names[k], station_camera.id, Rigid3d::FromRotationAndCentre(rotation, centre), {}});
     }
   } else {
     const double radius = 0.5 * reflector.diameter_m;

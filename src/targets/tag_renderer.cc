@@ -106,7 +106,7 @@ Eigen::Vector3d SceneTag::CornerInWorld(int k) const {
 }
 
 std::vector<SceneTag> TagsOnPlane(int columns, int rows, int first_id, double pitch_m,
-                                  double size_m, const orient::Rigid3& world_from_board) {
+                                  double size_m, const Rigid3d& world_from_board) {
   if (columns < 1 || rows < 1) {
     throw InvalidArgumentError("columns, rows", ">= 1", fmt::format("{} × {}", columns, rows));
   }

@@ -132,7 +132,7 @@ struct TheodoliteByFormula {
     const double dx = target[0] - station[0];
     const double dy = target[1] - station[1];
     const double dz = target[2] - station[2];
-    r[0] = WrapAngle(std::atan2(dx, dy) - orientation[0] - direction) / sd;
+    r[0] = WrappedAngle(std::atan2(dx, dy) - orientation[0] - direction) / sd;
     r[1] = (std::atan2(std::hypot(dx, dy), dz) - zenith) / sz;
     return true;
   }

@@ -13,7 +13,7 @@ constexpr double kHalfSensorX = 0.018;
 constexpr double kHalfSensorY = 0.012;
 
 /// A camera at `centre` looking at `target`, rolled by `roll` about its axis.
-orient::Rigid3 LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& target, double roll) {
+Rigid3d LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& target, double roll) {
   const Eigen::Vector3d z = (target - centre).normalized();
   const Eigen::Vector3d up =
       std::abs(z.z()) > 0.99 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
@@ -24,7 +24,7 @@ orient::Rigid3 LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& targ
   const Eigen::Matrix3d cam_from_world =
       Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
       world_from_cam.transpose();
-  return orient::Rigid3::FromRotationAndCentre(Eigen::Quaterniond(cam_from_world), centre);
+  return Rigid3d::FromRotationAndCentre(Eigen::Quaterniond(cam_from_world), centre);
 }
 
 }  // namespace
@@ -120,7 +120,7 @@ SimulatedNetwork SimulateConvergentNetwork(const NetworkSpec& spec, std::mt19937
     const Eigen::Quaterniond rotation =
         Eigen::Quaterniond(Eigen::AngleAxisd(angle.norm(), angle.normalized())) *
         image.cam_from_world.rotation;
-    image.cam_from_world = orient::Rigid3::FromRotationAndCentre(rotation.normalized(), centre);
+    image.cam_from_world = Rigid3d::FromRotationAndCentre(rotation.normalized(), centre);
   }
   if (spec.self_calibration) {
     // Start the interior orientation at nominal values: no distortion, centred principal point.

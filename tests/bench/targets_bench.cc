@@ -28,8 +28,8 @@ const targets::GreyImage& Scene() {
     // Camera looking along +z of the board (the printed faces are towards −z).
     const Eigen::Vector3d camera_centre = centre + tilt * Eigen::Vector3d(0, 0, -3.0);
     const Eigen::Quaterniond cam_from_world(tilt.transpose());
-    targets::TagRenderCamera camera{
-        model, sensor, orient::Rigid3::FromRotationAndCentre(cam_from_world, camera_centre)};
+    targets::TagRenderCamera camera{model, sensor,
+                                    Rigid3d::FromRotationAndCentre(cam_from_world, camera_centre)};
     targets::TagRenderOptions options;
     options.supersampling = 2;
     options.blur_sigma_px = 0.8;

@@ -155,6 +155,51 @@ TEST_P(CameraModelSuite, AutodiffJacobiansAgreeWithNumericDifferentiation) {
             << worst << '\n';
 }
 
+// The analytic projection Jacobian (what the bundle adjustment's cost functions use) against
+// automatic differentiation of the templated projection, and the distortion Jacobian the ray
+// inversion's Newton steps use against that of Distort.
+TEST_P(CameraModelSuite, AnalyticJacobiansAgreeWithAutodiff) {
+  const CameraCase& camera = GetParam();
+  constexpr int kN = CollinearityModel::kNumParameters;
+  using Jet = ceres::Jet<double, kN + 3>;
+  for (const Eigen::Vector2d& measurement : camera.MeasurementGrid(5, 4)) {
+    const RayResult ray = camera.model.CamFromImage(camera.ImageFromMeasurement(measurement));
+    ASSERT_TRUE(ray.ok());
+    const Eigen::Vector3d point_in_cam = 7.5 * ray.ray_in_cam;
+    Jet parameters[kN];
+    for (int i = 0; i < kN; ++i) parameters[i] = Jet(camera.model.data()[i], i);
+    Jet point[3];
+    for (int i = 0; i < 3; ++i) point[i] = Jet(point_in_cam[i], kN + i);
+    Jet image[2];
+    ASSERT_TRUE(CollinearityModel::ImageFromCam(parameters, point, image));
+    Eigen::Vector2d analytic;
+    Eigen::Matrix<double, 2, 3> image_from_cam;
+    Eigen::Matrix<double, 2, kN> image_from_parameters;
+    ASSERT_TRUE(CollinearityModel::ImageFromCamWithJacobian(
+        camera.model.data(), point_in_cam, &analytic, &image_from_cam, &image_from_parameters));
+    for (int row = 0; row < 2; ++row) {
+      EXPECT_NEAR(analytic[row], image[row].a, 1e-15);
+      const Eigen::Matrix<double, 1, kN + 3> autodiff = image[row].v.transpose();
+      const double scale = autodiff.norm();
+      EXPECT_LT((image_from_parameters.row(row) - autodiff.head<kN>()).norm(), 1e-12 * scale);
+      EXPECT_LT((image_from_cam.row(row) - autodiff.tail<3>()).norm(), 1e-12 * scale);
+    }
+    const Eigen::Vector2d ideal = camera.model.c_m() * point_in_cam.head<2>() / point_in_cam.z();
+    using Jet2 = ceres::Jet<double, 2>;
+    Jet2 distorted[2];
+    const auto& p = camera.model.parameters();
+    Jet2 constants[kN];
+    for (int i = 0; i < kN; ++i) constants[i] = Jet2(p[static_cast<std::size_t>(i)]);
+    CollinearityModel::Distort(constants, Jet2(ideal.x(), 0), Jet2(ideal.y(), 1), &distorted[0],
+                               &distorted[1]);
+    const Eigen::Matrix2d jacobian =
+        CollinearityModel::DistortionJacobian(camera.model.data(), ideal.x(), ideal.y());
+    for (int row = 0; row < 2; ++row) {
+      EXPECT_LT((jacobian.row(row) - distorted[row].v.transpose()).norm(), 1e-13);
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Cameras, CameraModelSuite, ::testing::ValuesIn(AllCameraCases()),
                          testing::CaseName);
 

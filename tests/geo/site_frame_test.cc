@@ -125,26 +125,6 @@ TEST(SiteFrame, AxesAreEastNorthUp) {
               0.0, 1e-15);
 }
 
-TEST(AzimuthElevation, ReportsSurveyorsAngles) {
-  const AzimuthElevation east = AzimuthElevationFromDirection({2.0, 0.0, 0.0});
-  EXPECT_NEAR(east.azimuth_rad, 90.0 * kDegree, 1e-15);
-  EXPECT_NEAR(east.elevation_rad, 0.0, 1e-15);
-  const AzimuthElevation north_west_up = AzimuthElevationFromDirection({-1.0, 1.0, std::sqrt(2.0)});
-  EXPECT_NEAR(north_west_up.azimuth_rad, 315.0 * kDegree, 1e-14);
-  EXPECT_NEAR(north_west_up.elevation_rad, 45.0 * kDegree, 1e-14);
-  const AzimuthElevation zenith = AzimuthElevationFromDirection({0.0, 0.0, 3.0});
-  EXPECT_EQ(zenith.azimuth_rad, 0.0);
-  EXPECT_NEAR(zenith.elevation_rad, 90.0 * kDegree, 1e-15);
-  std::mt19937 rng(3);
-  std::normal_distribution<double> component(0.0, 1.0);
-  for (int i = 0; i < 50; ++i) {
-    const Eigen::Vector3d direction(component(rng), component(rng), component(rng));
-    const Eigen::Vector3d back =
-        DirectionFromAzimuthElevation(AzimuthElevationFromDirection(direction));
-    EXPECT_LT((back - direction.normalized()).norm(), 1e-14);
-  }
-}
-
 TEST(Geodetic, RejectsBadInputWithReasons) {
   EXPECT_THAT(
       [] {
@@ -152,7 +132,6 @@ TEST(Geodetic, RejectsBadInputWithReasons) {
       },
       ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("latitude_rad")));
   EXPECT_THROW(SiteFrame(Geodetic{0.0, std::nan(""), 0.0}), InvalidArgumentError);
-  EXPECT_THROW(AzimuthElevationFromDirection(Eigen::Vector3d::Zero()), InvalidArgumentError);
   EXPECT_THROW(UtmUpsFromGeodetic(Degrees(40.0, -83.0, 0.0), 61), InvalidArgumentError);
   // UTM zone 31 cannot reach 83° W.
   EXPECT_THROW(UtmUpsFromGeodetic(Degrees(40.0, -83.0, 0.0), 31), InvalidArgumentError);

@@ -22,8 +22,8 @@ using ::testing::HasSubstr;
 using testing::kNoiseFreeRelative;
 
 // A model at model scale (≈ 1:60, millimetre-ish numbers in metres), tilted and turned.
-Similarity3 TrueWorldFromModel() {
-  Similarity3 truth;
+Similarity3d TrueWorldFromModel() {
+  Similarity3d truth;
   truth.scale = 60.0;
   truth.rotation = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
                    Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitX()) *
@@ -40,7 +40,7 @@ struct Scene {
 // `count` points in the world (a 12 m box), their model coordinates exact.
 Scene MakeScene(int count, std::mt19937& rng) {
   Scene scene;
-  const Similarity3 model_from_world = TrueWorldFromModel().Inverse();
+  const Similarity3d model_from_world = TrueWorldFromModel().Inverse();
   scene.world = testing::PointCloud(count, {120.0, -40.0, 230.0}, {6.0, 6.0, 2.0}, rng);
   for (std::size_t i = 0; i < scene.world.size(); ++i) {
     scene.model.push_back({"p" + std::to_string(i), model_from_world * scene.world[i]});
@@ -48,8 +48,8 @@ Scene MakeScene(int count, std::mt19937& rng) {
   return scene;
 }
 
-void ExpectTruth(const Similarity3& estimate, double relative) {
-  const Similarity3 truth = TrueWorldFromModel();
+void ExpectTruth(const Similarity3d& estimate, double relative) {
+  const Similarity3d truth = TrueWorldFromModel();
   EXPECT_NEAR(estimate.scale, truth.scale, relative * truth.scale);
   EXPECT_LT(estimate.rotation.angularDistance(truth.rotation), relative);
   EXPECT_LT((estimate.translation - truth.translation).norm(), relative * truth.translation.norm());
@@ -144,7 +144,7 @@ TEST(OrientAbsolutely, LevellingAndOneDistanceFixScaleAndTiltOnly) {
   AbsoluteOrientationProblem problem;
   problem.model_points = scene.model;
   LevellingPlane rim;
-  const Similarity3 model_from_world = TrueWorldFromModel().Inverse();
+  const Similarity3d model_from_world = TrueWorldFromModel().Inverse();
   for (int i = 0; i < 8; ++i) {
     const double angle = 2.0 * kPi * i / 8.0;
     const Eigen::Vector3d on_rim(120.0 + 6.0 * std::cos(angle), -40.0 + 6.0 * std::sin(angle),
@@ -176,7 +176,7 @@ TEST(OrientAbsolutely, LevellingAndOneDistanceFixScaleAndTiltOnly) {
 // rim is a plane in the model; `tilt` turns it in the world about x (0: level).
 AbsoluteOrientationProblem RimHeightControl(double tilt) {
   AbsoluteOrientationProblem problem;
-  const Similarity3 model_from_world = TrueWorldFromModel().Inverse();
+  const Similarity3d model_from_world = TrueWorldFromModel().Inverse();
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Vector3d centre(120.0, -40.0, 230.0);
   auto add = [&](const std::string& id, const Eigen::Vector3d& world, ControlKind kind) {
@@ -199,7 +199,7 @@ AbsoluteOrientationProblem RimHeightControl(double tilt) {
 TEST(OrientAbsolutely, ALevelRimsHeightsTakeTheUpSideFromTheHint) {
   // Equal heights on a plane leave a height regression nothing but noise (here: nothing) along
   // the plane's normal; the side the hint points to is up.
-  const Similarity3 model_from_world = TrueWorldFromModel().Inverse();
+  const Similarity3d model_from_world = TrueWorldFromModel().Inverse();
   const Eigen::Vector3d model_up = model_from_world.rotation * Eigen::Vector3d::UnitZ();
   for (const double hint_sign : {1.0, -1.0}) {
     SCOPED_TRACE(hint_sign);

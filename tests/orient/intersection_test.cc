@@ -22,11 +22,11 @@ using testing::LookAt;
 using testing::Project;
 using testing::TestCamera;
 
-std::vector<IntersectionRay> Rays(const std::vector<Rigid3>& cameras, const Eigen::Vector3d& point,
+std::vector<IntersectionRay> Rays(const std::vector<Rigid3d>& cameras, const Eigen::Vector3d& point,
                                   double sigma_m, std::mt19937* rng) {
   std::normal_distribution<double> noise(0.0, sigma_m);
   std::vector<IntersectionRay> rays;
-  for (const Rigid3& cam_from_world : cameras) {
+  for (const Rigid3d& cam_from_world : cameras) {
     Eigen::Vector2d xy = Project(TestCamera(), cam_from_world, point);
     if (rng != nullptr) xy += Eigen::Vector2d(noise(*rng), noise(*rng));
     rays.push_back({TestCamera(), cam_from_world, {xy, sigma_m}});
@@ -34,7 +34,7 @@ std::vector<IntersectionRay> Rays(const std::vector<Rigid3>& cameras, const Eige
   return rays;
 }
 
-std::vector<Rigid3> ThreeStations() {
+std::vector<Rigid3d> ThreeStations() {
   const Eigen::Vector3d target(0.0, 0.0, 3.0);
   return {LookAt({-6.0, -15.0, 1.5}, target), LookAt({6.0, -15.0, 1.6}, target),
           LookAt({0.0, -14.0, 6.0}, target)};
@@ -76,14 +76,14 @@ TEST(IntersectPoint, NoisyRaysGiveAConsistentVarianceFactor) {
 
 TEST(IntersectPoint, NearParallelRaysAreAnError) {
   const Eigen::Vector3d point(0.0, 40.0, 3.0);
-  const std::vector<Rigid3> cameras = {LookAt({-0.1, -15.0, 1.5}, point),
-                                       LookAt({0.1, -15.0, 1.5}, point)};
+  const std::vector<Rigid3d> cameras = {LookAt({-0.1, -15.0, 1.5}, point),
+                                        LookAt({0.1, -15.0, 1.5}, point)};
   EXPECT_THAT([&] { IntersectPoint(Rays(cameras, point, 1e-6, nullptr)); },
               ::testing::ThrowsMessage<GeometryError>(HasSubstr("intersection angle")));
 }
 
 TEST(IntersectPoint, OneRayIsAnError) {
-  const std::vector<Rigid3> cameras = {ThreeStations()[0]};
+  const std::vector<Rigid3d> cameras = {ThreeStations()[0]};
   EXPECT_THAT(
       [&] {
         IntersectPoint(Rays(cameras, {0.0, 0.0, 3.0}, 1e-6, nullptr));

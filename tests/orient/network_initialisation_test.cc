@@ -18,7 +18,7 @@ using ::testing::HasSubstr;
 using testing::kNoiseFreeRelative;
 
 struct Network {
-  std::vector<Rigid3> poses;
+  std::vector<Rigid3d> poses;
   std::vector<Eigen::Vector3d> points;
   std::vector<NetworkImage> images;
 };
@@ -63,7 +63,7 @@ TEST(InitialiseNetwork, ControlledNetworkIsDeterminedAndTheRestListed) {
   const NetworkInitialisation start = InitialiseNetwork(network.images, control);
   EXPECT_FALSE(start.model_frame_only);
   for (std::size_t k = 0; k < network.poses.size(); ++k) {
-    const Rigid3& pose = start.cam_from_world.at("img" + std::to_string(k));
+    const Rigid3d& pose = start.cam_from_world.at("img" + std::to_string(k));
     EXPECT_LT((pose.OriginOfBInA() - network.poses[k].OriginOfBInA()).norm(),
               kNoiseFreeRelative * network.poses[k].OriginOfBInA().norm());
   }

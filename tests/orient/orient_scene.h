@@ -10,7 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "rtcal/camera/collinearity_model.h"
-#include "rtcal/orient/rigid.h"
+#include "rtcal/core/rigid.h"
 
 namespace rtcal::orient::testing {
 
@@ -26,7 +26,7 @@ inline camera::CollinearityModel TestCamera() {
 
 // cam_from_world for a camera at `centre` looking at `target`, image y pointing down the world's
 // vertical (z up).
-inline Rigid3 LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& target) {
+inline Rigid3d LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& target) {
   const Eigen::Vector3d forward = (target - centre).normalized();
   const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
   const Eigen::Vector3d down = forward.cross(right);
@@ -34,7 +34,7 @@ inline Rigid3 LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& targe
   rotation.row(0) = right.transpose();
   rotation.row(1) = down.transpose();
   rotation.row(2) = forward.transpose();
-  return Rigid3::FromRotationAndCentre(Eigen::Quaterniond(rotation), centre);
+  return Rigid3d::FromRotationAndCentre(Eigen::Quaterniond(rotation), centre);
 }
 
 // Points spread through a box around `centre`.
@@ -51,7 +51,7 @@ inline std::vector<Eigen::Vector3d> PointCloud(int count, const Eigen::Vector3d&
 }
 
 inline Eigen::Vector2d Project(const camera::CollinearityModel& camera,
-                               const Rigid3& cam_from_world,
+                               const Rigid3d& cam_from_world,
                                const Eigen::Vector3d& point_in_world) {
   return *camera.ImageFromCam(cam_from_world * point_in_world);
 }

@@ -26,13 +26,13 @@ using testing::Project;
 using testing::TestCamera;
 
 struct Pair {
-  Rigid3 left_from_world;
-  Rigid3 right_from_world;
+  Rigid3d left_from_world;
+  Rigid3d right_from_world;
   std::vector<Eigen::Vector3d> world;
   std::vector<PointPair> pairs;
 };
 
-Pair MakePair(const Rigid3& left, const Rigid3& right, const std::vector<Eigen::Vector3d>& world,
+Pair MakePair(const Rigid3d& left, const Rigid3d& right, const std::vector<Eigen::Vector3d>& world,
               const std::vector<std::string>& ids, double sigma_m, std::mt19937& rng) {
   std::normal_distribution<double> noise(0.0, sigma_m);
   Pair pair{left, right, world, {}};
@@ -64,8 +64,8 @@ Pair ConvergentPair(int count, double sigma_m, std::mt19937& rng) {
 }
 
 // The truth in the model frame: left camera frame, base length 1.
-Rigid3 TrueRightFromLeft(const Pair& pair) {
-  const Rigid3 world_from_left = pair.left_from_world.Inverse();
+Rigid3d TrueRightFromLeft(const Pair& pair) {
+  const Rigid3d world_from_left = pair.left_from_world.Inverse();
   return {pair.right_from_world.rotation * world_from_left.rotation,
           pair.right_from_world * world_from_left.translation};
 }
@@ -74,7 +74,7 @@ TEST(OrientRelatively, NoiseFreePairRecoversTheTruth) {
   std::mt19937 rng(41);
   const Pair pair = ConvergentPair(30, 0.0, rng);
   const RelativeOrientationResult result = OrientRelatively(TestCamera(), TestCamera(), pair.pairs);
-  const Rigid3 truth = TrueRightFromLeft(pair);
+  const Rigid3d truth = TrueRightFromLeft(pair);
   const double base = truth.OriginOfBInA().norm();
   EXPECT_LT(result.right_from_left.rotation.angularDistance(truth.rotation), kNoiseFreeRelative);
   EXPECT_LT((result.right_centre_in_model - truth.OriginOfBInA() / base).norm(),
@@ -129,7 +129,7 @@ TEST(OrientRelatively, RansacRejectsThirtyPercentOutliers) {
       EXPECT_FALSE(result.inliers[i]) << pair.pairs[i].id;
     }
   }
-  const Rigid3 truth = TrueRightFromLeft(pair);
+  const Rigid3d truth = TrueRightFromLeft(pair);
   // Within 5 of its own standard errors (largest axis) of the truth.
   EXPECT_LT(result.right_from_left.rotation.angularDistance(truth.rotation),
             5.0 * result.rotation_sigma_rad.norm());
@@ -180,10 +180,10 @@ TEST(OrientRelatively, NormalCaseParaboloidThroughAbsoluteOrientation) {
       left_rotation;
   const double distance_m = 24.0;
   const double base_m = 8.0;
-  const Rigid3 left =
-      Rigid3::FromRotationAndCentre(left_rotation, {-base_m / 2, 0.0, rim_height_m + distance_m});
-  const Rigid3 right =
-      Rigid3::FromRotationAndCentre(right_rotation, {base_m / 2, 0.0, rim_height_m + distance_m});
+  const Rigid3d left =
+      Rigid3d::FromRotationAndCentre(left_rotation, {-base_m / 2, 0.0, rim_height_m + distance_m});
+  const Rigid3d right =
+      Rigid3d::FromRotationAndCentre(right_rotation, {base_m / 2, 0.0, rim_height_m + distance_m});
 
   const double sigma_image_m = 3e-6;  // plate measuring error
   const double sigma_tape_m = 0.002;  // taped distance

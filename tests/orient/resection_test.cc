@@ -23,8 +23,8 @@ using testing::LookAt;
 using testing::Project;
 using testing::TestCamera;
 
-const Rigid3& TruePose() {
-  static const Rigid3 pose = LookAt({2.0, -14.0, 2.5}, {0.3, 0.2, 3.0});
+const Rigid3d& TruePose() {
+  static const Rigid3d pose = LookAt({2.0, -14.0, 2.5}, {0.3, 0.2, 3.0});
   return pose;
 }
 

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/geometry.h"
 #include "rtcal/core/units.h"
 #include "rtcal/geo/site_frame.h"
 #include "rtcal/range/range.h"
@@ -19,14 +20,20 @@ namespace {
 
 const geo::Geodetic kSite{32.38 * kDegree, -106.48 * kDegree, 1200.0};
 
+struct AzimuthElevation {
+  double azimuth_rad;  // as a theodolite's circle reads it, [0, 2π)
+  double elevation_rad;
+};
+
 // Azimuth and elevation of `target_in_site` from a station at `station_in_site`, in the station's
 // own east-north-up frame — through ECEF and a SiteFrame at the station, not the code under test.
-geo::AzimuthElevation Reading(const Eigen::Vector3d& station_in_site,
-                              const Eigen::Vector3d& target_in_site) {
+AzimuthElevation Reading(const Eigen::Vector3d& station_in_site,
+                         const Eigen::Vector3d& target_in_site) {
   const geo::SiteFrame site(kSite);
   const geo::SiteFrame local(site.GeodeticFromPointInSite(station_in_site));
   const Eigen::Vector3d d = local.PointInSiteFromEcef(site.EcefFromPointInSite(target_in_site));
-  return geo::AzimuthElevationFromDirection(d);
+  const Eigen::Vector2d reading = AzimuthElevationOf(d);
+  return {reading.x() < 0.0 ? reading.x() + 2.0 * kPi : reading.x(), reading.y()};
 }
 
 TheodoliteStation Theodolite(const std::string& id, const Eigen::Vector3d& station_in_site,
@@ -39,7 +46,7 @@ TheodoliteStation Theodolite(const std::string& id, const Eigen::Vector3d& stati
   t.sigma_azimuth_rad = 2.0 * kArcSecond;
   t.sigma_elevation_rad = 2.0 * kArcSecond;
   for (const double time : times) {
-    const geo::AzimuthElevation r = Reading(station_in_site, target(time));
+    const AzimuthElevation r = Reading(station_in_site, target(time));
     t.samples.push_back({time, r.azimuth_rad, r.elevation_rad});
   }
   return t;
@@ -72,8 +79,8 @@ TEST(RangeIntersection, TwoStationsRecoverThePointAndItsCovariance) {
     step[axis] = h;
     int row = 0;
     for (const Eigen::Vector3d& s : {s1, s2}) {
-      const geo::AzimuthElevation plus = Reading(s, Fixed(0) + step);
-      const geo::AzimuthElevation minus = Reading(s, Fixed(0) - step);
+      const AzimuthElevation plus = Reading(s, Fixed(0) + step);
+      const AzimuthElevation minus = Reading(s, Fixed(0) - step);
       a(row++, axis) = (plus.azimuth_rad - minus.azimuth_rad) / (2 * h);
       a(row++, axis) = (plus.elevation_rad - minus.elevation_rad) / (2 * h);
     }
@@ -133,7 +140,7 @@ TEST(RangeIntersection, CameraStationRayMeetsTheodoliteRay) {
   r.row(2) = z;
   // Turned a little so that the target is off the axis.
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).matrix();
-  c.cam_from_site = orient::Rigid3::FromRotationAndCentre(Eigen::Quaterniond(turn * r), centre);
+  c.cam_from_site = Rigid3d::FromRotationAndCentre(Eigen::Quaterniond(turn * r), centre);
   c.image_sigma_m = 2e-6;
   for (const double t : {0.0, 0.05}) {
     const std::optional<Eigen::Vector2d> xy = c.camera.ImageFromCam(c.cam_from_site * Fixed(t));
@@ -253,7 +260,7 @@ TEST(RangeEvaluation, KnownBiasOfNoiseFreeRadarIsFoundExactly) {
   radar.sigma << 40 * kArcSecond, 40 * kArcSecond, 1.5;
   const Eigen::Vector3d bias(30 * kArcSecond, -20 * kArcSecond, 2.5);
   for (const double t : Times(0.037, 10.0, 60)) {
-    const geo::AzimuthElevation r = Reading(radar_site, Ballistic(t));
+    const AzimuthElevation r = Reading(radar_site, Ballistic(t));
     const geo::SiteFrame local(site.GeodeticFromPointInSite(radar_site));
     const double range = local.PointInSiteFromEcef(site.EcefFromPointInSite(Ballistic(t))).norm();
     radar.samples.push_back({t, Eigen::Vector3d(r.azimuth_rad, r.elevation_rad, range) + bias});

@@ -125,7 +125,7 @@ TEST(IntersectionPrecision, MatchesTheNormalCaseFormulas) {
     simulated.truth.images.push_back(
         {k == 0 ? "left" : "right",
          "p30",
-         orient::Rigid3::FromRotationAndCentre(Eigen::Quaterniond(looking_down), centre),
+         Rigid3d::FromRotationAndCentre(Eigen::Quaterniond(looking_down), centre),
          {}});
     io::ProjectImage image;
     image.id = simulated.truth.images.back().id;

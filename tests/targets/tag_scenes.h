@@ -11,7 +11,7 @@
 
 #include "rtcal/camera/collinearity_model.h"
 #include "rtcal/camera/digital_sensor.h"
-#include "rtcal/orient/rigid.h"
+#include "rtcal/core/rigid.h"
 #include "rtcal/targets/tag_renderer.h"
 
 namespace rtcal::targets::testing {
@@ -27,9 +27,9 @@ inline camera::CollinearityModel TestModel() {
 
 // A camera at `centre_in_world` looking at `target_in_world`, rolled by `roll_rad` about its
 // axis. Camera frame: x right, y down, z forward (conventions.h).
-inline orient::Rigid3 LookAt(const Eigen::Vector3d& centre_in_world,
-                             const Eigen::Vector3d& target_in_world,
-                             const Eigen::Vector3d& up_in_world, double roll_rad = 0.0) {
+inline Rigid3d LookAt(const Eigen::Vector3d& centre_in_world,
+                      const Eigen::Vector3d& target_in_world, const Eigen::Vector3d& up_in_world,
+                      double roll_rad = 0.0) {
   const Eigen::Vector3d z = (target_in_world - centre_in_world).normalized();
   const Eigen::Vector3d x = z.cross(up_in_world).normalized();  // right when y is down
   const Eigen::Vector3d y = z.cross(x);
@@ -38,7 +38,7 @@ inline orient::Rigid3 LookAt(const Eigen::Vector3d& centre_in_world,
   const Eigen::Matrix3d cam_from_world =
       Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
       world_from_cam.transpose();
-  return orient::Rigid3::FromRotationAndCentre(Eigen::Quaterniond(cam_from_world), centre_in_world);
+  return Rigid3d::FromRotationAndCentre(Eigen::Quaterniond(cam_from_world), centre_in_world);
 }
 
 // The accuracy board: 8 × 6 tag36h11 tags of 30 mm at 45 mm pitch, ids 0…47, in the world

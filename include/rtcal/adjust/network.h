@@ -28,7 +28,7 @@
 
 #include "rtcal/camera/collinearity_model.h"
 #include "rtcal/camera/digital_sensor.h"
-#include "rtcal/orient/rigid.h"
+#include "rtcal/core/rigid.h"
 
 namespace rtcal::adjust {
 
@@ -46,7 +46,7 @@ struct Image {
   std::string id;
   std::string camera_id;
   /// Start value (or the known value, when `fixed`) of the pose world → camera.
-  orient::Rigid3 cam_from_world;
+  Rigid3d cam_from_world;
   /// Hold the exterior orientation at its given value.
   bool fixed = false;
 };

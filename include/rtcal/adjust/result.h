@@ -14,8 +14,8 @@
 #include <Eigen/Core>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/rigid.h"
 #include "rtcal/export.h"
-#include "rtcal/orient/rigid.h"
 
 namespace rtcal::adjust {
 
@@ -38,7 +38,7 @@ struct RTCAL_EXPORT AdjustedPoint {
 
 struct AdjustedImage {
   std::string id;
-  orient::Rigid3 cam_from_world;
+  Rigid3d cam_from_world;
   /// Rotation (small angles about the camera axes, rad: R' = exp([δ]×)·R) then projection centre
   /// (world, m); a priori. Zero for fixed images.
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();

@@ -155,6 +155,76 @@ class RTCAL_EXPORT CollinearityModel {
     return true;
   }
 
+  /// ∂(x_d, y_d)/∂(x_u, y_u) of `Distort` at (x_u, y_u). Written out rather than taken from
+  /// ceres::Jet so that the library does not depend on Ceres; the tests check it against
+  /// automatic differentiation.
+  static Eigen::Matrix2d DistortionJacobian(const double* parameters, double x_u, double y_u) {
+    const double r2 = x_u * x_u + y_u * y_u;
+    const double radial = r2 * (parameters[kK1] + r2 * (parameters[kK2] + r2 * parameters[kK3]));
+    const double radial_slope =  // d radial / d r²
+        parameters[kK1] + r2 * (2.0 * parameters[kK2] + 3.0 * r2 * parameters[kK3]);
+    const double p1 = parameters[kP1];
+    const double p2 = parameters[kP2];
+    Eigen::Matrix2d jacobian;
+    jacobian(0, 0) =
+        1.0 + radial + 2.0 * x_u * x_u * radial_slope + 6.0 * p1 * x_u + 2.0 * p2 * y_u;
+    jacobian(0, 1) = 2.0 * x_u * y_u * radial_slope + 2.0 * p1 * y_u + 2.0 * p2 * x_u;
+    jacobian(1, 0) = 2.0 * x_u * y_u * radial_slope + 2.0 * p2 * x_u + 2.0 * p1 * y_u;
+    jacobian(1, 1) =
+        1.0 + radial + 2.0 * y_u * y_u * radial_slope + 6.0 * p2 * y_u + 2.0 * p1 * x_u;
+    return jacobian;
+  }
+
+  /// `ImageFromCam` with its first derivatives, for analytic Jacobians: where not null,
+  /// `image_from_cam` = ∂point_in_image/∂point_in_cam and `image_from_parameters` =
+  /// ∂point_in_image/∂parameters (this class's parameter order). Returns false, leaving the
+  /// outputs untouched, when the point is not in front of the camera (Z ≤ 0).
+  static bool ImageFromCamWithJacobian(
+      const double* parameters, const Eigen::Vector3d& point_in_cam,
+      Eigen::Vector2d* point_in_image, Eigen::Matrix<double, 2, 3>* image_from_cam,
+      Eigen::Matrix<double, 2, kNumParameters>* image_from_parameters = nullptr) {
+    if (!(point_in_cam.z() > 0.0)) return false;
+    const double inverse_z = 1.0 / point_in_cam.z();
+    const double c = parameters[kC];
+    const double nx = point_in_cam.x() * inverse_z;  // normalised image coordinates
+    const double ny = point_in_cam.y() * inverse_z;
+    const double x_u = c * nx;
+    const double y_u = c * ny;
+    double x_d;
+    double y_d;
+    Distort(parameters, x_u, y_u, &x_d, &y_d);
+    const double b1 = parameters[kB1];
+    const double b2 = parameters[kB2];
+    *point_in_image << parameters[kX0] + (1.0 + b1) * x_d + b2 * y_d, parameters[kY0] + y_d;
+    if (image_from_cam == nullptr && image_from_parameters == nullptr) return true;
+
+    Eigen::Matrix2d image_from_distorted;  // the affinity
+    image_from_distorted << 1.0 + b1, b2, 0.0, 1.0;
+    const Eigen::Matrix2d image_from_ideal =
+        image_from_distorted * DistortionJacobian(parameters, x_u, y_u);
+    if (image_from_cam != nullptr) {
+      Eigen::Matrix<double, 2, 3> ideal_from_cam;
+      ideal_from_cam << c * inverse_z, 0.0, -x_u * inverse_z, 0.0, c * inverse_z, -y_u * inverse_z;
+      *image_from_cam = image_from_ideal * ideal_from_cam;
+    }
+    if (image_from_parameters != nullptr) {
+      Eigen::Matrix<double, 2, kNumParameters>& d = *image_from_parameters;
+      const double r2 = x_u * x_u + y_u * y_u;
+      const double r4 = r2 * r2;
+      d.col(kC) = image_from_ideal * Eigen::Vector2d(nx, ny);
+      d.col(kX0) << 1.0, 0.0;
+      d.col(kY0) << 0.0, 1.0;
+      d.col(kK1) = image_from_distorted * Eigen::Vector2d(x_u * r2, y_u * r2);
+      d.col(kK2) = image_from_distorted * Eigen::Vector2d(x_u * r4, y_u * r4);
+      d.col(kK3) = image_from_distorted * Eigen::Vector2d(x_u * r4 * r2, y_u * r4 * r2);
+      d.col(kP1) = image_from_distorted * Eigen::Vector2d(r2 + 2.0 * x_u * x_u, 2.0 * x_u * y_u);
+      d.col(kP2) = image_from_distorted * Eigen::Vector2d(2.0 * x_u * y_u, r2 + 2.0 * y_u * y_u);
+      d.col(kB1) << x_d, 0.0;
+      d.col(kB2) << y_d, 0.0;
+    }
+    return true;
+  }
+
   /// `ImageFromCam` for this model's parameters; empty when the point is not in front (Z ≤ 0).
   std::optional<Eigen::Vector2d> ImageFromCam(const Eigen::Vector3d& point_in_cam) const;
 

@@ -2,7 +2,8 @@
 
 /// \file
 /// The local site frame: east-north-up Cartesian coordinates (metres, right-handed) tangent to the
-/// WGS84 ellipsoid at a chosen site origin, and directions in it as azimuth and elevation.
+/// WGS84 ellipsoid at a chosen site origin. Directions in it as azimuth and elevation:
+/// rtcal/core/geometry.h.
 ///
 /// Control given as WGS84 latitude/longitude/height, UTM/UPS or ECEF is converted into the site
 /// frame before orientation; results are reported back the same way. The conversion is
@@ -10,8 +11,7 @@
 ///
 ///     rtcal::geo::SiteFrame site({40.0 * kDegree, -83.0 * kDegree, 250.0});
 ///     Eigen::Vector3d pin_in_site = site.PointInSiteFromGeodetic(pin_geodetic);
-///     rtcal::geo::AzimuthElevation axis = rtcal::geo::AzimuthElevationFromDirection(
-///         axis_in_site);   // axis.azimuth_rad from north through east, axis.elevation_rad
+///     Eigen::Vector2d axis = rtcal::AzimuthElevationOf(axis_in_site);  // from north through east
 
 #include <memory>
 
@@ -62,21 +62,5 @@ class RTCAL_EXPORT SiteFrame {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-/// A direction as surveyors give it in a site frame.
-struct AzimuthElevation {
-  /// Azimuth from north, positive towards east (clockwise seen from above), radians in [0, 2π).
-  double azimuth_rad = 0.0;
-  /// Elevation above the site's horizontal plane, radians in [−π/2, π/2].
-  double elevation_rad = 0.0;
-};
-
-/// Azimuth and elevation of `direction_in_site` (any length > 0, east-north-up). A vertical
-/// direction gets azimuth 0. Throws `InvalidArgumentError` for a zero or non-finite vector.
-RTCAL_EXPORT AzimuthElevation
-AzimuthElevationFromDirection(const Eigen::Vector3d& direction_in_site);
-
-/// The unit vector (east-north-up) of an azimuth and elevation in radians.
-RTCAL_EXPORT Eigen::Vector3d DirectionFromAzimuthElevation(const AzimuthElevation& direction);
 
 }  // namespace rtcal::geo

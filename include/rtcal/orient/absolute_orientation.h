@@ -26,9 +26,9 @@
 
 #include <Eigen/Core>
 
+#include "rtcal/core/rigid.h"
 #include "rtcal/export.h"
 #include "rtcal/orient/image_observation.h"
-#include "rtcal/orient/rigid.h"
 
 namespace rtcal::orient {
 
@@ -101,7 +101,7 @@ struct ControlResidual {
 };
 
 struct AbsoluteOrientationResult {
-  Similarity3 world_from_model;
+  Similarity3d world_from_model;
   /// The model point whose world position the translation parameters estimate: the centroid of
   /// the levelled points, else of the controlled points. Model frame.
   Eigen::Vector3d reference_point_in_model = Eigen::Vector3d::Zero();
@@ -128,15 +128,15 @@ struct AbsoluteOrientationResult {
 };
 
 /// Every model point transformed, in input order.
-RTCAL_EXPORT std::vector<ModelPoint> TransformModel(const Similarity3& world_from_model,
+RTCAL_EXPORT std::vector<ModelPoint> TransformModel(const Similarity3d& world_from_model,
                                                     const std::vector<ModelPoint>& points);
 
 /// Closed-form similarity from ≥ 3 non-collinear point pairs (Umeyama 1991, via Eigen::umeyama):
 /// least squares of |world − (s·R·model + t)|². Throws `GeometryError` for fewer than 3 pairs,
 /// collinear points or coincident model points (zero scale), `InvalidArgumentError` when the sizes
 /// differ.
-RTCAL_EXPORT Similarity3 SimilarityClosedForm(const std::vector<Eigen::Vector3d>& points_in_model,
-                                              const std::vector<Eigen::Vector3d>& points_in_world);
+RTCAL_EXPORT Similarity3d SimilarityClosedForm(const std::vector<Eigen::Vector3d>& points_in_model,
+                                               const std::vector<Eigen::Vector3d>& points_in_world);
 
 /// Absolute orientation: a closed-form start (Umeyama on the full control points when there are
 /// ≥ 3 non-collinear ones; otherwise the tilt from the levelling plane or from ≥ 4 height-bearing

@@ -9,17 +9,17 @@
 #include <Eigen/Core>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/rigid.h"
 #include "rtcal/core/units.h"
 #include "rtcal/export.h"
 #include "rtcal/orient/image_observation.h"
-#include "rtcal/orient/rigid.h"
 
 namespace rtcal::orient {
 
 /// One ray of an intersection: an oriented camera and the point's image in it.
 struct IntersectionRay {
   camera::CollinearityModel camera;  ///< Interior orientation and distortion.
-  Rigid3 cam_from_world;             ///< Exterior orientation (world → camera).
+  Rigid3d cam_from_world;            ///< Exterior orientation (world → camera).
   ImagePoint image;                  ///< The measured image point.
 };
 

@@ -23,9 +23,9 @@
 #include <Eigen/Core>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/rigid.h"
 #include "rtcal/export.h"
 #include "rtcal/orient/image_observation.h"
-#include "rtcal/orient/rigid.h"
 
 namespace rtcal::orient {
 
@@ -57,7 +57,7 @@ struct Undetermined {
 };
 
 struct NetworkInitialisation {
-  std::map<std::string, Rigid3> cam_from_world;            ///< Per image id.
+  std::map<std::string, Rigid3d> cam_from_world;           ///< Per image id.
   std::map<std::string, Eigen::Vector3d> points_in_world;  ///< Per point id (control included).
   /// True when the world frame is a relative-orientation model frame (no usable control).
   bool model_frame_only = false;

@@ -18,10 +18,10 @@
 #include <Eigen/Core>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/rigid.h"
 #include "rtcal/export.h"
 #include "rtcal/orient/absolute_orientation.h"
 #include "rtcal/orient/image_observation.h"
-#include "rtcal/orient/rigid.h"
 
 namespace rtcal::orient {
 
@@ -47,7 +47,7 @@ struct RelativeOrientationOptions {
 
 struct RelativeOrientationResult {
   /// Right camera from model (= left camera) frame; |centre of the right camera| = 1.
-  Rigid3 right_from_left;
+  Rigid3d right_from_left;
   /// The right projection centre in the model frame (unit vector: the base direction).
   Eigen::Vector3d right_centre_in_model = Eigen::Vector3d::UnitX();
   /// Standard errors of the five parameters: rotation (radians, small rotations about the right

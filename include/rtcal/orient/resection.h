@@ -9,9 +9,9 @@
 #include <Eigen/Core>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/rigid.h"
 #include "rtcal/export.h"
 #include "rtcal/orient/image_observation.h"
-#include "rtcal/orient/rigid.h"
 
 namespace rtcal::orient {
 
@@ -37,7 +37,7 @@ struct ResectionOptions {
 
 /// The resected image.
 struct ResectionResult {
-  Rigid3 cam_from_world;  ///< World → camera.
+  Rigid3d cam_from_world;  ///< World → camera.
   /// The projection centre in the world frame, metres.
   Eigen::Vector3d centre_in_world = Eigen::Vector3d::Zero();
   /// Standard errors of the projection centre, metres (world x, y, z), from the stated sigmas.

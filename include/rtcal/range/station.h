@@ -24,8 +24,8 @@
 #include <Eigen/Core>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/rigid.h"
 #include "rtcal/geo/geodetic.h"
-#include "rtcal/orient/rigid.h"
 
 namespace rtcal::range {
 
@@ -95,7 +95,7 @@ struct ImageSample {
 struct CameraStation {
   std::string id;
   camera::CollinearityModel camera;  ///< Interior orientation and distortion (image-frame metres).
-  orient::Rigid3 cam_from_site;      ///< Site → camera (rtcal/camera/conventions.h).
+  Rigid3d cam_from_site;             ///< Site → camera (rtcal/camera/conventions.h).
   /// 6×6 covariance of (δ rotation [rad] about the camera axes, R ← exp([δ]×)·R; projection centre
   /// [m], site frame), as `orient::ResectionResult::covariance` gives it.
   Eigen::Matrix<double, 6, 6> orientation_covariance = Eigen::Matrix<double, 6, 6>::Zero();

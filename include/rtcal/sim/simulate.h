@@ -58,9 +58,9 @@
 #include <Eigen/Core>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/rigid.h"
 #include "rtcal/export.h"
 #include "rtcal/io/project.h"
-#include "rtcal/orient/rigid.h"
 #include "rtcal/sim/scenario.h"
 
 namespace rtcal::sim {
@@ -82,7 +82,7 @@ struct TrueCamera {
 struct TrueImage {
   std::string id;
   std::string camera_id;
-  orient::Rigid3 cam_from_world;
+  Rigid3d cam_from_world;
   /// Plates: the affine comparator ← image map that deformation and placement made (2×3, m).
   std::optional<Eigen::Matrix<double, 2, 3>> comparator_from_image;
 };

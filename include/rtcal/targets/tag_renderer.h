@@ -41,8 +41,8 @@
 
 #include "rtcal/camera/collinearity_model.h"
 #include "rtcal/camera/digital_sensor.h"
+#include "rtcal/core/rigid.h"
 #include "rtcal/export.h"
-#include "rtcal/orient/rigid.h"
 #include "rtcal/targets/grey_image.h"
 
 namespace rtcal::targets {
@@ -63,8 +63,7 @@ struct RTCAL_EXPORT SceneTag {
 /// all upright in the board frame (x along a row, y down the columns, z = x × y into the board,
 /// origin at the centre of tag `first_id`), placed into the world by `world_from_board`.
 RTCAL_EXPORT std::vector<SceneTag> TagsOnPlane(int columns, int rows, int first_id, double pitch_m,
-                                               double size_m,
-                                               const orient::Rigid3& world_from_board = {});
+                                               double size_m, const Rigid3d& world_from_board = {});
 
 /// Tags tangent to the paraboloid x² + y² = 4 f z (vertex at the origin, axis +z, concave side
 /// towards +z) at the plan positions `xy_m` (ids `ids`, same length): centre on the surface
@@ -79,7 +78,7 @@ RTCAL_EXPORT std::vector<SceneTag> TagsOnParaboloid(double focal_length_m,
 struct TagRenderCamera {
   camera::CollinearityModel model;
   camera::DigitalSensor sensor{1, 1, 1.0, 1.0};
-  orient::Rigid3 cam_from_world;
+  Rigid3d cam_from_world;
 };
 
 struct TagRenderOptions {
