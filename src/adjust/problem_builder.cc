@@ -65,7 +65,16 @@ AdjustmentModel::AdjustmentModel(const Network& network,
   image_index_ = IndexIds(network_.images, "images", id);
   point_index_ = IndexIds(network_.points, "points", id);
   station_index_ = IndexIds(network_.stations, "stations", id);
+  TakeCameras();
+  TakeImages();
+  TakePoints();
+  CheckObservations();
+  TakeStations();
+  AddParameterBlocks(ParameterUseOf(fixed_coordinates));
+  AddObservationBlocks();
+}
 
+void AdjustmentModel::TakeCameras() {
   intrinsics_.resize(network_.cameras.size());
   for (std::size_t c = 0; c < network_.cameras.size(); ++c) {
     const Camera& camera = network_.cameras[c];
@@ -80,7 +89,9 @@ AdjustmentModel::AdjustmentModel(const Network& network,
       }
     }
   }
+}
 
+void AdjustmentModel::TakeImages() {
   images_.resize(network_.images.size());
   for (std::size_t i = 0; i < network_.images.size(); ++i) {
     const Image& image = network_.images[i];
@@ -100,7 +111,9 @@ AdjustmentModel::AdjustmentModel(const Network& network,
         Rigid3d{rotation, image.cam_from_world.translation}.OriginOfBInA();
     std::copy(centre.data(), centre.data() + 3, images_[i].begin() + kPoseSize - 3);
   }
+}
 
+void AdjustmentModel::TakePoints() {
   points_.resize(network_.points.size());
   for (std::size_t p = 0; p < network_.points.size(); ++p) {
     if (!network_.points[p].point_in_world.allFinite()) {
@@ -109,7 +122,9 @@ AdjustmentModel::AdjustmentModel(const Network& network,
     const Eigen::Vector3d& x = network_.points[p].point_in_world;
     points_[p] = {x.x(), x.y(), x.z()};
   }
+}
 
+void AdjustmentModel::CheckObservations() const {
   for (std::size_t k = 0; k < network_.image_points.size(); ++k) {
     const ImagePointObservation& o = network_.image_points[k];
     const bool valid = image_index_.count(o.image_id) != 0 && point_index_.count(o.point_id) != 0 &&
@@ -154,6 +169,9 @@ AdjustmentModel::AdjustmentModel(const Network& network,
     }
     CheckSigma(d.sigma_m, field + ".sigma_m");
   }
+}
+
+void AdjustmentModel::TakeStations() {
   for (std::size_t s = 0; s < network_.stations.size(); ++s) {
     const TheodoliteStation& station = network_.stations[s];
     station_point_.push_back(
@@ -177,16 +195,18 @@ AdjustmentModel::AdjustmentModel(const Network& network,
     CheckSigma(t.sigma_direction_rad, field + ".sigma_direction_rad");
     CheckSigma(t.sigma_zenith_rad, field + ".sigma_zenith_rad");
   }
+}
 
-  // Which points and images take part, which points are linked to others (not eliminated), and
-  // which point axes are held fixed.
-  std::vector<bool> point_used(network_.points.size(), false);
-  std::vector<bool> point_linked(network_.points.size(), false);
-  std::vector<std::array<bool, 3>> axis_fixed(network_.points.size(), {false, false, false});
-  std::vector<bool> image_used(network_.images.size(), false);
+AdjustmentModel::ParameterUse AdjustmentModel::ParameterUseOf(
+    const std::vector<std::pair<int, int>>& fixed_coordinates) {
+  ParameterUse use;
+  use.point_used.assign(network_.points.size(), false);
+  use.point_linked.assign(network_.points.size(), false);
+  use.axis_fixed.assign(network_.points.size(), {false, false, false});
+  use.image_used.assign(network_.images.size(), false);
   for (const ImagePointObservation& o : network_.image_points) {
-    point_used[static_cast<std::size_t>(point_index_.at(o.point_id))] = true;
-    image_used[static_cast<std::size_t>(image_index_.at(o.image_id))] = true;
+    use.point_used[static_cast<std::size_t>(point_index_.at(o.point_id))] = true;
+    use.image_used[static_cast<std::size_t>(image_index_.at(o.image_id))] = true;
   }
   for (const ControlPoint& control : network_.control) {
     if (control.check_only) continue;
@@ -194,37 +214,32 @@ AdjustmentModel::AdjustmentModel(const Network& network,
     for (int axis = 0; axis < 3; ++axis) {
       const double sigma = control.sigma_m[axis];
       if (sigma == 0.0) {
-        axis_fixed[p][static_cast<std::size_t>(axis)] = true;
+        use.axis_fixed[p][static_cast<std::size_t>(axis)] = true;
         points_[p][static_cast<std::size_t>(axis)] = control.point_in_world[axis];
       }
-      if (std::isfinite(sigma)) point_used[p] = true;
+      if (std::isfinite(sigma)) use.point_used[p] = true;
     }
   }
   for (const auto& [point, axis] : fixed_coordinates) {
-    axis_fixed[static_cast<std::size_t>(point)][static_cast<std::size_t>(axis)] = true;
+    use.axis_fixed[static_cast<std::size_t>(point)][static_cast<std::size_t>(axis)] = true;
   }
   for (const DistanceObservation& d : network_.distances) {
     for (const std::string* end : {&d.point_a, &d.point_b}) {
       const std::size_t p = static_cast<std::size_t>(point_index_.at(*end));
-      point_used[p] = point_linked[p] = true;
+      use.point_used[p] = use.point_linked[p] = true;
     }
   }
   for (const TheodoliteObservation& t : network_.theodolite) {
     const std::size_t station = static_cast<std::size_t>(station_index_.at(t.station_id));
     for (const std::size_t p : {static_cast<std::size_t>(station_point_[station]),
                                 static_cast<std::size_t>(point_index_.at(t.target_id))}) {
-      point_used[p] = point_linked[p] = true;
+      use.point_used[p] = use.point_linked[p] = true;
     }
   }
+  return use;
+}
 
-  // Parameter blocks: the reduced (kept) ones first in a fixed order, then eliminated points.
-  const auto add_block = [this](BlockKind kind, int owner, double* data, int tangent,
-                                std::vector<int> free_indices, bool eliminated) {
-    blocks_.push_back({kind, owner, data, tangent, std::move(free_indices), eliminated});
-    return static_cast<int>(blocks_.size()) - 1;
-  };
-  // A self-calibrating camera used by one free image alone (BAL problems, zoom lenses) goes into
-  // that image's block: one block per image, as coarse as Ceres' Schur elimination likes it.
+std::vector<std::vector<int>> AdjustmentModel::FoldCameras(const ParameterUse& use) {
   std::vector<std::vector<int>> free_of_camera(network_.cameras.size());
   std::vector<std::vector<int>> images_of_camera(network_.cameras.size());
   for (std::size_t c = 0; c < network_.cameras.size(); ++c) {
@@ -233,7 +248,7 @@ AdjustmentModel::AdjustmentModel(const Network& network,
     std::sort(free_of_camera[c].begin(), free_of_camera[c].end());
   }
   for (std::size_t i = 0; i < network_.images.size(); ++i) {
-    if (image_used[i])
+    if (use.image_used[i])
       images_of_camera[static_cast<std::size_t>(camera_of_image_[i])].push_back(
           static_cast<int>(i));
   }
@@ -246,9 +261,19 @@ AdjustmentModel::AdjustmentModel(const Network& network,
     std::copy(intrinsics_[c].begin(), intrinsics_[c].end(),
               images_[static_cast<std::size_t>(image)].begin() + kPoseSize);
   }
+  return free_of_camera;
+}
+
+void AdjustmentModel::AddParameterBlocks(const ParameterUse& use) {
+  const auto add_block = [this](BlockKind kind, int owner, double* data, int tangent,
+                                std::vector<int> free_indices, bool eliminated) {
+    blocks_.push_back({kind, owner, data, tangent, std::move(free_indices), eliminated});
+    return static_cast<int>(blocks_.size()) - 1;
+  };
+  const std::vector<std::vector<int>> free_of_camera = FoldCameras(use);
   pose_block_.assign(network_.images.size(), -1);
   for (std::size_t i = 0; i < network_.images.size(); ++i) {
-    if (!image_used[i]) continue;
+    if (!use.image_used[i]) continue;
     const std::size_t c = static_cast<std::size_t>(camera_of_image_[i]);
     const bool folded = folded_image_[c] == static_cast<int>(i);
     const std::vector<int> free = folded ? free_of_camera[c] : std::vector<int>{};
@@ -271,17 +296,16 @@ AdjustmentModel::AdjustmentModel(const Network& network,
   point_block_.assign(network_.points.size(), -1);
   for (const bool eliminated : {false, true}) {
     for (std::size_t p = 0; p < network_.points.size(); ++p) {
-      if (!point_used[p] || point_linked[p] == eliminated) continue;
+      if (!use.point_used[p] || use.point_linked[p] == eliminated) continue;
       std::vector<int> free;
       for (int axis = 0; axis < 3; ++axis) {
-        if (!axis_fixed[p][static_cast<std::size_t>(axis)]) free.push_back(axis);
+        if (!use.axis_fixed[p][static_cast<std::size_t>(axis)]) free.push_back(axis);
       }
       const int tangent = static_cast<int>(free.size());
       point_block_[p] = add_block(BlockKind::kPoint, static_cast<int>(p), points_[p].data(),
                                   tangent, std::move(free), eliminated);
     }
   }
-  AddObservationBlocks();
 }
 
 void AdjustmentModel::AddObservationBlocks() {

@@ -108,6 +108,28 @@ class AdjustmentModel {
                        const Eigen::Matrix3d& rotation, const Eigen::Vector3d& shift);
 
  private:
+  // Which points and images take part, which points are linked to others (not eliminated in the
+  // Schur complement), and which point axes are held fixed.
+  struct ParameterUse {
+    std::vector<bool> point_used, point_linked, image_used;
+    std::vector<std::array<bool, 3>> axis_fixed;
+  };
+
+  // The constructor's steps, in order: each checks its part of the network (throwing
+  // InvalidArgumentError naming the element and field) and takes its start values.
+  void TakeCameras();
+  void TakeImages();
+  void TakePoints();
+  void CheckObservations() const;  // image points, control, distances
+  void TakeStations();             // and the theodolite observations
+  // Also sets the fixed control axes to their control values.
+  ParameterUse ParameterUseOf(const std::vector<std::pair<int, int>>& fixed_coordinates);
+  // A self-calibrating camera used by one free image alone (BAL problems, zoom lenses) goes into
+  // that image's block: one block per image, as coarse as Ceres' Schur elimination likes it.
+  // Sets `folded_image_`; returns each camera's free parameters, sorted.
+  std::vector<std::vector<int>> FoldCameras(const ParameterUse& use);
+  // The reduced (kept) blocks first in a fixed order, then eliminated points.
+  void AddParameterBlocks(const ParameterUse& use);
   ceres::CostFunction* MakeCost(const ObservationBlock& observation) const;
   void AddObservationBlocks();
 

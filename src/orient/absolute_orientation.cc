@@ -181,33 +181,41 @@ Similarity3d SimilarityClosedForm(const std::vector<Eigen::Vector3d>& points_in_
           transform.topRightCorner<3, 1>()};
 }
 
-AbsoluteOrientationResult OrientAbsolutely(const AbsoluteOrientationProblem& problem,
-                                           const AbsoluteOrientationOptions& options) {
-  // Look-up of model points by id.
-  std::map<std::string, Eigen::Vector3d> model;
-  for (const ModelPoint& point : problem.model_points) {
-    if (!model.emplace(point.id, point.point_in_model).second) {
-      throw InvalidArgumentError("model_points", "unique ids", "'" + point.id + "' twice");
-    }
-  }
-  const auto find = [&model](const std::string& id, const std::string& where) {
-    const auto it = model.find(id);
-    if (it == model.end()) {
-      throw InvalidArgumentError(where, "the id of a model point", "'" + id + "'");
-    }
-    return it->second;
-  };
+namespace {
 
-  // What the control determines.
+// The control sorted by what it determines, with the model points it refers to.
+struct ControlSets {
+  std::map<std::string, Eigen::Vector3d> model;  // model points by id
   std::vector<Eigen::Vector3d> full_model;
   std::vector<Eigen::Vector3d> full_world;
   std::vector<Eigen::Vector3d> plan_model;  // full and plan points
   std::vector<Eigen::Vector2d> plan_world;
   std::vector<Eigen::Vector3d> height_model;  // full and height points
   std::vector<double> height_world;
+  std::vector<std::vector<Eigen::Vector3d>> levelled;  // per levelling plane
+  std::vector<double> model_lengths;                   // per distance
+
+  const Eigen::Vector3d& Find(const std::string& id, const std::string& where) const {
+    const auto it = model.find(id);
+    if (it == model.end()) {
+      throw InvalidArgumentError(where, "the id of a model point", "'" + id + "'");
+    }
+    return it->second;
+  }
+};
+
+// Sorts and checks the control: unique model ids, known ids, sigmas > 0, planes that span a plane,
+// distances > 0 between distinct model points.
+ControlSets SortControl(const AbsoluteOrientationProblem& problem) {
+  ControlSets sets;
+  for (const ModelPoint& point : problem.model_points) {
+    if (!sets.model.emplace(point.id, point.point_in_model).second) {
+      throw InvalidArgumentError("model_points", "unique ids", "'" + point.id + "' twice");
+    }
+  }
   for (std::size_t i = 0; i < problem.control.size(); ++i) {
     const ControlPoint& c = problem.control[i];
-    const Eigen::Vector3d x = find(c.id, fmt::format("control[{}].id", i));
+    const Eigen::Vector3d x = sets.Find(c.id, fmt::format("control[{}].id", i));
     const bool plan = c.kind != ControlKind::kHeight;
     const bool height = c.kind != ControlKind::kPlan;
     for (int axis = 0; axis < 3; ++axis) {
@@ -216,32 +224,32 @@ AbsoluteOrientationResult OrientAbsolutely(const AbsoluteOrientationProblem& pro
       }
     }
     if (plan) {
-      plan_model.push_back(x);
-      plan_world.push_back(c.point_in_world.head<2>());
+      sets.plan_model.push_back(x);
+      sets.plan_world.push_back(c.point_in_world.head<2>());
     }
     if (height) {
-      height_model.push_back(x);
-      height_world.push_back(c.point_in_world.z());
+      sets.height_model.push_back(x);
+      sets.height_world.push_back(c.point_in_world.z());
     }
     if (plan && height) {
-      full_model.push_back(x);
-      full_world.push_back(c.point_in_world);
+      sets.full_model.push_back(x);
+      sets.full_world.push_back(c.point_in_world);
     }
   }
-  std::vector<std::vector<Eigen::Vector3d>> levelled(problem.levelling.size());
+  sets.levelled.resize(problem.levelling.size());
   for (std::size_t k = 0; k < problem.levelling.size(); ++k) {
     const LevellingPlane& plane = problem.levelling[k];
     internal::CheckSigma(plane.sigma_m, fmt::format("levelling[{}].sigma_m", k));
+    std::vector<Eigen::Vector3d>& points = sets.levelled[k];
     for (std::size_t j = 0; j < plane.ids.size(); ++j) {
-      levelled[k].push_back(find(plane.ids[j], fmt::format("levelling[{}].ids[{}]", k, j)));
+      points.push_back(sets.Find(plane.ids[j], fmt::format("levelling[{}].ids[{}]", k, j)));
     }
-    if (levelled[k].size() < 3 || IsCollinear(levelled[k])) {
+    if (points.size() < 3 || IsCollinear(points)) {
       throw GeometryError(fmt::format(
           "levelling[{}]: {} points that are collinear or too few (need >= 3 spanning a plane)", k,
-          levelled[k].size()));
+          points.size()));
     }
   }
-  std::vector<double> model_lengths;
   for (std::size_t i = 0; i < problem.distances.size(); ++i) {
     const MeasuredDistance& d = problem.distances[i];
     internal::CheckSigma(d.sigma_m, fmt::format("distances[{}].sigma_m", i));
@@ -249,21 +257,38 @@ AbsoluteOrientationResult OrientAbsolutely(const AbsoluteOrientationProblem& pro
       throw InvalidArgumentError(fmt::format("distances[{}].distance_m", i), "> 0 m (zero scale)",
                                  fmt::format("{}", d.distance_m));
     }
-    const double length = (find(d.from_id, fmt::format("distances[{}].from_id", i)) -
-                           find(d.to_id, fmt::format("distances[{}].to_id", i)))
+    const double length = (sets.Find(d.from_id, fmt::format("distances[{}].from_id", i)) -
+                           sets.Find(d.to_id, fmt::format("distances[{}].to_id", i)))
                               .norm();
     if (!(length > 0.0)) {
       throw GeometryError(
           fmt::format("zero scale: distances[{}] joins '{}' and '{}', which coincide in the model",
                       i, d.from_id, d.to_id));
     }
-    model_lengths.push_back(length);
+    sets.model_lengths.push_back(length);
   }
+  return sets;
+}
 
-  const bool full_closed_form = full_model.size() >= 3 && !IsCollinear(full_model);
-  const bool scale_known = !problem.distances.empty() || plan_model.size() >= 2;
-  const bool tilt_known =
-      !problem.levelling.empty() || (height_model.size() >= 3 && !IsCollinear(height_model));
+// Which of the seven parameters the control determines.
+struct Determined {
+  bool full_closed_form = false;  // ≥ 3 non-collinear full control points
+  bool azimuth = false;
+  bool plan_position = false;
+  bool height = false;
+  std::vector<std::string> datum_defined;  // what is held at a definition instead
+};
+
+// Throws `GeometryError` when the scale or tilt is undetermined or has no start, or when the datum
+// would be free against `options.allow_free_datum`.
+Determined WhatTheControlDetermines(const AbsoluteOrientationProblem& problem,
+                                    const ControlSets& sets,
+                                    const AbsoluteOrientationOptions& options) {
+  Determined determined;
+  determined.full_closed_form = sets.full_model.size() >= 3 && !IsCollinear(sets.full_model);
+  const bool scale_known = !problem.distances.empty() || sets.plan_model.size() >= 2;
+  const bool tilt_known = !problem.levelling.empty() ||
+                          (sets.height_model.size() >= 3 && !IsCollinear(sets.height_model));
   if (!scale_known) {
     throw GeometryError(
         "zero or unknown scale: the control has no measured distance and fewer than 2 plan "
@@ -274,190 +299,218 @@ AbsoluteOrientationResult OrientAbsolutely(const AbsoluteOrientationProblem& pro
         "the tilt is undetermined: no levelling plane and fewer than 3 non-collinear control "
         "points with heights");
   }
-  if (!full_closed_form && problem.levelling.empty() && height_model.size() < 4) {
+  if (!determined.full_closed_form && problem.levelling.empty() && sets.height_model.size() < 4) {
     throw GeometryError(
         "no start for the tilt: give a levelling plane, 3 non-collinear full control points or "
         "4 points with heights");
   }
-  std::vector<std::string> datum_defined;
-  const bool azimuth_known = plan_model.size() >= 2;
-  const bool plan_position_known = !plan_model.empty();
-  bool height_known = !height_model.empty();
-  for (const LevellingPlane& plane : problem.levelling) height_known |= plane.height_m.has_value();
-  if (!azimuth_known) datum_defined.push_back("azimuth");
-  if (!plan_position_known) {
-    datum_defined.push_back("x");
-    datum_defined.push_back("y");
+  determined.azimuth = sets.plan_model.size() >= 2;
+  determined.plan_position = !sets.plan_model.empty();
+  determined.height = !sets.height_model.empty();
+  for (const LevellingPlane& plane : problem.levelling) {
+    determined.height |= plane.height_m.has_value();
   }
-  if (!height_known) datum_defined.push_back("z");
-  if (!datum_defined.empty() && !options.allow_free_datum) {
+  std::vector<std::string>& held = determined.datum_defined;
+  if (!determined.azimuth) held.push_back("azimuth");
+  if (!determined.plan_position) {
+    held.push_back("x");
+    held.push_back("y");
+  }
+  if (!determined.height) held.push_back("z");
+  if (!held.empty() && !options.allow_free_datum) {
     std::string names;
-    for (const std::string& name : datum_defined) names += (names.empty() ? "" : ", ") + name;
+    for (const std::string& name : held) names += (names.empty() ? "" : ", ") + name;
     throw GeometryError("the control leaves " + names +
                         " undetermined (AbsoluteOrientationOptions::allow_free_datum is off)");
   }
+  return determined;
+}
 
-  // The reference point whose world position is estimated.
-  Eigen::Vector3d reference = Eigen::Vector3d::Zero();
-  if (!levelled.empty()) {
-    reference = Centroid(levelled[0]);
-  } else {
-    std::vector<Eigen::Vector3d> controlled = plan_model;
-    controlled.insert(controlled.end(), height_model.begin(), height_model.end());
-    reference = Centroid(controlled);
+// The reference point whose world position is estimated: the first levelled plane's centroid,
+// else that of the controlled points.
+Eigen::Vector3d ReferencePoint(const ControlSets& sets) {
+  if (!sets.levelled.empty()) return Centroid(sets.levelled[0]);
+  std::vector<Eigen::Vector3d> controlled = sets.plan_model;
+  controlled.insert(controlled.end(), sets.height_model.begin(), sets.height_model.end());
+  return Centroid(controlled);
+}
+
+// The mean scale of the measured distances.
+double DistanceScale(const AbsoluteOrientationProblem& problem, const ControlSets& sets) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < problem.distances.size(); ++i) {
+    sum += problem.distances[i].distance_m / sets.model_lengths[i];
   }
+  return sum / static_cast<double>(problem.distances.size());
+}
 
-  // Closed-form start.
+// The start values of the parameters: world = scale · R · (model − reference) + position.
+struct StartValues {
   double scale = 1.0;
-  Eigen::Matrix3d start_rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d position = options.datum_origin_in_world;
-  if (full_closed_form) {
-    const Similarity3d start = SimilarityClosedForm(full_model, full_world);
-    scale = start.scale;
-    start_rotation = start.rotation.toRotationMatrix();
-    position = start * reference;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+// The model's up direction: the levelling plane's normal (least principal axis) on the hint's
+// side, or the gradient of world height over the model from ≥ 4 height-bearing points.
+Eigen::Vector3d UpInModel(const AbsoluteOrientationProblem& problem, const ControlSets& sets,
+                          const Eigen::Vector3d& up_hint_in_model) {
+  if (!sets.levelled.empty()) {
+    const Eigen::Vector3d mean = Centroid(sets.levelled[0]);
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3d& p : sets.levelled[0]) {
+      scatter += (p - mean) * (p - mean).transpose();
+    }
+    Eigen::Vector3d up =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
+    if (up.dot(up_hint_in_model) < 0.0) up = -up;
+    return up;
+  }
+  std::optional<double> distance_scale;
+  if (!problem.distances.empty()) distance_scale = DistanceScale(problem, sets);
+  return UpFromHeights(sets.height_model, sets.height_world, distance_scale, up_hint_in_model);
+}
+
+// The start without 3 full control points: tilt from levelling or heights, scale from the
+// distances (else the plan spread), azimuth by a 2-D Umeyama on the levelled plan coordinates,
+// position from the plan and height points (else the datum).
+StartValues StartFromPartialControl(const AbsoluteOrientationProblem& problem,
+                                    const ControlSets& sets, const Determined& determined,
+                                    const Eigen::Vector3d& reference,
+                                    const AbsoluteOrientationOptions& options) {
+  StartValues start;
+  start.position = options.datum_origin_in_world;
+  const Eigen::Matrix3d tilt =
+      Eigen::Quaterniond::FromTwoVectors(UpInModel(problem, sets, options.up_hint_in_model),
+                                         Eigen::Vector3d::UnitZ())
+          .toRotationMatrix();
+  if (!problem.distances.empty()) start.scale = DistanceScale(problem, sets);
+  Eigen::Matrix3d azimuth = Eigen::Matrix3d::Identity();
+  if (determined.azimuth) {
+    const auto n = static_cast<Eigen::Index>(sets.plan_model.size());
+    // Dynamic-size matrices: g++ 12 reports a false stringop-overread inside Eigen::umeyama for
+    // the fixed 2-row ones.
+    Eigen::MatrixXd source(2, n);
+    Eigen::MatrixXd target(2, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      source.col(i) = (tilt * sets.plan_model[static_cast<std::size_t>(i)]).head<2>();
+      target.col(i) = sets.plan_world[static_cast<std::size_t>(i)];
+    }
+    const Eigen::MatrixXd transform2d = Eigen::umeyama(source, target, true);
+    const Eigen::Matrix2d scaled = transform2d.topLeftCorner(2, 2);
+    if (problem.distances.empty()) start.scale = std::sqrt(scaled.determinant());
+    azimuth.topLeftCorner<2, 2>() = scaled / std::sqrt(scaled.determinant());
+  }
+  start.rotation = azimuth * tilt;
+  const auto in_world_axes = [&](const Eigen::Vector3d& x) -> Eigen::Vector3d {
+    return start.scale * (start.rotation * (x - reference));
+  };
+  if (determined.plan_position) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < sets.plan_model.size(); ++i) {
+      sum += sets.plan_world[i] - in_world_axes(sets.plan_model[i]).head<2>();
+    }
+    start.position.head<2>() = sum / static_cast<double>(sets.plan_model.size());
+  }
+  if (!sets.height_model.empty()) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < sets.height_model.size(); ++i) {
+      sum += sets.height_world[i] - in_world_axes(sets.height_model[i]).z();
+    }
+    start.position.z() = sum / static_cast<double>(sets.height_model.size());
   } else {
-    // Tilt: the levelling plane's normal (least principal axis) goes to world z, or the gradient of
-    // world height over the model, z_world ≈ g·x + c, from ≥ 4 height-bearing points.
-    Eigen::Vector3d up_in_model;
-    if (!levelled.empty()) {
-      const Eigen::Vector3d mean = Centroid(levelled[0]);
-      Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-      for (const Eigen::Vector3d& p : levelled[0]) scatter += (p - mean) * (p - mean).transpose();
-      up_in_model = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
-      if (up_in_model.dot(options.up_hint_in_model) < 0.0) up_in_model = -up_in_model;
-    } else {
-      std::optional<double> distance_scale;
-      if (!problem.distances.empty()) {
-        double sum = 0.0;
-        for (std::size_t i = 0; i < problem.distances.size(); ++i) {
-          sum += problem.distances[i].distance_m / model_lengths[i];
-        }
-        distance_scale = sum / static_cast<double>(problem.distances.size());
-      }
-      up_in_model =
-          UpFromHeights(height_model, height_world, distance_scale, options.up_hint_in_model);
-    }
-    const Eigen::Matrix3d tilt =
-        Eigen::Quaterniond::FromTwoVectors(up_in_model, Eigen::Vector3d::UnitZ())
-            .toRotationMatrix();
-    // Scale: the distances, else the plan spread.
-    if (!problem.distances.empty()) {
-      double sum = 0.0;
-      for (std::size_t i = 0; i < problem.distances.size(); ++i) {
-        sum += problem.distances[i].distance_m / model_lengths[i];
-      }
-      scale = sum / static_cast<double>(problem.distances.size());
-    }
-    // Azimuth from ≥ 2 plan points: a 2-D Umeyama on the levelled plan coordinates (with scale
-    // when no distance gave it).
-    Eigen::Matrix3d azimuth = Eigen::Matrix3d::Identity();
-    if (azimuth_known) {
-      const auto n = static_cast<Eigen::Index>(plan_model.size());
-      // Dynamic-size matrices: g++ 12 reports a false stringop-overread inside Eigen::umeyama for
-      // the fixed 2-row ones.
-      Eigen::MatrixXd source(2, n);
-      Eigen::MatrixXd target(2, n);
-      for (Eigen::Index i = 0; i < n; ++i) {
-        source.col(i) = (tilt * plan_model[static_cast<std::size_t>(i)]).head<2>();
-        target.col(i) = plan_world[static_cast<std::size_t>(i)];
-      }
-      const Eigen::MatrixXd transform2d = Eigen::umeyama(source, target, true);
-      const Eigen::Matrix2d scaled = transform2d.topLeftCorner(2, 2);
-      if (problem.distances.empty()) scale = std::sqrt(scaled.determinant());
-      azimuth.topLeftCorner<2, 2>() = scaled / std::sqrt(scaled.determinant());
-    }
-    start_rotation = azimuth * tilt;
-    // Position of the reference point from the plan and height points, else the datum.
-    if (plan_position_known) {
-      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-      for (std::size_t i = 0; i < plan_model.size(); ++i) {
-        sum += plan_world[i] - scale * (start_rotation * (plan_model[i] - reference)).head<2>();
-      }
-      position.head<2>() = sum / static_cast<double>(plan_model.size());
-    }
-    if (!height_model.empty()) {
-      double sum = 0.0;
-      for (std::size_t i = 0; i < height_model.size(); ++i) {
-        sum += height_world[i] - scale * (start_rotation * (height_model[i] - reference)).z();
-      }
-      position.z() = sum / static_cast<double>(height_model.size());
-    } else {
-      for (std::size_t k = 0; k < problem.levelling.size(); ++k) {
-        if (!problem.levelling[k].height_m) continue;
-        position.z() = *problem.levelling[k].height_m -
-                       scale * (start_rotation * (Centroid(levelled[k]) - reference)).z();
-        break;
-      }
+    for (std::size_t k = 0; k < problem.levelling.size(); ++k) {
+      if (!problem.levelling[k].height_m) continue;
+      start.position.z() =
+          *problem.levelling[k].height_m - in_world_axes(Centroid(sets.levelled[k])).z();
+      break;
     }
   }
+  return start;
+}
 
-  // Weighted least squares over all control.
-  Eigen::Vector3d delta = Eigen::Vector3d::Zero();
-  std::vector<double> plane_heights(problem.levelling.size());
-  ceres::Problem ls;
+// The weighted least-squares refinement over all control. Parameter blocks live here; Ceres holds
+// pointers to them, so the object stays where it was built.
+struct Refinement {
+  double scale = 1.0;
+  Eigen::Vector3d delta = Eigen::Vector3d::Zero();  // small rotation about the world axes
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  std::vector<double> plane_heights;
+  std::vector<int> held_position;  // position axes held at the datum
+  ceres::Problem problem;
+};
+
+void BuildRefinement(const AbsoluteOrientationProblem& problem, const ControlSets& sets,
+                     const Determined& determined, const Eigen::Vector3d& reference,
+                     const StartValues& start, Refinement* refinement) {
+  Refinement& r = *refinement;
+  r.scale = start.scale;
+  r.position = start.position;
+  r.plane_heights.resize(problem.levelling.size());
   const auto rotated = [&](const Eigen::Vector3d& x) -> Eigen::Vector3d {
-    return start_rotation * (x - reference);
+    return start.rotation * (x - reference);
   };
   for (const ControlPoint& c : problem.control) {
-    const Eigen::Vector3d r = rotated(model.at(c.id));
+    const Eigen::Vector3d x = rotated(sets.model.at(c.id));
     for (int axis = 0; axis < 3; ++axis) {
       const bool used = axis < 2 ? c.kind != ControlKind::kHeight : c.kind != ControlKind::kPlan;
       if (!used) continue;
-      ls.AddResidualBlock(
-          ControlAxisError::Create(r, axis, c.point_in_world(axis), c.sigma_m(axis)), nullptr,
-          &scale, delta.data(), position.data());
+      r.problem.AddResidualBlock(
+          ControlAxisError::Create(x, axis, c.point_in_world(axis), c.sigma_m(axis)), nullptr,
+          &r.scale, r.delta.data(), r.position.data());
     }
   }
   for (std::size_t k = 0; k < problem.levelling.size(); ++k) {
-    plane_heights[k] = problem.levelling[k].height_m.value_or(
-        position.z() +
-        scale * (Centroid(levelled[k]) - reference).dot(start_rotation.row(2).transpose()));
-    for (const Eigen::Vector3d& x : levelled[k]) {
-      ls.AddResidualBlock(LevellingError::Create(rotated(x), problem.levelling[k].sigma_m), nullptr,
-                          &scale, delta.data(), position.data(), &plane_heights[k]);
+    r.plane_heights[k] = problem.levelling[k].height_m.value_or(
+        r.position.z() +
+        r.scale * (Centroid(sets.levelled[k]) - reference).dot(start.rotation.row(2).transpose()));
+    for (const Eigen::Vector3d& x : sets.levelled[k]) {
+      r.problem.AddResidualBlock(LevellingError::Create(rotated(x), problem.levelling[k].sigma_m),
+                                 nullptr, &r.scale, r.delta.data(), r.position.data(),
+                                 &r.plane_heights[k]);
     }
-    if (problem.levelling[k].height_m) ls.SetParameterBlockConstant(&plane_heights[k]);
+    if (problem.levelling[k].height_m) r.problem.SetParameterBlockConstant(&r.plane_heights[k]);
   }
   for (std::size_t i = 0; i < problem.distances.size(); ++i) {
-    ls.AddResidualBlock(DistanceError::Create(model_lengths[i], problem.distances[i].distance_m,
-                                              problem.distances[i].sigma_m),
-                        nullptr, &scale);
+    r.problem.AddResidualBlock(
+        DistanceError::Create(sets.model_lengths[i], problem.distances[i].distance_m,
+                              problem.distances[i].sigma_m),
+        nullptr, &r.scale);
   }
-  if (!azimuth_known) ls.SetManifold(delta.data(), new ceres::SubsetManifold(3, {2}));
-  std::vector<int> held_position;
-  if (!plan_position_known) held_position = {0, 1};
-  if (!height_known) held_position.push_back(2);
-  if (held_position.size() == 3) {
-    ls.SetParameterBlockConstant(position.data());
-  } else if (!held_position.empty()) {
-    ls.SetManifold(position.data(), new ceres::SubsetManifold(3, held_position));
+  if (!determined.azimuth) {
+    r.problem.SetManifold(r.delta.data(), new ceres::SubsetManifold(3, {2}));
   }
+  if (!determined.plan_position) r.held_position = {0, 1};
+  if (!determined.height) r.held_position.push_back(2);
+  if (r.held_position.size() == 3) {
+    r.problem.SetParameterBlockConstant(r.position.data());
+  } else if (!r.held_position.empty()) {
+    r.problem.SetManifold(r.position.data(), new ceres::SubsetManifold(3, r.held_position));
+  }
+}
 
-  AbsoluteOrientationResult result;
-  result.summary = internal::Solve(options.least_squares, &ls);
-  if (!(scale > 0.0)) {
-    throw GeometryError(fmt::format("zero or unknown scale: the refinement gave {}", scale));
-  }
-
-  // Covariance in the tangent spaces, spread back into the 7 parameters.
+// The 7×7 covariance of (scale, δ x y z, position x y z): Ceres' blocks in the tangent spaces,
+// spread back into the 7 parameters (zero rows and columns for what the datum holds).
+Eigen::Matrix<double, 7, 7> SevenParameterCovariance(Refinement* refinement,
+                                                     const Determined& determined) {
+  Refinement& r = *refinement;
   std::vector<std::pair<const double*, const double*>> blocks = {
-      {&scale, &scale}, {&scale, delta.data()}, {delta.data(), delta.data()}};
-  const bool position_free = held_position.size() < 3;
+      {&r.scale, &r.scale}, {&r.scale, r.delta.data()}, {r.delta.data(), r.delta.data()}};
+  const bool position_free = r.held_position.size() < 3;
   if (position_free) {
-    blocks.push_back({&scale, position.data()});
-    blocks.push_back({delta.data(), position.data()});
-    blocks.push_back({position.data(), position.data()});
+    blocks.push_back({&r.scale, r.position.data()});
+    blocks.push_back({r.delta.data(), r.position.data()});
+    blocks.push_back({r.position.data(), r.position.data()});
   }
   const std::vector<Eigen::MatrixXd> covariance =
-      internal::CovarianceBlocks(&ls, blocks, "absolute orientation");
+      internal::CovarianceBlocks(&r.problem, blocks, "absolute orientation");
   std::vector<int> delta_axes;
   for (int axis = 0; axis < 3; ++axis) {
-    if (azimuth_known || axis != 2) delta_axes.push_back(axis);
+    if (determined.azimuth || axis != 2) delta_axes.push_back(axis);
   }
   std::vector<int> position_axes;
   for (int axis = 0; axis < 3; ++axis) {
-    if (std::find(held_position.begin(), held_position.end(), axis) == held_position.end()) {
+    if (std::find(r.held_position.begin(), r.held_position.end(), axis) == r.held_position.end()) {
       position_axes.push_back(axis);
     }
   }
@@ -484,45 +537,82 @@ AbsoluteOrientationResult OrientAbsolutely(const AbsoluteOrientationProblem& pro
     tangent.block(p0, 1, np, nr) = covariance[4].transpose();
     tangent.block(p0, p0, np, np) = covariance[5];
   }
+  Eigen::Matrix<double, 7, 7> full = Eigen::Matrix<double, 7, 7>::Zero();
   for (std::size_t a = 0; a < index.size(); ++a) {
     for (std::size_t b = 0; b < index.size(); ++b) {
-      result.covariance(index[a], index[b]) =
+      full(index[a], index[b]) =
           tangent(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
     }
   }
+  return full;
+}
+
+// The residuals of every observation under the final similarity.
+void AddResiduals(const AbsoluteOrientationProblem& problem, const ControlSets& sets,
+                  AbsoluteOrientationResult* result) {
+  const Similarity3d& world_from_model = result->world_from_model;
+  for (const ControlPoint& c : problem.control) {
+    Eigen::Vector3d residual = c.point_in_world - world_from_model * sets.model.at(c.id);
+    if (c.kind == ControlKind::kPlan) residual.z() = 0.0;
+    if (c.kind == ControlKind::kHeight) residual.head<2>().setZero();
+    result->control_residuals.push_back({c.id, residual});
+  }
+  for (std::size_t k = 0; k < sets.levelled.size(); ++k) {
+    std::vector<double> residuals;
+    for (const Eigen::Vector3d& x : sets.levelled[k]) {
+      residuals.push_back(result->plane_heights_m[k] - (world_from_model * x).z());
+    }
+    result->levelling_residuals_m.push_back(residuals);
+  }
+  for (std::size_t i = 0; i < problem.distances.size(); ++i) {
+    result->distance_residuals_m.push_back(problem.distances[i].distance_m -
+                                           world_from_model.scale * sets.model_lengths[i]);
+  }
+}
+
+}  // namespace
+
+AbsoluteOrientationResult OrientAbsolutely(const AbsoluteOrientationProblem& problem,
+                                           const AbsoluteOrientationOptions& options) {
+  const ControlSets sets = SortControl(problem);
+  const Determined determined = WhatTheControlDetermines(problem, sets, options);
+  const Eigen::Vector3d reference = ReferencePoint(sets);
+
+  StartValues start;
+  if (determined.full_closed_form) {
+    const Similarity3d closed_form = SimilarityClosedForm(sets.full_model, sets.full_world);
+    start.scale = closed_form.scale;
+    start.rotation = closed_form.rotation.toRotationMatrix();
+    start.position = closed_form * reference;
+  } else {
+    start = StartFromPartialControl(problem, sets, determined, reference, options);
+  }
+
+  Refinement refinement;
+  BuildRefinement(problem, sets, determined, reference, start, &refinement);
+  AbsoluteOrientationResult result;
+  result.summary = internal::Solve(options.least_squares, &refinement.problem);
+  if (!(refinement.scale > 0.0)) {
+    throw GeometryError(
+        fmt::format("zero or unknown scale: the refinement gave {}", refinement.scale));
+  }
+  result.covariance = SevenParameterCovariance(&refinement, determined);
   result.scale_sigma = std::sqrt(result.covariance(0, 0));
   result.rotation_sigma_rad = result.covariance.diagonal().segment<3>(1).cwiseSqrt();
   result.translation_sigma_m = result.covariance.diagonal().segment<3>(4).cwiseSqrt();
 
   // The similarity: world = s·Rδ·R0·(x − reference) + position.
   Eigen::Matrix3d delta_rotation;
-  ceres::AngleAxisToRotationMatrix(delta.data(),
+  ceres::AngleAxisToRotationMatrix(refinement.delta.data(),
                                    ceres::ColumnMajorAdapter3x3(delta_rotation.data()));
-  const Eigen::Matrix3d rotation = delta_rotation * start_rotation;
-  result.world_from_model.scale = scale;
-  result.world_from_model.rotation = Eigen::Quaterniond(rotation).normalized();
-  result.world_from_model.translation = position - scale * (rotation * reference);
+  const Eigen::Matrix3d rotation = delta_rotation * start.rotation;
+  const double scale = refinement.scale;
+  result.world_from_model = {scale, Eigen::Quaterniond(rotation).normalized(),
+                             refinement.position - scale * (rotation * reference)};
   result.reference_point_in_model = reference;
-  result.plane_heights_m = plane_heights;
-  result.datum_defined = datum_defined;
-
-  for (const ControlPoint& c : problem.control) {
-    Eigen::Vector3d residual = c.point_in_world - result.world_from_model * model.at(c.id);
-    if (c.kind == ControlKind::kPlan) residual.z() = 0.0;
-    if (c.kind == ControlKind::kHeight) residual.head<2>().setZero();
-    result.control_residuals.push_back({c.id, residual});
-  }
-  for (std::size_t k = 0; k < levelled.size(); ++k) {
-    std::vector<double> residuals;
-    for (const Eigen::Vector3d& x : levelled[k]) {
-      residuals.push_back(plane_heights[k] - (result.world_from_model * x).z());
-    }
-    result.levelling_residuals_m.push_back(residuals);
-  }
-  for (std::size_t i = 0; i < problem.distances.size(); ++i) {
-    result.distance_residuals_m.push_back(problem.distances[i].distance_m -
-                                          scale * model_lengths[i]);
-  }
+  result.plane_heights_m = refinement.plane_heights;
+  result.datum_defined = determined.datum_defined;
+  AddResiduals(problem, sets, &result);
   return result;
 }
 

@@ -60,24 +60,12 @@ bool OnFormat(const camera::CameraCalibration& calibration, const Eigen::Vector2
   return std::abs(xy.x()) <= half.x() && std::abs(xy.y()) <= half.y();
 }
 
-}  // namespace
-
-SimulatedProject SimulateProject(const Scenario& scenario) {
-  SeededRandom random(scenario.seed);
-  SimulatedProject simulated;
-  io::Project& project = simulated.project;
-  Truth& truth = simulated.truth;
+// 1. The true surface: the design paraboloid plus the deviation of each target, the foreground
+// points, and the best-fit focal length of the true targets.
+std::vector<PlannedTarget> TrueSurface(const Scenario& scenario, SeededRandom& random,
+                                       Truth* truth) {
   const ReflectorSpec& reflector = scenario.reflector;
   const double f = reflector.focal_length_m;
-
-  truth.scenario_name = scenario.name;
-  truth.seed = scenario.seed;
-  truth.design_focal_length_m = f;
-  truth.diameter_m = reflector.diameter_m;
-  truth.deviations = reflector.deviations;
-  truth.flat = reflector.flat;
-
-  // 1. The true surface: the design paraboloid plus the deviation of each target.
   const std::vector<PlannedTarget> planned = PlanTargets(scenario.targets, reflector.diameter_m);
   for (const PlannedTarget& target : planned) {
     double dz = 0.0;
@@ -88,18 +76,15 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
       dz = reflector.random_rms_m * random.Gaussian();
     }
     const double design_z = reflector.flat ? 0.0 : target.xy_m.squaredNorm() / (4.0 * f);
-    truth.points.push_back({target.id, PointRole::kTarget,
-                            Eigen::Vector3d(target.xy_m.x(), target.xy_m.y(), design_z + dz), dz});
+    truth->points.push_back({target.id, PointRole::kTarget,
+                             Eigen::Vector3d(target.xy_m.x(), target.xy_m.y(), design_z + dz), dz});
   }
   for (const ForegroundPoint& point : scenario.control.foreground) {
-    truth.points.push_back({point.id, PointRole::kForeground, point.position_m, 0.0});
+    truth->points.push_back({point.id, PointRole::kForeground, point.position_m, 0.0});
   }
-  std::map<std::string, Eigen::Vector3d> true_position;
-  for (const TruePoint& point : truth.points) true_position[point.id] = point.position_m;
-
   if (planned.size() >= 7 && !reflector.flat) {
     MeasuredPoints surface_points;
-    for (const TruePoint& point : truth.points) {
+    for (const TruePoint& point : truth->points) {
       if (point.role == PointRole::kTarget)
         surface_points.push_back({point.id, point.position_m, {}});
     }
@@ -107,22 +92,17 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     options.snooping_alpha = 0.0;
     options.use_point_covariances = false;
     try {
-      truth.best_fit_focal_length_m =
+      truth->best_fit_focal_length_m =
           surface::FitParaboloid(surface_points, options).paraboloid.focal_length_m;
     } catch (const GeometryError&) {
       // Targets that do not determine a paraboloid (one ring): no best fit to state.
     }
   }
+  return planned;
+}
 
-  // 2. Cameras and stations.
-  const ScenarioCamera& station_camera = FindCamera(scenario, scenario.stations.camera_id);
-  const camera::CameraCalibration& calibration = station_camera.calibration;
-  const bool plate = calibration.kind == camera::CameraKind::kPlate;
-  for (const ScenarioCamera& camera : scenario.cameras) {
-    truth.cameras.push_back({camera.id, camera.calibration.model});
-    project.cameras.push_back(
-        {camera.id, camera.calibration_path, camera.calibration, camera.self_calibration});
-  }
+// 2. The stations: a stereo-normal pair above the dish, or a ring of images looking at its axis.
+void PlaceStations(const Scenario& scenario, const std::string& camera_id, Truth* truth) {
   const StationSpec& stations = scenario.stations;
   if (stations.layout == StationLayout::kStereoNormal) {
     // Looking down the axis: camera x = world x (along the base), y = −world y, z = −world z.
@@ -133,51 +113,57 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     for (int k = 0; k < 2; ++k) {
       const Eigen::Vector3d centre((k == 0 ? -0.5 : 0.5) * stations.base_m, 0.0,
                                    stations.distance_m);
-      truth.images.push_back(
-          {names[k], station_camera.id, Rigid3d::FromRotationAndCentre(rotation, centre), {}});
+      truth->images.push_back(
+          {names[k], camera_id, Rigid3d::FromRotationAndCentre(rotation, centre), {}});
     }
-  } else {
-    const double radius = 0.5 * reflector.diameter_m;
-    const double depth = reflector.flat ? 0.0 : radius * radius / (4.0 * f);
-    const Eigen::Vector3d aim(0.0, 0.0, stations.aim_height_m.value_or(0.5 * depth));
-    for (int i = 0; i < stations.images; ++i) {
-      const double azimuth = 2.0 * kPi * i / stations.images;
-      const Eigen::Vector3d centre =
-          aim + stations.distance_m *
-                    Eigen::Vector3d(std::cos(stations.elevation_rad) * std::cos(azimuth),
-                                    std::cos(stations.elevation_rad) * std::sin(azimuth),
-                                    std::sin(stations.elevation_rad));
-      truth.images.push_back({fmt::format("I{:02}", i + 1),
-                              station_camera.id,
-                              LookAt(centre, aim, i % 2 == 0 ? 0.0 : 0.5 * kPi),
-                              {}});
-    }
+    return;
   }
-
-  // 3. Plates: deformation and placement on the comparator, comparator ← image.
-  const NoiseSpec& noise = scenario.noise;
-  if (plate) {
-    for (TrueImage& image : truth.images) {
-      const double rotation = noise.plate_rotation_rad * random.Gaussian();
-      const Eigen::Vector2d shift = noise.plate_shift_m * random.Gaussian2();
-      const double scale_difference = noise.plate_scale_difference * random.Gaussian();
-      const double shear = noise.plate_shear * random.Gaussian();
-      Eigen::Matrix2d deformation;
-      deformation << 1.0 + scale_difference, shear, 0.0, 1.0;
-      const Eigen::Matrix2d placement = Eigen::Rotation2Dd(rotation).toRotationMatrix();
-      Eigen::Matrix<double, 2, 3> comparator_from_image;
-      comparator_from_image.leftCols<2>() = placement * deformation;
-      comparator_from_image.col(2) = shift;
-      image.comparator_from_image = comparator_from_image;
-    }
+  const ReflectorSpec& reflector = scenario.reflector;
+  const double radius = 0.5 * reflector.diameter_m;
+  const double depth = reflector.flat ? 0.0 : radius * radius / (4.0 * reflector.focal_length_m);
+  const Eigen::Vector3d aim(0.0, 0.0, stations.aim_height_m.value_or(0.5 * depth));
+  for (int i = 0; i < stations.images; ++i) {
+    const double azimuth = 2.0 * kPi * i / stations.images;
+    const Eigen::Vector3d centre =
+        aim +
+        stations.distance_m * Eigen::Vector3d(std::cos(stations.elevation_rad) * std::cos(azimuth),
+                                              std::cos(stations.elevation_rad) * std::sin(azimuth),
+                                              std::sin(stations.elevation_rad));
+    truth->images.push_back({fmt::format("I{:02}", i + 1),
+                             camera_id,
+                             LookAt(centre, aim, i % 2 == 0 ? 0.0 : 0.5 * kPi),
+                             {}});
   }
+}
 
-  // 4. The true image points, inside the format.
-  struct Measured {
-    std::size_t image;
-    std::string point_id;
-    Eigen::Vector2d xy;  // image frame, true
-  };
+// 3. Plates: deformation and placement on the comparator, comparator ← image.
+void DeformPlates(const NoiseSpec& noise, SeededRandom& random, Truth* truth) {
+  for (TrueImage& image : truth->images) {
+    const double rotation = noise.plate_rotation_rad * random.Gaussian();
+    const Eigen::Vector2d shift = noise.plate_shift_m * random.Gaussian2();
+    const double scale_difference = noise.plate_scale_difference * random.Gaussian();
+    const double shear = noise.plate_shear * random.Gaussian();
+    Eigen::Matrix2d deformation;
+    deformation << 1.0 + scale_difference, shear, 0.0, 1.0;
+    const Eigen::Matrix2d placement = Eigen::Rotation2Dd(rotation).toRotationMatrix();
+    Eigen::Matrix<double, 2, 3> comparator_from_image;
+    comparator_from_image.leftCols<2>() = placement * deformation;
+    comparator_from_image.col(2) = shift;
+    image.comparator_from_image = comparator_from_image;
+  }
+}
+
+// A true image point.
+struct Measured {
+  std::size_t image;
+  std::string point_id;
+  Eigen::Vector2d xy;  // image frame, true
+};
+
+// 4. The true image points, inside the format; every point must be seen twice.
+std::vector<Measured> TrueImagePoints(const Scenario& scenario,
+                                      const camera::CameraCalibration& calibration,
+                                      const Truth& truth) {
   std::vector<Measured> measured;
   std::map<std::string, int> seen;
   for (std::size_t i = 0; i < truth.images.size(); ++i) {
@@ -198,82 +184,98 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
                        StationsLocation(scenario));
     }
   }
+  return measured;
+}
 
-  // 5. Blunders: a random subset of the image points (partial Fisher–Yates), offsets of random
-  // direction and a size drawn uniformly in [min, max] sigmas.
-  if (noise.image_sigma_in_pixels && plate) {
-    throw InvalidArgumentError("noise.image_sigma", "a length for a plate camera", "pixels");
-  }
-  const double mean_pitch_m = plate ? 0.0 : calibration.sensor->mean_pitch_m();
-  const double image_sigma_m =
-      noise.image_sigma_in_pixels ? noise.image_sigma * mean_pitch_m : noise.image_sigma;
-  const double image_sigma_px = plate ? 0.0 : image_sigma_m / mean_pitch_m;
+// 5. Blunders: a random subset of the image points (partial Fisher–Yates), offsets of random
+// direction and a size drawn uniformly in [min, max] sigmas. One offset per image point.
+std::vector<Eigen::Vector2d> DrawBlunders(const BlunderSpec& blunders, double image_sigma_m,
+                                          const std::vector<Measured>& measured,
+                                          SeededRandom& random, Truth* truth) {
   std::vector<Eigen::Vector2d> offsets(measured.size(), Eigen::Vector2d::Zero());
-  {
-    const auto count = static_cast<std::size_t>(
-        std::llround(scenario.blunders.fraction * static_cast<double>(measured.size())));
-    std::vector<std::size_t> order(measured.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    for (std::size_t k = 0; k < count; ++k) {
-      std::swap(order[k], order[k + random.Index(order.size() - k)]);
-    }
-    std::vector<std::size_t> chosen(order.begin(), order.begin() + count);
-    std::sort(chosen.begin(), chosen.end());
-    for (std::size_t k : chosen) {
-      const double size =
-          scenario.blunders.min_sigmas +
-          (scenario.blunders.max_sigmas - scenario.blunders.min_sigmas) * random.Uniform();
-      const double angle = 2.0 * kPi * random.Uniform();
-      offsets[k] = size * image_sigma_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
-      truth.blunders.push_back(
-          {truth.images[measured[k].image].id, measured[k].point_id, offsets[k], size});
-    }
+  const auto count = static_cast<std::size_t>(
+      std::llround(blunders.fraction * static_cast<double>(measured.size())));
+  std::vector<std::size_t> order(measured.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  for (std::size_t k = 0; k < count; ++k) {
+    std::swap(order[k], order[k + random.Index(order.size() - k)]);
   }
+  std::vector<std::size_t> chosen(order.begin(), order.begin() + count);
+  std::sort(chosen.begin(), chosen.end());
+  for (std::size_t k : chosen) {
+    const double size =
+        blunders.min_sigmas + (blunders.max_sigmas - blunders.min_sigmas) * random.Uniform();
+    const double angle = 2.0 * kPi * random.Uniform();
+    offsets[k] = size * image_sigma_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    truth->blunders.push_back(
+        {truth->images[measured[k].image].id, measured[k].point_id, offsets[k], size});
+  }
+  return offsets;
+}
 
-  // 6. The project's images: noisy measurements in the comparator or pixel frame.
-  const double draw = noise.noise_free ? 0.0 : 1.0;
+// The image measurement noise: sigma in the image frame and, for digital cameras, in pixels;
+// `draw` 0 for a noise-free simulation.
+struct ImageNoise {
+  double sigma_m = 0.0;
+  double sigma_px = 0.0;
+  double draw = 1.0;
+};
+
+// 6. The project's images: noisy measurements in the comparator or pixel frame, and the plates'
+// fiducials.
+void MeasureImages(const camera::CameraCalibration& calibration, const ImageNoise& noise,
+                   double fiducial_sigma_m, const std::vector<Measured>& measured,
+                   const std::vector<Eigen::Vector2d>& offsets, const Truth& truth,
+                   SeededRandom& random, io::Project* project) {
+  const bool plate = calibration.kind == camera::CameraKind::kPlate;
   for (const TrueImage& image : truth.images) {
     io::ProjectImage project_image;
     project_image.id = image.id;
     project_image.camera_id = image.camera_id;
     project_image.measurements_path = image.id + ".csv";
-    project_image.sigma = plate ? image_sigma_m : image_sigma_px;
+    project_image.sigma = plate ? noise.sigma_m : noise.sigma_px;
     project_image.frame = plate ? io::MeasurementFrame::kComparator : io::MeasurementFrame::kPixels;
     if (plate) {
       project_image.fiducials_path = image.id + "-fiducials.csv";
       project_image.fiducial_transform = camera::FiducialTransform::kAuto;
     }
-    project.images.push_back(std::move(project_image));
+    project->images.push_back(std::move(project_image));
   }
   for (std::size_t k = 0; k < measured.size(); ++k) {
     const TrueImage& image = truth.images[measured[k].image];
-    io::ProjectImage& project_image = project.images[measured[k].image];
+    io::ProjectImage& project_image = project->images[measured[k].image];
     Eigen::Vector2d xy = measured[k].xy + offsets[k];
     io::ImagePointRecord record;
     record.point_id = measured[k].point_id;
     if (plate) {
-      xy += draw * image_sigma_m * random.Gaussian2();
+      xy += noise.draw * noise.sigma_m * random.Gaussian2();
       record.xy =
           image.comparator_from_image->leftCols<2>() * xy + image.comparator_from_image->col(2);
     } else {
       record.xy =
-          calibration.sensor->PixelFromImage(xy) + draw * image_sigma_px * random.Gaussian2();
+          calibration.sensor->PixelFromImage(xy) + noise.draw * noise.sigma_px * random.Gaussian2();
     }
     project_image.points.push_back(record);
   }
-  if (plate) {
-    for (std::size_t i = 0; i < truth.images.size(); ++i) {
-      const auto& comparator_from_image = *truth.images[i].comparator_from_image;
-      for (const camera::Fiducial& fiducial : calibration.plate->fiducials) {
-        const Eigen::Vector2d xy =
-            fiducial.point_in_image + draw * noise.fiducial_sigma_m * random.Gaussian2();
-        project.images[i].fiducials.push_back(
-            {fiducial.id, comparator_from_image.leftCols<2>() * xy + comparator_from_image.col(2)});
-      }
+  if (!plate) return;
+  for (std::size_t i = 0; i < truth.images.size(); ++i) {
+    const auto& comparator_from_image = *truth.images[i].comparator_from_image;
+    for (const camera::Fiducial& fiducial : calibration.plate->fiducials) {
+      const Eigen::Vector2d xy =
+          fiducial.point_in_image + noise.draw * fiducial_sigma_m * random.Gaussian2();
+      project->images[i].fiducials.push_back(
+          {fiducial.id, comparator_from_image.leftCols<2>() * xy + comparator_from_image.col(2)});
     }
   }
+}
 
-  // 7. Control: levelled rim heights, the centre's x, y, the azimuth, foreground control.
+// 7. Control: levelled rim heights, the centre's x, y, the azimuth, foreground control. Returns
+// the rim's ids.
+std::vector<std::string> ObserveControl(const Scenario& scenario,
+                                        const std::vector<PlannedTarget>& planned,
+                                        const std::map<std::string, Eigen::Vector3d>& true_position,
+                                        double draw, SeededRandom& random, Truth* truth,
+                                        io::Project* project) {
   const ControlSpec& control = scenario.control;
   std::vector<std::string> rim_ids = control.rim_ids;
   if (control.rim_auto) {
@@ -285,10 +287,10 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
       }
     }
   }
-  truth.rim_ids = rim_ids;
-  truth.centre_id = control.centre_id;
-  truth.azimuth_id = control.azimuth_id;
-  truth.azimuth_axis = control.azimuth_axis;
+  truth->rim_ids = rim_ids;
+  truth->centre_id = control.centre_id;
+  truth->azimuth_id = control.azimuth_id;
+  truth->azimuth_axis = control.azimuth_axis;
   // One control point per object point, its axes observed as the control says (kFreeAxis: not).
   std::vector<adjust::ControlPoint> points;
   auto control_of = [&](const std::string& id) -> adjust::ControlPoint& {
@@ -323,10 +325,15 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     c.sigma_m = Eigen::Vector3d::Constant(control.foreground_sigma_m);
     c.point_in_world += draw * control.foreground_sigma_m * random.Gaussian3();
   }
-  if (!points.empty()) project.control_path = "control.csv";
-  for (const adjust::ControlPoint& c : points) project.control.push_back({c, 0});
+  if (!points.empty()) project->control_path = "control.csv";
+  for (const adjust::ControlPoint& c : points) project->control.push_back({c, 0});
+  return rim_ids;
+}
 
-  // 8. Taped distances: the chaining pins for the scale, the check distances for the truth.
+// 8. Taped distances: the chaining pins for the scale, the check distances for the truth.
+void TapeDistances(const ControlSpec& control,
+                   const std::map<std::string, Eigen::Vector3d>& true_position, double draw,
+                   SeededRandom& random, Truth* truth, io::Project* project) {
   auto tape = [&](const TapedDistance& d, bool check) {
     const auto from = true_position.find(d.from);
     const auto to = true_position.find(d.to);
@@ -335,25 +342,28 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
     }
     const double true_m = (from->second - to->second).norm();
     const double taped_m = true_m + draw * d.sigma_m * random.Gaussian();
-    truth.distances.push_back({d.from, d.to, check, true_m, taped_m, d.sigma_m});
-    if (!check) project.distances.push_back({d.from, d.to, taped_m, d.sigma_m});
+    truth->distances.push_back({d.from, d.to, check, true_m, taped_m, d.sigma_m});
+    if (!check) project->distances.push_back({d.from, d.to, taped_m, d.sigma_m});
   };
   if (control.chaining_pins) tape(*control.chaining_pins, false);
   for (const TapedDistance& d : control.check_distances) tape(d, true);
+}
 
-  // 9. The rest of the project: how to adjust and analyse it.
-  project.name = scenario.name;
-  project.description = scenario.description.empty()
-                            ? fmt::format("simulated by rtcal_ba sim (seed {})", scenario.seed)
-                            : scenario.description;
-  project.handedness = io::Handedness::kRight;
-  project.unit = LengthUnit::kMetres;
-  project.adjustment.datum.kind = adjust::DatumKind::kControl;
-  project.adjustment.data_snooping.enabled = scenario.data_snooping;
-  project.adjustment.data_snooping.alpha = scenario.snooping_alpha;
+// 9. The rest of the project: how to adjust and analyse it.
+void DescribeAdjustmentAndAnalysis(const Scenario& scenario,
+                                   const std::vector<std::string>& rim_ids, io::Project* project) {
+  project->name = scenario.name;
+  project->description = scenario.description.empty()
+                             ? fmt::format("simulated by rtcal_ba sim (seed {})", scenario.seed)
+                             : scenario.description;
+  project->handedness = io::Handedness::kRight;
+  project->unit = LengthUnit::kMetres;
+  project->adjustment.datum.kind = adjust::DatumKind::kControl;
+  project->adjustment.data_snooping.enabled = scenario.data_snooping;
+  project->adjustment.data_snooping.alpha = scenario.snooping_alpha;
   io::ProjectSurface analysis;
   analysis.analysis = scenario.surface.analysis;
-  analysis.analysis.design_focal_length_m = f;
+  analysis.analysis.design_focal_length_m = scenario.reflector.focal_length_m;
   if (!scenario.surface.construction_axes_given && rim_ids.size() >= 3) {
     analysis.analysis.construction_axes.kind = surface::ConstructionAxes::Kind::kRim;
     analysis.analysis.construction_axes.rim_ids = rim_ids;
@@ -364,12 +374,63 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
   analysis.error_map_on_construction_axes =
       scenario.surface.error_map_on_construction_axes &&
       analysis.analysis.construction_axes.kind != surface::ConstructionAxes::Kind::kNone;
-  for (const ForegroundPoint& point : control.foreground) {
+  for (const ForegroundPoint& point : scenario.control.foreground) {
     analysis.exclude_points.push_back(point.id);
   }
-  if (!reflector.flat) project.surface = analysis;
-  project.output_directory = "results";
-  project.output_unit = LengthUnit::kMillimetres;
+  if (!scenario.reflector.flat) project->surface = analysis;
+  project->output_directory = "results";
+  project->output_unit = LengthUnit::kMillimetres;
+}
+
+}  // namespace
+
+SimulatedProject SimulateProject(const Scenario& scenario) {
+  SeededRandom random(scenario.seed);
+  SimulatedProject simulated;
+  io::Project& project = simulated.project;
+  Truth& truth = simulated.truth;
+  truth.scenario_name = scenario.name;
+  truth.seed = scenario.seed;
+  truth.design_focal_length_m = scenario.reflector.focal_length_m;
+  truth.diameter_m = scenario.reflector.diameter_m;
+  truth.deviations = scenario.reflector.deviations;
+  truth.flat = scenario.reflector.flat;
+
+  const std::vector<PlannedTarget> planned = TrueSurface(scenario, random, &truth);
+  std::map<std::string, Eigen::Vector3d> true_position;
+  for (const TruePoint& point : truth.points) true_position[point.id] = point.position_m;
+
+  const ScenarioCamera& station_camera = FindCamera(scenario, scenario.stations.camera_id);
+  const camera::CameraCalibration& calibration = station_camera.calibration;
+  const bool plate = calibration.kind == camera::CameraKind::kPlate;
+  for (const ScenarioCamera& camera : scenario.cameras) {
+    truth.cameras.push_back({camera.id, camera.calibration.model});
+    project.cameras.push_back(
+        {camera.id, camera.calibration_path, camera.calibration, camera.self_calibration});
+  }
+  PlaceStations(scenario, station_camera.id, &truth);
+  const NoiseSpec& noise = scenario.noise;
+  if (plate) DeformPlates(noise, random, &truth);
+
+  const std::vector<Measured> measured = TrueImagePoints(scenario, calibration, truth);
+  if (noise.image_sigma_in_pixels && plate) {
+    throw InvalidArgumentError("noise.image_sigma", "a length for a plate camera", "pixels");
+  }
+  const double mean_pitch_m = plate ? 0.0 : calibration.sensor->mean_pitch_m();
+  ImageNoise image_noise;
+  image_noise.sigma_m =
+      noise.image_sigma_in_pixels ? noise.image_sigma * mean_pitch_m : noise.image_sigma;
+  image_noise.sigma_px = plate ? 0.0 : image_noise.sigma_m / mean_pitch_m;
+  image_noise.draw = noise.noise_free ? 0.0 : 1.0;
+  const std::vector<Eigen::Vector2d> offsets =
+      DrawBlunders(scenario.blunders, image_noise.sigma_m, measured, random, &truth);
+  MeasureImages(calibration, image_noise, noise.fiducial_sigma_m, measured, offsets, truth, random,
+                &project);
+
+  const std::vector<std::string> rim_ids =
+      ObserveControl(scenario, planned, true_position, image_noise.draw, random, &truth, &project);
+  TapeDistances(scenario.control, true_position, image_noise.draw, random, &truth, &project);
+  DescribeAdjustmentAndAnalysis(scenario, rim_ids, &project);
   return simulated;
 }
 
