@@ -9,7 +9,7 @@ file(REMOVE_RECURSE "${RTCAL_STAGE_DIR}")  # headers deleted since the last conf
 
 # --- Foundation ------------------------------------------------------------------------------
 rtcal_module(core
-  SOURCES atomic_file.cc error.cc progress.cc statistics.cc units.cc version.cc
+  SOURCES atomic_file.cc error.cc geometry.cc progress.cc statistics.cc units.cc version.cc
   PUBLIC_LIBS Eigen3::Eigen)
 # export.h and version_config.h are generated; every module sees them through core.
 target_include_directories(rtcal_mod_core PUBLIC "$<BUILD_INTERFACE:${RTCAL_GENERATED_INCLUDE_DIR}>")
@@ -69,20 +69,20 @@ rtcal_module(surface
 rtcal_module(orient
   SOURCES absolute_orientation.cc intersection.cc network_initialisation.cc
           relative_orientation.cc resection.cc
-  DEPENDS core camera
+  DEPENDS camera
   LIBS Ceres::ceres opencv_core opencv_calib3d)
 # adjust: cost_functions.h is header-only so that the tests can check its analytic Jacobians
 # against automatic differentiation.
 rtcal_module(adjust
   SOURCES bundle_adjustment.cc datum.cc levenberg_marquardt.cc normal_equations.cc
           problem_builder.cc
-  DEPENDS core camera orient
+  DEPENDS camera
   LIBS Ceres::ceres)
 # targets: apriltag and OpenCV stay private: no public header of this module includes them.
 rtcal_module(targets
   SOURCES grey_image.cc image_targets.cc tag_detector.cc tag_family.cc tag_renderer.cc
           target_field.cc
-  DEPENDS camera orient
+  DEPENDS camera
   LIBS apriltag::apriltag opencv_core opencv_imgproc opencv_imgcodecs)
 
 # --- The main job ----------------------------------------------------------------------------------
@@ -116,7 +116,7 @@ rtcal_module(report_project DIR report
 # --- Applications of the engine ------------------------------------------------------------------
 rtcal_module(sim
   SOURCES scenario.cc simulate.cc truth_json.cc write_simulated_project.cc
-  DEPENDS io_formats orient surface
+  DEPENDS io_formats surface
   LIBS nlohmann_json::nlohmann_json)
 rtcal_module(study
   SOURCES accuracy_studies.cc monte_carlo.cc study_report.cc
