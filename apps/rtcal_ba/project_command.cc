@@ -47,11 +47,11 @@ Reporter TerminalReporter() {
   return reporter;
 }
 
-void PrintSummary(const pipeline::ProjectRun& run) {
+void PrintSummary(const io::Project& project, const pipeline::ProjectRun& run) {
   const auto& a = run.adjustment;
   const auto& s = a.statistics;
-  const LengthUnit unit = run.project.output_unit;
-  fmt::print("{}\n", run.project.name);
+  const LengthUnit unit = project.output_unit;
+  fmt::print("{}\n", project.name);
   fmt::print("  datum                   {}\n", a.datum);
   fmt::print("  sigma0                  {:.3f}  (chi-square {:.1f} in [{:.1f}, {:.1f}]: {})\n",
              s.sigma0, s.chi_square, s.chi_square_lower, s.chi_square_upper,
@@ -70,13 +70,13 @@ void PrintSummary(const pipeline::ProjectRun& run) {
         "  best-fit focal length   {:.4f} m ± {:.4f} m  ({:.3f} ft ± {:.3f} ft), design {:.4f} m\n",
         fit.paraboloid.focal_length_m, fit.standard_errors[surface::kFocalLength],
         fit.paraboloid.focal_length_m / kFoot, fit.standard_errors[surface::kFocalLength] / kFoot,
-        run.project.surface->analysis.design_focal_length_m);
-    if (run.project.surface->reference_focal_length_m) {
-      const double reference = *run.project.surface->reference_focal_length_m;
+        project.surface->analysis.design_focal_length_m);
+    if (project.surface->reference_focal_length_m) {
+      const double reference = *project.surface->reference_focal_length_m;
       fmt::print("  published focal length  {:.4f} m ({:.3f} ft){}\n", reference, reference / kFoot,
-                 run.project.surface->reference_source.empty()
+                 project.surface->reference_source.empty()
                      ? ""
-                     : ", " + run.project.surface->reference_source);
+                     : ", " + project.surface->reference_source);
     }
     PrintSurfaceFigures(analysis, unit);
   }
@@ -84,7 +84,7 @@ void PrintSummary(const pipeline::ProjectRun& run) {
 }
 
 int RunProjectCommand(const ProjectArguments& args) {
-  io::Project project = io::ReadProject(args.project);
+  const io::Project project = io::ReadProject(args.project);
   const std::filesystem::path output =
       args.output.empty() ? project.output_directory : std::filesystem::path(args.output);
   // Refuse before the work, not after it.
@@ -98,8 +98,8 @@ int RunProjectCommand(const ProjectArguments& args) {
   if (run.cancelled) return kExitSolveFailed;
   report::ReportOptions options;
   options.force = args.force;
-  const auto written = report::WriteProjectReport(run, output, options);
-  PrintSummary(run);
+  const auto written = report::WriteProjectReport(project, run, output, options);
+  PrintSummary(run.StagesProject(project), run);
   fmt::print("  wrote {} files into {}\n", written.size(), output.string());
   return kExitSuccess;
 }

@@ -347,8 +347,7 @@ void Adjustment::ComputeResiduals(const ReducedNormalEquations& normal,
                                   const BlockCovariance& covariance,
                                   AdjustmentResult* result) const {
   const double alpha = options_.data_snooping.alpha;
-  const double delta0 =
-      NormalQuantile(1.0 - alpha / 2.0) + NormalQuantile(options_.data_snooping.power);
+  const double delta0 = NormalCriticalValue(alpha) + NormalQuantile(options_.data_snooping.power);
   result->residuals.clear();
   const auto& observations = model_.observations();
   for (std::size_t k = 0; k < observations.size(); ++k) {
@@ -422,7 +421,7 @@ bool Adjustment::UpdateVarianceComponents(AdjustmentResult* result) {
 }
 
 bool Adjustment::RemoveWorstObservation(AdjustmentResult* result) {
-  const double critical = NormalQuantile(1.0 - options_.data_snooping.alpha / 2.0);
+  const double critical = NormalCriticalValue(options_.data_snooping.alpha);
   double worst = critical;
   std::size_t worst_block = 0;
   bool found = false;
@@ -592,6 +591,9 @@ void Adjustment::FillStatistics(const ReducedNormalEquations& normal,
   double square_sum = 0.0;
   for (const Residual& r : result->residuals) square_sum += std::pow(r.residual / r.sigma, 2);
   statistics.chi_square = square_sum;
+  statistics.chi_square_alpha = options_.chi_square_alpha;
+  statistics.w_alpha = options_.data_snooping.alpha;
+  statistics.w_critical = NormalCriticalValue(statistics.w_alpha);
   if (statistics.redundancy > 0) {
     statistics.sigma0 = std::sqrt(square_sum / statistics.redundancy);
     const double alpha = options_.chi_square_alpha;

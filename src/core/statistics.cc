@@ -116,6 +116,8 @@ double Quantile(double p, double start, const Cdf& cdf) {
 
 double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
+double NormalCriticalValue(double alpha) { return NormalQuantile(1.0 - alpha / 2.0); }
+
 double NormalQuantile(double p) {
   CheckProbability(p);
   // Acklam's coefficients for the central and tail regions.

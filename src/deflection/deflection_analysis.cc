@@ -19,6 +19,7 @@ namespace {
 struct EpochWork {
   const Epoch* epoch = nullptr;
   pipeline::ProjectRun run;
+  adjust::AdjustmentOptions adjustment;  // the epoch's, on the analysis' threads
   adjust::Network free;  // image measurements only, start values from the control-datum run
   std::vector<std::string> control_ids;
 };
@@ -55,7 +56,7 @@ EpochSummary Summarise(const Epoch& epoch, const pipeline::ProjectRun& run) {
 
 void CheckPlugs(const Epoch& epoch, const pipeline::ProjectRun& run, double alpha,
                 std::vector<PlugCheck>& plugs) {
-  const double critical = NormalQuantile(1.0 - 0.5 * alpha);
+  const double critical = NormalCriticalValue(alpha);
   for (const adjust::CheckPointResult& check : run.adjustment.check_points) {
     const auto known = std::find_if(
         epoch.project.control.begin(), epoch.project.control.end(),
@@ -140,7 +141,7 @@ EpochComparison Compare(const EpochWork& reference, const EpochWork& epoch,
   const adjust::AdjustmentResult now = AdjustFreeNetwork(epoch.free, stable, options, true);
   const std::set<std::string> control(common.begin(), common.end());
   const double chi_critical = ChiSquareQuantile(1.0 - alpha, 3.0);
-  const double normal_critical = NormalQuantile(1.0 - 0.5 * alpha);
+  const double normal_critical = NormalCriticalValue(alpha);
   for (const adjust::AdjustedPoint& point : now.points) {
     if (control.count(point.id)) continue;
     const auto match =
@@ -252,6 +253,7 @@ DeflectionAnalysis AnalyseDeflection(const EpochSet& set, const DeflectionOption
     work[k].epoch = &epoch;
     io::Project project = epoch.project;
     project.adjustment.num_threads = options.num_threads;
+    work[k].adjustment = project.adjustment;
     work[k].run = pipeline::RunProject(project);
     work[k].free = FreeNetworkOf(StartFromAdjusted(work[k].run), epoch.project.control);
     for (const io::ProjectControlPoint& c : epoch.project.control) {
@@ -274,7 +276,7 @@ DeflectionAnalysis AnalyseDeflection(const EpochSet& set, const DeflectionOption
   for (std::size_t k = 0; k < set.epochs.size(); ++k) {
     if (k == reference) continue;
     analysis.comparisons.push_back(
-        Compare(work[reference], work[k], work[k].run.adjustment_options, set.alpha));
+        Compare(work[reference], work[k], work[k].adjustment, set.alpha));
     if (!step("compared epoch " + set.epochs[k].id)) return analysis;
   }
   BuildSeries(set, analysis, excluded, work[reference]);

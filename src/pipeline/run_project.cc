@@ -24,19 +24,25 @@ bool BeginStage(const Reporter& reporter, int index, std::string_view name) {
   return reporter.Report({"project", index, kStages, name}) == ProgressAction::kContinue;
 }
 
-void Warn(ProjectRun& run, const Reporter& reporter, std::string text) {
+void Warn(std::vector<std::string>& warnings, const Reporter& reporter, std::string text) {
   reporter.Log(LogLevel::kWarning, text);
-  run.warnings.push_back(std::move(text));
+  warnings.push_back(std::move(text));
 }
 
-// Before stage 1, for a project that lists photographs: their targets, detected and measured,
-// become the images' points, as if measured by hand. What cannot be used is left out with a
-// warning and the run goes on: an unreadable photograph or one without targets (an image
-// without points cannot be oriented), tags seen twice in one photograph, and points that only
-// one image sees and no control holds (they would make the network undetermined). The target
-// field's known coordinates join the control, unless the control file gives that point.
-void MeasurePhotographs(ProjectRun& run, const Reporter& reporter) {
-  io::Project& project = run.project;
+}  // namespace
+
+bool HasPhotographs(const io::Project& project) {
+  return std::any_of(project.images.begin(), project.images.end(),
+                     [](const io::ProjectImage& i) { return !i.image_path.empty(); });
+}
+
+// What cannot be used is left out and the run goes on: an image without points cannot be
+// oriented, and a point that one image sees and no control holds would make the network
+// undetermined.
+PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporter& reporter) {
+  PhotographMeasurement measured;
+  measured.project = input;
+  io::Project& project = measured.project;
   if (!project.targets) {
     throw InvalidArgumentError("project targets", "a target definition for its photographs",
                                "none");
@@ -52,8 +58,8 @@ void MeasurePhotographs(ProjectRun& run, const Reporter& reporter) {
     // A cancel here stops before the stages, like one during any stage (run_project.h).
     if (reporter.Report({"target detection", static_cast<std::int64_t>(i), total, image.id}) ==
         ProgressAction::kCancel) {
-      run.cancelled = true;
-      return;
+      measured.cancelled = true;
+      return measured;
     }
     if (image.image_path.empty()) {
       kept.push_back(std::move(image));
@@ -64,10 +70,11 @@ void MeasurePhotographs(ProjectRun& run, const Reporter& reporter) {
     try {
       found = targets::MeasureTargets(targets::ReadGreyImage(image.image_path), field, detector);
     } catch (const InputError& e) {
-      Warn(run, reporter, fmt::format("{}: {}; left out", name, e.problem()));
+      Warn(measured.warnings, reporter, fmt::format("{}: {}; left out", name, e.problem()));
       continue;
     }
-    for (const auto& w : found.warnings) Warn(run, reporter, fmt::format("{}: {}", name, w));
+    for (const auto& w : found.warnings)
+      Warn(measured.warnings, reporter, fmt::format("{}: {}", name, w));
     for (const auto& m : found.points) {
       io::ImagePointRecord record;
       record.point_id = m.point_id;
@@ -78,7 +85,8 @@ void MeasurePhotographs(ProjectRun& run, const Reporter& reporter) {
     reporter.Log(LogLevel::kInfo, fmt::format("  {}: {} tags, {} points", name, found.tags_detected,
                                               image.points.size()));
     if (image.points.empty()) {
-      Warn(run, reporter, fmt::format("{}: no target points measured; left out", name));
+      Warn(measured.warnings, reporter,
+           fmt::format("{}: no target points measured; left out", name));
       continue;
     }
     if (!(image.sigma > 0)) image.sigma = 1.0;  // unused: every point has its own sigma
@@ -105,7 +113,7 @@ void MeasurePhotographs(ProjectRun& run, const Reporter& reporter) {
                                 [&](const io::ImagePointRecord& p) {
                                   if (seen[p.point_id] > 1 || in_control.count(p.point_id))
                                     return false;
-                                  Warn(run, reporter,
+                                  Warn(measured.warnings, reporter,
                                        fmt::format("point {} is seen in image {} only and has no "
                                                    "control; left out",
                                                    p.point_id, image.id));
@@ -117,7 +125,10 @@ void MeasurePhotographs(ProjectRun& run, const Reporter& reporter) {
     throw InputError("none of the project's photographs gave target measurements",
                      {project.path.string(), 0, 0, "images"});
   }
+  return measured;
 }
+
+namespace {
 
 // Stage 1: every image's measurements in the image frame (metres), with their sigmas.
 std::vector<adjust::ImagePointObservation> ReduceImages(const io::Project& project,
@@ -254,7 +265,7 @@ void InitialOrientation(const io::Project& project,
   }
   if (!any_control && problem.distances.empty()) {
     if (project.adjustment.datum.kind != adjust::DatumKind::kInnerConstraints) {
-      Warn(run, reporter,
+      Warn(run.warnings, reporter,
            "no control or distance reaches the model: the start values stay in the relative "
            "orientation's model frame");
     }
@@ -352,14 +363,16 @@ SurfaceStage AnalyseAdjustedSurface(const io::Project& project,
 
 ProjectRun RunProject(const io::Project& input, const Reporter& reporter) {
   ProjectRun run;
-  run.project = input;
-  if (std::any_of(input.images.begin(), input.images.end(),
-                  [](const io::ProjectImage& i) { return !i.image_path.empty(); })) {
-    MeasurePhotographs(run, reporter);
-    if (run.cancelled) return run;
+  if (HasPhotographs(input)) {
+    PhotographMeasurement measured = MeasurePhotographs(input, reporter);
+    run.warnings = std::move(measured.warnings);
+    if (measured.cancelled) {
+      run.cancelled = true;
+      return run;
+    }
+    run.measured_project = std::move(measured.project);
   }
-  const io::Project& project = run.project;  // with the photographs' measurements
-  run.adjustment_options = project.adjustment;
+  const io::Project& project = run.StagesProject(input);
 
   if (!BeginStage(reporter, 0, "interior orientation")) {
     run.cancelled = true;
@@ -386,18 +399,18 @@ ProjectRun RunProject(const io::Project& input, const Reporter& reporter) {
     run.cancelled = true;
     return run;
   }
-  run.adjustment = adjust::AdjustBundle(run.network, run.adjustment_options, reporter);
+  run.adjustment = adjust::AdjustBundle(run.network, project.adjustment, reporter);
   if (run.adjustment.solver.cancelled) {
     run.cancelled = true;
     return run;
   }
   if (!run.adjustment.solver.converged) {
-    Warn(run, reporter,
+    Warn(run.warnings, reporter,
          fmt::format("the bundle adjustment did not converge: {}",
                      run.adjustment.solver.termination));
   }
   if (!run.adjustment.statistics.chi_square_passed) {
-    Warn(run, reporter,
+    Warn(run.warnings, reporter,
          fmt::format("the global χ² test rejects the a-priori sigmas (σ0 = {:.3f})",
                      run.adjustment.statistics.sigma0));
   }

@@ -111,7 +111,7 @@ Evaluation EvaluateInstrument(const SmoothedTrack& reference, const InstrumentTr
                     instrument.id, t_first, t_last),
         "at least 3", fmt::format("{}", n));
   }
-  result.critical_value = NormalQuantile(1.0 - options.significance_level / 2.0);
+  result.critical_value = NormalCriticalValue(options.significance_level);
   for (int axis = 0; axis < 3; ++axis) {
     ComponentBias& c = result.components[axis];
     c.name = polar ? kPolarNames[axis] : kPositionNames[axis];

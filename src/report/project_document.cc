@@ -58,7 +58,7 @@ Section Summary(const Context& c) {
   std::string text = fmt::format(
       "Project **{}**, written by rtcal {}. {} camera(s), {} image(s), {} adjusted point(s); "
       "{} observations, {} unknowns, redundancy {}. Datum: {}.",
-      run.project.name.empty() ? c.title : run.project.name, VersionString(),
+      c.Project().name.empty() ? c.title : c.Project().name, VersionString(),
       run.adjustment.cameras.size(), run.adjustment.images.size(), run.adjustment.points.size(),
       s.observations, s.unknowns, s.redundancy,
       run.adjustment.datum.empty() ? std::string("(not stated)") : run.adjustment.datum);
@@ -80,16 +80,17 @@ Section Surface(const Context& c, const Pictures& pictures) {
   const auto& fit = a.best_fit;
   const double f = fit.paraboloid.focal_length_m;
   const double sf = fit.standard_errors[surface::kFocalLength];
-  const double design = run.project.surface ? run.project.surface->analysis.design_focal_length_m
-                                            : a.best_fit_axes.design.focal_length_m;
+  const std::optional<io::ProjectSurface>& options = c.Project().surface;
+  const double design =
+      options ? options->analysis.design_focal_length_m : a.best_fit_axes.design.focal_length_m;
   Section section{"Reflector surface", 2, {}};
   Table focal{"Focal length", {"", "m", "ft"}, {}, {}};
   focal.rows.push_back(
       {"best-fit paraboloid (axes B)", WithSigma(f, sf), WithSigma(f / kFoot, sf / kFoot)});
   focal.rows.push_back({"design", Fixed(design, 4), Fixed(design / kFoot, 3)});
-  if (run.project.surface && run.project.surface->reference_focal_length_m) {
-    const double reference = *run.project.surface->reference_focal_length_m;
-    const std::string& source = run.project.surface->reference_source;
+  if (options && options->reference_focal_length_m) {
+    const double reference = *options->reference_focal_length_m;
+    const std::string& source = options->reference_source;
     focal.rows.push_back({source.empty() ? std::string("published") : "published: " + source,
                           Fixed(reference, 4), Fixed(reference / kFoot, 3)});
     focal.rows.push_back({"best fit − published", WithSigma(f - reference, sf),
@@ -177,7 +178,7 @@ Section Quality(const Context& c) {
   t.rows.push_back({"σ0 (a posteriori, unit weight)", Fixed(s.sigma0, 3)});
   t.rows.push_back({"χ² = vᵀPv", Fixed(s.chi_square, 1)});
   t.rows.push_back(
-      {fmt::format("χ² acceptance interval (α = {:g})", run.adjustment_options.chi_square_alpha),
+      {fmt::format("χ² acceptance interval (α = {:g})", s.chi_square_alpha),
        fmt::format("[{}, {}]", Fixed(s.chi_square_lower, 1), Fixed(s.chi_square_upper, 1))});
   t.rows.push_back({"χ² test", s.chi_square_passed
                                    ? "passed: residuals agree with the a-priori sigmas"
@@ -197,8 +198,8 @@ Section Quality(const Context& c) {
 
 Section Blunders(const Context& c) {
   const auto& run = c.Run();
-  const auto& snooping = run.adjustment_options.data_snooping;
-  const double critical = NormalCriticalValue(snooping.alpha);
+  const auto& snooping = c.Project().adjustment.data_snooping;
+  const double critical = run.adjustment.statistics.w_critical;
   Section section{"Blunders", 2, {}};
   if (snooping.enabled) {
     section.Paragraph(
@@ -333,7 +334,7 @@ Section Cameras(const Context& c) {
   Section section{"Camera calibration", 2, {}};
   for (const auto& camera : run.adjustment.cameras) {
     const camera::CameraCalibration* calibration = nullptr;
-    for (const auto& pc : run.project.cameras) {
+    for (const auto& pc : c.Project().cameras) {
       if (pc.id == camera.id) calibration = &pc.calibration;
     }
     Table t{fmt::format("Camera {}{}", camera.id,

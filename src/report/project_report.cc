@@ -3,7 +3,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <random>
 #include <system_error>
 
@@ -30,16 +29,18 @@ std::string Context::Role(const std::string& point_id) const {
   return it == roles.end() ? "target" : it->second;
 }
 
-Context MakeContext(const pipeline::ProjectRun& run, const ReportOptions& options) {
+Context MakeContext(const io::Project& project, const pipeline::ProjectRun& run,
+                    const ReportOptions& options) {
   Context c;
+  c.project = &run.StagesProject(project);
   c.run = &run;
-  c.unit = options.output_unit.value_or(run.project.output_unit);
+  c.unit = options.output_unit.value_or(c.Project().output_unit);
   c.metres_per_unit = MetresPer(c.unit);
   c.unit_symbol = LengthUnitSymbol(c.unit);
   c.aposteriori = options.aposteriori_sigmas;
   const double sigma0 = run.adjustment.statistics.sigma0;
   c.sigma_scale = options.aposteriori_sigmas && std::isfinite(sigma0) && sigma0 > 0 ? sigma0 : 1.0;
-  c.title = options.title.empty() ? run.project.name : options.title;
+  c.title = options.title.empty() ? c.Project().name : options.title;
   if (c.title.empty()) c.title = "rtcal calibration";
   // A point that is weighted or fixed control anywhere is control; check-only otherwise.
   for (const auto& control : run.network.control) {
@@ -78,29 +79,12 @@ std::vector<ImagePointResidual> ImagePointResiduals(const pipeline::ProjectRun& 
   return out;
 }
 
-double NormalCriticalValue(double alpha) {
-  if (!(alpha > 0.0)) return std::numeric_limits<double>::infinity();  // nothing is significant
-  if (!(alpha < 1.0)) return 0.0;
-  // Solve erfc(k/√2) = α by bisection: exact to rounding, and no table needed.
-  double lo = 0.0, hi = 40.0;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (std::erfc(mid / std::sqrt(2.0)) > alpha) {
-      lo = mid;
-    } else {
-      hi = mid;
-    }
-  }
-  return 0.5 * (lo + hi);
-}
-
-std::optional<Eigen::Vector2d> FormatSize(const pipeline::ProjectRun& run,
-                                          const std::string& image_id) {
+std::optional<Eigen::Vector2d> FormatSize(const Context& context, const std::string& image_id) {
   std::string camera_id;
-  for (const auto& image : run.network.images) {
+  for (const auto& image : context.Run().network.images) {
     if (image.id == image_id) camera_id = image.camera_id;
   }
-  for (const auto& camera : run.project.cameras) {
+  for (const auto& camera : context.Project().cameras) {
     if (camera.id != camera_id) continue;
     const Eigen::Vector2d size = camera.calibration.format_size_m();
     if (size.x() > 0 && size.y() > 0 && size.allFinite()) return size;
@@ -233,15 +217,14 @@ fs::path MoveIntoPlace(const fs::path& temp, const fs::path& dir) {
   }
 }
 
-std::vector<fs::path> WriteReportFiles(const pipeline::ProjectRun& run, const fs::path& temp,
-                                       const ReportOptions& options) {
-  const detail::Context context = detail::MakeContext(run, options);
-  std::vector<OutputFile> files{{"results.json", ProjectResultsJson(run, options)},
-                                {"points.csv", PointsCsv(run, options)}};
+std::vector<fs::path> WriteReportFiles(const detail::Context& context, const fs::path& temp) {
+  const pipeline::ProjectRun& run = context.Run();
+  std::vector<OutputFile> files{{"results.json", detail::ResultsJson(context)},
+                                {"points.csv", detail::PointsCsvText(context)}};
   std::string map_svg;
   if (run.surface) {
     // A surface stage without the project's section (a run put together by hand): its defaults.
-    const io::ProjectSurface s = run.project.surface.value_or(io::ProjectSurface{});
+    const io::ProjectSurface s = context.Project().surface.value_or(io::ProjectSurface{});
     std::optional<surface::SurfaceErrorMap> map;
     try {
       map = surface::ComputeSurfaceErrorMap(context.title, run.surface->points,
@@ -292,7 +275,8 @@ void CheckOutputDirectory(const fs::path& dir, bool force) {
   }
 }
 
-std::vector<fs::path> WriteProjectReport(const pipeline::ProjectRun& run, const fs::path& dir_in,
+std::vector<fs::path> WriteProjectReport(const io::Project& project,
+                                         const pipeline::ProjectRun& run, const fs::path& dir_in,
                                          const ReportOptions& options) {
   if (dir_in.empty()) throw InvalidArgumentError("dir", "an output directory", "an empty path");
   const fs::path dir = Normalised(dir_in);
@@ -310,7 +294,7 @@ std::vector<fs::path> WriteProjectReport(const pipeline::ProjectRun& run, const 
   fs::path leftover;
   try {
     try {
-      names = WriteReportFiles(run, temp, options);
+      names = WriteReportFiles(detail::MakeContext(project, run, options), temp);
       SyncDirectory(temp);
       leftover = MoveIntoPlace(temp, dir);
     } catch (const Error&) {
@@ -335,13 +319,18 @@ std::vector<fs::path> WriteProjectReport(const pipeline::ProjectRun& run, const 
   return written;
 }
 
-std::string PointsCsv(const pipeline::ProjectRun& run, const ReportOptions& options) {
-  const detail::Context c = detail::MakeContext(run, options);
+std::string PointsCsv(const io::Project& project, const pipeline::ProjectRun& run,
+                      const ReportOptions& options) {
+  return detail::PointsCsvText(detail::MakeContext(project, run, options));
+}
+
+std::string detail::PointsCsvText(const detail::Context& c) {
+  const pipeline::ProjectRun& run = c.Run();
   const std::string& u = c.unit_symbol;
   std::string out;
   out += fmt::format("# rtcal {} adjusted points: {}\n", VersionString(), c.title);
   out += fmt::format("# frame: the project's site (world) frame, right-handed{}; lengths in {}\n",
-                     run.project.handedness == io::Handedness::kLeft
+                     c.Project().handedness == io::Handedness::kLeft
                          ? " (the project files are left-handed: y here is their -y)"
                          : "",
                      u);

@@ -16,8 +16,10 @@
 
 namespace rtcal::report::detail {
 
-/// What every writer needs: the run and the resolved options.
+/// What every writer needs, built once per report: the project the stages ran on, the run and
+/// the resolved options.
 struct Context {
+  const io::Project* project = nullptr;
   const pipeline::ProjectRun* run = nullptr;
   LengthUnit unit = LengthUnit::kMillimetres;
   double metres_per_unit = 1e-3;
@@ -29,13 +31,15 @@ struct Context {
   /// Point id → "control", "check" (target otherwise).
   std::map<std::string, std::string> roles;
 
+  const io::Project& Project() const { return *project; }
   const pipeline::ProjectRun& Run() const { return *run; }
   /// Length in the output unit.
   double L(double metres) const { return metres / metres_per_unit; }
   std::string Role(const std::string& point_id) const;
 };
 
-Context MakeContext(const pipeline::ProjectRun& run, const ReportOptions& options);
+Context MakeContext(const io::Project& project, const pipeline::ProjectRun& run,
+                    const ReportOptions& options);
 
 /// One image point's residual vector (x and y components joined), image frame, metres.
 struct ImagePointResidual {
@@ -50,17 +54,16 @@ struct ImagePointResidual {
 /// `InvalidArgumentError` for a residual whose index is outside the network.
 std::vector<ImagePointResidual> ImagePointResiduals(const pipeline::ProjectRun& run);
 
-/// The two-sided critical value of the w-test at significance `alpha`: Φ⁻¹(1 − α/2).
-double NormalCriticalValue(double alpha);
-
 /// Width and height of image `image_id`'s format, metres, from its project camera; empty when
 /// the project does not say.
-std::optional<Eigen::Vector2d> FormatSize(const pipeline::ProjectRun& run,
-                                          const std::string& image_id);
+std::optional<Eigen::Vector2d> FormatSize(const Context& context, const std::string& image_id);
 
 /// "1:12 345".
 std::string RelativePrecisionText(double n);
 
+/// results.json and points.csv (rtcal/report/project_report.h).
+std::string ResultsJson(const Context& context);
+std::string PointsCsvText(const Context& context);
 /// The residual plot (standalone SVG document).
 std::string ResidualPlotSvg(const Context& context);
 

@@ -66,7 +66,7 @@ std::string ResidualPlotSvg(const Context& context) {
   }
   std::vector<double> lengths;
   for (auto& panel : panels) {
-    if (const auto size = FormatSize(run, panel.image_id)) {
+    if (const auto size = FormatSize(context, panel.image_id)) {
       panel.size_m = *size;
       panel.format_known = true;
     } else {
@@ -114,7 +114,7 @@ std::string ResidualPlotSvg(const Context& context) {
            fmt::format("Image residuals, magnified {} times (vectors from the measured point)",
                        MagnificationText(magnification)),
            Font(12));
-  const double critical = NormalCriticalValue(run.adjustment_options.data_snooping.alpha);
+  const double critical = run.adjustment.statistics.w_critical;
   double y = kMargin + 46;
   for (size_t row = 0; row < row_heights.size(); ++row) {
     for (size_t col = 0; col < kColumns; ++col) {
@@ -225,7 +225,7 @@ std::string ResidualPlotSvg(const Context& context) {
     for (const double v : {-critical, critical})
       histogram.x_references.push_back({v, "", "#555555", "4 3"});
     histogram.x_references.back().label = fmt::format("critical value ±{:.2f} (α = {:g})", critical,
-                                                      run.adjustment_options.data_snooping.alpha);
+                                                      run.adjustment.statistics.w_alpha);
   }
   DrawPlot(svg, histogram, kMargin + 60, y + 30, kCanvasWidth - 2 * kMargin - 60 - 140,
            kHistogramHeight);

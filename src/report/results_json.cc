@@ -27,7 +27,7 @@ constexpr const char* kCameraParameterUnits[camera::CollinearityModel::kNumParam
 json Finite(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 json Project(const pipeline::ProjectRun& run, const detail::Context& c) {
-  const io::Project& p = run.project;
+  const io::Project& p = c.Project();
   json out = {{"name", p.name},
               {"description", p.description},
               {"file", p.path.string()},
@@ -62,7 +62,7 @@ json Statistics(const pipeline::ProjectRun& run, const detail::Context& c) {
           {"chi_square", Finite(s.chi_square)},
           {"chi_square_lower", Finite(s.chi_square_lower)},
           {"chi_square_upper", Finite(s.chi_square_upper)},
-          {"chi_square_alpha", run.adjustment_options.chi_square_alpha},
+          {"chi_square_alpha", s.chi_square_alpha},
           {"chi_square_passed", s.chi_square_passed},
           {"verdict", verdict},
           // Scaled with the other standard errors when a-posteriori figures are asked for.
@@ -126,7 +126,7 @@ json Cameras(const pipeline::ProjectRun& run, const detail::Context& c) {
                                       ? Eigen::VectorXd(camera.StandardErrors() * c.sigma_scale)
                                       : Eigen::VectorXd();
     const camera::CameraCalibration* calibration = nullptr;
-    for (const auto& pc : run.project.cameras) {
+    for (const auto& pc : c.Project().cameras) {
       if (pc.id == camera.id) calibration = &pc.calibration;
     }
     json parameters = json::object();
@@ -260,8 +260,8 @@ std::string Describe(const pipeline::ProjectRun& run, const adjust::Residual& r)
   return fmt::format("{} #{}", adjust::ObservationKindName(r.kind), r.index);
 }
 
-json Blunders(const pipeline::ProjectRun& run, double critical) {
-  const auto& snooping = run.adjustment_options.data_snooping;
+json Blunders(const pipeline::ProjectRun& run, const adjust::DataSnoopingOptions& snooping) {
+  const double critical = run.adjustment.statistics.w_critical;
   json removed = json::array();
   for (const auto& r : run.adjustment.removed) {
     removed.push_back({{"kind", adjust::ObservationKindName(r.kind)},
@@ -335,13 +335,13 @@ json Solver(const pipeline::ProjectRun& run) {
           {"iteration_log", iterations}};
 }
 
-json Surface(const pipeline::ProjectRun& run) {
+json Surface(const pipeline::ProjectRun& run, const io::Project& project) {
   if (!run.surface) return nullptr;
   // The same object as surface.json's analysis part, from the one writer of it.
   json out = json::parse(io::SurfaceAnalysisJson(run.surface->points, run.surface->analysis));
   // A surface stage without the project's section (a run put together by hand): its defaults.
-  const io::ProjectSurface s = run.project.surface.value_or(io::ProjectSurface{});
-  out["design_focal_length_m"] = run.project.surface
+  const io::ProjectSurface s = project.surface.value_or(io::ProjectSurface{});
+  out["design_focal_length_m"] = project.surface
                                      ? s.analysis.design_focal_length_m
                                      : run.surface->analysis.best_fit_axes.design.focal_length_m;
   out["exclude_points"] = s.exclude_points;
@@ -359,10 +359,15 @@ json Surface(const pipeline::ProjectRun& run) {
 
 }  // namespace
 
-std::string ProjectResultsJson(const pipeline::ProjectRun& run, const ReportOptions& options) {
-  const detail::Context c = detail::MakeContext(run, options);
+std::string ProjectResultsJson(const io::Project& project, const pipeline::ProjectRun& run,
+                               const ReportOptions& options) {
+  return detail::ResultsJson(detail::MakeContext(project, run, options));
+}
+
+std::string detail::ResultsJson(const detail::Context& c) {
+  const pipeline::ProjectRun& run = c.Run();
   const auto residuals = detail::ImagePointResiduals(run);
-  const double critical = detail::NormalCriticalValue(run.adjustment_options.data_snooping.alpha);
+  const double critical = run.adjustment.statistics.w_critical;
   json doc;
   doc["schema"] = kResultsSchema;
   doc["rtcal_version"] = VersionString();
@@ -379,7 +384,7 @@ std::string ProjectResultsJson(const pipeline::ProjectRun& run, const ReportOpti
   doc["project"] = Project(run, c);
   doc["cancelled"] = run.cancelled;
   doc["warnings"] = run.warnings;
-  doc["datum"] = {{"kind", io::DatumKeyword(run.adjustment_options.datum.kind)},
+  doc["datum"] = {{"kind", io::DatumKeyword(c.Project().adjustment.datum.kind)},
                   {"description", run.adjustment.datum}};
   doc["statistics"] = Statistics(run, c);
   doc["orientations"] = Orientations(run, c, residuals);
@@ -394,7 +399,7 @@ std::string ProjectResultsJson(const pipeline::ProjectRun& run, const ReportOpti
   }
   doc["variance_components"] = components;
   doc["residuals"] = ResidualSummary(run, critical);
-  doc["blunders"] = Blunders(run, critical);
+  doc["blunders"] = Blunders(run, c.Project().adjustment.data_snooping);
   json checks = json::array();
   for (const auto& cp : run.adjustment.check_points) {
     checks.push_back({{"id", cp.point_id},
@@ -404,7 +409,7 @@ std::string ProjectResultsJson(const pipeline::ProjectRun& run, const ReportOpti
   }
   doc["check_points"] = checks;
   doc["interior_orientation"] = InteriorOrientations(run);
-  doc["surface"] = Surface(run);
+  doc["surface"] = Surface(run, c.Project());
   doc["solver"] = Solver(run);
   // Ids and names come from user files: invalid UTF-8 is replaced rather than thrown on.
   return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";

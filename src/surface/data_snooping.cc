@@ -114,7 +114,7 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
       start = problem.Solve(out.active, 2.385 * sigma);  // Cauchy's 95 %-efficiency constant
       out.iterations += start.iterations;
     }
-    const double z = NormalQuantile(1 - alpha / 2);
+    const double z = NormalCriticalValue(alpha);
     const double sigma = RobustSigma(start.residuals, out.active);
     std::vector<std::pair<double, int>> suspects;
     for (int i = 0; i < n; ++i) {

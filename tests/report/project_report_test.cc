@@ -31,10 +31,26 @@ using nlohmann::json;
 constexpr double kCsvRelativeTolerance = 1e-11;
 constexpr double kInjectedBlunderM = 20e-6;  // 40 σ of the simulated 0.5 µm image noise
 
+/// What the report takes: a run and the project it ran on.
+struct ReportInput : pipeline::ProjectRun {
+  io::Project project;
+};
+
+std::vector<fs::path> WriteProjectReport(const ReportInput& input, const fs::path& dir,
+                                         const ReportOptions& options = {}) {
+  return report::WriteProjectReport(input.project, input, dir, options);
+}
+std::string ProjectResultsJson(const ReportInput& input, const ReportOptions& options = {}) {
+  return report::ProjectResultsJson(input.project, input, options);
+}
+std::string PointsCsv(const ReportInput& input, const ReportOptions& options = {}) {
+  return report::PointsCsv(input.project, input, options);
+}
+
 /// A run filled without the pipeline: a simulated convergent network with self-calibration, one
 /// blunder injected, adjusted with data snooping; the surface analysis of the adjusted points;
 /// one plate-style interior orientation so that its table has something to show.
-pipeline::ProjectRun MakeRun(bool with_surface) {
+ReportInput MakeRun(bool with_surface) {
   test::NetworkSpec spec;
   spec.images = 6;
   spec.targets = 40;
@@ -43,15 +59,15 @@ pipeline::ProjectRun MakeRun(bool with_surface) {
   spec.seed = 7;
   test::SimulatedNetwork simulated = test::SimulateConvergentNetwork(spec);
 
-  pipeline::ProjectRun run;
+  ReportInput run;
   run.network = simulated.network;
   run.network.image_points[5].point_in_image_m.x() += kInjectedBlunderM;
   // The last control point becomes a check point.
   run.network.control.back().check_only = true;
-  run.adjustment_options.data_snooping.enabled = true;
-  run.adjustment_options.estimate_variance_components = true;
-  run.adjustment_options.num_threads = 1;
-  run.adjustment = adjust::AdjustBundle(run.network, run.adjustment_options);
+  run.project.adjustment.data_snooping.enabled = true;
+  run.project.adjustment.estimate_variance_components = true;
+  run.project.adjustment.num_threads = 1;
+  run.adjustment = adjust::AdjustBundle(run.network, run.project.adjustment);
 
   run.project.name = "Simulated 12-m reflector";
   run.project.output_unit = LengthUnit::kMillimetres;
@@ -99,14 +115,14 @@ pipeline::ProjectRun MakeRun(bool with_surface) {
   return run;
 }
 
-const pipeline::ProjectRun& SimulatedRun() {
-  static const pipeline::ProjectRun run = MakeRun(true);
+const ReportInput& SimulatedRun() {
+  static const ReportInput run = MakeRun(true);
   return run;
 }
 
-const pipeline::ProjectRun& SimulatedRunWithoutSurface() {
-  static const pipeline::ProjectRun run = [] {
-    pipeline::ProjectRun r = SimulatedRun();
+const ReportInput& SimulatedRunWithoutSurface() {
+  static const ReportInput run = [] {
+    ReportInput r = SimulatedRun();
     r.surface.reset();
     r.project.surface.reset();
     return r;
@@ -385,7 +401,7 @@ TEST(ProjectReport, WithoutASurfaceStageTheSurfacePartsAreOmitted) {
 
 TEST(ProjectReport, ASurfaceStageWithoutTheProjectSectionUsesItsDefaults) {
   ScratchDir scratch("surface_defaults");
-  pipeline::ProjectRun run = SimulatedRun();
+  ReportInput run = SimulatedRun();
   run.project.surface.reset();
   const auto written = WriteProjectReport(run, scratch.path() / "out");
   EXPECT_EQ(written.size(), 8u);
@@ -449,7 +465,7 @@ TEST(ProjectReport, AFailureLeavesTheEarlierDirectoryUnchangedAndNoTemporaryDire
   // A surface stage whose error map cannot be computed: every point set aside as a blunder
   // leaves no point to interpolate (GeometryError), after results.json and points.csv were
   // already written into the temporary directory.
-  pipeline::ProjectRun broken = SimulatedRun();
+  ReportInput broken = SimulatedRun();
   for (auto& p : broken.surface->analysis.best_fit.points) p.blunder = true;
   ReportOptions options;
   options.force = true;

@@ -29,6 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Outcome {
+  io::Project project;
   pipeline::ProjectRun run;
   sim::Truth truth;
 };
@@ -40,7 +41,7 @@ Outcome SimulateAndRun(const fs::path& scenario_file, const std::string& name) {
   sim::WriteSimulatedProject(simulated, directory);
   io::Project project = io::ReadProject(directory / "project.yaml");
   project.adjustment.num_threads = 1;
-  Outcome outcome{pipeline::RunProject(project), simulated.truth};
+  Outcome outcome{project, pipeline::RunProject(project), simulated.truth};
   fs::remove_all(directory);
   return outcome;
 }
@@ -98,7 +99,7 @@ TEST(SimulatedPipeline, Ohio40RecoversThePointsAndTheFocalLength) {
     }
   }
   // The truth fitted as the project fits (its weights), on the points the fit kept.
-  surface::ParaboloidFitOptions options = outcome.run.project.surface->analysis.best_fit;
+  surface::ParaboloidFitOptions options = outcome.project.surface->analysis.best_fit;
   options.snooping_alpha = 0.0;
   const double true_f_same_points =
       surface::FitParaboloid(true_surface, options).paraboloid.focal_length_m;

@@ -100,7 +100,8 @@ TEST(BoardCalibration, RecoversTheCameraWithinItsErrorsAndAgreesWithOpenCv) {
   const Calibration& c = Calibrated();
   // Nothing left out (the χ² test may still note that 0.025 px is not the exact sigma).
   for (const auto& w : c.run.warnings) EXPECT_EQ(w.find("left out"), std::string::npos) << w;
-  ASSERT_EQ(c.run.project.images.size(), static_cast<std::size_t>(kViews));
+  ASSERT_TRUE(c.run.measured_project);  // the photographs' project, measured
+  ASSERT_EQ(c.run.measured_project->images.size(), static_cast<std::size_t>(kViews));
   const adjust::AdjustedCamera& camera = c.run.adjustment.cameras.at(0);
   ASSERT_TRUE(camera.has_covariance);
   const double sigma0 = c.run.adjustment.statistics.sigma0;
@@ -124,12 +125,12 @@ TEST(BoardCalibration, RecoversTheCameraWithinItsErrorsAndAgreesWithOpenCv) {
   EXPECT_LT(sigma0, 2.0);
 
   // cv::calibrateCamera on the same detections (one test: the rendering is the expensive part).
-  const auto& field = *c.run.project.targets;
+  const auto& field = *c.run.measured_project->targets;
   std::map<std::string, Eigen::Vector3d> board;
   for (const auto& k : field.KnownPoints()) board[k.id] = k.position_m;
   std::vector<std::vector<cv::Point3f>> object_points;
   std::vector<std::vector<cv::Point2f>> image_points;
-  for (const io::ProjectImage& image : c.run.project.images) {
+  for (const io::ProjectImage& image : c.run.measured_project->images) {
     object_points.emplace_back();
     image_points.emplace_back();
     for (const io::ImagePointRecord& p : image.points) {

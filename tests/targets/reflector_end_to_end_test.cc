@@ -131,10 +131,11 @@ const Outcome& RunReflector() {
     }
     project.targets_path = dir / "targets.yaml";
     io::WriteProject(project, dir / "photos.yaml");
-    out.run = pipeline::RunProject(io::ReadProject(dir / "photos.yaml"));
+    const io::Project photos = io::ReadProject(dir / "photos.yaml");
+    out.run = pipeline::RunProject(photos);
     report::ReportOptions report_options;
     report_options.force = true;
-    out.report = report::WriteProjectReport(out.run, dir / "results", report_options);
+    out.report = report::WriteProjectReport(photos, out.run, dir / "results", report_options);
     return out;
   }();
   return outcome;
@@ -153,7 +154,8 @@ TEST(ReflectorFromPhotographs, PointsSurfaceAndReportMatchTheTruth) {
   EXPECT_TRUE(warned("cannot read the image: no such file; left out"));
   EXPECT_TRUE(warned("image blank")) << "blank.png";
   EXPECT_TRUE(warned("no tag36h11 tags found"));
-  EXPECT_EQ(o.run.project.images.size(), o.truth.images.size());
+  ASSERT_TRUE(o.run.measured_project);  // the photographs' project, measured
+  EXPECT_EQ(o.run.measured_project->images.size(), o.truth.images.size());
   std::map<std::string, Eigen::Vector3d> truth;
   for (const sim::TruePoint& p : o.truth.points) truth[p.id] = p.position_m;
   // Every target the simulation saw in two images is found in the photographs.

@@ -118,9 +118,15 @@ struct Statistics {
   int redundancy = 0;
   double sigma0 = 0.0;      ///< A posteriori √(vᵀPv / redundancy); 1 when the sigmas are right.
   double chi_square = 0.0;  ///< vᵀPv.
+  /// The global test's acceptance interval for vᵀPv at `chi_square_alpha` (two-sided, χ² with the
+  /// redundancy's degrees of freedom); zero without redundancy.
   double chi_square_lower = 0.0;
   double chi_square_upper = 0.0;
   bool chi_square_passed = true;
+  /// The decision thresholds the adjustment used, for reports to quote rather than recompute:
+  double chi_square_alpha = 0.0;  ///< Significance of the global test.
+  double w_alpha = 0.0;           ///< Significance of each w-test (`DataSnooping::alpha`).
+  double w_critical = 0.0;  ///< Φ⁻¹(1 − w_alpha/2): |w| above it rejects the observation.
   /// RMS over the adjusted points of √(trace covariance / 3), metres.
   double rms_point_sigma_m = 0.0;
   /// The object points' largest extent along their principal axes, metres.

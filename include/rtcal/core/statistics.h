@@ -15,6 +15,11 @@ namespace rtcal {
 /// `InvalidArgumentError` outside (0, 1).
 RTCAL_EXPORT double NormalQuantile(double p);
 
+/// The two-sided critical value of a normal test at significance `alpha`, Φ⁻¹(1 − α/2): the w-test
+/// of data snooping, a standardised bias, a vertical displacement. Throws `InvalidArgumentError`
+/// unless 0 < α < 2.
+RTCAL_EXPORT double NormalCriticalValue(double alpha);
+
 /// Standard normal distribution function Φ(x).
 RTCAL_EXPORT double NormalCdf(double x);
 

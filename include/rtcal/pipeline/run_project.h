@@ -1,13 +1,11 @@
 #pragma once
 
 /// \file
-/// The main job: a calibration project run end to end, stage by stage —
-///   0. for a project that lists photographs (io::ProjectImage::image_path): their targets
-///      detected and measured (targets::MeasureTargets), the points they give put into the
-///      images as if measured by hand (`ProjectRun::project` holds them), the target field's
-///      known coordinates added to the control; progress stage "target detection", one step
-///      per image. An unreadable photograph, one without targets, tags seen twice and points
-///      only one image sees (without control) are left out with a warning;
+/// The main job: a calibration project run end to end, stage by stage. The project is never
+/// changed; each stage returns its results —
+///   0. for a project that lists photographs (io::ProjectImage::image_path): `MeasurePhotographs`,
+///      which returns a new project whose images hold the points the photographs give, as if
+///      measured by hand (`ProjectRun::measured_project`; the later stages run on it);
 ///   1. interior orientation of every plate from its fiducials (comparator → image frame), pixels
 ///      of digital cameras into the image frame;
 ///   2. initial orientation (`orient::InitialiseNetwork`: resection, or relative + absolute
@@ -16,9 +14,10 @@
 ///   4. the surface analysis of the adjusted points, with their covariances (`surface::AnalyseSurface`).
 /// Writing the outputs is the report module's job (rtcal/report/project_report.h).
 ///
-///     io::Project project = io::ReadProject("calib/ohio40/project.yaml");
-///     pipeline::ProjectRun run = pipeline::RunProject(project, reporter);
+///     const io::Project project = io::ReadProject("calib/ohio40/project.yaml");
+///     const pipeline::ProjectRun run = pipeline::RunProject(project, reporter);
 ///     run.adjustment.statistics.sigma0;  run.surface->analysis.best_fit.paraboloid.focal_length_m;
+///     report::WriteProjectReport(project, run, "out");
 ///
 /// Progress: one `Progress` per stage (stage "project", done/total stages, the stage's name as
 /// message) and the stages' own reports (the adjustment's iterations). Cancelling stops after the
@@ -54,16 +53,47 @@ struct SurfaceStage {
   surface::SurfaceAnalysis analysis;
 };
 
-struct ProjectRun {
+/// Stage 0's result.
+struct PhotographMeasurement {
+  /// The input project with the photographs' target points in its images (sigma from each
+  /// target's measurement), the images whose photographs gave nothing left out, and the target
+  /// field's known points that the photographs see added to the control (unless the control
+  /// already gives them).
   io::Project project;
+  std::vector<std::string> warnings;  ///< What was left out, and why (also logged).
+  bool cancelled = false;             ///< The reporter asked to stop; `project` is incomplete.
+};
+
+/// Whether any of the project's images is a photograph still to be measured.
+RTCAL_EXPORT bool HasPhotographs(const io::Project& project);
+
+/// Stage 0: detects and measures the targets of every photograph (targets::MeasureTargets with
+/// the project's target definition) and returns the project as if they had been measured by hand.
+/// Progress stage "target detection", one step per image. An unreadable photograph, one without
+/// targets, tags seen twice in one photograph and points that only one image sees and no control
+/// holds are left out with a warning. Throws `InvalidArgumentError` for a project with
+/// photographs but no target definition, `InputError` when no photograph gives a measurement.
+RTCAL_EXPORT PhotographMeasurement MeasurePhotographs(const io::Project& project,
+                                                      const Reporter& reporter = {});
+
+/// What the stages found. The project is not in it: the report takes the project beside it
+/// (report::WriteProjectReport).
+struct ProjectRun {
+  /// Stage 0's project, when the input listed photographs: what the later stages ran on.
+  std::optional<io::Project> measured_project;
   std::vector<ImageReduction> interior;  ///< In the project's image order.
   orient::NetworkInitialisation initialisation;
   adjust::Network network;  ///< What was adjusted: start values from the initialisation.
-  adjust::AdjustmentOptions adjustment_options;
   adjust::AdjustmentResult adjustment;
   std::optional<SurfaceStage> surface;  ///< When the project asks for the analysis.
   std::vector<std::string> warnings;    ///< Noted along the way (also logged as warnings).
   bool cancelled = false;               ///< The reporter asked to stop; later stages not run.
+
+  /// The project the stages ran on: `measured_project`, or else `input` (the project given to
+  /// RunProject).
+  const io::Project& StagesProject(const io::Project& input) const {
+    return measured_project ? *measured_project : input;
+  }
 };
 
 /// Runs the stages. Throws `InputError` for measurements that do not fit their calibration

@@ -13,10 +13,13 @@
 /// | `error-map.svg`, `error-map.png`, `deviations.csv` | the surface error map (surface stage only) |
 ///
 ///     report::CheckOutputDirectory(project.output_directory, force);   // before any work
-///     pipeline::ProjectRun run = pipeline::RunProject(project, reporter);
+///     const pipeline::ProjectRun run = pipeline::RunProject(project, reporter);
 ///     report::ReportOptions options;
 ///     options.force = force;
-///     auto written = report::WriteProjectReport(run, project.output_directory, options);
+///     auto written = report::WriteProjectReport(project, run, project.output_directory, options);
+///
+/// `project` is the project given to RunProject; where the run measured photographs, the report
+/// reads the project the stages ran on (`ProjectRun::StagesProject`).
 ///
 /// Atomicity. Every file is written into a fresh sibling directory `<dir>.tmp-XXXXXX`, flushed,
 /// and the directory is then moved into place in one rename (with `force`, an existing `dir` is
@@ -73,17 +76,18 @@ RTCAL_EXPORT void CheckOutputDirectory(const std::filesystem::path& dir, bool fo
 /// run is inconsistent (a residual indexing a missing observation). After any throw an earlier
 /// `dir` is unchanged and no temporary directory is left.
 RTCAL_EXPORT std::vector<std::filesystem::path> WriteProjectReport(
-    const pipeline::ProjectRun& run, const std::filesystem::path& dir,
+    const io::Project& project, const pipeline::ProjectRun& run, const std::filesystem::path& dir,
     const ReportOptions& options = {});
 
 /// The results.json document (schema `rtcal.results/1`, docs/results-format.md).
-RTCAL_EXPORT std::string ProjectResultsJson(const pipeline::ProjectRun& run,
+RTCAL_EXPORT std::string ProjectResultsJson(const io::Project& project,
+                                            const pipeline::ProjectRun& run,
                                             const ReportOptions& options = {});
 
 /// The points.csv text: `#` comment lines (frame, handedness, unit, sigma scale), a header
 /// `id,x_<u>,y_<u>,z_<u>,sx_<u>,sy_<u>,sz_<u>,a_<u>,b_<u>,c_<u>,images,role`, then one row per
 /// adjusted point in the result's order; sigma columns empty where there is no covariance.
-RTCAL_EXPORT std::string PointsCsv(const pipeline::ProjectRun& run,
+RTCAL_EXPORT std::string PointsCsv(const io::Project& project, const pipeline::ProjectRun& run,
                                    const ReportOptions& options = {});
 
 }  // namespace rtcal::report
