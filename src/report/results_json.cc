@@ -26,7 +26,7 @@ constexpr const char* kCameraParameterUnits[camera::CollinearityModel::kNumParam
 /// A number, or null where it is not finite (nlohmann would write null anyway; this says so).
 json Finite(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
-json Project(const pipeline::ProjectRun& run, const detail::Context& c) {
+json Project(const detail::Context& c) {
   const io::Project& p = c.Project();
   json out = {{"name", p.name},
               {"description", p.description},
@@ -381,7 +381,7 @@ std::string detail::ResultsJson(const detail::Context& c) {
                    "project files when they are left-handed"},
                   {"covariance",
                    c.aposteriori ? "a posteriori (a priori x sigma0^2)" : "a priori (sigma0 = 1)"}};
-  doc["project"] = Project(run, c);
+  doc["project"] = Project(c);
   doc["cancelled"] = run.cancelled;
   doc["warnings"] = run.warnings;
   doc["datum"] = {{"kind", io::DatumKeyword(c.Project().adjustment.datum.kind)},
