@@ -159,4 +159,21 @@ inline std::vector<Eigen::MatrixXd> CovarianceBlocks(
 // scale by this to radians of rotation.
 inline constexpr double kRotationPerQuaternionTangent = 2.0;
 
+// The joint covariance of a rotation (a quaternion block on Ceres' quaternion manifold) and one
+// more block, the rotation's rows and columns in radians of rotation: the pose covariance of a
+// resection (rotation, centre) and of a relative orientation (rotation, base direction).
+inline Eigen::MatrixXd RotationAndBlockCovariance(ceres::Problem* problem, const double* quaternion,
+                                                  const double* other, const std::string& what) {
+  const std::vector<Eigen::MatrixXd> blocks = CovarianceBlocks(
+      problem, {{quaternion, quaternion}, {quaternion, other}, {other, other}}, what);
+  const Eigen::Index n = blocks[2].rows();
+  constexpr double kToRotation = kRotationPerQuaternionTangent;
+  Eigen::MatrixXd covariance(3 + n, 3 + n);
+  covariance.topLeftCorner(3, 3) = kToRotation * kToRotation * blocks[0];
+  covariance.topRightCorner(3, n) = kToRotation * blocks[1];
+  covariance.bottomLeftCorner(n, 3) = kToRotation * blocks[1].transpose();
+  covariance.bottomRightCorner(n, n) = blocks[2];
+  return covariance;
+}
+
 }  // namespace rtcal::orient::internal

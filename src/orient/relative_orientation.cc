@@ -157,21 +157,11 @@ RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left
     if (readmitted == result.inliers) break;
     candidates = readmitted;
   }
-  const std::vector<Eigen::MatrixXd> blocks = internal::CovarianceBlocks(
-      problem.get(),
-      {{right_from_left.coeffs().data(), right_from_left.coeffs().data()},
-       {right_from_left.coeffs().data(), right_centre.data()},
-       {right_centre.data(), right_centre.data()}},
-      "relative orientation");
-  // Rotation in radians of rotation (the quaternion tangent is half of it); Ceres' sphere
-  // tangent is already in radians of the base direction.
-  constexpr double kToRotation = internal::kRotationPerQuaternionTangent;
-  result.covariance.topLeftCorner<3, 3>() = kToRotation * kToRotation * blocks[0];
-  result.covariance.topRightCorner<3, 2>() = kToRotation * blocks[1];
-  result.covariance.bottomLeftCorner<2, 3>() = kToRotation * blocks[1].transpose();
-  result.covariance.bottomRightCorner<2, 2>() = blocks[2];
+  // Ceres' sphere tangent is already in radians of the base direction.
+  result.covariance = internal::RotationAndBlockCovariance(
+      problem.get(), right_from_left.coeffs().data(), right_centre.data(), "relative orientation");
   result.rotation_sigma_rad = result.covariance.diagonal().head<3>().cwiseSqrt();
-  result.base_direction_sigma_rad = blocks[2].diagonal().cwiseSqrt();
+  result.base_direction_sigma_rad = result.covariance.diagonal().tail<2>().cwiseSqrt();
   result.right_from_left = Rigid3d::FromRotationAndCentre(right_from_left, right_centre);
   result.right_centre_in_model = right_centre;
   for (std::size_t i = 0; i < pairs.size(); ++i) {

@@ -106,20 +106,10 @@ ResectionResult Resect(const camera::CollinearityModel& camera,
   ResectionResult result;
   result.summary = internal::Solve(options.least_squares, &problem);
   cam_from_world.normalize();
-  const std::vector<Eigen::MatrixXd> blocks =
-      internal::CovarianceBlocks(&problem,
-                                 {{cam_from_world.coeffs().data(), cam_from_world.coeffs().data()},
-                                  {cam_from_world.coeffs().data(), centre_in_world.data()},
-                                  {centre_in_world.data(), centre_in_world.data()}},
-                                 "resection");
-  // Rotation in radians of rotation (the quaternion tangent is half of it).
-  constexpr double kToRotation = internal::kRotationPerQuaternionTangent;
-  result.covariance.topLeftCorner<3, 3>() = kToRotation * kToRotation * blocks[0];
-  result.covariance.topRightCorner<3, 3>() = kToRotation * blocks[1];
-  result.covariance.bottomLeftCorner<3, 3>() = kToRotation * blocks[1].transpose();
-  result.covariance.bottomRightCorner<3, 3>() = blocks[2];
+  result.covariance = internal::RotationAndBlockCovariance(&problem, cam_from_world.coeffs().data(),
+                                                           centre_in_world.data(), "resection");
   result.rotation_sigma_rad = result.covariance.diagonal().head<3>().cwiseSqrt();
-  result.centre_sigma_m = blocks[2].diagonal().cwiseSqrt();
+  result.centre_sigma_m = result.covariance.diagonal().tail<3>().cwiseSqrt();
   result.cam_from_world = Rigid3d::FromRotationAndCentre(cam_from_world, centre_in_world);
   result.centre_in_world = centre_in_world;
   result.inliers = inliers;
