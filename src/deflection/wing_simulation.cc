@@ -10,9 +10,8 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
-#include "rtcal/core/units.h"
-
 #include "rtcal/core/seeded_random.h"
+#include "rtcal/core/units.h"
 
 namespace rtcal::deflection {
 namespace {

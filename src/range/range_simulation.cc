@@ -7,10 +7,10 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/geometry.h"
+#include "rtcal/core/seeded_random.h"
 #include "rtcal/core/units.h"
 #include "rtcal/geo/site_frame.h"
 
-#include "rtcal/core/seeded_random.h"
 #include "range/station_model.h"
 
 namespace rtcal::range {

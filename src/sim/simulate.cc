@@ -11,10 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "rtcal/core/measured_point.h"
+#include "rtcal/core/seeded_random.h"
 #include "rtcal/core/units.h"
 #include "rtcal/surface/paraboloid.h"
-
-#include "rtcal/core/seeded_random.h"
 
 namespace rtcal::sim {
 namespace {

@@ -9,8 +9,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rtcal/core/error.h"
-
 #include "rtcal/core/seeded_random.h"
+
 #include "targets/grey_image_cv.h"
 #include "targets/tag_family.h"
 

@@ -1,5 +1,4 @@
 #include "rtcal/io/surface_results.h"
-#include "rtcal/report/surface_report.h"
 
 #include <filesystem>
 #include <fstream>
@@ -11,6 +10,7 @@
 #include "rtcal/core/error.h"
 #include "rtcal/io/points_file.h"
 #include "rtcal/io/surface_job.h"
+#include "rtcal/report/surface_report.h"
 
 namespace rtcal::io {
 namespace {
