@@ -150,7 +150,6 @@ function(rtcal_shared_library target export_name)
   # Public dependency: Eigen's types appear in rtcal's headers.
   target_link_libraries(${target} PUBLIC Eigen3::Eigen)
   target_compile_features(${target} INTERFACE cxx_std_17)
-  set_property(TARGET ${target} PROPERTY RTCAL_COMPONENT_MODULES "${modules}")
 endfunction()
 
 # rtcal_layering_probe(<name> MODULE <module> SOURCE <file>): an object library, left out of
