@@ -16,6 +16,6 @@ function(rtcal_layering_test name module source expect)
 endfunction()
 
 rtcal_layering_test(own_private_header adjust own_private_header.cc compiles)
-rtcal_layering_test(foreign_private_header surface foreign_private_header.cc "io/text_table.h")
+rtcal_layering_test(foreign_private_header surface foreign_private_header.cc "io/project_tables.h")
 rtcal_layering_test(upper_public_header surface upper_public_header.cc "rtcal/orient/resection.h")
 rtcal_layering_test(undeclared_library surface undeclared_library.cc "opencv2/core.hpp")

@@ -1,2 +1,2 @@
 // Compiled as a source of surface: another module's private header is not on its include path.
-#include "io/text_table.h"
+#include "io/project_tables.h"
