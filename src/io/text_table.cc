@@ -111,8 +111,10 @@ std::vector<std::string> SplitFields(std::string_view line, char separator,
     if (at == n) break;
     if (separator != ' ') {
       ++at;  // past the separator; a separator at the end of the line leaves an empty field
-      if (at == n) fields.emplace_back();
-      if (at == n) break;
+      if (at == n) {
+        fields.emplace_back();
+        break;
+      }
     }
   }
   return fields;

@@ -88,6 +88,13 @@ Evaluation EvaluateInstrument(const SmoothedTrack& reference, const InstrumentTr
     Eigen::Matrix3d jacobian = Eigen::Matrix3d::Identity();
     if (polar) {
       const Eigen::Vector3d d = frame.local_from_site * (ref.position - frame.position_in_site);
+      // Straight above or below the site the azimuth, and its Jacobian, are undetermined.
+      if (!(d.head<2>().norm() > 1e-9 * d.norm())) {
+        throw GeometryError(fmt::format(
+            "instrument '{}': the reference at t = {} s is straight above or below its site, "
+            "where azimuth is undetermined",
+            instrument.id, t));
+      }
       computed << AzimuthElevationOf(d), d.norm();
       jacobian.topRows<2>() = AzimuthElevationJacobian(d) * frame.local_from_site;
       jacobian.row(2) = d.transpose() / d.norm() * frame.local_from_site;

@@ -621,11 +621,15 @@ void CheckDrawable(const ErrorMap& map) {
   }
   if (!(o.aperture_radius_m > 0.0) || !std::isfinite(o.aperture_radius_m) ||
       !(map.grid_spacing_m > 0.0) || !(o.iso_interval_m > 0.0) ||
-      !(MetresPer(o.display_unit) > 0)) {
+      !std::isfinite(o.iso_interval_m) || !std::isfinite(map.min_deviation_m) ||
+      !std::isfinite(map.max_deviation_m) || !(MetresPer(o.display_unit) > 0)) {
     throw InvalidArgumentError(
-        "ErrorMap", "a map from ComputeErrorMap (aperture, spacing and interval > 0)",
-        fmt::format("aperture_radius_m {}, grid_spacing_m {}, iso_interval_m {}",
-                    o.aperture_radius_m, map.grid_spacing_m, o.iso_interval_m));
+        "ErrorMap",
+        "a map from ComputeErrorMap (aperture, spacing and interval > 0, finite deviations)",
+        fmt::format("aperture_radius_m {}, grid_spacing_m {}, iso_interval_m {}, deviations "
+                    "[{}, {}]",
+                    o.aperture_radius_m, map.grid_spacing_m, o.iso_interval_m, map.min_deviation_m,
+                    map.max_deviation_m));
   }
 }
 

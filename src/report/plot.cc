@@ -118,8 +118,11 @@ double NiceStep(double range, int target) {
 }
 
 std::vector<double> NiceTicks(double low, double high, int target) {
+  if (!std::isfinite(low) || !std::isfinite(high)) return {};
   if (!(high > low)) high = low + 1.0;
   const double step = NiceStep(high - low, target);
+  // Beyond 2^53 steps from zero, k += 1 no longer changes k: such a range has no ticks to give.
+  if (!(std::max(std::abs(low), std::abs(high)) / step < 9e15)) return {};
   std::vector<double> ticks;
   for (double k = std::ceil(low / step - 1e-9); k * step <= high + 1e-9 * step; k += 1.0) {
     const double t = k * step;

@@ -33,7 +33,8 @@ namespace rtcal::report {
 RTCAL_EXPORT double NiceStep(double range, int target);
 
 /// The multiples of `NiceStep(high − low, target)` in [low, high], ascending; [low, low + 1] when
-/// `high <= low`. A tick within rounding of zero is exactly 0.
+/// `high <= low`. A tick within rounding of zero is exactly 0. Empty when `low` or `high` is not
+/// finite, or the range is too far from zero for its step to be resolved.
 RTCAL_EXPORT std::vector<double> NiceTicks(double low, double high, int target = 8);
 
 /// The decimals that print every multiple of `step` exactly (0 … 6).
