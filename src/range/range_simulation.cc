@@ -28,10 +28,12 @@ std::vector<double> SampleTimes(double rate_hz, double offset_s, double duration
 }
 
 // cam_from_site of a camera at `centre` aimed at `target`, image x to the right of the view and
-// y downward (rtcal/camera/conventions.h).
+// y downward (rtcal/camera/conventions.h); aimed straight up or down, image x along site east.
 Eigen::Matrix3d AimedAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& target) {
   const Eigen::Vector3d z = (target - centre).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d up =
+      std::abs(z.z()) > 0.999 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d x = z.cross(up).normalized();
   const Eigen::Vector3d y = z.cross(x);
   Eigen::Matrix3d r;
   r.row(0) = x.transpose();
