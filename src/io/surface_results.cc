@@ -221,14 +221,13 @@ std::string SurfaceResultsJson(const SurfaceJob& job, const MeasuredPoints& poin
                   {"frame",
                    "right-handed; the points file's frame scaled to full size, y "
                    "negated if the file was left-handed"}};
-  doc["job"] = {
-      {"name", job.name},
-      {"file", job.path.string()},
-      {"points_file", job.points_file.string()},
-      {"scale_denominator", job.points_options.scale_denominator},
-      {"file_handedness", job.points_options.handedness == Handedness::kLeft ? "left" : "right"},
-      {"design_focal_length_m", job.analysis.design_focal_length_m},
-      {"snooping_alpha", job.analysis.best_fit.snooping_alpha}};
+  doc["job"] = {{"name", job.name},
+                {"file", job.path.string()},
+                {"points_file", job.points_file.string()},
+                {"scale_denominator", job.points_options.scale_denominator},
+                {"file_handedness", HandednessName(job.points_options.handedness)},
+                {"design_focal_length_m", job.analysis.design_focal_length_m},
+                {"snooping_alpha", job.analysis.best_fit.snooping_alpha}};
   doc.update(AnalysisJson(points, analysis));
   doc["paper_mode"] = paper ? Paper(*paper) : json(nullptr);
   // Ids and names come from user files: invalid UTF-8 is replaced rather than thrown on.

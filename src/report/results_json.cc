@@ -31,7 +31,7 @@ json Project(const detail::Context& c) {
   json out = {{"name", p.name},
               {"description", p.description},
               {"file", p.path.string()},
-              {"file_handedness", p.handedness == io::Handedness::kLeft ? "left" : "right"},
+              {"file_handedness", io::HandednessName(p.handedness)},
               {"file_unit", LengthUnitSymbol(p.unit)},
               {"output_unit", c.unit_symbol},
               {"cameras", p.cameras.size()},
