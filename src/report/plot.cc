@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "rtcal/core/error.h"
+
 namespace rtcal::report {
 namespace {
 
@@ -18,42 +20,70 @@ bool HasLegend(const Plot& plot) {
                                     [](const Series& s) { return !s.label.empty(); });
 }
 
-/// One axis mapped onto pixels [from, to].
+/// One axis: its range, the ticks inside it and their labels, decided once; mapped onto the
+/// pixels [from, to] given by `Place`.
 class Scale {
  public:
-  Scale(const Axis& axis, bool vertical, const Plot& plot, double from, double to)
-      : axis_(axis), from_(from), to_(to) {
+  Scale(const Axis& axis, bool vertical, const Plot& plot) : axis_(axis), vertical_(vertical) {
     low_ = axis.low;
     high_ = axis.high;
-    if (!(high_ > low_)) DataRange(vertical, plot);
+    if (!(high_ > low_)) DataRange(plot);
+    if (Log()) CheckPositive(low_, "range");
+    const std::vector<double> nice = NiceTicks(low_, high_);
+    decimals_ = DecimalsFor(nice.size() > 1 ? nice[1] - nice[0] : 1.0);
+    const double slack = 1e-9 * (high_ - low_);
+    for (const double t : !axis.ticks.empty() ? axis.ticks : Log() ? LogTicks(low_, high_) : nice) {
+      if (t >= low_ - slack && t <= high_ + slack) ticks_.push_back(t);
+    }
   }
 
+  void Place(double from, double to) {
+    from_ = from;
+    to_ = to;
+  }
+
+  /// The pixel of `v`; a logarithmic axis refuses a value that is not > 0 (its logarithm would
+  /// write inf or NaN into the SVG).
   double operator()(double v) const {
+    if (Log()) CheckPositive(v, "value");
     return from_ + (Value(v) - Value(low_)) / (Value(high_) - Value(low_)) * (to_ - from_);
   }
-  bool Inside(double v) const {
-    const double slack = 1e-9 * (high_ - low_);
-    return v >= low_ - slack && v <= high_ + slack;
-  }
 
-  std::vector<double> Ticks() const {
-    if (!axis_.ticks.empty()) return axis_.ticks;
-    return Log() ? LogTicks(low_, high_) : NiceTicks(low_, high_);
-  }
+  /// The ticks inside the range.
+  const std::vector<double>& Ticks() const { return ticks_; }
 
   std::string Label(double v) const {
     if (axis_.format) return axis_.format(v);
     if (Log()) return fmt::format("{:g}", v);
-    const std::vector<double> ticks = NiceTicks(low_, high_);
-    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
-    return FixedLabel(v, DecimalsFor(step));
+    return FixedLabel(v, decimals_);
+  }
+
+  /// About how wide the widest tick label is, pixels (11 px sans-serif: 0.6 em a character).
+  double LabelWidth() const {
+    std::size_t widest = 0;
+    for (const double t : ticks_) {
+      const std::string label = Label(t);
+      // UTF-8 continuation bytes are not characters.
+      widest = std::max<std::size_t>(widest, std::count_if(label.begin(), label.end(), [](char c) {
+                                       return (c & 0xC0) != 0x80;
+                                     }));
+    }
+    return 0.6 * 11.0 * static_cast<double>(widest);
   }
 
  private:
   bool Log() const { return axis_.scale == AxisScale::kLog; }
   double Value(double v) const { return Log() ? std::log10(v) : v; }
 
-  void DataRange(bool vertical, const Plot& plot) {
+  void CheckPositive(double v, const char* what) const {
+    if (!(v > 0)) {
+      throw InvalidArgumentError(fmt::format("{} of the logarithmic {} axis '{}'", what,
+                                             vertical_ ? "y" : "x", axis_.label),
+                                 "> 0", fmt::format("{:g}", v));
+    }
+  }
+
+  void DataRange(const Plot& plot) {
     double low = kInfinity, high = -kInfinity;
     const auto take = [&](double v) {
       if (!std::isfinite(v) || (Log() && !(v > 0))) return;
@@ -61,10 +91,10 @@ class Scale {
       high = std::max(high, v);
     };
     for (const Series& s : plot.series) {
-      for (const double v : vertical ? s.y : s.x) {
-        if (!(vertical && s.kind == Series::Kind::kBand)) take(v);
+      for (const double v : vertical_ ? s.y : s.x) {
+        if (!(vertical_ && s.kind == Series::Kind::kBand)) take(v);
       }
-      if (vertical) {
+      if (vertical_) {
         for (const double v : s.y_low) take(v);
         for (const double v : s.y_high) take(v);
         if (s.kind == Series::Kind::kBars) take(0.0);
@@ -72,7 +102,7 @@ class Scale {
         for (const double v : s.x) take(v - 0.5 * s.bar_width), take(v + 0.5 * s.bar_width);
       }
     }
-    for (const Reference& r : vertical ? plot.y_references : plot.x_references) take(r.value);
+    for (const Reference& r : vertical_ ? plot.y_references : plot.x_references) take(r.value);
     if (!std::isfinite(low)) low = Log() ? 1.0 : 0.0, high = Log() ? 10.0 : 1.0;
     if (Log()) {
       const double pad = axis_.padding * std::max(std::log10(high / low), 0.1);
@@ -86,90 +116,26 @@ class Scale {
   }
 
   const Axis& axis_;
-  double from_, to_;
+  bool vertical_;
+  double from_ = 0.0, to_ = 1.0;
   double low_ = 0.0, high_ = 1.0;
+  int decimals_ = 0;
+  std::vector<double> ticks_;
 };
 
-/// About how wide the widest y tick label is, pixels (11 px sans-serif: 0.6 em a character).
-double TickLabelWidth(const Plot& plot) {
-  const Scale sy(plot.y, true, plot, 1, 0);
-  std::size_t widest = 0;
-  for (const double t : sy.Ticks()) {
-    if (!sy.Inside(t)) continue;
-    const std::string label = sy.Label(t);
-    // UTF-8 continuation bytes are not characters.
-    widest = std::max<std::size_t>(widest, std::count_if(label.begin(), label.end(), [](char c) {
-                                     return (c & 0xC0) != 0x80;
-                                   }));
-  }
-  return 0.6 * 11.0 * static_cast<double>(widest);
-}
-
-}  // namespace
-
-double NiceStep(double range, int target) {
-  if (!(range > 0) || !std::isfinite(range) || target < 1) return 1.0;
-  const double raw = range / target;
-  const double power = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double m : {1.0, 2.0, 5.0}) {
-    if (m * power >= raw * (1 - 1e-12)) return m * power;
-  }
-  return 10.0 * power;
-}
-
-std::vector<double> NiceTicks(double low, double high, int target) {
-  if (!std::isfinite(low) || !std::isfinite(high)) return {};
-  if (!(high > low)) high = low + 1.0;
-  const double step = NiceStep(high - low, target);
-  // Beyond 2^53 steps from zero, k += 1 no longer changes k: such a range has no ticks to give.
-  if (!(std::max(std::abs(low), std::abs(high)) / step < 9e15)) return {};
-  std::vector<double> ticks;
-  for (double k = std::ceil(low / step - 1e-9); k * step <= high + 1e-9 * step; k += 1.0) {
-    const double t = k * step;
-    ticks.push_back(std::abs(t) < 1e-9 * step ? 0.0 : t);
-  }
-  return ticks;
-}
-
-int DecimalsFor(double step) {
-  for (int d = 0; d < 6; ++d) {
-    const double scaled = std::abs(step) * std::pow(10.0, d);
-    if (std::abs(scaled - std::round(scaled)) < 1e-6 * std::max(1.0, scaled)) return d;
-  }
-  return 6;
-}
-
-std::string FixedLabel(double value, int decimals) {
-  if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;  // no "-0"
-  return fmt::format("{:.{}f}", value, decimals);
-}
-
-std::vector<double> LogTicks(double low, double high) {
-  std::vector<double> ticks;
-  if (!(low > 0) || !(high > low)) return ticks;
-  for (int decade = static_cast<int>(std::floor(std::log10(low)));
-       decade <= static_cast<int>(std::ceil(std::log10(high))); ++decade) {
-    for (const double mantissa : {1.0, 2.0, 5.0}) {
-      const double t = mantissa * std::pow(10.0, decade);
-      if (t >= low * (1 - 1e-12) && t <= high * (1 + 1e-12)) ticks.push_back(t);
-    }
-  }
-  return ticks;
-}
-
-void DrawPlot(Svg& svg, const Plot& plot, double left, double top, double width, double height) {
-  const Scale sx(plot.x, false, plot, left, left + width);
-  const Scale sy(plot.y, true, plot, top + height, top);
+/// DrawPlot with the plot's scales already made (ChartSvg needs the y scale's label width first).
+void DrawScaledPlot(Svg& svg, const Plot& plot, Scale& sx, Scale& sy, double left, double top,
+                    double width, double height) {
+  sx.Place(left, left + width);
+  sy.Place(top + height, top);
   const double bottom = top + height, right = left + width;
   const Style grid = Stroke("#e4e4e4");
   for (const double t : sx.Ticks()) {
-    if (!sx.Inside(t)) continue;
     if (plot.x.grid) svg.Line(sx(t), top, sx(t), bottom, grid);
     svg.Line(sx(t), bottom, sx(t), bottom + 4, Stroke("#444444"));
     svg.Text(sx(t), bottom + 16, sx.Label(t), Font(11, Anchor::kMiddle));
   }
   for (const double t : sy.Ticks()) {
-    if (!sy.Inside(t)) continue;
     if (plot.y.grid) svg.Line(left, sy(t), right, sy(t), grid);
     svg.Line(left - 4, sy(t), left, sy(t), Stroke("#444444"));
     svg.Text(left - 7, sy(t) + 4, sy.Label(t), Font(11, Anchor::kEnd));
@@ -252,8 +218,65 @@ void DrawPlot(Svg& svg, const Plot& plot, double left, double top, double width,
   if (!plot.y.label.empty()) {
     TextStyle t = Font(12, Anchor::kMiddle);
     t.rotate = -90;
-    svg.Text(left - std::max(50.0, TickLabelWidth(plot) + 22), top + height / 2, plot.y.label, t);
+    svg.Text(left - std::max(50.0, sy.LabelWidth() + 22), top + height / 2, plot.y.label, t);
   }
+}
+
+}  // namespace
+
+double NiceStep(double range, int target) {
+  if (!(range > 0) || !std::isfinite(range) || target < 1) return 1.0;
+  const double raw = range / target;
+  const double power = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double m : {1.0, 2.0, 5.0}) {
+    if (m * power >= raw * (1 - 1e-12)) return m * power;
+  }
+  return 10.0 * power;
+}
+
+std::vector<double> NiceTicks(double low, double high, int target) {
+  if (!std::isfinite(low) || !std::isfinite(high)) return {};
+  if (!(high > low)) high = low + 1.0;
+  const double step = NiceStep(high - low, target);
+  // Beyond 2^53 steps from zero, k += 1 no longer changes k: such a range has no ticks to give.
+  if (!(std::max(std::abs(low), std::abs(high)) / step < 9e15)) return {};
+  std::vector<double> ticks;
+  for (double k = std::ceil(low / step - 1e-9); k * step <= high + 1e-9 * step; k += 1.0) {
+    const double t = k * step;
+    ticks.push_back(std::abs(t) < 1e-9 * step ? 0.0 : t);
+  }
+  return ticks;
+}
+
+int DecimalsFor(double step) {
+  for (int d = 0; d < 6; ++d) {
+    const double scaled = std::abs(step) * std::pow(10.0, d);
+    if (std::abs(scaled - std::round(scaled)) < 1e-6 * std::max(1.0, scaled)) return d;
+  }
+  return 6;
+}
+
+std::string FixedLabel(double value, int decimals) {
+  if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;  // no "-0"
+  return fmt::format("{:.{}f}", value, decimals);
+}
+
+std::vector<double> LogTicks(double low, double high) {
+  std::vector<double> ticks;
+  if (!(low > 0) || !(high > low)) return ticks;
+  for (int decade = static_cast<int>(std::floor(std::log10(low)));
+       decade <= static_cast<int>(std::ceil(std::log10(high))); ++decade) {
+    for (const double mantissa : {1.0, 2.0, 5.0}) {
+      const double t = mantissa * std::pow(10.0, decade);
+      if (t >= low * (1 - 1e-12) && t <= high * (1 + 1e-12)) ticks.push_back(t);
+    }
+  }
+  return ticks;
+}
+
+void DrawPlot(Svg& svg, const Plot& plot, double left, double top, double width, double height) {
+  Scale sx(plot.x, false, plot), sy(plot.y, true, plot);
+  DrawScaledPlot(svg, plot, sx, sy, left, top, width, height);
 }
 
 std::string ChartSvg(const Chart& chart) {
@@ -277,14 +300,14 @@ std::string ChartSvg(const Chart& chart) {
   const double cell = chart.width / columns;
   for (std::size_t k = 0; k < chart.panels.size(); ++k) {
     const Plot& plot = chart.panels[k];
+    Scale sx(plot.x, false, plot), sy(plot.y, true, plot);
     const double x0 = cell * static_cast<double>(k % columns);
     const double y0 = header + chart.panel_height * static_cast<double>(k / columns);
-    const double left =
-        x0 + std::max(72.0, TickLabelWidth(plot) + (plot.y.label.empty() ? 14 : 36));
+    const double left = x0 + std::max(72.0, sy.LabelWidth() + (plot.y.label.empty() ? 14 : 36));
     const double top = y0 + (plot.title.empty() ? 10 : 26);
     const double right = x0 + cell - (HasLegend(plot) ? kLegendWidth : 16);
     const double bottom = y0 + chart.panel_height - 46;
-    DrawPlot(svg, plot, left, top, right - left, bottom - top);
+    DrawScaledPlot(svg, plot, sx, sy, left, top, right - left, bottom - top);
   }
   return svg.Finish();
 }

@@ -234,6 +234,33 @@ TEST(Chart, DrawsAxesSeriesLegendAndTitles) {
   EXPECT_NE(log_svg.find(">10</text>"), std::string::npos);
 }
 
+TEST(Chart, RefusesValuesALogarithmicAxisCannotShow) {
+  // log10 of 0 or less would write inf or NaN into the SVG: the chart says which axis instead.
+  Plot plot;
+  plot.y.label = "precision";
+  plot.y.scale = AxisScale::kLog;
+  Series s;
+  s.x = {1, 2, 3};
+  s.y = {1e5, 0.0, 3e5};
+  plot.series = {s};
+  try {
+    ChartSvg({"", "", {plot}});
+    ADD_FAILURE() << "no error for a zero on a logarithmic axis";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("logarithmic y axis 'precision'"), std::string::npos)
+        << e.what();
+  }
+  plot.series.front().y = {1e5, 2e5, 3e5};
+  plot.y_references = {{-1.0, "below zero", "#888888", "5 3"}};
+  EXPECT_THROW(ChartSvg({"", "", {plot}}), InvalidArgumentError);
+  plot.y_references.clear();
+  plot.y.low = 0.0;  // a given range must be positive too
+  plot.y.high = 1e6;
+  EXPECT_THROW(ChartSvg({"", "", {plot}}), InvalidArgumentError);
+  plot.y.low = 1e4;
+  EXPECT_EQ(ChartSvg({"", "", {plot}}).find("inf"), std::string::npos);
+}
+
 Document SmallDocument() {
   Document doc{"T & U", {}};
   doc.Add("", 0).Paragraph("Under the **title**, with `code`.");
