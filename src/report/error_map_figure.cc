@@ -273,6 +273,15 @@ class Picture {
     const double largest = std::max(std::abs(map.min_deviation_m), std::abs(map.max_deviation_m));
     const double interval = map.options.iso_interval_m;
     colour_limit_m_ = std::max(interval, std::ceil(largest / interval - 1e-9) * interval);
+    for (const IsoLevel& level : map.levels) {
+      LevelPx& drawn = levels_.emplace_back();
+      drawn.level = &level;
+      drawn.text = FixedLabel(Display(level.level_m), DecimalsFor(Display(interval)));
+      for (const IsoPolyline& line : level.polylines) {
+        std::vector<cv::Point2d>& px = drawn.lines_px.emplace_back();
+        for (const Eigen::Vector2d& v : line.vertices_m) px.push_back(ToPx(v.x(), v.y()));
+      }
+    }
   }
 
   void Draw(Canvas& canvas) {
@@ -304,6 +313,13 @@ class Picture {
     Rgb colour;
     bool leader = false;  // a label pushed away from its crowded dot gets a line to it
     cv::Point2d anchor{};
+  };
+
+  // An iso-level as drawn: its label and its lines in pixels (parallel to its polylines).
+  struct LevelPx {
+    const IsoLevel* level = nullptr;
+    std::string text;
+    std::vector<std::vector<cv::Point2d>> lines_px;
   };
 
   double PxPerMetre() const { return plot_side_ / (2.0 * extent_m_); }
@@ -342,30 +358,19 @@ class Picture {
                  static_cast<int>(std::lround(plot_top_)));
   }
 
-  std::vector<cv::Point2d> PolylinePx(const IsoPolyline& line) const {
-    std::vector<cv::Point2d> px;
-    px.reserve(line.vertices_m.size());
-    for (const Eigen::Vector2d& v : line.vertices_m) px.push_back(ToPx(v.x(), v.y()));
-    return px;
-  }
-
-  std::string LevelText(double level_m) const {
-    const double interval = Display(map_.options.iso_interval_m);
-    return FixedLabel(Display(level_m), DecimalsFor(interval));
-  }
-
   void DrawIsoLines(Canvas& canvas) const {
-    for (const IsoLevel& level : map_.levels) {
+    for (const LevelPx& drawn : levels_) {
       // The zero line is drawn heavier, as on hand-drawn error maps.
-      const bool zero = std::abs(level.level_m) < 0.5 * map_.options.iso_interval_m;
+      const bool zero = std::abs(drawn.level->level_m) < 0.5 * map_.options.iso_interval_m;
       const std::string attributes =
-          fmt::format("class=\"iso-line\" data-level-{}=\"{}\"", unit_, LevelText(level.level_m));
-      for (const IsoPolyline& line : level.polylines) {
-        if (line.vertices_m.size() < 2) continue;
+          fmt::format("class=\"iso-line\" data-level-{}=\"{}\"", unit_, drawn.text);
+      for (std::size_t k = 0; k < drawn.lines_px.size(); ++k) {
+        const std::vector<cv::Point2d>& px = drawn.lines_px[k];
+        const IsoPolyline& line = drawn.level->polylines[k];
+        if (px.size() < 2) continue;
         // The traced lines have a vertex on every cell edge they cross; a quarter pixel of
         // Douglas-Peucker simplification keeps the look and shrinks the SVG several times.
         // approxPolyDP takes single precision, plenty for pixel coordinates.
-        const std::vector<cv::Point2d> px = PolylinePx(line);
         std::vector<cv::Point2f> traced(px.begin(), px.end()), simplified;
         cv::approxPolyDP(traced, simplified, 0.25 * u_, line.closed);
         canvas.Polyline(std::vector<cv::Point2d>(simplified.begin(), simplified.end()), line.closed,
@@ -459,11 +464,10 @@ class Picture {
       }
       return true;
     };
-    for (const IsoLevel& level : map_.levels) {
-      const std::string text = LevelText(level.level_m);
+    for (const LevelPx& drawn : levels_) {
+      const std::string& text = drawn.text;
       const double w = TextWidth(text, h);
-      for (const IsoPolyline& line : level.polylines) {
-        const std::vector<cv::Point2d> px = PolylinePx(line);
+      for (const std::vector<cv::Point2d>& px : drawn.lines_px) {
         std::vector<double> along{0.0};
         for (std::size_t k = 1; k < px.size(); ++k) {
           along.push_back(along.back() + std::hypot(px[k].x - px[k - 1].x, px[k].y - px[k - 1].y));
@@ -554,39 +558,41 @@ class Picture {
                 false);
   }
 
+  // `text` centred on the image at `baseline`, shrunk where it is wider than the image's margins
+  // leave room for.
+  void CentredText(Canvas& canvas, const std::string& text, double cap, double baseline, Rgb colour,
+                   bool bold) const {
+    const double room = size_ - 40 * u_;
+    const double w = TextWidth(text, cap);
+    if (w > room) cap *= room / w;
+    canvas.Text({size_ / 2.0 - TextWidth(text, cap) / 2, baseline}, text, cap, colour, bold, false);
+  }
+
   void DrawTitleAndCaption(Canvas& canvas) const {
     const std::string& title = map_.options.title;
-    const double room = size_ - 40 * u_;
     const std::size_t colon = title.find(": ");
     // A title too long for one line goes on two, after its colon ("dish: what is mapped").
     std::vector<std::string> lines{title};
-    if (TextWidth(title, 20 * u_) > room && colon != std::string::npos) {
+    if (TextWidth(title, 20 * u_) > size_ - 40 * u_ && colon != std::string::npos) {
       lines = {title.substr(0, colon + 1), title.substr(colon + 2)};
     }
     for (std::size_t k = 0; k < lines.size() && !title.empty(); ++k) {
-      double cap = lines.size() == 1 ? 20 * u_ : 16 * u_;
-      const double w = TextWidth(lines[k], cap);
-      if (w > room) cap *= room / w;  // what is still too long shrinks to fit
-      const double baseline = lines.size() == 1 ? 38 * u_ : (k == 0 ? 24 * u_ : 46 * u_);
-      canvas.Text({size_ / 2.0 - TextWidth(lines[k], cap) / 2, baseline}, lines[k], cap, kBlack,
-                  true, false);
+      // What is still too long shrinks to fit.
+      CentredText(canvas, lines[k], lines.size() == 1 ? 20 * u_ : 16 * u_,
+                  lines.size() == 1 ? 38 * u_ : (k == 0 ? 24 * u_ : 46 * u_), kBlack, true);
     }
-    int flagged = 0;
-    for (const ErrorMapPoint& p : map_.points) flagged += p.flagged ? 1 : 0;
-    const std::string interval_text = FixedLabel(Display(map_.options.iso_interval_m),
-                                                 DecimalsFor(Display(map_.options.iso_interval_m)));
-    std::string caption = fmt::format("iso-error lines every {} {}; {} points", interval_text,
+    const auto flagged = std::count_if(map_.points.begin(), map_.points.end(),
+                                       [](const ErrorMapPoint& p) { return p.flagged; });
+    std::string caption = fmt::format("iso-error lines every {} {}; {} points",
+                                      FixedLabel(Display(map_.options.iso_interval_m),
+                                                 DecimalsFor(Display(map_.options.iso_interval_m))),
                                       unit_, map_.points.size());
     if (flagged > 0) caption += fmt::format(", {} flagged (red x, not interpolated)", flagged);
     if (map_.points.size() > kMaxLabelledPoints) caption += " (too many to print ids)";
     caption += fmt::format(
         "; rim radius {} {}",
         FixedLabel(Display(radius_m_), DecimalsFor(Display(radius_m_)) > 1 ? 1 : 0), unit_);
-    double cap = 12 * u_;
-    const double w = TextWidth(caption, cap);
-    if (w > size_ - 40 * u_) cap *= (size_ - 40 * u_) / w;
-    canvas.Text({size_ / 2.0 - TextWidth(caption, cap) / 2, plot_top_ + plot_side_ + 100 * u_},
-                caption, cap, kDarkGrey, false, false);
+    CentredText(canvas, caption, 12 * u_, plot_top_ + plot_side_ + 100 * u_, kDarkGrey, false);
   }
 
   const ErrorMap& map_;
@@ -599,6 +605,7 @@ class Picture {
   const double plot_left_, plot_top_, plot_side_;
   double colour_limit_m_ = 0.0;  // |deviation| drawn at full colour, a multiple of the interval
   Occupancy occupied_{size_, 40.0 * u_};
+  std::vector<LevelPx> levels_;
   std::vector<Label> point_labels_;
   std::vector<Label> iso_labels_;
 };
