@@ -32,16 +32,8 @@ Align AlignOf(const Table& t, std::size_t column) {
 }
 
 const char* MdRule(Align a) {
-  switch (a) {
-    case Align::kLeft:
-      return ":---|";
-    case Align::kRight:
-      return "---:|";
-    case Align::kCentre:
-      return ":---:|";
-    default:
-      return "---|";
-  }
+  static constexpr const char* kRules[] = {"---|", ":---|", "---:|", ":---:|"};  // as Align
+  return kRules[static_cast<int>(a)];
 }
 
 /// Escapes `text` and turns Markdown's **bold** and `code` into HTML.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 
 #include <fmt/format.h>
 
@@ -35,27 +36,16 @@ std::string Points(const std::vector<std::pair<double, double>>& points) {
 }  // namespace
 
 std::string XmlEscaped(const std::string& text) {
+  static const std::map<char, const char*> kEntities{
+      {'&', "&amp;"}, {'<', "&lt;"}, {'>', "&gt;"}, {'"', "&quot;"}, {'\'', "&#39;"}};
   std::string out;
   out.reserve(text.size());
   for (const char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += ch;
+    const auto entity = kEntities.find(ch);
+    if (entity == kEntities.end()) {
+      out += ch;
+    } else {
+      out += entity->second;
     }
   }
   return out;
@@ -132,17 +122,12 @@ void Svg::LineWithTitle(double x1, double y1, double x2, double y2, const Style&
 
 void Svg::Polyline(const std::vector<std::pair<double, double>>& points, const Style& style,
                    bool closed) {
-  if (closed) {
-    Polygon(points, style);
-    return;
-  }
-  body_ += fmt::format("<polyline points=\"{}\"{} stroke-linejoin=\"round\"/>\n", Points(points),
-                       Paint(style));
+  body_ += fmt::format("<{} points=\"{}\"{} stroke-linejoin=\"round\"/>\n",
+                       closed ? "polygon" : "polyline", Points(points), Paint(style));
 }
 
 void Svg::Polygon(const std::vector<std::pair<double, double>>& points, const Style& style) {
-  body_ += fmt::format("<polygon points=\"{}\"{} stroke-linejoin=\"round\"/>\n", Points(points),
-                       Paint(style));
+  Polyline(points, style, true);
 }
 
 void Svg::Circle(double cx, double cy, double r, const Style& style) {

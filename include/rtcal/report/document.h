@@ -20,6 +20,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rtcal/export.h"
@@ -30,6 +31,14 @@ namespace rtcal::report {
 enum class Align { kDefault, kLeft, kRight, kCentre };
 
 struct Table {
+  explicit Table(std::string table_caption = {}, std::vector<std::string> column_names = {},
+                 std::vector<Align> column_align = {},
+                 std::vector<std::vector<std::string>> table_rows = {})
+      : caption(std::move(table_caption)),
+        header(std::move(column_names)),
+        align(std::move(column_align)),
+        rows(std::move(table_rows)) {}
+
   /// Written in bold above the table (Markdown) or as its <caption> (HTML); may be empty.
   std::string caption;
   std::vector<std::string> header;
