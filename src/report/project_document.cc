@@ -84,7 +84,7 @@ Section Surface(const Context& c, const Pictures& pictures) {
   const double design =
       options ? options->analysis.design_focal_length_m : a.best_fit_axes.design.focal_length_m;
   Section section{"Reflector surface", 2, {}};
-  Table focal{"Focal length", {"", "m", "ft"}, {}, {}};
+  Table focal{"Focal length", {"", "m", "ft"}};
   focal.rows.push_back(
       {"best-fit paraboloid (axes B)", WithSigma(f, sf), WithSigma(f / kFoot, sf / kFoot)});
   focal.rows.push_back({"design", Fixed(design, 4), Fixed(design / kFoot, 3)});
@@ -118,9 +118,7 @@ Section Surface(const Context& c, const Pictures& pictures) {
   Table rms{
       "Surface RMS: deviations from the design paraboloid",
       {"axes", "points", "RMS axial (" + u + ")", "RMS normal (" + u + ")",
-       "RMS half-path (" + u + ")", "half-path, taper-weighted (" + u + ")", "D (m)", "D/RMS"},
-      {},
-      {}};
+       "RMS half-path (" + u + ")", "half-path, taper-weighted (" + u + ")", "D (m)", "D/RMS"}};
   auto add = [&](const std::string& name, const surface::AxesDeviations& axes) {
     const auto& g = axes.figures;
     rms.rows.push_back({name, std::to_string(g.points), Fixed(c.L(g.rms_axial_m), d),
@@ -134,9 +132,7 @@ Section Surface(const Context& c, const Pictures& pictures) {
 
   if (!a.ruze.empty()) {
     Table ruze{"Ruze gain loss (half-path RMS on the best-fit axes)",
-               {"frequency (GHz)", "λ (mm)", "G/G₀", "loss (dB)"},
-               {},
-               {}};
+               {"frequency (GHz)", "λ (mm)", "G/G₀", "loss (dB)"}};
     for (const auto& r : a.ruze) {
       ruze.rows.push_back({Sig(r.frequency_hz / 1e9, 4),
                            Sig(299792458.0 / r.frequency_hz / kMillimetre, 4),
@@ -155,9 +151,7 @@ Section Surface(const Context& c, const Pictures& pictures) {
       fit.blunders.empty() ? "none" : std::to_string(fit.blunders.size())));
   if (!fit.blunders.empty()) {
     Table t{"Surface points set aside by the best fit's data snooping",
-            {"point", "test value", "axial deviation (" + u + ")"},
-            {},
-            {}};
+            {"point", "test value", "axial deviation (" + u + ")"}};
     for (const auto& p : fit.points) {
       if (!p.blunder) continue;
       t.rows.push_back({p.id, Fixed(p.test_value, 2), Fixed(c.L(p.deviation.axial_m), d)});
@@ -174,7 +168,7 @@ Section Quality(const Context& c) {
   const auto& run = c.Run();
   const auto& s = run.adjustment.statistics;
   Section section{"Bundle adjustment", 2, {}};
-  Table t{"Quality of the adjustment", {"figure", "value"}, {}, {}};
+  Table t{"Quality of the adjustment", {"figure", "value"}};
   t.rows.push_back({"σ0 (a posteriori, unit weight)", Fixed(s.sigma0, 3)});
   t.rows.push_back({"χ² = vᵀPv", Fixed(s.chi_square, 1)});
   t.rows.push_back(
@@ -213,16 +207,14 @@ Section Blunders(const Context& c) {
   if (run.adjustment.removed.empty()) {
     section.Paragraph("Removed by data snooping: none.");
   } else {
-    Table t{"Removed by data snooping, in the order found", {"observation", "w"}, {}, {}};
+    Table t{"Removed by data snooping, in the order found", {"observation", "w"}};
     for (const auto& r : run.adjustment.removed) {
       t.rows.push_back({r.description, Fixed(r.standardised, 2)});
     }
     section.Add(t);
   }
   Table flagged{"Flagged: still in the adjustment with |w| beyond the critical value",
-                {"observation", "residual", "w", "redundancy r"},
-                {},
-                {}};
+                {"observation", "residual", "w", "redundancy r"}};
   for (const auto& r : run.adjustment.residuals) {
     if (!(std::abs(r.standardised) > critical)) continue;
     const auto i = static_cast<size_t>(r.index);
@@ -251,9 +243,7 @@ std::optional<Section> VarianceComponents(const Context& c) {
   if (v.empty()) return std::nullopt;
   Section section{"Variance components", 2, {}};
   Table t{"Estimated σ0 of each observation group against its a-priori sigmas",
-          {"group", "observations", "redundancy", "factor"},
-          {},
-          {}};
+          {"group", "observations", "redundancy", "factor"}};
   for (const auto& g : v) {
     t.rows.push_back(
         {g.group, std::to_string(g.observations), Fixed(g.redundancy, 1), Fixed(g.factor, 3)});
@@ -265,13 +255,9 @@ std::optional<Section> VarianceComponents(const Context& c) {
 std::optional<Section> Interior(const Context& c) {
   const auto& run = c.Run();
   Table summary{"Fiducial fit per plate",
-                {"image", "transform", "fiducials", "RMS (µm)", "σ0 (µm)", "redundancy"},
-                {},
-                {}};
+                {"image", "transform", "fiducials", "RMS (µm)", "σ0 (µm)", "redundancy"}};
   Table residuals{"Fiducial residuals (transformed measurement − calibrated)",
-                  {"image", "fiducial", "vx (µm)", "vy (µm)", "|v| (µm)"},
-                  {},
-                  {}};
+                  {"image", "fiducial", "vx (µm)", "vy (µm)", "|v| (µm)"}};
   for (const auto& r : run.interior) {
     if (!r.fiducial_fit) continue;
     const auto& fit = *r.fiducial_fit;
@@ -299,9 +285,7 @@ Section Exterior(const Context& c, const std::vector<ImagePointResidual>& image_
   Table t{"Projection centres (site frame) and rotations cam_from_world",
           {"image", "X (" + u + ")", "Y (" + u + ")", "Z (" + u + ")", "σX, σY, σZ (" + u + ")",
            "σ rotation about camera x, y, z (″)", "quaternion w, x, y, z", "points",
-           "RMS residual (µm)"},
-          {},
-          {}};
+           "RMS residual (µm)"}};
   for (const auto& image : run.adjustment.images) {
     const Eigen::Vector3d centre = image.centre_in_world();
     std::string sc = Dash(), sr = Dash();
@@ -313,17 +297,11 @@ Section Exterior(const Context& c, const std::vector<ImagePointResidual>& image_
                        Sig(s[2] / kArcSecond));
     }
     const Eigen::Quaterniond q = image.cam_from_world.rotation.normalized();
-    int n = 0;
-    double sum2 = 0;
-    for (const auto& r : image_residuals) {
-      if (r.image_id != image.id) continue;
-      ++n;
-      sum2 += r.residual_m.squaredNorm();
-    }
+    const ImageResidualFigures figures = ImageResidualsOf(image_residuals, image.id);
     t.rows.push_back({image.id, Fixed(c.L(centre.x()), d), Fixed(c.L(centre.y()), d),
                       Fixed(c.L(centre.z()), d), sc, sr,
                       fmt::format("{:.8f}, {:.8f}, {:.8f}, {:.8f}", q.w(), q.x(), q.y(), q.z()),
-                      std::to_string(n), n > 0 ? Um(std::sqrt(sum2 / (2.0 * n))) : Dash()});
+                      std::to_string(figures.points), figures.rms_m ? Um(*figures.rms_m) : Dash()});
   }
   section.Add(t);
   return section;
@@ -333,15 +311,10 @@ Section Cameras(const Context& c) {
   const auto& run = c.Run();
   Section section{"Camera calibration", 2, {}};
   for (const auto& camera : run.adjustment.cameras) {
-    const camera::CameraCalibration* calibration = nullptr;
-    for (const auto& pc : c.Project().cameras) {
-      if (pc.id == camera.id) calibration = &pc.calibration;
-    }
+    const camera::CameraCalibration* calibration = c.Calibration(camera.id);
     Table t{fmt::format("Camera {}{}", camera.id,
                         calibration ? " (" + calibration->source + ")" : std::string()),
-            {"parameter", "unit", "calibration file", "adjusted", "free"},
-            {},
-            {}};
+            {"parameter", "unit", "calibration file", "adjusted", "free"}};
     const Eigen::VectorXd sigma = camera.has_covariance
                                       ? Eigen::VectorXd(camera.StandardErrors() * c.sigma_scale)
                                       : Eigen::VectorXd();
@@ -352,28 +325,22 @@ Section Cameras(const Context& c) {
       const char* units[] = {"mm", "mm", "mm", "m⁻²", "m⁻⁴", "m⁻⁶", "m⁻¹", "m⁻¹", "1", "1"};
       const double value = camera.model.parameters()[static_cast<size_t>(k)];
       std::string adjusted = length ? Fixed(value * scale, 4) : Sig(value, 6);
-      bool free = false;
-      for (size_t f = 0; f < camera.free_parameters.size(); ++f) {
-        if (camera.free_parameters[f] != k) continue;
-        free = true;
-        if (static_cast<Eigen::Index>(f) < sigma.size()) {
-          adjusted = length ? WithSigma(value * scale, sigma[static_cast<Eigen::Index>(f)] * scale)
-                            : fmt::format("{} ± {}", Sig(value, 6),
-                                          Sig(sigma[static_cast<Eigen::Index>(f)], 2));
-        }
+      const int f = FreeIndex(camera, k);
+      if (f >= 0 && f < sigma.size()) {
+        adjusted = length ? WithSigma(value * scale, sigma[f] * scale)
+                          : fmt::format("{} ± {}", Sig(value, 6), Sig(sigma[f], 2));
       }
       std::string file = Dash();
       if (calibration) {
         const double v = calibration->model.parameters()[static_cast<size_t>(k)];
         file = length ? Fixed(v * scale, 4) : Sig(v, 6);
       }
-      t.rows.push_back({kParameterNames[k], units[k], file, adjusted, free ? "yes" : "no"});
+      t.rows.push_back({kParameterNames[k], units[k], file, adjusted, f >= 0 ? "yes" : "no"});
     }
     section.Add(t);
     if (camera.has_covariance && camera.free_parameters.size() > 1) {
       const Eigen::MatrixXd r = camera.Correlation();
-      Table corr{
-          fmt::format("Correlations of camera {}'s free parameters", camera.id), {""}, {}, {}};
+      Table corr{fmt::format("Correlations of camera {}'s free parameters", camera.id), {""}};
       for (const auto p : camera.free_parameters) corr.header.push_back(kParameterNames[p]);
       for (Eigen::Index i = 0; i < r.rows(); ++i) {
         std::vector<std::string> row{
@@ -395,9 +362,7 @@ std::optional<Section> CheckPoints(const Context& c) {
   Section section{"Check points", 2, {}};
   Table t{"Adjusted − known coordinates",
           {"point", "dx (" + u + ")", "dy (" + u + ")", "dz (" + u + ")", "σx, σy, σz (" + u + ")",
-           "|d| (" + u + ")"},
-          {},
-          {}};
+           "|d| (" + u + ")"}};
   const int d = LengthDecimals(c);
   for (const auto& p : checks) {
     const Eigen::Vector3d s = p.sigma_m * c.sigma_scale;
@@ -413,40 +378,22 @@ std::optional<Section> CheckPoints(const Context& c) {
 Section Residuals(const Context& c, const Pictures& pictures) {
   const auto& run = c.Run();
   Section section{"Residuals", 2, {}};
-  Table t{"Residuals by observation kind",
-          {"kind", "count", "RMS residual", "RMS w", "max |w|"},
-          {},
-          {}};
-  constexpr adjust::ObservationKind kKinds[] = {
-      adjust::ObservationKind::kImagePoint, adjust::ObservationKind::kControl,
-      adjust::ObservationKind::kDistance, adjust::ObservationKind::kDirection,
-      adjust::ObservationKind::kZenithAngle};
-  for (const auto kind : kKinds) {
-    int n = 0;
-    double sum2 = 0, sumw2 = 0, max_w = 0;
-    for (const auto& r : run.adjustment.residuals) {
-      if (r.kind != kind) continue;
-      ++n;
-      sum2 += r.residual * r.residual;
-      sumw2 += r.standardised * r.standardised;
-      max_w = std::max(max_w, std::abs(r.standardised));
-    }
-    if (n == 0) continue;
-    const double rms = std::sqrt(sum2 / n);
+  Table t{"Residuals by observation kind", {"kind", "count", "RMS residual", "RMS w", "max |w|"}};
+  for (const KindResiduals& k : ResidualsByKind(run)) {
     std::string rms_text;
-    switch (kind) {
+    switch (k.kind) {
       case adjust::ObservationKind::kImagePoint:
-        rms_text = Um(rms) + " µm";
+        rms_text = Um(k.rms_residual) + " µm";
         break;
       case adjust::ObservationKind::kDirection:
       case adjust::ObservationKind::kZenithAngle:
-        rms_text = Sig(rms / kArcSecond) + "″";
+        rms_text = Sig(k.rms_residual / kArcSecond) + "″";
         break;
       default:
-        rms_text = Sig(c.L(rms)) + " " + c.unit_symbol;
+        rms_text = Sig(c.L(k.rms_residual)) + " " + c.unit_symbol;
     }
-    t.rows.push_back({adjust::ObservationKindName(kind), std::to_string(n), rms_text,
-                      Fixed(std::sqrt(sumw2 / n), 2), Fixed(max_w, 2)});
+    t.rows.push_back({adjust::ObservationKindName(k.kind), std::to_string(k.count), rms_text,
+                      Fixed(k.rms_standardised, 2), Fixed(k.max_abs_standardised, 2)});
   }
   section.Add(t);
   section.Add(
@@ -459,7 +406,7 @@ Section Residuals(const Context& c, const Pictures& pictures) {
 Section Solver(const Context& c) {
   const auto& s = c.Run().adjustment.solver;
   Section section{"Solver", 2, {}};
-  Table t{"", {"", ""}, {}, {}};
+  Table t{"", {"", ""}};
   t.rows.push_back({"termination", s.termination.empty() ? Dash() : s.termination});
   t.rows.push_back({"converged", s.converged ? "yes" : "no"});
   t.rows.push_back(

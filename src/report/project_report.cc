@@ -1,5 +1,6 @@
 #include "rtcal/report/project_report.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -27,6 +28,20 @@ namespace detail {
 std::string Context::Role(const std::string& point_id) const {
   const auto it = roles.find(point_id);
   return it == roles.end() ? "target" : it->second;
+}
+
+const camera::CameraCalibration* Context::Calibration(const std::string& camera_id) const {
+  const auto& cameras = Project().cameras;
+  const auto it = std::find_if(cameras.begin(), cameras.end(),
+                               [&](const auto& camera) { return camera.id == camera_id; });
+  return it == cameras.end() ? nullptr : &it->calibration;
+}
+
+const adjust::Image* Context::NetworkImage(const std::string& image_id) const {
+  const auto& images = Run().network.images;
+  const auto it = std::find_if(images.begin(), images.end(),
+                               [&](const adjust::Image& image) { return image.id == image_id; });
+  return it == images.end() ? nullptr : &*it;
 }
 
 Context MakeContext(const io::Project& project, const pipeline::ProjectRun& run,
@@ -79,16 +94,58 @@ std::vector<ImagePointResidual> ImagePointResiduals(const pipeline::ProjectRun& 
   return out;
 }
 
+ImageResidualFigures ImageResidualsOf(const std::vector<ImagePointResidual>& residuals,
+                                      const std::string& image_id) {
+  ImageResidualFigures out;
+  double sum2 = 0;
+  for (const auto& r : residuals) {
+    if (r.image_id != image_id) continue;
+    ++out.points;
+    sum2 += r.residual_m.squaredNorm();
+  }
+  if (out.points > 0) out.rms_m = std::sqrt(sum2 / (2.0 * out.points));
+  return out;
+}
+
+std::vector<KindResiduals> ResidualsByKind(const pipeline::ProjectRun& run) {
+  const double critical = run.adjustment.statistics.w_critical;
+  std::vector<KindResiduals> out;
+  for (const auto kind : {adjust::ObservationKind::kImagePoint, adjust::ObservationKind::kControl,
+                          adjust::ObservationKind::kDistance, adjust::ObservationKind::kDirection,
+                          adjust::ObservationKind::kZenithAngle}) {
+    KindResiduals k;
+    k.kind = kind;
+    double sum2 = 0, sumw2 = 0;
+    for (const auto& r : run.adjustment.residuals) {
+      if (r.kind != kind) continue;
+      ++k.count;
+      sum2 += r.residual * r.residual;
+      sumw2 += r.standardised * r.standardised;
+      k.redundancy += r.redundancy;
+      k.max_abs_standardised = std::max(k.max_abs_standardised, std::abs(r.standardised));
+      if (std::abs(r.standardised) > critical) ++k.beyond_critical;
+    }
+    if (k.count == 0) continue;
+    k.rms_residual = std::sqrt(sum2 / k.count);
+    k.rms_standardised = std::sqrt(sumw2 / k.count);
+    out.push_back(k);
+  }
+  return out;
+}
+
+int FreeIndex(const adjust::AdjustedCamera& camera, int parameter) {
+  const auto& free = camera.free_parameters;
+  const auto it = std::find(free.begin(), free.end(), parameter);
+  return it == free.end() ? -1 : static_cast<int>(it - free.begin());
+}
+
 std::optional<Eigen::Vector2d> FormatSize(const Context& context, const std::string& image_id) {
-  std::string camera_id;
-  for (const auto& image : context.Run().network.images) {
-    if (image.id == image_id) camera_id = image.camera_id;
-  }
-  for (const auto& camera : context.Project().cameras) {
-    if (camera.id != camera_id) continue;
-    const Eigen::Vector2d size = camera.calibration.format_size_m();
-    if (size.x() > 0 && size.y() > 0 && size.allFinite()) return size;
-  }
+  const adjust::Image* image = context.NetworkImage(image_id);
+  const camera::CameraCalibration* calibration =
+      context.Calibration(image ? image->camera_id : std::string());
+  if (!calibration) return std::nullopt;
+  const Eigen::Vector2d size = calibration->format_size_m();
+  if (size.x() > 0 && size.y() > 0 && size.allFinite()) return size;
   return std::nullopt;
 }
 

@@ -36,6 +36,10 @@ struct Context {
   /// Length in the output unit.
   double L(double metres) const { return metres / metres_per_unit; }
   std::string Role(const std::string& point_id) const;
+  /// The project's calibration of camera `camera_id`; null when the project has none.
+  const camera::CameraCalibration* Calibration(const std::string& camera_id) const;
+  /// The network's image `image_id`; null when there is none.
+  const adjust::Image* NetworkImage(const std::string& image_id) const;
 };
 
 Context MakeContext(const io::Project& project, const pipeline::ProjectRun& run,
@@ -53,6 +57,32 @@ struct ImagePointResidual {
 /// The image-point residuals of the run, in the order of the network's image points. Throws
 /// `InvalidArgumentError` for a residual whose index is outside the network.
 std::vector<ImagePointResidual> ImagePointResiduals(const pipeline::ProjectRun& run);
+
+/// The image points of one image among the residuals and the RMS of their x and y residuals,
+/// metres (none without points).
+struct ImageResidualFigures {
+  int points = 0;
+  std::optional<double> rms_m;
+};
+ImageResidualFigures ImageResidualsOf(const std::vector<ImagePointResidual>& residuals,
+                                      const std::string& image_id);
+
+/// The residuals of one kind of observation, summed up.
+struct KindResiduals {
+  adjust::ObservationKind kind = adjust::ObservationKind::kImagePoint;
+  int count = 0;
+  int beyond_critical = 0;  ///< With |w| above the adjustment's critical value.
+  double rms_residual = 0.0;
+  double rms_standardised = 0.0;
+  double max_abs_standardised = 0.0;
+  double redundancy = 0.0;  ///< Sum of the redundancy numbers.
+};
+/// One entry per kind that has residuals: image points, control, distances, directions, zenith
+/// angles.
+std::vector<KindResiduals> ResidualsByKind(const pipeline::ProjectRun& run);
+
+/// Where camera parameter `parameter` stands among `camera`'s free parameters; -1 when held.
+int FreeIndex(const adjust::AdjustedCamera& camera, int parameter);
 
 /// Width and height of image `image_id`'s format, metres, from its project camera; empty when
 /// the project does not say.

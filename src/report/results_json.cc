@@ -83,16 +83,9 @@ json Orientations(const pipeline::ProjectRun& run, const detail::Context& c,
                 {"rotation_matrix", JsonMatrix(q.toRotationMatrix())},
                 {"translation_m", JsonVector(image.cam_from_world.translation)},
                 {"projection_centre_m", JsonVector(image.centre_in_world())}};
-    std::string camera_id;
-    bool fixed = false;
-    for (const auto& i : run.network.images) {
-      if (i.id == image.id) {
-        camera_id = i.camera_id;
-        fixed = i.fixed;
-      }
-    }
-    row["camera"] = camera_id;
-    row["fixed"] = fixed;
+    const adjust::Image* in_network = c.NetworkImage(image.id);
+    row["camera"] = in_network ? in_network->camera_id : std::string();
+    row["fixed"] = in_network && in_network->fixed;
     if (image.has_covariance) {
       const Eigen::Matrix<double, 6, 6> cov = image.covariance * c.sigma_scale * c.sigma_scale;
       const Eigen::Matrix<double, 6, 1> s = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
@@ -104,15 +97,9 @@ json Orientations(const pipeline::ProjectRun& run, const detail::Context& c,
       row["projection_centre_sigma_m"] = nullptr;
       row["covariance"] = nullptr;
     }
-    int n = 0;
-    double sum2 = 0;
-    for (const auto& r : residuals) {
-      if (r.image_id != image.id) continue;
-      ++n;
-      sum2 += r.residual_m.squaredNorm();
-    }
-    row["image_points"] = n;
-    row["rms_residual_m"] = n > 0 ? json(std::sqrt(sum2 / (2.0 * n))) : json(nullptr);
+    const detail::ImageResidualFigures figures = detail::ImageResidualsOf(residuals, image.id);
+    row["image_points"] = figures.points;
+    row["rms_residual_m"] = figures.rms_m ? json(*figures.rms_m) : json(nullptr);
     out.push_back(row);
   }
   return out;
@@ -125,37 +112,25 @@ json Cameras(const pipeline::ProjectRun& run, const detail::Context& c) {
     const Eigen::VectorXd sigma = camera.has_covariance
                                       ? Eigen::VectorXd(camera.StandardErrors() * c.sigma_scale)
                                       : Eigen::VectorXd();
-    const camera::CameraCalibration* calibration = nullptr;
-    for (const auto& pc : c.Project().cameras) {
-      if (pc.id == camera.id) calibration = &pc.calibration;
-    }
-    json parameters = json::object();
+    const camera::CameraCalibration* calibration = c.Calibration(camera.id);
+    json parameters = json::object(), order = json::array();
     for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
+      const char* name = camera::CollinearityModel::ParameterName(
+          static_cast<camera::CollinearityModel::Parameter>(k));
+      const int f = detail::FreeIndex(camera, k);
       json entry = {{"value", values[static_cast<size_t>(k)]},
                     {"unit", kCameraParameterUnits[k]},
-                    {"free", false},
-                    {"sigma", nullptr}};
-      for (size_t f = 0; f < camera.free_parameters.size(); ++f) {
-        if (camera.free_parameters[f] != k) continue;
-        entry["free"] = true;
-        if (camera.has_covariance && static_cast<Eigen::Index>(f) < sigma.size()) {
-          entry["sigma"] = Finite(sigma[static_cast<Eigen::Index>(f)]);
-        }
-      }
+                    {"free", f >= 0},
+                    {"sigma", f >= 0 && f < sigma.size() ? Finite(sigma[f]) : json(nullptr)}};
       entry["calibration_value"] =
           calibration ? json(calibration->model.parameters()[static_cast<size_t>(k)])
                       : json(nullptr);
-      parameters[camera::CollinearityModel::ParameterName(
-          static_cast<camera::CollinearityModel::Parameter>(k))] = entry;
+      parameters[name] = entry;
+      order.push_back(name);
     }
     json free = json::array();
     for (const auto p : camera.free_parameters)
       free.push_back(camera::CollinearityModel::ParameterName(p));
-    json order = json::array();
-    for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
-      order.push_back(camera::CollinearityModel::ParameterName(
-          static_cast<camera::CollinearityModel::Parameter>(k)));
-    }
     json row = {{"id", camera.id},
                 {"parameters", parameters},
                 {"parameter_order", order},
@@ -192,36 +167,20 @@ json Points(const pipeline::ProjectRun& run, const detail::Context& c) {
   return out;
 }
 
-json ResidualSummary(const pipeline::ProjectRun& run, double critical) {
-  constexpr adjust::ObservationKind kKinds[] = {
-      adjust::ObservationKind::kImagePoint, adjust::ObservationKind::kControl,
-      adjust::ObservationKind::kDistance, adjust::ObservationKind::kDirection,
-      adjust::ObservationKind::kZenithAngle};
+json ResidualSummary(const pipeline::ProjectRun& run) {
   json out = json::array();
-  for (const auto kind : kKinds) {
-    int n = 0, beyond = 0;
-    double sum2 = 0, sumw2 = 0, max_w = 0, redundancy = 0;
-    for (const auto& r : run.adjustment.residuals) {
-      if (r.kind != kind) continue;
-      ++n;
-      sum2 += r.residual * r.residual;
-      sumw2 += r.standardised * r.standardised;
-      redundancy += r.redundancy;
-      max_w = std::max(max_w, std::abs(r.standardised));
-      if (std::abs(r.standardised) > critical) ++beyond;
-    }
-    if (n == 0) continue;
-    out.push_back({{"kind", adjust::ObservationKindName(kind)},
-                   {"unit", kind == adjust::ObservationKind::kDirection ||
-                                    kind == adjust::ObservationKind::kZenithAngle
+  for (const detail::KindResiduals& k : detail::ResidualsByKind(run)) {
+    out.push_back({{"kind", adjust::ObservationKindName(k.kind)},
+                   {"unit", k.kind == adjust::ObservationKind::kDirection ||
+                                    k.kind == adjust::ObservationKind::kZenithAngle
                                 ? "rad"
                                 : "m"},
-                   {"count", n},
-                   {"rms_residual", std::sqrt(sum2 / n)},
-                   {"rms_standardised", std::sqrt(sumw2 / n)},
-                   {"max_abs_standardised", max_w},
-                   {"redundancy", redundancy},
-                   {"beyond_critical_value", beyond}});
+                   {"count", k.count},
+                   {"rms_residual", k.rms_residual},
+                   {"rms_standardised", k.rms_standardised},
+                   {"max_abs_standardised", k.max_abs_standardised},
+                   {"redundancy", k.redundancy},
+                   {"beyond_critical_value", k.beyond_critical}});
   }
   return out;
 }
@@ -367,7 +326,6 @@ std::string ProjectResultsJson(const io::Project& project, const pipeline::Proje
 std::string detail::ResultsJson(const detail::Context& c) {
   const pipeline::ProjectRun& run = c.Run();
   const auto residuals = detail::ImagePointResiduals(run);
-  const double critical = run.adjustment.statistics.w_critical;
   json doc;
   doc["schema"] = kResultsSchema;
   doc["rtcal_version"] = VersionString();
@@ -398,7 +356,7 @@ std::string detail::ResultsJson(const detail::Context& c) {
                           {"factor", v.factor}});
   }
   doc["variance_components"] = components;
-  doc["residuals"] = ResidualSummary(run, critical);
+  doc["residuals"] = ResidualSummary(run);
   doc["blunders"] = Blunders(run, c.Project().adjustment.data_snooping);
   json checks = json::array();
   for (const auto& cp : run.adjustment.check_points) {
