@@ -90,6 +90,21 @@ Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
          eigen.eigenvectors().transpose() * scale.asDiagonal();
 }
 
+void CheckSnoopingAlpha(double alpha) {
+  if (!(alpha >= 0 && alpha < 1)) {
+    throw InvalidArgumentError("snooping alpha", "in [0, 1)", fmt::format("{}", alpha));
+  }
+}
+
+void CheckPositionsFinite(const MeasuredPoints& points) {
+  for (const auto& p : points) {
+    if (!p.position_m.allFinite()) {
+      throw InvalidArgumentError(fmt::format("point '{}' position", p.id), "finite",
+                                 "a non-finite coordinate");
+    }
+  }
+}
+
 SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max_blunders,
                                 const Reporter& reporter, const std::string& stage) {
   const int n = problem.Size();

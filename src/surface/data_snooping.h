@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "rtcal/core/measured_point.h"
 #include "rtcal/core/progress.h"
 
 namespace rtcal::surface::internal {
@@ -61,6 +62,36 @@ double Median(std::vector<double> values);
 Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
                                       const std::vector<std::string>& names,
                                       const std::string& what, const std::string& remedy);
+
+// The state at the current estimate: `evaluate(i, &residual, &row)` gives observation i's weighted
+// residual and Jacobian row (`names.size()` free parameters); the normal equations of the active
+// ones are inverted by InvertNormalEquations with `names`, `what` and `remedy`.
+template <typename EvaluateObservation>
+LeastSquaresState EvaluateObservations(const std::vector<bool>& active,
+                                       const std::vector<std::string>& names,
+                                       const std::string& what, const std::string& remedy,
+                                       EvaluateObservation evaluate) {
+  const Eigen::Index unknowns = static_cast<Eigen::Index>(names.size());
+  LeastSquaresState s;
+  s.residuals.assign(active.size(), 0.0);
+  s.rows.assign(active.size(), Eigen::VectorXd::Zero(unknowns));
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
+  for (std::size_t i = 0; i < active.size(); ++i) {
+    evaluate(static_cast<int>(i), &s.residuals[i], &s.rows[i]);
+    if (!active[i]) continue;
+    normal.noalias() += s.rows[i] * s.rows[i].transpose();
+    s.weighted_square_sum += s.residuals[i] * s.residuals[i];
+    ++s.used;
+  }
+  s.cofactor = InvertNormalEquations(normal, names, what, remedy);
+  return s;
+}
+
+// Throws InvalidArgumentError unless the data-snooping significance `alpha` is in [0, 1).
+void CheckSnoopingAlpha(double alpha);
+
+// Throws InvalidArgumentError naming the first point with a non-finite coordinate.
+void CheckPositionsFinite(const MeasuredPoints& points);
 
 // alpha = 0: one plain least-squares solve, no tests. max_blunders < 0: a quarter of the points.
 SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max_blunders,

@@ -161,14 +161,8 @@ class ParaboloidProblem : public internal::SnoopableProblem {
     if (options.fixed_focal_length_m) free_[kFocalLength] = false;
     for (int k = 0; k < 6; ++k)
       if (free_[k]) columns_.push_back(k);
-    positions_.resize(points.size());
-    for (size_t i = 0; i < points.size(); ++i) {
-      positions_[i] = points[i].position_m;
-      if (!positions_[i].allFinite()) {
-        throw InvalidArgumentError(fmt::format("point '{}' position", points[i].id), "finite",
-                                   "a non-finite coordinate");
-      }
-    }
+    internal::CheckPositionsFinite(points);
+    for (const auto& p : points) positions_.push_back(p.position_m);
     if (Size() < Unknowns() + 1) {
       throw GeometryError(
           fmt::format("a paraboloid fit with {} free parameters needs at least {} points, got {}",
@@ -250,30 +244,20 @@ class ParaboloidProblem : public internal::SnoopableProblem {
   // Residuals and Jacobian rows (free columns) of every point at the current parameters, and the
   // cofactor matrix of the active ones.
   internal::LeastSquaresState Evaluate(const std::vector<bool>& active) const override {
-    internal::LeastSquaresState s;
-    const int u = Unknowns();
-    s.residuals.assign(points_.size(), 0.0);
-    s.rows.assign(points_.size(), Eigen::VectorXd::Zero(u));
-    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(u, u);
-    for (int i = 0; i < Size(); ++i) {
-      const std::unique_ptr<ceres::CostFunction> cost(
-          ParaboloidError::Create(in_start_[i], sqrt_weights_[i], options_.minimise));
-      const double* parameters[] = {round_.vertex, round_.tilts, &round_.focal};
-      double full[6];
-      double* jacobians[] = {full, full + 3, full + 5};
-      cost->Evaluate(parameters, &s.residuals[i], jacobians);
-      for (int a = 0; a < u; ++a) s.rows[i][a] = full[columns_[a]];
-      if (!active[i]) continue;
-      normal.noalias() += s.rows[i] * s.rows[i].transpose();
-      s.weighted_square_sum += s.residuals[i] * s.residuals[i];
-      ++s.used;
-    }
     std::vector<std::string> names;
     for (int k : columns_) names.push_back(ParaboloidParameterName(k));
-    s.cofactor = internal::InvertNormalEquations(normal, names, "paraboloid",
-                                                 "hold some of them (fix_tilts, "
-                                                 "fix_lateral_shift, fixed focal length)");
-    return s;
+    return internal::EvaluateObservations(
+        active, names, "paraboloid",
+        "hold some of them (fix_tilts, fix_lateral_shift, fixed focal length)",
+        [this](int i, double* residual, Eigen::VectorXd* row) {
+          const std::unique_ptr<ceres::CostFunction> cost(
+              ParaboloidError::Create(in_start_[i], sqrt_weights_[i], options_.minimise));
+          const double* parameters[] = {round_.vertex, round_.tilts, &round_.focal};
+          double full[6];
+          double* jacobians[] = {full, full + 3, full + 5};
+          cost->Evaluate(parameters, residual, jacobians);
+          for (int a = 0; a < Unknowns(); ++a) (*row)[a] = full[columns_[a]];
+        });
   }
 
  private:
@@ -295,10 +279,7 @@ void ValidateOptions(const ParaboloidFitOptions& options) {
                                fmt::format("{} m", *options.fixed_focal_length_m));
   }
   options.taper.Validate();
-  if (!(options.snooping_alpha >= 0 && options.snooping_alpha < 1)) {
-    throw InvalidArgumentError("snooping alpha", "in [0, 1)",
-                               fmt::format("{}", options.snooping_alpha));
-  }
+  internal::CheckSnoopingAlpha(options.snooping_alpha);
 }
 
 }  // namespace
@@ -322,10 +303,7 @@ ParaboloidFit FitParaboloid(const MeasuredPoints& points, const ParaboloidFitOpt
   fit.cancelled = outcome.cancelled;
   for (int i : outcome.set_aside) fit.blunders.push_back(points[i].id);
   const std::vector<int>& columns = problem.Columns();
-  for (size_t a = 0; a < columns.size(); ++a)
-    for (size_t b = 0; b < columns.size(); ++b)
-      fit.covariance(columns[a], columns[b]) =
-          fit.sigma0 * fit.sigma0 * outcome.state.cofactor(a, b);
+  fit.covariance(columns, columns) = fit.sigma0 * fit.sigma0 * outcome.state.cofactor;
   fit.points.resize(points.size());
   for (int i = 0; i < problem.Size(); ++i) {
     ParaboloidPointResult& result = fit.points[i];

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <memory>
 
 #include <Eigen/Dense>
@@ -93,28 +94,20 @@ class QuadricProblem : public internal::SnoopableProblem {
   // Residuals and tangent-space Jacobian rows at the current coefficients.
   internal::LeastSquaresState Evaluate(const std::vector<bool>& active) const override {
     const Eigen::Matrix<double, 10, 9> basis = TangentBasis();
-    internal::LeastSquaresState s;
-    s.residuals.assign(normalised_.size(), 0.0);
-    s.rows.assign(normalised_.size(), Eigen::VectorXd::Zero(9));
-    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(9, 9);
-    for (int i = 0; i < Size(); ++i) {
-      const std::unique_ptr<ceres::CostFunction> cost(QuadricDistanceError::Create(normalised_[i]));
-      const double* parameters[] = {coefficients_.data()};
-      Eigen::Matrix<double, 1, 10> ambient;
-      double* jacobians[] = {ambient.data()};
-      cost->Evaluate(parameters, &s.residuals[i], jacobians);
-      s.rows[i] = (ambient * basis).transpose();
-      if (!active[i]) continue;
-      normal.noalias() += s.rows[i] * s.rows[i].transpose();
-      s.weighted_square_sum += s.residuals[i] * s.residuals[i];
-      ++s.used;
-    }
     std::vector<std::string> names;
     for (int k = 1; k <= 9; ++k) names.push_back(fmt::format("tangent direction {}", k));
-    s.cofactor = internal::InvertNormalEquations(
-        normal, names, "quadric",
-        "the points do not determine a general quadric (too few, or on a plane or conic)");
-    return s;
+    return internal::EvaluateObservations(
+        active, names, "quadric",
+        "the points do not determine a general quadric (too few, or on a plane or conic)",
+        [&](int i, double* residual, Eigen::VectorXd* row) {
+          const std::unique_ptr<ceres::CostFunction> cost(
+              QuadricDistanceError::Create(normalised_[i]));
+          const double* parameters[] = {coefficients_.data()};
+          Eigen::Matrix<double, 1, 10> ambient;
+          double* jacobians[] = {ambient.data()};
+          cost->Evaluate(parameters, residual, jacobians);
+          *row = (ambient * basis).transpose();
+        });
   }
 
  private:
@@ -195,31 +188,20 @@ QuadricType TypeOf(const Eigen::Vector3d& lambda, const std::array<bool, 3>& zer
 }  // namespace
 
 const char* QuadricTypeName(QuadricType type) {
-  switch (type) {
-    case QuadricType::kEllipsoid:
-      return "ellipsoid";
-    case QuadricType::kImaginaryEllipsoid:
-      return "imaginary ellipsoid";
-    case QuadricType::kHyperboloidOneSheet:
-      return "hyperboloid of one sheet";
-    case QuadricType::kHyperboloidTwoSheets:
-      return "hyperboloid of two sheets";
-    case QuadricType::kCone:
-      return "cone";
-    case QuadricType::kEllipticParaboloid:
-      return "elliptic paraboloid";
-    case QuadricType::kHyperbolicParaboloid:
-      return "hyperbolic paraboloid";
-    case QuadricType::kEllipticCylinder:
-      return "elliptic cylinder";
-    case QuadricType::kHyperbolicCylinder:
-      return "hyperbolic cylinder";
-    case QuadricType::kParabolicCylinder:
-      return "parabolic cylinder";
-    case QuadricType::kDegenerate:
-      return "degenerate";
-  }
-  return "unknown";
+  // In the order of QuadricType.
+  static constexpr const char* kNames[] = {"ellipsoid",
+                                           "imaginary ellipsoid",
+                                           "hyperboloid of one sheet",
+                                           "hyperboloid of two sheets",
+                                           "cone",
+                                           "elliptic paraboloid",
+                                           "hyperbolic paraboloid",
+                                           "elliptic cylinder",
+                                           "hyperbolic cylinder",
+                                           "parabolic cylinder",
+                                           "degenerate"};
+  const auto k = static_cast<std::size_t>(type);
+  return k < std::size(kNames) ? kNames[k] : "unknown";
 }
 
 QuadricClassification ClassifyQuadric(const Quadric& quadric, const Matrix10d& covariance,
@@ -309,19 +291,11 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
                     "got {}",
                     n));
   }
-  if (!(options.snooping_alpha >= 0 && options.snooping_alpha < 1)) {
-    throw InvalidArgumentError("snooping alpha", "in [0, 1)",
-                               fmt::format("{}", options.snooping_alpha));
-  }
+  internal::CheckSnoopingAlpha(options.snooping_alpha);
+  internal::CheckPositionsFinite(points);
   // 1. Centre and scale to unit RMS radius.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : points) {
-    if (!p.position_m.allFinite()) {
-      throw InvalidArgumentError(fmt::format("point '{}' position", p.id), "finite",
-                                 "a non-finite coordinate");
-    }
-    centroid += p.position_m;
-  }
+  for (const auto& p : points) centroid += p.position_m;
   centroid /= n;
   double spread = 0;
   for (const auto& p : points) spread += (p.position_m - centroid).squaredNorm();
