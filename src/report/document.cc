@@ -143,35 +143,22 @@ std::string HtmlBlock(const Block& b) {
   return {};
 }
 
-Block TextBlock(Block::Kind kind, std::string text) {
-  Block b;
-  b.kind = kind;
-  b.text = std::move(text);
-  return b;
-}
-
 }  // namespace
 
 void Section::Paragraph(std::string text) {
-  blocks.push_back(TextBlock(Block::Kind::kParagraph, std::move(text)));
+  blocks.push_back({Block::Kind::kParagraph, std::move(text), Table{}, {}});
 }
 void Section::Note(std::string text) {
-  blocks.push_back(TextBlock(Block::Kind::kNote, std::move(text)));
+  blocks.push_back({Block::Kind::kNote, std::move(text), Table{}, {}});
 }
 void Section::Warning(std::string text) {
-  blocks.push_back(TextBlock(Block::Kind::kWarning, std::move(text)));
+  blocks.push_back({Block::Kind::kWarning, std::move(text), Table{}, {}});
 }
 void Section::Add(Table table) {
-  Block b;
-  b.kind = Block::Kind::kTable;
-  b.table = std::move(table);
-  blocks.push_back(std::move(b));
+  blocks.push_back({Block::Kind::kTable, "", std::move(table), {}});
 }
 void Section::Add(Figure figure) {
-  Block b;
-  b.kind = Block::Kind::kFigure;
-  b.figure = std::move(figure);
-  blocks.push_back(std::move(b));
+  blocks.push_back({Block::Kind::kFigure, "", Table{}, std::move(figure)});
 }
 
 Section& Document::Add(std::string section_title, int level) {

@@ -102,7 +102,8 @@ double TextWidth(const std::string& text, double cap_height_px) {
 class Canvas {
  public:
   virtual ~Canvas() = default;
-  // An RGBA raster with its top-left corner at (x, y); alpha 0 leaves the background.
+  // An RGBA raster with its top-left corner at (x, y), inside the canvas; its pixels of alpha 0
+  // leave the background, the others (255: the pictures have no translucent ones) paint it.
   virtual void Image(const cv::Mat& rgba, int x, int y) = 0;
   virtual void Polyline(const std::vector<cv::Point2d>& points, bool closed, Rgb colour,
                         double width, const std::string& svg_attributes) = 0;
@@ -183,20 +184,10 @@ class MatCanvas : public Canvas {
   explicit MatCanvas(int size_px) : image_(size_px, size_px, CV_8UC3, cv::Scalar(255, 255, 255)) {}
 
   void Image(const cv::Mat& rgba, int x, int y) override {
-    for (int r = 0; r < rgba.rows; ++r) {
-      const int yy = y + r;
-      if (yy < 0 || yy >= image_.rows) continue;
-      for (int c = 0; c < rgba.cols; ++c) {
-        const int xx = x + c;
-        if (xx < 0 || xx >= image_.cols) continue;
-        const cv::Vec4b& s = rgba.at<cv::Vec4b>(r, c);
-        const double a = s[3] / 255.0;
-        cv::Vec3b& d = image_.at<cv::Vec3b>(yy, xx);
-        for (int ch = 0; ch < 3; ++ch) {
-          d[ch] = cv::saturate_cast<std::uint8_t>(a * s[2 - ch] + (1.0 - a) * d[ch]);
-        }
-      }
-    }
+    cv::Mat bgr, alpha;
+    cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+    cv::extractChannel(rgba, alpha, 3);
+    bgr.copyTo(image_(cv::Rect(x, y, rgba.cols, rgba.rows)), alpha);
   }
 
   void Polyline(const std::vector<cv::Point2d>& points, bool closed, Rgb colour, double width,

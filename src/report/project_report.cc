@@ -310,26 +310,19 @@ std::vector<fs::path> WriteReportFiles(const detail::Context& context, const fs:
 
 void CheckOutputDirectory(const fs::path& dir, bool force) {
   std::error_code error;
+  const auto refuse = [&dir](const std::string& problem) {
+    throw InputError(problem, {dir.string(), 0, 0, ""});
+  };
   const fs::file_status status = fs::symlink_status(dir, error);
   if (status.type() == fs::file_type::not_found) return;
-  if (error) {
-    throw InputError(fmt::format("cannot inspect the output directory: {}", error.message()),
-                     {dir.string(), 0, 0, ""});
-  }
+  if (error) refuse("cannot inspect the output directory: " + error.message());
   if (force) return;
   if (status.type() != fs::file_type::directory) {
-    throw InputError("output directory exists and is not a directory; use --force to replace it",
-                     {dir.string(), 0, 0, ""});
+    refuse("output directory exists and is not a directory; use --force to replace it");
   }
   const bool empty = fs::is_empty(dir, error);
-  if (error) {
-    throw InputError(fmt::format("cannot inspect the output directory: {}", error.message()),
-                     {dir.string(), 0, 0, ""});
-  }
-  if (!empty) {
-    throw InputError("output directory exists and is not empty; use --force to replace it",
-                     {dir.string(), 0, 0, ""});
-  }
+  if (error) refuse("cannot inspect the output directory: " + error.message());
+  if (!empty) refuse("output directory exists and is not empty; use --force to replace it");
 }
 
 std::vector<fs::path> WriteProjectReport(const io::Project& project,

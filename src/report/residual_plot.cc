@@ -50,20 +50,16 @@ std::string ResidualPlotSvg(const Context& context) {
   const pipeline::ProjectRun& run = context.Run();
   const std::vector<ImagePointResidual> residuals = ImagePointResiduals(run);
 
+  // One panel per image of the network, in its order, then any other image with residuals.
   std::vector<Panel> panels;
-  std::map<std::string, size_t> panel_of;
-  for (const auto& image : run.network.images) {
-    panel_of[image.id] = panels.size();
-    panels.push_back({image.id, Eigen::Vector2d::Zero(), false, {}});
-  }
-  for (const auto& r : residuals) {
-    auto it = panel_of.find(r.image_id);
-    if (it == panel_of.end()) {
-      it = panel_of.emplace(r.image_id, panels.size()).first;
-      panels.push_back({r.image_id, Eigen::Vector2d::Zero(), false, {}});
-    }
-    panels[it->second].residuals.push_back(&r);
-  }
+  std::map<std::string, size_t> index;
+  const auto panel_of = [&](const std::string& image_id) -> Panel& {
+    const auto [it, added] = index.emplace(image_id, panels.size());
+    if (added) panels.push_back({image_id, Eigen::Vector2d::Zero(), false, {}});
+    return panels[it->second];
+  };
+  for (const auto& image : run.network.images) panel_of(image.id);
+  for (const auto& r : residuals) panel_of(r.image_id).residuals.push_back(&r);
   std::vector<double> lengths;
   for (auto& panel : panels) {
     if (const auto size = FormatSize(context, panel.image_id)) {

@@ -168,8 +168,8 @@ bool InsideInterval(const Eigen::Vector2d& p, const Eigen::Vector2d& q, double r
   return t0 < t1;
 }
 
-}  // namespace
-
+// The parts of `line` inside the disc of radius `radius_m` around (0, 0); a closed line that
+// crosses the rim becomes open pieces.
 std::vector<IsoPolyline> ClipToDisc(const IsoPolyline& line, double radius_m) {
   const std::vector<Eigen::Vector2d>& v = line.vertices_m;
   const auto outside = [radius_m](const Eigen::Vector2d& p) { return p.norm() > radius_m; };
@@ -209,6 +209,8 @@ std::vector<IsoPolyline> ClipToDisc(const IsoPolyline& line, double radius_m) {
   flush();
   return pieces;
 }
+
+}  // namespace
 
 std::vector<IsoPolyline> TraceIsoLines(const SquareGrid& grid, double level, double radius_m) {
   Tracer tracer(grid, level);

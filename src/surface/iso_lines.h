@@ -22,8 +22,4 @@ struct SquareGrid {
 // radius `radius_m` around (0, 0), chained into polylines and clipped to that disc.
 std::vector<IsoPolyline> TraceIsoLines(const SquareGrid& grid, double level, double radius_m);
 
-// The parts of `line` inside the disc of radius `radius_m` around (0, 0); a closed line that
-// crosses the rim becomes open pieces.
-std::vector<IsoPolyline> ClipToDisc(const IsoPolyline& line, double radius_m);
-
 }  // namespace rtcal::surface::internal

@@ -81,16 +81,14 @@ Eigen::Vector3d CharacteristicCubicRoots(const Eigen::Vector3d& abc) {
   const double p = b - a * a / 3;
   const double q = 2 * a * a * a / 27 - a * b / 3 + c;
   const double scale = std::max({1.0, std::abs(a), std::abs(b), std::abs(c)});
-  if (!std::isfinite(p) || !std::isfinite(q) || p > 1e-14 * scale) {
+  const double raw_cos_theta = p < 0 ? 3 * q / (2 * p) * std::sqrt(-3 / p) : 1.0;
+  // |cos θ| > 1: a negative discriminant, one real root.
+  if (!std::isfinite(p) || !std::isfinite(q) || p > 1e-14 * scale ||
+      std::abs(raw_cos_theta) > 1 + 1e-9) {
     throw InvalidArgumentError("characteristic cubic", "one with three real roots",
                                fmt::format("λ³ + {} λ² + {} λ + {}", a, b, c));
   }
   const double radius = 2 * std::sqrt(-p / 3);
-  const double raw_cos_theta = p < 0 ? 3 * q / (2 * p) * std::sqrt(-3 / p) : 1.0;
-  if (std::abs(raw_cos_theta) > 1 + 1e-9) {  // negative discriminant: one real root
-    throw InvalidArgumentError("characteristic cubic", "one with three real roots",
-                               fmt::format("λ³ + {} λ² + {} λ + {}", a, b, c));
-  }
   const double cos_theta = std::clamp(raw_cos_theta, -1.0, 1.0);
   const double theta = std::acos(cos_theta);
   Eigen::Vector3d roots;
