@@ -126,8 +126,8 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
     for (int pass = 0; pass < 3; ++pass) {
       const double sigma = RobustSigma(start.residuals, out.active);
       if (!(sigma > 0)) break;
-      start = problem.Solve(out.active, 2.385 * sigma);  // Cauchy's 95 %-efficiency constant
-      out.iterations += start.iterations;
+      out.iterations += problem.Solve(out.active, 2.385 * sigma);  // Cauchy's 95 % efficiency
+      start = problem.Evaluate(out.active);
     }
     const double z = NormalCriticalValue(alpha);
     const double sigma = RobustSigma(start.residuals, out.active);
@@ -147,8 +147,8 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
 
   for (int round = 1;; ++round) {
     problem.UpdateWeights();
-    out.state = problem.Solve(out.active, 0.0);
-    out.iterations += out.state.iterations;
+    out.iterations += problem.Solve(out.active, 0.0);
+    out.state = problem.Evaluate(out.active);
     out.redundancy_total = out.state.used - unknowns;
     out.critical_value = snooping && out.redundancy_total > 1
                              ? StudentTQuantile(1 - alpha / 2, out.redundancy_total - 1)

@@ -21,7 +21,6 @@ struct LeastSquaresState {
   Eigen::MatrixXd cofactor;           // N⁻¹ over the free parameters
   double weighted_square_sum = 0;     // over the active observations
   int used = 0;                       // active observations
-  int iterations = 0;                 // solver iterations of this solve
 };
 
 // What data snooping needs from a fit.
@@ -35,8 +34,9 @@ class SnoopableProblem {
   // Called before each solve: recompute weights from the current estimate.
   virtual void UpdateWeights() {}
   // Solves over the active observations (Cauchy loss of that scale when > 0, else plain least
-  // squares) starting from the current estimate, which it updates.
-  virtual LeastSquaresState Solve(const std::vector<bool>& active, double cauchy_scale) = 0;
+  // squares) starting from the current estimate, which it updates; returns the solver's
+  // iterations.
+  virtual int Solve(const std::vector<bool>& active, double cauchy_scale) = 0;
   // Residuals and cofactor at the current estimate, without solving.
   virtual LeastSquaresState Evaluate(const std::vector<bool>& active) const = 0;
 };

@@ -217,7 +217,7 @@ class ParaboloidProblem : public internal::SnoopableProblem {
     }
   }
 
-  internal::LeastSquaresState Solve(const std::vector<bool>& active, double cauchy_scale) override {
+  int Solve(const std::vector<bool>& active, double cauchy_scale) override {
     ceres::Problem problem;
     for (int i = 0; i < Size(); ++i) {
       if (!active[i]) continue;
@@ -235,10 +235,7 @@ class ParaboloidProblem : public internal::SnoopableProblem {
     } else {
       problem.SetParameterLowerBound(&round_.focal, 0, 1e-9);
     }
-    const int iterations = internal::SolveSmallProblem(problem, "paraboloid fit");
-    internal::LeastSquaresState state = Evaluate(active);
-    state.iterations = iterations;
-    return state;
+    return internal::SolveSmallProblem(problem, "paraboloid fit");
   }
 
   // Residuals and Jacobian rows (free columns) of every point at the current parameters, and the

@@ -75,7 +75,7 @@ class QuadricProblem : public internal::SnoopableProblem {
   }
   void SetCoefficients(const Vector10d& c) { coefficients_ = c.normalized(); }
 
-  internal::LeastSquaresState Solve(const std::vector<bool>& active, double cauchy_scale) override {
+  int Solve(const std::vector<bool>& active, double cauchy_scale) override {
     ceres::Problem problem;
     for (int i = 0; i < Size(); ++i) {
       if (!active[i]) continue;
@@ -86,9 +86,7 @@ class QuadricProblem : public internal::SnoopableProblem {
     problem.SetManifold(coefficients_.data(), new ceres::SphereManifold<10>());
     const int iterations = internal::SolveSmallProblem(problem, "quadric fit");
     coefficients_.normalize();
-    internal::LeastSquaresState state = Evaluate(active);
-    state.iterations = iterations;
-    return state;
+    return iterations;
   }
 
   // Residuals and tangent-space Jacobian rows at the current coefficients.

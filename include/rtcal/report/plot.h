@@ -122,12 +122,13 @@ struct Chart {
   bool xml_declaration = true;
 };
 
-/// The chart as a complete SVG document.
+/// The chart as a complete SVG document. Throws `InvalidArgumentError` naming the axis when a
+/// logarithmic axis is given a value or range that is not > 0 (its logarithm is not finite).
 RTCAL_EXPORT std::string ChartSvg(const Chart& chart);
 
 /// Draws `plot` with its plot area (axes box) at (left, top, width, height) into `svg`: ticks and
 /// their labels below and left of the box, the axis labels outside them, the panel title above
-/// it, the legend at its right (room for it is the caller's).
+/// it, the legend at its right (room for it is the caller's). Throws as `ChartSvg` does.
 RTCAL_EXPORT void DrawPlot(Svg& svg, const Plot& plot, double left, double top, double width,
                            double height);
 
