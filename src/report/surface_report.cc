@@ -14,9 +14,8 @@ std::vector<std::filesystem::path> WriteSurfaceResults(
                                       job.error_map_on_construction_axes, job.output_unit);
   std::vector<OutputFile> files{
       {"surface.json", io::SurfaceResultsJson(job, points, analysis, paper)}};
-  for (OutputFile& file : ErrorMapFiles(error_map.map, job.output_unit)) {
-    files.push_back(std::move(file));
-  }
+  const std::vector<OutputFile> map_files = ErrorMapFiles(error_map.map, job.output_unit);
+  files.insert(files.end(), map_files.begin(), map_files.end());
   return WriteFiles(directory, files);
 }
 

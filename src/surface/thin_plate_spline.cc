@@ -77,12 +77,9 @@ void BinScatteredPoints(std::vector<Eigen::Vector2d>& positions_m, std::vector<d
   if (static_cast<int>(positions_m.size()) <= max_nodes) return;
   const int bins_per_side =
       std::max(1, static_cast<int>(std::sqrt(static_cast<double>(max_nodes))));
-  Eigen::Vector2d lo = positions_m.front();
-  Eigen::Vector2d hi = positions_m.front();
-  for (const Eigen::Vector2d& p : positions_m) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
+  const Eigen::Map<const Eigen::Matrix2Xd> all(positions_m.front().data(), 2,
+                                               static_cast<Eigen::Index>(positions_m.size()));
+  const Eigen::Vector2d lo = all.rowwise().minCoeff(), hi = all.rowwise().maxCoeff();
   const Eigen::Vector2d size = (hi - lo).cwiseMax(Eigen::Vector2d::Constant(1e-300));
   struct Sum {
     Eigen::Vector2d position = Eigen::Vector2d::Zero();
