@@ -22,8 +22,7 @@ struct Pictures {
   const std::string& residuals;
 };
 
-constexpr const char* kParameterNames[camera::CollinearityModel::kNumParameters] = {
-    "c", "x0", "y0", "K1", "K2", "K3", "P1", "P2", "B1", "B2"};
+using camera::CollinearityModel;
 
 std::string Dash() { return "–"; }
 
@@ -335,16 +334,19 @@ Section Cameras(const Context& c) {
         const double v = calibration->model.parameters()[static_cast<size_t>(k)];
         file = length ? Fixed(v * scale, 4) : Sig(v, 6);
       }
-      t.rows.push_back({kParameterNames[k], units[k], file, adjusted, f >= 0 ? "yes" : "no"});
+      t.rows.push_back(
+          {CollinearityModel::ParameterName(static_cast<CollinearityModel::Parameter>(k)), units[k],
+           file, adjusted, f >= 0 ? "yes" : "no"});
     }
     section.Add(t);
     if (camera.has_covariance && camera.free_parameters.size() > 1) {
       const Eigen::MatrixXd r = camera.Correlation();
       Table corr{fmt::format("Correlations of camera {}'s free parameters", camera.id), {""}};
-      for (const auto p : camera.free_parameters) corr.header.push_back(kParameterNames[p]);
+      for (const auto p : camera.free_parameters)
+        corr.header.push_back(CollinearityModel::ParameterName(p));
       for (Eigen::Index i = 0; i < r.rows(); ++i) {
         std::vector<std::string> row{
-            kParameterNames[camera.free_parameters[static_cast<size_t>(i)]]};
+            CollinearityModel::ParameterName(camera.free_parameters[static_cast<size_t>(i)])};
         for (Eigen::Index j = 0; j < r.cols(); ++j) row.push_back(j <= i ? Fixed(r(i, j), 2) : "");
         corr.rows.push_back(row);
       }
