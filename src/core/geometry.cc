@@ -11,6 +11,18 @@
 
 namespace rtcal {
 
+Eigen::Matrix3d CamFromWorldLookingAt(const Eigen::Vector3d& centre,
+                                      const Eigen::Vector3d& target) {
+  const Eigen::Vector3d z = (target - centre).normalized();
+  const Eigen::Vector3d reference =
+      std::abs(z.z()) > 0.999 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d x = z.cross(reference).normalized();
+  const Eigen::Vector3d y = z.cross(x);  // completes a right-handed frame: y downward in the image
+  Eigen::Matrix3d cam_from_world;
+  cam_from_world << x.transpose(), y.transpose(), z.transpose();
+  return cam_from_world;
+}
+
 Eigen::Vector3d NearestPointToRays(const std::vector<Eigen::Vector3d>& origins,
                                    const std::vector<Eigen::Vector3d>& directions) {
   if (origins.size() != directions.size()) {

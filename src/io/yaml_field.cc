@@ -260,4 +260,10 @@ void Field::Fail(const std::string& problem) const {
 
 void Field::FailParse(const std::string& message) const { throw InputError(message, Where()); }
 
+double Field::PositiveLength() const {
+  const double metres = Length();
+  if (!(metres > 0)) Fail("must be > 0");
+  return metres;
+}
+
 }  // namespace rtcal::io

@@ -38,6 +38,12 @@ Eigen::Matrix<typename Derived::Scalar, 3, 3> Skew(const Eigen::MatrixBase<Deriv
 RTCAL_EXPORT Eigen::Vector3d NearestPointToRays(const std::vector<Eigen::Vector3d>& origins,
                                                 const std::vector<Eigen::Vector3d>& directions);
 
+/// The rotation cam_from_world of a camera at `centre` looking at `target` (camera z along the
+/// view): image x horizontal (perpendicular to world z) and y downward, as
+/// rtcal/camera/conventions.h has them; looking straight up or down, image x along ±world x.
+RTCAL_EXPORT Eigen::Matrix3d CamFromWorldLookingAt(const Eigen::Vector3d& centre,
+                                                   const Eigen::Vector3d& target);
+
 /// The largest angle between any two of `directions` (unit vectors), radians in [0, π]: the
 /// intersection geometry's strength. 0 for fewer than two.
 RTCAL_EXPORT double LargestAngleBetween(const std::vector<Eigen::Vector3d>& directions);

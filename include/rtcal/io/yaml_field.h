@@ -120,6 +120,9 @@ class RTCAL_EXPORT Field {
 
   struct Node;  ///< The YAML library's node (private to io).
 
+  /// A length `{value: V, unit: U}` > 0, metres ("must be > 0" otherwise).
+  double PositiveLength() const;
+
  private:
   Field(std::shared_ptr<const Node> node, std::string name, std::string file);
   [[noreturn]] void FailParse(const std::string& message) const;
