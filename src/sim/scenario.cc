@@ -50,22 +50,29 @@ std::map<std::string, double> ReadDeviationTable(const std::filesystem::path& pa
   return dz_m;
 }
 
-double Sigma(const Field& field, bool allow_zero) {
+// A length >= 0 (a sigma that may be zero).
+double NonNegativeLength(const Field& field) {
   const double value = field.Length();
-  if (!std::isfinite(value) || value < 0 || (!allow_zero && value == 0)) {
-    field.Fail(allow_zero ? "must be >= 0" : "must be > 0");
-  }
+  if (value < 0) field.Fail("must be >= 0");
   return value;
 }
 
 TapedDistance ReadDistance(const Field& field) {
   field.OnlyKeys({"from", "to", "sigma"});
-  TapedDistance d{field["from"].String(), field["to"].String(), Sigma(field["sigma"], false)};
+  TapedDistance d{field["from"].String(), field["to"].String(), field["sigma"].PositiveLength()};
   if (d.from == d.to) field["to"].Fail("must differ from 'from'");
   return d;
 }
 
 }  // namespace
+
+const ScenarioCamera& StationCamera(const Scenario& scenario) {
+  for (const ScenarioCamera& camera : scenario.cameras) {
+    if (camera.id == scenario.stations.camera_id) return camera;
+  }
+  throw InvalidArgumentError(
+      fmt::format("the stations' camera '{}' is not in the scenario", scenario.stations.camera_id));
+}
 
 std::vector<PlannedTarget> PlanTargets(const TargetSpec& targets, double diameter_m) {
   std::vector<PlannedTarget> planned;
@@ -122,10 +129,8 @@ namespace {
 ReflectorSpec ReadReflector(const Field& reflector, const std::filesystem::path& base) {
   reflector.OnlyKeys({"focal_length", "diameter", "deviations"});
   ReflectorSpec spec;
-  spec.focal_length_m = reflector["focal_length"].Length();
-  if (!(spec.focal_length_m > 0)) reflector["focal_length"].Fail("must be > 0");
-  spec.diameter_m = reflector["diameter"].Length();
-  if (!(spec.diameter_m > 0)) reflector["diameter"].Fail("must be > 0");
+  spec.focal_length_m = reflector["focal_length"].PositiveLength();
+  spec.diameter_m = reflector["diameter"].PositiveLength();
   if (reflector.Has("deviations")) {
     const Field d = reflector["deviations"];
     d.OnlyKeys({"kind", "file", "rms"});
@@ -136,7 +141,7 @@ ReflectorSpec ReadReflector(const Field& reflector, const std::filesystem::path&
       spec.deviation_file = base / d["file"].String();
       spec.table_dz_m = ReadDeviationTable(spec.deviation_file);
     } else if (spec.deviations == DeviationKind::kRandom) {
-      spec.random_rms_m = Sigma(d["rms"], false);
+      spec.random_rms_m = d["rms"].PositiveLength();
     }
   }
   return spec;
@@ -182,8 +187,7 @@ TargetSpec ReadTargets(const Field& targets, const ReflectorSpec& reflector,
       spec.rings.push_back(r);
     }
   } else if (spec.layout == TargetLayout::kGrid) {
-    spec.grid_spacing_m = targets["spacing"].Length();
-    if (!(spec.grid_spacing_m > 0)) targets["spacing"].Fail("must be > 0");
+    spec.grid_spacing_m = targets["spacing"].PositiveLength();
   } else {
     spec.file = base / targets["file"].String();
     spec.file_targets = ReadFileTargets(targets, spec.file);
@@ -201,14 +205,12 @@ StationSpec ReadStations(const Field& stations, const std::vector<ScenarioCamera
                    [&](const ScenarioCamera& c) { return c.id == spec.camera_id; })) {
     stations["camera"].Fail(fmt::format("names '{}', which is not in cameras", spec.camera_id));
   }
-  spec.distance_m = stations["distance"].Length();
-  if (!(spec.distance_m > 0)) stations["distance"].Fail("must be > 0");
+  spec.distance_m = stations["distance"].PositiveLength();
   spec.layout =
       stations["kind"].Choice<StationLayout>({{"stereo_normal", StationLayout::kStereoNormal},
                                               {"convergent", StationLayout::kConvergent}});
   if (spec.layout == StationLayout::kStereoNormal) {
-    spec.base_m = stations["base"].Length();
-    if (!(spec.base_m > 0)) stations["base"].Fail("must be > 0");
+    spec.base_m = stations["base"].PositiveLength();
   } else {
     spec.images = stations["images"].Int();
     if (spec.images < 2) stations["images"].Fail("must be >= 2");
@@ -240,14 +242,16 @@ NoiseSpec ReadNoise(const Field& noise, bool plate) {
     spec.image_sigma_in_pixels = true;
     spec.image_sigma = sigma["value"].Positive();
   } else {
-    spec.image_sigma = Sigma(sigma, false);
+    spec.image_sigma = sigma.PositiveLength();
   }
-  if (noise.Has("fiducial_sigma")) spec.fiducial_sigma_m = Sigma(noise["fiducial_sigma"], true);
+  if (noise.Has("fiducial_sigma")) {
+    spec.fiducial_sigma_m = NonNegativeLength(noise["fiducial_sigma"]);
+  }
   spec.noise_free = noise.BoolOr("noise_free", spec.noise_free);
   if (noise.Has("plate_placement")) {
     const Field p = noise["plate_placement"];
     p.OnlyKeys({"shift", "rotation_deg"});
-    if (p.Has("shift")) spec.plate_shift_m = Sigma(p["shift"], true);
+    if (p.Has("shift")) spec.plate_shift_m = NonNegativeLength(p["shift"]);
     spec.plate_rotation_rad =
         NonNegativeOr(p, "rotation_deg", spec.plate_rotation_rad / kDegree) * kDegree;
   }
@@ -263,7 +267,7 @@ NoiseSpec ReadNoise(const Field& noise, bool plate) {
 std::vector<ForegroundPoint> ReadForeground(const Field& f, std::set<std::string>& object_ids,
                                             double* sigma_m) {
   f.OnlyKeys({"sigma", "unit", "points"});
-  *sigma_m = Sigma(f["sigma"], false);
+  *sigma_m = f["sigma"].PositiveLength();
   const double unit = MetresPer(f["unit"].Unit());
   const Field points = f["points"];
   if (!points.IsSequence() || points.size() == 0) points.Fail("must be a list of points");
@@ -296,7 +300,7 @@ ControlSpec ReadControl(const Field& control, const std::set<std::string>& targe
   }
   const Field rim = control["rim_levelling"];
   rim.OnlyKeys({"points", "sigma"});
-  spec.rim_sigma_m = Sigma(rim["sigma"], false);
+  spec.rim_sigma_m = rim["sigma"].PositiveLength();
   const Field points = rim["points"];
   if (points.IsSequence()) {
     spec.rim_auto = false;
@@ -312,7 +316,7 @@ ControlSpec ReadControl(const Field& control, const std::set<std::string>& targe
     a.OnlyKeys({"point", "axis", "approximate"});
     spec.azimuth_id = require_target(a["point"]);
     spec.azimuth_axis = a["axis"].Choice<int>({{"x", 0}, {"y", 1}});
-    if (a.Has("approximate")) spec.azimuth_approximate_sigma_m = Sigma(a["approximate"], false);
+    if (a.Has("approximate")) spec.azimuth_approximate_sigma_m = a["approximate"].PositiveLength();
   }
   // A taped distance between two points of the object (targets or foreground points).
   auto read_distance = [&](const Field& field) {
@@ -429,14 +433,10 @@ Scenario ReadScenario(const std::filesystem::path& path) {
   }
   std::set<std::string> target_ids;
   for (const PlannedTarget& t : planned) target_ids.insert(t.id);
-  for (io::ProjectCamera& c : io::ReadCameraList(root["cameras"], base)) {
-    s.cameras.push_back({c.id, c.calibration_path, std::move(c.calibration), c.self_calibration});
-  }
+  s.cameras = io::ReadCameraList(root["cameras"], base);
   s.stations = ReadStations(root["stations"], s.cameras);
-  const ScenarioCamera& station_camera =
-      *std::find_if(s.cameras.begin(), s.cameras.end(),
-                    [&](const ScenarioCamera& c) { return c.id == s.stations.camera_id; });
-  s.noise = ReadNoise(root["noise"], station_camera.calibration.kind == camera::CameraKind::kPlate);
+  s.noise =
+      ReadNoise(root["noise"], StationCamera(s).calibration.kind == camera::CameraKind::kPlate);
   s.control = ReadControl(root["control"], target_ids);
   if (root.Has("adjustment")) ReadAdjustment(root["adjustment"], s);
   if (root.Has("blunders")) s.blunders = ReadBlunders(root["blunders"]);

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "rtcal/core/geometry.h"
 #include "rtcal/core/measured_point.h"
 #include "rtcal/core/seeded_random.h"
 #include "rtcal/core/units.h"
@@ -21,29 +22,10 @@ namespace {
 // A camera at `centre` looking at `aim`, its image x horizontal (perpendicular to the world z
 // axis) before `roll` about the optical axis.
 Rigid3d LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& aim, double roll) {
-  const Eigen::Vector3d z = (aim - centre).normalized();
-  const Eigen::Vector3d reference =
-      std::abs(z.z()) > 0.999 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d x = z.cross(reference).normalized();
-  const Eigen::Vector3d y = z.cross(x);  // completes a right-handed frame: y downward in the image
-  Eigen::Matrix3d cam_from_world;
-  cam_from_world.row(0) = x.transpose();
-  cam_from_world.row(1) = y.transpose();
-  cam_from_world.row(2) = z.transpose();
-  cam_from_world =
-      Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix() * cam_from_world;
+  const Eigen::Matrix3d cam_from_world =
+      Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+      CamFromWorldLookingAt(centre, aim);
   return Rigid3d::FromRotationAndCentre(Eigen::Quaterniond(cam_from_world), centre);
-}
-
-const ScenarioCamera& FindCamera(const Scenario& scenario, const std::string& id) {
-  for (const ScenarioCamera& camera : scenario.cameras) {
-    if (camera.id == id) return camera;
-  }
-  throw InvalidArgumentError(fmt::format("the stations' camera '{}' is not in the scenario", id));
-}
-
-InputLocation StationsLocation(const Scenario& scenario) {
-  return {scenario.path.string(), 0, 0, "stations"};
 }
 
 // Whether an image-frame point lies on the image area (plates: the format about the image
@@ -180,7 +162,7 @@ std::vector<Measured> TrueImagePoints(const Scenario& scenario,
       throw InputError(fmt::format("point '{}' is seen in {} image(s); every point needs two: "
                                    "move the stations or the point",
                                    point.id, seen[point.id]),
-                       StationsLocation(scenario));
+                       InputLocation{scenario.path.string(), 0, 0, "stations"});
     }
   }
   return measured;
@@ -399,14 +381,14 @@ SimulatedProject SimulateProject(const Scenario& scenario) {
   std::map<std::string, Eigen::Vector3d> true_position;
   for (const TruePoint& point : truth.points) true_position[point.id] = point.position_m;
 
-  const ScenarioCamera& station_camera = FindCamera(scenario, scenario.stations.camera_id);
+  const ScenarioCamera& station_camera = StationCamera(scenario);
   const camera::CameraCalibration& calibration = station_camera.calibration;
   const bool plate = calibration.kind == camera::CameraKind::kPlate;
   for (const ScenarioCamera& camera : scenario.cameras) {
     truth.cameras.push_back({camera.id, camera.calibration.model});
-    project.cameras.push_back(
-        {camera.id, camera.calibration_path, camera.calibration, camera.self_calibration});
   }
+  project.cameras = scenario.cameras;
+
   PlaceStations(scenario, station_camera.id, &truth);
   const NoiseSpec& noise = scenario.noise;
   if (plate) DeformPlates(noise, random, &truth);

@@ -18,13 +18,7 @@ namespace {
 // The reporter a study hands to each series: its progress messages carry the series' label.
 TrialPlan Plan(const sim::Scenario& scenario, int trials, int threads, std::string label,
                ProjectPreparation prepare = {}) {
-  TrialPlan plan;
-  plan.scenario = scenario;
-  plan.trials = trials;
-  plan.threads = threads;
-  plan.label = std::move(label);
-  plan.prepare = std::move(prepare);
-  return plan;
+  return {scenario, trials, /*first_seed=*/1, std::move(prepare), threads, std::move(label)};
 }
 
 // The scenarios of the studies compare the adjustment with the truth; there are no blunders to
@@ -35,18 +29,10 @@ sim::Scenario WithoutSnooping(sim::Scenario scenario) {
   return scenario;
 }
 
-const sim::ScenarioCamera& StationCamera(const sim::Scenario& scenario) {
-  for (const sim::ScenarioCamera& camera : scenario.cameras) {
-    if (camera.id == scenario.stations.camera_id) return camera;
-  }
-  throw InvalidArgumentError(
-      fmt::format("the stations' camera '{}' is not in the scenario", scenario.stations.camera_id));
-}
-
 void AddForeground(sim::Scenario& scenario, const PaperStudyOptions& options) {
   const StereoNormalGeometry geometry{scenario.stations.distance_m, scenario.stations.base_m};
-  scenario.control.foreground =
-      HallertForeground(StationCamera(scenario).calibration, geometry, options.foreground_points);
+  scenario.control.foreground = HallertForeground(sim::StationCamera(scenario).calibration,
+                                                  geometry, options.foreground_points);
   scenario.control.foreground_sigma_m = options.foreground_sigma_m;
 }
 
@@ -55,7 +41,7 @@ PaperVariant MeasureVariant(const sim::Scenario& scenario, std::string name,
                             const Reporter& reporter) {
   PaperVariant variant;
   variant.name = std::move(name);
-  variant.camera = StationCamera(scenario).calibration.name;
+  variant.camera = sim::StationCamera(scenario).calibration.name;
   variant.geometry = {scenario.stations.distance_m, scenario.stations.base_m};
   variant.foreground_points = static_cast<int>(scenario.control.foreground.size());
   variant.paper_claim = std::move(paper_claim);
@@ -447,24 +433,17 @@ ModernStudy RunModernStudy(const ModernStudyOptions& options, const Reporter& re
   }
   const ModernConfiguration main{base.stations.images, TargetCount(base), base.noise.image_sigma};
   study.main = MeasureModern(base, main, options.trials, options.threads, reporter);
-  for (int images : options.images) {
-    ModernConfiguration c = main;
-    c.images = images;
-    study.by_images.push_back(
-        MeasureModern(base, c, options.scaling_trials, options.threads, reporter));
-  }
-  for (int targets : options.targets) {
-    ModernConfiguration c = main;
-    c.targets = targets;
-    study.by_targets.push_back(
-        MeasureModern(base, c, options.scaling_trials, options.threads, reporter));
-  }
-  for (double noise : options.noise_px) {
-    ModernConfiguration c = main;
-    c.noise_px = noise;
-    study.by_noise.push_back(
-        MeasureModern(base, c, options.scaling_trials, options.threads, reporter));
-  }
+  // One series: the main configuration with one of its numbers varied over `values`.
+  auto vary = [&](const auto& values, auto number, std::vector<ModernResult>& series) {
+    for (const auto value : values) {
+      ModernConfiguration c = main;
+      c.*number = value;
+      series.push_back(MeasureModern(base, c, options.scaling_trials, options.threads, reporter));
+    }
+  };
+  vary(options.images, &ModernConfiguration::images, study.by_images);
+  vary(options.targets, &ModernConfiguration::targets, study.by_targets);
+  vary(options.noise_px, &ModernConfiguration::noise_px, study.by_noise);
   return study;
 }
 

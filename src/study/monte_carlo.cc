@@ -8,6 +8,7 @@
 #include <exception>
 #include <map>
 #include <mutex>
+#include <numeric>
 #include <thread>
 
 #include <Eigen/Geometry>
@@ -39,9 +40,7 @@ FinishedTrial RunOneTrial(const TrialPlan& plan, int trial) {
 }
 
 double Mean(const std::vector<double>& values) {
-  double sum = 0;
-  for (double v : values) sum += v;
-  return sum / static_cast<double>(values.size());
+  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
 }
 
 // Standard error of the mean of `values` (their sample standard deviation / √n).
@@ -157,11 +156,8 @@ void PointPrecisionAccumulator::Add(const pipeline::ProjectRun& run, const sim::
         adjusted.size(), needed));
   }
   const auto n = static_cast<Eigen::Index>(adjusted.size());
-  Eigen::Matrix3Xd adjusted_m(3, n), actual_m(3, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    adjusted_m.col(i) = adjusted[static_cast<std::size_t>(i)];
-    actual_m.col(i) = actual[static_cast<std::size_t>(i)];
-  }
+  const Eigen::Matrix3Xd adjusted_m = Eigen::Map<const Eigen::Matrix3Xd>(adjusted[0].data(), 3, n);
+  Eigen::Matrix3Xd actual_m = Eigen::Map<const Eigen::Matrix3Xd>(actual[0].data(), 3, n);
   double to_metres = 1.0;
   if (alignment_ == Alignment::kSimilarity) {
     // The truth in the adjustment's frame (Eigen::umeyama: least squares, unweighted).

@@ -25,13 +25,15 @@ std::string Ratio(double ratio, double standard_error) {
   return fmt::format("{:.3f} ± {:.3f}", ratio, standard_error);
 }
 
-std::string TrialsLine(int trials, const std::string& command) {
+// `study`: the name of the study on the command line.
+std::string TrialsLine(int trials, const char* study) {
   return fmt::format(
-      "Regenerate with `{}` ({} seeded trials per configuration, seeds 1 … {}). Lengths in mm; "
-      "every Monte Carlo figure carries its standard error (±). \"Per coordinate\" is the RMS over "
-      "the targets of √((e_x² + e_y² + e_z²) / 3); predicted figures come from the adjustment's "
-      "a-priori covariances, empirical ones from the adjusted points against the truth.",
-      command, trials, trials);
+      "Regenerate with `rtcal_ba study {0} --trials {1}` ({1} seeded trials per configuration, "
+      "seeds 1 … {1}). Lengths in mm; every Monte Carlo figure carries its standard error (±). "
+      "\"Per coordinate\" is the RMS over the targets of √((e_x² + e_y² + e_z²) / 3); predicted "
+      "figures come from the adjustment's a-priori covariances, empirical ones from the adjusted "
+      "points against the truth.",
+      study, trials);
 }
 
 std::string PrecisionCsvColumns() {
@@ -199,9 +201,7 @@ std::vector<StudyFile> PaperStudyFiles(const PaperStudy& study) {
       "adjusted rigorously (`calib/ohio40/scenario.yaml`: P-30 plates in the stereo normal case, "
       "image noise 7.9 µm = the operator's ±0.02 mm at model scale, rim levelling ±1 mm, the "
       "chaining-pin scale ±2 mm, data snooping off).");
-  section.Paragraph(
-      TrialsLine(study.options.trials,
-                 fmt::format("rtcal_ba study paper-1959 --trials {}", study.options.trials)));
+  section.Paragraph(TrialsLine(study.options.trials, "paper-1959"));
   Table t{"",
           {"set-up", "camera", "distance / base (m)", "foreground control", "paper",
            "reading error alone per coordinate / z", "predicted σ per coordinate",
@@ -257,9 +257,7 @@ std::vector<StudyFile> AxesStudyFiles(const AxesStudy& study) {
       "the levelled rim (the construction axes: the rim targets' best-fit plane and circle). "
       "Tilts are of the axis from the design axis (world z), in arc seconds; the vertex is in mm "
       "in the world frame (design vertex at the origin).");
-  intro.Paragraph(
-      TrialsLine(study.options.trials,
-                 fmt::format("rtcal_ba study axes-from-shape --trials {}", study.options.trials)));
+  intro.Paragraph(TrialsLine(study.options.trials, "axes-from-shape"));
   std::string csv =
       "surface,method,trials,tilt_bias_rad,tilt_spread_rad,vertex_x_m,vertex_y_m,vertex_z_m,"
       "vertex_lateral_spread_m,vertex_axial_spread_m,reported_tilt_sigma_rad,"

@@ -84,10 +84,9 @@
 
 #include <Eigen/Core>
 
-#include "rtcal/camera/camera_calibration.h"
-#include "rtcal/camera/collinearity_model.h"
 #include "rtcal/core/error.h"
 #include "rtcal/export.h"
+#include "rtcal/io/project.h"
 #include "rtcal/surface/surface_analysis.h"
 
 namespace rtcal::sim {
@@ -138,12 +137,9 @@ struct TargetSpec {
   std::string centre_target;  ///< Non-empty: one more target at the vertex.
 };
 
-struct ScenarioCamera {
-  std::string id;
-  std::filesystem::path calibration_path;  ///< Resolved against the scenario's directory.
-  camera::CameraCalibration calibration;
-  std::vector<camera::CollinearityModel::Parameter> self_calibration;
-};
+/// A camera of the scenario as the project it makes lists it: its calibration file (resolved
+/// against the scenario's directory), the calibration and the parameters to self-calibrate.
+using ScenarioCamera = io::ProjectCamera;
 
 enum class StationLayout {
   /// The 1959 normal case: two stations at (∓base/2, 0, distance), both optical axes parallel to
@@ -242,6 +238,10 @@ struct Scenario {
 /// fields, wrong types or units, impossible values, and ids that do not resolve (a pin, the
 /// centre or a rim point that is no target; a station camera that is not listed).
 RTCAL_EXPORT Scenario ReadScenario(const std::filesystem::path& path);
+
+/// The camera of `scenario`'s stations. Throws `InvalidArgumentError` when it is not among the
+/// scenario's cameras (a scenario built in memory; `ReadScenario` refuses one).
+RTCAL_EXPORT const ScenarioCamera& StationCamera(const Scenario& scenario);
 
 /// The targets of `targets` in the dish frame (x, y; heights come from the reflector), in a
 /// fixed order: the layout's, then the centre target. Throws `InvalidArgumentError` for a
