@@ -27,16 +27,8 @@ ReferenceAt Interpolate(const std::vector<SmoothedPoint>& points, double time_s)
                        [](const SmoothedPoint& p, double t) { return p.time_s < t; });
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(points.size());
   const std::ptrdiff_t next = std::clamp<std::ptrdiff_t>(after - points.begin(), 1, count - 1);
-  const std::ptrdiff_t nodes = std::min<std::ptrdiff_t>(4, count);
-  const std::ptrdiff_t first = std::clamp<std::ptrdiff_t>(next - 2, 0, count - nodes);
   ReferenceAt r;
-  for (std::ptrdiff_t k = first; k < first + nodes; ++k) {
-    double weight = 1.0;
-    for (std::ptrdiff_t m = first; m < first + nodes; ++m) {
-      if (m != k) weight *= (time_s - points[m].time_s) / (points[k].time_s - points[m].time_s);
-    }
-    r.position += weight * points[k].position_in_site;
-  }
+  r.position = CubicPositionAt(points, next, time_s);
   const SmoothedPoint& a = points[next - 1];
   const SmoothedPoint& b = points[next];
   const double u = std::clamp((time_s - a.time_s) / (b.time_s - a.time_s), 0.0, 1.0);

@@ -7,6 +7,8 @@
 #include "rtcal/core/error.h"
 #include "rtcal/range/range_file.h"
 
+#include "range/time_checks.h"
+
 namespace rtcal::range {
 namespace {
 
@@ -17,18 +19,7 @@ std::optional<Eigen::Vector3d> TruthAt(const std::vector<TruthSample>& truth, do
   if (after == truth.end() || (after == truth.begin() && after->time_s != time_s)) {
     return std::nullopt;
   }
-  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(truth.size());
-  const std::ptrdiff_t next = std::max<std::ptrdiff_t>(after - truth.begin(), 1);
-  const std::ptrdiff_t first = std::clamp<std::ptrdiff_t>(next - 2, 0, count - 4);
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  for (std::ptrdiff_t k = first; k < first + 4; ++k) {
-    double weight = 1.0;
-    for (std::ptrdiff_t m = first; m < first + 4; ++m) {
-      if (m != k) weight *= (time_s - truth[m].time_s) / (truth[k].time_s - truth[m].time_s);
-    }
-    p += weight * truth[k].position_in_site;
-  }
-  return p;
+  return CubicPositionAt(truth, std::max<std::ptrdiff_t>(after - truth.begin(), 1), time_s);
 }
 
 }  // namespace

@@ -187,10 +187,8 @@ std::vector<fs::path> WriteSimulatedRange(const RangeScenario& scenario,
       "# The simulated range, written by `rtcal_ba range-sim {}` (seed {}): do not edit, "
       "regenerate.\n# Schema: docs/range.md. Site frame: east-north-up at `site`, metres, "
       "right-handed.\nrtcal_range: 1\nunits: {{length: m, angle: deg, time: s}}\nframe: "
-      "east-north-up\nsite: {{latitude_deg: {:.10f}, longitude_deg: {:.10f}, height_m: "
-      "{:.4f}}}\nstations:\n",
-      scenario.source, scenario.seed, job.site_origin.latitude_rad / kDegree,
-      job.site_origin.longitude_rad / kDegree, job.site_origin.height_m);
+      "east-north-up\nsite: {}\nstations:\n",
+      scenario.source, scenario.seed, PositionYaml(SurveyedPosition::Geodetic(job.site_origin)));
   std::size_t theodolite = 0, camera = 0;
   for (const SimulatedStation& s : scenario.stations) {
     if (!s.camera) {

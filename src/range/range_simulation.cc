@@ -27,21 +27,6 @@ std::vector<double> SampleTimes(double rate_hz, double offset_s, double duration
   return times;
 }
 
-// cam_from_site of a camera at `centre` aimed at `target`, image x to the right of the view and
-// y downward (rtcal/camera/conventions.h); aimed straight up or down, image x along site east.
-Eigen::Matrix3d AimedAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - centre).normalized();
-  const Eigen::Vector3d up =
-      std::abs(z.z()) > 0.999 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d x = z.cross(up).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Matrix3d r;
-  r.row(0) = x.transpose();
-  r.row(1) = y.transpose();
-  r.row(2) = z.transpose();
-  return r;
-}
-
 bool InsideSensor(const camera::DigitalSensor& sensor, const Eigen::Vector2d& point_in_image) {
   const Eigen::Vector2d px = sensor.PixelFromImage(point_in_image);
   return px.x() >= 0.0 && px.y() >= 0.0 && px.x() <= sensor.width_px() - 1.0 &&
@@ -101,7 +86,7 @@ CameraStationInput SimulateCamera(const RangeScenario& scenario, const Simulated
   c.camera = model;
   c.image_sigma_m = s.image_sigma_px * sensor.mean_pitch_m();
   const Eigen::Matrix3d cam_from_site =
-      AimedAt(s.position_in_site, TruePosition(scenario, 0.5 * scenario.duration_s));
+      CamFromWorldLookingAt(s.position_in_site, TruePosition(scenario, 0.5 * scenario.duration_s));
   auto image_of = [&](const Eigen::Vector3d& point_in_site) -> std::optional<Eigen::Vector2d> {
     const std::optional<Eigen::Vector2d> xy =
         model.ImageFromCam(cam_from_site * (point_in_site - s.position_in_site));

@@ -1,11 +1,14 @@
 #pragma once
 
-// The check every time series of the range module passes: finite and strictly increasing.
+// The check every time series of the range module passes (finite and strictly increasing), and
+// the interpolation of a sampled track.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
@@ -26,6 +29,25 @@ inline void CheckStrictlyIncreasing(const std::vector<double>& times_s, const st
                                  fmt::format("{} s after {} s", times_s[k], times_s[k - 1]));
     }
   }
+}
+
+// position_in_site of `samples` (sorted by time_s) at `time_s` inside [next − 1, next], by the
+// cubic through the four samples nearest that interval (through all of them when fewer).
+template <typename Sample>
+Eigen::Vector3d CubicPositionAt(const std::vector<Sample>& samples, std::ptrdiff_t next,
+                                double time_s) {
+  const auto count = static_cast<std::ptrdiff_t>(samples.size());
+  const std::ptrdiff_t nodes = std::min<std::ptrdiff_t>(4, count);
+  const std::ptrdiff_t first = std::clamp<std::ptrdiff_t>(next - 2, 0, count - nodes);
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  for (std::ptrdiff_t k = first; k < first + nodes; ++k) {
+    double weight = 1.0;
+    for (std::ptrdiff_t m = first; m < first + nodes; ++m) {
+      if (m != k) weight *= (time_s - samples[m].time_s) / (samples[k].time_s - samples[m].time_s);
+    }
+    position += weight * samples[k].position_in_site;
+  }
+  return position;
 }
 
 }  // namespace rtcal::range
