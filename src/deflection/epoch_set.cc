@@ -56,10 +56,8 @@ void CheckExposure(const Epoch& epoch, const EpochSet& set, const Field& field) 
   std::set<std::string> images;
   for (const io::ProjectImage& image : epoch.project.images) images.insert(image.id);
   if (logged != images) {
-    std::string list;
-    for (const std::string& id : logged) list += (list.empty() ? "" : ", ") + id;
     field.Fail(fmt::format("is exposure {}, whose logged images ({}) are not the project's",
-                           *epoch.exposure, list));
+                           *epoch.exposure, fmt::join(logged, ", ")));
   }
 }
 

@@ -24,8 +24,7 @@ int PositiveCount(const Field& field) {
 
 void ReadNoise(const Field& noise, sim::NoiseSpec& spec) {
   noise.OnlyKeys({"image_sigma", "fiducial_sigma", "plate_placement"});
-  spec.image_sigma = noise["image_sigma"].Length();
-  if (!(spec.image_sigma > 0.0)) noise["image_sigma"].Fail("must be > 0");
+  spec.image_sigma = noise["image_sigma"].PositiveLength();
   if (noise.Has("fiducial_sigma")) spec.fiducial_sigma_m = noise["fiducial_sigma"].Length();
   if (noise.Has("plate_placement")) {
     const Field placement = noise["plate_placement"];
@@ -80,8 +79,7 @@ WingScenario ReadWingScenario(const std::filesystem::path& path) {
 
   const Field stations = root["stations"];
   stations.OnlyKeys({"distance", "elevation_deg"});
-  s.distance_m = stations["distance"].Length();
-  if (!(s.distance_m > 0.0)) stations["distance"].Fail("must be > 0");
+  s.distance_m = stations["distance"].PositiveLength();
   s.elevation_rad = stations["elevation_deg"].Positive() * kDegree;
   if (s.elevation_rad >= 0.5 * kPi) stations["elevation_deg"].Fail("must be < 90");
 
@@ -100,8 +98,7 @@ WingScenario ReadWingScenario(const std::filesystem::path& path) {
   s.board_half_length_m = scale * board["half_length"].Positive();
   s.grid_m = scale * board["grid"].Positive();
   if (board.Has("control_every")) s.control_every = PositiveCount(board["control_every"]);
-  s.control_sigma_m = board["sigma"].Length();
-  if (!(s.control_sigma_m > 0.0)) board["sigma"].Fail("must be > 0");
+  s.control_sigma_m = board["sigma"].PositiveLength();
   if (2.0 * s.board_half_width_m <= s.chord_m || 2.0 * s.board_half_length_m <= s.span_m) {
     board.Fail("must be larger than the wing (half_width > chord / 2, half_length > span / 2)");
   }

@@ -84,19 +84,17 @@ sim::Scenario EpochScenario(const WingScenario& s, const Layout& layout, const s
   scenario.control.rim_auto = false;
   scenario.control.foreground_sigma_m = s.control_sigma_m;
   scenario.control.foreground = layout.grid;
+  std::vector<sim::ForegroundPoint>& grid = scenario.control.foreground;
   for (const MovedControl& moved : s.moved_control) {
     if (moved.epoch_id != epoch) continue;
-    bool found = false;
-    for (sim::ForegroundPoint& p : scenario.control.foreground) {
-      if (p.id == moved.point_id) {
-        p.position_m += moved.offset_m;
-        found = true;
-      }
-    }
-    if (!found) {
+    const auto point = std::find_if(grid.begin(), grid.end(), [&](const sim::ForegroundPoint& p) {
+      return p.id == moved.point_id;
+    });
+    if (point == grid.end()) {
       throw InvalidArgumentError("moved_control.point", "a grid control point",
                                  "'" + moved.point_id + "'");
     }
+    point->position_m += moved.offset_m;
   }
   scenario.data_snooping = false;
   return scenario;
