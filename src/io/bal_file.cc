@@ -5,11 +5,11 @@
 #include <cerrno>
 #include <charconv>
 #include <climits>
-#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/io/text_table.h"
 
 namespace rtcal::io {
 namespace {
@@ -46,16 +47,19 @@ std::string Bunzip2(const std::string& compressed, const std::string& name) {
   std::string text;
   std::array<char, 1 << 16> chunk;
   std::size_t consumed = 0;
+  // bzlib's interface is not const-correct; it never writes through next_in.
+  auto feed = [&](bz_stream& stream) {
+    stream.next_in = const_cast<char*>(compressed.data() + consumed);
+    stream.avail_in = static_cast<unsigned>(
+        std::min<std::size_t>(compressed.size() - consumed, std::numeric_limits<unsigned>::max()));
+  };
   while (consumed < compressed.size()) {
     bz_stream stream;
     std::memset(&stream, 0, sizeof(stream));
     if (BZ2_bzDecompressInit(&stream, 0, 0) != BZ_OK) {
       throw InputError("cannot start bzip2 decompression (out of memory)", {name, 0, 0, ""});
     }
-    // bzlib's interface is not const-correct; it never writes through next_in.
-    stream.next_in = const_cast<char*>(compressed.data() + consumed);
-    stream.avail_in = static_cast<unsigned>(
-        std::min<std::size_t>(compressed.size() - consumed, std::numeric_limits<unsigned>::max()));
+    feed(stream);
     int status = BZ_OK;
     while (status == BZ_OK) {
       stream.next_out = chunk.data();
@@ -66,9 +70,7 @@ std::string Bunzip2(const std::string& compressed, const std::string& name) {
       consumed += in_before - stream.avail_in;
       if (status == BZ_OK && stream.avail_in == 0 && stream.avail_out != 0) {
         if (consumed < compressed.size()) {
-          stream.next_in = const_cast<char*>(compressed.data() + consumed);
-          stream.avail_in = static_cast<unsigned>(std::min<std::size_t>(
-              compressed.size() - consumed, std::numeric_limits<unsigned>::max()));
+          feed(stream);
           continue;
         }
         BZ2_bzDecompressEnd(&stream);
@@ -112,15 +114,12 @@ class Scanner {
   }
 
   double NextDouble(const std::string& field) {
-    std::string_view token = Next(field);
-    std::string_view digits = token;
-    if (digits.size() > 1 && digits[0] == '+') digits.remove_prefix(1);  // from_chars takes no '+'
-    double value = 0.0;
-    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-    if (error != std::errc() || end != digits.data() + digits.size() || !std::isfinite(value)) {
+    const std::string_view token = Next(field);
+    const std::optional<double> value = ParseNumber(token);
+    if (!value) {
       throw InputError(fmt::format("'{}' is not a finite number", token), TokenLocation(field));
     }
-    return value;
+    return *value;
   }
 
   // An integer in [minimum, maximum].

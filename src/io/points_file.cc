@@ -1,6 +1,8 @@
 #include "rtcal/io/points_file.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <string_view>
 
@@ -38,13 +40,10 @@ constexpr const char* kSigmaColumns[] = {"sx", "sy", "sz"};
 constexpr const char* kCovarianceColumns[] = {"cxx", "cxy", "cxz", "cyy", "cyz", "czz"};
 
 bool IsKnownColumn(const std::string& base) {
-  for (const char* c : kCoordinateColumns)
-    if (base == c) return true;
-  for (const char* c : kSigmaColumns)
-    if (base == c) return true;
-  for (const char* c : kCovarianceColumns)
-    if (base == c) return true;
-  return false;
+  auto among = [&base](const auto& names) {
+    return std::find(std::begin(names), std::end(names), base) != std::end(names);
+  };
+  return among(kCoordinateColumns) || among(kSigmaColumns) || among(kCovarianceColumns);
 }
 
 struct Layout {
@@ -56,15 +55,11 @@ struct Layout {
 };
 
 bool HasAll(const int* columns, int count) {
-  for (int i = 0; i < count; ++i)
-    if (columns[i] < 0) return false;
-  return true;
+  return std::all_of(columns, columns + count, [](int column) { return column >= 0; });
 }
 
 bool HasAny(const int* columns, int count) {
-  for (int i = 0; i < count; ++i)
-    if (columns[i] >= 0) return true;
-  return false;
+  return std::any_of(columns, columns + count, [](int column) { return column >= 0; });
 }
 
 // Finds every known column, checks that units agree, and returns the unit of the coordinates.
@@ -159,9 +154,8 @@ Layout ParseHeader(const std::vector<std::string>& names, const PointsFileOption
 
 Eigen::Vector3d ToRightHandedMetres(const Eigen::Vector3d& xyz_in_file, LengthUnit unit,
                                     const PointsFileOptions& options) {
-  Eigen::Vector3d out = xyz_in_file * MetresPer(unit) * options.scale_denominator;
-  if (options.handedness == Handedness::kLeft) out.y() = -out.y();
-  return out;
+  return ToRightHanded(xyz_in_file * MetresPer(unit) * options.scale_denominator,
+                       options.handedness);
 }
 
 Handedness ParseHandedness(const std::string& text, const std::string& what) {

@@ -163,6 +163,20 @@ std::vector<adjust::DistanceObservation> ReadDistances(const Field& list) {
   return distances;
 }
 
+// `key` of `section`, when given, into `value`: a number > 0 and < `bound` (a probability).
+void ReadBelow(const Field& section, const char* key, double bound, double& value) {
+  if (!section.Has(key)) return;
+  value = section[key].Positive();
+  if (value >= bound) section[key].Fail(fmt::format("must be < {}", bound));
+}
+
+// `key` of `section`, when given, into `value`: a count >= 1.
+void ReadCount(const Field& section, const char* key, int& value) {
+  if (!section.Has(key)) return;
+  value = section[key].Int();
+  if (value < 1) section[key].Fail("must be >= 1");
+}
+
 void ReadDataSnooping(const Field& d, adjust::DataSnoopingOptions& snooping) {
   if (!d.IsMap()) {
     snooping.enabled = d.Bool();
@@ -170,18 +184,9 @@ void ReadDataSnooping(const Field& d, adjust::DataSnoopingOptions& snooping) {
   }
   d.OnlyKeys({"alpha", "power", "max_removals"});
   snooping.enabled = true;
-  if (d.Has("alpha")) {
-    snooping.alpha = d["alpha"].Positive();
-    if (snooping.alpha >= 0.5) d["alpha"].Fail("must be < 0.5");
-  }
-  if (d.Has("power")) {
-    snooping.power = d["power"].Positive();
-    if (snooping.power >= 1) d["power"].Fail("must be < 1");
-  }
-  if (d.Has("max_removals")) {
-    snooping.max_removals = d["max_removals"].Int();
-    if (snooping.max_removals < 1) d["max_removals"].Fail("must be >= 1");
-  }
+  ReadBelow(d, "alpha", 0.5, snooping.alpha);
+  ReadBelow(d, "power", 1, snooping.power);
+  ReadCount(d, "max_removals", snooping.max_removals);
 }
 
 adjust::AdjustmentOptions ReadAdjustment(const Field& a) {
@@ -222,14 +227,8 @@ adjust::AdjustmentOptions ReadAdjustment(const Field& a) {
   if (a.Has("data_snooping")) ReadDataSnooping(a["data_snooping"], options.data_snooping);
   options.estimate_variance_components =
       a.BoolOr("variance_components", options.estimate_variance_components);
-  if (a.Has("chi_square_alpha")) {
-    options.chi_square_alpha = a["chi_square_alpha"].Positive();
-    if (options.chi_square_alpha >= 0.5) a["chi_square_alpha"].Fail("must be < 0.5");
-  }
-  if (a.Has("max_iterations")) {
-    options.max_iterations = a["max_iterations"].Int();
-    if (options.max_iterations < 1) a["max_iterations"].Fail("must be >= 1");
-  }
+  ReadBelow(a, "chi_square_alpha", 0.5, options.chi_square_alpha);
+  ReadCount(a, "max_iterations", options.max_iterations);
   return options;
 }
 
@@ -239,9 +238,8 @@ ProjectSurface ReadSurface(const Field& s, const Project& project) {
   ProjectSurface surface;
   surface.analysis = std::move(fields.analysis);
   if (fields.given_vertex) {
-    Eigen::Vector3d vertex = *fields.given_vertex * MetresPer(project.unit);
-    if (project.handedness == Handedness::kLeft) vertex.y() *= -1;
-    surface.analysis.construction_axes.given.vertex_m = vertex;
+    surface.analysis.construction_axes.given.vertex_m =
+        ToRightHanded(*fields.given_vertex * MetresPer(project.unit), project.handedness);
   }
   surface.error_map_interval_m = fields.error_map_interval_m;
   surface.error_map_on_construction_axes = fields.error_map_on_construction_axes;
@@ -310,6 +308,11 @@ void CheckReferences(const Project& project, const Field& root) {
   auto require_point = [&](const std::string& id, const Field& where) {
     if (!points.count(id)) where.Fail(fmt::format("names point '{}', which nothing measures", id));
   };
+  // Every id of `ids`, item i of the list `key` of `parent` naming ids[i].
+  auto require_points = [&](const std::vector<std::string>& ids, const Field& parent,
+                            const char* key) {
+    for (std::size_t i = 0; i < ids.size(); ++i) require_point(ids[i], parent[key][i]);
+  };
   if (root.Has("distances")) {
     for (std::size_t i = 0; i < project.distances.size(); ++i) {
       require_point(project.distances[i].point_a, root["distances"][i]["from"]);
@@ -322,19 +325,13 @@ void CheckReferences(const Project& project, const Field& root) {
     for (std::size_t i = 0; i < datum.fixed_coordinates.size(); ++i) {
       require_point(datum.fixed_coordinates[i].point_id, a["fixed_coordinates"][i]["point"]);
     }
-    for (std::size_t i = 0; i < datum.inner_constraint_points.size(); ++i) {
-      require_point(datum.inner_constraint_points[i], a["inner_constraint_points"][i]);
-    }
+    require_points(datum.inner_constraint_points, a, "inner_constraint_points");
   }
   if (project.surface) {
     const Field s = root["surface"];
-    for (std::size_t i = 0; i < project.surface->exclude_points.size(); ++i) {
-      require_point(project.surface->exclude_points[i], s["exclude_points"][i]);
-    }
+    require_points(project.surface->exclude_points, s, "exclude_points");
     const auto& rim = project.surface->analysis.construction_axes.rim_ids;
-    for (std::size_t i = 0; i < rim.size(); ++i) {
-      require_point(rim[i], s["construction_axes"]["rim_points"][i]);
-    }
+    if (!rim.empty()) require_points(rim, s["construction_axes"], "rim_points");
   }
 }
 
@@ -449,13 +446,6 @@ struct ProjectWriting {
     return path.is_relative() ? directory / path : path;
   }
 };
-
-// A position in the project's unit and handedness.
-std::vector<double> InProjectFrame(const Eigen::Vector3d& p_m, const Project& project) {
-  const double per_unit = MetresPer(project.unit);
-  const double y_sign = project.handedness == Handedness::kLeft ? -1.0 : 1.0;
-  return {p_m.x() / per_unit, y_sign * p_m.y() / per_unit, p_m.z() / per_unit};
-}
 
 void WriteFrame(YamlWriter& out, const Project& project) {
   out.Key("frame").BeginMap(Style::kFlow);
@@ -596,8 +586,11 @@ void WriteConstructionAxes(YamlWriter& out, const surface::ConstructionAxes& axe
     out.Key("rim_points").Strings(axes.rim_ids);
   } else {
     out.Key("kind").Value("given");
+    // In the project's unit and handedness, as ReadSurface reads it.
+    const Eigen::Vector3d vertex =
+        FromRightHanded(axes.given.vertex_m, project.handedness) / MetresPer(project.unit);
     out.Key("vertex").BeginList(Style::kFlow);
-    for (const double v : InProjectFrame(axes.given.vertex_m, project)) out.Value(v);
+    for (int k = 0; k < 3; ++k) out.Value(vertex[k]);
     out.EndList();
   }
   out.Key("estimate_vertex_height").Value(axes.estimate_vertex_height);

@@ -205,10 +205,10 @@ std::vector<ProjectControlPoint> ReadControl(const std::filesystem::path& path, 
       }
       point.control.point_in_world = site->PointInSiteFromGeodetic(g);
     } else {
-      for (int k = 0; k < 3; ++k) {
-        point.control.point_in_world[k] = table.Number(row, xyz[k].index) * xyz[k].factor;
-      }
-      if (handedness == Handedness::kLeft) point.control.point_in_world.y() *= -1;
+      Eigen::Vector3d point_in_file;
+      for (int k = 0; k < 3; ++k)
+        point_in_file[k] = table.Number(row, xyz[k].index) * xyz[k].factor;
+      point.control.point_in_world = ToRightHanded(point_in_file, handedness);
     }
     for (int k = 0; k < 3; ++k) point.control.sigma_m[k] = ControlSigma(table, row, sigma[k]);
     if (role >= 0) {
@@ -234,18 +234,15 @@ std::string ControlTable(const Project& project) {
     }
     site.emplace(*project.site_origin);
   }
-  const std::vector<std::string> position_columns =
-      site ? std::vector<std::string>{"latitude_deg", "longitude_deg", "height_" + u}
-           : std::vector<std::string>{"x_" + u, "y_" + u, "z_" + u};
-  std::vector<std::string> columns = {"point"};
-  columns.insert(columns.end(), position_columns.begin(), position_columns.end());
+  std::vector<std::string> columns =
+      site ? std::vector<std::string>{"point", "latitude_deg", "longitude_deg", "height_" + u}
+           : std::vector<std::string>{"point", "x_" + u, "y_" + u, "z_" + u};
   columns.insert(columns.end(), {"sx_" + u, "sy_" + u, "sz_" + u, "role"});
   const std::string comment =
       site ? "control (WGS84; sigmas east, north, up; 0 or fixed: held, free: not observed)"
            : fmt::format("control ({} site frame; 0 or fixed: held, free: not observed)",
                          project.handedness == Handedness::kLeft ? "left-handed" : "right-handed");
   TableWriter table(columns, ',', {comment});
-  const double y_sign = project.handedness == Handedness::kLeft ? -1.0 : 1.0;
   for (const auto& c : project.control) {
     const Eigen::Vector3d& p = c.control.point_in_world;
     std::vector<TableCell> row = {c.control.point_id};
@@ -255,7 +252,8 @@ std::string ControlTable(const Project& project) {
                  {fmt::format("{:.12f}", g.latitude_rad / kDegree),
                   fmt::format("{:.12f}", g.longitude_rad / kDegree), g.height_m / per_unit});
     } else {
-      row.insert(row.end(), {p.x() / per_unit, y_sign * p.y() / per_unit, p.z() / per_unit});
+      const Eigen::Vector3d in_file = FromRightHanded(p, project.handedness) / per_unit;
+      row.insert(row.end(), {in_file.x(), in_file.y(), in_file.z()});
     }
     for (int k = 0; k < 3; ++k) row.emplace_back(SigmaText(c.control.sigma_m[k], per_unit));
     row.emplace_back(c.control.check_only ? "check" : "control");

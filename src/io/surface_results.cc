@@ -37,12 +37,10 @@ json Axes(const surface::AxesDeviations& a) {
 
 json Paraboloid(const surface::ParaboloidFit& fit) {
   json parameters = json::object();
+  json names = json::array();
   for (int k = 0; k < surface::kParaboloidParameters; ++k) {
     parameters[surface::ParaboloidParameterName(k)] = {{"estimated", fit.estimated[k]},
                                                        {"standard_error", fit.standard_errors[k]}};
-  }
-  json names = json::array();
-  for (int k = 0; k < surface::kParaboloidParameters; ++k) {
     names.push_back(surface::ParaboloidParameterName(k));
   }
   return {{"focal_length_m", fit.paraboloid.focal_length_m},
@@ -67,8 +65,7 @@ json Quadric(const surface::QuadricFit& fit) {
     consistent.push_back(surface::QuadricTypeName(type));
   }
   json out = {
-      {"coefficients",
-       std::vector<double>(fit.quadric.coefficients.data(), fit.quadric.coefficients.data() + 10)},
+      {"coefficients", io::JsonVector<json>(fit.quadric.coefficients)},
       {"type", surface::QuadricTypeName(fit.classification.type)},
       {"consistent_types", consistent},
       {"shape_decides_type", !fit.classification.Ambiguous()},
@@ -105,8 +102,7 @@ json Paper(const PaperModeResult& paper) {
               {"unit", LengthUnitSymbol(paper.unit)},
               {"table_iii", rows},
               {"table_iii_scaling", "entries among A-F x 1e-6, between A-F and G-J x 1e-3"},
-              {"coefficients", std::vector<double>(paper.fit.quadric.coefficients.data(),
-                                                   paper.fit.quadric.coefficients.data() + 10)}};
+              {"coefficients", io::JsonVector<json>(paper.fit.quadric.coefficients)}};
   if (paper.standard_position) {
     const auto& s = *paper.standard_position;
     out["standard_position"] = {

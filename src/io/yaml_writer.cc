@@ -15,56 +15,41 @@ struct YamlWriter::Emitter {
 YamlWriter::YamlWriter() : emitter_(std::make_unique<Emitter>()) {}
 YamlWriter::~YamlWriter() = default;
 
-YamlWriter& YamlWriter::BeginMap(Style style) {
-  if (style == Style::kFlow) emitter_->out << YAML::Flow;
-  emitter_->out << YAML::BeginMap;
+template <typename T>
+YamlWriter& YamlWriter::Emit(const T& item) {
+  emitter_->out << item;
   return *this;
 }
 
-YamlWriter& YamlWriter::EndMap() {
-  emitter_->out << YAML::EndMap;
-  return *this;
+YamlWriter& YamlWriter::BeginMap(Style style) {
+  if (style == Style::kFlow) Emit(YAML::Flow);
+  return Emit(YAML::BeginMap);
 }
+
+YamlWriter& YamlWriter::EndMap() { return Emit(YAML::EndMap); }
 
 YamlWriter& YamlWriter::BeginList(Style style) {
-  if (style == Style::kFlow) emitter_->out << YAML::Flow;
-  emitter_->out << YAML::BeginSeq;
-  return *this;
+  if (style == Style::kFlow) Emit(YAML::Flow);
+  return Emit(YAML::BeginSeq);
 }
 
-YamlWriter& YamlWriter::EndList() {
-  emitter_->out << YAML::EndSeq;
-  return *this;
-}
+YamlWriter& YamlWriter::EndList() { return Emit(YAML::EndSeq); }
 
 YamlWriter& YamlWriter::Key(const std::string& key) {
-  emitter_->out << YAML::Key << key << YAML::Value;
-  return *this;
+  return Emit(YAML::Key).Emit(key).Emit(YAML::Value);
 }
 
-YamlWriter& YamlWriter::Value(const std::string& text) {
-  emitter_->out << text;
-  return *this;
-}
+YamlWriter& YamlWriter::Value(const std::string& text) { return Emit(text); }
 
 YamlWriter& YamlWriter::Value(const char* text) { return Value(std::string(text)); }
 
 YamlWriter& YamlWriter::Value(double value) { return Value(FormatNumber(value)); }
 
-YamlWriter& YamlWriter::Value(int value) {
-  emitter_->out << value;
-  return *this;
-}
+YamlWriter& YamlWriter::Value(int value) { return Emit(value); }
 
-YamlWriter& YamlWriter::Value(std::int64_t value) {
-  emitter_->out << value;
-  return *this;
-}
+YamlWriter& YamlWriter::Value(std::int64_t value) { return Emit(value); }
 
-YamlWriter& YamlWriter::Value(bool value) {
-  emitter_->out << value;
-  return *this;
-}
+YamlWriter& YamlWriter::Value(bool value) { return Emit(value); }
 
 YamlWriter& YamlWriter::Length(double metres, LengthUnit unit) {
   return BeginMap(Style::kFlow)

@@ -7,6 +7,8 @@
 
 #include <string>
 
+#include <Eigen/Core>
+
 #include "rtcal/export.h"
 
 namespace rtcal::io {
@@ -19,5 +21,19 @@ RTCAL_EXPORT Handedness ParseHandedness(const std::string& text, const std::stri
 
 /// "right" or "left", as files write it.
 RTCAL_EXPORT const char* HandednessName(Handedness handedness) noexcept;
+
+/// `point_in_file`, given in a frame of `file_handedness`, in the right-handed frame: y negated
+/// when the file is left-handed.
+inline Eigen::Vector3d ToRightHanded(const Eigen::Vector3d& point_in_file,
+                                     Handedness file_handedness) {
+  const bool left = file_handedness == Handedness::kLeft;
+  return {point_in_file.x(), left ? -point_in_file.y() : point_in_file.y(), point_in_file.z()};
+}
+
+/// A right-handed point in a file's frame of `file_handedness`: the same reflection, its own
+/// inverse.
+inline Eigen::Vector3d FromRightHanded(const Eigen::Vector3d& point, Handedness file_handedness) {
+  return ToRightHanded(point, file_handedness);
+}
 
 }  // namespace rtcal::io

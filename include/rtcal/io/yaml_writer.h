@@ -59,6 +59,10 @@ class RTCAL_EXPORT YamlWriter {
   std::string str() const;
 
  private:
+  /// Passes one item to the YAML library's emitter.
+  template <typename T>
+  YamlWriter& Emit(const T& item);
+
   struct Emitter;
   std::unique_ptr<Emitter> emitter_;
 };
