@@ -39,32 +39,20 @@ GreyImage ReadGreyImage(const std::filesystem::path& path) {
     throw InputError("cannot read the image: not a format OpenCV decodes (PNG, TIFF, JPEG, PGM, …)",
                      {file, 0, 0, ""});
   }
-  double full_scale = 1.0;
-  switch (raw.depth()) {
-    case CV_8U:
-      full_scale = 255.0;
-      break;
-    case CV_16U:
-      full_scale = 65535.0;
-      break;
-    case CV_32F:
-      break;
-    default:
-      throw InputError(fmt::format("image pixels must be 8- or 16-bit unsigned or 32-bit float, "
-                                   "got OpenCV depth {}",
-                                   raw.depth()),
-                       {file, 0, 0, ""});
+  if (raw.depth() != CV_8U && raw.depth() != CV_16U && raw.depth() != CV_32F) {
+    throw InputError(fmt::format("image pixels must be 8- or 16-bit unsigned or 32-bit float, "
+                                 "got OpenCV depth {}",
+                                 raw.depth()),
+                     {file, 0, 0, ""});
   }
-  cv::Mat grey;
-  if (raw.channels() == 3) {
-    cv::cvtColor(raw, grey, cv::COLOR_BGR2GRAY);
-  } else if (raw.channels() == 4) {
-    cv::cvtColor(raw, grey, cv::COLOR_BGRA2GRAY);
-  } else if (raw.channels() == 1) {
-    grey = raw;
-  } else {
+  const double full_scale = raw.depth() == CV_8U ? 255.0 : raw.depth() == CV_16U ? 65535.0 : 1.0;
+  if (raw.channels() != 1 && raw.channels() != 3 && raw.channels() != 4) {
     throw InputError(fmt::format("image must have 1, 3 or 4 channels, got {}", raw.channels()),
                      {file, 0, 0, ""});
+  }
+  cv::Mat grey = raw;
+  if (raw.channels() > 1) {
+    cv::cvtColor(raw, grey, raw.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
   }
   cv::Mat scaled;
   grey.convertTo(scaled, CV_32F, 1.0 / full_scale);

@@ -32,6 +32,14 @@ constexpr double kApriltagPixelOffset = 0.5;
 constexpr double kApriltagSigmaPx = 0.1;
 constexpr double kCornerSubPixSigmaPx = 0.05;
 
+// The mean edge of one cell of the tag (of `cells_at_border` along the outer black border) in
+// the image, px.
+double CellPx(const std::array<Eigen::Vector2d, 4>& corners, int cells_at_border) {
+  double perimeter = 0;
+  for (int k = 0; k < 4; ++k) perimeter += (corners[(k + 1) % 4] - corners[k]).norm();
+  return perimeter / 4 / cells_at_border;
+}
+
 struct Line {
   Eigen::Vector2d point;      // on the line
   Eigen::Vector2d direction;  // unit
@@ -177,9 +185,7 @@ struct Refined {
 std::optional<Refined> RefineEdgeLines(const cv::Mat& image, const cv::Mat& gx, const cv::Mat& gy,
                                        const std::array<Eigen::Vector2d, 4>& corners,
                                        int cells_at_border) {
-  double perimeter = 0;
-  for (int k = 0; k < 4; ++k) perimeter += (corners[(k + 1) % 4] - corners[k]).norm();
-  const double cell_px = perimeter / 4 / cells_at_border;
+  const double cell_px = CellPx(corners, cells_at_border);
   std::array<EdgeFit, 4> edges;
   for (int k = 0; k < 4; ++k) {
     // The black border is one cell wide and the white one outside it too: beyond a cell the
@@ -246,21 +252,16 @@ struct TagDetector::Impl {
 };
 
 TagDetector::TagDetector(const TagDetectorOptions& options) : impl_(std::make_unique<Impl>()) {
-  if (options.max_bit_errors < 0 || options.max_bit_errors > 3) {
-    throw InvalidArgumentError("max_bit_errors", "0 … 3", std::to_string(options.max_bit_errors));
-  }
-  if (!(options.decimate >= 1.0)) {
-    throw InvalidArgumentError("decimate", ">= 1", fmt::format("{}", options.decimate));
-  }
-  if (!(options.quad_blur_px >= 0.0)) {
-    throw InvalidArgumentError("quad_blur_px", ">= 0", fmt::format("{}", options.quad_blur_px));
-  }
-  if (options.threads < 1) {
-    throw InvalidArgumentError("threads", ">= 1", std::to_string(options.threads));
-  }
-  if (!(options.min_sigma_px > 0.0)) {
-    throw InvalidArgumentError("min_sigma_px", "> 0", fmt::format("{}", options.min_sigma_px));
-  }
+  // The whole numbers among the options print as integers through double too.
+  auto require = [](bool ok, const char* name, const char* expected, double value) {
+    if (!ok) throw InvalidArgumentError(name, expected, fmt::format("{}", value));
+  };
+  require(options.max_bit_errors >= 0 && options.max_bit_errors <= 3, "max_bit_errors", "0 … 3",
+          options.max_bit_errors);
+  require(options.decimate >= 1.0, "decimate", ">= 1", options.decimate);
+  require(options.quad_blur_px >= 0.0, "quad_blur_px", ">= 0", options.quad_blur_px);
+  require(options.threads >= 1, "threads", ">= 1", options.threads);
+  require(options.min_sigma_px > 0.0, "min_sigma_px", "> 0", options.min_sigma_px);
   impl_->options = options;
   impl_->family = internal::CreateFamily(options.family);
   impl_->detector = apriltag_detector_create();
@@ -317,10 +318,8 @@ std::vector<TagDetection> TagDetector::Detect(const GreyImage& image) const {
     }
     // A tag the image border cuts (or touches with its white border) has edges that cannot be
     // measured to their ends: apriltag still decodes some, with corners pulled to the border.
-    double perimeter_px = 0;
-    for (int k = 0; k < 4; ++k)
-      perimeter_px += (tag.corners_px[(k + 1) % 4] - tag.corners_px[k]).norm();
-    const double clearance = std::max(2.0, perimeter_px / 4 / cells_at_border);
+    const double cell_px = CellPx(tag.corners_px, cells_at_border);
+    const double clearance = std::max(2.0, cell_px);
     const bool inside =
         std::all_of(tag.corners_px.begin(), tag.corners_px.end(), [&](const auto& c) {
           return c.x() >= clearance && c.y() >= clearance &&
@@ -333,10 +332,6 @@ std::vector<TagDetection> TagDetector::Detect(const GreyImage& image) const {
       case CornerRefinement::kNone:
         break;
       case CornerRefinement::kCornerSubPix: {
-        double perimeter = 0;
-        for (int k = 0; k < 4; ++k)
-          perimeter += (tag.corners_px[(k + 1) % 4] - tag.corners_px[k]).norm();
-        const double cell_px = perimeter / 4 / cells_at_border;
         // The window must stay within the black and white border cells round the corner.
         const int half = std::max(2, static_cast<int>(0.8 * cell_px));
         std::vector<cv::Point2f> points;

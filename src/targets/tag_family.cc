@@ -36,12 +36,6 @@ constexpr FamilyEntry kFamilies[] = {
 
 }  // namespace
 
-std::vector<std::string> TagFamilyNames() {
-  std::vector<std::string> names;
-  for (const auto& f : kFamilies) names.emplace_back(f.name);
-  return names;
-}
-
 namespace internal {
 
 FamilyPtr CreateFamily(const std::string& name) {

@@ -212,34 +212,30 @@ RenderedTags RenderTags(const std::vector<SceneTag>& tags, const TagRenderCamera
     }
     if (const auto c = sampler.PixelOf(tag.centre_in_world)) truth.centre_px = *c;
     // The outer square (white border included) decides visibility and the area drawn.
-    double u_min = 1e300, u_max = -1e300, v_min = 1e300, v_max = -1e300;
+    SceneTag outer = tag;
+    outer.size_m = 2 * t.half_total_m;
+    Eigen::AlignedBox2d box;  // of the outer corners in the image
     bool outer_projected = true;
     for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3d corner =
-          tag.centre_in_world + tag.axes_in_world.col(0) * (kCornerSign[k][0] * t.half_total_m) +
-          tag.axes_in_world.col(1) * (kCornerSign[k][1] * t.half_total_m);
-      const auto px = sampler.PixelOf(corner);
+      const auto px = sampler.PixelOf(outer.CornerInWorld(k));
       if (!px) {
         outer_projected = false;
         break;
       }
-      u_min = std::min(u_min, px->x());
-      u_max = std::max(u_max, px->x());
-      v_min = std::min(v_min, px->y());
-      v_max = std::max(v_max, px->y());
+      box.extend(*px);
     }
     const bool facing =
         (sampler.camera_centre() - tag.centre_in_world).dot(tag.axes_in_world.col(2)) < 0;
-    truth.visible = all_projected && outer_projected && facing && u_min >= 0 && v_min >= 0 &&
-                    u_max <= width - 1 && v_max <= height - 1;
+    truth.visible = all_projected && outer_projected && facing && box.min().x() >= 0 &&
+                    box.min().y() >= 0 && box.max().x() <= width - 1 && box.max().y() <= height - 1;
     out.tags.push_back(truth);
     if (!outer_projected || !facing) continue;
     // Distortion bends the edges between the corners: a margin round the corners' box.
     constexpr double kMargin = 3.0;
-    const int u0 = std::max(0, static_cast<int>(std::floor(u_min - kMargin)));
-    const int u1 = std::min(width - 1, static_cast<int>(std::ceil(u_max + kMargin)));
-    const int v0 = std::max(0, static_cast<int>(std::floor(v_min - kMargin)));
-    const int v1 = std::min(height - 1, static_cast<int>(std::ceil(v_max + kMargin)));
+    const int u0 = std::max(0, static_cast<int>(std::floor(box.min().x() - kMargin)));
+    const int u1 = std::min(width - 1, static_cast<int>(std::ceil(box.max().x() + kMargin)));
+    const int v0 = std::max(0, static_cast<int>(std::floor(box.min().y() - kMargin)));
+    const int v1 = std::min(height - 1, static_cast<int>(std::ceil(box.max().y() + kMargin)));
     if (u0 > u1 || v0 > v1) continue;
     // Values at the pixel corners (u ± ½, v ± ½) of the box, shared by neighbouring pixels.
     const int nu = u1 - u0 + 2;

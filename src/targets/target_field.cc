@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/io/handedness.h"
 #include "rtcal/io/yaml_field.h"
 
 #include "targets/tag_family.h"
@@ -26,10 +27,17 @@ std::string Substitute(std::string pattern, int id, int corner) {
   return pattern;
 }
 
-Eigen::Vector3d ReadPoint(const Field& f, double metres, bool left_handed) {
-  Eigen::Vector3d p = metres * f.Vector3();
-  if (left_handed) p.y() = -p.y();
-  return p;
+Eigen::Vector3d ReadPoint(const Field& f, double metres, io::Handedness handedness) {
+  return io::ToRightHanded(metres * f.Vector3(), handedness);
+}
+
+// A tag with the field's default point names.
+FieldTag NamedTag(const TargetField& field, int id) {
+  FieldTag tag;
+  tag.id = id;
+  tag.centre_point = Substitute(field.centre_name, id, -1);
+  for (int k = 0; k < 4; ++k) tag.corner_points[k] = Substitute(field.corner_name, id, k);
+  return tag;
 }
 
 // Corner k of a tag centred at `centre` with the field's axes, tag_detector.h's numbering.
@@ -78,24 +86,17 @@ TargetField ParseField(const Field& root, const std::filesystem::path& source) {
   }
   field.only_listed = root.BoolOr("only_listed", field.only_listed);
   double metres = 1.0;
-  bool left = false;
+  io::Handedness handedness = io::Handedness::kRight;
   if (root.Has("coordinates")) {
     const Field c = root["coordinates"];
     c.OnlyKeys({"unit", "handedness", "sigma"});
     metres = MetresPer(c["unit"].Unit());
-    if (c.Has("handedness")) left = c["handedness"].Handedness() == io::Handedness::kLeft;
+    if (c.Has("handedness")) handedness = c["handedness"].Handedness();
     if (c.Has("sigma")) {
       field.sigma_m = c["sigma"].Length();
       if (!(field.sigma_m >= 0)) c["sigma"]["value"].Fail("must be >= 0");
     }
   }
-  auto default_tag = [&field](int id) {
-    FieldTag tag;
-    tag.id = id;
-    tag.centre_point = Substitute(field.centre_name, id, -1);
-    for (int k = 0; k < 4; ++k) tag.corner_points[k] = Substitute(field.corner_name, id, k);
-    return tag;
-  };
   auto check_id = [ncodes, &field](const Field& f) {
     const int id = f.Int();
     if (id < 0 || id >= ncodes)
@@ -117,10 +118,10 @@ TargetField ParseField(const Field& root, const std::filesystem::path& source) {
     const double pitch = b["pitch"].Length();
     if (!(pitch > field.tag_size_m)) b["pitch"].Fail("must be larger than the tag size");
     const Eigen::Vector3d origin =
-        b.Has("origin") ? ReadPoint(b["origin"], metres, left) : Eigen::Vector3d::Zero();
+        b.Has("origin") ? ReadPoint(b["origin"], metres, handedness) : Eigen::Vector3d::Zero();
     for (int r = 0; r < rows; ++r) {
       for (int c = 0; c < columns; ++c) {
-        FieldTag tag = default_tag(first + r * columns + c);
+        FieldTag tag = NamedTag(field, first + r * columns + c);
         tag.centre_m = origin + Eigen::Vector3d(c * pitch, r * pitch, 0.0);
         std::array<Eigen::Vector3d, 4> corners;
         for (int k = 0; k < 4; ++k) corners[k] = BoardCorner(*tag.centre_m, field.tag_size_m, k);
@@ -139,7 +140,7 @@ TargetField ParseField(const Field& root, const std::filesystem::path& source) {
       t.OnlyKeys({"id", "point", "corner_points", "centre", "corners"});
       const int id = check_id(t["id"]);
       if (!listed.insert(id).second) t["id"].Fail(fmt::format("repeats tag id {}", id));
-      FieldTag tag = field.tags.count(id) ? field.tags[id] : default_tag(id);
+      FieldTag tag = field.tags.count(id) ? field.tags[id] : NamedTag(field, id);
       tag.centre_point = t.StringOr("point", tag.centre_point);
       if (t.Has("corner_points")) {
         const Field names = t["corner_points"];
@@ -149,12 +150,12 @@ TargetField ParseField(const Field& root, const std::filesystem::path& source) {
       }
       if ((t.Has("centre") || t.Has("corners")) && board_ids.count(id))
         t["id"].Fail(fmt::format("is on the board, which gives its coordinates already", id));
-      if (t.Has("centre")) tag.centre_m = ReadPoint(t["centre"], metres, left);
+      if (t.Has("centre")) tag.centre_m = ReadPoint(t["centre"], metres, handedness);
       if (t.Has("corners")) {
         const Field c = t["corners"];
         if (!c.IsSequence() || c.size() != 4) c.Fail("must list the four corners 0…3");
         std::array<Eigen::Vector3d, 4> corners;
-        for (int k = 0; k < 4; ++k) corners[k] = ReadPoint(c[k], metres, left);
+        for (int k = 0; k < 4; ++k) corners[k] = ReadPoint(c[k], metres, handedness);
         tag.corners_m = corners;
         // A tag's known centre is where its diagonals cross; the corners fix it.
         if (!tag.centre_m)
@@ -181,27 +182,11 @@ TargetField ParseField(const Field& root, const std::filesystem::path& source) {
 
 }  // namespace
 
-const char* TagFeaturesName(TagFeatures features) noexcept {
-  switch (features) {
-    case TagFeatures::kCentre:
-      return "centre";
-    case TagFeatures::kCorners:
-      return "corners";
-    case TagFeatures::kCentreAndCorners:
-      return "centre_and_corners";
-  }
-  return "?";
-}
-
 std::optional<FieldTag> TargetField::Tag(int id) const {
   const auto it = tags.find(id);
   if (it != tags.end()) return it->second;
   if (only_listed) return std::nullopt;
-  FieldTag tag;
-  tag.id = id;
-  tag.centre_point = Substitute(centre_name, id, -1);
-  for (int k = 0; k < 4; ++k) tag.corner_points[k] = Substitute(corner_name, id, k);
-  return tag;
+  return NamedTag(*this, id);
 }
 
 std::vector<KnownPoint> TargetField::KnownPoints() const {

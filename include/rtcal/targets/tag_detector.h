@@ -56,13 +56,11 @@ enum class CornerRefinement {
 /// "none", "cornersubpix" or "edge_lines".
 RTCAL_EXPORT const char* CornerRefinementName(CornerRefinement refinement) noexcept;
 
-/// The tag families apriltag 3.3 provides, by the names its tools use: "tag36h11", "tag36h10",
-/// "tag25h9", "tag16h5", "tagCircle21h7", "tagCircle49h12", "tagStandard41h12",
-/// "tagStandard52h13", "tagCustom48h12".
-RTCAL_EXPORT std::vector<std::string> TagFamilyNames();
-
 struct TagDetectorOptions {
-  std::string family = "tag36h11";  ///< One of `TagFamilyNames()`.
+  /// One of the tag families apriltag 3.3 provides, by the names its tools use: "tag36h11",
+  /// "tag36h10", "tag25h9", "tag16h5", "tagCircle21h7", "tagCircle49h12", "tagStandard41h12",
+  /// "tagStandard52h13", "tagCustom48h12".
+  std::string family = "tag36h11";
   /// Bit errors corrected when decoding (apriltag's `bits_corrected`); 0 … 3. More finds more
   /// damaged tags and more false ones.
   int max_bit_errors = 2;

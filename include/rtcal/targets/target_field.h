@@ -52,9 +52,6 @@ inline constexpr int kTargetFieldSchemaVersion = 1;
 /// Which features of a tag are object points.
 enum class TagFeatures { kCentre, kCorners, kCentreAndCorners };
 
-/// "centre", "corners" or "centre_and_corners".
-RTCAL_EXPORT const char* TagFeaturesName(TagFeatures features) noexcept;
-
 /// One tag's object points: names and, when known, coordinates (field frame, metres).
 struct FieldTag {
   int id = 0;
