@@ -57,17 +57,6 @@ std::string FormatRecord(const ExposureRecord& r) {
                      r.instant.calibrated ? "calibrated" : "uncalibrated");
 }
 
-std::int64_t ParseInteger(const std::string& text, int base, const std::string& path, int line,
-                          const char* column) {
-  std::int64_t value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value, base);
-  if (text.empty() || ec != std::errc() || ptr != end) {
-    throw InputError(fmt::format("expected an integer, got \"{}\"", text), {path, line, 0, column});
-  }
-  return value;
-}
-
 }  // namespace
 
 ExposureRecord MakeExposureRecord(std::int64_t counter, std::string image_id,
@@ -195,8 +184,16 @@ ExposureLogContents ReadExposureLog(const std::string& path) {
           fmt::format("expected {} tab-separated fields, got {}", kColumnCount, f.size()),
           {path, number, 0, ""});
     }
+    auto fail = [&](std::size_t i, const char* expected) {
+      throw InputError(fmt::format("expected {}, got \"{}\"", expected, f[i]),
+                       {path, number, 0, kColumns[i]});
+    };
     auto integer = [&](std::size_t i, int base = 10) {
-      return ParseInteger(f[i], base, path, number, kColumns[i]);
+      std::int64_t value = 0;
+      const char* end = f[i].data() + f[i].size();
+      const auto [ptr, ec] = std::from_chars(f[i].data(), end, value, base);
+      if (f[i].empty() || ec != std::errc() || ptr != end) fail(i, "an integer");
+      return value;
     };
     ExposureRecord r;
     r.counter = integer(0);
@@ -214,18 +211,12 @@ ExposureLogContents ReadExposureLog(const std::string& path) {
       throw InputError(e.what(), {path, number, 0, kColumns[9]});
     }
     const std::int64_t mask = integer(10, 16);
-    if (mask < 0 || mask > 0xFF) {
-      throw InputError(fmt::format("expected a relay mask 00..ff, got \"{}\"", f[10]),
-                       {path, number, 0, kColumns[10]});
-    }
+    if (mask < 0 || mask > 0xFF) fail(10, "a relay mask 00..ff");
     r.event.readback_mask = static_cast<std::uint8_t>(mask);
     r.instant.mid_ns = integer(11);
     r.instant.earliest_ns = integer(12);
     r.instant.latest_ns = integer(13);
-    if (f[14] != "calibrated" && f[14] != "uncalibrated") {
-      throw InputError(fmt::format("expected calibrated or uncalibrated, got \"{}\"", f[14]),
-                       {path, number, 0, kColumns[14]});
-    }
+    if (f[14] != "calibrated" && f[14] != "uncalibrated") fail(14, "calibrated or uncalibrated");
     r.instant.calibrated = f[14] == "calibrated";
     contents.records.push_back(std::move(r));
   }

@@ -113,12 +113,6 @@ RelayTrigger::RelayTrigger(std::vector<TriggerChannel> channels, const RelayTrig
 
 RelayTrigger::~RelayTrigger() = default;
 
-std::vector<std::string> RelayTrigger::cameras() const {
-  std::vector<std::string> names;
-  for (const auto& c : channels_) names.push_back(c.camera);
-  return names;
-}
-
 RelayTrigger::SwitchBatch RelayTrigger::Switches(bool on) {
   SwitchBatch batch;
   for (const BoardGroup& g : groups_) {
@@ -168,10 +162,16 @@ FireResult RelayTrigger::Fire() {
     }
   }
 
+  // Every board's state, read in one batch.
+  auto read_states = [&] {
+    std::vector<UsbTransfer> states;
+    for (BoardGroup& g : groups_) states.push_back(g.board->StateTransfer());
+    transport.Run(states);
+    return states;
+  };
+
   // Read back after switching on.
-  std::vector<UsbTransfer> state;
-  for (BoardGroup& g : groups_) state.push_back(g.board->StateTransfer());
-  transport.Run(state);
+  std::vector<UsbTransfer> state = read_states();
   std::int64_t first_on_ns = 0;
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
     BoardGroup& g = groups_[gi];
@@ -208,9 +208,7 @@ FireResult RelayTrigger::Fire() {
     for (std::size_t i : off_channels[k]) events[i].release_ns = off[k].complete_ns;
   }
 
-  std::vector<UsbTransfer> released;
-  for (BoardGroup& g : groups_) released.push_back(g.board->StateTransfer());
-  transport.Run(released);
+  std::vector<UsbTransfer> released = read_states();
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
     BoardGroup& g = groups_[gi];
     std::uint8_t mask = 0;
@@ -222,22 +220,19 @@ FireResult RelayTrigger::Fire() {
     }
   }
 
-  std::int64_t min_complete = 0, max_complete = 0, min_submit = 0, max_submit = 0;
   for (std::size_t i = 0; i < channels_.size(); ++i) {
-    if (!taken[i]) continue;
-    const ExposureEvent& e = events[i];
-    if (result.events.empty()) {
-      min_complete = max_complete = e.complete_ns;
-      min_submit = max_submit = e.submit_ns;
-    }
-    min_complete = std::min(min_complete, e.complete_ns);
-    max_complete = std::max(max_complete, e.complete_ns);
-    min_submit = std::min(min_submit, e.submit_ns);
-    max_submit = std::max(max_submit, e.submit_ns);
-    result.events.push_back(e);
+    if (taken[i]) result.events.push_back(events[i]);
   }
-  result.skew_ns = max_complete - min_complete;
-  result.submit_spread_ns = max_submit - min_submit;
+  // Latest minus earliest of one time stamp over the events (0 without events).
+  auto spread = [&result](std::int64_t ExposureEvent::*stamp) -> std::int64_t {
+    if (result.events.empty()) return 0;
+    const auto [earliest, latest] = std::minmax_element(
+        result.events.begin(), result.events.end(),
+        [stamp](const ExposureEvent& a, const ExposureEvent& b) { return a.*stamp < b.*stamp; });
+    return (*latest).*stamp - (*earliest).*stamp;
+  };
+  result.skew_ns = spread(&ExposureEvent::complete_ns);
+  result.submit_spread_ns = spread(&ExposureEvent::submit_ns);
   return result;
 }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <iterator>
 #include <utility>
 
 #include <fmt/format.h>
@@ -35,30 +36,32 @@ DeviceError UsbError(const std::string& operation, int code) {
   return DeviceError(operation, code, libusb_error_name(code), libusb_strerror(code));
 }
 
+// "LIBUSB_ERROR_ACCESS: Access denied (insufficient permissions)" for messages and logs.
+std::string ErrorText(int code) {
+  return fmt::format("{}: {}", libusb_error_name(code), libusb_strerror(code));
+}
+
 DeviceError UsbError(const std::string& operation, int code, const std::string& detail) {
   return DeviceError(operation, code, libusb_error_name(code),
                      fmt::format("{} ({})", libusb_strerror(code), detail));
 }
 
-const char* TransferStatusName(int status) {
-  switch (status) {
-    case LIBUSB_TRANSFER_COMPLETED:
-      return "LIBUSB_TRANSFER_COMPLETED";
-    case LIBUSB_TRANSFER_ERROR:
-      return "LIBUSB_TRANSFER_ERROR";
-    case LIBUSB_TRANSFER_TIMED_OUT:
-      return "LIBUSB_TRANSFER_TIMED_OUT";
-    case LIBUSB_TRANSFER_CANCELLED:
-      return "LIBUSB_TRANSFER_CANCELLED";
-    case LIBUSB_TRANSFER_STALL:
-      return "LIBUSB_TRANSFER_STALL";
-    case LIBUSB_TRANSFER_NO_DEVICE:
-      return "LIBUSB_TRANSFER_NO_DEVICE";
-    case LIBUSB_TRANSFER_OVERFLOW:
-      return "LIBUSB_TRANSFER_OVERFLOW";
-  }
-  return "unknown transfer status";
-}
+// A completed transfer's status: its name, and the error code it stands for (0: none).
+struct TransferStatus {
+  int status;
+  const char* name;
+  int code;
+};
+constexpr TransferStatus kTransferStatuses[] = {
+    {LIBUSB_TRANSFER_COMPLETED, "LIBUSB_TRANSFER_COMPLETED", 0},
+    {LIBUSB_TRANSFER_ERROR, "LIBUSB_TRANSFER_ERROR", LIBUSB_ERROR_IO},
+    {LIBUSB_TRANSFER_TIMED_OUT, "LIBUSB_TRANSFER_TIMED_OUT", LIBUSB_ERROR_TIMEOUT},
+    // Cancelled by the caller; a cancellation at the deadline is a timeout (see Finish).
+    {LIBUSB_TRANSFER_CANCELLED, "LIBUSB_TRANSFER_CANCELLED", LIBUSB_ERROR_INTERRUPTED},
+    {LIBUSB_TRANSFER_STALL, "LIBUSB_TRANSFER_STALL", LIBUSB_ERROR_PIPE},
+    {LIBUSB_TRANSFER_NO_DEVICE, "LIBUSB_TRANSFER_NO_DEVICE", LIBUSB_ERROR_NO_DEVICE},
+    {LIBUSB_TRANSFER_OVERFLOW, "LIBUSB_TRANSFER_OVERFLOW", LIBUSB_ERROR_OVERFLOW},
+};
 
 const char* TransferTypeName(UsbTransferType type) {
   switch (type) {
@@ -66,8 +69,6 @@ const char* TransferTypeName(UsbTransferType type) {
       return "control";
     case UsbTransferType::kInterrupt:
       return "interrupt";
-    case UsbTransferType::kBulk:
-      return "bulk";
   }
   return "unknown";
 }
@@ -175,8 +176,7 @@ class LibusbTransport final : public UsbTransport {
         hotplug_registered_ = true;
       } else {
         reporter_.Log(LogLevel::kWarning,
-                      fmt::format("libusb hot-unplug notification unavailable: {}: {}",
-                                  libusb_error_name(h), libusb_strerror(h)));
+                      fmt::format("libusb hot-unplug notification unavailable: {}", ErrorText(h)));
       }
     }
   }
@@ -221,13 +221,10 @@ class LibusbTransport final : public UsbTransport {
   }
 
   UsbDevice* FindOpen(const UsbDeviceInfo& info) override {
-    for (LibusbDevice* open : open_) {
-      if (open->claimed() && open->info().bus == info.bus &&
-          open->info().port_path == info.port_path) {
-        return open;
-      }
-    }
-    return nullptr;
+    const auto open = std::find_if(open_.begin(), open_.end(), [&](const LibusbDevice* d) {
+      return d->claimed() && d->info().bus == info.bus && d->info().port_path == info.port_path;
+    });
+    return open == open_.end() ? nullptr : *open;
   }
 
   // Opens `device` just to read its strings into `info`; false (with info.open_error set) when
@@ -238,7 +235,7 @@ class LibusbTransport final : public UsbTransport {
     const int r = libusb_open(device, &handle);
     if (r != 0) {
       info.open_error = r;
-      info.open_error_text = fmt::format("{}: {}", libusb_error_name(r), libusb_strerror(r));
+      info.open_error_text = ErrorText(r);
       return false;
     }
     LibusbDevice open(*this, handle, info, -1);
@@ -249,19 +246,15 @@ class LibusbTransport final : public UsbTransport {
   std::unique_ptr<UsbDevice> Open(const UsbDeviceInfo& info, int interface_number) override {
     const std::string what = fmt::format("open {}", info.Describe());
     DeviceList devices(context_);
-    libusb_device* target = nullptr;
-    for (libusb_device* device : devices) {
-      if (libusb_get_bus_number(device) != info.bus) continue;
-      if (info.port_path.empty() ? libusb_get_device_address(device) != info.address
-                                 : PortPath(device) != info.port_path) {
-        continue;
-      }
-      target = device;
-      break;
-    }
-    if (target == nullptr) {
+    const auto found = std::find_if(devices.begin(), devices.end(), [&](libusb_device* device) {
+      return libusb_get_bus_number(device) == info.bus &&
+             (info.port_path.empty() ? libusb_get_device_address(device) == info.address
+                                     : PortPath(device) == info.port_path);
+    });
+    if (found == devices.end()) {
       throw UsbError(what, LIBUSB_ERROR_NO_DEVICE, "not attached any more");
     }
+    libusb_device* target = *found;
     if (OpenDevice(target) != nullptr && FindOpen(info) != nullptr) {
       throw UsbError(what, LIBUSB_ERROR_BUSY, "already open in this program");
     }
@@ -299,17 +292,12 @@ class LibusbTransport final : public UsbTransport {
       if (!device->connected()) {
         t.error = std::make_exception_ptr(
             UsbError(Operation(t), LIBUSB_ERROR_NO_DEVICE, "the device was unplugged"));
-        slots.push_back(std::move(slot));
-        continue;
-      }
-      slot->transfer = libusb_alloc_transfer(0);
-      if (slot->transfer == nullptr) {
+      } else if ((slot->transfer = libusb_alloc_transfer(0)) == nullptr) {
         t.error = std::make_exception_ptr(UsbError(Operation(t), LIBUSB_ERROR_NO_MEM));
-        slots.push_back(std::move(slot));
-        continue;
+      } else {
+        Fill(*slot, *device);
+        max_timeout_ms = std::max(max_timeout_ms, t.timeout_ms);
       }
-      Fill(*slot, *device);
-      max_timeout_ms = std::max(max_timeout_ms, t.timeout_ms);
       slots.push_back(std::move(slot));
     }
     for (auto& slot : slots) {
@@ -365,10 +353,10 @@ class LibusbTransport final : public UsbTransport {
   }
 
   const LibusbDevice* OpenDevice(libusb_device* device) const {
-    for (const LibusbDevice* open : open_) {
-      if (open->claimed() && open->device() == device) return open;
-    }
-    return nullptr;
+    const auto open = std::find_if(open_.begin(), open_.end(), [&](const LibusbDevice* d) {
+      return d->claimed() && d->device() == device;
+    });
+    return open == open_.end() ? nullptr : *open;
   }
 
   void MarkGone(LibusbDevice* device) {
@@ -414,14 +402,9 @@ class LibusbTransport final : public UsbTransport {
     }
     slot.buffer.assign(static_cast<std::size_t>(bytes), 0);
     if (!t.in && bytes > 0) std::memcpy(slot.buffer.data(), t.data.data(), t.data.size());
-    if (t.type == UsbTransferType::kInterrupt) {
-      libusb_fill_interrupt_transfer(slot.transfer, device.handle(), t.endpoint, slot.buffer.data(),
-                                     bytes, &OnTransferDone, &slot,
-                                     static_cast<unsigned>(t.timeout_ms));
-    } else {
-      libusb_fill_bulk_transfer(slot.transfer, device.handle(), t.endpoint, slot.buffer.data(),
-                                bytes, &OnTransferDone, &slot, static_cast<unsigned>(t.timeout_ms));
-    }
+    libusb_fill_interrupt_transfer(slot.transfer, device.handle(), t.endpoint, slot.buffer.data(),
+                                   bytes, &OnTransferDone, &slot,
+                                   static_cast<unsigned>(t.timeout_ms));
   }
 
   // Runs libusb's event loop until every submitted transfer is back. libusb cancels each transfer
@@ -452,8 +435,7 @@ class LibusbTransport final : public UsbTransport {
       tv.tv_usec = static_cast<suseconds_t>((wait_ns % 1'000'000'000) / 1000);
       const int r = libusb_handle_events_timeout_completed(context_, &tv, nullptr);
       if (r != 0 && r != LIBUSB_ERROR_INTERRUPTED && r != LIBUSB_ERROR_TIMEOUT) {
-        reporter_.Log(LogLevel::kWarning, fmt::format("libusb_handle_events: {}: {}",
-                                                      libusb_error_name(r), libusb_strerror(r)));
+        reporter_.Log(LogLevel::kWarning, fmt::format("libusb_handle_events: {}", ErrorText(r)));
       }
     }
   }
@@ -461,34 +443,18 @@ class LibusbTransport final : public UsbTransport {
   void Finish(Slot& slot) {
     UsbTransfer& t = *slot.request;
     t.complete_ns = slot.complete_ns;
-    auto* device = static_cast<LibusbDevice*>(t.device);
-    int code = 0;
-    switch (slot.status) {
-      case LIBUSB_TRANSFER_COMPLETED:
-        break;
-      case LIBUSB_TRANSFER_TIMED_OUT:
-        code = LIBUSB_ERROR_TIMEOUT;
-        break;
-      case LIBUSB_TRANSFER_STALL:
-        code = LIBUSB_ERROR_PIPE;
-        break;
-      case LIBUSB_TRANSFER_NO_DEVICE:
-        code = LIBUSB_ERROR_NO_DEVICE;
-        MarkGone(device);
-        break;
-      case LIBUSB_TRANSFER_OVERFLOW:
-        code = LIBUSB_ERROR_OVERFLOW;
-        break;
-      case LIBUSB_TRANSFER_CANCELLED:
-        code = slot.cancelled_by_deadline ? LIBUSB_ERROR_TIMEOUT : LIBUSB_ERROR_INTERRUPTED;
-        break;
-      default:
-        code = LIBUSB_ERROR_IO;
-        break;
+    const auto known =
+        std::find_if(std::begin(kTransferStatuses), std::end(kTransferStatuses),
+                     [&](const TransferStatus& s) { return s.status == slot.status; });
+    const bool listed = known != std::end(kTransferStatuses);
+    int code = listed ? known->code : LIBUSB_ERROR_IO;
+    if (slot.status == LIBUSB_TRANSFER_CANCELLED && slot.cancelled_by_deadline) {
+      code = LIBUSB_ERROR_TIMEOUT;
     }
+    if (code == LIBUSB_ERROR_NO_DEVICE) MarkGone(static_cast<LibusbDevice*>(t.device));
     if (code != 0) {
-      t.error =
-          std::make_exception_ptr(UsbError(Operation(t), code, TransferStatusName(slot.status)));
+      t.error = std::make_exception_ptr(
+          UsbError(Operation(t), code, listed ? known->name : "unknown transfer status"));
       return;
     }
     const std::size_t offset =
@@ -506,18 +472,19 @@ class LibusbTransport final : public UsbTransport {
 
   // The string descriptors are read through Run, like every other transfer, so that a wedged
   // device cannot block the listing past string_timeout_ms.
+  std::vector<std::uint8_t> ReadStringDescriptor(LibusbDevice& device, std::uint8_t index,
+                                                 std::uint16_t language, const std::string& what) {
+    const ControlSetup setup{0x80, LIBUSB_REQUEST_GET_DESCRIPTOR,
+                             static_cast<std::uint16_t>((LIBUSB_DT_STRING << 8) | index), language};
+    UsbTransfer t = UsbTransfer::ControlIn(device, setup, 255, options_.string_timeout_ms, what);
+    RunOne(t);
+    return t.data;
+  }
+
   std::string ReadString(LibusbDevice& device, std::uint8_t index, std::uint16_t language) {
     if (index == 0) return {};
-    constexpr ControlSetup kGetDescriptor{0x80, LIBUSB_REQUEST_GET_DESCRIPTOR, 0, 0};
-    ControlSetup setup = kGetDescriptor;
-    setup.value = static_cast<std::uint16_t>((LIBUSB_DT_STRING << 8) | index);
-    setup.index = language;
-    std::vector<UsbTransfer> batch;
-    batch.push_back(UsbTransfer::ControlIn(device, setup, 255, options_.string_timeout_ms,
-                                           fmt::format("GET_DESCRIPTOR string {}", index)));
-    Run(batch);
-    batch.front().Check();
-    const auto& d = batch.front().data;
+    const auto d = ReadStringDescriptor(device, index, language,
+                                        fmt::format("GET_DESCRIPTOR string {}", index));
     if (d.size() < 2 || d[1] != LIBUSB_DT_STRING) return {};
     const std::size_t end = std::min<std::size_t>(d.size(), d[0]);
     std::string text;
@@ -532,14 +499,7 @@ class LibusbTransport final : public UsbTransport {
                    UsbDeviceInfo& info) {
     try {
       // String 0 lists the languages; use the first.
-      constexpr ControlSetup kGetLanguages{0x80, LIBUSB_REQUEST_GET_DESCRIPTOR,
-                                           LIBUSB_DT_STRING << 8, 0};
-      std::vector<UsbTransfer> batch;
-      batch.push_back(UsbTransfer::ControlIn(device, kGetLanguages, 255, options_.string_timeout_ms,
-                                             "GET_DESCRIPTOR string languages"));
-      Run(batch);
-      batch.front().Check();
-      const auto& d = batch.front().data;
+      const auto d = ReadStringDescriptor(device, 0, 0, "GET_DESCRIPTOR string languages");
       const std::uint16_t language =
           d.size() >= 4 ? static_cast<std::uint16_t>(d[2] | (d[3] << 8)) : 0x0409;
       info.manufacturer = ReadString(device, descriptor.iManufacturer, language);

@@ -8,9 +8,8 @@ namespace {
 std::string CommandText(RelayCommand command, int relay) {
   switch (command) {
     case RelayCommand::kOn:
-      return fmt::format("relay {} on", relay);
     case RelayCommand::kOff:
-      return fmt::format("relay {} off", relay);
+      return fmt::format("relay {} {}", relay, command == RelayCommand::kOn ? "on" : "off");
     case RelayCommand::kAllOn:
       return "all relays on";
     case RelayCommand::kAllOff:

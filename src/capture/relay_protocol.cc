@@ -1,5 +1,8 @@
 #include "rtcal/capture/relay_protocol.h"
 
+#include <algorithm>
+#include <iterator>
+
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
@@ -7,10 +10,20 @@
 namespace rtcal::capture {
 namespace {
 
-constexpr std::uint8_t kByteOn = 0xFF;
-constexpr std::uint8_t kByteOff = 0xFD;
-constexpr std::uint8_t kByteAllOn = 0xFE;
-constexpr std::uint8_t kByteAllOff = 0xFC;
+// The command byte (byte 0 of the report) of each command.
+struct CommandByte {
+  RelayCommand command;
+  std::uint8_t byte;
+};
+constexpr CommandByte kCommandBytes[] = {{RelayCommand::kOn, 0xFF},
+                                         {RelayCommand::kOff, 0xFD},
+                                         {RelayCommand::kAllOn, 0xFE},
+                                         {RelayCommand::kAllOff, 0xFC}};
+
+// On and off name their relay in byte 1; the all-relay commands leave it 0.
+bool NamesRelay(RelayCommand command) {
+  return command == RelayCommand::kOn || command == RelayCommand::kOff;
+}
 
 void CheckRelay(int relay) {
   if (relay < 1 || relay > kRelayMaxChannels) {
@@ -34,48 +47,29 @@ std::uint8_t AllRelaysMask(int channels) {
 
 RelayReport EncodeRelaySwitch(RelayCommand command, int relay) {
   RelayReport report{};
-  switch (command) {
-    case RelayCommand::kOn:
-      CheckRelay(relay);
-      report[0] = kByteOn;
-      report[1] = static_cast<std::uint8_t>(relay);
-      break;
-    case RelayCommand::kOff:
-      CheckRelay(relay);
-      report[0] = kByteOff;
-      report[1] = static_cast<std::uint8_t>(relay);
-      break;
-    case RelayCommand::kAllOn:
-      report[0] = kByteAllOn;
-      break;
-    case RelayCommand::kAllOff:
-      report[0] = kByteAllOff;
-      break;
+  for (const CommandByte& c : kCommandBytes) {
+    if (c.command == command) report[0] = c.byte;
+  }
+  if (NamesRelay(command)) {
+    CheckRelay(relay);
+    report[1] = static_cast<std::uint8_t>(relay);
   }
   return report;
 }
 
 RelaySwitch DecodeRelaySwitch(const RelayReport& report) {
-  RelaySwitch decoded;
-  switch (report[0]) {
-    case kByteOn:
-      decoded.command = RelayCommand::kOn;
-      break;
-    case kByteOff:
-      decoded.command = RelayCommand::kOff;
-      break;
-    case kByteAllOn:
-      decoded.command = RelayCommand::kAllOn;
-      return decoded;
-    case kByteAllOff:
-      decoded.command = RelayCommand::kAllOff;
-      return decoded;
-    default:
-      throw InvalidArgumentError("relay command byte 0", "0xFF, 0xFD, 0xFE or 0xFC",
-                                 fmt::format("0x{:02X}", report[0]));
+  const auto known = std::find_if(std::begin(kCommandBytes), std::end(kCommandBytes),
+                                  [&](const CommandByte& c) { return c.byte == report[0]; });
+  if (known == std::end(kCommandBytes)) {
+    throw InvalidArgumentError("relay command byte 0", "0xFF, 0xFD, 0xFE or 0xFC",
+                               fmt::format("0x{:02X}", report[0]));
   }
-  CheckRelay(report[1]);
-  decoded.relay = report[1];
+  RelaySwitch decoded;
+  decoded.command = known->command;
+  if (NamesRelay(decoded.command)) {
+    CheckRelay(report[1]);
+    decoded.relay = report[1];
+  }
   return decoded;
 }
 

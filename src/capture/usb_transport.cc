@@ -29,11 +29,6 @@ void SleepUntilMonotonicNs(std::int64_t when_ns) noexcept {
   }
 }
 
-bool HasUsbErrorCode(const std::exception& error, UsbErrorCode code) noexcept {
-  const auto* device_error = dynamic_cast<const DeviceError*>(&error);
-  return device_error != nullptr && device_error->code() == static_cast<int>(code);
-}
-
 const char* UdevRuleHint() noexcept {
   return "Give your user access to the relay boards with a udev rule, as root:\n"
          "  echo 'SUBSYSTEM==\"usb\", ATTRS{idVendor}==\"16c0\", ATTRS{idProduct}==\"05df\", "
@@ -51,21 +46,6 @@ std::string UsbDeviceInfo::Describe() const {
   return text;
 }
 
-UsbTransfer UsbTransfer::ControlOut(UsbDevice& device, ControlSetup setup,
-                                    std::vector<std::uint8_t> payload, int timeout_ms,
-                                    std::string what) {
-  UsbTransfer t;
-  t.device = &device;
-  t.type = UsbTransferType::kControl;
-  t.setup = setup;
-  t.in = false;
-  t.data = std::move(payload);
-  t.length = static_cast<int>(t.data.size());
-  t.timeout_ms = timeout_ms;
-  t.what = std::move(what);
-  return t;
-}
-
 UsbTransfer UsbTransfer::ControlIn(UsbDevice& device, ControlSetup setup, int length,
                                    int timeout_ms, std::string what) {
   UsbTransfer t;
@@ -79,14 +59,22 @@ UsbTransfer UsbTransfer::ControlIn(UsbDevice& device, ControlSetup setup, int le
   return t;
 }
 
-namespace {
+UsbTransfer UsbTransfer::ControlOut(UsbDevice& device, ControlSetup setup,
+                                    std::vector<std::uint8_t> payload, int timeout_ms,
+                                    std::string what) {
+  UsbTransfer t = ControlIn(device, setup, static_cast<int>(payload.size()), timeout_ms,
+                            std::move(what));
+  t.in = false;
+  t.data = std::move(payload);
+  return t;
+}
 
-UsbTransfer EndpointTransfer(UsbTransferType type, UsbDevice& device, std::uint8_t endpoint,
-                             std::vector<std::uint8_t> payload, int length, int timeout_ms,
-                             std::string what) {
+UsbTransfer UsbTransfer::Interrupt(UsbDevice& device, std::uint8_t endpoint,
+                                   std::vector<std::uint8_t> payload, int length, int timeout_ms,
+                                   std::string what) {
   UsbTransfer t;
   t.device = &device;
-  t.type = type;
+  t.type = UsbTransferType::kInterrupt;
   t.endpoint = endpoint;
   t.in = (endpoint & 0x80) != 0;
   t.data = std::move(payload);
@@ -96,28 +84,8 @@ UsbTransfer EndpointTransfer(UsbTransferType type, UsbDevice& device, std::uint8
   return t;
 }
 
-}  // namespace
-
-UsbTransfer UsbTransfer::Interrupt(UsbDevice& device, std::uint8_t endpoint,
-                                   std::vector<std::uint8_t> payload, int length, int timeout_ms,
-                                   std::string what) {
-  return EndpointTransfer(UsbTransferType::kInterrupt, device, endpoint, std::move(payload), length,
-                          timeout_ms, std::move(what));
-}
-
-UsbTransfer UsbTransfer::Bulk(UsbDevice& device, std::uint8_t endpoint,
-                              std::vector<std::uint8_t> payload, int length, int timeout_ms,
-                              std::string what) {
-  return EndpointTransfer(UsbTransferType::kBulk, device, endpoint, std::move(payload), length,
-                          timeout_ms, std::move(what));
-}
-
 void UsbTransfer::Check() const {
   if (error) std::rethrow_exception(error);
-}
-
-void CheckAll(const std::vector<UsbTransfer>& transfers) {
-  for (const auto& t : transfers) t.Check();
 }
 
 UsbDevice::~UsbDevice() = default;

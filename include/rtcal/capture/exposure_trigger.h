@@ -82,8 +82,6 @@ class RTCAL_EXPORT ExposureTrigger {
  public:
   virtual ~ExposureTrigger();
 
-  /// The cameras one Fire exposes, in order.
-  virtual std::vector<std::string> cameras() const = 0;
   /// Exposes every camera once, as simultaneously as the hardware allows. Device faults are
   /// returned in `FireResult::error`, after the exposures that did happen were put in `events`;
   /// throws only for misuse (`InvalidArgumentError`).
@@ -117,7 +115,6 @@ class RTCAL_EXPORT RelayTrigger : public ExposureTrigger {
                const Reporter& reporter = {});
   ~RelayTrigger() override;
 
-  std::vector<std::string> cameras() const override;
   FireResult Fire() override;
 
  private:

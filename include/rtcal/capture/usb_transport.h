@@ -53,9 +53,6 @@ enum class UsbErrorCode : int {
   kOther = -99,         ///< Other error.
 };
 
-/// True when `error` is a `DeviceError` carrying `code`.
-RTCAL_EXPORT bool HasUsbErrorCode(const std::exception& error, UsbErrorCode code) noexcept;
-
 /// The udev rule that lets a non-root user open the dcttech relay boards, for messages after
 /// `UsbErrorCode::kAccess`.
 RTCAL_EXPORT const char* UdevRuleHint() noexcept;
@@ -101,7 +98,7 @@ struct RTCAL_EXPORT UsbDeviceInfo {
 class UsbDevice;
 
 /// What kind of transfer `UsbTransfer` is.
-enum class UsbTransferType { kControl, kInterrupt, kBulk };
+enum class UsbTransferType { kControl, kInterrupt };
 
 /// One transfer of a batch: the request, and after `UsbTransport::Run` its outcome.
 struct RTCAL_EXPORT UsbTransfer {
@@ -109,7 +106,7 @@ struct RTCAL_EXPORT UsbTransfer {
   UsbDevice* device = nullptr;  ///< Borrowed; must be open on the transport that runs it.
   UsbTransferType type = UsbTransferType::kControl;
   ControlSetup setup;              ///< Control transfers only.
-  std::uint8_t endpoint = 0;       ///< Interrupt/bulk only; bit 7 set for IN.
+  std::uint8_t endpoint = 0;       ///< Interrupt only; bit 7 set for IN.
   bool in = false;                 ///< Direction: device to host.
   std::vector<std::uint8_t> data;  ///< OUT: the payload. IN: resized to `length` on submit.
   int length = 0;                  ///< IN: bytes asked for.
@@ -133,10 +130,6 @@ struct RTCAL_EXPORT UsbTransfer {
   static UsbTransfer Interrupt(UsbDevice& device, std::uint8_t endpoint,
                                std::vector<std::uint8_t> payload, int length, int timeout_ms,
                                std::string what = {});
-  /// A bulk transfer; as Interrupt.
-  static UsbTransfer Bulk(UsbDevice& device, std::uint8_t endpoint,
-                          std::vector<std::uint8_t> payload, int length, int timeout_ms,
-                          std::string what = {});
 
   /// Rethrows `error` when set.
   void Check() const;
@@ -194,8 +187,5 @@ class RTCAL_EXPORT UsbTransport {
  protected:
   UsbTransport() = default;
 };
-
-/// Rethrows the first error among `transfers`, if any.
-RTCAL_EXPORT void CheckAll(const std::vector<UsbTransfer>& transfers);
 
 }  // namespace rtcal::capture
