@@ -2,6 +2,7 @@
 
 #include <exception>
 
+#include <CLI/CLI.hpp>
 #include <fmt/ostream.h>
 
 #include "rtcal/core/error.h"
@@ -28,6 +29,17 @@ int ExitCodeFor(ErrorKind kind) {
 }
 
 }  // namespace
+
+std::optional<int> ParseCommandLine(CLI::App& app, const std::function<void()>& parse,
+                                    std::ostream& out, std::ostream& err) {
+  try {
+    parse();
+  } catch (const CLI::ParseError& e) {
+    // Help and the version reach here too, as "errors" whose exit code is 0.
+    return app.exit(e, out, err) == 0 ? kExitSuccess : kExitUsage;
+  }
+  return std::nullopt;
+}
 
 int RunGuarded(std::string_view program, const std::function<int()>& command, std::ostream& err) {
   try {

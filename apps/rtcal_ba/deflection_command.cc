@@ -1,5 +1,3 @@
-#include "deflection_command.h"
-
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -16,6 +14,7 @@
 #include "rtcal/deflection/epoch_set.h"
 #include "rtcal/deflection/wing_simulation.h"
 
+#include "commands.h"
 #include "exit_codes.h"
 
 namespace rtcal::app {
@@ -67,10 +66,7 @@ int RunDeflection(const DeflectionArguments& args) {
 
 int RunDeflectionSim(const std::string& scenario_path, const std::string& output) {
   const deflection::WingScenario scenario = deflection::ReadWingScenario(scenario_path);
-  std::filesystem::path directory = output.empty()
-                                        ? std::filesystem::path(scenario_path).parent_path()
-                                        : std::filesystem::path(output);
-  if (directory.empty()) directory = ".";
+  const std::filesystem::path directory = OutputOrBeside(output, scenario_path);
   const deflection::SimulatedWing wing = deflection::SimulateWing(scenario);
   deflection::WriteSimulatedWing(wing, directory);
   fmt::print("{}: {} epochs ({} dynamic), {} points per epoch\n", scenario.name,
@@ -86,9 +82,8 @@ void AddDeflectionCommands(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<DeflectionArguments>();
   CLI::App* command = app.add_subcommand(
       "deflection", "Deflection measurement: displacements between epochs of a model under load");
-  command->add_option("epochs", args->epochs, "epoch file (schema: rtcal/deflection/epoch_set.h)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  AddInputFile(command, "epochs", args->epochs,
+               "epoch file (schema: rtcal/deflection/epoch_set.h)");
   command->add_option("-o,--output", args->output,
                       "report directory (default: 'deflection' beside the epoch file)");
   command
@@ -100,12 +95,8 @@ void AddDeflectionCommands(CLI::App& app, std::function<int()>& run) {
   auto scenario = std::make_shared<std::pair<std::string, std::string>>();
   CLI::App* sim = app.add_subcommand(
       "deflection-sim", "Simulate the epochs of a wing-deflection scenario with known truth");
-  sim->add_option("scenario", scenario->first,
-                  "scenario file (schema: rtcal/deflection/wing_simulation.h)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  sim->add_option("-o,--output", scenario->second,
-                  "output directory (default: the scenario's directory)");
+  AddScenarioArguments(sim, scenario->first, scenario->second,
+                       "scenario file (schema: rtcal/deflection/wing_simulation.h)");
   sim->callback([scenario, &run] {
     run = [scenario] { return RunDeflectionSim(scenario->first, scenario->second); };
   });

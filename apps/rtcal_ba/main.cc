@@ -8,14 +8,9 @@
 
 #include "rtcal/core/version.h"
 
-#include "deflection_command.h"
+#include "commands.h"
 #include "exit_codes.h"
-#include "project_command.h"
-#include "range_command.h"
 #include "run_guarded.h"
-#include "sim_command.h"
-#include "study_command.h"
-#include "surface_command.h"
 
 namespace {
 
@@ -43,17 +38,9 @@ int Main(int argc, char** argv) {
   rtcal::app::AddDeflectionCommands(app, run);
   rtcal::app::AddRangeCommands(app, run);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return rtcal::app::kExitUsage;
+  if (const auto exit_code = rtcal::app::ParseCommandLine(
+          app, [&] { app.parse(argc, argv); }, std::cout, std::cerr)) {
+    return *exit_code;
   }
 
   if (run) return run();

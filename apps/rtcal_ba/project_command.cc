@@ -1,5 +1,3 @@
-#include "project_command.h"
-
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -13,8 +11,8 @@
 #include "rtcal/pipeline/run_project.h"
 #include "rtcal/report/project_report.h"
 
+#include "commands.h"
 #include "exit_codes.h"
-#include "surface_summary.h"
 
 namespace rtcal::app {
 namespace {
@@ -65,12 +63,7 @@ void PrintSummary(const io::Project& project, const pipeline::ProjectRun& run) {
              ShowLength(s.rms_point_sigma_m, unit, 2), s.relative_precision);
   if (run.surface) {
     const auto& analysis = run.surface->analysis;
-    const auto& fit = analysis.best_fit;
-    fmt::print(
-        "  best-fit focal length   {:.4f} m ± {:.4f} m  ({:.3f} ft ± {:.3f} ft), design {:.4f} m\n",
-        fit.paraboloid.focal_length_m, fit.standard_errors[surface::kFocalLength],
-        fit.paraboloid.focal_length_m / kFoot, fit.standard_errors[surface::kFocalLength] / kFoot,
-        project.surface->analysis.design_focal_length_m);
+    PrintBestFitFocalLength(analysis.best_fit, project.surface->analysis.design_focal_length_m);
     if (project.surface->reference_focal_length_m) {
       const double reference = *project.surface->reference_focal_length_m;
       fmt::print("  published focal length  {:.4f} m ({:.3f} ft){}\n", reference, reference / kFoot,

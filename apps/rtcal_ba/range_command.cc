@@ -1,5 +1,3 @@
-#include "range_command.h"
-
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -13,6 +11,7 @@
 #include "rtcal/range/range_file.h"
 #include "rtcal/range/range_simulation.h"
 
+#include "commands.h"
 #include "exit_codes.h"
 
 namespace rtcal::app {
@@ -73,9 +72,7 @@ int RunRange(const RangeArguments& args) {
 
 int RunRangeSim(const RangeSimArguments& args) {
   const range::RangeScenario scenario = range::ReadRangeScenario(args.scenario);
-  fs::path directory =
-      args.output.empty() ? fs::path(args.scenario).parent_path() : fs::path(args.output);
-  if (directory.empty()) directory = ".";
+  const fs::path directory = OutputOrBeside(args.output, args.scenario);
   const std::uint64_t seed = args.seed.value_or(scenario.seed);
   const range::SimulatedRange simulated = range::SimulateRange(scenario, seed);
   const auto written = range::WriteSimulatedRange(scenario, simulated, directory);
@@ -94,9 +91,7 @@ void AddRangeCommands(CLI::App& app, std::function<int()>& run) {
       "range",
       "Triangulate a moving target from a range file (rtcal_range: 1), smooth the "
       "track, evaluate other instruments and write the report");
-  command->add_option("range_file", args->file, "range file (schema: docs/range.md)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  AddInputFile(command, "range_file", args->file, "range file (schema: docs/range.md)");
   command->add_option("-o,--output", args->output, "report directory (default: range-report)");
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   command->callback([args, &run] { run = [args] { return RunRange(*args); }; });
@@ -104,11 +99,8 @@ void AddRangeCommands(CLI::App& app, std::function<int()>& run) {
   auto sim = std::make_shared<RangeSimArguments>();
   CLI::App* sim_command = app.add_subcommand(
       "range-sim", "Write the simulated range of a scenario (rtcal_range_scenario: 1)");
-  sim_command->add_option("scenario", sim->scenario, "scenario file (see docs/range.md)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  sim_command->add_option("-o,--output", sim->output,
-                          "output directory (default: the scenario's directory)");
+  AddScenarioArguments(sim_command, sim->scenario, sim->output,
+                       "scenario file (see docs/range.md)");
   sim_command->add_option("--seed", sim->seed, "seed (default: the scenario's)");
   sim_command->callback([sim, &run] { run = [sim] { return RunRangeSim(*sim); }; });
 }

@@ -1,5 +1,3 @@
-#include "sim_command.h"
-
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -12,6 +10,7 @@
 #include "rtcal/sim/scenario.h"
 #include "rtcal/sim/simulate.h"
 
+#include "commands.h"
 #include "exit_codes.h"
 
 namespace rtcal::app {
@@ -25,10 +24,7 @@ struct SimArguments {
 
 int RunSim(const SimArguments& args) {
   const sim::Scenario scenario = sim::ReadScenario(args.scenario);
-  std::filesystem::path directory = args.output.empty()
-                                        ? std::filesystem::path(args.scenario).parent_path()
-                                        : std::filesystem::path(args.output);
-  if (directory.empty()) directory = ".";
+  const std::filesystem::path directory = OutputOrBeside(args.output, args.scenario);
   if (!args.quiet) {
     fmt::print(std::cerr, "rtcal_ba sim: {} (seed {})\n", scenario.name, scenario.seed);
   }
@@ -61,11 +57,8 @@ void AddSimCommand(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<SimArguments>();
   CLI::App* command = app.add_subcommand(
       "sim", "Simulate a calibration project with known truth from a scenario file (YAML)");
-  command->add_option("scenario", args->scenario, "scenario file (schema: rtcal/sim/scenario.h)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  command->add_option("-o,--output", args->output,
-                      "output directory (default: the scenario's directory)");
+  AddScenarioArguments(command, args->scenario, args->output,
+                       "scenario file (schema: rtcal/sim/scenario.h)");
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   command->callback([args, &run] { run = [args] { return RunSim(*args); }; });
 }

@@ -1,5 +1,3 @@
-#include "study_command.h"
-
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -17,6 +15,7 @@
 #include "rtcal/study/accuracy_studies.h"
 #include "rtcal/study/study_report.h"
 
+#include "commands.h"
 #include "exit_codes.h"
 
 namespace rtcal::app {

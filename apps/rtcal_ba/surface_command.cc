@@ -1,5 +1,3 @@
-#include "surface_command.h"
-
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -15,8 +13,8 @@
 #include "rtcal/report/surface_report.h"
 #include "rtcal/surface/surface_analysis.h"
 
+#include "commands.h"
 #include "exit_codes.h"
-#include "surface_summary.h"
 
 namespace rtcal::app {
 namespace {
@@ -60,11 +58,7 @@ int RunSurface(const SurfaceArguments& args) {
   std::string blunders;
   for (const auto& id : fit.blunders) blunders += (blunders.empty() ? "" : " ") + id;
   fmt::print("{}\n", job.name);
-  fmt::print(
-      "  best-fit focal length   {:.4f} m ± {:.4f} m  ({:.3f} ft ± {:.3f} ft), design {:.4f} m\n",
-      fit.paraboloid.focal_length_m, fit.standard_errors[surface::kFocalLength],
-      fit.paraboloid.focal_length_m / kFoot, fit.standard_errors[surface::kFocalLength] / kFoot,
-      job.analysis.design_focal_length_m);
+  PrintBestFitFocalLength(fit, job.analysis.design_focal_length_m);
   bool weighted = false;
   for (const auto& p : points) weighted |= p.covariance_m2.has_value();
   weighted &= job.analysis.best_fit.use_point_covariances;
@@ -95,9 +89,7 @@ void AddSurfaceCommand(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<SurfaceArguments>();
   CLI::App* command = app.add_subcommand(
       "surface", "Fit and analyse a measured reflector surface described by a job file (YAML)");
-  command->add_option("job", args->job, "surface job file (schema: rtcal/io/surface_job.h)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  AddInputFile(command, "job", args->job, "surface job file (schema: rtcal/io/surface_job.h)");
   command->add_option("-o,--output", args->output,
                       "output directory (default: the job's output.directory)");
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");

@@ -20,6 +20,7 @@
 #include "rtcal/core/version.h"
 
 #include "exit_codes.h"
+#include "run_guarded.h"
 
 namespace rtcal::app {
 namespace {
@@ -348,17 +349,9 @@ int RunCaptureCli(const std::vector<std::string>& args, std::ostream& out, std::
   show->add_option("file", log_to_list, "the exposure log")->required();
 
   std::vector<std::string> reversed(args.rbegin(), args.rend() - (args.empty() ? 0 : 1));
-  try {
-    app.parse(reversed);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e, out, err);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e, out, err);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e, out, err);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e, out, err);
-    return kExitUsage;
+  if (const auto exit_code = ParseCommandLine(
+          app, [&] { app.parse(reversed); }, out, err)) {
+    return *exit_code;
   }
 
   Session session(options, out, err);

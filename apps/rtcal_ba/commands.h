@@ -1,0 +1,78 @@
+#pragma once
+
+/// \file
+/// The subcommands of `rtcal_ba`, each added to the CLI11 app by its `Add…` function (its own
+/// source file), and what they share. Each `Add…` sets `run` to the chosen command's body.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "rtcal/core/units.h"
+#include "rtcal/surface/surface_analysis.h"
+
+namespace rtcal::app {
+
+/// Adds the main job, `rtcal_ba PROJECT [--output DIR] [--force] [--quiet]`, to `app` as its
+/// positional argument; `run` is set to the job's body when a project is given.
+void AddProjectCommand(CLI::App& app, std::function<int()>& run);
+
+/// Adds `rtcal_ba surface JOB.yaml [--output DIR]` to `app`; `run` is set to the command's body
+/// when the subcommand is chosen.
+void AddSurfaceCommand(CLI::App& app, std::function<int()>& run);
+
+/// Adds `rtcal_ba sim SCENARIO [--output DIR]` to `app`: simulates the scenario
+/// (rtcal/sim/scenario.h) and writes project.yaml, its measurement files and truth.json
+/// (rtcal/sim/simulate.h) into DIR, by default the scenario's directory. `run` is set to the
+/// command's body when the subcommand is chosen.
+void AddSimCommand(CLI::App& app, std::function<int()>& run);
+
+/// Adds `rtcal_ba study NAME [--trials N] [--modern-trials N] [--scaling-trials N] [--threads N] [--calib DIR]
+/// [--output DIR] [--quiet]` to `app`: runs the accuracy study NAME (paper-1959,
+/// axes-from-shape, modern-network, or all; rtcal/study/accuracy_studies.h) and writes its
+/// tables and plots (rtcal/study/study_report.h) into DIR, by default docs/studies. `run` is set
+/// to the command's body when the subcommand is chosen.
+void AddStudyCommand(CLI::App& app, std::function<int()>& run);
+
+/// Adds `rtcal_ba deflection EPOCHS [--output DIR] [--alpha A] [--quiet]` (the deflection
+/// analysis of an epoch set, rtcal/deflection/deflection_analysis.h, and its report in DIR, by
+/// default `deflection` beside the epoch file) and `rtcal_ba deflection-sim SCENARIO [--output
+/// DIR]` (the simulated epochs of a wing scenario, rtcal/deflection/wing_simulation.h, by default
+/// into the scenario's directory) to `app`. `run` is set to the chosen command's body.
+void AddDeflectionCommands(CLI::App& app, std::function<int()>& run);
+
+/// Adds `rtcal_ba range RANGE_FILE [--output DIR] [--quiet]` (triangulate, smooth, evaluate and
+/// write the report; rtcal/range/range_file.h) and `rtcal_ba range-sim SCENARIO [--output DIR]
+/// [--seed N]` (write the simulated range of a scenario; rtcal/range/range_simulation.h) to
+/// `app`. `run` is set to the chosen command's body.
+void AddRangeCommands(CLI::App& app, std::function<int()>& run);
+
+// --- What the commands share ------------------------------------------------------------------
+
+/// The required first argument of a subcommand: a file that exists.
+void AddInputFile(CLI::App* command, const std::string& name, std::string& path,
+                  const std::string& description);
+
+/// A simulation's arguments: its scenario file, and `-o,--output` for the directory it writes
+/// into (by default the scenario's, see `OutputOrBeside`).
+void AddScenarioArguments(CLI::App* command, std::string& scenario, std::string& output,
+                          const std::string& description);
+
+/// Where a simulation writes: `output` when given, else the directory of `input` ("." for a file
+/// named without one).
+std::filesystem::path OutputOrBeside(const std::string& output, const std::string& input);
+
+/// A length in `unit` with its symbol, for the terminal.
+std::string ShowLength(double metres, LengthUnit unit, int decimals = 1);
+
+/// Prints the best-fit paraboloid's focal length with its standard error (m and ft) beside the
+/// design's, as both front ends show it.
+void PrintBestFitFocalLength(const surface::ParaboloidFit& fit, double design_focal_length_m);
+
+/// Prints the surface figures both front ends show: RMS axial/normal/half-path and D/RMS on each
+/// axes choice, and the Ruze gain loss per frequency.
+void PrintSurfaceFigures(const surface::SurfaceAnalysis& analysis, LengthUnit unit);
+
+}  // namespace rtcal::app

@@ -1,0 +1,51 @@
+#include <fmt/format.h>
+
+#include "commands.h"
+
+namespace rtcal::app {
+
+void AddInputFile(CLI::App* command, const std::string& name, std::string& path,
+                  const std::string& description) {
+  command->add_option(name, path, description)->required()->check(CLI::ExistingFile);
+}
+
+void AddScenarioArguments(CLI::App* command, std::string& scenario, std::string& output,
+                          const std::string& description) {
+  AddInputFile(command, "scenario", scenario, description);
+  command->add_option("-o,--output", output,
+                      "output directory (default: the scenario's directory)");
+}
+
+std::filesystem::path OutputOrBeside(const std::string& output, const std::string& input) {
+  const std::filesystem::path directory =
+      output.empty() ? std::filesystem::path(input).parent_path() : std::filesystem::path(output);
+  return directory.empty() ? std::filesystem::path(".") : directory;
+}
+
+std::string ShowLength(double metres, LengthUnit unit, int decimals) {
+  return fmt::format("{:.{}f} {}", metres / MetresPer(unit), decimals, LengthUnitSymbol(unit));
+}
+
+void PrintBestFitFocalLength(const surface::ParaboloidFit& fit, double design_focal_length_m) {
+  fmt::print(
+      "  best-fit focal length   {:.4f} m ± {:.4f} m  ({:.3f} ft ± {:.3f} ft), design {:.4f} m\n",
+      fit.paraboloid.focal_length_m, fit.standard_errors[surface::kFocalLength],
+      fit.paraboloid.focal_length_m / kFoot, fit.standard_errors[surface::kFocalLength] / kFoot,
+      design_focal_length_m);
+}
+
+void PrintSurfaceFigures(const surface::SurfaceAnalysis& analysis, LengthUnit unit) {
+  auto figures = [&](const char* name, const surface::AxesDeviations& d) {
+    fmt::print("  {:<24}RMS axial {}, normal {}, half-path {}; D/RMS {:.0f}\n", name,
+               ShowLength(d.figures.rms_axial_m, unit), ShowLength(d.figures.rms_normal_m, unit),
+               ShowLength(d.figures.rms_half_path_m, unit), d.figures.diameter_over_rms);
+  };
+  figures("design, best-fit axes", analysis.best_fit_axes);
+  if (analysis.construction_axes) figures("design, construction", *analysis.construction_axes);
+  for (const auto& r : analysis.ruze) {
+    fmt::print("  Ruze at {:>6.2f} GHz       gain loss {:.2f} dB\n", r.frequency_hz / 1e9,
+               r.loss_db);
+  }
+}
+
+}  // namespace rtcal::app
