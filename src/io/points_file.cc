@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <map>
 #include <string_view>
 
@@ -39,13 +38,6 @@ constexpr const char* kCoordinateColumns[] = {"x", "y", "z"};
 constexpr const char* kSigmaColumns[] = {"sx", "sy", "sz"};
 constexpr const char* kCovarianceColumns[] = {"cxx", "cxy", "cxz", "cyy", "cyz", "czz"};
 
-bool IsKnownColumn(const std::string& base) {
-  auto among = [&base](const auto& names) {
-    return std::find(std::begin(names), std::end(names), base) != std::end(names);
-  };
-  return among(kCoordinateColumns) || among(kSigmaColumns) || among(kCovarianceColumns);
-}
-
 struct Layout {
   int id = -1;
   int xyz[3] = {-1, -1, -1};
@@ -53,6 +45,18 @@ struct Layout {
   int covariance[6] = {-1, -1, -1, -1, -1, -1};
   std::vector<std::string> names;
 };
+
+// The layout's slot of a known column base ("x", "sy", "cxz"); null for any other name.
+int* SlotOf(Layout& layout, const std::string& base) {
+  for (int k = 0; k < 3; ++k) {
+    if (base == kCoordinateColumns[k]) return &layout.xyz[k];
+    if (base == kSigmaColumns[k]) return &layout.sigma[k];
+  }
+  for (int k = 0; k < 6; ++k) {
+    if (base == kCovarianceColumns[k]) return &layout.covariance[k];
+  }
+  return nullptr;
+}
 
 bool HasAll(const int* columns, int count) {
   return std::all_of(columns, columns + count, [](int column) { return column >= 0; });
@@ -86,16 +90,11 @@ Layout ParseHeader(const std::vector<std::string>& names, const PointsFileOption
     // Only known columns carry a unit suffix; others ("point_code", "std_dev") are ignored.
     const auto underscore = names[i].rfind('_');
     const std::string base = names[i].substr(0, underscore);
-    if (!IsKnownColumn(base) && !IsKnownColumn(names[i])) continue;
+    if (!SlotOf(layout, base) && !SlotOf(layout, names[i])) continue;
     const ColumnName column = SplitColumnName(names[i], where);
-    int* slot = nullptr;
-    for (int k = 0; k < 3; ++k) {
-      if (column.base == kCoordinateColumns[k]) slot = &layout.xyz[k];
-      if (column.base == kSigmaColumns[k]) slot = &layout.sigma[k];
-    }
-    for (int k = 0; k < 6; ++k)
-      if (column.base == kCovarianceColumns[k]) slot = &layout.covariance[k];
-    if (slot == nullptr) continue;  // other columns (comments, codes) are carried by nobody
+    int* slot = SlotOf(layout, column.base);
+    if (slot == nullptr)
+      continue;  // other columns (comments, codes) are carried by nobody  // other columns (comments, codes) are carried by nobody
     assign(slot, i);
     if (column.unit) {
       if (found_unit && *found_unit != *column.unit) {
@@ -232,8 +231,8 @@ MeasuredPoints ToRightHandedMetres(const PointsTable& table) {
   const double scale = MetresPer(table.unit) * table.options.scale_denominator;
   // A left-handed frame becomes right-handed by reflecting y; the covariance transforms as
   // S C Sᵀ with S = diag(1, −1, 1).
-  Eigen::Matrix3d reflect = Eigen::Matrix3d::Identity();
-  if (table.options.handedness == Handedness::kLeft) reflect(1, 1) = -1.0;
+  const Eigen::Matrix3d reflect =
+      ToRightHanded(Eigen::Vector3d::Ones(), table.options.handedness).asDiagonal();
   MeasuredPoints points;
   points.reserve(table.records.size());
   for (const PointRecord& record : table.records) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <optional>
 
 #include <Eigen/Dense>
@@ -122,8 +123,7 @@ std::optional<EdgeFit> FitEdge(const cv::Mat& image, const cv::Mat& gx, const cv
       }
     }
     // Polarity: dark inside and light outside or the reverse, whichever the gradient says.
-    double total = 0.0;
-    for (double w : sum_w) total += w;
+    const double total = std::accumulate(sum_w.begin(), sum_w.end(), 0.0);
     const double sign = total < 0 ? -1.0 : 1.0;
     std::vector<double> ws;
     for (double w : sum_w) ws.push_back(sign * w);
@@ -149,9 +149,7 @@ std::optional<EdgeFit> FitEdge(const cv::Mat& image, const cv::Mat& gx, const cv
     const double slope = (w0 * wd1 - w1 * wd0) / det;
     // Standard errors from the bins' scatter about that line: conservative, since the bins'
     // sampling error is part of their scatter but averages out in the line.
-    double s_mean = 0;
-    for (int k = 0; k < m; ++k) s_mean += s_k[k];
-    s_mean /= m;
+    const double s_mean = std::accumulate(s_k.begin(), s_k.end(), 0.0) / m;
     double sss = 0, sr = 0;
     for (int k = 0; k < m; ++k) {
       sss += (s_k[k] - s_mean) * (s_k[k] - s_mean);
