@@ -3,10 +3,12 @@
 #include <cerrno>
 #include <charconv>
 #include <fstream>
+#include <iterator>
 #include <utility>
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -34,13 +36,7 @@ constexpr const char* kColumns[] = {"counter",
                                     "exposure_earliest_mono_ns",
                                     "exposure_latest_mono_ns",
                                     "calibration"};
-constexpr std::size_t kColumnCount = sizeof(kColumns) / sizeof(kColumns[0]);
-
-std::string ColumnsLine() {
-  std::string line = "#";
-  for (const char* column : kColumns) line += fmt::format(" {}", column);
-  return line;
-}
+constexpr std::size_t kColumnCount = std::size(kColumns);
 
 void CheckField(const std::string& value, const char* what) {
   if (value.empty() || value.find_first_of("\t\r\n") != std::string::npos) {
@@ -108,7 +104,7 @@ ExposureLog ExposureLog::Open(const std::string& path) {
           fmt::format("lock {} (is another rtcal_capture writing to it?)", path), errno);
     }
     if (created) {
-      internal::WriteAll(fd, fmt::format("{}\n{}\n", kMagic, ColumnsLine()), path);
+      internal::WriteAll(fd, fmt::format("{}\n# {}\n", kMagic, fmt::join(kColumns, " ")), path);
       internal::Sync(fd, path);
       internal::SyncParentDirectory(path);
       return ExposureLog(path, fd, 1);

@@ -7,16 +7,14 @@
 #include "rtcal/capture/usb_transport.h"
 #include "rtcal/core/error.h"
 
+#include "file_io.h"
+
 namespace rtcal::capture {
 SequenceSummary RunSequence(ExposureTrigger& trigger, ExposureLog& log,
                             const TriggerCalibration& calibration, const SequenceOptions& options,
                             const Reporter& reporter) {
-  if (options.count < 1) {
-    throw InvalidArgumentError("count", ">= 1", std::to_string(options.count));
-  }
-  if (options.interval_us < 0) {
-    throw InvalidArgumentError("interval_us", ">= 0", std::to_string(options.interval_us));
-  }
+  internal::RequireArgument(options.count >= 1, "count", ">= 1", options.count);
+  internal::RequireArgument(options.interval_us >= 0, "interval_us", ">= 0", options.interval_us);
   if (options.image_prefix.find_first_of("\t\r\n") != std::string::npos) {
     throw InvalidArgumentError("image_prefix", "without tabs or newlines",
                                '"' + options.image_prefix + '"');

@@ -1,12 +1,15 @@
 #include "rtcal/capture/exposure_trigger.h"
 
 #include <algorithm>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "rtcal/capture/relay_board.h"
 #include "rtcal/capture/usb_transport.h"
 #include "rtcal/core/error.h"
+
+#include "file_io.h"
 
 namespace rtcal::capture {
 namespace {
@@ -36,22 +39,21 @@ bool StateOf(UsbTransfer& t, RelayBoard& board, std::uint8_t& mask, std::excepti
 
 }  // namespace
 
+// The exposure log's names of the read-back results, for writing and reading.
+constexpr std::pair<ReadBack, const char*> kReadBackNames[] = {
+    {ReadBack::kOk, "ok"}, {ReadBack::kMismatch, "mismatch"}, {ReadBack::kFailed, "failed"}};
+
 const char* ReadBackName(ReadBack readback) noexcept {
-  switch (readback) {
-    case ReadBack::kOk:
-      return "ok";
-    case ReadBack::kMismatch:
-      return "mismatch";
-    case ReadBack::kFailed:
-      return "failed";
+  for (const auto& [value, name] : kReadBackNames) {
+    if (value == readback) return name;
   }
   return "failed";
 }
 
 ReadBack ParseReadBack(const std::string& text) {
-  if (text == "ok") return ReadBack::kOk;
-  if (text == "mismatch") return ReadBack::kMismatch;
-  if (text == "failed") return ReadBack::kFailed;
+  for (const auto& [value, name] : kReadBackNames) {
+    if (text == name) return value;
+  }
   throw InvalidArgumentError("read-back result", "ok, mismatch or failed", '"' + text + '"');
 }
 
@@ -65,9 +67,7 @@ RelayTrigger::RelayTrigger(std::vector<TriggerChannel> channels, const RelayTrig
                            const Reporter& reporter)
     : channels_(std::move(channels)), options_(options), reporter_(reporter) {
   if (channels_.empty()) throw InvalidArgumentError("channels", "at least one", "none");
-  if (options_.pulse_us <= 0) {
-    throw InvalidArgumentError("pulse_us", "> 0", std::to_string(options_.pulse_us));
-  }
+  internal::RequireArgument(options_.pulse_us > 0, "pulse_us", "> 0", options_.pulse_us);
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     const TriggerChannel& c = channels_[i];
     if (c.board == nullptr)

@@ -1,6 +1,6 @@
 #pragma once
 
-// Private helpers of the capture module for durable file output.
+// Private helpers of the capture module: durable file output, and argument checks.
 
 #include <string>
 #include <string_view>
@@ -24,5 +24,11 @@ void SyncParentDirectory(const std::string& path);
 
 /// Splits `line` at tabs.
 std::vector<std::string> SplitTabs(const std::string& line);
+
+/// Throws `InvalidArgumentError` "`name` must be `expected`, got `value`" unless `ok`.
+template <typename Integer>
+void RequireArgument(bool ok, const std::string& name, const char* expected, Integer value) {
+  if (!ok) throw InvalidArgumentError(name, expected, std::to_string(value));
+}
 
 }  // namespace rtcal::capture::internal

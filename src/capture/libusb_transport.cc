@@ -64,13 +64,7 @@ constexpr TransferStatus kTransferStatuses[] = {
 };
 
 const char* TransferTypeName(UsbTransferType type) {
-  switch (type) {
-    case UsbTransferType::kControl:
-      return "control";
-    case UsbTransferType::kInterrupt:
-      return "interrupt";
-  }
-  return "unknown";
+  return type == UsbTransferType::kControl ? "control" : "interrupt";
 }
 
 std::string PortPath(libusb_device* device) {

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "file_io.h"
+
 namespace rtcal::capture {
 namespace {
 
@@ -40,12 +42,9 @@ RelayBoard::RelayBoard(UsbTransport& transport, std::unique_ptr<UsbDevice> devic
                        const RelayBoardOptions& options)
     : transport_(&transport), device_(std::move(device)), channels_(channels), options_(options) {
   if (!device_) throw InvalidArgumentError("device", "an open device", "null");
-  if (channels < 1 || channels > kRelayMaxChannels) {
-    throw InvalidArgumentError("channels", "in 1..8", std::to_string(channels));
-  }
-  if (options_.timeout_ms <= 0) {
-    throw InvalidArgumentError("timeout_ms", "> 0", std::to_string(options_.timeout_ms));
-  }
+  internal::RequireArgument(channels >= 1 && channels <= kRelayMaxChannels, "channels", "in 1..8",
+                            channels);
+  internal::RequireArgument(options_.timeout_ms > 0, "timeout_ms", "> 0", options_.timeout_ms);
   const RelayState state = ReadState();
   board_id_ = state.board_id;
 }

@@ -7,6 +7,8 @@
 
 #include "rtcal/core/error.h"
 
+#include "file_io.h"
+
 namespace rtcal::capture {
 namespace {
 
@@ -26,9 +28,7 @@ bool NamesRelay(RelayCommand command) {
 }
 
 void CheckRelay(int relay) {
-  if (relay < 1 || relay > kRelayMaxChannels) {
-    throw InvalidArgumentError("relay", "in 1..8", std::to_string(relay));
-  }
+  internal::RequireArgument(relay >= 1 && relay <= kRelayMaxChannels, "relay", "in 1..8", relay);
 }
 
 }  // namespace
@@ -39,9 +39,8 @@ std::uint8_t RelayBit(int relay) {
 }
 
 std::uint8_t AllRelaysMask(int channels) {
-  if (channels < 1 || channels > kRelayMaxChannels) {
-    throw InvalidArgumentError("channels", "in 1..8", std::to_string(channels));
-  }
+  internal::RequireArgument(channels >= 1 && channels <= kRelayMaxChannels, "channels", "in 1..8",
+                            channels);
   return static_cast<std::uint8_t>((1u << channels) - 1u);
 }
 

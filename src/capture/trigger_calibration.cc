@@ -19,24 +19,17 @@ namespace {
 
 constexpr const char* kHeader = "# rtcal trigger calibration v1: camera delay_us uncertainty_us";
 
-bool ValidName(const std::string& name) {
-  return !name.empty() && name.find_first_of(" \t\r\n") == std::string::npos;
-}
-
 }  // namespace
 
 void TriggerCalibration::Set(const std::string& camera, const TriggerDelay& delay) {
-  if (!ValidName(camera)) {
+  // A name is one field of a calibration line (white space separates them).
+  if (camera.empty() || camera.find_first_of(" \t\r\n") != std::string::npos) {
     throw InvalidArgumentError("camera name", "non-empty, without white space", '"' + camera + '"');
   }
-  if (delay.delay_ns < 0) {
-    throw InvalidArgumentError("delay_ns of camera " + camera, ">= 0",
-                               std::to_string(delay.delay_ns));
-  }
-  if (delay.uncertainty_ns < 0) {
-    throw InvalidArgumentError("uncertainty_ns of camera " + camera, ">= 0",
-                               std::to_string(delay.uncertainty_ns));
-  }
+  internal::RequireArgument(delay.delay_ns >= 0, "delay_ns of camera " + camera, ">= 0",
+                            delay.delay_ns);
+  internal::RequireArgument(delay.uncertainty_ns >= 0, "uncertainty_ns of camera " + camera, ">= 0",
+                            delay.uncertainty_ns);
   delays_[camera] = delay;
 }
 

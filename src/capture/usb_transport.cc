@@ -62,8 +62,8 @@ UsbTransfer UsbTransfer::ControlIn(UsbDevice& device, ControlSetup setup, int le
 UsbTransfer UsbTransfer::ControlOut(UsbDevice& device, ControlSetup setup,
                                     std::vector<std::uint8_t> payload, int timeout_ms,
                                     std::string what) {
-  UsbTransfer t = ControlIn(device, setup, static_cast<int>(payload.size()), timeout_ms,
-                            std::move(what));
+  UsbTransfer t =
+      ControlIn(device, setup, static_cast<int>(payload.size()), timeout_ms, std::move(what));
   t.in = false;
   t.data = std::move(payload);
   return t;
