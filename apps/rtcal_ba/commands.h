@@ -13,6 +13,8 @@
 #include "rtcal/core/units.h"
 #include "rtcal/surface/surface_analysis.h"
 
+#include "exit_codes.h"  // every command returns one
+
 namespace rtcal::app {
 
 /// Adds the main job, `rtcal_ba PROJECT [--output DIR] [--force] [--quiet]`, to `app` as its

@@ -15,7 +15,6 @@
 #include "rtcal/deflection/wing_simulation.h"
 
 #include "commands.h"
-#include "exit_codes.h"
 
 namespace rtcal::app {
 namespace {

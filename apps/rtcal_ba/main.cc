@@ -9,7 +9,6 @@
 #include "rtcal/core/version.h"
 
 #include "commands.h"
-#include "exit_codes.h"
 #include "run_guarded.h"
 
 namespace {

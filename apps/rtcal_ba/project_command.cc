@@ -12,7 +12,6 @@
 #include "rtcal/report/project_report.h"
 
 #include "commands.h"
-#include "exit_codes.h"
 
 namespace rtcal::app {
 namespace {

@@ -12,7 +12,6 @@
 #include "rtcal/range/range_simulation.h"
 
 #include "commands.h"
-#include "exit_codes.h"
 
 namespace rtcal::app {
 namespace {

@@ -11,7 +11,6 @@
 #include "rtcal/sim/simulate.h"
 
 #include "commands.h"
-#include "exit_codes.h"
 
 namespace rtcal::app {
 namespace {

@@ -16,7 +16,6 @@
 #include "rtcal/study/study_report.h"
 
 #include "commands.h"
-#include "exit_codes.h"
 
 namespace rtcal::app {
 namespace {

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+#include <fmt/ranges.h>
 
 #include "rtcal/core/units.h"
 #include "rtcal/io/points_file.h"
@@ -14,7 +15,6 @@
 #include "rtcal/surface/surface_analysis.h"
 
 #include "commands.h"
-#include "exit_codes.h"
 
 namespace rtcal::app {
 namespace {
@@ -55,8 +55,6 @@ int RunSurface(const SurfaceArguments& args) {
 
   const auto& fit = analysis.best_fit;
   const LengthUnit unit = job.output_unit;
-  std::string blunders;
-  for (const auto& id : fit.blunders) blunders += (blunders.empty() ? "" : " ") + id;
   fmt::print("{}\n", job.name);
   PrintBestFitFocalLength(fit, job.analysis.design_focal_length_m);
   bool weighted = false;
@@ -67,16 +65,17 @@ int RunSurface(const SurfaceArguments& args) {
                  ? fmt::format("{:.3f} (variance factor of the points' covariances)", fit.sigma0)
                  : fmt::format("{} (normal residual, unit weights)", ShowLength(fit.sigma0, unit)),
              fit.observations, fit.redundancy);
-  fmt::print("  blunders set aside      {}\n", blunders.empty() ? "none" : blunders);
+  fmt::print("  blunders set aside      {}\n",
+             fit.blunders.empty() ? "none" : fmt::format("{}", fmt::join(fit.blunders, " ")));
   PrintSurfaceFigures(analysis, unit);
   if (analysis.quadric) {
     const auto& c = analysis.quadric->classification;
-    std::string consistent;
-    for (auto type : c.consistent_types) {
-      consistent += (consistent.empty() ? "" : ", ") + std::string(surface::QuadricTypeName(type));
-    }
+    std::vector<std::string> consistent;
+    for (auto type : c.consistent_types) consistent.emplace_back(surface::QuadricTypeName(type));
     fmt::print("  general quadric         {}{}\n", surface::QuadricTypeName(c.type),
-               c.Ambiguous() ? fmt::format(" (the shape cannot rule out: {})", consistent) : "");
+               c.Ambiguous()
+                   ? fmt::format(" (the shape cannot rule out: {})", fmt::join(consistent, ", "))
+                   : "");
   }
   for (const auto& w : fit.warnings) fmt::print("  note: {}\n", w);
   for (const auto& path : written) fmt::print("  wrote {}\n", path.string());

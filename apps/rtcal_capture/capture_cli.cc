@@ -5,6 +5,7 @@
 #include <optional>
 
 #include <CLI/CLI.hpp>
+#include <fmt/chrono.h>
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 #include <time.h>
@@ -98,9 +99,7 @@ std::string FormatRealtime(std::int64_t realtime_ns) {
   const time_t seconds = static_cast<time_t>(realtime_ns / 1'000'000'000);
   tm utc{};
   gmtime_r(&seconds, &utc);
-  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z", utc.tm_year + 1900,
-                     utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec,
-                     (realtime_ns / 1'000'000) % 1000);
+  return fmt::format("{:%Y-%m-%dT%H:%M:%S}.{:03}Z", utc, (realtime_ns / 1'000'000) % 1000);
 }
 
 double Ms(std::int64_t ns) { return static_cast<double>(ns) / 1e6; }
