@@ -1,5 +1,3 @@
-#include "study_command.h"
-
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -17,7 +15,7 @@
 #include "rtcal/study/accuracy_studies.h"
 #include "rtcal/study/study_report.h"
 
-#include "exit_codes.h"
+#include "commands.h"
 
 namespace rtcal::app {
 namespace {

@@ -1,5 +1,3 @@
-#include "surface_command.h"
-
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -7,6 +5,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+#include <fmt/ranges.h>
 
 #include "rtcal/core/units.h"
 #include "rtcal/io/points_file.h"
@@ -15,8 +14,7 @@
 #include "rtcal/report/surface_report.h"
 #include "rtcal/surface/surface_analysis.h"
 
-#include "exit_codes.h"
-#include "surface_summary.h"
+#include "commands.h"
 
 namespace rtcal::app {
 namespace {
@@ -57,14 +55,8 @@ int RunSurface(const SurfaceArguments& args) {
 
   const auto& fit = analysis.best_fit;
   const LengthUnit unit = job.output_unit;
-  std::string blunders;
-  for (const auto& id : fit.blunders) blunders += (blunders.empty() ? "" : " ") + id;
   fmt::print("{}\n", job.name);
-  fmt::print(
-      "  best-fit focal length   {:.4f} m ± {:.4f} m  ({:.3f} ft ± {:.3f} ft), design {:.4f} m\n",
-      fit.paraboloid.focal_length_m, fit.standard_errors[surface::kFocalLength],
-      fit.paraboloid.focal_length_m / kFoot, fit.standard_errors[surface::kFocalLength] / kFoot,
-      job.analysis.design_focal_length_m);
+  PrintBestFitFocalLength(fit, job.analysis.design_focal_length_m);
   bool weighted = false;
   for (const auto& p : points) weighted |= p.covariance_m2.has_value();
   weighted &= job.analysis.best_fit.use_point_covariances;
@@ -73,16 +65,17 @@ int RunSurface(const SurfaceArguments& args) {
                  ? fmt::format("{:.3f} (variance factor of the points' covariances)", fit.sigma0)
                  : fmt::format("{} (normal residual, unit weights)", ShowLength(fit.sigma0, unit)),
              fit.observations, fit.redundancy);
-  fmt::print("  blunders set aside      {}\n", blunders.empty() ? "none" : blunders);
+  fmt::print("  blunders set aside      {}\n",
+             fit.blunders.empty() ? "none" : fmt::format("{}", fmt::join(fit.blunders, " ")));
   PrintSurfaceFigures(analysis, unit);
   if (analysis.quadric) {
     const auto& c = analysis.quadric->classification;
-    std::string consistent;
-    for (auto type : c.consistent_types) {
-      consistent += (consistent.empty() ? "" : ", ") + std::string(surface::QuadricTypeName(type));
-    }
+    std::vector<std::string> consistent;
+    for (auto type : c.consistent_types) consistent.emplace_back(surface::QuadricTypeName(type));
     fmt::print("  general quadric         {}{}\n", surface::QuadricTypeName(c.type),
-               c.Ambiguous() ? fmt::format(" (the shape cannot rule out: {})", consistent) : "");
+               c.Ambiguous()
+                   ? fmt::format(" (the shape cannot rule out: {})", fmt::join(consistent, ", "))
+                   : "");
   }
   for (const auto& w : fit.warnings) fmt::print("  note: {}\n", w);
   for (const auto& path : written) fmt::print("  wrote {}\n", path.string());
@@ -95,9 +88,7 @@ void AddSurfaceCommand(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<SurfaceArguments>();
   CLI::App* command = app.add_subcommand(
       "surface", "Fit and analyse a measured reflector surface described by a job file (YAML)");
-  command->add_option("job", args->job, "surface job file (schema: rtcal/io/surface_job.h)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  AddInputFile(command, "job", args->job, "surface job file (schema: rtcal/io/surface_job.h)");
   command->add_option("-o,--output", args->output,
                       "output directory (default: the job's output.directory)");
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");

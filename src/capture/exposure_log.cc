@@ -3,10 +3,12 @@
 #include <cerrno>
 #include <charconv>
 #include <fstream>
+#include <iterator>
 #include <utility>
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -34,13 +36,7 @@ constexpr const char* kColumns[] = {"counter",
                                     "exposure_earliest_mono_ns",
                                     "exposure_latest_mono_ns",
                                     "calibration"};
-constexpr std::size_t kColumnCount = sizeof(kColumns) / sizeof(kColumns[0]);
-
-std::string ColumnsLine() {
-  std::string line = "#";
-  for (const char* column : kColumns) line += fmt::format(" {}", column);
-  return line;
-}
+constexpr std::size_t kColumnCount = std::size(kColumns);
 
 void CheckField(const std::string& value, const char* what) {
   if (value.empty() || value.find_first_of("\t\r\n") != std::string::npos) {
@@ -55,17 +51,6 @@ std::string FormatRecord(const ExposureRecord& r) {
                      e.realtime_ns, e.release_ns, ReadBackName(e.readback), e.readback_mask,
                      r.instant.mid_ns, r.instant.earliest_ns, r.instant.latest_ns,
                      r.instant.calibrated ? "calibrated" : "uncalibrated");
-}
-
-std::int64_t ParseInteger(const std::string& text, int base, const std::string& path, int line,
-                          const char* column) {
-  std::int64_t value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value, base);
-  if (text.empty() || ec != std::errc() || ptr != end) {
-    throw InputError(fmt::format("expected an integer, got \"{}\"", text), {path, line, 0, column});
-  }
-  return value;
 }
 
 }  // namespace
@@ -119,7 +104,7 @@ ExposureLog ExposureLog::Open(const std::string& path) {
           fmt::format("lock {} (is another rtcal_capture writing to it?)", path), errno);
     }
     if (created) {
-      internal::WriteAll(fd, fmt::format("{}\n{}\n", kMagic, ColumnsLine()), path);
+      internal::WriteAll(fd, fmt::format("{}\n# {}\n", kMagic, fmt::join(kColumns, " ")), path);
       internal::Sync(fd, path);
       internal::SyncParentDirectory(path);
       return ExposureLog(path, fd, 1);
@@ -195,8 +180,16 @@ ExposureLogContents ReadExposureLog(const std::string& path) {
           fmt::format("expected {} tab-separated fields, got {}", kColumnCount, f.size()),
           {path, number, 0, ""});
     }
+    auto fail = [&](std::size_t i, const char* expected) {
+      throw InputError(fmt::format("expected {}, got \"{}\"", expected, f[i]),
+                       {path, number, 0, kColumns[i]});
+    };
     auto integer = [&](std::size_t i, int base = 10) {
-      return ParseInteger(f[i], base, path, number, kColumns[i]);
+      std::int64_t value = 0;
+      const char* end = f[i].data() + f[i].size();
+      const auto [ptr, ec] = std::from_chars(f[i].data(), end, value, base);
+      if (f[i].empty() || ec != std::errc() || ptr != end) fail(i, "an integer");
+      return value;
     };
     ExposureRecord r;
     r.counter = integer(0);
@@ -214,18 +207,12 @@ ExposureLogContents ReadExposureLog(const std::string& path) {
       throw InputError(e.what(), {path, number, 0, kColumns[9]});
     }
     const std::int64_t mask = integer(10, 16);
-    if (mask < 0 || mask > 0xFF) {
-      throw InputError(fmt::format("expected a relay mask 00..ff, got \"{}\"", f[10]),
-                       {path, number, 0, kColumns[10]});
-    }
+    if (mask < 0 || mask > 0xFF) fail(10, "a relay mask 00..ff");
     r.event.readback_mask = static_cast<std::uint8_t>(mask);
     r.instant.mid_ns = integer(11);
     r.instant.earliest_ns = integer(12);
     r.instant.latest_ns = integer(13);
-    if (f[14] != "calibrated" && f[14] != "uncalibrated") {
-      throw InputError(fmt::format("expected calibrated or uncalibrated, got \"{}\"", f[14]),
-                       {path, number, 0, kColumns[14]});
-    }
+    if (f[14] != "calibrated" && f[14] != "uncalibrated") fail(14, "calibrated or uncalibrated");
     r.instant.calibrated = f[14] == "calibrated";
     contents.records.push_back(std::move(r));
   }

@@ -1,12 +1,15 @@
 #include "rtcal/capture/exposure_trigger.h"
 
 #include <algorithm>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "rtcal/capture/relay_board.h"
 #include "rtcal/capture/usb_transport.h"
 #include "rtcal/core/error.h"
+
+#include "file_io.h"
 
 namespace rtcal::capture {
 namespace {
@@ -36,22 +39,21 @@ bool StateOf(UsbTransfer& t, RelayBoard& board, std::uint8_t& mask, std::excepti
 
 }  // namespace
 
+// The exposure log's names of the read-back results, for writing and reading.
+constexpr std::pair<ReadBack, const char*> kReadBackNames[] = {
+    {ReadBack::kOk, "ok"}, {ReadBack::kMismatch, "mismatch"}, {ReadBack::kFailed, "failed"}};
+
 const char* ReadBackName(ReadBack readback) noexcept {
-  switch (readback) {
-    case ReadBack::kOk:
-      return "ok";
-    case ReadBack::kMismatch:
-      return "mismatch";
-    case ReadBack::kFailed:
-      return "failed";
+  for (const auto& [value, name] : kReadBackNames) {
+    if (value == readback) return name;
   }
   return "failed";
 }
 
 ReadBack ParseReadBack(const std::string& text) {
-  if (text == "ok") return ReadBack::kOk;
-  if (text == "mismatch") return ReadBack::kMismatch;
-  if (text == "failed") return ReadBack::kFailed;
+  for (const auto& [value, name] : kReadBackNames) {
+    if (text == name) return value;
+  }
   throw InvalidArgumentError("read-back result", "ok, mismatch or failed", '"' + text + '"');
 }
 
@@ -65,9 +67,7 @@ RelayTrigger::RelayTrigger(std::vector<TriggerChannel> channels, const RelayTrig
                            const Reporter& reporter)
     : channels_(std::move(channels)), options_(options), reporter_(reporter) {
   if (channels_.empty()) throw InvalidArgumentError("channels", "at least one", "none");
-  if (options_.pulse_us <= 0) {
-    throw InvalidArgumentError("pulse_us", "> 0", std::to_string(options_.pulse_us));
-  }
+  internal::RequireArgument(options_.pulse_us > 0, "pulse_us", "> 0", options_.pulse_us);
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     const TriggerChannel& c = channels_[i];
     if (c.board == nullptr)
@@ -112,12 +112,6 @@ RelayTrigger::RelayTrigger(std::vector<TriggerChannel> channels, const RelayTrig
 }
 
 RelayTrigger::~RelayTrigger() = default;
-
-std::vector<std::string> RelayTrigger::cameras() const {
-  std::vector<std::string> names;
-  for (const auto& c : channels_) names.push_back(c.camera);
-  return names;
-}
 
 RelayTrigger::SwitchBatch RelayTrigger::Switches(bool on) {
   SwitchBatch batch;
@@ -168,10 +162,16 @@ FireResult RelayTrigger::Fire() {
     }
   }
 
+  // Every board's state, read in one batch.
+  auto read_states = [&] {
+    std::vector<UsbTransfer> states;
+    for (BoardGroup& g : groups_) states.push_back(g.board->StateTransfer());
+    transport.Run(states);
+    return states;
+  };
+
   // Read back after switching on.
-  std::vector<UsbTransfer> state;
-  for (BoardGroup& g : groups_) state.push_back(g.board->StateTransfer());
-  transport.Run(state);
+  std::vector<UsbTransfer> state = read_states();
   std::int64_t first_on_ns = 0;
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
     BoardGroup& g = groups_[gi];
@@ -208,9 +208,7 @@ FireResult RelayTrigger::Fire() {
     for (std::size_t i : off_channels[k]) events[i].release_ns = off[k].complete_ns;
   }
 
-  std::vector<UsbTransfer> released;
-  for (BoardGroup& g : groups_) released.push_back(g.board->StateTransfer());
-  transport.Run(released);
+  std::vector<UsbTransfer> released = read_states();
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
     BoardGroup& g = groups_[gi];
     std::uint8_t mask = 0;
@@ -222,22 +220,19 @@ FireResult RelayTrigger::Fire() {
     }
   }
 
-  std::int64_t min_complete = 0, max_complete = 0, min_submit = 0, max_submit = 0;
   for (std::size_t i = 0; i < channels_.size(); ++i) {
-    if (!taken[i]) continue;
-    const ExposureEvent& e = events[i];
-    if (result.events.empty()) {
-      min_complete = max_complete = e.complete_ns;
-      min_submit = max_submit = e.submit_ns;
-    }
-    min_complete = std::min(min_complete, e.complete_ns);
-    max_complete = std::max(max_complete, e.complete_ns);
-    min_submit = std::min(min_submit, e.submit_ns);
-    max_submit = std::max(max_submit, e.submit_ns);
-    result.events.push_back(e);
+    if (taken[i]) result.events.push_back(events[i]);
   }
-  result.skew_ns = max_complete - min_complete;
-  result.submit_spread_ns = max_submit - min_submit;
+  // Latest minus earliest of one time stamp over the events (0 without events).
+  auto spread = [&result](std::int64_t ExposureEvent::*stamp) -> std::int64_t {
+    if (result.events.empty()) return 0;
+    const auto [earliest, latest] = std::minmax_element(
+        result.events.begin(), result.events.end(),
+        [stamp](const ExposureEvent& a, const ExposureEvent& b) { return a.*stamp < b.*stamp; });
+    return (*latest).*stamp - (*earliest).*stamp;
+  };
+  result.skew_ns = spread(&ExposureEvent::complete_ns);
+  result.submit_spread_ns = spread(&ExposureEvent::submit_ns);
   return result;
 }
 
