@@ -164,13 +164,10 @@ Similarity3d SimilarityClosedForm(const std::vector<Eigen::Vector3d>& points_in_
         "the {} point pairs are collinear: the rotation about their line is undetermined",
         points_in_model.size()));
   }
+  // The points side by side, as the 3 × n matrices Eigen::umeyama takes.
   const auto n = static_cast<Eigen::Index>(points_in_model.size());
-  Eigen::Matrix3Xd model(3, n);
-  Eigen::Matrix3Xd world(3, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    model.col(i) = points_in_model[static_cast<std::size_t>(i)];
-    world.col(i) = points_in_world[static_cast<std::size_t>(i)];
-  }
+  const Eigen::Map<const Eigen::Matrix3Xd> model(points_in_model.front().data(), 3, n);
+  const Eigen::Map<const Eigen::Matrix3Xd> world(points_in_world.front().data(), 3, n);
   const Eigen::Matrix4d transform = Eigen::umeyama(model, world, true);
   const Eigen::Matrix3d scaled_rotation = transform.topLeftCorner<3, 3>();
   const double scale = std::cbrt(scaled_rotation.determinant());
@@ -353,7 +350,7 @@ struct StartValues {
 
 // The model's up direction: the levelling plane's normal (least principal axis) on the hint's
 // side, or the gradient of world height over the model from ≥ 4 height-bearing points.
-Eigen::Vector3d UpInModel(const AbsoluteOrientationProblem& problem, const ControlSets& sets,
+Eigen::Vector3d UpInModel(const ControlSets& sets, std::optional<double> distance_scale,
                           const Eigen::Vector3d& up_hint_in_model) {
   if (!sets.levelled.empty()) {
     const Eigen::Vector3d mean = Centroid(sets.levelled[0]);
@@ -366,8 +363,6 @@ Eigen::Vector3d UpInModel(const AbsoluteOrientationProblem& problem, const Contr
     if (up.dot(up_hint_in_model) < 0.0) up = -up;
     return up;
   }
-  std::optional<double> distance_scale;
-  if (!problem.distances.empty()) distance_scale = DistanceScale(problem, sets);
   return UpFromHeights(sets.height_model, sets.height_world, distance_scale, up_hint_in_model);
 }
 
@@ -380,11 +375,13 @@ StartValues StartFromPartialControl(const AbsoluteOrientationProblem& problem,
                                     const AbsoluteOrientationOptions& options) {
   StartValues start;
   start.position = options.datum_origin_in_world;
+  std::optional<double> distance_scale;
+  if (!problem.distances.empty()) distance_scale = DistanceScale(problem, sets);
+  start.scale = distance_scale.value_or(start.scale);
   const Eigen::Matrix3d tilt =
-      Eigen::Quaterniond::FromTwoVectors(UpInModel(problem, sets, options.up_hint_in_model),
+      Eigen::Quaterniond::FromTwoVectors(UpInModel(sets, distance_scale, options.up_hint_in_model),
                                          Eigen::Vector3d::UnitZ())
           .toRotationMatrix();
-  if (!problem.distances.empty()) start.scale = DistanceScale(problem, sets);
   Eigen::Matrix3d azimuth = Eigen::Matrix3d::Identity();
   if (determined.azimuth) {
     const auto n = static_cast<Eigen::Index>(sets.plan_model.size());
@@ -494,56 +491,23 @@ void BuildRefinement(const AbsoluteOrientationProblem& problem, const ControlSet
 Eigen::Matrix<double, 7, 7> SevenParameterCovariance(Refinement* refinement,
                                                      const Determined& determined) {
   Refinement& r = *refinement;
-  std::vector<std::pair<const double*, const double*>> blocks = {
-      {&r.scale, &r.scale}, {&r.scale, r.delta.data()}, {r.delta.data(), r.delta.data()}};
-  const bool position_free = r.held_position.size() < 3;
-  if (position_free) {
-    blocks.push_back({&r.scale, r.position.data()});
-    blocks.push_back({r.delta.data(), r.position.data()});
-    blocks.push_back({r.position.data(), r.position.data()});
-  }
-  const std::vector<Eigen::MatrixXd> covariance =
-      internal::CovarianceBlocks(&r.problem, blocks, "absolute orientation");
-  std::vector<int> delta_axes;
-  for (int axis = 0; axis < 3; ++axis) {
-    if (determined.azimuth || axis != 2) delta_axes.push_back(axis);
-  }
-  std::vector<int> position_axes;
-  for (int axis = 0; axis < 3; ++axis) {
-    if (std::find(r.held_position.begin(), r.held_position.end(), axis) == r.held_position.end()) {
-      position_axes.push_back(axis);
-    }
-  }
-  // Full indices: 0 scale, 1–3 rotation, 4–6 position.
+  std::vector<const double*> blocks = {&r.scale, r.delta.data()};
+  // Full indices of the tangent coordinates: 0 scale, 1–3 rotation, 4–6 position.
   std::vector<int> index = {0};
-  for (const int axis : delta_axes) index.push_back(1 + axis);
-  const std::size_t rotation_end = index.size();
-  if (position_free) {
-    for (const int axis : position_axes) index.push_back(4 + axis);
+  for (int axis = 0; axis < 3; ++axis) {
+    if (determined.azimuth || axis != 2) index.push_back(1 + axis);
   }
-  Eigen::MatrixXd tangent = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(index.size()),
-                                                  static_cast<Eigen::Index>(index.size()));
-  const auto nr = static_cast<Eigen::Index>(rotation_end - 1);
-  tangent(0, 0) = covariance[0](0, 0);
-  tangent.block(0, 1, 1, nr) = covariance[1];
-  tangent.block(1, 0, nr, 1) = covariance[1].transpose();
-  tangent.block(1, 1, nr, nr) = covariance[2];
-  if (position_free) {
-    const auto np = static_cast<Eigen::Index>(position_axes.size());
-    const Eigen::Index p0 = 1 + nr;
-    tangent.block(0, p0, 1, np) = covariance[3];
-    tangent.block(p0, 0, np, 1) = covariance[3].transpose();
-    tangent.block(1, p0, nr, np) = covariance[4];
-    tangent.block(p0, 1, np, nr) = covariance[4].transpose();
-    tangent.block(p0, p0, np, np) = covariance[5];
+  if (r.held_position.size() < 3) {
+    blocks.push_back(r.position.data());
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::find(r.held_position.begin(), r.held_position.end(), axis) ==
+          r.held_position.end()) {
+        index.push_back(4 + axis);
+      }
+    }
   }
   Eigen::Matrix<double, 7, 7> full = Eigen::Matrix<double, 7, 7>::Zero();
-  for (std::size_t a = 0; a < index.size(); ++a) {
-    for (std::size_t b = 0; b < index.size(); ++b) {
-      full(index[a], index[b]) =
-          tangent(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
-    }
-  }
+  full(index, index) = internal::JointCovariance(&r.problem, blocks, "absolute orientation");
   return full;
 }
 

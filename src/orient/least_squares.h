@@ -159,20 +159,39 @@ inline std::vector<Eigen::MatrixXd> CovarianceBlocks(
 // scale by this to radians of rotation.
 inline constexpr double kRotationPerQuaternionTangent = 2.0;
 
+// The joint covariance (tangent space) of the listed parameter blocks: block i's tangent
+// coordinates follow block i − 1's. Throws as CovarianceBlocks.
+inline Eigen::MatrixXd JointCovariance(ceres::Problem* problem,
+                                       const std::vector<const double*>& blocks,
+                                       const std::string& what) {
+  std::vector<Eigen::Index> offset = {0};
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    offset.push_back(offset.back() + problem->ParameterBlockTangentSize(blocks[i]));
+    for (std::size_t j = i; j < blocks.size(); ++j) pairs.emplace_back(blocks[i], blocks[j]);
+  }
+  const std::vector<Eigen::MatrixXd> values = CovarianceBlocks(problem, pairs, what);
+  Eigen::MatrixXd joint(offset.back(), offset.back());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    for (std::size_t j = i; j < blocks.size(); ++j, ++k) {
+      const Eigen::MatrixXd& value = values[k];
+      joint.block(offset[i], offset[j], value.rows(), value.cols()) = value;
+      // Below the diagonal only: Ceres' diagonal blocks are not symmetric to the last bit.
+      if (j > i) joint.block(offset[j], offset[i], value.cols(), value.rows()) = value.transpose();
+    }
+  }
+  return joint;
+}
+
 // The joint covariance of a rotation (a quaternion block on Ceres' quaternion manifold) and one
 // more block, the rotation's rows and columns in radians of rotation: the pose covariance of a
 // resection (rotation, centre) and of a relative orientation (rotation, base direction).
 inline Eigen::MatrixXd RotationAndBlockCovariance(ceres::Problem* problem, const double* quaternion,
                                                   const double* other, const std::string& what) {
-  const std::vector<Eigen::MatrixXd> blocks = CovarianceBlocks(
-      problem, {{quaternion, quaternion}, {quaternion, other}, {other, other}}, what);
-  const Eigen::Index n = blocks[2].rows();
-  constexpr double kToRotation = kRotationPerQuaternionTangent;
-  Eigen::MatrixXd covariance(3 + n, 3 + n);
-  covariance.topLeftCorner(3, 3) = kToRotation * kToRotation * blocks[0];
-  covariance.topRightCorner(3, n) = kToRotation * blocks[1];
-  covariance.bottomLeftCorner(n, 3) = kToRotation * blocks[1].transpose();
-  covariance.bottomRightCorner(n, n) = blocks[2];
+  Eigen::MatrixXd covariance = JointCovariance(problem, {quaternion, other}, what);
+  covariance.topRows(3) *= kRotationPerQuaternionTangent;
+  covariance.leftCols(3) *= kRotationPerQuaternionTangent;
   return covariance;
 }
 

@@ -25,6 +25,29 @@ namespace {
 // errors meaningful.
 constexpr std::size_t kMinPairs = 6;
 
+void CheckAgreeing(std::size_t agreeing, std::size_t pairs) {
+  if (agreeing < kMinPairs) {
+    throw GeometryError(fmt::format(
+        "relative orientation: only {} of {} pairs agree with one orientation (need {})", agreeing,
+        pairs, kMinPairs));
+  }
+}
+
+// y-parallax: the distance of each right ray from the epipolar line x2ᵀ·E·x1 = 0 of its left
+// ray, E = [t]×·R, scaled to the right image by its principal distance.
+std::vector<double> YParallax(const Rigid3d& right_from_left,
+                              const std::vector<Eigen::Vector3d>& left_rays,
+                              const std::vector<Eigen::Vector3d>& right_rays, double right_c_m) {
+  const Eigen::Matrix3d essential =
+      Skew(right_from_left.translation) * right_from_left.rotation.toRotationMatrix();
+  std::vector<double> parallax;
+  for (std::size_t i = 0; i < left_rays.size(); ++i) {
+    const Eigen::Vector3d line = essential * left_rays[i];
+    parallax.push_back(right_rays[i].dot(line) / line.head<2>().norm() * right_c_m);
+  }
+  return parallax;
+}
+
 }  // namespace
 
 RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left_camera,
@@ -78,11 +101,7 @@ RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left
     throw GeometryError(
         fmt::format("relative orientation: the five-point start failed: {}", e.what()));
   }
-  if (good < static_cast<int>(kMinPairs)) {
-    throw GeometryError(fmt::format(
-        "relative orientation: only {} of {} pairs agree with one orientation (need {})", good,
-        pairs.size(), kMinPairs));
-  }
+  CheckAgreeing(static_cast<std::size_t>(std::max(good, 0)), pairs.size());
   Eigen::Matrix3d rotation_matrix;
   cv::cv2eigen(rotation_cv, rotation_matrix);
   Eigen::Vector3d translation;
@@ -128,13 +147,9 @@ RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left
                                 nullptr, right_from_left.coeffs().data(), right_centre.data(),
                                 points[i].data());
     }
-    const auto used =
-        static_cast<std::size_t>(std::count(result.inliers.begin(), result.inliers.end(), true));
-    if (used < kMinPairs) {
-      throw GeometryError(fmt::format(
-          "relative orientation: only {} of {} pairs agree with one orientation (need {})", used,
-          pairs.size(), kMinPairs));
-    }
+    CheckAgreeing(
+        static_cast<std::size_t>(std::count(result.inliers.begin(), result.inliers.end(), true)),
+        pairs.size());
     problem->SetParameterBlockConstant(left_rotation.coeffs().data());
     problem->SetParameterBlockConstant(left_centre.data());
     problem->SetManifold(right_from_left.coeffs().data(), new ceres::EigenQuaternionManifold);
@@ -144,15 +159,12 @@ RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left
     right_from_left.normalize();
     right_centre.normalize();
     if (pass == 1) break;
-    const Rigid3d refined = Rigid3d::FromRotationAndCentre(right_from_left, right_centre);
-    const Eigen::Matrix3d essential =
-        Skew(refined.translation) * refined.rotation.toRotationMatrix();
+    const std::vector<double> parallax =
+        YParallax(Rigid3d::FromRotationAndCentre(right_from_left, right_centre), left_rays,
+                  right_rays, right_camera.c_m());
     std::vector<bool> readmitted(pairs.size(), false);
     for (std::size_t i = 0; i < pairs.size(); ++i) {
-      const Eigen::Vector3d line = essential * left_rays[i];
-      const double parallax_m =
-          std::abs(right_rays[i].dot(line) / line.head<2>().norm()) * right_camera.c_m();
-      readmitted[i] = parallax_m <= options.ransac_threshold_m;
+      readmitted[i] = std::abs(parallax[i]) <= options.ransac_threshold_m;
     }
     if (readmitted == result.inliers) break;
     candidates = readmitted;
@@ -167,15 +179,8 @@ RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     if (result.inliers[i]) result.model_points.push_back({pairs[i].id, points[i]});
   }
-  // y-parallax: distance from the epipolar line x2ᵀ·E·x1 = 0, E = [t]×·R, scaled to the right
-  // image by its principal distance.
-  const Eigen::Matrix3d essential =
-      Skew(result.right_from_left.translation) * result.right_from_left.rotation.toRotationMatrix();
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const Eigen::Vector3d line = essential * left_rays[i];
-    const double distance = right_rays[i].dot(line) / line.head<2>().norm();
-    result.y_parallax_m.push_back(distance * right_camera.c_m());
-  }
+  result.y_parallax_m =
+      YParallax(result.right_from_left, left_rays, right_rays, right_camera.c_m());
   return result;
 }
 
