@@ -34,35 +34,11 @@ std::string JoinLines(const std::vector<std::string>& lines) {
   return joined;
 }
 
-/// Records iterations and passes them to the reporter; says when the reporter asks to stop.
-class IterationReporter {
- public:
-  IterationReporter(const Reporter& reporter, int max_iterations, SolverSummary* summary)
-      : reporter_(reporter), max_iterations_(max_iterations), summary_(summary) {}
-
-  /// False when the reporter cancels.
-  bool operator()(const IterationRecord& iteration) const {
-    summary_->iterations.push_back(iteration);
-    const std::string message = fmt::format("cost {:.6e}, step {:.3e}, {:.2f} s", iteration.cost,
-                                            iteration.step_norm, iteration.seconds);
-    if (reporter_.Report({"bundle adjustment", iteration.iteration, max_iterations_, message}) ==
-        ProgressAction::kCancel) {
-      summary_->cancelled = true;
-      return false;
-    }
-    return true;
-  }
-
- private:
-  const Reporter& reporter_;
-  int max_iterations_;
-  SolverSummary* summary_;
-};
-
-/// The iteration reporter as a Ceres callback.
+/// The iteration observer as a Ceres callback.
 class CeresProgressCallback final : public ceres::IterationCallback {
  public:
-  explicit CeresProgressCallback(const IterationReporter& reporter) : reporter_(reporter) {}
+  explicit CeresProgressCallback(const internal::IterationObserver& reporter)
+      : reporter_(reporter) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& iteration) override {
     return reporter_({iteration.iteration, iteration.cost, iteration.step_norm,
@@ -72,7 +48,7 @@ class CeresProgressCallback final : public ceres::IterationCallback {
   }
 
  private:
-  const IterationReporter& reporter_;
+  const internal::IterationObserver& reporter_;
 };
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const AdjustmentOptions& options) {
@@ -135,12 +111,30 @@ double ObjectSize(const std::vector<Eigen::Vector3d>& points) {
 /// Embeds a tangent covariance of a subset-manifold block into its ambient coordinates.
 Eigen::MatrixXd Embed(const Eigen::MatrixXd& tangent, const std::vector<int>& free, int ambient) {
   Eigen::MatrixXd full = Eigen::MatrixXd::Zero(ambient, ambient);
-  for (std::size_t i = 0; i < free.size(); ++i) {
-    for (std::size_t j = 0; j < free.size(); ++j) {
-      full(free[i], free[j]) = tangent(static_cast<int>(i), static_cast<int>(j));
-    }
-  }
+  full(free, free) = tangent;
   return full;
+}
+
+/// The index of the network's point `id`; `field` names the id in the error.
+int NetworkPointIndex(const Network& network, const std::string& id, const std::string& field) {
+  const auto it = std::find_if(network.points.begin(), network.points.end(),
+                               [&](const ObjectPoint& p) { return p.id == id; });
+  if (it == network.points.end()) {
+    throw InvalidArgumentError(field, "the id of one of the network's points", "'" + id + "'");
+  }
+  return static_cast<int>(it - network.points.begin());
+}
+
+/// Checks a minimisation's end and records it in `solver` (the first solve's initial cost).
+void RecordSolve(bool failed, bool converged, double initial_cost, double final_cost,
+                 const std::string& message, SolverSummary* solver) {
+  if (failed || !std::isfinite(final_cost)) {
+    throw SolveError("the bundle adjustment failed: " + message);
+  }
+  if (solver->solves == 0) solver->initial_cost = initial_cost;
+  solver->final_cost = final_cost;
+  solver->termination = message;
+  solver->converged = converged && !solver->cancelled;
 }
 
 /// Everything one adjustment keeps between its rounds.
@@ -166,9 +160,9 @@ class Adjustment {
   void Solve(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
              ReducedNormalEquations* start, AdjustmentResult* result);
   void SolveWithCeres(ceres::Problem& problem, LinearSolver linear_solver,
-                      const IterationReporter& reporter, AdjustmentResult* result) const;
+                      const internal::IterationObserver& reporter, AdjustmentResult* result) const;
   void SolveReduced(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
-                    ReducedNormalEquations* start, const IterationReporter& reporter,
+                    ReducedNormalEquations* start, const internal::IterationObserver& reporter,
                     AdjustmentResult* result) const;
   void ComputeResiduals(const ReducedNormalEquations& normal, const BlockCovariance& covariance,
                         AdjustmentResult* result) const;
@@ -201,18 +195,13 @@ std::vector<std::pair<int, int>> Adjustment::ResolveFixedCoordinates(
   }
   for (std::size_t k = 0; k < options.datum.fixed_coordinates.size(); ++k) {
     const FixedCoordinate& coordinate = options.datum.fixed_coordinates[k];
-    const auto it = std::find_if(network.points.begin(), network.points.end(),
-                                 [&](const ObjectPoint& p) { return p.id == coordinate.point_id; });
-    if (it == network.points.end()) {
-      throw InvalidArgumentError(fmt::format("datum.fixed_coordinates[{}].point_id", k),
-                                 "the id of one of the network's points",
-                                 "'" + coordinate.point_id + "'");
-    }
+    const int point = NetworkPointIndex(network, coordinate.point_id,
+                                        fmt::format("datum.fixed_coordinates[{}].point_id", k));
     if (coordinate.axis < 0 || coordinate.axis > 2) {
       throw InvalidArgumentError(fmt::format("datum.fixed_coordinates[{}].axis", k), "0, 1 or 2",
                                  fmt::format("{}", coordinate.axis));
     }
-    fixed.emplace_back(static_cast<int>(it - network.points.begin()), coordinate.axis);
+    fixed.emplace_back(point, coordinate.axis);
   }
   return fixed;
 }
@@ -222,14 +211,9 @@ void Adjustment::SelectDatumPoints() {
   if (options_.datum.kind == DatumKind::kInnerConstraints &&
       !options_.datum.inner_constraint_points.empty()) {
     for (std::size_t k = 0; k < options_.datum.inner_constraint_points.size(); ++k) {
-      const std::string& id = options_.datum.inner_constraint_points[k];
-      const auto it = std::find_if(network.points.begin(), network.points.end(),
-                                   [&](const ObjectPoint& p) { return p.id == id; });
-      if (it == network.points.end()) {
-        throw InvalidArgumentError(fmt::format("datum.inner_constraint_points[{}]", k),
-                                   "the id of one of the network's points", "'" + id + "'");
-      }
-      datum_points_.push_back(static_cast<int>(it - network.points.begin()));
+      datum_points_.push_back(
+          NetworkPointIndex(network, options_.datum.inner_constraint_points[k],
+                            fmt::format("datum.inner_constraint_points[{}]", k)));
     }
   } else {
     for (std::size_t p = 0; p < network.points.size(); ++p) {
@@ -257,13 +241,23 @@ RankAnalysis Adjustment::CheckRank(const ReducedNormalEquations& normal) const {
 
 void Adjustment::Solve(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
                        ReducedNormalEquations* start, AdjustmentResult* result) {
-  int images = 0;
-  for (const internal::ParameterBlock& block : model_.blocks()) {
-    images += block.kind == BlockKind::kPose ? 1 : 0;
-  }
-  const LinearSolver linear_solver = ChooseLinearSolver(options_, images);
+  const auto images = std::count_if(
+      model_.blocks().begin(), model_.blocks().end(),
+      [](const internal::ParameterBlock& block) { return block.kind == BlockKind::kPose; });
+  const LinearSolver linear_solver = ChooseLinearSolver(options_, static_cast<int>(images));
   result->solver.iterations.clear();
-  const IterationReporter reporter(reporter_, options_.max_iterations, &result->solver);
+  // Records each iteration and passes it to the reporter; false when the reporter cancels.
+  const internal::IterationObserver reporter = [&](const IterationRecord& iteration) {
+    result->solver.iterations.push_back(iteration);
+    const std::string message = fmt::format("cost {:.6e}, step {:.3e}, {:.2f} s", iteration.cost,
+                                            iteration.step_norm, iteration.seconds);
+    if (reporter_.Report({"bundle adjustment", iteration.iteration, options_.max_iterations,
+                          message}) == ProgressAction::kCancel) {
+      result->solver.cancelled = true;
+      return false;
+    }
+    return true;
+  };
   const auto start_time = Clock::now();
   // rtcal's minimiser has no loss function (Triggs' correction is Ceres' business).
   if (linear_solver == LinearSolver::kDenseSchur && loss_ == nullptr) {
@@ -277,7 +271,8 @@ void Adjustment::Solve(ceres::Problem& problem, const std::vector<ceres::Residua
 
 void Adjustment::SolveReduced(ceres::Problem& problem,
                               const std::vector<ceres::ResidualBlockId>& ids,
-                              ReducedNormalEquations* start, const IterationReporter& reporter,
+                              ReducedNormalEquations* start,
+                              const internal::IterationObserver& reporter,
                               AdjustmentResult* result) const {
   result->solver.linear_solver = "dense Schur";
   internal::LevenbergMarquardtOptions minimiser;
@@ -287,19 +282,14 @@ void Adjustment::SolveReduced(ceres::Problem& problem,
   minimiser.gradient_tolerance = options_.gradient_tolerance;
   const internal::LevenbergMarquardtSummary summary =
       internal::MinimiseLevenbergMarquardt(model_, problem, ids, start, minimiser, reporter);
-  if (summary.termination == internal::Termination::kFailure ||
-      !std::isfinite(summary.final_cost)) {
-    throw SolveError("the bundle adjustment failed: " + summary.message);
-  }
-  if (result->solver.solves == 0) result->solver.initial_cost = summary.initial_cost;
-  result->solver.final_cost = summary.final_cost;
-  result->solver.termination = summary.message;
-  result->solver.converged =
-      summary.termination == internal::Termination::kConvergence && !result->solver.cancelled;
+  RecordSolve(summary.termination == internal::Termination::kFailure,
+              summary.termination == internal::Termination::kConvergence, summary.initial_cost,
+              summary.final_cost, summary.message, &result->solver);
 }
 
 void Adjustment::SolveWithCeres(ceres::Problem& problem, LinearSolver linear_solver,
-                                const IterationReporter& reporter, AdjustmentResult* result) const {
+                                const internal::IterationObserver& reporter,
+                                AdjustmentResult* result) const {
   ceres::Solver::Options solver;
   switch (linear_solver) {
     case LinearSolver::kDenseSchur:
@@ -333,14 +323,9 @@ void Adjustment::SolveWithCeres(ceres::Problem& problem, LinearSolver linear_sol
   solver.callbacks.push_back(&callback);
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
-  if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost)) {
-    throw SolveError("the bundle adjustment failed: " + summary.message);
-  }
-  if (result->solver.solves == 0) result->solver.initial_cost = summary.initial_cost;
-  result->solver.final_cost = summary.final_cost;
-  result->solver.termination = summary.message;
-  result->solver.converged =
-      summary.termination_type == ceres::CONVERGENCE && !result->solver.cancelled;
+  RecordSolve(summary.termination_type == ceres::FAILURE,
+              summary.termination_type == ceres::CONVERGENCE, summary.initial_cost,
+              summary.final_cost, summary.message, &result->solver);
 }
 
 void Adjustment::ComputeResiduals(const ReducedNormalEquations& normal,
@@ -452,13 +437,11 @@ bool Adjustment::RemoveWorstObservation(AdjustmentResult* result) {
     const int point_block = removed.blocks.back();
     const internal::ParameterBlock& block = model_.blocks()[static_cast<std::size_t>(point_block)];
     const int images = model_.ImageCounts()[static_cast<std::size_t>(block.owner)];
-    bool other = false;
-    for (const ObservationBlock& o : observations) {
-      if (o.active && o.kind != ObservationKind::kImagePoint &&
-          std::find(o.blocks.begin(), o.blocks.end(), point_block) != o.blocks.end()) {
-        other = true;
-      }
-    }
+    const bool other =
+        std::any_of(observations.begin(), observations.end(), [&](const ObservationBlock& o) {
+          return o.active && o.kind != ObservationKind::kImagePoint &&
+                 std::find(o.blocks.begin(), o.blocks.end(), point_block) != o.blocks.end();
+        });
     if (images == 1 && !other && block.eliminated && block.tangent_size == 3) {
       for (ObservationBlock& o : observations) {
         if (o.active && o.kind == ObservationKind::kImagePoint && o.blocks.back() == point_block) {
@@ -526,18 +509,15 @@ void Adjustment::FillCovariance(const ReducedNormalEquations& normal,
     const std::size_t n = camera.free_parameters.size();
     camera.covariance = Eigen::MatrixXd::Zero(static_cast<int>(n), static_cast<int>(n));
     if (b < 0 || normal.BlockSize(b) == 0) continue;
-    const Eigen::MatrixXd q = block_covariance(b, b);
+    // Each free parameter's tangent coordinate: the block holds them sorted.
     const std::vector<int>& sorted = model_.blocks()[static_cast<std::size_t>(b)].free_indices;
-    const auto position = [&](int parameter) {
-      return first +
-             static_cast<int>(std::find(sorted.begin(), sorted.end(), parameter) - sorted.begin());
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = 0; j < n; ++j) {
-        camera.covariance(static_cast<int>(i), static_cast<int>(j)) =
-            q(position(camera.free_parameters[i]), position(camera.free_parameters[j]));
-      }
+    std::vector<int> position;
+    for (const int parameter : camera.free_parameters) {
+      position.push_back(
+          first +
+          static_cast<int>(std::find(sorted.begin(), sorted.end(), parameter) - sorted.begin()));
     }
+    camera.covariance = block_covariance(b, b)(position, position);
     camera.has_covariance = true;
   }
   for (std::size_t i = 0; i < network.images.size(); ++i) {
@@ -666,12 +646,10 @@ AdjustmentResult Adjustment::Run() {
         FillCovariance(normal, covariance, transform.get(), &result);
       }
       FillStatistics(normal, &result);
-      result.solver.covariance_seconds +=
-          std::chrono::duration<double>(Clock::now() - covariance_start).count();
-      break;
     }
     result.solver.covariance_seconds +=
         std::chrono::duration<double>(Clock::now() - covariance_start).count();
+    if (!again) break;
   }
   switch (options_.datum.kind) {
     case DatumKind::kControl:

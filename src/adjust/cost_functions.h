@@ -9,6 +9,7 @@
 // Residuals are whitened: (predicted − observed) / σ.
 
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -34,13 +35,6 @@ JacobianBlock(double* data) {
 /// parameters (10, CollinearityModel order).
 constexpr int kPoseSize = 7;
 constexpr int kPoseWithIntrinsicsSize = kPoseSize + Model::kNumParameters;
-
-/// Image point. Parameter blocks: the image's pose (7) or pose with interior parameters (17, when
-/// `kWithIntrinsics`), the interior parameters (10, only when not `kWithIntrinsics`), the object
-/// point (3). One block per image keeps the reduced system as coarse as the camera model allows,
-/// which is what Ceres' Schur elimination is fastest on.
-template <bool kWithIntrinsics>
-class ImagePointCostT;
 
 /// The image point equation and its analytic Jacobian on raw pointers; the two layouts share it.
 class ImagePointEquation {
@@ -118,39 +112,31 @@ class ImagePointEquation {
   double inverse_sigma_;
 };
 
-/// Image point of an image whose camera is shared: blocks pose (7), interior parameters (10),
-/// point (3).
-template <>
-class ImagePointCostT<false> final
-    : public ceres::SizedCostFunction<2, kPoseSize, Model::kNumParameters, 3> {
+/// Image point. Parameter blocks: the image's pose (7) or pose with interior parameters (17, when
+/// `kWithIntrinsics`), the interior parameters (10, only when not `kWithIntrinsics`), the object
+/// point (3). One block per image keeps the reduced system as coarse as the camera model allows,
+/// which is what Ceres' Schur elimination is fastest on.
+template <bool kWithIntrinsics>
+class ImagePointCostT final
+    : public std::conditional_t<kWithIntrinsics,
+                                ceres::SizedCostFunction<2, kPoseWithIntrinsicsSize, 3>,
+                                ceres::SizedCostFunction<2, kPoseSize, Model::kNumParameters, 3>> {
  public:
   ImagePointCostT(const Eigen::Vector2d& observed_m, double sigma_m)
       : equation_(observed_m, sigma_m) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const auto jacobian = [jacobians](int i) { return jacobians ? jacobians[i] : nullptr; };
-    return equation_.Evaluate(parameters[0], parameters[1], parameters[2], residuals, jacobian(0),
-                              kPoseSize, jacobian(1), Model::kNumParameters, jacobian(2));
-  }
-
- private:
-  ImagePointEquation equation_;
-};
-
-/// Image point of an image with a camera of its own: blocks pose and interior parameters (17),
-/// point (3).
-template <>
-class ImagePointCostT<true> final : public ceres::SizedCostFunction<2, kPoseWithIntrinsicsSize, 3> {
- public:
-  ImagePointCostT(const Eigen::Vector2d& observed_m, double sigma_m)
-      : equation_(observed_m, sigma_m) {}
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    double* d_image = jacobians ? jacobians[0] : nullptr;
-    return equation_.Evaluate(parameters[0], parameters[0] + kPoseSize, parameters[1], residuals,
-                              d_image, kPoseWithIntrinsicsSize,
-                              d_image ? d_image + kPoseSize : nullptr, kPoseWithIntrinsicsSize,
-                              jacobians ? jacobians[1] : nullptr);
+    if constexpr (kWithIntrinsics) {
+      double* d_image = jacobian(0);
+      return equation_.Evaluate(parameters[0], parameters[0] + kPoseSize, parameters[1], residuals,
+                                d_image, kPoseWithIntrinsicsSize,
+                                d_image ? d_image + kPoseSize : nullptr, kPoseWithIntrinsicsSize,
+                                jacobian(1));
+    } else {
+      return equation_.Evaluate(parameters[0], parameters[1], parameters[2], residuals, jacobian(0),
+                                kPoseSize, jacobian(1), Model::kNumParameters, jacobian(2));
+    }
   }
 
  private:

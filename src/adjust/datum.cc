@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -180,7 +181,7 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
     for (int k = 0; k < defect - static_cast<int>(named.cols()); ++k) {
       const Eigen::VectorXd direction = svd.matrixU().col(k);
       std::vector<int> order(static_cast<std::size_t>(n));
-      for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+      std::iota(order.begin(), order.end(), 0);
       std::partial_sort(
           order.begin(), order.begin() + std::min(n, 3), order.end(),
           [&](int a, int b) { return std::abs(direction(a)) > std::abs(direction(b)); });
@@ -216,11 +217,7 @@ Eigen::MatrixXd ReducedInverse(const Eigen::MatrixXd& schur, const std::vector<i
     if (!std::binary_search(held.begin(), held.end(), i)) kept.push_back(i);
   }
   const int m = static_cast<int>(kept.size());
-  Eigen::MatrixXd sub(m, m);
-  for (int i = 0; i < m; ++i) {
-    for (int j = 0; j < m; ++j)
-      sub(i, j) = schur(kept[static_cast<std::size_t>(i)], kept[static_cast<std::size_t>(j)]);
-  }
+  const Eigen::MatrixXd sub = schur(kept, kept);
   // Scaled Cholesky: the unscaled matrix mixes units over many orders of magnitude.
   Eigen::VectorXd scale(m);
   for (int i = 0; i < m; ++i) scale(i) = sub(i, i) > 0.0 ? 1.0 / std::sqrt(sub(i, i)) : 1.0;
@@ -231,13 +228,7 @@ Eigen::MatrixXd ReducedInverse(const Eigen::MatrixXd& schur, const std::vector<i
   }
   const Eigen::MatrixXd inverse_scaled = llt.solve(Eigen::MatrixXd::Identity(m, m));
   Eigen::MatrixXd inverse = Eigen::MatrixXd::Zero(n, n);
-  const Eigen::MatrixXd sub_inverse = scale.asDiagonal() * inverse_scaled * scale.asDiagonal();
-  for (int i = 0; i < m; ++i) {
-    for (int j = 0; j < m; ++j) {
-      inverse(kept[static_cast<std::size_t>(i)], kept[static_cast<std::size_t>(j)]) =
-          sub_inverse(i, j);
-    }
-  }
+  inverse(kept, kept) = scale.asDiagonal() * inverse_scaled * scale.asDiagonal();
   return inverse;
 }
 

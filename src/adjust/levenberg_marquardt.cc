@@ -30,8 +30,8 @@ class State {
       const int tangent = normal.BlockSize(static_cast<int>(b));
       if (tangent == 0) continue;
       double* data = model.blocks()[b].data;
-      blocks_.push_back({static_cast<int>(b), data, problem.ParameterBlockSize(data), tangent,
-                         problem.GetManifold(data), normal.ReducedOffset(static_cast<int>(b)),
+      blocks_.push_back({data, problem.ParameterBlockSize(data), tangent, problem.GetManifold(data),
+                         normal.ReducedOffset(static_cast<int>(b)),
                          normal.EliminatedIndex(static_cast<int>(b)), size_});
       size_ += blocks_.back().ambient;
     }
@@ -64,12 +64,10 @@ class State {
   double ProjectedGradientMaxNorm(const TangentStep& gradient) const {
     double largest = 0.0;
     std::vector<double> moved;
-    std::vector<double> negative;
+    Eigen::VectorXd negative;
     for (const Block& block : blocks_) {
       const double* x = &x_[block.offset];
-      const double* g = Segment(block, gradient);
-      negative.assign(g, g + block.tangent);
-      for (double& value : negative) value = -value;
+      negative = -Eigen::Map<const Eigen::VectorXd>(Segment(block, gradient), block.tangent);
       moved.resize(static_cast<std::size_t>(block.ambient));
       if (!Plus(block, x, negative.data(), moved.data())) return INFINITY;
       for (int k = 0; k < block.ambient; ++k)
@@ -80,7 +78,6 @@ class State {
 
  private:
   struct Block {
-    int index;
     double* data;
     int ambient;
     int tangent;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <exception>
 #include <thread>
+#include <type_traits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -103,67 +104,31 @@ void TimesInverseSized(const double* __restrict__ w, int na, const double* __res
   }
 }
 
-// Calls Kernel<A, B> with the sizes fixed for the blocks of poses (6), poses with BAL's interior
-// parameters (9) and points (3), Kernel<0, 0> (run-time sizes) otherwise.
-template <template <int, int> class Kernel, int A, typename... Args>
-void DispatchSecond(int b, Args... args) {
-  switch (b) {
+// Calls f(std::integral_constant<int, N>{}) with N = n for the block sizes of poses (6), poses
+// with BAL's interior parameters (9) and points (3), N = 0 (run-time size) otherwise: the kernels
+// above take N as their compile-time size.
+template <typename F>
+void WithFixedSize(int n, const F& f) {
+  switch (n) {
     case 3:
-      return Kernel<A, 3>::Run(args...);
+      return f(std::integral_constant<int, 3>{});
     case 6:
-      return Kernel<A, 6>::Run(args...);
+      return f(std::integral_constant<int, 6>{});
     case 9:
-      return Kernel<A, 9>::Run(args...);
+      return f(std::integral_constant<int, 9>{});
     default:
-      return Kernel<A, 0>::Run(args...);
+      return f(std::integral_constant<int, 0>{});
   }
 }
-
-template <template <int, int> class Kernel, typename... Args>
-void Dispatch(int a, int b, Args... args) {
-  switch (a) {
-    case 3:
-      return DispatchSecond<Kernel, 3>(b, args...);
-    case 6:
-      return DispatchSecond<Kernel, 6>(b, args...);
-    case 9:
-      return DispatchSecond<Kernel, 9>(b, args...);
-    default:
-      return DispatchSecond<Kernel, 0>(b, args...);
-  }
-}
-
-template <int CA, int CB>
-struct AccumulateKernel {
-  static void Run(const double* a, int ca, const double* b, int cb, int rows, double* target,
-                  int stride) {
-    AccumulateSized<CA, CB>(a, ca, b, cb, rows, target, stride);
-  }
-};
-
-// The elimination's kernels for a point of tangent size T (3, a free point: the common case
-// fixed at compile time; 0: run-time size).
-template <int T>
-struct PointKernels {
-  template <int NA, int NB>
-  struct Subtract {
-    static void Run(const double* y, int na, const double* w, int nb, int t, double* target,
-                    int stride) {
-      SubtractSized<NA, NB, T>(y, na, w, nb, t, target, stride);
-    }
-  };
-  // Only NA is used; the second size is the dispatch's and always 0 here.
-  template <int NA, int>
-  struct TimesInverse {
-    static void Run(const double* w, int na, const double* inverse, int t, double* y) {
-      TimesInverseSized<NA, T>(w, na, inverse, t, y);
-    }
-  };
-};
 
 void Accumulate(const double* a, int ca, const double* b, int cb, int rows, double* target,
                 int stride) {
-  Dispatch<AccumulateKernel>(ca, cb, a, ca, b, cb, rows, target, stride);
+  WithFixedSize(ca, [&](auto fixed_ca) {
+    WithFixedSize(cb, [&](auto fixed_cb) {
+      AccumulateSized<decltype(fixed_ca)::value, decltype(fixed_cb)::value>(a, ca, b, cb, rows,
+                                                                            target, stride);
+    });
+  });
 }
 
 /// Decides whether a point's block V is invertible and, when it is, stores V⁻¹.
@@ -493,13 +458,15 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
     }
     // S −= W V⁻¹ Wᵀ over the pairs of reduced blocks the point connects, upper triangle; a
     // free point's tangent size (3) fixed at compile time.
-    const auto eliminate = [&](auto kernels) {
-      using Kernels = decltype(kernels);
+    const auto eliminate = [&](auto fixed_t) {
+      constexpr int kT = decltype(fixed_t)::value;
       for (int ea = point.w_begin; ea < point.w_end; ++ea) {
         const WEntry& a = w_blocks_[static_cast<std::size_t>(ea)];
         const int na = a.rows;
-        Dispatch<Kernels::template TimesInverse>(na, 0, w_values_.get() + a.offset, na,
-                                                 inverse->data(), t, y);
+        WithFixedSize(na, [&](auto fixed_na) {
+          TimesInverseSized<decltype(fixed_na)::value, kT>(w_values_.get() + a.offset, na,
+                                                           inverse->data(), t, y);
+        });
         const int oa = reduced_offset_[static_cast<std::size_t>(a.block)];
         if (rhs != nullptr) {
           for (int k = 0; k < t; ++k) {
@@ -510,16 +477,20 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
           const WEntry& b = w_blocks_[static_cast<std::size_t>(eb)];
           const int ob = reduced_offset_[static_cast<std::size_t>(b.block)];
           if (ob < oa) continue;
-          Dispatch<Kernels::template Subtract>(
-              na, b.rows, y, na, w_values_.get() + b.offset, b.rows, t,
-              schur->data() + oa + static_cast<std::ptrdiff_t>(ob) * reduced_size_, reduced_size_);
+          double* target = schur->data() + oa + static_cast<std::ptrdiff_t>(ob) * reduced_size_;
+          WithFixedSize(na, [&](auto fixed_na) {
+            WithFixedSize(b.rows, [&](auto fixed_nb) {
+              SubtractSized<decltype(fixed_na)::value, decltype(fixed_nb)::value, kT>(
+                  y, na, w_values_.get() + b.offset, b.rows, t, target, reduced_size_);
+            });
+          });
         }
       }
     };
     if (t == 3) {
-      eliminate(PointKernels<3>{});
+      eliminate(std::integral_constant<int, 3>{});
     } else {
-      eliminate(PointKernels<0>{});
+      eliminate(std::integral_constant<int, 0>{});
     }
   }
 }

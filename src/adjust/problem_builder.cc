@@ -49,9 +49,10 @@ void CheckFinite(const Eigen::Ref<const Eigen::VectorXd>& values, const std::str
   }
 }
 
-void CheckSigma(double sigma, const std::string& field) {
-  if (!(sigma > 0.0) || !std::isfinite(sigma)) {
-    throw InvalidArgumentError(field, "> 0 and finite", fmt::format("{}", sigma));
+// A sigma or a measured length.
+void CheckPositive(double value, const std::string& field) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    throw InvalidArgumentError(field, "> 0 and finite", fmt::format("{}", value));
   }
 }
 
@@ -135,7 +136,7 @@ void AdjustmentModel::CheckObservations() const {
     Resolve(image_index_, o.image_id, field + ".image_id", "images");
     Resolve(point_index_, o.point_id, field + ".point_id", "points");
     CheckFinite(o.point_in_image_m, field + ".point_in_image_m");
-    CheckSigma(o.sigma_m, field + ".sigma_m");
+    CheckPositive(o.sigma_m, field + ".sigma_m");
   }
   std::set<int> controlled;
   for (std::size_t k = 0; k < network_.control.size(); ++k) {
@@ -163,11 +164,8 @@ void AdjustmentModel::CheckObservations() const {
     const int b = Resolve(point_index_, d.point_b, field + ".point_b", "points");
     if (a == b)
       throw InvalidArgumentError(field + ".point_b", "a point other than point_a", d.point_b);
-    if (!(d.distance_m > 0.0) || !std::isfinite(d.distance_m)) {
-      throw InvalidArgumentError(field + ".distance_m", "> 0 and finite",
-                                 fmt::format("{}", d.distance_m));
-    }
-    CheckSigma(d.sigma_m, field + ".sigma_m");
+    CheckPositive(d.distance_m, field + ".distance_m");
+    CheckPositive(d.sigma_m, field + ".sigma_m");
   }
 }
 
@@ -192,8 +190,8 @@ void AdjustmentModel::TakeStations() {
                                  t.target_id);
     }
     CheckFinite(Eigen::Vector2d(t.direction_rad, t.zenith_angle_rad), field + ".direction_rad");
-    CheckSigma(t.sigma_direction_rad, field + ".sigma_direction_rad");
-    CheckSigma(t.sigma_zenith_rad, field + ".sigma_zenith_rad");
+    CheckPositive(t.sigma_direction_rad, field + ".sigma_direction_rad");
+    CheckPositive(t.sigma_zenith_rad, field + ".sigma_zenith_rad");
   }
 }
 
@@ -315,6 +313,11 @@ void AdjustmentModel::AddObservationBlocks() {
   }
   const int control_group = static_cast<int>(group_names_.size());
   group_names_.insert(group_names_.end(), {"control", "distances", "directions and zenith angles"});
+  const auto add = [this](ObservationKind kind, std::size_t index, int axis, int size, int group,
+                          std::vector<int> blocks) {
+    observations_.push_back(
+        {kind, static_cast<int>(index), axis, size, group, std::move(blocks), true});
+  };
 
   for (std::size_t k = 0; k < network_.image_points.size(); ++k) {
     const ImagePointObservation& o = network_.image_points[k];
@@ -323,8 +326,7 @@ void AdjustmentModel::AddObservationBlocks() {
     std::vector<int> blocks = {PoseBlock(image)};
     if (FoldedImage(camera) != image) blocks.push_back(IntrinsicsBlock(camera));
     blocks.push_back(PointBlock(point_index_.at(o.point_id)));
-    observations_.push_back(
-        {ObservationKind::kImagePoint, static_cast<int>(k), 0, 2, camera, std::move(blocks), true});
+    add(ObservationKind::kImagePoint, k, 0, 2, camera, std::move(blocks));
   }
   for (std::size_t k = 0; k < network_.control.size(); ++k) {
     const ControlPoint& control = network_.control[k];
@@ -332,38 +334,21 @@ void AdjustmentModel::AddObservationBlocks() {
     for (int axis = 0; axis < 3; ++axis) {
       const double sigma = control.sigma_m[axis];
       if (!(sigma > 0.0) || !std::isfinite(sigma)) continue;
-      observations_.push_back({ObservationKind::kControl,
-                               static_cast<int>(k),
-                               axis,
-                               1,
-                               control_group,
-                               {PointBlock(point_index_.at(control.point_id))},
-                               true});
+      add(ObservationKind::kControl, k, axis, 1, control_group,
+          {PointBlock(point_index_.at(control.point_id))});
     }
   }
   for (std::size_t k = 0; k < network_.distances.size(); ++k) {
     const DistanceObservation& d = network_.distances[k];
-    observations_.push_back(
-        {ObservationKind::kDistance,
-         static_cast<int>(k),
-         0,
-         1,
-         control_group + 1,
-         {PointBlock(point_index_.at(d.point_a)), PointBlock(point_index_.at(d.point_b))},
-         true});
+    add(ObservationKind::kDistance, k, 0, 1, control_group + 1,
+        {PointBlock(point_index_.at(d.point_a)), PointBlock(point_index_.at(d.point_b))});
   }
   for (std::size_t k = 0; k < network_.theodolite.size(); ++k) {
     const TheodoliteObservation& t = network_.theodolite[k];
     const std::size_t station = static_cast<std::size_t>(station_index_.at(t.station_id));
-    observations_.push_back(
-        {ObservationKind::kDirection,
-         static_cast<int>(k),
-         0,
-         2,
-         control_group + 2,
-         {PointBlock(station_point_[station]), PointBlock(point_index_.at(t.target_id)),
-          OrientationBlock(static_cast<int>(station))},
-         true});
+    add(ObservationKind::kDirection, k, 0, 2, control_group + 2,
+        {PointBlock(station_point_[station]), PointBlock(point_index_.at(t.target_id)),
+         OrientationBlock(static_cast<int>(station))});
   }
   group_factors_.assign(group_names_.size(), 1.0);
 }
