@@ -359,25 +359,17 @@ SurfaceStage AnalyseAdjustedSurface(const io::Project& project,
   return stage;
 }
 
-}  // namespace
-
-ProjectRun RunProject(const io::Project& input, const Reporter& reporter) {
-  ProjectRun run;
+// The stages into `run`; false when the reporter asked to stop.
+bool RunStages(const io::Project& input, const Reporter& reporter, ProjectRun& run) {
   if (HasPhotographs(input)) {
     PhotographMeasurement measured = MeasurePhotographs(input, reporter);
     run.warnings = std::move(measured.warnings);
-    if (measured.cancelled) {
-      run.cancelled = true;
-      return run;
-    }
+    if (measured.cancelled) return false;
     run.measured_project = std::move(measured.project);
   }
   const io::Project& project = run.StagesProject(input);
 
-  if (!BeginStage(reporter, 0, "interior orientation")) {
-    run.cancelled = true;
-    return run;
-  }
+  if (!BeginStage(reporter, 0, "interior orientation")) return false;
   std::vector<adjust::ImagePointObservation> observations = ReduceImages(project, run);
   for (const auto& r : run.interior) {
     if (r.fiducial_fit) {
@@ -388,22 +380,13 @@ ProjectRun RunProject(const io::Project& input, const Reporter& reporter) {
     }
   }
 
-  if (!BeginStage(reporter, 1, "initial orientation")) {
-    run.cancelled = true;
-    return run;
-  }
+  if (!BeginStage(reporter, 1, "initial orientation")) return false;
   InitialOrientation(project, observations, run, reporter);
   run.network = BuildNetwork(project, std::move(observations), run.initialisation);
 
-  if (!BeginStage(reporter, 2, "bundle adjustment")) {
-    run.cancelled = true;
-    return run;
-  }
+  if (!BeginStage(reporter, 2, "bundle adjustment")) return false;
   run.adjustment = adjust::AdjustBundle(run.network, project.adjustment, reporter);
-  if (run.adjustment.solver.cancelled) {
-    run.cancelled = true;
-    return run;
-  }
+  if (run.adjustment.solver.cancelled) return false;
   if (!run.adjustment.solver.converged) {
     Warn(run.warnings, reporter,
          fmt::format("the bundle adjustment did not converge: {}",
@@ -416,17 +399,19 @@ ProjectRun RunProject(const io::Project& input, const Reporter& reporter) {
   }
 
   if (project.surface) {
-    if (!BeginStage(reporter, 3, "surface analysis")) {
-      run.cancelled = true;
-      return run;
-    }
+    if (!BeginStage(reporter, 3, "surface analysis")) return false;
     run.surface = AnalyseAdjustedSurface(project, run.adjustment, reporter);
-    if (run.surface->analysis.cancelled) {
-      run.cancelled = true;
-      return run;
-    }
+    if (run.surface->analysis.cancelled) return false;
   }
   reporter.Report({"project", kStages, kStages, "done"});
+  return true;
+}
+
+}  // namespace
+
+ProjectRun RunProject(const io::Project& input, const Reporter& reporter) {
+  ProjectRun run;
+  run.cancelled = !RunStages(input, reporter, run);
   return run;
 }
 
