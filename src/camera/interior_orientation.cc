@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -16,6 +17,18 @@
 namespace rtcal::camera {
 
 namespace {
+
+struct TransformEntry {
+  const char* name;
+  int parameters;
+};
+
+// Indexed by FiducialTransform (a value outside it: "unknown", 0 parameters).
+constexpr TransformEntry kTransforms[] = {
+    {"auto", 0}, {"similarity", 4}, {"affine", 6}, {"projective", 8}};
+static_assert(std::size(kTransforms) ==
+                  static_cast<std::size_t>(FiducialTransform::kProjective) + 1,
+              "one entry per FiducialTransform");
 
 int MinimumFiducials(FiducialTransform transform) {
   return FiducialTransformParameterCount(transform) / 2;
@@ -145,31 +158,13 @@ Eigen::Matrix3d FitProjective(const std::vector<Eigen::Vector2d>& from,
 }  // namespace
 
 const char* FiducialTransformName(FiducialTransform transform) noexcept {
-  switch (transform) {
-    case FiducialTransform::kAuto:
-      return "auto";
-    case FiducialTransform::kSimilarity:
-      return "similarity";
-    case FiducialTransform::kAffine:
-      return "affine";
-    case FiducialTransform::kProjective:
-      return "projective";
-  }
-  return "unknown";
+  const auto k = static_cast<std::size_t>(transform);
+  return k < std::size(kTransforms) ? kTransforms[k].name : "unknown";
 }
 
 int FiducialTransformParameterCount(FiducialTransform transform) noexcept {
-  switch (transform) {
-    case FiducialTransform::kAuto:
-      return 0;
-    case FiducialTransform::kSimilarity:
-      return 4;
-    case FiducialTransform::kAffine:
-      return 6;
-    case FiducialTransform::kProjective:
-      return 8;
-  }
-  return 0;
+  const auto k = static_cast<std::size_t>(transform);
+  return k < std::size(kTransforms) ? kTransforms[k].parameters : 0;
 }
 
 FiducialTransform ChooseFiducialTransform(int fiducial_count) {

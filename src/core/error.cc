@@ -44,11 +44,6 @@ std::string WithLocation(const std::string& problem, const InputLocation& where)
   return location.empty() ? problem : fmt::format("{} ({})", problem, location);
 }
 
-std::string DeviceMessage(const std::string& operation, int code, const std::string& code_name,
-                          const std::string& code_text) {
-  return fmt::format("{}: {} ({}): {}", operation, code_name, code, code_text);
-}
-
 }  // namespace
 
 Error::Error(ErrorKind kind, const std::string& message)
@@ -79,7 +74,8 @@ SolveError::~SolveError() = default;
 
 DeviceError::DeviceError(const std::string& operation, int code, const std::string& code_name,
                          const std::string& code_text)
-    : Error(ErrorKind::kDevice, DeviceMessage(operation, code, code_name, code_text)),
+    : Error(ErrorKind::kDevice,
+            fmt::format("{}: {} ({}): {}", operation, code_name, code, code_text)),
       code_(code),
       code_name_(code_name) {}
 DeviceError::DeviceError(const std::string& message) : Error(ErrorKind::kDevice, message) {}
