@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <memory>
 #include <thread>
 
@@ -679,19 +680,12 @@ RankDefectError::RankDefectError(int defect, std::vector<std::string> undetermin
       undetermined_(std::move(undetermined)) {}
 
 const char* ObservationKindName(ObservationKind kind) noexcept {
-  switch (kind) {
-    case ObservationKind::kImagePoint:
-      return "image point";
-    case ObservationKind::kControl:
-      return "control";
-    case ObservationKind::kDistance:
-      return "distance";
-    case ObservationKind::kDirection:
-      return "direction";
-    case ObservationKind::kZenithAngle:
-      return "zenith angle";
-  }
-  return "unknown";
+  // Indexed by ObservationKind.
+  static constexpr const char* kNames[] = {"image point", "control", "distance", "direction",
+                                           "zenith angle"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(ObservationKind::kZenithAngle) + 1);
+  const auto k = static_cast<std::size_t>(kind);
+  return k < std::size(kNames) ? kNames[k] : "unknown";
 }
 
 ErrorEllipsoid AdjustedPoint::Ellipsoid() const {

@@ -1,6 +1,7 @@
 #include "rtcal/camera/collinearity_model.h"
 
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include <Eigen/LU>
@@ -31,17 +32,12 @@ const char* CollinearityModel::ParameterName(Parameter parameter) noexcept {
 }
 
 const char* UndistortStatusName(UndistortStatus status) noexcept {
-  switch (status) {
-    case UndistortStatus::kConverged:
-      return "converged";
-    case UndistortStatus::kNotConverged:
-      return "not-converged";
-    case UndistortStatus::kOutsideValidRegion:
-      return "outside-valid-region";
-    case UndistortStatus::kNonFinite:
-      return "non-finite";
-  }
-  return "unknown";
+  // Indexed by UndistortStatus.
+  static constexpr const char* kNames[] = {"converged", "not-converged", "outside-valid-region",
+                                           "non-finite"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(UndistortStatus::kNonFinite) + 1);
+  const auto k = static_cast<std::size_t>(status);
+  return k < std::size(kNames) ? kNames[k] : "unknown";
 }
 
 CollinearityModel::CollinearityModel() : parameters_{} { parameters_[kC] = 1.0; }

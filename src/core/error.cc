@@ -1,5 +1,6 @@
 #include "rtcal/core/error.h"
 
+#include <iterator>
 #include <utility>
 
 #include <fmt/format.h>
@@ -7,21 +8,12 @@
 namespace rtcal {
 
 const char* ErrorKindName(ErrorKind kind) noexcept {
-  switch (kind) {
-    case ErrorKind::kInvalidArgument:
-      return "invalid-argument";
-    case ErrorKind::kInput:
-      return "input";
-    case ErrorKind::kGeometry:
-      return "geometry";
-    case ErrorKind::kSolve:
-      return "solve";
-    case ErrorKind::kDevice:
-      return "device";
-    case ErrorKind::kInternal:
-      return "internal";
-  }
-  return "unknown";
+  // Indexed by ErrorKind.
+  static constexpr const char* kNames[] = {"invalid-argument", "input",   "geometry", "solve",
+                                           "device",           "internal"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(ErrorKind::kInternal) + 1);
+  const auto k = static_cast<std::size_t>(kind);
+  return k < std::size(kNames) ? kNames[k] : "unknown";
 }
 
 std::string InputLocation::ToString() const {
