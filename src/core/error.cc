@@ -1,5 +1,6 @@
 #include "rtcal/core/error.h"
 
+#include <iterator>
 #include <utility>
 
 #include <fmt/format.h>
@@ -7,21 +8,12 @@
 namespace rtcal {
 
 const char* ErrorKindName(ErrorKind kind) noexcept {
-  switch (kind) {
-    case ErrorKind::kInvalidArgument:
-      return "invalid-argument";
-    case ErrorKind::kInput:
-      return "input";
-    case ErrorKind::kGeometry:
-      return "geometry";
-    case ErrorKind::kSolve:
-      return "solve";
-    case ErrorKind::kDevice:
-      return "device";
-    case ErrorKind::kInternal:
-      return "internal";
-  }
-  return "unknown";
+  // Indexed by ErrorKind.
+  static constexpr const char* kNames[] = {"invalid-argument", "input",   "geometry", "solve",
+                                           "device",           "internal"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(ErrorKind::kInternal) + 1);
+  const auto k = static_cast<std::size_t>(kind);
+  return k < std::size(kNames) ? kNames[k] : "unknown";
 }
 
 std::string InputLocation::ToString() const {
@@ -42,11 +34,6 @@ namespace {
 std::string WithLocation(const std::string& problem, const InputLocation& where) {
   const std::string location = where.ToString();
   return location.empty() ? problem : fmt::format("{} ({})", problem, location);
-}
-
-std::string DeviceMessage(const std::string& operation, int code, const std::string& code_name,
-                          const std::string& code_text) {
-  return fmt::format("{}: {} ({}): {}", operation, code_name, code, code_text);
 }
 
 }  // namespace
@@ -79,7 +66,8 @@ SolveError::~SolveError() = default;
 
 DeviceError::DeviceError(const std::string& operation, int code, const std::string& code_name,
                          const std::string& code_text)
-    : Error(ErrorKind::kDevice, DeviceMessage(operation, code, code_name, code_text)),
+    : Error(ErrorKind::kDevice,
+            fmt::format("{}: {} ({}): {}", operation, code_name, code, code_text)),
       code_(code),
       code_name_(code_name) {}
 DeviceError::DeviceError(const std::string& message) : Error(ErrorKind::kDevice, message) {}
