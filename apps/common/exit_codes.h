@@ -7,9 +7,10 @@
 namespace rtcal::app {
 
 enum ExitCode : int {
-  kExitSuccess = 0,   ///< Everything asked for was done and written.
-  kExitUsage = 2,     ///< The command line itself was wrong (unknown option, missing argument).
-  kExitBadInput = 3,  ///< A project, calibration or data file is missing, malformed or invalid.
+  kExitSuccess = 0,  ///< Everything asked for was done and written.
+  kExitUsage = 2,    ///< The command line itself was wrong (unknown option, missing argument).
+  kExitBadInput =
+      3,  ///< An input file is missing, malformed or invalid, or an output cannot be written.
   kExitSolveFailed =
       4,  ///< The input was read but a solve failed (degenerate geometry, divergence).
   kExitDeviceError = 5,     ///< A capture device was missing, refused access or failed.

@@ -15,6 +15,7 @@ int ExitCodeFor(ErrorKind kind) {
   switch (kind) {
     case ErrorKind::kInvalidArgument:
     case ErrorKind::kInput:
+    case ErrorKind::kOutput:  // a full disk or a read-only directory: the user's to fix, as input
       return kExitBadInput;
     case ErrorKind::kGeometry:
     case ErrorKind::kSolve:

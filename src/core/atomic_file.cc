@@ -15,8 +15,8 @@ namespace rtcal {
 namespace {
 
 [[noreturn]] void ThrowWriteError(const std::filesystem::path& path, const char* step, int error) {
-  throw InputError(fmt::format("cannot write output ({}: {})", step, std::strerror(error)),
-                   InputLocation{path.string(), 0, 0, ""});
+  throw OutputError(fmt::format("cannot write output ({}: {})", step, std::strerror(error)),
+                    path.string());
 }
 
 // Closes the descriptor and removes the temporary file unless released, so that every early exit

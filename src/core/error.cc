@@ -18,6 +18,8 @@ const char* ErrorKindName(ErrorKind kind) noexcept {
       return "solve";
     case ErrorKind::kDevice:
       return "device";
+    case ErrorKind::kOutput:
+      return "output";
     case ErrorKind::kInternal:
       return "internal";
   }
@@ -84,6 +86,11 @@ DeviceError::DeviceError(const std::string& operation, int code, const std::stri
       code_name_(code_name) {}
 DeviceError::DeviceError(const std::string& message) : Error(ErrorKind::kDevice, message) {}
 DeviceError::~DeviceError() = default;
+
+OutputError::OutputError(const std::string& problem, std::string path)
+    : Error(ErrorKind::kOutput, path.empty() ? problem : fmt::format("{}: {}", problem, path)),
+      path_(std::move(path)) {}
+OutputError::~OutputError() = default;
 
 InternalError::InternalError(const std::string& message) : Error(ErrorKind::kInternal, message) {}
 InternalError::~InternalError() = default;

@@ -52,9 +52,9 @@ TEST_F(AtomicFileTest, FailureLeavesEarlierFileIntactAndNamesPath) {
   fs::create_directories(blocked / "child");
   try {
     WriteFileAtomically(blocked, "new");
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.location().file, blocked.string());
+    FAIL() << "expected OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_EQ(e.path(), blocked.string());
     EXPECT_NE(std::string(e.what()).find("rename"), std::string::npos) << e.what();
   }
   EXPECT_EQ(ReadAll(file), "earlier result");
@@ -62,8 +62,8 @@ TEST_F(AtomicFileTest, FailureLeavesEarlierFileIntactAndNamesPath) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 2);
 }
 
-TEST_F(AtomicFileTest, MissingDirectoryIsAnInputError) {
-  EXPECT_THROW(WriteFileAtomically(dir_ / "no" / "such" / "dir.json", "x"), InputError);
+TEST_F(AtomicFileTest, MissingDirectoryIsAnOutputError) {
+  EXPECT_THROW(WriteFileAtomically(dir_ / "no" / "such" / "dir.json", "x"), OutputError);
 }
 
 }  // namespace

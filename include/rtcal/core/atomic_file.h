@@ -13,7 +13,7 @@
 namespace rtcal {
 
 /// Writes `content` to `path` atomically (temporary file in the same directory, fsync, rename).
-/// The directory must exist. Throws `InputError` naming the path and the operating system's reason
+/// The directory must exist. Throws `OutputError` naming the path and the operating system's reason
 /// when the file cannot be written; the destination is then left as it was.
 RTCAL_EXPORT void WriteFileAtomically(const std::filesystem::path& path, std::string_view content);
 

@@ -39,6 +39,7 @@ enum class ErrorKind {
   kGeometry,         ///< Degenerate geometry: too few points, coplanar/collinear sets, rank defect.
   kSolve,            ///< A numerical solve that failed (diverged, non-finite values, solver error).
   kDevice,           ///< A USB device or the operating system refused or failed an operation.
+  kOutput,           ///< An output that could not be written (full disk, permissions).
   kInternal,         ///< A broken invariant inside rtcal: a bug, please report it.
 };
 
@@ -137,6 +138,22 @@ class RTCAL_EXPORT DeviceError : public Error {
  private:
   int code_ = 0;
   std::string code_name_;
+};
+
+/// An output file or directory that could not be written: a full disk, a read-only file system,
+/// missing permissions. Not the input's fault, so not an `InputError`; `path()` is what could
+/// not be written, and `what()` reads "cannot write output (rename: No space left on device):
+/// out/results.json".
+class RTCAL_EXPORT OutputError : public Error {
+ public:
+  /// `problem` says what failed and why ("cannot write output (write: …)"); `path` where.
+  OutputError(const std::string& problem, std::string path);
+  ~OutputError() override;
+
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  std::string path_;
 };
 
 /// A broken invariant inside rtcal. Never caused by input alone; seeing one is a bug.
