@@ -53,7 +53,8 @@ rtcal_expect_exit(rtcal_ba.project_ohio40 EXIT 0
   STDOUT "best-fit focal length +5\\.3[0-9]+ m.*published focal length.*17\\.700 ft.*wrote [0-9]+ files"
   COMMAND ${ba} ${PROJECT_SOURCE_DIR}/calib/ohio40/project.yaml --quiet --force
           --output ${CMAKE_CURRENT_BINARY_DIR}/ohio40)
-foreach(case missing_file malformed_row unknown_camera point_in_one_image no_datum output_exists)
+foreach(case missing_file malformed_row unknown_camera point_in_one_image no_datum gross_blunder
+             output_holds_inputs output_exists)
   add_test(NAME "apps/rtcal_ba.project_${case}"
            COMMAND ${CMAKE_COMMAND} -DBA=$<TARGET_FILE:rtcal_ba> -DSOURCE=${PROJECT_SOURCE_DIR}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/project_${case} -DCASE=${case}
