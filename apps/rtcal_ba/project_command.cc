@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include "rtcal/core/output_directory.h"
 #include "rtcal/core/units.h"
 #include "rtcal/io/project.h"
 #include "rtcal/pipeline/run_project.h"
@@ -80,7 +81,7 @@ int RunProjectCommand(const ProjectArguments& args) {
   const std::filesystem::path output =
       args.output.empty() ? project.output_directory : std::filesystem::path(args.output);
   // Refuse before the work, not after it.
-  report::CheckOutputDirectory(output, args.force);
+  CheckOutputDirectory(output, {args.force, io::ProjectInputFiles(project)});
   const Reporter reporter = args.quiet ? Reporter() : TerminalReporter();
   if (!args.quiet) {
     fmt::print(std::cerr, "rtcal_ba: {} ({} cameras, {} images)\n", project.name,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <iterator>
 #include <memory>
 #include <thread>
@@ -10,6 +11,7 @@
 #include <Eigen/Eigenvalues>
 #include <ceres/ceres.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "rtcal/core/statistics.h"
 
@@ -136,6 +138,106 @@ void RecordSolve(bool failed, bool converged, double initial_cost, double final_
   solver->final_cost = final_cost;
   solver->termination = message;
   solver->converged = converged && !solver->cancelled;
+}
+
+/// The observations farthest from the model at the current values, in units of their sigma,
+/// worst first, one line each: what to look at when a solve stops without converging.
+std::string WorstObservations(const AdjustmentModel& model, ceres::Problem& problem,
+                              const std::vector<ceres::ResidualBlockId>& ids, std::size_t count) {
+  std::vector<std::pair<double, std::size_t>> misfits;
+  std::vector<double> residual;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (ids[k] == nullptr) continue;
+    residual.assign(static_cast<std::size_t>(model.observations()[k].size), 0.0);
+    // The cost functions whiten: their residuals are in units of σ already.
+    double cost = 0.0;
+    const bool evaluated =
+        problem.EvaluateResidualBlock(ids[k], false, &cost, residual.data(), nullptr);
+    const double misfit = Eigen::Map<const Eigen::VectorXd>(
+                              residual.data(), static_cast<Eigen::Index>(residual.size()))
+                              .norm();
+    misfits.emplace_back(evaluated && std::isfinite(misfit) ? misfit : INFINITY, k);
+  }
+  count = std::min(count, misfits.size());
+  std::partial_sort(misfits.begin(), misfits.begin() + static_cast<std::ptrdiff_t>(count),
+                    misfits.end(), std::greater<>());
+  std::string lines;
+  for (std::size_t i = 0; i < count; ++i) {
+    lines += fmt::format("\n  {}: {:.4g} σ",
+                         model.Describe(model.observations()[misfits[i].second]), misfits[i].first);
+  }
+  return lines;
+}
+
+/// The points' current positions, in the network's order.
+std::vector<Eigen::Vector3d> PointPositions(const AdjustmentModel& model) {
+  std::vector<Eigen::Vector3d> positions;
+  for (std::size_t i = 0; i < model.network().points.size(); ++i) {
+    positions.push_back(model.Point(static_cast<int>(i)));
+  }
+  return positions;
+}
+
+/// The points that ran away from their start by more than the object's size, farthest first, one
+/// line each. A blunder that makes a point's rays diverge lets least squares drive the point off
+/// without end; its own residuals then shrink while the others grow, so the runaway point, not
+/// the largest residual, names the blunder.
+std::string RunawayPoints(const AdjustmentModel& model, const std::vector<Eigen::Vector3d>& start,
+                          std::size_t count) {
+  const double object_size = ObjectSize(start);
+  std::vector<std::pair<double, std::size_t>> moves;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    const double move = (model.Point(static_cast<int>(i)) - start[i]).norm();
+    if (!(move <= object_size)) moves.emplace_back(std::isfinite(move) ? move : INFINITY, i);
+  }
+  count = std::min(count, moves.size());
+  std::partial_sort(moves.begin(), moves.begin() + static_cast<std::ptrdiff_t>(count), moves.end(),
+                    std::greater<>());
+  std::string lines;
+  for (std::size_t i = 0; i < count; ++i) {
+    lines +=
+        fmt::format("\n  point {} moved {:.3g} m from its start (the object is {:.3g} m across)",
+                    model.network().points[moves[i].second].id, moves[i].first, object_size);
+  }
+  return lines;
+}
+
+/// The convergence contract: no estimates, covariance or statistics are given from a solve that
+/// stopped short of convergence (the iteration or time limit), since they describe a point on the
+/// way, not the solution. Throws `SolveError` saying so and naming the points that ran away and
+/// the worst observations.
+void RequireConvergence(const SolverSummary& solver, const AdjustmentModel& model,
+                        ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
+                        const std::vector<Eigen::Vector3d>& start_points) {
+  if (solver.converged || solver.cancelled) return;
+  const std::string runaway = RunawayPoints(model, start_points, 5);
+  throw SolveError(fmt::format(
+      "the bundle adjustment did not converge ({}; cost {:.6g}), so it gives no estimates, "
+      "covariance or statistics. A gross blunder or a wrong start is the usual cause; {}the "
+      "observations farthest from the model where it stopped, in units of their sigma:{}",
+      solver.termination, solver.final_cost,
+      runaway.empty()
+          ? ""
+          : "points that ran away (check their measurements first):" + runaway + "\nand ",
+      WorstObservations(model, problem, ids, 5)));
+}
+
+/// A point whose normal block became singular at the solution (its rays near parallel there, or
+/// the point driven far away) has no covariance: a `GeometryError` naming it, where the rank
+/// check at the start values could not see it.
+void RequireDeterminedPoints(const AdjustmentModel& model, const ReducedNormalEquations& normal) {
+  std::vector<std::string> undetermined;
+  for (const internal::EliminatedPoint& point : normal.eliminated()) {
+    if (point.invertible) continue;
+    const int owner = model.blocks()[static_cast<std::size_t>(point.block)].owner;
+    undetermined.push_back(model.network().points[static_cast<std::size_t>(owner)].id);
+  }
+  if (undetermined.empty()) return;
+  throw GeometryError(fmt::format(
+      "at the solution the rays of point{} {} are too close to parallel for a covariance "
+      "(measure {} in another image, or check {} measurements for a blunder)",
+      undetermined.size() == 1 ? "" : "s", fmt::join(undetermined, ", "),
+      undetermined.size() == 1 ? "it" : "them", undetermined.size() == 1 ? "its" : "their"));
 }
 
 /// Everything one adjustment keeps between its rounds.
@@ -615,7 +717,9 @@ AdjustmentResult Adjustment::Run() {
     // iteration.
     ReducedNormalEquations start(model_, *problem, ids, false, NumThreads(options_));
     rank_ = CheckRank(start);
+    const std::vector<Eigen::Vector3d> start_points = PointPositions(model_);
     Solve(*problem, ids, &start, &result);
+    RequireConvergence(result.solver, model_, *problem, ids, start_points);
     if (free_network && rank_.defect > 0) {
       internal::ApplyInnerConstraints(&model_, datum_points_, datum_start_, centroid_,
                                       rank_.similarity_coefficients);
@@ -625,6 +729,7 @@ AdjustmentResult Adjustment::Run() {
 
     const auto covariance_start = Clock::now();
     const ReducedNormalEquations normal(model_, *problem, ids, true, NumThreads(options_));
+    RequireDeterminedPoints(model_, normal);
     const BlockCovariance covariance(
         normal, internal::ReducedInverse(normal.schur(), rank_.held_coordinates));
     ComputeResiduals(normal, covariance, &result);

@@ -9,8 +9,8 @@ namespace rtcal {
 
 const char* ErrorKindName(ErrorKind kind) noexcept {
   // Indexed by ErrorKind.
-  static constexpr const char* kNames[] = {"invalid-argument", "input",   "geometry", "solve",
-                                           "device",           "internal"};
+  static constexpr const char* kNames[] = {"invalid-argument", "input",  "geometry", "solve",
+                                           "device",           "output", "internal"};
   static_assert(std::size(kNames) == static_cast<std::size_t>(ErrorKind::kInternal) + 1);
   const auto k = static_cast<std::size_t>(kind);
   return k < std::size(kNames) ? kNames[k] : "unknown";
@@ -72,6 +72,11 @@ DeviceError::DeviceError(const std::string& operation, int code, const std::stri
       code_name_(code_name) {}
 DeviceError::DeviceError(const std::string& message) : Error(ErrorKind::kDevice, message) {}
 DeviceError::~DeviceError() = default;
+
+OutputError::OutputError(const std::string& problem, std::string path)
+    : Error(ErrorKind::kOutput, path.empty() ? problem : fmt::format("{}: {}", problem, path)),
+      path_(std::move(path)) {}
+OutputError::~OutputError() = default;
 
 InternalError::InternalError(const std::string& message) : Error(ErrorKind::kInternal, message) {}
 InternalError::~InternalError() = default;

@@ -392,6 +392,18 @@ std::vector<ProjectCamera> ReadCameraList(const Field& cameras, const fs::path& 
   return out;
 }
 
+std::vector<fs::path> ProjectInputFiles(const Project& project) {
+  std::vector<fs::path> files{project.path, project.targets_path, project.control_path};
+  for (const ProjectCamera& camera : project.cameras) files.push_back(camera.calibration_path);
+  for (const ProjectImage& image : project.images) {
+    files.insert(files.end(), {image.measurements_path, image.fiducials_path, image.image_path});
+  }
+  files.erase(
+      std::remove_if(files.begin(), files.end(), [](const fs::path& file) { return file.empty(); }),
+      files.end());
+  return files;
+}
+
 Project ReadProject(const fs::path& path) {
   const Field root = Field::LoadFile(path, "project file");
   root.OnlyKeys({"rtcal_project", "name", "description", "frame", "site", "cameras", "images",

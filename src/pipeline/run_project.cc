@@ -387,11 +387,6 @@ bool RunStages(const io::Project& input, const Reporter& reporter, ProjectRun& r
   if (!BeginStage(reporter, 2, "bundle adjustment")) return false;
   run.adjustment = adjust::AdjustBundle(run.network, project.adjustment, reporter);
   if (run.adjustment.solver.cancelled) return false;
-  if (!run.adjustment.solver.converged) {
-    Warn(run.warnings, reporter,
-         fmt::format("the bundle adjustment did not converge: {}",
-                     run.adjustment.solver.termination));
-  }
   if (!run.adjustment.statistics.chi_square_passed) {
     Warn(run.warnings, reporter,
          fmt::format("the global χ² test rejects the a-priori sigmas (σ0 = {:.3f})",

@@ -214,8 +214,9 @@ std::vector<std::filesystem::path> WriteFiles(const std::filesystem::path& direc
   std::error_code error;
   std::filesystem::create_directories(directory, error);
   if (error) {
-    throw InputError(fmt::format("cannot create the output directory: {}", error.message()),
-                     {directory.string(), 0, 0, ""});
+    throw OutputError(
+        fmt::format("cannot write output (create the directory: {})", error.message()),
+        directory.string());
   }
   std::vector<std::filesystem::path> written;
   for (const OutputFile& file : files) {

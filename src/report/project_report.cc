@@ -1,19 +1,12 @@
 #include "rtcal/report/project_report.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdint>
-#include <random>
-#include <system_error>
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <stdio.h>     // renameat2 (glibc ≥ 2.28)
-#include <sys/stat.h>  // mkdir
-#include <unistd.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/output_directory.h"
 #include "rtcal/core/version.h"
 #include "rtcal/report/error_map_figure.h"
 #include "rtcal/surface/error_map.h"
@@ -182,83 +175,6 @@ std::string Number(double value) {
   return std::isfinite(value) ? fmt::format("{:.12g}", value) : std::string();
 }
 
-[[noreturn]] void ThrowFileError(const fs::path& path, const std::string& what, int error) {
-  throw InputError(fmt::format("cannot {}: {}", what, std::generic_category().message(error)),
-                   {path.string(), 0, 0, ""});
-}
-
-/// fsync of a directory, so that the renames inside it survive a crash. Best effort: some file
-/// systems refuse fsync on directories, which loses durability, not correctness.
-void SyncDirectory(const fs::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) return;
-  (void)::fsync(fd);
-  ::close(fd);
-}
-
-/// `dir` without a trailing separator ("out/" → "out").
-fs::path Normalised(const fs::path& dir) {
-  fs::path out = dir.lexically_normal();
-  if (out.filename().empty() && out.has_parent_path()) out = out.parent_path();
-  return out;
-}
-
-/// A new, empty directory `<dir><tag>XXXXXX` (six random letters and digits). Made with mkdir
-/// rather than mkdtemp so that it gets the permissions the umask gives an ordinary directory
-/// (mkdtemp's are 0700, which the finished output directory would keep).
-fs::path MakeSiblingDirectory(const fs::path& dir, const char* tag) {
-  static constexpr char kLetters[] =
-      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
-  std::random_device device;
-  std::mt19937_64 random((static_cast<std::uint64_t>(device()) << 32) ^ device() ^
-                         static_cast<std::uint64_t>(::getpid()));
-  std::uniform_int_distribution<int> pick(0, static_cast<int>(sizeof(kLetters)) - 2);
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    std::string name = dir.string() + tag;
-    for (int k = 0; k < 6; ++k) name += kLetters[pick(random)];
-    if (::mkdir(name.c_str(), 0777) == 0) return fs::path(name);
-    if (errno != EEXIST) {
-      ThrowFileError(dir, fmt::format("create a temporary directory beside it ({}XXXXXX)", tag),
-                     errno);
-    }
-  }
-  ThrowFileError(dir, fmt::format("create a temporary directory beside it ({}XXXXXX)", tag),
-                 EEXIST);
-}
-
-/// Puts the finished `temp` at `dir`. Without an earlier `dir`: one rename. With one: one
-/// exchange (the old contents end up at `temp`), or, where the file system has no exchange, the
-/// old one renamed into an aside directory first and back again if the second rename fails.
-/// Returns what is to be removed afterwards (temp after an exchange, or the aside directory).
-fs::path MoveIntoPlace(const fs::path& temp, const fs::path& dir) {
-  std::error_code error;
-  const bool occupied = fs::symlink_status(dir, error).type() != fs::file_type::not_found;
-  if (!occupied) {
-    if (::rename(temp.c_str(), dir.c_str()) != 0) {
-      ThrowFileError(dir, "move the results into place", errno);
-    }
-    return {};
-  }
-  if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, dir.c_str(), RENAME_EXCHANGE) == 0) return temp;
-  if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP) {
-    ThrowFileError(dir, "replace the earlier output directory", errno);
-  }
-  fs::path aside = MakeSiblingDirectory(dir, ".old-");
-  const fs::path old = aside / "old";
-  if (::rename(dir.c_str(), old.c_str()) != 0) {
-    const int e = errno;
-    fs::remove(aside, error);
-    ThrowFileError(dir, "move the earlier output directory aside", e);
-  }
-  if (::rename(temp.c_str(), dir.c_str()) != 0) {
-    const int e = errno;
-    (void)::rename(old.c_str(), dir.c_str());
-    fs::remove(aside, error);
-    ThrowFileError(dir, "move the results into place", e);
-  }
-  return aside;
-}
-
 /// Rethrows `e` as the same kind of error with the output file it stopped named in front.
 [[noreturn]] void RethrowNamingFile(const Error& e, const std::string& file) {
   const std::string message = fmt::format("{}: {}", file, e.what());
@@ -308,64 +224,27 @@ std::vector<fs::path> WriteReportFiles(const detail::Context& context, const fs:
 
 }  // namespace
 
-void CheckOutputDirectory(const fs::path& dir, bool force) {
-  std::error_code error;
-  const auto refuse = [&dir](const std::string& problem) {
-    throw InputError(problem, {dir.string(), 0, 0, ""});
-  };
-  const fs::file_status status = fs::symlink_status(dir, error);
-  if (status.type() == fs::file_type::not_found) return;
-  if (error) refuse("cannot inspect the output directory: " + error.message());
-  if (force) return;
-  if (status.type() != fs::file_type::directory) {
-    refuse("output directory exists and is not a directory; use --force to replace it");
-  }
-  const bool empty = fs::is_empty(dir, error);
-  if (error) refuse("cannot inspect the output directory: " + error.message());
-  if (!empty) refuse("output directory exists and is not empty; use --force to replace it");
-}
-
 std::vector<fs::path> WriteProjectReport(const io::Project& project,
-                                         const pipeline::ProjectRun& run, const fs::path& dir_in,
+                                         const pipeline::ProjectRun& run, const fs::path& dir,
                                          const ReportOptions& options) {
-  if (dir_in.empty()) throw InvalidArgumentError("dir", "an output directory", "an empty path");
-  const fs::path dir = Normalised(dir_in);
-  CheckOutputDirectory(dir, options.force);
-  std::error_code error;
-  if (dir.has_parent_path()) {
-    fs::create_directories(dir.parent_path(), error);
-    if (error) {
-      throw InputError(fmt::format("cannot create the parent directory: {}", error.message()),
-                       {dir.parent_path().string(), 0, 0, ""});
-    }
-  }
-  const fs::path temp = MakeSiblingDirectory(dir, ".tmp-");
-  std::vector<fs::path> names;
-  fs::path leftover;
-  try {
+  std::vector<fs::path> written;
+  const OutputPolicy policy{options.force, io::ProjectInputFiles(project)};
+  WriteOutputDirectory(dir, policy, [&](const fs::path& temporary) {
     try {
-      names = WriteReportFiles(detail::MakeContext(project, run, options), temp);
-      SyncDirectory(temp);
-      leftover = MoveIntoPlace(temp, dir);
+      for (const fs::path& name :
+           WriteReportFiles(detail::MakeContext(project, run, options), temporary)) {
+        written.push_back(dir / name);
+      }
     } catch (const Error&) {
       throw;
-    } catch (const fs::filesystem_error& e) {
-      throw InputError(e.code().message(), {e.path1().string(), 0, 0, ""});
+    } catch (const fs::filesystem_error&) {
+      throw;  // WriteOutputDirectory reports it as an output error
     } catch (const std::bad_alloc&) {
       throw;
     } catch (const std::exception& e) {
       throw InternalError(fmt::format("writing the report into {}: {}", dir.string(), e.what()));
     }
-  } catch (...) {
-    fs::remove_all(temp, error);
-    throw;
-  }
-  SyncDirectory(dir.has_parent_path() ? dir.parent_path() : fs::path("."));
-  // The earlier results, now at `leftover`: their removal failing leaves a stray directory, not
-  // a wrong result, so it is not an error.
-  if (!leftover.empty()) fs::remove_all(leftover, error);
-  std::vector<fs::path> written;
-  for (const auto& name : names) written.push_back(dir / name);
+  });
   return written;
 }
 

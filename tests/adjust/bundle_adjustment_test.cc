@@ -96,10 +96,15 @@ TEST(BundleAdjustment, OwnMinimiserAndCeresReachTheSameSolution) {
 
   options.linear_solver = LinearSolver::kDenseSchur;
   options.max_iterations = 1;
-  const AdjustmentResult stopped = AdjustBundle(simulated.network, options);
-  EXPECT_FALSE(stopped.solver.converged);
-  EXPECT_THAT(stopped.solver.termination, HasSubstr("Maximum number of iterations"));
-  EXPECT_LE(stopped.solver.final_cost, stopped.solver.initial_cost);
+  // The convergence contract: a solve its iteration limit stopped gives no estimates, covariance
+  // or statistics, but a SolveError saying so and naming the observations to look at.
+  try {
+    AdjustBundle(simulated.network, options);
+    FAIL() << "a stopped solve gave a result";
+  } catch (const SolveError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("did not converge (Maximum number of iterations"));
+    EXPECT_THAT(e.what(), HasSubstr("in units of their sigma:\n  image point "));
+  }
 }
 
 TEST(BundleAdjustment, WeightedControlAndNoiseGiveSigma0NearOne) {

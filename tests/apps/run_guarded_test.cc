@@ -43,6 +43,9 @@ TEST(RunGuarded, MapsEveryErrorKindToItsDocumentedCode) {
   EXPECT_EQ(ExitCodeOf([] { throw GeometryError("collinear"); }), kExitSolveFailed);
   EXPECT_EQ(ExitCodeOf([] { throw SolveError("diverged"); }), kExitSolveFailed);
   EXPECT_EQ(ExitCodeOf([] { throw DeviceError("unplugged"); }), kExitDeviceError);
+  EXPECT_EQ(
+      ExitCodeOf([] { throw OutputError("cannot write output (write: No space left)", "out"); }),
+      kExitBadInput);
   EXPECT_EQ(ExitCodeOf([] { throw InternalError("bug"); }), kExitInternalError);
   EXPECT_EQ(ExitCodeOf([] { throw std::logic_error("oops"); }), kExitInternalError);
   EXPECT_EQ(ExitCodeOf([] { throw 42; }), kExitInternalError);

@@ -130,7 +130,7 @@ TEST_F(ErrorMapOutputs, WritesEveryOutputAndAFailedWriteLeavesTheEarlierFile) {
   // A directory where the destination should be: the final rename fails after the data was written.
   const fs::path blocked = dir_ / "blocked";
   fs::create_directories(blocked / "child");
-  EXPECT_THROW(WriteFiles(dir_, {{"blocked", svg}}), InputError);
+  EXPECT_THROW(WriteFiles(dir_, {{"blocked", svg}}), OutputError);
   EXPECT_TRUE(fs::is_directory(blocked / "child"));
   EXPECT_EQ(ReadAll(dir_ / "error-map.svg"), svg);
   EXPECT_EQ(ReadAll(dir_ / "error-map.png"), png);

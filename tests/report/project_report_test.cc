@@ -15,6 +15,7 @@
 
 #include "rtcal/adjust/bundle_adjustment.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/output_directory.h"
 #include "rtcal/core/units.h"
 #include "rtcal/surface/surface_analysis.h"
 
@@ -411,20 +412,21 @@ TEST(ProjectReport, ASurfaceStageWithoutTheProjectSectionUsesItsDefaults) {
 }
 
 TEST(CheckOutputDirectory, AcceptsAMissingOrEmptyDirectoryAndRefusesAFullOne) {
+  using rtcal::CheckOutputDirectory;
   ScratchDir scratch("check");
-  EXPECT_NO_THROW(CheckOutputDirectory(scratch.path() / "missing", false));
+  EXPECT_NO_THROW(CheckOutputDirectory(scratch.path() / "missing", {false, {}}));
   fs::create_directories(scratch.path() / "empty");
-  EXPECT_NO_THROW(CheckOutputDirectory(scratch.path() / "empty", false));
+  EXPECT_NO_THROW(CheckOutputDirectory(scratch.path() / "empty", {false, {}}));
   fs::create_directories(scratch.path() / "full");
   std::ofstream(scratch.path() / "full" / "old.txt") << "old";
   try {
-    CheckOutputDirectory(scratch.path() / "full", false);
+    CheckOutputDirectory(scratch.path() / "full", {false, {}});
     FAIL() << "no throw";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("use --force to replace it"), std::string::npos);
     EXPECT_EQ(e.location().file, (scratch.path() / "full").string());
   }
-  EXPECT_NO_THROW(CheckOutputDirectory(scratch.path() / "full", true));
+  EXPECT_NO_THROW(CheckOutputDirectory(scratch.path() / "full", {true, {}}));
 }
 
 TEST(ProjectReport, RefusesToOverwriteWithoutForce) {
@@ -485,7 +487,7 @@ TEST(ProjectReport, AFailureLeavesTheEarlierDirectoryUnchangedAndNoTemporaryDire
   EXPECT_TRUE(Leftovers(scratch.path()).empty());
 }
 
-TEST(ProjectReport, AnUnwritableParentIsAnInputErrorNamingIt) {
+TEST(ProjectReport, AnUnwritableParentIsAnOutputErrorNamingIt) {
   ScratchDir scratch("unwritable");
   // The parent is a plain file: nothing can be created below it (this holds for root too, for
   // whom permission bits would not).
@@ -494,8 +496,8 @@ TEST(ProjectReport, AnUnwritableParentIsAnInputErrorNamingIt) {
   try {
     WriteProjectReport(SimulatedRun(), parent / "out");
     FAIL() << "no throw";
-  } catch (const InputError& e) {
-    EXPECT_NE(e.location().file.find("file"), std::string::npos) << e.what();
+  } catch (const OutputError& e) {
+    EXPECT_NE(e.path().find("file"), std::string::npos) << e.what();
   }
   EXPECT_EQ(ReadFile(parent), "not a directory");
 }

@@ -324,7 +324,7 @@ TEST(WriteFiles, WritesEachFileAndCreatesTheDirectory) {
   text << in.rdbuf();
   EXPECT_EQ(text.str(), "<svg/>");
   // A file where the directory should be.
-  EXPECT_THROW(WriteFiles(dir / "sub" / "a.md", {{"c", "x"}}), InputError);
+  EXPECT_THROW(WriteFiles(dir / "sub" / "a.md", {{"c", "x"}}), OutputError);
   std::filesystem::remove_all(dir);
 }
 

@@ -190,6 +190,11 @@ struct Project {
 /// checks that every point is measured often enough wait until the detection.
 RTCAL_EXPORT Project ReadProject(const std::filesystem::path& path);
 
+/// Every file `project` was read from or names as input: the project file, the camera
+/// calibrations, the measurement, fiducial, photograph, target-field and control files (empty
+/// paths left out). What a run may not write over (`rtcal::OutputPolicy::inputs`).
+RTCAL_EXPORT std::vector<std::filesystem::path> ProjectInputFiles(const Project& project);
+
 /// The `cameras` list of a project or a scenario: `{id, calibration, self_calibration}` each, the
 /// calibration file relative to `base` (held absolute when `base` is), loaded and validated.
 /// Throws `InputError` for a repeated camera id or parameter and for a bad calibration file.

@@ -102,7 +102,7 @@ struct OutputFile {
 
 /// Writes each file atomically (core's WriteFileAtomically) into `directory`, created with its
 /// parents when missing; other files there are left alone. Returns the paths written, in order.
-/// Throws `InputError` naming the directory or file that cannot be created or written.
+/// Throws `OutputError` naming the directory or file that cannot be created or written.
 RTCAL_EXPORT std::vector<std::filesystem::path> WriteFiles(const std::filesystem::path& directory,
                                                            const std::vector<OutputFile>& files);
 

@@ -12,7 +12,8 @@
 /// | `residuals.svg` | image residual vectors per image, magnified, and the histogram of w |
 /// | `error-map.svg`, `error-map.png`, `deviations.csv` | the surface error map (surface stage only) |
 ///
-///     report::CheckOutputDirectory(project.output_directory, force);   // before any work
+///     CheckOutputDirectory(project.output_directory,                   // before any work
+///                          {force, io::ProjectInputFiles(project)});
 ///     const pipeline::ProjectRun run = pipeline::RunProject(project, reporter);
 ///     report::ReportOptions options;
 ///     options.force = force;
@@ -21,11 +22,10 @@
 /// `project` is the project given to RunProject; where the run measured photographs, the report
 /// reads the project the stages ran on (`ProjectRun::StagesProject`).
 ///
-/// Atomicity. Every file is written into a fresh sibling directory `<dir>.tmp-XXXXXX`, flushed,
-/// and the directory is then moved into place in one rename (with `force`, an existing `dir` is
-/// exchanged with it in one step — `renameat2(RENAME_EXCHANGE)`, or renamed aside where the file
-/// system cannot exchange — and the old one removed). A failure at any point removes the
-/// temporary directory and leaves an earlier `dir` exactly as it was.
+/// Atomicity. The directory is written whole by `rtcal::WriteOutputDirectory`
+/// (rtcal/core/output_directory.h): into a fresh sibling, then moved into place in one rename or
+/// exchange; a failure at any point leaves an earlier `dir` exactly as it was. It may not be,
+/// hold or lie above any of the project's input files (`io::ProjectInputFiles`), `force` or not.
 ///
 /// Units and frames. `results.json` is SI (metres, radians, seconds, hertz) in the project's
 /// site (world) frame, right-handed. `points.csv`, the report and the pictures use
@@ -63,15 +63,10 @@ struct ReportOptions {
   bool aposteriori_sigmas = false;
 };
 
-/// Called before any work: throws `InputError` naming `dir` when it exists and is not an empty
-/// directory ("output directory … exists; use --force to replace it"), unless `force`. Also
-/// throws `InputError` when `dir` exists and cannot be inspected.
-RTCAL_EXPORT void CheckOutputDirectory(const std::filesystem::path& dir, bool force);
-
 /// Writes the files listed in the file comment into `dir` (its parent is created when missing).
-/// Returns the paths written, inside `dir`. Throws `InputError` (naming `dir` or the file) when
-/// `dir` is occupied and `options.force` is false, or when a file or directory cannot be written
-/// or moved; the errors of the surface error map (`GeometryError`, `InvalidArgumentError`,
+/// Returns the paths written, inside `dir`. Throws `InputError` naming `dir` when it is occupied
+/// and `options.force` is false or when it holds an input; `OutputError` naming the path when a
+/// file or directory cannot be written or moved; the errors of the surface error map (`GeometryError`, `InvalidArgumentError`,
 /// `SolveError`) when the surface stage's map cannot be computed; `InvalidArgumentError` when the
 /// run is inconsistent (a residual indexing a missing observation). After any throw an earlier
 /// `dir` is unchanged and no temporary directory is left.
