@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "rtcal/core/output_directory.h"
 #include "rtcal/core/units.h"
 #include "rtcal/surface/surface_analysis.h"
 
@@ -65,6 +67,16 @@ void AddScenarioArguments(CLI::App* command, std::string& scenario, std::string&
 /// Where a simulation writes: `output` when given, else the directory of `input` ("." for a file
 /// named without one).
 std::filesystem::path OutputOrBeside(const std::string& output, const std::string& input);
+
+/// `-f,--force` (replace an existing output directory) on `command`.
+void AddForceFlag(CLI::App* command, bool& force);
+
+/// Writes a command's output directory whole, by the one output rule
+/// (rtcal/core/output_directory.h): `write` fills the temporary directory it is given and returns
+/// the files it wrote there; they are returned as they lie in `directory` afterwards.
+std::vector<std::filesystem::path> WriteOutput(
+    const std::filesystem::path& directory, const OutputPolicy& policy,
+    const std::function<std::vector<std::filesystem::path>(const std::filesystem::path&)>& write);
 
 /// A length in `unit` with its symbol, for the terminal.
 std::string ShowLength(double metres, LengthUnit unit, int decimals = 1);

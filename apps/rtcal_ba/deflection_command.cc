@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -13,6 +14,7 @@
 #include "rtcal/deflection/deflection_report.h"
 #include "rtcal/deflection/epoch_set.h"
 #include "rtcal/deflection/wing_simulation.h"
+#include "rtcal/io/project.h"
 
 #include "commands.h"
 
@@ -23,8 +25,21 @@ struct DeflectionArguments {
   std::string epochs;
   std::string output;
   std::optional<double> alpha;
+  bool force = false;
   bool quiet = false;
 };
+
+/// The files a deflection run reads: the epoch file, the exposure log, each epoch's project and
+/// what that names.
+std::vector<std::filesystem::path> EpochSetInputFiles(const deflection::EpochSet& set) {
+  std::vector<std::filesystem::path> files{set.path, set.exposure_log_path};
+  for (const deflection::Epoch& epoch : set.epochs) {
+    files.push_back(epoch.project_path);
+    const auto project_files = io::ProjectInputFiles(epoch.project);
+    files.insert(files.end(), project_files.begin(), project_files.end());
+  }
+  return files;
+}
 
 int RunDeflection(const DeflectionArguments& args) {
   deflection::EpochSet set = deflection::ReadEpochSet(args.epochs);
@@ -32,6 +47,8 @@ int RunDeflection(const DeflectionArguments& args) {
   const std::filesystem::path directory =
       args.output.empty() ? std::filesystem::path(args.epochs).parent_path() / "deflection"
                           : std::filesystem::path(args.output);
+  const OutputPolicy policy{args.force, EpochSetInputFiles(set)};
+  CheckOutputDirectory(directory, policy);  // before the work, not after it
   Reporter reporter;
   if (!args.quiet) {
     reporter.OnProgress([](const Progress& p) {
@@ -40,7 +57,10 @@ int RunDeflection(const DeflectionArguments& args) {
     });
   }
   const deflection::DeflectionAnalysis analysis = deflection::AnalyseDeflection(set, {}, reporter);
-  deflection::WriteDeflectionReport(analysis, directory);
+  WriteOutput(directory, policy, [&](const std::filesystem::path& temporary) {
+    deflection::WriteDeflectionReport(analysis, temporary);
+    return std::vector<std::filesystem::path>{};
+  });
 
   fmt::print("{}: {} epochs, reference {}, α = {}\n", analysis.name, analysis.epochs.size(),
              analysis.reference_id, analysis.alpha);
@@ -85,6 +105,7 @@ void AddDeflectionCommands(CLI::App& app, std::function<int()>& run) {
                "epoch file (schema: rtcal/deflection/epoch_set.h)");
   command->add_option("-o,--output", args->output,
                       "report directory (default: 'deflection' beside the epoch file)");
+  AddForceFlag(command, args->force);
   command
       ->add_option("--alpha", args->alpha, "significance level of the tests (default: the file's)")
       ->check(CLI::Range(1e-6, 0.5));

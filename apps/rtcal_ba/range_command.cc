@@ -21,6 +21,7 @@ namespace fs = std::filesystem;
 struct RangeArguments {
   std::string file;
   std::string output = "range-report";
+  bool force = false;
   bool quiet = false;
 };
 
@@ -39,6 +40,8 @@ void PrintTruth(const char* what, const range::TruthComparison& t) {
 
 int RunRange(const RangeArguments& args) {
   const range::RangeJob job = range::ReadRangeFile(args.file);
+  const OutputPolicy policy{args.force, {args.file}};
+  CheckOutputDirectory(args.output, policy);  // before the work, not after it
   Reporter reporter;
   if (!args.quiet) {
     reporter.OnProgress([](const Progress& p) {
@@ -47,7 +50,9 @@ int RunRange(const RangeArguments& args) {
     });
   }
   const range::RangeRun run = range::RunRangeJob(job, reporter);
-  const auto written = range::WriteRangeReport(job, run, args.output);
+  const auto written = WriteOutput(args.output, policy, [&](const fs::path& temporary) {
+    return range::WriteRangeReport(job, run, temporary);
+  });
   fmt::print("{}\n  {} stations, {} epochs, relative precision 1 : {:.0f} (median)\n", args.file,
              run.stations.size(), run.track.points.size(), run.precision.median);
   if (run.smoothed_precision) {
@@ -92,6 +97,7 @@ void AddRangeCommands(CLI::App& app, std::function<int()>& run) {
       "track, evaluate other instruments and write the report");
   AddInputFile(command, "range_file", args->file, "range file (schema: docs/range.md)");
   command->add_option("-o,--output", args->output, "report directory (default: range-report)");
+  AddForceFlag(command, args->force);
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   command->callback([args, &run] { run = [args] { return RunRange(*args); }; });
 

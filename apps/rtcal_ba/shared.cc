@@ -22,6 +22,22 @@ std::filesystem::path OutputOrBeside(const std::string& output, const std::strin
   return directory.empty() ? std::filesystem::path(".") : directory;
 }
 
+void AddForceFlag(CLI::App* command, bool& force) {
+  command->add_flag("-f,--force", force, "replace an existing output directory");
+}
+
+std::vector<std::filesystem::path> WriteOutput(
+    const std::filesystem::path& directory, const OutputPolicy& policy,
+    const std::function<std::vector<std::filesystem::path>(const std::filesystem::path&)>& write) {
+  std::vector<std::filesystem::path> written;
+  WriteOutputDirectory(directory, policy, [&](const std::filesystem::path& temporary) {
+    for (const std::filesystem::path& file : write(temporary)) {
+      written.push_back(directory / file.lexically_relative(temporary));
+    }
+  });
+  return written;
+}
+
 std::string ShowLength(double metres, LengthUnit unit, int decimals) {
   return fmt::format("{:.{}f} {}", metres / MetresPer(unit), decimals, LengthUnitSymbol(unit));
 }

@@ -22,12 +22,15 @@ namespace {
 struct SurfaceArguments {
   std::string job;
   std::string output;
+  bool force = false;
   bool quiet = false;
 };
 
 int RunSurface(const SurfaceArguments& args) {
   io::SurfaceJob job = io::ReadSurfaceJob(args.job);
   if (!args.output.empty()) job.output_directory = args.output;
+  const OutputPolicy policy{args.force, {args.job, job.points_file}};
+  CheckOutputDirectory(job.output_directory, policy);  // before the work, not after it
   const io::PointsTable table = io::ReadPointsTable(job.points_file, job.points_options);
   const MeasuredPoints points = io::ToRightHandedMetres(table);
   if (job.given_vertex_in_file) {
@@ -50,8 +53,9 @@ int RunSurface(const SurfaceArguments& args) {
   const surface::SurfaceAnalysis analysis = surface::AnalyseSurface(points, job.analysis, reporter);
   std::optional<io::PaperModeResult> paper;
   if (job.paper_mode) paper = io::RunPaperMode(table);
-  const auto written =
-      report::WriteSurfaceResults(job.output_directory, job, points, analysis, paper);
+  const auto written = WriteOutput(job.output_directory, policy, [&](const auto& temporary) {
+    return report::WriteSurfaceResults(temporary, job, points, analysis, paper);
+  });
 
   const auto& fit = analysis.best_fit;
   const LengthUnit unit = job.output_unit;
@@ -91,6 +95,7 @@ void AddSurfaceCommand(CLI::App& app, std::function<int()>& run) {
   AddInputFile(command, "job", args->job, "surface job file (schema: rtcal/io/surface_job.h)");
   command->add_option("-o,--output", args->output,
                       "output directory (default: the job's output.directory)");
+  AddForceFlag(command, args->force);
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   command->callback([args, &run] { run = [args] { return RunSurface(*args); }; });
 }

@@ -40,7 +40,12 @@ rtcal_expect_exit(rtcal_capture.bad_camera EXIT 2 STDERR "NAME=BOARD:RELAY"
 set(ohio ${PROJECT_SOURCE_DIR}/calib/projects/ohio-state-1959/surface.yaml)
 rtcal_expect_exit(rtcal_ba.surface_ohio_state EXIT 0
   STDOUT "best-fit focal length +5\\.3[0-9]+ m.*blunders set aside +[0-9].*hyperboloid.*wrote .*surface\\.json"
+  COMMAND ${ba} surface ${ohio} --quiet --force --output ${CMAKE_CURRENT_BINARY_DIR}/ohio-state-1959)
+# Without --force the same run refuses the directory it wrote, which is left as it was.
+rtcal_expect_exit(rtcal_ba.surface_output_exists EXIT 3 STDERR "output directory exists and is not empty; use --force"
   COMMAND ${ba} surface ${ohio} --quiet --output ${CMAKE_CURRENT_BINARY_DIR}/ohio-state-1959)
+set_tests_properties(apps/rtcal_ba.surface_ohio_state PROPERTIES FIXTURES_SETUP surface_output)
+set_tests_properties(apps/rtcal_ba.surface_output_exists PROPERTIES FIXTURES_REQUIRED surface_output)
 rtcal_expect_exit(rtcal_ba.surface_missing_job EXIT 2 STDERR "does not exist"
   COMMAND ${ba} surface ${CMAKE_CURRENT_SOURCE_DIR}/data/no-such-job.yaml)
 rtcal_expect_exit(rtcal_ba.surface_bad_job EXIT 3

@@ -38,3 +38,26 @@ execute_process(COMMAND ${BA} deflection ${WORK}/bad.yaml RESULT_VARIABLE rc ERR
 if(NOT rc EQUAL 3 OR NOT err MATCHES "field epochs")
   message(FATAL_ERROR "a malformed epoch file gave exit ${rc}: ${err}")
 endif()
+# The report written again: refused without --force, replaced whole with it.
+file(WRITE ${WORK}/report/stale.txt "from an earlier run")
+execute_process(COMMAND ${BA} deflection ${WORK}/wing/epochs.yaml --output ${WORK}/report --quiet
+                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 3 OR NOT err MATCHES "not empty; use --force" OR NOT EXISTS ${WORK}/report/stale.txt)
+  message(FATAL_ERROR "a second run over the report gave exit ${rc}: ${err}")
+endif()
+execute_process(COMMAND ${BA} deflection ${WORK}/wing/epochs.yaml --output ${WORK}/report --quiet
+                        --force
+                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 0 OR EXISTS ${WORK}/report/stale.txt OR NOT EXISTS ${WORK}/report/report.md)
+  message(FATAL_ERROR "--force did not replace the report whole (exit ${rc}): ${err}")
+endif()
+# Never onto the directory holding the epochs, --force or not: refused before any work, the
+# epoch files left as they are.
+file(SHA256 ${WORK}/wing/T01/I02.csv before)
+execute_process(COMMAND ${BA} deflection ${WORK}/wing/epochs.yaml --output ${WORK}/wing --force
+                        --quiet
+                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+file(SHA256 ${WORK}/wing/T01/I02.csv after)
+if(NOT rc EQUAL 3 OR NOT err MATCHES "an input of this run" OR NOT before STREQUAL after)
+  message(FATAL_ERROR "--force onto the epochs' directory gave exit ${rc}: ${err}")
+endif()

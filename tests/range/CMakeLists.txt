@@ -7,7 +7,7 @@ rtcal_add_gtest(range range_example SOURCES range_example_test.cc)
 # The CLI on the bundled example writes its report (stdout lists the files written).
 add_test(NAME range/cli.writes_report
          COMMAND ${CMAKE_COMMAND}
-                 "-DCOMMAND=$<TARGET_FILE:rtcal_ba>|range|${PROJECT_SOURCE_DIR}/calib/range/range.yaml|--output|${CMAKE_CURRENT_BINARY_DIR}/range-report|--quiet"
+                 "-DCOMMAND=$<TARGET_FILE:rtcal_ba>|range|${PROJECT_SOURCE_DIR}/calib/range/range.yaml|--output|${CMAKE_CURRENT_BINARY_DIR}/range-report|--force|--quiet"
                  -DEXPECTED_EXIT=0
                  "-DEXPECTED_OUTPUT=relative precision.*radar: azimuth bias.*wrote .*report.md"
                  -P ${PROJECT_SOURCE_DIR}/tests/apps/expect_exit.cmake)
