@@ -218,6 +218,15 @@ double TextTable::Number(const Row& row, int column) const {
   return *value;
 }
 
+double TextTable::NumberIn(const Row& row, int column, double low, double high) const {
+  const double value = Number(row, column);
+  if (!(value >= low && value <= high)) {
+    throw InputError(fmt::format("{} is outside [{}, {}]", Text(row, column), low, high),
+                     Where(row, column));
+  }
+  return value;
+}
+
 TextTable ReadTextTable(const std::filesystem::path& path, const char* what, bool allow_empty) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {

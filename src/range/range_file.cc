@@ -1,5 +1,6 @@
 #include "rtcal/range/range_file.h"
 
+#include <cmath>
 #include <map>
 
 #include <fmt/format.h>
@@ -76,8 +77,8 @@ TheodoliteStation ReadTheodolite(const Field& f, const fs::path& file) {
   const int az = table.Require("azimuth_deg", "the azimuth reading in degrees");
   const int el = table.Require("elevation_deg", "the elevation reading in degrees");
   for (const io::TextTable::Row& row : table.rows) {
-    s.samples.push_back(
-        {table.Number(row, t), table.Number(row, az) * kDegree, table.Number(row, el) * kDegree});
+    s.samples.push_back({table.Number(row, t), table.NumberIn(row, az, -360.0, 360.0) * kDegree,
+                         table.NumberIn(row, el, -90.0, 90.0) * kDegree});
   }
   return s;
 }
@@ -167,7 +168,6 @@ InstrumentTrack ReadInstrument(const Field& f, const fs::path& file) {
       io::ReadTextTable(Beside(file, f["observations"].String()), "instrument track file");
   const int t = table.Require("time_s", "the instrument's time in s");
   int columns[3];
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
   if (kind == "azimuth-elevation-range") {
     track.measurement = InstrumentMeasurement::kAzimuthElevationRange;
     track.site = ReadPosition(f["site"]);
@@ -176,7 +176,6 @@ InstrumentTrack ReadInstrument(const Field& f, const fs::path& file) {
     columns[0] = table.Require("azimuth_deg", "the azimuth in degrees");
     columns[1] = table.Require("elevation_deg", "the elevation in degrees");
     columns[2] = table.Require("range_m", "the range in m");
-    scale << kDegree, kDegree, 1.0;
   } else {
     const bool site = kind == "position-site";
     track.measurement =
@@ -191,7 +190,13 @@ InstrumentTrack ReadInstrument(const Field& f, const fs::path& file) {
   for (const io::TextTable::Row& row : table.rows) {
     InstrumentSample s;
     s.time_s = table.Number(row, t);
-    for (int k = 0; k < 3; ++k) s.value[k] = table.Number(row, columns[k]) * scale[k];
+    if (kind == "azimuth-elevation-range") {
+      s.value << table.NumberIn(row, columns[0], -360.0, 360.0) * kDegree,
+          table.NumberIn(row, columns[1], -90.0, 90.0) * kDegree,
+          table.NumberIn(row, columns[2], 0.0, INFINITY);
+    } else {
+      for (int k = 0; k < 3; ++k) s.value[k] = table.Number(row, columns[k]);
+    }
     track.samples.push_back(s);
   }
   return track;

@@ -114,5 +114,46 @@ TEST(RangeFile, MissingAndWrongFieldsNameTheFileAndField) {
   fs::remove_all(dir);
 }
 
+TEST(RangeFile, AnglesAndRangesOutsideTheirDomainNameFileLineAndField) {
+  // A copy of the example with one reading broken: refused where it is, not carried into the
+  // track as NaN or a wrapped angle (an elevation of 1e23° once gave -nan in track.csv, 400° an
+  // RMS of 1.9e19 m).
+  const fs::path root = fs::temp_directory_path() / "rtcal-range-domain-test";
+  const fs::path dir = root / "range";  // beside a copy of calib/cameras, as in the checkout
+  struct Case {
+    const char* file;
+    const char* find;
+    const char* replace;
+    const char* field;
+  };
+  for (const Case& c : {Case{"T1.csv", ",2.8888200322\n", ",1e23\n", "elevation_deg"},
+                        Case{"T1.csv", "0.05,357.674632538,", "0.05,400,", "azimuth_deg"},
+                        Case{"radar.csv", ",7639.23986382\n", ",-7639.2\n", "range_m"},
+                        Case{"radar.csv", "0.137,340.650293022,2.3808959461,",
+                             "0.137,340.650293022,91,", "elevation_deg"}}) {
+    fs::remove_all(root);
+    fs::create_directories(dir);
+    fs::copy(kExample, dir, fs::copy_options::recursive);
+    fs::copy(kExample.parent_path() / "cameras", root / "cameras", fs::copy_options::recursive);
+    std::ifstream in(dir / c.file);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    in.close();
+    const std::size_t at = text.find(c.find);
+    ASSERT_NE(at, std::string::npos) << c.find;
+    text.replace(at, std::string(c.find).size(), c.replace);
+    std::ofstream(dir / c.file) << text;
+    try {
+      ReadRangeFile(dir / "range.yaml");
+      ADD_FAILURE() << c.replace << " in " << c.file << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(fs::path(e.location().file).filename().string(), c.file) << e.what();
+      EXPECT_EQ(e.location().line, 3) << e.what();
+      EXPECT_EQ(e.location().field, c.field) << e.what();
+      EXPECT_NE(std::string(e.what()).find("is outside ["), std::string::npos) << e.what();
+    }
+  }
+  fs::remove_all(root);
+}
+
 }  // namespace
 }  // namespace rtcal::range

@@ -65,6 +65,9 @@ struct RTCAL_EXPORT TextTable {
   const std::string& Text(const Row& row, int column) const;
   /// A finite number; anything else is an error naming the row and column.
   double Number(const Row& row, int column) const;
+  /// A finite number in [low, high] (an angle in degrees, a range); anything else is an error
+  /// naming the row and column and the interval.
+  double NumberIn(const Row& row, int column, double low, double high) const;
   InputLocation Where(const Row& row, int column) const;
 };
 
