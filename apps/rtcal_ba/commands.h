@@ -55,7 +55,7 @@ void AddRangeCommands(CLI::App& app, std::function<int()>& run);
 
 // --- What the commands share ------------------------------------------------------------------
 
-/// The required first argument of a subcommand: a file that exists.
+/// The required first argument of a subcommand: a file (its reader reports one that is missing).
 void AddInputFile(CLI::App* command, const std::string& name, std::string& path,
                   const std::string& description);
 

@@ -1,10 +1,13 @@
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+#include <fmt/ranges.h>
 
 #include "rtcal/core/output_directory.h"
 #include "rtcal/core/units.h"
@@ -101,16 +104,40 @@ int RunProjectCommand(const ProjectArguments& args) {
 
 void AddProjectCommand(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<ProjectArguments>();
+  // A missing project file is bad input (exit 3, from ReadProject), like every other missing
+  // file; only a word that is no path at all is taken for a mistyped subcommand (exit 2).
+  const CLI::Validator project_or_subcommand(
+      [&app](const std::string& word) -> std::string {
+        if (word.find_first_of("./") != std::string::npos || std::filesystem::exists(word)) {
+          return "";
+        }
+        std::vector<std::string> names;
+        for (const CLI::App* command : app.get_subcommands({}))
+          names.push_back(command->get_name());
+        return fmt::format("'{}' is neither a subcommand ({}) nor a project file", word,
+                           fmt::join(names, ", "));
+      },
+      "PROJECT");
   app.add_option("project", args->project,
                  "calibration project to run (YAML; schema: docs/project-format.md)")
-      ->check(CLI::ExistingFile);
+      ->check(project_or_subcommand);
   app.add_option("-o,--output", args->output,
                  "output directory (default: the project's output.directory)");
   app.add_flag("-f,--force", args->force, "replace an existing output directory");
   app.add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   app.final_callback([args, &app, &run] {
-    if (!args->project.empty() && app.get_subcommands().empty()) {
-      run = [args] { return RunProjectCommand(*args); };
+    if (app.get_subcommands().empty()) {
+      if (!args->project.empty()) run = [args] { return RunProjectCommand(*args); };
+      return;
+    }
+    // Options before a subcommand's name are the project run's: refused rather than ignored,
+    // which would put the subcommand's results where the user did not ask.
+    for (const char* option : {"--output", "--force", "--quiet"}) {
+      if (app.count(option) > 0) {
+        throw CLI::ValidationError(option,
+                                   fmt::format("belongs to the project run; give it after '{}'",
+                                               app.get_subcommands().front()->get_name()));
+      }
     }
   });
 }

@@ -6,7 +6,9 @@ namespace rtcal::app {
 
 void AddInputFile(CLI::App* command, const std::string& name, std::string& path,
                   const std::string& description) {
-  command->add_option(name, path, description)->required()->check(CLI::ExistingFile);
+  // No existence check here: a missing file is bad input (exit 3), which its reader reports
+  // naming the file, not a usage error.
+  command->add_option(name, path, description)->required();
 }
 
 void AddScenarioArguments(CLI::App* command, std::string& scenario, std::string& output,

@@ -324,8 +324,8 @@ int RunCaptureCli(const std::vector<std::string>& args, std::ostream& out, std::
                kProgram};
   app.set_version_flag("--version", std::string("rtcal_capture ") + VersionString());
   app.footer(kFooter);
-  app.require_subcommand(1);
-  app.fallthrough();  // --timeout-ms and --verbose also after the subcommand
+  app.require_subcommand(0, 1);  // none: the help, as rtcal_ba gives it
+  app.fallthrough();             // --timeout-ms and --verbose also after the subcommand
   app.add_option("--timeout-ms", options.timeout_ms, "timeout of every USB transfer, ms")
       ->check(CLI::PositiveNumber);
   app.add_flag("-v,--verbose", options.verbose, "say what is being done");
@@ -360,6 +360,8 @@ int RunCaptureCli(const std::vector<std::string>& args, std::ostream& out, std::
     if (fire->parsed()) return session.Fire(1, "fire");
     if (stereo->parsed()) return session.Fire(2, "stereo");
     if (sequence->parsed()) return session.Fire(0, "sequence");
+    out << app.help();
+    return kExitSuccess;
   } catch (const UsageError& e) {
     fmt::print(err, "{}: usage error: {}\n", kProgram, e.message);
     return kExitUsage;
@@ -369,7 +371,6 @@ int RunCaptureCli(const std::vector<std::string>& args, std::ostream& out, std::
     if (!advice.empty()) fmt::print(err, "{}: {}\n", kProgram, advice);
     return kExitDeviceError;
   }
-  return kExitInternalError;
 }
 
 }  // namespace rtcal::app

@@ -23,6 +23,17 @@ rtcal_expect_exit(rtcal_ba.help EXIT 0 STDOUT "Usage:.*Exit codes:.*bad input.*i
                   COMMAND ${ba} --help)
 rtcal_expect_exit(rtcal_ba.unknown_option EXIT 2 STDERR "--no-such-option"
                   COMMAND ${ba} --no-such-option)
+# A missing project file is bad input like any missing file (exit 3); a word that is no path is a
+# mistyped subcommand (exit 2); the project run's options before a subcommand are refused.
+rtcal_expect_exit(rtcal_ba.missing_project EXIT 3
+                  STDERR "input error: cannot open the project file .*no-such-project\\.yaml"
+                  COMMAND ${ba} ${CMAKE_CURRENT_SOURCE_DIR}/data/no-such-project.yaml)
+rtcal_expect_exit(rtcal_ba.mistyped_subcommand EXIT 2
+                  STDERR "'surfce' is neither a subcommand \\(surface, sim.*\\) nor a project file"
+                  COMMAND ${ba} surfce job.yaml)
+rtcal_expect_exit(rtcal_ba.output_before_subcommand EXIT 2
+                  STDERR "--output: belongs to the project run; give it after 'surface'"
+                  COMMAND ${ba} --output elsewhere surface job.yaml)
 
 # The mapping from rtcal::Error kinds to exit codes, for every kind (the CLI tests above reach only
 # some of them).
@@ -32,7 +43,7 @@ set(capture $<TARGET_FILE:rtcal_capture>)
 rtcal_expect_exit(rtcal_capture.help EXIT 0
                   STDOUT "Usage: rtcal_capture.*list.*fire.*stereo.*sequence.*Exit codes:"
                   COMMAND ${capture} --help)
-rtcal_expect_exit(rtcal_capture.no_subcommand EXIT 2 COMMAND ${capture})
+rtcal_expect_exit(rtcal_capture.no_subcommand EXIT 0 STDOUT "Usage: rtcal_capture" COMMAND ${capture})
 rtcal_expect_exit(rtcal_capture.bad_camera EXIT 2 STDERR "NAME=BOARD:RELAY"
                   COMMAND ${capture} fire --camera left)
 
@@ -46,7 +57,7 @@ rtcal_expect_exit(rtcal_ba.surface_output_exists EXIT 3 STDERR "output directory
   COMMAND ${ba} surface ${ohio} --quiet --output ${CMAKE_CURRENT_BINARY_DIR}/ohio-state-1959)
 set_tests_properties(apps/rtcal_ba.surface_ohio_state PROPERTIES FIXTURES_SETUP surface_output)
 set_tests_properties(apps/rtcal_ba.surface_output_exists PROPERTIES FIXTURES_REQUIRED surface_output)
-rtcal_expect_exit(rtcal_ba.surface_missing_job EXIT 2 STDERR "does not exist"
+rtcal_expect_exit(rtcal_ba.surface_missing_job EXIT 3 STDERR "input error: cannot open the surface job file .*no-such-job\\.yaml"
   COMMAND ${ba} surface ${CMAKE_CURRENT_SOURCE_DIR}/data/no-such-job.yaml)
 rtcal_expect_exit(rtcal_ba.surface_bad_job EXIT 3
   STDERR "input error: snooping_alfa is not a known field.*unknown_field\\.yaml: line 6"
