@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
+#include <unistd.h>
 
 #include "rtcal/camera/opencv_intrinsics.h"
 #include "rtcal/io/project.h"
@@ -48,7 +49,9 @@ struct Calibration {
 const Calibration& Calibrated() {
   static const Calibration calibration = [] {
     Calibration out;
-    out.dir = fs::temp_directory_path() / "rtcal_targets_calibration";
+    // One directory per process: ctest runs this suite's tests side by side.
+    out.dir =
+        fs::temp_directory_path() / ("rtcal_targets_calibration_" + std::to_string(::getpid()));
     fs::remove_all(out.dir);
     fs::create_directories(out.dir);
     const auto sensor = testing::TestSensor();

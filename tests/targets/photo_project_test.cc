@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "rtcal/core/error.h"
 #include "rtcal/io/project.h"
@@ -20,7 +21,9 @@ namespace fs = std::filesystem;
 class PhotoProject : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "rtcal_targets_photo_project";
+    // One directory per process: ctest runs this suite's tests side by side.
+    dir_ =
+        fs::temp_directory_path() / ("rtcal_targets_photo_project_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     testing::WriteCameraFile(dir_ / "cam.yaml", "cam", testing::TestModel(), testing::TestSensor());
