@@ -32,7 +32,9 @@ bool TryResect(const NetworkImage& image, const std::map<std::string, Eigen::Vec
     return false;
   }
   try {
-    *cam_from_world = Resect(image.camera, points).cam_from_world;
+    ResectionOptions options;
+    options.max_sigma0 = kNetworkStartMaxSigma0;
+    *cam_from_world = Resect(image.camera, points, options).cam_from_world;
     return true;
   } catch (const Error& e) {
     *reason = e.what();

@@ -1,5 +1,6 @@
 #include "rtcal/orient/resection.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -114,8 +115,39 @@ TEST(Resect, RansacRejectsThirtyPercentOutliers) {
   const Eigen::Vector3d error = result.centre_in_world - TruePose().OriginOfBInA();
   EXPECT_LT(error.cwiseQuotient(result.centre_sigma_m).cwiseAbs().maxCoeff(), 4.0);
   EXPECT_TRUE(result.summary.chi_square_passed);
-  // Without RANSAC the outliers ruin the variance factor.
+  // Without RANSAC the outliers ruin the variance factor, and a start held to a σ0 limit refuses
+  // itself.
   EXPECT_FALSE(Resect(TestCamera(), points).summary.chi_square_passed);
+  ResectionOptions strict;
+  strict.max_sigma0 = kNetworkStartMaxSigma0;
+  EXPECT_THAT([&] { Resect(TestCamera(), points, strict); },
+              ::testing::ThrowsMessage<GeometryError>(HasSubstr("the best start leaves σ0 = ")));
+}
+
+TEST(Resect, FourPointsGiveThePoseInEveryOrder) {
+  // The minimal case, where one PnP solver's answer depends on the points' order: every one of
+  // the 24 orders of four control points gives the true pose.
+  std::mt19937 rng(26);
+  std::vector<ResectionPoint> points = Control(4, 0.0, rng);
+  std::vector<int> order{0, 1, 2, 3};
+  const double distance = TruePose().OriginOfBInA().norm();
+  do {
+    std::vector<ResectionPoint> ordered;
+    for (const int i : order) ordered.push_back(points[static_cast<std::size_t>(i)]);
+    SCOPED_TRACE(::testing::PrintToString(order));
+    ExpectPose(Resect(TestCamera(), ordered), 1e-6 * distance, 1e-6);
+  } while (std::next_permutation(order.begin(), order.end()));
+}
+
+TEST(Resect, AGrossBlunderAmongFewPointsRefusesTheStart) {
+  std::mt19937 rng(27);
+  const double sigma_m = 2e-6;
+  std::vector<ResectionPoint> points = Control(6, sigma_m, rng);
+  points[2].image.point_in_image_m += Eigen::Vector2d(4e-3, -3e-3);  // 2000 sigmas
+  ResectionOptions options;
+  options.max_sigma0 = kNetworkStartMaxSigma0;
+  EXPECT_THAT([&] { Resect(TestCamera(), points, options); },
+              ::testing::ThrowsMessage<GeometryError>(HasSubstr("on the 6 points")));
 }
 
 TEST(Resect, TooFewPointsAreAnError) {

@@ -32,6 +32,11 @@ struct ResectionOptions {
   double ransac_threshold_m = 1e-5;
   double ransac_confidence = 0.9999;
   int ransac_max_iterations = 1000;
+  /// The start is refused (`GeometryError`) when the refined σ0 exceeds this: a wrong pose or a
+  /// blunder among the points, far beyond what the sigmas allow. 0: never refused. Where the
+  /// camera's interior orientation is itself only a start (self-calibration), σ0 reaches tens
+  /// with a right pose; the network initialisation allows `kNetworkStartMaxSigma0`.
+  double max_sigma0 = 0.0;
   LeastSquaresOptions least_squares;
 };
 
@@ -54,12 +59,20 @@ struct ResectionResult {
   LeastSquaresSummary summary;
 };
 
-/// Resects one image: OpenCV's PnP (SQPnP on the undistorted, normalised image points; with RANSAC
-/// when `options.use_ransac`) for the start, then a least-squares refinement of the six exterior
-/// orientation parameters on the collinearity equations (Ceres) with their standard errors.
+/// The σ0 above which the network initialisation refuses an image's resection and tries it again
+/// once more points are intersected: two to three times what approximate interior orientations
+/// give with a right pose in the bundled self-calibrating networks (up to about 50).
+inline constexpr double kNetworkStartMaxSigma0 = 150.0;
+
+/// Resects one image. The start checks itself: candidates from OpenCV's PnP solvers (SQPnP, EPnP
+/// and P3P on three-point subsets, on the undistorted, normalised image points; RANSAC's inliers
+/// first when `options.use_ransac`) are judged by their residuals over all the points and the best
+/// kept; then a least-squares refinement of the six exterior orientation parameters on the
+/// collinearity equations (Ceres) with their standard errors, refused when its σ0 is far above 1.
 ///
 /// Throws `GeometryError` for fewer than 4 points (or fewer than 4 inliers), collinear control
-/// points, or a start that PnP could not find; `InvalidArgumentError` for sigma ≤ 0.
+/// points, a start that PnP could not find, or a refined σ0 above `options.max_sigma0`;
+/// `InvalidArgumentError` for sigma ≤ 0.
 RTCAL_EXPORT ResectionResult Resect(const camera::CollinearityModel& camera,
                                     const std::vector<ResectionPoint>& points,
                                     const ResectionOptions& options = {});
