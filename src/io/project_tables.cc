@@ -55,6 +55,21 @@ UnitColumn FindUnitColumn(const TextTable& table, const std::string& name, bool 
   return column;
 }
 
+// One unit for a file's coordinates: `x_mm,y_ft` is a typing error far more often than a
+// convention, and read column by column it puts a coordinate off by a factor of 300.
+void RequireOneUnit(const TextTable& table, std::initializer_list<const UnitColumn*> columns) {
+  const UnitColumn* first = *columns.begin();
+  for (const UnitColumn* column : columns) {
+    if (column->factor == first->factor) continue;
+    throw InputError(
+        fmt::format("columns '{}' and '{}' are in different units; the coordinates of one file "
+                    "take one unit",
+                    table.columns[static_cast<std::size_t>(first->index)],
+                    table.columns[static_cast<std::size_t>(column->index)]),
+        {table.path, table.header_line, column->index + 1, ""});
+  }
+}
+
 int RequireIdColumn(const TextTable& table, std::initializer_list<const char*> names) {
   for (const char* name : names) {
     const int column = table.Find(name);
@@ -93,6 +108,7 @@ std::vector<ImagePointRecord> ReadImageMeasurements(const std::filesystem::path&
   const UnitColumn x = FindUnitColumn(table, "x", pixels, true);
   const UnitColumn y = FindUnitColumn(table, "y", pixels, true);
   const UnitColumn sigma = FindUnitColumn(table, "sigma", pixels, false);
+  RequireOneUnit(table, {&x, &y});
   std::vector<ImagePointRecord> points;
   std::map<std::string, int> line_of;
   for (const auto& row : table.rows) {
@@ -138,6 +154,7 @@ std::vector<camera::FiducialObservation> ReadFiducials(const std::filesystem::pa
   const int id = RequireIdColumn(table, {"fiducial", "id"});
   const UnitColumn x = FindUnitColumn(table, "x", false, true);
   const UnitColumn y = FindUnitColumn(table, "y", false, true);
+  RequireOneUnit(table, {&x, &y});
   std::vector<camera::FiducialObservation> fiducials;
   std::set<std::string> seen;
   for (const auto& row : table.rows) {
@@ -177,6 +194,7 @@ std::vector<ProjectControlPoint> ReadControl(const std::filesystem::path& path, 
   } else {
     for (int k = 0; k < 3; ++k)
       xyz[k] = FindUnitColumn(table, std::string(1, "xyz"[k]), false, true);
+    RequireOneUnit(table, {&xyz[0], &xyz[1], &xyz[2]});
   }
   UnitColumn sigma[3];
   for (int k = 0; k < 3; ++k) {

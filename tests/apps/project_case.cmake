@@ -77,6 +77,11 @@ elseif(CASE STREQUAL "gross_blunder")
   edit(left.csv "\n42,13.395398445369418,17.872171738075565," "\n42,13.395398445369418,0,")
   set(exit 4)
   set(expect "did not converge.*point 42")
+elseif(CASE STREQUAL "mixed_units")
+  # x in mm, y in feet: refused at the header rather than read as a 300-fold coordinate.
+  edit(left-fiducials.csv "fiducial,x_mm,y_mm" "fiducial,x_mm,y_ft")
+  set(exit 3)
+  set(expect "columns 'x_mm' and 'y_ft' are in different units.*left-fiducials\\.csv: line 2, column 3")
 elseif(CASE STREQUAL "output_holds_inputs")
   # --force onto the directory that holds the project: refused, every input left as it was.
   set(output "${WORK}/calib")

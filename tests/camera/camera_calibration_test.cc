@@ -193,7 +193,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "a plate camera has no 'sensor' section", true},
         BadFile{"affinity_out_of_domain", "b1: 0.0", "b1: -2.0", "distortion",
                 "affinity b1 must be > -1", false},
-        BadFile{"not_yaml", "  c: 165.0", "  c: [165.0", "", "YAML syntax error", false}),
+        BadFile{"not_yaml", "  c: 165.0", "  c: [165.0", "", "YAML syntax error", false},
+        // A key given twice was once read as its first value and the second dropped silently.
+        BadFile{"duplicate_key", "  c: 165.0\n", "  c: 150.0\n  c: 165.0\n", "interior.c",
+                "interior.c is given twice", false}),
     BadFileName);
 
 TEST(CameraCalibration, AMissingFileNamesTheFile) {
