@@ -56,6 +56,19 @@ void CheckPositive(double value, const std::string& field) {
   }
 }
 
+// The smallest sigma taken, in metres or radians (a picometre, 0.2 µas): the weights 1/σ² of
+// smaller ones overflow the normal equations (σ = 1e-300 gave a NaN gradient), and no
+// measurement is that good.
+constexpr double kMinSigma = 1e-12;
+
+void CheckSigma(double sigma, const std::string& field) {
+  CheckPositive(sigma, field);
+  if (sigma < kMinSigma) {
+    throw InvalidArgumentError(field, fmt::format("at least {:g} (m or rad)", kMinSigma),
+                               fmt::format("{:g}", sigma));
+  }
+}
+
 }  // namespace
 
 AdjustmentModel::AdjustmentModel(const Network& network,
@@ -129,14 +142,14 @@ void AdjustmentModel::CheckObservations() const {
   for (std::size_t k = 0; k < network_.image_points.size(); ++k) {
     const ImagePointObservation& o = network_.image_points[k];
     const bool valid = image_index_.count(o.image_id) != 0 && point_index_.count(o.point_id) != 0 &&
-                       o.point_in_image_m.allFinite() && o.sigma_m > 0.0 &&
+                       o.point_in_image_m.allFinite() && o.sigma_m >= kMinSigma &&
                        std::isfinite(o.sigma_m);
     if (valid) continue;  // the field names only for the message: this runs per observation
     const std::string field = fmt::format("image_points[{}]", k);
     Resolve(image_index_, o.image_id, field + ".image_id", "images");
     Resolve(point_index_, o.point_id, field + ".point_id", "points");
     CheckFinite(o.point_in_image_m, field + ".point_in_image_m");
-    CheckPositive(o.sigma_m, field + ".sigma_m");
+    CheckSigma(o.sigma_m, field + ".sigma_m");
   }
   std::set<int> controlled;
   for (std::size_t k = 0; k < network_.control.size(); ++k) {
@@ -146,10 +159,11 @@ void AdjustmentModel::CheckObservations() const {
     CheckFinite(control.point_in_world, field + ".point_in_world");
     for (int axis = 0; axis < 3; ++axis) {
       const double sigma = control.sigma_m[axis];
-      if (!(sigma >= 0.0) || std::isnan(sigma)) {
-        throw InvalidArgumentError(fmt::format("{}.sigma_m[{}]", field, axis),
-                                   "0 (fixed), > 0 (weighted) or kFreeAxis",
-                                   fmt::format("{}", sigma));
+      if (!(sigma == 0.0 || sigma >= kMinSigma)) {
+        throw InvalidArgumentError(
+            fmt::format("{}.sigma_m[{}]", field, axis),
+            fmt::format("0 (fixed), >= {:g} (weighted) or kFreeAxis", kMinSigma),
+            fmt::format("{}", sigma));
       }
     }
     if (!control.check_only && !controlled.insert(point).second) {
@@ -165,7 +179,7 @@ void AdjustmentModel::CheckObservations() const {
     if (a == b)
       throw InvalidArgumentError(field + ".point_b", "a point other than point_a", d.point_b);
     CheckPositive(d.distance_m, field + ".distance_m");
-    CheckPositive(d.sigma_m, field + ".sigma_m");
+    CheckSigma(d.sigma_m, field + ".sigma_m");
   }
 }
 
@@ -190,8 +204,8 @@ void AdjustmentModel::TakeStations() {
                                  t.target_id);
     }
     CheckFinite(Eigen::Vector2d(t.direction_rad, t.zenith_angle_rad), field + ".direction_rad");
-    CheckPositive(t.sigma_direction_rad, field + ".sigma_direction_rad");
-    CheckPositive(t.sigma_zenith_rad, field + ".sigma_zenith_rad");
+    CheckSigma(t.sigma_direction_rad, field + ".sigma_direction_rad");
+    CheckSigma(t.sigma_zenith_rad, field + ".sigma_zenith_rad");
   }
 }
 

@@ -300,6 +300,11 @@ TEST(BundleAdjustment, InvalidInputNamesTheField) {
   network.image_points[3].sigma_m = -1.0;
   EXPECT_THAT([&] { AdjustBundle(network); },
               ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("image_points[3].sigma_m")));
+  // A sigma so small that its weight overflows (it once gave a NaN gradient).
+  network.image_points[3].sigma_m = 1e-300;
+  EXPECT_THAT([&] { AdjustBundle(network); },
+              ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr(
+                  "image_points[3].sigma_m must be at least 1e-12 (m or rad), got 1e-300")));
   network = simulated.network;
   network.image_points[2].point_id = "nowhere";
   EXPECT_THAT([&] { AdjustBundle(network); },
