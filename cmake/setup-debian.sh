@@ -22,7 +22,12 @@ packages=(
   libcli11-dev         # command-line parsing in apps/
   libfmt-dev           # message formatting
   libbz2-dev           # bzip2-compressed BAL problems
+  locales              # de_DE.UTF-8, for the test that numbers ignore a comma-decimal locale
 )
+
+# The comma-decimal locale the locale test runs under (generated once; the package has the data).
+test_locale=de_DE.UTF-8
+has_test_locale() { locale -a 2>/dev/null | grep -qiE '^de_DE\.utf-?8$'; }
 
 missing=()
 for pkg in "${packages[@]}"; do
@@ -30,17 +35,24 @@ for pkg in "${packages[@]}"; do
   [[ "$status" == "install ok installed" ]] || missing+=("$pkg")
 done
 
-if ((${#missing[@]} == 0)); then
+if ((${#missing[@]} == 0)) && has_test_locale; then
   echo "setup-debian: all ${#packages[@]} packages present"
   exit 0
 fi
 
-echo "setup-debian: installing ${missing[*]}"
 sudo_cmd=()
 if ((EUID != 0)); then
   command -v sudo >/dev/null || { echo "setup-debian: run as root (or install sudo)" >&2; exit 1; }
   sudo_cmd=(sudo)
 fi
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -q
-"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+if ((${#missing[@]} > 0)); then
+  echo "setup-debian: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+if ! has_test_locale; then
+  echo "setup-debian: generating the ${test_locale} locale"
+  # -c: go on past warnings (its exit status is then 1, although the locale was made).
+  "${sudo_cmd[@]}" localedef -i de_DE -c -f UTF-8 "${test_locale}" || has_test_locale
+fi

@@ -45,9 +45,11 @@ YamlWriter& YamlWriter::Value(const char* text) { return Value(std::string(text)
 
 YamlWriter& YamlWriter::Value(double value) { return Value(FormatNumber(value)); }
 
-YamlWriter& YamlWriter::Value(int value) { return Emit(value); }
+// Integers as text of our own: yaml-cpp prints them through a std::stringstream, which takes the
+// global locale — under de_DE 1000 became "1.000", read back as one.
+YamlWriter& YamlWriter::Value(int value) { return Value(fmt::format("{}", value)); }
 
-YamlWriter& YamlWriter::Value(std::int64_t value) { return Emit(value); }
+YamlWriter& YamlWriter::Value(std::int64_t value) { return Value(fmt::format("{}", value)); }
 
 YamlWriter& YamlWriter::Value(bool value) { return Emit(value); }
 
