@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <fstream>
+#include <locale>
 #include <sstream>
 
 #include <fcntl.h>
@@ -62,6 +63,7 @@ TriggerCalibration TriggerCalibration::Load(const std::string& path) {
     const std::size_t hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
     std::istringstream fields(line);
+    fields.imbue(std::locale::classic());  // numbers in the file's C form, whatever the host's
     std::string camera;
     if (!(fields >> camera)) continue;
     double delay_us = 0, uncertainty_us = 0;

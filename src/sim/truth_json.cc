@@ -1,3 +1,4 @@
+#include <charconv>
 #include <cmath>
 #include <string>
 
@@ -15,15 +16,18 @@ using Json = nlohmann::ordered_json;
 // on every run: 1e-10 m is far below any measurement the simulator makes. Rounded through the
 // decimal text, so that the JSON writer's shortest form is that text ("6.0078", not
 // "6.0078000000000005").
+// Read back with std::from_chars, not std::stod: stod follows the C locale, and under a
+// comma-decimal one it read "5.4864" as 5.
+double ReadBack(const std::string& text) {
+  double value = 0.0;
+  std::from_chars(text.data(), text.data() + text.size(), value);
+  return value == 0.0 ? 0.0 : value;  // no "-0.0"
+}
 double Round(double value, int decimals) {
-  const double rounded = std::stod(fmt::format("{:.{}f}", value, decimals));
-  return rounded == 0.0 ? 0.0 : rounded;  // no "-0.0"
+  return ReadBack(fmt::format("{:.{}f}", value, decimals));
 }
 // To 12 significant digits (camera parameters span 1e-3 m to 1e2 m⁻²).
-double Significant(double value) {
-  const double rounded = std::stod(fmt::format("{:.12g}", value));
-  return rounded == 0.0 ? 0.0 : rounded;
-}
+double Significant(double value) { return ReadBack(fmt::format("{:.12g}", value)); }
 Json Vector(const Eigen::VectorXd& v, int decimals) {
   Json array = Json::array();
   for (Eigen::Index k = 0; k < v.size(); ++k) array.push_back(Round(v[k], decimals));

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <locale>
 #include <sstream>
 #include <string>
 
@@ -234,6 +235,16 @@ TEST_F(ExposureLogTest, CalibrationFileRoundTripsAndReportsBadLines) {
     EXPECT_EQ(e.location().line, 3);
   }
   EXPECT_THROW(TriggerCalibration::Load(Path("missing.txt")), InputError);
+
+  // Under a host's comma-decimal global locale the file still reads "58500.5" as 58 500.5 µs
+  // (a stream takes the global locale and stopped at the point).
+  {
+    const std::locale saved = std::locale::global(std::locale("de_DE.UTF-8"));
+    const TriggerCalibration german = TriggerCalibration::Load(Path("delays.txt"));
+    std::locale::global(saved);
+    ASSERT_TRUE(german.Find("right").has_value());
+    EXPECT_EQ(german.Find("right")->delay_ns, 58'500'500);
+  }
 
   // A delay too large for a nanosecond count (and far beyond any trigger) is an error naming
   // the line, not undefined behaviour in the conversion.

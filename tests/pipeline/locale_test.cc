@@ -1,14 +1,16 @@
 // Numbers parse and print the same under a comma-decimal locale. A program that links rtcal
 // (range-instrumentation software, a GUI) may set the C and C++ global locales to the user's,
 // where "0,5" is one half; every file rtcal reads and writes must still mean "0.5". The bundled
-// calibration project is read, run, reported and written back under the classic locale and
-// under de_DE.UTF-8, and every output compared byte for byte.
+// calibration project (read, run, reported, written back), the 1959 surface job and the ohio40
+// simulation run under the classic locale and under de_DE.UTF-8, and every output is compared
+// byte for byte.
 
 #include <clocale>
 #include <filesystem>
 #include <fstream>
 #include <locale>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -16,9 +18,16 @@
 #include <unistd.h>
 
 #include "rtcal/core/progress.h"
+#include "rtcal/io/points_file.h"
 #include "rtcal/io/project.h"
+#include "rtcal/io/surface_job.h"
+#include "rtcal/io/surface_results.h"
 #include "rtcal/pipeline/run_project.h"
 #include "rtcal/report/project_report.h"
+#include "rtcal/report/surface_report.h"
+#include "rtcal/sim/scenario.h"
+#include "rtcal/sim/simulate.h"
+#include "rtcal/surface/surface_analysis.h"
 
 namespace rtcal {
 namespace {
@@ -54,6 +63,26 @@ std::map<std::string, std::string> RunEverything(const fs::path& dir) {
   const pipeline::ProjectRun run = pipeline::RunProject(project, Reporter());
   report::WriteProjectReport(project, run, dir / "report");
   io::WriteProject(project, dir / "project" / "project.yaml");
+
+  // The 1959 surface job, as `rtcal_ba surface` runs it.
+  io::SurfaceJob job = io::ReadSurfaceJob(fs::path(RTCAL_SOURCE_DIR) / "calib" / "projects" /
+                                          "ohio-state-1959" / "surface.yaml");
+  const io::PointsTable table = io::ReadPointsTable(job.points_file, job.points_options);
+  const MeasuredPoints points = io::ToRightHandedMetres(table);
+  if (job.given_vertex_in_file) {
+    job.analysis.construction_axes.given.vertex_m =
+        io::ToRightHandedMetres(*job.given_vertex_in_file, table.unit, job.points_options);
+  }
+  const surface::SurfaceAnalysis analysis = surface::AnalyseSurface(points, job.analysis, {});
+  std::optional<io::PaperModeResult> paper;
+  if (job.paper_mode) paper = io::RunPaperMode(table);
+  report::WriteSurfaceResults(dir / "surface", job, points, analysis, paper);
+
+  // The simulator, from its scenario.
+  sim::WriteSimulatedProject(
+      sim::SimulateProject(
+          sim::ReadScenario(fs::path(RTCAL_SOURCE_DIR) / "calib" / "ohio40" / "scenario.yaml")),
+      dir / "sim");
   return Files(dir);
 }
 
