@@ -101,7 +101,7 @@ ProjectImage ReadImage(const Field& m, const Project& project, const fs::path& b
   image.points = ReadImageMeasurements(image.measurements_path, pixels);
   if (image.frame == MeasurementFrame::kComparator) {
     image.fiducials_path = PathIn(base, m["fiducials"]);
-    image.fiducials = ReadFiducials(image.fiducials_path);
+    image.fiducials = ReadFiducials(image.fiducials_path, camera->calibration.plate->fiducials);
     if (m.Has("fiducial_transform")) {
       using T = camera::FiducialTransform;
       image.fiducial_transform =

@@ -1,9 +1,11 @@
 #include "io/project_tables.h"
 
+#include <algorithm>
 #include <map>
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "rtcal/core/error.h"
 #include "rtcal/io/text_table.h"
@@ -149,7 +151,8 @@ std::string ImageMeasurementsTable(const ProjectImage& image) {
   return table.text();
 }
 
-std::vector<camera::FiducialObservation> ReadFiducials(const std::filesystem::path& path) {
+std::vector<camera::FiducialObservation> ReadFiducials(
+    const std::filesystem::path& path, const std::vector<camera::Fiducial>& calibrated) {
   const TextTable table = ReadTextTable(path, "fiducial file");
   const int id = RequireIdColumn(table, {"fiducial", "id"});
   const UnitColumn x = FindUnitColumn(table, "x", false, true);
@@ -162,6 +165,14 @@ std::vector<camera::FiducialObservation> ReadFiducials(const std::filesystem::pa
     f.id = table.Text(row, id);
     if (!seen.insert(f.id).second) {
       throw InputError(fmt::format("fiducial '{}' is measured twice", f.id), table.Where(row, id));
+    }
+    if (std::none_of(calibrated.begin(), calibrated.end(),
+                     [&f](const camera::Fiducial& mark) { return mark.id == f.id; })) {
+      std::vector<std::string> ids;
+      for (const camera::Fiducial& mark : calibrated) ids.push_back(mark.id);
+      throw InputError(fmt::format("fiducial '{}' is not one of the camera's calibrated marks ({})",
+                                   f.id, fmt::join(ids, ", ")),
+                       table.Where(row, id));
     }
     f.point_in_comparator = {table.Number(row, x.index) * x.factor,
                              table.Number(row, y.index) * y.factor};

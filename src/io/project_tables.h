@@ -18,7 +18,10 @@ std::vector<ImagePointRecord> ReadImageMeasurements(const std::filesystem::path&
 /// The measurement table of `image`: mm (comparator, image frame) or px.
 std::string ImageMeasurementsTable(const ProjectImage& image);
 
-std::vector<camera::FiducialObservation> ReadFiducials(const std::filesystem::path& path);
+/// An image's measured fiducials; each id must be one of `calibrated` (the camera's marks), or
+/// the row is an error naming file, line and field.
+std::vector<camera::FiducialObservation> ReadFiducials(
+    const std::filesystem::path& path, const std::vector<camera::Fiducial>& calibrated);
 /// The fiducial table of `image` (comparator frame, mm).
 std::string FiducialsTable(const ProjectImage& image);
 

@@ -82,6 +82,11 @@ elseif(CASE STREQUAL "mixed_units")
   edit(left-fiducials.csv "fiducial,x_mm,y_mm" "fiducial,x_mm,y_ft")
   set(exit 3)
   set(expect "columns 'x_mm' and 'y_ft' are in different units.*left-fiducials\\.csv: line 2, column 3")
+elseif(CASE STREQUAL "unknown_fiducial")
+  # Named where it is read, not as an unlocated argument error from the interior orientation.
+  edit(left-fiducials.csv "\nleft," "\nlft,")
+  set(exit 3)
+  set(expect "fiducial 'lft' is not one of the camera's calibrated marks \\(.*left-fiducials\\.csv: line 3, column 1, field fiducial")
 elseif(CASE STREQUAL "output_holds_inputs")
   # --force onto the directory that holds the project: refused, every input left as it was.
   set(output "${WORK}/calib")
