@@ -17,7 +17,8 @@ constexpr const char* kExitCodeHelp =
     "Exit codes:\n"
     "  0   success\n"
     "  2   usage error (bad command line)\n"
-    "  3   bad input (missing, malformed or invalid project, calibration or data file)\n"
+    "  3   bad input (missing, malformed or invalid project, calibration or data file),\n"
+    "      or an output that cannot be written\n"
     "  4   solve failed (degenerate geometry, rank defect, divergence)\n"
     "  5   device error (capture hardware missing, access denied, failed)\n"
     "  70  internal error (a bug in rtcal; please report it)\n";
