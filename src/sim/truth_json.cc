@@ -1,10 +1,10 @@
-#include <charconv>
 #include <cmath>
 #include <string>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "rtcal/io/text_table.h"
 #include "rtcal/sim/simulate.h"
 
 namespace rtcal::sim {
@@ -12,22 +12,22 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
+// `value` written as `text` and read back, through io's locale-independent ParseNumber rather
+// than std::stod, which follows the C locale (under a comma-decimal one it read "5.4864" as 5).
+// A non-finite value, which has no number text, stays as it is.
+double ReadBack(double value, const std::string& text) {
+  const double rounded = io::ParseNumber(text).value_or(value);
+  return rounded == 0.0 ? 0.0 : rounded;  // no "-0.0"
+}
 // Rounded to `decimals` places so that truth.json states what is meaningful and reads the same
 // on every run: 1e-10 m is far below any measurement the simulator makes. Rounded through the
 // decimal text, so that the JSON writer's shortest form is that text ("6.0078", not
 // "6.0078000000000005").
-// Read back with std::from_chars, not std::stod: stod follows the C locale, and under a
-// comma-decimal one it read "5.4864" as 5.
-double ReadBack(const std::string& text) {
-  double value = 0.0;
-  std::from_chars(text.data(), text.data() + text.size(), value);
-  return value == 0.0 ? 0.0 : value;  // no "-0.0"
-}
 double Round(double value, int decimals) {
-  return ReadBack(fmt::format("{:.{}f}", value, decimals));
+  return ReadBack(value, fmt::format("{:.{}f}", value, decimals));
 }
 // To 12 significant digits (camera parameters span 1e-3 m to 1e2 m⁻²).
-double Significant(double value) { return ReadBack(fmt::format("{:.12g}", value)); }
+double Significant(double value) { return ReadBack(value, fmt::format("{:.12g}", value)); }
 Json Vector(const Eigen::VectorXd& v, int decimals) {
   Json array = Json::array();
   for (Eigen::Index k = 0; k < v.size(); ++k) array.push_back(Round(v[k], decimals));
