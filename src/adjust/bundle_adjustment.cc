@@ -140,6 +140,19 @@ void RecordSolve(bool failed, bool converged, double initial_cost, double final_
   solver->converged = converged && !solver->cancelled;
 }
 
+/// The `count` largest of `items` (value, index), largest first, one line each as `line` words
+/// them: the lists a non-converged solve's message gives.
+template <typename Line>
+std::string LargestFirst(std::vector<std::pair<double, std::size_t>> items, std::size_t count,
+                         const Line& line) {
+  count = std::min(count, items.size());
+  std::partial_sort(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(count), items.end(),
+                    std::greater<>());
+  std::string lines;
+  for (std::size_t i = 0; i < count; ++i) lines += "\n  " + line(items[i].first, items[i].second);
+  return lines;
+}
+
 /// The observations farthest from the model at the current values, in units of their sigma,
 /// worst first, one line each: what to look at when a solve stops without converging.
 std::string WorstObservations(const AdjustmentModel& model, ceres::Problem& problem,
@@ -158,48 +171,31 @@ std::string WorstObservations(const AdjustmentModel& model, ceres::Problem& prob
                               .norm();
     misfits.emplace_back(evaluated && std::isfinite(misfit) ? misfit : INFINITY, k);
   }
-  count = std::min(count, misfits.size());
-  std::partial_sort(misfits.begin(), misfits.begin() + static_cast<std::ptrdiff_t>(count),
-                    misfits.end(), std::greater<>());
-  std::string lines;
-  for (std::size_t i = 0; i < count; ++i) {
-    lines += fmt::format("\n  {}: {:.4g} σ",
-                         model.Describe(model.observations()[misfits[i].second]), misfits[i].first);
-  }
-  return lines;
+  return LargestFirst(std::move(misfits), count, [&model](double misfit, std::size_t k) {
+    return fmt::format("{}: {:.4g} σ", model.Describe(model.observations()[k]), misfit);
+  });
 }
 
-/// The points' current positions, in the network's order.
-std::vector<Eigen::Vector3d> PointPositions(const AdjustmentModel& model) {
-  std::vector<Eigen::Vector3d> positions;
-  for (std::size_t i = 0; i < model.network().points.size(); ++i) {
-    positions.push_back(model.Point(static_cast<int>(i)));
-  }
-  return positions;
-}
-
-/// The points that ran away from their start by more than the object's size, farthest first, one
-/// line each. A blunder that makes a point's rays diverge lets least squares drive the point off
-/// without end; its own residuals then shrink while the others grow, so the runaway point, not
-/// the largest residual, names the blunder.
-std::string RunawayPoints(const AdjustmentModel& model, const std::vector<Eigen::Vector3d>& start,
-                          std::size_t count) {
+/// The points that ran away from their start values (the network's) by more than the object's
+/// size, farthest first, one line each. A blunder that makes a point's rays diverge lets least
+/// squares drive the point off without end; its own residuals then shrink while the others grow,
+/// so the runaway point, not the largest residual, names the blunder. Empty when the start
+/// points span no size to compare with.
+std::string RunawayPoints(const AdjustmentModel& model, std::size_t count) {
+  const std::vector<ObjectPoint>& points = model.network().points;
+  std::vector<Eigen::Vector3d> start;
+  for (const ObjectPoint& point : points) start.push_back(point.point_in_world);
   const double object_size = ObjectSize(start);
+  if (!(object_size > 0.0)) return "";
   std::vector<std::pair<double, std::size_t>> moves;
-  for (std::size_t i = 0; i < start.size(); ++i) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
     const double move = (model.Point(static_cast<int>(i)) - start[i]).norm();
     if (!(move <= object_size)) moves.emplace_back(std::isfinite(move) ? move : INFINITY, i);
   }
-  count = std::min(count, moves.size());
-  std::partial_sort(moves.begin(), moves.begin() + static_cast<std::ptrdiff_t>(count), moves.end(),
-                    std::greater<>());
-  std::string lines;
-  for (std::size_t i = 0; i < count; ++i) {
-    lines +=
-        fmt::format("\n  point {} moved {:.3g} m from its start (the object is {:.3g} m across)",
-                    model.network().points[moves[i].second].id, moves[i].first, object_size);
-  }
-  return lines;
+  return LargestFirst(std::move(moves), count, [&](double move, std::size_t i) {
+    return fmt::format("point {} moved {:.3g} m from its start (the object is {:.3g} m across)",
+                       points[i].id, move, object_size);
+  });
 }
 
 /// The convergence contract: no estimates, covariance or statistics are given from a solve that
@@ -207,10 +203,9 @@ std::string RunawayPoints(const AdjustmentModel& model, const std::vector<Eigen:
 /// way, not the solution. Throws `SolveError` saying so and naming the points that ran away and
 /// the worst observations.
 void RequireConvergence(const SolverSummary& solver, const AdjustmentModel& model,
-                        ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
-                        const std::vector<Eigen::Vector3d>& start_points) {
+                        ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids) {
   if (solver.converged || solver.cancelled) return;
-  const std::string runaway = RunawayPoints(model, start_points, 5);
+  const std::string runaway = RunawayPoints(model, 5);
   throw SolveError(fmt::format(
       "the bundle adjustment did not converge ({}; cost {:.6g}), so it gives no estimates, "
       "covariance or statistics. A gross blunder or a wrong start is the usual cause; {}the "
@@ -717,9 +712,8 @@ AdjustmentResult Adjustment::Run() {
     // iteration.
     ReducedNormalEquations start(model_, *problem, ids, false, NumThreads(options_));
     rank_ = CheckRank(start);
-    const std::vector<Eigen::Vector3d> start_points = PointPositions(model_);
     Solve(*problem, ids, &start, &result);
-    RequireConvergence(result.solver, model_, *problem, ids, start_points);
+    RequireConvergence(result.solver, model_, *problem, ids);
     if (free_network && rank_.defect > 0) {
       internal::ApplyInnerConstraints(&model_, datum_points_, datum_start_, centroid_,
                                       rank_.similarity_coefficients);
