@@ -58,8 +58,11 @@ int RunDeflection(const DeflectionArguments& args) {
   }
   const deflection::DeflectionAnalysis analysis = deflection::AnalyseDeflection(set, {}, reporter);
   WriteOutput(directory, policy, [&](const std::filesystem::path& temporary) {
-    deflection::WriteDeflectionReport(analysis, temporary);
-    return std::vector<std::filesystem::path>{};
+    std::vector<std::filesystem::path> written;
+    for (const std::string& name : deflection::WriteDeflectionReport(analysis, temporary)) {
+      written.push_back(temporary / name);
+    }
+    return written;
   });
 
   fmt::print("{}: {} epochs, reference {}, α = {}\n", analysis.name, analysis.epochs.size(),

@@ -123,7 +123,7 @@ void AddProjectCommand(CLI::App& app, std::function<int()>& run) {
       ->check(project_or_subcommand);
   app.add_option("-o,--output", args->output,
                  "output directory (default: the project's output.directory)");
-  app.add_flag("-f,--force", args->force, "replace an existing output directory");
+  AddForceFlag(&app, args->force);
   app.add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   app.final_callback([args, &app, &run] {
     if (app.get_subcommands().empty()) {
