@@ -44,10 +44,13 @@ fs::path Normalised(const fs::path& dir) {
 /// The absolute path with symbolic links resolved as far as the path exists, so that two names
 /// of one directory compare equal.
 fs::path Resolved(const fs::path& path) {
+  // The non-throwing overloads throughout: a working directory that has gone away must not
+  // escape as a std::filesystem error.
   std::error_code error;
-  fs::path resolved = fs::weakly_canonical(fs::absolute(path, error), error);
-  if (error) return fs::absolute(path).lexically_normal();
-  return Normalised(resolved);
+  const fs::path absolute = fs::absolute(path, error);
+  if (error) return Normalised(path);
+  const fs::path resolved = fs::weakly_canonical(absolute, error);
+  return Normalised(error ? absolute : resolved);
 }
 
 /// Whether `path` is `ancestor` or lies below it, component by component ("out2" is not below
