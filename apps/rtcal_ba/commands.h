@@ -29,22 +29,24 @@ void AddSurfaceCommand(CLI::App& app, std::function<int()>& run);
 
 /// Adds `rtcal_ba sim SCENARIO [--output DIR]` to `app`: simulates the scenario
 /// (rtcal/sim/scenario.h) and writes project.yaml, its measurement files and truth.json
-/// (rtcal/sim/simulate.h) into DIR, by default the scenario's directory. `run` is set to the
-/// command's body when the subcommand is chosen.
+/// (rtcal/sim/simulate.h) into DIR, by default the scenario's path without `.yaml`
+/// (`SimulationOutput`). `run` is set to the command's body when the subcommand is chosen.
 void AddSimCommand(CLI::App& app, std::function<int()>& run);
 
 /// Adds `rtcal_ba study NAME [--trials N] [--modern-trials N] [--scaling-trials N] [--threads N] [--calib DIR]
 /// [--output DIR] [--quiet]` to `app`: runs the accuracy study NAME (paper-1959,
 /// axes-from-shape, modern-network, or all; rtcal/study/accuracy_studies.h) and writes its
-/// tables and plots (rtcal/study/study_report.h) into DIR, by default docs/studies. `run` is set
-/// to the command's body when the subcommand is chosen.
+/// tables and plots (rtcal/study/study_report.h) into DIR, by default study-NAME in the working
+/// directory, written whole at the end (`rtcal_ba study all --output docs/studies --force`
+/// regenerates the committed pages). The scenarios come from the bundled calib/ unless `--calib`
+/// names another. `run` is set to the command's body when the subcommand is chosen.
 void AddStudyCommand(CLI::App& app, std::function<int()>& run);
 
 /// Adds `rtcal_ba deflection EPOCHS [--output DIR] [--alpha A] [--quiet]` (the deflection
 /// analysis of an epoch set, rtcal/deflection/deflection_analysis.h, and its report in DIR, by
 /// default `deflection` beside the epoch file) and `rtcal_ba deflection-sim SCENARIO [--output
-/// DIR]` (the simulated epochs of a wing scenario, rtcal/deflection/wing_simulation.h, by default
-/// into the scenario's directory) to `app`. `run` is set to the chosen command's body.
+/// DIR] [--force]` (the simulated epochs of a wing scenario, rtcal/deflection/wing_simulation.h, by
+/// default into the scenario's path without `.yaml`) to `app`. `run` is set to the chosen command's body.
 void AddDeflectionCommands(CLI::App& app, std::function<int()>& run);
 
 /// Adds `rtcal_ba range RANGE_FILE [--output DIR] [--quiet]` (triangulate, smooth, evaluate and
@@ -59,14 +61,15 @@ void AddRangeCommands(CLI::App& app, std::function<int()>& run);
 void AddInputFile(CLI::App* command, const std::string& name, std::string& path,
                   const std::string& description);
 
-/// A simulation's arguments: its scenario file, and `-o,--output` for the directory it writes
-/// into (by default the scenario's, see `OutputOrBeside`).
+/// A simulation's arguments: its scenario file, `-o,--output` for the directory it writes (by
+/// default named after the scenario, see `SimulationOutput`) and `-f,--force`.
 void AddScenarioArguments(CLI::App* command, std::string& scenario, std::string& output,
-                          const std::string& description);
+                          bool& force, const std::string& description);
 
-/// Where a simulation writes: `output` when given, else the directory of `input` ("." for a file
-/// named without one).
-std::filesystem::path OutputOrBeside(const std::string& output, const std::string& input);
+/// Where a simulation writes: `output` when given, else the scenario's path without its extension
+/// (`calib/ohio40.yaml` → `calib/ohio40`), so that the directory written whole never holds the
+/// scenario; a scenario named without an extension writes `<name>-output`.
+std::filesystem::path SimulationOutput(const std::string& output, const std::string& scenario);
 
 /// `-f,--force` (replace an existing output directory) on `command`.
 void AddForceFlag(CLI::App* command, bool& force);

@@ -86,11 +86,25 @@ int RunDeflection(const DeflectionArguments& args) {
   return kExitSuccess;
 }
 
-int RunDeflectionSim(const std::string& scenario_path, const std::string& output) {
-  const deflection::WingScenario scenario = deflection::ReadWingScenario(scenario_path);
-  const std::filesystem::path directory = OutputOrBeside(output, scenario_path);
+struct DeflectionSimArguments {
+  std::string scenario;
+  std::string output;
+  bool force = false;
+};
+
+int RunDeflectionSim(const DeflectionSimArguments& args) {
+  const deflection::WingScenario scenario = deflection::ReadWingScenario(args.scenario);
+  const std::filesystem::path directory = SimulationOutput(args.output, args.scenario);
+  OutputPolicy policy{args.force, {args.scenario}};
+  CheckOutputDirectory(directory, policy);
   const deflection::SimulatedWing wing = deflection::SimulateWing(scenario);
-  deflection::WriteSimulatedWing(wing, directory);
+  for (const io::ProjectCamera& camera : wing.projects.front().project.cameras) {
+    policy.inputs.push_back(camera.calibration_path);
+  }
+  WriteOutput(directory, policy, [&](const std::filesystem::path& temporary) {
+    deflection::WriteSimulatedWing(wing, temporary);
+    return std::vector<std::filesystem::path>{};
+  });
   fmt::print("{}: {} epochs ({} dynamic), {} points per epoch\n", scenario.name,
              wing.set.epochs.size(), scenario.dynamic ? scenario.dynamic->samples : 0,
              wing.projects.front().truth.points.size());
@@ -115,14 +129,12 @@ void AddDeflectionCommands(CLI::App& app, std::function<int()>& run) {
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   command->callback([args, &run] { run = [args] { return RunDeflection(*args); }; });
 
-  auto scenario = std::make_shared<std::pair<std::string, std::string>>();
+  auto sim_args = std::make_shared<DeflectionSimArguments>();
   CLI::App* sim = app.add_subcommand(
       "deflection-sim", "Simulate the epochs of a wing-deflection scenario with known truth");
-  AddScenarioArguments(sim, scenario->first, scenario->second,
+  AddScenarioArguments(sim, sim_args->scenario, sim_args->output, sim_args->force,
                        "scenario file (schema: rtcal/deflection/wing_simulation.h)");
-  sim->callback([scenario, &run] {
-    run = [scenario] { return RunDeflectionSim(scenario->first, scenario->second); };
-  });
+  sim->callback([sim_args, &run] { run = [sim_args] { return RunDeflectionSim(*sim_args); }; });
 }
 
 }  // namespace rtcal::app

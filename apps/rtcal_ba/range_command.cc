@@ -28,6 +28,7 @@ struct RangeArguments {
 struct RangeSimArguments {
   std::string scenario;
   std::string output;
+  bool force = false;
   std::optional<std::uint64_t> seed;
 };
 
@@ -76,10 +77,14 @@ int RunRange(const RangeArguments& args) {
 
 int RunRangeSim(const RangeSimArguments& args) {
   const range::RangeScenario scenario = range::ReadRangeScenario(args.scenario);
-  const fs::path directory = OutputOrBeside(args.output, args.scenario);
+  const fs::path directory = SimulationOutput(args.output, args.scenario);
+  const OutputPolicy policy{args.force, {args.scenario}};
+  CheckOutputDirectory(directory, policy);
   const std::uint64_t seed = args.seed.value_or(scenario.seed);
   const range::SimulatedRange simulated = range::SimulateRange(scenario, seed);
-  const auto written = range::WriteSimulatedRange(scenario, simulated, directory);
+  const auto written = WriteOutput(directory, policy, [&](const fs::path& temporary) {
+    return range::WriteSimulatedRange(scenario, simulated, temporary);
+  });
   fmt::print("{} (seed {}): {} theodolite and {} camera stations, {} instrument(s)\n",
              args.scenario, seed, simulated.job.theodolites.size(), simulated.job.cameras.size(),
              simulated.job.instruments.size());
@@ -104,7 +109,7 @@ void AddRangeCommands(CLI::App& app, std::function<int()>& run) {
   auto sim = std::make_shared<RangeSimArguments>();
   CLI::App* sim_command = app.add_subcommand(
       "range-sim", "Write the simulated range of a scenario (rtcal_range_scenario: 1)");
-  AddScenarioArguments(sim_command, sim->scenario, sim->output,
+  AddScenarioArguments(sim_command, sim->scenario, sim->output, sim->force,
                        "scenario file (see docs/range.md)");
   sim_command->add_option("--seed", sim->seed, "seed (default: the scenario's)");
   sim_command->callback([sim, &run] { run = [sim] { return RunRangeSim(*sim); }; });

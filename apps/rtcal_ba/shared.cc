@@ -12,16 +12,18 @@ void AddInputFile(CLI::App* command, const std::string& name, std::string& path,
 }
 
 void AddScenarioArguments(CLI::App* command, std::string& scenario, std::string& output,
-                          const std::string& description) {
+                          bool& force, const std::string& description) {
   AddInputFile(command, "scenario", scenario, description);
   command->add_option("-o,--output", output,
-                      "output directory (default: the scenario's directory)");
+                      "output directory (default: the scenario's path without .yaml)");
+  AddForceFlag(command, force);
 }
 
-std::filesystem::path OutputOrBeside(const std::string& output, const std::string& input) {
-  const std::filesystem::path directory =
-      output.empty() ? std::filesystem::path(input).parent_path() : std::filesystem::path(output);
-  return directory.empty() ? std::filesystem::path(".") : directory;
+std::filesystem::path SimulationOutput(const std::string& output, const std::string& scenario) {
+  if (!output.empty()) return output;
+  const std::filesystem::path path(scenario);
+  if (!path.has_extension()) return path.string() + "-output";
+  return std::filesystem::path(path).replace_extension();
 }
 
 void AddForceFlag(CLI::App* command, bool& force) {

@@ -18,17 +18,26 @@ namespace {
 struct SimArguments {
   std::string scenario;
   std::string output;
+  bool force = false;
   bool quiet = false;
 };
 
 int RunSim(const SimArguments& args) {
   const sim::Scenario scenario = sim::ReadScenario(args.scenario);
-  const std::filesystem::path directory = OutputOrBeside(args.output, args.scenario);
+  const std::filesystem::path directory = SimulationOutput(args.output, args.scenario);
+  OutputPolicy policy{args.force, {args.scenario}};
+  CheckOutputDirectory(directory, policy);
   if (!args.quiet) {
     fmt::print(std::cerr, "rtcal_ba sim: {} (seed {})\n", scenario.name, scenario.seed);
   }
   const sim::SimulatedProject simulated = sim::SimulateProject(scenario);
-  sim::WriteSimulatedProject(simulated, directory);
+  for (const io::ProjectCamera& camera : simulated.project.cameras) {
+    policy.inputs.push_back(camera.calibration_path);
+  }
+  WriteOutput(directory, policy, [&](const std::filesystem::path& temporary) {
+    sim::WriteSimulatedProject(simulated, temporary);
+    return std::vector<std::filesystem::path>{};
+  });
 
   const sim::Truth& truth = simulated.truth;
   std::size_t observations = 0;
@@ -56,7 +65,7 @@ void AddSimCommand(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<SimArguments>();
   CLI::App* command = app.add_subcommand(
       "sim", "Simulate a calibration project with known truth from a scenario file (YAML)");
-  AddScenarioArguments(command, args->scenario, args->output,
+  AddScenarioArguments(command, args->scenario, args->output, args->force,
                        "scenario file (schema: rtcal/sim/scenario.h)");
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   command->callback([args, &run] { run = [args] { return RunSim(*args); }; });

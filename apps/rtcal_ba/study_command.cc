@@ -28,8 +28,9 @@ struct StudyArguments {
   int modern_trials = 100;
   int scaling_trials = 20;
   int threads = 0;
-  std::string calib = "calib";
-  std::string output = "docs/studies";
+  std::string calib;   // empty: BundledCalibDirectory()
+  std::string output;  // empty: study-<name>
+  bool force = false;
   bool quiet = false;
 };
 
@@ -54,16 +55,29 @@ Reporter ProgressReporter(bool quiet) {
   return reporter;
 }
 
-void Write(const std::vector<study::StudyFile>& files, const fs::path& directory) {
-  study::WriteStudyFiles(files, directory);
-  for (const study::StudyFile& file : files) {
-    fmt::print("  wrote {}\n", (directory / file.name).string());
+// The bundled calib/ the studies' scenarios come from, whatever the working directory: the
+// installed share/rtcal/calib beside the executable's prefix, else the checkout the executable was
+// built from (a build tree).
+fs::path BundledCalibDirectory() {
+  std::error_code error;
+  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const fs::path installed = executable.parent_path().parent_path() / "share" / "rtcal" / "calib";
+    if (fs::is_directory(installed, error)) return installed;
   }
+  return RTCAL_CHECKOUT_CALIB_DIR;
 }
 
 int RunStudy(const StudyArguments& args) {
-  const fs::path calib(args.calib);
-  const fs::path output(args.output);
+  const fs::path calib = args.calib.empty() ? BundledCalibDirectory() : fs::path(args.calib);
+  const fs::path output =
+      args.output.empty() ? fs::path("study-" + args.name) : fs::path(args.output);
+  OutputPolicy policy{args.force, {}};
+  CheckOutputDirectory(output, policy);  // before hours of trials, not after them
+  std::vector<study::StudyFile> files;
+  const auto add = [&files](std::vector<study::StudyFile> more) {
+    for (study::StudyFile& file : more) files.push_back(std::move(file));
+  };
   const Reporter reporter = ProgressReporter(args.quiet);
   const bool all = args.name == "all";
   std::optional<study::PaperStudy> paper;
@@ -71,9 +85,10 @@ int RunStudy(const StudyArguments& args) {
   std::optional<study::ModernStudy> modern;
   if (all || args.name == "paper-1959") {
     study::PaperStudyOptions options;
-    options.scenario = sim::ReadScenario(calib / "ohio40" / "scenario.yaml");
+    options.scenario = sim::ReadScenario(calib / "ohio40.yaml");
     options.wide_angle_camera.id = "wide";
     options.wide_angle_camera.calibration_path = calib / "cameras" / "wide-angle-plate.yaml";
+    policy.inputs.push_back(options.wide_angle_camera.calibration_path);
     options.wide_angle_camera.calibration =
         camera::LoadCameraCalibration(options.wide_angle_camera.calibration_path.string());
     options.trials = args.trials;
@@ -91,11 +106,11 @@ int RunStudy(const StudyArguments& args) {
     }
     fmt::print("  foreground control reduces the point error by {:.1f} % ± {:.1f} %\n",
                result.foreground_reduction * 100, result.foreground_reduction_standard_error * 100);
-    Write(study::PaperStudyFiles(result), output);
+    add(study::PaperStudyFiles(result));
   }
   if (all || args.name == "axes-from-shape") {
     study::AxesStudyOptions options;
-    options.scenario = sim::ReadScenario(calib / "ohio40" / "scenario.yaml");
+    options.scenario = sim::ReadScenario(calib / "ohio40.yaml");
     options.trials = args.trials;
     options.threads = args.threads;
     axes = study::RunAxesStudy(options, reporter);
@@ -110,7 +125,7 @@ int RunStudy(const StudyArguments& args) {
             m.vertex_lateral_spread_m * 1e3, m.vertex_axial_spread_m * 1e3);
       }
     }
-    Write(study::AxesStudyFiles(result), output);
+    add(study::AxesStudyFiles(result));
   }
   if (all || args.name == "modern-network") {
     study::ModernStudyOptions options;
@@ -132,9 +147,18 @@ int RunStudy(const StudyArguments& args) {
         result.main.configuration.noise_px, result.main.precision.empirical.rms_m * 1e3,
         result.main.relative_precision, result.main.predicted_relative_precision,
         result.main.precision.ratio, result.main.precision.ratio_standard_error);
-    Write(study::ModernStudyFiles(result), output);
+    add(study::ModernStudyFiles(result));
   }
-  if (paper && axes && modern) Write({study::HonestPrecisionFile(*paper, *axes, *modern)}, output);
+  if (paper && axes && modern) add({study::HonestPrecisionFile(*paper, *axes, *modern)});
+  policy.inputs.push_back(calib / "ohio40.yaml");
+  policy.inputs.push_back(calib / "studies" / "modern-12m.yaml");
+  WriteOutput(output, policy, [&](const fs::path& temporary) {
+    study::WriteStudyFiles(files, temporary);
+    return std::vector<fs::path>{};
+  });
+  for (const study::StudyFile& file : files) {
+    fmt::print("  wrote {}\n", (output / file.name).string());
+  }
   return kExitSuccess;
 }
 
@@ -164,10 +188,11 @@ void AddStudyCommand(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::Range(0, 1024));
   command
       ->add_option("--calib", args->calib,
-                   "the calibration directory holding ohio40/, studies/ and cameras/ "
-                   "(default: calib)")
+                   "the calibration directory holding ohio40.yaml, studies/ and cameras/ "
+                   "(default: the bundled one)")
       ->check(CLI::ExistingDirectory);
-  command->add_option("-o,--output", args->output, "output directory (default: docs/studies)");
+  command->add_option("-o,--output", args->output, "output directory (default: study-NAME)");
+  AddForceFlag(command, args->force);
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   command->callback([args, &run] { run = [args] { return RunStudy(*args); }; });
 }

@@ -1,4 +1,4 @@
-# The simulated range, written by `rtcal_ba range-sim calib/range/scenario.yaml` (seed 1): do not edit, regenerate.
+# The simulated range, written by `rtcal_ba range-sim calib/range.yaml` (seed 1): do not edit, regenerate.
 # Schema: docs/range.md. Site frame: east-north-up at `site`, metres, right-handed.
 rtcal_range: 1
 units: {length: m, angle: deg, time: s}

@@ -198,7 +198,7 @@ std::vector<StudyFile> PaperStudyFiles(const PaperStudy& study) {
       "(reading error ±1.2 mm on the dish, the rest from relative and absolute orientation), "
       "expects foreground control to cut it by more than 50 %, and a wide-angle, larger-format "
       "camera with foreground control to reach ±3 mm. Each set-up below is simulated and "
-      "adjusted rigorously (`calib/ohio40/scenario.yaml`: P-30 plates in the stereo normal case, "
+      "adjusted rigorously (`calib/ohio40.yaml`: P-30 plates in the stereo normal case, "
       "image noise 7.9 µm = the operator's ±0.02 mm at model scale, rim levelling ±1 mm, the "
       "chaining-pin scale ±2 mm, data snooping off).");
   section.Paragraph(TrialsLine(study.options.trials, "paper-1959"));

@@ -1,11 +1,12 @@
 # rtcal_ba deflection-sim regenerates calib/wing exactly, rtcal_ba deflection writes the report
 # and refuses a malformed epoch file.
 file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK}/wing)
-file(COPY ${SOURCE}/calib/wing/scenario.yaml DESTINATION ${WORK}/wing)
+file(MAKE_DIRECTORY ${WORK})
+file(COPY ${SOURCE}/calib/wing.yaml DESTINATION ${WORK})
 # The scenario names its camera relative to itself: give the copy the same neighbourhood.
 file(COPY ${SOURCE}/calib/cameras DESTINATION ${WORK})
-execute_process(COMMAND ${BA} deflection-sim ${WORK}/wing/scenario.yaml RESULT_VARIABLE rc)
+# By default the simulation writes the folder named after the scenario: ${WORK}/wing.
+execute_process(COMMAND ${BA} deflection-sim ${WORK}/wing.yaml RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "rtcal_ba deflection-sim exited with ${rc}")
 endif()
@@ -17,6 +18,24 @@ foreach(file epochs.yaml exposures.tsv ref/project.yaml ref/I01.csv ref/control.
     message(FATAL_ERROR "calib/wing/${file} differs from what the scenario regenerates")
   endif()
 endforeach()
+# The simulation again: its folder exists, so it is refused without --force and kept; --force
+# replaces it whole; onto the folder holding the scenario it is refused, --force or not.
+execute_process(COMMAND ${BA} deflection-sim ${WORK}/wing.yaml
+                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 3 OR NOT err MATCHES "not empty; use --force" OR NOT EXISTS ${WORK}/wing/epochs.yaml)
+  message(FATAL_ERROR "a second deflection-sim over its folder gave exit ${rc}: ${err}")
+endif()
+file(WRITE ${WORK}/wing/stale.txt "from an earlier run")
+execute_process(COMMAND ${BA} deflection-sim ${WORK}/wing.yaml --force
+                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 0 OR EXISTS ${WORK}/wing/stale.txt OR NOT EXISTS ${WORK}/wing/epochs.yaml)
+  message(FATAL_ERROR "deflection-sim --force did not replace its folder whole (exit ${rc}): ${err}")
+endif()
+execute_process(COMMAND ${BA} deflection-sim ${WORK}/wing.yaml --output ${WORK} --force
+                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 3 OR NOT EXISTS ${WORK}/wing.yaml OR NOT EXISTS ${WORK}/cameras)
+  message(FATAL_ERROR "deflection-sim onto the scenario's own folder gave exit ${rc}: ${err}")
+endif()
 execute_process(COMMAND ${BA} deflection ${WORK}/wing/epochs.yaml --output ${WORK}/report --quiet
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0)

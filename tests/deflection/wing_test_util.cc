@@ -4,7 +4,7 @@ namespace rtcal::deflection::testing {
 
 WingScenario TestScenario(const std::vector<std::pair<std::string, double>>& loads,
                           std::uint64_t seed, bool dynamic) {
-  WingScenario scenario = ReadWingScenario(RTCAL_SOURCE_DIR "/calib/wing/scenario.yaml");
+  WingScenario scenario = ReadWingScenario(RTCAL_SOURCE_DIR "/calib/wing.yaml");
   scenario.seed = seed;
   scenario.loads.clear();
   for (const auto& [id, tip] : loads) scenario.loads.push_back({id, id, tip});

@@ -1,6 +1,6 @@
 #pragma once
 
-// The bundled wing scenario, read from calib/wing/scenario.yaml, cut down for the tests.
+// The bundled wing scenario, read from calib/wing.yaml, cut down for the tests.
 
 #include <map>
 #include <string>

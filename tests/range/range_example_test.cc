@@ -55,7 +55,7 @@ TEST(RangeExample, FilesRunAndGiveTheNetworksRelativePrecision) {
   // The radar's bias, known from the scenario that generated the files, within three of its
   // standard errors (a 99.7 % check of one realisation; TrackMonteCarlo checks the standard
   // error itself over many).
-  const RangeScenario scenario = ReadRangeScenario(kExample / "scenario.yaml");
+  const RangeScenario scenario = ReadRangeScenario(kExample.parent_path() / "range.yaml");
   const Evaluation& radar = run.evaluations.front();
   for (int axis = 0; axis < 3; ++axis) {
     const ComponentBias& c = radar.components[axis];
@@ -81,7 +81,7 @@ TEST(RangeExample, SimulationRegeneratesTheCommittedFiles) {
   // gives the same tables, byte for byte.
   // C1's exposure log (one fsync per record, by design of capture::ExposureLog) is left out to
   // keep the test fast; its tables are compared instead (C1.csv then holds times, not ids).
-  RangeScenario scenario = ReadRangeScenario(kExample / "scenario.yaml");
+  RangeScenario scenario = ReadRangeScenario(kExample.parent_path() / "range.yaml");
   for (SimulatedStation& s : scenario.stations) s.exposure_log = false;
   const fs::path out = fs::temp_directory_path() / "rtcal-range-regenerate-test" / "range";
   fs::remove_all(out.parent_path());

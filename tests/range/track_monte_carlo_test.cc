@@ -26,7 +26,7 @@ Interval MeanSquareInterval(double dof) {
 }
 
 RangeScenario TestScenario() {
-  RangeScenario scenario = ReadRangeScenario(RTCAL_SOURCE_DIR "/calib/range/scenario.yaml");
+  RangeScenario scenario = ReadRangeScenario(RTCAL_SOURCE_DIR "/calib/range.yaml");
   // A third of the bundled flight keeps the suite fast; the geometry is the same.
   scenario.duration_s = 10.0;
   return scenario;

@@ -12,14 +12,14 @@ add_test(NAME "sim/rtcal_ba.sim_bad_scenario"
           -P "${PROJECT_SOURCE_DIR}/tests/apps/expect_exit.cmake")
 add_test(NAME "sim/rtcal_ba.sim_ohio40"
   COMMAND ${CMAKE_COMMAND}
-          "-DCOMMAND=${ba}|sim|${PROJECT_SOURCE_DIR}/calib/ohio40/scenario.yaml|--quiet|--output|${CMAKE_CURRENT_BINARY_DIR}/ohio40"
+          "-DCOMMAND=${ba}|sim|${PROJECT_SOURCE_DIR}/calib/ohio40.yaml|--quiet|--force|--output|${CMAKE_CURRENT_BINARY_DIR}/ohio40"
           -DEXPECTED_EXIT=0
           "-DEXPECTED_OUTPUT=images 2, object points 63, image points 126.*wrote .*project\\.yaml and truth\\.json"
           -P "${PROJECT_SOURCE_DIR}/tests/apps/expect_exit.cmake")
 foreach(scenario plate_pair convergent_digital)
   add_test(NAME "sim/rtcal_ba.sim_${scenario}"
     COMMAND ${CMAKE_COMMAND}
-            "-DCOMMAND=${ba}|sim|${CMAKE_CURRENT_SOURCE_DIR}/data/${scenario}.yaml|--quiet|--output|${CMAKE_CURRENT_BINARY_DIR}/${scenario}"
+            "-DCOMMAND=${ba}|sim|${CMAKE_CURRENT_SOURCE_DIR}/data/${scenario}.yaml|--quiet|--force|--output|${CMAKE_CURRENT_BINARY_DIR}/${scenario}"
             -DEXPECTED_EXIT=0 "-DEXPECTED_OUTPUT=blunders injected [1-9]"
             -P "${PROJECT_SOURCE_DIR}/tests/apps/expect_exit.cmake")
 endforeach()

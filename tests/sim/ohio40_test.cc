@@ -36,22 +36,22 @@ TEST(Ohio40, RegeneratesExactly) {
   const fs::path source = fs::path(RTCAL_SOURCE_DIR) / "calib";
   const fs::path tree = fs::temp_directory_path() / "rtcal_sim_ohio40_regenerate";
   fs::remove_all(tree);
-  fs::create_directories(tree / "calib" / "ohio40");
-  fs::create_directories(tree / "calib" / "cameras");
-  fs::copy_file(source / "cameras" / "wild-p30.yaml", tree / "calib" / "cameras" / "wild-p30.yaml");
-  for (const char* name :
-       {"scenario.yaml", "table2_model_coordinates.tsv", "table4_z_errors.tsv"}) {
-    fs::copy_file(source / "ohio40" / name, tree / "calib" / "ohio40" / name);
+  // The scenario's neighbourhood: its camera and the 1959 tables it names.
+  for (const char* name : {"ohio40.yaml", "cameras/wild-p30.yaml",
+                           "projects/ohio-state-1959/table2_model_coordinates.tsv",
+                           "projects/ohio-state-1959/table4_z_errors.tsv"}) {
+    fs::create_directories((tree / "calib" / name).parent_path());
+    fs::copy_file(source / name, tree / "calib" / name);
   }
   const fs::path directory = tree / "calib" / "ohio40";
-  const sim::Scenario scenario = sim::ReadScenario(directory / "scenario.yaml");
+  const sim::Scenario scenario = sim::ReadScenario(tree / "calib" / "ohio40.yaml");
   sim::WriteSimulatedProject(sim::SimulateProject(scenario), directory);
 
   EXPECT_EQ(Files(directory), Files(source / "ohio40"));
   for (const std::string& name : Files(source / "ohio40")) {
     EXPECT_TRUE(Contents(directory / name) == Contents(source / "ohio40" / name))
         << name << " differs from calib/ohio40/" << name
-        << ": run `rtcal_ba sim calib/ohio40/scenario.yaml` and commit the result";
+        << ": run `rtcal_ba sim calib/ohio40.yaml --force` and commit the result";
   }
   fs::remove_all(tree);
 }

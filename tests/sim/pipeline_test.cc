@@ -71,7 +71,7 @@ int CountBeyond3Sigma(const Outcome& outcome, double* rms_m) {
 
 TEST(SimulatedPipeline, Ohio40RecoversThePointsAndTheFocalLength) {
   const Outcome outcome =
-      SimulateAndRun(fs::path(RTCAL_SOURCE_DIR) / "calib" / "ohio40" / "scenario.yaml", "ohio40");
+      SimulateAndRun(fs::path(RTCAL_SOURCE_DIR) / "calib" / "ohio40.yaml", "ohio40");
   const adjust::AdjustmentResult& adjustment = outcome.run.adjustment;
   EXPECT_TRUE(adjustment.solver.converged);
   EXPECT_GT(adjustment.statistics.sigma0, 0.6);

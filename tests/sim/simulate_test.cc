@@ -256,7 +256,7 @@ namespace {
 // The bundled default: every target on both plates, and the 1959 datum determines it.
 TEST(SimulateProject, TheOhio40ScenarioIsADeterminedPlatePair) {
   const sim::Scenario scenario =
-      sim::ReadScenario(std::string(RTCAL_SOURCE_DIR) + "/calib/ohio40/scenario.yaml");
+      sim::ReadScenario(std::string(RTCAL_SOURCE_DIR) + "/calib/ohio40.yaml");
   const sim::SimulatedProject simulated = sim::SimulateProject(scenario);
   ASSERT_EQ(simulated.truth.points.size(), 63u);  // Table II's 62 and the centre
   ASSERT_EQ(simulated.project.images.size(), 2u);

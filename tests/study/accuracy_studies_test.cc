@@ -59,7 +59,7 @@ Eigen::Vector2d ImageOf(const camera::CameraCalibration& camera,
 }
 
 TEST(FillFormat, TheRimTouchesTheFormatLessItsMarginInBothImages) {
-  const sim::Scenario ohio = sim::ReadScenario(kCalib / "ohio40" / "scenario.yaml");
+  const sim::Scenario ohio = sim::ReadScenario(kCalib / "ohio40.yaml");
   const camera::CameraCalibration p30 = P30();
   const study::StereoNormalGeometry geometry = study::FillFormat(p30, ohio.reflector, 1e-3);
   // The bundled scenario's hand computation: 25.0 m and 6.8 m.
@@ -77,7 +77,7 @@ TEST(FillFormat, TheRimTouchesTheFormatLessItsMarginInBothImages) {
 }
 
 TEST(FillFormat, RefusesADigitalCameraAndADishTooWideForTheBase) {
-  const sim::Scenario ohio = sim::ReadScenario(kCalib / "ohio40" / "scenario.yaml");
+  const sim::Scenario ohio = sim::ReadScenario(kCalib / "ohio40.yaml");
   const camera::CameraCalibration digital =
       camera::LoadCameraCalibration((kCalib / "cameras" / "fullframe-24mm.yaml").string());
   EXPECT_THROW(study::FillFormat(digital, ohio.reflector), InvalidArgumentError);
@@ -145,7 +145,7 @@ TEST(IntersectionPrecision, MatchesTheNormalCaseFormulas) {
 
 TEST(PaperStudy, ReducedFormAgreesWithItsPredictions) {
   study::PaperStudyOptions options;
-  options.scenario = sim::ReadScenario(kCalib / "ohio40" / "scenario.yaml");
+  options.scenario = sim::ReadScenario(kCalib / "ohio40.yaml");
   options.wide_angle_camera = WideAngle();
   options.trials = 30;
   const study::PaperStudy paper = study::RunPaperStudy(options);
@@ -193,7 +193,7 @@ TEST(AxesStudy, NoiseFreeExactDishGivesTheDesignAxesEveryWay) {
 
 TEST(AxesStudy, ReducedFormShowsTheShapeAloneDoesNotFixTheAxes) {
   study::AxesStudyOptions options;
-  options.scenario = sim::ReadScenario(kCalib / "ohio40" / "scenario.yaml");
+  options.scenario = sim::ReadScenario(kCalib / "ohio40.yaml");
   options.trials = 20;
   const study::AxesStudy axes = study::RunAxesStudy(options);
   for (const study::AxesStudyCase& c : axes.cases) {

@@ -5,7 +5,7 @@
 /// a target on a drag-free ballistic path and a second instrument with a known bias and noise,
 /// turned into a range job (range_file.h) with its truth, in memory or as files.
 ///
-///     auto scenario = rtcal::range::ReadRangeScenario("calib/range/scenario.yaml");
+///     auto scenario = rtcal::range::ReadRangeScenario("calib/range.yaml");
 ///     auto simulated = rtcal::range::SimulateRange(scenario, scenario.seed);
 ///     rtcal::range::WriteSimulatedRange(scenario, simulated, "calib/range");   // range.yaml, …
 ///

@@ -22,7 +22,7 @@
 ///      same way (with their own noise), so that an affine interior orientation undoes step 3
 ///      exactly; digital cameras: image frame → pixels (DigitalSensor::PixelFromImage).
 ///
-///     sim::Scenario scenario = sim::ReadScenario("calib/ohio40/scenario.yaml");
+///     sim::Scenario scenario = sim::ReadScenario("calib/ohio40.yaml");
 ///     sim::SimulatedProject simulated = sim::SimulateProject(scenario);
 ///     sim::WriteSimulatedProject(simulated, "calib/ohio40");
 ///

@@ -67,7 +67,7 @@ RTCAL_EXPORT PooledErrors IntersectionPrecision(const sim::SimulatedProject& sim
 // ---- 1. The paper's claims --------------------------------------------------------------------
 
 struct PaperStudyOptions {
-  sim::Scenario scenario;  ///< The 1959 set-up: calib/ohio40/scenario.yaml.
+  sim::Scenario scenario;  ///< The 1959 set-up: calib/ohio40.yaml.
   /// The wide-angle larger-format plate camera of variant (b): calib/cameras/wide-angle-plate.yaml.
   sim::ScenarioCamera wide_angle_camera;
   int trials = 200;
@@ -134,7 +134,7 @@ struct AxesStudyCase {
 };
 
 struct AxesStudyOptions {
-  sim::Scenario scenario;  ///< calib/ohio40/scenario.yaml; needs a surface analysis.
+  sim::Scenario scenario;  ///< calib/ohio40.yaml; needs a surface analysis.
   int trials = 200;
   int threads = 0;
   /// The second case: a built surface drawn afresh per trial with this RMS (along z).

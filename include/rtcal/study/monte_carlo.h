@@ -8,7 +8,7 @@
 /// predicted for them:
 ///
 ///     study::TrialPlan plan;
-///     plan.scenario = sim::ReadScenario("calib/ohio40/scenario.yaml");
+///     plan.scenario = sim::ReadScenario("calib/ohio40.yaml");
 ///     plan.trials = 200;
 ///     study::PointPrecision precision = study::MeasurePointPrecision(plan, Alignment::kNone);
 ///     precision.empirical.rms_m / precision.predicted.rms_m   // ≈ 1 within its MC uncertainty

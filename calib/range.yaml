@@ -2,8 +2,8 @@
 # (a made-up site at 32.38° N, 106.48° W, 1,200 m, in the manner of the New Mexico ranges), a
 # target on a drag-free ballistic path for 30 s, and a tracking radar with a known bias.
 #
-# Regenerate the range files beside this one with
-#     rtcal_ba range-sim calib/range/scenario.yaml
+# Regenerate the range files (the folder calib/range/) with
+#     rtcal_ba range-sim calib/range.yaml --force
 # and run the range with
 #     rtcal_ba range calib/range/range.yaml --output build/range
 #
@@ -29,10 +29,10 @@ stations:
   - {id: T2, kind: theodolite, position_m: [2500.0, -300.0, 12.0], position_system: utm,
      rate_hz: 20, time_offset_s: 0.013, sigma_arcsec: 2.0, azimuth_zero_sigma_arcsec: 1.0,
      level_sigma_arcsec: 1.0, position_sigma_m: 0.005}
-  - {id: C1, kind: camera, position_m: [-800.0, 1800.0, 3.0], camera: ../cameras/fullframe-24mm.yaml,
+  - {id: C1, kind: camera, position_m: [-800.0, 1800.0, 3.0], camera: cameras/fullframe-24mm.yaml,
      image_sigma_px: 0.2, rate_hz: 20, time_offset_s: 0.0, control_points: 10,
      control_distance_m: [300.0, 1200.0], exposure_log: true}
-  - {id: C2, kind: camera, position_m: [1200.0, 2400.0, 8.0], camera: ../cameras/fullframe-24mm.yaml,
+  - {id: C2, kind: camera, position_m: [1200.0, 2400.0, 8.0], camera: cameras/fullframe-24mm.yaml,
      image_sigma_px: 0.2, rate_hz: 10, time_offset_s: 0.025, control_points: 10,
      control_distance_m: [300.0, 1200.0]}
 instrument:

@@ -3,8 +3,8 @@
 # with a scribed 1-inch grid, three machined height plugs, two Santoni phototheodolites with
 # 100 cm lenses on a bar, a reference epoch, three static load cases of a cantilever under a tip
 # load, and a dynamic series of eight stereo pairs of the wing oscillating after release.
-# Regenerate everything in this folder with
-#   rtcal_ba deflection-sim calib/wing/scenario.yaml
+# Regenerate the folder calib/wing/ with
+#   rtcal_ba deflection-sim calib/wing.yaml --force
 # and analyse it with
 #   rtcal_ba deflection calib/wing/epochs.yaml --output build/wing
 # Schema: include/rtcal/deflection/wing_simulation.h.
@@ -13,7 +13,7 @@ name: Wing section under load (simulated, after Sherby)
 description: "14 x 10 in wing section, 1-in grid, plugs 0.250/0.500/0.880 in, Santoni pair at 5.2 m"
 seed: 1963
 unit: in                        # of every bare layout number below
-camera: {id: santoni, calibration: ../cameras/santoni-100cm.yaml}
+camera: {id: santoni, calibration: cameras/santoni-100cm.yaml}
 stations: {distance: {value: 5.2, unit: m}, elevation_deg: 80}   # base about 1.8 m on the bar
 noise:
   image_sigma: {value: 0.003, unit: mm}       # comparator reading of a target image

@@ -1,7 +1,7 @@
 # The bundled default: a simulated Wild P-30 plate pair of the Ohio State University 40-ft
 # reflector in the geometry of Ockert (Photogrammetric Engineering, 1959), whose true surface is
-# the one the paper measured. `rtcal_ba sim calib/ohio40/scenario.yaml` regenerates every other
-# file of this directory exactly (project.yaml, its CSV files, truth.json); a ctest checks it.
+# the one the paper measured. `rtcal_ba sim calib/ohio40.yaml --force` regenerates the directory
+# calib/ohio40/ exactly (project.yaml, its CSV files, truth.json); a ctest checks it.
 #
 # Geometry (the paper: plates roughly perpendicular to the base, "as close to the dish as full
 # coverage allows, base as long as stereo coverage allows"), the dish looking up (+z), both
@@ -34,16 +34,16 @@ seed: 1959
 reflector:
   focal_length: {value: 18, unit: ft}      # design x² + y² = 72 z (feet)
   diameter: {value: 40, unit: ft}
-  deviations: {kind: table, file: table4_z_errors.tsv}
+  deviations: {kind: table, file: projects/ohio-state-1959/table4_z_errors.tsv}
 targets:
   kind: file
-  file: table2_model_coordinates.tsv       # columns x_mm y_mm z_mm (z not used)
+  file: projects/ohio-state-1959/table2_model_coordinates.tsv # columns x_mm y_mm z_mm (z not used)
   scale: 60
   handedness: left
   axis: [200, 200]                         # the assigned centre, model mm
   centre_target: C
 cameras:
-  - {id: p30, calibration: ../cameras/wild-p30.yaml}
+  - {id: p30, calibration: cameras/wild-p30.yaml}
 stations:
   kind: stereo_normal
   camera: p30
