@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -54,6 +56,34 @@ double ArcSeconds(const Field& f, const std::string& key, bool zero_allowed) {
   return value * kArcSecond;
 }
 
+// The times of a table's rows, which must increase row by row: the station models interpolate
+// between neighbouring samples, so a table out of order (or a repeated time) is refused here, at
+// the row, rather than later by the model without a file or line.
+class IncreasingTimes {
+ public:
+  double Check(double time_s, const InputLocation& where) {
+    if (previous_s_ && !(time_s > *previous_s_)) {
+      throw InputError(fmt::format("time {} s is not after the previous row's {} s: rows must be "
+                                   "in strictly increasing time",
+                                   time_s, *previous_s_),
+                       where);
+    }
+    previous_s_ = time_s;
+    return time_s;
+  }
+
+ private:
+  std::optional<double> previous_s_;
+};
+
+// Refuses an id seen before in the same list (`what`: "control point"), at `where`.
+void CheckUnique(std::set<std::string>& seen, const std::string& id, const char* what,
+                 const InputLocation& where) {
+  if (!seen.insert(id).second) {
+    throw InputError(fmt::format("{} '{}' is given twice", what, id), where);
+  }
+}
+
 fs::path Beside(const fs::path& file, const std::string& relative) {
   return file.parent_path() / relative;
 }
@@ -76,8 +106,10 @@ TheodoliteStation ReadTheodolite(const Field& f, const fs::path& file) {
   const int t = table.Require("time_s", "the reading's time in s");
   const int az = table.Require("azimuth_deg", "the azimuth reading in degrees");
   const int el = table.Require("elevation_deg", "the elevation reading in degrees");
+  IncreasingTimes times;
   for (const io::TextTable::Row& row : table.rows) {
-    s.samples.push_back({table.Number(row, t), table.NumberIn(row, az, -360.0, 360.0) * kDegree,
+    s.samples.push_back({times.Check(table.Number(row, t), table.Where(row, t)),
+                         table.NumberIn(row, az, -360.0, 360.0) * kDegree,
                          table.NumberIn(row, el, -90.0, 90.0) * kDegree});
   }
   return s;
@@ -113,9 +145,11 @@ CameraStationInput ReadCamera(const Field& f, const fs::path& file) {
   const int u = control.Require("up_m", "the site-frame up coordinate in m");
   const int cu = control.Require("u_px", "the image column in pixels");
   const int cv = control.Require("v_px", "the image row in pixels");
+  std::set<std::string> control_ids;
   for (const io::TextTable::Row& row : control.rows) {
     orient::ResectionPoint p;
     p.id = control.Text(row, id);
+    CheckUnique(control_ids, p.id, "control point", control.Where(row, id));
     p.point_in_world = {control.Number(row, e), control.Number(row, n), control.Number(row, u)};
     p.image.point_in_image_m =
         sensor.ImageFromPixel({control.Number(row, cu), control.Number(row, cv)});
@@ -138,6 +172,7 @@ CameraStationInput ReadCamera(const Field& f, const fs::path& file) {
   } else {
     time_column = table.Require("time_s", "the exposure time in s (or give an exposure_log)");
   }
+  IncreasingTimes times;
   for (const io::TextTable::Row& row : table.rows) {
     ImageSample sample;
     if (image_column >= 0) {
@@ -147,9 +182,9 @@ CameraStationInput ReadCamera(const Field& f, const fs::path& file) {
         throw InputError(fmt::format("image '{}' is not in the exposure log", image),
                          table.Where(row, image_column));
       }
-      sample.time_s = found->second;
+      sample.time_s = times.Check(found->second, table.Where(row, image_column));
     } else {
-      sample.time_s = table.Number(row, time_column);
+      sample.time_s = times.Check(table.Number(row, time_column), table.Where(row, time_column));
     }
     sample.point_in_image_m = sensor.ImageFromPixel({table.Number(row, ou), table.Number(row, ov)});
     s.samples.push_back(sample);
@@ -187,9 +222,10 @@ InstrumentTrack ReadInstrument(const Field& f, const fs::path& file) {
       columns[k] = table.Require(site ? names[k] : ecef[k], "a coordinate in m");
     }
   }
+  IncreasingTimes times;
   for (const io::TextTable::Row& row : table.rows) {
     InstrumentSample s;
-    s.time_s = table.Number(row, t);
+    s.time_s = times.Check(table.Number(row, t), table.Where(row, t));
     if (kind == "azimuth-elevation-range") {
       s.value << table.NumberIn(row, columns[0], -360.0, 360.0) * kDegree,
           table.NumberIn(row, columns[1], -90.0, 90.0) * kDegree,
@@ -208,9 +244,10 @@ std::vector<TruthSample> ReadTruth(const fs::path& path) {
   const char* names[7] = {"time_s", "east_m", "north_m", "up_m", "ve_m_s", "vn_m_s", "vu_m_s"};
   for (int k = 0; k < 7; ++k) c[k] = table.Require(names[k], "a number");
   std::vector<TruthSample> truth;
+  IncreasingTimes times;
   for (const io::TextTable::Row& row : table.rows) {
     TruthSample s;
-    s.time_s = table.Number(row, c[0]);
+    s.time_s = times.Check(table.Number(row, c[0]), table.Where(row, c[0]));
     s.position_in_site << table.Number(row, c[1]), table.Number(row, c[2]), table.Number(row, c[3]);
     s.velocity_in_site << table.Number(row, c[4]), table.Number(row, c[5]), table.Number(row, c[6]);
     truth.push_back(s);
@@ -231,8 +268,10 @@ RangeJob ReadRangeFile(const fs::path& path) {
   job.site_origin = ReadSite(root["site"]);
   const Field stations = root["stations"];
   if (!stations.IsSequence()) stations.Fail("must be a list");
+  std::set<std::string> ids;  // of stations and instruments: the report and track name them
   for (std::size_t k = 0; k < stations.size(); ++k) {
     const Field s = stations[k];
+    CheckUnique(ids, s["id"].String(), "station or instrument id", s["id"].Where());
     if (s["kind"].Choice({"theodolite", "camera"}) == "theodolite") {
       job.theodolites.push_back(ReadTheodolite(s, path));
     } else {
@@ -243,6 +282,8 @@ RangeJob ReadRangeFile(const fs::path& path) {
     const Field instruments = root["instruments"];
     if (!instruments.IsSequence()) instruments.Fail("must be a list");
     for (std::size_t k = 0; k < instruments.size(); ++k) {
+      const Field id = instruments[k]["id"];
+      CheckUnique(ids, id.String(), "station or instrument id", id.Where());
       job.instruments.push_back(ReadInstrument(instruments[k], path));
     }
   }

@@ -114,10 +114,11 @@ TEST(RangeFile, MissingAndWrongFieldsNameTheFileAndField) {
   fs::remove_all(dir);
 }
 
-TEST(RangeFile, AnglesAndRangesOutsideTheirDomainNameFileLineAndField) {
-  // A copy of the example with one reading broken: refused where it is, not carried into the
-  // track as NaN or a wrapped angle (an elevation of 1e23° once gave -nan in track.csv, 400° an
-  // RMS of 1.9e19 m).
+TEST(RangeFile, BadRowsAndRepeatedIdsNameFileLineAndField) {
+  // A copy of the example with one thing broken: refused where it is, not carried into the track
+  // as NaN or a wrapped angle (an elevation of 1e23° once gave -nan in track.csv, 400° an RMS of
+  // 1.9e19 m), nor reported later by the station model with a 0-based sample index and no file,
+  // nor (a repeated control id) taken silently.
   const fs::path root = fs::temp_directory_path() / "rtcal-range-domain-test";
   const fs::path dir = root / "range";  // beside a copy of calib/cameras, as in the checkout
   struct Case {
@@ -125,12 +126,23 @@ TEST(RangeFile, AnglesAndRangesOutsideTheirDomainNameFileLineAndField) {
     const char* find;
     const char* replace;
     const char* field;
+    int line;
+    const char* message;
   };
-  for (const Case& c : {Case{"T1.csv", ",2.8888200322\n", ",1e23\n", "elevation_deg"},
-                        Case{"T1.csv", "0.05,357.674632538,", "0.05,400,", "azimuth_deg"},
-                        Case{"radar.csv", ",7639.23986382\n", ",-7639.2\n", "range_m"},
-                        Case{"radar.csv", "0.137,340.650293022,2.3808959461,",
-                             "0.137,340.650293022,91,", "elevation_deg"}}) {
+  for (const Case& c :
+       {Case{"T1.csv", ",2.8888200322\n", ",1e23\n", "elevation_deg", 3, "is outside ["},
+        Case{"T1.csv", "0.05,357.674632538,", "0.05,400,", "azimuth_deg", 3, "is outside ["},
+        Case{"radar.csv", ",7639.23986382\n", ",-7639.2\n", "range_m", 3, "is outside ["},
+        Case{"radar.csv", "0.137,340.650293022,2.3808959461,", "0.137,340.650293022,91,",
+             "elevation_deg", 3, "is outside ["},
+        Case{"T1.csv", "0.05,357.674632538,", "0,357.674632538,", "time_s", 3,
+             "is not after the previous row's 0 s"},
+        Case{"radar.csv", "0.137,340.650293022,", "0.037,340.650293022,", "time_s", 3,
+             "is not after the previous row's"},
+        Case{"C1-control.csv", "\nC1-2,", "\nC1-1,", "id", 3,
+             "control point 'C1-1' is given twice"},
+        Case{"range.yaml", "id: T2\n", "id: T1\n", "stations[1].id", 17,
+             "station or instrument id 'T1' is given twice"}}) {
     fs::remove_all(root);
     fs::create_directories(dir);
     fs::copy(kExample, dir, fs::copy_options::recursive);
@@ -147,9 +159,9 @@ TEST(RangeFile, AnglesAndRangesOutsideTheirDomainNameFileLineAndField) {
       ADD_FAILURE() << c.replace << " in " << c.file << " was accepted";
     } catch (const InputError& e) {
       EXPECT_EQ(fs::path(e.location().file).filename().string(), c.file) << e.what();
-      EXPECT_EQ(e.location().line, 3) << e.what();
+      EXPECT_EQ(e.location().line, c.line) << e.what();
       EXPECT_EQ(e.location().field, c.field) << e.what();
-      EXPECT_NE(std::string(e.what()).find("is outside ["), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
     }
   }
   fs::remove_all(root);
