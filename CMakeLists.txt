@@ -20,6 +20,9 @@ endif()
 
 option(RTCAL_BUILD_TESTS "Build the ctest suite" ON)
 option(RTCAL_BUILD_BENCHMARKS "Build the benchmarks under tests/bench" ON)
+# The fuzz preset: links tests/fuzz's targets with libFuzzer (clang, -fsanitize=fuzzer-no-link in
+# the compile flags) instead of their replay main.
+option(RTCAL_FUZZ "Link the fuzz targets with libFuzzer (clang only)" OFF)
 option(RTCAL_WERROR "Treat warnings in rtcal's own code as errors" ON)
 
 # Reference data (the 1959 tables, BAL problems) lives beside the checkout, never copied into tests.

@@ -296,8 +296,9 @@ void CheckReferences(const Project& project, const Field& root) {
           {seen.first_image->measurements_path.string(), seen.first_record->line, 1, "point"});
     }
     if (seen.images == 0 && seen.control_axes < 3) {
+      const std::string& point_id = id;  // a structured binding cannot be captured in C++17
       const auto it = std::find_if(project.control.begin(), project.control.end(),
-                                   [&](const auto& c) { return c.control.point_id == id; });
+                                   [&](const auto& c) { return c.control.point_id == point_id; });
       throw InputError(
           fmt::format("control point '{}' is measured in no image, so only its control "
                       "coordinates could fix it, and they do not fix all three",

@@ -54,7 +54,7 @@ class Occupancy {
         buckets_(static_cast<std::size_t>(buckets_per_side_) * buckets_per_side_) {}
 
   void Add(const Box& box) {
-    ForBuckets(box, [this, &box](std::vector<Box>& bucket) {
+    ForBuckets(box, [&box](std::vector<Box>& bucket) {
       bucket.push_back(box);
       return true;
     });

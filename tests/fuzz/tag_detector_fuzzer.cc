@@ -1,0 +1,81 @@
+// Fuzz target: the image target detector (apriltag through TagDetector and MeasureTargets).
+//
+// Random pixels almost never hold a tag, so the input edits a picture that does: four tag36h11
+// tags of a target field, rendered once. Input bytes 0–2 place a patch (left, top, width; the
+// height follows from the length) and the rest are its grey values, row by row, clipped at the
+// image border. Byte 3's low bits choose the corner refinement and whether the patch replaces or
+// adds to the picture. An empty input detects the picture as rendered.
+#include <algorithm>
+#include <cmath>
+
+#include "rtcal/targets/image_targets.h"
+#include "rtcal/targets/tag_detector.h"
+#include "rtcal/targets/tag_renderer.h"
+#include "rtcal/targets/target_field.h"
+
+#include "fuzz_support.h"
+#include "tag_scenes.h"
+
+namespace {
+
+using namespace rtcal;
+using namespace rtcal::targets;
+
+constexpr int kWidth = 240;
+constexpr int kHeight = 180;
+
+const GreyImage& Picture() {
+  static const GreyImage picture = [] {
+    const camera::DigitalSensor sensor(kWidth, kHeight, 20e-6, 20e-6);
+    const Rigid3d cam_from_world = testing::LookAt({0.0225, 0.0225, -0.30}, {0.0225, 0.0225, 0.0},
+                                                   -Eigen::Vector3d::UnitY(), 0.2);
+    TagRenderOptions options;
+    options.supersampling = 2;
+    options.noise_sigma = 0.01;
+    return RenderTags(TagsOnPlane(2, 2, 0, 0.045, 0.030),
+                      {camera::CollinearityModel::Ideal(8e-3), sensor, cam_from_world}, options)
+        .image;
+  }();
+  return picture;
+}
+
+const TargetField& Field() {
+  static const TargetField field = ParseTargetField(
+      "rtcal_targets: 1\nname: fuzz board\nfamily: tag36h11\n"
+      "tag_size: {value: 30, unit: mm}\nmeasure: corners\n"
+      "coordinates: {unit: mm, handedness: right, sigma: {value: 0, unit: mm}}\n"
+      "board: {columns: 2, rows: 2, first_id: 0, pitch: {value: 45, unit: mm}}\n",
+      "fuzz-board.yaml");
+  return field;
+}
+
+TagDetector Detector(CornerRefinement refinement) {
+  TagDetectorOptions options;
+  options.refinement = refinement;
+  return TagDetector(options);
+}
+
+}  // namespace
+
+void rtcal::fuzz::ReadFuzzedBytes(const std::uint8_t* data, std::size_t size) {
+  GreyImage image = Picture();
+  int refinement = 0;
+  if (size >= 4) {
+    const int left = data[0] % kWidth;
+    const int top = data[1] % kHeight;
+    const int width = 1 + data[2] % kWidth;
+    refinement = data[3] % 3;
+    const bool add = (data[3] & 4) != 0;
+    for (std::size_t i = 4; i < size; ++i) {
+      const int u = left + static_cast<int>((i - 4) % width);
+      const int v = top + static_cast<int>((i - 4) / width);
+      if (u >= kWidth || v >= kHeight) continue;
+      const float value = static_cast<float>(data[i]) / 255.0f;
+      image.at(u, v) = add ? std::min(1.0f, image.at(u, v) + value) : value;
+    }
+  }
+  static const TagDetector detectors[3] = {Detector(CornerRefinement::kNone),
+                                           Detector(CornerRefinement::kCornerSubPix),
+                                           Detector(CornerRefinement::kEdgeLines)};
+  MeasureTargets(image, Field(), detectors[refinement]);
+}
