@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "rtcal/core/output_directory.h"
+#include "rtcal/core/progress.h"
 #include "rtcal/core/units.h"
 #include "rtcal/surface/surface_analysis.h"
 
@@ -80,6 +81,14 @@ void AddForceFlag(CLI::App* command, bool& force);
 std::vector<std::filesystem::path> WriteOutput(
     const std::filesystem::path& directory, const OutputPolicy& policy,
     const std::function<std::vector<std::filesystem::path>(const std::filesystem::path&)>& write);
+
+/// What every command shows on stderr while it works (nothing when `quiet`): warnings and
+/// information from the log, and progress as "    12.3 s  bundle adjustment 4/100: …" with the
+/// time since the command started. On a terminal a stage's reports rewrite one line, which a log
+/// line, the next stage or the end of the run closes; elsewhere (a file, a pipe) a stage's report
+/// is printed when half a second has passed since its last one, and its first and last always.
+/// The progress of `told_by_log` (a stage whose steps the log already announces) is not shown.
+Reporter StderrReporter(bool quiet, std::string_view told_by_log = {});
 
 /// A length in `unit` with its symbol, for the terminal.
 std::string ShowLength(double metres, LengthUnit unit, int decimals = 1);

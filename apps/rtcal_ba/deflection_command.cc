@@ -49,13 +49,7 @@ int RunDeflection(const DeflectionArguments& args) {
                           : std::filesystem::path(args.output);
   const OutputPolicy policy{args.force, EpochSetInputFiles(set)};
   CheckOutputDirectory(directory, policy);  // before the work, not after it
-  Reporter reporter;
-  if (!args.quiet) {
-    reporter.OnProgress([](const Progress& p) {
-      fmt::print(std::cerr, "rtcal_ba deflection: {}/{} {}\n", p.done, p.total, p.message);
-      return ProgressAction::kContinue;
-    });
-  }
+  const Reporter reporter = StderrReporter(args.quiet);
   const deflection::DeflectionAnalysis analysis = deflection::AnalyseDeflection(set, {}, reporter);
   WriteOutput(directory, policy, [&](const std::filesystem::path& temporary) {
     std::vector<std::filesystem::path> written;

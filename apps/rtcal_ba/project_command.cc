@@ -1,4 +1,3 @@
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -26,27 +25,6 @@ struct ProjectArguments {
   bool force = false;
   bool quiet = false;
 };
-
-// Progress on stderr: each stage, and the adjustment's iterations on one updating line when
-// stderr is a terminal (one line per iteration otherwise).
-Reporter TerminalReporter() {
-  Reporter reporter;
-  const auto start = std::chrono::steady_clock::now();
-  reporter.OnLog([](LogLevel level, std::string_view text) {
-    if (level == LogLevel::kDebug) return;
-    fmt::print(std::cerr, "{}{}\n", level == LogLevel::kWarning ? "warning: " : "", text);
-  });
-  reporter.OnProgress([start](const Progress& p) {
-    if (p.stage == "project") return ProgressAction::kContinue;  // the log names the stages
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    fmt::print(std::cerr, "  {:>7.1f} s  {} {}{}{}{}\n", seconds, p.stage, p.done,
-               p.total > 0 ? fmt::format("/{}", p.total) : "", p.message.empty() ? "" : ": ",
-               p.message);
-    return ProgressAction::kContinue;
-  });
-  return reporter;
-}
 
 void PrintSummary(const io::Project& project, const pipeline::ProjectRun& run) {
   const auto& a = run.adjustment;
@@ -85,7 +63,8 @@ int RunProjectCommand(const ProjectArguments& args) {
       args.output.empty() ? project.output_directory : std::filesystem::path(args.output);
   // Refuse before the work, not after it.
   CheckOutputDirectory(output, {args.force, io::ProjectInputFiles(project)});
-  const Reporter reporter = args.quiet ? Reporter() : TerminalReporter();
+  // The pipeline logs each of its stages ("stage 2/4: …"); its "project" progress repeats them.
+  const Reporter reporter = StderrReporter(args.quiet, "project");
   if (!args.quiet) {
     fmt::print(std::cerr, "rtcal_ba: {} ({} cameras, {} images)\n", project.name,
                project.cameras.size(), project.images.size());

@@ -43,13 +43,7 @@ int RunRange(const RangeArguments& args) {
   const range::RangeJob job = range::ReadRangeFile(args.file);
   const OutputPolicy policy{args.force, {args.file}};
   CheckOutputDirectory(args.output, policy);  // before the work, not after it
-  Reporter reporter;
-  if (!args.quiet) {
-    reporter.OnProgress([](const Progress& p) {
-      fmt::print(std::cerr, "  {} {}/{}: {}\n", p.stage, p.done, p.total, p.message);
-      return ProgressAction::kContinue;
-    });
-  }
+  const Reporter reporter = StderrReporter(args.quiet);
   const range::RangeRun run = range::RunRangeJob(job, reporter);
   const auto written = WriteOutput(args.output, policy, [&](const fs::path& temporary) {
     return range::WriteRangeReport(job, run, temporary);

@@ -1,4 +1,3 @@
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -34,27 +33,6 @@ struct StudyArguments {
   bool quiet = false;
 };
 
-// Progress every tenth of a series, with the time since the command started.
-Reporter ProgressReporter(bool quiet) {
-  Reporter reporter;
-  if (quiet) return reporter;
-  const auto start = std::chrono::steady_clock::now();
-  reporter.OnLog([](LogLevel level, std::string_view text) {
-    if (level == LogLevel::kWarning) fmt::print(std::cerr, "warning: {}\n", text);
-  });
-  reporter.OnProgress([start](const Progress& p) {
-    const std::int64_t step = std::max<std::int64_t>(1, p.total / 10);
-    if (p.done % step == 0 || p.done == p.total) {
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      fmt::print(std::cerr, "  {:>7.1f} s  {} {}/{}  {}\n", seconds, p.stage, p.done, p.total,
-                 p.message);
-    }
-    return ProgressAction::kContinue;
-  });
-  return reporter;
-}
-
 // The bundled calib/ the studies' scenarios come from, whatever the working directory: the
 // installed share/rtcal/calib beside the executable's prefix, else the checkout the executable was
 // built from (a build tree).
@@ -78,7 +56,7 @@ int RunStudy(const StudyArguments& args) {
   const auto add = [&files](std::vector<study::StudyFile> more) {
     for (study::StudyFile& file : more) files.push_back(std::move(file));
   };
-  const Reporter reporter = ProgressReporter(args.quiet);
+  const Reporter reporter = StderrReporter(args.quiet);
   const bool all = args.name == "all";
   std::optional<study::PaperStudy> paper;
   std::optional<study::AxesStudy> axes;

@@ -38,15 +38,8 @@ int RunSurface(const SurfaceArguments& args) {
         io::ToRightHandedMetres(*job.given_vertex_in_file, table.unit, job.points_options);
   }
 
-  Reporter reporter;
+  const Reporter reporter = StderrReporter(args.quiet);
   if (!args.quiet) {
-    reporter.OnLog([](LogLevel level, std::string_view text) {
-      fmt::print(std::cerr, "{}{}\n", level == LogLevel::kWarning ? "warning: " : "  ", text);
-    });
-    reporter.OnProgress([](const Progress& p) {
-      fmt::print(std::cerr, "  {} round {}: {}\n", p.stage, p.done, p.message);
-      return ProgressAction::kContinue;
-    });
     fmt::print(std::cerr, "rtcal_ba surface: {} ({} points from {})\n", job.name, points.size(),
                job.points_file.string());
   }

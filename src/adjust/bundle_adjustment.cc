@@ -153,10 +153,11 @@ std::string LargestFirst(std::vector<std::pair<double, std::size_t>> items, std:
   return lines;
 }
 
-/// The observations farthest from the model at the current values, in units of their sigma,
-/// worst first, one line each: what to look at when a solve stops without converging.
-std::string WorstObservations(const AdjustmentModel& model, ceres::Problem& problem,
-                              const std::vector<ceres::ResidualBlockId>& ids, std::size_t count) {
+/// Each observation's distance from the model at the current values, in units of its sigma,
+/// with its index (infinite where it cannot be evaluated).
+std::vector<std::pair<double, std::size_t>> Misfits(
+    const AdjustmentModel& model, ceres::Problem& problem,
+    const std::vector<ceres::ResidualBlockId>& ids) {
   std::vector<std::pair<double, std::size_t>> misfits;
   std::vector<double> residual;
   for (std::size_t k = 0; k < ids.size(); ++k) {
@@ -171,9 +172,32 @@ std::string WorstObservations(const AdjustmentModel& model, ceres::Problem& prob
                               .norm();
     misfits.emplace_back(evaluated && std::isfinite(misfit) ? misfit : INFINITY, k);
   }
+  return misfits;
+}
+
+/// The `count` observations of `misfits` farthest from the model, worst first, one line each:
+/// what to look at when a solve stops without converging.
+std::string WorstObservations(const AdjustmentModel& model,
+                              std::vector<std::pair<double, std::size_t>> misfits,
+                              std::size_t count) {
   return LargestFirst(std::move(misfits), count, [&model](double misfit, std::size_t k) {
     return fmt::format("{}: {:.4g} σ", model.Describe(model.observations()[k]), misfit);
   });
+}
+
+/// The free interior parameters of the network's cameras, "c, x0, y0 of camera p30; …", or
+/// empty when no camera is self-calibrated.
+std::string FreeCameraParameters(const Network& network) {
+  std::vector<std::string> cameras;
+  for (const Camera& camera : network.cameras) {
+    if (camera.free_parameters.empty()) continue;
+    std::vector<std::string> names;
+    for (const auto parameter : camera.free_parameters) {
+      names.emplace_back(camera::CollinearityModel::ParameterName(parameter));
+    }
+    cameras.push_back(fmt::format("{} of camera {}", fmt::join(names, ", "), camera.id));
+  }
+  return fmt::format("{}", fmt::join(cameras, "; "));
 }
 
 /// The points that ran away from their start values (the network's) by more than the object's
@@ -206,15 +230,36 @@ void RequireConvergence(const SolverSummary& solver, const AdjustmentModel& mode
                         ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids) {
   if (solver.converged || solver.cancelled) return;
   const std::string runaway = RunawayPoints(model, 5);
-  throw SolveError(fmt::format(
+  std::vector<std::pair<double, std::size_t>> misfits = Misfits(model, problem, ids);
+  double worst = 0.0;
+  for (const auto& [misfit, k] : misfits) worst = std::max(worst, misfit);
+  const std::string stopped = fmt::format(
       "the bundle adjustment did not converge ({}; cost {:.6g}), so it gives no estimates, "
-      "covariance or statistics. A gross blunder or a wrong start is the usual cause; {}the "
-      "observations farthest from the model where it stopped, in units of their sigma:{}",
-      solver.termination, solver.final_cost,
+      "covariance or statistics",
+      solver.termination, solver.final_cost);
+  // Every observation fitting well and no point running away: nothing holds the solve back but
+  // the network, which leaves some combination of parameters nearly free (the usual one: more
+  // interior parameters free than the geometry separates, as all ten on one stereo pair).
+  constexpr double kFitsWell_sigma = 4.0;
+  if (runaway.empty() && worst < kFitsWell_sigma) {
+    const std::string free = FreeCameraParameters(model.network());
+    throw SolveError(fmt::format(
+        "{}. Every observation fits within {:.3g} σ, so no blunder holds it back: the parameters "
+        "drift along a combination the network barely determines{}. Fix some of them, or add "
+        "images, control or distances that separate them",
+        stopped, worst,
+        free.empty()
+            ? ""
+            : fmt::format(" — most likely among the free interior parameters ({})", free)));
+  }
+  throw SolveError(fmt::format(
+      "{}. A gross blunder or a wrong start is the usual cause; {}the observations farthest from "
+      "the model where it stopped, in units of their sigma:{}",
+      stopped,
       runaway.empty()
           ? ""
           : "points that ran away (check their measurements first):" + runaway + "\nand ",
-      WorstObservations(model, problem, ids, 5)));
+      WorstObservations(model, std::move(misfits), 5)));
 }
 
 /// A point whose normal block became singular at the solution (its rays near parallel there, or
@@ -344,11 +389,16 @@ void Adjustment::Solve(ceres::Problem& problem, const std::vector<ceres::Residua
       [](const internal::ParameterBlock& block) { return block.kind == BlockKind::kPose; });
   const LinearSolver linear_solver = ChooseLinearSolver(options_, static_cast<int>(images));
   result->solver.iterations.clear();
-  // Records each iteration and passes it to the reporter; false when the reporter cancels.
+  // Records each iteration and passes it to the reporter; false when the reporter cancels. The
+  // figures shown are dimensionless: the cost, and the RMS whitened residual it means (the step
+  // norm is not shown: it adds metres, radians and camera parameters).
+  double scalar_observations = 0.0;
+  for (const auto& observation : model_.observations()) scalar_observations += observation.size;
   const internal::IterationObserver reporter = [&](const IterationRecord& iteration) {
     result->solver.iterations.push_back(iteration);
-    const std::string message = fmt::format("cost {:.6e}, step {:.3e}, {:.2f} s", iteration.cost,
-                                            iteration.step_norm, iteration.seconds);
+    const std::string message =
+        fmt::format("cost ½Σ(v/σ)² {:.6g}, RMS v/σ {:.4g}", iteration.cost,
+                    std::sqrt(2.0 * iteration.cost / std::max(1.0, scalar_observations)));
     if (reporter_.Report({"bundle adjustment", iteration.iteration, options_.max_iterations,
                           message}) == ProgressAction::kCancel) {
       result->solver.cancelled = true;

@@ -1,6 +1,7 @@
 #include "rtcal/pipeline/run_project.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -182,9 +183,25 @@ std::vector<adjust::ImagePointObservation> ReduceImages(const io::Project& proje
       case io::MeasurementFrame::kImage:
         break;
     }
+    // A point far outside the image area is a wrong unit or frame, not a measurement: refused at
+    // its line here rather than found later as a rank defect (coordinates ×1000 once read as "rank
+    // defect of 3 … rotation about camera y"). The margin (half the area again on every side)
+    // leaves room for a principal point off centre and a plate laid off its nominal position.
+    constexpr double kAreaMargin = 2.0;
+    const Eigen::Vector2d area_m = calibration.format_size_m();
     for (const auto& point : image.points) {
-      observations.push_back({image.id, point.point_id, to_image(point.xy),
-                              point.sigma.value_or(image.sigma) * sigma_scale});
+      const Eigen::Vector2d xy = to_image(point.xy);
+      if (area_m.minCoeff() > 0.0 && (std::abs(xy.x()) > 0.5 * kAreaMargin * area_m.x() ||
+                                      std::abs(xy.y()) > 0.5 * kAreaMargin * area_m.y())) {
+        throw InputError(
+            fmt::format("point '{}' lies at ({:.6g}, {:.6g}) mm in the image frame, far outside "
+                        "the {:.6g} × {:.6g} mm image area of camera '{}': a wrong unit or frame?",
+                        point.point_id, xy.x() * 1e3, xy.y() * 1e3, area_m.x() * 1e3,
+                        area_m.y() * 1e3, image.camera_id),
+            {image.measurements_path.string(), point.line, 0, "point"});
+      }
+      observations.push_back(
+          {image.id, point.point_id, xy, point.sigma.value_or(image.sigma) * sigma_scale});
     }
     run.interior.push_back(std::move(reduction));
   }

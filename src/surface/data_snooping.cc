@@ -156,10 +156,11 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
     TestValues(out.state, out.active, out.redundancy_total, &out.test_values, &out.redundancy);
     const ProgressAction action = reporter.Report(
         {stage, round, 0,
-         fmt::format("sigma0 {:.4g}, {} set aside",
-                     out.redundancy_total > 0
-                         ? std::sqrt(out.state.weighted_square_sum / out.redundancy_total)
-                         : 0.0,
+         fmt::format("{}, {} set aside",
+                     problem.DescribeSigma0(
+                         out.redundancy_total > 0
+                             ? std::sqrt(out.state.weighted_square_sum / out.redundancy_total)
+                             : 0.0),
                      out.set_aside.size())});
     if (action == ProgressAction::kCancel) {
       out.cancelled = true;

@@ -39,6 +39,9 @@ class SnoopableProblem {
   virtual int Solve(const std::vector<bool>& active, double cauchy_scale) = 0;
   // Residuals and cofactor at the current estimate, without solving.
   virtual LeastSquaresState Evaluate(const std::vector<bool>& active) const = 0;
+  // The estimated √(vᵀPv / r) of a round, for progress, with its unit: a length when the weights
+  // are unit (taper only), a factor when they come from the points' covariances.
+  virtual std::string DescribeSigma0(double sigma0) const = 0;
 };
 
 struct SnoopingOutcome {

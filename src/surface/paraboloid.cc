@@ -178,6 +178,14 @@ class ParaboloidProblem : public internal::SnoopableProblem {
     }
     aperture_ = options.taper.aperture_radius_m > 0 ? options.taper.aperture_radius_m : max_radius;
     sqrt_weights_.assign(points.size(), 1.0);
+    weighted_ = options.use_point_covariances &&
+                std::any_of(points.begin(), points.end(),
+                            [](const MeasuredPoint& p) { return p.covariance_m2.has_value(); });
+  }
+
+  std::string DescribeSigma0(double sigma0) const override {
+    return weighted_ ? fmt::format("sigma0 {:.4g} (of the points' covariances)", sigma0)
+                     : fmt::format("sigma0 {:.4g} mm (unit weights)", sigma0 * 1e3);
   }
 
   int Size() const override { return static_cast<int>(points_.size()); }
@@ -265,6 +273,7 @@ class ParaboloidProblem : public internal::SnoopableProblem {
   std::vector<Eigen::Vector3d> positions_;
   std::vector<Eigen::Vector3d> in_start_;
   std::vector<double> sqrt_weights_;
+  bool weighted_ = false;  // by the points' covariances (σ0 a factor), else unit (σ0 a length)
   Paraboloid start_;
   Round round_;
   double aperture_ = 0;

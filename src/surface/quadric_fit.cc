@@ -51,12 +51,16 @@ struct QuadricDistanceError {
 class QuadricProblem : public internal::SnoopableProblem {
  public:
   QuadricProblem(const MeasuredPoints& points, const std::vector<Eigen::Vector3d>& normalised,
-                 const Vector10d& start)
-      : points_(points), normalised_(normalised), coefficients_(start) {}
+                 double scale, const Vector10d& start)
+      : points_(points), normalised_(normalised), scale_(scale), coefficients_(start) {}
 
   int Size() const override { return static_cast<int>(normalised_.size()); }
   int Unknowns() const override { return 9; }  // 10 coefficients less the fixed norm
   std::string Name(int i) const override { return points_[i].id; }
+  // Unweighted distances in the normalised frame (`scale_` per metre).
+  std::string DescribeSigma0(double sigma0) const override {
+    return fmt::format("RMS distance {:.4g} mm", sigma0 / scale_ * 1e3);
+  }
   const Vector10d& Coefficients() const { return coefficients_; }
   // Basis of the sphere's tangent space at the current coefficients (Ceres' own, so that the
   // covariance is in the same coordinates the solver used).
@@ -111,6 +115,7 @@ class QuadricProblem : public internal::SnoopableProblem {
  private:
   const MeasuredPoints& points_;
   const std::vector<Eigen::Vector3d>& normalised_;
+  double scale_;  // normalised coordinates per metre
   Vector10d coefficients_;
 };
 
@@ -317,7 +322,7 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
         "(the algebraic fit has several equally good solutions)");
   }
   const Vector10d start = algebraic.eigenvectors().col(0);
-  QuadricProblem problem(points, normalised, start);
+  QuadricProblem problem(points, normalised, scale, start);
   if (options.geometric_refinement && options.snooping_alpha > 0) {
     // The algebraic fit has no robustness: a group of blunders can turn it into another surface
     // altogether. A surface measured for calibration is usually a dish, so the robust

@@ -4,7 +4,9 @@ target_include_directories(test_adjust_cost_functions PRIVATE "${RTCAL_STAGE_DIR
 rtcal_add_gtest(adjust bundle_adjustment
   SOURCES bundle_adjustment_test.cc LIBS rtcal_test_network fmt::fmt)
 # Ceres' numeric-differentiation templates trip GCC 12's -Wmaybe-uninitialized inside Ceres.
-target_compile_options(test_adjust_cost_functions PRIVATE -Wno-maybe-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(test_adjust_cost_functions PRIVATE -Wno-maybe-uninitialized)
+endif()
 rtcal_add_gtest(adjust covariance
   SOURCES covariance_test.cc LIBS rtcal_test_network Ceres::ceres fmt::fmt)
 target_include_directories(test_adjust_covariance PRIVATE "${RTCAL_STAGE_DIR}/private/adjust")

@@ -77,3 +77,10 @@ foreach(case missing_file malformed_row unknown_camera point_in_one_image no_dat
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/project_case.cmake")
   set_tests_properties("apps/rtcal_ba.project_${case}" PROPERTIES LABELS apps)
 endforeach()
+
+# Progress: one updating line on a terminal, plain lines into a file, figures with their units.
+add_test(NAME apps/rtcal_ba.terminal_progress
+         COMMAND ${CMAKE_COMMAND} -DBA=${ba} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/terminal-progress
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/terminal_progress.cmake)
+set_tests_properties(apps/rtcal_ba.terminal_progress PROPERTIES LABELS apps)

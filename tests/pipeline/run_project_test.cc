@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/io/project.h"
 
 #include "../adjust/simulated_network.h"
 
@@ -189,6 +190,48 @@ TEST(RunProject, AHandBuiltProjectThatReadProjectWouldRejectIsAnError) {
   io::Project pixels_on_a_plate = ProjectFrom(sim, io::MeasurementFrame::kComparator);
   pixels_on_a_plate.images[0].frame = io::MeasurementFrame::kPixels;
   EXPECT_THROW(RunProject(pixels_on_a_plate), InvalidArgumentError);
+}
+
+TEST(RunProject, ImageCoordinatesInAWrongUnitAreRefusedAtTheirLine) {
+  // The bundled plate pair with one plate's comparator readings a thousand times too large (mm
+  // read as µm): once reported as a rank defect of 3 naming rotations, now the first point far
+  // outside the format, at its file and line.
+  io::Project project =
+      io::ReadProject(std::string(RTCAL_SOURCE_DIR) + "/calib/ohio40/project.yaml");
+  io::ProjectImage& left = project.images[0];
+  for (io::ImagePointRecord& point : left.points) point.xy *= 1000.0;
+  try {
+    RunProject(project);
+    ADD_FAILURE() << "coordinates x1000 were accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location().file, left.measurements_path.string());
+    EXPECT_EQ(e.location().line, left.points.front().line);
+    EXPECT_NE(std::string(e.what()).find("image area of camera 'p30': a wrong unit"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(RunProject, AllInteriorParametersFreeOnAStereoPairSaysWhyItDoesNotConverge) {
+  // Ten interior parameters on one plate pair: the observations fit, the parameters drift along
+  // what the pair cannot separate. Once exit 0 with point sigmas of 371 mm and no word; the
+  // message must name the cause (not "a gross blunder") and the free parameters.
+  io::Project project =
+      io::ReadProject(std::string(RTCAL_SOURCE_DIR) + "/calib/ohio40/project.yaml");
+  for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
+    project.cameras[0].self_calibration.push_back(
+        static_cast<camera::CollinearityModel::Parameter>(k));
+  }
+  try {
+    const ProjectRun run = RunProject(project);
+    ADD_FAILURE() << "converged, sigma0 " << run.adjustment.statistics.sigma0;
+  } catch (const SolveError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("so no blunder holds it back"), std::string::npos) << message;
+    EXPECT_NE(message.find("c, x0, y0, K1, K2, K3, P1, P2, B1, B2 of camera p30"),
+              std::string::npos)
+        << message;
+  }
 }
 
 TEST(RunProject, NoDatumIsARankDefectNamingTheDatum) {
