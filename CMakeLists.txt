@@ -20,9 +20,11 @@ endif()
 
 option(RTCAL_BUILD_TESTS "Build the ctest suite" ON)
 option(RTCAL_BUILD_BENCHMARKS "Build the benchmarks under tests/bench" ON)
-# The fuzz preset: links tests/fuzz's targets with libFuzzer (clang, -fsanitize=fuzzer-no-link in
-# the compile flags) instead of their replay main.
+# The fuzz preset: links tests/fuzz's targets with libFuzzer (clang) instead of their replay main,
+# and compiles the reader modules with its coverage guidance (cmake/RtcalModules.cmake).
 option(RTCAL_FUZZ "Link the fuzz targets with libFuzzer (clang only)" OFF)
+set(RTCAL_FUZZ_COVERAGE_MODULES core io io_formats camera capture targets sim deflection range
+    CACHE STRING "With RTCAL_FUZZ: the modules compiled with libFuzzer's coverage guidance")
 option(RTCAL_WERROR "Treat warnings in rtcal's own code as errors" ON)
 
 # Reference data (the 1959 tables, BAL problems) lives beside the checkout, never copied into tests.

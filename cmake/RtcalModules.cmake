@@ -67,6 +67,12 @@ function(rtcal_module name)
   endforeach()
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE fmt::fmt ${ARG_LIBS})
   rtcal_target_warnings(${target})
+  # The fuzz preset: libFuzzer's coverage guidance in the modules that hold readers only. Its
+  # comparison tracing slows numeric code several times over (a quadric fit test took 12 minutes
+  # with every module traced), and what the fuzzers explore is parsing, not adjustment.
+  if(RTCAL_FUZZ AND name IN_LIST RTCAL_FUZZ_COVERAGE_MODULES)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 
   set_property(GLOBAL APPEND PROPERTY RTCAL_MODULES ${name})
   set_property(GLOBAL PROPERTY RTCAL_MODULE_DEPENDS_${name} ${ARG_DEPENDS})

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/input_file.h"
 
 #include "file_io.h"
 
@@ -149,6 +150,7 @@ void ExposureLog::Append(const ExposureRecord& record) {
 }
 
 ExposureLogContents ReadExposureLog(const std::string& path) {
+  RequireRegularFile(path, "exposure log");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open the exposure log", {path, 0, 0, ""});
   ExposureLogContents contents;

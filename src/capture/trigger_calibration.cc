@@ -12,6 +12,7 @@
 
 #include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/input_file.h"
 
 #include "file_io.h"
 
@@ -53,6 +54,7 @@ ExposureInstant TriggerCalibration::Apply(const std::string& camera,
 }
 
 TriggerCalibration TriggerCalibration::Load(const std::string& path) {
+  RequireRegularFile(path, "trigger calibration file");
   std::ifstream in(path);
   if (!in) throw InputError("cannot open the trigger calibration file", {path, 0, 0, ""});
   TriggerCalibration calibration;

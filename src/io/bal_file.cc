@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/input_file.h"
 #include "rtcal/io/text_table.h"
 
 namespace rtcal::io {
@@ -27,6 +28,7 @@ constexpr const char* kCameraFieldNames[9] = {"rx", "ry", "rz", "tx", "ty", "tz"
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 
 std::string ReadWholeFile(const std::filesystem::path& path) {
+  RequireRegularFile(path, "BAL file");
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError(fmt::format("cannot open BAL file: {}", std::strerror(errno)),

@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "rtcal/core/input_file.h"
+
 namespace rtcal::io {
 
 namespace {
@@ -228,6 +230,7 @@ double TextTable::NumberIn(const Row& row, int column, double low, double high) 
 }
 
 TextTable ReadTextTable(const std::filesystem::path& path, const char* what, bool allow_empty) {
+  RequireRegularFile(path, what);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError(fmt::format("cannot open {}: {}", what, std::strerror(errno)),

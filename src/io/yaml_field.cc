@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "rtcal/core/input_file.h"
 #include "rtcal/io/text_table.h"
 
 namespace rtcal::io {
@@ -41,6 +42,7 @@ Field::Field(std::shared_ptr<const Node> node, std::string name, std::string fil
 
 Field Field::LoadFile(const std::filesystem::path& path, const char* what) {
   const std::string file = path.string();
+  RequireRegularFile(path, what);
   try {
     return Field(std::make_shared<Node>(Node{YAML::LoadFile(file)}), "", file);
   } catch (const YAML::BadFile&) {
@@ -48,6 +50,10 @@ Field Field::LoadFile(const std::filesystem::path& path, const char* what) {
   } catch (const YAML::ParserException& e) {
     throw InputError(fmt::format("YAML syntax error: {}", e.msg),
                      {file, e.mark.line + 1, e.mark.column + 1, ""});
+  } catch (const std::ios_base::failure& e) {
+    // A read error after the open (the file vanished, an I/O error): yaml-cpp lets the stream's
+    // exception through.
+    throw InputError(fmt::format("cannot read the {}: {}", what, e.what()), {file, 0, 0, ""});
   }
 }
 

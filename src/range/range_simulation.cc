@@ -56,8 +56,12 @@ TheodoliteStation SimulateTheodolite(const RangeScenario& scenario, const Simula
   t.azimuth_zero_sigma_rad = s.azimuth_zero_sigma_rad;
   t.level_sigma_rad = s.level_sigma_rad;
   const double azimuth_zero = s.azimuth_zero_sigma_rad * random.Gaussian();
-  const Eigen::Vector3d tilt(s.level_sigma_rad * random.Gaussian(),
-                             s.level_sigma_rad * random.Gaussian(), 0.0);
+  // Draws in named steps: the order of a call's arguments is unspecified in C++ (GCC and clang
+  // differ), and the bundled range must be the same whichever compiled it. The y draw comes first,
+  // as GCC's order made the committed files.
+  const double tilt_y = s.level_sigma_rad * random.Gaussian();
+  const double tilt_x = s.level_sigma_rad * random.Gaussian();
+  const Eigen::Vector3d tilt(tilt_x, tilt_y, 0.0);
   // The instrument reads directions in its tilted frame: d_instrument = exp([tilt]×)ᵀ · d.
   const Eigen::Matrix3d instrument_from_local =
       tilt.norm() > 0.0 ? Eigen::AngleAxisd(tilt.norm(), tilt.normalized()).inverse().matrix()
@@ -100,8 +104,9 @@ CameraStationInput SimulateCamera(const RangeScenario& scenario, const Simulated
                                  "points that can be placed inside the frame", "none found");
     }
     const Eigen::Vector2d half(0.45 * sensor.width_m(), 0.45 * sensor.height_m());
-    const Eigen::Vector3d ray((2.0 * random.Uniform() - 1.0) * half.x() / model.c_m(),
-                              (2.0 * random.Uniform() - 1.0) * half.y() / model.c_m(), 1.0);
+    const double v = 2.0 * random.Uniform() - 1.0;  // y before x: see the tilt above
+    const double u = 2.0 * random.Uniform() - 1.0;
+    const Eigen::Vector3d ray(u * half.x() / model.c_m(), v * half.y() / model.c_m(), 1.0);
     const double distance =
         s.control_min_distance_m +
         random.Uniform() * (s.control_max_distance_m - s.control_min_distance_m);

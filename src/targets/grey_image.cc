@@ -12,6 +12,7 @@
 
 #include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/input_file.h"
 
 #include "targets/grey_image_cv.h"
 
@@ -21,6 +22,7 @@ GreyImage ReadGreyImage(const std::filesystem::path& path) {
   const std::string file = path.string();
   // The bytes are read here and decoded from memory: cv::imread logs to stderr about a file
   // it cannot open, and the library never prints.
+  RequireRegularFile(path, "image");
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError(std::filesystem::exists(path) ? "cannot read the image: cannot open the file"

@@ -26,7 +26,7 @@ rtcal_expect_exit(rtcal_ba.unknown_option EXIT 2 STDERR "--no-such-option"
 # A missing project file is bad input like any missing file (exit 3); a word that is no path is a
 # mistyped subcommand (exit 2); the project run's options before a subcommand are refused.
 rtcal_expect_exit(rtcal_ba.missing_project EXIT 3
-                  STDERR "input error: cannot open the project file .*no-such-project\\.yaml"
+                  STDERR "input error: cannot open the project file: no such file .*no-such-project\\.yaml"
                   COMMAND ${ba} ${CMAKE_CURRENT_SOURCE_DIR}/data/no-such-project.yaml)
 rtcal_expect_exit(rtcal_ba.mistyped_subcommand EXIT 2
                   STDERR "'surfce' is neither a subcommand \\(surface, sim.*\\) nor a project file"
@@ -57,7 +57,7 @@ rtcal_expect_exit(rtcal_ba.surface_output_exists EXIT 3 STDERR "output directory
   COMMAND ${ba} surface ${ohio} --quiet --output ${CMAKE_CURRENT_BINARY_DIR}/ohio-state-1959)
 set_tests_properties(apps/rtcal_ba.surface_ohio_state PROPERTIES FIXTURES_SETUP surface_output)
 set_tests_properties(apps/rtcal_ba.surface_output_exists PROPERTIES FIXTURES_REQUIRED surface_output)
-rtcal_expect_exit(rtcal_ba.surface_missing_job EXIT 3 STDERR "input error: cannot open the surface job file .*no-such-job\\.yaml"
+rtcal_expect_exit(rtcal_ba.surface_missing_job EXIT 3 STDERR "input error: cannot open the surface job file: no such file .*no-such-job\\.yaml"
   COMMAND ${ba} surface ${CMAKE_CURRENT_SOURCE_DIR}/data/no-such-job.yaml)
 rtcal_expect_exit(rtcal_ba.surface_bad_job EXIT 3
   STDERR "input error: snooping_alfa is not a known field.*unknown_field\\.yaml: line 6"

@@ -142,7 +142,7 @@ TEST_F(PointsFileTest, MissingFileAndBadOptions) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.location().file, "/no/such/points.tsv");
-    EXPECT_THAT(e.what(), HasSubstr("No such file"));
+    EXPECT_THAT(e.what(), HasSubstr("cannot open the points file: no such file"));
   }
   PointsFileOptions zero;
   zero.scale_denominator = 0;

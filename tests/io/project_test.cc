@@ -517,7 +517,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(BadCase{"unknown camera", "project.yaml", "camera: ff", "camera: nikon",
                               "names camera 'nikon'", "project.yaml", 0},
                       BadCase{"missing measurement file", "project.yaml", "measurements: img1.csv",
-                              "measurements: nowhere.csv", "cannot open measurement file",
+                              "measurements: nowhere.csv", "cannot open the measurement file",
                               "nowhere.csv", 0},
                       BadCase{"malformed row", "img0.csv", "\n2,", "\n2,abc", "not a finite number",
                               "img0.csv", 4},

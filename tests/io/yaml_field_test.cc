@@ -2,6 +2,7 @@
 // and the field.
 
 #include "rtcal/io/yaml_field.h"
+#include "rtcal/io/text_table.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -158,6 +159,16 @@ TEST(YamlField, SyntaxErrorsAndMissingFilesAreLocated) {
   e = ErrorOf([] { Field::LoadFile("/nonexistent/x.yaml", "scenario file"); });
   EXPECT_EQ(e.location().file, "/nonexistent/x.yaml");
   EXPECT_THAT(e.what(), HasSubstr("cannot open the scenario file"));
+  // A directory (found by the fuzzer as a camera path: it escaped as std::ios_base::failure) and
+  // a device are refused before any read, by the YAML and the table readers alike.
+  const std::string directory = ::testing::TempDir();
+  e = ErrorOf([&] { Field::LoadFile(directory, "camera file"); });
+  EXPECT_EQ(e.location().file, directory);
+  EXPECT_THAT(e.what(), HasSubstr("the camera file is a directory, not a file"));
+  e = ErrorOf([] { Field::LoadFile("/dev/zero", "project file"); });
+  EXPECT_THAT(e.what(), HasSubstr("the project file is a special file, not a file"));
+  e = ErrorOf([&] { ReadTextTable(directory, "measurement file"); });
+  EXPECT_THAT(e.what(), HasSubstr("the measurement file is a directory, not a file"));
 }
 
 TEST(YamlField, ParsedTurnsAnArgumentErrorIntoAnInputError) {

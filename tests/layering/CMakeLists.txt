@@ -9,9 +9,10 @@ function(rtcal_layering_test name module source expect)
   if(expect STREQUAL "compiles")
     set_tests_properties(layering/${name} PROPERTIES FAIL_REGULAR_EXPRESSION "error:")
   else()
-    # Passes only when the compiler says the header is missing (not on a syntax error, say).
+    # Passes only when the compiler says the header is missing (not on a syntax error, say), in
+    # GCC's words or clang's.
     set_tests_properties(layering/${name} PROPERTIES
-      PASS_REGULAR_EXPRESSION "${expect}: No such file or directory")
+      PASS_REGULAR_EXPRESSION "${expect}(: No such file or directory|' file not found)")
   endif()
 endfunction()
 

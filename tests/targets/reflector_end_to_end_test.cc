@@ -151,7 +151,7 @@ TEST(ReflectorFromPhotographs, PointsSurfaceAndReportMatchTheTruth) {
                        [&](const std::string& w) { return w.find(fragment) != std::string::npos; });
   };
   EXPECT_TRUE(warned("image missing")) << "missing.png";
-  EXPECT_TRUE(warned("cannot read the image: no such file; left out"));
+  EXPECT_TRUE(warned("cannot open the image: no such file; left out"));
   EXPECT_TRUE(warned("image blank")) << "blank.png";
   EXPECT_TRUE(warned("no tag36h11 tags found"));
   ASSERT_TRUE(o.run.measured_project);  // the photographs' project, measured
