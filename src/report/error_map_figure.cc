@@ -578,6 +578,12 @@ class Picture {
                                       FixedLabel(Display(map_.options.iso_interval_m),
                                                  DecimalsFor(Display(map_.options.iso_interval_m))),
                                       unit_, map_.points.size());
+    if (map_.requested_iso_interval_m) {
+      caption += fmt::format(" (the {} {} asked for would draw more than {} lines)",
+                             FixedLabel(Display(*map_.requested_iso_interval_m),
+                                        DecimalsFor(Display(*map_.requested_iso_interval_m))),
+                             unit_, surface::kMaxIsoLines);
+    }
     if (flagged > 0) caption += fmt::format(", {} flagged (red x, not interpolated)", flagged);
     if (map_.points.size() > kMaxLabelledPoints) caption += " (too many to print ids)";
     caption += fmt::format(

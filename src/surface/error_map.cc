@@ -19,7 +19,6 @@ namespace {
 // Above this many fitted points the spline is built on bin averages (see BinScatteredPoints).
 constexpr int kMaxSplineNodes = 2000;
 // More iso-levels than this make an unreadable picture and point to an interval in the wrong unit.
-constexpr int kMaxLevels = 200;
 
 void CheckFinite(const ErrorMapPoint& point, std::size_t index, const char* field, double value) {
   if (!std::isfinite(value)) {
@@ -162,15 +161,30 @@ ErrorMap ComputeErrorMap(const std::vector<ErrorMapPoint>& points, const ErrorMa
   map.min_deviation_m = lo;
   map.max_deviation_m = hi;
 
-  const double interval = options.iso_interval_m;
+  double interval = options.iso_interval_m;
+  if (options.coarsen_iso_interval && std::isfinite(hi - lo) &&
+      (hi - lo) / interval > kMaxIsoLines - 2) {
+    // The smallest 1-2-5 step with at most kMaxIsoLines multiples in [lo, hi].
+    const double needed = (hi - lo) / (kMaxIsoLines - 2);
+    const double decade = std::pow(10.0, std::floor(std::log10(needed)));
+    interval = 10.0 * decade;
+    for (const double mantissa : {1.0, 2.0, 5.0}) {
+      if (mantissa * decade >= needed) {
+        interval = mantissa * decade;
+        break;
+      }
+    }
+    map.requested_iso_interval_m = options.iso_interval_m;
+    map.options.iso_interval_m = interval;
+  }
   const double first = std::ceil(lo / interval);
   const double last = std::floor(hi / interval);
-  if (!std::isfinite(first) || !std::isfinite(last) || last - first + 1 > kMaxLevels) {
+  if (!std::isfinite(first) || !std::isfinite(last) || last - first + 1 > kMaxIsoLines) {
     throw InvalidArgumentError(
         "ErrorMapOptions::iso_interval_m",
         fmt::format("large enough for at most {} iso-lines over the deviations {:.6g} .. {:.6g} m "
                     "(>= {:.3g} m)",
-                    kMaxLevels, lo, hi, (hi - lo) / (kMaxLevels - 1)),
+                    kMaxIsoLines, lo, hi, (hi - lo) / (kMaxIsoLines - 1)),
         fmt::format("{} m", interval));
   }
   const internal::SquareGrid grid{map.grid_deviation_m, n, -radius_m, map.grid_spacing_m};

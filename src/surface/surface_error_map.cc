@@ -26,6 +26,7 @@ SurfaceErrorMap ComputeSurfaceErrorMap(const std::string& name, const MeasuredPo
   }
   ErrorMapOptions options;
   options.iso_interval_m = interval_m;
+  options.coarsen_iso_interval = true;
   options.display_unit = display_unit;
   options.title = fmt::format("{}: axial deviation from design ({} axes)", name,
                               out.construction_axes ? "construction" : "best-fit");

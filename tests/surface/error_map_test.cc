@@ -212,6 +212,30 @@ TEST(ErrorMap, BadOptionsThrowNamingTheFieldAndValue) {
       {"display_unit", "got 42"});
 }
 
+TEST(ErrorMap, ATooFineIntervalIsCoarsenedWhenAsked) {
+  // A report over measured data knows the deviations' range only after the adjustment: there the
+  // interval is coarsened to the smallest 1-2-5 step that draws at most kMaxIsoLines lines, and
+  // the one asked for is kept (it used to fail the run after the whole adjustment).
+  const std::vector<ErrorMapPoint> points = SyntheticPoints(20, 31);
+  ErrorMapOptions options = SyntheticOptions();
+  options.iso_interval_m = 1e-6;
+  options.coarsen_iso_interval = true;
+  const ErrorMap map = ComputeErrorMap(points, options);
+  ASSERT_TRUE(map.requested_iso_interval_m.has_value());
+  EXPECT_EQ(*map.requested_iso_interval_m, 1e-6);
+  const double interval = map.options.iso_interval_m;
+  const double range = map.max_deviation_m - map.min_deviation_m;
+  EXPECT_LE(map.levels.size(), static_cast<std::size_t>(kMaxIsoLines));
+  EXPECT_GT(range / (interval / 2.0), kMaxIsoLines - 2.0) << "a finer 1-2-5 step would fit";
+  const double mantissa = interval / std::pow(10.0, std::floor(std::log10(interval) + 1e-9));
+  EXPECT_TRUE(std::abs(mantissa - 1) < 1e-9 || std::abs(mantissa - 2) < 1e-9 ||
+              std::abs(mantissa - 5) < 1e-9)
+      << interval;
+  // An interval that fits is left alone.
+  options.iso_interval_m = 0.010;
+  EXPECT_FALSE(ComputeErrorMap(points, options).requested_iso_interval_m.has_value());
+}
+
 TEST(ErrorMap, DegeneratePointsThrow) {
   const ErrorMapOptions options = SyntheticOptions();
   std::vector<ErrorMapPoint> points = SyntheticPoints(20, 37);

@@ -33,6 +33,7 @@
 /// throw `rtcal::GeometryError`.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,10 +56,18 @@ struct ErrorMapPoint {
   bool flagged = false;
 };
 
+/// The most iso-error lines a map draws.
+constexpr int kMaxIsoLines = 200;
+
 /// How the map is computed and drawn.
 struct ErrorMapOptions {
   /// Spacing of the iso-error lines, metres, > 0 (Fig. 5 of the paper: 10 mm).
   double iso_interval_m = 0.010;
+  /// When the interval would draw more than `kMaxIsoLines` lines over the deviations: false
+  /// refuses it (`InvalidArgumentError`), true draws the smallest interval of 1, 2 or 5 × 10ⁿ m
+  /// that stays within them and keeps the one asked for in `ErrorMap::requested_iso_interval_m`
+  /// (what a report over measured data wants: the range is known only after the adjustment).
+  bool coarsen_iso_interval = false;
   /// Rim radius around (0, 0), metres, >= 0; 0 takes the largest radius among the points.
   double aperture_radius_m = 0.0;
   /// Unit of every number in the pictures (labels, legend, axes) and in the CSV.
@@ -121,6 +130,9 @@ struct ErrorMap {
 
   /// Every multiple of `options.iso_interval_m` in [min_deviation_m, max_deviation_m], ascending.
   std::vector<IsoLevel> levels;
+  /// The interval asked for, when `coarsen_iso_interval` replaced it (`options` holds the one
+  /// drawn); empty otherwise.
+  std::optional<double> requested_iso_interval_m;
 
   /// x of grid column i, metres: −R + i · grid_spacing_m.
   double NodeX(int i) const { return -options.aperture_radius_m + i * grid_spacing_m; }
@@ -159,7 +171,7 @@ struct SurfaceErrorMap {
 };
 
 /// The map of `analysis` over `points` (the analysed points, parallel to its per-point
-/// results), iso-lines every `interval_m`, titled "<name>: axial deviation from design (… axes)".
+/// results), iso-lines every `interval_m` (coarsened when it would draw too many), titled "<name>: axial deviation from design (… axes)".
 /// Throws what `ComputeErrorMap` throws, and `InvalidArgumentError` when `points` and the
 /// analysis differ in length.
 RTCAL_EXPORT SurfaceErrorMap ComputeSurfaceErrorMap(const std::string& name,
