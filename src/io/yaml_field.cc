@@ -157,7 +157,11 @@ std::string Field::String() const {
   if (!node_->yaml.IsScalar()) {
     Fail(fmt::format("must be a string, got '{}'", Describe(node_->yaml)));
   }
-  return node_->yaml.Scalar();
+  const std::string& text = node_->yaml.Scalar();
+  // A NUL byte ("\0" in a quoted string) would cut every message that quotes the value, and
+  // the file names and ids rtcal reads never hold one.
+  if (text.find('\0') != std::string::npos) Fail("holds a NUL byte");
+  return text;
 }
 
 bool Field::Bool() const {

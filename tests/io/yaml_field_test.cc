@@ -171,6 +171,14 @@ TEST(YamlField, SyntaxErrorsAndMissingFilesAreLocated) {
   EXPECT_THAT(e.what(), HasSubstr("the measurement file is a directory, not a file"));
 }
 
+TEST(YamlField, AStringWithANulByteIsRefusedWhole) {
+  // A quoted "\0" would cut every message quoting the value at the NUL.
+  const Field root = Field::Parse("name: \"abc\\0def\"\n", "doc.yaml");
+  const InputError e = ErrorOf([&] { root["name"].String(); });
+  EXPECT_EQ(e.location().field, "name");
+  EXPECT_THAT(e.what(), HasSubstr("name holds a NUL byte"));
+}
+
 TEST(YamlField, ParsedTurnsAnArgumentErrorIntoAnInputError) {
   const Field root = Field::Parse("hand: up\n", "doc.yaml");
   const InputError e = ErrorOf([&] { root["hand"].Parsed(ParseHandedness); });
