@@ -2,11 +2,11 @@
 // and the field.
 
 #include "rtcal/io/yaml_field.h"
-#include "rtcal/io/text_table.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "rtcal/io/text_table.h"
 #include "rtcal/io/yaml_writer.h"
 
 namespace rtcal::io {

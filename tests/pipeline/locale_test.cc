@@ -80,8 +80,7 @@ std::map<std::string, std::string> RunEverything(const fs::path& dir) {
 
   // The simulator, from its scenario.
   sim::WriteSimulatedProject(
-      sim::SimulateProject(
-          sim::ReadScenario(fs::path(RTCAL_SOURCE_DIR) / "calib" / "ohio40.yaml")),
+      sim::SimulateProject(sim::ReadScenario(fs::path(RTCAL_SOURCE_DIR) / "calib" / "ohio40.yaml")),
       dir / "sim");
   return Files(dir);
 }
