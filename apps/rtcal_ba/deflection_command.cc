@@ -43,7 +43,7 @@ std::vector<std::filesystem::path> EpochSetInputFiles(const deflection::EpochSet
 
 int RunDeflection(const DeflectionArguments& args) {
   deflection::EpochSet set = deflection::ReadEpochSet(args.epochs);
-  if (args.alpha) set.alpha = *args.alpha;
+  if (args.alpha) set.analysis.alpha = *args.alpha;
   const std::filesystem::path directory =
       args.output.empty() ? std::filesystem::path(args.epochs).parent_path() / "deflection"
                           : std::filesystem::path(args.output);
@@ -76,6 +76,7 @@ int RunDeflection(const DeflectionArguments& args) {
   for (const auto& p : analysis.plugs) within += p.within ? 1 : 0;
   fmt::print("  plugs: {} of {} heights within their predicted precision\n", within,
              analysis.plugs.size());
+  for (const std::string& warning : analysis.warnings) fmt::print("  warning: {}\n", warning);
   fmt::print("  wrote {}\n", (directory / "report.md").string());
   return kExitSuccess;
 }

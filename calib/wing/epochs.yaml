@@ -7,7 +7,7 @@ model:
   outline: [[-5, -7], [5, -7], [5, 7], [-5, 7]]
   span_axis: y
   root: -7
-analysis: {alpha: 0.05}
+analysis: {alpha: 0.05, data_snooping: true}
 epochs:
   - {id: ref, load: no load, project: ref/project.yaml}
   - {id: P1, load: tip load 1 (0.5 mm down), project: P1/project.yaml}

@@ -837,6 +837,38 @@ const char* ObservationKindName(ObservationKind kind) noexcept {
   return k < std::size(kNames) ? kNames[k] : "unknown";
 }
 
+std::string DescribeResidual(const Network& network, const Residual& r) {
+  const auto i = static_cast<std::size_t>(r.index);
+  switch (r.kind) {
+    case ObservationKind::kImagePoint:
+      if (i < network.image_points.size()) {
+        const ImagePointObservation& o = network.image_points[i];
+        return fmt::format("image point {} in image {} ({})", o.point_id, o.image_id,
+                           r.component == 0 ? "x" : "y");
+      }
+      break;
+    case ObservationKind::kControl:
+      if (i < network.control.size()) {
+        return fmt::format("control {} {}", network.control[i].point_id, "xyz"[r.component % 3]);
+      }
+      break;
+    case ObservationKind::kDistance:
+      if (i < network.distances.size()) {
+        return fmt::format("distance {}–{}", network.distances[i].point_a,
+                           network.distances[i].point_b);
+      }
+      break;
+    case ObservationKind::kDirection:
+    case ObservationKind::kZenithAngle:
+      if (i < network.theodolite.size()) {
+        return fmt::format("{} {} → {}", ObservationKindName(r.kind),
+                           network.theodolite[i].station_id, network.theodolite[i].target_id);
+      }
+      break;
+  }
+  return fmt::format("{} #{}", ObservationKindName(r.kind), r.index);
+}
+
 ErrorEllipsoid AdjustedPoint::Ellipsoid() const {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
   ErrorEllipsoid ellipsoid;

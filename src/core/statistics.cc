@@ -1,6 +1,7 @@
 #include "rtcal/core/statistics.h"
 
 #include <cmath>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -114,6 +115,13 @@ double Quantile(double p, double start, const Cdf& cdf) {
 double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
 double NormalCriticalValue(double alpha) { return NormalQuantile(1.0 - alpha / 2.0); }
+
+double SidakLevel(double family_alpha, int tests) {
+  CheckProbability(family_alpha);
+  if (tests < 1) throw InvalidArgumentError("number of tests", "at least 1", std::to_string(tests));
+  // expm1/log1p: for n in the thousands 1 − (1 − α)^(1/n) cancels most of its digits.
+  return -std::expm1(std::log1p(-family_alpha) / tests);
+}
 
 double NormalQuantile(double p) {
   CheckProbability(p);

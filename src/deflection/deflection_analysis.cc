@@ -6,6 +6,7 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/statistics.h"
@@ -39,6 +40,69 @@ adjust::Network StartFromAdjusted(const pipeline::ProjectRun& run) {
   return network;
 }
 
+// The critical |w| of `run`'s residuals at the family-wise level `alpha` over its observations
+// (Šidák), and that level per test.
+std::pair<double, double> FamilyWiseCritical(const pipeline::ProjectRun& run, double alpha) {
+  const double level = SidakLevel(alpha, std::max(1, run.adjustment.statistics.observations));
+  return {NormalCriticalValue(level), level};
+}
+
+// The residual of largest |w|; null when there is none.
+const adjust::Residual* WorstResidual(const pipeline::ProjectRun& run) {
+  const auto& residuals = run.adjustment.residuals;
+  const auto worst = std::max_element(residuals.begin(), residuals.end(),
+                                      [](const adjust::Residual& a, const adjust::Residual& b) {
+                                        return std::abs(a.standardised) < std::abs(b.standardised);
+                                      });
+  return worst == residuals.end() ? nullptr : &*worst;
+}
+
+// Data snooping at the family-wise level `alpha` over the epoch's observations (Šidák), when a
+// standardised residual of `run` exceeds it: `run` becomes the snooped adjustment. The w-test's
+// usual α0 = 0.001 would take a good observation out of about a third of blunder-free stereo
+// pairs of some 340 observations, and its point out of the comparison; the global χ² test alone
+// misses a blunder that is mostly x-parallax (a 24 mm one raised σ0 to 1.13 only, |w| 6.6).
+void ScreenForBlunders(io::Project& project, double alpha, pipeline::ProjectRun& run) {
+  const auto [critical, level] = FamilyWiseCritical(run, alpha);
+  const adjust::Residual* worst = WorstResidual(run);
+  if (!worst || std::abs(worst->standardised) <= critical) return;
+  project.adjustment.data_snooping.enabled = true;
+  project.adjustment.data_snooping.alpha = level;
+  run = pipeline::RunProject(project);
+}
+
+// What a reader of the epoch must not miss: its run's warnings; a σ0 the χ² test rejects or a
+// standardised residual beyond the family-wise critical value, with the largest; the points its
+// blunders left without a displacement.
+void WarnAbout(const EpochSummary& summary, const pipeline::ProjectRun& run, double alpha,
+               std::vector<std::string>& warnings) {
+  for (const std::string& warning : run.warnings) {
+    warnings.push_back(fmt::format("epoch {}: {}", summary.id, warning));
+  }
+  const adjust::Residual* worst = WorstResidual(run);
+  const std::string largest =
+      worst ? fmt::format("largest |w| {:.1f}: {}", std::abs(worst->standardised),
+                          adjust::DescribeResidual(run.network, *worst))
+            : "";
+  const double critical = FamilyWiseCritical(run, alpha).first;
+  if (!summary.chi_square_passed) {
+    // The run's own warning names σ0; this one says what it means for the displacements.
+    warnings.push_back(fmt::format(
+        "epoch {}: its displacements rest on measurements the model does not fit ({}{})",
+        summary.id, largest,
+        summary.removed.empty() ? "" : fmt::format(", after {} removals", summary.removed.size())));
+  } else if (worst && std::abs(worst->standardised) > critical) {
+    warnings.push_back(fmt::format(
+        "epoch {}: {} beyond the family-wise critical value {:.2f} at α = {}: a blunder left in "
+        "the adjustment (data snooping is off)",
+        summary.id, largest, critical, alpha));
+  }
+  if (!summary.dropped_points.empty()) {
+    warnings.push_back(fmt::format("epoch {}: no displacement of {} (blunders removed)", summary.id,
+                                   fmt::join(summary.dropped_points, ", ")));
+  }
+}
+
 EpochSummary Summarise(const Epoch& epoch, const pipeline::ProjectRun& run) {
   EpochSummary summary;
   summary.id = epoch.id;
@@ -51,6 +115,7 @@ EpochSummary Summarise(const Epoch& epoch, const pipeline::ProjectRun& run) {
   summary.chi_square_passed = statistics.chi_square_passed;
   summary.rms_point_sigma_m = statistics.rms_point_sigma_m;
   summary.datum = run.adjustment.datum;
+  summary.removed = run.adjustment.removed;
   return summary;
 }
 
@@ -235,7 +300,7 @@ DeflectionAnalysis AnalyseDeflection(const EpochSet& set, const DeflectionOption
   DeflectionAnalysis analysis;
   analysis.name = set.name;
   analysis.reference_id = set.reference_id;
-  analysis.alpha = set.alpha;
+  analysis.alpha = set.analysis.alpha;
   analysis.model = set.model;
   const int total = 2 * static_cast<int>(set.epochs.size()) - 1;
   int done = 0;
@@ -253,16 +318,25 @@ DeflectionAnalysis AnalyseDeflection(const EpochSet& set, const DeflectionOption
     work[k].epoch = &epoch;
     io::Project project = epoch.project;
     project.adjustment.num_threads = options.num_threads;
-    work[k].adjustment = project.adjustment;
     work[k].run = pipeline::RunProject(project);
-    work[k].free = FreeNetworkOf(StartFromAdjusted(work[k].run), epoch.project.control);
-    for (const io::ProjectControlPoint& c : epoch.project.control) {
-      excluded.insert(c.control.point_id);
-      if (!c.control.check_only) work[k].control_ids.push_back(c.control.point_id);
+    if (set.analysis.data_snooping && !project.adjustment.data_snooping.enabled) {
+      ScreenForBlunders(project, set.analysis.alpha, work[k].run);
     }
-    analysis.epochs.push_back(Summarise(epoch, work[k].run));
-    TimeEpoch(epoch, set, analysis.epochs.back());
-    CheckPlugs(epoch, work[k].run, set.alpha, analysis.plugs);
+    work[k].adjustment = project.adjustment;
+    EpochSummary summary = Summarise(epoch, work[k].run);
+    work[k].free = FreeNetworkOf(StartFromAdjusted(work[k].run), epoch.project.control,
+                                 work[k].run.adjustment.removed, summary.dropped_points);
+    for (const io::ProjectControlPoint& c : epoch.project.control) {
+      const std::string& id = c.control.point_id;
+      excluded.insert(id);
+      const bool dropped =
+          std::count(summary.dropped_points.begin(), summary.dropped_points.end(), id) > 0;
+      if (!c.control.check_only && !dropped) work[k].control_ids.push_back(id);
+    }
+    TimeEpoch(epoch, set, summary);
+    WarnAbout(summary, work[k].run, set.analysis.alpha, analysis.warnings);
+    analysis.epochs.push_back(std::move(summary));
+    CheckPlugs(epoch, work[k].run, set.analysis.alpha, analysis.plugs);
     if (!step("adjusted epoch " + epoch.id)) return analysis;
   }
   // Times from the series' first exposure pair (the log's clock has an arbitrary origin).
@@ -276,7 +350,7 @@ DeflectionAnalysis AnalyseDeflection(const EpochSet& set, const DeflectionOption
   for (std::size_t k = 0; k < set.epochs.size(); ++k) {
     if (k == reference) continue;
     analysis.comparisons.push_back(
-        Compare(work[reference], work[k], work[k].adjustment, set.alpha));
+        Compare(work[reference], work[k], work[k].adjustment, set.analysis.alpha));
     if (!step("compared epoch " + set.epochs[k].id)) return analysis;
   }
   BuildSeries(set, analysis, excluded, work[reference]);

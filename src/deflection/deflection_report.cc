@@ -45,16 +45,33 @@ Table NumberTable(std::vector<std::string> header) {
 
 Table EpochTable(const DeflectionAnalysis& a) {
   Table t = NumberTable({"epoch", "load", "images", "points", "σ0", "redundancy", "χ² test",
-                         "RMS point σ (µm)", "time (ms)", "Δt (ms)"});
+                         "removed", "RMS point σ (µm)", "time (ms)", "Δt (ms)"});
   for (const EpochSummary& e : a.epochs) {
     t.rows.push_back({e.id, e.load.empty() ? "—" : e.load, std::to_string(e.images),
                       std::to_string(e.points), fmt::format("{:.3f}", e.sigma0),
                       std::to_string(e.redundancy), e.chi_square_passed ? "passed" : "rejected",
+                      std::to_string(e.removed.size()),
                       fmt::format("{:.1f}", kUm * e.rms_point_sigma_m),
                       e.time_s ? fmt::format("{:.3f}", 1e3 * *e.time_s) : "—",
                       e.simultaneity_s ? fmt::format("{:+.3f}", 1e3 * *e.simultaneity_s) : "—"});
   }
   return t;
+}
+
+// The observations data snooping removed, per epoch (removed: the epoch table's column).
+void RemovedSection(const DeflectionAnalysis& a, report::Section& section) {
+  Table t = NumberTable({"epoch", "observation", "|w| when removed"});
+  for (const EpochSummary& e : a.epochs) {
+    for (const adjust::RemovedObservation& r : e.removed) {
+      t.rows.push_back({e.id, r.description,
+                        r.standardised > 0.0 ? fmt::format("{:.1f}", r.standardised) : "—"});
+    }
+  }
+  if (t.rows.empty()) return;
+  section.Paragraph(
+      "Observations removed by data snooping (Baarda's w-test, largest |w| first, one at a time); "
+      "the free networks of the displacements leave them out too.");
+  section.Add(std::move(t));
 }
 
 void PlugSection(const DeflectionAnalysis& a, report::Section& section) {
@@ -324,14 +341,17 @@ std::vector<report::OutputFile> DeflectionReportFiles(const DeflectionAnalysis& 
   for (const PlugCheck& p : a.plugs) control[p.point_id] = true;  // off the model: not on curves
 
   report::Document doc{"Deflection measurement: " + a.name, {}};
-  doc.Add("", 0).Paragraph(fmt::format(
+  report::Section& intro = doc.Add("", 0);
+  intro.Paragraph(fmt::format(
       "Reference epoch: {}. Significance level α = {}. Displacements in mm, heights in inches.",
       a.reference_id, a.alpha));
+  for (const std::string& warning : a.warnings) intro.Warning(warning);
   report::Section& epochs = doc.Add("Epochs");
   epochs.Paragraph(
       "Each epoch adjusted on the control grid (weighted control with its sigmas; the plugs as "
       "check points).");
   epochs.Add(EpochTable(a));
+  RemovedSection(a, epochs);
   PlugSection(a, doc.Add("Plug heights"));
   CongruenceSection(a, doc.Add("Congruence of the control"));
   doc.Add("Displacements")

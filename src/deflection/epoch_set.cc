@@ -88,7 +88,7 @@ EpochSet ReadEpochSet(const std::filesystem::path& path) {
     set.exposures = capture::ReadExposureLog(set.exposure_log_path.string()).records;
   }
   if (root.Has("model")) set.model = ReadModel(root["model"]);
-  if (root.Has("analysis")) set.alpha = ReadAlpha(root["analysis"], set.alpha);
+  if (root.Has("analysis")) set.analysis = ReadAnalysisSettings(root["analysis"], set.analysis);
   const Field epochs = root["epochs"];
   if (!epochs.IsSequence() || epochs.size() < 2) {
     epochs.Fail("must be a list of at least two epochs (the reference and one more)");
@@ -146,7 +146,7 @@ void WriteEpochSet(const EpochSet& set, const std::filesystem::path& path) {
   out.Key("root").Value(scale * model.root_m);
   if (!model.series_points.empty()) out.Key("series_points").Strings(model.series_points);
   out.EndMap();
-  out.Key("analysis").BeginMap(Style::kFlow).Key("alpha").Value(set.alpha).EndMap();
+  WriteAnalysisSettings(set.analysis, out);
   out.Key("epochs").BeginList();
   for (const Epoch& epoch : set.epochs) {
     out.BeginMap(Style::kFlow);

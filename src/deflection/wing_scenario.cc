@@ -139,7 +139,7 @@ WingScenario ReadWingScenario(const std::filesystem::path& path) {
       s.moved_control.push_back(c);
     }
   }
-  if (root.Has("analysis")) s.alpha = ReadAlpha(root["analysis"], s.alpha);
+  if (root.Has("analysis")) s.analysis = ReadAnalysisSettings(root["analysis"], s.analysis);
   return s;
 }
 

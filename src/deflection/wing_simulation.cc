@@ -156,7 +156,7 @@ SimulatedWing SimulateWing(const WingScenario& s) {
   EpochSet& set = wing.set;
   set.name = s.name;
   set.reference_id = s.loads.front().id;
-  set.alpha = s.alpha;
+  set.analysis = s.analysis;
   set.model.unit = s.unit;
   set.model.span_axis = 1;
   set.model.root_m = -0.5 * s.span_m;

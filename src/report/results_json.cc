@@ -185,40 +185,6 @@ json ResidualSummary(const pipeline::ProjectRun& run) {
   return out;
 }
 
-std::string Describe(const pipeline::ProjectRun& run, const adjust::Residual& r) {
-  const auto i = static_cast<size_t>(r.index);
-  switch (r.kind) {
-    case adjust::ObservationKind::kImagePoint:
-      if (i < run.network.image_points.size()) {
-        const auto& o = run.network.image_points[i];
-        return fmt::format("image point {} in image {} ({})", o.point_id, o.image_id,
-                           r.component == 0 ? "x" : "y");
-      }
-      break;
-    case adjust::ObservationKind::kControl:
-      if (i < run.network.control.size()) {
-        return fmt::format("control {} {}", run.network.control[i].point_id,
-                           "xyz"[r.component % 3]);
-      }
-      break;
-    case adjust::ObservationKind::kDistance:
-      if (i < run.network.distances.size()) {
-        return fmt::format("distance {}–{}", run.network.distances[i].point_a,
-                           run.network.distances[i].point_b);
-      }
-      break;
-    case adjust::ObservationKind::kDirection:
-    case adjust::ObservationKind::kZenithAngle:
-      if (i < run.network.theodolite.size()) {
-        return fmt::format("{} {} → {}", adjust::ObservationKindName(r.kind),
-                           run.network.theodolite[i].station_id,
-                           run.network.theodolite[i].target_id);
-      }
-      break;
-  }
-  return fmt::format("{} #{}", adjust::ObservationKindName(r.kind), r.index);
-}
-
 json Blunders(const pipeline::ProjectRun& run, const adjust::DataSnoopingOptions& snooping) {
   const double critical = run.adjustment.statistics.w_critical;
   json removed = json::array();
@@ -236,7 +202,7 @@ json Blunders(const pipeline::ProjectRun& run, const adjust::DataSnoopingOptions
                        {"component", r.component},
                        {"w", r.standardised},
                        {"residual", r.residual},
-                       {"description", Describe(run, r)}});
+                       {"description", adjust::DescribeResidual(run.network, r)}});
   }
   return {{"data_snooping",
            {{"enabled", snooping.enabled}, {"alpha", snooping.alpha}, {"power", snooping.power}}},

@@ -25,6 +25,19 @@ TEST(NormalQuantile, InvertsTheDistributionFunction) {
   }
 }
 
+// Šidák's level: n independent tests at α0 reject none with probability (1 − α0)^n = 1 − α.
+TEST(SidakLevel, KeepsTheFamilyWiseLevel) {
+  EXPECT_DOUBLE_EQ(SidakLevel(0.05, 1), 0.05);
+  for (const int n : {2, 38, 344, 100000}) {
+    const double level = SidakLevel(0.05, n);
+    EXPECT_NEAR(std::pow(1.0 - level, n), 0.95, 1e-12) << n;
+    EXPECT_GT(level, 0.05 / n);  // above Bonferroni's
+    EXPECT_LT(level, 0.05 / n * 1.03);
+  }
+  EXPECT_THROW(SidakLevel(0.0, 10), InvalidArgumentError);
+  EXPECT_THROW(SidakLevel(0.05, 0), InvalidArgumentError);
+}
+
 TEST(StudentTQuantile, MatchesTables) {
   EXPECT_NEAR(StudentTQuantile(0.975, 1), 12.706204736, 1e-6);
   EXPECT_NEAR(StudentTQuantile(0.975, 2), 4.302652730, 1e-6);

@@ -105,6 +105,47 @@ TEST(DeflectionAnalysis, DynamicSeriesTakesTimesAndSimultaneityFromTheLog) {
               1e-15);
 }
 
+// One gross blunder in a load epoch (a point's x off by 24 mm in one image of the stereo pair):
+// mostly x-parallax, so it moves the point along its ray by decimetres and tilts the pair. The
+// epoch's σ0 hardly rises (its χ² test passes), but its w-test is far beyond the family-wise
+// critical value: snooping removes the point, and every other displacement stays within its
+// standard errors. Without snooping the analysis warns of the residual it left.
+TEST(DeflectionAnalysis, ABlunderInOneEpochIsRemovedNotReportedAsADisplacement) {
+  SimulatedWing wing = SimulateWing(TestScenario({{"ref", 0.0}, {"P", -1.0e-3}}, 14));
+  Epoch& loaded = wing.set.epochs[1];
+  io::ProjectImage& image = loaded.project.images.back();
+  ASSERT_FALSE(image.points.empty());
+  const std::string blundered = image.points.front().point_id;
+  image.points.front().xy.x() += 24e-3;
+
+  const DeflectionAnalysis analysis = AnalyseDeflection(wing.set);
+  const EpochSummary& summary = analysis.epochs[1];
+  ASSERT_FALSE(summary.removed.empty());
+  EXPECT_NE(summary.removed.front().description.find(blundered), std::string::npos)
+      << summary.removed.front().description;
+  EXPECT_EQ(summary.dropped_points, std::vector<std::string>{blundered});
+  ASSERT_EQ(analysis.warnings.size(), 1u);
+  EXPECT_NE(analysis.warnings.front().find(blundered), std::string::npos);
+  const EpochComparison& comparison = analysis.comparisons.front();
+  const auto truth = TrueDisplacements(wing, 1);
+  for (const PointDisplacement& d : comparison.points) {
+    EXPECT_NE(d.point_id, blundered);
+    const Eigen::Vector3d error = d.displacement_m - truth.at(d.point_id);
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_LT(std::abs(error[axis]), 4.0 * d.StandardErrors()[axis]) << d.point_id;
+    }
+  }
+
+  EpochSet unscreened = wing.set;
+  unscreened.analysis.data_snooping = false;
+  const DeflectionAnalysis blind = AnalyseDeflection(unscreened);
+  EXPECT_TRUE(blind.epochs[1].removed.empty());
+  ASSERT_EQ(blind.warnings.size(), 1u);
+  EXPECT_NE(blind.warnings.front().find("beyond the family-wise critical value"),
+            std::string::npos);
+  EXPECT_NE(blind.warnings.front().find(blundered), std::string::npos) << blind.warnings.front();
+}
+
 // The bundled example: the plugs' heights within their predicted precision.
 TEST(DeflectionAnalysis, BundledExamplePlugHeightsWithinPredictedPrecision) {
   EpochSet set = ReadEpochSet(RTCAL_SOURCE_DIR "/calib/wing/epochs.yaml");

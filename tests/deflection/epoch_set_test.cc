@@ -66,7 +66,9 @@ TEST(EpochSet, ReadsTheBundledExample) {
 }
 
 TEST(EpochSet, WriteThenReadGivesTheSameSet) {
-  const EpochSet set = ReadEpochSet(kWing / "epochs.yaml");
+  EpochSet set = ReadEpochSet(kWing / "epochs.yaml");
+  ASSERT_TRUE(set.analysis.data_snooping);  // the default, so the copy must write the change
+  set.analysis.data_snooping = false;
   const std::filesystem::path copy = TempDir() / "roundtrip.yaml";
   WriteEpochSet(set, copy);
   const EpochSet again = ReadEpochSet(copy);
@@ -78,7 +80,8 @@ TEST(EpochSet, WriteThenReadGivesTheSameSet) {
     EXPECT_EQ(again.epochs[k].project_path, set.epochs[k].project_path);
     EXPECT_EQ(again.epochs[k].exposure, set.epochs[k].exposure);
   }
-  EXPECT_EQ(again.alpha, set.alpha);
+  EXPECT_EQ(again.analysis.alpha, set.analysis.alpha);
+  EXPECT_EQ(again.analysis.data_snooping, set.analysis.data_snooping);
   for (std::size_t k = 0; k < set.model.outline_m.size(); ++k) {
     EXPECT_LT((again.model.outline_m[k] - set.model.outline_m[k]).norm(), 1e-12);
   }
@@ -117,6 +120,9 @@ TEST(EpochSet, MalformedFilesNameTheField) {
               std::string::npos);
     EXPECT_NE(ErrorOf("alpha", head + "reference: ref\nanalysis: {alpha: 0.7}\n" + two)
                   .find("analysis.alpha"),
+              std::string::npos);
+    EXPECT_NE(ErrorOf("snooping", head + "reference: ref\nanalysis: {data_snooping: maybe}\n" + two)
+                  .find("analysis.data_snooping"),
               std::string::npos);
     EXPECT_NE(
         ErrorOf("outline", head + "reference: ref\nmodel: {unit: in, outline: [[0, 1]]}\n" + two)

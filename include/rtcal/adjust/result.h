@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "rtcal/adjust/network.h"
 #include "rtcal/camera/collinearity_model.h"
 #include "rtcal/core/rigid.h"
 #include "rtcal/export.h"
@@ -86,6 +87,11 @@ struct Residual {
   /// Minimal detectable blunder at the snooping α and power, observation's unit (∞ when r ≈ 0).
   double minimal_detectable_blunder = 0.0;
 };
+
+/// The observation of `residual` in words, from the network it indexes: "image point P12 in image
+/// left (x)", "control G1 z", "distance A–B", "direction S1 → P3"; its kind and index when the
+/// index is not the network's.
+RTCAL_EXPORT std::string DescribeResidual(const Network& network, const Residual& residual);
 
 /// An observation data snooping removed.
 struct RemovedObservation {

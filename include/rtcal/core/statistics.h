@@ -20,6 +20,11 @@ RTCAL_EXPORT double NormalQuantile(double p);
 /// unless 0 < α < 2.
 RTCAL_EXPORT double NormalCriticalValue(double alpha);
 
+/// The per-test significance level that keeps `tests` independent tests at the family-wise level
+/// `family_alpha` (Šidák): 1 − (1 − α)^(1/n), slightly above Bonferroni's α/n. Throws
+/// `InvalidArgumentError` unless 0 < α < 1 and n ≥ 1.
+RTCAL_EXPORT double SidakLevel(double family_alpha, int tests);
+
 /// Standard normal distribution function Φ(x).
 RTCAL_EXPORT double NormalCdf(double x);
 

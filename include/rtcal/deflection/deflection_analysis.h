@@ -23,7 +23,15 @@
 ///    control-datum coordinates would not do: the grid's coordinate errors enter every epoch
 ///    alike and cancel in d, while Q_k + Q_ref would count them twice (too pessimistic a test).
 ///
-/// ## Tests (all at `EpochSet::alpha`)
+/// ## Blunders
+/// With `AnalysisSettings::data_snooping` (the default) an epoch with a standardised residual
+/// beyond the family-wise critical value is adjusted again with data snooping (epoch_set.h says at
+/// which level), and its free networks leave out what that removed; a point left on fewer than two
+/// rays gets no displacement. An epoch whose σ0 still fails its χ² test is kept but warned about
+/// (`DeflectionAnalysis::warnings`), naming its largest standardised residual: its displacements
+/// rest on measurements the model does not fit.
+///
+/// ## Tests (all at `AnalysisSettings::alpha`)
 /// - Per point (a-priori covariances, σ0 = 1): T = dᵀ Q_d⁻¹ d against χ²(3), and the vertical
 ///   alone, w = d_z / σ(d_z) against the two-sided normal quantile.
 /// - Congruence of the control: ΔΩ = Ω_joint − Ω_ref − Ω_k, where Ω is vᵀPv of the free
@@ -65,7 +73,9 @@ struct EpochSummary {
   int redundancy = 0;
   bool chi_square_passed = false;
   double rms_point_sigma_m = 0.0;
-  std::string datum;  ///< In words, as the adjustment states it.
+  std::string datum;                                ///< In words, as the adjustment states it.
+  std::vector<adjust::RemovedObservation> removed;  ///< By data snooping, in the order found.
+  std::vector<std::string> dropped_points;          ///< Left without displacement by the removals.
   /// Dynamic epochs: the mean exposure instant of the pair (s, from the series' first pair) and the simultaneity offset Δt = second camera − first (s).
   std::optional<double> time_s;
   std::optional<double> simultaneity_s;
@@ -158,6 +168,9 @@ struct DeflectionAnalysis {
   std::vector<SeriesSample> series;                ///< Dynamic epochs, by time.
   std::optional<SimultaneityEffect> simultaneity;  ///< With at least two dynamic epochs.
   ModelGeometry model;
+  /// What a reader must not miss, each naming its epoch: a σ0 the χ² test rejects, with the
+  /// largest standardised residual; the warnings of each epoch's run.
+  std::vector<std::string> warnings;
 };
 
 struct DeflectionOptions {

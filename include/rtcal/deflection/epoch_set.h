@@ -19,7 +19,9 @@
 ///   span_axis: y                        #   x | y: along which the deflection curve is drawn
 ///   root: -7                            #   span coordinate of the clamped root
 ///   series_points: [W5-8, W3-8]         #   points the time series shows (default: the tip row)
-/// analysis: {alpha: 0.05}               # significance level of every test (default 0.05)
+/// analysis:                             # optional: how the epochs are tested
+///   alpha: 0.05                         #   significance level of every test (default 0.05)
+///   data_snooping: true                 #   screen each epoch for blunders (default true)
 /// epochs:
 ///   - {id: ref, load: "no load", project: ref/project.yaml}
 ///   - {id: P1, load: "tip load 0.5 mm", project: P1/project.yaml}
@@ -55,6 +57,19 @@ struct Epoch {
   std::optional<std::int64_t> exposure;  ///< Counter in the exposure log (dynamic epochs).
 };
 
+/// How the epochs are tested (`analysis` of an epoch file or of a wing scenario).
+struct AnalysisSettings {
+  double alpha = 0.05;  ///< Significance level of every test of the analysis.
+  /// Screen every epoch for blunders: when a standardised residual of its control-datum
+  /// adjustment exceeds the family-wise critical value (Šidák: α0 = 1 − (1 − alpha)^(1/n) over
+  /// its n observations), the epoch is adjusted again with data snooping at α0, and its free
+  /// networks leave the removed observations out. A project that snoops itself keeps its own
+  /// level. One blunder in a stereo pair otherwise passes as displacements: an error that is
+  /// mostly x-parallax moves its point along the ray by decimetres while hardly raising σ0.
+  /// False: the projects' own settings only.
+  bool data_snooping = true;
+};
+
 /// The model's drawing and span, in the site frame (metres).
 struct ModelGeometry {
   std::vector<Eigen::Vector2d> outline_m;  ///< Plan polygon; may be empty.
@@ -71,7 +86,7 @@ struct RTCAL_EXPORT EpochSet {
   std::filesystem::path exposure_log_path;         ///< Empty: none; absolute once read.
   std::vector<capture::ExposureRecord> exposures;  ///< As read from the log.
   ModelGeometry model;
-  double alpha = 0.05;
+  AnalysisSettings analysis;
   std::vector<Epoch> epochs;
 
   /// The epoch `id`; throws `InvalidArgumentError` when there is none.

@@ -32,7 +32,7 @@
 ///   {samples: 8, interval_s: 0.02, frequency_hz: 6, damping_per_s: 2,
 ///    amplitude: {value: 1.5, unit: mm}, simultaneity: {bias_ms: 0.4, sigma_ms: 0.3}}
 /// moved_control: [{epoch: P1, point: G1-1, offset: [0, 0, 0.3], unit: mm}]   # optional
-/// analysis: {alpha: 0.05}
+/// analysis: {alpha: 0.05, data_snooping: true}     # optional: the epoch file's (epoch_set.h)
 /// ```
 ///
 /// Frame: right-handed metres, origin at the wing's centre on the board plane, x along the chord,
@@ -109,7 +109,7 @@ struct WingScenario {
   std::vector<WingLoad> loads;  ///< The first is the reference.
   std::optional<DynamicSeries> dynamic;
   std::vector<MovedControl> moved_control;
-  double alpha = 0.05;
+  AnalysisSettings analysis;  ///< Written into the epoch file.
 };
 
 /// Reads and validates a scenario. Throws `InputError` naming file, line and field.
