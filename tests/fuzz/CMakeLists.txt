@@ -13,8 +13,8 @@ set(RTCAL_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzz/<name> test fuzzes (fu
 # rtcal_add_fuzzer(<name> SOURCE <file> [FILE <path under calib/> [ENTRY <path under calib/>]]
 #                  SEEDS <globs…> [LIBS <…>])
 # FILE: the bundled input the fuzzed bytes replace (a file target); without it the target reads
-# memory. ENTRY: the file the reader is given, when not FILE itself (the project naming a fuzzed
-# table). SEEDS: globs relative to the checkout; each must match something.
+# memory. ENTRY: the file the reader is given, when not FILE itself: for a fuzzed table one of
+# entries/ (copied as calib/fuzz/), the smallest project or range job naming it. SEEDS: globs relative to the checkout; each must match something.
 function(rtcal_add_fuzzer name)
   cmake_parse_arguments(ARG "" "SOURCE;FILE;ENTRY" "SEEDS;LIBS" ${ARGN})
   set(target fuzz_${name})
@@ -67,11 +67,13 @@ endfunction()
 rtcal_add_fuzzer(project SOURCE project_fuzzer.cc FILE ohio40/project.yaml
   SEEDS calib/ohio40/project.yaml calib/wing/*/project.yaml tests/apps/data/*.yaml)
 rtcal_add_fuzzer(project_measurements SOURCE project_fuzzer.cc FILE ohio40/left.csv
-  ENTRY ohio40/project.yaml
+  ENTRY fuzz/two-views-project.yaml
   SEEDS calib/ohio40/left.csv calib/ohio40/right.csv calib/wing/T01/I0?.csv)
 rtcal_add_fuzzer(project_fiducials SOURCE project_fuzzer.cc FILE ohio40/left-fiducials.csv
-  ENTRY ohio40/project.yaml
+  ENTRY fuzz/two-views-project.yaml
   SEEDS calib/ohio40/*-fiducials.csv calib/wing/T01/*-fiducials.csv)
+# The control table is read through the bundled project: a smaller one would leave some control
+# point in no image, which the project refuses before the table's end.
 rtcal_add_fuzzer(project_control SOURCE project_fuzzer.cc FILE ohio40/control.csv
   ENTRY ohio40/project.yaml
   SEEDS calib/ohio40/control.csv calib/wing/T01/control.csv)
@@ -85,15 +87,17 @@ rtcal_add_fuzzer(points SOURCE points_fuzzer.cc
 rtcal_add_fuzzer(scenario SOURCE scenario_fuzzer.cc FILE ohio40.yaml
   SEEDS calib/ohio40.yaml calib/studies/*.yaml tests/sim/data/*.yaml)
 rtcal_add_fuzzer(epoch_set SOURCE epoch_set_fuzzer.cc FILE wing/epochs.yaml
-  SEEDS calib/wing/epochs.yaml)
+  SEEDS calib/wing/epochs.yaml tests/fuzz/seeds/epoch_set/*)
 rtcal_add_fuzzer(wing_scenario SOURCE wing_scenario_fuzzer.cc FILE wing.yaml
   SEEDS calib/wing.yaml)
 # The range job, on range.yaml and on a theodolite's and a camera's tables.
 rtcal_add_fuzzer(range SOURCE range_fuzzer.cc FILE range/range.yaml SEEDS calib/range/range.yaml)
-rtcal_add_fuzzer(range_station SOURCE range_fuzzer.cc FILE range/T1.csv ENTRY range/range.yaml
+rtcal_add_fuzzer(range_station SOURCE range_fuzzer.cc FILE range/T1.csv
+  ENTRY fuzz/range-theodolite.yaml
   SEEDS calib/range/T?.csv calib/range/radar.csv)
-rtcal_add_fuzzer(range_camera SOURCE range_fuzzer.cc FILE range/C1.csv ENTRY range/range.yaml
-  SEEDS calib/range/C?.csv calib/range/C?-control.csv)
+rtcal_add_fuzzer(range_camera SOURCE range_fuzzer.cc FILE range/C1.csv
+  ENTRY fuzz/range-camera.yaml
+  SEEDS calib/range/C?.csv calib/range/C?-control.csv tests/fuzz/seeds/range_camera/*)
 rtcal_add_fuzzer(range_scenario SOURCE range_scenario_fuzzer.cc FILE range.yaml
   SEEDS calib/range.yaml)
 rtcal_add_fuzzer(target_field SOURCE target_field_fuzzer.cc FILE targets/board-10x7-30mm.yaml

@@ -12,9 +12,9 @@ namespace rtcal::fuzz {
 namespace {
 
 #ifdef RTCAL_FUZZ_FILE_PATH
-// A per-process copy of the checkout's calib/ (1 MB), made on the first input and removed at exit,
-// with the fuzzed file at RTCAL_FUZZ_FILE_PATH and the reader pointed at RTCAL_FUZZ_ENTRY_PATH (a
-// project for a fuzzed table). A copy, not the checkout: the fuzzed bytes replace a bundled input,
+// A per-process copy of the checkout's calib/ (1 MB) and of tests/fuzz/entries/ as calib/fuzz/,
+// made on the first input and removed at exit, with the fuzzed file at RTCAL_FUZZ_FILE_PATH and the
+// reader pointed at RTCAL_FUZZ_ENTRY_PATH (a project or job naming a fuzzed table). A copy, not the checkout: the fuzzed bytes replace a bundled input,
 // and two fuzzers may run at once.
 class CalibCopy {
  public:
@@ -25,6 +25,9 @@ class CalibCopy {
     fs::remove_all(root_);
     fs::create_directories(root_);
     fs::copy(fs::path(RTCAL_SOURCE_DIR) / "calib", root_ / "calib", fs::copy_options::recursive);
+    // The fuzz entries (small projects and jobs naming one fuzzed table) as calib/fuzz/.
+    fs::copy(fs::path(RTCAL_SOURCE_DIR) / "tests" / "fuzz" / "entries", root_ / "calib" / "fuzz",
+             fs::copy_options::recursive);
     fs::create_directories(file_.parent_path());  // for a file no bundled input has
   }
   ~CalibCopy() {

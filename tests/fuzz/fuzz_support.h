@@ -18,7 +18,9 @@
 /// tests/fuzz/CMakeLists.txt) inside a per-process copy of the checkout's calib/ folder, and the
 /// reader is given `RTCAL_FUZZ_ENTRY_PATH` there: the same file, or the project or job that names a
 /// fuzzed table. So a fuzzed project still finds the cameras and tables it refers to, and a fuzzed
-/// table is read the way a real run reads it.
+/// table is read the way a real run reads it. A table's entry is one of tests/fuzz/entries/ (in
+/// the copy as calib/fuzz/): the smallest project or range job that names it, so that each input
+/// does not re-read every other bundled table.
 ///
 /// The same source builds two ways: with libFuzzer's main in the fuzz preset, and with
 /// tests/fuzz/replay_main.cc everywhere else, where it replays the seeds and every input a fuzzer
