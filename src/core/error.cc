@@ -36,10 +36,59 @@ std::string WithLocation(const std::string& problem, const InputLocation& where)
   return location.empty() ? problem : fmt::format("{} ({})", problem, location);
 }
 
+// The length of the UTF-8 sequence starting at `text[i]` (1–4), or 0 when it is not valid there.
+std::size_t Utf8SequenceLength(const std::string& text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char lead = byte(i);
+  std::size_t length = 0;
+  unsigned char low = 0x80, high = 0xBF;  // the range of the second byte
+  if (lead < 0x80) return 1;
+  if (lead >= 0xC2 && lead <= 0xDF) {
+    length = 2;
+  } else if (lead >= 0xE0 && lead <= 0xEF) {
+    length = 3;
+    if (lead == 0xE0) low = 0xA0;   // no overlong forms
+    if (lead == 0xED) high = 0x9F;  // no surrogates
+  } else if (lead >= 0xF0 && lead <= 0xF4) {
+    length = 4;
+    if (lead == 0xF0) low = 0x90;
+    if (lead == 0xF4) high = 0x8F;  // nothing above U+10FFFF
+  } else {
+    return 0;
+  }
+  if (i + length > text.size()) return 0;
+  if (byte(i + 1) < low || byte(i + 1) > high) return 0;
+  for (std::size_t k = 2; k < length; ++k) {
+    if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return 0;
+  }
+  return length;
+}
+
+// `message` safe to print: control characters but newline and tab, and bytes that are not UTF-8,
+// become \xNN. Messages quote what an input held, and an input can hold anything: a NUL would cut
+// what() short, a carriage return or an escape sequence rewrite the user's terminal.
+std::string Printable(const std::string& message) {
+  std::string out;
+  out.reserve(message.size());
+  for (std::size_t i = 0; i < message.size();) {
+    const auto c = static_cast<unsigned char>(message[i]);
+    const std::size_t length = Utf8SequenceLength(message, i);
+    const bool control = c < 0x20 ? (c != '\n' && c != '\t') : c == 0x7F;
+    if (length == 0 || control) {
+      out += fmt::format("\\x{:02X}", c);
+      ++i;
+    } else {
+      out.append(message, i, length);
+      i += length;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Error::Error(ErrorKind kind, const std::string& message)
-    : std::runtime_error(message), kind_(kind) {}
+    : std::runtime_error(Printable(message)), kind_(kind) {}
 // Out-of-line destructors anchor each class's vtable and type_info in the library, so that a
 // program catching these types across the shared-library boundary sees one type, not two.
 Error::~Error() = default;

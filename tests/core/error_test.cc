@@ -89,6 +89,22 @@ TEST(Error, IsAStdRuntimeError) {
   }
 }
 
+// A message quotes what an input held. What it cannot print safely reads \xNN: a NUL (it would
+// cut what() short), a carriage return or an escape sequence (they rewrite a terminal), bytes that
+// are not UTF-8 (a lone continuation byte, an overlong form, a surrogate, a cut sequence). Newline,
+// tab and valid UTF-8 stay as they are.
+TEST(Error, MessageShowsUnprintableBytesAsEscapes) {
+  const std::string found("a\0b\r\x1b[2J\x7f", 9);
+  const InputError e("unknown id '" + found + "'", {"f.csv", 3, 1, "id"});
+  EXPECT_THAT(e.what(),
+              StrEq(R"(unknown id 'a\x00b\x0D\x1B[2J\x7F' (f.csv: line 3, column 1, field id))"));
+  EXPECT_THAT(Error(ErrorKind::kInput, "µm ±3 → ok\n\tnext").what(), StrEq("µm ±3 → ok\n\tnext"));
+  EXPECT_THAT(
+      Error(ErrorKind::kInput, "\x80|\xC0\xAF|\xED\xA0\x80|\xF4\x90\x80\x80|\xE2\x82").what(),
+      StrEq(R"(\x80|\xC0\xAF|\xED\xA0\x80|\xF4\x90\x80\x80|\xE2\x82)"));
+  EXPECT_THAT(Error(ErrorKind::kInput, "\xF0\x9F\x93\x90").what(), StrEq("\xF0\x9F\x93\x90"));
+}
+
 TEST(ErrorKindName, IsDistinctForEveryKind) {
   const ErrorKind kinds[] = {ErrorKind::kInvalidArgument, ErrorKind::kInput,  ErrorKind::kGeometry,
                              ErrorKind::kSolve,           ErrorKind::kDevice, ErrorKind::kInternal};

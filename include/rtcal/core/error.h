@@ -59,7 +59,9 @@ struct RTCAL_EXPORT InputLocation {
   std::string ToString() const;
 };
 
-/// Base of every exception rtcal throws. `what()` is the complete, human-readable message.
+/// Base of every exception rtcal throws. `what()` is the complete, human-readable message, safe to
+/// print: a control character other than newline and tab, or a byte that is not UTF-8, that an
+/// input put into it reads `\xNN`.
 class RTCAL_EXPORT Error : public std::runtime_error {
  public:
   Error(ErrorKind kind, const std::string& message);
