@@ -2,10 +2,12 @@
 # The by-hand fuzz campaign: every target (or those named) of a fuzz tree to a number of
 # executions, one after another, with a Markdown table of the outcome.
 #
-#     tests/fuzz/campaign.sh [-C BUILD_DIR] [-n RUNS] [-t SECONDS] [TARGET…]
+#     tests/fuzz/campaign.sh [-C BUILD_DIR] [-n RUNS] [-t SECONDS] [-m BYTES] [TARGET…]
 #
 # BUILD_DIR: the fuzz preset's tree (default build/fuzz). RUNS: executions per target (default
-# 1000000). SECONDS: a cap per target (default none). Each target runs through run_fuzzer.sh from
+# 1000000). SECONDS: a cap per target (default none). BYTES: the longest input (libFuzzer's
+# -max_len; default the longest seed): the bundled range tables and exposure logs are 20–80 kB, and
+# inputs that long run at a tenth of the rate of 4 kB ones, which reach every row a reader parses. Each target runs through run_fuzzer.sh from
 # its seeds; its log is BUILD_DIR/tests/fuzz/<name>.campaign.log and the table is printed and
 # appended to BUILD_DIR/tests/fuzz/campaign.md. A target whose run ends early (a crash, a leak, a
 # hang, an escaped exception) is marked "finding": its input is in <name>-findings/.
@@ -19,12 +21,14 @@ here=$(cd "$(dirname "$0")" && pwd)
 build=build/fuzz
 runs=1000000
 cap=0
-while getopts "C:n:t:" option; do
+max_len=0
+while getopts "C:n:t:m:" option; do
   case $option in
     C) build=$OPTARG ;;
     n) runs=$OPTARG ;;
     t) cap=$OPTARG ;;
-    *) echo "usage: $0 [-C BUILD_DIR] [-n RUNS] [-t SECONDS] [TARGET…]" >&2; exit 2 ;;
+    m) max_len=$OPTARG ;;
+    *) echo "usage: $0 [-C BUILD_DIR] [-n RUNS] [-t SECONDS] [-m BYTES] [TARGET…]" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -38,7 +42,8 @@ fi
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:malloc_context_size=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 limit=()
-((cap > 0)) && limit=(-max_total_time="$cap")
+((cap > 0)) && limit+=(-max_total_time="$cap")
+((max_len > 0)) && limit+=(-max_len="$max_len")
 
 table="| target | executions | exec/s | wall s | peak RSS MB | result |
 |---|---|---|---|---|---|"
@@ -63,7 +68,7 @@ for name in "${targets[@]}"; do
 done
 {
   echo
-  echo "Fuzz campaign $(date -u +%Y-%m-%dT%H:%MZ), $(git -C "$here" rev-parse --short HEAD), $runs runs per target"
+  echo "Fuzz campaign $(date -u +%Y-%m-%dT%H:%MZ), $(git -C "$here" rev-parse --short HEAD), $runs runs per target${limit[*]:+, ${limit[*]}}"
   echo
   echo "$table"
 } >>"$dir/campaign.md"
