@@ -9,8 +9,9 @@ file(REMOVE_RECURSE "${RTCAL_STAGE_DIR}")  # headers deleted since the last conf
 
 # --- Foundation ------------------------------------------------------------------------------
 rtcal_module(core
-  SOURCES atomic_file.cc error.cc geometry.cc output_directory.cc progress.cc statistics.cc units.cc
-          version.cc
+  SOURCES atomic_file.cc dependency_logging.cc error.cc geometry.cc output_directory.cc progress.cc
+          statistics.cc units.cc version.cc
+  LIBS glog::glog
   PUBLIC_LIBS Eigen3::Eigen)
 # export.h and version_config.h are generated; every module sees them through core.
 target_include_directories(rtcal_mod_core PUBLIC "$<BUILD_INTERFACE:${RTCAL_GENERATED_INCLUDE_DIR}>")

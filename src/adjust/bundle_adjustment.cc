@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "rtcal/core/dependency_logging.h"
 #include "rtcal/core/statistics.h"
 
 #include "adjust/datum.h"
@@ -893,6 +894,7 @@ Eigen::MatrixXd AdjustedCamera::Correlation() const {
 
 AdjustmentResult AdjustBundle(const Network& network, const AdjustmentOptions& options,
                               const Reporter& reporter) {
+  QuietDependencyLogging();  // every path below evaluates through Ceres
   Adjustment adjustment(network, options, reporter);
   return adjustment.Run();
 }

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/dependency_logging.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/statistics.h"
 #include "rtcal/orient/image_observation.h"
@@ -103,6 +104,7 @@ inline LeastSquaresSummary Solve(const LeastSquaresOptions& options, ceres::Prob
   solver_options.minimizer_progress_to_stdout = false;
   solver_options.num_threads = 1;
   ceres::Solver::Summary solver_summary;
+  QuietDependencyLogging();
   ceres::Solve(solver_options, problem, &solver_summary);
   if (solver_summary.termination_type == ceres::FAILURE ||
       !std::isfinite(solver_summary.final_cost)) {
@@ -138,6 +140,7 @@ inline std::vector<Eigen::MatrixXd> CovarianceBlocks(
   covariance_options.algorithm_type = ceres::SPARSE_QR;
   covariance_options.num_threads = 1;
   ceres::Covariance covariance(covariance_options);
+  QuietDependencyLogging();
   if (!covariance.Compute(blocks, problem)) {
     throw GeometryError(what +
                         ": the normal equations are rank deficient (the observations do "

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
+#include "rtcal/core/dependency_logging.h"
 #include "rtcal/core/error.h"
 
 namespace rtcal::surface::internal {
@@ -14,7 +15,9 @@ int SolveSmallProblem(ceres::Problem& problem, const std::string& what) {
   options.function_tolerance = 1e-14;
   options.parameter_tolerance = 1e-14;
   options.gradient_tolerance = 1e-16;
+  options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
+  QuietDependencyLogging();
   ceres::Solve(options, &problem, &summary);
   if (!summary.IsSolutionUsable()) {
     throw SolveError(fmt::format("{} failed: {}", what, summary.message));

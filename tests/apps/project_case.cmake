@@ -87,6 +87,12 @@ elseif(CASE STREQUAL "unknown_fiducial")
   edit(left-fiducials.csv "\nleft," "\nlft,")
   set(exit 3)
   set(expect "fiducial 'lft' is not one of the camera's calibrated marks \\(.*left-fiducials\\.csv: line 3, column 1, field fiducial")
+elseif(CASE STREQUAL "far_control")
+  # A control point 1e200 m away: the absolute orientation's refinement fails, reported once as a
+  # solve error; Ceres' own glog report of it ("E… trust_region_minimizer.cc…") stays unprinted.
+  edit(control.csv "\n1,-0\\.8304000000000009," "\n1,1e200,")
+  set(exit 4)
+  set(expect "solve error: least-squares refinement failed")
 elseif(CASE STREQUAL "output_holds_inputs")
   # --force onto the directory that holds the project: refused, every input left as it was.
   set(output "${WORK}/calib")
@@ -107,6 +113,11 @@ if(NOT code EQUAL exit)
 endif()
 if(NOT err MATCHES "${expect}")
   message(FATAL_ERROR "${CASE}: stderr does not match '${expect}':\n${err}")
+endif()
+# No line of a library's log (glog: "W20261218 02:26:29.43 31340 file.cc:647] …"): the library
+# never prints.
+if(err MATCHES "(^|\n)[IWEF][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9] [0-9:.]+ +[0-9]+ [^ ]+:[0-9]+\\]")
+  message(FATAL_ERROR "${CASE}: a library printed its log to stderr:\n${err}")
 endif()
 # One message (it may list what it is about on the lines below it), no cascade of errors.
 string(REGEX MATCHALL "rtcal_ba: " messages "${err}")
