@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/sigma.h"
 
 #include "adjust/cost_functions.h"
 
@@ -53,19 +54,6 @@ void CheckFinite(const Eigen::Ref<const Eigen::VectorXd>& values, const std::str
 void CheckPositive(double value, const std::string& field) {
   if (!(value > 0.0) || !std::isfinite(value)) {
     throw InvalidArgumentError(field, "> 0 and finite", fmt::format("{}", value));
-  }
-}
-
-// The smallest sigma taken, in metres or radians (a picometre, 0.2 µas): the weights 1/σ² of
-// smaller ones overflow the normal equations (σ = 1e-300 gave a NaN gradient), and no
-// measurement is that good.
-constexpr double kMinSigma = 1e-12;
-
-void CheckSigma(double sigma, const std::string& field) {
-  CheckPositive(sigma, field);
-  if (sigma < kMinSigma) {
-    throw InvalidArgumentError(field, fmt::format("at least {:g} (m or rad)", kMinSigma),
-                               fmt::format("{:g}", sigma));
   }
 }
 
@@ -142,14 +130,14 @@ void AdjustmentModel::CheckObservations() const {
   for (std::size_t k = 0; k < network_.image_points.size(); ++k) {
     const ImagePointObservation& o = network_.image_points[k];
     const bool valid = image_index_.count(o.image_id) != 0 && point_index_.count(o.point_id) != 0 &&
-                       o.point_in_image_m.allFinite() && o.sigma_m >= kMinSigma &&
+                       o.point_in_image_m.allFinite() && o.sigma_m >= kSmallestSigma &&
                        std::isfinite(o.sigma_m);
     if (valid) continue;  // the field names only for the message: this runs per observation
     const std::string field = fmt::format("image_points[{}]", k);
     Resolve(image_index_, o.image_id, field + ".image_id", "images");
     Resolve(point_index_, o.point_id, field + ".point_id", "points");
     CheckFinite(o.point_in_image_m, field + ".point_in_image_m");
-    CheckSigma(o.sigma_m, field + ".sigma_m");
+    RequireSigma(o.sigma_m, field + ".sigma_m");
   }
   std::set<int> controlled;
   for (std::size_t k = 0; k < network_.control.size(); ++k) {
@@ -159,10 +147,10 @@ void AdjustmentModel::CheckObservations() const {
     CheckFinite(control.point_in_world, field + ".point_in_world");
     for (int axis = 0; axis < 3; ++axis) {
       const double sigma = control.sigma_m[axis];
-      if (!(sigma == 0.0 || sigma >= kMinSigma)) {
+      if (!(sigma == 0.0 || sigma >= kSmallestSigma)) {
         throw InvalidArgumentError(
             fmt::format("{}.sigma_m[{}]", field, axis),
-            fmt::format("0 (fixed), >= {:g} (weighted) or kFreeAxis", kMinSigma),
+            fmt::format("0 (fixed), >= {:g} (weighted) or kFreeAxis", kSmallestSigma),
             fmt::format("{}", sigma));
       }
     }
@@ -179,7 +167,7 @@ void AdjustmentModel::CheckObservations() const {
     if (a == b)
       throw InvalidArgumentError(field + ".point_b", "a point other than point_a", d.point_b);
     CheckPositive(d.distance_m, field + ".distance_m");
-    CheckSigma(d.sigma_m, field + ".sigma_m");
+    RequireSigma(d.sigma_m, field + ".sigma_m");
   }
 }
 
@@ -204,8 +192,8 @@ void AdjustmentModel::TakeStations() {
                                  t.target_id);
     }
     CheckFinite(Eigen::Vector2d(t.direction_rad, t.zenith_angle_rad), field + ".direction_rad");
-    CheckSigma(t.sigma_direction_rad, field + ".sigma_direction_rad");
-    CheckSigma(t.sigma_zenith_rad, field + ".sigma_zenith_rad");
+    RequireSigma(t.sigma_direction_rad, field + ".sigma_direction_rad");
+    RequireSigma(t.sigma_zenith_rad, field + ".sigma_zenith_rad");
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/sigma.h"
 #include "rtcal/geo/site_frame.h"
 #include "rtcal/io/surface_fields.h"
 #include "rtcal/io/yaml_field.h"
@@ -53,7 +54,9 @@ geo::Geodetic ReadSite(const Field& site) {
 double ReadImageSigma(const Field& sigma, bool pixels) {
   if (!pixels) {
     const double value = sigma.Length();
-    if (!(value > 0)) sigma["value"].Fail("must be > 0");
+    if (!(value >= kSmallestSigma)) {
+      sigma["value"].Fail(fmt::format("must be at least {:g} m", kSmallestSigma));
+    }
     return value;
   }
   sigma.OnlyKeys({"value", "unit"});
@@ -157,7 +160,9 @@ std::vector<adjust::DistanceObservation> ReadDistances(const Field& list) {
     distance.distance_m = d["distance"].Length();
     if (!(distance.distance_m > 0)) d["distance"]["value"].Fail("must be > 0");
     distance.sigma_m = d["sigma"].Length();
-    if (!(distance.sigma_m > 0)) d["sigma"]["value"].Fail("must be > 0");
+    if (!(distance.sigma_m >= kSmallestSigma)) {
+      d["sigma"]["value"].Fail(fmt::format("must be at least {:g} m", kSmallestSigma));
+    }
     distances.push_back(distance);
   }
   return distances;

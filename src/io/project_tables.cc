@@ -8,6 +8,7 @@
 #include <fmt/ranges.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/sigma.h"
 #include "rtcal/io/text_table.h"
 
 namespace rtcal::io {
@@ -88,8 +89,9 @@ double ControlSigma(const TextTable& table, const TextTable::Row& row, const Uni
   if (text == "free" || text == "-") return kFreeAxis;
   if (text == "fixed") return 0.0;
   const double sigma = table.Number(row, column.index) * column.factor;
-  if (sigma < 0) {
-    throw InputError(fmt::format("sigma must be >= 0, 'fixed' or 'free', got {}", text),
+  if (sigma < 0 || (sigma > 0 && sigma < kSmallestSigma)) {
+    throw InputError(fmt::format("sigma must be 0, at least {:g} m, 'fixed' or 'free', got {}",
+                                 kSmallestSigma, text),
                      table.Where(row, column.index));
   }
   return sigma;
@@ -120,8 +122,11 @@ std::vector<ImagePointRecord> ReadImageMeasurements(const std::filesystem::path&
     record.xy = {table.Number(row, x.index) * x.factor, table.Number(row, y.index) * y.factor};
     if (table.HasValue(row, sigma.index)) {
       const double s = table.Number(row, sigma.index) * sigma.factor;
-      if (!(s > 0)) {
-        throw InputError(fmt::format("sigma must be > 0, got {}", s / sigma.factor),
+      // Pixels become metres through the pixel pitch later, where the adjustment checks them.
+      if (!(s > 0) || (!pixels && s < kSmallestSigma)) {
+        throw InputError(fmt::format("sigma must be {}, got {}",
+                                     pixels ? "> 0" : fmt::format(">= {:g} m", kSmallestSigma),
+                                     s / sigma.factor),
                          table.Where(row, sigma.index));
       }
       record.sigma = s;

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/sigma.h"
 
 #include "orient/least_squares.h"
 
@@ -217,7 +218,7 @@ ControlSets SortControl(const AbsoluteOrientationProblem& problem) {
     const bool height = c.kind != ControlKind::kPlan;
     for (int axis = 0; axis < 3; ++axis) {
       if ((axis < 2 && plan) || (axis == 2 && height)) {
-        internal::CheckSigma(c.sigma_m(axis), fmt::format("control[{}].sigma_m({})", i, axis));
+        RequireSigma(c.sigma_m(axis), fmt::format("control[{}].sigma_m({})", i, axis));
       }
     }
     if (plan) {
@@ -236,7 +237,7 @@ ControlSets SortControl(const AbsoluteOrientationProblem& problem) {
   sets.levelled.resize(problem.levelling.size());
   for (std::size_t k = 0; k < problem.levelling.size(); ++k) {
     const LevellingPlane& plane = problem.levelling[k];
-    internal::CheckSigma(plane.sigma_m, fmt::format("levelling[{}].sigma_m", k));
+    RequireSigma(plane.sigma_m, fmt::format("levelling[{}].sigma_m", k));
     std::vector<Eigen::Vector3d>& points = sets.levelled[k];
     for (std::size_t j = 0; j < plane.ids.size(); ++j) {
       points.push_back(sets.Find(plane.ids[j], fmt::format("levelling[{}].ids[{}]", k, j)));
@@ -249,7 +250,7 @@ ControlSets SortControl(const AbsoluteOrientationProblem& problem) {
   }
   for (std::size_t i = 0; i < problem.distances.size(); ++i) {
     const MeasuredDistance& d = problem.distances[i];
-    internal::CheckSigma(d.sigma_m, fmt::format("distances[{}].sigma_m", i));
+    RequireSigma(d.sigma_m, fmt::format("distances[{}].sigma_m", i));
     if (!(d.distance_m > 0.0)) {
       throw InvalidArgumentError(fmt::format("distances[{}].distance_m", i), "> 0 m (zero scale)",
                                  fmt::format("{}", d.distance_m));

@@ -9,11 +9,19 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/geometry.h"
+#include "rtcal/core/sigma.h"
 #include "rtcal/core/units.h"
 
 #include "orient/least_squares.h"
 
 namespace rtcal::orient {
+namespace {
+
+std::string RayName(const std::vector<IntersectionRay>& rays, std::size_t i) {
+  return rays[i].label.empty() ? fmt::format("rays[{}]", i) : rays[i].label;
+}
+
+}  // namespace
 
 IntersectionResult IntersectPoint(const std::vector<IntersectionRay>& rays,
                                   const IntersectionOptions& options) {
@@ -25,10 +33,10 @@ IntersectionResult IntersectPoint(const std::vector<IntersectionRay>& rays,
   std::vector<Eigen::Vector3d> centres;
   std::vector<Eigen::Vector3d> directions;
   for (std::size_t i = 0; i < rays.size(); ++i) {
-    internal::CheckSigma(rays[i].image.sigma_m, fmt::format("rays[{}].image.sigma_m", i));
+    RequireSigma(rays[i].image.sigma_m, RayName(rays, i) + " image point sigma_m");
     const camera::RayResult ray = rays[i].camera.CamFromImage(rays[i].image.point_in_image_m);
     if (!ray.ok()) {
-      throw GeometryError(fmt::format("rays[{}]: the image point has no ray ({})", i,
+      throw GeometryError(fmt::format("{}: the image point has no ray ({})", RayName(rays, i),
                                       camera::UndistortStatusName(ray.status)));
     }
     centres.push_back(rays[i].cam_from_world.OriginOfBInA());
@@ -54,7 +62,8 @@ IntersectionResult IntersectPoint(const std::vector<IntersectionRay>& rays,
   ceres::Problem problem;
   for (std::size_t i = 0; i < rays.size(); ++i) {
     if (!((rays[i].cam_from_world * point_in_world).z() > 0.0)) {
-      throw GeometryError(fmt::format("the intersected point lies behind camera of rays[{}]", i));
+      throw GeometryError(
+          fmt::format("the intersected point lies behind the camera of {}", RayName(rays, i)));
     }
     problem.AddResidualBlock(internal::CollinearityError::Create(rays[i].camera, rays[i].image),
                              nullptr, rotations[i].coeffs().data(), centres[i].data(),

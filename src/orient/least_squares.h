@@ -19,6 +19,7 @@
 #include "rtcal/camera/collinearity_model.h"
 #include "rtcal/core/dependency_logging.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/sigma.h"
 #include "rtcal/core/statistics.h"
 #include "rtcal/orient/image_observation.h"
 
@@ -78,12 +79,6 @@ inline bool IsCollinear(const std::vector<Eigen::Vector3d>& points) {
   for (const Eigen::Vector3d& p : points) scatter += (p - mean) * (p - mean).transpose();
   const Eigen::Vector3d singular = Eigen::JacobiSVD<Eigen::Matrix3d>(scatter).singularValues();
   return !(singular(1) > kCollinearRatio * kCollinearRatio * singular(0));
-}
-
-inline void CheckSigma(double sigma, const std::string& name) {
-  if (!(sigma > 0.0) || !std::isfinite(sigma)) {
-    throw InvalidArgumentError(name, "> 0 and finite", fmt::format("{}", sigma));
-  }
 }
 
 // Solves `problem` to rounding level and fills the summary's solver part.

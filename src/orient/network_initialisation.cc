@@ -134,7 +134,7 @@ NetworkInitialisation InitialiseNetwork(const std::vector<NetworkImage>& images,
       const auto pose = result.cam_from_world.find(image.id);
       if (pose == result.cam_from_world.end()) continue;
       for (const ImageMeasurement& m : image.measurements) {
-        rays[m.point_id].push_back({image.camera, pose->second, m.image});
+        rays[m.point_id].push_back({image.camera, pose->second, m.image, "image " + image.id});
       }
     }
     for (const NetworkImage& image : images) {

@@ -14,6 +14,7 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/geometry.h"
+#include "rtcal/core/sigma.h"
 #include "rtcal/orient/intersection.h"
 
 #include "orient/least_squares.h"
@@ -63,8 +64,8 @@ RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left
   std::vector<cv::Point2d> left_points;
   std::vector<cv::Point2d> right_points;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    internal::CheckSigma(pairs[i].left.sigma_m, fmt::format("pairs[{}].left.sigma_m", i));
-    internal::CheckSigma(pairs[i].right.sigma_m, fmt::format("pairs[{}].right.sigma_m", i));
+    RequireSigma(pairs[i].left.sigma_m, fmt::format("pairs[{}].left.sigma_m", i));
+    RequireSigma(pairs[i].right.sigma_m, fmt::format("pairs[{}].right.sigma_m", i));
     const camera::RayResult left = left_camera.CamFromImage(pairs[i].left.point_in_image_m);
     const camera::RayResult right = right_camera.CamFromImage(pairs[i].right.point_in_image_m);
     if (!left.ok() || !right.ok()) {
@@ -132,8 +133,8 @@ RelativeOrientationResult OrientRelatively(const camera::CollinearityModel& left
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       if (!candidates[i]) continue;
       try {
-        points[i] = IntersectPoint({{left_camera, Rigid3d{}, pairs[i].left},
-                                    {right_camera, start_right, pairs[i].right}},
+        points[i] = IntersectPoint({{left_camera, Rigid3d{}, pairs[i].left, "left image"},
+                                    {right_camera, start_right, pairs[i].right, "right image"}},
                                    start_options)
                         .point_in_world;
       } catch (const GeometryError&) {

@@ -13,6 +13,7 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/sigma.h"
 
 #include "orient/least_squares.h"
 
@@ -121,7 +122,7 @@ ResectionResult Resect(const camera::CollinearityModel& camera,
   std::vector<cv::Point3d> object_points;
   std::vector<cv::Point2d> normalised_points;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    internal::CheckSigma(points[i].image.sigma_m, fmt::format("points[{}].image.sigma_m", i));
+    RequireSigma(points[i].image.sigma_m, fmt::format("points[{}].image.sigma_m", i));
     const camera::RayResult ray = camera.CamFromImage(points[i].image.point_in_image_m);
     if (!ray.ok()) {
       throw GeometryError(fmt::format("points[{}] ('{}'): the image point has no ray ({})", i,

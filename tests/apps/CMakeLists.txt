@@ -70,7 +70,7 @@ rtcal_expect_exit(rtcal_ba.project_ohio40 EXIT 0
   COMMAND ${ba} ${PROJECT_SOURCE_DIR}/calib/ohio40/project.yaml --quiet --force
           --output ${CMAKE_CURRENT_BINARY_DIR}/ohio40)
 foreach(case missing_file malformed_row unknown_camera point_in_one_image no_datum gross_blunder
-             mixed_units unknown_fiducial far_control output_holds_inputs output_exists)
+             mixed_units unknown_fiducial far_control tiny_sigma output_holds_inputs output_exists)
   add_test(NAME "apps/rtcal_ba.project_${case}"
            COMMAND ${CMAKE_COMMAND} -DBA=$<TARGET_FILE:rtcal_ba> -DSOURCE=${PROJECT_SOURCE_DIR}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/project_${case} -DCASE=${case}

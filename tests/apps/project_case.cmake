@@ -93,6 +93,12 @@ elseif(CASE STREQUAL "far_control")
   edit(control.csv "\n1,-0\\.8304000000000009," "\n1,1e200,")
   set(exit 4)
   set(expect "solve error: least-squares refinement failed")
+elseif(CASE STREQUAL "tiny_sigma")
+  # A control sigma of 1e-300 m: its weight overflows (the absolute orientation "converged" at a
+  # cost of NaN); refused where it is read.
+  edit(control.csv "\n1,(-0\\.8304000000000009,[^\n]*),0\\.001,control" "\n1,\\1,1e-300,control")
+  set(exit 3)
+  set(expect "sigma must be 0, at least 1e-12 m, 'fixed' or 'free', got 1e-300 \\(.*control\\.csv: line 3, column 7, field sz_m")
 elseif(CASE STREQUAL "output_holds_inputs")
   # --force onto the directory that holds the project: refused, every input left as it was.
   set(output "${WORK}/calib")

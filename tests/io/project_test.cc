@@ -487,6 +487,9 @@ struct BadCase {
   int line;                // expected location line (0: any)
 };
 
+// gtest names a parameter by its bytes (pointer values among them) unless told.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
 class ProjectBadInputTest : public ProjectTest, public ::testing::WithParamInterface<BadCase> {};
 
 TEST_P(ProjectBadInputTest, NamesFileLineAndField) {
@@ -514,29 +517,31 @@ TEST_P(ProjectBadInputTest, NamesFileLineAndField) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, ProjectBadInputTest,
-    ::testing::Values(BadCase{"unknown camera", "project.yaml", "camera: ff", "camera: nikon",
-                              "names camera 'nikon'", "project.yaml", 0},
-                      BadCase{"missing measurement file", "project.yaml", "measurements: img1.csv",
-                              "measurements: nowhere.csv", "cannot open the measurement file",
-                              "nowhere.csv", 0},
-                      BadCase{"malformed row", "img0.csv", "\n2,", "\n2,abc", "not a finite number",
-                              "img0.csv", 4},
-                      BadCase{"point in one image only", "img2.csv", "\n5,", "\n6,",
-                              "measured in image 'img2' only", "img2.csv", 7},
-                      BadCase{"point measured twice", "img1.csv", "\n2,", "\n1,", "measured twice",
-                              "img1.csv", 4},
-                      BadCase{"unknown key", "project.yaml", "rtcal_project: 1",
-                              "rtcal_project: 1\nfocal: 3", "not a known field", "project.yaml", 3},
-                      BadCase{"schema version", "project.yaml", "rtcal_project: 1",
-                              "rtcal_project: 2", "must be 1", "project.yaml", 2},
-                      BadCase{"negative control sigma", "control.csv", "fixed,fixed,fixed",
-                              "-1,fixed,fixed", "sigma must be >= 0", "control.csv", 0},
-                      BadCase{"distance to nothing", "project.yaml", "to: 5", "to: 99",
-                              "names point '99'", "project.yaml", 0},
-                      BadCase{"pixel unit on a plate", "img0.csv", "x_mm", "x_px",
-                              "is not a length unit", "img0.csv", 2},
-                      BadCase{"no sigma", "project.yaml", "sigma: {value: 0.05, unit: px}",
-                              "sigma: {value: 0, unit: px}", "must be > 0", "project.yaml", 0}),
+    ::testing::Values(
+        BadCase{"unknown camera", "project.yaml", "camera: ff", "camera: nikon",
+                "names camera 'nikon'", "project.yaml", 0},
+        BadCase{"missing measurement file", "project.yaml", "measurements: img1.csv",
+                "measurements: nowhere.csv", "cannot open the measurement file", "nowhere.csv", 0},
+        BadCase{"malformed row", "img0.csv", "\n2,", "\n2,abc", "not a finite number", "img0.csv",
+                4},
+        BadCase{"point in one image only", "img2.csv", "\n5,", "\n6,",
+                "measured in image 'img2' only", "img2.csv", 7},
+        BadCase{"point measured twice", "img1.csv", "\n2,", "\n1,", "measured twice", "img1.csv",
+                4},
+        BadCase{"unknown key", "project.yaml", "rtcal_project: 1", "rtcal_project: 1\nfocal: 3",
+                "not a known field", "project.yaml", 3},
+        BadCase{"schema version", "project.yaml", "rtcal_project: 1", "rtcal_project: 2",
+                "must be 1", "project.yaml", 2},
+        BadCase{"negative control sigma", "control.csv", "fixed,fixed,fixed", "-1,fixed,fixed",
+                "sigma must be 0, at least 1e-12 m", "control.csv", 0},
+        BadCase{"tiny control sigma", "control.csv", "fixed,fixed,fixed", "1e-300,fixed,fixed",
+                "sigma must be 0, at least 1e-12 m", "control.csv", 0},
+        BadCase{"distance to nothing", "project.yaml", "to: 5", "to: 99", "names point '99'",
+                "project.yaml", 0},
+        BadCase{"pixel unit on a plate", "img0.csv", "x_mm", "x_px", "is not a length unit",
+                "img0.csv", 2},
+        BadCase{"no sigma", "project.yaml", "sigma: {value: 0.05, unit: px}",
+                "sigma: {value: 0, unit: px}", "must be > 0", "project.yaml", 0}),
     [](const ::testing::TestParamInfo<BadCase>& case_info) {
       std::string name = case_info.param.name;
       for (char& ch : name)

@@ -29,7 +29,7 @@ std::vector<IntersectionRay> Rays(const std::vector<Rigid3d>& cameras, const Eig
   for (const Rigid3d& cam_from_world : cameras) {
     Eigen::Vector2d xy = Project(TestCamera(), cam_from_world, point);
     if (rng != nullptr) xy += Eigen::Vector2d(noise(*rng), noise(*rng));
-    rays.push_back({TestCamera(), cam_from_world, {xy, sigma_m}});
+    rays.push_back({TestCamera(), cam_from_world, {xy, sigma_m}, ""});
   }
   return rays;
 }
@@ -91,10 +91,30 @@ TEST(IntersectPoint, OneRayIsAnError) {
       ::testing::ThrowsMessage<GeometryError>(HasSubstr("at least 2 rays")));
 }
 
+// A camera turned away from the point: the message names its ray by label, as the network
+// initialisation labels them (the image), not by its place in the list.
+TEST(IntersectPoint, APointBehindACameraNamesItsRay) {
+  std::vector<IntersectionRay> rays = Rays(ThreeStations(), {0.0, 0.0, 3.0}, 1e-6, nullptr);
+  const char* labels[] = {"image A", "image B", "image C"};
+  for (std::size_t i = 0; i < rays.size(); ++i) rays[i].label = labels[i];
+  rays[2].cam_from_world.rotation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY())) *
+      rays[2].cam_from_world.rotation;
+  rays[2].cam_from_world.translation =
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()) * rays[2].cam_from_world.translation;
+  EXPECT_THAT([&] { IntersectPoint(rays); },
+              ::testing::ThrowsMessage<GeometryError>(
+                  ::testing::ContainsRegex("behind the camera of image [ABC]")));
+}
+
 TEST(IntersectPoint, NonPositiveSigmaIsAnError) {
   std::vector<IntersectionRay> rays = Rays(ThreeStations(), {0.0, 0.0, 3.0}, 1e-6, nullptr);
   rays[1].image.sigma_m = 0.0;
   EXPECT_THROW(IntersectPoint(rays), InvalidArgumentError);
+  // Positive but below a picometre: its weight would overflow the normal equations.
+  rays[1].image.sigma_m = 1e-300;
+  EXPECT_THAT([&] { IntersectPoint(rays); },
+              ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("at least 1e-12")));
 }
 
 }  // namespace

@@ -21,6 +21,8 @@ struct IntersectionRay {
   camera::CollinearityModel camera;  ///< Interior orientation and distortion.
   Rigid3d cam_from_world;            ///< Exterior orientation (world → camera).
   ImagePoint image;                  ///< The measured image point.
+  /// What the messages call the ray ("image left"); empty: its place, "rays[i]".
+  std::string label;
 };
 
 /// Controls of `IntersectPoint`.
