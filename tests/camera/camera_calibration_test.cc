@@ -126,6 +126,9 @@ std::string BadFileName(const ::testing::TestParamInfo<BadFile>& param_info) {
   return param_info.param.name;
 }
 
+// gtest names a parameter by its bytes (pointer values among them) unless told.
+void PrintTo(const BadFile& file, std::ostream* os) { *os << file.name; }
+
 class BadCalibrationFile : public ::testing::TestWithParam<BadFile> {};
 
 TEST_P(BadCalibrationFile, GivesTheDocumentedInputError) {

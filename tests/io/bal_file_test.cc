@@ -246,6 +246,9 @@ struct PublishedProblem {
   double initial_cost;  ///< ½Σr² as the README prints it, 7 significant digits.
 };
 
+// gtest names a parameter by its bytes (pointer values among them) unless told.
+void PrintTo(const PublishedProblem& problem, std::ostream* os) { *os << problem.file; }
+
 class PublishedBalProblem : public ::testing::TestWithParam<PublishedProblem> {};
 
 TEST_P(PublishedBalProblem, HasTheReadmesSizesAndInitialCost) {

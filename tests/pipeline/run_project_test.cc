@@ -13,6 +13,11 @@
 
 #include "../adjust/simulated_network.h"
 
+namespace rtcal::io {
+// gtest names a parameter by its bytes unless told (found by argument-dependent lookup here).
+void PrintTo(MeasurementFrame frame, std::ostream* os) { *os << MeasurementFrameName(frame); }
+}  // namespace rtcal::io
+
 namespace rtcal::pipeline {
 namespace {
 

@@ -40,6 +40,9 @@ struct Case {
   DishScenario scenario;
 };
 
+// gtest names a parameter by its bytes (pointer values among them) unless told.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 class SyntheticParaboloid : public ::testing::TestWithParam<Case> {};
 
 TEST_P(SyntheticParaboloid, RecoversParametersWithinPredictedErrors) {
