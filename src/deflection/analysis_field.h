@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "rtcal/core/significance.h"
 #include "rtcal/deflection/epoch_set.h"
 #include "rtcal/io/yaml_field.h"
 #include "rtcal/io/yaml_writer.h"
@@ -14,9 +15,10 @@ namespace rtcal::deflection {
 inline AnalysisSettings ReadAnalysisSettings(const io::Field& analysis, AnalysisSettings fallback) {
   analysis.OnlyKeys({"alpha", "data_snooping"});
   if (analysis.Has("alpha")) {
-    fallback.alpha = analysis["alpha"].Positive();
-    if (fallback.alpha >= 0.5) {
-      analysis["alpha"].Fail(fmt::format("must be < 0.5, got {}", fallback.alpha));
+    fallback.alpha = analysis["alpha"].Number();
+    if (!IsSignificanceLevel(fallback.alpha)) {
+      analysis["alpha"].Fail(
+          fmt::format("must be {}, got {}", SignificanceLevelDomain(), fallback.alpha));
     }
   }
   fallback.data_snooping = analysis.BoolOr("data_snooping", fallback.data_snooping);

@@ -9,6 +9,7 @@
 #include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/sigma.h"
+#include "rtcal/core/significance.h"
 #include "rtcal/geo/site_frame.h"
 #include "rtcal/io/surface_fields.h"
 #include "rtcal/io/yaml_field.h"
@@ -168,11 +169,14 @@ std::vector<adjust::DistanceObservation> ReadDistances(const Field& list) {
   return distances;
 }
 
-// `key` of `section`, when given, into `value`: a number > 0 and < `bound` (a probability).
+// `key` of `section`, when given, into `value`: a probability in [1e-12, `bound`)
+// (core/significance.h).
 void ReadBelow(const Field& section, const char* key, double bound, double& value) {
   if (!section.Has(key)) return;
-  value = section[key].Positive();
-  if (value >= bound) section[key].Fail(fmt::format("must be < {}", bound));
+  value = section[key].Number();
+  if (!IsSignificanceLevel(value, bound)) {
+    section[key].Fail("must be " + SignificanceLevelDomain(bound));
+  }
 }
 
 // `key` of `section`, when given, into `value`: a count >= 1.

@@ -1,5 +1,7 @@
 #include "rtcal/io/surface_fields.h"
 
+#include "rtcal/core/significance.h"
+
 namespace rtcal::io {
 
 std::vector<std::string> WithSurfaceAnalysisKeys(std::vector<std::string> keys) {
@@ -97,7 +99,9 @@ SurfaceAnalysisFields ReadSurfaceAnalysisFields(const Field& section,
   if (section.Has("snooping_alpha")) {
     const Field alpha = section["snooping_alpha"];
     fit.snooping_alpha = alpha.Number();
-    if (!(fit.snooping_alpha >= 0 && fit.snooping_alpha < 1)) alpha.Fail("must be in [0, 1)");
+    if (!(fit.snooping_alpha == 0 || IsSignificanceLevel(fit.snooping_alpha))) {
+      alpha.Fail("must be 0 (no snooping) or " + SignificanceLevelDomain());
+    }
   }
   if (section.Has("taper")) {
     const Field t = section["taper"];

@@ -10,6 +10,7 @@
 #include "rtcal/camera/camera_calibration.h"
 #include "rtcal/capture/exposure_log.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/significance.h"
 #include "rtcal/core/units.h"
 #include "rtcal/io/text_table.h"
 #include "rtcal/io/yaml_field.h"
@@ -321,7 +322,10 @@ RangeJob ReadRangeFile(const fs::path& path) {
     const Field e = root["evaluation"];
     e.OnlyKeys({"significance_level", "time_offset_s"});
     job.evaluation.significance_level =
-        e.PositiveOr("significance_level", job.evaluation.significance_level);
+        e.NumberOr("significance_level", job.evaluation.significance_level);
+    if (!IsSignificanceLevel(job.evaluation.significance_level)) {
+      e["significance_level"].Fail("must be " + SignificanceLevelDomain());
+    }
     job.evaluation.time_offset_s = e.NumberOr("time_offset_s", job.evaluation.time_offset_s);
   }
   if (root.Has("truth")) job.truth = ReadTruth(Beside(path, root["truth"].String()));

@@ -534,6 +534,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "must be 1", "project.yaml", 2},
         BadCase{"negative control sigma", "control.csv", "fixed,fixed,fixed", "-1,fixed,fixed",
                 "sigma must be 0, at least 1e-12 m", "control.csv", 0},
+        BadCase{"snooping level too small", "project.yaml", "alpha: 0.0001", "alpha: 1e-300",
+                "must be in [1e-12, 0.5)", "project.yaml", 0},
         BadCase{"tiny control sigma", "control.csv", "fixed,fixed,fixed", "1e-300,fixed,fixed",
                 "sigma must be 0, at least 1e-12 m", "control.csv", 0},
         BadCase{"distance to nothing", "project.yaml", "to: 5", "to: 99", "names point '99'",

@@ -85,7 +85,12 @@ TEST_F(BadSurfaceJob, EveryProblemNamesItsFieldAndLine) {
   EXPECT_THAT(e.what(), HasSubstr("focal length > 0"));
 
   e = ErrorFor(std::string(kMinimal) + "snooping_alpha: 2\n");
-  EXPECT_THAT(e.what(), HasSubstr("snooping_alpha must be in [0, 1)"));
+  EXPECT_THAT(e.what(), HasSubstr("snooping_alpha must be 0 (no snooping) or in [1e-12, 0.5)"));
+  // Positive but too small for a critical value: refused here, not after the fit as
+  // "probability must be in (0, 1), got 1".
+  e = ErrorFor(std::string(kMinimal) + "snooping_alpha: 1e-300\n");
+  EXPECT_THAT(e.what(), HasSubstr("snooping_alpha must be 0 (no snooping) or in [1e-12, 0.5)"));
+  EXPECT_EQ(e.location().field, "snooping_alpha");
 
   e = ErrorFor(std::string(kMinimal) + "construction_axes: {kind: given, vertex: [1, 2]}\n");
   EXPECT_THAT(e.what(), HasSubstr("construction_axes.vertex must be a list of 3 numbers"));
