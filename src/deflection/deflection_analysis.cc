@@ -75,7 +75,7 @@ void ScreenForBlunders(io::Project& project, double alpha, pipeline::ProjectRun&
 // standardised residual beyond the family-wise critical value, with the largest; the points its
 // blunders left without a displacement.
 void WarnAbout(const EpochSummary& summary, const pipeline::ProjectRun& run, double alpha,
-               std::vector<std::string>& warnings) {
+               const adjust::DataSnoopingOptions& snooping, std::vector<std::string>& warnings) {
   for (const std::string& warning : run.warnings) {
     warnings.push_back(fmt::format("epoch {}: {}", summary.id, warning));
   }
@@ -94,8 +94,11 @@ void WarnAbout(const EpochSummary& summary, const pipeline::ProjectRun& run, dou
   } else if (worst && std::abs(worst->standardised) > critical) {
     warnings.push_back(fmt::format(
         "epoch {}: {} beyond the family-wise critical value {:.2f} at α = {}: a blunder left in "
-        "the adjustment (data snooping is off)",
-        summary.id, largest, critical, alpha));
+        "the adjustment ({})",
+        summary.id, largest, critical, alpha,
+        snooping.enabled
+            ? fmt::format("the project's own data snooping at α0 = {:g} kept it", snooping.alpha)
+            : std::string("data snooping is off")));
   }
   if (!summary.dropped_points.empty()) {
     warnings.push_back(fmt::format("epoch {}: no displacement of {} (blunders removed)", summary.id,
@@ -334,7 +337,8 @@ DeflectionAnalysis AnalyseDeflection(const EpochSet& set, const DeflectionOption
       if (!c.control.check_only && !dropped) work[k].control_ids.push_back(id);
     }
     TimeEpoch(epoch, set, summary);
-    WarnAbout(summary, work[k].run, set.analysis.alpha, analysis.warnings);
+    WarnAbout(summary, work[k].run, set.analysis.alpha, work[k].adjustment.data_snooping,
+              analysis.warnings);
     analysis.epochs.push_back(std::move(summary));
     CheckPlugs(epoch, work[k].run, set.analysis.alpha, analysis.plugs);
     if (!step("adjusted epoch " + epoch.id)) return analysis;

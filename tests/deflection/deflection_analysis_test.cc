@@ -144,6 +144,18 @@ TEST(DeflectionAnalysis, ABlunderInOneEpochIsRemovedNotReportedAsADisplacement) 
   EXPECT_NE(blind.warnings.front().find("beyond the family-wise critical value"),
             std::string::npos);
   EXPECT_NE(blind.warnings.front().find(blundered), std::string::npos) << blind.warnings.front();
+
+  // A project that snoops itself keeps its level; one too strict for this blunder (|w| 6.6
+  // against 6.8 at 1e-11) leaves it, and the warning says whose level that was.
+  EpochSet strict = wing.set;
+  strict.epochs[1].project.adjustment.data_snooping.enabled = true;
+  strict.epochs[1].project.adjustment.data_snooping.alpha = 1e-11;
+  const DeflectionAnalysis own = AnalyseDeflection(strict);
+  EXPECT_TRUE(own.epochs[1].removed.empty());
+  ASSERT_EQ(own.warnings.size(), 1u);
+  EXPECT_NE(own.warnings.front().find("the project's own data snooping at α0 = 1e-11 kept it"),
+            std::string::npos)
+      << own.warnings.front();
 }
 
 // The bundled example: the plugs' heights within their predicted precision.
