@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <set>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -92,17 +93,27 @@ std::vector<Start> CandidateStarts(const std::vector<cv::Point3d>& object_points
   solve(object, image, cv::SOLVEPNP_SQPNP);
   solve(object, image, cv::SOLVEPNP_EPNP);
   const int n = static_cast<int>(object.size());
-  std::vector<std::array<int, 3>> subsets;
-  for (int a = 0; a < n; ++a) {
-    for (int b = a + 1; b < n; ++b) {
-      for (int c = b + 1; c < n; ++c) subsets.push_back({a, b, c});
-    }
-  }
+  // At most kMaxSubsets three-point subsets: every one for a few points, otherwise distinct ones
+  // drawn at random (seeded: a resection is reproducible). Listing every triple first costs
+  // n³/6: 1.3e9 of them for an image of 2,000 points.
   constexpr std::size_t kMaxSubsets = 40;
-  if (subsets.size() > kMaxSubsets) {
-    std::mt19937 random(20261217);  // seeded: a resection is reproducible
-    std::shuffle(subsets.begin(), subsets.end(), random);
-    subsets.resize(kMaxSubsets);
+  std::vector<std::array<int, 3>> subsets;
+  if (static_cast<double>(n) * (n - 1) * (n - 2) / 6.0 <= kMaxSubsets) {
+    for (int a = 0; a < n; ++a) {
+      for (int b = a + 1; b < n; ++b) {
+        for (int c = b + 1; c < n; ++c) subsets.push_back({a, b, c});
+      }
+    }
+  } else {
+    std::mt19937 random(20261217);
+    std::uniform_int_distribution<int> pick(0, n - 1);
+    std::set<std::array<int, 3>> drawn;
+    while (drawn.size() < kMaxSubsets) {
+      std::array<int, 3> subset{pick(random), pick(random), pick(random)};
+      std::sort(subset.begin(), subset.end());
+      if (subset[0] != subset[1] && subset[1] != subset[2]) drawn.insert(subset);
+    }
+    subsets.assign(drawn.begin(), drawn.end());
   }
   for (const auto& [a, b, c] : subsets) {
     solve({object[a], object[b], object[c]}, {image[a], image[b], image[c]}, cv::SOLVEPNP_AP3P);

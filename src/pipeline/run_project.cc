@@ -229,8 +229,8 @@ orient::ControlPoint StartControl(const adjust::ControlPoint& c, bool* usable) {
 // Stage 2: start values of every image and point. The initialisation works from the fully
 // controlled points; when it can only build a model frame (the 1959 case: rim levelling, a
 // taped distance and plan control), the model is taken into the world by an absolute
-// orientation from whatever partial control and distances the project has.
-void InitialOrientation(const io::Project& project,
+// orientation from whatever partial control and distances the project has. False: cancelled.
+bool InitialOrientation(const io::Project& project,
                         const std::vector<adjust::ImagePointObservation>& observations,
                         ProjectRun& run, const Reporter& reporter) {
   std::map<std::string, camera::CollinearityModel> models;
@@ -251,8 +251,9 @@ void InitialOrientation(const io::Project& project,
     if (!c.control.check_only && s.x() != kFreeAxis && s.y() != kFreeAxis && s.z() != kFreeAxis)
       full_control.push_back({c.control.point_id, c.control.point_in_world});
   }
-  run.initialisation = orient::InitialiseNetwork(images, full_control);
+  run.initialisation = orient::InitialiseNetwork(images, full_control, reporter);
   auto& start = run.initialisation;
+  if (start.cancelled) return false;
   if (!start.undetermined.empty()) {
     std::string list;
     for (const auto& u : start.undetermined) {
@@ -264,7 +265,7 @@ void InitialOrientation(const io::Project& project,
         fmt::format("the initial orientation could not determine {} image(s) or point(s):{}",
                     start.undetermined.size(), list));
   }
-  if (!start.model_frame_only) return;
+  if (!start.model_frame_only) return true;
 
   bool any_control = false;
   orient::AbsoluteOrientationProblem problem;
@@ -286,7 +287,7 @@ void InitialOrientation(const io::Project& project,
            "no control or distance reaches the model: the start values stay in the relative "
            "orientation's model frame");
     }
-    return;
+    return true;
   }
   // Which side of a levelled plane is up, when no full control says it: the side the cameras
   // are on (a reflector is photographed from in front of its concave side).
@@ -314,6 +315,7 @@ void InitialOrientation(const io::Project& project,
   for (auto& [id, point] : start.points_in_world) point = world_from_model * point;
   for (auto& [id, pose] : start.cam_from_world) pose = world_from_model.MapPose(pose);
   start.model_frame_only = false;
+  return true;
 }
 
 adjust::Network BuildNetwork(const io::Project& project,
@@ -398,7 +400,7 @@ bool RunStages(const io::Project& input, const Reporter& reporter, ProjectRun& r
   }
 
   if (!BeginStage(reporter, 1, "initial orientation")) return false;
-  InitialOrientation(project, observations, run, reporter);
+  if (!InitialOrientation(project, observations, run, reporter)) return false;
   run.network = BuildNetwork(project, std::move(observations), run.initialisation);
 
   if (!BeginStage(reporter, 2, "bundle adjustment")) return false;

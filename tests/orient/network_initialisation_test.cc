@@ -1,5 +1,6 @@
 #include "rtcal/orient/network_initialisation.h"
 
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -8,12 +9,16 @@
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/progress.h"
+#include "rtcal/core/units.h"
+#include "rtcal/orient/absolute_orientation.h"
 
 #include "orient_scene.h"
 
 namespace rtcal::orient {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using testing::kNoiseFreeRelative;
 
@@ -92,6 +97,112 @@ TEST(InitialiseNetwork, WithoutControlTheModelFrameCarriesTheNetwork) {
   const double ratio = (start.points_in_world.at("p0") - start.points_in_world.at("p1")).norm() /
                        (start.points_in_world.at("p2") - start.points_in_world.at("p3")).norm();
   EXPECT_NEAR(ratio, truth_ratio, kNoiseFreeRelative * truth_ratio);
+}
+
+// `count` images on a horizontal ring round a shallow dish of points, each looking at its centre
+// from 55° elevation: every image sees every point, so every pair has the same common points.
+Network MakeRing(int count, int points, std::mt19937& rng) {
+  Network network;
+  network.points = testing::PointCloud(points, Eigen::Vector3d::Zero(), {4.0, 4.0, 0.5}, rng);
+  const double radius = 15.0 * std::cos(55.0 * kDegree);
+  const double height = 15.0 * std::sin(55.0 * kDegree);
+  for (int k = 0; k < count; ++k) {
+    const double azimuth = 2.0 * kPi * k / count;
+    network.poses.push_back(testing::LookAt(
+        {radius * std::cos(azimuth), radius * std::sin(azimuth), height}, Eigen::Vector3d::Zero()));
+    NetworkImage image{"img" + std::to_string(k), testing::TestCamera(), {}};
+    for (std::size_t i = 0; i < network.points.size(); ++i) {
+      image.measurements.push_back(
+          {"p" + std::to_string(i),
+           {testing::Project(image.camera, network.poses.back(), network.points[i]), 1e-6}});
+    }
+    network.images.push_back(image);
+  }
+  return network;
+}
+
+// Neighbours on a ring of 300 are 0.19 m apart at 15 m: their rays meet at 0.7°, under the
+// intersection's 1°, so a start from the first pair with the most common points (img0, img1)
+// intersected nothing and left 298 images undetermined.
+TEST(InitialiseNetwork, ARingWhoseImagesAllSeeEveryPointStartsFromAWidePair) {
+  std::mt19937 rng(53);
+  const Network network = MakeRing(300, 30, rng);
+  std::int64_t last_done = -1;
+  Reporter reporter;
+  reporter.OnProgress([&](const Progress& progress) {
+    EXPECT_EQ(progress.stage, "network initialisation");
+    EXPECT_GE(progress.done, last_done);
+    last_done = progress.done;
+    return ProgressAction::kContinue;
+  });
+  const NetworkInitialisation start = InitialiseNetwork(network.images, {}, reporter);
+  ASSERT_TRUE(start.undetermined.empty()) << start.undetermined.front().reason;
+  EXPECT_TRUE(start.model_frame_only);
+  EXPECT_EQ(last_done, 300);
+  // The model frame is the start pair's first camera, base 1: the pair is wide (trying the
+  // pairs by common points alone reaches img0–img6, 4° apart, within its six attempts).
+  // (The ring's symmetry puts two images at that distance from the first.)
+  int first = -1;
+  std::vector<int> at_unit_distance;
+  for (int k = 0; k < 300; ++k) {
+    const Rigid3d& pose = start.cam_from_world.at("img" + std::to_string(k));
+    if (pose.translation.norm() == 0.0) first = k;
+    if (std::abs(pose.OriginOfBInA().norm() - 1.0) < 1e-9) at_unit_distance.push_back(k);
+  }
+  ASSERT_GE(first, 0);
+  ASSERT_FALSE(at_unit_distance.empty());
+  for (const int k : at_unit_distance) {
+    const Eigen::Vector3d a = network.poses[first].OriginOfBInA();
+    const Eigen::Vector3d b = network.poses[k].OriginOfBInA();
+    EXPECT_GT(std::acos(a.normalized().dot(b.normalized())), 30.0 * kDegree) << first << " " << k;
+  }
+  // Up to a similarity, the start is the truth.
+  std::vector<Eigen::Vector3d> in_model;
+  std::vector<Eigen::Vector3d> truth;
+  for (std::size_t i = 0; i < network.points.size(); ++i) {
+    in_model.push_back(start.points_in_world.at("p" + std::to_string(i)));
+    truth.push_back(network.points[i]);
+  }
+  const Similarity3d world_from_model = SimilarityClosedForm(in_model, truth);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_LT((world_from_model * in_model[i] - truth[i]).norm(), kNoiseFreeRelative * 15.0);
+  }
+  for (int k = 0; k < 300; k += 37) {
+    const Rigid3d pose =
+        world_from_model.MapPose(start.cam_from_world.at("img" + std::to_string(k)));
+    EXPECT_LT((pose.OriginOfBInA() - network.poses[k].OriginOfBInA()).norm(),
+              kNoiseFreeRelative * 15.0);
+  }
+}
+
+TEST(InitialiseNetwork, ACancelStopsTheGrowth) {
+  std::mt19937 rng(54);
+  const Network network = MakeRing(40, 12, rng);
+  Reporter reporter;
+  reporter.OnProgress([](const Progress&) { return ProgressAction::kCancel; });
+  const NetworkInitialisation start = InitialiseNetwork(network.images, {}, reporter);
+  EXPECT_TRUE(start.cancelled);
+  EXPECT_EQ(start.cam_from_world.size(), 3u);  // the start pair and the first image resected
+}
+
+// Images taken from one centre share their points but have no base: every pair tried fails,
+// and the error names them.
+TEST(InitialiseNetwork, PairsWithoutABaseAreNamedWhenNoneCanBeOriented) {
+  std::mt19937 rng(55);
+  Network network = MakeNetwork(20, rng);
+  for (std::size_t k = 1; k < network.images.size(); ++k) {
+    const Rigid3d turned = Rigid3d::FromRotationAndCentre(
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * k, Eigen::Vector3d::UnitY())) *
+            network.poses[0].rotation,
+        network.poses[0].OriginOfBInA());
+    for (std::size_t i = 0; i < network.points.size(); ++i) {
+      network.images[k].measurements[i].image.point_in_image_m =
+          testing::Project(network.images[k].camera, turned, network.points[i]);
+    }
+  }
+  EXPECT_THAT([&] { InitialiseNetwork(network.images, {}); },
+              ::testing::ThrowsMessage<GeometryError>(
+                  AllOf(HasSubstr("none of the"), HasSubstr("images img0 and img1"))));
 }
 
 TEST(InitialiseNetwork, NothingToStartFromIsAnError) {

@@ -49,12 +49,17 @@ void ExpectPose(const ResectionResult& result, double centre_tolerance_m,
             angle_tolerance_rad);
 }
 
+// 3,000 points too: the start's three-point candidates are drawn, not chosen from a list of every
+// triple, which held n³/6 entries (4.5e9, 54 GB, for 3,000; minutes for a network image of 2,000
+// targets).
 TEST(Resect, NoiseFreeControlRecoversThePose) {
-  std::mt19937 rng(21);
-  const ResectionResult result = Resect(TestCamera(), Control(12, 0.0, rng));
-  const double distance = TruePose().OriginOfBInA().norm();
-  ExpectPose(result, kNoiseFreeRelative * distance, kNoiseFreeRelative);
-  EXPECT_EQ(result.summary.redundancy, 24 - 6);
+  for (const int count : {12, 3000}) {
+    std::mt19937 rng(21);
+    const ResectionResult result = Resect(TestCamera(), Control(count, 0.0, rng));
+    const double distance = TruePose().OriginOfBInA().norm();
+    ExpectPose(result, kNoiseFreeRelative * distance, kNoiseFreeRelative);
+    EXPECT_EQ(result.summary.redundancy, 2 * count - 6);
+  }
 }
 
 TEST(Resect, CoplanarControlIsEnough) {

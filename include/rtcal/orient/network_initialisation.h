@@ -7,13 +7,20 @@
 ///
 /// The procedure is the classical one, built from the solvers of this module:
 ///   1. resect every image that sees ≥ 4 non-collinear control points;
-///   2. without such an image, orient the pair of images with the most common points relatively
-///      (model frame; with ≥ 3 control points among them, taken into the world by the closed-form
-///      similarity, otherwise the world frame *is* that model frame: left camera frame, base 1);
+///   2. without such an image, orient a start pair relatively (model frame; with ≥ 3 control
+///      points among them, taken into the world by the closed-form similarity, otherwise the
+///      world frame *is* that model frame: the camera frame of the pair's first image in input
+///      order, base 1). The pair is chosen by common points and parallax: the pairs of the
+///      best-observed images are ranked by common points × min(1, parallax / 0.5°), the parallax
+///      being the median residual of the best pure rotation between their rays (zero for two
+///      images from one centre); the best few are oriented until one's points intersect at a
+///      median angle of 5° (else the best of them is kept). So a ring of images that all see
+///      every target starts from a wide pair, not from two neighbours;
 ///   3. repeat until nothing changes: intersect every point seen in ≥ 2 oriented images, resect
-///      every image that sees ≥ 4 known points.
+///      every image that sees ≥ 4 known points — trying again only what gained a ray or a known
+///      point, so that the rounds cost what changed, with progress for each image oriented.
 ///
-///     NetworkInitialisation start = InitialiseNetwork(images, control);
+///     NetworkInitialisation start = InitialiseNetwork(images, control, reporter);
 ///     for (const Undetermined& u : start.undetermined) { /* u.id, u.reason */ }
 
 #include <map>
@@ -23,6 +30,7 @@
 #include <Eigen/Core>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/progress.h"
 #include "rtcal/core/rigid.h"
 #include "rtcal/export.h"
 #include "rtcal/orient/image_observation.h"
@@ -62,12 +70,16 @@ struct NetworkInitialisation {
   /// True when the world frame is a relative-orientation model frame (no usable control).
   bool model_frame_only = false;
   std::vector<Undetermined> undetermined;
+  bool cancelled = false;  ///< The reporter asked to stop; the rest is incomplete.
 };
 
-/// Initialises the network as the file comment describes. Never throws for geometry the
+/// Initialises the network as the file comment describes, reporting progress ("network
+/// initialisation", images oriented of all, the image's id) for each image it resects. Never throws for geometry the
 /// procedure cannot use (that goes into `undetermined`); throws `InvalidArgumentError` for
-/// duplicate image ids, and `GeometryError` when not even a first image or pair can be oriented.
-RTCAL_EXPORT NetworkInitialisation InitialiseNetwork(
-    const std::vector<NetworkImage>& images, const std::vector<NetworkControlPoint>& control);
+/// duplicate image ids, and `GeometryError` when not even a first image or pair can be oriented
+/// (naming the pairs tried and why each failed).
+RTCAL_EXPORT NetworkInitialisation
+InitialiseNetwork(const std::vector<NetworkImage>& images,
+                  const std::vector<NetworkControlPoint>& control, const Reporter& reporter = {});
 
 }  // namespace rtcal::orient
