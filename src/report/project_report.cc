@@ -193,7 +193,8 @@ std::string Number(double value) {
 std::vector<fs::path> WriteReportFiles(const detail::Context& context, const fs::path& temp) {
   const pipeline::ProjectRun& run = context.Run();
   std::vector<OutputFile> files{{"results.json", detail::ResultsJson(context)},
-                                {"points.csv", detail::PointsCsvText(context)}};
+                                {"points.csv", detail::PointsCsvText(context)},
+                                {"residuals.csv", detail::ResidualsCsvText(context)}};
   std::string map_svg;
   if (run.surface) {
     // A surface stage without the project's section (a run put together by hand): its defaults.
@@ -251,6 +252,31 @@ std::vector<fs::path> WriteProjectReport(const io::Project& project,
 std::string PointsCsv(const io::Project& project, const pipeline::ProjectRun& run,
                       const ReportOptions& options) {
   return detail::PointsCsvText(detail::MakeContext(project, run, options));
+}
+
+std::string ResidualsCsv(const io::Project& project, const pipeline::ProjectRun& run,
+                         const ReportOptions& options) {
+  return detail::ResidualsCsvText(detail::MakeContext(project, run, options));
+}
+
+std::string detail::ResidualsCsvText(const detail::Context& c) {
+  std::string out;
+  out += fmt::format("# rtcal {} image residuals: {}\n", VersionString(), c.title);
+  out += "# image frame of each image: x right, y down, origin the fiducial centre (plates) or\n";
+  out += "# the sensor centre (digital); x, y in mm; v = adjusted - measured, micrometres;\n";
+  out += "# w = v / (sigma sqrt(redundancy)), the standardised residual; 0 where the redundancy\n";
+  out +=
+      fmt::format("# is 0; beyond +-{:.3f} rejected by the w-test (alpha = {:g})\n",
+                  c.Run().adjustment.statistics.w_critical, c.Run().adjustment.statistics.w_alpha);
+  out += "image,point,x_mm,y_mm,vx_um,vy_um,wx,wy\n";
+  for (const detail::ImagePointResidual& r : detail::ImagePointResiduals(c.Run())) {
+    out += CsvField(r.image_id) + "," + CsvField(r.point_id);
+    for (int k = 0; k < 2; ++k) out += "," + Number(r.point_in_image_m[k] / kMillimetre);
+    for (int k = 0; k < 2; ++k) out += "," + Number(r.residual_m[k] / kMicrometre);
+    for (int k = 0; k < 2; ++k) out += "," + Number(r.standardised[k]);
+    out += "\n";
+  }
+  return out;
 }
 
 std::string detail::PointsCsvText(const detail::Context& c) {

@@ -91,9 +91,10 @@ std::optional<Eigen::Vector2d> FormatSize(const Context& context, const std::str
 /// "1:12 345".
 std::string RelativePrecisionText(double n);
 
-/// results.json and points.csv (rtcal/report/project_report.h).
+/// results.json, points.csv and residuals.csv (rtcal/report/project_report.h).
 std::string ResultsJson(const Context& context);
 std::string PointsCsvText(const Context& context);
+std::string ResidualsCsvText(const Context& context);
 /// The residual plot (standalone SVG document).
 std::string ResidualPlotSvg(const Context& context);
 

@@ -1,4 +1,5 @@
-// residuals.svg: the image panels drawn with report's Svg, the histogram of w a report Plot.
+// residuals.svg: the image panels drawn with report's Svg, the histogram of w a report Plot;
+// residuals.csv: every image residual.
 
 #include <algorithm>
 #include <cmath>
@@ -24,6 +25,15 @@ constexpr double kPanelGap = 25;
 constexpr double kCaptionHeight = 46;
 // A residual of the typical size is drawn this long, as a fraction of the format width.
 constexpr double kTypicalVectorFraction = 0.06;
+// The picture's size stays readable however large the network (every residual is in
+// residuals.csv): at most this many panels — the images with the largest RMS w, since those are
+// the ones to look at — and, in a panel with more points than kMaxVectors, the mean residual of
+// each cell of a kCellColumns-wide grid, with the residuals beyond the critical value (the
+// largest kMaxFlagged) drawn on their own.
+constexpr std::size_t kMaxPanels = 12;
+constexpr std::size_t kMaxVectors = 500;
+constexpr int kCellColumns = 16;
+constexpr std::size_t kMaxFlagged = 100;
 
 /// The largest of 1, 2, 5 × 10^k not above `x` (> 0).
 double NiceBelow(double x) {
@@ -43,6 +53,85 @@ struct Panel {
   bool format_known = false;
   std::vector<const ImagePointResidual*> residuals;
 };
+
+double LargerW(const ImagePointResidual& r) { return r.standardised.cwiseAbs().maxCoeff(); }
+
+double RmsW(const Panel& panel) {
+  double sum = 0;
+  for (const auto* r : panel.residuals) sum += r->standardised.squaredNorm();
+  return panel.residuals.empty() ? 0.0 : std::sqrt(sum / (2.0 * panel.residuals.size()));
+}
+
+/// The panels drawn: all of them, or the kMaxPanels with the largest RMS w in their order.
+std::vector<Panel> PanelsShown(std::vector<Panel> panels) {
+  if (panels.size() <= kMaxPanels) return panels;
+  std::vector<std::size_t> order(panels.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return RmsW(panels[a]) > RmsW(panels[b]); });
+  order.resize(kMaxPanels);
+  std::sort(order.begin(), order.end());
+  std::vector<Panel> shown;
+  for (const std::size_t i : order) shown.push_back(std::move(panels[i]));
+  return shown;
+}
+
+/// A vector drawn in a panel: from `from_m` (image frame), `residual_m` long before magnifying.
+struct Arrow {
+  Eigen::Vector2d from_m;
+  Eigen::Vector2d residual_m;
+  bool large = false;
+  std::string title;
+};
+
+/// What a panel draws: each residual, or past kMaxVectors the cell means and the flagged ones.
+std::vector<Arrow> PanelArrows(const Panel& panel, double critical, std::string* note) {
+  std::vector<Arrow> arrows;
+  const auto single = [&](const ImagePointResidual& r) {
+    return Arrow{r.point_in_image_m, r.residual_m, LargerW(r) > critical,
+                 fmt::format("{}: {:.2f}, {:.2f} µm", r.point_id, r.residual_m.x() / kMicrometre,
+                             r.residual_m.y() / kMicrometre)};
+  };
+  if (panel.residuals.size() <= kMaxVectors) {
+    for (const auto* r : panel.residuals) arrows.push_back(single(*r));
+    return arrows;
+  }
+  const int columns = kCellColumns;
+  const int rows = std::max(
+      1, static_cast<int>(std::lround(kCellColumns * panel.size_m.y() / panel.size_m.x())));
+  struct Cell {
+    Eigen::Vector2d point_sum = Eigen::Vector2d::Zero();
+    Eigen::Vector2d residual_sum = Eigen::Vector2d::Zero();
+    int count = 0;
+  };
+  std::vector<Cell> cells(static_cast<std::size_t>(columns * rows));
+  std::vector<const ImagePointResidual*> flagged;
+  for (const auto* r : panel.residuals) {
+    const Eigen::Vector2d unit = r->point_in_image_m.cwiseQuotient(panel.size_m).array() + 0.5;
+    const int col = std::clamp(static_cast<int>(std::floor(unit.x() * columns)), 0, columns - 1);
+    const int row = std::clamp(static_cast<int>(std::floor(unit.y() * rows)), 0, rows - 1);
+    Cell& cell = cells[static_cast<std::size_t>(row * columns + col)];
+    cell.point_sum += r->point_in_image_m;
+    cell.residual_sum += r->residual_m;
+    ++cell.count;
+    if (LargerW(*r) > critical) flagged.push_back(r);
+  }
+  for (const Cell& cell : cells) {
+    if (cell.count == 0) continue;
+    const Eigen::Vector2d mean = cell.residual_sum / cell.count;
+    arrows.push_back({cell.point_sum / cell.count, mean, false,
+                      fmt::format("mean of {} points: {:.2f}, {:.2f} µm", cell.count,
+                                  mean.x() / kMicrometre, mean.y() / kMicrometre)});
+  }
+  std::stable_sort(flagged.begin(), flagged.end(),
+                   [](const auto* a, const auto* b) { return LargerW(*a) > LargerW(*b); });
+  const std::size_t drawn = std::min(flagged.size(), kMaxFlagged);
+  for (std::size_t k = 0; k < drawn; ++k) arrows.push_back(single(*flagged[k]));
+  *note =
+      fmt::format("mean residual of {} × {} cells{}", columns, rows,
+                  flagged.empty() ? "" : fmt::format(", {} of {} flagged", drawn, flagged.size()));
+  return arrows;
+}
 
 }  // namespace
 
@@ -88,6 +177,9 @@ std::string ResidualPlotSvg(const Context& context) {
                                    : 1.0;
   const double bar_m = typical > 0 ? NiceBelow(typical) : 1e-6;
 
+  const std::size_t image_count = panels.size();
+  panels = PanelsShown(std::move(panels));
+
   const double panel_width = (kCanvasWidth - 2 * kMargin - (kColumns - 1) * kPanelGap) / kColumns;
   std::vector<double> row_heights;
   for (size_t i = 0; i < panels.size(); ++i) {
@@ -97,8 +189,13 @@ std::string ResidualPlotSvg(const Context& context) {
   }
 
   // Every panel's height, with its caption, and the histogram's.
-  double height = kMargin + 46;
-  for (const double h : row_heights) height += h + kCaptionHeight + 10;
+  const bool some_shown = panels.size() < image_count;
+  const bool aggregated = std::any_of(panels.begin(), panels.end(), [](const Panel& panel) {
+    return panel.residuals.size() > kMaxVectors;
+  });
+  const double caption_height = kCaptionHeight + (aggregated ? 16 : 0);
+  double height = kMargin + 46 + (some_shown ? 20 : 0);
+  for (const double h : row_heights) height += h + caption_height + 10;
   constexpr double kHistogramHeight = 260;
   height += 30 + kHistogramHeight + 60;
   Svg svg(kCanvasWidth, std::round(height));
@@ -110,8 +207,15 @@ std::string ResidualPlotSvg(const Context& context) {
            fmt::format("Image residuals, magnified {} times (vectors from the measured point)",
                        MagnificationText(magnification)),
            Font(12));
+  if (some_shown) {
+    svg.Text(kMargin, kMargin + 46,
+             fmt::format("{} of {} images: those with the largest RMS w (every residual is in "
+                         "residuals.csv)",
+                         panels.size(), image_count),
+             Font(12));
+  }
   const double critical = run.adjustment.statistics.w_critical;
-  double y = kMargin + 46;
+  double y = kMargin + 46 + (some_shown ? 20 : 0);
   for (size_t row = 0; row < row_heights.size(); ++row) {
     for (size_t col = 0; col < kColumns; ++col) {
       const size_t i = row * kColumns + col;
@@ -128,20 +232,16 @@ std::string ResidualPlotSvg(const Context& context) {
       format.fill = "#f8f8f8";
       svg.Rect(x0, y, panel_width, panel_height, format);
       // Image frame: x to the right, y downward, as SVG's.
-      for (const auto* r : panel.residuals) {
-        const double px = cx + r->point_in_image_m.x() * scale;
-        const double py = cy + r->point_in_image_m.y() * scale;
-        const double qx = px + r->residual_m.x() * magnification * scale;
-        const double qy = py + r->residual_m.y() * magnification * scale;
-        const bool large =
-            std::max(std::abs(r->standardised.x()), std::abs(r->standardised.y())) > critical;
+      std::string note;
+      for (const Arrow& arrow : PanelArrows(panel, critical, &note)) {
+        const double px = cx + arrow.from_m.x() * scale;
+        const double py = cy + arrow.from_m.y() * scale;
+        const double qx = px + arrow.residual_m.x() * magnification * scale;
+        const double qy = py + arrow.residual_m.y() * magnification * scale;
         svg.Circle(px, py, 1.5, Fill("#333333"));
-        Style vector = large ? Stroke("#d62728", 1.8) : Stroke("#1f5fbf", 1.2);
-        vector.attributes = large ? "class=\"rp-vec rp-large\"" : "class=\"rp-vec\"";
-        svg.LineWithTitle(
-            px, py, qx, qy, vector,
-            fmt::format("{}: {:.2f}, {:.2f} µm", r->point_id, r->residual_m.x() / kMicrometre,
-                        r->residual_m.y() / kMicrometre));
+        Style vector = arrow.large ? Stroke("#d62728", 1.8) : Stroke("#1f5fbf", 1.2);
+        vector.attributes = arrow.large ? "class=\"rp-vec rp-large\"" : "class=\"rp-vec\"";
+        svg.LineWithTitle(px, py, qx, qy, vector, arrow.title);
       }
       svg.EndGroup();
       const double bar_px = bar_m * magnification * scale;
@@ -157,8 +257,9 @@ std::string ResidualPlotSvg(const Context& context) {
                            panel.size_m.y() / kMillimetre,
                            panel.format_known ? "" : " (extent of the points)"),
                Font(12));
+      if (!note.empty()) svg.Text(x0, by + 38, note, Font(11));
     }
-    y += row_heights[row] + kCaptionHeight + 10;
+    y += row_heights[row] + caption_height + 10;
   }
 
   // Histogram of w over every observation with a redundancy (w = 0 where r ≈ 0 means nothing).

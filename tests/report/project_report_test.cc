@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -210,9 +211,9 @@ TEST(ProjectReport, WritesEveryFile) {
   ScratchDir scratch("every_file");
   const fs::path dir = scratch.path() / "results";
   const auto written = WriteProjectReport(SimulatedRun(), dir);
-  const std::vector<std::string> expected = {"results.json",  "points.csv",     "error-map.svg",
-                                             "error-map.png", "deviations.csv", "residuals.svg",
-                                             "report.md",     "report.html"};
+  const std::vector<std::string> expected = {"results.json",  "points.csv",    "residuals.csv",
+                                             "error-map.svg", "error-map.png", "deviations.csv",
+                                             "residuals.svg", "report.md",     "report.html"};
   ASSERT_EQ(written.size(), expected.size());
   for (const auto& name : expected) {
     EXPECT_NE(std::find(written.begin(), written.end(), dir / name), written.end()) << name;
@@ -326,6 +327,80 @@ TEST(ProjectReport, PointsCsvRowsAreTheAdjustedPointsInTheOutputUnit) {
   }
 }
 
+TEST(ProjectReport, ResidualsCsvHasEveryImageResidualInItsUnits) {
+  const auto& run = SimulatedRun();
+  const auto rows = CsvRows(ResidualsCsv(run.project, run));
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"image", "point", "x_mm", "y_mm", "vx_um", "vy_um",
+                                               "wx", "wy"}));
+  // Every image point's two residuals, each once, the snooped blunder's none.
+  std::map<std::pair<std::string, std::string>, std::vector<std::string>> by_observation;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), 8u) << i;
+    EXPECT_TRUE(by_observation.insert({{rows[i][0], rows[i][1]}, rows[i]}).second) << i;
+  }
+  std::size_t image_residuals = 0;
+  for (const adjust::Residual& r : run.adjustment.residuals) {
+    if (r.kind != adjust::ObservationKind::kImagePoint) continue;
+    ++image_residuals;
+    const auto& o = run.network.image_points[static_cast<std::size_t>(r.index)];
+    const auto row = by_observation.find({o.image_id, o.point_id});
+    ASSERT_NE(row, by_observation.end()) << o.image_id << " " << o.point_id;
+    const int c = r.component;
+    const double x = o.point_in_image_m[c] / kMillimetre;
+    EXPECT_NEAR(std::stod(row->second[2 + c]), x, kCsvRelativeTolerance * std::abs(x));
+    EXPECT_NEAR(std::stod(row->second[4 + c]), r.residual / kMicrometre,
+                kCsvRelativeTolerance * std::abs(r.residual / kMicrometre));
+    EXPECT_NEAR(std::stod(row->second[6 + c]), r.standardised,
+                kCsvRelativeTolerance * std::abs(r.standardised));
+  }
+  EXPECT_EQ(2 * (rows.size() - 1), image_residuals);
+  const auto& blunder = run.network.image_points[5];
+  EXPECT_EQ(by_observation.count({blunder.image_id, blunder.point_id}), 0u);
+}
+
+// 20 images of 600 targets: 12,000 vectors drawn one by one made a picture of megabytes that no
+// one reads (500 images of 2,000: 216 MB, and report.html as much again).
+TEST(ProjectReport, TheResidualPlotOfALargeNetworkShowsTheWorstImagesAsCellMeans) {
+  test::NetworkSpec spec;
+  spec.images = 20;
+  spec.targets = 600;
+  spec.seed = 8;
+  ReportInput run;
+  run.network = test::SimulateConvergentNetwork(spec).network;
+  // Image I13 measured badly: its RMS w is the largest, so it is among the panels shown.
+  std::mt19937 random(8);
+  std::normal_distribution<double> noise(0.0, 3.0 * spec.image_sigma_m);
+  const std::string worst = run.network.images[13].id;
+  for (auto& o : run.network.image_points) {
+    if (o.image_id == worst) o.point_in_image_m += Eigen::Vector2d(noise(random), noise(random));
+  }
+  run.project.name = "Large simulated network";
+  run.project.adjustment.num_threads = 1;
+  run.adjustment = adjust::AdjustBundle(run.network, run.project.adjustment);
+  ScratchDir scratch("large_network");
+  WriteProjectReport(run, scratch.path() / "out");
+  const std::string svg = ReadFile(scratch.path() / "out" / "residuals.svg");
+
+  std::vector<std::string> shown;
+  for (std::size_t at = svg.find("data-image=\""); at != std::string::npos;
+       at = svg.find("data-image=\"", at + 1)) {
+    const std::size_t begin = at + 12;
+    shown.push_back(svg.substr(begin, svg.find('"', begin) - begin));
+  }
+  EXPECT_EQ(shown.size(), 12u);
+  EXPECT_NE(std::find(shown.begin(), shown.end(), worst), shown.end());
+  EXPECT_NE(svg.find("12 of 20 images: those with the largest RMS w"), std::string::npos);
+  EXPECT_NE(svg.find("mean residual of 16 ×"), std::string::npos);
+  std::size_t vectors = 0;
+  for (std::size_t at = svg.find("class=\"rp-vec"); at != std::string::npos;
+       at = svg.find("class=\"rp-vec", at + 1)) {
+    ++vectors;
+  }
+  EXPECT_LE(vectors, 12u * (16u * 16u + 100u));
+  EXPECT_LT(svg.size(), 2'000'000u);
+}
+
 TEST(ProjectReport, ReportHasTheTablesAnEngineerAsksFor) {
   ScratchDir scratch("tables");
   const fs::path dir = scratch.path() / "out";
@@ -387,7 +462,7 @@ TEST(ProjectReport, WithoutASurfaceStageTheSurfacePartsAreOmitted) {
   ScratchDir scratch("no_surface");
   const fs::path dir = scratch.path() / "out";
   const auto written = WriteProjectReport(SimulatedRunWithoutSurface(), dir);
-  EXPECT_EQ(written.size(), 5u);
+  EXPECT_EQ(written.size(), 6u);
   EXPECT_FALSE(fs::exists(dir / "error-map.svg"));
   EXPECT_FALSE(fs::exists(dir / "error-map.png"));
   const std::string md = ReadFile(dir / "report.md");
@@ -405,7 +480,7 @@ TEST(ProjectReport, ASurfaceStageWithoutTheProjectSectionUsesItsDefaults) {
   ReportInput run = SimulatedRun();
   run.project.surface.reset();
   const auto written = WriteProjectReport(run, scratch.path() / "out");
-  EXPECT_EQ(written.size(), 8u);
+  EXPECT_EQ(written.size(), 9u);
   const json doc = json::parse(ReadFile(scratch.path() / "out" / "results.json"));
   EXPECT_DOUBLE_EQ(doc["surface"]["error_map"]["interval_m"].get<double>(),
                    io::ProjectSurface{}.error_map_interval_m);
@@ -453,7 +528,7 @@ TEST(ProjectReport, ForceReplacesTheEarlierDirectory) {
   // Again over the report just written, now with the surface stage.
   WriteProjectReport(SimulatedRun(), dir, options);
   EXPECT_TRUE(fs::exists(dir / "error-map.png"));
-  EXPECT_EQ(Snapshot(dir).size(), 8u);
+  EXPECT_EQ(Snapshot(dir).size(), 9u);
   EXPECT_TRUE(Leftovers(scratch.path()).empty());
 }
 

@@ -9,7 +9,8 @@
 /// | `results.json` | everything, SI units, schema `rtcal.results/1` (docs/results-format.md) |
 /// | `points.csv` | the adjusted points with standard errors and error ellipsoids, output unit |
 /// | `report.md`, `report.html` | the tables an antenna engineer asks for (HTML self-contained) |
-/// | `residuals.svg` | image residual vectors per image, magnified, and the histogram of w |
+/// | `residuals.csv` | every image residual (x, y in mm, v in µm, w), one row per image point |
+/// | `residuals.svg` | image residual vectors per image, magnified, and the histogram of w; at most 12 images (the largest RMS w) and, past 500 points in one, cell means and the flagged residuals |
 /// | `error-map.svg`, `error-map.png`, `deviations.csv` | the surface error map (surface stage only) |
 ///
 ///     CheckOutputDirectory(project.output_directory,                   // before any work
@@ -84,5 +85,11 @@ RTCAL_EXPORT std::string ProjectResultsJson(const io::Project& project,
 /// adjusted point in the result's order; sigma columns empty where there is no covariance.
 RTCAL_EXPORT std::string PointsCsv(const io::Project& project, const pipeline::ProjectRun& run,
                                    const ReportOptions& options = {});
+
+/// The residuals.csv text: `#` comment lines (frame, units, the w-test's critical value), a header
+/// `image,point,x_mm,y_mm,vx_um,vy_um,wx,wy`, then one row per image point of the network in its
+/// order (residual = adjusted − measured).
+RTCAL_EXPORT std::string ResidualsCsv(const io::Project& project, const pipeline::ProjectRun& run,
+                                      const ReportOptions& options = {});
 
 }  // namespace rtcal::report
