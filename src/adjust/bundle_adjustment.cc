@@ -311,7 +311,14 @@ class Adjustment {
   void ComputeResiduals(const ReducedNormalEquations& normal, const BlockCovariance& covariance,
                         AdjustmentResult* result) const;
   bool UpdateVarianceComponents(AdjustmentResult* result);
-  bool RemoveWorstObservation(AdjustmentResult* result);
+  /// The significance level of each w-test: `alpha`, or Šidák's share of it over the active
+  /// scalar observations for a family-wise level.
+  double TestAlpha() const;
+  /// Data snooping's round: the largest |w| beyond the critical value goes, or with
+  /// `max_per_round` > 1 the largest of each set of observations sharing an image or a point.
+  /// False when nothing goes.
+  bool RemoveWorstObservations(AdjustmentResult* result);
+  void RemoveObservation(std::size_t block, double w, AdjustmentResult* result);
   void FillEstimates(AdjustmentResult* result) const;
   void FillCovariance(const ReducedNormalEquations& normal, const BlockCovariance& covariance,
                       const internal::InnerConstraintTransform* transform,
@@ -480,8 +487,8 @@ void Adjustment::SolveWithCeres(ceres::Problem& problem, LinearSolver linear_sol
 void Adjustment::ComputeResiduals(const ReducedNormalEquations& normal,
                                   const BlockCovariance& covariance,
                                   AdjustmentResult* result) const {
-  const double alpha = options_.data_snooping.alpha;
-  const double delta0 = NormalCriticalValue(alpha) + NormalQuantile(options_.data_snooping.power);
+  const double delta0 =
+      NormalCriticalValue(TestAlpha()) + NormalQuantile(options_.data_snooping.power);
   result->residuals.clear();
   const auto& observations = model_.observations();
   for (std::size_t k = 0; k < observations.size(); ++k) {
@@ -554,27 +561,68 @@ bool Adjustment::UpdateVarianceComponents(AdjustmentResult* result) {
   return true;
 }
 
-bool Adjustment::RemoveWorstObservation(AdjustmentResult* result) {
-  const double critical = NormalCriticalValue(options_.data_snooping.alpha);
-  double worst = critical;
-  std::size_t worst_block = 0;
-  bool found = false;
+double Adjustment::TestAlpha() const {
+  const DataSnoopingOptions& snooping = options_.data_snooping;
+  if (snooping.level == SnoopingLevel::kPerTest) return snooping.alpha;
+  int tests = 0;
+  for (const ObservationBlock& o : model_.observations()) tests += o.active ? o.size : 0;
+  return SidakLevel(snooping.alpha, std::max(tests, 1));
+}
+
+bool Adjustment::RemoveWorstObservations(AdjustmentResult* result) {
+  const double critical = NormalCriticalValue(TestAlpha());
+  // Each active observation's largest |w| beyond the critical value, largest first (ties in
+  // the observations' order).
+  std::vector<std::pair<double, std::size_t>> flagged;
   std::size_t r = 0;
-  auto& observations = model_.observations();
+  const auto& observations = model_.observations();
   for (std::size_t k = 0; k < observations.size(); ++k) {
     if (!observations[k].active) continue;
+    double w = 0.0;
     for (int c = 0; c < observations[k].size; ++c, ++r) {
-      const double w = std::abs(result->residuals[r].standardised);
-      if (w > worst) {
-        worst = w;
-        worst_block = k;
-        found = true;
+      w = std::max(w, std::abs(result->residuals[r].standardised));
+    }
+    if (w > critical) flagged.emplace_back(w, k);
+  }
+  std::stable_sort(flagged.begin(), flagged.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  const int per_round = options_.data_snooping.max_per_round;
+  // An observation goes in this round only when no larger one shares its image (pose), point or
+  // station — a blunder raises the w of the observations it shares parameters with — and when
+  // its w is at least 0.3 of the round's largest: several blunders together also raise the w of
+  // good observations further off, a little, and those fall back below the critical value once
+  // the large ones are gone (0.5 took 7 rounds where 0.3 takes 5 on the 32-image network of
+  // tests/bench/snooping_bench.cc, both finding its 50 blunders and nothing else; removing
+  // every flagged observation that shares nothing removed good ones in tests/adjust). The
+  // camera's interior is shared by all and does not count.
+  constexpr double kBatchFraction = 0.3;
+  const double batch_floor = flagged.empty() ? 0.0 : kBatchFraction * flagged.front().first;
+  std::set<int> touched;
+  int removed = 0;
+  for (const auto& [w, k] : flagged) {
+    if ((per_round > 0 && removed >= per_round) || w < batch_floor ||
+        static_cast<int>(result->removed.size()) >= options_.data_snooping.max_removals) {
+      break;
+    }
+    std::vector<int> shared;
+    for (const int b : observations[k].blocks) {
+      if (model_.blocks()[static_cast<std::size_t>(b)].kind != BlockKind::kIntrinsics) {
+        shared.push_back(b);
       }
     }
+    if (std::any_of(shared.begin(), shared.end(), [&](int b) { return touched.count(b) > 0; })) {
+      continue;
+    }
+    touched.insert(shared.begin(), shared.end());
+    RemoveObservation(k, w, result);
+    ++removed;
   }
-  if (!found || static_cast<int>(result->removed.size()) >= options_.data_snooping.max_removals) {
-    return false;
-  }
+  return removed > 0;
+}
+
+void Adjustment::RemoveObservation(std::size_t worst_block, double worst,
+                                   AdjustmentResult* result) {
+  auto& observations = model_.observations();
   ObservationBlock& removed = observations[worst_block];
   removed.active = false;
   result->removed.push_back({removed.kind, removed.index, worst, model_.Describe(removed)});
@@ -601,7 +649,6 @@ bool Adjustment::RemoveWorstObservation(AdjustmentResult* result) {
       }
     }
   }
-  return true;
 }
 
 void Adjustment::FillEstimates(AdjustmentResult* result) const {
@@ -721,7 +768,7 @@ void Adjustment::FillStatistics(const ReducedNormalEquations& normal,
   for (const Residual& r : result->residuals) square_sum += std::pow(r.residual / r.sigma, 2);
   statistics.chi_square = square_sum;
   statistics.chi_square_alpha = options_.chi_square_alpha;
-  statistics.w_alpha = options_.data_snooping.alpha;
+  statistics.w_alpha = TestAlpha();
   statistics.w_critical = NormalCriticalValue(statistics.w_alpha);
   if (statistics.redundancy > 0) {
     statistics.sigma0 = std::sqrt(square_sum / statistics.redundancy);
@@ -784,7 +831,7 @@ AdjustmentResult Adjustment::Run() {
       ++variance_rounds_;
       again = UpdateVarianceComponents(&result);
     }
-    if (!again && options_.data_snooping.enabled) again = RemoveWorstObservation(&result);
+    if (!again && options_.data_snooping.enabled) again = RemoveWorstObservations(&result);
     if (!again) {
       if (options_.compute_covariance) {
         std::unique_ptr<internal::InnerConstraintTransform> transform;

@@ -191,11 +191,20 @@ void ReadDataSnooping(const Field& d, adjust::DataSnoopingOptions& snooping) {
     snooping.enabled = d.Bool();
     return;
   }
-  d.OnlyKeys({"alpha", "power", "max_removals"});
+  d.OnlyKeys({"alpha", "level", "power", "max_removals", "max_per_round"});
   snooping.enabled = true;
   ReadBelow(d, "alpha", 0.5, snooping.alpha);
+  if (d.Has("level")) {
+    using L = adjust::SnoopingLevel;
+    snooping.level = d["level"].Choice<L>({{"test", L::kPerTest}, {"family", L::kFamily}});
+  }
   ReadBelow(d, "power", 1, snooping.power);
   ReadCount(d, "max_removals", snooping.max_removals);
+  if (d.Has("max_per_round")) {
+    const Field n = d["max_per_round"];
+    snooping.max_per_round = n.Int();
+    if (snooping.max_per_round < 0) n.Fail("must be 0 (no limit) or a positive count");
+  }
 }
 
 adjust::AdjustmentOptions ReadAdjustment(const Field& a) {
@@ -590,6 +599,12 @@ void WriteAdjustment(YamlWriter& out, const adjust::AdjustmentOptions& a) {
     out.Key("alpha").Value(a.data_snooping.alpha);
     out.Key("power").Value(a.data_snooping.power);
     out.Key("max_removals").Value(a.data_snooping.max_removals);
+    // The later keys only where they differ from their defaults, so that projects written
+    // before them read and write back unchanged.
+    if (a.data_snooping.level == adjust::SnoopingLevel::kFamily) out.Key("level").Value("family");
+    if (a.data_snooping.max_per_round != 1) {
+      out.Key("max_per_round").Value(a.data_snooping.max_per_round);
+    }
     out.EndMap();
   } else {
     out.Value(false);

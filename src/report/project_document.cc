@@ -196,8 +196,14 @@ Section Blunders(const Context& c) {
   Section section{"Blunders", 2, {}};
   if (snooping.enabled) {
     section.Paragraph(
-        fmt::format("Data snooping (Baarda): α = {:g} per test, critical |w| = {:.2f}, power {:g}.",
-                    snooping.alpha, critical, snooping.power));
+        snooping.level == adjust::SnoopingLevel::kFamily
+            ? fmt::format("Data snooping (Baarda): α = {:g} for the family of all w-tests, {:.3g} "
+                          "per test (Šidák), critical |w| = {:.2f}, power {:g}.",
+                          snooping.alpha, run.adjustment.statistics.w_alpha, critical,
+                          snooping.power)
+            : fmt::format(
+                  "Data snooping (Baarda): α = {:g} per test, critical |w| = {:.2f}, power {:g}.",
+                  snooping.alpha, critical, snooping.power));
   } else {
     section.Paragraph(fmt::format(
         "Data snooping was off; observations with |w| > {:.2f} (α = {:g}) are listed as flagged.",

@@ -205,7 +205,12 @@ json Blunders(const pipeline::ProjectRun& run, const adjust::DataSnoopingOptions
                        {"description", adjust::DescribeResidual(run.network, r)}});
   }
   return {{"data_snooping",
-           {{"enabled", snooping.enabled}, {"alpha", snooping.alpha}, {"power", snooping.power}}},
+           {{"enabled", snooping.enabled},
+            {"alpha", snooping.alpha},
+            {"level", snooping.level == adjust::SnoopingLevel::kFamily ? "family" : "test"},
+            {"power", snooping.power},
+            {"max_per_round", snooping.max_per_round}}},
+          {"test_alpha", run.adjustment.statistics.w_alpha},
           {"critical_value", critical},
           {"removed", removed},
           {"flagged", flagged}};

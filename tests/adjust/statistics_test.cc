@@ -161,18 +161,57 @@ TEST(DataSnooping, FindsInjectedBlundersWithoutFalseRemovals) {
     options.data_snooping.enabled = true;
     // Per-test α for ~2000 tests: a family-wise false-alarm probability of about 2 %.
     options.data_snooping.alpha = 1e-5;
-    const AdjustmentResult result = AdjustBundle(network, options);
-    std::set<std::size_t> removed;
-    for (const RemovedObservation& r : result.removed) {
-      EXPECT_EQ(r.kind, ObservationKind::kImagePoint);
-      removed.insert(static_cast<std::size_t>(r.index));
+    // One at a time (Baarda), then as many per round as share no image or point: the same
+    // blunders, in fewer rounds.
+    std::vector<int> solves;
+    for (const int per_round : {1, 0}) {
+      options.data_snooping.max_per_round = per_round;
+      const AdjustmentResult result = AdjustBundle(network, options);
+      std::set<std::size_t> removed;
+      for (const RemovedObservation& r : result.removed) {
+        EXPECT_EQ(r.kind, ObservationKind::kImagePoint);
+        removed.insert(static_cast<std::size_t>(r.index));
+      }
+      EXPECT_EQ(removed, blunders) << "seed " << seed << ", per round " << per_round;
+      EXPECT_TRUE(result.statistics.chi_square_passed) << "sigma0 " << result.statistics.sigma0;
+      // What is left passes every w-test.
+      const double critical = NormalQuantile(1.0 - options.data_snooping.alpha / 2.0);
+      EXPECT_DOUBLE_EQ(result.statistics.w_critical, critical);
+      for (const Residual& r : result.residuals) EXPECT_LE(std::abs(r.standardised), critical);
+      solves.push_back(result.solver.solves);
     }
-    EXPECT_EQ(removed, blunders) << "seed " << seed;
-    EXPECT_TRUE(result.statistics.chi_square_passed) << "sigma0 " << result.statistics.sigma0;
-    // What is left passes every w-test.
-    const double critical = NormalQuantile(1.0 - options.data_snooping.alpha / 2.0);
-    for (const Residual& r : result.residuals) EXPECT_LE(std::abs(r.standardised), critical);
+    EXPECT_EQ(solves[0], static_cast<int>(blunders.size()) + 1) << "seed " << seed;
+    EXPECT_LE(2 * solves[1], solves[0]) << "seed " << seed;
   }
+}
+
+// A blunder-free network of 24 images and 300 targets (about 14,000 w-tests): at α = 0.001 per
+// test snooping removes good observations by the dozen; at α = 0.05 for the family (Šidák) it
+// removes none or one, and the χ² test passes.
+TEST(DataSnooping, AFamilyWiseLevelLeavesABlunderFreeNetworkAlone) {
+  test::NetworkSpec spec;
+  spec.images = 24;
+  spec.targets = 300;
+  spec.seed = 6;
+  const Network network = test::SimulateConvergentNetwork(spec).network;
+  AdjustmentOptions options;
+  options.num_threads = 1;
+  options.data_snooping.enabled = true;
+  options.data_snooping.max_per_round = 0;
+  const AdjustmentResult per_test = AdjustBundle(network, options);
+  EXPECT_GE(per_test.removed.size(), 5u);
+
+  options.data_snooping.alpha = 0.05;
+  options.data_snooping.level = SnoopingLevel::kFamily;
+  const AdjustmentResult family = AdjustBundle(network, options);
+  EXPECT_LE(family.removed.size(), 1u);
+  EXPECT_TRUE(family.statistics.chi_square_passed) << "sigma0 " << family.statistics.sigma0;
+  int tests = 0;
+  for (const Residual& r : family.residuals) tests += r.redundancy > 0 ? 1 : 0;
+  EXPECT_NEAR(family.statistics.w_alpha, 1.0 - std::pow(0.95, 1.0 / family.residuals.size()),
+              1e-12);
+  EXPECT_GT(family.statistics.w_critical, 4.5);  // Φ⁻¹(1 − 1.8e-6) for n ≈ 14,000
+  EXPECT_GT(tests, 10000);
 }
 
 TEST(Residuals, RedundancyNumbersSumToTheRedundancy) {

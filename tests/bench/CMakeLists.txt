@@ -17,3 +17,8 @@ target_link_libraries(rtcal_adjust_bench PRIVATE rtcal_test_network fmt::fmt)
 add_executable(rtcal_targets_bench targets_bench.cc)
 target_link_libraries(rtcal_targets_bench PRIVATE rtcal::rtcal benchmark::benchmark)
 rtcal_target_warnings(rtcal_targets_bench)
+
+# Data snooping: one removal per round, batched, family-wise (snooping_bench.cc says how).
+add_executable(rtcal_snooping_bench snooping_bench.cc)
+target_link_libraries(rtcal_snooping_bench PRIVATE rtcal::rtcal rtcal_test_network)
+rtcal_target_warnings(rtcal_snooping_bench)

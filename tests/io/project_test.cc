@@ -373,6 +373,10 @@ TEST_F(ProjectSectionTest, AdjustmentOptions) {
         a.data_snooping.alpha = 0.0025;
         a.data_snooping.power = 0.9;
         a.data_snooping.max_removals = 7;
+        // The later keys, default and not (they are written only where they differ).
+        a.data_snooping.level =
+            loss == L::kNone ? adjust::SnoopingLevel::kPerTest : adjust::SnoopingLevel::kFamily;
+        a.data_snooping.max_per_round = loss == L::kCauchy ? 0 : datum == D::kControl ? 1 : 12;
         a.estimate_variance_components = snooping;
         a.chi_square_alpha = 0.01;
         a.max_iterations = 33;
@@ -391,6 +395,8 @@ TEST_F(ProjectSectionTest, AdjustmentOptions) {
           EXPECT_EQ(b.data_snooping.alpha, a.data_snooping.alpha);
           EXPECT_EQ(b.data_snooping.power, a.data_snooping.power);
           EXPECT_EQ(b.data_snooping.max_removals, a.data_snooping.max_removals);
+          EXPECT_EQ(b.data_snooping.level, a.data_snooping.level);
+          EXPECT_EQ(b.data_snooping.max_per_round, a.data_snooping.max_per_round);
         }
         EXPECT_EQ(b.estimate_variance_components, a.estimate_variance_components);
         EXPECT_EQ(b.chi_square_alpha, a.chi_square_alpha);

@@ -48,13 +48,33 @@ enum class RobustLoss { kNone, kHuber, kCauchy };
 /// set); the others run ceres::Solve. All follow Ceres' definitions of the tolerances below.
 enum class LinearSolver { kAutomatic, kDenseSchur, kSparseSchur, kIterativeSchur };
 
+/// What `DataSnoopingOptions::alpha` is the significance level of.
+enum class SnoopingLevel {
+  /// Each two-sided w-test (Baarda's classical rule). A blunder-free network of n scalar
+  /// observations then loses about α·n good ones: 2 of 2,000 at α = 0.001, 2,000 of 2·10⁶.
+  kPerTest,
+  /// All w-tests of a round together: each test is made at Šidák's 1 − (1 − α)^(1/n) for the n
+  /// active scalar observations, so that a blunder-free network of any size loses none with
+  /// probability 1 − α (the tests treated as independent; correlated ones make it
+  /// conservative). The minimal detectable blunder grows with it (√(2 ln n) roughly).
+  kFamily,
+};
+
 /// Baarda's data snooping: w-test of every observation, removal of the worst one beyond the
-/// critical value, re-adjustment, until none is left.
+/// critical value, re-adjustment from the current estimates, until none is left.
 struct DataSnoopingOptions {
   bool enabled = false;
-  double alpha = 0.001;  ///< Significance level of each two-sided w-test.
-  double power = 0.80;   ///< Power of the test, for the minimal detectable blunder.
+  double alpha = 0.001;  ///< Significance level, of each test or of the family (`level`).
+  SnoopingLevel level = SnoopingLevel::kPerTest;
+  double power = 0.80;  ///< Power of each test, for the minimal detectable blunder.
   int max_removals = 1000;
+  /// Observations removed per round before the re-adjustment: 1 is Baarda's procedure; more
+  /// (0: no limit) removes, largest |w| first, every observation beyond the critical value whose
+  /// |w| is at least 0.3 of the round's largest and that shares no image, point or station with
+  /// one removed before it in the round — a blunder raises the w of what shares its
+  /// parameters, and those are judged again in the next round. Rounds then number a few, not
+  /// the blunders in the network (5 instead of 51 for 50 blunders in tests/bench).
+  int max_per_round = 1;
 };
 
 struct AdjustmentOptions {

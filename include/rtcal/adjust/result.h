@@ -131,7 +131,9 @@ struct Statistics {
   bool chi_square_passed = true;
   /// The decision thresholds the adjustment used, for reports to quote rather than recompute:
   double chi_square_alpha = 0.0;  ///< Significance of the global test.
-  double w_alpha = 0.0;           ///< Significance of each w-test (`DataSnooping::alpha`).
+  /// Significance of each w-test: `DataSnoopingOptions::alpha`, or its Šidák share for a
+  /// family-wise level.
+  double w_alpha = 0.0;
   double w_critical = 0.0;  ///< Φ⁻¹(1 − w_alpha/2): |w| above it rejects the observation.
   /// RMS over the adjusted points of √(trace covariance / 3), metres.
   double rms_point_sigma_m = 0.0;
