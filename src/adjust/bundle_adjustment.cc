@@ -72,14 +72,26 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const AdjustmentOptions& options) 
 }
 
 /// The linear solver `options` ask for, kAutomatic resolved by the number of images.
-LinearSolver ChooseLinearSolver(const AdjustmentOptions& options, int images) {
+LinearSolver ChooseLinearSolver(const AdjustmentOptions& options, int images,
+                                const std::vector<int>& images_per_point) {
   if (options.linear_solver != LinearSolver::kAutomatic) return options.linear_solver;
   // Dense Schur while the reduced system stays small enough to factorise densely every iteration
-  // (100 images: at most 100 × 16 reduced unknowns, a 1600² Cholesky); Ceres' sparse Schur
-  // beyond, and its iterative Schur where even the sparse factorisation grows too large.
-  return images <= 100    ? LinearSolver::kDenseSchur
-         : images <= 1000 ? LinearSolver::kSparseSchur
-                          : LinearSolver::kIterativeSchur;
+  // (100 images: at most 100 × 16 reduced unknowns, a 1600² Cholesky). Beyond, the structure
+  // decides: where the average point is seen by a tenth of the images or more (a convergent
+  // network round an object), the reduced camera system is dense and a sparse factorisation of
+  // it costs more than a dense one, while the iterative Schur with the Schur–Jacobi
+  // preconditioner needs only products with it (200 images × 2,000 targets: 8.9 s against 18.2
+  // s sparse and 11.9 s dense, the same final cost; 500 × 2,000: 42 s against about 200 s
+  // sparse). Strips and blocks of aerial-like overlap stay with Ceres' sparse Schur up to 1000
+  // images, iterative Schur beyond.
+  if (images <= 100) return LinearSolver::kDenseSchur;
+  double seen = 0.0;
+  for (const int count : images_per_point) seen += count;
+  const double share =
+      images_per_point.empty() ? 0.0 : seen / static_cast<double>(images_per_point.size()) / images;
+  constexpr double kDenseShare = 0.1;
+  return share >= kDenseShare || images > 1000 ? LinearSolver::kIterativeSchur
+                                               : LinearSolver::kSparseSchur;
 }
 
 int NumThreads(const AdjustmentOptions& options) {
@@ -395,7 +407,8 @@ void Adjustment::Solve(ceres::Problem& problem, const std::vector<ceres::Residua
   const auto images = std::count_if(
       model_.blocks().begin(), model_.blocks().end(),
       [](const internal::ParameterBlock& block) { return block.kind == BlockKind::kPose; });
-  const LinearSolver linear_solver = ChooseLinearSolver(options_, static_cast<int>(images));
+  const LinearSolver linear_solver =
+      ChooseLinearSolver(options_, static_cast<int>(images), model_.ImageCounts());
   result->solver.iterations.clear();
   // Records each iteration and passes it to the reporter; false when the reporter cancels. The
   // figures shown are dimensionless: the cost, and the RMS whitened residual it means (the step

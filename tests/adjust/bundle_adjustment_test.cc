@@ -5,6 +5,9 @@
 #include "rtcal/adjust/bundle_adjustment.h"
 
 #include <cmath>
+#include <map>
+#include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <gmock/gmock.h>
@@ -104,6 +107,48 @@ TEST(BundleAdjustment, OwnMinimiserAndCeresReachTheSameSolution) {
   } catch (const SolveError& e) {
     EXPECT_THAT(e.what(), HasSubstr("did not converge (Maximum number of iterations"));
     EXPECT_THAT(e.what(), HasSubstr("in units of their sigma:\n  image point "));
+  }
+}
+
+// Over 100 images the structure picks the solver: a convergent ring whose every image sees
+// every target has a dense reduced camera system, solved iteratively (sparse Schur factorised it
+// at twice the time); a strip where each target is in a few images keeps sparse Schur.
+TEST(BundleAdjustment, TheAutomaticSolverFollowsTheStructure) {
+  NetworkSpec spec;
+  spec.images = 120;
+  spec.targets = 30;
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  AdjustmentOptions options;
+  options.num_threads = 1;
+  options.compute_covariance = false;
+  const AdjustmentResult automatic = AdjustBundle(simulated.network, options);
+  EXPECT_EQ(automatic.solver.linear_solver, "iterative Schur (Schur-Jacobi)");
+  options.linear_solver = LinearSolver::kSparseSchur;
+  const AdjustmentResult sparse = AdjustBundle(simulated.network, options);
+  ASSERT_TRUE(automatic.solver.converged) << automatic.solver.termination;
+  EXPECT_NEAR(automatic.solver.final_cost, sparse.solver.final_cost,
+              1e-6 * sparse.solver.final_cost);
+
+  // A ring of 300 targets with each image keeping only those of its neighbourhood (about 15,
+  // each target in 6 images).
+  spec.targets = 300;
+  Network strip = SimulateConvergentNetwork(spec).network;
+  std::map<std::string, std::size_t> image_index;
+  for (std::size_t i = 0; i < strip.images.size(); ++i) image_index[strip.images[i].id] = i;
+  std::map<std::string, std::size_t> point_index;
+  for (std::size_t p = 0; p < strip.points.size(); ++p) point_index[strip.points[p].id] = p;
+  std::vector<ImagePointObservation> kept;
+  for (const ImagePointObservation& o : strip.image_points) {
+    const std::size_t image = image_index.at(o.image_id);
+    const std::size_t point = point_index.at(o.point_id);
+    if ((image + 120 - point * 120 / strip.points.size()) % 120 < 6) kept.push_back(o);
+  }
+  strip.image_points = kept;
+  options.linear_solver = LinearSolver::kAutomatic;
+  try {
+    EXPECT_EQ(AdjustBundle(strip, options).solver.linear_solver, "sparse Schur");
+  } catch (const Error& e) {
+    FAIL() << e.what();
   }
 }
 
