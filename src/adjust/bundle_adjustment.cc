@@ -76,22 +76,22 @@ LinearSolver ChooseLinearSolver(const AdjustmentOptions& options, int images,
                                 const std::vector<int>& images_per_point) {
   if (options.linear_solver != LinearSolver::kAutomatic) return options.linear_solver;
   // Dense Schur while the reduced system stays small enough to factorise densely every iteration
-  // (100 images: at most 100 × 16 reduced unknowns, a 1600² Cholesky). Beyond, the structure
-  // decides: where the average point is seen by a tenth of the images or more (a convergent
-  // network round an object), the reduced camera system is dense and a sparse factorisation of
-  // it costs more than a dense one, while the iterative Schur with the Schur–Jacobi
-  // preconditioner needs only products with it (200 images × 2,000 targets: 8.9 s against 18.2
-  // s sparse and 11.9 s dense, the same final cost; 500 × 2,000: 42 s against about 200 s
-  // sparse). Strips and blocks of aerial-like overlap stay with Ceres' sparse Schur up to 1000
-  // images, iterative Schur beyond.
+  // (100 images: at most 100 × 16 reduced unknowns, a 1600² Cholesky) — and, up to 1000 images,
+  // wherever the average point is seen by a tenth of the images or more (a convergent network
+  // round an object): its reduced camera system is dense anyway, and a sparse factorisation of
+  // it costs more than rtcal's dense one (200 images × 2,000 targets: 11.9 s against 18.2 s, the
+  // same final cost). Ceres' iterative Schur was faster still there (8.9 s) but needs many more
+  // iterations to meet rtcal's tolerances with self-calibration: a self-calibrating 500-image
+  // ring ran into the 100-iteration limit. Strips and blocks of aerial-like overlap go to Ceres'
+  // sparse Schur up to 1000 images; iterative Schur beyond.
   if (images <= 100) return LinearSolver::kDenseSchur;
+  if (images > 1000) return LinearSolver::kIterativeSchur;
   double seen = 0.0;
   for (const int count : images_per_point) seen += count;
   const double share =
       images_per_point.empty() ? 0.0 : seen / static_cast<double>(images_per_point.size()) / images;
   constexpr double kDenseShare = 0.1;
-  return share >= kDenseShare || images > 1000 ? LinearSolver::kIterativeSchur
-                                               : LinearSolver::kSparseSchur;
+  return share >= kDenseShare ? LinearSolver::kDenseSchur : LinearSolver::kSparseSchur;
 }
 
 int NumThreads(const AdjustmentOptions& options) {

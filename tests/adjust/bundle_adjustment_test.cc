@@ -111,8 +111,9 @@ TEST(BundleAdjustment, OwnMinimiserAndCeresReachTheSameSolution) {
 }
 
 // Over 100 images the structure picks the solver: a convergent ring whose every image sees
-// every target has a dense reduced camera system, solved iteratively (sparse Schur factorised it
-// at twice the time); a strip where each target is in a few images keeps sparse Schur.
+// every target has a dense reduced camera system, solved by rtcal's dense Schur (sparse Schur
+// factorised it at about twice the time); a strip where each target is in a few images keeps
+// sparse Schur.
 TEST(BundleAdjustment, TheAutomaticSolverFollowsTheStructure) {
   NetworkSpec spec;
   spec.images = 120;
@@ -122,7 +123,7 @@ TEST(BundleAdjustment, TheAutomaticSolverFollowsTheStructure) {
   options.num_threads = 1;
   options.compute_covariance = false;
   const AdjustmentResult automatic = AdjustBundle(simulated.network, options);
-  EXPECT_EQ(automatic.solver.linear_solver, "iterative Schur (Schur-Jacobi)");
+  EXPECT_EQ(automatic.solver.linear_solver, "dense Schur");
   options.linear_solver = LinearSolver::kSparseSchur;
   const AdjustmentResult sparse = AdjustBundle(simulated.network, options);
   ASSERT_TRUE(automatic.solver.converged) << automatic.solver.termination;

@@ -42,9 +42,9 @@ struct Datum {
 enum class RobustLoss { kNone, kHuber, kCauchy };
 
 /// The linear solver of the normal equations; kAutomatic picks by size and structure: dense
-/// Schur up to 100 images; beyond, iterative Schur with Schur–Jacobi preconditioning where the
-/// average point is seen by a tenth of the images or more (a convergent network: its reduced
-/// camera system is dense), else sparse Schur up to 1000 images and iterative Schur beyond.
+/// Schur up to 100 images, and up to 1000 where the average point is seen by a tenth of the
+/// images or more (a convergent network: its reduced camera system is dense anyway); sparse
+/// Schur up to 1000 images otherwise; iterative Schur with Schur–Jacobi preconditioning beyond.
 /// Dense Schur runs rtcal's own Levenberg–Marquardt on the reduced normal equations it also
 /// analyses the rank and computes the covariance with (Ceres' DENSE_SCHUR when a robust loss is
 /// set); the others run ceres::Solve. All follow Ceres' definitions of the tolerances below.
