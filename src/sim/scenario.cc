@@ -95,7 +95,19 @@ std::vector<PlannedTarget> PlanTargets(const TargetSpec& targets, double diamete
                                    fmt::format("{}", targets.grid_spacing_m));
       }
       const double radius = 0.5 * diameter_m;
-      const int n = static_cast<int>(std::floor(radius / targets.grid_spacing_m));
+      // At most kMaxSteps spacings across the radius (about 8·10⁵ targets): a finer grid is no
+      // network anyone adjusts, and the step count must fit an int (a fuzzed 2·10⁵¹ m dish made
+      // the conversion undefined).
+      constexpr double kMaxSteps = 500;
+      const double steps = radius / targets.grid_spacing_m;
+      if (!(steps <= kMaxSteps)) {
+        throw InvalidArgumentError(
+            "targets.spacing",
+            fmt::format("at most {:g} spacings across the dish's radius", kMaxSteps),
+            fmt::format("{:g} (radius {:g} m, spacing {:g} m)", steps, radius,
+                        targets.grid_spacing_m));
+      }
+      const int n = static_cast<int>(std::floor(steps));
       int k = 0;
       for (int j = -n; j <= n; ++j) {
         for (int i = -n; i <= n; ++i) {

@@ -154,6 +154,19 @@ TEST_F(ScenarioFile, NegativeSigma) {
               "noise.image_sigma");
 }
 
+// Found by fuzzing: a dish of 2·10⁵¹ m made the grid's step count overflow an int (undefined).
+TEST_F(ScenarioFile, AGridTooFineForItsDishIsRefusedAtTheTargets) {
+  const std::string grid = "kind: grid\n  spacing: {value: 0.01, unit: m}\n  centre_target: C";
+  const std::string message = ExpectError(
+      Scenario("kind: rings\n  rings:\n    - {radius: {value: 3, unit: m}, count: 8}\n    - "
+               "{radius: {value: 6, unit: m}, count: 12}\n  centre_target: C",
+               grid),
+      9, "targets");
+  EXPECT_NE(message.find("at most 500 spacings across the dish's radius"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("609.6 (radius 6.096 m, spacing 0.01 m)"), std::string::npos) << message;
+}
+
 TEST_F(ScenarioFile, MissingRequiredField) {
   ExpectError(Scenario("  camera: p30\n", ""), 17, "stations.camera");
 }
