@@ -1,5 +1,6 @@
 #include "rtcal/core/statistics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -115,6 +116,14 @@ double Quantile(double p, double start, const Cdf& cdf) {
 double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
 double NormalCriticalValue(double alpha) { return NormalQuantile(1.0 - alpha / 2.0); }
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  if (values.size() % 2 == 1) return *middle;
+  return 0.5 * (*middle + *std::max_element(values.begin(), middle));
+}
 
 double SidakLevel(double family_alpha, int tests) {
   CheckProbability(family_alpha);

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/statistics.h"
 #include "rtcal/core/units.h"
 #include "rtcal/orient/absolute_orientation.h"
 #include "rtcal/orient/intersection.h"
@@ -108,13 +109,6 @@ struct PairCandidate {
   double parallax_rad = 0.0;
   double score = 0.0;
 };
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
 
 // Median angle between the rays of `b` and the best rotation of those of `a` (unit vectors).
 double RotationFitResidual(const std::vector<Eigen::Vector3d>& a,

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/statistics.h"
 #include "rtcal/core/units.h"
 
 #include "data_snooping.h"
@@ -97,7 +98,7 @@ double VertexHeightOffset(const std::vector<SurfaceDeviation>& deviations,
   std::vector<double> axial;
   for (size_t i = 0; i < deviations.size(); ++i)
     if (!exclude.count(points[i].id)) axial.push_back(deviations[i].axial_m);
-  return internal::Median(std::move(axial));
+  return Median(std::move(axial));
 }
 
 FocalLengths FocalLengthsFrom(const Paraboloid& axes, const MeasuredPoints& points,

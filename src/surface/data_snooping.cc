@@ -55,14 +55,6 @@ constexpr int kMaxRounds = 200;
 
 }  // namespace
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto middle = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), middle, values.end());
-  if (values.size() % 2 == 1) return *middle;
-  return 0.5 * (*middle + *std::max_element(values.begin(), middle));
-}
-
 Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
                                       const std::vector<std::string>& names,
                                       const std::string& what, const std::string& remedy) {

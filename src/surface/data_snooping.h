@@ -56,9 +56,6 @@ struct SnoopingOutcome {
   bool cancelled = false;  // the reporter asked to stop: the last round's solution, unfinished
 };
 
-// The median (mean of the two middle values for an even count); 0 for none.
-double Median(std::vector<double> values);
-
 // N⁻¹ of symmetric positive-definite normal equations, equilibrated first so that the rank test
 // does not depend on units. Throws GeometryError naming the parameters (`names`, one per row) that
 // a rank defect leaves undetermined, with `remedy` appended.

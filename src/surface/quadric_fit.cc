@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/statistics.h"
 #include "rtcal/surface/paraboloid.h"
 
 #include "data_snooping.h"
@@ -75,7 +76,7 @@ class QuadricProblem : public internal::SnoopableProblem {
     const internal::LeastSquaresState s = Evaluate(std::vector<bool>(normalised_.size(), true));
     std::vector<double> d;
     for (double r : s.residuals) d.push_back(std::abs(r));
-    return internal::Median(std::move(d));
+    return Median(std::move(d));
   }
   void SetCoefficients(const Vector10d& c) { coefficients_ = c.normalized(); }
 

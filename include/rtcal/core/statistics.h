@@ -6,6 +6,8 @@
 /// (Boost.Math would, but is not a dependency); accuracy is stated per function and checked in the
 /// tests against tabulated values.
 
+#include <vector>
+
 #include "rtcal/export.h"
 
 namespace rtcal {
@@ -24,6 +26,9 @@ RTCAL_EXPORT double NormalCriticalValue(double alpha);
 /// `family_alpha` (Šidák): 1 − (1 − α)^(1/n), slightly above Bonferroni's α/n. Throws
 /// `InvalidArgumentError` unless 0 < α < 1 and n ≥ 1.
 RTCAL_EXPORT double SidakLevel(double family_alpha, int tests);
+
+/// The median (the mean of the two middle values for an even count); 0 for none.
+RTCAL_EXPORT double Median(std::vector<double> values);
 
 /// Standard normal distribution function Φ(x).
 RTCAL_EXPORT double NormalCdf(double x);
