@@ -71,7 +71,8 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const AdjustmentOptions& options) 
   return nullptr;
 }
 
-/// The linear solver `options` ask for, kAutomatic resolved by the number of images.
+/// The linear solver `options` ask for, kAutomatic resolved by the number of images and the
+/// share of them the average point is seen in (`images_per_point`, per point).
 LinearSolver ChooseLinearSolver(const AdjustmentOptions& options, int images,
                                 const std::vector<int>& images_per_point) {
   if (options.linear_solver != LinearSolver::kAutomatic) return options.linear_solver;
@@ -330,7 +331,7 @@ class Adjustment {
   /// `max_per_round` > 1 the largest of each set of observations sharing an image or a point.
   /// False when nothing goes.
   bool RemoveWorstObservations(AdjustmentResult* result);
-  void RemoveObservation(std::size_t block, double w, AdjustmentResult* result);
+  void RemoveObservation(std::size_t k, double w, AdjustmentResult* result);
   void FillEstimates(AdjustmentResult* result) const;
   void FillCovariance(const ReducedNormalEquations& normal, const BlockCovariance& covariance,
                       const internal::InnerConstraintTransform* transform,
@@ -633,14 +634,13 @@ bool Adjustment::RemoveWorstObservations(AdjustmentResult* result) {
   return removed > 0;
 }
 
-void Adjustment::RemoveObservation(std::size_t worst_block, double worst,
-                                   AdjustmentResult* result) {
+void Adjustment::RemoveObservation(std::size_t k, double w, AdjustmentResult* result) {
   auto& observations = model_.observations();
-  ObservationBlock& removed = observations[worst_block];
+  ObservationBlock& removed = observations[k];
   removed.active = false;
-  result->removed.push_back({removed.kind, removed.index, worst, model_.Describe(removed)});
+  result->removed.push_back({removed.kind, removed.index, w, model_.Describe(removed)});
   reporter_.Log(LogLevel::kInfo, fmt::format("data snooping: removed {} (|w| = {:.1f})",
-                                             model_.Describe(removed), worst));
+                                             model_.Describe(removed), w));
   // A point left in one image with nothing else fixing it is no longer determined: its last
   // observation goes too.
   if (removed.kind == ObservationKind::kImagePoint) {

@@ -179,11 +179,11 @@ void ReadBelow(const Field& section, const char* key, double bound, double& valu
   }
 }
 
-// `key` of `section`, when given, into `value`: a count >= 1.
-void ReadCount(const Field& section, const char* key, int& value) {
+// `key` of `section`, when given, into `value`: a count >= `least`.
+void ReadCount(const Field& section, const char* key, int& value, int least = 1) {
   if (!section.Has(key)) return;
   value = section[key].Int();
-  if (value < 1) section[key].Fail("must be >= 1");
+  if (value < least) section[key].Fail(fmt::format("must be >= {}", least));
 }
 
 void ReadDataSnooping(const Field& d, adjust::DataSnoopingOptions& snooping) {
@@ -200,11 +200,7 @@ void ReadDataSnooping(const Field& d, adjust::DataSnoopingOptions& snooping) {
   }
   ReadBelow(d, "power", 1, snooping.power);
   ReadCount(d, "max_removals", snooping.max_removals);
-  if (d.Has("max_per_round")) {
-    const Field n = d["max_per_round"];
-    snooping.max_per_round = n.Int();
-    if (snooping.max_per_round < 0) n.Fail("must be 0 (no limit) or a positive count");
-  }
+  ReadCount(d, "max_per_round", snooping.max_per_round, 0);  // 0: no limit
 }
 
 adjust::AdjustmentOptions ReadAdjustment(const Field& a) {

@@ -1,9 +1,9 @@
-// residuals.svg: the image panels drawn with report's Svg, the histogram of w a report Plot;
-// residuals.csv: every image residual.
+// residuals.svg: the image panels drawn with report's Svg, the histogram of w a report Plot.
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -65,10 +65,12 @@ double RmsW(const Panel& panel) {
 /// The panels drawn: all of them, or the kMaxPanels with the largest RMS w in their order.
 std::vector<Panel> PanelsShown(std::vector<Panel> panels) {
   if (panels.size() <= kMaxPanels) return panels;
+  std::vector<double> rms;
+  for (const Panel& panel : panels) rms.push_back(RmsW(panel));
   std::vector<std::size_t> order(panels.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return RmsW(panels[a]) > RmsW(panels[b]); });
+                   [&](std::size_t a, std::size_t b) { return rms[a] > rms[b]; });
   order.resize(kMaxPanels);
   std::sort(order.begin(), order.end());
   std::vector<Panel> shown;
@@ -194,7 +196,8 @@ std::string ResidualPlotSvg(const Context& context) {
     return panel.residuals.size() > kMaxVectors;
   });
   const double caption_height = kCaptionHeight + (aggregated ? 16 : 0);
-  double height = kMargin + 46 + (some_shown ? 20 : 0);
+  const double panels_top = kMargin + 46 + (some_shown ? 20 : 0);  // below the title lines
+  double height = panels_top;
   for (const double h : row_heights) height += h + caption_height + 10;
   constexpr double kHistogramHeight = 260;
   height += 30 + kHistogramHeight + 60;
@@ -215,7 +218,7 @@ std::string ResidualPlotSvg(const Context& context) {
              Font(12));
   }
   const double critical = run.adjustment.statistics.w_critical;
-  double y = kMargin + 46 + (some_shown ? 20 : 0);
+  double y = panels_top;
   for (size_t row = 0; row < row_heights.size(); ++row) {
     for (size_t col = 0; col < kColumns; ++col) {
       const size_t i = row * kColumns + col;

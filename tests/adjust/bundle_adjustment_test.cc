@@ -146,11 +146,7 @@ TEST(BundleAdjustment, TheAutomaticSolverFollowsTheStructure) {
   }
   strip.image_points = kept;
   options.linear_solver = LinearSolver::kAutomatic;
-  try {
-    EXPECT_EQ(AdjustBundle(strip, options).solver.linear_solver, "sparse Schur");
-  } catch (const Error& e) {
-    FAIL() << e.what();
-  }
+  EXPECT_EQ(AdjustBundle(strip, options).solver.linear_solver, "sparse Schur");
 }
 
 TEST(BundleAdjustment, WeightedControlAndNoiseGiveSigma0NearOne) {
