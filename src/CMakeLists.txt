@@ -9,7 +9,8 @@ file(REMOVE_RECURSE "${RTCAL_STAGE_DIR}")  # headers deleted since the last conf
 
 # --- Foundation ------------------------------------------------------------------------------
 rtcal_module(core
-  SOURCES atomic_file.cc dependency_logging.cc error.cc geometry.cc output_directory.cc progress.cc
+  SOURCES atomic_file.cc dependency_logging.cc error.cc geometry.cc huge_pages.cc
+          output_directory.cc progress.cc
           statistics.cc units.cc version.cc
   LIBS glog::glog
   PUBLIC_LIBS Eigen3::Eigen)
@@ -62,7 +63,7 @@ rtcal_module(capture_libusb DIR capture
 # --- Computation ---------------------------------------------------------------------------------
 rtcal_module(surface
   SOURCES analysis.cc data_snooping.cc error_map.cc iso_lines.cc paper_quadric.cc paraboloid.cc
-          quadric.cc quadric_fit.cc small_solve.cc surface_analysis.cc surface_error_map.cc
+          quadric.cc quadric_fit.cc least_squares.cc surface_analysis.cc surface_error_map.cc
           thin_plate_spline.cc
   DEPENDS core
   LIBS Ceres::ceres)

@@ -6,7 +6,6 @@
 #include <functional>
 #include <iterator>
 #include <memory>
-#include <thread>
 
 #include <Eigen/Eigenvalues>
 #include <ceres/ceres.h>
@@ -14,6 +13,7 @@
 #include <fmt/ranges.h>
 
 #include "rtcal/core/dependency_logging.h"
+#include "rtcal/core/parallel.h"
 #include "rtcal/core/statistics.h"
 
 #include "adjust/datum.h"
@@ -95,11 +95,7 @@ LinearSolver ChooseLinearSolver(const AdjustmentOptions& options, int images,
   return share >= kDenseShare ? LinearSolver::kDenseSchur : LinearSolver::kSparseSchur;
 }
 
-int NumThreads(const AdjustmentOptions& options) {
-  return options.num_threads > 0
-             ? options.num_threads
-             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
+int NumThreads(const AdjustmentOptions& options) { return ResolveThreads(options.num_threads); }
 
 /// The object points' largest extent along their principal axes.
 double ObjectSize(const std::vector<Eigen::Vector3d>& points) {

@@ -1,14 +1,13 @@
 #include "adjust/normal_equations.h"
 
 #include <algorithm>
-#include <exception>
-#include <thread>
 #include <type_traits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/parallel.h"
 
 namespace rtcal::adjust::internal {
 namespace {
@@ -16,36 +15,6 @@ namespace {
 /// Relative smallest-eigenvalue bound below which a point's 3×3 normal block counts as singular
 /// (a point seen along one ray, or by rays meeting at a vanishing angle).
 constexpr double kPointConditionLimit = 1e-12;
-
-/// Runs work(thread, begin, end) over `count` items split into `threads` contiguous ranges at
-/// the `bounds` positions (bounds(t) for t = 0 … threads), on std::threads; rethrows the first
-/// exception of any range after all have ended (a throwing std::thread would terminate).
-template <typename Bounds, typename Work>
-void ParallelRanges(int threads, const Bounds& bounds, const Work& work) {
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-  const auto run = [&](int t) {
-    try {
-      work(t, bounds(t), bounds(t + 1));
-    } catch (...) {
-      errors[static_cast<std::size_t>(t)] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(run, t);
-  run(0);
-  for (std::thread& worker : workers) worker.join();
-  for (const std::exception_ptr& error : errors) {
-    if (error) std::rethrow_exception(error);
-  }
-}
-
-/// `count` items in `threads` equal ranges.
-template <typename Work>
-void ParallelFor(int threads, std::size_t count, const Work& work) {
-  threads = std::max(1, std::min(threads, static_cast<int>(count)));
-  ParallelRanges(
-      threads, [&](int t) { return count * static_cast<std::size_t>(t) / threads; }, work);
-}
 
 // target(i, j) += Σ_r a(r, i) b(r, j) for row-major a (rows × ca) and b (rows × cb) into a
 // column-major target with leading dimension `stride` (plain loops: the blocks are tiny and

@@ -374,7 +374,10 @@ SurfaceStage AnalyseAdjustedSurface(const io::Project& project,
       if (smallest < 1e-6 * median) *point.covariance_m2 += median * Eigen::Matrix3d::Identity();
     }
   }
-  stage.analysis = surface::AnalyseSurface(stage.points, options.analysis, reporter);
+  // The fits' passes over the points use the threads the adjustment was given.
+  surface::SurfaceAnalysisOptions analysis = options.analysis;
+  analysis.best_fit.num_threads = project.adjustment.num_threads;
+  stage.analysis = surface::AnalyseSurface(stage.points, analysis, reporter);
   return stage;
 }
 

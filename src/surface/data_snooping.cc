@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/huge_pages.h"
 #include "rtcal/core/statistics.h"
 
 namespace rtcal::surface::internal {
@@ -28,11 +29,13 @@ double RobustSigma(const std::vector<double>& residuals, const std::vector<bool>
 void TestValues(const LeastSquaresState& s, const std::vector<bool>& active, int redundancy,
                 std::vector<double>* values, std::vector<double>* redundancy_numbers) {
   const size_t n = s.residuals.size();
-  values->assign(n, 0.0);
-  redundancy_numbers->assign(n, 0.0);
+  AssignLarge(*values, n, 0.0);
+  AssignLarge(*redundancy_numbers, n, 0.0);
   const double variance = redundancy > 0 ? s.weighted_square_sum / redundancy : 0.0;
   for (size_t i = 0; i < n; ++i) {
-    const double leverage = s.rows[i].dot(s.cofactor * s.rows[i]);
+    const double leverage =
+        s.jacobian.row(static_cast<Eigen::Index>(i))
+            .dot(s.cofactor * s.jacobian.row(static_cast<Eigen::Index>(i)).transpose());
     const double e = s.residuals[i];
     if (!active[i]) {
       if (variance > 0) (*values)[i] = e / std::sqrt(variance * (1 + leverage));
@@ -54,33 +57,6 @@ constexpr int kBatchRatio = 20;
 constexpr int kMaxRounds = 200;
 
 }  // namespace
-
-Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
-                                      const std::vector<std::string>& names,
-                                      const std::string& what, const std::string& remedy) {
-  const Eigen::VectorXd scale = normal.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scale.asDiagonal() * normal *
-                                                             scale.asDiagonal());
-  const Eigen::VectorXd& values = eigen.eigenvalues();
-  if (!(values.minCoeff() > 1e-12 * values.maxCoeff())) {
-    std::string undetermined;
-    for (Eigen::Index k = 0; k < values.size(); ++k) {
-      if (values[k] > 1e-12 * values.maxCoeff()) continue;
-      for (Eigen::Index j = 0; j < values.size(); ++j) {
-        if (std::abs(eigen.eigenvectors()(j, k)) > 0.1 &&
-            undetermined.find(names[j]) == std::string::npos) {
-          undetermined += (undetermined.empty() ? "" : ", ") + names[j];
-        }
-      }
-    }
-    throw GeometryError(
-        fmt::format("{} normal equations have a rank defect: the points do not "
-                    "determine {}; {}",
-                    what, undetermined, remedy));
-  }
-  return scale.asDiagonal() * eigen.eigenvectors() * values.cwiseInverse().asDiagonal() *
-         eigen.eigenvectors().transpose() * scale.asDiagonal();
-}
 
 void CheckSnoopingAlpha(double alpha) {
   if (!(alpha >= 0 && alpha < 1)) {
@@ -114,19 +90,20 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
     // rescaled as the fit settles; observations beyond the critical value are set aside first.
     // Starting from the caller's estimate, not from a plain least-squares solve, which the
     // blunders would already have dragged away.
-    LeastSquaresState start = problem.Evaluate(out.active);
+    std::vector<double> residuals;
+    Residuals(problem, &residuals);
     for (int pass = 0; pass < 3; ++pass) {
-      const double sigma = RobustSigma(start.residuals, out.active);
+      const double sigma = RobustSigma(residuals, out.active);
       if (!(sigma > 0)) break;
-      out.iterations += problem.Solve(out.active, 2.385 * sigma);  // Cauchy's 95 % efficiency
-      start = problem.Evaluate(out.active);
+      out.iterations += Solve(problem, out.active, 2.385 * sigma);  // Cauchy's 95 % efficiency
+      Residuals(problem, &residuals);
     }
     const double z = NormalCriticalValue(alpha);
-    const double sigma = RobustSigma(start.residuals, out.active);
+    const double sigma = RobustSigma(residuals, out.active);
     std::vector<std::pair<double, int>> suspects;
     for (int i = 0; i < n; ++i) {
-      if (std::abs(start.residuals[i]) > z * sigma) {
-        suspects.push_back({-std::abs(start.residuals[i]), i});
+      if (std::abs(residuals[i]) > z * sigma) {
+        suspects.push_back({-std::abs(residuals[i]), i});
       }
     }
     std::sort(suspects.begin(), suspects.end());
@@ -139,8 +116,8 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
 
   for (int round = 1;; ++round) {
     problem.UpdateWeights();
-    out.iterations += problem.Solve(out.active, 0.0);
-    out.state = problem.Evaluate(out.active);
+    out.iterations += Solve(problem, out.active, 0.0);
+    Evaluate(problem, out.active, &out.state);
     out.redundancy_total = out.state.used - unknowns;
     out.critical_value = snooping && out.redundancy_total > 1
                              ? StudentTQuantile(1 - alpha / 2, out.redundancy_total - 1)

@@ -6,70 +6,42 @@
 #include <numeric>
 
 #include <Eigen/Dense>
-#include <ceres/ceres.h>
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/huge_pages.h"
+#include "rtcal/core/parallel.h"
 #include "rtcal/core/statistics.h"
 
 #include "data_snooping.h"
 #include "paraboloid_model.h"
 #include "plane_fit.h"
-#include "small_solve.h"
 
 namespace rtcal::surface {
 namespace {
 
 using internal::DeviationInDish;
-using internal::RotateIntoDish;
-
-// One point's weighted residual. Parameters: the vertex offset in the starting dish frame (3), the
-// tilts (2) and the focal length (1). The point is stored in the starting dish frame.
-struct ParaboloidError {
-  ParaboloidError(const Eigen::Vector3d& point_in_start, double sqrt_weight,
-                  ParaboloidResidual kind)
-      : point_(point_in_start), sqrt_weight_(sqrt_weight), kind_(kind) {}
-
-  template <typename T>
-  bool operator()(const T* vertex, const T* tilts, const T* focal, T* residual) const {
-    const T offset[3] = {T(point_[0]) - vertex[0], T(point_[1]) - vertex[1],
-                         T(point_[2]) - vertex[2]};
-    T dish[3];
-    RotateIntoDish(tilts, offset, dish);
-    const auto d = DeviationInDish(dish[0], dish[1], dish[2], focal[0]);
-    residual[0] = T(sqrt_weight_) * (kind_ == ParaboloidResidual::kNormal ? d.normal : d.axial);
-    return true;
-  }
-
-  static ceres::CostFunction* Create(const Eigen::Vector3d& point_in_start, double sqrt_weight,
-                                     ParaboloidResidual kind) {
-    return new ceres::AutoDiffCostFunction<ParaboloidError, 1, 3, 2, 1>(
-        new ParaboloidError(point_in_start, sqrt_weight, kind));
-  }
-
-  Eigen::Vector3d point_;
-  double sqrt_weight_;
-  ParaboloidResidual kind_;
-};
 
 // The starting frame: a plane fit gives the axis (a shallow dish is nearly flat), oriented so the
 // dish opens towards +z; a linear fit of z = c r² + b·(x, y) + d in that frame gives f and vertex.
 Paraboloid InitialParaboloid(const std::vector<Eigen::Vector3d>& points) {
-  const Eigen::Index n = static_cast<Eigen::Index>(points.size());
   const internal::PlaneFit plane = internal::FitPlane(
       points, "the surface points are collinear: they do not determine a paraboloid");
   const Eigen::Vector3d& centroid = plane.centroid;
   Eigen::Matrix3d frame = plane.frame;
 
+  // Normal equations of the linear fit, summed in one pass (a start only: the refinement makes it
+  // exact, so their squared condition number does not matter).
   auto fit_in = [&](const Eigen::Matrix3d& start_from_data_t) {
-    Eigen::MatrixXd design(n, 4);
-    Eigen::VectorXd heights(n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Eigen::Vector3d q = start_from_data_t.transpose() * (points[i] - centroid);
-      design.row(i) << q.x() * q.x() + q.y() * q.y(), q.x(), q.y(), 1.0;
-      heights[i] = q.z();
+    Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d right = Eigen::Vector4d::Zero();
+    for (const Eigen::Vector3d& p : points) {
+      const Eigen::Vector3d q = start_from_data_t.transpose() * (p - centroid);
+      const Eigen::Vector4d row(q.x() * q.x() + q.y() * q.y(), q.x(), q.y(), 1.0);
+      normal.selfadjointView<Eigen::Lower>().rankUpdate(row);
+      right += q.z() * row;
     }
-    return Eigen::Vector4d(design.colPivHouseholderQr().solve(heights));
+    return Eigen::Vector4d(normal.selfadjointView<Eigen::Lower>().ldlt().solve(right));
   };
   Eigen::Vector4d c = fit_in(frame);
   if (c[0] < 0) {  // opens towards −z: turn the frame over (x and z negated keeps it right-handed)
@@ -162,7 +134,8 @@ class ParaboloidProblem : public internal::SnoopableProblem {
     for (int k = 0; k < 6; ++k)
       if (free_[k]) columns_.push_back(k);
     internal::CheckPositionsFinite(points);
-    for (const auto& p : points) positions_.push_back(p.position_m);
+    AssignLarge(positions_, points.size(), Eigen::Vector3d::Zero().eval());
+    for (std::size_t i = 0; i < points.size(); ++i) positions_[i] = points[i].position_m;
     if (Size() < Unknowns() + 1) {
       throw GeometryError(
           fmt::format("a paraboloid fit with {} free parameters needs at least {} points, got {}",
@@ -172,12 +145,15 @@ class ParaboloidProblem : public internal::SnoopableProblem {
     round_.focal =
         options.fixed_focal_length_m ? *options.fixed_focal_length_m : start_.focal_length_m;
     double max_radius = 0;
-    for (const auto& p : positions_) {
-      in_start_.push_back(start_.ToDish(p));
-      max_radius = std::max(max_radius, std::hypot(in_start_.back().x(), in_start_.back().y()));
+    AssignLarge(in_start_, positions_.size(), Eigen::Vector3d::Zero().eval());
+    for (std::size_t i = 0; i < positions_.size(); ++i) {
+      in_start_[i] = start_.ToDish(positions_[i]);
+      max_radius = std::max(max_radius, in_start_[i].head<2>().squaredNorm());
     }
+    max_radius = std::sqrt(max_radius);
     aperture_ = options.taper.aperture_radius_m > 0 ? options.taper.aperture_radius_m : max_radius;
-    sqrt_weights_.assign(points.size(), 1.0);
+    AssignLarge(sqrt_weights_, points.size(), 1.0);
+    threads_ = ResolveThreads(options.num_threads);
     weighted_ = options.use_point_covariances &&
                 std::any_of(points.begin(), points.end(),
                             [](const MeasuredPoint& p) { return p.covariance_m2.has_value(); });
@@ -199,70 +175,98 @@ class ParaboloidProblem : public internal::SnoopableProblem {
 
   // Weights from the current model: taper × 1/σ² along the minimised direction.
   void UpdateWeights() override {
+    if (!weighted_ && options_.taper.IsUniform()) return;  // all 1, as constructed
     const Paraboloid current = Current();
-    for (int i = 0; i < Size(); ++i) {
-      const Eigen::Vector3d dish = current.ToDish(positions_[i]);
-      const double radius = std::hypot(dish.x(), dish.y());
-      double weight = options_.taper.Amplitude(radius, aperture_);
-      const auto& covariance = points_[i].covariance_m2;
-      if (options_.use_point_covariances && covariance) {
-        Eigen::Vector3d direction = current.Axis();
-        if (options_.minimise == ParaboloidResidual::kNormal && radius > 0) {
-          const double slope = radius / (2 * current.focal_length_m);
-          const Eigen::Vector3d radial(dish.x() / radius, dish.y() / radius, 0);
-          direction =
-              current.data_from_dish * (Eigen::Vector3d(0, 0, 1) - slope * radial).normalized();
-        }
-        const double variance = direction.dot(*covariance * direction);
-        if (!(variance > 0)) {
-          throw InvalidArgumentError(fmt::format("point '{}' covariance", points_[i].id),
-                                     "positive variance along the surface normal",
-                                     fmt::format("{}", variance));
-        }
-        weight /= variance;
+    ParallelFor(threads_, positions_.size(), [&](int, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) UpdateWeight(current, i);
+    });
+  }
+
+  // One point's weight (UpdateWeights).
+  void UpdateWeight(const Paraboloid& current, std::size_t i) {
+    const Eigen::Vector3d dish = current.ToDish(positions_[i]);
+    const double radius = std::hypot(dish.x(), dish.y());
+    double weight = options_.taper.Amplitude(radius, aperture_);
+    const auto& covariance = points_[i].covariance_m2;
+    if (options_.use_point_covariances && covariance) {
+      Eigen::Vector3d direction = current.Axis();
+      if (options_.minimise == ParaboloidResidual::kNormal && radius > 0) {
+        const double slope = radius / (2 * current.focal_length_m);
+        const Eigen::Vector3d radial(dish.x() / radius, dish.y() / radius, 0);
+        direction =
+            current.data_from_dish * (Eigen::Vector3d(0, 0, 1) - slope * radial).normalized();
       }
-      sqrt_weights_[i] = std::sqrt(weight);
+      const double variance = direction.dot(*covariance * direction);
+      if (!(variance > 0)) {
+        throw InvalidArgumentError(fmt::format("point '{}' covariance", points_[i].id),
+                                   "positive variance along the surface normal",
+                                   fmt::format("{}", variance));
+      }
+      weight /= variance;
     }
+    sqrt_weights_[i] = std::sqrt(weight);
   }
 
-  int Solve(const std::vector<bool>& active, double cauchy_scale) override {
-    ceres::Problem problem;
-    for (int i = 0; i < Size(); ++i) {
-      if (!active[i]) continue;
-      problem.AddResidualBlock(
-          ParaboloidError::Create(in_start_[i], sqrt_weights_[i], options_.minimise),
-          cauchy_scale > 0 ? new ceres::CauchyLoss(cauchy_scale) : nullptr, round_.vertex,
-          round_.tilts, &round_.focal);
-    }
-    if (options_.fix_lateral_shift) {
-      problem.SetManifold(round_.vertex, new ceres::SubsetManifold(3, {0, 1}));
-    }
-    if (options_.fix_tilts) problem.SetParameterBlockConstant(round_.tilts);
-    if (options_.fixed_focal_length_m) {
-      problem.SetParameterBlockConstant(&round_.focal);
-    } else {
-      problem.SetParameterLowerBound(&round_.focal, 0, 1e-9);
-    }
-    return internal::SolveSmallProblem(problem, "paraboloid fit");
-  }
-
-  // Residuals and Jacobian rows (free columns) of every point at the current parameters, and the
-  // cofactor matrix of the active ones.
-  internal::LeastSquaresState Evaluate(const std::vector<bool>& active) const override {
+  std::vector<std::string> ParameterNames() const override {
     std::vector<std::string> names;
     for (int k : columns_) names.push_back(ParaboloidParameterName(k));
-    return internal::EvaluateObservations(
-        active, names, "paraboloid",
-        "hold some of them (fix_tilts, fix_lateral_shift, fixed focal length)",
-        [this](int i, double* residual, Eigen::VectorXd* row) {
-          const std::unique_ptr<ceres::CostFunction> cost(
-              ParaboloidError::Create(in_start_[i], sqrt_weights_[i], options_.minimise));
-          const double* parameters[] = {round_.vertex, round_.tilts, &round_.focal};
-          double full[6];
-          double* jacobians[] = {full, full + 3, full + 5};
-          cost->Evaluate(parameters, residual, jacobians);
-          for (int a = 0; a < Unknowns(); ++a) (*row)[a] = full[columns_[a]];
-        });
+    return names;
+  }
+  std::string What() const override { return "paraboloid"; }
+  std::string RankDefectRemedy() const override {
+    return "hold some of them (fix_tilts, fix_lateral_shift, fixed focal length)";
+  }
+  int Threads() const override { return threads_; }
+  Eigen::VectorXd Parameters() const override {
+    Eigen::VectorXd p(6);
+    p << round_.vertex[0], round_.vertex[1], round_.vertex[2], round_.tilts[0], round_.tilts[1],
+        round_.focal;
+    return p;
+  }
+  void SetParameters(const Eigen::VectorXd& p) override {
+    round_ = {{p[0], p[1], p[2]}, {p[3], p[4]}, p[5]};
+  }
+  bool Plus(const Eigen::VectorXd& step) override {
+    Eigen::VectorXd p = Parameters();
+    for (int a = 0; a < Unknowns(); ++a) p[columns_[a]] += step[a];
+    if (!p.allFinite() || !(p[kFocalLength] > 1e-9)) return false;
+    SetParameters(p);
+    return true;
+  }
+
+  // r = √w · deviation(Rᵀ (p − v), f) with R = Ry(tilt_y) Rx(tilt_x) (start ← dish) and v the
+  // vertex offset, both in the starting frame. With g the deviation's gradient by the dish-frame
+  // point: ∂r/∂v = −√w R g, ∂r/∂tilt = √w gᵀ ∂(Rᵀ)/∂tilt (p − v), ∂r/∂f as the model gives it.
+  void Linearise(int begin, int end, double* residuals, double* jacobian) const override {
+    const double cx = std::cos(round_.tilts[0]), sx = std::sin(round_.tilts[0]);
+    const double cy = std::cos(round_.tilts[1]), sy = std::sin(round_.tilts[1]);
+    const double f = round_.focal;
+    const int unknowns = Unknowns();
+    const bool normal = options_.minimise == ParaboloidResidual::kNormal;
+    for (int i = begin; i < end; ++i) {
+      const Eigen::Vector3d& p = in_start_[static_cast<std::size_t>(i)];
+      const double q0 = p[0] - round_.vertex[0], q1 = p[1] - round_.vertex[1],
+                   q2 = p[2] - round_.vertex[2];
+      // u = Ryᵀ q, then dish = Rxᵀ u (RotateIntoDish, written out for the derivatives).
+      const double u0 = cy * q0 - sy * q2, u1 = q1, u2 = sy * q0 + cy * q2;
+      const double x = u0, y = cx * u1 + sx * u2, z = -sx * u1 + cx * u2;
+      const internal::DeviationDerivatives d =
+          normal ? internal::NormalDeviationDerivatives(x, y, z, f)
+                 : internal::AxialDeviationDerivatives(x, y, z, f);
+      const double root_weight = sqrt_weights_[static_cast<std::size_t>(i)];
+      residuals[i - begin] = root_weight * d.value;
+      if (jacobian == nullptr) continue;
+      // g in the u frame (Rx g), then in the start frame (Ry Rx g).
+      const double gu0 = d.by_x, gu1 = cx * d.by_y - sx * d.by_z, gu2 = sx * d.by_y + cx * d.by_z;
+      const double gq0 = cy * gu0 + sy * gu2, gq1 = gu1, gq2 = -sy * gu0 + cy * gu2;
+      // ∂dish/∂tilt_x = ∂(Rxᵀ)/∂tilt_x u; ∂dish/∂tilt_y = Rxᵀ ∂(Ryᵀ)/∂tilt_y q.
+      const double by_tilt_x = d.by_y * (-sx * u1 + cx * u2) + d.by_z * (-cx * u1 - sx * u2);
+      const double w0 = -sy * q0 - cy * q2, w2 = cy * q0 - sy * q2;  // ∂u/∂tilt_y
+      const double by_tilt_y = d.by_x * w0 + d.by_y * sx * w2 + d.by_z * cx * w2;
+      const double full[6] = {-gq0, -gq1, -gq2, by_tilt_x, by_tilt_y, d.by_focal};
+      double* row = jacobian + static_cast<std::ptrdiff_t>(i - begin) * unknowns;
+      for (int a = 0; a < unknowns; ++a) row[a] = root_weight * full[columns_[a]];
+    }
   }
 
  private:
@@ -277,6 +281,7 @@ class ParaboloidProblem : public internal::SnoopableProblem {
   Paraboloid start_;
   Round round_;
   double aperture_ = 0;
+  int threads_ = 1;
 };
 
 void ValidateOptions(const ParaboloidFitOptions& options) {
@@ -310,16 +315,18 @@ ParaboloidFit FitParaboloid(const MeasuredPoints& points, const ParaboloidFitOpt
   for (int i : outcome.set_aside) fit.blunders.push_back(points[i].id);
   const std::vector<int>& columns = problem.Columns();
   fit.covariance(columns, columns) = fit.sigma0 * fit.sigma0 * outcome.state.cofactor;
-  fit.points.resize(points.size());
-  for (int i = 0; i < problem.Size(); ++i) {
-    ParaboloidPointResult& result = fit.points[i];
-    result.id = points[i].id;
-    result.deviation = DeviationFrom(fit.paraboloid, problem.Position(i));
-    result.weight = problem.Weight(i);
-    result.redundancy = outcome.redundancy[i];
-    result.test_value = outcome.test_values[i];
-    result.blunder = !outcome.active[i];
-  }
+  AssignLarge(fit.points, points.size());
+  ParallelFor(problem.Threads(), points.size(), [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      ParaboloidPointResult& result = fit.points[i];
+      result.id = points[i].id;
+      result.deviation = DeviationFrom(fit.paraboloid, problem.Position(static_cast<int>(i)));
+      result.weight = problem.Weight(static_cast<int>(i));
+      result.redundancy = outcome.redundancy[i];
+      result.test_value = outcome.test_values[i];
+      result.blunder = !outcome.active[i];
+    }
+  });
   for (int k = 0; k < 6; ++k) {
     fit.standard_errors[k] = std::sqrt(std::max(0.0, fit.covariance(k, k)));
   }

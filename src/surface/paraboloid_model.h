@@ -1,12 +1,14 @@
 #pragma once
 
-// The paraboloid's geometry, templated so that Ceres can differentiate it (private header).
+// The paraboloid's geometry (private header): templated where a test differentiates it
+// automatically, and written out with its derivatives for the fit.
 
 #include <cmath>
 
 namespace rtcal::surface::internal {
 
-// Signed deviations of a point given in the dish frame (x, y, z) from z = r²/(4f).
+// Signed deviations of a point given in the dish frame (x, y, z) from z = r²/(4f) (DeviationInDish
+// below).
 template <typename T>
 struct DishDeviation {
   T axial;
@@ -18,8 +20,30 @@ struct DishDeviation {
 //   s³ r²/(8f²) + s (1 − z/(2f)) − 1 = 0,
 // the condition that the offset from the point is normal to the surface. Writing the foot as a
 // scaling of (x, y) keeps everything smooth in r² (no √r at the axis). Newton from s = 1 converges
-// in 2–3 steps for points within a fraction of f of the surface; a fixed count keeps the autodiff
-// derivative that of the converged solution.
+// in 2–3 steps for points within a fraction of f of the surface, and stops once a step is below
+// 1e-15 (for a ceres::Jet the derivative is then that of the converged solution too). Returns
+// false, with s = 1, beyond the evolute (z > 2f near the axis): there the foot point is not unique
+// and the deviation falls back to the axial one over the secant.
+template <typename T>
+bool SolveFootScale(const T& r2, const T& z, const T& f, T* s_out) {
+  using std::abs;
+  const T a = r2 / (T(8) * f * f);
+  const T b = T(1) - z / (T(2) * f);
+  T s(1.0);
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    const T derivative = T(3) * a * s * s + b;
+    if (!(derivative > T(0))) {
+      *s_out = T(1.0);
+      return false;
+    }
+    const T step = ((a * s * s + b) * s - T(1)) / derivative;
+    s -= step;
+    if (abs(step) <= T(1e-15)) break;
+  }
+  *s_out = s;
+  return true;
+}
+
 template <typename T>
 DishDeviation<T> DeviationInDish(const T& x, const T& y, const T& z, const T& f) {
   using std::sqrt;
@@ -27,17 +51,8 @@ DishDeviation<T> DeviationInDish(const T& x, const T& y, const T& z, const T& f)
   const T four_f = T(4) * f;
   DishDeviation<T> d;
   d.axial = z - r2 / four_f;
-  const T a = r2 / (T(8) * f * f);
-  const T b = T(1) - z / (T(2) * f);
-  T s(1.0);
-  for (int iteration = 0; iteration < 8; ++iteration) {
-    const T derivative = T(3) * a * s * s + b;
-    if (!(derivative > T(0))) {
-      s = T(1.0);  // beyond the evolute (z > 2f): no unique foot point; fall back to the axial
-      break;
-    }
-    s -= ((a * s * s + b) * s - T(1)) / derivative;
-  }
+  T s;
+  SolveFootScale(r2, z, f, &s);
   // Signed distance along the unit normal (−ρ/2f, 1)/√(1 + ρ²/4f²) at the foot point ρ = s·r.
   const T rho2 = s * s * r2;
   const T secant = sqrt(T(1) + rho2 / (T(4) * f * f));
@@ -45,6 +60,59 @@ DishDeviation<T> DeviationInDish(const T& x, const T& y, const T& z, const T& f)
   // Half-path-length error for a normal displacement: normal × cos(ψ/2), cos(ψ/2) = 1/secant.
   d.half_path = d.normal / secant;
   return d;
+}
+
+// A deviation and its derivatives by the dish-frame point and by the focal length, written out
+// for the fit's Jacobian (checked against automatic differentiation of DeviationInDish).
+struct DeviationDerivatives {
+  double value = 0;
+  double by_x = 0, by_y = 0, by_z = 0;
+  double by_focal = 0;
+};
+
+// Axial: z − r²/4f.
+inline DeviationDerivatives AxialDeviationDerivatives(double x, double y, double z, double f) {
+  const double r2 = x * x + y * y;
+  return {z - r2 / (4 * f), -x / (2 * f), -y / (2 * f), 1.0, r2 / (4 * f * f)};
+}
+
+// Normal: the signed distance, whose gradient by the point is the unit normal at the foot point
+// and whose derivative by f is n_z ρ²/4f² (the surface's own change at the foot, the foot's move
+// along the surface contributing nothing to first order). The same Newton iteration as
+// SolveFootScale, with the reciprocals of f taken once: this runs per point per iteration of a
+// fit, and a division costs as much as the rest of an iteration.
+inline DeviationDerivatives NormalDeviationDerivatives(double x, double y, double z, double f) {
+  const double inverse_f = 1 / f;
+  const double r2 = x * x + y * y;
+  const double a = r2 * (0.125 * inverse_f * inverse_f);
+  const double b = 1 - z * (0.5 * inverse_f);
+  double s = 1;
+  bool unique = true;
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    const double derivative = 3 * a * s * s + b;
+    if (!(derivative > 0)) {
+      unique = false;
+      break;
+    }
+    const double step = ((a * s * s + b) * s - 1) / derivative;
+    s -= step;
+    if (std::abs(step) <= 1e-15) break;
+  }
+  if (!unique) {
+    // Beyond the evolute: v = (z − r²/4f)/σ with σ = √(1 + r²/4f²), differentiated as written.
+    const double secant = std::sqrt(1 + r2 / (4 * f * f));
+    const double v = (z - r2 / (4 * f)) / secant;
+    const double by_r2 = -1 / (4 * f * secant) - v / (8 * f * f * secant * secant);
+    return {v, 2 * x * by_r2, 2 * y * by_r2, 1 / secant,
+            r2 / (4 * f * f * secant) + v * r2 / (4 * f * f * f * secant * secant)};
+  }
+  const double rho2 = s * s * r2;
+  const double inverse_secant = 1 / std::sqrt(1 + rho2 * (0.25 * inverse_f * inverse_f));
+  const double v =
+      (z - rho2 * (0.25 * inverse_f) - r2 * s * (1 - s) * (0.5 * inverse_f)) * inverse_secant;
+  const double lateral = -s * (0.5 * inverse_f) * inverse_secant;
+  return {v, lateral * x, lateral * y, inverse_secant,
+          rho2 * (0.25 * inverse_f * inverse_f) * inverse_secant};
 }
 
 // Rotation start-frame ← dish for the two tilts: R = Ry(tilt_y) · Rx(tilt_x). Applies Rᵀ to v.

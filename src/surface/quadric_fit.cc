@@ -11,11 +11,13 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/huge_pages.h"
+#include "rtcal/core/parallel.h"
 #include "rtcal/core/statistics.h"
 #include "rtcal/surface/paraboloid.h"
 
 #include "data_snooping.h"
-#include "small_solve.h"
+#include "quadric_distance.h"
 
 namespace rtcal::surface {
 namespace {
@@ -23,101 +25,83 @@ namespace {
 using Matrix10d = Eigen::Matrix<double, 10, 10>;
 using Vector10d = Eigen::Matrix<double, 10, 1>;
 
-// f(p)/‖∇f(p)‖ for a point in the normalised frame; the coefficients live on the unit sphere.
-struct QuadricDistanceError {
-  explicit QuadricDistanceError(const Eigen::Vector3d& point) : p_(point) {}
-
-  template <typename T>
-  bool operator()(const T* c, T* residual) const {
-    using std::sqrt;
-    const double x = p_.x(), y = p_.y(), z = p_.z();
-    const T f = c[0] * x * x + c[1] * y * y + c[2] * z * z + c[3] * x * y + c[4] * x * z +
-                c[5] * y * z + c[6] * x + c[7] * y + c[8] * z + c[9];
-    const T gx = T(2) * c[0] * x + c[3] * y + c[4] * z + c[6];
-    const T gy = T(2) * c[1] * y + c[3] * x + c[5] * z + c[7];
-    const T gz = T(2) * c[2] * z + c[4] * x + c[5] * y + c[8];
-    const T gradient = sqrt(gx * gx + gy * gy + gz * gz + T(1e-300));
-    residual[0] = f / gradient;
-    return true;
-  }
-
-  static ceres::CostFunction* Create(const Eigen::Vector3d& point) {
-    return new ceres::AutoDiffCostFunction<QuadricDistanceError, 1, 10>(
-        new QuadricDistanceError(point));
-  }
-
-  Eigen::Vector3d p_;
-};
-
+// The geometric refinement in the normalised frame p' = scale · (p − centroid): residual
+// f(p')/‖∇f(p')‖ of the unit-norm coefficients c, steps in the sphere's tangent space (Ceres'
+// SphereManifold<10>, so that the covariance is in the coordinates Ceres would use).
 class QuadricProblem : public internal::SnoopableProblem {
  public:
-  QuadricProblem(const MeasuredPoints& points, const std::vector<Eigen::Vector3d>& normalised,
-                 double scale, const Vector10d& start)
-      : points_(points), normalised_(normalised), scale_(scale), coefficients_(start) {}
+  QuadricProblem(const MeasuredPoints& points, const Eigen::Vector3d& centroid, double scale,
+                 const Vector10d& start, int threads)
+      : points_(points), centroid_(centroid), scale_(scale), threads_(threads) {
+    SetParameters(start);
+  }
 
-  int Size() const override { return static_cast<int>(normalised_.size()); }
+  int Size() const override { return static_cast<int>(points_.size()); }
   int Unknowns() const override { return 9; }  // 10 coefficients less the fixed norm
-  std::string Name(int i) const override { return points_[i].id; }
+  std::string Name(int i) const override { return points_[static_cast<std::size_t>(i)].id; }
   // Unweighted distances in the normalised frame (`scale_` per metre).
   std::string DescribeSigma0(double sigma0) const override {
     return fmt::format("RMS distance {:.4g} mm", sigma0 / scale_ * 1e3);
   }
-  const Vector10d& Coefficients() const { return coefficients_; }
-  // Basis of the sphere's tangent space at the current coefficients (Ceres' own, so that the
-  // covariance is in the same coordinates the solver used).
-  Eigen::Matrix<double, 10, 9> TangentBasis() const {
+  std::vector<std::string> ParameterNames() const override {
+    std::vector<std::string> names;
+    for (int k = 1; k <= 9; ++k) names.push_back(fmt::format("tangent direction {}", k));
+    return names;
+  }
+  std::string What() const override { return "quadric"; }
+  std::string RankDefectRemedy() const override {
+    return "the points do not determine a general quadric (too few, or on a plane or conic)";
+  }
+  int Threads() const override { return threads_; }
+  Eigen::VectorXd Parameters() const override { return coefficients_; }
+  void SetParameters(const Eigen::VectorXd& c) override {
+    coefficients_ = c.normalized();
     ceres::SphereManifold<10> sphere;
     Eigen::Matrix<double, 10, 9, Eigen::RowMajor> plus_jacobian;
     sphere.PlusJacobian(coefficients_.data(), plus_jacobian.data());
-    return plus_jacobian;
+    basis_ = plus_jacobian;
   }
+  bool Plus(const Eigen::VectorXd& step) override {
+    Vector10d next;
+    ceres::SphereManifold<10>().Plus(coefficients_.data(), step.data(), next.data());
+    if (!next.allFinite()) return false;
+    SetParameters(next);
+    return true;
+  }
+
+  const Vector10d& Coefficients() const { return coefficients_; }
+  // Basis of the sphere's tangent space at the current coefficients.
+  const Eigen::Matrix<double, 10, 9>& TangentBasis() const { return basis_; }
   // Robust cost of the current coefficients: the median absolute distance.
   double MedianDistance() const {
-    const internal::LeastSquaresState s = Evaluate(std::vector<bool>(normalised_.size(), true));
     std::vector<double> d;
-    for (double r : s.residuals) d.push_back(std::abs(r));
+    internal::Residuals(*this, &d);
+    for (double& r : d) r = std::abs(r);
     return Median(std::move(d));
   }
-  void SetCoefficients(const Vector10d& c) { coefficients_ = c.normalized(); }
 
-  int Solve(const std::vector<bool>& active, double cauchy_scale) override {
-    ceres::Problem problem;
-    for (int i = 0; i < Size(); ++i) {
-      if (!active[i]) continue;
-      problem.AddResidualBlock(QuadricDistanceError::Create(normalised_[i]),
-                               cauchy_scale > 0 ? new ceres::CauchyLoss(cauchy_scale) : nullptr,
-                               coefficients_.data());
+  // The distance and, when asked, its derivative (QuadricDistanceWithDerivative) times the
+  // tangent basis.
+  void Linearise(int begin, int end, double* residuals, double* jacobian) const override {
+    Vector10d ambient;
+    for (int i = begin; i < end; ++i) {
+      const Eigen::Vector3d p =
+          scale_ * (points_[static_cast<std::size_t>(i)].position_m - centroid_);
+      residuals[i - begin] = internal::QuadricDistanceWithDerivative(
+          coefficients_, p, jacobian == nullptr ? nullptr : &ambient);
+      if (jacobian == nullptr) continue;
+      Eigen::Map<Eigen::Matrix<double, 1, 9>>(jacobian + std::ptrdiff_t{i - begin} * 9) =
+          ambient.transpose() * basis_;
     }
-    problem.SetManifold(coefficients_.data(), new ceres::SphereManifold<10>());
-    const int iterations = internal::SolveSmallProblem(problem, "quadric fit");
-    coefficients_.normalize();
-    return iterations;
-  }
-
-  // Residuals and tangent-space Jacobian rows at the current coefficients.
-  internal::LeastSquaresState Evaluate(const std::vector<bool>& active) const override {
-    const Eigen::Matrix<double, 10, 9> basis = TangentBasis();
-    std::vector<std::string> names;
-    for (int k = 1; k <= 9; ++k) names.push_back(fmt::format("tangent direction {}", k));
-    return internal::EvaluateObservations(
-        active, names, "quadric",
-        "the points do not determine a general quadric (too few, or on a plane or conic)",
-        [&](int i, double* residual, Eigen::VectorXd* row) {
-          const std::unique_ptr<ceres::CostFunction> cost(
-              QuadricDistanceError::Create(normalised_[i]));
-          const double* parameters[] = {coefficients_.data()};
-          Eigen::Matrix<double, 1, 10> ambient;
-          double* jacobians[] = {ambient.data()};
-          cost->Evaluate(parameters, residual, jacobians);
-          *row = (ambient * basis).transpose();
-        });
   }
 
  private:
   const MeasuredPoints& points_;
-  const std::vector<Eigen::Vector3d>& normalised_;
+  Eigen::Vector3d centroid_;
   double scale_;  // normalised coordinates per metre
+  int threads_;
   Vector10d coefficients_;
+  Eigen::Matrix<double, 10, 9> basis_;
 };
 
 // The quadric x² + y² − 4f z = 0 of a paraboloid in its dish frame, expressed in the data frame.
@@ -187,6 +171,62 @@ QuadricType TypeOf(const Eigen::Vector3d& lambda, const std::array<bool, 3>& zer
     default:
       return QuadricType::kDegenerate;
   }
+}
+
+// The normalisation of step 1 and the scatter Σ m(p') m(p')ᵀ of the monomials of the normalised
+// points p' = scale · (p − centroid), from one pass over the points: the scatter of the monomials
+// of q = p − o about a provisional origin o (the mean of a sample of the points, so that the
+// moments stay small) holds the centroid and the spread too, and m(p') = Aᵀ m(q) for the
+// coefficient map A from the normalised frame to q's (FrameChange), so Σ m(p') m(p')ᵀ = Aᵀ S A.
+struct NormalisedMoments {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double scale = 1;
+  Matrix10d scatter = Matrix10d::Zero();
+};
+
+NormalisedMoments NormalisedMomentsOf(const MeasuredPoints& points, int threads) {
+  const int n = static_cast<int>(points.size());
+  const int stride = std::max(1, n / 1024);
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  int sampled = 0;
+  for (int i = 0; i < n; i += stride, ++sampled)
+    origin += points[static_cast<std::size_t>(i)].position_m;
+  origin /= sampled;
+  const std::vector<Matrix10d> parts =
+      internal::ForEachChunk<Matrix10d>(n, threads, [&](int begin, int end) {
+        Matrix10d part = Matrix10d::Zero();
+        // Blocks of monomials on the stack, each added by a rank update (BLAS syrk).
+        constexpr int kBlock = 128;
+        Eigen::Matrix<double, 10, kBlock> monomials;
+        for (int first = begin; first < end; first += kBlock) {
+          const int count = std::min(kBlock, end - first);
+          for (int k = 0; k < count; ++k) {
+            monomials.col(k) = QuadricMonomials<double>(
+                points[static_cast<std::size_t>(first + k)].position_m - origin);
+          }
+          part.selfadjointView<Eigen::Lower>().rankUpdate(monomials.leftCols(count));
+        }
+        return part;
+      });
+  Matrix10d about_origin = Matrix10d::Zero();
+  for (const Matrix10d& part : parts) about_origin += part;
+  about_origin.triangularView<Eigen::StrictlyUpper>() = about_origin.transpose();
+  if (!about_origin.allFinite()) {
+    internal::CheckPositionsFinite(points);
+    throw InvalidArgumentError("point positions",
+                               "coordinates below 1e75 m (their fourth powers are summed)",
+                               "larger ones");
+  }
+  // Row 9 of the scatter is Σ m(q) · 1: the sums of x², y², z², …, x, y, z and the count.
+  const Eigen::Vector3d offset = about_origin.block<3, 1>(6, 9) / n;  // centroid − origin
+  const double spread = about_origin.block<3, 1>(0, 9).sum() - n * offset.squaredNorm();
+  NormalisedMoments out;
+  out.centroid = origin + offset;
+  out.scale = 1 / std::sqrt(spread / n);
+  if (!std::isfinite(out.scale) || !(spread > 0)) throw GeometryError("all points coincide");
+  const Matrix10d to_origin_frame = FrameChange(-out.scale * offset, 1 / out.scale);
+  out.scatter = to_origin_frame.transpose() * about_origin * to_origin_frame;
+  return out;
 }
 
 }  // namespace
@@ -296,25 +336,12 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
                     n));
   }
   internal::CheckSnoopingAlpha(options.snooping_alpha);
-  internal::CheckPositionsFinite(points);
-  // 1. Centre and scale to unit RMS radius.
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : points) centroid += p.position_m;
-  centroid /= n;
-  double spread = 0;
-  for (const auto& p : points) spread += (p.position_m - centroid).squaredNorm();
-  const double scale = 1 / std::sqrt(spread / n);
-  if (!std::isfinite(scale)) throw GeometryError("all points coincide");
-  std::vector<Eigen::Vector3d> normalised;
-  normalised.reserve(points.size());
-  for (const auto& p : points) normalised.push_back(scale * (p.position_m - centroid));
-
-  // 2. Normalised algebraic fit: the smallest eigenvector of the monomials' scatter matrix.
-  Matrix10d scatter = Matrix10d::Zero();
-  for (const auto& p : normalised) {
-    const Vector10d m = QuadricMonomials<double>(p);
-    scatter.noalias() += m * m.transpose();
-  }
+  // 1.–2. Centre, scale to unit RMS radius, and the scatter matrix of the monomials there.
+  const int threads = ResolveThreads(options.num_threads);
+  const NormalisedMoments moments = NormalisedMomentsOf(points, threads);
+  const Eigen::Vector3d& centroid = moments.centroid;
+  const double scale = moments.scale;
+  const Matrix10d& scatter = moments.scatter;
   const Eigen::SelfAdjointEigenSolver<Matrix10d> algebraic(scatter);
   const Eigen::VectorXd& values = algebraic.eigenvalues();
   if (values[1] - values[0] <= 1e-12 * values[9]) {
@@ -323,7 +350,7 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
         "(the algebraic fit has several equally good solutions)");
   }
   const Vector10d start = algebraic.eigenvectors().col(0);
-  QuadricProblem problem(points, normalised, scale, start);
+  QuadricProblem problem(points, centroid, scale, start, threads);
   if (options.geometric_refinement && options.snooping_alpha > 0) {
     // The algebraic fit has no robustness: a group of blunders can turn it into another surface
     // altogether. A surface measured for calibration is usually a dish, so the robust
@@ -331,11 +358,12 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
     try {
       ParaboloidFitOptions paraboloid_options;
       paraboloid_options.use_point_covariances = false;
+      paraboloid_options.num_threads = threads;
       const Quadric candidate =
           QuadricOf(FitParaboloid(points, paraboloid_options).paraboloid).InFrame(centroid, scale);
       const double algebraic_cost = problem.MedianDistance();
-      problem.SetCoefficients(candidate.coefficients);
-      if (problem.MedianDistance() >= algebraic_cost) problem.SetCoefficients(start);
+      problem.SetParameters(candidate.coefficients);
+      if (problem.MedianDistance() >= algebraic_cost) problem.SetParameters(start);
     } catch (const Error&) {
       // Not dish-like (e.g. a closed ellipsoid): the algebraic start stands.
     }
@@ -344,8 +372,8 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
   QuadricFit fit;
   Vector10d coefficients = start;
   Matrix10d covariance = Matrix10d::Zero();
-  fit.distances_m.assign(points.size(), 0.0);
-  fit.test_values.assign(points.size(), 0.0);
+  AssignLarge(fit.distances_m, points.size(), 0.0);
+  AssignLarge(fit.test_values, points.size(), 0.0);
   if (options.geometric_refinement) {
     // 3.–4. Geometric refinement with data snooping.
     const internal::SnoopingOutcome outcome = internal::RunDataSnooping(
@@ -366,12 +394,15 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
     }
     for (int i : outcome.set_aside) fit.blunders.push_back(points[i].id);
   } else {
-    std::vector<bool> all(points.size(), true);
-    const internal::LeastSquaresState state = problem.Evaluate(all);
+    internal::Residuals(problem, &fit.distances_m);
     fit.observations = n;
     fit.redundancy = n - 9;
-    for (int i = 0; i < n; ++i) fit.distances_m[i] = state.residuals[i] / scale;
-    fit.sigma0_m = std::sqrt(state.weighted_square_sum / fit.redundancy) / scale;
+    double square_sum = 0;
+    for (double& distance : fit.distances_m) {
+      square_sum += distance * distance;
+      distance /= scale;
+    }
+    fit.sigma0_m = std::sqrt(square_sum / fit.redundancy) / scale;
   }
 
   // 5. Classify in the normalised frame (well conditioned), then express in the input frame:

@@ -42,7 +42,9 @@ SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalys
   out.cancelled = out.best_fit.cancelled;
   if (options.fit_general_quadric && !out.cancelled) {
     reporter.Log(LogLevel::kInfo, "general quadric fit");
-    out.quadric = FitQuadric(points, {}, reporter);
+    QuadricFitOptions quadric;
+    quadric.num_threads = options.best_fit.num_threads;
+    out.quadric = FitQuadric(points, quadric, reporter);
     out.cancelled = out.quadric->cancelled;
   }
   const IlluminationTaper& taper = options.figures_taper;

@@ -7,3 +7,4 @@ rtcal_add_gtest(core statistics SOURCES statistics_test.cc)
 # The geometry kernel is Eigen-only; its tests use ceres::Jet to show the templates take it.
 rtcal_add_gtest(core rigid SOURCES rigid_test.cc LIBS Ceres::ceres)
 rtcal_add_gtest(core geometry SOURCES geometry_test.cc LIBS Ceres::ceres)
+rtcal_add_gtest(core parallel SOURCES parallel_test.cc)

@@ -1,6 +1,12 @@
 rtcal_add_gtest(surface paper_quadric SOURCES paper_quadric_test.cc)
 rtcal_add_gtest(surface ockert SOURCES ockert_surface_test.cc)
-rtcal_add_gtest(surface paraboloid SOURCES paraboloid_test.cc)
 rtcal_add_gtest(surface quadric_fit SOURCES quadric_fit_test.cc)
 rtcal_add_gtest(surface error_map SOURCES error_map_test.cc)
 rtcal_add_gtest(surface analysis SOURCES analysis_test.cc)
+# These include the private surface/paraboloid_model.h and surface/quadric_distance.h, to check
+# the fits' analytic derivatives against Ceres' automatic differentiation.
+rtcal_add_gtest(surface paraboloid SOURCES paraboloid_test.cc LIBS Ceres::ceres)
+rtcal_add_gtest(surface model SOURCES surface_model_test.cc LIBS Ceres::ceres)
+foreach(target test_surface_paraboloid test_surface_model)
+  target_include_directories(${target} PRIVATE "${RTCAL_STAGE_DIR}/private/surface")
+endforeach()

@@ -3,11 +3,13 @@
 #include <random>
 #include <set>
 
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
 
+#include "surface/paraboloid_model.h"
 #include "synthetic_dish.h"
 
 namespace rtcal::surface {
@@ -107,6 +109,78 @@ INSTANTIATE_TEST_SUITE_P(Dishes, SyntheticParaboloid,
                                            Case{"noisy", Noisy()}, Case{"blunders", WithBlunders()},
                                            Case{"annulus", Annulus()}),
                          [](const auto& test) { return std::string(test.param.name); });
+
+// The passes over the points run in fixed chunks summed in order: any number of threads gives the
+// same bits (several chunks of 4,096 points, with blunders so that snooping takes rounds).
+TEST(ParaboloidFit, ResultDoesNotDependOnTheNumberOfThreads) {
+  std::mt19937 rng(11);
+  DishScenario s;
+  s.points = 20000;
+  s.blunders = 40;
+  s.tilt_x_rad = 0.02;
+  const MeasuredPoints points = MakeDish(s, rng);
+  ParaboloidFitOptions one, three;
+  one.num_threads = 1;
+  three.num_threads = 3;
+  const ParaboloidFit a = FitParaboloid(points, one);
+  const ParaboloidFit b = FitParaboloid(points, three);
+  EXPECT_EQ(a.paraboloid.vertex_m, b.paraboloid.vertex_m);
+  EXPECT_EQ(a.paraboloid.data_from_dish, b.paraboloid.data_from_dish);
+  EXPECT_EQ(a.paraboloid.focal_length_m, b.paraboloid.focal_length_m);
+  EXPECT_EQ(a.covariance, b.covariance);
+  EXPECT_EQ(a.blunders, b.blunders);
+  EXPECT_GE(a.blunders.size(), 40u);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    ASSERT_EQ(a.points[i].test_value, b.points[i].test_value) << a.points[i].id;
+  }
+}
+
+// The fit's covariance is σ0² (JᵀJ)⁻¹ with the Jacobian of its own parameterisation (vertex
+// offset and tilts in the starting frame, focal length); here J comes from automatic
+// differentiation of the templated model, with the start at the solution so that the offsets are
+// zero: this checks the fit's analytic Jacobian, rotations included, end to end.
+TEST(ParaboloidFit, CovarianceMatchesAutomaticDifferentiation) {
+  std::mt19937 rng(5);
+  DishScenario s;
+  s.points = 500;
+  s.tilt_x_rad = 0.1;
+  s.tilt_y_rad = -0.2;
+  const MeasuredPoints points = MakeDish(s, rng);
+  for (const ParaboloidResidual kind : {ParaboloidResidual::kNormal, ParaboloidResidual::kAxial}) {
+    ParaboloidFitOptions options;
+    options.snooping_alpha = 0;
+    options.use_point_covariances = false;
+    options.minimise = kind;
+    options.initial = FitParaboloid(points, options).paraboloid;
+    const ParaboloidFit fit = FitParaboloid(points, options);
+    using Jet = ceres::Jet<double, 6>;
+    Eigen::MatrixXd jacobian(points.size(), 6);
+    double square_sum = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector3d q = options.initial->ToDish(points[i].position_m);
+      const Jet tilts[2] = {Jet(0.0, 3), Jet(0.0, 4)};
+      const Jet offset[3] = {Jet(q.x()) - Jet(0.0, 0), Jet(q.y()) - Jet(0.0, 1),
+                             Jet(q.z()) - Jet(0.0, 2)};
+      Jet dish[3];
+      internal::RotateIntoDish(tilts, offset, dish);
+      const auto d = internal::DeviationInDish(dish[0], dish[1], dish[2],
+                                               Jet(options.initial->focal_length_m, 5));
+      const Jet r = kind == ParaboloidResidual::kNormal ? d.normal : d.axial;
+      jacobian.row(static_cast<Eigen::Index>(i)) = r.v.transpose();
+      square_sum += r.a * r.a;
+    }
+    const double variance = square_sum / (static_cast<double>(points.size()) - 6);
+    const Eigen::MatrixXd expected = variance * (jacobian.transpose() * jacobian).inverse();
+    for (int a = 0; a < 6; ++a) {
+      for (int b = 0; b < 6; ++b) {
+        EXPECT_NEAR(fit.covariance(a, b), expected(a, b),
+                    1e-6 * std::sqrt(expected(a, a) * expected(b, b)))
+            << ParaboloidParameterName(a) << ", " << ParaboloidParameterName(b);
+      }
+    }
+  }
+}
 
 // Monte Carlo: the scatter of the estimates over many noisy copies matches the standard errors
 // the fit predicts (the statistical consistency a user relies on).

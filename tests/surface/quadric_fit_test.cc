@@ -132,6 +132,52 @@ TEST(FitQuadric, OckertDishShapeDoesNotDecideTheQuadric) {
             std::set<std::string>(paraboloid.blunders.begin(), paraboloid.blunders.end()));
 }
 
+// The algebraic fit sums the monomials' moments about a provisional origin and moves them to the
+// centroid afterwards: a dish given in coordinates half a million metres from the origin (a
+// projected grid) fits as it does near the origin, and any number of threads gives the same bits.
+TEST(FitQuadric, AlgebraicFitIsTranslationInvariantAndThreadIndependent) {
+  std::mt19937 rng(3);
+  testing::DishScenario s;
+  s.points = 10000;
+  const MeasuredPoints near = testing::MakeDish(s, rng);
+  MeasuredPoints far = near;
+  const Eigen::Vector3d offset(512345.6, 4.2e6, 310.0);
+  for (MeasuredPoint& p : far) p.position_m += offset;
+  QuadricFitOptions options;
+  options.geometric_refinement = false;
+  options.num_threads = 1;
+  const QuadricFit a = FitQuadric(near, options);
+  const QuadricFit b = FitQuadric(far, options);
+  EXPECT_NEAR(b.sigma0_m, a.sigma0_m, 1e-6 * a.sigma0_m);
+  for (std::size_t i = 0; i < near.size(); ++i) {
+    ASSERT_NEAR(b.distances_m[i], a.distances_m[i], 1e-8) << i;
+  }
+  // The algebraic distances are those of a good fit: about the 0.5 mm noise.
+  EXPECT_NEAR(a.sigma0_m, 0.5e-3, 0.1e-3);
+  options.num_threads = 2;
+  const QuadricFit c = FitQuadric(near, options);
+  EXPECT_EQ(c.quadric.coefficients, a.quadric.coefficients);
+  EXPECT_EQ(c.distances_m, a.distances_m);
+}
+
+TEST(FitQuadric, GeometricFitDoesNotDependOnTheNumberOfThreads) {
+  std::mt19937 rng(4);
+  testing::DishScenario s;
+  s.points = 12000;
+  s.blunders = 20;
+  const MeasuredPoints points = testing::MakeDish(s, rng);
+  QuadricFitOptions one, two;
+  one.num_threads = 1;
+  two.num_threads = 2;
+  const QuadricFit a = FitQuadric(points, one);
+  const QuadricFit b = FitQuadric(points, two);
+  EXPECT_EQ(a.quadric.coefficients, b.quadric.coefficients);
+  EXPECT_EQ(a.covariance, b.covariance);
+  EXPECT_EQ(a.blunders, b.blunders);
+  EXPECT_EQ(a.test_values, b.test_values);
+  EXPECT_GE(a.blunders.size(), 20u);
+}
+
 TEST(FitQuadric, DegenerateInputIsAGeometryError) {
   MeasuredPoints few(9);
   EXPECT_THROW(FitQuadric(few), GeometryError);

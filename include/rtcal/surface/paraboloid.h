@@ -20,8 +20,9 @@
 ///   cos(ψ/2) = normal / √(1 + (r/2f)²) (Ruze 1966), the quantity that sets gain loss.
 ///
 /// Blunders are found by data snooping (Baarda, with Pope's studentised residuals): after each fit
-/// the point with the largest studentised residual beyond the critical value is set aside and the
-/// fit repeated; set-aside points are listed in `blunders` with their test values, never silently
+/// the point with the largest studentised residual beyond the critical value is set aside (every
+/// point beyond it at once when there are 20 or more points per parameter, their tests then being
+/// nearly uncorrelated) and the fit repeated; set-aside points are listed in `blunders` with their test values, never silently
 /// absorbed. On a shallow dish a lateral vertex shift and an axis tilt are nearly collinear: their
 /// correlation is reported and either can be held on request.
 
@@ -112,6 +113,9 @@ struct ParaboloidFitOptions {
   /// Starting paraboloid; by default found from the points (plane fit for the axis, then a linear
   /// fit of z = c r² + b·x + d in that frame).
   std::optional<Paraboloid> initial;
+  /// Threads for the passes over the points; 0: all hardware threads. The result is the same,
+  /// bit for bit, on any number (the points are summed in fixed chunks, in order).
+  int num_threads = 0;
 };
 
 /// One point's outcome.
@@ -147,7 +151,12 @@ struct ParaboloidFit {
 /// Fits a paraboloid to `points` (metres, right-handed). Throws `GeometryError` for fewer than 7
 /// usable points, points that do not span a surface (collinear/coplanar with no curvature), or
 /// normal equations with a rank defect (naming the undetermined parameters); `SolveError` when
-/// Ceres fails.
+/// the residuals are not finite at the start.
+///
+/// The solve is Levenberg–Marquardt on normal equations summed in one pass over the points per
+/// iteration, with the deviations' derivatives written out (no per-point allocation), on
+/// `num_threads` threads; 10⁶ points take about 0.4 s without snooping and 1.6 s with it on two
+/// cores (`rtcal_surface_bench`).
 RTCAL_EXPORT ParaboloidFit FitParaboloid(const MeasuredPoints& points,
                                          const ParaboloidFitOptions& options = {},
                                          const Reporter& reporter = {});

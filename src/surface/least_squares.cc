@@ -1,0 +1,213 @@
+#include "least_squares.h"
+
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include "rtcal/core/error.h"
+#include "rtcal/core/huge_pages.h"
+
+namespace rtcal::surface::internal {
+namespace {
+
+// Relative size of a step at which a solve has converged.
+constexpr double kStepTolerance = 1e-12;
+// Relative change of the cost below which it does not resolve a step (its rounding error, summed
+// over up to millions of observations, is about 1e-14).
+constexpr double kCostResolution = 1e-13;
+// Iterations (accepted or not) of one solve; Ceres' bound for the surface fits was the same.
+constexpr int kMaxIterations = 100;
+
+// The normal equations of one pass: Σ w j jᵀ, Σ w r j and the cost ½ Σ ρ(r²), with
+// w = ρ'(r²) the weight of iteratively reweighted least squares (1 without a loss).
+struct NormalSums {
+  Eigen::MatrixXd normal;  // lower triangle until summed
+  Eigen::VectorXd gradient;
+  double cost = 0;
+  int used = 0;
+};
+
+// Rows a pass linearises at a time: its buffers stay on the stack (a heap buffer per chunk costs
+// page faults, a fresh mapping each time, more than the arithmetic).
+constexpr int kBlockRows = 128;
+constexpr int kMaxUnknowns = 10;
+
+// Adds Σ w j jᵀ, Σ w r j and ½ Σ ρ(r²) of the active observations [begin, end) to `sums`, with
+// the weights of Cauchy's loss of scale² b2 (none when 0); `store` (when not null) receives the
+// unweighted residuals and rows of every observation of the range (active or not).
+void AccumulateRange(const LeastSquaresProblem& problem, const std::vector<bool>& active, double b2,
+                     int begin, int end, NormalSums* sums, double* store_residuals,
+                     double* store_jacobian) {
+  const int unknowns = problem.Unknowns();
+  double residuals[kBlockRows];
+  double jacobian[kBlockRows * kMaxUnknowns];
+  for (int first = begin; first < end; first += kBlockRows) {
+    const int rows = std::min(kBlockRows, end - first);
+    double* r = store_residuals ? store_residuals + (first - begin) : residuals;
+    double* j =
+        store_jacobian ? store_jacobian + std::ptrdiff_t{first - begin} * unknowns : jacobian;
+    problem.Linearise(first, first + rows, r, j);
+    if (store_residuals) std::copy(r, r + rows, residuals);
+    if (store_jacobian) std::copy(j, j + rows * unknowns, jacobian);
+    for (int k = 0; k < rows; ++k) {
+      double* row = jacobian + k * unknowns;
+      if (!active[static_cast<std::size_t>(first + k)]) {
+        residuals[k] = 0;
+        std::fill(row, row + unknowns, 0.0);
+        continue;
+      }
+      const double r2 = residuals[k] * residuals[k];
+      if (b2 > 0) {
+        sums->cost += 0.5 * b2 * std::log1p(r2 / b2);
+        const double root_weight = 1 / std::sqrt(1 + r2 / b2);
+        residuals[k] *= root_weight;
+        for (int a = 0; a < unknowns; ++a) row[a] *= root_weight;
+      } else {
+        sums->cost += 0.5 * r2;
+      }
+      ++sums->used;
+    }
+    const Eigen::Map<const RowMatrix> block(jacobian, rows, unknowns);
+    sums->normal.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
+    sums->gradient.noalias() +=
+        block.transpose() * Eigen::Map<const Eigen::VectorXd>(residuals, rows);
+  }
+}
+
+// The normal equations of one pass over every chunk, summed in chunk order; `state` (when not
+// null) receives every residual and Jacobian row.
+NormalSums SumNormalEquations(const LeastSquaresProblem& problem, const std::vector<bool>& active,
+                              double cauchy_scale, LeastSquaresState* state = nullptr) {
+  const int unknowns = problem.Unknowns();
+  if (unknowns > kMaxUnknowns) {
+    throw InternalError(fmt::format("{} fit: {} parameters, more than the surface solver's {}",
+                                    problem.What(), unknowns, kMaxUnknowns));
+  }
+  const double b2 = cauchy_scale * cauchy_scale;
+  const std::vector<NormalSums> parts =
+      ForEachChunk<NormalSums>(problem.Size(), problem.Threads(), [&](int begin, int end) {
+        NormalSums part;
+        part.normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
+        part.gradient = Eigen::VectorXd::Zero(unknowns);
+        AccumulateRange(
+            problem, active, b2, begin, end, &part,
+            state ? state->residuals.data() + begin : nullptr,
+            state ? state->jacobian.data() + std::ptrdiff_t{begin} * unknowns : nullptr);
+        return part;
+      });
+  NormalSums sum;
+  sum.normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
+  sum.gradient = Eigen::VectorXd::Zero(unknowns);
+  for (const NormalSums& part : parts) {
+    sum.normal += part.normal;
+    sum.gradient += part.gradient;
+    sum.cost += part.cost;
+    sum.used += part.used;
+  }
+  sum.normal.triangularView<Eigen::StrictlyUpper>() = sum.normal.transpose();
+  return sum;
+}
+
+}  // namespace
+
+int Solve(LeastSquaresProblem& problem, const std::vector<bool>& active, double cauchy_scale) {
+  NormalSums current = SumNormalEquations(problem, active, cauchy_scale);
+  if (!std::isfinite(current.cost) || !current.normal.allFinite()) {
+    throw SolveError(
+        fmt::format("{} fit failed: the residuals at the start are not finite", problem.What()));
+  }
+  Eigen::VectorXd estimate = problem.Parameters();
+  // Levenberg–Marquardt with Nielsen's damping update; the damping is relative to the diagonal
+  // of the normal equations (clamped as Ceres clamps it), so it does not depend on units.
+  double damping = 1e-4, growth = 2;
+  int iteration = 0;
+  while (iteration < kMaxIterations && current.cost > 0 && damping < 1e32) {
+    ++iteration;
+    Eigen::MatrixXd damped = current.normal;
+    damped.diagonal() += damping * current.normal.diagonal().cwiseMax(1e-6).cwiseMin(1e32);
+    const Eigen::LDLT<Eigen::MatrixXd> factor(damped);
+    const Eigen::VectorXd step = factor.solve(-current.gradient);
+    if (factor.info() != Eigen::Success || !step.allFinite()) {
+      damping *= growth;
+      growth *= 2;
+      continue;
+    }
+    if (step.norm() <= kStepTolerance * (estimate.norm() + kStepTolerance)) break;
+    const double predicted = -(current.gradient.dot(step) + 0.5 * step.dot(current.normal * step));
+    NormalSums next;
+    const bool inside = problem.Plus(step);
+    if (inside) next = SumNormalEquations(problem, active, cauchy_scale);
+    // Near the minimum the cost no longer resolves a step (its change is rounding): a step the
+    // linear model says changes nothing measurable is then taken on the model's word. Along a
+    // nearly undetermined direction (a shallow dish's tilt against its lateral shift) such steps
+    // still move the estimate, and Gauss–Newton converges there only linearly.
+    const bool unresolved = predicted <= kCostResolution * current.cost &&
+                            next.cost - current.cost <= kCostResolution * current.cost;
+    if (!inside || !std::isfinite(next.cost) || !(next.cost < current.cost || unresolved)) {
+      if (inside) problem.SetParameters(estimate);
+      damping *= growth;
+      growth *= 2;
+      continue;
+    }
+    const double gain = predicted > 0 ? (current.cost - next.cost) / predicted : 0.0;
+    damping *= unresolved ? 1.0 / 3.0 : std::max(1.0 / 3.0, 1 - std::pow(2 * gain - 1, 3));
+    growth = 2;
+    current = std::move(next);
+    estimate = problem.Parameters();
+  }
+  return iteration;
+}
+
+void Residuals(const LeastSquaresProblem& problem, std::vector<double>* residuals) {
+  AssignLarge(*residuals, static_cast<std::size_t>(problem.Size()));
+  ForEachChunk<bool>(problem.Size(), problem.Threads(), [&](int begin, int end) {
+    problem.Linearise(begin, end, residuals->data() + begin, nullptr);
+    return true;
+  });
+}
+
+void Evaluate(const LeastSquaresProblem& problem, const std::vector<bool>& active,
+              LeastSquaresState* state) {
+  AssignLarge(state->residuals, static_cast<std::size_t>(problem.Size()));
+  if (state->jacobian.rows() != problem.Size() || state->jacobian.cols() != problem.Unknowns()) {
+    state->jacobian.resize(problem.Size(), problem.Unknowns());
+    AdviseHugePages(state->jacobian.data(),
+                    static_cast<std::size_t>(state->jacobian.size()) * sizeof(double));
+  }
+  const NormalSums sums = SumNormalEquations(problem, active, 0.0, state);
+  state->weighted_square_sum = 2 * sums.cost;
+  state->used = sums.used;
+  state->cofactor = InvertNormalEquations(sums.normal, problem.ParameterNames(), problem.What(),
+                                          problem.RankDefectRemedy());
+}
+
+Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
+                                      const std::vector<std::string>& names,
+                                      const std::string& what, const std::string& remedy) {
+  const Eigen::VectorXd scale = normal.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scale.asDiagonal() * normal *
+                                                             scale.asDiagonal());
+  const Eigen::VectorXd& values = eigen.eigenvalues();
+  if (!(values.minCoeff() > 1e-12 * values.maxCoeff())) {
+    std::string undetermined;
+    for (Eigen::Index k = 0; k < values.size(); ++k) {
+      if (values[k] > 1e-12 * values.maxCoeff()) continue;
+      for (Eigen::Index j = 0; j < values.size(); ++j) {
+        if (std::abs(eigen.eigenvectors()(j, k)) > 0.1 &&
+            undetermined.find(names[j]) == std::string::npos) {
+          undetermined += (undetermined.empty() ? "" : ", ") + names[j];
+        }
+      }
+    }
+    throw GeometryError(
+        fmt::format("{} normal equations have a rank defect: the points do not "
+                    "determine {}; {}",
+                    what, undetermined, remedy));
+  }
+  return scale.asDiagonal() * eigen.eigenvectors() * values.cwiseInverse().asDiagonal() *
+         eigen.eigenvectors().transpose() * scale.asDiagonal();
+}
+
+}  // namespace rtcal::surface::internal
