@@ -373,8 +373,8 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
   Vector10d coefficients = start;
   Matrix10d covariance = Matrix10d::Zero();
   AssignLarge(fit.distances_m, points.size(), 0.0);
-  AssignLarge(fit.test_values, points.size(), 0.0);
   if (options.geometric_refinement) {
+    AssignLarge(fit.test_values, points.size(), 0.0);
     // 3.–4. Geometric refinement with data snooping.
     const internal::SnoopingOutcome outcome = internal::RunDataSnooping(
         problem, options.snooping_alpha, options.max_blunders, reporter, "quadric fit");

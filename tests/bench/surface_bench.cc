@@ -1,5 +1,6 @@
 // Benchmarks of the surface solvers on large point sets (not tests: no assertions).
 //   build/release/tests/bench/rtcal_surface_bench --benchmark_counters_tabular=true
+// The fits use every core (num_threads 0); the targets of issue 24 are for two.
 
 #include <cmath>
 #include <random>
@@ -48,7 +49,12 @@ void BM_ParaboloidFit(benchmark::State& state) {
   const rtcal::MeasuredPoints points = Dish(static_cast<int>(state.range(0)));
   rtcal::surface::ParaboloidFitOptions options;
   options.snooping_alpha = state.range(1) ? 0.001 : 0.0;
-  for (auto _ : state) benchmark::DoNotOptimize(rtcal::surface::FitParaboloid(points, options));
+  rtcal::surface::ParaboloidFit fit;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(fit = rtcal::surface::FitParaboloid(points, options));
+  // What snooping at α = 0.001 per test does to a blunder-free set: about α·n points set aside.
+  state.counters["set_aside"] = static_cast<double>(fit.blunders.size());
+  state.counters["iterations"] = fit.iterations;
   state.counters["points/s"] = benchmark::Counter(static_cast<double>(points.size()),
                                                   benchmark::Counter::kIsIterationInvariantRate);
 }

@@ -90,12 +90,13 @@ struct QuadricFit {
   /// Covariance of `quadric.coefficients` (a-posteriori, σ0² scaled); rank 9 (the norm is fixed).
   Eigen::Matrix<double, 10, 10> covariance = Eigen::Matrix<double, 10, 10>::Zero();
   QuadricClassification classification;
-  double sigma0_m = 0;                ///< RMS orthogonal distance per degree of freedom.
-  int observations = 0;               ///< Points used.
-  int redundancy = 0;                 ///< observations − 9.
-  double critical_value = 0;          ///< Of the snooping test.
-  std::vector<double> distances_m;    ///< Signed first-order orthogonal distance per point.
-  std::vector<double> test_values;    ///< Studentised distances per point.
+  double sigma0_m = 0;              ///< RMS orthogonal distance per degree of freedom.
+  int observations = 0;             ///< Points used.
+  int redundancy = 0;               ///< observations − 9.
+  double critical_value = 0;        ///< Of the snooping test.
+  std::vector<double> distances_m;  ///< Signed first-order orthogonal distance per point.
+  /// Studentised distances per point; empty without the geometric refinement (which tests).
+  std::vector<double> test_values;
   std::vector<std::string> blunders;  ///< Ids set aside, in the order found.
   /// The progress callback asked to stop: the fit of the round reached, snooping unfinished.
   bool cancelled = false;
