@@ -195,8 +195,7 @@ void ReadDataSnooping(const Field& d, adjust::DataSnoopingOptions& snooping) {
   snooping.enabled = true;
   ReadBelow(d, "alpha", 0.5, snooping.alpha);
   if (d.Has("level")) {
-    using L = adjust::SnoopingLevel;
-    snooping.level = d["level"].Choice<L>({{"test", L::kPerTest}, {"family", L::kFamily}});
+    snooping.level = ReadSnoopingLevel(d["level"]);
   }
   ReadBelow(d, "power", 1, snooping.power);
   ReadCount(d, "max_removals", snooping.max_removals);
@@ -597,7 +596,9 @@ void WriteAdjustment(YamlWriter& out, const adjust::AdjustmentOptions& a) {
     out.Key("max_removals").Value(a.data_snooping.max_removals);
     // The later keys only where they differ from their defaults, so that projects written
     // before them read and write back unchanged.
-    if (a.data_snooping.level == adjust::SnoopingLevel::kFamily) out.Key("level").Value("family");
+    if (a.data_snooping.level != SnoopingLevel::kPerTest) {
+      out.Key("level").Value(SnoopingLevelName(a.data_snooping.level));
+    }
     if (a.data_snooping.max_per_round != 1) {
       out.Key("max_per_round").Value(a.data_snooping.max_per_round);
     }
@@ -657,6 +658,9 @@ void WriteSurface(YamlWriter& out, const ProjectSurface& s, const Project& proje
   out.EndMap();
   out.Key("general_quadric").Value(o.fit_general_quadric);
   out.Key("snooping_alpha").Value(fit.snooping_alpha);
+  if (fit.snooping_level != SnoopingLevel::kPerTest) {
+    out.Key("snooping_level").Value(SnoopingLevelName(fit.snooping_level));
+  }
   out.Key("taper").BeginMap(Style::kFlow);
   out.Key("edge_db").Value(o.figures_taper.edge_taper_db);
   out.Key("exponent").Value(o.figures_taper.exponent);

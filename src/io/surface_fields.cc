@@ -7,8 +7,13 @@ namespace rtcal::io {
 std::vector<std::string> WithSurfaceAnalysisKeys(std::vector<std::string> keys) {
   keys.insert(keys.end(),
               {"design", "construction_axes", "best_fit", "general_quadric", "snooping_alpha",
-               "taper", "focal_zones", "ruze_frequencies", "error_map"});
+               "snooping_level", "taper", "focal_zones", "ruze_frequencies", "error_map"});
   return keys;
+}
+
+SnoopingLevel ReadSnoopingLevel(const Field& level) {
+  return level.Choice<SnoopingLevel>(
+      {{"test", SnoopingLevel::kPerTest}, {"family", SnoopingLevel::kFamily}});
 }
 
 namespace {
@@ -103,6 +108,8 @@ SurfaceAnalysisFields ReadSurfaceAnalysisFields(const Field& section,
       alpha.Fail("must be 0 (no snooping) or " + SignificanceLevelDomain());
     }
   }
+  if (section.Has("snooping_level"))
+    fit.snooping_level = ReadSnoopingLevel(section["snooping_level"]);
   if (section.Has("taper")) {
     const Field t = section["taper"];
     t.OnlyKeys({"edge_db", "exponent"});

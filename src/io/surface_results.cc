@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/significance.h"
 #include "rtcal/core/version.h"
 #include "rtcal/io/json_arrays.h"
 
@@ -54,6 +55,7 @@ json Paraboloid(const surface::ParaboloidFit& fit) {
           {"sigma0", fit.sigma0},
           {"observations", fit.observations},
           {"redundancy", fit.redundancy},
+          {"test_alpha", fit.test_alpha},
           {"critical_value", fit.critical_value},
           {"iterations", fit.iterations},
           {"warnings", fit.warnings}};
@@ -223,7 +225,8 @@ std::string SurfaceResultsJson(const SurfaceJob& job, const MeasuredPoints& poin
                 {"scale_denominator", job.points_options.scale_denominator},
                 {"file_handedness", HandednessName(job.points_options.handedness)},
                 {"design_focal_length_m", job.analysis.design_focal_length_m},
-                {"snooping_alpha", job.analysis.best_fit.snooping_alpha}};
+                {"snooping_alpha", job.analysis.best_fit.snooping_alpha},
+                {"snooping_level", SnoopingLevelName(job.analysis.best_fit.snooping_level)}};
   doc.update(AnalysisJson(points, analysis));
   doc["paper_mode"] = paper ? Paper(*paper) : json(nullptr);
   // Ids and names come from user files: invalid UTF-8 is replaced rather than thrown on.

@@ -141,12 +141,22 @@ Section Surface(const Context& c, const Pictures& pictures) {
   }
   const bool weighted = !run.surface->points.empty() && run.surface->points.front().covariance_m2 &&
                         fit.observations > 0;
+  const surface::ParaboloidFitOptions& fit_options = c.Project().surface->analysis.best_fit;
+  const std::string level =
+      fit.test_alpha <= 0 ? std::string("off")
+      : fit_options.snooping_level == SnoopingLevel::kFamily
+          ? fmt::format(
+                "α = {:g} for all tests together, {:.3g} per test (Šidák), critical |t| = "
+                "{:.2f}",
+                fit_options.snooping_alpha, fit.test_alpha, fit.critical_value)
+          : fmt::format("α = {:g} per test, critical |t| = {:.2f}", fit.test_alpha,
+                        fit.critical_value);
   section.Paragraph(fmt::format(
-      "Best fit: σ0 = {} over {} points (redundancy {}); points set aside by its data snooping: "
-      "{}.",
+      "Best fit: σ0 = {} over {} points (redundancy {}); points set aside by its data snooping "
+      "({}): {}.",
       weighted ? Sig(fit.sigma0, 3) + " (variance factor against the points' covariances)"
                : Sig(c.L(fit.sigma0), 3) + " " + u,
-      fit.observations, fit.redundancy,
+      fit.observations, fit.redundancy, level,
       fit.blunders.empty() ? "none" : std::to_string(fit.blunders.size())));
   if (!fit.blunders.empty()) {
     Table t{"Surface points set aside by the best fit's data snooping",

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "rtcal/core/significance.h"
 #include "rtcal/core/version.h"
 #include "rtcal/io/json_arrays.h"
 #include "rtcal/io/surface_results.h"
@@ -207,7 +208,7 @@ json Blunders(const pipeline::ProjectRun& run, const adjust::DataSnoopingOptions
   return {{"data_snooping",
            {{"enabled", snooping.enabled},
             {"alpha", snooping.alpha},
-            {"level", snooping.level == adjust::SnoopingLevel::kFamily ? "family" : "test"},
+            {"level", SnoopingLevelName(snooping.level)},
             {"power", snooping.power},
             {"max_per_round", snooping.max_per_round}}},
           {"test_alpha", run.adjustment.statistics.w_alpha},

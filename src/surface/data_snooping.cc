@@ -73,8 +73,9 @@ void CheckPositionsFinite(const MeasuredPoints& points) {
   }
 }
 
-SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max_blunders,
-                                const Reporter& reporter, const std::string& stage) {
+SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, SnoopingLevel level,
+                                int max_blunders, const Reporter& reporter,
+                                const std::string& stage) {
   const int n = problem.Size();
   const int unknowns = problem.Unknowns();
   const bool snooping = alpha > 0;
@@ -82,6 +83,7 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
   if (!snooping) max_blunders = 0;
   SnoopingOutcome out;
   out.active.assign(n, true);
+  out.test_alpha = !snooping ? 0.0 : level == SnoopingLevel::kFamily ? SidakLevel(alpha, n) : alpha;
 
   problem.UpdateWeights();
   if (snooping) {
@@ -98,7 +100,7 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
       out.iterations += Solve(problem, out.active, 2.385 * sigma);  // Cauchy's 95 % efficiency
       Residuals(problem, &residuals);
     }
-    const double z = NormalCriticalValue(alpha);
+    const double z = NormalCriticalValue(out.test_alpha);
     const double sigma = RobustSigma(residuals, out.active);
     std::vector<std::pair<double, int>> suspects;
     for (int i = 0; i < n; ++i) {
@@ -120,7 +122,7 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max
     Evaluate(problem, out.active, &out.state);
     out.redundancy_total = out.state.used - unknowns;
     out.critical_value = snooping && out.redundancy_total > 1
-                             ? StudentTQuantile(1 - alpha / 2, out.redundancy_total - 1)
+                             ? StudentTQuantile(1 - out.test_alpha / 2, out.redundancy_total - 1)
                              : 0.0;
     TestValues(out.state, out.active, out.redundancy_total, &out.test_values, &out.redundancy);
     const ProgressAction action = reporter.Report(

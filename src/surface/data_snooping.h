@@ -11,6 +11,7 @@
 
 #include "rtcal/core/measured_point.h"
 #include "rtcal/core/progress.h"
+#include "rtcal/core/significance.h"
 
 #include "least_squares.h"
 
@@ -34,7 +35,8 @@ struct SnoopingOutcome {
   std::vector<int> set_aside;       // indices, in the order found
   std::vector<double> test_values;  // studentised (active) or predicted (set aside)
   std::vector<double> redundancy;   // redundancy numbers (0 when set aside)
-  double critical_value = 0;        // two-sided Student t at α with redundancy − 1 dof
+  double test_alpha = 0;            // of each test: α, or its Šidák share over the observations
+  double critical_value = 0;        // two-sided Student t at test_alpha, redundancy − 1 dof
   int redundancy_total = 0;
   int iterations = 0;
   bool cancelled = false;  // the reporter asked to stop: the last round's solution, unfinished
@@ -46,8 +48,11 @@ void CheckSnoopingAlpha(double alpha);
 // Throws InvalidArgumentError naming the first point with a non-finite coordinate.
 void CheckPositionsFinite(const MeasuredPoints& points);
 
-// alpha = 0: one plain least-squares solve, no tests. max_blunders < 0: a quarter of the points.
-SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, int max_blunders,
-                                const Reporter& reporter, const std::string& stage);
+// alpha = 0: one plain least-squares solve, no tests; `level` says whether alpha is that of each
+// test or of all of a round's (Šidák over every observation, active or set aside: each is
+// tested). max_blunders < 0: a quarter of the points.
+SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, SnoopingLevel level,
+                                int max_blunders, const Reporter& reporter,
+                                const std::string& stage);
 
 }  // namespace rtcal::surface::internal

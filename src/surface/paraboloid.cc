@@ -299,8 +299,9 @@ ParaboloidFit FitParaboloid(const MeasuredPoints& points, const ParaboloidFitOpt
                             const Reporter& reporter) {
   ValidateOptions(options);
   ParaboloidProblem problem(points, options);
-  const internal::SnoopingOutcome outcome = internal::RunDataSnooping(
-      problem, options.snooping_alpha, options.max_blunders, reporter, "paraboloid fit");
+  const internal::SnoopingOutcome outcome =
+      internal::RunDataSnooping(problem, options.snooping_alpha, options.snooping_level,
+                                options.max_blunders, reporter, "paraboloid fit");
 
   ParaboloidFit fit;
   fit.paraboloid = problem.Current();
@@ -309,6 +310,7 @@ ParaboloidFit FitParaboloid(const MeasuredPoints& points, const ParaboloidFitOpt
   fit.redundancy = outcome.redundancy_total;
   fit.sigma0 =
       fit.redundancy > 0 ? std::sqrt(outcome.state.weighted_square_sum / fit.redundancy) : 0.0;
+  fit.test_alpha = outcome.test_alpha;
   fit.critical_value = outcome.critical_value;
   fit.iterations = outcome.iterations;
   fit.cancelled = outcome.cancelled;

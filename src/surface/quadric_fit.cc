@@ -359,6 +359,7 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
       ParaboloidFitOptions paraboloid_options;
       paraboloid_options.use_point_covariances = false;
       paraboloid_options.num_threads = threads;
+      paraboloid_options.snooping_level = options.snooping_level;
       const Quadric candidate =
           QuadricOf(FitParaboloid(points, paraboloid_options).paraboloid).InFrame(centroid, scale);
       const double algebraic_cost = problem.MedianDistance();
@@ -376,8 +377,9 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
   if (options.geometric_refinement) {
     AssignLarge(fit.test_values, points.size(), 0.0);
     // 3.–4. Geometric refinement with data snooping.
-    const internal::SnoopingOutcome outcome = internal::RunDataSnooping(
-        problem, options.snooping_alpha, options.max_blunders, reporter, "quadric fit");
+    const internal::SnoopingOutcome outcome =
+        internal::RunDataSnooping(problem, options.snooping_alpha, options.snooping_level,
+                                  options.max_blunders, reporter, "quadric fit");
     coefficients = problem.Coefficients();
     fit.observations = outcome.state.used;
     fit.redundancy = outcome.redundancy_total;
@@ -386,6 +388,7 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
     covariance = sigma0 * sigma0 * problem.TangentBasis() * outcome.state.cofactor *
                  problem.TangentBasis().transpose();
     fit.sigma0_m = sigma0 / scale;
+    fit.test_alpha = outcome.test_alpha;
     fit.critical_value = outcome.critical_value;
     fit.cancelled = outcome.cancelled;
     for (int i = 0; i < n; ++i) {

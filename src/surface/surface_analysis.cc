@@ -44,6 +44,7 @@ SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalys
     reporter.Log(LogLevel::kInfo, "general quadric fit");
     QuadricFitOptions quadric;
     quadric.num_threads = options.best_fit.num_threads;
+    quadric.snooping_level = options.best_fit.snooping_level;
     out.quadric = FitQuadric(points, quadric, reporter);
     out.cancelled = out.quadric->cancelled;
   }

@@ -48,11 +48,14 @@ void BM_GeometricQuadricFit(benchmark::State& state) {
 void BM_ParaboloidFit(benchmark::State& state) {
   const rtcal::MeasuredPoints points = Dish(static_cast<int>(state.range(0)));
   rtcal::surface::ParaboloidFitOptions options;
+  // range(1): 0 no snooping, 1 each test at α = 0.001, 2 the family of tests at α = 0.001.
   options.snooping_alpha = state.range(1) ? 0.001 : 0.0;
+  if (state.range(1) == 2) options.snooping_level = rtcal::SnoopingLevel::kFamily;
   rtcal::surface::ParaboloidFit fit;
   for (auto _ : state)
     benchmark::DoNotOptimize(fit = rtcal::surface::FitParaboloid(points, options));
-  // What snooping at α = 0.001 per test does to a blunder-free set: about α·n points set aside.
+  // What snooping does to a blunder-free set: about α·n points set aside per test, about none for
+  // the family.
   state.counters["set_aside"] = static_cast<double>(fit.blunders.size());
   state.counters["iterations"] = fit.iterations;
   state.counters["points/s"] = benchmark::Counter(static_cast<double>(points.size()),
@@ -69,6 +72,7 @@ BENCHMARK(BM_ParaboloidFit)
     ->Args({10000, 0})
     ->Args({1000000, 0})
     ->Args({1000000, 1})
+    ->Args({1000000, 2})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -423,6 +423,7 @@ TEST_F(ProjectSectionTest, Surface) {
     fit.minimise = surface::ParaboloidResidual::kAxial;
     fit.use_point_covariances = false;
     fit.snooping_alpha = 0.002;
+    fit.snooping_level = SnoopingLevel::kFamily;
     s.analysis.fit_general_quadric = false;
     s.analysis.figures_taper.edge_taper_db = 12;
     s.analysis.figures_taper.exponent = 1.5;
@@ -456,6 +457,7 @@ TEST_F(ProjectSectionTest, Surface) {
     EXPECT_EQ(b.analysis.best_fit.minimise, surface::ParaboloidResidual::kAxial);
     EXPECT_EQ(b.analysis.best_fit.use_point_covariances, false);
     EXPECT_EQ(b.analysis.best_fit.snooping_alpha, 0.002);
+    EXPECT_EQ(b.analysis.best_fit.snooping_level, SnoopingLevel::kFamily);
     EXPECT_EQ(b.analysis.fit_general_quadric, false);
     EXPECT_EQ(b.analysis.figures_taper.edge_taper_db, 12);
     EXPECT_EQ(b.analysis.figures_taper.exponent, 1.5);

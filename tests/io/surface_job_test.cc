@@ -35,6 +35,7 @@ TEST(SurfaceJob, ReadsTheBundledOhioStateJob) {
   // The taper weights the figures, not the fit, unless asked.
   EXPECT_EQ(job.analysis.figures_taper.edge_taper_db, 10);
   EXPECT_TRUE(job.analysis.best_fit.taper.IsUniform());
+  EXPECT_EQ(job.analysis.best_fit.snooping_level, SnoopingLevel::kPerTest);
 }
 
 class BadSurfaceJob : public ::testing::Test {
@@ -91,6 +92,12 @@ TEST_F(BadSurfaceJob, EveryProblemNamesItsFieldAndLine) {
   e = ErrorFor(std::string(kMinimal) + "snooping_alpha: 1e-300\n");
   EXPECT_THAT(e.what(), HasSubstr("snooping_alpha must be 0 (no snooping) or in [1e-12, 0.5)"));
   EXPECT_EQ(e.location().field, "snooping_alpha");
+
+  e = ErrorFor(std::string(kMinimal) + "snooping_level: all\n");
+  EXPECT_THAT(e.what(), HasSubstr("snooping_level"));
+  EXPECT_THAT(e.what(), HasSubstr("test"));
+  EXPECT_THAT(e.what(), HasSubstr("family"));
+  EXPECT_EQ(e.location().field, "snooping_level");
 
   e = ErrorFor(std::string(kMinimal) + "construction_axes: {kind: given, vertex: [1, 2]}\n");
   EXPECT_THAT(e.what(), HasSubstr("construction_axes.vertex must be a list of 3 numbers"));

@@ -110,6 +110,36 @@ INSTANTIATE_TEST_SUITE_P(Dishes, SyntheticParaboloid,
                                            Case{"annulus", Annulus()}),
                          [](const auto& test) { return std::string(test.param.name); });
 
+// Snooping at the family-wise level: a blunder-free dish of 50,000 points loses about α·n = 50
+// good points when each test is made at α, and none (with probability 1 − α) when α is the level
+// of all tests together; planted blunders of 60 σ are found either way.
+TEST(ParaboloidFit, FamilyLevelSnoopingKeepsGoodPointsOfALargeDish) {
+  std::mt19937 rng(31);
+  DishScenario s;
+  s.points = 50000;
+  const MeasuredPoints clean = MakeDish(s, rng);
+  ParaboloidFitOptions per_test, family;
+  family.snooping_level = SnoopingLevel::kFamily;
+  const ParaboloidFit a = FitParaboloid(clean, per_test);
+  const ParaboloidFit b = FitParaboloid(clean, family);
+  EXPECT_EQ(a.test_alpha, 0.001);
+  // Šidák's level: n independent tests at it have the family level α (just above α/n).
+  EXPECT_NEAR(1 - std::pow(1 - b.test_alpha, 50000), 0.001, 1e-9);
+  EXPECT_GT(b.test_alpha, 0.001 / 50000);
+  EXPECT_GT(b.critical_value, a.critical_value);
+  // Poisson(50): fewer than 20 has probability 1e-7.
+  EXPECT_GE(a.blunders.size(), 20u);
+  EXPECT_LE(b.blunders.size(), 2u);
+  // The 30 blunders of 30 mm (0.5 mm noise) are found at the family level too, and nothing else.
+  s.blunders = 30;
+  std::mt19937 again(31);
+  const MeasuredPoints dirty = MakeDish(s, again);
+  const ParaboloidFit c = FitParaboloid(dirty, family);
+  const std::set<std::string> flagged(c.blunders.begin(), c.blunders.end());
+  for (int i = 0; i < s.blunders; ++i) EXPECT_TRUE(flagged.count(dirty[i].id)) << dirty[i].id;
+  EXPECT_LE(flagged.size(), 32u);
+}
+
 // The passes over the points run in fixed chunks summed in order: any number of threads gives the
 // same bits (several chunks of 4,096 points, with blunders so that snooping takes rounds).
 TEST(ParaboloidFit, ResultDoesNotDependOnTheNumberOfThreads) {

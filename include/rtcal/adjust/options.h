@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "rtcal/core/significance.h"
+
 namespace rtcal::adjust {
 
 /// How the network's position, orientation and scale are fixed.
@@ -50,17 +52,9 @@ enum class RobustLoss { kNone, kHuber, kCauchy };
 /// set); the others run ceres::Solve. All follow Ceres' definitions of the tolerances below.
 enum class LinearSolver { kAutomatic, kDenseSchur, kSparseSchur, kIterativeSchur };
 
-/// What `DataSnoopingOptions::alpha` is the significance level of.
-enum class SnoopingLevel {
-  /// Each two-sided w-test (Baarda's classical rule). A blunder-free network of n scalar
-  /// observations then loses about α·n good ones: 2 of 2,000 at α = 0.001, 2,000 of 2·10⁶.
-  kPerTest,
-  /// All w-tests of a round together: each test is made at Šidák's 1 − (1 − α)^(1/n) for the n
-  /// active scalar observations, so that a blunder-free network of any size loses none with
-  /// probability 1 − α (the tests treated as independent; correlated ones make it
-  /// conservative). The minimal detectable blunder grows with it (√(2 ln n) roughly).
-  kFamily,
-};
+/// What `DataSnoopingOptions::alpha` is the significance level of (core/significance.h): each
+/// w-test, or the family of a round's w-tests over the active scalar observations.
+using SnoopingLevel = ::rtcal::SnoopingLevel;
 
 /// Baarda's data snooping: w-test of every observation, removal of the worst one beyond the
 /// critical value, re-adjustment from the current estimates, until none is left.

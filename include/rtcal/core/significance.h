@@ -26,4 +26,22 @@ inline std::string SignificanceLevelDomain(double upper = 0.5) {
   return fmt::format("in [{:g}, {:g})", kSmallestSignificanceLevel, upper);
 }
 
+/// What a data-snooping significance level α is the level of — the bundle adjustment's w-tests
+/// and the surface fits' tests of their points alike.
+enum class SnoopingLevel {
+  /// Each two-sided test (Baarda's classical rule). A blunder-free set of n tested observations
+  /// then loses about α·n good ones: 2 of 2,000 at α = 0.001, 1,000 of a dish's 10⁶ points.
+  kPerTest,
+  /// All tests of a round together: each test is made at Šidák's 1 − (1 − α)^(1/n) for the n
+  /// tested observations, so that a blunder-free set of any size loses none with probability
+  /// 1 − α (the tests treated as independent; correlated ones make it conservative). The minimal
+  /// detectable blunder grows with it (√(2 ln n) roughly).
+  kFamily,
+};
+
+/// "test" or "family", as files spell the level.
+inline const char* SnoopingLevelName(SnoopingLevel level) {
+  return level == SnoopingLevel::kFamily ? "family" : "test";
+}
+
 }  // namespace rtcal

@@ -3,7 +3,7 @@
 /// \file
 /// The surface-analysis fields shared by a surface job (surface_job.h), a project's `surface`
 /// section (project.h) and a scenario's (sim/scenario.h): design, construction_axes, best_fit,
-/// general_quadric, snooping_alpha, taper, focal_zones, ruze_frequencies, error_map. Part of the
+/// general_quadric, snooping_alpha, snooping_level, taper, focal_zones, ruze_frequencies, error_map. Part of the
 /// project formats, not of io's file toolkit: it needs the surface module's options.
 
 #include <optional>
@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "rtcal/core/significance.h"
 #include "rtcal/export.h"
 #include "rtcal/io/yaml_field.h"
 #include "rtcal/surface/surface_analysis.h"
@@ -34,6 +35,9 @@ struct SurfaceAnalysisFields {
 /// reflector states it).
 RTCAL_EXPORT SurfaceAnalysisFields ReadSurfaceAnalysisFields(
     const Field& section, std::optional<double> design_focal_length_m = std::nullopt);
+
+/// A snooping level, `test` or `family` (adjustment and surface sections alike).
+RTCAL_EXPORT SnoopingLevel ReadSnoopingLevel(const Field& level);
 
 /// A published focal length to report beside the fit: `reference: {focal_length: LENGTH,
 /// source: TEXT}` (projects and scenarios).

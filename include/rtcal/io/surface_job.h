@@ -28,7 +28,9 @@
 ///   weight_by_taper: false              # weight the fit by the taper below too
 /// general_quadric: true                 # also fit and classify the general quadric
 /// paper_mode: true                      # also run the 1959 computation on the file's numbers
-/// snooping_alpha: 0.001                 # per-test significance; 0 = off
+/// snooping_alpha: 0.001                 # significance (of each test by default); 0 = off
+/// snooping_level: test                  # test | family: α for each point's test, or for all
+///                                       # of a round's together (Šidák; core/significance.h)
 /// taper: {edge_db: 10, exponent: 2}     # illumination taper of the weighted RMS figures
 /// focal_zones: 4
 /// ruze_frequencies: {values: [1.4, 5, 10], unit: GHz}   # GHz or Hz

@@ -35,6 +35,7 @@
 
 #include "rtcal/core/measured_point.h"
 #include "rtcal/core/progress.h"
+#include "rtcal/core/significance.h"
 #include "rtcal/export.h"
 
 namespace rtcal::surface {
@@ -106,8 +107,12 @@ struct ParaboloidFitOptions {
   /// Weight by each point's covariance (variance along the surface normal) when points carry one;
   /// otherwise all points are weighted alike and σ0 is estimated.
   bool use_point_covariances = true;
-  /// Significance level of each data-snooping test (two-sided); 0 switches snooping off.
+  /// Significance level of the data-snooping tests (two-sided): of each point's test, or of all a
+  /// round's tests together (`snooping_level`); 0 switches snooping off.
   double snooping_alpha = 0.001;
+  /// kPerTest sets aside about α·n good points of a blunder-free set (1,000 of 10⁶ at 0.001);
+  /// kFamily none with probability 1 − α, each test then at Šidák's share of α over the points.
+  SnoopingLevel snooping_level = SnoopingLevel::kPerTest;
   /// At most this many points are set aside; negative = a quarter of the points.
   int max_blunders = -1;
   /// Starting paraboloid; by default found from the points (plane fit for the axis, then a linear
@@ -139,6 +144,7 @@ struct ParaboloidFit {
   double sigma0 = 0.0;              ///< √(Σ w v² / redundancy): metres when unweighted.
   int observations = 0;             ///< Points used (blunders excluded).
   int redundancy = 0;               ///< observations − free parameters.
+  double test_alpha = 0.0;          ///< Significance of each test (α, or its Šidák share).
   double critical_value = 0.0;      ///< Of the snooping test.
   std::vector<ParaboloidPointResult> points;  ///< Every input point, in input order.
   std::vector<std::string> blunders;          ///< Ids set aside, in the order found.

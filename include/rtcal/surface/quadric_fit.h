@@ -29,6 +29,7 @@
 
 #include "rtcal/core/measured_point.h"
 #include "rtcal/core/progress.h"
+#include "rtcal/core/significance.h"
 #include "rtcal/export.h"
 #include "rtcal/surface/quadric.h"
 
@@ -78,7 +79,9 @@ RTCAL_EXPORT QuadricClassification ClassifyQuadric(
 struct QuadricFitOptions {
   bool geometric_refinement = true;  ///< Off: the normalised algebraic fit only.
   double snooping_alpha = 0.001;     ///< 0: no data snooping (requires geometric refinement).
-  int max_blunders = -1;             ///< Negative: a quarter of the points.
+  /// Of each test or of a round's tests together, as ParaboloidFitOptions::snooping_level.
+  SnoopingLevel snooping_level = SnoopingLevel::kPerTest;
+  int max_blunders = -1;  ///< Negative: a quarter of the points.
   double classification_sigmas = 3.0;
   /// Threads for the passes over the points; 0: all hardware threads (the same result on any).
   int num_threads = 0;
@@ -93,6 +96,7 @@ struct QuadricFit {
   double sigma0_m = 0;              ///< RMS orthogonal distance per degree of freedom.
   int observations = 0;             ///< Points used.
   int redundancy = 0;               ///< observations − 9.
+  double test_alpha = 0;            ///< Significance of each test (α, or its Šidák share).
   double critical_value = 0;        ///< Of the snooping test.
   std::vector<double> distances_m;  ///< Signed first-order orthogonal distance per point.
   /// Studentised distances per point; empty without the geometric refinement (which tests).
