@@ -190,6 +190,8 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
   }
   // Each point's W blocks: the reduced blocks its observations touch, in order of appearance.
   std::size_t w_size = 0;
+  std::vector<std::size_t> listed_for(blocks.size(), eliminated_.size());  // last point listing b
+  point_rows_.assign(eliminated_.size(), 0);
   for (std::size_t i = 0; i < eliminated_.size(); ++i) {
     EliminatedPoint& point = eliminated_[i];
     const int t = block_size_[static_cast<std::size_t>(point.block)];
@@ -197,12 +199,12 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
     for (int n = group_start_[i + 1]; n < group_start_[i + 2]; ++n) {
       for (const int b :
            observations[static_cast<std::size_t>(order_[static_cast<std::size_t>(n)])].blocks) {
-        if (reduced_offset_[static_cast<std::size_t>(b)] < 0) continue;
-        const auto known = std::find_if(w_blocks_.begin() + point.w_begin, w_blocks_.end(),
-                                        [b](const WEntry& entry) { return entry.block == b; });
-        if (known != w_blocks_.end()) continue;
-        w_blocks_.push_back({b, block_size_[static_cast<std::size_t>(b)], t, w_size});
-        w_size += static_cast<std::size_t>(block_size_[static_cast<std::size_t>(b)] * t);
+        const auto block = static_cast<std::size_t>(b);
+        if (reduced_offset_[block] < 0 || listed_for[block] == i) continue;
+        listed_for[block] = i;
+        w_blocks_.push_back({b, block_size_[block], t, w_size});
+        w_size += static_cast<std::size_t>(block_size_[block] * t);
+        point_rows_[i] += block_size_[block];
       }
     }
     point.w_end = static_cast<int>(w_blocks_.size());
@@ -409,12 +411,25 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
                                              Eigen::VectorXd* rhs,
                                              std::vector<SmallMatrix>* inverses) const {
   double y[16 * 3];  // W_a V⁻¹, n_a × t column-major (n_a ≤ 16: pose and interior parameters)
+  // Points seen by most of the reduced blocks (a convergent network) go into one matrix
+  // Y = [W_i L_i⁻ᵀ …] (V_i = L_i L_iᵀ) whose rank update S −= Y Yᵀ is a single BLAS-3 product
+  // per batch: the block pairs of such a point are all of S anyway, and small products per pair
+  // ran at a tenth of the speed.
+  Eigen::MatrixXd batch;
+  int batch_columns = 0;
+  const auto flush = [&] {
+    if (batch_columns == 0) return;
+    schur->selfadjointView<Eigen::Upper>().rankUpdate(batch.leftCols(batch_columns), -1.0);
+    batch.leftCols(batch_columns).setZero();
+    batch_columns = 0;
+  };
   for (std::size_t i = begin; i < end; ++i) {
     const EliminatedPoint& point = eliminated_[i];
     const int t = static_cast<int>(point.v.rows());
     const SmallMatrix* inverse = nullptr;
+    SmallMatrix damped;
     if (damping != nullptr) {
-      SmallMatrix damped = point.v;
+      damped = point.v;
       damped.diagonal() += damping->eliminated[i];
       // Damped, V is safely positive definite: the closed-form 3 × 3 inverse is accurate enough
       // for a step (the undamped inverse of the rank analysis is by Cholesky, InvertPoint).
@@ -424,6 +439,25 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
     } else {
       if (!point.invertible) continue;
       inverse = &point.v_inverse;
+      damped = point.v;
+    }
+    if (point_rows_[i] * 2 >= reduced_size_) {
+      const Eigen::LLT<SmallMatrix> factor(damped);
+      if (factor.info() == Eigen::Success) {
+        if (batch.size() == 0) batch = Eigen::MatrixXd::Zero(reduced_size_, 3 * kDenseBatch);
+        const SmallVector inverse_gradient = *inverse * point.gradient;
+        for (int e = point.w_begin; e < point.w_end; ++e) {
+          const WEntry& a = w_blocks_[static_cast<std::size_t>(e)];
+          const int oa = reduced_offset_[static_cast<std::size_t>(a.block)];
+          const Eigen::Map<const Eigen::MatrixXd> wa(w_values_.get() + a.offset, a.rows, a.cols);
+          batch.block(oa, batch_columns, a.rows, t) =
+              factor.matrixL().solve(wa.transpose()).transpose();
+          if (rhs != nullptr) rhs->segment(oa, a.rows).noalias() += wa * inverse_gradient;
+        }
+        batch_columns += t;
+        if (batch_columns + 3 > batch.cols()) flush();
+        continue;
+      }
     }
     // S −= W V⁻¹ Wᵀ over the pairs of reduced blocks the point connects, upper triangle; a
     // free point's tangent size (3) fixed at compile time.
@@ -462,6 +496,7 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
       eliminate(std::integral_constant<int, 0>{});
     }
   }
+  flush();
 }
 
 bool ReducedNormalEquations::SolveDamped(const TangentStep& damping, TangentStep* step) const {
@@ -570,30 +605,106 @@ BlockCovariance::BlockCovariance(const ReducedNormalEquations& normal,
   const std::vector<EliminatedPoint>& points = normal_.eliminated();
   point_covariance_.resize(points.size());
   cross_.resize(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const EliminatedPoint& point = points[i];
-    // T_a = Σ_b Q_cc[a, b] W_b V⁻¹ over the reduced blocks b connected to the point; then
-    // Q_cp[a] = −T_a and Q_pp = V⁻¹ + Σ_a (W_a V⁻¹)ᵀ T_a.
-    std::vector<Eigen::MatrixXd> y;
-    y.reserve(static_cast<std::size_t>(point.w_end - point.w_begin));
-    for (int e = point.w_begin; e < point.w_end; ++e) y.push_back(normal_.W(e) * point.v_inverse);
-    Eigen::MatrixXd q_pp = point.v_inverse;
-    for (int ea = point.w_begin; ea < point.w_end; ++ea) {
-      const int a = normal_.WBlock(ea);
-      const int oa = normal_.ReducedOffset(a);
-      const int na = normal_.BlockSize(a);
-      Eigen::MatrixXd t = Eigen::MatrixXd::Zero(na, point.v.rows());
-      for (int eb = point.w_begin; eb < point.w_end; ++eb) {
-        const Eigen::MatrixXd& yb = y[static_cast<std::size_t>(eb - point.w_begin)];
-        t.noalias() +=
-            reduced_inverse_.block(oa, normal_.ReducedOffset(normal_.WBlock(eb)), na, yb.rows()) *
-            yb;
+  cross_index_.resize(points.size());
+  // With Y_b = W_b V⁻¹ over the reduced blocks b connected to the point, T = Q_cc[·, b] Y_b
+  // summed over b; then Q_cp = −T (rows of the connected blocks) and Q_pp = V⁻¹ + Yᵀ T.
+  ParallelFor(normal_.num_threads(), points.size(), [&](int, std::size_t begin, std::size_t end) {
+    std::vector<std::size_t> dense;  // points of the range for the batched product
+    for (std::size_t i = begin; i < end; ++i) {
+      const EliminatedPoint& point = points[i];
+      int rows = 0;
+      for (int e = point.w_begin; e < point.w_end; ++e) {
+        cross_index_[i].push_back({normal_.WBlock(e), rows});
+        rows += normal_.BlockSize(normal_.WBlock(e));
       }
-      q_pp.noalias() += y[static_cast<std::size_t>(ea - point.w_begin)].transpose() * t;
-      cross_[i].emplace_back(a, -t);
+      std::sort(cross_index_[i].begin(), cross_index_[i].end());
+      cross_[i].resize(rows, point.v.rows());
+      // A point seen by most of the images (a convergent network) is one column block of a
+      // GEMM with all of Q_cc, batched over points; one seen by few is cheaper block by block.
+      if (2 * rows >= normal_.reduced_size()) {
+        dense.push_back(i);
+      } else {
+        SparseCross(i);
+      }
     }
-    point_covariance_[i] = std::move(q_pp);
+    for (std::size_t first = 0; first < dense.size(); first += kDenseBatch) {
+      DenseCross(dense.data() + first, std::min(kDenseBatch, dense.size() - first));
+    }
+  });
+}
+
+void BlockCovariance::SparseCross(std::size_t i) {
+  const EliminatedPoint& point = normal_.eliminated()[i];
+  const int t = static_cast<int>(point.v.rows());
+  Eigen::MatrixXd q_pp = point.v_inverse;
+  int largest = 0;
+  for (int e = point.w_begin; e < point.w_end; ++e) {
+    largest = std::max(largest, normal_.BlockSize(normal_.WBlock(e)));
   }
+  Eigen::MatrixXd y(largest, t), sum(largest, t);
+  int row = 0;
+  for (int ea = point.w_begin; ea < point.w_end; ++ea) {
+    const int a = normal_.WBlock(ea);
+    const int oa = normal_.ReducedOffset(a);
+    const int na = normal_.BlockSize(a);
+    sum.topRows(na).setZero();
+    for (int eb = point.w_begin; eb < point.w_end; ++eb) {
+      const int nb = normal_.BlockSize(normal_.WBlock(eb));
+      y.topRows(nb).noalias() = normal_.W(eb) * point.v_inverse;
+      sum.topRows(na).noalias() +=
+          reduced_inverse_.block(oa, normal_.ReducedOffset(normal_.WBlock(eb)), na, nb) *
+          y.topRows(nb);
+    }
+    y.topRows(na).noalias() = normal_.W(ea) * point.v_inverse;
+    q_pp.noalias() += y.topRows(na).transpose() * sum.topRows(na);
+    cross_[i].middleRows(row, na) = -sum.topRows(na);
+    row += na;
+  }
+  point_covariance_[i] = std::move(q_pp);
+}
+
+void BlockCovariance::DenseCross(const std::size_t* batch, std::size_t count) {
+  const int n = normal_.reduced_size();
+  std::vector<int> column(count + 1, 0);
+  for (std::size_t j = 0; j < count; ++j) {
+    column[j + 1] = column[j] + static_cast<int>(normal_.eliminated()[batch[j]].v.rows());
+  }
+  Eigen::MatrixXd y = Eigen::MatrixXd::Zero(n, column[count]);
+  for (std::size_t j = 0; j < count; ++j) {
+    const EliminatedPoint& point = normal_.eliminated()[batch[j]];
+    for (int e = point.w_begin; e < point.w_end; ++e) {
+      const int a = normal_.WBlock(e);
+      y.block(normal_.ReducedOffset(a), column[j], normal_.BlockSize(a), point.v.rows()) =
+          normal_.W(e) * point.v_inverse;
+    }
+  }
+  const Eigen::MatrixXd product = reduced_inverse_ * y;  // T of every point, all rows
+  for (std::size_t j = 0; j < count; ++j) {
+    const std::size_t i = batch[j];
+    const EliminatedPoint& point = normal_.eliminated()[i];
+    const int t = static_cast<int>(point.v.rows());
+    point_covariance_[i] =
+        point.v_inverse + y.middleCols(column[j], t).transpose() * product.middleCols(column[j], t);
+    int row = 0;
+    for (int e = point.w_begin; e < point.w_end; ++e) {
+      const int a = normal_.WBlock(e);
+      const int na = normal_.BlockSize(a);
+      cross_[i].middleRows(row, na) = -product.block(normal_.ReducedOffset(a), column[j], na, t);
+      row += na;
+    }
+  }
+}
+
+Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> BlockCovariance::Cross(
+    int reduced_block, std::size_t point) const {
+  const auto& index = cross_index_[point];
+  const auto it = std::lower_bound(index.begin(), index.end(), std::make_pair(reduced_block, 0));
+  const Eigen::MatrixXd& cross = cross_[point];
+  if (it == index.end() || it->first != reduced_block) {
+    return {nullptr, 0, cross.cols(), Eigen::OuterStride<>(1)};
+  }
+  return {cross.data() + it->second, normal_.BlockSize(reduced_block), cross.cols(),
+          Eigen::OuterStride<>(cross.rows())};
 }
 
 Eigen::MatrixXd BlockCovariance::Block(int a, int b) const {
@@ -605,14 +716,12 @@ Eigen::MatrixXd BlockCovariance::Block(int a, int b) const {
   if (oa >= 0 && ob >= 0) return reduced_inverse_.block(oa, ob, size(a), size(b));
   if (pa >= 0 && pa == pb) return point_covariance_[static_cast<std::size_t>(pa)];
   if (oa >= 0 && pb >= 0) {
-    for (const auto& [block, cross] : cross_[static_cast<std::size_t>(pb)]) {
-      if (block == a) return cross;
-    }
+    const auto cross = Cross(a, static_cast<std::size_t>(pb));
+    if (cross.rows() > 0) return cross;
   }
   if (pa >= 0 && ob >= 0) {
-    for (const auto& [block, cross] : cross_[static_cast<std::size_t>(pa)]) {
-      if (block == b) return cross.transpose();
-    }
+    const auto cross = Cross(b, static_cast<std::size_t>(pa));
+    if (cross.rows() > 0) return cross.transpose();
   }
   return Eigen::MatrixXd::Zero(size(a), size(b));
 }
@@ -621,8 +730,25 @@ Eigen::MatrixXd BlockCovariance::Predicted(const ObservationJacobian& jacobian) 
   const int rows = jacobian.blocks.empty() ? 0 : static_cast<int>(jacobian.blocks[0].second.rows());
   Eigen::MatrixXd predicted = Eigen::MatrixXd::Zero(rows, rows);
   for (const auto& [a, ja] : jacobian.blocks) {
+    const int oa = normal_.ReducedOffset(a);
+    const int pa = normal_.EliminatedIndex(a);
     for (const auto& [b, jb] : jacobian.blocks) {
-      predicted.noalias() += ja * Block(a, b) * jb.transpose();
+      const int ob = normal_.ReducedOffset(b);
+      const int pb = normal_.EliminatedIndex(b);
+      // The blocks are read in place (Block() copies): this runs once per observation.
+      if (oa >= 0 && ob >= 0) {
+        predicted.noalias() +=
+            ja * reduced_inverse_.block(oa, ob, ja.cols(), jb.cols()) * jb.transpose();
+      } else if (pa >= 0 && pa == pb) {
+        predicted.noalias() +=
+            ja * point_covariance_[static_cast<std::size_t>(pa)] * jb.transpose();
+      } else if (oa >= 0 && pb >= 0) {
+        const auto cross = Cross(a, static_cast<std::size_t>(pb));
+        if (cross.rows() > 0) predicted.noalias() += ja * cross * jb.transpose();
+      } else if (pa >= 0 && ob >= 0) {
+        const auto cross = Cross(b, static_cast<std::size_t>(pa));
+        if (cross.rows() > 0) predicted.noalias() += ja * cross.transpose() * jb.transpose();
+      }
     }
   }
   return predicted;

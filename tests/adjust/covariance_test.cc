@@ -1,6 +1,7 @@
 // The covariance computed through the reduced (Schur-complement) system against
 // ceres::Covariance on the same problem with a fixed datum: both must give the same numbers.
 
+#include <map>
 #include <memory>
 
 #include <ceres/ceres.h>
@@ -68,12 +69,31 @@ double RelativeDifference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).norm() / b.norm();
 }
 
-TEST(SchurCovariance, EqualsCeresCovarianceOnAFixedDatumNetwork) {
+// `rays` > 0 keeps each point's observations in that many images only (a different set per point):
+// each point is then connected to few of the reduced blocks, and its covariance is computed block
+// by block; seen by every image, points are batched into one product with Q_cc.
+void ExpectEqualsCeresCovariance(int rays) {
   test::NetworkSpec spec;
   spec.images = 10;
   spec.targets = 60;
   spec.self_calibration = true;
   test::SimulatedNetwork simulated = test::SimulateConvergentNetwork(spec);
+  if (rays > 0) {
+    std::map<std::string, int> point_number, image_number;
+    for (const auto& p : simulated.network.points)
+      point_number.emplace(p.id, static_cast<int>(point_number.size()));
+    for (const auto& i : simulated.network.images)
+      image_number.emplace(i.id, static_cast<int>(image_number.size()));
+    std::vector<ImagePointObservation> kept;
+    for (const ImagePointObservation& o : simulated.network.image_points) {
+      const int offset =
+          (image_number.at(o.image_id) - point_number.at(o.point_id) % spec.images + spec.images) %
+          spec.images;
+      if (offset < rays) kept.push_back(o);
+    }
+    ASSERT_LT(kept.size(), simulated.network.image_points.size() / 2);
+    simulated.network.image_points = kept;
+  }
   // K2 and K3 stay fixed here: their Jacobian columns are 10⁻⁸ of the others', below the rank
   // threshold of SuiteSparseQR on the unscaled Jacobian that ceres::Covariance factorises
   // (rtcal's own rank test is Jacobi-scaled and keeps them).
@@ -118,6 +138,18 @@ TEST(SchurCovariance, EqualsCeresCovarianceOnAFixedDatumNetwork) {
   const Eigen::MatrixXd correlation = result.cameras[0].Correlation();
   EXPECT_NEAR(correlation(0, 0), 1.0, 1e-12);
   EXPECT_LE(correlation.cwiseAbs().maxCoeff(), 1.0 + 1e-12);
+  // The redundancy numbers (from J Q Jᵀ, image–point cross covariances included) sum to the
+  // redundancy: trace(I − J N⁻¹ Jᵀ P) = n − u.
+  double redundancy_numbers = 0;
+  for (const auto& r : result.residuals) redundancy_numbers += r.redundancy;
+  EXPECT_NEAR(redundancy_numbers, result.statistics.redundancy,
+              1e-6 * result.statistics.redundancy);
+}
+
+TEST(SchurCovariance, EqualsCeresCovarianceOnAFixedDatumNetwork) { ExpectEqualsCeresCovariance(0); }
+
+TEST(SchurCovariance, EqualsCeresCovarianceWhenPointsSeeFewImages) {
+  ExpectEqualsCeresCovariance(4);
 }
 
 }  // namespace
