@@ -501,12 +501,31 @@ void Adjustment::ComputeResiduals(const ReducedNormalEquations& normal,
       NormalCriticalValue(TestAlpha()) + NormalQuantile(options_.data_snooping.power);
   result->residuals.clear();
   const auto& observations = model_.observations();
+  // The diagonal of J Q Jᵀ per observation (its components at first[k] …), on the threads: one
+  // small product per observation, a million of them in a large network.
+  std::vector<std::size_t> first(observations.size() + 1, 0);
+  for (std::size_t k = 0; k < observations.size(); ++k) {
+    first[k + 1] =
+        first[k] + (observations[k].active ? static_cast<std::size_t>(observations[k].size) : 0);
+  }
+  std::vector<double> predicted(first.back(), 0.0);
+  ParallelFor(NumThreads(options_), observations.size(),
+              [&](int, std::size_t begin, std::size_t end) {
+                for (std::size_t k = begin; k < end; ++k) {
+                  if (!observations[k].active) continue;
+                  const Eigen::MatrixXd q = covariance.Predicted(normal.jacobians()[k]);
+                  const Eigen::Index rows = std::min<Eigen::Index>(q.rows(), observations[k].size);
+                  for (Eigen::Index c = 0; c < rows; ++c) {
+                    predicted[first[k] + static_cast<std::size_t>(c)] = q(c, c);
+                  }
+                }
+              });
+  result->residuals.reserve(first.back());
   for (std::size_t k = 0; k < observations.size(); ++k) {
     const ObservationBlock& o = observations[k];
     if (!o.active) continue;
     // The whitened residuals at the solution, as the Jacobian pass evaluated them.
     const Eigen::VectorXd& v = normal.jacobians()[k].residual;
-    const Eigen::MatrixXd predicted = covariance.Predicted(normal.jacobians()[k]);
     for (int c = 0; c < o.size; ++c) {
       Residual r;
       r.kind =
@@ -517,7 +536,7 @@ void Adjustment::ComputeResiduals(const ReducedNormalEquations& normal,
                                                              : 0;
       r.sigma = model_.Sigma(o, c);
       r.residual = v(c) * r.sigma;
-      const double p = predicted.size() > 0 ? predicted(c, c) : 0.0;
+      const double p = predicted[first[k] + static_cast<std::size_t>(c)];
       r.redundancy = std::clamp(1.0 - p, 0.0, 1.0);
       // Below this the residual carries no information about the observation.
       constexpr double kRedundancyFloor = 1e-9;
