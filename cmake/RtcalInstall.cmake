@@ -11,6 +11,8 @@ install(TARGETS rtcal rtcal_range
   ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}"
   RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}"
   INCLUDES DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+# The image-codecs plug-in goes beside librtcal, where librtcal opens it (not a link dependency).
+install(TARGETS rtcal_image_codecs LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/rtcal" "${PROJECT_BINARY_DIR}/include/rtcal"
   DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
   FILES_MATCHING PATTERN "*.h")

@@ -60,6 +60,14 @@ rtcal_module(capture_libusb DIR capture
   DEPENDS capture
   LIBS PkgConfig::libusb)
 
+# image_codecs: image files in and out through OpenCV's imgcodecs, opened on first use from the
+# plug-in librtcal_image_codecs.so (below): its 140 shared libraries (GDAL, GDCM, poppler, HDF5…)
+# stay out of every process that reads no photograph and draws no PNG.
+rtcal_module(image_codecs
+  SOURCES image_codecs.cc
+  DEPENDS core
+  LIBS opencv_core ${CMAKE_DL_LIBS})
+
 # --- Computation ---------------------------------------------------------------------------------
 rtcal_module(surface
   SOURCES analysis.cc data_snooping.cc error_map.cc iso_lines.cc paper_quadric.cc paraboloid.cc
@@ -85,8 +93,8 @@ rtcal_module(adjust
 rtcal_module(targets
   SOURCES grey_image.cc image_targets.cc tag_detector.cc tag_family.cc tag_renderer.cc
           target_field.cc
-  DEPENDS camera
-  LIBS apriltag::apriltag opencv_core opencv_imgproc opencv_imgcodecs)
+  DEPENDS camera image_codecs
+  LIBS apriltag::apriltag opencv_core opencv_imgproc)
 
 # --- The main job ----------------------------------------------------------------------------------
 # io, the formats of the main job (project files, surface jobs and results, BAL problems as
@@ -104,8 +112,8 @@ rtcal_module(pipeline
 rtcal_module(report_figures DIR report
   HEADERS error_map_figure.h
   SOURCES error_map_figure.cc
-  DEPENDS report surface
-  LIBS opencv_core opencv_imgproc opencv_imgcodecs)
+  DEPENDS report surface image_codecs
+  LIBS opencv_core opencv_imgproc)
 rtcal_module(report_surface DIR report
   HEADERS surface_report.h
   SOURCES surface_report.cc
@@ -139,6 +147,12 @@ rtcal_check_headers_claimed()
 # --- The libraries ---------------------------------------------------------------------------------
 # librtcal: every module (shared, so that a program has one copy of the error types).
 rtcal_shared_library(rtcal rtcal MODULES ALL)
+# The image-codecs plug-in, built and installed beside librtcal, which opens it by that path.
+add_library(rtcal_image_codecs MODULE image_codecs/plugin.cc)
+target_include_directories(rtcal_image_codecs PRIVATE "${RTCAL_STAGE_DIR}/private/image_codecs")
+target_link_libraries(rtcal_image_codecs PRIVATE opencv_core opencv_imgcodecs)
+rtcal_target_warnings(rtcal_image_codecs)
+add_dependencies(rtcal rtcal_image_codecs)
 # librtcal_range, the component range-instrumentation software links: triangulation, stations,
 # range files, and the bundle adjustment for orienting its cameras, without libusb, apriltag or
 # OpenCV's image codecs (find_package(rtcal COMPONENTS range), target rtcal::range). A program

@@ -39,6 +39,7 @@ target_include_directories(rtcal_test_sim PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/si
 rtcal_test_target(rtcal_test_sim)
 
 add_subdirectory(core)
+add_subdirectory(image_codecs)
 add_subdirectory(camera)
 add_subdirectory(io)
 add_subdirectory(surface)

@@ -15,10 +15,10 @@
 
 #include <fmt/format.h>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "rtcal/core/error.h"
+#include "rtcal/image_codecs/image_codecs.h"
 #include "rtcal/report/plot.h"
 #include "rtcal/report/svg.h"
 
@@ -123,8 +123,10 @@ class Canvas {
 
 std::vector<std::uint8_t> EncodePng(const cv::Mat& bgr_or_bgra, const char* what) {
   std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", bgr_or_bgra, png)) {
-    throw InternalError(fmt::format("{}: cv::imencode could not encode the picture as PNG", what));
+  std::string error;
+  if (!image_codecs::Encode(".png", bgr_or_bgra, &png, &error)) {
+    throw InternalError(
+        fmt::format("{}: OpenCV could not encode the picture as PNG: {}", what, error));
   }
   return png;
 }

@@ -7,12 +7,13 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // the IMREAD_ flags only
 #include <opencv2/imgproc.hpp>
 
 #include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/input_file.h"
+#include "rtcal/image_codecs/image_codecs.h"
 
 #include "targets/grey_image_cv.h"
 
@@ -32,10 +33,10 @@ GreyImage ReadGreyImage(const std::filesystem::path& path) {
   const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
                                 std::istreambuf_iterator<char>());
   cv::Mat raw;
-  try {
-    if (!bytes.empty()) raw = cv::imdecode(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
-  } catch (const cv::Exception& e) {
-    throw InputError(fmt::format("cannot decode the image: {}", e.what()), {file, 0, 0, ""});
+  std::string error;
+  if (!bytes.empty() &&
+      !image_codecs::Decode(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR, &raw, &error)) {
+    throw InputError(fmt::format("cannot decode the image: {}", error), {file, 0, 0, ""});
   }
   if (raw.empty()) {
     throw InputError("cannot read the image: not a format OpenCV decodes (PNG, TIFF, JPEG, PGM, …)",
@@ -72,11 +73,11 @@ void WriteGreyImage(const std::filesystem::path& path, const GreyImage& image, i
   std::vector<unsigned char> bytes;
   std::string extension = path.extension().string();
   if (extension.empty()) extension = ".png";
-  try {
-    if (!cv::imencode(extension, out, bytes)) throw cv::Exception();
-  } catch (const cv::Exception&) {
-    throw InputError(fmt::format("cannot encode a {}-bit grey image as '{}'", bit_depth, extension),
-                     {path.string(), 0, 0, ""});
+  std::string error;
+  if (!image_codecs::Encode(extension, out, &bytes, &error)) {
+    throw InputError(
+        fmt::format("cannot encode a {}-bit grey image as '{}': {}", bit_depth, extension, error),
+        {path.string(), 0, 0, ""});
   }
   WriteFileAtomically(path,
                       std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
