@@ -3,6 +3,15 @@
 //
 //   build/release/tests/bench/rtcal_adjust_bench [--threads N] [--repeats N] [--max-iterations N]
 //       [--function-tolerance T] [--sparse] [--problem FILE]... [--covariance-bal]
+//       [--project FILE]...
+//
+// --project: the whole job `rtcal_ba PROJECT` does, in process and without writing its files
+// (interior orientation, start values, the adjustment with the project's options — covariance of
+// the points included — and the surface analysis), against Ceres ITERATIVE_SCHUR (Schur–Jacobi)
+// and SPARSE_SCHUR solving the same image observations from the same start values at the
+// project's tolerances and the --threads given (the scale distances and weighted control are not
+// in the Ceres problem; its fully fixed control points are held). Networks to try:
+// `rtcal_ba sim tests/bench/networks/ring500.yaml --output R` and then --project R/project.yaml.
 //
 // Both solvers get the same problem: the observations of ToNetwork(problem) (those in front of
 // their camera), Levenberg–Marquardt, the same linear solver class with the points eliminated
@@ -38,6 +47,8 @@
 #include "rtcal/adjust/bundle_adjustment.h"
 #include "rtcal/core/error.h"
 #include "rtcal/io/bal_network.h"
+#include "rtcal/io/project.h"
+#include "rtcal/pipeline/run_project.h"
 
 #include "network_covariance_baseline.h"
 
@@ -364,6 +375,62 @@ void BenchCovariance(const char* name, const adjust::Network& network, const Set
   std::fflush(stdout);
 }
 
+// The whole job on a project against plain Ceres' solvers on the same network and start.
+void BenchProject(const fs::path& path, const Settings& settings) {
+  io::Project project = io::ReadProject(path);
+  project.adjustment.num_threads = settings.num_threads;
+  const auto start = std::chrono::steady_clock::now();
+  const pipeline::ProjectRun run = pipeline::RunProject(project);
+  const double whole_job = SecondsSince(start);
+  const adjust::AdjustmentResult& a = run.adjustment;
+  std::printf("project %s: %zu images, %zu points, %zu image points, %d threads\n",
+              path.string().c_str(), run.network.images.size(), run.network.points.size(),
+              run.network.image_points.size(), settings.num_threads);
+  std::printf(
+      "  rtcal whole job %.2f s (adjustment: solve %.2f s, %zu iterations, covariance %.2f s), "
+      "final cost %.9e, %s\n",
+      whole_job, a.solver.solve_seconds, a.solver.iterations.size() - 1,
+      a.solver.covariance_seconds, a.solver.final_cost, a.solver.linear_solver.c_str());
+  std::fflush(stdout);
+  Settings ceres_settings = settings;
+  ceres_settings.max_iterations = project.adjustment.max_iterations;
+  ceres_settings.function_tolerance = project.adjustment.function_tolerance;
+  ceres_settings.parameter_tolerance = project.adjustment.parameter_tolerance;
+  ceres_settings.gradient_tolerance = project.adjustment.gradient_tolerance;
+  double best = 0.0;
+  for (const ceres::LinearSolverType type : {ceres::ITERATIVE_SCHUR, ceres::SPARSE_SCHUR}) {
+    CeresNetworkProblem ceres_network(run.network);
+    ceres::Solver::Options options;
+    options.linear_solver_type = type;
+    options.preconditioner_type = ceres::SCHUR_JACOBI;
+    auto* ordering = new ceres::ParameterBlockOrdering;
+    for (double* block : ceres_network.VariablePoints()) ordering->AddElementToGroup(block, 0);
+    for (double* block : ceres_network.ReducedBlocks()) ordering->AddElementToGroup(block, 1);
+    options.linear_solver_ordering.reset(ordering);
+    options.num_threads = settings.num_threads;
+    options.max_num_iterations = ceres_settings.max_iterations;
+    options.function_tolerance = ceres_settings.function_tolerance;
+    options.parameter_tolerance = ceres_settings.parameter_tolerance;
+    options.gradient_tolerance = ceres_settings.gradient_tolerance;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &ceres_network.problem(), &summary);
+    std::printf("  Ceres %s: solve %.2f s, %zu iterations, final cost %.9e, %s\n",
+                ceres::LinearSolverTypeToString(type), summary.total_time_in_seconds,
+                summary.iterations.size() - 1, summary.final_cost,
+                ceres::TerminationTypeToString(summary.termination_type));
+    if (summary.IsSolutionUsable() && (best == 0.0 || summary.total_time_in_seconds < best)) {
+      best = summary.total_time_in_seconds;
+    }
+    std::fflush(stdout);
+  }
+  if (best > 0.0) {
+    std::printf(
+        "  rtcal whole job / Ceres' best solve: %.2f (target 1.2: the solve plus 20 %% for "
+        "statistics)\n",
+        whole_job / best);
+  }
+}
+
 int ParsePositive(const char* flag, const char* text) {
   char* end = nullptr;
   const long value = std::strtol(text, &end, 10);
@@ -392,6 +459,7 @@ int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   Settings settings;
   std::vector<fs::path> problems;
+  std::vector<fs::path> projects;
   bool covariance_bal = false;
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
@@ -409,6 +477,8 @@ int main(int argc, char** argv) {
       ++i;
     } else if (!std::strcmp(argv[i], "--problem") && has_value) {
       problems.emplace_back(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--project") && has_value) {
+      projects.emplace_back(argv[++i]);
     } else if (!std::strcmp(argv[i], "--sparse")) {
       settings.sparse = true;
     } else if (!std::strcmp(argv[i], "--covariance-bal")) {
@@ -418,13 +488,13 @@ int main(int argc, char** argv) {
           stderr,
           "usage: %s [--threads N] [--repeats N] [--max-iterations N] [--function-tolerance T] "
           "[--problem FILE]... "
-          "[--covariance-bal]\n",
+          "[--covariance-bal] [--project FILE]...\n",
           argv[0]);
       return 2;
     }
   }
   const fs::path bal_dir = fs::path(RTCAL_SHARED_DATA_DIR) / "bal";
-  const bool default_run = problems.empty() && !covariance_bal;
+  const bool default_run = problems.empty() && !covariance_bal && projects.empty();
   if (default_run) {
     for (const char* file :
          {"bal-ladybug-problem-49-7776-pre-shrink-1800.txt.bz2", "problem-49-7776-pre.txt.bz2",
@@ -438,6 +508,7 @@ int main(int argc, char** argv) {
               settings.sparse ? "SPARSE_SCHUR" : "DENSE_SCHUR");
   try {
     for (const fs::path& path : problems) BenchBalProblem(path, settings);
+    for (const fs::path& path : projects) BenchProject(path, settings);
     if (covariance_bal) {
       const rtcal::io::BalProblem problem = rtcal::io::ReadBalProblem(
           bal_dir / "bal-ladybug-problem-49-7776-pre-shrink-1800.txt.bz2");
