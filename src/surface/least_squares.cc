@@ -35,8 +35,9 @@ constexpr int kBlockRows = 128;
 constexpr int kMaxUnknowns = 10;
 
 // Adds Σ w j jᵀ, Σ w r j and ½ Σ ρ(r²) of the active observations [begin, end) to `sums`, with
-// the weights of Cauchy's loss of scale² b2 (none when 0); `store` (when not null) receives the
-// unweighted residuals and rows of every observation of the range (active or not).
+// the weights of Cauchy's loss of scale² b2 (none when 0); `store_residuals` and `store_jacobian`
+// (when not null) receive the residuals and rows of every observation of the range, active or
+// not, as the problem gives them (before the loss's weights).
 void AccumulateRange(const LeastSquaresProblem& problem, const std::vector<bool>& active, double b2,
                      int begin, int end, NormalSums* sums, double* store_residuals,
                      double* store_jacobian) {
