@@ -839,6 +839,7 @@ AdjustmentResult Adjustment::Run() {
     ReducedNormalEquations start(model_, *problem, ids, false, NumThreads(options_));
     rank_ = CheckRank(start);
     Solve(*problem, ids, &start, &result);
+    start.ReleaseScratch();
     RequireConvergence(result.solver, model_, *problem, ids);
     if (free_network && rank_.defect > 0) {
       internal::ApplyInnerConstraints(&model_, datum_points_, datum_start_, centroid_,
@@ -849,6 +850,7 @@ AdjustmentResult Adjustment::Run() {
 
     const auto covariance_start = Clock::now();
     const ReducedNormalEquations normal(model_, *problem, ids, true, NumThreads(options_));
+    normal.ReleaseScratch();  // no steps are taken with it
     RequireDeterminedPoints(model_, normal);
     const BlockCovariance covariance(
         normal, internal::ReducedInverse(normal.schur(), rank_.held_coordinates));

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/huge_pages.h"
 #include "rtcal/core/parallel.h"
 
 namespace rtcal::adjust::internal {
@@ -215,6 +216,19 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
   Evaluate(true);
 }
 
+Eigen::MatrixXd& ReducedNormalEquations::SquareScratch(Eigen::MatrixXd* matrix) const {
+  if (matrix->rows() != reduced_size_ || matrix->cols() != reduced_size_) {
+    matrix->resize(reduced_size_, reduced_size_);
+    AdviseHugePages(matrix->data(), static_cast<std::size_t>(matrix->size()) * sizeof(double));
+  }
+  return *matrix;
+}
+
+void ReducedNormalEquations::ReleaseScratch() const {
+  damped_schur_ = Eigen::MatrixXd();
+  schur_parts_.clear();
+}
+
 void ReducedNormalEquations::Evaluate(bool reduce) {
   const std::vector<ParameterBlock>& blocks = model_.blocks();
   std::vector<double> dense;
@@ -265,16 +279,20 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
   if (!reduce) return;
 
   // S = U − Σ W V⁻¹ Wᵀ, undamped, for the rank analysis and the covariance.
-  schur_ = unreduced_;
-  std::vector<Eigen::MatrixXd> schur_parts(static_cast<std::size_t>(num_threads_));
+  SquareScratch(&schur_) = unreduced_;
+  schur_parts_.resize(static_cast<std::size_t>(num_threads_));
+  std::vector<char> used(static_cast<std::size_t>(num_threads_), 0);
   ParallelFor(num_threads_, eliminated_.size(), [&](int t, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) InvertPoint(&eliminated_[i]);
-    Eigen::MatrixXd& part = schur_parts[static_cast<std::size_t>(t)];
-    if (t > 0) part = Eigen::MatrixXd::Zero(reduced_size_, reduced_size_);
+    Eigen::MatrixXd& part = schur_parts_[static_cast<std::size_t>(t)];
+    if (t > 0) {
+      SquareScratch(&part).setZero();
+      used[static_cast<std::size_t>(t)] = 1;
+    }
     EliminatePoints(begin, end, nullptr, t == 0 ? &schur_ : &part, nullptr, nullptr);
   });
-  for (std::size_t t = 1; t < schur_parts.size(); ++t) {
-    if (schur_parts[t].size() > 0) schur_ += schur_parts[t];
+  for (std::size_t t = 1; t < schur_parts_.size(); ++t) {
+    if (used[t]) schur_ += schur_parts_[t];
   }
   // The lower triangle from the upper, in place (a transposed copy would cost a page-faulting
   // allocation of n² doubles).
@@ -500,27 +518,33 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
 }
 
 bool ReducedNormalEquations::SolveDamped(const TangentStep& damping, TangentStep* step) const {
-  Eigen::MatrixXd s = unreduced_;
+  // The n_c × n_c matrices of a step are kept from one step to the next: allocated afresh, each
+  // would fault its pages in again (72 MB, 0.16 s on a VM, for 500 images).
+  Eigen::MatrixXd& s = SquareScratch(&damped_schur_);
+  s = unreduced_;
   s.diagonal() += damping.reduced;
   Eigen::VectorXd rhs = -reduced_gradient_;
   std::vector<SmallMatrix> inverses(eliminated_.size());
-  std::vector<Eigen::MatrixXd> s_parts(static_cast<std::size_t>(num_threads_));
+  schur_parts_.resize(static_cast<std::size_t>(num_threads_));
   std::vector<Eigen::VectorXd> rhs_parts(static_cast<std::size_t>(num_threads_));
+  std::vector<char> used(static_cast<std::size_t>(num_threads_), 0);
   ParallelFor(num_threads_, eliminated_.size(), [&](int t, std::size_t begin, std::size_t end) {
     const std::size_t k = static_cast<std::size_t>(t);
     if (t > 0) {
-      s_parts[k] = Eigen::MatrixXd::Zero(reduced_size_, reduced_size_);
+      SquareScratch(&schur_parts_[k]).setZero();
       rhs_parts[k] = Eigen::VectorXd::Zero(reduced_size_);
+      used[k] = 1;
     }
-    EliminatePoints(begin, end, &damping, t == 0 ? &s : &s_parts[k], t == 0 ? &rhs : &rhs_parts[k],
-                    &inverses);
+    EliminatePoints(begin, end, &damping, t == 0 ? &s : &schur_parts_[k],
+                    t == 0 ? &rhs : &rhs_parts[k], &inverses);
   });
-  for (std::size_t t = 1; t < s_parts.size(); ++t) {
-    if (s_parts[t].size() == 0) continue;
-    s += s_parts[t];
+  for (std::size_t t = 1; t < schur_parts_.size(); ++t) {
+    if (!used[t]) continue;
+    s += schur_parts_[t];
     rhs += rhs_parts[t];
   }
-  const Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> cholesky(s);
+  // In place: the factor overwrites the damped system, which the next step forms again.
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Upper> cholesky(s);
   if (cholesky.info() != Eigen::Success) return false;
   step->reduced = cholesky.solve(rhs);
   if (!step->reduced.allFinite()) return false;

@@ -108,6 +108,9 @@ class ReducedNormalEquations {
   /// S_d = U + diag(d_c) − Σ W (V + diag(d_p))⁻¹ Wᵀ, with `damping` d given in the layout of a
   /// step. False when S_d is not numerically positive definite.
   bool SolveDamped(const TangentStep& damping, TangentStep* step) const;
+  /// Frees the scratch the steps keep between calls (two n_c × n_c matrices) once no more steps
+  /// are to come, so that they do not add to the peak of what follows.
+  void ReleaseScratch() const;
 
   /// Multiplies the full normal matrix's generalised inverse (given by its reduced part
   /// `reduced_inverse`) with right-hand sides given per block: returns x = N⁻ b, both as
@@ -132,6 +135,9 @@ class ReducedNormalEquations {
     Eigen::VectorXd residual;
   };
   void AssembleGroups(std::size_t begin, std::size_t end, Partial* partial);
+  /// `matrix` as an n_c × n_c matrix: its storage kept when it has that size, else a new one
+  /// asked to be backed by huge pages (core/huge_pages.h). Contents unspecified.
+  Eigen::MatrixXd& SquareScratch(Eigen::MatrixXd* matrix) const;
   /// S += Σ over the points [begin, end) of −W (V + diag(d))⁻¹ Wᵀ (upper triangle of each block
   /// pair), and rhs += W (V + diag(d))⁻¹ g_p; stores the inverses when `inverses` is not null.
   void EliminatePoints(std::size_t begin, std::size_t end, const TangentStep* damping,
@@ -183,6 +189,10 @@ class ReducedNormalEquations {
   static constexpr int kDenseBatch = 64;
   std::vector<ObservationJacobian> jacobians_;
   std::vector<Partial> partials_;  ///< One per thread.
+  /// Scratch of the reductions, kept between calls (SquareScratch): the damped system of a step
+  /// and the threads' parts of S.
+  mutable Eigen::MatrixXd damped_schur_;
+  mutable std::vector<Eigen::MatrixXd> schur_parts_;
 };
 
 /// ½ Σ vᵀv over the residual blocks `ids` (null ones skipped) at the current values, split over
