@@ -43,8 +43,10 @@ SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalys
   if (options.fit_general_quadric && !out.cancelled) {
     reporter.Log(LogLevel::kInfo, "general quadric fit");
     QuadricFitOptions quadric;
-    quadric.num_threads = options.best_fit.num_threads;
+    // The job's snooping, as for the paraboloid.
+    quadric.snooping_alpha = options.best_fit.snooping_alpha;
     quadric.snooping_level = options.best_fit.snooping_level;
+    quadric.num_threads = options.best_fit.num_threads;
     out.quadric = FitQuadric(points, quadric, reporter);
     out.cancelled = out.quadric->cancelled;
   }

@@ -38,6 +38,7 @@ struct SurfaceAnalysisOptions {
   ConstructionAxes construction_axes;
   ParaboloidFitOptions best_fit;    ///< Its taper weights the fit itself (default uniform).
   IlluminationTaper figures_taper;  ///< Weights of `rms_half_path_weighted_m`.
+  /// Also fit and classify the general quadric, with `best_fit`'s snooping (α, level) and threads.
   bool fit_general_quadric = true;
   FocalLengthOptions focal_lengths;  ///< Blunders are added to its exclusions.
   std::vector<double> ruze_frequencies_hz;
