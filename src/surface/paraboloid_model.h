@@ -27,8 +27,11 @@ struct DishDeviation {
 template <typename T>
 bool SolveFootScale(const T& r2, const T& z, const T& f, T* s_out) {
   using std::abs;
-  const T a = r2 / (T(8) * f * f);
-  const T b = T(1) - z / (T(2) * f);
+  // The reciprocal of f once: the fit runs this per point per iteration, and a division costs as
+  // much as the rest of a Newton step.
+  const T inverse_f = T(1) / f;
+  const T a = r2 * (T(0.125) * inverse_f * inverse_f);
+  const T b = T(1) - z * (T(0.5) * inverse_f);
   T s(1.0);
   for (int iteration = 0; iteration < 8; ++iteration) {
     const T derivative = T(3) * a * s * s + b;
@@ -78,26 +81,12 @@ inline DeviationDerivatives AxialDeviationDerivatives(double x, double y, double
 
 // Normal: the signed distance, whose gradient by the point is the unit normal at the foot point
 // and whose derivative by f is n_z ρ²/4f² (the surface's own change at the foot, the foot's move
-// along the surface contributing nothing to first order). The same Newton iteration as
-// SolveFootScale, with the reciprocals of f taken once: this runs per point per iteration of a
-// fit, and a division costs as much as the rest of an iteration.
+// along the surface contributing nothing to first order).
 inline DeviationDerivatives NormalDeviationDerivatives(double x, double y, double z, double f) {
   const double inverse_f = 1 / f;
   const double r2 = x * x + y * y;
-  const double a = r2 * (0.125 * inverse_f * inverse_f);
-  const double b = 1 - z * (0.5 * inverse_f);
   double s = 1;
-  bool unique = true;
-  for (int iteration = 0; iteration < 8; ++iteration) {
-    const double derivative = 3 * a * s * s + b;
-    if (!(derivative > 0)) {
-      unique = false;
-      break;
-    }
-    const double step = ((a * s * s + b) * s - 1) / derivative;
-    s -= step;
-    if (std::abs(step) <= 1e-15) break;
-  }
+  const bool unique = SolveFootScale(r2, z, f, &s);
   if (!unique) {
     // Beyond the evolute: v = (z − r²/4f)/σ with σ = √(1 + r²/4f²), differentiated as written.
     const double secant = std::sqrt(1 + r2 / (4 * f * f));
