@@ -459,7 +459,7 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
       inverse = &point.v_inverse;
       damped = point.v;
     }
-    if (point_rows_[i] * 2 >= reduced_size_) {
+    if (SeesMostOfReducedSystem(i)) {
       const Eigen::LLT<SmallMatrix> factor(damped);
       if (factor.info() == Eigen::Success) {
         if (batch.size() == 0) batch = Eigen::MatrixXd::Zero(reduced_size_, 3 * kDenseBatch);
@@ -643,16 +643,19 @@ BlockCovariance::BlockCovariance(const ReducedNormalEquations& normal,
       }
       std::sort(cross_index_[i].begin(), cross_index_[i].end());
       cross_[i].resize(rows, point.v.rows());
-      // A point seen by most of the images (a convergent network) is one column block of a
-      // GEMM with all of Q_cc, batched over points; one seen by few is cheaper block by block.
-      if (2 * rows >= normal_.reduced_size()) {
+      // A point seen by most of the images is one column block of a GEMM with all of Q_cc,
+      // batched over points; one seen by few is cheaper block by block.
+      if (normal_.SeesMostOfReducedSystem(i)) {
         dense.push_back(i);
       } else {
         SparseCross(i);
       }
     }
-    for (std::size_t first = 0; first < dense.size(); first += kDenseBatch) {
-      DenseCross(dense.data() + first, std::min(kDenseBatch, dense.size() - first));
+    // The batch's product and its operand, reused batch to batch (each is n_c × 192).
+    Eigen::MatrixXd y, product;
+    constexpr auto kBatch = static_cast<std::size_t>(kDenseBatch);
+    for (std::size_t first = 0; first < dense.size(); first += kBatch) {
+      DenseCross(dense.data() + first, std::min(kBatch, dense.size() - first), &y, &product);
     }
   });
 }
@@ -687,13 +690,15 @@ void BlockCovariance::SparseCross(std::size_t i) {
   point_covariance_[i] = std::move(q_pp);
 }
 
-void BlockCovariance::DenseCross(const std::size_t* batch, std::size_t count) {
+void BlockCovariance::DenseCross(const std::size_t* batch, std::size_t count,
+                                 Eigen::MatrixXd* y_buffer, Eigen::MatrixXd* product_buffer) {
   const int n = normal_.reduced_size();
   std::vector<int> column(count + 1, 0);
   for (std::size_t j = 0; j < count; ++j) {
     column[j + 1] = column[j] + static_cast<int>(normal_.eliminated()[batch[j]].v.rows());
   }
-  Eigen::MatrixXd y = Eigen::MatrixXd::Zero(n, column[count]);
+  Eigen::MatrixXd& y = *y_buffer;
+  y.setZero(n, column[count]);
   for (std::size_t j = 0; j < count; ++j) {
     const EliminatedPoint& point = normal_.eliminated()[batch[j]];
     for (int e = point.w_begin; e < point.w_end; ++e) {
@@ -702,7 +707,8 @@ void BlockCovariance::DenseCross(const std::size_t* batch, std::size_t count) {
           normal_.W(e) * point.v_inverse;
     }
   }
-  const Eigen::MatrixXd product = reduced_inverse_ * y;  // T of every point, all rows
+  Eigen::MatrixXd& product = *product_buffer;
+  product.noalias() = reduced_inverse_ * y;  // T of every point, all rows
   for (std::size_t j = 0; j < count; ++j) {
     const std::size_t i = batch[j];
     const EliminatedPoint& point = normal_.eliminated()[i];

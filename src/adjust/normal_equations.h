@@ -30,6 +30,11 @@
 
 namespace rtcal::adjust::internal {
 
+/// Points that see most of the reduced system (ReducedNormalEquations::SeesMostOfReducedSystem)
+/// taken together by one BLAS-3 product: the rank update of the elimination, Q_cc W V⁻¹ of the
+/// covariance (3 columns each).
+inline constexpr int kDenseBatch = 64;
+
 /// The Jacobian of one observation: (block index, size × tangent block) for each non-constant
 /// parameter block, whitened.
 struct ObservationJacobian {
@@ -91,6 +96,10 @@ class ReducedNormalEquations {
   /// ½ vᵀv over the whitened residuals at the values of the last evaluation.
   double cost() const { return cost_; }
   const std::vector<EliminatedPoint>& eliminated() const { return eliminated_; }
+  /// Whether eliminated point i's W blocks span at least half the reduced rows (every point of a
+  /// convergent network): its block pairs are then most of S, and batched BLAS-3 products beat
+  /// small products per pair.
+  bool SeesMostOfReducedSystem(std::size_t i) const { return 2 * point_rows_[i] >= reduced_size_; }
   /// Jacobians of the observations, parallel to model.observations() (empty for inactive ones;
   /// empty altogether unless stored).
   const std::vector<ObservationJacobian>& jacobians() const { return jacobians_; }
@@ -185,8 +194,6 @@ class ReducedNormalEquations {
   std::vector<EliminatedPoint> eliminated_;
   /// Per eliminated point: the rows of the reduced system its W blocks span (Σ n_a).
   std::vector<int> point_rows_;
-  /// Points eliminated together by one rank update when they see most of the reduced system.
-  static constexpr int kDenseBatch = 64;
   std::vector<ObservationJacobian> jacobians_;
   std::vector<Partial> partials_;  ///< One per thread.
   /// Scratch of the reductions, kept between calls (SquareScratch): the damped system of a step
@@ -216,12 +223,11 @@ class BlockCovariance {
   const Eigen::MatrixXd& reduced_inverse() const { return reduced_inverse_; }
 
  private:
-  /// Points whose T = Q_cc W V⁻¹ one GEMM computes together (columns of the product: 3 each).
-  static constexpr std::size_t kDenseBatch = 64;
   /// Q_pp and Q_cp of point i block by block (a point seen by few of the reduced blocks), or of
   /// `count` points at once by one product with all of Q_cc (points seen by most).
   void SparseCross(std::size_t i);
-  void DenseCross(const std::size_t* batch, std::size_t count);
+  void DenseCross(const std::size_t* batch, std::size_t count, Eigen::MatrixXd* y_buffer,
+                  Eigen::MatrixXd* product_buffer);
   /// Q_cp of `point` with `reduced_block` (n_a × t, in place), or an empty map when they are not
   /// connected.
   Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> Cross(int reduced_block,
