@@ -37,6 +37,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -136,10 +137,16 @@ io::BalProblem KeptObservations(const io::BalProblem& problem, const io::BalNetw
 
 // ceres::Solve with the benchmark's settings, `eliminated` in the first elimination group; the
 // run's times and costs from its summary.
+// `type`: Settings' DENSE_SCHUR or SPARSE_SCHUR unless given (ITERATIVE_SCHUR with Schur–Jacobi
+// for the projects).
 Run SolveWithCeres(ceres::Problem* problem, const std::vector<double*>& eliminated,
-                   const std::vector<double*>& reduced, const Settings& settings) {
+                   const std::vector<double*>& reduced, const Settings& settings,
+                   std::optional<ceres::LinearSolverType> type = std::nullopt) {
   ceres::Solver::Options options;
-  options.linear_solver_type = settings.sparse ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
+  options.linear_solver_type = type              ? *type
+                               : settings.sparse ? ceres::SPARSE_SCHUR
+                                                 : ceres::DENSE_SCHUR;
+  options.preconditioner_type = ceres::SCHUR_JACOBI;
   auto* ordering = new ceres::ParameterBlockOrdering;
   for (double* block : eliminated) ordering->AddElementToGroup(block, 0);
   for (double* block : reduced) ordering->AddElementToGroup(block, 1);
@@ -400,27 +407,12 @@ void BenchProject(const fs::path& path, const Settings& settings) {
   double best = 0.0;
   for (const ceres::LinearSolverType type : {ceres::ITERATIVE_SCHUR, ceres::SPARSE_SCHUR}) {
     CeresNetworkProblem ceres_network(run.network);
-    ceres::Solver::Options options;
-    options.linear_solver_type = type;
-    options.preconditioner_type = ceres::SCHUR_JACOBI;
-    auto* ordering = new ceres::ParameterBlockOrdering;
-    for (double* block : ceres_network.VariablePoints()) ordering->AddElementToGroup(block, 0);
-    for (double* block : ceres_network.ReducedBlocks()) ordering->AddElementToGroup(block, 1);
-    options.linear_solver_ordering.reset(ordering);
-    options.num_threads = settings.num_threads;
-    options.max_num_iterations = ceres_settings.max_iterations;
-    options.function_tolerance = ceres_settings.function_tolerance;
-    options.parameter_tolerance = ceres_settings.parameter_tolerance;
-    options.gradient_tolerance = ceres_settings.gradient_tolerance;
-    ceres::Solver::Summary summary;
-    ceres::Solve(options, &ceres_network.problem(), &summary);
-    std::printf("  Ceres %s: solve %.2f s, %zu iterations, final cost %.9e, %s\n",
-                ceres::LinearSolverTypeToString(type), summary.total_time_in_seconds,
-                summary.iterations.size() - 1, summary.final_cost,
-                ceres::TerminationTypeToString(summary.termination_type));
-    if (summary.IsSolutionUsable() && (best == 0.0 || summary.total_time_in_seconds < best)) {
-      best = summary.total_time_in_seconds;
-    }
+    const Run ceres = SolveWithCeres(&ceres_network.problem(), ceres_network.VariablePoints(),
+                                     ceres_network.ReducedBlocks(), ceres_settings, type);
+    std::printf("  Ceres %s: solve %.2f s, %d iterations, final cost %.9e, %s\n",
+                ceres::LinearSolverTypeToString(type), ceres.solve_seconds, ceres.iterations,
+                ceres.final_cost, ceres.note.c_str());
+    if (ceres.ok && (best == 0.0 || ceres.solve_seconds < best)) best = ceres.solve_seconds;
     std::fflush(stdout);
   }
   if (best > 0.0) {
