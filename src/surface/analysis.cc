@@ -17,8 +17,6 @@
 namespace rtcal::surface {
 namespace {
 
-constexpr double kSpeedOfLight = 299792458.0;  // m/s, exact
-
 void CheckSameSize(const std::vector<SurfaceDeviation>& deviations, const MeasuredPoints& points) {
   if (deviations.size() != points.size()) {
     throw InvalidArgumentError("deviations", fmt::format("one per point ({})", points.size()),
@@ -209,6 +207,25 @@ double RuzeGainFactor(double rms_half_path_m, double frequency_hz) {
 
 double RuzeLossDb(double rms_half_path_m, double frequency_hz) {
   return 10 * std::log10(std::exp(1.0)) * RuzeExponent(rms_half_path_m, frequency_hz);
+}
+
+double TaperEfficiency(const IlluminationTaper& taper) {
+  taper.Validate();
+  if (taper.IsUniform()) return 1.0;
+  // On the unit aperture (η does not depend on a): Simpson's rule for ∫E u du and ∫E² u du.
+  constexpr int kIntervals = 2000;
+  double field = 0, power = 0;
+  for (int k = 0; k <= kIntervals; ++k) {
+    const double u = static_cast<double>(k) / kIntervals;
+    const double w = (k == 0 || k == kIntervals) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
+    const double e = taper.Amplitude(u, 1.0);
+    field += w * e * u;
+    power += w * e * e * u;
+  }
+  const double h = 1.0 / (3.0 * kIntervals);
+  field *= h;
+  power *= h;
+  return power > 0 ? field * field / (0.5 * power) : 0.0;
 }
 
 }  // namespace rtcal::surface

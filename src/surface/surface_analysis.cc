@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/units.h"
 
 namespace rtcal::surface {
 namespace {
@@ -24,6 +25,39 @@ AxesDeviations DeviationsFor(Paraboloid axes, const MeasuredPoints& points, doub
   out.design = axes;
   out.figures = FiguresOf(out.deviations, points, taper, blunders);
   return out;
+}
+
+/// σ of each point's deviation from the fitted surface along its normal: the point's own covariance
+/// when it has one, else the fit's σ0 (which, for unit weights, is that σ in metres).
+std::vector<double> NormalSigmas(const ParaboloidFit& fit, const MeasuredPoints& points) {
+  std::vector<double> sigma(points.size(), fit.sigma0);
+  const Paraboloid& p = fit.paraboloid;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].covariance_m2) continue;
+    // The paraboloid's normal at the point's (x, y): ∇(z − r²/4f) = (−x/2f, −y/2f, 1).
+    const Eigen::Vector3d q = p.ToDish(points[i].position_m);
+    const Eigen::Vector3d normal =
+        p.data_from_dish *
+        Eigen::Vector3d(-q.x() / (2 * p.focal_length_m), -q.y() / (2 * p.focal_length_m), 1.0)
+            .normalized();
+    sigma[i] = std::sqrt(std::max(0.0, normal.dot(*points[i].covariance_m2 * normal)));
+  }
+  return sigma;
+}
+
+RuzeLoss RuzeAt(double frequency_hz, double rms_half_path_m, double taper_efficiency) {
+  RuzeLoss loss;
+  loss.frequency_hz = frequency_hz;
+  loss.wavelength_m = kSpeedOfLight / frequency_hz;
+  loss.rms_half_path_m = rms_half_path_m;
+  loss.valid = rms_half_path_m <= loss.wavelength_m / (4 * kPi);
+  // 10 log10(e) · (4π ε/λ)²: finite when exp() underflows.
+  loss.loss_db = RuzeLossDb(rms_half_path_m, frequency_hz);
+  if (loss.valid) {
+    loss.gain_factor = RuzeGainFactor(rms_half_path_m, frequency_hz);
+    loss.aperture_efficiency = taper_efficiency * loss.gain_factor;
+  }
+  return loss;
 }
 
 }  // namespace
@@ -65,13 +99,15 @@ SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalys
   FocalLengthOptions focal = options.focal_lengths;
   focal.exclude.insert(blunders.begin(), blunders.end());
   out.focal_lengths = FocalLengthsFrom(out.best_fit.paraboloid, points, focal);
+  RefocusedSurface& refocused = out.refocused;
+  refocused.deviations.reserve(points.size());
+  for (const auto& p : out.best_fit.points) refocused.deviations.push_back(p.deviation);
+  refocused.sigma_m = NormalSigmas(out.best_fit, points);
+  refocused.figures = FiguresOf(refocused.deviations, points, taper, blunders);
+  refocused.taper_efficiency = TaperEfficiency(taper);
   for (double frequency : options.ruze_frequencies_hz) {
-    RuzeLoss loss;
-    loss.frequency_hz = frequency;
-    loss.gain_factor = RuzeGainFactor(out.best_fit_axes.figures.rms_half_path_m, frequency);
-    // 10 log10(e) · (4π ε/λ)²: the same as −10 log10(gain) but finite when exp() underflows.
-    loss.loss_db = RuzeLossDb(out.best_fit_axes.figures.rms_half_path_m, frequency);
-    out.ruze.push_back(loss);
+    out.ruze.push_back(
+        RuzeAt(frequency, refocused.figures.rms_half_path_m, refocused.taper_efficiency));
   }
   return out;
 }

@@ -7,6 +7,7 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
+#include "rtcal/surface/surface_analysis.h"
 
 #include "synthetic_dish.h"
 
@@ -121,6 +122,81 @@ TEST(Ruze, GainLossOfTheStandardFormula) {
   const double loss_db = RuzeLossDb(0.1, 100e9);
   EXPECT_TRUE(std::isfinite(loss_db));
   EXPECT_NEAR(RuzeLossDb(wavelength / (4 * kPi), frequency), 10 * std::log10(std::exp(1.0)), 1e-12);
+}
+
+TEST(TaperEfficiency, KnownAnswersOfParabolicTapers) {
+  // Uniform illumination uses the whole aperture.
+  EXPECT_EQ(TaperEfficiency({}), 1.0);
+  // E = C + (1 − C)(1 − u²): η = 0.75 (1 + C)² / (1 + C + C²) (Silver 1949; Baars 2007, §4.3).
+  IlluminationTaper parabolic;
+  parabolic.exponent = 1;
+  parabolic.edge_taper_db = 10;
+  const double c = std::pow(10.0, -0.5);
+  EXPECT_NEAR(TaperEfficiency(parabolic), 0.75 * (1 + c) * (1 + c) / (1 + c + c * c), 1e-9);
+  // A deep taper tends to the no-pedestal values: 3/4 for p = 1, 5/9 for p = 2.
+  parabolic.edge_taper_db = 300;
+  EXPECT_NEAR(TaperEfficiency(parabolic), 0.75, 1e-9);
+  IlluminationTaper squared = parabolic;
+  squared.exponent = 2;
+  EXPECT_NEAR(TaperEfficiency(squared), 5.0 / 9.0, 1e-9);
+}
+
+TEST(RefocusedSurface, IsWhatIsLeftAboutTheBestFitAndSetsTheRuzeFigures) {
+  DishScenario s;
+  s.points = 2000;
+  s.noise_m = 1e-3;
+  std::mt19937 rng(11);
+  const MeasuredPoints points = MakeDish(s, rng);
+  SurfaceAnalysisOptions options;
+  // A design focal length 2 % off the built one: the design surface on the best-fit axes holds
+  // that focus error, the refocused surface does not.
+  options.design_focal_length_m = 1.02 * s.focal_length_m;
+  options.fit_general_quadric = false;
+  options.figures_taper.edge_taper_db = 10;
+  options.figures_taper.exponent = 1;
+  const double sharp = kSpeedOfLight / (4 * kPi * 0.9e-3);  // ε a little below λ/4π
+  options.ruze_frequencies_hz = {1e9, sharp, 3 * sharp};
+  const SurfaceAnalysis a = AnalyseSurface(points, options);
+  const RefocusedSurface& r = a.refocused;
+  ASSERT_EQ(r.deviations.size(), points.size());
+  ASSERT_EQ(r.sigma_m.size(), points.size());
+  // The normal deviations are the noise: their RMS is σ within its sampling error (σ/√(2n)).
+  EXPECT_NEAR(r.figures.rms_normal_m, s.noise_m, 4 * s.noise_m / std::sqrt(2.0 * s.points));
+  EXPECT_LT(r.figures.rms_normal_m, 0.5 * a.best_fit_axes.figures.rms_normal_m);
+  // Each point's σ is its covariance along the normal (isotropic here: the noise σ).
+  for (double sigma : r.sigma_m) EXPECT_NEAR(sigma, s.noise_m, 1e-15);
+  EXPECT_NEAR(r.taper_efficiency, TaperEfficiency(options.figures_taper), 0);
+  ASSERT_EQ(a.ruze.size(), 3u);
+  const double eps = r.figures.rms_half_path_m;
+  for (const RuzeLoss& loss : a.ruze) {
+    EXPECT_EQ(loss.rms_half_path_m, eps);
+    EXPECT_NEAR(loss.wavelength_m * loss.frequency_hz, kSpeedOfLight, 1e-6);
+    EXPECT_EQ(loss.valid, eps <= loss.wavelength_m / (4 * kPi));
+    EXPECT_NEAR(loss.loss_db, RuzeLossDb(eps, loss.frequency_hz), 1e-12);
+    if (loss.valid) {
+      EXPECT_NEAR(loss.gain_factor, RuzeGainFactor(eps, loss.frequency_hz), 1e-15);
+      EXPECT_NEAR(loss.aperture_efficiency, r.taper_efficiency * loss.gain_factor, 1e-15);
+    } else {
+      EXPECT_EQ(loss.gain_factor, 0.0);
+      EXPECT_EQ(loss.aperture_efficiency, 0.0);
+    }
+  }
+  // 1 GHz is well inside the formula's range, 3× the sharpest frequency well outside.
+  EXPECT_TRUE(a.ruze[0].valid);
+  EXPECT_FALSE(a.ruze[2].valid);
+}
+
+TEST(RefocusedSurface, UnitWeightsGiveEveryPointTheFitsSigma0) {
+  DishScenario s;
+  std::mt19937 rng(5);
+  MeasuredPoints points = MakeDish(s, rng);
+  for (auto& p : points) p.covariance_m2.reset();
+  SurfaceAnalysisOptions options;
+  options.design_focal_length_m = s.focal_length_m;
+  options.fit_general_quadric = false;
+  const SurfaceAnalysis a = AnalyseSurface(points, options);
+  for (double sigma : a.refocused.sigma_m) EXPECT_EQ(sigma, a.best_fit.sigma0);
+  EXPECT_NEAR(a.best_fit.sigma0, s.noise_m, 0.2 * s.noise_m);
 }
 
 }  // namespace

@@ -23,6 +23,7 @@ inline constexpr double kRadian = 1.0;
 inline constexpr double kDegree = kPi / 180.0;
 inline constexpr double kArcSecond = kDegree / 3600.0;
 inline constexpr double kGon = kPi / 200.0;
+inline constexpr double kSpeedOfLight = 299792458.0;  // m/s, exact (SI)
 
 /// A length unit as files name it.
 enum class LengthUnit { kMetres, kMillimetres, kMicrometres, kFeet, kInches };

@@ -92,6 +92,11 @@ RTCAL_EXPORT SurfaceFigures FiguresOf(const std::vector<SurfaceDeviation>& devia
 /// G/G₀ = exp(−(4π ε / λ)²). Returns the factor (≤ 1); in dB it is 10 log₁₀ of it.
 RTCAL_EXPORT double RuzeGainFactor(double rms_half_path_m, double frequency_hz);
 
+/// Illumination (taper) efficiency of a circular aperture of radius a with amplitude E(r):
+/// η = (∫₀ᵃ E r dr)² / ((a²/2) ∫₀ᵃ E² r dr), 1 for uniform illumination. The integrals are
+/// evaluated numerically (Simpson, 2,000 intervals); E is `taper.Amplitude`.
+RTCAL_EXPORT double TaperEfficiency(const IlluminationTaper& taper);
+
 /// The same loss in decibels, −10 log₁₀ G/G₀ = 10 log₁₀(e) (4π ε / λ)², finite however large.
 RTCAL_EXPORT double RuzeLossDb(double rms_half_path_m, double frequency_hz);
 

@@ -44,10 +44,34 @@ struct SurfaceAnalysisOptions {
   std::vector<double> ruze_frequencies_hz;
 };
 
+/// Ruze (1966) at one frequency, from the half-path RMS ε of the refocused surface (the deviations
+/// from the best-fit paraboloid: what remains once the feed sits at the best-fit focus).
+///
+/// The formula G/G₀ = exp(−(4π ε/λ)²) is Ruze's small-error result; `valid` says whether it holds
+/// here, ε ≤ λ/(4π) (a loss of at most 4.34 dB: the frequency of the dish's greatest gain). Above
+/// it the gain factor and efficiency are not figures of anything and are left 0 (the loss in dB is
+/// still computed, for the record).
 struct RuzeLoss {
   double frequency_hz = 0;
-  double gain_factor = 1;  ///< exp(−(4π ε/λ)²) with ε the half-path RMS of the best-fit axes
-  double loss_db = 0;      ///< −10 log₁₀(gain_factor) ≥ 0
+  double wavelength_m = 0;
+  double rms_half_path_m = 0;  ///< ε used.
+  bool valid = false;          ///< ε ≤ λ/(4π).
+  double gain_factor = 0;      ///< exp(−(4π ε/λ)²) when valid, else 0.
+  double loss_db = 0;          ///< 10 log₁₀(e) (4π ε/λ)² ≥ 0.
+  /// Aperture efficiency from the surface and the illumination taper: η_taper · G/G₀ when valid,
+  /// else 0. Spillover, blockage and feed losses are not known here and not included.
+  double aperture_efficiency = 0;
+};
+
+/// What is left of the surface about the best-fit paraboloid itself (focal length, vertex and
+/// axis all as fitted): the errors no feed position can take out, the figure that sets the gain.
+struct RefocusedSurface {
+  std::vector<SurfaceDeviation> deviations;  ///< Per point, input order (the best fit's own).
+  /// Standard error of each point's normal deviation, metres: from the point's covariance along
+  /// the surface normal when it carries one, else the fit's σ0 (unit weights: one σ for all).
+  std::vector<double> sigma_m;
+  SurfaceFigures figures;       ///< Blunders excluded.
+  double taper_efficiency = 1;  ///< Illumination efficiency of `figures_taper` (1 when uniform).
 };
 
 /// Deviations from the design surface for one choice of axes.
@@ -61,10 +85,15 @@ struct AxesDeviations {
 struct SurfaceAnalysis {
   ParaboloidFit best_fit;  ///< Axes B, focal length free unless held.
   std::optional<QuadricFit> quadric;
-  AxesDeviations best_fit_axes;                     ///< B: design surface on the best-fit axes.
+  /// Deviations from the best-fit paraboloid (the refocused surface) and their RMS.
+  RefocusedSurface refocused;
+  /// B: the design surface (design focal length) on the best-fit vertex and axis. Its RMS holds the
+  /// focus error of the design f on the fitted vertex, so it can exceed A's, whose vertex height is
+  /// estimated for the design f.
+  AxesDeviations best_fit_axes;
   std::optional<AxesDeviations> construction_axes;  ///< A.
   FocalLengths focal_lengths;                       ///< p = r²/z per point, in the best-fit axes.
-  std::vector<RuzeLoss> ruze;
+  std::vector<RuzeLoss> ruze;                       ///< From `refocused`.
   /// The progress callback asked to stop: the fits hold the round they reached (their own
   /// `cancelled` says which), and the general quadric is not fitted after a cancelled best fit.
   bool cancelled = false;
