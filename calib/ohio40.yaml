@@ -74,6 +74,6 @@ surface:                                   # the project's analysis; design from
   # the points' measurement errors (~3 mm), so weighting by the adjustment's covariances would
   # let the best-measured points' bumps decide the focal length.
   best_fit: {focal_length: free, residual: normal, use_point_covariances: false}
-  reference: {focal_length: {value: 17.70, unit: ft}, source: "Ockert (1959), all least-squares surfaces 17.70 +- 0.02 ft"}
+  reference: {focal_length: {value: 17.70, unit: ft}, sigma: {value: 0.02, unit: ft}, source: "Ockert (1959), all least-squares surfaces"}
   ruze_frequencies: {values: [1.42, 5.0, 10.0], unit: GHz}
   error_map: {interval: {value: 10, unit: mm}, axes: construction}   # the paper's Fig. 5

@@ -111,12 +111,11 @@ Reporter StderrReporter(bool quiet, std::string_view told_by_log = {});
 /// A length in `unit` with its symbol, for the terminal.
 std::string ShowLength(double metres, LengthUnit unit, int decimals = 1);
 
-/// Prints the best-fit paraboloid's focal length with its standard error (m and ft) beside the
-/// design's, as both front ends show it.
-void PrintBestFitFocalLength(const surface::ParaboloidFit& fit, double design_focal_length_m);
-
-/// Prints the surface figures both front ends show: RMS axial/normal/half-path and D/RMS on each
-/// axes choice, and the Ruze gain loss per frequency.
-void PrintSurfaceFigures(const surface::SurfaceAnalysis& analysis, LengthUnit unit);
+/// Prints the surface summary both front ends show: the best-fit focal length against the design
+/// and the published value with their verdicts, the best fit's σ0 said for what it is, the points
+/// set aside, the feed's move, the RMS of the refocused surface and of the design on each axes,
+/// and Ruze's gain where the formula holds. Warnings are the caller's (they print every stage's).
+void PrintSurfaceSummary(const surface::SurfaceAnalysis& analysis,
+                         const surface::SurfaceAnalysisOptions& options, LengthUnit unit);
 
 }  // namespace rtcal::app

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "rtcal/io/colmap_project.h"
 #include "rtcal/io/project.h"
 #include "rtcal/pipeline/run_project.h"
+#include "rtcal/report/document.h"
 #include "rtcal/report/project_report.h"
 
 #include "commands.h"
@@ -42,21 +44,18 @@ void PrintSummary(const io::Project& project, const pipeline::ProjectRun& run) {
   fmt::print("  blunders removed        {}\n", a.removed.size());
   for (const auto& r : a.removed)
     fmt::print("    {} (w = {:.1f})\n", r.description, r.standardised);
-  fmt::print("  RMS point sigma         {}  (relative precision 1 : {:.0f})\n",
-             ShowLength(s.rms_point_sigma_m, unit, 2), s.relative_precision);
+  fmt::print("  RMS point sigma         {} per coordinate, {} 3-D\n",
+             ShowLength(s.rms_point_sigma_m, unit, 2),
+             ShowLength(s.rms_point_sigma_m * std::sqrt(3.0), unit, 2));
+  fmt::print("  relative precision      {} per coordinate, {} 3-D (object size {:.3f} m)\n",
+             report::OneIn(s.relative_precision),
+             report::OneIn(s.relative_precision / std::sqrt(3.0)), s.object_size_m);
   if (run.surface) {
-    const auto& analysis = run.surface->analysis;
-    PrintBestFitFocalLength(analysis.best_fit, project.surface->analysis.design_focal_length_m);
-    if (project.surface->reference_focal_length_m) {
-      const double reference = *project.surface->reference_focal_length_m;
-      fmt::print("  published focal length  {:.4f} m ({:.3f} ft){}\n", reference, reference / kFoot,
-                 project.surface->reference_source.empty()
-                     ? ""
-                     : ", " + project.surface->reference_source);
-    }
-    PrintSurfaceFigures(analysis, unit);
+    const surface::SurfaceAnalysisOptions options =
+        project.surface ? project.surface->analysis : surface::SurfaceAnalysisOptions{};
+    PrintSurfaceSummary(run.surface->analysis, options, unit);
   }
-  for (const auto& w : run.warnings) fmt::print("  note: {}\n", w);
+  for (const auto& w : run.warnings) fmt::print("  warning: {}\n", w);
 }
 
 int RunProjectCommand(const ProjectArguments& args) {

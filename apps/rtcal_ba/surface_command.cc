@@ -50,21 +50,9 @@ int RunSurface(const SurfaceArguments& args) {
     return report::WriteSurfaceResults(temporary, job, points, analysis, paper);
   });
 
-  const auto& fit = analysis.best_fit;
   const LengthUnit unit = job.output_unit;
   fmt::print("{}\n", job.name);
-  PrintBestFitFocalLength(fit, job.analysis.design_focal_length_m);
-  bool weighted = false;
-  for (const auto& p : points) weighted |= p.covariance_m2.has_value();
-  weighted &= job.analysis.best_fit.use_point_covariances;
-  fmt::print("  sigma0                  {} ({} points, redundancy {})\n",
-             weighted
-                 ? fmt::format("{:.3f} (variance factor of the points' covariances)", fit.sigma0)
-                 : fmt::format("{} (normal residual, unit weights)", ShowLength(fit.sigma0, unit)),
-             fit.observations, fit.redundancy);
-  fmt::print("  blunders set aside      {}\n",
-             fit.blunders.empty() ? "none" : fmt::format("{}", fmt::join(fit.blunders, " ")));
-  PrintSurfaceFigures(analysis, unit);
+  PrintSurfaceSummary(analysis, job.analysis, unit);
   if (analysis.quadric) {
     const auto& c = analysis.quadric->classification;
     std::vector<std::string> consistent;
@@ -74,7 +62,7 @@ int RunSurface(const SurfaceArguments& args) {
                    ? fmt::format(" (the shape cannot rule out: {})", fmt::join(consistent, ", "))
                    : "");
   }
-  for (const auto& w : fit.warnings) fmt::print("  note: {}\n", w);
+  for (const auto& w : analysis.warnings) fmt::print("  warning: {}\n", w);
   for (const auto& path : written) fmt::print("  wrote {}\n", path.string());
   return kExitSuccess;
 }

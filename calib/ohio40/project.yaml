@@ -32,7 +32,7 @@ adjustment:
   chi_square_alpha: 0.01
   max_iterations: 100
 surface:
-  reference: {focal_length: {value: 17.7, unit: ft}, source: "Ockert (1959), all least-squares surfaces 17.70 +- 0.02 ft"}
+  reference: {focal_length: {value: 17.7, unit: ft}, sigma: {value: 0.02, unit: ft}, source: "Ockert (1959), all least-squares surfaces"}
   design:
     focal_length: {value: 5.4864, unit: m}
   construction_axes:

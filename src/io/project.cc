@@ -251,7 +251,7 @@ adjust::AdjustmentOptions ReadAdjustment(const Field& a) {
 }
 
 ProjectSurface ReadSurface(const Field& s, const Project& project) {
-  s.OnlyKeys(WithSurfaceAnalysisKeys({"exclude_points", "reference"}));
+  s.OnlyKeys(WithSurfaceAnalysisKeys({"exclude_points"}));
   SurfaceAnalysisFields fields = ReadSurfaceAnalysisFields(s);
   ProjectSurface surface;
   surface.analysis = std::move(fields.analysis);
@@ -262,11 +262,6 @@ ProjectSurface ReadSurface(const Field& s, const Project& project) {
   surface.error_map_interval_m = fields.error_map_interval_m;
   surface.error_map_on_construction_axes = fields.error_map_on_construction_axes;
   if (s.Has("exclude_points")) surface.exclude_points = s["exclude_points"].Strings();
-  if (s.Has("reference")) {
-    const ReferenceFocalLength reference = ReadReferenceFocalLength(s["reference"]);
-    surface.reference_focal_length_m = reference.focal_length_m;
-    surface.reference_source = reference.source;
-  }
   return surface;
 }
 
@@ -665,10 +660,11 @@ void WriteSurface(YamlWriter& out, const ProjectSurface& s, const Project& proje
   const auto& o = s.analysis;
   out.Key("surface").BeginMap();
   if (!s.exclude_points.empty()) out.Key("exclude_points").Strings(s.exclude_points);
-  if (s.reference_focal_length_m) {
+  if (const auto& published = o.published_focal_length) {
     out.Key("reference").BeginMap(Style::kFlow);
-    out.Key("focal_length").Length(*s.reference_focal_length_m, LengthUnit::kFeet);
-    out.Key("source").Value(s.reference_source);
+    out.Key("focal_length").Length(published->focal_length_m, LengthUnit::kFeet);
+    if (published->sigma_m > 0) out.Key("sigma").Length(published->sigma_m, LengthUnit::kFeet);
+    out.Key("source").Value(published->source);
     out.EndMap();
   }
   out.Key("design").BeginMap();

@@ -5,9 +5,9 @@
 namespace rtcal::io {
 
 std::vector<std::string> WithSurfaceAnalysisKeys(std::vector<std::string> keys) {
-  keys.insert(keys.end(),
-              {"design", "construction_axes", "best_fit", "general_quadric", "snooping_alpha",
-               "snooping_level", "taper", "focal_zones", "ruze_frequencies", "error_map"});
+  keys.insert(keys.end(), {"design", "construction_axes", "best_fit", "general_quadric",
+                           "snooping_alpha", "snooping_level", "taper", "focal_zones",
+                           "ruze_frequencies", "error_map", "reference"});
   return keys;
 }
 
@@ -128,6 +128,9 @@ SurfaceAnalysisFields ReadSurfaceAnalysisFields(const Field& section,
     out.analysis.ruze_frequencies_hz = ReadRuzeFrequencies(section["ruze_frequencies"]);
   }
   if (section.Has("error_map")) ReadErrorMap(section["error_map"], out);
+  if (section.Has("reference")) {
+    out.analysis.published_focal_length = ReadReferenceFocalLength(section["reference"]);
+  }
   if (out.error_map_on_construction_axes &&
       out.analysis.construction_axes.kind == surface::ConstructionAxes::Kind::kNone) {
     out.error_map_on_construction_axes = false;
@@ -135,11 +138,15 @@ SurfaceAnalysisFields ReadSurfaceAnalysisFields(const Field& section,
   return out;
 }
 
-ReferenceFocalLength ReadReferenceFocalLength(const Field& reference) {
-  reference.OnlyKeys({"focal_length", "source"});
-  ReferenceFocalLength out;
+surface::PublishedFocalLength ReadReferenceFocalLength(const Field& reference) {
+  reference.OnlyKeys({"focal_length", "sigma", "source"});
+  surface::PublishedFocalLength out;
   out.focal_length_m = reference["focal_length"].Length();
   if (!(out.focal_length_m > 0)) reference["focal_length"]["value"].Fail("must be > 0");
+  if (reference.Has("sigma")) {
+    out.sigma_m = reference["sigma"].Length();
+    if (!(out.sigma_m >= 0)) reference["sigma"]["value"].Fail("must be >= 0");
+  }
   out.source = reference.StringOr("source", "");
   return out;
 }

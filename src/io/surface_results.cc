@@ -36,6 +36,42 @@ json Axes(const surface::AxesDeviations& a) {
           {"figures", Figures(a.figures)}};
 }
 
+template <int N>
+json EstimateJson(const surface::Estimate<N>& e) {
+  return {{"value", io::JsonVector<json>(e.value)},
+          {"covariance", JsonMatrix(e.covariance)},
+          {"standard_errors", io::JsonVector<json>(e.Sigmas())}};
+}
+
+json Feed(const surface::FeedPosition& f) {
+  json names = json::array();
+  for (int k = 0; k < 8; ++k) names.push_back(surface::FeedFigureName(k));
+  return {{"frame",
+           "design axes: x, y lateral, z along the design axis towards the focus, origin at the "
+           "design vertex; tilts in rad (towards +x, towards +y)"},
+          {"vertex_shift_m", EstimateJson(f.vertex_shift)},
+          {"axis_tilt_rad", EstimateJson(f.axis_tilt)},
+          {"focus_shift_m", EstimateJson(f.focus_shift)},
+          {"focal_length_change_m", EstimateJson(f.focal_length_change)},
+          {"figure_order", names},
+          {"covariance", JsonMatrix(f.covariance)},
+          {"correlation", JsonMatrix(f.correlation)},
+          {"site",
+           {{"vertex_m", EstimateJson(f.vertex_site)},
+            {"focus_m", EstimateJson(f.focus_site)},
+            {"focus_shift_m", EstimateJson(f.focus_shift_site)},
+            {"axis", JsonVector(f.axis_site)},
+            {"design_focus_m", JsonVector(f.design_focus_site)}}}};
+}
+
+json Comparison(const surface::FocalLengthComparison& c) {
+  return {{"difference_m", c.difference_m},
+          {"sigma_m", c.sigma_m},
+          {"test_value", c.test_value},
+          {"critical_value", c.critical_value},
+          {"consistent", c.consistent}};
+}
+
 json Paraboloid(const surface::ParaboloidFit& fit) {
   json parameters = json::object();
   json names = json::array();
@@ -53,6 +89,9 @@ json Paraboloid(const surface::ParaboloidFit& fit) {
           {"parameter_order", names},
           {"correlation", JsonMatrix(fit.correlation)},
           {"sigma0", fit.sigma0},
+          {"sigma0_kind", fit.weighted_by_point_covariances
+                              ? "variance factor of the points' covariances (dimensionless)"
+                              : "RMS residual with unit weights (m)"},
           {"observations", fit.observations},
           {"redundancy", fit.redundancy},
           {"test_alpha", fit.test_alpha},
@@ -127,6 +166,7 @@ json AnalysisJson(const MeasuredPoints& points, const surface::SurfaceAnalysis& 
   if (fit.points.size() != points.size() ||
       analysis.best_fit_axes.deviations.size() != points.size() ||
       analysis.focal_lengths.per_point_m.size() != points.size() ||
+      analysis.refocused.sigma_m.size() != points.size() ||
       (analysis.construction_axes &&
        analysis.construction_axes->deviations.size() != points.size())) {
     throw InvalidArgumentError(
@@ -155,10 +195,24 @@ json AnalysisJson(const MeasuredPoints& points, const surface::SurfaceAnalysis& 
   doc["axes"] = {{"best_fit", Axes(analysis.best_fit_axes)}};
   doc["axes"]["construction"] =
       analysis.construction_axes ? Axes(*analysis.construction_axes) : json(nullptr);
+  doc["focal_length"]["vs_design"] = Comparison(analysis.focal_length_vs_design);
+  doc["focal_length"]["vs_published"] = analysis.focal_length_vs_published
+                                            ? Comparison(*analysis.focal_length_vs_published)
+                                            : json(nullptr);
+  doc["refocused"] = {
+      {"what", "deviations from the best-fit paraboloid, positive towards the focus"},
+      {"figures", Figures(analysis.refocused.figures)},
+      {"taper_efficiency", analysis.refocused.taper_efficiency}};
+  doc["feed"] = analysis.feed ? Feed(*analysis.feed) : json(nullptr);
   json ruze = json::array();
   for (const auto& r : analysis.ruze) {
-    ruze.push_back(
-        {{"frequency_hz", r.frequency_hz}, {"gain_factor", r.gain_factor}, {"loss_db", r.loss_db}});
+    ruze.push_back({{"frequency_hz", r.frequency_hz},
+                    {"wavelength_m", r.wavelength_m},
+                    {"rms_half_path_m", r.rms_half_path_m},
+                    {"valid", r.valid},
+                    {"gain_factor", r.valid ? json(r.gain_factor) : json(nullptr)},
+                    {"aperture_efficiency", r.valid ? json(r.aperture_efficiency) : json(nullptr)},
+                    {"loss_db", r.loss_db}});
   }
   doc["ruze"] = ruze;
   json rows = json::array();
@@ -172,6 +226,7 @@ json AnalysisJson(const MeasuredPoints& points, const surface::SurfaceAnalysis& 
                   {"half_path_m", p.deviation.half_path_m},
                   {"radius_m", p.deviation.radius_m}}},
                 {"design_on_best_fit_axes_axial_m", analysis.best_fit_axes.deviations[i].axial_m},
+                {"sigma_m", analysis.refocused.sigma_m[i]},
                 {"test_value", p.test_value},
                 {"redundancy", p.redundancy},
                 {"blunder", p.blunder}};

@@ -419,6 +419,9 @@ bool RunStages(const io::Project& input, const Reporter& reporter, ProjectRun& r
     if (!BeginStage(reporter, 3, "surface analysis")) return false;
     run.surface = AnalyseAdjustedSurface(project, run.adjustment, reporter);
     if (run.surface->analysis.cancelled) return false;
+    for (const std::string& w : run.surface->analysis.warnings) {
+      Warn(run.warnings, reporter, "surface analysis, " + w);
+    }
   }
   reporter.Report({"project", kStages, kStages, "done"});
   return true;

@@ -66,6 +66,24 @@ std::string HtmlCellTag(const char* tag, Align a, const std::string& text) {
   return fmt::format("<{0}{1}>{2}</{0}>", tag, style, HtmlText(text));
 }
 
+std::string MarkdownFigure(const Figure& f) {
+  std::string out = fmt::format("![{}]({})\n\n", f.alt, f.file);
+  if (!f.caption.empty()) out += fmt::format("*{}*\n\n", f.caption);
+  return out;
+}
+
+std::string HtmlFigure(const Figure& f) {
+  std::string picture;
+  if (!f.svg.empty()) {
+    const auto start = f.svg.find("<svg");  // without its XML declaration
+    if (start != std::string::npos) picture = f.svg.substr(start);
+  } else {
+    picture = fmt::format("<img src=\"{}\" alt=\"{}\">\n", XmlEscaped(f.file), XmlEscaped(f.alt));
+  }
+  return fmt::format("<figure>\n{}<figcaption>{}</figcaption>\n</figure>\n", picture,
+                     HtmlText(f.caption));
+}
+
 std::string MarkdownBlock(const Block& b) {
   switch (b.kind) {
     case Block::Kind::kParagraph:
@@ -74,9 +92,11 @@ std::string MarkdownBlock(const Block& b) {
       return "> **Note.** " + b.text + "\n\n";
     case Block::Kind::kWarning:
       return "> **Warning.** " + b.text + "\n\n";
-    case Block::Kind::kFigure: {
-      std::string out = fmt::format("![{}]({})\n\n", b.figure.alt, b.figure.file);
-      if (!b.figure.caption.empty()) out += fmt::format("*{}*\n\n", b.figure.caption);
+    case Block::Kind::kFigure:
+      return MarkdownFigure(b.figure);
+    case Block::Kind::kFigureRow: {
+      std::string out;
+      for (const Figure& f : b.row) out += MarkdownFigure(f);
       return out;
     }
     case Block::Kind::kTable: {
@@ -108,18 +128,12 @@ std::string HtmlBlock(const Block& b) {
       return "<p class=\"note\"><strong>Note.</strong> " + HtmlText(b.text) + "</p>\n";
     case Block::Kind::kWarning:
       return "<p class=\"warning\"><strong>Warning.</strong> " + HtmlText(b.text) + "</p>\n";
-    case Block::Kind::kFigure: {
-      const Figure& f = b.figure;
-      std::string picture;
-      if (!f.svg.empty()) {
-        const auto start = f.svg.find("<svg");  // without its XML declaration
-        if (start != std::string::npos) picture = f.svg.substr(start);
-      } else {
-        picture =
-            fmt::format("<img src=\"{}\" alt=\"{}\">\n", XmlEscaped(f.file), XmlEscaped(f.alt));
-      }
-      return fmt::format("<figure>\n{}<figcaption>{}</figcaption>\n</figure>\n", picture,
-                         HtmlText(f.caption));
+    case Block::Kind::kFigure:
+      return HtmlFigure(b.figure);
+    case Block::Kind::kFigureRow: {
+      std::string out = "<div class=\"figure-row\">\n";
+      for (const Figure& f : b.row) out += HtmlFigure(f);
+      return out + "</div>\n";
     }
     case Block::Kind::kTable: {
       const Table& t = b.table;
@@ -146,19 +160,25 @@ std::string HtmlBlock(const Block& b) {
 }  // namespace
 
 void Section::Paragraph(std::string text) {
-  blocks.push_back({Block::Kind::kParagraph, std::move(text), Table{}, {}});
+  blocks.push_back({Block::Kind::kParagraph, std::move(text), Table{}, {}, {}});
 }
 void Section::Note(std::string text) {
-  blocks.push_back({Block::Kind::kNote, std::move(text), Table{}, {}});
+  blocks.push_back({Block::Kind::kNote, std::move(text), Table{}, {}, {}});
 }
 void Section::Warning(std::string text) {
-  blocks.push_back({Block::Kind::kWarning, std::move(text), Table{}, {}});
+  blocks.push_back({Block::Kind::kWarning, std::move(text), Table{}, {}, {}});
 }
 void Section::Add(Table table) {
-  blocks.push_back({Block::Kind::kTable, "", std::move(table), {}});
+  blocks.push_back({Block::Kind::kTable, "", std::move(table), {}, {}});
 }
+void Section::Add(std::vector<Figure> figures) {
+  Block block{Block::Kind::kFigureRow, "", Table{}, Figure{}, {}};
+  block.row = std::move(figures);
+  blocks.push_back(std::move(block));
+}
+
 void Section::Add(Figure figure) {
-  blocks.push_back({Block::Kind::kFigure, "", Table{}, std::move(figure)});
+  blocks.push_back({Block::Kind::kFigure, "", Table{}, std::move(figure), {}});
 }
 
 Section& Document::Add(std::string section_title, int level) {
@@ -196,6 +216,13 @@ std::string Document::Html() const {
       "figcaption{{font-style:italic}}\n"
       ".note{{border-left:3px solid #888;padding-left:0.6em}}\n"
       ".warning{{border-left:3px solid #d62728;padding-left:0.6em;background:#fff4f4}}\n"
+      ".figure-row{{display:flex;flex-wrap:wrap;gap:1em}} .figure-row figure{{flex:1 1 420px;"
+      "min-width:0}}\n"
+      "@media print{{body{{max-width:none;margin:0;font-size:10pt}} "
+      "h2{{break-after:avoid}} h3,h4{{break-after:avoid}} table,figure{{break-inside:avoid}} "
+      "caption{{break-after:avoid}} .warning{{-webkit-print-color-adjust:exact;"
+      "print-color-adjust:exact}} a{{color:inherit;text-decoration:none}}}}\n"
+      "@page{{size:A4;margin:15mm}}\n"
       "</style>\n</head>\n<body>\n<h1>{}</h1>\n",
       XmlEscaped(title), HtmlText(title));
   for (const Section& section : sections) {

@@ -674,11 +674,15 @@ std::vector<std::uint8_t> ErrorMapPng(const ErrorMap& map) {
   });
 }
 
-std::vector<OutputFile> ErrorMapFiles(const ErrorMap& map, LengthUnit unit) {
+std::vector<OutputFile> ErrorMapPictureFiles(const ErrorMap& map, const std::string& stem) {
   const std::vector<std::uint8_t> png = ErrorMapPng(map);
-  return {{"deviations.csv", surface::DeviationsCsv(map.points, unit)},
-          {"error-map.svg", ErrorMapSvg(map)},
-          {"error-map.png", std::string(png.begin(), png.end())}};
+  return {{stem + ".svg", ErrorMapSvg(map)}, {stem + ".png", std::string(png.begin(), png.end())}};
+}
+
+std::vector<OutputFile> ErrorMapFiles(const ErrorMap& map, LengthUnit unit) {
+  std::vector<OutputFile> files{{"deviations.csv", surface::DeviationsCsv(map.points, unit)}};
+  for (OutputFile& f : ErrorMapPictureFiles(map, "error-map")) files.push_back(std::move(f));
+  return files;
 }
 
 }  // namespace rtcal::report

@@ -13,35 +13,12 @@
 #include "rtcal/surface/paraboloid.h"
 
 #include "report_internal.h"
+#include "text_format.h"
 
 namespace rtcal::report::detail {
 namespace {
 
-/// The pictures the report shows, as SVG documents (inlined into the HTML).
-struct Pictures {
-  const std::string& error_map;
-  const std::string& residuals;
-};
-
 using camera::CollinearityModel;
-
-std::string Dash() { return "–"; }
-
-/// Value with its standard error, the value to the σ's second significant digit.
-std::string WithSigma(double value, double sigma) {
-  if (!std::isfinite(value)) return Dash();
-  if (!(std::isfinite(sigma) && sigma > 0)) return fmt::format("{:.6g}", value);
-  const int decimals = std::clamp(1 - static_cast<int>(std::floor(std::log10(sigma))), 0, 12);
-  return fmt::format("{:.{}f} ± {:.{}f}", value, decimals, sigma, decimals);
-}
-
-std::string Fixed(double value, int decimals) {
-  return std::isfinite(value) ? fmt::format("{:.{}f}", value, decimals) : Dash();
-}
-
-std::string Sig(double value, int digits = 3) {
-  return std::isfinite(value) ? fmt::format("{:.{}g}", value, digits) : Dash();
-}
 
 std::string Um(double metres) { return Fixed(metres / kMicrometre, 2); }
 
@@ -70,107 +47,7 @@ Section Summary(const Context& c) {
                   c.aposteriori ? "a posteriori (a-priori ones × σ0)"
                                 : "a priori (what the stated observation sigmas predict, σ0 = 1)"));
   if (run.cancelled) section.Paragraph("**The run was cancelled**: later stages are missing.");
-  for (const auto& w : run.warnings) section.Paragraph("Warning: " + w);
-  return section;
-}
-
-Section Surface(const Context& c, const Pictures& pictures) {
-  const auto& run = c.Run();
-  const auto& a = run.surface->analysis;
-  const auto& fit = a.best_fit;
-  const double f = fit.paraboloid.focal_length_m;
-  const double sf = fit.standard_errors[surface::kFocalLength];
-  const std::optional<io::ProjectSurface>& options = c.Project().surface;
-  const double design =
-      options ? options->analysis.design_focal_length_m : a.best_fit_axes.design.focal_length_m;
-  Section section{"Reflector surface", 2, {}};
-  Table focal{"Focal length", {"", "m", "ft"}};
-  focal.rows.push_back(
-      {"best-fit paraboloid (axes B)", WithSigma(f, sf), WithSigma(f / kFoot, sf / kFoot)});
-  focal.rows.push_back({"design", Fixed(design, 4), Fixed(design / kFoot, 3)});
-  if (options && options->reference_focal_length_m) {
-    const double reference = *options->reference_focal_length_m;
-    const std::string& source = options->reference_source;
-    focal.rows.push_back({source.empty() ? std::string("published") : "published: " + source,
-                          Fixed(reference, 4), Fixed(reference / kFoot, 3)});
-    focal.rows.push_back({"best fit − published", WithSigma(f - reference, sf),
-                          WithSigma((f - reference) / kFoot, sf / kFoot)});
-  }
-  focal.rows.push_back({"best fit − design", WithSigma(f - design, sf),
-                        WithSigma((f - design) / kFoot, sf / kFoot)});
-  const auto& fl = a.focal_lengths;
-  if (fl.points > 0) {
-    focal.rows.push_back({fmt::format("mean of p/4 = r²/4z over {} points", fl.points),
-                          WithSigma(fl.mean_m, fl.standard_error_m),
-                          WithSigma(fl.mean_m / kFoot, fl.standard_error_m / kFoot)});
-    for (const auto& z : fl.zones) {
-      if (z.points == 0) continue;
-      focal.rows.push_back({fmt::format("  zone r = {:.2f}–{:.2f} m ({} points)", z.inner_radius_m,
-                                        z.outer_radius_m, z.points),
-                            WithSigma(z.mean_m, z.standard_error_m),
-                            WithSigma(z.mean_m / kFoot, z.standard_error_m / kFoot)});
-    }
-  }
-  section.Add(focal);
-
-  const std::string u = c.unit_symbol;
-  const int d = std::max(2, LengthDecimals(c) - 1);
-  Table rms{
-      "Surface RMS: deviations from the design paraboloid",
-      {"axes", "points", "RMS axial (" + u + ")", "RMS normal (" + u + ")",
-       "RMS half-path (" + u + ")", "half-path, taper-weighted (" + u + ")", "D (m)", "D/RMS"}};
-  auto add = [&](const std::string& name, const surface::AxesDeviations& axes) {
-    const auto& g = axes.figures;
-    rms.rows.push_back({name, std::to_string(g.points), Fixed(c.L(g.rms_axial_m), d),
-                        Fixed(c.L(g.rms_normal_m), d), Fixed(c.L(g.rms_half_path_m), d),
-                        Fixed(c.L(g.rms_half_path_weighted_m), d), Fixed(g.diameter_m, 3),
-                        Fixed(g.diameter_over_rms, 0)});
-  };
-  add("B: best-fit axes", a.best_fit_axes);
-  if (a.construction_axes) add("A: construction axes", *a.construction_axes);
-  section.Add(rms);
-
-  if (!a.ruze.empty()) {
-    Table ruze{"Ruze gain loss (half-path RMS on the best-fit axes)",
-               {"frequency (GHz)", "λ (mm)", "G/G₀", "loss (dB)"}};
-    for (const auto& r : a.ruze) {
-      ruze.rows.push_back({Sig(r.frequency_hz / 1e9, 4),
-                           Sig(299792458.0 / r.frequency_hz / kMillimetre, 4),
-                           Fixed(r.gain_factor, 4), Fixed(r.loss_db, 3)});
-    }
-    section.Add(ruze);
-  }
-  const bool weighted = !run.surface->points.empty() && run.surface->points.front().covariance_m2 &&
-                        fit.observations > 0;
-  const surface::ParaboloidFitOptions& fit_options = c.Project().surface->analysis.best_fit;
-  const std::string level =
-      fit.test_alpha <= 0 ? std::string("off")
-      : fit_options.snooping_level == SnoopingLevel::kFamily
-          ? fmt::format(
-                "α = {:g} for all tests together, {:.3g} per test (Šidák), critical |t| = "
-                "{:.2f}",
-                fit_options.snooping_alpha, fit.test_alpha, fit.critical_value)
-          : fmt::format("α = {:g} per test, critical |t| = {:.2f}", fit.test_alpha,
-                        fit.critical_value);
-  section.Paragraph(fmt::format(
-      "Best fit: σ0 = {} over {} points (redundancy {}); points set aside by its data snooping "
-      "({}): {}.",
-      weighted ? Sig(fit.sigma0, 3) + " (variance factor against the points' covariances)"
-               : Sig(c.L(fit.sigma0), 3) + " " + u,
-      fit.observations, fit.redundancy, level,
-      fit.blunders.empty() ? "none" : std::to_string(fit.blunders.size())));
-  if (!fit.blunders.empty()) {
-    Table t{"Surface points set aside by the best fit's data snooping",
-            {"point", "test value", "axial deviation (" + u + ")"}};
-    for (const auto& p : fit.points) {
-      if (!p.blunder) continue;
-      t.rows.push_back({p.id, Fixed(p.test_value, 2), Fixed(c.L(p.deviation.axial_m), d)});
-    }
-    section.Add(t);
-  }
-  section.Add(Figure{"error-map.svg", "error-map",
-                     "Error map: axial deviation from the design surface (error-map.svg, .png).",
-                     pictures.error_map});
+  for (const auto& w : run.warnings) section.Warning(w);
   return section;
 }
 
@@ -191,11 +68,14 @@ Section Quality(const Context& c) {
                                           : "FAILED: residuals smaller than the sigmas predict")});
   t.rows.push_back({"observations / unknowns / redundancy",
                     fmt::format("{} / {} / {}", s.observations, s.unknowns, s.redundancy)});
-  t.rows.push_back({"RMS point standard error (" + c.unit_symbol + ")",
-                    Sig(c.L(s.rms_point_sigma_m * c.sigma_scale), 3)});
+  const double sigma_point = s.rms_point_sigma_m * c.sigma_scale;
+  t.rows.push_back({"RMS point standard error per coordinate, 3-D (" + c.unit_symbol + ")",
+                    Sig(c.L(sigma_point), 3) + ", " + Sig(c.L(sigma_point * std::sqrt(3.0)), 3)});
   t.rows.push_back({"object size (m)", Fixed(s.object_size_m, 3)});
-  t.rows.push_back(
-      {"relative precision", RelativePrecisionText(s.relative_precision / c.sigma_scale)});
+  t.rows.push_back({"relative precision: object size / RMS σ per coordinate",
+                    OneIn(s.relative_precision / c.sigma_scale)});
+  t.rows.push_back({"relative precision: object size / RMS 3-D σ (√(σx² + σy² + σz²))",
+                    OneIn(s.relative_precision / c.sigma_scale / std::sqrt(3.0))});
   section.Add(t);
   return section;
 }
@@ -347,21 +227,23 @@ Section Cameras(const Context& c) {
                                       ? Eigen::VectorXd(camera.StandardErrors() * c.sigma_scale)
                                       : Eigen::VectorXd();
     for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
-      // c, x0, y0 in mm (the unit camera files and engineers use); the distortion terms in SI.
+      // Every term in millimetres, as camera files and calibration certificates give them: c, x0,
+      // y0 in mm, K1…K3 in mm⁻², mm⁻⁴, mm⁻⁶, P1, P2 in mm⁻¹ (the model holds them in metres).
       const bool length = k <= camera::CollinearityModel::kY0;
-      const double scale = length ? 1.0 / kMillimetre : 1.0;
-      const char* units[] = {"mm", "mm", "mm", "m⁻²", "m⁻⁴", "m⁻⁶", "m⁻¹", "m⁻¹", "1", "1"};
+      static constexpr int kPowerOfLength[] = {1, 1, 1, -2, -4, -6, -1, -1, 0, 0};
+      const double scale = std::pow(kMillimetre, -kPowerOfLength[k]);
+      const char* units[] = {"mm", "mm", "mm", "mm⁻²", "mm⁻⁴", "mm⁻⁶", "mm⁻¹", "mm⁻¹", "1", "1"};
       const double value = camera.model.parameters()[static_cast<size_t>(k)];
-      std::string adjusted = length ? Fixed(value * scale, 4) : Sig(value, 6);
+      std::string adjusted = length ? Fixed(value * scale, 4) : Sig(value * scale, 6);
       const int f = FreeIndex(camera, k);
       if (f >= 0 && f < sigma.size()) {
         adjusted = length ? WithSigma(value * scale, sigma[f] * scale)
-                          : fmt::format("{} ± {}", Sig(value, 6), Sig(sigma[f], 2));
+                          : fmt::format("{} ± {}", Sig(value * scale, 6), Sig(sigma[f] * scale, 2));
       }
       std::string file = Dash();
       if (calibration) {
         const double v = calibration->model.parameters()[static_cast<size_t>(k)];
-        file = length ? Fixed(v * scale, 4) : Sig(v, 6);
+        file = length ? Fixed(v * scale, 4) : Sig(v * scale, 6);
       }
       t.rows.push_back(
           {CollinearityModel::ParameterName(static_cast<CollinearityModel::Parameter>(k)), units[k],
@@ -416,7 +298,7 @@ std::optional<Section> CheckPoints(const Context& c) {
   return section;
 }
 
-Section Residuals(const Context& c, const Pictures& pictures) {
+Section Residuals(const Context& c, const std::string& residuals_svg) {
   const auto& run = c.Run();
   Section section{"Residuals", 2, {}};
   Table t{"Residuals by observation kind", {"kind", "count", "RMS residual", "RMS w", "max |w|"}};
@@ -440,7 +322,7 @@ Section Residuals(const Context& c, const Pictures& pictures) {
   section.Add(
       Figure{"residuals.svg", "residuals",
              "Image residuals per image, magnified, and the histogram of w (residuals.svg).",
-             pictures.residuals});
+             residuals_svg});
   return section;
 }
 
@@ -463,12 +345,11 @@ Section Solver(const Context& c) {
 
 }  // namespace
 
-Document ProjectDocument(const Context& c, bool with_surface, const std::string& error_map_svg,
+Document ProjectDocument(const Context& c, const std::vector<Section>& surface_sections,
                          const std::string& residuals_svg) {
-  const Pictures pictures{error_map_svg, residuals_svg};
   Document doc{c.title, {}};
   doc.sections.push_back(Summary(c));
-  if (with_surface && c.Run().surface) doc.sections.push_back(Surface(c, pictures));
+  for (const Section& s : surface_sections) doc.sections.push_back(s);
   doc.sections.push_back(Quality(c));
   doc.sections.push_back(Blunders(c));
   if (auto s = VarianceComponents(c)) doc.sections.push_back(*s);
@@ -476,7 +357,7 @@ Document ProjectDocument(const Context& c, bool with_surface, const std::string&
   if (auto s = Interior(c)) doc.sections.push_back(*s);
   doc.sections.push_back(Exterior(c, ImagePointResiduals(c.Run())));
   doc.sections.push_back(Cameras(c));
-  doc.sections.push_back(Residuals(c, pictures));
+  doc.sections.push_back(Residuals(c, residuals_svg));
   doc.sections.push_back(Solver(c));
   return doc;
 }

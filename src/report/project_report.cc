@@ -13,6 +13,7 @@
 #include "rtcal/core/output_directory.h"
 #include "rtcal/core/version.h"
 #include "rtcal/report/error_map_figure.h"
+#include "rtcal/report/surface_report.h"
 #include "rtcal/surface/error_map.h"
 
 #include "report_internal.h"
@@ -192,18 +193,6 @@ std::optional<Eigen::Vector2d> FormatSize(const Context& context, const std::str
   return std::nullopt;
 }
 
-std::string RelativePrecisionText(double n) {
-  if (!(std::isfinite(n) && n > 0)) return "–";
-  const auto rounded = static_cast<long long>(std::llround(n));
-  std::string digits = std::to_string(rounded);
-  std::string grouped;
-  for (size_t i = 0; i < digits.size(); ++i) {
-    if (i > 0 && (digits.size() - i) % 3 == 0) grouped += ' ';
-    grouped += digits[i];
-  }
-  return "1:" + grouped;
-}
-
 }  // namespace detail
 
 namespace {
@@ -246,27 +235,25 @@ std::vector<fs::path> WriteReportFiles(const detail::Context& context, const fs:
                                 {"points.csv", detail::PointsCsvText(context)},
                                 {"images.csv", detail::ImagesCsvText(context)},
                                 {"residuals.csv", detail::ResidualsCsvText(context)}};
-  std::string map_svg;
+  std::vector<Section> surface_sections;
   if (run.surface) {
     // A surface stage without the project's section (a run put together by hand): its defaults.
     const io::ProjectSurface s = context.Project().surface.value_or(io::ProjectSurface{});
-    std::optional<surface::SurfaceErrorMap> map;
+    std::optional<SurfaceReport> surface;
     try {
-      map = surface::ComputeSurfaceErrorMap(context.title, run.surface->points,
-                                            run.surface->analysis, s.error_map_interval_m,
-                                            s.error_map_on_construction_axes, context.unit);
+      surface =
+          MakeSurfaceReport({context.title, run.surface->points, run.surface->analysis, s.analysis,
+                             s.error_map_interval_m, s.error_map_on_construction_axes, context.unit,
+                             /*show_warnings=*/false});
     } catch (const Error& e) {
       RethrowNamingFile(e, "error-map.svg");
     }
-    for (OutputFile& file : ErrorMapFiles(map->map, context.unit)) {
-      if (file.name == "error-map.svg") map_svg = file.content;
-      files.push_back(std::move(file));
-    }
+    for (OutputFile& file : surface->files) files.push_back(std::move(file));
+    surface_sections = std::move(surface->sections);
   }
   const std::string residuals_svg = detail::ResidualPlotSvg(context);
   files.push_back({"residuals.svg", residuals_svg});
-  const Document document =
-      detail::ProjectDocument(context, run.surface.has_value(), map_svg, residuals_svg);
+  const Document document = detail::ProjectDocument(context, surface_sections, residuals_svg);
   files.push_back({"report.md", document.Markdown()});
   files.push_back({"report.html", document.Html()});
   for (OutputFile& file : detail::ExportFiles(context)) files.push_back(std::move(file));

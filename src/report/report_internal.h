@@ -107,9 +107,6 @@ int FreeIndex(const adjust::AdjustedCamera& camera, int parameter);
 /// the project does not say.
 std::optional<Eigen::Vector2d> FormatSize(const Context& context, const std::string& image_id);
 
-/// "1:12 345".
-std::string RelativePrecisionText(double n);
-
 /// results.json, points.csv and residuals.csv (rtcal/report/project_report.h).
 std::string ResultsJson(const Context& context);
 std::string PointsCsvText(const Context& context);
@@ -126,9 +123,10 @@ std::string ResidualsCsvText(const Context& context);
 /// The residual plot (standalone SVG document).
 std::string ResidualPlotSvg(const Context& context);
 
-/// The document of report.md and report.html; `error_map_svg` and `residuals_svg` are inlined
-/// into the HTML (the error map's section only `with_surface`); the Markdown links the files.
-Document ProjectDocument(const Context& context, bool with_surface,
-                         const std::string& error_map_svg, const std::string& residuals_svg);
+/// The document of report.md and report.html: the summary, `surface_sections` (from
+/// report::MakeSurfaceReport; none without a surface stage), then the adjustment's sections;
+/// `residuals_svg` is inlined into the HTML, the Markdown links the files.
+Document ProjectDocument(const Context& context, const std::vector<Section>& surface_sections,
+                         const std::string& residuals_svg);
 
 }  // namespace rtcal::report::detail

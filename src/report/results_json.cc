@@ -57,22 +57,24 @@ json Statistics(const pipeline::ProjectRun& run, const detail::Context& c) {
                             : (s.chi_square > s.chi_square_upper
                                    ? "failed: residuals larger than the a-priori sigmas predict"
                                    : "failed: residuals smaller than the a-priori sigmas predict");
-  return {{"observations", s.observations},
-          {"unknowns", s.unknowns},
-          {"redundancy", s.redundancy},
-          {"sigma0", Finite(s.sigma0)},
-          {"chi_square", Finite(s.chi_square)},
-          {"chi_square_lower", Finite(s.chi_square_lower)},
-          {"chi_square_upper", Finite(s.chi_square_upper)},
-          {"chi_square_alpha", s.chi_square_alpha},
-          {"chi_square_passed", s.chi_square_passed},
-          {"verdict", verdict},
-          // Scaled with the other standard errors when a-posteriori figures are asked for.
-          {"rms_point_sigma_m", Finite(s.rms_point_sigma_m * c.sigma_scale)},
-          {"object_size_m", Finite(s.object_size_m)},
-          {"relative_precision", Finite(s.relative_precision / c.sigma_scale)},
-          {"relative_precision_text",
-           detail::RelativePrecisionText(s.relative_precision / c.sigma_scale)}};
+  return {
+      {"observations", s.observations},
+      {"unknowns", s.unknowns},
+      {"redundancy", s.redundancy},
+      {"sigma0", Finite(s.sigma0)},
+      {"chi_square", Finite(s.chi_square)},
+      {"chi_square_lower", Finite(s.chi_square_lower)},
+      {"chi_square_upper", Finite(s.chi_square_upper)},
+      {"chi_square_alpha", s.chi_square_alpha},
+      {"chi_square_passed", s.chi_square_passed},
+      {"verdict", verdict},
+      // Scaled with the other standard errors when a-posteriori figures are asked for.
+      {"rms_point_sigma_m", Finite(s.rms_point_sigma_m * c.sigma_scale)},
+      {"object_size_m", Finite(s.object_size_m)},
+      {"relative_precision", Finite(s.relative_precision / c.sigma_scale)},
+      {"relative_precision_text", OneIn(s.relative_precision / c.sigma_scale)},
+      {"relative_precision_3d", Finite(s.relative_precision / c.sigma_scale / std::sqrt(3.0))},
+      {"relative_precision_3d_text", OneIn(s.relative_precision / c.sigma_scale / std::sqrt(3.0))}};
 }
 
 json Orientations(const pipeline::ProjectRun& run, const detail::Context& c,
@@ -286,10 +288,11 @@ json Surface(const pipeline::ProjectRun& run, const io::Project& project) {
                                      ? s.analysis.design_focal_length_m
                                      : run.surface->analysis.best_fit_axes.design.focal_length_m;
   out["exclude_points"] = s.exclude_points;
-  out["reference_focal_length"] =
-      s.reference_focal_length_m
-          ? json{{"focal_length_m", *s.reference_focal_length_m}, {"source", s.reference_source}}
-          : json(nullptr);
+  const auto& published = s.analysis.published_focal_length;
+  out["reference_focal_length"] = published ? json{{"focal_length_m", published->focal_length_m},
+                                                   {"sigma_m", published->sigma_m},
+                                                   {"source", published->source}}
+                                            : json(nullptr);
   out["error_map"] = {
       {"interval_m", s.error_map_interval_m},
       {"axes", s.error_map_on_construction_axes && run.surface->analysis.construction_axes

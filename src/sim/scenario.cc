@@ -391,11 +391,6 @@ SurfaceSpec ReadSurface(const Field& section, double design_focal_length_m,
   section.OnlyKeys({"construction_axes", "best_fit", "general_quadric", "snooping_alpha", "taper",
                     "focal_zones", "ruze_frequencies", "error_map", "reference"});
   SurfaceSpec spec;
-  if (section.Has("reference")) {
-    const io::ReferenceFocalLength reference = io::ReadReferenceFocalLength(section["reference"]);
-    spec.reference_focal_length_m = reference.focal_length_m;
-    spec.reference_source = reference.source;
-  }
   io::SurfaceAnalysisFields fields = io::ReadSurfaceAnalysisFields(section, design_focal_length_m);
   if (fields.given_vertex) {
     section["construction_axes"].Fail("must be rim or none in a scenario (the vertex is known)");

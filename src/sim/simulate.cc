@@ -350,8 +350,6 @@ void DescribeAdjustmentAndAnalysis(const Scenario& scenario,
     analysis.analysis.construction_axes.rim_ids = rim_ids;
   }
   analysis.error_map_interval_m = scenario.surface.error_map_interval_m;
-  analysis.reference_focal_length_m = scenario.surface.reference_focal_length_m;
-  analysis.reference_source = scenario.surface.reference_source;
   analysis.error_map_on_construction_axes =
       scenario.surface.error_map_on_construction_axes &&
       analysis.analysis.construction_axes.kind != surface::ConstructionAxes::Kind::kNone;

@@ -170,6 +170,26 @@ class ParaboloidProblem : public internal::SnoopableProblem {
   const std::array<bool, 6>& Free() const { return free_; }
   const std::vector<int>& Columns() const { return columns_; }
   Paraboloid Current() const { return ToParaboloid(start_, round_); }
+  bool Weighted() const { return weighted_; }
+  /// ∂(parameters in the current dish frame)/∂(the solver's parameters): the solver's vertex
+  /// offsets are along the starting frame's axes and its tilts are R = Ry(ty) Rx(tx) from that
+  /// frame. With R the rotation start ← dish, a vertex offset δv becomes Rᵀ δv along the dish
+  /// axes, and Rᵀ dR = [ex dtx + Rxᵀ ey dty]× turns the tilts into small rotations about the dish
+  /// axes: δθx = dtx, δθy = cos(tx) dty (the third component spins the dish about its own axis,
+  /// which a paraboloid of revolution does not see).
+  Eigen::Matrix<double, 6, 6> ToDishFrame() const {
+    const double cx = std::cos(round_.tilts[0]), sx = std::sin(round_.tilts[0]);
+    const double cy = std::cos(round_.tilts[1]), sy = std::sin(round_.tilts[1]);
+    Eigen::Matrix3d rx, ry;
+    rx << 1, 0, 0, 0, cx, -sx, 0, sx, cx;
+    ry << cy, 0, sy, 0, 1, 0, -sy, 0, cy;
+    Eigen::Matrix<double, 6, 6> j = Eigen::Matrix<double, 6, 6>::Zero();
+    j.topLeftCorner<3, 3>() = (ry * rx).transpose();
+    j(kTiltX, kTiltX) = 1;
+    j(kTiltY, kTiltY) = cx;
+    j(kFocalLength, kFocalLength) = 1;
+    return j;
+  }
   const Eigen::Vector3d& Position(int i) const { return positions_[i]; }
   double Weight(int i) const { return sqrt_weights_[i] * sqrt_weights_[i]; }
 
@@ -316,7 +336,11 @@ ParaboloidFit FitParaboloid(const MeasuredPoints& points, const ParaboloidFitOpt
   fit.cancelled = outcome.cancelled;
   for (int i : outcome.set_aside) fit.blunders.push_back(points[i].id);
   const std::vector<int>& columns = problem.Columns();
-  fit.covariance(columns, columns) = fit.sigma0 * fit.sigma0 * outcome.state.cofactor;
+  fit.weighted_by_point_covariances = problem.Weighted();
+  Eigen::Matrix<double, 6, 6> solver_covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  solver_covariance(columns, columns) = fit.sigma0 * fit.sigma0 * outcome.state.cofactor;
+  const Eigen::Matrix<double, 6, 6> to_dish = problem.ToDishFrame();
+  fit.covariance = to_dish * solver_covariance * to_dish.transpose();
   AssignLarge(fit.points, points.size());
   ParallelFor(problem.Threads(), points.size(), [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {

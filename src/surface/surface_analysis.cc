@@ -74,6 +74,7 @@ SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalys
   out.best_fit = FitParaboloid(points, options.best_fit, reporter);
   const std::set<std::string> blunders(out.best_fit.blunders.begin(), out.best_fit.blunders.end());
   out.cancelled = out.best_fit.cancelled;
+  for (const std::string& w : out.best_fit.warnings) out.warnings.push_back("best fit: " + w);
   if (options.fit_general_quadric && !out.cancelled) {
     reporter.Log(LogLevel::kInfo, "general quadric fit");
     QuadricFitOptions quadric;
@@ -95,10 +96,19 @@ SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalys
                                 : AxesFromRim(points, a.rim_ids, options.design_focal_length_m);
     out.construction_axes = DeviationsFor(axes, points, options.design_focal_length_m,
                                           a.estimate_vertex_height, taper, blunders);
+    out.feed = FeedPositionFrom(out.best_fit, out.construction_axes->design);
   }
   FocalLengthOptions focal = options.focal_lengths;
   focal.exclude.insert(blunders.begin(), blunders.end());
   out.focal_lengths = FocalLengthsFrom(out.best_fit.paraboloid, points, focal);
+  const double f = out.best_fit.paraboloid.focal_length_m;
+  const double sigma_f = out.best_fit.standard_errors[kFocalLength];
+  out.focal_length_vs_design =
+      CompareFocalLengths(f, sigma_f, options.design_focal_length_m, 0, options.comparison_alpha);
+  if (const auto& published = options.published_focal_length) {
+    out.focal_length_vs_published = CompareFocalLengths(
+        f, sigma_f, published->focal_length_m, published->sigma_m, options.comparison_alpha);
+  }
   RefocusedSurface& refocused = out.refocused;
   refocused.deviations.reserve(points.size());
   for (const auto& p : out.best_fit.points) refocused.deviations.push_back(p.deviation);

@@ -50,7 +50,7 @@ rtcal_expect_exit(rtcal_capture.bad_camera EXIT 2 STDERR "NAME=BOARD:RELAY"
 # rtcal_ba surface on the bundled 1959 job, into the build tree.
 set(ohio ${PROJECT_SOURCE_DIR}/calib/projects/ohio-state-1959/surface.yaml)
 rtcal_expect_exit(rtcal_ba.surface_ohio_state EXIT 0
-  STDOUT "best-fit focal length +5\\.3[0-9]+ m.*blunders set aside +[0-9].*hyperboloid.*wrote .*surface\\.json"
+  STDOUT "best-fit focal length +5\\.3[0-9]+ m.*best-fit sigma0 +[0-9.]+ mm \\(RMS normal residual, unit weights\\).*set aside by the fit +[0-9].*refocused \\(best fit\\) +RMS axial.*design, axes B.*hyperboloid.*wrote .*error-map-refocused\\.svg.*wrote .*report\\.html"
   COMMAND ${ba} surface ${ohio} --quiet --force --output ${CMAKE_CURRENT_BINARY_DIR}/ohio-state-1959)
 # Without --force the same run refuses the directory it wrote, which is left as it was.
 rtcal_expect_exit(rtcal_ba.surface_output_exists EXIT 3 STDERR "output directory exists and is not empty; use --force"
@@ -66,7 +66,7 @@ rtcal_expect_exit(rtcal_ba.surface_bad_job EXIT 3
 # rtcal_ba PROJECT: the bundled default, then each kind of bad input on a broken copy of it (one
 # message with file, line and field; its exit code; the earlier output directory unchanged).
 rtcal_expect_exit(rtcal_ba.project_ohio40 EXIT 0
-  STDOUT "best-fit focal length +5\\.3[0-9]+ m.*published focal length.*17\\.700 ft.*wrote [0-9]+ files"
+  STDOUT "relative precision +1 : [0-9,]+ per coordinate, 1 : [0-9,]+ 3-D.*best-fit focal length +5\\.3[0-9]+ m.*against the design +5\\.4864 m: .*differs.*against published +5\\.3950 m ± 0\\.0061 m .*consistent.*best-fit sigma0 +[0-9.]+ mm \\(RMS normal residual, unit weights\\).*feed move \\(design axes\\).*refocused \\(best fit\\).*Ruze at +1\\.42 GHz +gain 0\\.[0-9]+ \\(loss.*aperture efficiency.*Ruze at +10\\.00 GHz +not valid.*warning: surface analysis, best fit: vertex_x and tilt_y are correlated.*wrote [0-9]+ files"
   COMMAND ${ba} ${PROJECT_SOURCE_DIR}/calib/ohio40/project.yaml --quiet --force
           --output ${CMAKE_CURRENT_BINARY_DIR}/ohio40)
 foreach(case missing_file malformed_row unknown_camera point_in_one_image no_datum gross_blunder

@@ -415,8 +415,8 @@ TEST_F(ProjectSectionTest, Surface) {
     s.analysis.construction_axes.kind = kind;
     s.analysis.construction_axes.given.vertex_m = {0.25, -0.5, 1.75};
     s.analysis.construction_axes.estimate_vertex_height = false;
-    s.reference_focal_length_m = 17.70 * kFoot;
-    s.reference_source = "the 1959 paper";
+    s.analysis.published_focal_length =
+        surface::PublishedFocalLength{17.70 * kFoot, 0.02 * kFoot, "the 1959 paper"};
     auto& fit = s.analysis.best_fit;
     fit.fixed_focal_length_m = s.analysis.design_focal_length_m;
     fit.fix_tilts = true;
@@ -434,9 +434,10 @@ TEST_F(ProjectSectionTest, Surface) {
     s.error_map_on_construction_axes = kind != Kind::kNone;
     const ProjectSurface b = *RoundTrip(p).surface;
     EXPECT_EQ(b.exclude_points, s.exclude_points);
-    ASSERT_TRUE(b.reference_focal_length_m.has_value());
-    EXPECT_NEAR(*b.reference_focal_length_m, *s.reference_focal_length_m, 1e-12);
-    EXPECT_EQ(b.reference_source, s.reference_source);
+    ASSERT_TRUE(b.analysis.published_focal_length.has_value());
+    EXPECT_NEAR(b.analysis.published_focal_length->focal_length_m, 17.70 * kFoot, 1e-12);
+    EXPECT_NEAR(b.analysis.published_focal_length->sigma_m, 0.02 * kFoot, 1e-12);
+    EXPECT_EQ(b.analysis.published_focal_length->source, "the 1959 paper");
     EXPECT_NEAR(b.analysis.design_focal_length_m, s.analysis.design_focal_length_m, 1e-12);
     const auto& axes = b.analysis.construction_axes;
     EXPECT_EQ(axes.kind, kind);

@@ -30,7 +30,11 @@ void ExpectNoNumericNulls(const json& j, const std::string& where, int* nulls) {
     ADD_FAILURE() << "null at " << where;
   } else if (j.is_object()) {
     for (const auto& [key, value] : j.items()) {
-      const bool optional = key == "focal_length_m" || key == "centre_m" || key == "failure";
+      // Ruze's figures are null where the formula does not hold; the published comparison is null
+      // without a published value.
+      const bool optional = key == "focal_length_m" || key == "centre_m" || key == "failure" ||
+                            key == "gain_factor" || key == "aperture_efficiency" ||
+                            key == "vs_published";
       if (!(optional && value.is_null())) ExpectNoNumericNulls(value, where + "." + key, nulls);
     }
   } else if (j.is_array()) {
@@ -53,7 +57,8 @@ TEST(SurfaceResults, BundledJobWritesEveryOutputWithTheAnalysisValues) {
   const fs::path dir = fs::temp_directory_path() / "rtcal_surface_results_test";
   fs::remove_all(dir);
   const auto written = report::WriteSurfaceResults(dir, job, points, analysis, paper);
-  ASSERT_EQ(written.size(), 4u);
+  // surface.json, deviations.csv, both maps as SVG and PNG, report.md and report.html.
+  ASSERT_EQ(written.size(), 8u);
   for (const auto& path : written) EXPECT_GT(fs::file_size(path), 100u) << path;
 
   std::ifstream in(dir / "surface.json");

@@ -224,6 +224,8 @@ TEST(ProjectReport, WritesEveryFile) {
                                              "error-map.svg",
                                              "error-map.png",
                                              "deviations.csv",
+                                             "error-map-refocused.svg",
+                                             "error-map-refocused.png",
                                              "residuals.svg",
                                              "report.md",
                                              "report.html",
@@ -599,13 +601,17 @@ TEST(ProjectReport, ReportHasTheTablesAnEngineerAsksFor) {
                              "| design |",
                              "Surface RMS",
                              "RMS half-path",
-                             "D/RMS",
+                             "D / RMS half-path",
+                             "refocused: about the best-fit paraboloid",
+                             "What to do with the feed",
+                             "Refocused deviations per point",
                              "Ruze",
                              "σ0",
                              "χ² test",
                              "Removed by data snooping",
-                             "relative precision",
-                             "1:",
+                             "relative precision: object size / RMS σ per coordinate",
+                             "relative precision: object size / RMS 3-D σ",
+                             "1 : ",
                              "Fiducial residuals",
                              "Exterior orientation",
                              "ω, φ, κ (°)",
@@ -616,18 +622,19 @@ TEST(ProjectReport, ReportHasTheTablesAnEngineerAsksFor) {
                              "Variance components",
                              "Solver",
                              "![error-map](error-map.svg)",
+                             "![error-map-refocused](error-map-refocused.svg)",
                              "![residuals](residuals.svg)"}) {
     EXPECT_NE(md.find(needle), std::string::npos) << needle;
   }
   const std::string html = ReadFile(dir / "report.html");
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(html.find("<table>"), std::string::npos);
-  // Self-contained: both pictures inline, nothing fetched.
+  // Self-contained: the three pictures inline (two maps, the residual plot), nothing fetched.
   size_t svgs = 0;
   for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) {
     ++svgs;
   }
-  EXPECT_EQ(svgs, 2u);
+  EXPECT_EQ(svgs, 3u);
   EXPECT_EQ(html.find("<?xml"), std::string::npos);
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_EQ(html.find("href=\"http"), std::string::npos);
@@ -653,7 +660,7 @@ TEST(ProjectReport, WithoutASurfaceStageTheSurfacePartsAreOmitted) {
   ScratchDir scratch("no_surface");
   const fs::path dir = scratch.path() / "out";
   const auto written = WriteProjectReport(SimulatedRunWithoutSurface(), dir);
-  EXPECT_EQ(written.size(), 11u);  // the 14 of WritesEveryFile less the surface's 3
+  EXPECT_EQ(written.size(), 11u);  // the 16 of WritesEveryFile less the surface's 5
   EXPECT_FALSE(fs::exists(dir / "error-map.svg"));
   EXPECT_FALSE(fs::exists(dir / "error-map.png"));
   const std::string md = ReadFile(dir / "report.md");
@@ -671,7 +678,7 @@ TEST(ProjectReport, ASurfaceStageWithoutTheProjectSectionUsesItsDefaults) {
   ReportInput run = SimulatedRun();
   run.project.surface.reset();
   const auto written = WriteProjectReport(run, scratch.path() / "out");
-  EXPECT_EQ(written.size(), 14u);
+  EXPECT_EQ(written.size(), 16u);
   const json doc = json::parse(ReadFile(scratch.path() / "out" / "results.json"));
   EXPECT_DOUBLE_EQ(doc["surface"]["error_map"]["interval_m"].get<double>(),
                    io::ProjectSurface{}.error_map_interval_m);
@@ -719,7 +726,7 @@ TEST(ProjectReport, ForceReplacesTheEarlierDirectory) {
   // Again over the report just written, now with the surface stage.
   WriteProjectReport(SimulatedRun(), dir, options);
   EXPECT_TRUE(fs::exists(dir / "error-map.png"));
-  EXPECT_EQ(Snapshot(dir).size(), 14u);
+  EXPECT_EQ(Snapshot(dir).size(), 16u);
   EXPECT_TRUE(Leftovers(scratch.path()).empty());
 }
 

@@ -3,6 +3,7 @@ rtcal_add_gtest(surface ockert SOURCES ockert_surface_test.cc)
 rtcal_add_gtest(surface quadric_fit SOURCES quadric_fit_test.cc)
 rtcal_add_gtest(surface error_map SOURCES error_map_test.cc)
 rtcal_add_gtest(surface analysis SOURCES analysis_test.cc)
+rtcal_add_gtest(surface feed SOURCES feed_test.cc)
 # These include the private surface/paraboloid_model.h and surface/quadric_distance.h, to check
 # the fits' analytic derivatives against Ceres' automatic differentiation.
 rtcal_add_gtest(surface paraboloid SOURCES paraboloid_test.cc LIBS Ceres::ceres)

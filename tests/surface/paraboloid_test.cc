@@ -241,6 +241,35 @@ TEST(ParaboloidMonteCarlo, ScatterMatchesPredictedStandardErrors) {
   EXPECT_NEAR(mean, s.focal_length_m, 4 * predicted / std::sqrt(trials));
 }
 
+// The covariance is in the fitted dish frame (vertex along the dish axes, tilts about them), not
+// in the frame the solver started from: on an off-axis patch the start (the patch's best-fit
+// plane) is turned some 20° from the axis, and the vertex's scatter along the true dish axes must
+// still match vertex_x, _y, _z's standard errors.
+TEST(ParaboloidMonteCarlo, CovarianceIsInTheFittedDishFrame) {
+  std::mt19937 rng(21);
+  DishScenario s;
+  s.points = 150;
+  s.min_x_m = 2.0;
+  s.tilt_x_rad = 0.05;
+  const Paraboloid truth = TruthOf(s);
+  constexpr int kTrials = 200;
+  Eigen::Vector3d square_sum = Eigen::Vector3d::Zero();
+  for (int t = 0; t < kTrials; ++t) {
+    ParaboloidFitOptions options;
+    options.snooping_alpha = 0;
+    const ParaboloidFit fit = FitParaboloid(MakeDish(s, rng), options);
+    const Eigen::Vector3d error =
+        fit.paraboloid.data_from_dish.transpose() * (fit.paraboloid.vertex_m - truth.vertex_m);
+    for (int k = 0; k < 3; ++k) {
+      square_sum[k] += std::pow(error[k] / fit.standard_errors[kVertexX + k], 2);
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    // √(χ²(200)/200) lies in [0.85, 1.15] with probability ≈ 0.997.
+    EXPECT_NEAR(std::sqrt(square_sum[k] / kTrials), 1.0, 0.15) << "vertex axis " << k;
+  }
+}
+
 TEST(ParaboloidDeviation, NormalDistanceIsExact) {
   Paraboloid p;
   p.focal_length_m = 2.0;

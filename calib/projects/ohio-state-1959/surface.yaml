@@ -23,6 +23,7 @@ snooping_alpha: 0.001
 taper: {edge_db: 10, exponent: 2}
 focal_zones: 4
 ruze_frequencies: {values: [1.42, 5.0, 10.0], unit: GHz}
+reference: {focal_length: {value: 17.70, unit: ft}, sigma: {value: 0.02, unit: ft}, source: "Ockert (1959), all least-squares surfaces"}
 error_map: {interval: {value: 10, unit: mm}, axes: construction}   # the paper's Fig. 5
 output:
   directory: results

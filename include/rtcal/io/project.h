@@ -47,7 +47,8 @@
 ///   max_iterations: 100
 /// surface:                              # optional: the reflector analysis of the adjusted points
 ///   exclude_points: [F1, F2]            # adjusted points not on the reflector
-///   reference: {focal_length: {value: 17.70, unit: ft}, source: "Ockert (1959)"}  # shown only
+///   reference: {focal_length: {value: 17.70, unit: ft}, sigma: {value: 0.02, unit: ft},
+///               source: "Ockert (1959)"}  # compared with the fit, never used by it
 ///   design: {focal_length: {value: 18, unit: ft}}   # the keys of a surface job (surface_job.h),
 ///   construction_axes: {kind: rim, rim_points: [R1, R2, …]}   # without points and output
 ///   …
@@ -154,10 +155,6 @@ struct ProjectSurface {
   std::vector<std::string> exclude_points;
   double error_map_interval_m = 0.010;
   bool error_map_on_construction_axes = true;
-  /// A published focal length to show beside the fitted one (the 1959 paper's 17.70 ft), with
-  /// where it comes from; only reported, never used by the fits.
-  std::optional<double> reference_focal_length_m;
-  std::string reference_source;
 };
 
 /// What `rtcal_ba PROJECT` writes beside its report for other programs (`output.exports`; the

@@ -40,11 +40,8 @@ RTCAL_EXPORT SurfaceAnalysisFields ReadSurfaceAnalysisFields(
 RTCAL_EXPORT SnoopingLevel ReadSnoopingLevel(const Field& level);
 
 /// A published focal length to report beside the fit: `reference: {focal_length: LENGTH,
-/// source: TEXT}` (projects and scenarios).
-struct ReferenceFocalLength {
-  double focal_length_m = 0.0;
-  std::string source;
-};
-RTCAL_EXPORT ReferenceFocalLength ReadReferenceFocalLength(const Field& reference);
+/// sigma: LENGTH, source: TEXT}` (sigma optional), read by `ReadSurfaceAnalysisFields` into
+/// `SurfaceAnalysisOptions::published_focal_length`.
+RTCAL_EXPORT surface::PublishedFocalLength ReadReferenceFocalLength(const Field& reference);
 
 }  // namespace rtcal::io

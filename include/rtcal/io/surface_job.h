@@ -35,6 +35,10 @@
 /// taper: {edge_db: 10, exponent: 2}     # illumination taper of the weighted RMS figures
 /// focal_zones: 4
 /// ruze_frequencies: {values: [1.4, 5, 10], unit: GHz}   # GHz or Hz
+/// reference:                            # a published focal length to compare with (optional)
+///   focal_length: {value: 17.70, unit: ft}
+///   sigma: {value: 0.02, unit: ft}      # optional
+///   source: "Ockert (1959)"
 /// error_map: {interval: {value: 10, unit: mm}, axes: construction}  # construction | best_fit
 /// output:
 ///   directory: results                  # relative to this file; --output overrides

@@ -57,11 +57,13 @@ struct Figure {
 };
 
 struct Block {
-  enum class Kind { kParagraph, kTable, kFigure, kNote, kWarning };
+  enum class Kind { kParagraph, kTable, kFigure, kFigureRow, kNote, kWarning };
   Kind kind = Kind::kParagraph;
   std::string text;  ///< Paragraph, note or warning text.
   Table table;
   Figure figure;
+  std::vector<Figure>
+      row;  ///< kFigureRow: figures side by side (HTML), one after another (Markdown).
 };
 
 struct RTCAL_EXPORT Section {
@@ -74,6 +76,8 @@ struct RTCAL_EXPORT Section {
   void Paragraph(std::string text);
   void Add(Table table);
   void Add(Figure figure);
+  /// Figures to compare, side by side in the HTML (stacked when the page or paper is narrow).
+  void Add(std::vector<Figure> figures);
   /// A remark set apart: "> **Note.** …" in Markdown.
   void Note(std::string text);
   /// A warning: "> **Warning.** …" in Markdown, highlighted in HTML.

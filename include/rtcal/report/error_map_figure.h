@@ -34,6 +34,10 @@ RTCAL_EXPORT std::string ErrorMapSvg(const surface::ErrorMap& map);
 /// The same picture as an 8-bit RGB PNG file's bytes, `image_size_px` square.
 RTCAL_EXPORT std::vector<std::uint8_t> ErrorMapPng(const surface::ErrorMap& map);
 
+/// `<stem>.svg` and `<stem>.png`, for `WriteFiles`.
+RTCAL_EXPORT std::vector<OutputFile> ErrorMapPictureFiles(const surface::ErrorMap& map,
+                                                          const std::string& stem);
+
 /// `deviations.csv` (surface::DeviationsCsv of the map's points in `unit`), `error-map.svg` and
 /// `error-map.png`, for `WriteFiles`.
 RTCAL_EXPORT std::vector<OutputFile> ErrorMapFiles(const surface::ErrorMap& map, LengthUnit unit);

@@ -211,9 +211,6 @@ struct SurfaceSpec {
   bool construction_axes_given = false;
   double error_map_interval_m = 0.010;
   bool error_map_on_construction_axes = true;
-  /// A published focal length the report shows beside the recovered one (`reference:`).
-  std::optional<double> reference_focal_length_m;
-  std::string reference_source;
 };
 
 struct Scenario {

@@ -27,6 +27,8 @@ namespace rtcal::surface {
 /// Axes A from the rim: the best-fit plane of the rim points gives the axis (pointing to the side
 /// the dish opens towards), the best-fit circle of the rim points in that plane gives the centre;
 /// the vertex is put `design_focal_length_m` below it by the design depth R²/(4f) of the rim.
+/// The frame's x is the points' frame's x laid into the rim plane (its y when the axis lies within
+/// about 6° of x), y completes a right-handed frame.
 /// Throws `GeometryError` for fewer than 3 rim points or collinear ones, `InvalidArgumentError`
 /// for an id that is not among `points`.
 RTCAL_EXPORT Paraboloid AxesFromRim(const MeasuredPoints& points,

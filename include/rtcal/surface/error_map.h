@@ -171,7 +171,8 @@ struct SurfaceErrorMap {
 };
 
 /// The map of `analysis` over `points` (the analysed points, parallel to its per-point
-/// results), iso-lines every `interval_m` (coarsened when it would draw too many), titled "<name>: axial deviation from design (… axes)".
+/// results), iso-lines every `interval_m` (coarsened when it would draw too many), titled
+/// "<name>: axial deviation from design (… axes), + towards focus".
 /// Throws what `ComputeErrorMap` throws, and `InvalidArgumentError` when `points` and the
 /// analysis differ in length.
 RTCAL_EXPORT SurfaceErrorMap ComputeSurfaceErrorMap(const std::string& name,
@@ -179,5 +180,13 @@ RTCAL_EXPORT SurfaceErrorMap ComputeSurfaceErrorMap(const std::string& name,
                                                     const SurfaceAnalysis& analysis,
                                                     double interval_m, bool on_construction_axes,
                                                     LengthUnit display_unit);
+
+/// The map of the refocused surface: the normal deviations from the best-fit paraboloid
+/// (`SurfaceAnalysis::refocused`, positive towards the focus) over its own aperture plane, the
+/// best fit's blunders flagged; `construction_axes` is false. Throws as `ComputeSurfaceErrorMap`.
+RTCAL_EXPORT SurfaceErrorMap ComputeRefocusedErrorMap(const std::string& name,
+                                                      const MeasuredPoints& points,
+                                                      const SurfaceAnalysis& analysis,
+                                                      double interval_m, LengthUnit display_unit);
 
 }  // namespace rtcal::surface

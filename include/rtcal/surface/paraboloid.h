@@ -135,17 +135,23 @@ struct ParaboloidPointResult {
 
 struct ParaboloidFit {
   Paraboloid paraboloid;
-  /// A-posteriori covariance (σ0² · N⁻¹) in the order of `ParaboloidParameter`; rows and columns
-  /// of held parameters are zero.
+  /// A-posteriori covariance (σ0² · N⁻¹) in the order of `ParaboloidParameter`, in the dish frame
+  /// of `paraboloid`: vertex_x, _y, _z are displacements of the vertex along the dish axes (x, y
+  /// lateral, z along the axis), tilt_x and tilt_y small rotations of the dish about its x and y
+  /// axes (radians), then the focal length. Rows and columns of held parameters are zero (up to
+  /// the turn from the starting frame the solver held them in, a second-order amount).
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   std::array<double, 6> standard_errors{};
   Eigen::Matrix<double, 6, 6> correlation = Eigen::Matrix<double, 6, 6>::Zero();
   std::array<bool, 6> estimated{};  ///< Which parameters were free.
   double sigma0 = 0.0;              ///< √(Σ w v² / redundancy): metres when unweighted.
-  int observations = 0;             ///< Points used (blunders excluded).
-  int redundancy = 0;               ///< observations − free parameters.
-  double test_alpha = 0.0;          ///< Significance of each test (α, or its Šidák share).
-  double critical_value = 0.0;      ///< Of the snooping test.
+  /// Weighted by the points' covariances (σ0 is then a dimensionless variance factor, ≈ 1 when
+  /// they are right); false: unit weights, σ0 the RMS residual in metres.
+  bool weighted_by_point_covariances = false;
+  int observations = 0;         ///< Points used (blunders excluded).
+  int redundancy = 0;           ///< observations − free parameters.
+  double test_alpha = 0.0;      ///< Significance of each test (α, or its Šidák share).
+  double critical_value = 0.0;  ///< Of the snooping test.
   std::vector<ParaboloidPointResult> points;  ///< Every input point, in input order.
   std::vector<std::string> blunders;          ///< Ids set aside, in the order found.
   std::vector<std::string> warnings;          ///< E.g. near-collinear parameters.

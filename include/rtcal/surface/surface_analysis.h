@@ -14,6 +14,7 @@
 #include "rtcal/core/progress.h"
 #include "rtcal/export.h"
 #include "rtcal/surface/analysis.h"
+#include "rtcal/surface/feed.h"
 #include "rtcal/surface/paraboloid.h"
 #include "rtcal/surface/quadric_fit.h"
 
@@ -33,6 +34,14 @@ struct ConstructionAxes {
   bool estimate_vertex_height = true;
 };
 
+/// A published focal length to compare the fit with (Ockert's 17.70 ± 0.02 ft); never used by
+/// the fits.
+struct PublishedFocalLength {
+  double focal_length_m = 0;
+  double sigma_m = 0;  ///< 0: given without a standard error.
+  std::string source;  ///< Where it comes from, for the report.
+};
+
 struct SurfaceAnalysisOptions {
   double design_focal_length_m = 0;  ///< > 0: the designed paraboloid x² + y² = 4 f z.
   ConstructionAxes construction_axes;
@@ -42,6 +51,9 @@ struct SurfaceAnalysisOptions {
   bool fit_general_quadric = true;
   FocalLengthOptions focal_lengths;  ///< Blunders are added to its exclusions.
   std::vector<double> ruze_frequencies_hz;
+  std::optional<PublishedFocalLength> published_focal_length;
+  /// Significance of the focal-length consistency verdicts (two-sided normal test).
+  double comparison_alpha = 0.05;
 };
 
 /// Ruze (1966) at one frequency, from the half-path RMS ε of the refocused surface (the deviations
@@ -92,8 +104,18 @@ struct SurfaceAnalysis {
   /// estimated for the design f.
   AxesDeviations best_fit_axes;
   std::optional<AxesDeviations> construction_axes;  ///< A.
-  FocalLengths focal_lengths;                       ///< p = r²/z per point, in the best-fit axes.
-  std::vector<RuzeLoss> ruze;                       ///< From `refocused`.
+  /// The best fit against the construction axes (with their estimated vertex height and the design
+  /// focal length): vertex shift, axis tilt and where the feed goes. Only with axes A.
+  std::optional<FeedPosition> feed;
+  FocalLengths focal_lengths;  ///< p = r²/z per point, in the best-fit axes.
+  /// The best-fit focal length against the design (σ the fit's) and against the published value
+  /// (σ combined), with their verdicts at `comparison_alpha`.
+  FocalLengthComparison focal_length_vs_design;
+  std::optional<FocalLengthComparison> focal_length_vs_published;
+  std::vector<RuzeLoss> ruze;  ///< From `refocused`.
+  /// Every warning of the analysis' stages, each saying which ("best fit: vertex_x and tilt_y are
+  /// correlated …"), for the report and the summary on stdout.
+  std::vector<std::string> warnings;
   /// The progress callback asked to stop: the fits hold the round they reached (their own
   /// `cancelled` says which), and the general quadric is not fitted after a cancelled best fit.
   bool cancelled = false;
