@@ -170,6 +170,7 @@ class ParaboloidProblem : public internal::SnoopableProblem {
   const std::array<bool, 6>& Free() const { return free_; }
   const std::vector<int>& Columns() const { return columns_; }
   Paraboloid Current() const { return ToParaboloid(start_, round_); }
+  const Paraboloid& Start() const { return start_; }
   const Eigen::Vector3d& Position(int i) const { return positions_[i]; }
   double Weight(int i) const { return sqrt_weights_[i] * sqrt_weights_[i]; }
 
@@ -305,6 +306,7 @@ ParaboloidFit FitParaboloid(const MeasuredPoints& points, const ParaboloidFitOpt
 
   ParaboloidFit fit;
   fit.paraboloid = problem.Current();
+  fit.start = problem.Start();
   fit.estimated = problem.Free();
   fit.observations = outcome.state.used;
   fit.redundancy = outcome.redundancy_total;

@@ -135,8 +135,14 @@ struct ParaboloidPointResult {
 
 struct ParaboloidFit {
   Paraboloid paraboloid;
-  /// A-posteriori covariance (σ0² · N⁻¹) in the order of `ParaboloidParameter`; rows and columns
-  /// of held parameters are zero.
+  /// The paraboloid the parameters are counted from, which `covariance` refers to: the vertex
+  /// parameters are offsets along its dish axes, the tilts rotate its axes
+  /// (paraboloid.data_from_dish = start.data_from_dish · Ry(tilt_y) · Rx(tilt_x)), so that
+  /// paraboloid.vertex_m = start.vertex_m + start.data_from_dish · (vertex_x, vertex_y, vertex_z).
+  /// To compare fits of several surveys, express them in one frame (surface/elevation_series.h).
+  Paraboloid start;
+  /// A-posteriori covariance (σ0² · N⁻¹) in the order of `ParaboloidParameter`, of the parameters
+  /// counted from `start`; rows and columns of held parameters are zero.
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   std::array<double, 6> standard_errors{};
   Eigen::Matrix<double, 6, 6> correlation = Eigen::Matrix<double, 6, 6>::Zero();
