@@ -110,14 +110,14 @@ rtcal_module(targets
 # io, the formats of the main job (project files, surface jobs and results, BAL problems as
 # networks): they are made of the upper modules' types, so they sit above them.
 rtcal_module(io_formats DIR io
-  HEADERS bal_network.h colmap_project.h project.h surface_fields.h surface_job.h
-          surface_results.h
-  SOURCES bal_network.cc colmap_project.cc project.cc project_tables.cc surface_fields.cc
-          surface_job.cc surface_results.cc
+  HEADERS bal_network.h colmap_project.h elevation_series_file.h project.h surface_fields.h
+          surface_job.h surface_results.h
+  SOURCES bal_network.cc colmap_project.cc elevation_series_file.cc project.cc project_tables.cc
+          surface_fields.cc surface_job.cc surface_results.cc
   DEPENDS geo surface adjust targets
   LIBS nlohmann_json::nlohmann_json)
 rtcal_module(pipeline
-  SOURCES run_project.cc
+  SOURCES run_elevation_series.cc run_project.cc
   DEPENDS io_formats orient adjust surface targets)
 # report, the pictures that need OpenCV (the error map's PNG) and the documents of the main job.
 rtcal_module(report_figures DIR report
@@ -133,6 +133,13 @@ rtcal_module(report_project DIR report
   HEADERS project_report.h
   SOURCES exports.cc project_document.cc project_report.cc residual_plot.cc results_json.cc
   DEPENDS report_surface pipeline
+  LIBS nlohmann_json::nlohmann_json)
+
+# report, the elevation series' report (its JSON, CSV, plots and document).
+rtcal_module(report_elevation DIR report
+  HEADERS elevation_report.h
+  SOURCES elevation_report.cc
+  DEPENDS report io_formats
   LIBS nlohmann_json::nlohmann_json)
 
 # --- Applications of the engine ------------------------------------------------------------------

@@ -31,12 +31,9 @@ int RunSurface(const SurfaceArguments& args) {
   if (!args.output.empty()) job.output_directory = args.output;
   const OutputPolicy policy{args.force, {args.job, job.points_file}};
   CheckOutputDirectory(job.output_directory, policy);  // before the work, not after it
-  const io::PointsTable table = io::ReadPointsTable(job.points_file, job.points_options);
-  const MeasuredPoints points = io::ToRightHandedMetres(table);
-  if (job.given_vertex_in_file) {
-    job.analysis.construction_axes.given.vertex_m =
-        io::ToRightHandedMetres(*job.given_vertex_in_file, table.unit, job.points_options);
-  }
+  const io::SurfaceJobPoints read = io::ReadSurfaceJobPoints(job);
+  const io::PointsTable& table = read.table;
+  const MeasuredPoints& points = read.points;
 
   const Reporter reporter = StderrReporter(args.quiet);
   if (!args.quiet) {

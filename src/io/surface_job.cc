@@ -46,4 +46,15 @@ SurfaceJob ReadSurfaceJob(const std::filesystem::path& path) {
   return job;
 }
 
+SurfaceJobPoints ReadSurfaceJobPoints(SurfaceJob& job) {
+  SurfaceJobPoints read;
+  read.table = ReadPointsTable(job.points_file, job.points_options);
+  read.points = ToRightHandedMetres(read.table);
+  if (job.given_vertex_in_file) {
+    job.analysis.construction_axes.given.vertex_m =
+        ToRightHandedMetres(*job.given_vertex_in_file, read.table.unit, job.points_options);
+  }
+  return read;
+}
+
 }  // namespace rtcal::io

@@ -74,4 +74,14 @@ struct SurfaceJob {
 /// syntax errors, missing or unknown fields, wrong types, unknown units and impossible values.
 RTCAL_EXPORT SurfaceJob ReadSurfaceJob(const std::filesystem::path& path);
 
+/// A job's points, read: the table as written and the points in metres, right-handed.
+struct SurfaceJobPoints {
+  PointsTable table;
+  MeasuredPoints points;
+};
+
+/// Reads `job`'s points file and puts a given construction-axes vertex into `job.analysis` in the
+/// points' frame (it needs the file's unit). Throws what `ReadPointsTable` throws.
+RTCAL_EXPORT SurfaceJobPoints ReadSurfaceJobPoints(SurfaceJob& job);
+
 }  // namespace rtcal::io
