@@ -50,6 +50,12 @@ void AddStudyCommand(CLI::App& app, std::function<int()>& run);
 /// default into the scenario's path without `.yaml`) to `app`. `run` is set to the chosen command's body.
 void AddDeflectionCommands(CLI::App& app, std::function<int()>& run);
 
+/// Adds `rtcal_ba elevation SERIES [--output DIR] [--force] [--quiet]` to `app`: every survey's
+/// surface analysis, the best-fit paraboloid family across elevations
+/// (rtcal/surface/elevation_series.h) and its report (rtcal/report/elevation_report.h) in DIR, by
+/// default the series file's output directory. `run` is set to the command's body.
+void AddElevationCommand(CLI::App& app, std::function<int()>& run);
+
 /// Adds `rtcal_ba range RANGE_FILE [--output DIR] [--quiet]` (triangulate, smooth, evaluate and
 /// write the report; rtcal/range/range_file.h) and `rtcal_ba range-sim SCENARIO [--output DIR]
 /// [--seed N]` (write the simulated range of a scenario; rtcal/range/range_simulation.h) to

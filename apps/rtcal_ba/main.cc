@@ -36,6 +36,7 @@ int Main(int argc, char** argv) {
   rtcal::app::AddSimCommand(app, run);
   rtcal::app::AddStudyCommand(app, run);
   rtcal::app::AddDeflectionCommands(app, run);
+  rtcal::app::AddElevationCommand(app, run);
   rtcal::app::AddRangeCommands(app, run);
   rtcal::app::AddBalCommand(app, run);
   rtcal::app::AddCameraCommands(app, run);

@@ -126,3 +126,10 @@ add_test(NAME apps/rtcal_ba.colmap_trip
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/colmap_trip
                  -P "${CMAKE_CURRENT_SOURCE_DIR}/colmap_trip.cmake")
 set_tests_properties(apps/rtcal_ba.colmap_trip PROPERTIES LABELS apps)
+
+# rtcal_ba elevation on a simulated series written as surface jobs (tests/surface/elevation_dish.h).
+rtcal_add_gtest(apps elevation_command SOURCES elevation_command_test.cc
+  LIBS nlohmann_json::nlohmann_json fmt::fmt)
+target_include_directories(test_apps_elevation_command PRIVATE "${PROJECT_SOURCE_DIR}/tests/surface")
+target_compile_definitions(test_apps_elevation_command PRIVATE RTCAL_BA="$<TARGET_FILE:rtcal_ba>")
+add_dependencies(test_apps_elevation_command rtcal_ba)

@@ -5,11 +5,16 @@
 // the one antenna-fixed data frame (synthetic_dish.h's generator).
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <fmt/format.h>
 
 #include "rtcal/core/units.h"
 #include "rtcal/surface/elevation_series.h"
@@ -98,6 +103,52 @@ inline Eigen::Matrix<double, 6, 3> TrueFamilyIn(const ElevationTruth& truth,
   }
   const Eigen::MatrixXd solved = design.colPivHouseholderQr().solve(values);  // 3 × 6
   return solved.transpose();
+}
+
+// A fresh directory under /tmp named `prefix`-XXXXXX (empty when it cannot be made).
+inline std::filesystem::path MakeTemporaryDirectory(const std::string& prefix) {
+  std::string pattern = "/tmp/" + prefix + "-XXXXXX";
+  return mkdtemp(pattern.data()) ? std::filesystem::path(pattern) : std::filesystem::path();
+}
+
+// The whole text of a file ("" when it cannot be read).
+inline std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The series as files in `directory`: per survey `<id>/points.csv` (mm, σ per axis) and
+// `<id>/surface.yaml`, and `series.yaml` naming them (homologous model, rigging 45°).
+inline void WriteElevationSeries(const ElevationTruth& truth, std::mt19937& rng,
+                                 const std::filesystem::path& directory) {
+  std::filesystem::create_directories(directory);
+  std::ofstream series(directory / "series.yaml");
+  series << "rtcal_elevation_series: 1\nname: simulated 12 m dish\n"
+         << "rigging_elevation: {value: 45, unit: deg}\nmodel: homologous\n"
+         << "output: {directory: elevation}\nsurveys:\n";
+  for (double degrees : truth.elevations_deg) {
+    const std::string id = fmt::format("E{:g}", degrees);
+    std::filesystem::create_directories(directory / id);
+    std::ofstream points(directory / id / "points.csv");
+    points << "point,x_mm,y_mm,z_mm,sx_mm,sy_mm,sz_mm\n";
+    const double sigma_mm = 1e3 * truth.dish.noise_m;
+    for (const MeasuredPoint& p : MakeDish(DishAt(truth, degrees * kDegree), rng)) {
+      points << fmt::format("{},{:.4f},{:.4f},{:.4f},{:g},{:g},{:g}\n", p.id,
+                            1e3 * p.position_m.x(), 1e3 * p.position_m.y(), 1e3 * p.position_m.z(),
+                            sigma_mm, sigma_mm, sigma_mm);
+    }
+    std::ofstream job(directory / id / "surface.yaml");
+    job << "rtcal_surface: 1\nname: " << id << "\npoints: {file: points.csv}\n"
+        << fmt::format("design: {{focal_length: {{value: {}, unit: m}}}}\n",
+                       truth.dish.focal_length_m)
+        << "general_quadric: false\n";
+    series << fmt::format(
+        "  - {{id: {}, elevation: {{value: {:g}, unit: deg}}, surface: "
+        "{}/surface.yaml}}\n",
+        id, degrees, id);
+  }
 }
 
 }  // namespace rtcal::testing
