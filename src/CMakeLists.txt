@@ -80,8 +80,8 @@ rtcal_module(image_codecs
 # --- Computation ---------------------------------------------------------------------------------
 rtcal_module(surface
   SOURCES analysis.cc data_snooping.cc error_map.cc iso_lines.cc paper_quadric.cc paraboloid.cc
-          quadric.cc quadric_fit.cc least_squares.cc surface_analysis.cc surface_error_map.cc
-          thin_plate_spline.cc
+          panels.cc quadric.cc quadric_fit.cc least_squares.cc surface_analysis.cc
+          surface_error_map.cc thin_plate_spline.cc
   DEPENDS core
   LIBS Ceres::ceres)
 # orient: the Ceres and OpenCV code sits in the four solver translation units; least_squares.h

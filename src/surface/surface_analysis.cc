@@ -109,6 +109,9 @@ SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalys
     out.ruze.push_back(
         RuzeAt(frequency, refocused.figures.rms_half_path_m, refocused.taper_efficiency));
   }
+  if (options.panels && !out.cancelled) {
+    out.panels = AnalysePanels(out, points, *options.panels, blunders, options.ruze_frequencies_hz);
+  }
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include "rtcal/core/progress.h"
 #include "rtcal/export.h"
 #include "rtcal/surface/analysis.h"
+#include "rtcal/surface/panels.h"
 #include "rtcal/surface/paraboloid.h"
 #include "rtcal/surface/quadric_fit.h"
 
@@ -42,6 +43,8 @@ struct SurfaceAnalysisOptions {
   bool fit_general_quadric = true;
   FocalLengthOptions focal_lengths;  ///< Blunders are added to its exclusions.
   std::vector<double> ruze_frequencies_hz;
+  /// Panel settings (surface/panels.h), after the best fit, its blunders left out.
+  std::optional<PanelOptions> panels;
 };
 
 /// Ruze (1966) at one frequency, from the half-path RMS ε of the refocused surface (the deviations
@@ -94,6 +97,7 @@ struct SurfaceAnalysis {
   std::optional<AxesDeviations> construction_axes;  ///< A.
   FocalLengths focal_lengths;                       ///< p = r²/z per point, in the best-fit axes.
   std::vector<RuzeLoss> ruze;                       ///< From `refocused`.
+  std::optional<PanelAnalysis> panels;              ///< When `options.panels` asks for them.
   /// The progress callback asked to stop: the fits hold the round they reached (their own
   /// `cancelled` says which), and the general quadric is not fitted after a cancelled best fit.
   bool cancelled = false;

@@ -1,0 +1,603 @@
+#include "rtcal/surface/panels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "rtcal/core/error.h"
+#include "rtcal/core/units.h"
+#include "rtcal/surface/analysis.h"
+#include "rtcal/surface/surface_analysis.h"
+
+namespace rtcal::surface {
+namespace {
+
+constexpr double kTwoPi = 2 * kPi;
+// An adjuster may sit this far outside its panel's outline (on a corner, rounded in a file).
+constexpr double kAdjusterTolerance_m = 1e-3;
+// Relative pivot below which a panel's design matrix counts as rank deficient: the columns are
+// O(1) in metres, so collinear points leave pivots of rounding size, far below this.
+constexpr double kRankThreshold = 1e-9;
+
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+double SignedArea(const std::vector<Eigen::Vector2d>& polygon) {
+  double twice = 0;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    twice += Cross(polygon[i], polygon[(i + 1) % polygon.size()]);
+  }
+  return twice / 2;
+}
+
+double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                         const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+bool PolygonContains(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p,
+                     double tolerance_m) {
+  bool inside = false;
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[j];
+    if (DistanceToSegment(p, a, b) <= tolerance_m) return true;
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+      inside = !inside;
+    }
+  }
+  return inside;
+}
+
+bool SectorContains(const RingSector& s, const Eigen::Vector2d& p, double tolerance_m) {
+  const double r = p.norm();
+  if (r < s.inner_radius_m - tolerance_m || r > s.outer_radius_m + tolerance_m) return false;
+  const double width = s.end_azimuth_rad - s.start_azimuth_rad;
+  if (width >= kTwoPi || r <= tolerance_m) return true;
+  double from_start = std::fmod(std::atan2(p.y(), p.x()) - s.start_azimuth_rad, kTwoPi);
+  if (from_start < 0) from_start += kTwoPi;
+  // Rounding puts a point on the start edge just below it, a whole turn away.
+  const double angular_tolerance = tolerance_m / r + 1e-12;
+  return from_start <= width + angular_tolerance || kTwoPi - from_start <= angular_tolerance;
+}
+
+bool AllFinite(const Panel& panel) {
+  bool finite =
+      std::isfinite(panel.sector.inner_radius_m) && std::isfinite(panel.sector.outer_radius_m) &&
+      std::isfinite(panel.sector.start_azimuth_rad) && std::isfinite(panel.sector.end_azimuth_rad);
+  for (const auto& v : panel.polygon_m) finite = finite && v.allFinite();
+  for (const auto& a : panel.adjusters) finite = finite && a.position_m.allFinite();
+  return finite;
+}
+
+std::string ShapeProblem(const Panel& panel) {
+  if (panel.shape == Panel::Shape::kRingSector) {
+    const RingSector& s = panel.sector;
+    if (!(s.inner_radius_m >= 0 && s.outer_radius_m > s.inner_radius_m)) {
+      return fmt::format("needs 0 <= inner radius < outer radius, got {} m and {} m",
+                         s.inner_radius_m, s.outer_radius_m);
+    }
+    const double width = s.end_azimuth_rad - s.start_azimuth_rad;
+    if (!(width > 0 && width <= kTwoPi * (1 + 1e-12))) {
+      return fmt::format(
+          "needs a start azimuth below the end, at most a turn apart, got {}° to {}°",
+          s.start_azimuth_rad / kDegree, s.end_azimuth_rad / kDegree);
+    }
+    return {};
+  }
+  if (panel.polygon_m.size() < 3) {
+    return fmt::format("needs a polygon of at least 3 vertices, got {}", panel.polygon_m.size());
+  }
+  if (!(std::abs(SignedArea(panel.polygon_m)) > 0)) return "has a polygon of zero area";
+  return {};
+}
+
+}  // namespace
+
+bool Panel::Contains(const Eigen::Vector2d& xy_m, double tolerance_m) const {
+  return shape == Shape::kRingSector ? SectorContains(sector, xy_m, tolerance_m)
+                                     : PolygonContains(polygon_m, xy_m, tolerance_m);
+}
+
+double Panel::Area() const {
+  if (shape == Shape::kPolygon) return std::abs(SignedArea(polygon_m));
+  const RingSector& s = sector;
+  return (s.end_azimuth_rad - s.start_azimuth_rad) / 2 *
+         (s.outer_radius_m * s.outer_radius_m - s.inner_radius_m * s.inner_radius_m);
+}
+
+Eigen::Vector2d Panel::Centre() const {
+  if (shape == Shape::kPolygon) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < polygon_m.size(); ++i) {
+      const Eigen::Vector2d& a = polygon_m[i];
+      const Eigen::Vector2d& b = polygon_m[(i + 1) % polygon_m.size()];
+      sum += (a + b) * Cross(a, b);
+    }
+    return sum / (6 * SignedArea(polygon_m));
+  }
+  // The centroid of an annular sector of half-angle α: (2/3)(R³ − r³)/(R² − r²) · sin α / α.
+  const RingSector& s = sector;
+  const double half = (s.end_azimuth_rad - s.start_azimuth_rad) / 2;
+  const double ri = s.inner_radius_m, ro = s.outer_radius_m;
+  const double rho =
+      2.0 / 3.0 * (ro * ro * ro - ri * ri * ri) / (ro * ro - ri * ri) * std::sin(half) / half;
+  const double mid = s.start_azimuth_rad + half;
+  return rho * Eigen::Vector2d(std::cos(mid), std::sin(mid));
+}
+
+std::vector<Eigen::Vector2d> Panel::Outline(double max_arc_step_rad) const {
+  if (shape == Shape::kPolygon) return polygon_m;
+  const RingSector& s = sector;
+  const double width = s.end_azimuth_rad - s.start_azimuth_rad;
+  const int steps = std::max(1, static_cast<int>(std::ceil(width / max_arc_step_rad)));
+  const auto at = [&](double r, int k) {
+    const double a = s.start_azimuth_rad + width * k / steps;
+    return Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
+  };
+  std::vector<Eigen::Vector2d> out;
+  for (int k = 0; k <= steps; ++k) out.push_back(at(s.outer_radius_m, k));
+  if (s.inner_radius_m > 0) {
+    for (int k = steps; k >= 0; --k) out.push_back(at(s.inner_radius_m, k));
+  } else if (width < kTwoPi) {
+    out.emplace_back(0, 0);
+  }
+  return out;
+}
+
+std::string Panel::Problem() const {
+  const std::string name = fmt::format("panel '{}'", id);
+  if (id.empty()) return "a panel has an empty id";
+  if (!AllFinite(*this)) return name + " has a number that is not finite";
+  if (const std::string shape_problem = ShapeProblem(*this); !shape_problem.empty()) {
+    return name + " " + shape_problem;
+  }
+  if (adjusters.size() < 3) {
+    return fmt::format("{} has {} adjusters; a rigid panel needs at least 3", name,
+                       adjusters.size());
+  }
+  Eigen::MatrixXd plane(adjusters.size(), 3);
+  std::map<std::string, int> ids;
+  for (std::size_t k = 0; k < adjusters.size(); ++k) {
+    const PanelAdjuster& a = adjusters[k];
+    if (a.id.empty()) return fmt::format("{} has an adjuster with an empty id", name);
+    if (ids[a.id]++ > 0) return fmt::format("{} lists adjuster '{}' twice", name, a.id);
+    if (!Contains(a.position_m, kAdjusterTolerance_m)) {
+      return fmt::format("{}: adjuster '{}' at ({:.4f}, {:.4f}) m lies outside the panel", name,
+                         a.id, a.position_m.x(), a.position_m.y());
+    }
+    plane.row(k) << 1.0, a.position_m.x() - Centre().x(), a.position_m.y() - Centre().y();
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(plane);
+  qr.setThreshold(kRankThreshold);
+  if (qr.rank() < 3) {
+    return name + " has its adjusters on one line: they cannot set both tilts";
+  }
+  return {};
+}
+
+int PanelLayout::PanelAt(const Eigen::Vector2d& xy_m) const {
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    if (panels[k].Contains(xy_m)) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+int PanelLayout::OverlapOf(int index) const {
+  const auto probes = [](const Panel& panel) {
+    const Eigen::Vector2d centre = panel.Centre();
+    const std::vector<Eigen::Vector2d> outline = panel.Outline(0.1);
+    std::vector<Eigen::Vector2d> out{centre};
+    for (std::size_t i = 0; i < outline.size(); ++i) {
+      const Eigen::Vector2d mid = (outline[i] + outline[(i + 1) % outline.size()]) / 2;
+      out.push_back(outline[i] + 0.02 * (centre - outline[i]));
+      out.push_back(mid + 0.02 * (centre - mid));
+    }
+    return out;
+  };
+  const Panel& panel = panels[index];
+  const std::vector<Eigen::Vector2d> mine = probes(panel);
+  for (int k = 0; k < index; ++k) {
+    const Panel& other = panels[k];
+    const bool overlap =
+        std::any_of(mine.begin(), mine.end(), [&](const auto& p) { return other.Contains(p); }) ||
+        [&] {
+          const std::vector<Eigen::Vector2d> theirs = probes(other);
+          return std::any_of(theirs.begin(), theirs.end(),
+                             [&](const auto& p) { return panel.Contains(p); });
+        }();
+    if (overlap) return k;
+  }
+  return -1;
+}
+
+void PanelLayout::Validate() const {
+  if (panels.empty()) throw InvalidArgumentError("panel layout", "at least one panel", "none");
+  std::map<std::string, int> ids;
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    if (const std::string problem = panels[k].Problem(); !problem.empty()) {
+      throw InvalidArgumentError(problem);
+    }
+    if (ids.count(panels[k].id)) {
+      throw InvalidArgumentError(fmt::format("panel id '{}' is given twice", panels[k].id));
+    }
+    ids[panels[k].id] = static_cast<int>(k);
+    if (const int other = OverlapOf(static_cast<int>(k)); other >= 0) {
+      throw InvalidArgumentError(
+          fmt::format("panels '{}' and '{}' overlap", panels[other].id, panels[k].id));
+    }
+  }
+}
+
+PanelLayout RingSectorLayout(const std::vector<double>& ring_radii_m,
+                             const std::vector<int>& sectors_per_ring, double start_azimuth_rad,
+                             const std::vector<Eigen::Vector2d>& adjuster_fractions) {
+  if (ring_radii_m.size() != sectors_per_ring.size() + 1 || sectors_per_ring.empty()) {
+    throw InvalidArgumentError(
+        "ring radii", fmt::format("one more than the rings ({})", sectors_per_ring.size() + 1),
+        fmt::format("{}", ring_radii_m.size()));
+  }
+  if (!(ring_radii_m[0] >= 0)) {
+    throw InvalidArgumentError("innermost ring radius", ">= 0 m",
+                               fmt::format("{} m", ring_radii_m[0]));
+  }
+  for (std::size_t k = 0; k + 1 < ring_radii_m.size(); ++k) {
+    if (!(ring_radii_m[k + 1] > ring_radii_m[k])) {
+      throw InvalidArgumentError(
+          "ring radii", "ascending",
+          fmt::format("{} m after {} m", ring_radii_m[k + 1], ring_radii_m[k]));
+    }
+  }
+  for (const Eigen::Vector2d& f : adjuster_fractions) {
+    if (!(f.minCoeff() >= 0 && f.maxCoeff() <= 1)) {
+      throw InvalidArgumentError("adjuster fractions", "in [0, 1]",
+                                 fmt::format("({}, {})", f.x(), f.y()));
+    }
+  }
+  PanelLayout layout;
+  for (std::size_t ring = 0; ring < sectors_per_ring.size(); ++ring) {
+    const int sectors = sectors_per_ring[ring];
+    if (sectors < 1) {
+      throw InvalidArgumentError(fmt::format("sectors of ring {}", ring + 1), ">= 1",
+                                 fmt::format("{}", sectors));
+    }
+    for (int k = 0; k < sectors; ++k) {
+      Panel panel;
+      panel.id = fmt::format("R{}S{}", ring + 1, k + 1);
+      RingSector& s = panel.sector;
+      s.inner_radius_m = ring_radii_m[ring];
+      s.outer_radius_m = ring_radii_m[ring + 1];
+      s.start_azimuth_rad = start_azimuth_rad + kTwoPi * k / sectors;
+      s.end_azimuth_rad = start_azimuth_rad + kTwoPi * (k + 1) / sectors;
+      for (std::size_t a = 0; a < adjuster_fractions.size(); ++a) {
+        const Eigen::Vector2d& f = adjuster_fractions[a];
+        const double r = s.inner_radius_m + f.x() * (s.outer_radius_m - s.inner_radius_m);
+        const double az = s.start_azimuth_rad + f.y() * (s.end_azimuth_rad - s.start_azimuth_rad);
+        panel.adjusters.push_back(
+            {fmt::format("A{}", a + 1), r * Eigen::Vector2d(std::cos(az), std::sin(az))});
+      }
+      layout.panels.push_back(std::move(panel));
+    }
+  }
+  return layout;
+}
+
+const char* PanelReferenceName(PanelReference reference) {
+  return reference == PanelReference::kDesign ? "design" : "best_fit";
+}
+
+const char* PanelParameterName(int parameter) {
+  static const char* const kNames[] = {"piston", "tilt_x", "tilt_y", "bending"};
+  return parameter >= 0 && parameter < 4 ? kNames[parameter] : "?";
+}
+
+const char* Sigma0SourceName(Sigma0Source source) {
+  switch (source) {
+    case Sigma0Source::kAPriori:
+      return "a_priori";
+    case Sigma0Source::kOwnPanel:
+      return "panel";
+    case Sigma0Source::kPooled:
+      break;
+  }
+  return "pooled";
+}
+
+namespace {
+
+// One panel's design row: 1, u, v [, u² + v²].
+Eigen::RowVectorXd DesignRow(const Eigen::Vector2d& uv, int parameters) {
+  Eigen::RowVectorXd row(parameters);
+  row(0) = 1;
+  row(1) = uv.x();
+  row(2) = uv.y();
+  if (parameters > 3) row(3) = uv.squaredNorm();
+  return row;
+}
+
+struct PanelSolve {
+  std::vector<int> points;              // Input indices.
+  Eigen::MatrixXd unscaled_covariance;  // N⁻¹.
+  double weighted_square_sum = 0;
+};
+
+// The weighted least-squares fit of one panel; leaves `fit` undetermined with the reason when
+// the points do not determine the parameters.
+PanelSolve SolvePanel(const std::vector<int>& members, const std::vector<PanelPoint>& points,
+                      const std::vector<Eigen::Vector2d>& uv, bool weighted, int parameters,
+                      PanelFit& fit) {
+  PanelSolve solve;
+  solve.points = members;
+  const int n = static_cast<int>(members.size());
+  fit.points = n;
+  if (n < parameters + 1) {
+    fit.undetermined_reason =
+        fmt::format("{} point{} inside; a fit of {} parameters needs at least {}", n,
+                    n == 1 ? "" : "s", parameters, parameters + 1);
+    return solve;
+  }
+  Eigen::MatrixXd a(n, parameters);
+  Eigen::VectorXd d(n);
+  for (int i = 0; i < n; ++i) {
+    const PanelPoint& p = points[members[i]];
+    const double root_weight = weighted ? 1 / p.sigma_m : 1.0;
+    a.row(i) = root_weight * DesignRow(uv[members[i]], parameters);
+    d(i) = root_weight * p.deviation_m;
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
+  qr.setThreshold(kRankThreshold);
+  if (qr.rank() < parameters) {
+    // The parameters that move along the design matrix's null space are the undetermined ones.
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
+    lu.setThreshold(kRankThreshold);
+    const Eigen::MatrixXd kernel = lu.kernel();
+    std::vector<std::string> names;
+    for (int j = 0; j < parameters; ++j) {
+      if (kernel.row(j).cwiseAbs().maxCoeff() > 1e-6 * kernel.cwiseAbs().maxCoeff()) {
+        names.push_back(PanelParameterName(j));
+      }
+    }
+    fit.undetermined_reason = fmt::format(
+        "its {} points are collinear or coincident: {} not separable", n, fmt::join(names, ", "));
+    return solve;
+  }
+  fit.determined = true;
+  fit.parameters = qr.solve(d);
+  fit.redundancy = n - parameters;
+  const Eigen::MatrixXd normal = a.transpose() * a;
+  solve.unscaled_covariance =
+      normal.ldlt().solve(Eigen::MatrixXd::Identity(parameters, parameters));
+  const Eigen::VectorXd v = d - a * fit.parameters;
+  solve.weighted_square_sum = v.squaredNorm();
+  fit.sigma0 = std::sqrt(solve.weighted_square_sum / fit.redundancy);
+  return solve;
+}
+
+PanelFigures FiguresOf(const std::vector<double>& squares_normal,
+                       const std::vector<double>& squares_half_path) {
+  PanelFigures f;
+  f.points = static_cast<int>(squares_normal.size());
+  if (f.points == 0) return f;
+  const auto rms = [&](const std::vector<double>& squares) {
+    double sum = 0;
+    for (double s : squares) sum += s;
+    return std::sqrt(std::max(0.0, sum / f.points));
+  };
+  f.rms_normal_m = rms(squares_normal);
+  f.rms_half_path_m = rms(squares_half_path);
+  f.sigma_rms_normal_m = f.rms_normal_m / std::sqrt(2.0 * f.points);
+  f.sigma_rms_half_path_m = f.rms_half_path_m / std::sqrt(2.0 * f.points);
+  return f;
+}
+
+void RuzeOf(double frequency_hz, double rms_half_path_m, bool& valid, double& gain,
+            double& loss_db) {
+  valid = rms_half_path_m <= kSpeedOfLight / frequency_hz / (4 * kPi);
+  gain = valid ? RuzeGainFactor(rms_half_path_m, frequency_hz) : 0.0;
+  loss_db = RuzeLossDb(rms_half_path_m, frequency_hz);
+}
+
+}  // namespace
+
+Paraboloid WithPanelAzimuth(const Paraboloid& reference) {
+  const Eigen::Vector3d z = reference.Axis().normalized();
+  Eigen::Vector3d x = Eigen::Vector3d::UnitX() - z.x() * z;
+  if (x.norm() < 0.1) x = Eigen::Vector3d::UnitY() - z.y() * z;  // axis near the data's x
+  Paraboloid out = reference;
+  out.data_from_dish.col(0) = x.normalized();
+  out.data_from_dish.col(1) = z.cross(out.data_from_dish.col(0));
+  out.data_from_dish.col(2) = z;
+  return out;
+}
+
+PanelAnalysis AnalysePanels(const MeasuredPoints& points, const Paraboloid& reference,
+                            const Paraboloid& layout_axes, const PanelOptions& options,
+                            const std::set<std::string>& exclude,
+                            const std::vector<double>& ruze_frequencies_hz) {
+  options.layout.Validate();
+  if (!(options.thread_pitch_m > 0) || !std::isfinite(options.thread_pitch_m)) {
+    throw InvalidArgumentError("thread pitch", "> 0 m",
+                               fmt::format("{} m", options.thread_pitch_m));
+  }
+  for (double f : ruze_frequencies_hz) {
+    if (!(f > 0) || !std::isfinite(f)) {
+      throw InvalidArgumentError("Ruze frequency", "> 0 Hz", fmt::format("{} Hz", f));
+    }
+  }
+  PanelAnalysis out;
+  out.reference = reference;
+  out.layout_axes = WithPanelAzimuth(layout_axes);
+  out.reference_kind = options.reference;
+  out.layout_source = options.layout_source;
+  out.thread_pitch_m = options.thread_pitch_m;
+  out.bending = options.bending;
+  const std::vector<Panel>& panels = options.layout.panels;
+  const int parameters = options.bending ? 4 : 3;
+  out.weighted_by_covariances =
+      options.use_point_covariances && !points.empty() &&
+      std::all_of(points.begin(), points.end(), [](const auto& p) { return p.covariance_m2; });
+
+  // Assign the points and find their deviations, σ, (u, v) and half-path factors.
+  out.points.resize(points.size());
+  std::vector<Eigen::Vector2d> uv(points.size(), Eigen::Vector2d::Zero());
+  std::vector<double> half_path_factor(points.size(), 1.0);
+  std::vector<std::vector<int>> members(panels.size());
+  std::vector<Eigen::Vector2d> centres;
+  for (const Panel& panel : panels) centres.push_back(panel.Centre());
+  const double f = reference.focal_length_m;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    PanelPoint& p = out.points[i];
+    const Eigen::Vector3d q = reference.ToDish(points[i].position_m);
+    const Eigen::Vector2d xy = out.layout_axes.ToDish(points[i].position_m).head<2>();
+    const SurfaceDeviation deviation = DeviationFrom(reference, points[i].position_m);
+    p.deviation_m = p.residual_after_m = deviation.normal_m;
+    half_path_factor[i] = 1 / std::sqrt(1 + std::pow(deviation.radius_m / (2 * f), 2));
+    p.panel = options.layout.PanelAt(xy);
+    if (out.weighted_by_covariances) {
+      const Eigen::Vector3d normal =
+          reference.data_from_dish *
+          Eigen::Vector3d(-q.x() / (2 * f), -q.y() / (2 * f), 1.0).normalized();
+      p.sigma_m = std::sqrt(std::max(0.0, normal.dot(*points[i].covariance_m2 * normal)));
+      if (!(p.sigma_m > 0)) {
+        throw InvalidArgumentError(fmt::format("covariance of point '{}'", points[i].id),
+                                   "a variance > 0 m² along the surface normal",
+                                   fmt::format("{} m²", p.sigma_m));
+      }
+    }
+    if (exclude.count(points[i].id)) continue;
+    if (p.panel < 0) {
+      ++out.points_outside;
+      continue;
+    }
+    p.used = true;
+    uv[i] = xy - centres[p.panel];
+    members[p.panel].push_back(static_cast<int>(i));
+  }
+
+  // Fit each panel, then scale the covariances by the chosen σ0.
+  std::vector<PanelSolve> solves;
+  double pooled_sum = 0;
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    PanelFit fit;
+    fit.panel_id = panels[k].id;
+    fit.centre_m = centres[k];
+    solves.push_back(
+        SolvePanel(members[k], out.points, uv, out.weighted_by_covariances, parameters, fit));
+    if (fit.determined) {
+      pooled_sum += solves.back().weighted_square_sum;
+      out.pooled_redundancy += fit.redundancy;
+    }
+    out.panels.push_back(std::move(fit));
+  }
+  if (out.pooled_redundancy > 0) out.pooled_sigma0 = std::sqrt(pooled_sum / out.pooled_redundancy);
+
+  std::vector<double> before_n, before_h, residual_n, residual_h, predicted_n, predicted_h;
+  int undetermined = 0;
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    PanelFit& fit = out.panels[k];
+    const PanelSolve& solve = solves[k];
+    Eigen::Matrix3d rigid_covariance = Eigen::Matrix3d::Zero();
+    if (fit.determined) {
+      double scale = 1.0;
+      if (out.weighted_by_covariances) {
+        fit.sigma0_source = Sigma0Source::kAPriori;
+      } else if (options.per_panel_sigma0 &&
+                 fit.redundancy >= options.min_redundancy_for_own_sigma0) {
+        fit.sigma0_source = Sigma0Source::kOwnPanel;
+        scale = fit.sigma0 * fit.sigma0;
+      } else {
+        fit.sigma0_source = Sigma0Source::kPooled;
+        scale = out.pooled_sigma0 * out.pooled_sigma0;
+      }
+      fit.covariance = scale * solve.unscaled_covariance;
+      for (int j = 0; j < parameters; ++j) {
+        fit.standard_errors.push_back(std::sqrt(std::max(0.0, fit.covariance(j, j))));
+      }
+      rigid_covariance = fit.covariance.topLeftCorner<3, 3>();
+      for (const PanelAdjuster& a : panels[k].adjusters) {
+        const Eigen::Vector3d g(1.0, a.position_m.x() - fit.centre_m.x(),
+                                a.position_m.y() - fit.centre_m.y());
+        AdjusterSetting s;
+        s.id = a.id;
+        s.position_m = a.position_m;
+        s.correction_m = -g.dot(fit.parameters.head<3>());
+        s.sigma_m = std::sqrt(std::max(0.0, g.dot(rigid_covariance * g)));
+        s.turns = s.correction_m / options.thread_pitch_m;
+        s.sigma_turns = s.sigma_m / options.thread_pitch_m;
+        fit.adjusters.push_back(s);
+      }
+    } else {
+      ++undetermined;
+    }
+    double fit_square_sum = 0;
+    for (int i : solve.points) {
+      PanelPoint& p = out.points[i];
+      double motion_variance = 0;
+      if (fit.determined) {
+        const Eigen::RowVectorXd row = DesignRow(uv[i], parameters);
+        fit_square_sum += std::pow(p.deviation_m - row.dot(fit.parameters), 2);
+        const Eigen::Vector3d g = row.head<3>().transpose();
+        p.residual_after_m = p.deviation_m - g.dot(fit.parameters.head<3>());
+        motion_variance = g.dot(rigid_covariance * g);
+      }
+      const double k2 = half_path_factor[i] * half_path_factor[i];
+      before_n.push_back(p.deviation_m * p.deviation_m);
+      before_h.push_back(k2 * before_n.back());
+      residual_n.push_back(p.residual_after_m * p.residual_after_m);
+      residual_h.push_back(k2 * residual_n.back());
+      predicted_n.push_back(residual_n.back() + 2 * motion_variance);
+      predicted_h.push_back(k2 * predicted_n.back());
+    }
+    if (fit.determined) fit.rms_residual_m = std::sqrt(fit_square_sum / fit.points);
+  }
+  out.before = FiguresOf(before_n, before_h);
+  out.residual = FiguresOf(residual_n, residual_h);
+  out.predicted = FiguresOf(predicted_n, predicted_h);
+  for (double frequency : ruze_frequencies_hz) {
+    PanelRuze r;
+    r.frequency_hz = frequency;
+    RuzeOf(frequency, out.before.rms_half_path_m, r.valid_before, r.gain_factor_before,
+           r.loss_db_before);
+    RuzeOf(frequency, out.predicted.rms_half_path_m, r.valid_after, r.gain_factor_after,
+           r.loss_db_after);
+    out.ruze.push_back(r);
+  }
+  if (out.points_outside > 0) {
+    out.warnings.push_back(
+        fmt::format("{} point{} lie in no panel and are left out of the panel figures",
+                    out.points_outside, out.points_outside == 1 ? "" : "s"));
+  }
+  if (undetermined > 0) {
+    out.warnings.push_back(fmt::format(
+        "{} of {} panels are undetermined and get no settings (their points count as they are)",
+        undetermined, panels.size()));
+  }
+  if (!out.weighted_by_covariances && options.use_point_covariances &&
+      std::any_of(points.begin(), points.end(), [](const auto& p) { return p.covariance_m2; })) {
+    out.warnings.push_back(
+        "some points carry no covariance: all are weighted alike, σ0 estimated from the panels");
+  }
+  return out;
+}
+
+PanelAnalysis AnalysePanels(const SurfaceAnalysis& analysis, const MeasuredPoints& points,
+                            const PanelOptions& options, const std::set<std::string>& exclude,
+                            const std::vector<double>& ruze_frequencies_hz) {
+  const Paraboloid& reference = options.reference == PanelReference::kBestFit
+                                    ? analysis.best_fit.paraboloid
+                                : analysis.construction_axes ? analysis.construction_axes->design
+                                                             : analysis.best_fit_axes.design;
+  const Paraboloid& layout_axes =
+      analysis.construction_axes ? analysis.construction_axes->design : reference;
+  return AnalysePanels(points, reference, layout_axes, options, exclude, ruze_frequencies_hz);
+}
+
+}  // namespace rtcal::surface
