@@ -109,10 +109,10 @@ rtcal_module(targets
 # io, the formats of the main job (project files, surface jobs and results, BAL problems as
 # networks): they are made of the upper modules' types, so they sit above them.
 rtcal_module(io_formats DIR io
-  HEADERS bal_network.h colmap_project.h project.h surface_fields.h surface_job.h
+  HEADERS bal_network.h colmap_project.h panel_layout.h project.h surface_fields.h surface_job.h
           surface_results.h
-  SOURCES bal_network.cc colmap_project.cc project.cc project_tables.cc surface_fields.cc
-          surface_job.cc surface_results.cc
+  SOURCES bal_network.cc colmap_project.cc panel_layout.cc project.cc project_tables.cc
+          surface_fields.cc surface_job.cc surface_results.cc
   DEPENDS geo surface adjust targets
   LIBS nlohmann_json::nlohmann_json)
 rtcal_module(pipeline

@@ -1,13 +1,18 @@
 #include "rtcal/io/surface_fields.h"
 
+#include <filesystem>
+
+#include <fmt/format.h>
+
 #include "rtcal/core/significance.h"
+#include "rtcal/io/panel_layout.h"
 
 namespace rtcal::io {
 
 std::vector<std::string> WithSurfaceAnalysisKeys(std::vector<std::string> keys) {
-  keys.insert(keys.end(),
-              {"design", "construction_axes", "best_fit", "general_quadric", "snooping_alpha",
-               "snooping_level", "taper", "focal_zones", "ruze_frequencies", "error_map"});
+  keys.insert(keys.end(), {"design", "construction_axes", "best_fit", "general_quadric",
+                           "snooping_alpha", "snooping_level", "taper", "focal_zones",
+                           "ruze_frequencies", "error_map", "panels"});
   return keys;
 }
 
@@ -89,6 +94,30 @@ std::vector<double> ReadRuzeFrequencies(const Field& r) {
   return frequencies_hz;
 }
 
+// `panels: {layout: FILE, thread_pitch: LENGTH, bending: BOOL, reference: best_fit|design}`, the
+// file relative to the one being read.
+surface::PanelOptions ReadPanels(const Field& p) {
+  p.OnlyKeys({"layout", "thread_pitch", "bending", "reference"});
+  surface::PanelOptions panels;
+  const Field layout = p["layout"];
+  const std::filesystem::path file =
+      std::filesystem::path(p.file()).parent_path() / layout.String();
+  if (!std::filesystem::is_regular_file(file)) {
+    layout.Fail(fmt::format("names '{}', which is no file (looked for {})", layout.String(),
+                            file.string()));
+  }
+  panels.layout = ReadPanelLayout(file);
+  panels.layout_source = file.string();
+  panels.thread_pitch_m = p["thread_pitch"].PositiveLength();
+  panels.bending = p.BoolOr("bending", panels.bending);
+  if (p.Has("reference")) {
+    panels.reference = p["reference"].Choice<surface::PanelReference>(
+        {{"best_fit", surface::PanelReference::kBestFit},
+         {"design", surface::PanelReference::kDesign}});
+  }
+  return panels;
+}
+
 }  // namespace
 
 SurfaceAnalysisFields ReadSurfaceAnalysisFields(const Field& section,
@@ -128,6 +157,10 @@ SurfaceAnalysisFields ReadSurfaceAnalysisFields(const Field& section,
     out.analysis.ruze_frequencies_hz = ReadRuzeFrequencies(section["ruze_frequencies"]);
   }
   if (section.Has("error_map")) ReadErrorMap(section["error_map"], out);
+  if (section.Has("panels")) {
+    out.analysis.panels = ReadPanels(section["panels"]);
+    out.analysis.panels->use_point_covariances = fit.use_point_covariances;
+  }
   if (out.error_map_on_construction_axes &&
       out.analysis.construction_axes.kind == surface::ConstructionAxes::Kind::kNone) {
     out.error_map_on_construction_axes = false;

@@ -219,21 +219,27 @@ int PanelLayout::OverlapOf(int index) const {
   return -1;
 }
 
-void PanelLayout::Validate() const {
-  if (panels.empty()) throw InvalidArgumentError("panel layout", "at least one panel", "none");
+std::optional<PanelLayout::Problem> PanelLayout::FirstProblem() const {
+  if (panels.empty()) return Problem{-1, "a panel layout needs at least one panel, got none"};
   std::map<std::string, int> ids;
-  for (std::size_t k = 0; k < panels.size(); ++k) {
-    if (const std::string problem = panels[k].Problem(); !problem.empty()) {
-      throw InvalidArgumentError(problem);
+  for (int k = 0; k < static_cast<int>(panels.size()); ++k) {
+    if (std::string problem = panels[k].Problem(); !problem.empty()) {
+      return Problem{k, std::move(problem)};
     }
-    if (ids.count(panels[k].id)) {
-      throw InvalidArgumentError(fmt::format("panel id '{}' is given twice", panels[k].id));
+    if (!ids.emplace(panels[k].id, k).second) {
+      return Problem{k, fmt::format("panel id '{}' is given twice", panels[k].id)};
     }
-    ids[panels[k].id] = static_cast<int>(k);
-    if (const int other = OverlapOf(static_cast<int>(k)); other >= 0) {
-      throw InvalidArgumentError(
-          fmt::format("panels '{}' and '{}' overlap", panels[other].id, panels[k].id));
+    if (const int other = OverlapOf(k); other >= 0) {
+      return Problem{k,
+                     fmt::format("panels '{}' and '{}' overlap", panels[other].id, panels[k].id)};
     }
+  }
+  return std::nullopt;
+}
+
+void PanelLayout::Validate() const {
+  if (const std::optional<Problem> problem = FirstProblem()) {
+    throw InvalidArgumentError(problem->message);
   }
 }
 

@@ -11,3 +11,4 @@ rtcal_add_gtest(io camera_formats SOURCES camera_formats_test.cc LIBS ${OpenCV_L
 rtcal_add_gtest(io colmap_text SOURCES colmap_text_test.cc)
 rtcal_add_gtest(io ply SOURCES ply_test.cc)
 rtcal_add_gtest(io colmap_project SOURCES colmap_project_test.cc)
+rtcal_add_gtest(io panel_layout SOURCES panel_layout_test.cc)

@@ -3,7 +3,8 @@
 /// \file
 /// The surface-analysis fields shared by a surface job (surface_job.h), a project's `surface`
 /// section (project.h) and a scenario's (sim/scenario.h): design, construction_axes, best_fit,
-/// general_quadric, snooping_alpha, snooping_level, taper, focal_zones, ruze_frequencies, error_map. Part of the
+/// general_quadric, snooping_alpha, snooping_level, taper, focal_zones, ruze_frequencies, error_map,
+/// panels (a layout file relative to the file read: io/panel_layout.h). Part of the
 /// project formats, not of io's file toolkit: it needs the surface module's options.
 
 #include <optional>

@@ -108,8 +108,15 @@ struct RTCAL_EXPORT PanelLayout {
   /// centroid and at its outline's vertices and edge midpoints drawn 2% towards the centroid
   /// (panels that share an edge do not overlap).
   int OverlapOf(int index) const;
-  /// Throws `InvalidArgumentError` for no panels, a panel's `Problem`, a repeated panel id, or
-  /// two panels that overlap, naming them.
+  /// The first problem of the layout: a panel's `Problem`, a repeated panel id or two panels
+  /// that overlap, naming them, with the index of the (later) panel it is about; none when the
+  /// layout is usable. No panels at all is a problem of panel -1.
+  struct Problem {
+    int panel = -1;
+    std::string message;
+  };
+  std::optional<Problem> FirstProblem() const;
+  /// Throws `InvalidArgumentError` with `FirstProblem`'s message when there is one.
   void Validate() const;
 };
 
