@@ -111,8 +111,8 @@ rtcal_module(targets
 rtcal_module(io_formats DIR io
   HEADERS bal_network.h colmap_project.h panel_layout.h project.h surface_fields.h surface_job.h
           surface_results.h
-  SOURCES bal_network.cc colmap_project.cc panel_layout.cc project.cc project_tables.cc
-          surface_fields.cc surface_job.cc surface_results.cc
+  SOURCES bal_network.cc colmap_project.cc panel_json.cc panel_layout.cc project.cc
+          project_tables.cc surface_fields.cc surface_job.cc surface_results.cc
   DEPENDS geo surface adjust targets
   LIBS nlohmann_json::nlohmann_json)
 rtcal_module(pipeline
@@ -125,12 +125,13 @@ rtcal_module(report_figures DIR report
   DEPENDS report surface image_codecs
   LIBS opencv_core opencv_imgproc)
 rtcal_module(report_surface DIR report
-  HEADERS surface_report.h
-  SOURCES surface_report.cc
+  HEADERS panel_files.h surface_report.h
+  SOURCES panel_files.cc surface_report.cc
   DEPENDS report_figures io_formats)
 rtcal_module(report_project DIR report
   HEADERS project_report.h
-  SOURCES exports.cc project_document.cc project_report.cc residual_plot.cc results_json.cc
+  SOURCES exports.cc panel_section.cc project_document.cc project_report.cc residual_plot.cc
+          results_json.cc
   DEPENDS report_surface pipeline
   LIBS nlohmann_json::nlohmann_json)
 

@@ -10,6 +10,8 @@
 #include "rtcal/core/version.h"
 #include "rtcal/io/json_arrays.h"
 
+#include "panel_json.h"
+
 namespace rtcal::io {
 namespace {
 
@@ -161,6 +163,7 @@ json AnalysisJson(const MeasuredPoints& points, const surface::SurfaceAnalysis& 
         {{"frequency_hz", r.frequency_hz}, {"gain_factor", r.gain_factor}, {"loss_db", r.loss_db}});
   }
   doc["ruze"] = ruze;
+  doc["panels"] = analysis.panels ? detail::PanelAnalysisJson(*analysis.panels) : json(nullptr);
   json rows = json::array();
   for (size_t i = 0; i < points.size(); ++i) {
     const auto& p = fit.points[i];

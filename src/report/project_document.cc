@@ -469,6 +469,7 @@ Document ProjectDocument(const Context& c, bool with_surface, const std::string&
   Document doc{c.title, {}};
   doc.sections.push_back(Summary(c));
   if (with_surface && c.Run().surface) doc.sections.push_back(Surface(c, pictures));
+  if (auto s = with_surface ? PanelSection(c) : std::nullopt) doc.sections.push_back(*s);
   doc.sections.push_back(Quality(c));
   doc.sections.push_back(Blunders(c));
   if (auto s = VarianceComponents(c)) doc.sections.push_back(*s);

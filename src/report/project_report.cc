@@ -13,6 +13,7 @@
 #include "rtcal/core/output_directory.h"
 #include "rtcal/core/version.h"
 #include "rtcal/report/error_map_figure.h"
+#include "rtcal/report/panel_files.h"
 #include "rtcal/surface/error_map.h"
 
 #include "report_internal.h"
@@ -261,6 +262,9 @@ std::vector<fs::path> WriteReportFiles(const detail::Context& context, const fs:
     for (OutputFile& file : ErrorMapFiles(map->map, context.unit)) {
       if (file.name == "error-map.svg") map_svg = file.content;
       files.push_back(std::move(file));
+    }
+    if (const auto& panels = run.surface->analysis.panels) {
+      for (OutputFile& file : PanelFiles(*panels, context.title)) files.push_back(std::move(file));
     }
   }
   const std::string residuals_svg = detail::ResidualPlotSvg(context);

@@ -131,4 +131,8 @@ std::string ResidualPlotSvg(const Context& context);
 Document ProjectDocument(const Context& context, bool with_surface,
                          const std::string& error_map_svg, const std::string& residuals_svg);
 
+/// "Panels and adjusters" (panel_section.cc): the panel fits, settings, predicted RMS and Ruze,
+/// and the panel map; none without a panel analysis.
+std::optional<Section> PanelSection(const Context& context);
+
 }  // namespace rtcal::report::detail

@@ -2,6 +2,7 @@
 
 #include "rtcal/report/document.h"
 #include "rtcal/report/error_map_figure.h"
+#include "rtcal/report/panel_files.h"
 #include "rtcal/surface/error_map.h"
 
 namespace rtcal::report {
@@ -16,6 +17,10 @@ std::vector<std::filesystem::path> WriteSurfaceResults(
       {"surface.json", io::SurfaceResultsJson(job, points, analysis, paper)}};
   const std::vector<OutputFile> map_files = ErrorMapFiles(error_map.map, job.output_unit);
   files.insert(files.end(), map_files.begin(), map_files.end());
+  if (analysis.panels) {
+    for (OutputFile& file : PanelFiles(*analysis.panels, job.name))
+      files.push_back(std::move(file));
+  }
   return WriteFiles(directory, files);
 }
 

@@ -283,12 +283,17 @@ PanelLayout RingSectorLayout(const std::vector<double>& ring_radii_m,
       s.outer_radius_m = ring_radii_m[ring + 1];
       s.start_azimuth_rad = start_azimuth_rad + kTwoPi * k / sectors;
       s.end_azimuth_rad = start_azimuth_rad + kTwoPi * (k + 1) / sectors;
-      for (std::size_t a = 0; a < adjuster_fractions.size(); ++a) {
-        const Eigen::Vector2d& f = adjuster_fractions[a];
+      for (const Eigen::Vector2d& f : adjuster_fractions) {
         const double r = s.inner_radius_m + f.x() * (s.outer_radius_m - s.inner_radius_m);
         const double az = s.start_azimuth_rad + f.y() * (s.end_azimuth_rad - s.start_azimuth_rad);
-        panel.adjusters.push_back(
-            {fmt::format("A{}", a + 1), r * Eigen::Vector2d(std::cos(az), std::sin(az))});
+        const Eigen::Vector2d at = r * Eigen::Vector2d(std::cos(az), std::sin(az));
+        // At inner radius 0 the two inner corners are one point: one adjuster there.
+        if (std::any_of(
+                panel.adjusters.begin(), panel.adjusters.end(),
+                [&](const PanelAdjuster& a) { return (a.position_m - at).norm() < 1e-9; })) {
+          continue;
+        }
+        panel.adjusters.push_back({fmt::format("A{}", panel.adjusters.size() + 1), at});
       }
       layout.panels.push_back(std::move(panel));
     }
@@ -441,6 +446,7 @@ PanelAnalysis AnalysePanels(const MeasuredPoints& points, const Paraboloid& refe
   PanelAnalysis out;
   out.reference = reference;
   out.layout_axes = WithPanelAzimuth(layout_axes);
+  out.layout = options.layout;
   out.reference_kind = options.reference;
   out.layout_source = options.layout_source;
   out.thread_pitch_m = options.thread_pitch_m;

@@ -4,3 +4,5 @@ rtcal_add_gtest(report project_report
 rtcal_add_gtest(report toolkit SOURCES toolkit_test.cc)
 rtcal_add_gtest(report error_map_figure SOURCES error_map_figure_test.cc LIBS ${OpenCV_LIBS})
 target_include_directories(test_report_error_map_figure PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../surface")
+rtcal_add_gtest(report panel_files SOURCES panel_files_test.cc)
+target_include_directories(test_report_panel_files PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../surface")

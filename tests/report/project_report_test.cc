@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -766,6 +767,44 @@ TEST(ProjectReport, AnUnwritableParentIsAnOutputErrorNamingIt) {
     EXPECT_NE(e.path().find("file"), std::string::npos) << e.what();
   }
   EXPECT_EQ(ReadFile(parent), "not a directory");
+}
+
+TEST(ProjectReport, APanelAnalysisGetsItsFilesSectionAndJson) {
+  ReportInput run = SimulatedRun();
+  ASSERT_TRUE(run.surface);
+  const surface::SurfaceAnalysis& analysis = run.surface->analysis;
+  double radius_m = 0;
+  for (const auto& p : analysis.best_fit.points)
+    radius_m = std::max(radius_m, p.deviation.radius_m);
+  surface::PanelOptions options;
+  options.layout = surface::RingSectorLayout({0, radius_m / 2, radius_m * 1.01}, {3, 6});
+  options.thread_pitch_m = 1e-3;
+  const std::set<std::string> blunders(analysis.best_fit.blunders.begin(),
+                                       analysis.best_fit.blunders.end());
+  run.surface->analysis.panels =
+      surface::AnalysePanels(analysis, run.surface->points, options, blunders, {10e9});
+  ScratchDir scratch("panels");
+  const fs::path dir = scratch.path() / "results";
+  WriteProjectReport(run, dir);
+  EXPECT_NE(ReadFile(dir / "panel-corrections.csv").find("# thread pitch: 1.0000 mm"),
+            std::string::npos);
+  EXPECT_NE(ReadFile(dir / "panel-map.svg").find("class=\"panel\""), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "panel-fits.csv"));
+  const std::string md = ReadFile(dir / "report.md");
+  EXPECT_NE(md.find("## Panels and adjusters"), std::string::npos);
+  EXPECT_NE(md.find("predicted for a re-measurement after the adjustment"), std::string::npos);
+  EXPECT_NE(ReadFile(dir / "report.html").find("class=\"panel\""), std::string::npos);
+  const json doc = json::parse(ReadFile(dir / "results.json"));
+  const json& panels = doc["surface"]["panels"];
+  ASSERT_TRUE(panels.is_object());
+  EXPECT_EQ(panels["panels"].size(), 9u);
+  EXPECT_EQ(panels["reference"], "best_fit");
+  EXPECT_DOUBLE_EQ(panels["thread_pitch_m"].get<double>(), 1e-3);
+  // Without panels the entry is null and no panel file is written.
+  const fs::path plain = scratch.path() / "plain";
+  WriteProjectReport(SimulatedRun(), plain);
+  EXPECT_TRUE(json::parse(ReadFile(plain / "results.json"))["surface"]["panels"].is_null());
+  EXPECT_FALSE(fs::exists(plain / "panel-map.svg"));
 }
 
 }  // namespace

@@ -91,7 +91,8 @@ TEST(AnalysePanels, RecoversKnownMisalignmentsWithHonestSigmas) {
     EXPECT_EQ(fit.points, 30);
     EXPECT_EQ(fit.redundancy, 27);
     EXPECT_EQ(fit.sigma0_source, Sigma0Source::kAPriori);
-    ASSERT_EQ(fit.adjusters.size(), 4u);
+    // The inner ring's sectors meet at the centre: one adjuster there for two corners.
+    ASSERT_EQ(fit.adjusters.size(), fit.panel_id.rfind("R1", 0) == 0 ? 3u : 4u);
     for (const AdjusterSetting& s : fit.adjusters) {
       const Eigen::Vector2d uv = s.position_m - fit.centre_m;
       EXPECT_DOUBLE_EQ(s.correction_m, -(fit.parameters(0) + fit.parameters(1) * uv.x() +

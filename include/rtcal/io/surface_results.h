@@ -30,10 +30,10 @@ struct PaperModeResult {
 RTCAL_EXPORT PaperModeResult RunPaperMode(const PointsTable& table);
 
 /// The analysis part of schema rtcal.surface/1 (docs/surface-results.md) as the text of one JSON
-/// object: the keys `paraboloid`, `quadric`, `blunders`, `focal_length`, `axes`, `ruze` and
-/// `points`, SI units; `points` are the analysed points, parallel to the analysis' per-point
-/// results. The project report embeds it in results.json. Throws `InvalidArgumentError` when
-/// `points` and the analysis disagree in length.
+/// object: the keys `paraboloid`, `quadric`, `blunders`, `focal_length`, `axes`, `ruze`, `panels`
+/// (null without a panel analysis; docs/panels.md) and `points`, SI units; `points` are the
+/// analysed points, parallel to the analysis' per-point results. The project report embeds it in
+/// results.json. Throws `InvalidArgumentError` when `points` and the analysis disagree in length.
 RTCAL_EXPORT std::string SurfaceAnalysisJson(const MeasuredPoints& points,
                                              const surface::SurfaceAnalysis& analysis);
 

@@ -7,7 +7,9 @@
 ///   docs/surface-results.md);
 /// - `deviations.csv` — per point, in the job's output unit;
 /// - `error-map.svg`, `error-map.png` — the contour map of the axial deviations
-///   (surface::ComputeSurfaceErrorMap, drawn by report/error_map_figure.h).
+///   (surface::ComputeSurfaceErrorMap, drawn by report/error_map_figure.h);
+/// - with panels: `panel-corrections.csv`, `panel-fits.csv`, `panel-map.svg`
+///   (report/panel_files.h).
 
 #include <filesystem>
 #include <optional>

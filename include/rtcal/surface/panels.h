@@ -124,7 +124,8 @@ struct RTCAL_EXPORT PanelLayout {
 /// first ≥ 0) and is cut into sectors_per_ring[k] equal sectors starting at `start_azimuth_rad`.
 /// Adjusters sit at fractional positions (radial, azimuthal) ∈ [0, 1]² of each sector (0, 0:
 /// inner radius and start azimuth); by default the four corners. Ids are "R<ring>S<sector>"
-/// (from 1) and "A1", "A2", … in the order of `adjuster_fractions`. Throws
+/// (from 1) and "A1", "A2", … in the order of `adjuster_fractions`, a position that repeats an
+/// earlier one of the panel left out (the inner corners of a sector at radius 0: 3 adjusters). Throws
 /// `InvalidArgumentError` for radii that do not ascend, a count that is not ≥ 1 per ring, or
 /// fractions outside [0, 1].
 RTCAL_EXPORT PanelLayout RingSectorLayout(const std::vector<double>& ring_radii_m,
@@ -234,6 +235,7 @@ struct PanelPoint {
 struct PanelAnalysis {
   Paraboloid reference;    ///< The surface the deviations are taken from.
   Paraboloid layout_axes;  ///< The frame of the layout, turned by `WithPanelAzimuth`.
+  PanelLayout layout;      ///< As given (outlines and adjusters for the pictures).
   PanelReference reference_kind = PanelReference::kBestFit;
   std::string layout_source;
   double thread_pitch_m = 0;
