@@ -661,7 +661,24 @@ void WriteConstructionAxes(YamlWriter& out, const surface::ConstructionAxes& axe
   out.EndMap();
 }
 
-void WriteSurface(YamlWriter& out, const ProjectSurface& s, const Project& project) {
+// The panels key refers to the layout file it was read from (a layout made in memory has none).
+void WritePanels(YamlWriter& out, const surface::PanelOptions& panels,
+                 const ProjectWriting& writing) {
+  if (panels.layout_source.empty()) {
+    throw InvalidArgumentError("surface panels",
+                               "a layout read from a file (layout_source) for the project to name",
+                               "a layout without a file");
+  }
+  out.Key("panels").BeginMap(Style::kFlow);
+  out.Key("layout").Value(writing.Relative(panels.layout_source));
+  out.Key("thread_pitch").Length(panels.thread_pitch_m, LengthUnit::kMillimetres);
+  out.Key("bending").Value(panels.bending);
+  out.Key("reference").Value(surface::PanelReferenceName(panels.reference));
+  out.EndMap();
+}
+
+void WriteSurface(YamlWriter& out, const ProjectSurface& s, const Project& project,
+                  const ProjectWriting& writing) {
   const auto& o = s.analysis;
   out.Key("surface").BeginMap();
   if (!s.exclude_points.empty()) out.Key("exclude_points").Strings(s.exclude_points);
@@ -705,6 +722,7 @@ void WriteSurface(YamlWriter& out, const ProjectSurface& s, const Project& proje
   out.Key("interval").Length(s.error_map_interval_m, LengthUnit::kMillimetres);
   out.Key("axes").Value(s.error_map_on_construction_axes ? "construction" : "best_fit");
   out.EndMap();
+  if (o.panels) WritePanels(out, *o.panels, writing);
   out.EndMap();
 }
 
@@ -747,7 +765,7 @@ void WriteProject(const Project& project, const fs::path& project_file) {
   if (!project.control.empty()) WriteControlSection(out, project, writing);
   if (!project.distances.empty()) WriteDistances(out, project.distances);
   WriteAdjustment(out, project.adjustment);
-  if (project.surface) WriteSurface(out, *project.surface, project);
+  if (project.surface) WriteSurface(out, *project.surface, project, writing);
   WriteOutput(out, project, writing);
   out.EndMap();
   const std::string yaml = out.str();

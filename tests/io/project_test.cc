@@ -12,6 +12,7 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/geo/site_frame.h"
+#include "rtcal/io/panel_layout.h"
 #include "rtcal/io/text_table.h"
 
 namespace rtcal::io {
@@ -473,6 +474,32 @@ TEST_F(ProjectSectionTest, Surface) {
   Project without = Sample(false);
   without.surface.reset();
   EXPECT_FALSE(RoundTrip(without).surface.has_value());
+}
+
+TEST_F(ProjectSectionTest, SurfacePanelsReferToTheirLayoutFile) {
+  fs::create_directories(dir_ / "layouts");
+  const fs::path layout = dir_ / "layouts" / "dish.yaml";
+  std::ofstream(layout) << "rtcal_panels: 1\nframe: dish\nunit: m\nrings: {radii: [0, 1, 2], "
+                           "sectors: [3, 6]}\n";
+  Project p = Sample(false);
+  surface::PanelOptions panels;
+  panels.layout = ReadPanelLayout(layout);
+  panels.layout_source = layout.string();
+  panels.thread_pitch_m = 1.25e-3;
+  panels.bending = true;
+  panels.reference = surface::PanelReference::kDesign;
+  p.surface->analysis.panels = panels;
+  const Project b = RoundTrip(p);
+  ASSERT_TRUE(b.surface->analysis.panels.has_value());
+  const surface::PanelOptions& read = *b.surface->analysis.panels;
+  EXPECT_EQ(read.layout.panels.size(), 9u);
+  EXPECT_EQ(fs::weakly_canonical(read.layout_source), fs::weakly_canonical(layout));
+  EXPECT_DOUBLE_EQ(read.thread_pitch_m, 1.25e-3);
+  EXPECT_TRUE(read.bending);
+  EXPECT_EQ(read.reference, surface::PanelReference::kDesign);
+  // A layout made in memory has no file for the project to name.
+  p.surface->analysis.panels->layout_source.clear();
+  EXPECT_THROW(WriteProject(p, dir_ / "project.yaml"), InvalidArgumentError);
 }
 
 TEST_F(ProjectSectionTest, Output) {
