@@ -36,6 +36,8 @@
 /// focal_zones: 4
 /// ruze_frequencies: {values: [1.4, 5, 10], unit: GHz}   # GHz or Hz
 /// error_map: {interval: {value: 10, unit: mm}, axes: construction}  # construction | best_fit
+/// panels: {layout: panels.yaml, thread_pitch: {value: 1, unit: mm}, bending: false,
+///          reference: best_fit}     # panel settings (docs/panels.md); layout relative to here
 /// output:
 ///   directory: results                  # relative to this file; --output overrides
 ///   unit: mm                            # of the CSV and the error-map labels

@@ -13,6 +13,7 @@
 /// | `residuals.csv` | every image residual (x, y in mm, v in µm, w), one row per image point |
 /// | `residuals.svg` | image residual vectors per image, magnified, and the histogram of w; at most 12 images (the largest RMS w) and, past 500 points in one, cell means and the flagged residuals |
 /// | `error-map.svg`, `error-map.png`, `deviations.csv` | the surface error map (surface stage only) |
+/// | `panel-corrections.csv`, `panel-fits.csv`, `panel-map.svg` | adjuster settings, panel fits and their map, when the surface section has `panels` (rtcal/report/panel_files.h, docs/panels.md) |
 /// | `cameras/<camera id>.yaml` | each self-calibrated camera's adjusted calibration, an rtcal-camera file (rtcal/camera/camera_calibration.h): the project's camera file with the adjusted model, status calibrated for the interior orientation and the distortion where a parameter of theirs was free; the id made a safe file name |
 /// | `points.ply`, `cameras.ply` | export `ply` (default): points and projection centres with σ and covariance as PLY vertex properties, metres |
 /// | `points-vstars-<unit>.txt` | export `vstars` (default): `label X Y Z σX σY σZ` per line, output unit |
