@@ -17,7 +17,10 @@ using surface::PanelAnalysis;
 using surface::PanelFit;
 
 constexpr double kMm = 1e3;  // millimetres per metre
-constexpr int kDigits = 6;   // significant digits of the CSV numbers: read by people
+
+// Fixed decimals, for people with a spanner: positions to 0.01 mm, corrections and parameters to
+// 0.1 µm, turns to 0.0001 (never "-0").
+TableCell Decimals(double value, int decimals) { return TableCell(FixedLabel(value, decimals)); }
 
 std::vector<std::string> Comments(const PanelAnalysis& a) {
   std::vector<std::string> out = {
@@ -51,11 +54,9 @@ std::string PanelCorrectionsCsv(const PanelAnalysis& a) {
       ',', Comments(a));
   for (const PanelFit& fit : a.panels) {
     for (const surface::AdjusterSetting& s : fit.adjusters) {
-      table.Row({fit.panel_id, s.id, TableCell::Digits(s.position_m.x() * kMm, kDigits),
-                 TableCell::Digits(s.position_m.y() * kMm, kDigits),
-                 TableCell::Digits(s.correction_m * kMm, kDigits),
-                 TableCell::Digits(s.sigma_m * kMm, kDigits), TableCell::Digits(s.turns, kDigits),
-                 TableCell::Digits(s.sigma_turns, kDigits)});
+      table.Row({fit.panel_id, s.id, Decimals(s.position_m.x() * kMm, 2),
+                 Decimals(s.position_m.y() * kMm, 2), Decimals(s.correction_m * kMm, 4),
+                 Decimals(s.sigma_m * kMm, 4), Decimals(s.turns, 4), Decimals(s.sigma_turns, 4)});
     }
   }
   return table.text();
@@ -72,24 +73,28 @@ std::string PanelFitsCsv(const PanelAnalysis& a) {
     columns.push_back(std::string("sigma_") + names[j]);
   }
   columns.insert(columns.end(), {"sigma0", "sigma0_source", "rms_residual_mm", "reason"});
-  io::TableWriter table(columns, ',', Comments(a));
+  std::vector<std::string> comments = Comments(a);
+  comments.push_back(
+      "piston in mm, tilts in mm/m (= mrad), bending in mm/m²; sigma0: the panel's own estimate, "
+      "the variance factor's root with covariances (1 expected), else in mm; sigma0_source: what "
+      "its covariance is scaled by (a_priori, pooled, panel)");
+  io::TableWriter table(columns, ',', comments);
   for (const PanelFit& fit : a.panels) {
     std::vector<TableCell> row = {fit.panel_id,
                                   fit.determined ? "true" : "false",
                                   fmt::format("{}", fit.points),
                                   fmt::format("{}", fit.redundancy),
-                                  TableCell::Digits(fit.centre_m.x() * kMm, kDigits),
-                                  TableCell::Digits(fit.centre_m.y() * kMm, kDigits)};
+                                  Decimals(fit.centre_m.x() * kMm, 2),
+                                  Decimals(fit.centre_m.y() * kMm, 2)};
     for (int j = 0; j < parameters; ++j) {
-      row.push_back(fit.determined ? TableCell::Digits(fit.parameters(j) * kMm, kDigits)
-                                   : TableCell(""));
-      row.push_back(fit.determined ? TableCell::Digits(fit.standard_errors[j] * kMm, kDigits)
-                                   : TableCell(""));
+      row.push_back(fit.determined ? Decimals(fit.parameters(j) * kMm, 4) : TableCell(""));
+      row.push_back(fit.determined ? Decimals(fit.standard_errors[j] * kMm, 4) : TableCell(""));
     }
-    row.push_back(fit.determined ? TableCell::Digits(fit.sigma0, kDigits) : TableCell(""));
+    // The panel's own σ0: the variance factor's root with covariances, else in mm.
+    const double sigma0 = a.weighted_by_covariances ? fit.sigma0 : fit.sigma0 * kMm;
+    row.push_back(fit.determined ? Decimals(sigma0, 4) : TableCell(""));
     row.push_back(fit.determined ? surface::Sigma0SourceName(fit.sigma0_source) : "");
-    row.push_back(fit.determined ? TableCell::Digits(fit.rms_residual_m * kMm, kDigits)
-                                 : TableCell(""));
+    row.push_back(fit.determined ? Decimals(fit.rms_residual_m * kMm, 4) : TableCell(""));
     row.push_back(fit.undetermined_reason);
     table.Row(row);
   }

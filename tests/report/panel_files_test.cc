@@ -60,13 +60,12 @@ TEST(PanelCorrectionsCsv, StatesItsConventionsAndReadsBack) {
       const io::TextTable::Row& r = table.rows[row++];
       EXPECT_EQ(table.Text(r, panel), fit.panel_id);
       EXPECT_EQ(table.Text(r, adjuster), s.id);
-      // Six significant digits.
-      EXPECT_NEAR(table.Number(r, x), s.position_m.x() * 1e3, 1e-5 * 6000);
-      EXPECT_NEAR(table.Number(r, correction), s.correction_m * 1e3,
-                  1e-5 * std::abs(s.correction_m * 1e3));
-      EXPECT_NEAR(table.Number(r, sigma), s.sigma_m * 1e3, 1e-5 * s.sigma_m * 1e3);
-      EXPECT_NEAR(table.Number(r, turns), s.correction_m / 1.5e-3, 1e-5 * std::abs(s.turns));
-      EXPECT_NEAR(table.Number(r, sigma_turns), s.sigma_m / 1.5e-3, 1e-5 * s.sigma_turns);
+      // Positions to 0.01 mm, the rest to 4 decimals (half a unit of the last).
+      EXPECT_NEAR(table.Number(r, x), s.position_m.x() * 1e3, 0.005);
+      EXPECT_NEAR(table.Number(r, correction), s.correction_m * 1e3, 0.5e-4);
+      EXPECT_NEAR(table.Number(r, sigma), s.sigma_m * 1e3, 0.5e-4);
+      EXPECT_NEAR(table.Number(r, turns), s.correction_m / 1.5e-3, 0.5e-4);
+      EXPECT_NEAR(table.Number(r, sigma_turns), s.sigma_m / 1.5e-3, 0.5e-4);
     }
   }
 }
@@ -82,8 +81,7 @@ TEST(PanelFitsCsv, OneRowPerPanelWithTheReasonForAnUndeterminedOne) {
   EXPECT_FALSE(table.HasValue(table.rows[0], piston));
   EXPECT_EQ(table.Text(table.rows[5], determined), "true");
   EXPECT_EQ(table.Number(table.rows[5], points), 20);
-  EXPECT_NEAR(table.Number(table.rows[5], piston), a.panels[5].parameters(0) * 1e3,
-              1e-5 * std::abs(a.panels[5].parameters(0) * 1e3));
+  EXPECT_NEAR(table.Number(table.rows[5], piston), a.panels[5].parameters(0) * 1e3, 0.5e-4);
   EXPECT_EQ(table.Find("bending_mm_per_m2"), -1);  // not fitted
   EXPECT_EQ(table.Text(table.rows[5], table.Require("sigma0_source", "")), "a_priori");
 }
