@@ -30,7 +30,8 @@ void ExpectNoNumericNulls(const json& j, const std::string& where, int* nulls) {
     ADD_FAILURE() << "null at " << where;
   } else if (j.is_object()) {
     for (const auto& [key, value] : j.items()) {
-      const bool optional = key == "focal_length_m" || key == "centre_m" || key == "failure";
+      const bool optional =
+          key == "focal_length_m" || key == "centre_m" || key == "failure" || key == "panels";
       if (!(optional && value.is_null())) ExpectNoNumericNulls(value, where + "." + key, nulls);
     }
   } else if (j.is_array()) {
@@ -94,6 +95,37 @@ TEST(SurfaceResults, BundledJobWritesEveryOutputWithTheAnalysisValues) {
   }
   EXPECT_TRUE(unit_in_header);
   EXPECT_EQ(rows - 1, static_cast<int>(points.size()));
+  fs::remove_all(dir);
+}
+
+TEST(SurfaceResults, APanelAnalysisAddsItsFilesAndItsJson) {
+  SurfaceJob job = ReadSurfaceJob(kBundled);
+  const PointsTable table = ReadPointsTable(job.points_file, job.points_options);
+  const MeasuredPoints points = ToRightHandedMetres(table);
+  job.analysis.construction_axes.given.vertex_m =
+      ToRightHandedMetres(*job.given_vertex_in_file, table.unit, job.points_options);
+  surface::PanelOptions panels;
+  panels.layout = surface::RingSectorLayout({0, 3.05, 6.1}, {4, 8});  // the 40-ft aperture
+  panels.thread_pitch_m = 1.5e-3;
+  job.analysis.panels = panels;
+  const surface::SurfaceAnalysis analysis = surface::AnalyseSurface(points, job.analysis);
+  ASSERT_TRUE(analysis.panels);
+  const fs::path dir = fs::temp_directory_path() / "rtcal_surface_results_panels_test";
+  fs::remove_all(dir);
+  const auto written = report::WriteSurfaceResults(dir, job, points, analysis, std::nullopt);
+  ASSERT_EQ(written.size(), 7u);
+  EXPECT_EQ(written[4].filename(), "panel-corrections.csv");
+  EXPECT_EQ(written[6].filename(), "panel-map.svg");
+  std::ifstream in(dir / "surface.json");
+  const json doc = json::parse(in);
+  const json& p = doc["panels"];
+  ASSERT_EQ(p["panels"].size(), 12u);
+  EXPECT_EQ(p["reference"], "best_fit");
+  EXPECT_DOUBLE_EQ(p["predicted"]["rms_normal_m"].get<double>(),
+                   analysis.panels->predicted.rms_normal_m);
+  int nulls = 0;
+  ExpectNoNumericNulls(p, "panels", &nulls);
+  EXPECT_EQ(nulls, 0);
   fs::remove_all(dir);
 }
 
