@@ -42,12 +42,22 @@ void ExpectNoNumericNulls(const json& j, const std::string& where, int* nulls) {
   }
 }
 
-TEST(SurfaceResults, BundledJobWritesEveryOutputWithTheAnalysisValues) {
+// The bundled job, its points in metres (right-handed) and its construction vertex with them.
+struct Bundled {
+  Bundled() {
+    job.analysis.construction_axes.given.vertex_m =
+        ToRightHandedMetres(*job.given_vertex_in_file, table.unit, job.points_options);
+  }
   SurfaceJob job = ReadSurfaceJob(kBundled);
-  const PointsTable table = ReadPointsTable(job.points_file, job.points_options);
-  const MeasuredPoints points = ToRightHandedMetres(table);
-  job.analysis.construction_axes.given.vertex_m =
-      ToRightHandedMetres(*job.given_vertex_in_file, table.unit, job.points_options);
+  PointsTable table = ReadPointsTable(job.points_file, job.points_options);
+  MeasuredPoints points = ToRightHandedMetres(table);
+};
+
+TEST(SurfaceResults, BundledJobWritesEveryOutputWithTheAnalysisValues) {
+  Bundled bundled;
+  SurfaceJob& job = bundled.job;
+  const PointsTable& table = bundled.table;
+  const MeasuredPoints& points = bundled.points;
   const surface::SurfaceAnalysis analysis = surface::AnalyseSurface(points, job.analysis);
   const PaperModeResult paper = RunPaperMode(table);
 
@@ -99,11 +109,9 @@ TEST(SurfaceResults, BundledJobWritesEveryOutputWithTheAnalysisValues) {
 }
 
 TEST(SurfaceResults, APanelAnalysisAddsItsFilesAndItsJson) {
-  SurfaceJob job = ReadSurfaceJob(kBundled);
-  const PointsTable table = ReadPointsTable(job.points_file, job.points_options);
-  const MeasuredPoints points = ToRightHandedMetres(table);
-  job.analysis.construction_axes.given.vertex_m =
-      ToRightHandedMetres(*job.given_vertex_in_file, table.unit, job.points_options);
+  Bundled bundled;
+  SurfaceJob& job = bundled.job;
+  const MeasuredPoints& points = bundled.points;
   surface::PanelOptions panels;
   panels.layout = surface::RingSectorLayout({0, 3.05, 6.1}, {4, 8});  // the 40-ft aperture
   panels.thread_pitch_m = 1.5e-3;
