@@ -80,9 +80,8 @@ rtcal_module(image_codecs
 # --- Computation ---------------------------------------------------------------------------------
 rtcal_module(surface
   SOURCES analysis.cc data_snooping.cc elevation_series.cc error_map.cc feed.cc iso_lines.cc
-          paper_quadric.cc paraboloid.cc quadric.cc quadric_fit.cc least_squares.cc
-          surface_analysis.cc surface_error_map.cc
-          thin_plate_spline.cc
+          panels.cc paper_quadric.cc paraboloid.cc quadric.cc quadric_fit.cc least_squares.cc
+          surface_analysis.cc surface_error_map.cc thin_plate_spline.cc
   DEPENDS core
   LIBS Ceres::ceres)
 # orient: the Ceres and OpenCV code sits in the four solver translation units; least_squares.h
@@ -110,10 +109,10 @@ rtcal_module(targets
 # io, the formats of the main job (project files, surface jobs and results, BAL problems as
 # networks): they are made of the upper modules' types, so they sit above them.
 rtcal_module(io_formats DIR io
-  HEADERS bal_network.h colmap_project.h elevation_series_file.h project.h surface_fields.h
-          surface_job.h surface_results.h
-  SOURCES bal_network.cc colmap_project.cc elevation_series_file.cc project.cc project_tables.cc
-          surface_fields.cc surface_job.cc surface_results.cc
+  HEADERS bal_network.h colmap_project.h elevation_series_file.h panel_layout.h project.h
+          surface_fields.h surface_job.h surface_results.h
+  SOURCES bal_network.cc colmap_project.cc elevation_series_file.cc panel_json.cc panel_layout.cc
+          project.cc project_tables.cc surface_fields.cc surface_job.cc surface_results.cc
   DEPENDS geo surface adjust targets
   LIBS nlohmann_json::nlohmann_json)
 rtcal_module(pipeline
@@ -126,8 +125,8 @@ rtcal_module(report_figures DIR report
   DEPENDS report surface image_codecs
   LIBS opencv_core opencv_imgproc)
 rtcal_module(report_surface DIR report
-  HEADERS surface_report.h
-  SOURCES surface_report.cc
+  HEADERS panel_files.h surface_report.h
+  SOURCES panel_files.cc panel_section.cc surface_report.cc
   DEPENDS report_figures io_formats)
 rtcal_module(report_project DIR report
   HEADERS project_report.h

@@ -12,8 +12,10 @@
 #include "rtcal/core/error.h"
 #include "rtcal/core/version.h"
 #include "rtcal/report/error_map_figure.h"
+#include "rtcal/report/panel_files.h"
 #include "rtcal/surface/error_map.h"
 
+#include "panel_section.h"
 #include "text_format.h"
 
 namespace rtcal::report {
@@ -439,6 +441,10 @@ SurfaceReport MakeSurfaceReport(const SurfaceReportInput& in) {
              svg_of("error-map-refocused.svg")}});
   out.sections.push_back(maps);
   out.sections.push_back(PointSection(in, u));
+  if (const auto& panels = in.analysis.panels) {
+    for (OutputFile& file : PanelFiles(*panels, in.name)) out.files.push_back(std::move(file));
+    out.sections.push_back(detail::PanelSection(*panels, in.name));
+  }
   return out;
 }
 

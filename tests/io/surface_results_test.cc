@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -34,7 +35,7 @@ void ExpectNoNumericNulls(const json& j, const std::string& where, int* nulls) {
       // without a published value.
       const bool optional = key == "focal_length_m" || key == "centre_m" || key == "failure" ||
                             key == "gain_factor" || key == "aperture_efficiency" ||
-                            key == "vs_published";
+                            key == "vs_published" || key == "panels";
       if (!(optional && value.is_null())) ExpectNoNumericNulls(value, where + "." + key, nulls);
     }
   } else if (j.is_array()) {
@@ -45,12 +46,22 @@ void ExpectNoNumericNulls(const json& j, const std::string& where, int* nulls) {
   }
 }
 
-TEST(SurfaceResults, BundledJobWritesEveryOutputWithTheAnalysisValues) {
+// The bundled job, its points in metres (right-handed) and its construction vertex with them.
+struct Bundled {
+  Bundled() {
+    job.analysis.construction_axes.given.vertex_m =
+        ToRightHandedMetres(*job.given_vertex_in_file, table.unit, job.points_options);
+  }
   SurfaceJob job = ReadSurfaceJob(kBundled);
-  const PointsTable table = ReadPointsTable(job.points_file, job.points_options);
-  const MeasuredPoints points = ToRightHandedMetres(table);
-  job.analysis.construction_axes.given.vertex_m =
-      ToRightHandedMetres(*job.given_vertex_in_file, table.unit, job.points_options);
+  PointsTable table = ReadPointsTable(job.points_file, job.points_options);
+  MeasuredPoints points = ToRightHandedMetres(table);
+};
+
+TEST(SurfaceResults, BundledJobWritesEveryOutputWithTheAnalysisValues) {
+  Bundled bundled;
+  SurfaceJob& job = bundled.job;
+  const PointsTable& table = bundled.table;
+  const MeasuredPoints& points = bundled.points;
   const surface::SurfaceAnalysis analysis = surface::AnalyseSurface(points, job.analysis);
   const PaperModeResult paper = RunPaperMode(table);
 
@@ -99,6 +110,39 @@ TEST(SurfaceResults, BundledJobWritesEveryOutputWithTheAnalysisValues) {
   }
   EXPECT_TRUE(unit_in_header);
   EXPECT_EQ(rows - 1, static_cast<int>(points.size()));
+  fs::remove_all(dir);
+}
+
+TEST(SurfaceResults, APanelAnalysisAddsItsFilesAndItsJson) {
+  Bundled bundled;
+  SurfaceJob& job = bundled.job;
+  const MeasuredPoints& points = bundled.points;
+  surface::PanelOptions panels;
+  panels.layout = surface::RingSectorLayout({0, 3.05, 6.1}, {4, 8});  // the 40-ft aperture
+  panels.thread_pitch_m = 1.5e-3;
+  job.analysis.panels = panels;
+  const surface::SurfaceAnalysis analysis = surface::AnalyseSurface(points, job.analysis);
+  ASSERT_TRUE(analysis.panels);
+  const fs::path dir = fs::temp_directory_path() / "rtcal_surface_results_panels_test";
+  fs::remove_all(dir);
+  const auto written = report::WriteSurfaceResults(dir, job, points, analysis, std::nullopt);
+  // The 8 files of a job without panels and the panels' 3, after the maps.
+  ASSERT_EQ(written.size(), 11u);
+  EXPECT_EQ(written[6].filename(), "panel-corrections.csv");
+  EXPECT_EQ(written[8].filename(), "panel-map.svg");
+  std::ifstream md(dir / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("### Panels and adjusters"), std::string::npos);
+  std::ifstream in(dir / "surface.json");
+  const json doc = json::parse(in);
+  const json& p = doc["panels"];
+  ASSERT_EQ(p["panels"].size(), 12u);
+  EXPECT_EQ(p["reference"], "best_fit");
+  EXPECT_DOUBLE_EQ(p["predicted"]["rms_normal_m"].get<double>(),
+                   analysis.panels->predicted.rms_normal_m);
+  int nulls = 0;
+  ExpectNoNumericNulls(p, "panels", &nulls);
+  EXPECT_EQ(nulls, 0);
   fs::remove_all(dir);
 }
 

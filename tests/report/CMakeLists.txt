@@ -7,3 +7,5 @@ target_include_directories(test_report_error_map_figure PRIVATE "${CMAKE_CURRENT
 rtcal_add_gtest(report elevation_report SOURCES elevation_report_test.cc
   LIBS nlohmann_json::nlohmann_json fmt::fmt)
 target_include_directories(test_report_elevation_report PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../surface")
+rtcal_add_gtest(report panel_files SOURCES panel_files_test.cc)
+target_include_directories(test_report_panel_files PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../surface")

@@ -10,12 +10,15 @@
 ///   the best-fit paraboloid, its σ, the best fit's test value and whether it was set aside;
 /// - `error-map.svg`, `.png` — the axial deviations from the design (surface::ComputeSurfaceErrorMap);
 /// - `error-map-refocused.svg`, `.png` — the normal deviations from the best-fit paraboloid
-///   (surface::ComputeRefocusedErrorMap).
+///   (surface::ComputeRefocusedErrorMap);
+/// - with panels: `panel-corrections.csv`, `panel-fits.csv`, `panel-map.svg`
+///   (report/panel_files.h).
 ///
 /// Sections: "Reflector surface" with the focal length against the design and a published value,
 /// what to do with the feed, the RMS of the refocused surface and of the design on both axes,
 /// Ruze's gain and aperture efficiency where the formula holds, the fit's σ0 said for what it is,
-/// every warning of the analysis, both maps and the per-point table.
+/// every warning of the analysis, both maps and the per-point table; "Panels and adjusters"
+/// when the analysis has panels.
 ///
 /// `rtcal_ba surface` writes, in one directory: `surface.json` (schema `rtcal.surface/1`,
 /// io::SurfaceResultsJson, docs/surface-results.md), `report.md`, `report.html` and the files

@@ -15,6 +15,7 @@
 #include "rtcal/export.h"
 #include "rtcal/surface/analysis.h"
 #include "rtcal/surface/feed.h"
+#include "rtcal/surface/panels.h"
 #include "rtcal/surface/paraboloid.h"
 #include "rtcal/surface/quadric_fit.h"
 
@@ -54,6 +55,8 @@ struct SurfaceAnalysisOptions {
   std::optional<PublishedFocalLength> published_focal_length;
   /// Significance of the focal-length consistency verdicts (two-sided normal test).
   double comparison_alpha = 0.05;
+  /// Panel settings (surface/panels.h), after the best fit, its blunders left out.
+  std::optional<PanelOptions> panels;
 };
 
 /// Ruze (1966) at one frequency, from the half-path RMS ε of the refocused surface (the deviations
@@ -116,6 +119,7 @@ struct SurfaceAnalysis {
   /// Every warning of the analysis' stages, each saying which ("best fit: vertex_x and tilt_y are
   /// correlated …"), for the report and the summary on stdout.
   std::vector<std::string> warnings;
+  std::optional<PanelAnalysis> panels;  ///< When `options.panels` asks for them.
   /// The progress callback asked to stop: the fits hold the round they reached (their own
   /// `cancelled` says which), and the general quadric is not fitted after a cancelled best fit.
   bool cancelled = false;
