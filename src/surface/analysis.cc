@@ -58,15 +58,9 @@ Paraboloid AxesFromRim(const MeasuredPoints& points, const std::vector<std::stri
   Eigen::Matrix3d frame = plane.frame;
   // The axis points from the dish's interior points towards the rim plane (the open side).
   if (frame.col(2).dot(centroid - centroid_all) < 0) frame.col(2) = -frame.col(2);
-  // The plane fit's x and y are the rim's principal directions, an azimuth of no meaning: turn
-  // them about the axis so that x is the data frame's x laid into the plane (y's when the axis
-  // lies nearly along x), so that the design axes' x and y read like the site's.
-  const Eigen::Vector3d axis = frame.col(2).normalized();
-  Eigen::Vector3d x = Eigen::Vector3d::UnitX() - axis.x() * axis;
-  if (x.norm() < 0.1) x = Eigen::Vector3d::UnitY() - axis.y() * axis;
-  frame.col(0) = x.normalized();
-  frame.col(1) = axis.cross(frame.col(0));
-  frame.col(2) = axis;
+  if (frame.determinant() < 0) frame.col(1) = -frame.col(1);
+  // The plane fit's x and y are the rim's principal directions, an azimuth of no meaning.
+  frame = WithDataAzimuth(Paraboloid{Eigen::Vector3d::Zero(), frame, 1.0}).data_from_dish;
 
   // Circle x² + y² + a x + b y + c = 0 through the rim points in the plane (linear least squares).
   Eigen::MatrixXd design(rim.size(), 3);

@@ -257,15 +257,7 @@ int CoefficientsOf(ElevationModel model) {
 }
 
 Paraboloid ReferenceAxesOf(const Paraboloid& reference_fit) {
-  const Eigen::Vector3d z = reference_fit.Axis().normalized();
-  Eigen::Vector3d x = Eigen::Vector3d::UnitX() - z.x() * z;
-  if (x.norm() < 1e-3) x = Eigen::Vector3d::UnitY() - z.y() * z;
-  x.normalize();
-  Paraboloid axes = reference_fit;
-  axes.data_from_dish.col(0) = x;
-  axes.data_from_dish.col(1) = z.cross(x);
-  axes.data_from_dish.col(2) = z;
-  return axes;
+  return WithDataAzimuth(reference_fit);
 }
 
 SeriesVector ParametersInAxes(const Paraboloid& paraboloid, const Paraboloid& reference_axes) {

@@ -418,17 +418,6 @@ void RuzeOf(double frequency_hz, double rms_half_path_m, bool& valid, double& ga
 
 }  // namespace
 
-Paraboloid WithPanelAzimuth(const Paraboloid& reference) {
-  const Eigen::Vector3d z = reference.Axis().normalized();
-  Eigen::Vector3d x = Eigen::Vector3d::UnitX() - z.x() * z;
-  if (x.norm() < 0.1) x = Eigen::Vector3d::UnitY() - z.y() * z;  // axis near the data's x
-  Paraboloid out = reference;
-  out.data_from_dish.col(0) = x.normalized();
-  out.data_from_dish.col(1) = z.cross(out.data_from_dish.col(0));
-  out.data_from_dish.col(2) = z;
-  return out;
-}
-
 PanelAnalysis AnalysePanels(const MeasuredPoints& points, const Paraboloid& reference,
                             const Paraboloid& layout_axes, const PanelOptions& options,
                             const std::set<std::string>& exclude,
@@ -445,7 +434,7 @@ PanelAnalysis AnalysePanels(const MeasuredPoints& points, const Paraboloid& refe
   }
   PanelAnalysis out;
   out.reference = reference;
-  out.layout_axes = WithPanelAzimuth(layout_axes);
+  out.layout_axes = WithDataAzimuth(layout_axes);
   out.layout = options.layout;
   out.reference_kind = options.reference;
   out.layout_source = options.layout_source;

@@ -88,6 +88,17 @@ Paraboloid ToParaboloid(const Paraboloid& start, const Round& round) {
 
 }  // namespace
 
+Paraboloid WithDataAzimuth(const Paraboloid& paraboloid) {
+  const Eigen::Vector3d z = paraboloid.Axis().normalized();
+  Eigen::Vector3d x = Eigen::Vector3d::UnitX() - z.x() * z;
+  if (x.norm() < 0.1) x = Eigen::Vector3d::UnitY() - z.y() * z;
+  Paraboloid out = paraboloid;
+  out.data_from_dish.col(0) = x.normalized();
+  out.data_from_dish.col(1) = z.cross(out.data_from_dish.col(0));
+  out.data_from_dish.col(2) = z;
+  return out;
+}
+
 double IlluminationTaper::Amplitude(double radius_m, double aperture_radius_m_resolved) const {
   if (IsUniform()) return 1.0;
   const double pedestal = std::pow(10.0, -edge_taper_db / 20.0);
@@ -339,7 +350,16 @@ ParaboloidFit FitParaboloid(const MeasuredPoints& points, const ParaboloidFitOpt
   fit.weighted_by_point_covariances = problem.Weighted();
   Eigen::Matrix<double, 6, 6> solver_covariance = Eigen::Matrix<double, 6, 6>::Zero();
   solver_covariance(columns, columns) = fit.sigma0 * fit.sigma0 * outcome.state.cofactor;
-  const Eigen::Matrix<double, 6, 6> to_dish = problem.ToDishFrame();
+  // Into the dish frame of the result, turned about its axis to the data's azimuth: the vertex
+  // displacements and the tilt rotation vector (x, y) turn by the same rotation about z.
+  fit.paraboloid = WithDataAzimuth(fit.paraboloid);
+  const Eigen::Matrix3d turn =
+      fit.paraboloid.data_from_dish.transpose() * problem.Current().data_from_dish;
+  Eigen::Matrix<double, 6, 6> to_dish = problem.ToDishFrame();
+  Eigen::Matrix<double, 6, 6> azimuth = Eigen::Matrix<double, 6, 6>::Identity();
+  azimuth.topLeftCorner<3, 3>() = turn;
+  azimuth.block<2, 2>(kTiltX, kTiltX) = turn.topLeftCorner<2, 2>();
+  to_dish = azimuth * to_dish;
   fit.covariance = to_dish * solver_covariance * to_dish.transpose();
   AssignLarge(fit.points, points.size());
   ParallelFor(problem.Threads(), points.size(), [&](int, std::size_t begin, std::size_t end) {

@@ -47,7 +47,7 @@ inline PanelDish MakePanelDish(std::mt19937& rng, int per_panel = 30, double ben
   PanelDish out;
   out.dish.vertex_m = Eigen::Vector3d(0.3, -0.2, 1.5);
   // Tilted about x only: the truth's dish x is then the data's x projected onto the aperture,
-  // the azimuth the panel frame takes (WithPanelAzimuth).
+  // the azimuth the panel frame takes (WithDataAzimuth).
   out.dish.tilt_x_rad = 0.02;
   out.dish.noise_m = 0.1e-3;
   out.layout = surface::RingSectorLayout({0.0, 2.0, 4.0, 6.0}, {8, 16, 24});

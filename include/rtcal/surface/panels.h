@@ -8,7 +8,7 @@
 /// axes (`Paraboloid::ToDish`: origin at the vertex, +z along the axis towards the focus,
 /// right-handed), metres; azimuth is measured from the dish x axis towards y, radians. A paraboloid
 /// of revolution does not fix its frame's rotation about the axis, so the panels' frame fixes it
-/// (`WithPanelAzimuth`): its x axis is the data frame's x axis projected onto the aperture plane.
+/// (`WithDataAzimuth`): its x axis is the data frame's x axis projected onto the aperture plane.
 /// Points are assigned to panels by their (x, y) in that frame. The layout axes are the structure's
 /// own: in a surface analysis the construction axes (A) where it has them, else the reference. The
 /// best-fit paraboloid's lateral vertex is weakly determined (it trades against the axis tilts: a
@@ -234,7 +234,7 @@ struct PanelPoint {
 
 struct PanelAnalysis {
   Paraboloid reference;    ///< The surface the deviations are taken from.
-  Paraboloid layout_axes;  ///< The frame of the layout, turned by `WithPanelAzimuth`.
+  Paraboloid layout_axes;  ///< The frame of the layout, turned by `WithDataAzimuth`.
   PanelLayout layout;      ///< As given (outlines and adjusters for the pictures).
   PanelReference reference_kind = PanelReference::kBestFit;
   std::string layout_source;
@@ -264,7 +264,7 @@ struct PanelAnalysis {
 };
 
 /// Fits every panel of `options.layout` (given in the dish frame of `layout_axes`, turned by
-/// `WithPanelAzimuth`) to the points' normal deviations from `reference`, leaving out the ids in
+/// `WithDataAzimuth`) to the points' normal deviations from `reference`, leaving out the ids in
 /// `exclude` (e.g. the best fit's blunders), and gives the settings, the predicted RMS and Ruze at
 /// `ruze_frequencies_hz`. Panels with fewer than parameters + 1 points, or whose points do not
 /// determine the tilts (collinear) or the bending, are reported as undetermined, never as NaN.

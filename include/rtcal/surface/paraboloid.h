@@ -53,6 +53,13 @@ struct RTCAL_EXPORT Paraboloid {
   }
 };
 
+/// `paraboloid` turned about its own axis so that its dish x is the data frame's x laid into the
+/// aperture plane (the data frame's y when the axis lies within about 6° of x), y completing a
+/// right-handed frame. A paraboloid of revolution does not fix that azimuth; this rule gives every
+/// frame derived from the points (best fit, rim axes, panel layouts, series references) the
+/// site's x and y, so that their maps and lateral figures read alike.
+RTCAL_EXPORT Paraboloid WithDataAzimuth(const Paraboloid& paraboloid);
+
 /// Signed deviations of one point from a paraboloid, metres (positive towards the focus).
 struct SurfaceDeviation {
   double axial_m = 0;
