@@ -61,6 +61,12 @@ Curve Sample(const std::function<std::pair<double, double>(double)>& value_and_s
 }
 
 // The curve as a ±1σ band and a line over it.
+/// The legend's name of a parameter: "vertex z" without the "(axial)" the axis label gives.
+std::string ShortLabel(const Shown& s) {
+  const std::string label = s.label;
+  return label.substr(0, label.find(" ("));
+}
+
 void AddCurve(Plot& plot, const Curve& c, const std::string& colour, const std::string& label) {
   Series band;
   band.kind = Series::Kind::kBand;
@@ -125,9 +131,10 @@ Plot ParameterPanel(const ElevationSeries& series, const std::vector<Shown>& sho
                              s.scale * p.StandardError(s.parameter)};
           }),
           colour,
-          fmt::format("{} family ({})", s.label, surface::ElevationModelName(series.family.model)));
+          // The model's name is in the subtitle; the legend's room is narrow.
+          fmt::format("{}: family", ShortLabel(s)));
     }
-    AddSurveys(plot, series, colour, std::string(s.label) + " ±1σ", [&](const SurveyResult& r) {
+    AddSurveys(plot, series, colour, ShortLabel(s) + ": ±1σ", [&](const SurveyResult& r) {
       return std::pair{s.scale * r.parameters.values[s.parameter] - offset,
                        s.scale * r.parameters.StandardError(s.parameter)};
     });
