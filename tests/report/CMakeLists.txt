@@ -9,3 +9,5 @@ rtcal_add_gtest(report elevation_report SOURCES elevation_report_test.cc
 target_include_directories(test_report_elevation_report PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../surface")
 rtcal_add_gtest(report panel_files SOURCES panel_files_test.cc)
 target_include_directories(test_report_panel_files PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../surface")
+rtcal_add_gtest(report surface_report SOURCES surface_report_test.cc LIBS fmt::fmt)
+target_include_directories(test_report_surface_report PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../surface")

@@ -21,6 +21,7 @@
 #include "rtcal/camera/camera_calibration.h"
 #include "rtcal/camera/omega_phi_kappa.h"
 #include "rtcal/core/error.h"
+#include "rtcal/report/document.h"
 #include "rtcal/core/output_directory.h"
 #include "rtcal/core/units.h"
 #include "rtcal/io/colmap_text.h"
@@ -639,6 +640,29 @@ TEST(ProjectReport, ReportHasTheTablesAnEngineerAsksFor) {
   EXPECT_EQ(html.find("<?xml"), std::string::npos);
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_EQ(html.find("href=\"http"), std::string::npos);
+}
+
+// The camera table gives every term in the millimetre units of camera files (before: K1 in m⁻²,
+// −40 where the file says −4.0e-5 mm⁻²), and the relative precision is written one way in the
+// report and results.json, per coordinate and 3-D.
+TEST(ProjectReport, CameraTermsInMillimetreUnitsAndOneRelativePrecision) {
+  ScratchDir scratch("units");
+  const fs::path dir = scratch.path() / "out";
+  const ReportInput& run = SimulatedRun();
+  WriteProjectReport(run, dir);
+  const std::string md = ReadFile(dir / "report.md");
+  const double k1 =
+      run.project.cameras[0].calibration.model.parameters()[camera::CollinearityModel::kK1];
+  EXPECT_NE(md.find(fmt::format("| K1 | mm⁻² | {:.6g} |", k1 * 1e-6)), std::string::npos);
+  EXPECT_EQ(md.find("| m⁻"), std::string::npos);  // no metre-based unit anywhere
+  const json doc = json::parse(ReadFile(dir / "results.json"));
+  const std::string per_coordinate = doc["statistics"]["relative_precision_text"];
+  const std::string three_d = doc["statistics"]["relative_precision_3d_text"];
+  EXPECT_EQ(per_coordinate, report::OneIn(doc["statistics"]["relative_precision"].get<double>()));
+  EXPECT_NE(md.find("| relative precision: object size / RMS σ per coordinate | " + per_coordinate +
+                    " |"),
+            std::string::npos);
+  EXPECT_NE(md.find(three_d + " |"), std::string::npos);
 }
 
 TEST(ProjectReport, ResidualPlotHasAPanelPerImageAScaleBarAndTheHistogram) {
