@@ -97,7 +97,9 @@ TEST_F(ElevationReportTest, AFailedWriteLeavesTheEarlierReport) {
     EXPECT_THAT(e.path(), HasSubstr("elevation.csv"));
   }
   EXPECT_EQ(ReadText(dir_ / "out" / "report.md"), report_before);
-  EXPECT_NO_THROW(nlohmann::json::parse(ReadText(dir_ / "out" / "elevation.json")));
+  // The earlier JSON is whole: it parses, with its surveys.
+  const nlohmann::json earlier = nlohmann::json::parse(ReadText(dir_ / "out" / "elevation.json"));
+  EXPECT_FALSE(earlier.empty());
 }
 
 }  // namespace
