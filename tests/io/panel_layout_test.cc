@@ -172,7 +172,10 @@ class SurfaceJobPanels : public ::testing::Test {
                        << panels;
     return job;
   }
-  const fs::path dir_ = fs::temp_directory_path() / "rtcal_surface_job_panels";
+  // One directory per test: ctest runs the tests of this fixture in parallel processes.
+  const fs::path dir_ =
+      fs::temp_directory_path() / (std::string("rtcal_surface_job_panels_") +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
 };
 
 TEST_F(SurfaceJobPanels, ReadsTheLayoutAndItsOptions) {
