@@ -86,6 +86,10 @@ rtcal_add_fuzzer(metashape_calibration SOURCE metashape_calibration_fuzzer.cc
   SEEDS tests/fuzz/seeds/metashape_calibration/* tests/apps/data/metashape-frame.xml)
 rtcal_add_fuzzer(surface_job SOURCE surface_job_fuzzer.cc FILE projects/ohio-state-1959/surface.yaml
   SEEDS calib/projects/*/surface.yaml)
+rtcal_add_fuzzer(panel_layout SOURCE panel_layout_fuzzer.cc FILE fuzz/panel-layout.yaml
+  SEEDS tests/fuzz/seeds/panel_layout/*)
+rtcal_add_fuzzer(elevation_series SOURCE elevation_series_fuzzer.cc FILE elevation-series.yaml
+  SEEDS tests/fuzz/seeds/elevation_series/*)
 rtcal_add_fuzzer(points SOURCE points_fuzzer.cc
   FILE projects/ohio-state-1959/table2_model_coordinates.tsv
   SEEDS calib/projects/*/*.tsv calib/ohio40/control.csv)
