@@ -9,6 +9,8 @@
 
 #include "rtcal/core/units.h"
 #include "rtcal/io/json_arrays.h"
+#include "rtcal/io/text_table.h"
+#include "rtcal/io/text_table.h"
 #include "rtcal/report/plot.h"
 #include "rtcal/report/svg.h"
 
@@ -124,15 +126,14 @@ Plot ParameterPanel(const ElevationSeries& series, const std::vector<Shown>& sho
     const Shown& s = shown[n];
     const std::string colour = SeriesColour(n);
     if (series.family.fitted[s.parameter]) {
-      AddCurve(
-          plot, Sample([&](double e) {
-            const surface::FamilyPrediction p = series.family.Predict(e);
-            return std::pair{s.scale * p.values[s.parameter] - offset,
-                             s.scale * p.StandardError(s.parameter)};
-          }),
-          colour,
-          // The model's name is in the subtitle; the legend's room is narrow.
-          fmt::format("{}: family", ShortLabel(s)));
+      AddCurve(plot, Sample([&](double e) {
+                 const surface::FamilyPrediction p = series.family.Predict(e);
+                 return std::pair{s.scale * p.values[s.parameter] - offset,
+                                  s.scale * p.StandardError(s.parameter)};
+               }),
+               colour,
+               // The model's name is in the subtitle; the legend's room is narrow.
+               fmt::format("{}: family", ShortLabel(s)));
     }
     AddSurveys(plot, series, colour, ShortLabel(s) + ": ±1σ", [&](const SurveyResult& r) {
       return std::pair{s.scale * r.parameters.values[s.parameter] - offset,
@@ -278,30 +279,35 @@ std::string ElevationJson(const io::ElevationSeriesFile& file, const ElevationSe
 }
 
 std::string ElevationCsv(const io::ElevationSeriesFile& file, const ElevationSeries& series) {
-  std::string out = fmt::format("# rtcal elevation series: {}\n", file.name);
-  out += fmt::format("# frame: {}\n", kFrame);
-  out +=
-      "# units: elevation deg; vertex, focal length, RMS mm; tilts arcsec. Signs: vertex z "
-      "positive towards the focus; tilts right-handed about the reference x and y axes\n";
-  out += fmt::format("# reference survey {}, rigging elevation {:g} deg, {} model\n",
-                     series.reference_id, Deg(series.rigging_elevation_rad),
-                     surface::ElevationModelName(series.family.model));
-  out += "survey,elevation_deg";
+  std::vector<std::string> columns{"survey", "elevation_deg"};
   for (const char* n : {"vertex_x_mm", "vertex_y_mm", "vertex_z_mm", "tilt_x_arcsec",
                         "tilt_y_arcsec", "focal_length_mm"}) {
-    out += fmt::format(",{0},sigma_{0}", n);
+    columns.push_back(n);
+    columns.push_back(std::string("sigma_") + n);
   }
-  out += ",rms_half_path_mm,sigma_rms_half_path_mm,rms_normal_mm,family_chi_square\n";
+  columns.insert(columns.end(), {"rms_half_path_mm", "sigma_rms_half_path_mm", "rms_normal_mm",
+                                 "family_chi_square"});
+  io::TableWriter csv(
+      columns, ',',
+      {"rtcal elevation series: " + file.name, std::string("frame: ") + kFrame,
+       "units: elevation deg; vertex, focal length, RMS mm; tilts arcsec. Signs: vertex z "
+       "positive towards the focus; tilts right-handed about the reference x and y axes",
+       fmt::format("reference survey {}, rigging elevation {:g} deg, {} model", series.reference_id,
+                   Deg(series.rigging_elevation_rad),
+                   surface::ElevationModelName(series.family.model))});
+  auto fixed = [](double value, int decimals) { return fmt::format("{:.{}f}", value, decimals); };
   for (const SurveyResult& r : series.surveys) {
-    out += fmt::format("{},{:.6g}", r.id, Deg(r.elevation_rad));
+    std::vector<io::TableCell> row{r.id, fmt::format("{:.6g}", Deg(r.elevation_rad))};
     for (const Shown& s : kShown) {
-      out += fmt::format(",{:.6f},{:.6f}", s.scale * r.parameters.values[s.parameter],
-                         s.scale * r.parameters.StandardError(s.parameter));
+      row.emplace_back(fixed(s.scale * r.parameters.values[s.parameter], 6));
+      row.emplace_back(fixed(s.scale * r.parameters.StandardError(s.parameter), 6));
     }
-    out += fmt::format(",{:.6f},{:.6f},{:.6f},{:.4f}\n", kMm * r.refocused_rms.rms_m,
-                       kMm * r.refocused_rms.sigma_m, kMm * r.rms_normal_m, r.family_chi_square);
+    row.insert(row.end(),
+               {fixed(kMm * r.refocused_rms.rms_m, 6), fixed(kMm * r.refocused_rms.sigma_m, 6),
+                fixed(kMm * r.rms_normal_m, 6), fixed(r.family_chi_square, 4)});
+    csv.Row(row);
   }
-  return out;
+  return csv.text();
 }
 
 std::string WithSigma(double value, double sigma, int decimals) {

@@ -11,6 +11,7 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/version.h"
+#include "rtcal/io/text_table.h"
 #include "rtcal/report/error_map_figure.h"
 #include "rtcal/report/panel_files.h"
 #include "rtcal/surface/error_map.h"
@@ -357,38 +358,32 @@ std::string SurfaceDeviationsCsv(const MeasuredPoints& points,
     throw InvalidArgumentError("surface analysis", fmt::format("one result per point ({})", n),
                                fmt::format("{}", analysis.best_fit.points.size()));
   }
-  const char* u = LengthUnitSymbol(unit);
+  const std::string u = LengthUnitSymbol(unit);
   const double per_metre = 1.0 / MetresPer(unit);
-  std::string csv = fmt::format(
-      "# rtcal {} surface deviations, lengths in {u}\n"
-      "# x, y: in the aperture plane of the {} axes (right-handed; z along the axis towards the "
-      "focus, origin on the axis at the vertex); r: distance from that axis\n"
-      "# design_axial: axial deviation from the design paraboloid on those axes; "
-      "refocused_normal: normal deviation from the best-fit paraboloid; both positive towards "
-      "the focus\n"
-      "# sigma: standard error of refocused_normal; test: the best fit's studentised residual; "
-      "set_aside: by its data snooping\n"
-      "id,x_{u},y_{u},r_{u},design_axial_{u},refocused_normal_{u},sigma_{u},test,set_aside\n",
-      VersionString(), construction ? "construction (A)" : "best-fit (B)", fmt::arg("u", u));
+  io::TableWriter csv(
+      {"id", "x_" + u, "y_" + u, "r_" + u, "design_axial_" + u, "refocused_normal_" + u,
+       "sigma_" + u, "test", "set_aside"},
+      ',',
+      {fmt::format("rtcal {} surface deviations, lengths in {}", VersionString(), u),
+       fmt::format("x, y: in the aperture plane of the {} axes (right-handed; z along the axis "
+                   "towards the focus, origin on the axis at the vertex); r: distance from that "
+                   "axis",
+                   construction ? "construction (A)" : "best-fit (B)"),
+       "design_axial: axial deviation from the design paraboloid on those axes; "
+       "refocused_normal: normal deviation from the best-fit paraboloid; both positive towards "
+       "the focus",
+       "sigma: standard error of refocused_normal; test: the best fit's studentised residual; "
+       "set_aside: by its data snooping"});
   for (size_t i = 0; i < n; ++i) {
-    std::string id = points[i].id;
-    if (id.find_first_of(",\"\r\n#") != std::string::npos) {
-      std::string quoted = "\"";
-      for (const char c : id) {
-        if (c == '"') quoted += '"';
-        quoted += c;
-      }
-      id = quoted + "\"";
-    }
     const Eigen::Vector3d dish = axes.design.ToDish(points[i].position_m);
     const auto& p = analysis.best_fit.points[i];
-    csv += fmt::format(
-        "{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.4f},{}\n", id, dish.x() * per_metre,
-        dish.y() * per_metre, std::hypot(dish.x(), dish.y()) * per_metre,
-        axes.deviations[i].axial_m * per_metre, p.deviation.normal_m * per_metre,
-        analysis.refocused.sigma_m[i] * per_metre, p.test_value, p.blunder ? "true" : "false");
+    auto length = [&](double metres) { return io::TableCell::Digits(metres * per_metre, 9); };
+    csv.Row({points[i].id, length(dish.x()), length(dish.y()),
+             length(std::hypot(dish.x(), dish.y())), length(axes.deviations[i].axial_m),
+             length(p.deviation.normal_m), length(analysis.refocused.sigma_m[i]),
+             fmt::format("{:.4f}", p.test_value), p.blunder ? "true" : "false"});
   }
-  return csv;
+  return csv.text();
 }
 
 SurfaceReport MakeSurfaceReport(const SurfaceReportInput& in) {
@@ -402,10 +397,11 @@ SurfaceReport MakeSurfaceReport(const SurfaceReportInput& in) {
       in.name, in.points, in.analysis, in.error_map_interval_m, in.unit);
   out.files.push_back({"deviations.csv", SurfaceDeviationsCsv(in.points, in.analysis,
                                                               design.construction_axes, in.unit)});
-  for (OutputFile& f : ErrorMapPictureFiles(design.map, "error-map")) out.files.push_back(f);
-  for (OutputFile& f : ErrorMapPictureFiles(refocused.map, "error-map-refocused")) {
-    out.files.push_back(f);
-  }
+  const std::vector<OutputFile> design_files = ErrorMapPictureFiles(design.map, "error-map");
+  const std::vector<OutputFile> refocused_files =
+      ErrorMapPictureFiles(refocused.map, "error-map-refocused");
+  out.files.insert(out.files.end(), design_files.begin(), design_files.end());
+  out.files.insert(out.files.end(), refocused_files.begin(), refocused_files.end());
 
   Section top{"Reflector surface", 2, {}};
   top.Paragraph(fmt::format(
@@ -423,22 +419,17 @@ SurfaceReport MakeSurfaceReport(const SurfaceReportInput& in) {
   if (auto s = BlunderSection(in, u)) out.sections.push_back(*s);
 
   Section maps{"Error maps", 3, {}};
-  auto svg_of = [&](const std::string& name) {
-    for (const OutputFile& f : out.files) {
-      if (f.name == name) return f.content;
-    }
-    return std::string();
-  };
+
   maps.Add(std::vector<Figure>{
       Figure{"error-map.svg", "error-map",
              fmt::format("Axial deviation from the design surface on the {} axes, positive "
                          "(red) towards the focus (error-map.svg, .png).",
                          design.construction_axes ? "construction" : "best-fit"),
-             svg_of("error-map.svg")},
+             design_files.front().content},  // front(): the SVG, before the PNG
       Figure{"error-map-refocused.svg", "error-map-refocused",
              "Refocused: normal deviation from the best-fit paraboloid, positive (red) towards the "
              "focus (error-map-refocused.svg, .png).",
-             svg_of("error-map-refocused.svg")}});
+             refocused_files.front().content}});
   out.sections.push_back(maps);
   out.sections.push_back(PointSection(in, u));
   if (const auto& panels = in.analysis.panels) {

@@ -283,16 +283,13 @@ SeriesParameters ParametersInAxes(const ParaboloidFit& fit, const Paraboloid& re
   // The fit's covariance is in its own dish frame (ParaboloidFit::covariance): vertex
   // displacements along the fitted axes R, tilts rotating them as R Ry Rx, both from zero.
   const Eigen::Matrix3d& fitted = fit.paraboloid.data_from_dish;
-  const double tilt_x = 0.0, tilt_y = 0.0;
   const Eigen::Matrix3d to_axes = reference_axes.data_from_dish.transpose() * fitted;
   SeriesCovariance jacobian = SeriesCovariance::Zero();
   jacobian.block<3, 3>(0, 0) = to_axes;
   for (int t = 0; t < 2; ++t) {
-    double plus[2] = {tilt_x, tilt_y}, minus[2] = {tilt_x, tilt_y};
-    plus[t] += kTiltStep_rad;
-    minus[t] -= kTiltStep_rad;
-    const Eigen::Vector2d up = TiltsOf(to_axes * TiltRotation(plus[0], plus[1]).col(2));
-    const Eigen::Vector2d down = TiltsOf(to_axes * TiltRotation(minus[0], minus[1]).col(2));
+    const double step[2] = {t == 0 ? kTiltStep_rad : 0.0, t == 1 ? kTiltStep_rad : 0.0};
+    const Eigen::Vector2d up = TiltsOf(to_axes * TiltRotation(step[0], step[1]).col(2));
+    const Eigen::Vector2d down = TiltsOf(to_axes * TiltRotation(-step[0], -step[1]).col(2));
     jacobian.block<2, 1>(kTiltX, kTiltX + t) = (up - down) / (2 * kTiltStep_rad);
   }
   jacobian(kFocalLength, kFocalLength) = 1.0;

@@ -21,10 +21,10 @@
 #include "rtcal/camera/camera_calibration.h"
 #include "rtcal/camera/omega_phi_kappa.h"
 #include "rtcal/core/error.h"
-#include "rtcal/report/document.h"
 #include "rtcal/core/output_directory.h"
 #include "rtcal/core/units.h"
 #include "rtcal/io/colmap_text.h"
+#include "rtcal/report/document.h"
 #include "rtcal/surface/surface_analysis.h"
 
 #include "../adjust/simulated_network.h"
