@@ -409,13 +409,6 @@ PanelFigures FiguresOf(const std::vector<double>& squares_normal,
   return f;
 }
 
-void RuzeOf(double frequency_hz, double rms_half_path_m, bool& valid, double& gain,
-            double& loss_db) {
-  valid = rms_half_path_m <= kSpeedOfLight / frequency_hz / (4 * kPi);
-  gain = valid ? RuzeGainFactor(rms_half_path_m, frequency_hz) : 0.0;
-  loss_db = RuzeLossDb(rms_half_path_m, frequency_hz);
-}
-
 }  // namespace
 
 PanelAnalysis AnalysePanels(const MeasuredPoints& points, const Paraboloid& reference,
@@ -456,17 +449,13 @@ PanelAnalysis AnalysePanels(const MeasuredPoints& points, const Paraboloid& refe
   const double f = reference.focal_length_m;
   for (std::size_t i = 0; i < points.size(); ++i) {
     PanelPoint& p = out.points[i];
-    const Eigen::Vector3d q = reference.ToDish(points[i].position_m);
     const Eigen::Vector2d xy = out.layout_axes.ToDish(points[i].position_m).head<2>();
     const SurfaceDeviation deviation = DeviationFrom(reference, points[i].position_m);
     p.deviation_m = p.residual_after_m = deviation.normal_m;
     half_path_factor[i] = 1 / std::sqrt(1 + std::pow(deviation.radius_m / (2 * f), 2));
     p.panel = options.layout.PanelAt(xy);
     if (out.weighted_by_covariances) {
-      const Eigen::Vector3d normal =
-          reference.data_from_dish *
-          Eigen::Vector3d(-q.x() / (2 * f), -q.y() / (2 * f), 1.0).normalized();
-      p.sigma_m = std::sqrt(std::max(0.0, normal.dot(*points[i].covariance_m2 * normal)));
+      p.sigma_m = NormalSigma(reference, points[i]).value_or(0.0);
       if (!(p.sigma_m > 0)) {
         throw InvalidArgumentError(fmt::format("covariance of point '{}'", points[i].id),
                                    "a variance > 0 m² along the surface normal",
@@ -565,10 +554,14 @@ PanelAnalysis AnalysePanels(const MeasuredPoints& points, const Paraboloid& refe
   for (double frequency : ruze_frequencies_hz) {
     PanelRuze r;
     r.frequency_hz = frequency;
-    RuzeOf(frequency, out.before.rms_half_path_m, r.valid_before, r.gain_factor_before,
-           r.loss_db_before);
-    RuzeOf(frequency, out.predicted.rms_half_path_m, r.valid_after, r.gain_factor_after,
-           r.loss_db_after);
+    const RuzeLoss before = RuzeAt(frequency, out.before.rms_half_path_m);
+    const RuzeLoss after = RuzeAt(frequency, out.predicted.rms_half_path_m);
+    r.valid_before = before.valid;
+    r.gain_factor_before = before.gain_factor;
+    r.loss_db_before = before.loss_db;
+    r.valid_after = after.valid;
+    r.gain_factor_after = after.gain_factor;
+    r.loss_db_after = after.loss_db;
     out.ruze.push_back(r);
   }
   if (out.points_outside > 0) {

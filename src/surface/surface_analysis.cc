@@ -31,18 +31,23 @@ AxesDeviations DeviationsFor(Paraboloid axes, const MeasuredPoints& points, doub
 /// when it has one, else the fit's σ0 (which, for unit weights, is that σ in metres).
 std::vector<double> NormalSigmas(const ParaboloidFit& fit, const MeasuredPoints& points) {
   std::vector<double> sigma(points.size(), fit.sigma0);
-  const Paraboloid& p = fit.paraboloid;
   for (size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].covariance_m2) continue;
-    // The paraboloid's normal at the point's (x, y): ∇(z − r²/4f) = (−x/2f, −y/2f, 1).
-    const Eigen::Vector3d q = p.ToDish(points[i].position_m);
-    const Eigen::Vector3d normal =
-        p.data_from_dish *
-        Eigen::Vector3d(-q.x() / (2 * p.focal_length_m), -q.y() / (2 * p.focal_length_m), 1.0)
-            .normalized();
-    sigma[i] = std::sqrt(std::max(0.0, normal.dot(*points[i].covariance_m2 * normal)));
+    if (const auto s = NormalSigma(fit.paraboloid, points[i])) sigma[i] = *s;
   }
   return sigma;
+}
+
+}  // namespace
+
+std::optional<double> NormalSigma(const Paraboloid& paraboloid, const MeasuredPoint& point) {
+  if (!point.covariance_m2) return std::nullopt;
+  // The paraboloid's normal at the point's (x, y): ∇(z − r²/4f) = (−x/2f, −y/2f, 1).
+  const Eigen::Vector3d q = paraboloid.ToDish(point.position_m);
+  const double f = paraboloid.focal_length_m;
+  const Eigen::Vector3d normal =
+      paraboloid.data_from_dish *
+      Eigen::Vector3d(-q.x() / (2 * f), -q.y() / (2 * f), 1.0).normalized();
+  return std::sqrt(std::max(0.0, normal.dot(*point.covariance_m2 * normal)));
 }
 
 RuzeLoss RuzeAt(double frequency_hz, double rms_half_path_m, double taper_efficiency) {
@@ -59,8 +64,6 @@ RuzeLoss RuzeAt(double frequency_hz, double rms_half_path_m, double taper_effici
   }
   return loss;
 }
-
-}  // namespace
 
 SurfaceAnalysis AnalyseSurface(const MeasuredPoints& points, const SurfaceAnalysisOptions& options,
                                const Reporter& reporter) {

@@ -78,6 +78,16 @@ struct RuzeLoss {
   double aperture_efficiency = 0;
 };
 
+/// Ruze at `frequency_hz` for a half-path RMS ε with an illumination of `taper_efficiency`: the
+/// formula's validity, gain and efficiency as `RuzeLoss` says. Throws as `RuzeLossDb`.
+RTCAL_EXPORT RuzeLoss RuzeAt(double frequency_hz, double rms_half_path_m,
+                             double taper_efficiency = 1.0);
+
+/// The standard error of `point`'s deviation from `paraboloid` along the surface normal at the
+/// point's (x, y), from its covariance; none without one.
+RTCAL_EXPORT std::optional<double> NormalSigma(const Paraboloid& paraboloid,
+                                               const MeasuredPoint& point);
+
 /// What is left of the surface about the best-fit paraboloid itself (focal length, vertex and
 /// axis all as fitted): the errors no feed position can take out, the figure that sets the gain.
 struct RefocusedSurface {
