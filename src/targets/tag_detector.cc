@@ -54,6 +54,44 @@ std::optional<Eigen::Vector2d> Intersect(const Line& a, const Line& b) {
   return a.point + t[0] * a.direction;
 }
 
+// Pixels of the image ↔ pixels of the undistorted image (the same principal distance, principal
+// point and sensor, no distortion or affinity), where the images of straight edges are straight.
+// Without a camera both are the identity.
+class IdealPixels {
+ public:
+  explicit IdealPixels(const std::optional<DetectorCamera>& camera) : camera_(camera) {
+    if (camera_) {
+      const auto& p = camera_->model.parameters();
+      using Model = camera::CollinearityModel;
+      ideal_ = Model::Ideal(p[Model::kC], p[Model::kX0], p[Model::kY0]);
+    }
+  }
+  bool identity() const { return !camera_; }
+  // Empty where the model has no ray (outside the region its distortion is valid in).
+  std::optional<Eigen::Vector2d> FromPixel(const Eigen::Vector2d& pixel) const {
+    if (!camera_) return pixel;
+    return Map(camera_->model, ideal_, pixel);
+  }
+  std::optional<Eigen::Vector2d> ToPixel(const Eigen::Vector2d& ideal_pixel) const {
+    if (!camera_) return ideal_pixel;
+    return Map(ideal_, camera_->model, ideal_pixel);
+  }
+
+ private:
+  std::optional<Eigen::Vector2d> Map(const camera::CollinearityModel& from,
+                                     const camera::CollinearityModel& to,
+                                     const Eigen::Vector2d& pixel) const {
+    const camera::RayResult ray = from.CamFromImage(camera_->sensor.ImageFromPixel(pixel));
+    if (!ray.ok()) return std::nullopt;
+    const auto xy = to.ImageFromCam(ray.ray_in_cam);
+    if (!xy) return std::nullopt;
+    return camera_->sensor.PixelFromImage(*xy);
+  }
+
+  std::optional<DetectorCamera> camera_;
+  camera::CollinearityModel ideal_;
+};
+
 // An edge line fitted to the gradient centroids across it, with the variances of its offset
 // (along the normal at the centroid of the samples) and of its angle.
 struct EdgeFit {
@@ -73,8 +111,8 @@ struct EdgeFit {
 // weights keep noise unbiased). A straight line through the bins' centroids is the new edge;
 // three rounds re-centre the strip so that its truncation is symmetric too.
 std::optional<EdgeFit> FitEdge(const cv::Mat& image, const cv::Mat& gx, const cv::Mat& gy,
-                               const Eigen::Vector2d& from, const Eigen::Vector2d& to,
-                               double half_width) {
+                               const IdealPixels& ideal, const Eigen::Vector2d& from,
+                               const Eigen::Vector2d& to, double half_width) {
   const double length = (to - from).norm();
   if (!(length > 8.0)) return std::nullopt;
   const double margin = std::max(0.12 * length, half_width + 1.5);
@@ -89,18 +127,33 @@ std::optional<EdgeFit> FitEdge(const cv::Mat& image, const cv::Mat& gx, const cv
     double w0 = 0, w1 = 0, w2 = 0, wd0 = 0, wd1 = 0;  // Σw·sʲ, Σw·d·sʲ over every pixel
     const Eigen::Vector2d a = line.point + margin * t;
     const Eigen::Vector2d b = line.point + (margin + bins) * t;
-    const double reach = half_width + 1.0;
-    const int u0 = std::max(1, static_cast<int>(std::floor(std::min(a.x(), b.x()) - reach)));
-    const int u1 =
-        std::min(image.cols - 2, static_cast<int>(std::ceil(std::max(a.x(), b.x()) + reach)));
-    const int v0 = std::max(1, static_cast<int>(std::floor(std::min(a.y(), b.y()) - reach)));
-    const int v1 =
-        std::min(image.rows - 2, static_cast<int>(std::ceil(std::max(a.y(), b.y()) + reach)));
+    // The strip's ends in the image itself; across a strip of a few pixels the distortion bends
+    // the edge by far less than the `slack` allowed for it.
+    const auto a_px = ideal.ToPixel(a);
+    const auto b_px = ideal.ToPixel(b);
+    if (!a_px || !b_px) return std::nullopt;
+    const double slack = ideal.identity() ? 0.0 : 1.0;
+    const Eigen::Vector2d t_px = (*b_px - *a_px).normalized();
+    const Eigen::Vector2d n_px(-t_px.y(), t_px.x());
+    const double reach = half_width + 1.0 + slack;
+    const int u0 =
+        std::max(1, static_cast<int>(std::floor(std::min(a_px->x(), b_px->x()) - reach)));
+    const int u1 = std::min(image.cols - 2,
+                            static_cast<int>(std::ceil(std::max(a_px->x(), b_px->x()) + reach)));
+    const int v0 =
+        std::max(1, static_cast<int>(std::floor(std::min(a_px->y(), b_px->y()) - reach)));
+    const int v1 = std::min(image.rows - 2,
+                            static_cast<int>(std::ceil(std::max(a_px->y(), b_px->y()) + reach)));
     for (int v = v0; v <= v1; ++v) {
       const float* row_x = gx.ptr<float>(v);
       const float* row_y = gy.ptr<float>(v);
       for (int u = u0; u <= u1; ++u) {
-        const Eigen::Vector2d p(u, v);
+        const Eigen::Vector2d pixel(u, v);
+        // Mapping only the pixels near the strip keeps the model's iteration off the rest.
+        if (std::abs(n_px.dot(pixel - *a_px)) > half_width + 0.5 + slack) continue;
+        const auto mapped = ideal.FromPixel(pixel);
+        if (!mapped) continue;
+        const Eigen::Vector2d& p = *mapped;
         const double d = n.dot(p - line.point);
         if (std::abs(d) > half_width + 0.5) continue;
         const double s = t.dot(p - a);
@@ -180,9 +233,19 @@ struct Refined {
 
 // Corners as intersections of the fitted edges, with the edges' variances propagated into each
 // corner (by differencing the intersection with respect to each line's offset and angle).
+// With a camera the lines are fitted in the undistorted image and their intersections mapped
+// back; the covariances stay as they are (the distortion's scale change across one tag is of the
+// order of 1e-3).
 std::optional<Refined> RefineEdgeLines(const cv::Mat& image, const cv::Mat& gx, const cv::Mat& gy,
-                                       const std::array<Eigen::Vector2d, 4>& corners,
+                                       const IdealPixels& ideal,
+                                       const std::array<Eigen::Vector2d, 4>& corners_px,
                                        int cells_at_border) {
+  std::array<Eigen::Vector2d, 4> corners;
+  for (int k = 0; k < 4; ++k) {
+    const auto mapped = ideal.FromPixel(corners_px[k]);
+    if (!mapped) return std::nullopt;
+    corners[k] = *mapped;
+  }
   const double cell_px = CellPx(corners, cells_at_border);
   std::array<EdgeFit, 4> edges;
   for (int k = 0; k < 4; ++k) {
@@ -193,7 +256,7 @@ std::optional<Refined> RefineEdgeLines(const cv::Mat& image, const cv::Mat& gx, 
                                       (corners[(k + 2) % 4] - corners[(k + 1) % 4]).norm()) /
                              cells_at_border;
     const double half_width = std::clamp(0.5 * across_px, 1.5, 5.0);
-    const auto fit = FitEdge(image, gx, gy, corners[k], corners[(k + 1) % 4], half_width);
+    const auto fit = FitEdge(image, gx, gy, ideal, corners[k], corners[(k + 1) % 4], half_width);
     if (!fit) return std::nullopt;
     edges[k] = *fit;
   }
@@ -204,7 +267,9 @@ std::optional<Refined> RefineEdgeLines(const cv::Mat& image, const cv::Mat& gx, 
     const EdgeFit& after = edges[k];
     const auto corner = Intersect(before.line, after.line);
     if (!corner || (*corner - corners[k]).norm() > std::max(2.0, cell_px)) return std::nullopt;
-    out.corners[k] = *corner;
+    const auto corner_px = ideal.ToPixel(*corner);
+    if (!corner_px) return std::nullopt;
+    out.corners[k] = *corner_px;
     Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
     for (const EdgeFit* edge : {&before, &after}) {
       const Eigen::Vector2d t = edge->line.direction;
@@ -224,6 +289,22 @@ std::optional<Refined> RefineEdgeLines(const cv::Mat& image, const cv::Mat& gx, 
   out.sigma_px = std::sqrt(sum_var / 4);
   out.rms_px = std::sqrt(sum_rms2 / 4);
   return out;
+}
+
+// The tag's centre: where its diagonals cross (in the undistorted image when the camera is
+// known, where they are straight).
+std::optional<Eigen::Vector2d> DiagonalsCrossing(const std::array<Eigen::Vector2d, 4>& corners_px,
+                                                 const IdealPixels& ideal) {
+  std::array<Eigen::Vector2d, 4> c;
+  for (int k = 0; k < 4; ++k) {
+    const auto mapped = ideal.FromPixel(corners_px[k]);
+    if (!mapped) return std::nullopt;
+    c[k] = *mapped;
+  }
+  const auto crossing =
+      Intersect({c[0], (c[2] - c[0]).normalized()}, {c[1], (c[3] - c[1]).normalized()});
+  if (!crossing) return std::nullopt;
+  return ideal.ToPixel(*crossing);
 }
 
 }  // namespace
@@ -300,6 +381,7 @@ std::vector<TagDetection> TagDetector::Detect(const GreyImage& image) const {
     cv::filter2D(grey, gy, CV_32F, kernel.t(), cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
   }
   const int cells_at_border = impl_->family->width_at_border;
+  const IdealPixels ideal(options.camera);
 
   std::vector<TagDetection> detections;
   for (int i = 0; i < zarray_size(found); ++i) {
@@ -343,7 +425,7 @@ std::vector<TagDetection> TagDetector::Detect(const GreyImage& image) const {
         break;
       }
       case CornerRefinement::kEdgeLines: {
-        const auto refined = RefineEdgeLines(grey, gx, gy, tag.corners_px, cells_at_border);
+        const auto refined = RefineEdgeLines(grey, gx, gy, ideal, tag.corners_px, cells_at_border);
         if (refined) {
           tag.corners_px = refined->corners;
           tag.sigma_px = refined->sigma_px;
@@ -353,9 +435,7 @@ std::vector<TagDetection> TagDetector::Detect(const GreyImage& image) const {
       }
     }
     tag.sigma_px = std::max(tag.sigma_px, options.min_sigma_px);
-    const auto centre =
-        Intersect({tag.corners_px[0], (tag.corners_px[2] - tag.corners_px[0]).normalized()},
-                  {tag.corners_px[1], (tag.corners_px[3] - tag.corners_px[1]).normalized()});
+    const std::optional<Eigen::Vector2d> centre = DiagonalsCrossing(tag.corners_px, ideal);
     tag.centre_px =
         centre ? *centre
                : Eigen::Vector2d(d->c[0] - kApriltagPixelOffset, d->c[1] - kApriltagPixelOffset);

@@ -157,3 +157,79 @@ TEST(TagDetector, AccuracyAcrossBlurAndNoise) {
 
 }  // namespace
 }  // namespace rtcal::targets
+
+namespace rtcal::targets {
+namespace {
+
+// Where the edges are straight: with the camera known, the edge lines are fitted in the
+// undistorted image. Lines fitted to the edges as the lens curves them put the corners out along
+// the tag's diagonals (a bias that the views' noise-free, blurred rendering shows alone); with
+// the camera the bias goes and the corners and centres come closer to the truth.
+TEST(TagDetector, WithTheCameraKnownTheLensCurvatureOfTheEdgesBiasesNoCorner) {
+  // Closer than CleanViews' (tags of about 100 px: the curvature across a tag grows as its
+  // square), noise-free so that only the model's errors remain.
+  std::vector<RenderedTags> views;
+  for (int v = 0; v < 3; ++v) {
+    TagRenderCamera camera{
+        testing::TestModel(), testing::TestSensor(),
+        LookAt(AccuracyBoardCentre() + Eigen::Vector3d(0.05 * v, -0.03 * v, -0.45),
+               AccuracyBoardCentre(), -Eigen::Vector3d::UnitY(), 0.2 * v)};
+    TagRenderOptions clean;
+    clean.supersampling = 4;
+    clean.bit_depth = 0;
+    views.push_back(RenderTags(AccuracyBoard(), camera, clean));
+  }
+  struct Scores {
+    double mean_outward_px = 0.0;
+    double corner_rms_px = 0.0;
+    double centre_rms_px = 0.0;
+    int tags = 0;
+  };
+  const auto score = [&](const TagDetector& detector) {
+    Scores s;
+    double outward = 0.0, corner2 = 0.0, centre2 = 0.0;
+    for (const RenderedTags& view : views) {
+      GreyImage image = view.image;
+      TagRenderOptions degrade;
+      degrade.blur_sigma_px = 0.7;
+      degrade.bit_depth = 0;
+      DegradeImage(image, degrade);
+      std::map<int, const TagTruth*> by_id;
+      for (const TagTruth& t : view.tags) by_id[t.id] = &t;
+      for (const TagDetection& d : detector.Detect(image)) {
+        const TagTruth& t = *by_id.at(d.id);
+        for (int k = 0; k < 4; ++k) {
+          const Eigen::Vector2d error = d.corners_px[k] - t.corners_px[k];
+          outward += error.dot((t.corners_px[k] - t.centre_px).normalized());
+          corner2 += error.squaredNorm();
+        }
+        centre2 += (d.centre_px - t.centre_px).squaredNorm();
+        ++s.tags;
+      }
+    }
+    s.mean_outward_px = outward / (4 * s.tags);
+    s.corner_rms_px = std::sqrt(corner2 / (4 * s.tags));
+    s.centre_rms_px = std::sqrt(centre2 / s.tags);
+    return s;
+  };
+  const Scores without = score(TagDetector{});
+  TagDetectorOptions options;
+  options.camera = DetectorCamera{testing::TestModel(), testing::TestSensor()};
+  const Scores with = score(TagDetector{options});
+  std::printf(
+      "| camera | tags | mean outward px | corner rms px | centre rms px |\n|---|---|---|---|---|\n"
+      "| unknown | %d | %+.4f | %.4f | %.4f |\n| known | %d | %+.4f | %.4f | %.4f |\n",
+      without.tags, without.mean_outward_px, without.corner_rms_px, without.centre_rms_px,
+      with.tags, with.mean_outward_px, with.corner_rms_px, with.centre_rms_px);
+  ASSERT_EQ(with.tags, without.tags);
+  ASSERT_GT(with.tags, 100);
+  // The effect is there without the camera (a quarter of the edge fit's noise at 1 % noise)…
+  EXPECT_GT(without.mean_outward_px, 0.004);
+  // …and gone with it.
+  EXPECT_LT(std::abs(with.mean_outward_px), 0.0015);
+  EXPECT_LT(with.corner_rms_px, 0.5 * without.corner_rms_px);
+  EXPECT_LT(with.centre_rms_px, 0.5 * without.centre_rms_px);
+}
+
+}  // namespace
+}  // namespace rtcal::targets

@@ -14,8 +14,11 @@
 /// is x to the right, y down (as printed), z = x × y into the printed face, origin at the centre;
 /// corner 0 is (−s/2, −s/2), s the tag size. The centre is the intersection of the diagonals of
 /// the refined corners: for a planar tag that is the image of the tag centre exactly under any
-/// perspective view (a homography keeps incidence), the lens distortion across one tag adding
-/// only a second-order error (below 0.005 px for the tags of the tests).
+/// perspective view (a homography keeps incidence). Lens distortion curves the edges and the
+/// diagonals; given the camera (`TagDetectorOptions::camera`) the lines are fitted and crossed
+/// in the undistorted image, where they are straight. Without it, corners and centres err by a
+/// few hundredths of a pixel on large tags in strongly distorted corners of the image (0.05 px
+/// RMS on 100 px tags with 25 px of distortion, tests/targets/detection_accuracy_test.cc).
 ///
 /// Pixel coordinates follow rtcal/camera/conventions.h ((0, 0) at the centre of the top-left
 /// pixel, u right, v down).
@@ -31,11 +34,14 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "rtcal/camera/collinearity_model.h"
+#include "rtcal/camera/digital_sensor.h"
 #include "rtcal/export.h"
 #include "rtcal/targets/grey_image.h"
 
@@ -51,6 +57,13 @@ enum class CornerRefinement {
   /// round one corner, so noise averages down, and a symmetric blur moves no edge (cornerSubPix
   /// at a convex corner is pulled inwards by blur). See the accuracy table in docs/targets.md.
   kEdgeLines,
+};
+
+/// The camera the images come from, as far as it is known (its calibration, or the estimate of
+/// a self-calibrating adjustment).
+struct DetectorCamera {
+  camera::CollinearityModel model;
+  camera::DigitalSensor sensor;
 };
 
 /// "none", "cornersubpix" or "edge_lines".
@@ -77,6 +90,12 @@ struct TagDetectorOptions {
   /// Smallest standard error reported for a corner or centre, px: the noise-free figure the edge
   /// fit would report is not the accuracy of the model (straight edges, symmetric blur).
   double min_sigma_px = 0.01;
+  /// The camera, when known (kEdgeLines): the edges are then fitted in the undistorted image,
+  /// where a tag's edges are straight, and the corners mapped back. Without it the straight lines
+  /// are fitted to edges that the lens distortion curves, which moves the corners along the
+  /// diagonal: about 0.007 px outwards for the tests' 45 px tags with 25 px of distortion at the
+  /// image corners — a bias, not noise, that pulls a calibration's c by several σ.
+  std::optional<DetectorCamera> camera;
 };
 
 struct TagDetection {
