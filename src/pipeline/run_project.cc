@@ -40,7 +40,8 @@ bool HasPhotographs(const io::Project& project) {
 // What cannot be used is left out and the run goes on: an image without points cannot be
 // oriented, and a point that one image sees and no control holds would make the network
 // undetermined.
-PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporter& reporter) {
+PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporter& reporter,
+                                         const DetectionCameras& detection_cameras) {
   PhotographMeasurement measured;
   measured.project = input;
   io::Project& project = measured.project;
@@ -49,9 +50,19 @@ PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporte
                                "none");
   }
   const targets::TargetField& field = *project.targets;
-  targets::TagDetectorOptions options;
-  options.family = field.family;
-  const targets::TagDetector detector(options);
+  // One detector per camera: it fits the tags' edges where the camera's distortion is removed.
+  std::map<std::string, targets::TagDetector> detectors;
+  for (const io::ProjectCamera& camera : project.cameras) {
+    targets::TagDetectorOptions options;
+    options.family = field.family;
+    if (camera.calibration.sensor) {
+      const auto given = detection_cameras.find(camera.id);
+      options.camera = targets::DetectorCamera{
+          given != detection_cameras.end() ? given->second : camera.calibration.model,
+          *camera.calibration.sensor};
+    }
+    detectors.emplace(camera.id, targets::TagDetector(options));
+  }
   std::vector<io::ProjectImage> kept;
   const auto total = static_cast<std::int64_t>(project.images.size());
   for (std::size_t i = 0; i < project.images.size(); ++i) {
@@ -69,7 +80,14 @@ PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporte
     const std::string name = fmt::format("image {} ({})", image.id, image.image_path.string());
     targets::ImageTargets found;
     try {
-      found = targets::MeasureTargets(targets::ReadGreyImage(image.image_path), field, detector);
+      const auto detector = detectors.find(image.camera_id);
+      if (detector == detectors.end()) {
+        throw InputError(
+            fmt::format("camera '{}' is not among the project's cameras", image.camera_id),
+            {project.path.string(), 0, 0, "images"});
+      }
+      found = targets::MeasureTargets(targets::ReadGreyImage(image.image_path), field,
+                                      detector->second);
     } catch (const InputError& e) {
       Warn(measured.warnings, reporter, fmt::format("{}: {}; left out", name, e.problem()));
       continue;
@@ -381,10 +399,12 @@ SurfaceStage AnalyseAdjustedSurface(const io::Project& project,
   return stage;
 }
 
-// The stages into `run`; false when the reporter asked to stop.
-bool RunStages(const io::Project& input, const Reporter& reporter, ProjectRun& run) {
+// The stages into `run`, the photographs measured with `detection_cameras`; false when the
+// reporter asked to stop.
+bool RunStagesOnce(const io::Project& input, const Reporter& reporter,
+                   const DetectionCameras& detection_cameras, ProjectRun& run) {
   if (HasPhotographs(input)) {
-    PhotographMeasurement measured = MeasurePhotographs(input, reporter);
+    PhotographMeasurement measured = MeasurePhotographs(input, reporter, detection_cameras);
     run.warnings = std::move(measured.warnings);
     if (measured.cancelled) return false;
     run.measured_project = std::move(measured.project);
@@ -427,12 +447,42 @@ bool RunStages(const io::Project& input, const Reporter& reporter, ProjectRun& r
   return true;
 }
 
+// The adjusted models of the cameras whose distortion (or affinity) the adjustment estimated
+// and whose photographs were measured: the images' distortion is then known better than the
+// calibration the photographs were first measured with.
+DetectionCameras SelfCalibratedDistortion(const io::Project& project,
+                                          const adjust::AdjustmentResult& adjustment) {
+  using Model = camera::CollinearityModel;
+  std::set<std::string> photographed;
+  for (const io::ProjectImage& image : project.images)
+    if (!image.image_path.empty()) photographed.insert(image.camera_id);
+  DetectionCameras models;
+  for (const adjust::AdjustedCamera& camera : adjustment.cameras) {
+    const bool distortion_free =
+        std::any_of(camera.free_parameters.begin(), camera.free_parameters.end(),
+                    [](Model::Parameter p) { return p >= Model::kK1; });
+    if (distortion_free && photographed.count(camera.id)) models[camera.id] = camera.model;
+  }
+  return models;
+}
+
 }  // namespace
 
 ProjectRun RunProject(const io::Project& input, const Reporter& reporter) {
   ProjectRun run;
-  run.cancelled = !RunStages(input, reporter, run);
-  return run;
+  run.cancelled = !RunStagesOnce(input, reporter, {}, run);
+  if (run.cancelled || !run.measured_project) return run;
+  // Photographs measured with a distortion the adjustment has since estimated afresh (a
+  // calibration from nominal values) are measured once more with the estimate, and the stages
+  // run again: the tags' edges are then fitted where they are straight. Once is enough: what
+  // is left is second order in the change of the distortion.
+  const DetectionCameras adjusted = SelfCalibratedDistortion(input, run.adjustment);
+  if (adjusted.empty()) return run;
+  reporter.Log(LogLevel::kInfo,
+               "photographs measured again with the adjusted distortion of their cameras");
+  ProjectRun again;
+  again.cancelled = !RunStagesOnce(input, reporter, adjusted, again);
+  return again;
 }
 
 }  // namespace rtcal::pipeline

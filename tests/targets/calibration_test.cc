@@ -65,13 +65,19 @@ const Calibration& Calibrated() {
     options.supersampling = 4;
     std::string images;
     for (int v = 0; v < kViews; ++v) {
+      // One draw per statement: the order in which a compiler evaluates a call's arguments is
+      // unspecified, and gcc and clang would otherwise render different views.
       const double distance = 0.675 + 0.125 * uniform(random);
-      const Eigen::Vector3d direction(0.6 * uniform(random), 0.6 * uniform(random), -1.0);
-      const Eigen::Vector3d aim =
-          centre + Eigen::Vector3d(0.12 * uniform(random), 0.09 * uniform(random), 0.0);
+      const double direction_x = 0.6 * uniform(random);
+      const double direction_y = 0.6 * uniform(random);
+      const double aim_x = 0.12 * uniform(random);
+      const double aim_y = 0.09 * uniform(random);
+      const double roll = M_PI * uniform(random);
+      const Eigen::Vector3d direction(direction_x, direction_y, -1.0);
+      const Eigen::Vector3d aim = centre + Eigen::Vector3d(aim_x, aim_y, 0.0);
       TagRenderCamera camera{TrueModel(), sensor,
                              testing::LookAt(aim + distance * direction.normalized(), aim,
-                                             -Eigen::Vector3d::UnitY(), M_PI * uniform(random))};
+                                             -Eigen::Vector3d::UnitY(), roll)};
       options.seed = v + 1;
       const RenderedTags rendered = RenderTags(board, camera, options);
       WriteGreyImage(out.dir / fmt::format("view{:02d}.png", v), rendered.image);

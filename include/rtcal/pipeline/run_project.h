@@ -5,7 +5,8 @@
 /// changed; each stage returns its results —
 ///   0. for a project that lists photographs (io::ProjectImage::image_path): `MeasurePhotographs`,
 ///      which returns a new project whose images hold the points the photographs give, as if
-///      measured by hand (`ProjectRun::measured_project`; the later stages run on it);
+///      measured by hand (`ProjectRun::measured_project`; the later stages run on it), and
+///      measured again once the adjustment has estimated their cameras' distortion;
 ///   1. interior orientation of every plate from its fiducials (comparator → image frame), pixels
 ///      of digital cameras into the image frame;
 ///   2. initial orientation (`orient::InitialiseNetwork`: resection, or relative + absolute
@@ -23,6 +24,7 @@
 /// message) and the stages' own reports (the adjustment's iterations). Cancelling stops after the
 /// stage that is running: `ProjectRun::cancelled` is set and the later stages are left empty.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,17 +66,23 @@ struct PhotographMeasurement {
   bool cancelled = false;             ///< The reporter asked to stop; `project` is incomplete.
 };
 
+/// Camera models by camera id.
+using DetectionCameras = std::map<std::string, camera::CollinearityModel>;
+
 /// Whether any of the project's images is a photograph still to be measured.
 RTCAL_EXPORT bool HasPhotographs(const io::Project& project);
 
 /// Stage 0: detects and measures the targets of every photograph (targets::MeasureTargets with
 /// the project's target definition) and returns the project as if they had been measured by hand.
+/// The tags are measured with each camera's distortion removed (targets::TagDetectorOptions::
+/// camera): the model `detection_cameras` gives for the camera, or else its calibration's.
 /// Progress stage "target detection", one step per image. An unreadable photograph, one without
 /// targets, tags seen twice in one photograph and points that only one image sees and no control
 /// holds are left out with a warning. Throws `InvalidArgumentError` for a project with
 /// photographs but no target definition, `InputError` when no photograph gives a measurement.
-RTCAL_EXPORT PhotographMeasurement MeasurePhotographs(const io::Project& project,
-                                                      const Reporter& reporter = {});
+RTCAL_EXPORT PhotographMeasurement
+MeasurePhotographs(const io::Project& project, const Reporter& reporter = {},
+                   const DetectionCameras& detection_cameras = {});
 
 /// What the stages found. The project is not in it: the report takes the project beside it
 /// (report::WriteProjectReport).
@@ -96,7 +104,10 @@ struct ProjectRun {
   }
 };
 
-/// Runs the stages. Throws `InputError` for measurements that do not fit their calibration
+/// Runs the stages. When photographs were measured and the adjustment estimated their cameras'
+/// distortion (self-calibration), the photographs are measured again with the adjusted models
+/// and the stages run once more (logged); the run returned is the second.
+/// Throws `InputError` for measurements that do not fit their calibration
 /// (fiducials beyond tolerance, unknown fiducial ids), `GeometryError`/`RankDefectError` for a
 /// network that cannot be oriented or is undetermined (e.g. a point measured in one image only,
 /// no datum), `SolveError` when the adjustment fails.
