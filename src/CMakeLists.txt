@@ -103,6 +103,7 @@ rtcal_module(targets
   SOURCES grey_image.cc image_targets.cc tag_detector.cc tag_family.cc tag_renderer.cc
           target_field.cc
           dot_eccentricity.cc
+          dot_detector.cc
   DEPENDS camera image_codecs
   LIBS apriltag::apriltag opencv_core opencv_imgproc)
 

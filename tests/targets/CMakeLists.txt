@@ -6,3 +6,4 @@ rtcal_add_gtest(targets reflector_end_to_end
   SOURCES reflector_end_to_end_test.cc LIBS rtcal_test_sim fmt::fmt)
 rtcal_add_gtest(targets photo_project SOURCES photo_project_test.cc LIBS fmt::fmt)
 rtcal_add_gtest(targets dot_eccentricity SOURCES dot_eccentricity_test.cc)
+rtcal_add_gtest(targets dot_detector SOURCES dot_detector_test.cc)

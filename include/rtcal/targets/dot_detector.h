@@ -58,6 +58,16 @@ struct DotDetectorOptions {
   int max_saturated_px = 1;
   /// Blobs with any pixel closer than this to the image border are left out, px.
   int border_margin_px = 2;
+  /// The segmentation threshold is the local background plus the larger of
+  /// `threshold_noise_factor` times the image's noise level (estimated from the image) and
+  /// `threshold_contrast_fraction` times `min_contrast`.
+  double threshold_noise_factor = 4.0;
+  double threshold_contrast_fraction = 0.5;
+  /// Side of the window over which the local background is estimated, px; 0: chosen from
+  /// `max_diameter_px` (wide enough that no dot of the largest accepted size raises it).
+  int background_window_px = 0;
+  /// Threads for the per-blob measurement and the threshold (rtcal/core/parallel.h; ≤ 0: all).
+  int threads = 1;
 };
 
 /// One measured dot.
@@ -95,15 +105,19 @@ struct RejectedBlob {
 };
 
 struct DotDetection {
-  std::vector<DotObservation> dots;   ///< In raster order of their top-left pixel.
+  std::vector<DotObservation> dots;    ///< In raster order of their top-left pixel.
   std::vector<RejectedBlob> rejected;  ///< Every blob left out, with its reason.
+  /// The image's noise level the threshold and the centroid's sigma_px used, full-scale units
+  /// (robust estimate from neighbouring pixels' differences).
+  double noise_sigma = 0.0;
 };
 
 /// Finds and measures the dots in `image` (8- or 16-bit or float, values in full-scale units).
 /// The threshold adapts to the local background, so the fall-off of a ring flash towards the
 /// edges of the image does not lose the dim dots. Throws `InvalidArgumentError` for options out
 /// of range; an image without dots gives an empty result, never an error.
-RTCAL_EXPORT DotDetection DetectDots(const GreyImage& image, const DotDetectorOptions& options = {});
+RTCAL_EXPORT DotDetection DetectDots(const GreyImage& image,
+                                     const DotDetectorOptions& options = {});
 
 /// The eccentricity of a circular target: a circle's image is an ellipse whose centre is not the
 /// image of the circle's centre. Returns (ellipse centre − image of the circle's centre) in
