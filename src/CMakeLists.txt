@@ -104,6 +104,7 @@ rtcal_module(targets
           target_field.cc
           dot_eccentricity.cc
           dot_detector.cc
+          dot_renderer.cc
   DEPENDS camera image_codecs
   LIBS apriltag::apriltag opencv_core opencv_imgproc)
 

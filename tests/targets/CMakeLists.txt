@@ -6,4 +6,10 @@ rtcal_add_gtest(targets reflector_end_to_end
   SOURCES reflector_end_to_end_test.cc LIBS rtcal_test_sim fmt::fmt)
 rtcal_add_gtest(targets photo_project SOURCES photo_project_test.cc LIBS fmt::fmt)
 rtcal_add_gtest(targets dot_eccentricity SOURCES dot_eccentricity_test.cc)
-rtcal_add_gtest(targets dot_detector SOURCES dot_detector_test.cc)
+rtcal_add_gtest(targets dot_detector SOURCES dot_detector_test.cc LIBS rtcal_test_dish_survey)
+# The 12 m dish survey (dish_survey.h): the dots' tests and benchmark, end-to-end measurement.
+add_library(rtcal_test_dish_survey STATIC dish_survey.cc)
+target_link_libraries(rtcal_test_dish_survey PUBLIC rtcal::rtcal)
+target_include_directories(rtcal_test_dish_survey PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+rtcal_test_target(rtcal_test_dish_survey)
+rtcal_add_gtest(targets dot_renderer SOURCES dot_renderer_test.cc LIBS rtcal_test_dish_survey)

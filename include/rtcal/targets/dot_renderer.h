@@ -28,7 +28,7 @@ namespace rtcal::targets {
 
 /// One flat circular retro-reflective dot.
 struct SceneDot {
-  Eigen::Vector3d centre_in_world = Eigen::Vector3d::Zero();  ///< Metres.
+  Eigen::Vector3d centre_in_world = Eigen::Vector3d::Zero();   ///< Metres.
   Eigen::Vector3d normal_in_world = Eigen::Vector3d::UnitZ();  ///< Unit; the reflecting side.
   double diameter_m = 0.0;                                     ///< > 0.
 };
@@ -48,6 +48,9 @@ struct DotRenderOptions {
   double dot_brightness = 0.85;
   double reference_distance_m = 10.0;
   double incidence_exponent = 1.0;
+  /// The flash's beam: the value falls with the angle θ of the dot off the camera's axis as
+  /// cos^`beam_exponent` θ (0: an even beam; 4 to 8: a ring flash's fall-off to the corners).
+  double beam_exponent = 0.0;
   double strut_value = 0.01;  ///< Grey value of the struts (dark).
   /// Clutter: bright blobs and streaks at random places that are not dots (elongated, or too
   /// small, or too large), seeded.
@@ -76,5 +79,12 @@ RTCAL_EXPORT std::vector<DotTruth> DrawDots(GreyImage& image, const std::vector<
                                             const std::vector<SceneStrut>& struts,
                                             const TagRenderCamera& camera,
                                             const DotRenderOptions& options = {});
+
+/// Whether any of `struts` crosses the segment from `camera_centre_in_world` to
+/// `point_in_world` (the point hidden from the camera), as DrawDots decides it for a dot's
+/// samples; for the truth of other things drawn in the scene (tags behind a strut).
+RTCAL_EXPORT bool StrutsHide(const Eigen::Vector3d& camera_centre_in_world,
+                             const Eigen::Vector3d& point_in_world,
+                             const std::vector<SceneStrut>& struts);
 
 }  // namespace rtcal::targets
