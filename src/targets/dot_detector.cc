@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -36,6 +37,8 @@ constexpr int kTilePx = 32;
 // The centroid's window: the component's box grown by this, px, so that the blurred rim of a
 // dot below the threshold counts too.
 constexpr int kWindowMarginPx = 2;
+// RMS of the sub-pixel edge points' bias with their phase to the pixel grid, px (blur 0.7 px).
+constexpr double kEdgeBiasPx = 0.035;
 // Fewest edge points an ellipse is fitted to (five determine one).
 constexpr std::size_t kMinEdgePoints = 8;
 
@@ -60,6 +63,8 @@ void CheckOptions(const DotDetectorOptions& o) {
   require(o.max_saturated_px >= 1, "max_saturated_px", ">= 1", o.max_saturated_px);
   require(o.border_margin_px >= 0 && o.border_margin_px <= 1000, "border_margin_px", "0 … 1000",
           o.border_margin_px);
+  require(o.dark_rim_sigmas >= 0 && std::isfinite(o.dark_rim_sigmas), "dark_rim_sigmas", ">= 0",
+          o.dark_rim_sigmas);
   require(o.threshold_noise_factor >= 0 && std::isfinite(o.threshold_noise_factor),
           "threshold_noise_factor", ">= 0", o.threshold_noise_factor);
   require(o.threshold_contrast_fraction > 0 && o.threshold_contrast_fraction <= 1,
@@ -196,7 +201,8 @@ struct Ellipse {
 
 // The outcome of one blob: a dot or a reason.
 struct BlobResult {
-  std::optional<DotObservation> dot;
+  bool accepted = false;
+  DotObservation dot;
   RejectedBlob rejected;
   int first_pixel = 0;  // index of its top-left pixel in raster order
 };
@@ -204,6 +210,7 @@ struct BlobResult {
 // Scratch space of one thread, reused from blob to blob.
 struct Scratch {
   std::vector<float> magnitude, gx, gy;
+  std::vector<std::uint8_t> near, row;
   std::vector<double> residual;
   std::vector<cv::Point2f> edge;
 };
@@ -247,20 +254,31 @@ class BlobMeasurer {
     const int u0 = std::max(0, left - kWindowMarginPx), v0 = std::max(0, top - kWindowMarginPx);
     const int u1 = std::min(image_.width_px - 1, left + w - 1 + kWindowMarginPx);
     const int v1 = std::min(image_.height_px - 1, top + h - 1 + kWindowMarginPx);
-    // Grey-weighted centroid above the local background, over the window's pixels that are this
-    // blob's or nobody's; its error propagated from the noise: σ_u² = σ² Σ (u_i − ū)² / W².
+    // The pixels the centroid weighs: the component's and those within the margin of it
+    // (the blurred rim below the threshold), not another component's.
+    const int nu = u1 - u0 + 1, nv = v1 - v0 + 1;
+    std::vector<std::uint8_t>& near = scratch->near;
+    Dilate(label, u0, v0, nu, nv, scratch);
+    // Grey-weighted centroid above the local background; its error propagated from the noise:
+    // σ_u² = σ² Σ (u_i − ū)² / W². The rim's pixels weigh max(0, I − background): a dark
+    // neighbour (a strut, a shadow) below the background would otherwise pull the centroid away
+    // from itself; noise-only pixels then add a weight of 0.4 σ each, spread round the dot, which
+    // moves it by under 1e-3 px.
     double W = 0, Su = 0, Sv = 0, peak = -std::numeric_limits<double>::infinity();
     int saturated = 0;
     for (int v = v0; v <= v1; ++v) {
       const int* lab = labels_.ptr<int>(v);
+      const std::uint8_t* in = &near[static_cast<std::size_t>(v - v0) * nu];
       for (int u = u0; u <= u1; ++u) {
-        if (lab[u] != label && lab[u] != 0) continue;
+        if (!in[u - u0]) continue;
         const double value = Finite(image_.at(u, v));
+        double weight = value - background_.At(u, v);
         if (lab[u] == label) {
           peak = std::max(peak, value);
           saturated += value >= o_.saturation_level;
+        } else {
+          weight = std::max(0.0, weight);
         }
-        const double weight = value - background_.At(u, v);
         W += weight;
         Su += weight * u;
         Sv += weight * v;
@@ -272,14 +290,15 @@ class BlobMeasurer {
     const double background = background_.At(centroid.x(), centroid.y());
     if (peak - background < o_.min_contrast) return reject(DotRejection::kLowContrast);
     if (saturated >= o_.max_saturated_px) return reject(DotRejection::kSaturated);
-    // Second moments: of the window about the centroid (the centroid's error), and of the
-    // component's pixels (its size: a uniform ellipse's semi-axis is twice the root of the
+    // Second moments: of the weighed pixels about the centroid (the centroid's error), and of
+    // the component's pixels (its size: a uniform ellipse's semi-axis is twice the root of the
     // moment along it; the pixels' own 1/12 px² taken off).
     double Suu = 0, Svv = 0, Muu = 0, Mvv = 0, Muv = 0;
     for (int v = v0; v <= v1; ++v) {
       const int* lab = labels_.ptr<int>(v);
+      const std::uint8_t* in = &near[static_cast<std::size_t>(v - v0) * nu];
       for (int u = u0; u <= u1; ++u) {
-        if (lab[u] != label && lab[u] != 0) continue;
+        if (!in[u - u0]) continue;
         const double du = u - centroid.x(), dv = v - centroid.y();
         Suu += du * du;
         Svv += dv * dv;
@@ -291,6 +310,9 @@ class BlobMeasurer {
       }
     }
     const double centroid_sigma = noise_ * std::sqrt(0.5 * (Suu + Svv)) / W;
+    if (o_.dark_rim_sigmas > 0 && DarkRim(label, centroid, u0, v0, u1, v1, near)) {
+      return reject(DotRejection::kNotElliptical);
+    }
     const double half_trace = 0.5 * (Muu + Mvv) / area;
     const double spread = std::hypot(0.5 * (Muu - Mvv) / area, Muv / area);
     const double moment_diameter = 4.0 * std::sqrt(std::max(0.0, half_trace + spread - 1.0 / 12));
@@ -315,24 +337,96 @@ class BlobMeasurer {
     dot.background = background;
     dot.peak = peak;
     dot.area_px = area;
+    dot.ellipse_rms_px = ellipse->rms;
+    dot.edge_points = ellipse->points;
     if (o_.method == DotCentreMethod::kGreyCentroid) {
       dot.centre_px = centroid;
       dot.sigma_px = centroid_sigma;
     } else {
       dot.centre_px = ellipse->centre;
       // A conic's centre from N points with independent radial errors of RMS r: σ² ≈ 2 r² / N
-      // per coordinate (as for a circle), the RMS taken over N − 5 degrees of freedom.
+      // per coordinate (as for a circle), the RMS taken over N − 5 degrees of freedom. Part of
+      // the residual is the edge points' own bias with the pixel phase (about kEdgeBiasPx RMS,
+      // measured on noiseless renderings), which alternates round the rim and largely cancels
+      // in the centre: it is taken off the residual, down to half of it at most.
       const int n = ellipse->points;
-      dot.sigma_px = ellipse->rms * std::sqrt(2.0 / (n - 5));
+      const double r2 = ellipse->rms * ellipse->rms;
+      const double random2 = std::max(r2 - kEdgeBiasPx * kEdgeBiasPx, 0.25 * r2);
+      dot.sigma_px = std::sqrt(2.0 * random2 / (n - 5));
     }
     if (!dot.centre_px.allFinite() || !std::isfinite(dot.sigma_px)) {
       return reject(DotRejection::kNotElliptical);
     }
+    out.accepted = true;
     out.dot = dot;
     return out;
   }
 
  private:
+  // Whether the rim (`near` outside the component) is darker than the background in a quarter
+  // arc round the centroid (DotDetectorOptions::dark_rim_sigmas).
+  bool DarkRim(int label, const Eigen::Vector2d& centroid, int u0, int v0, int u1, int v1,
+               const std::vector<std::uint8_t>& near) const {
+    constexpr int kSectors = 8;
+    std::array<double, kSectors> sum{};
+    std::array<int, kSectors> count{};
+    const int nu = u1 - u0 + 1;
+    for (int v = v0; v <= v1; ++v) {
+      const int* lab = labels_.ptr<int>(v);
+      for (int u = u0; u <= u1; ++u) {
+        if (lab[u] == label || !near[static_cast<std::size_t>(v - v0) * nu + (u - u0)]) continue;
+        const double angle = std::atan2(v - centroid.y(), u - centroid.x());
+        const int sector =
+            std::clamp(static_cast<int>((angle + M_PI) / (2 * M_PI) * kSectors), 0, kSectors - 1);
+        sum[sector] += Finite(image_.at(u, v)) - background_.At(u, v);
+        ++count[sector];
+      }
+    }
+    // Quarter arcs (two neighbouring sectors): an occluding edge darkens at least that much of
+    // the rim, and twice the pixels halve the noise's reach.
+    for (int k = 0; k < kSectors; ++k) {
+      const int j = (k + 1) % kSectors;
+      const int n = count[k] + count[j];
+      if (n < 4) continue;
+      const double mean = (sum[k] + sum[j]) / n;
+      const double limit =
+          std::max(o_.dark_rim_sigmas * noise_ / std::sqrt(double(n)), 0.1 * o_.min_contrast);
+      if (mean < -limit) return true;
+    }
+    return false;
+  }
+
+  // scratch->near (nu × nv from (u0, v0)): 1 where a pixel of `label` lies within
+  // kWindowMarginPx (in u and in v) and the pixel is not another component's.
+  void Dilate(int label, int u0, int v0, int nu, int nv, Scratch* scratch) const {
+    std::vector<std::uint8_t>& near = scratch->near;
+    std::vector<std::uint8_t>& row = scratch->row;
+    near.assign(static_cast<std::size_t>(nu) * nv, 0);
+    row.assign(static_cast<std::size_t>(nu) * nv, 0);
+    for (int j = 0; j < nv; ++j) {
+      const int* lab = labels_.ptr<int>(v0 + j) + u0;
+      for (int i = 0; i < nu; ++i) {
+        if (lab[i] != label) continue;
+        for (int k = std::max(0, i - kWindowMarginPx); k <= std::min(nu - 1, i + kWindowMarginPx);
+             ++k) {
+          row[static_cast<std::size_t>(j) * nu + k] = 1;
+        }
+      }
+    }
+    for (int j = 0; j < nv; ++j) {
+      const int* lab = labels_.ptr<int>(v0 + j) + u0;
+      for (int i = 0; i < nu; ++i) {
+        if (lab[i] != label && lab[i] != 0) continue;
+        bool any = false;
+        for (int k = std::max(0, j - kWindowMarginPx);
+             k <= std::min(nv - 1, j + kWindowMarginPx) && !any; ++k) {
+          any = row[static_cast<std::size_t>(k) * nu + i] != 0;
+        }
+        near[static_cast<std::size_t>(j) * nu + i] = any;
+      }
+    }
+  }
+
   // Edge points: the maxima of the gradient's magnitude across the rim, to sub-pixel by a
   // parabola through the magnitudes along the gradient's dominant axis (Devernay, "A non-maxima
   // suppression method for edge detection with sub-pixel accuracy", INRIA RR-2724, 1995), about
@@ -545,8 +639,8 @@ DotDetection DetectDots(const GreyImage& image, const DotDetectorOptions& option
   std::sort(results.begin(), results.end(),
             [](const BlobResult& a, const BlobResult& b) { return a.first_pixel < b.first_pixel; });
   for (const BlobResult& r : results) {
-    if (r.dot) {
-      out.dots.push_back(*r.dot);
+    if (r.accepted) {
+      out.dots.push_back(r.dot);
     } else {
       out.rejected.push_back(r.rejected);
     }

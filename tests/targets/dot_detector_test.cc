@@ -6,16 +6,22 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/seeded_random.h"
+#include "rtcal/targets/dot_renderer.h"
 #include "rtcal/targets/tag_renderer.h"
+
+#include "dish_survey.h"
 
 namespace rtcal::targets {
 namespace {
+
+namespace dish = rtcal::targets::testing;
 
 // An ellipse in pixel space: centre, semi-axes, angle of the first from +u towards +v.
 struct PixelEllipse {
@@ -122,6 +128,14 @@ TEST(DetectDots, FindsEveryDotOfAGridToASmallFractionOfAPixel) {
     EXPECT_LT(std::sqrt(sum2 / n), 0.03);
     // 1 % noise, estimated from the picture (8-bit levels and blur do not fool it by much).
     EXPECT_NEAR(found.noise_sigma, 0.01, 0.0015);
+    // Threads change nothing but the time.
+    options.threads = 2;
+    const DotDetection threaded = DetectDots(image, options);
+    ASSERT_EQ(threaded.dots.size(), found.dots.size());
+    ASSERT_EQ(threaded.rejected.size(), found.rejected.size());
+    for (std::size_t i = 0; i < found.dots.size(); ++i) {
+      EXPECT_EQ(threaded.dots[i].centre_px, found.dots[i].centre_px);
+    }
   }
 }
 
@@ -266,6 +280,8 @@ TEST(DetectDots, RejectsBadOptionsAndImages) {
   expect_invalid([](DotDetectorOptions& o) { o.max_saturated_px = 0; });
   expect_invalid([](DotDetectorOptions& o) { o.border_margin_px = -1; });
   expect_invalid([](DotDetectorOptions& o) { o.threshold_contrast_fraction = 0; });
+  expect_invalid([](DotDetectorOptions& o) { o.dark_rim_sigmas = -1; });
+  expect_invalid([](DotDetectorOptions& o) { o.background_window_px = -5; });
   expect_invalid([](DotDetectorOptions& o) { o.method = static_cast<DotCentreMethod>(7); });
   GreyImage wrong(16, 16);
   wrong.values.pop_back();
@@ -281,7 +297,7 @@ TEST(DetectDots, SigmaAgreesWithTheScatterOverManyNoisyImages) {
   for (const Case c : {Case{5.0, 4.0, 0.01}, Case{3.5, 3.0, 0.02}, Case{8.0, 5.0, 0.005}}) {
     for (const DotCentreMethod method :
          {DotCentreMethod::kGreyCentroid, DotCentreMethod::kEllipseFit}) {
-      SCOPED_TRACE(testing::Message()
+      SCOPED_TRACE(::testing::Message()
                    << DotCentreMethodName(method) << " a " << c.a << " noise " << c.noise);
       double error2 = 0, sigma2 = 0;
       int n = 0;
@@ -310,6 +326,184 @@ TEST(DetectDots, SigmaAgreesWithTheScatterOverManyNoisyImages) {
       EXPECT_GT(ratio, 0.7);
       EXPECT_LT(ratio, 1.5);
     }
+  }
+}
+
+// Detections matched to a dish image's truth: each detection to the nearest dot's ellipse
+// centre within 3.5 px (or, for a dot a strut hides a part of, within its outline), counted as
+// found when that dot is visible.
+struct DishScore {
+  int visible = 0, found = 0, false_dots = 0, in_tags = 0;
+  int hidden_third = 0, hidden_third_found = 0;  // dots a strut hides a third or more of
+  double ellipse_error2 = 0, centre_error2 = 0;  // per coordinate, summed over found dots
+  double sigma2 = 0;                             // the predicted σ², summed likewise
+  double largest_eccentricity_px = 0;
+};
+
+// Dot k's image radius, px (its diameter over its depth, through the principal distance).
+double ImageRadiusPx(const dish::DishSurvey& survey, const dish::DishImage& view, int k) {
+  const SceneDot& dot = survey.dots[k];
+  const double depth = (view.cam_from_world * dot.centre_in_world).z();
+  return 0.5 * dot.diameter_m * survey.model.c_m() / (survey.sensor.mean_pitch_m() * depth);
+}
+
+DishScore ScoreDish(const dish::DishSurvey& survey, const dish::DishImage& view,
+                    const DotDetection& found) {
+  DishScore score;
+  // A coarse grid of the truths' ellipse centres for the look-up.
+  constexpr int kCell = 16;
+  const int gu = survey.sensor.width_px() / kCell + 1, gv = survey.sensor.height_px() / kCell + 1;
+  std::vector<std::vector<int>> grid(static_cast<std::size_t>(gu * gv));
+  for (std::size_t i = 0; i < view.dots.size(); ++i) {
+    const DotTruth& t = view.dots[i];
+    const Eigen::Vector2d& c = t.ellipse_centre_px;
+    score.visible += t.visible;
+    score.hidden_third += t.occluded_fraction >= 1.0 / 3 && t.occluded_fraction < 0.9;
+    if (c.x() < 0 || c.y() < 0 || c.x() >= gu * kCell || c.y() >= gv * kCell) continue;
+    grid[static_cast<int>(c.y()) / kCell * gu + static_cast<int>(c.x()) / kCell].push_back(
+        static_cast<int>(i));
+  }
+  std::vector<char> matched(view.dots.size(), 0);
+  for (const DotObservation& d : found.dots) {
+    int best = -1;
+    double best_distance = 3.5;
+    const int cu = static_cast<int>(d.centre_px.x()) / kCell;
+    const int cv = static_cast<int>(d.centre_px.y()) / kCell;
+    for (int j = std::max(0, cv - 1); j <= std::min(gv - 1, cv + 1); ++j) {
+      for (int i = std::max(0, cu - 1); i <= std::min(gu - 1, cu + 1); ++i) {
+        for (const int k : grid[j * gu + i]) {
+          const double distance = (view.dots[k].ellipse_centre_px - d.centre_px).norm();
+          // What is left of a dot a strut hides most of lies inside its outline.
+          const double reach =
+              view.dots[k].occluded_fraction > 0 ? ImageRadiusPx(survey, view, k) : 0;
+          if (distance < std::max(best_distance, reach) && (best < 0 || distance < best_distance)) {
+            best_distance = distance;
+            best = k;
+          }
+        }
+      }
+    }
+    if (best < 0) {
+      // Inside a tag: a small square of its white cells can look like a dot; what finds the
+      // tags knows where they are (the measurement leaves such dots out).
+      const bool in_tag = std::any_of(view.tags.begin(), view.tags.end(), [&](const TagTruth& t) {
+        return (t.centre_px - d.centre_px).norm() <=
+               0.625 * (t.corners_px[0] - t.corners_px[2]).norm();
+      });
+      ++(in_tag ? score.in_tags : score.false_dots);
+      continue;
+    }
+    const DotTruth& truth = view.dots[best];
+    if (!truth.visible) {
+      score.hidden_third_found +=
+          truth.occluded_fraction >= 1.0 / 3 && truth.occluded_fraction < 0.9;
+      continue;
+    }
+    if (matched[best]++) continue;
+    ++score.found;
+    score.ellipse_error2 += 0.5 * (d.centre_px - truth.ellipse_centre_px).squaredNorm();
+    score.sigma2 += d.sigma_px * d.sigma_px;
+    const SceneDot& dot = survey.dots[best];
+    const Eigen::Vector2d offset =
+        EccentricityOffsetPx(survey.model, survey.sensor, view.cam_from_world, dot.centre_in_world,
+                             dot.normal_in_world, dot.diameter_m);
+    score.largest_eccentricity_px = std::max(score.largest_eccentricity_px, offset.norm());
+    score.centre_error2 += 0.5 * (d.centre_px - offset - truth.centre_px).squaredNorm();
+  }
+  return score;
+}
+
+DishScore DetectAndScore(const dish::DishSurvey& survey, const dish::DishImage& view,
+                         DotCentreMethod method, const char* condition) {
+  DotDetectorOptions options;
+  options.method = method;
+  const DishScore score = ScoreDish(survey, view, DetectDots(view.image, options));
+  std::printf(
+      "%s, %s: %d of %d visible dots found, %d false, %d in tags, %d of %d dots a third hidden "
+      "found; RMS %.4f px (ellipse centre), %.4f px (after the eccentricity "
+      "correction, up to %.4f px, against the circle's centre), RMS/sigma %.2f\n",
+      condition, DotCentreMethodName(method), score.found, score.visible, score.false_dots,
+      score.in_tags, score.hidden_third_found, score.hidden_third,
+      std::sqrt(score.ellipse_error2 / score.found), std::sqrt(score.centre_error2 / score.found),
+      score.largest_eccentricity_px, std::sqrt(score.ellipse_error2 / score.sigma2));
+  return score;
+}
+
+// The dish survey as the issue describes it (about 6 MP, dots of 6 … 12 px, blur 0.7 px, 1 %
+// noise, 8 bits, the flash falling off to the corners, tags, struts): at least 99 % of the
+// visible dots found, nothing found where no dot is, the scatter as predicted by sigma_px (the
+// dimmest views' dots have a signal-to-noise ratio of about 20 at 1 % noise, which limits them to
+// about 0.045 px); with the noise of a well-exposed photograph (0.4 %), within 0.03 px RMS of
+// the truth for both methods.
+TEST(DetectDots, FindsTheDishSurveysDotsToThreeHundredthsOfAPixel) {
+  const dish::DishSurvey survey = dish::MakeDishSurvey();
+  for (const double noise : {0.01, 0.004}) {
+    for (const int k : {3, 26, 44}) {
+      dish::DishImageOptions options;
+      options.noise_sigma = noise;
+      const dish::DishImage view = dish::RenderDishImage(survey, k, options);
+      for (const DotCentreMethod method :
+           {DotCentreMethod::kGreyCentroid, DotCentreMethod::kEllipseFit}) {
+        const std::string condition =
+            "image " + std::to_string(k) + ", noise " + std::to_string(noise);
+        SCOPED_TRACE(condition + ", " + DotCentreMethodName(method));
+        const DishScore score = DetectAndScore(survey, view, method, condition.c_str());
+        EXPECT_GE(score.found, 0.99 * score.visible);
+        EXPECT_EQ(score.false_dots, 0);
+        const double ratio = std::sqrt(score.ellipse_error2 / score.sigma2);
+        EXPECT_GT(ratio, 0.7);
+        EXPECT_LT(ratio, 1.5);
+        if (noise < 0.005) {
+          EXPECT_LT(std::sqrt(score.ellipse_error2 / score.found), 0.03);
+          EXPECT_LT(std::sqrt(score.centre_error2 / score.found), 0.03);
+        }
+      }
+    }
+  }
+}
+
+TEST(DetectDots, RejectsClutterAndMostDotsAStrutCuts) {
+  const dish::DishSurvey survey = dish::MakeDishSurvey();
+  dish::DishImageOptions options;
+  options.clutter_count = 90;
+  // At 1 % noise a strut beside a 6-px dot is too faint a cue for all of them (the dish test
+  // prints how many); at the noise of a well-exposed photograph it is not.
+  options.noise_sigma = 0.004;
+  const dish::DishImage view = dish::RenderDishImage(survey, 12, options);
+  const DotDetection found = DetectDots(view.image);
+  const DishScore score = ScoreDish(survey, view, found);
+  EXPECT_EQ(score.false_dots, 0);
+  EXPECT_GE(score.found, 0.99 * score.visible);
+  ASSERT_GT(score.hidden_third, 10);  // the view has dots the struts cut
+  EXPECT_LE(score.hidden_third_found, 0.1 * score.hidden_third);
+  // The clutter is there and rejected: streaks not elliptical, glints too small, blobs too large.
+  std::vector<int> reasons(6, 0);
+  for (const RejectedBlob& r : found.rejected) ++reasons[static_cast<int>(r.reason)];
+  EXPECT_GE(reasons[static_cast<int>(DotRejection::kNotElliptical)], 20);
+  EXPECT_GE(reasons[static_cast<int>(DotRejection::kTooSmall)], 20);
+  EXPECT_GE(reasons[static_cast<int>(DotRejection::kTooLarge)], 20);
+}
+
+TEST(DetectDots, RejectsADotAStrutCutsAcross) {
+  // Ideal camera at the origin looking along +z; a dot of 10 px seen square on, a strut at half
+  // the distance hiding a band across it, off its centre.
+  const camera::DigitalSensor sensor(120, 100, 10e-6, 10e-6);
+  const TagRenderCamera camera{camera::CollinearityModel::Ideal(10e-3), sensor, {}};
+  const std::vector<SceneDot> dots = {{{0.0, 0.0, 10.0}, -Eigen::Vector3d::UnitZ(), 0.1}};
+  const std::vector<SceneStrut> struts = {{{-3.0, 0.012, 5.0}, {3.0, 0.018, 5.0}, 0.01}};
+  GreyImage image(120, 100, 0.04f);
+  const std::vector<DotTruth> truth = DrawDots(image, dots, struts, camera);
+  ASSERT_GT(truth[0].occluded_fraction, 0.1);
+  ASSERT_LT(truth[0].occluded_fraction, 0.6);
+  DegradeImage(image, Degrade(0.7, 0.005, 8));
+  for (const DotCentreMethod method :
+       {DotCentreMethod::kGreyCentroid, DotCentreMethod::kEllipseFit}) {
+    DotDetectorOptions options;
+    options.method = method;
+    const DotDetection found = DetectDots(image, options);
+    EXPECT_TRUE(found.dots.empty());
+    ASSERT_FALSE(found.rejected.empty());
+    for (const RejectedBlob& r : found.rejected) EXPECT_EQ(r.reason, DotRejection::kNotElliptical);
   }
 }
 

@@ -56,6 +56,12 @@ struct DotDetectorOptions {
   /// A blob with this many or more pixels at or above `saturation_level` is left out.
   double saturation_level = 0.995;
   int max_saturated_px = 1;
+  /// A dot cut by a dark occluding edge (a strut) can still look elliptical when it is small;
+  /// what gives it away is the dark edge beside it. A blob whose rim (the pixels within 2 px
+  /// outside it) is darker than the local background, in any quarter arc round it, by more
+  /// than `dark_rim_sigmas` standard errors of that arc's mean (and by more than a tenth of
+  /// `min_contrast`) is left out as not elliptical. 0: no such test.
+  double dark_rim_sigmas = 4.0;
   /// Blobs with any pixel closer than this to the image border are left out, px.
   int border_margin_px = 2;
   /// The segmentation threshold is the local background plus the larger of
@@ -83,6 +89,10 @@ struct DotObservation {
   double background = 0.0;  ///< Local background, full-scale units.
   double peak = 0.0;        ///< Brightest pixel, full-scale units.
   int area_px = 0;          ///< Pixels in the blob.
+  /// RMS distance of the edge points from the fitted ellipse, px (what `max_ellipse_rms_px`
+  /// limits), and how many edge points there were.
+  double ellipse_rms_px = 0.0;
+  int edge_points = 0;
 };
 
 /// Why a blob was not accepted as a dot.
