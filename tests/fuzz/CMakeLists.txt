@@ -124,3 +124,5 @@ rtcal_add_fuzzer(relay_protocol SOURCE relay_protocol_fuzzer.cc
 rtcal_add_fuzzer(tag_detector SOURCE tag_detector_fuzzer.cc SEEDS tests/fuzz/seeds/tag_detector/*
   LIBS Eigen3::Eigen)
 target_include_directories(fuzz_tag_detector PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../targets")
+rtcal_add_fuzzer(dot_detector SOURCE dot_detector_fuzzer.cc SEEDS tests/fuzz/seeds/dot_detector/*
+  LIBS Eigen3::Eigen)

@@ -101,6 +101,19 @@ std::vector<DotRejection> Reasons(const DotDetection& found) {
   return reasons;
 }
 
+// With either method: no dot, and one blob left out as not elliptical.
+void ExpectOnlyNotElliptical(const GreyImage& image) {
+  for (const DotCentreMethod method :
+       {DotCentreMethod::kGreyCentroid, DotCentreMethod::kEllipseFit}) {
+    SCOPED_TRACE(DotCentreMethodName(method));
+    DotDetectorOptions options;
+    options.method = method;
+    const DotDetection found = DetectDots(image, options);
+    EXPECT_TRUE(found.dots.empty());
+    EXPECT_EQ(Reasons(found), std::vector<DotRejection>{DotRejection::kNotElliptical});
+  }
+}
+
 TEST(DetectDots, FindsEveryDotOfAGridToASmallFractionOfAPixel) {
   for (const DotCentreMethod method :
        {DotCentreMethod::kGreyCentroid, DotCentreMethod::kEllipseFit}) {
@@ -155,14 +168,7 @@ TEST(DetectDots, RejectsAMergedPairAsNotElliptical) {
   DrawEllipse(image, {{50.0, 40.0}, 5, 5, 0, 0.8});
   DrawEllipse(image, {{59.0, 41.0}, 5, 5, 0, 0.8});  // overlapping the first
   DegradeImage(image, Degrade(0.7, 0.005, 1));
-  for (const DotCentreMethod method :
-       {DotCentreMethod::kGreyCentroid, DotCentreMethod::kEllipseFit}) {
-    DotDetectorOptions options;
-    options.method = method;
-    const DotDetection found = DetectDots(image, options);
-    EXPECT_TRUE(found.dots.empty());
-    EXPECT_EQ(Reasons(found), std::vector<DotRejection>{DotRejection::kNotElliptical});
-  }
+  ExpectOnlyNotElliptical(image);
 }
 
 TEST(DetectDots, RejectsSaturatedTooSmallTooLargeAndLowContrastBlobs) {
@@ -496,15 +502,7 @@ TEST(DetectDots, RejectsADotAStrutCutsAcross) {
   ASSERT_GT(truth[0].occluded_fraction, 0.1);
   ASSERT_LT(truth[0].occluded_fraction, 0.6);
   DegradeImage(image, Degrade(0.7, 0.005, 8));
-  for (const DotCentreMethod method :
-       {DotCentreMethod::kGreyCentroid, DotCentreMethod::kEllipseFit}) {
-    DotDetectorOptions options;
-    options.method = method;
-    const DotDetection found = DetectDots(image, options);
-    EXPECT_TRUE(found.dots.empty());
-    ASSERT_FALSE(found.rejected.empty());
-    for (const RejectedBlob& r : found.rejected) EXPECT_EQ(r.reason, DotRejection::kNotElliptical);
-  }
+  ExpectOnlyNotElliptical(image);
 }
 
 TEST(DetectDots, NamesItsMethodsAndReasons) {
