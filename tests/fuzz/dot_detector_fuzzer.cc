@@ -8,7 +8,6 @@
 // 16-bit scale (the values divided by 257, as a 16-bit file of the 8-bit picture reads), bit 3
 // two threads, bits 4–7 the smallest accepted diameter (1 … 16 px). An empty input detects the
 // picture as rendered.
-#include <algorithm>
 #include <stdexcept>
 
 #include "rtcal/targets/dot_detector.h"
@@ -16,6 +15,7 @@
 #include "rtcal/targets/tag_renderer.h"
 
 #include "fuzz_support.h"
+#include "image_patch.h"
 
 namespace {
 
@@ -51,20 +51,10 @@ void rtcal::fuzz::ReadFuzzedBytes(const std::uint8_t* data, std::size_t size) {
   GreyImage image = Picture();
   DotDetectorOptions options;
   if (size >= 4) {
-    const int left = data[0] % kWidth;
-    const int top = data[1] % kHeight;
-    const int width = 1 + data[2] % kWidth;
     options.method = (data[3] & 1) ? DotCentreMethod::kGreyCentroid : DotCentreMethod::kEllipseFit;
-    const bool add = (data[3] & 2) != 0;
     options.threads = (data[3] & 8) ? 2 : 1;
     options.min_diameter_px = 1 + (data[3] >> 4);
-    for (std::size_t i = 4; i < size; ++i) {
-      const int u = left + static_cast<int>((i - 4) % width);
-      const int v = top + static_cast<int>((i - 4) / width);
-      if (u >= kWidth || v >= kHeight) continue;
-      const float value = static_cast<float>(data[i]) / 255.0f;
-      image.at(u, v) = add ? std::min(1.0f, image.at(u, v) + value) : value;
-    }
+    fuzz::ApplyPatch(data, size, (data[3] & 2) != 0, &image);
     if (data[3] & 4) {
       for (float& value : image.values) value /= 257.0f;
       options.min_contrast = 0.05 / 257.0;

@@ -16,6 +16,7 @@
 #include "rtcal/targets/target_field.h"
 
 #include "fuzz_support.h"
+#include "image_patch.h"
 #include "tag_scenes.h"
 
 namespace {
@@ -63,18 +64,8 @@ void rtcal::fuzz::ReadFuzzedBytes(const std::uint8_t* data, std::size_t size) {
   GreyImage image = Picture();
   int refinement = 0;
   if (size >= 4) {
-    const int left = data[0] % kWidth;
-    const int top = data[1] % kHeight;
-    const int width = 1 + data[2] % kWidth;
     refinement = data[3] % 3;
-    const bool add = (data[3] & 4) != 0;
-    for (std::size_t i = 4; i < size; ++i) {
-      const int u = left + static_cast<int>((i - 4) % width);
-      const int v = top + static_cast<int>((i - 4) / width);
-      if (u >= kWidth || v >= kHeight) continue;
-      const float value = static_cast<float>(data[i]) / 255.0f;
-      image.at(u, v) = add ? std::min(1.0f, image.at(u, v) + value) : value;
-    }
+    fuzz::ApplyPatch(data, size, (data[3] & 4) != 0, &image);
   }
   static const TagDetector detectors[3] = {Detector(CornerRefinement::kNone),
                                            Detector(CornerRefinement::kCornerSubPix),
