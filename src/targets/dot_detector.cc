@@ -101,6 +101,13 @@ class Background {
     cv::erode(grid_, grid_, kernel, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
     cv::dilate(grid_, grid_, kernel, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
     cv::blur(grid_, grid_, cv::Size(3, 3), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    column_tile_.resize(static_cast<std::size_t>(image.width_px));
+    column_weight_.resize(static_cast<std::size_t>(image.width_px));
+    for (int u = 0; u < image.width_px; ++u) {
+      const double fu = std::clamp((u + 0.5) / kTilePx - 0.5, 0.0, tiles_u_ - 1.0);
+      column_tile_[u] = std::min(static_cast<int>(fu), tiles_u_ - 1);
+      column_weight_[u] = static_cast<float>(fu - column_tile_[u]);
+    }
   }
 
   // At pixel (u, v).
@@ -117,23 +124,23 @@ class Background {
            b * ((1 - a) * g(jv, iu) + a * g(jv, ju));
   }
 
-  // Row v of the background at every column, into `row` (sized to the width).
-  void Row(int v, std::vector<float>* row) const {
-    double fv = std::clamp((v + 0.5) / kTilePx - 0.5, 0.0, tiles_v_ - 1.0);
+  // Row v of the background at every column, into `row` (sized to the width): the tile rows'
+  // blend once per tile column, then the columns' tables (column_tile_, column_weight_).
+  void Row(int v, std::vector<float>* row, std::vector<float>* blended) const {
+    const double fv = std::clamp((v + 0.5) / kTilePx - 0.5, 0.0, tiles_v_ - 1.0);
     const int iv = std::min(static_cast<int>(fv), tiles_v_ - 1);
     const int jv = std::min(iv + 1, tiles_v_ - 1);
     const float b = static_cast<float>(fv - iv);
     const float* r0 = grid_.ptr<float>(iv);
     const float* r1 = grid_.ptr<float>(jv);
+    blended->resize(static_cast<std::size_t>(tiles_u_) + 1);
+    for (int t = 0; t < tiles_u_; ++t) (*blended)[t] = r0[t] + b * (r1[t] - r0[t]);
+    (*blended)[tiles_u_] = (*blended)[tiles_u_ - 1];
+    const float* g = blended->data();
     const int width = static_cast<int>(row->size());
     for (int u = 0; u < width; ++u) {
-      const double fu = std::clamp((u + 0.5) / kTilePx - 0.5, 0.0, tiles_u_ - 1.0);
-      const int iu = std::min(static_cast<int>(fu), tiles_u_ - 1);
-      const int ju = std::min(iu + 1, tiles_u_ - 1);
-      const float a = static_cast<float>(fu - iu);
-      const float top = r0[iu] + a * (r0[ju] - r0[iu]);
-      const float bottom = r1[iu] + a * (r1[ju] - r1[iu]);
-      (*row)[u] = top + b * (bottom - top);
+      const int t = column_tile_[u];
+      (*row)[u] = g[t] + column_weight_[u] * (g[t + 1] - g[t]);
     }
   }
 
@@ -154,6 +161,8 @@ class Background {
 
   int tiles_u_, tiles_v_;
   cv::Mat grid_;
+  std::vector<int> column_tile_;  // per column: the tile left of it, and the weight of the next
+  std::vector<float> column_weight_;
 };
 
 // The noise level: horizontal neighbours' differences d (of every few rows) have variance 2σ²
@@ -613,9 +622,9 @@ DotDetection DetectDots(const GreyImage& image, const DotDetectorOptions& option
   cv::Mat mask(image.height_px, image.width_px, CV_8U);
   ParallelFor(threads, static_cast<std::size_t>(image.height_px),
               [&](int, std::size_t begin, std::size_t end) {
-                std::vector<float> row(static_cast<std::size_t>(image.width_px));
+                std::vector<float> row(static_cast<std::size_t>(image.width_px)), blended;
                 for (std::size_t v = begin; v < end; ++v) {
-                  background.Row(static_cast<int>(v), &row);
+                  background.Row(static_cast<int>(v), &row, &blended);
                   const float* values = &image.values[v * image.width_px];
                   std::uint8_t* m = mask.ptr<std::uint8_t>(static_cast<int>(v));
                   for (int u = 0; u < image.width_px; ++u) {

@@ -22,3 +22,9 @@ rtcal_target_warnings(rtcal_targets_bench)
 add_executable(rtcal_snooping_bench snooping_bench.cc)
 target_link_libraries(rtcal_snooping_bench PRIVATE rtcal::rtcal rtcal_test_network)
 rtcal_target_warnings(rtcal_snooping_bench)
+
+# Dot detection on a 45-megapixel image of the dish survey (dots_bench.cc says how).
+add_executable(rtcal_dots_bench dots_bench.cc)
+target_link_libraries(rtcal_dots_bench PRIVATE rtcal::rtcal rtcal_test_dish_survey
+                                               benchmark::benchmark)
+rtcal_target_warnings(rtcal_dots_bench)
