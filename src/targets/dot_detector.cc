@@ -309,8 +309,12 @@ class BlobMeasurer {
       for (int u = u0; u <= u1; ++u) {
         if (!in[u - u0]) continue;
         const double du = u - centroid.x(), dv = v - centroid.y();
-        Suu += du * du;
-        Svv += dv * dv;
+        // A rim pixel whose signal is within the noise is clamped about half the time: its
+        // weight's variance is that of max(0, n), (1/2 − 1/2π) σ² = 0.34 σ².
+        const double share =
+            lab[u] == label || Finite(image_.at(u, v)) - background_.At(u, v) > noise_ ? 1.0 : 0.34;
+        Suu += share * du * du;
+        Svv += share * dv * dv;
         if (lab[u] == label) {
           Muu += du * du;
           Mvv += dv * dv;
