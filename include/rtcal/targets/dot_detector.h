@@ -33,8 +33,9 @@ enum class DotCentreMethod {
   /// Grey-weighted centroid of the blob's pixels above its local background: fast, unbiased for
   /// a symmetric blob, sensitive to uneven background and partial occlusion.
   kGreyCentroid,
-  /// Ellipse fitted by least squares to sub-pixel edge points (the grey-value gradient's maximum
-  /// along rays from the centroid): robust to uneven brightness inside the blob.
+  /// Ellipse fitted by least squares to sub-pixel edge points (the grey-value gradient's maxima
+  /// across the rim, Devernay's sub-pixel non-maximum suppression): robust to uneven brightness
+  /// inside the blob. docs/dots.md has both methods' details and measured accuracy.
   kEllipseFit,
 };
 
