@@ -72,9 +72,13 @@ struct DotTruth {
 };
 
 /// Draws `dots` (and `struts` over them) as `camera` sees them into `image`, over what it holds
-/// (the background, or tags from RenderTags with its degradation off). Returns one truth per
-/// dot, in order. Throws `InvalidArgumentError` for an image of another size than the camera's
-/// sensor, an option outside its range or a dot without a positive diameter or unit normal.
+/// (the background, or tags from RenderTags with its degradation off): the dots, then the
+/// clutter (away from every dot), then the struts over everything. Returns one truth per dot, in
+/// order. Only the struts hide anything: a dot behind another dot or behind the surface it sits
+/// on is not modelled. Throws `InvalidArgumentError` for an image of another size than the
+/// camera's sensor, an option outside its range, a dot without a positive diameter, unit normal
+/// and finite centre, or a strut without a positive radius and two distinct finite end points.
+/// docs/dots.md describes the drawing and its accuracy.
 RTCAL_EXPORT std::vector<DotTruth> DrawDots(GreyImage& image, const std::vector<SceneDot>& dots,
                                             const std::vector<SceneStrut>& struts,
                                             const TagRenderCamera& camera,
