@@ -213,7 +213,7 @@ struct BlobResult {
   bool accepted = false;
   DotObservation dot;
   RejectedBlob rejected;
-  int first_pixel = 0;  // index of its top-left pixel in raster order
+  std::int64_t first_pixel = 0;  // index of its top-left pixel in raster order
 };
 
 // Scratch space of one thread, reused from blob to blob.
@@ -238,7 +238,7 @@ class BlobMeasurer {
     const int* top_row = labels_.ptr<int>(top);
     int first = left;
     while (first < left + w - 1 && top_row[first] != label) ++first;
-    out.first_pixel = top * image_.width_px + first;
+    out.first_pixel = static_cast<std::int64_t>(top) * image_.width_px + first;
     out.rejected.centre_px = {left + 0.5 * (w - 1), top + 0.5 * (h - 1)};
     const auto reject = [&](DotRejection reason) {
       out.rejected.reason = reason;
