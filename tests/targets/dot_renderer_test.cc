@@ -140,6 +140,19 @@ TEST(DrawDots, AStrutHidesTheFractionOfTheDotItsShadowCovers) {
   }
 }
 
+TEST(StrutsHide, APointBehindAStrutIsHiddenOneBesideOrBeforeItIsNot) {
+  // A strut along x at z = 5 m, radius 2 cm; the camera at the origin.
+  const std::vector<SceneStrut> struts = {{{-1.0, 0.0, 5.0}, {1.0, 0.0, 5.0}, 0.02}};
+  const Eigen::Vector3d camera(0, 0, 0);
+  EXPECT_TRUE(StrutsHide(camera, {0.0, 0.0, 10.0}, struts));
+  EXPECT_TRUE(StrutsHide(camera, {0.3, 0.03, 10.0}, struts));   // its shadow is 4 cm wide at 10 m
+  EXPECT_FALSE(StrutsHide(camera, {0.3, 0.05, 10.0}, struts));  // beside the shadow
+  EXPECT_FALSE(StrutsHide(camera, {0.0, 0.0, 4.0}, struts));    // in front of the strut
+  EXPECT_FALSE(StrutsHide(camera, {3.0, 0.0, 10.0}, struts));   // past its end
+  EXPECT_THROW(StrutsHide(camera, {0, 0, 10}, {{{0, 0, 5}, {0, 0, 5}, 0.02}}),
+               InvalidArgumentError);
+}
+
 TEST(DrawDots, DotsBehindTurnedAwayOrOutsideAreNotVisible) {
   const camera::DigitalSensor sensor(200, 150, 10e-6, 10e-6);
   const TagRenderCamera camera{camera::CollinearityModel::Ideal(10e-3), sensor, {}};
