@@ -39,6 +39,10 @@ constexpr int kTilePx = 32;
 constexpr int kWindowMarginPx = 2;
 // RMS of the sub-pixel edge points' bias with their phase to the pixel grid, px (blur 0.7 px).
 constexpr double kEdgeBiasPx = 0.035;
+// The ring the dark-rim test looks at, px from the component (Chebyshev), and "farther".
+constexpr int kRimInnerPx = 2;
+constexpr int kRimOuterPx = 3;
+constexpr std::uint8_t kFar = 255;
 // Fewest edge points an ellipse is fitted to (five determine one).
 constexpr std::size_t kMinEdgePoints = 8;
 
@@ -216,10 +220,15 @@ struct BlobResult {
   std::int64_t first_pixel = 0;  // index of its top-left pixel in raster order
 };
 
+// A box of pixels, inclusive.
+struct Window {
+  int u0, v0, u1, v1;
+};
+
 // Scratch space of one thread, reused from blob to blob.
 struct Scratch {
   std::vector<float> magnitude, gx, gy;
-  std::vector<std::uint8_t> near, row;
+  std::vector<std::uint8_t> distance, along;
   std::vector<double> residual;
   std::vector<cv::Point2f> edge;
 };
@@ -263,11 +272,19 @@ class BlobMeasurer {
     const int u0 = std::max(0, left - kWindowMarginPx), v0 = std::max(0, top - kWindowMarginPx);
     const int u1 = std::min(image_.width_px - 1, left + w - 1 + kWindowMarginPx);
     const int v1 = std::min(image_.height_px - 1, top + h - 1 + kWindowMarginPx);
-    // The pixels the centroid weighs: the component's and those within the margin of it
+    // Each pixel's (Chebyshev) distance from the component, over the box grown by the dark
+    // rim's reach. The centroid weighs the component's pixels and those within the margin of it
     // (the blurred rim below the threshold), not another component's.
-    const int nu = u1 - u0 + 1, nv = v1 - v0 + 1;
-    std::vector<std::uint8_t>& near = scratch->near;
-    Dilate(label, u0, v0, nu, nv, scratch);
+    const Window wide{std::max(0, left - kRimOuterPx), std::max(0, top - kRimOuterPx),
+                      std::min(image_.width_px - 1, left + w - 1 + kRimOuterPx),
+                      std::min(image_.height_px - 1, top + h - 1 + kRimOuterPx)};
+    DistanceMap(label, wide, scratch);
+    const std::vector<std::uint8_t>& distance = scratch->distance;
+    const int wide_nu = wide.u1 - wide.u0 + 1;
+    const auto near = [&](int u, int v) {
+      return distance[static_cast<std::size_t>(v - wide.v0) * wide_nu + (u - wide.u0)] <=
+             kWindowMarginPx;
+    };
     // Grey-weighted centroid above the local background; its error propagated from the noise:
     // σ_u² = σ² Σ (u_i − ū)² / W². The rim's pixels weigh max(0, I − background): a dark
     // neighbour (a strut, a shadow) below the background would otherwise pull the centroid away
@@ -277,9 +294,8 @@ class BlobMeasurer {
     int saturated = 0;
     for (int v = v0; v <= v1; ++v) {
       const int* lab = labels_.ptr<int>(v);
-      const std::uint8_t* in = &near[static_cast<std::size_t>(v - v0) * nu];
       for (int u = u0; u <= u1; ++u) {
-        if (!in[u - u0]) continue;
+        if (!near(u, v)) continue;
         const double value = Finite(image_.at(u, v));
         double weight = value - background_.At(u, v);
         if (lab[u] == label) {
@@ -305,9 +321,8 @@ class BlobMeasurer {
     double Suu = 0, Svv = 0, Muu = 0, Mvv = 0, Muv = 0;
     for (int v = v0; v <= v1; ++v) {
       const int* lab = labels_.ptr<int>(v);
-      const std::uint8_t* in = &near[static_cast<std::size_t>(v - v0) * nu];
       for (int u = u0; u <= u1; ++u) {
-        if (!in[u - u0]) continue;
+        if (!near(u, v)) continue;
         const double du = u - centroid.x(), dv = v - centroid.y();
         // A rim pixel whose signal is within the noise is clamped about half the time: its
         // weight's variance is that of max(0, n), (1/2 − 1/2π) σ² = 0.34 σ².
@@ -323,7 +338,7 @@ class BlobMeasurer {
       }
     }
     const double centroid_sigma = noise_ * std::sqrt(0.5 * (Suu + Svv)) / W;
-    if (o_.dark_rim_sigmas > 0 && DarkRim(label, centroid, u0, v0, u1, v1, near)) {
+    if (o_.dark_rim_sigmas > 0 && DarkRim(centroid, wide, distance)) {
       return reject(DotRejection::kNotElliptical);
     }
     const double half_trace = 0.5 * (Muu + Mvv) / area;
@@ -376,18 +391,20 @@ class BlobMeasurer {
   }
 
  private:
-  // Whether the rim (`near` outside the component) is darker than the background in a quarter
-  // arc round the centroid (DotDetectorOptions::dark_rim_sigmas).
-  bool DarkRim(int label, const Eigen::Vector2d& centroid, int u0, int v0, int u1, int v1,
-               const std::vector<std::uint8_t>& near) const {
+  // Whether the ring kRimInnerPx … kRimOuterPx outside the component is darker than the
+  // background in a quarter arc round the centroid (DotDetectorOptions::dark_rim_sigmas). Not
+  // the pixels next to it: the dot's own blurred rim lifts them by up to a tenth of its contrast,
+  // more than a dark strut lowers them.
+  bool DarkRim(const Eigen::Vector2d& centroid, const Window& wide,
+               const std::vector<std::uint8_t>& distance) const {
     constexpr int kSectors = 8;
     std::array<double, kSectors> sum{};
     std::array<int, kSectors> count{};
-    const int nu = u1 - u0 + 1;
-    for (int v = v0; v <= v1; ++v) {
-      const int* lab = labels_.ptr<int>(v);
-      for (int u = u0; u <= u1; ++u) {
-        if (lab[u] == label || !near[static_cast<std::size_t>(v - v0) * nu + (u - u0)]) continue;
+    const int nu = wide.u1 - wide.u0 + 1;
+    for (int v = wide.v0; v <= wide.v1; ++v) {
+      for (int u = wide.u0; u <= wide.u1; ++u) {
+        const int d = distance[static_cast<std::size_t>(v - wide.v0) * nu + (u - wide.u0)];
+        if (d < kRimInnerPx || d > kRimOuterPx) continue;
         const double angle = std::atan2(v - centroid.y(), u - centroid.x());
         const int sector =
             std::clamp(static_cast<int>((angle + M_PI) / (2 * M_PI) * kSectors), 0, kSectors - 1);
@@ -409,33 +426,35 @@ class BlobMeasurer {
     return false;
   }
 
-  // scratch->near (nu × nv from (u0, v0)): 1 where a pixel of `label` lies within
-  // kWindowMarginPx (in u and in v) and the pixel is not another component's.
-  void Dilate(int label, int u0, int v0, int nu, int nv, Scratch* scratch) const {
-    std::vector<std::uint8_t>& near = scratch->near;
-    std::vector<std::uint8_t>& row = scratch->row;
-    near.assign(static_cast<std::size_t>(nu) * nv, 0);
-    row.assign(static_cast<std::size_t>(nu) * nv, 0);
+  // scratch->distance over `wide`: each pixel's Chebyshev distance from the nearest pixel of
+  // `label`, 0 … kRimOuterPx, or kFar beyond that or for another component's pixel.
+  void DistanceMap(int label, const Window& wide, Scratch* scratch) const {
+    const int nu = wide.u1 - wide.u0 + 1, nv = wide.v1 - wide.v0 + 1;
+    std::vector<std::uint8_t>& distance = scratch->distance;
+    std::vector<std::uint8_t>& along = scratch->along;  // the distance along the row alone
+    distance.assign(static_cast<std::size_t>(nu) * nv, kFar);
+    along.assign(static_cast<std::size_t>(nu) * nv, kFar);
     for (int j = 0; j < nv; ++j) {
-      const int* lab = labels_.ptr<int>(v0 + j) + u0;
+      const int* lab = labels_.ptr<int>(wide.v0 + j) + wide.u0;
+      std::uint8_t* row = &along[static_cast<std::size_t>(j) * nu];
       for (int i = 0; i < nu; ++i) {
         if (lab[i] != label) continue;
-        for (int k = std::max(0, i - kWindowMarginPx); k <= std::min(nu - 1, i + kWindowMarginPx);
-             ++k) {
-          row[static_cast<std::size_t>(j) * nu + k] = 1;
+        for (int k = std::max(0, i - kRimOuterPx); k <= std::min(nu - 1, i + kRimOuterPx); ++k) {
+          row[k] = std::min<std::uint8_t>(row[k], static_cast<std::uint8_t>(std::abs(k - i)));
         }
       }
     }
     for (int j = 0; j < nv; ++j) {
-      const int* lab = labels_.ptr<int>(v0 + j) + u0;
+      const int* lab = labels_.ptr<int>(wide.v0 + j) + wide.u0;
       for (int i = 0; i < nu; ++i) {
         if (lab[i] != label && lab[i] != 0) continue;
-        bool any = false;
-        for (int k = std::max(0, j - kWindowMarginPx);
-             k <= std::min(nv - 1, j + kWindowMarginPx) && !any; ++k) {
-          any = row[static_cast<std::size_t>(k) * nu + i] != 0;
+        std::uint8_t best = kFar;
+        for (int k = std::max(0, j - kRimOuterPx); k <= std::min(nv - 1, j + kRimOuterPx); ++k) {
+          const std::uint8_t d = along[static_cast<std::size_t>(k) * nu + i];
+          if (d != kFar)
+            best = std::min<std::uint8_t>(best, std::max<std::uint8_t>(d, std::abs(k - j)));
         }
-        near[static_cast<std::size_t>(j) * nu + i] = any;
+        distance[static_cast<std::size_t>(j) * nu + i] = best;
       }
     }
   }

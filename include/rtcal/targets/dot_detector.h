@@ -58,7 +58,7 @@ struct DotDetectorOptions {
   double saturation_level = 0.995;
   int max_saturated_px = 1;
   /// A dot cut by a dark occluding edge (a strut) can still look elliptical when it is small;
-  /// what gives it away is the dark edge beside it. A blob whose rim (the pixels within 2 px
+  /// what gives it away is the dark edge beside it. A blob whose rim (the pixels 2 to 3 px
   /// outside it) is darker than the local background, in any quarter arc round it, by more
   /// than `dark_rim_sigmas` standard errors of that arc's mean (and by more than a tenth of
   /// `min_contrast`) is left out as not elliptical. 0: no such test.
