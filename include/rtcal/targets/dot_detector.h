@@ -33,8 +33,9 @@ enum class DotCentreMethod {
   /// Grey-weighted centroid of the blob's pixels above its local background: fast, unbiased for
   /// a symmetric blob, sensitive to uneven background and partial occlusion.
   kGreyCentroid,
-  /// Ellipse fitted by least squares to sub-pixel edge points (the grey-value gradient's maximum
-  /// along rays from the centroid): robust to uneven brightness inside the blob.
+  /// Ellipse fitted by least squares to sub-pixel edge points (the grey-value gradient's maxima
+  /// across the rim, Devernay's sub-pixel non-maximum suppression): robust to uneven brightness
+  /// inside the blob. docs/dots.md has both methods' details and measured accuracy.
   kEllipseFit,
 };
 
@@ -56,8 +57,24 @@ struct DotDetectorOptions {
   /// A blob with this many or more pixels at or above `saturation_level` is left out.
   double saturation_level = 0.995;
   int max_saturated_px = 1;
+  /// A dot cut by a dark occluding edge (a strut) can still look elliptical when it is small;
+  /// what gives it away is the dark edge beside it. A blob whose rim (the pixels 2 to 3 px
+  /// outside it) is darker than the local background, in any quarter arc round it, by more
+  /// than `dark_rim_sigmas` standard errors of that arc's mean (and by more than a tenth of
+  /// `min_contrast`) is left out as not elliptical. 0: no such test.
+  double dark_rim_sigmas = 4.0;
   /// Blobs with any pixel closer than this to the image border are left out, px.
   int border_margin_px = 2;
+  /// The segmentation threshold is the local background plus the larger of
+  /// `threshold_noise_factor` times the image's noise level (estimated from the image) and
+  /// `threshold_contrast_fraction` times `min_contrast`.
+  double threshold_noise_factor = 4.0;
+  double threshold_contrast_fraction = 0.5;
+  /// Side of the window over which the local background is estimated, px; 0: chosen from
+  /// `max_diameter_px` (wide enough that no dot of the largest accepted size raises it).
+  int background_window_px = 0;
+  /// Threads for the per-blob measurement and the threshold (rtcal/core/parallel.h; ≤ 0: all).
+  int threads = 1;
 };
 
 /// One measured dot.
@@ -73,6 +90,10 @@ struct DotObservation {
   double background = 0.0;  ///< Local background, full-scale units.
   double peak = 0.0;        ///< Brightest pixel, full-scale units.
   int area_px = 0;          ///< Pixels in the blob.
+  /// RMS distance of the edge points from the fitted ellipse, px (what `max_ellipse_rms_px`
+  /// limits), and how many edge points there were.
+  double ellipse_rms_px = 0.0;
+  int edge_points = 0;
 };
 
 /// Why a blob was not accepted as a dot.
@@ -95,15 +116,19 @@ struct RejectedBlob {
 };
 
 struct DotDetection {
-  std::vector<DotObservation> dots;   ///< In raster order of their top-left pixel.
+  std::vector<DotObservation> dots;    ///< In raster order of their top-left pixel.
   std::vector<RejectedBlob> rejected;  ///< Every blob left out, with its reason.
+  /// The image's noise level the threshold and the centroid's sigma_px used, full-scale units
+  /// (robust estimate from neighbouring pixels' differences).
+  double noise_sigma = 0.0;
 };
 
 /// Finds and measures the dots in `image` (8- or 16-bit or float, values in full-scale units).
 /// The threshold adapts to the local background, so the fall-off of a ring flash towards the
 /// edges of the image does not lose the dim dots. Throws `InvalidArgumentError` for options out
 /// of range; an image without dots gives an empty result, never an error.
-RTCAL_EXPORT DotDetection DetectDots(const GreyImage& image, const DotDetectorOptions& options = {});
+RTCAL_EXPORT DotDetection DetectDots(const GreyImage& image,
+                                     const DotDetectorOptions& options = {});
 
 /// The eccentricity of a circular target: a circle's image is an ellipse whose centre is not the
 /// image of the circle's centre. Returns (ellipse centre − image of the circle's centre) in
