@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev        # Eigen 3.4
   libceres-dev         # Ceres 2.1 (pulls glog, gflags, SuiteSparse)
   libopencv-dev        # OpenCV 4.6: core imgproc imgcodecs calib3d
+  libopencv-contrib-dev # OpenCV 4.6's aruco (ChArUco calibration boards)
   libapriltag-dev      # apriltag 3.3
   libgeographiclib-dev # GeographicLib 2.1
   libusb-1.0-0-dev     # libusb 1.0.26

@@ -27,8 +27,10 @@ configure_file("${PROJECT_SOURCE_DIR}/cmake/version_config.h.in"
 rtcal_module(io
   HEADERS bal_file.h colmap_text.h handedness.h json_arrays.h ply.h points_file.h text_table.h
           yaml_field.h yaml_writer.h
+          rig_file.h
   SOURCES bal_file.cc colmap_text.cc ply.cc points_file.cc text_table.cc yaml_field.cc
           yaml_writer.cc
+          rig_file.cc
   DEPENDS core
   LIBS yaml-cpp BZip2::BZip2)
 
@@ -99,11 +101,14 @@ rtcal_module(adjust
   DEPENDS camera
   LIBS Ceres::ceres)
 # targets: apriltag and OpenCV stay private: no public header of this module includes them.
+# The calibration boards (calibration_board.cc) bring calib3d (the chessboard detector) and the
+# contrib aruco module (ChArUco).
 rtcal_module(targets
   SOURCES grey_image.cc image_targets.cc tag_detector.cc tag_family.cc tag_renderer.cc
           target_field.cc
+          calibration_board.cc
   DEPENDS camera image_codecs
-  LIBS apriltag::apriltag opencv_core opencv_imgproc)
+  LIBS apriltag::apriltag opencv_core opencv_imgproc opencv_calib3d opencv_aruco)
 
 # --- The main job ----------------------------------------------------------------------------------
 # io, the formats of the main job (project files, surface jobs and results, BAL problems as
@@ -142,6 +147,12 @@ rtcal_module(report_elevation DIR report
   LIBS nlohmann_json::nlohmann_json)
 
 # --- Applications of the engine ------------------------------------------------------------------
+# calibrate: cameras and rigs from photographs of a calibration board (targets' boards, adjust's
+# self-calibration, camera_formats' OpenCV files, io's rig files, report's document).
+rtcal_module(calibrate
+  SOURCES board_calibration.cc calibration_report.cc rig_adjustment.cc
+  DEPENDS targets adjust camera_formats report
+  LIBS Ceres::ceres opencv_core opencv_calib3d)
 rtcal_module(sim
   SOURCES scenario.cc simulate.cc truth_json.cc write_simulated_project.cc
   DEPENDS io_formats surface
