@@ -3,6 +3,7 @@ add_executable(rtcal_ba main.cc deflection_command.cc import_command.cc project_
 target_sources(rtcal_ba PRIVATE bal_command.cc)
 target_sources(rtcal_ba PRIVATE camera_command.cc)
 target_sources(rtcal_ba PRIVATE elevation_command.cc)
+target_sources(rtcal_ba PRIVATE calibrate_command.cc)
 target_link_libraries(rtcal_ba PRIVATE rtcal_app_common rtcal::rtcal CLI11::CLI11 fmt::fmt)
 rtcal_target_warnings(rtcal_ba)
 # `rtcal_ba study` in a build tree finds the scenarios there (installed: share/rtcal/calib).

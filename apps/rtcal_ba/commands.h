@@ -80,6 +80,13 @@ void AddCameraCommands(CLI::App& app, std::function<int()>& run);
 /// command's body.
 void AddImportCommands(CLI::App& app, std::function<int()>& run);
 
+/// Adds `rtcal_ba calibrate --board BOARD --camera ID=IMAGES… --output DIR [--model M]
+/// [--pixel-pitch-um P] [--sigma-px S] [--no-snooping] [--no-rig] [--force] [--quiet]` to `app`:
+/// each camera (and with two or more, the rig) calibrated from photographs of the board
+/// (rtcal/calibrate/board_calibration.h), the camera files, OpenCV files, rig file and report
+/// written into DIR whole (docs/calibration.md). `run` is set to the command's body.
+void AddCalibrateCommand(CLI::App& app, std::function<int()>& run);
+
 // --- What the commands share ------------------------------------------------------------------
 
 /// The required first argument of a subcommand: a file (its reader reports one that is missing).

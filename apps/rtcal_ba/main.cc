@@ -41,6 +41,7 @@ int Main(int argc, char** argv) {
   rtcal::app::AddBalCommand(app, run);
   rtcal::app::AddCameraCommands(app, run);
   rtcal::app::AddImportCommands(app, run);
+  rtcal::app::AddCalibrateCommand(app, run);
 
   if (const auto exit_code = rtcal::app::ParseCommandLine(
           app, [&] { app.parse(argc, argv); }, std::cout, std::cerr)) {

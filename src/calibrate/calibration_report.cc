@@ -218,7 +218,7 @@ report::Document CalibrationReport(const BoardCalibration& calibration) {
         "Joint adjustment of every camera with one relative pose per camera for all {} "
         "exposures (reference camera **{}**): {} observations, {} unknowns, σ0 **{:.3f}**, RMS "
         "{:.4f} px. `cam_from_ref` maps the reference camera's frame into the camera's; σ a "
-        "posteriori; rotation as ω φ κ-free small angles about the camera's axes.",
+        "posteriori, the rotation's as small angles about the camera's axes.",
         rig.exposures, rig.reference_id, rig.observations, rig.unknowns, rig.sigma0, rig.rms_px));
     const char* unit = board.LengthUnitName();
     report::Table table("Relative orientation",

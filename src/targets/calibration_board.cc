@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <utility>
 
 #include <fmt/format.h>
@@ -183,6 +185,26 @@ BoardDetection DetectBoard(const GreyImage& image, const CalibrationBoard& board
   std::vector<int> ids;
   cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, grey, charuco, corners, ids);
   if (static_cast<int>(ids.size()) < options.min_charuco_corners) return detection;
+  // OpenCV 4.6's interpolateCornersCharuco returns its refined corners half a pixel down and to
+  // the right of the saddle point (on a drawn board: 360.0 for a corner at 359.5, where
+  // cornerSubPix itself finds 359.5), which a calibration takes for a principal-point shift and
+  // a bias in c. So the corners are refined again here, in a window that stays inside the white
+  // margin between a corner and the markers of its two white squares: 0.8 of that margin, from
+  // the median spacing of neighbouring corners.
+  std::vector<double> nearest;
+  for (std::size_t a = 0; a < corners.size(); ++a) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < corners.size(); ++b) {
+      if (a != b) best = std::min(best, static_cast<double>(cv::norm(corners[a] - corners[b])));
+    }
+    nearest.push_back(best);
+  }
+  std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+  const double margin = 0.5 * (board.square_m - board.marker_m) / board.square_m;
+  const int half =
+      std::clamp(static_cast<int>(std::floor(0.8 * margin * nearest[nearest.size() / 2])), 2, 12);
+  cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-4));
   std::vector<std::pair<int, Eigen::Vector2d>> found;
   for (std::size_t k = 0; k < ids.size(); ++k) {
     found.emplace_back(ids[k], Eigen::Vector2d(corners[k].x, corners[k].y));

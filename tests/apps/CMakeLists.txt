@@ -133,3 +133,7 @@ rtcal_add_gtest(apps elevation_command SOURCES elevation_command_test.cc
 target_include_directories(test_apps_elevation_command PRIVATE "${PROJECT_SOURCE_DIR}/tests/surface")
 target_compile_definitions(test_apps_elevation_command PRIVATE RTCAL_BA="$<TARGET_FILE:rtcal_ba>")
 add_dependencies(test_apps_elevation_command rtcal_ba)
+
+rtcal_add_gtest(apps calibrate_command SOURCES calibrate_command_test.cc LIBS ${OpenCV_LIBS})
+target_compile_definitions(test_apps_calibrate_command PRIVATE RTCAL_BA="$<TARGET_FILE:rtcal_ba>")
+add_dependencies(test_apps_calibrate_command rtcal_ba)

@@ -15,6 +15,7 @@
 #include <sys/wait.h>
 
 #include "elevation_dish.h"
+#include "run_command.h"
 
 namespace rtcal {
 namespace {
@@ -34,13 +35,7 @@ class ElevationCommand : public ::testing::Test {
 
   // Runs rtcal_ba with `args`; its exit code, stdout in out_ and stderr in err_.
   int Run(const std::string& args) {
-    const std::string command = std::string("'") + RTCAL_BA + "' " + args + " >'" +
-                                (dir_ / "stdout").string() + "' 2>'" + (dir_ / "stderr").string() +
-                                "'";
-    const int status = std::system(command.c_str());
-    out_ = ReadText(dir_ / "stdout");
-    err_ = ReadText(dir_ / "stderr");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return testing::RunCommand(RTCAL_BA, args, dir_, &out_, &err_);
   }
 
   fs::path dir_;

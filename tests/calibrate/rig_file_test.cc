@@ -1,0 +1,74 @@
+// Rig files: written and read back, and the refusals.
+
+#include "rtcal/io/rig_file.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "rtcal/core/error.h"
+
+namespace rtcal::io {
+namespace {
+
+Rig ExampleRig(bool in_squares) {
+  Rig rig;
+  rig.source = "/data/rigs/stereo.yaml";
+  rig.name = "stereo";
+  rig.reference = "left";
+  rig.in_squares = in_squares;
+  rig.unit = LengthUnit::kMillimetres;
+  rig.cameras.push_back({"left", "left.yaml", Rigid3d{}, {}});
+  RigCamera right{"right", "../cams/right.yaml", {}, {}};
+  right.cam_from_ref.rotation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.0123, Eigen::Vector3d(0.3, -0.9, 0.1).normalized()));
+  right.cam_from_ref.translation = {-0.1234567, 0.0021, -0.0003};
+  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Random();
+  right.covariance = 1e-8 * a * a.transpose();
+  rig.cameras.push_back(right);
+  return rig;
+}
+
+TEST(RigFile, RoundTripsInMillimetresAndInSquares) {
+  for (bool squares : {false, true}) {
+    const Rig rig = ExampleRig(squares);
+    const std::string text = RigFileYaml(rig);
+    const Rig back = ParseRigFile(text, rig.source);
+    EXPECT_EQ(back.name, rig.name);
+    EXPECT_EQ(back.reference, "left");
+    EXPECT_EQ(back.in_squares, squares);
+    ASSERT_EQ(back.cameras.size(), 2u);
+    EXPECT_EQ(back.cameras[1].calibration, "../cams/right.yaml");
+    EXPECT_EQ(back.CalibrationPath(1), "/data/rigs/../cams/right.yaml");
+    const RigCamera& a = rig.cameras[1];
+    const RigCamera& b = back.cameras[1];
+    // Rotation vectors and millimetres are exact in decimal only to rounding: a few ulps.
+    EXPECT_LT(a.cam_from_ref.rotation.angularDistance(b.cam_from_ref.rotation), 1e-15);
+    EXPECT_LT((a.cam_from_ref.translation - b.cam_from_ref.translation).norm(), 1e-16);
+    EXPECT_LT((a.covariance - b.covariance).cwiseAbs().maxCoeff(), 1e-22);
+    EXPECT_EQ(back.cameras[0].covariance, (Eigen::Matrix<double, 6, 6>::Zero()));
+    EXPECT_NE(text.find(squares ? "length: squares" : "length: mm"), std::string::npos) << text;
+  }
+}
+
+TEST(RigFile, RefusesAMissingReferenceAndRepeatedIds) {
+  Rig rig = ExampleRig(false);
+  rig.reference = "middle";
+  EXPECT_THROW(RigFileYaml(rig), InvalidArgumentError);
+  rig = ExampleRig(false);
+  rig.cameras[1].id = "left";
+  EXPECT_THROW(RigFileYaml(rig), InvalidArgumentError);
+  std::string text = RigFileYaml(ExampleRig(false));
+  text.replace(text.find("frames: right-handed"), 20, "frames: left-handed");
+  try {
+    ParseRigFile(text, "rig.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location().field, "frames");
+  }
+  text = RigFileYaml(ExampleRig(false));
+  text.replace(text.find("reference: left"), 15, "reference: mid");
+  EXPECT_THROW(ParseRigFile(text, "rig.yaml"), InputError);
+}
+
+}  // namespace
+}  // namespace rtcal::io
