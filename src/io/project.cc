@@ -13,6 +13,7 @@
 #include "rtcal/core/significance.h"
 #include "rtcal/geo/site_frame.h"
 #include "rtcal/io/colmap_project.h"
+#include "rtcal/io/rig_file.h"
 #include "rtcal/io/surface_fields.h"
 #include "rtcal/io/yaml_field.h"
 #include "rtcal/io/yaml_writer.h"
@@ -400,13 +401,31 @@ std::vector<ProjectCamera> ReadCameraList(const Field& cameras, const fs::path& 
   std::set<std::string> ids;
   for (std::size_t i = 0; i < cameras.size(); ++i) {
     const Field c = cameras[i];
-    c.OnlyKeys({"id", "calibration", "self_calibration"});
+    c.OnlyKeys({"id", "calibration", "rig", "rig_camera", "self_calibration"});
     ProjectCamera camera;
     camera.id = c["id"].String();
     if (!ids.insert(camera.id).second) {
       c["id"].Fail(fmt::format("repeats camera id '{}'", camera.id));
     }
-    camera.calibration_path = PathIn(base, c["calibration"]);
+    if (c.Has("rig")) {
+      // A camera of a rig file: its calibration file is the rig's, the relative pose informative.
+      if (c.Has("calibration")) c["calibration"].Fail("is not given with rig (the rig names it)");
+      camera.rig_path = PathIn(base, c["rig"]);
+      const Rig rig = ReadRigFile(camera.rig_path);
+      const std::string member = c.StringOr("rig_camera", camera.id);
+      std::size_t k = 0;
+      while (k < rig.cameras.size() && rig.cameras[k].id != member) ++k;
+      if (k == rig.cameras.size()) {
+        (c.Has("rig_camera") ? c["rig_camera"] : c["id"])
+            .Fail(fmt::format("names no camera of the rig {}", camera.rig_path.string()));
+      }
+      camera.rig_camera = rig.cameras[k];
+      camera.rig_reference = rig.reference;
+      camera.calibration_path = rig.CalibrationPath(k);
+    } else {
+      if (c.Has("rig_camera")) c["rig_camera"].Fail("is given only with rig");
+      camera.calibration_path = PathIn(base, c["calibration"]);
+    }
     camera.calibration = camera::LoadCameraCalibration(camera.calibration_path.string());
     if (c.Has("self_calibration")) {
       const Field list = c["self_calibration"];
@@ -427,7 +446,9 @@ std::vector<ProjectCamera> ReadCameraList(const Field& cameras, const fs::path& 
 
 std::vector<fs::path> ProjectInputFiles(const Project& project) {
   std::vector<fs::path> files{project.path, project.targets_path, project.control_path};
-  for (const ProjectCamera& camera : project.cameras) files.push_back(camera.calibration_path);
+  for (const ProjectCamera& camera : project.cameras) {
+    files.insert(files.end(), {camera.calibration_path, camera.rig_path});
+  }
   for (const ProjectImage& image : project.images) {
     files.insert(files.end(), {image.measurements_path, image.fiducials_path, image.image_path});
   }

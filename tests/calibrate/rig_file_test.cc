@@ -2,10 +2,17 @@
 
 #include "rtcal/io/rig_file.h"
 
+#include <filesystem>
+#include <fstream>
+
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include "rtcal/camera/camera_calibration.h"
 #include "rtcal/core/error.h"
+#include "rtcal/io/project.h"
+#include "rtcal/io/yaml_field.h"
 
 namespace rtcal::io {
 namespace {
@@ -68,6 +75,46 @@ TEST(RigFile, RefusesAMissingReferenceAndRepeatedIds) {
   text = RigFileYaml(ExampleRig(false));
   text.replace(text.find("reference: left"), 15, "reference: mid");
   EXPECT_THROW(ParseRigFile(text, "rig.yaml"), InputError);
+}
+
+// A project's camera list takes a camera from a rig file: its calibration is the rig's file.
+TEST(RigFile, ProjectCamerasComeFromARig) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("rtcal-rig-project-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "rig");
+  camera::CameraCalibration c;
+  c.kind = camera::CameraKind::kDigital;
+  c.model = camera::CollinearityModel::Ideal(2.7e-3);
+  c.sensor = camera::DigitalSensor(640, 480, 5e-6, 5e-6);
+  for (const char* id : {"left", "right"}) {
+    c.name = id;
+    camera::WriteCameraCalibration(c, dir / "rig" / (std::string(id) + ".yaml"));
+  }
+  Rig rig = ExampleRig(true);
+  rig.cameras[1].calibration = "right.yaml";
+  std::ofstream(dir / "rig" / "rig.yaml") << RigFileYaml(rig);
+  const auto cameras = ReadCameraList(
+      Field::Parse("- {id: a, rig: rig/rig.yaml, rig_camera: right, self_calibration: [c]}\n"
+                   "- {id: left, rig: rig/rig.yaml}\n",
+                   "project"),
+      dir);
+  ASSERT_EQ(cameras.size(), 2u);
+  EXPECT_EQ(cameras[0].calibration.name, "right");
+  EXPECT_EQ(cameras[0].rig_camera.id, "right");
+  EXPECT_EQ(cameras[0].rig_reference, "left");
+  EXPECT_EQ(cameras[0].rig_path, dir / "rig/rig.yaml");
+  EXPECT_LT(cameras[0].rig_camera.cam_from_ref.translation.x(), 0.0);
+  EXPECT_EQ(cameras[1].calibration.name, "left");
+  EXPECT_THROW(ReadCameraList(Field::Parse("- {id: x, rig: rig/rig.yaml}\n", "project"), dir),
+               InputError);
+  EXPECT_THROW(ReadCameraList(Field::Parse("- {id: left, rig: rig/rig.yaml, calibration: "
+                                           "rig/left.yaml}\n",
+                                           "project"),
+                              dir),
+               InputError);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -17,6 +17,10 @@
 ///   - id: p30
 ///     calibration: ../../cameras/wild-p30.yaml   # relative to this file
 ///     self_calibration: [c, x0, y0]              # free interior parameters (default none)
+///   - id: right                         # or a camera of a rig file (rtcal/io/rig_file.h): its
+///     rig: ../stereo/rig.yaml           # calibration file is the rig's; rig_camera names it in
+///     rig_camera: right                 # the rig (default: the id). The relative pose is kept
+///                                       # (`ProjectCamera::rig_camera`), not imposed on the images
 /// targets: ../targets/board-9x6.yaml     # optional: the target definition (targets/target_field.h)
 /// images:
 ///   - id: photo1                        # a photograph instead of measurements: its targets are
@@ -84,6 +88,7 @@
 #include "rtcal/export.h"
 #include "rtcal/geo/geodetic.h"
 #include "rtcal/io/points_file.h"
+#include "rtcal/io/rig_file.h"
 #include "rtcal/io/yaml_field.h"
 #include "rtcal/surface/surface_analysis.h"
 #include "rtcal/targets/target_field.h"
@@ -121,6 +126,13 @@ struct ProjectCamera {
   std::filesystem::path calibration_path;  ///< Absolute once read (see `WriteProject`).
   camera::CameraCalibration calibration;
   std::vector<camera::CollinearityModel::Parameter> self_calibration;
+  /// A camera taken from a rig file (`rig:`): the file, the camera's entry (its pose relative to
+  /// the rig's reference camera with the covariance) and the reference's id; empty otherwise.
+  /// The adjustment does not impose the relative pose (adjust::Network has no rig constraint);
+  /// `WriteProject` writes the camera by its calibration file.
+  std::filesystem::path rig_path;
+  RigCamera rig_camera;
+  std::string rig_reference;
 };
 
 struct ProjectImage {
@@ -214,8 +226,9 @@ RTCAL_EXPORT Project ReadProject(const std::filesystem::path& path);
 /// paths left out). What a run may not write over (`rtcal::OutputPolicy::inputs`).
 RTCAL_EXPORT std::vector<std::filesystem::path> ProjectInputFiles(const Project& project);
 
-/// The `cameras` list of a project or a scenario: `{id, calibration, self_calibration}` each, the
-/// calibration file relative to `base` (held absolute when `base` is), loaded and validated.
+/// The `cameras` list of a project or a scenario: `{id, calibration, self_calibration}` each (or
+/// `{id, rig, rig_camera, self_calibration}`, the calibration file the rig file's), the files
+/// relative to `base` (held absolute when `base` is), loaded and validated.
 /// Throws `InputError` for a repeated camera id or parameter and for a bad calibration file.
 RTCAL_EXPORT std::vector<ProjectCamera> ReadCameraList(const Field& cameras,
                                                        const std::filesystem::path& base);
