@@ -410,17 +410,16 @@ std::vector<ProjectCamera> ReadCameraList(const Field& cameras, const fs::path& 
     if (c.Has("rig")) {
       // A camera of a rig file: its calibration file is the rig's, the relative pose informative.
       if (c.Has("calibration")) c["calibration"].Fail("is not given with rig (the rig names it)");
-      camera.rig_path = PathIn(base, c["rig"]);
-      const Rig rig = ReadRigFile(camera.rig_path);
+      const fs::path rig_path = PathIn(base, c["rig"]);
+      const Rig rig = ReadRigFile(rig_path);
       const std::string member = c.StringOr("rig_camera", camera.id);
       std::size_t k = 0;
       while (k < rig.cameras.size() && rig.cameras[k].id != member) ++k;
       if (k == rig.cameras.size()) {
         (c.Has("rig_camera") ? c["rig_camera"] : c["id"])
-            .Fail(fmt::format("names no camera of the rig {}", camera.rig_path.string()));
+            .Fail(fmt::format("names no camera of the rig {}", rig_path.string()));
       }
-      camera.rig_camera = rig.cameras[k];
-      camera.rig_reference = rig.reference;
+      camera.rig = ProjectRigCamera{rig_path, rig.cameras[k], rig.reference};
       camera.calibration_path = rig.CalibrationPath(k);
     } else {
       if (c.Has("rig_camera")) c["rig_camera"].Fail("is given only with rig");
@@ -447,7 +446,8 @@ std::vector<ProjectCamera> ReadCameraList(const Field& cameras, const fs::path& 
 std::vector<fs::path> ProjectInputFiles(const Project& project) {
   std::vector<fs::path> files{project.path, project.targets_path, project.control_path};
   for (const ProjectCamera& camera : project.cameras) {
-    files.insert(files.end(), {camera.calibration_path, camera.rig_path});
+    files.push_back(camera.calibration_path);
+    if (camera.rig) files.push_back(camera.rig->path);
   }
   for (const ProjectImage& image : project.images) {
     files.insert(files.end(), {image.measurements_path, image.fiducials_path, image.image_path});

@@ -102,10 +102,11 @@ TEST(RigFile, ProjectCamerasComeFromARig) {
       dir);
   ASSERT_EQ(cameras.size(), 2u);
   EXPECT_EQ(cameras[0].calibration.name, "right");
-  EXPECT_EQ(cameras[0].rig_camera.id, "right");
-  EXPECT_EQ(cameras[0].rig_reference, "left");
-  EXPECT_EQ(cameras[0].rig_path, dir / "rig/rig.yaml");
-  EXPECT_LT(cameras[0].rig_camera.cam_from_ref.translation.x(), 0.0);
+  ASSERT_TRUE(cameras[0].rig);
+  EXPECT_EQ(cameras[0].rig->camera.id, "right");
+  EXPECT_EQ(cameras[0].rig->reference, "left");
+  EXPECT_EQ(cameras[0].rig->path, dir / "rig/rig.yaml");
+  EXPECT_LT(cameras[0].rig->camera.cam_from_ref.translation.x(), 0.0);
   EXPECT_EQ(cameras[1].calibration.name, "left");
   EXPECT_THROW(ReadCameraList(Field::Parse("- {id: x, rig: rig/rig.yaml}\n", "project"), dir),
                InputError);

@@ -20,7 +20,7 @@
 ///   - id: right                         # or a camera of a rig file (rtcal/io/rig_file.h): its
 ///     rig: ../stereo/rig.yaml           # calibration file is the rig's; rig_camera names it in
 ///     rig_camera: right                 # the rig (default: the id). The relative pose is kept
-///                                       # (`ProjectCamera::rig_camera`), not imposed on the images
+///                                       # (`ProjectCamera::rig`), not imposed on the images
 /// targets: ../targets/board-9x6.yaml     # optional: the target definition (targets/target_field.h)
 /// images:
 ///   - id: photo1                        # a photograph instead of measurements: its targets are
@@ -121,18 +121,23 @@ struct ImagePointRecord {
   int line = 0;  ///< 1-based line in the measurement file; 0 when not read from a file.
 };
 
+/// Where a project camera taken from a rig file came from.
+struct ProjectRigCamera {
+  std::filesystem::path path;  ///< The rig file, absolute once read.
+  RigCamera camera;            ///< The camera's entry: calibration file, cam_from_ref, covariance.
+  std::string reference;       ///< The rig's reference camera.
+};
+
 struct ProjectCamera {
   std::string id;
   std::filesystem::path calibration_path;  ///< Absolute once read (see `WriteProject`).
   camera::CameraCalibration calibration;
   std::vector<camera::CollinearityModel::Parameter> self_calibration;
-  /// A camera taken from a rig file (`rig:`): the file, the camera's entry (its pose relative to
-  /// the rig's reference camera with the covariance) and the reference's id; empty otherwise.
-  /// The adjustment does not impose the relative pose (adjust::Network has no rig constraint);
+  /// Set for a camera taken from a rig file (`rig:`): the file, the camera's entry (its pose
+  /// relative to the rig's reference camera with the covariance) and the reference's id. The
+  /// adjustment does not impose the relative pose (adjust::Network has no rig constraint);
   /// `WriteProject` writes the camera by its calibration file.
-  std::filesystem::path rig_path;
-  RigCamera rig_camera;
-  std::string rig_reference;
+  std::optional<ProjectRigCamera> rig = std::nullopt;
 };
 
 struct ProjectImage {
