@@ -25,6 +25,7 @@ namespace rtcal::app {
 namespace {
 
 namespace fs = std::filesystem;
+using Model = camera::CollinearityModel;
 
 struct CalibrateArguments {
   std::string board;
@@ -106,8 +107,10 @@ int RunCalibrate(const CalibrateArguments& args) {
   fmt::print("board {} ({} × {} inner corners), model {}\n", board.name, board.columns, board.rows,
              calibrate::CalibrationModelName(options.model));
   for (const calibrate::CameraResult& c : result.cameras) {
-    const auto cv =
-        camera::OpenCvIntrinsicsFrom(c.adjustment.cameras[0].model, *c.calibration.sensor);
+    // OpenCV's figures of a sheared camera leave the shear out: for the terminal only.
+    Model::ParameterVector p = c.adjustment.cameras[0].model.parameters();
+    p[Model::kB2] = 0.0;
+    const auto cv = camera::OpenCvIntrinsicsFrom(Model(p), *c.calibration.sensor);
     fmt::print(
         "  camera {}: {} of {} photographs, sigma0 {:.3f}, RMS {:.4f} px, {} snooped; fx {:.2f} "
         "fy {:.2f} cx {:.2f} cy {:.2f} px, k1 {:.4f} k2 {:.4f} p1 {:.5f} p2 {:.5f} k3 {:.4f}\n",
@@ -150,7 +153,9 @@ void AddCalibrateCommand(CLI::App& app, std::function<int()>& run) {
                    "camera is exposure k of the rig")
       ->required();
   command->add_option("-o,--output", args->output, "output directory")->required();
-  command->add_option("--model", args->model, "brown (default) or brown+affinity");
+  command->add_option("--model", args->model,
+                      "brown (default: c x0 y0 K1 K2 K3 P1 P2), brown+aspect (and B1: fx != fy) "
+                      "or brown+affinity (and B1, B2; no OpenCV file)");
   command
       ->add_option("--pixel-pitch-um", args->pixel_pitch_um,
                    "pixel pitch, micrometres (default 5, nominal: the pixel values do not "

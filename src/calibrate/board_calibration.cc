@@ -229,22 +229,29 @@ CameraResult CalibrateOne(const targets::CalibrationBoard& board, const CameraVi
 }  // namespace
 
 const char* CalibrationModelName(CalibrationModel model) noexcept {
-  return model == CalibrationModel::kBrownAffinity ? "brown+affinity" : "brown";
+  switch (model) {
+    case CalibrationModel::kBrownAspect:
+      return "brown+aspect";
+    case CalibrationModel::kBrownAffinity:
+      return "brown+affinity";
+    default:
+      return "brown";
+  }
 }
 
 CalibrationModel ParseCalibrationModel(const std::string& text, const std::string& what) {
-  if (text == "brown") return CalibrationModel::kBrown;
-  if (text == "brown+affinity") return CalibrationModel::kBrownAffinity;
-  throw InvalidArgumentError(what, "brown or brown+affinity", "'" + text + "'");
+  for (CalibrationModel m : {CalibrationModel::kBrown, CalibrationModel::kBrownAspect,
+                             CalibrationModel::kBrownAffinity}) {
+    if (text == CalibrationModelName(m)) return m;
+  }
+  throw InvalidArgumentError(what, "brown, brown+aspect or brown+affinity", "'" + text + "'");
 }
 
 std::vector<Model::Parameter> FreeParameters(CalibrationModel model) {
   std::vector<Model::Parameter> free{Model::kC,  Model::kX0, Model::kY0, Model::kK1,
                                      Model::kK2, Model::kK3, Model::kP1, Model::kP2};
-  if (model == CalibrationModel::kBrownAffinity) {
-    free.push_back(Model::kB1);
-    free.push_back(Model::kB2);
-  }
+  if (model != CalibrationModel::kBrown) free.push_back(Model::kB1);
+  if (model == CalibrationModel::kBrownAffinity) free.push_back(Model::kB2);
   return free;
 }
 

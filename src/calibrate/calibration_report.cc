@@ -41,6 +41,17 @@ std::pair<double, const char*> FileUnit(Model::Parameter p) {
   }
 }
 
+// The camera as OpenCV's intrinsics (the OpenCV file's numbers).
+void AddOpenCvTable(report::Section& section, const Model& model,
+                    const camera::DigitalSensor& sensor) {
+  const camera::OpenCvIntrinsics cv = camera::OpenCvIntrinsicsFrom(model, sensor);
+  std::vector<std::string> row{fmt::format("{:.3f}", cv.fx_px), fmt::format("{:.3f}", cv.fy_px),
+                               fmt::format("{:.3f}", cv.cx_px), fmt::format("{:.3f}", cv.cy_px)};
+  for (double k : cv.dist_coeffs) row.push_back(fmt::format("{:.5g}", k));
+  section.Add(report::Table("The same as OpenCV's intrinsics (pixels; k unitless)",
+                            {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"}, {}, {row}));
+}
+
 void CameraSection(report::Document& doc, const targets::CalibrationBoard& board,
                    const CameraResult& camera) {
   const adjust::AdjustedCamera& adjusted = camera.adjustment.cameras.at(0);
@@ -65,16 +76,13 @@ void CameraSection(report::Document& doc, const targets::CalibrationBoard& board
                                fmt::format("{:.3g}", sigma[static_cast<int>(i)] * scale), unit});
   }
   section.Add(parameters);
-  const camera::OpenCvIntrinsics cv =
-      camera::OpenCvIntrinsicsFrom(adjusted.model, *camera.calibration.sensor);
-  section.Add(report::Table(
-      "The same as OpenCV's intrinsics (pixels; k unitless)",
-      {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"}, {},
-      {{fmt::format("{:.3f}", cv.fx_px), fmt::format("{:.3f}", cv.fy_px),
-        fmt::format("{:.3f}", cv.cx_px), fmt::format("{:.3f}", cv.cy_px),
-        fmt::format("{:.5g}", cv.dist_coeffs[0]), fmt::format("{:.5g}", cv.dist_coeffs[1]),
-        fmt::format("{:.5g}", cv.dist_coeffs[2]), fmt::format("{:.5g}", cv.dist_coeffs[3]),
-        fmt::format("{:.5g}", cv.dist_coeffs[4])}}));
+  if (adjusted.model.parameters()[Model::kB2] != 0.0) {
+    section.Note(
+        "The shear B2 has no counterpart in OpenCV's model: no OpenCV file is written "
+        "for this camera.");
+  } else {
+    AddOpenCvTable(section, adjusted.model, *camera.calibration.sensor);
+  }
   const Eigen::MatrixXd correlation = adjusted.Correlation();
   report::Table high("Correlations above 0.9", {"parameters", "correlation"},
                      {Align::kLeft, Align::kRight});
@@ -254,9 +262,11 @@ std::vector<std::filesystem::path> WriteCalibrationFiles(const BoardCalibration&
   std::vector<report::OutputFile> files;
   for (const CameraResult& camera : calibration.cameras) {
     files.push_back({camera.id + ".yaml", camera::CameraCalibrationYaml(camera.calibration)});
-    files.push_back(
-        {camera.id + "-opencv.yaml",
-         io::OpenCvCalibrationText(camera.calibration, io::OpenCvStorageFormat::kYaml)});
+    if (camera.calibration.model.parameters()[Model::kB2] == 0.0) {  // else OpenCV lacks it
+      files.push_back(
+          {camera.id + "-opencv.yaml",
+           io::OpenCvCalibrationText(camera.calibration, io::OpenCvStorageFormat::kYaml)});
+    }
   }
   if (calibration.rig) {
     io::Rig rig;

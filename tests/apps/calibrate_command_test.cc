@@ -121,6 +121,21 @@ TEST_F(CalibrateCommand, WarnsAboutBadPhotographsAndGoesOn) {
   EXPECT_TRUE(fs::is_regular_file(out / "left.yaml"));
 }
 
+TEST_F(CalibrateCommand, WritesNoOpenCvFileForAShearedCamera) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(
+      Run("--board '" + kBoard.string() + "' --camera 'left=" + (kData / "left*.jpg").string() +
+          "' --model brown+affinity --output '" + out.string() + "' --quiet"),
+      0)
+      << out_ << err_;
+  EXPECT_TRUE(fs::is_regular_file(out / "left.yaml"));
+  EXPECT_FALSE(fs::exists(out / "left-opencv.yaml"));
+  EXPECT_THAT(ReadText(out / "report.md"), HasSubstr("no OpenCV file is written"));
+  EXPECT_THAT(ReadText(out / "report.md"), HasSubstr("| B2 |"));
+  const camera::CameraCalibration c = camera::LoadCameraCalibration((out / "left.yaml").string());
+  EXPECT_NE(c.model.parameters()[camera::CollinearityModel::kB2], 0.0);
+}
+
 TEST_F(CalibrateCommand, RefusesAMissingBoardAndAnUnknownModel) {
   EXPECT_EQ(Run("--board '" + (dir_ / "none.yaml").string() + "' " + Cameras() + " --output '" +
                 (dir_ / "out").string() + "'"),

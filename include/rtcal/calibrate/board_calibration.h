@@ -58,9 +58,10 @@ namespace rtcal::calibrate {
 /// Which interior parameters the calibration estimates.
 enum class CalibrationModel {
   kBrown,          ///< c, x0, y0, K1, K2, K3, P1, P2 (OpenCV: fx = fy, k1 k2 p1 p2 k3).
+  kBrownAspect,    ///< Brown and B1 (OpenCV: fx ≠ fy).
   kBrownAffinity,  ///< Brown and B1, B2 (B2, the shear, has no OpenCV counterpart).
 };
-/// "brown", "brown+affinity".
+/// "brown", "brown+aspect", "brown+affinity".
 RTCAL_EXPORT const char* CalibrationModelName(CalibrationModel model) noexcept;
 /// The model named `text`; throws `InvalidArgumentError` naming `what` otherwise.
 RTCAL_EXPORT CalibrationModel ParseCalibrationModel(const std::string& text,
@@ -184,7 +185,8 @@ RTCAL_EXPORT std::string CalibrationResidualSvg(const BoardCalibration& calibrat
 /// Writes into `directory` (existing; a command passes the temporary folder of
 /// `rtcal::WriteOutputDirectory`): `<id>.yaml` (rtcal camera) and `<id>-opencv.yaml` (OpenCV
 /// FileStorage) per camera, `rig.yaml` when there is a rig, report.md, report.html and
-/// residuals.svg. Returns the paths written. Throws `OutputError`.
+/// residuals.svg. A camera with shear (B2 ≠ 0, model brown+affinity) gets no OpenCV file, whose
+/// model lacks it (the report says so). Returns the paths written. Throws `OutputError`.
 RTCAL_EXPORT std::vector<std::filesystem::path> WriteCalibrationFiles(
     const BoardCalibration& calibration, const std::filesystem::path& directory);
 
