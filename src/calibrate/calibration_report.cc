@@ -52,8 +52,7 @@ void AddOpenCvTable(report::Section& section, const Model& model,
                             {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"}, {}, {row}));
 }
 
-void CameraSection(report::Document& doc, const targets::CalibrationBoard& board,
-                   const CameraResult& camera) {
+void CameraSection(report::Document& doc, const CameraResult& camera) {
   const adjust::AdjustedCamera& adjusted = camera.adjustment.cameras.at(0);
   const adjust::Statistics& s = camera.adjustment.statistics;
   report::Section& section = doc.Add("Camera " + camera.id);
@@ -121,7 +120,6 @@ void CameraSection(report::Document& doc, const targets::CalibrationBoard& board
     }
     section.Add(removed);
   }
-  (void)board;
 }
 
 }  // namespace
@@ -218,7 +216,7 @@ report::Document CalibrationReport(const BoardCalibration& calibration) {
       CalibrationModelName(calibration.options.model), calibration.options.pixel_pitch_m * 1e6,
       calibration.options.data_snooping ? "on" : "off", calibration.options.snooping_alpha));
   for (const std::string& w : calibration.warnings) summary.Warning(w);
-  for (const CameraResult& camera : calibration.cameras) CameraSection(doc, board, camera);
+  for (const CameraResult& camera : calibration.cameras) CameraSection(doc, camera);
   if (calibration.rig) {
     const RigResult& rig = *calibration.rig;
     report::Section& section = doc.Add("Rig");
