@@ -106,6 +106,14 @@ rtcal_module(targets
   DEPENDS camera image_codecs
   LIBS apriltag::apriltag opencv_core opencv_imgproc)
 
+# measure: automatic measurement of coded and uncoded targets (orientation by the coded ones,
+# the dots matched across the images); OpenCV's calib3d for P3P's candidate poses.
+rtcal_module(measure
+  SOURCES automatic_measurement.cc
+          eccentricity_correction.cc
+  DEPENDS orient targets
+  LIBS opencv_core opencv_calib3d)
+
 # --- The main job ----------------------------------------------------------------------------------
 # io, the formats of the main job (project files, surface jobs and results, BAL problems as
 # networks): they are made of the upper modules' types, so they sit above them.
@@ -118,7 +126,8 @@ rtcal_module(io_formats DIR io
   LIBS nlohmann_json::nlohmann_json)
 rtcal_module(pipeline
   SOURCES run_elevation_series.cc run_project.cc
-  DEPENDS io_formats orient adjust surface targets)
+  DEPENDS io_formats orient adjust surface targets
+          measure)
 # report, the pictures that need OpenCV (the error map's PNG) and the documents of the main job.
 rtcal_module(report_figures DIR report
   HEADERS error_map_figure.h

@@ -37,50 +37,133 @@ bool HasPhotographs(const io::Project& project) {
                      [](const io::ProjectImage& i) { return !i.image_path.empty(); });
 }
 
+namespace {
+
+// The dots of one photograph. targets::DetectDots (dot_detector.h declares it) is implemented
+// on the branch of the dot detector; until that is merged, a field with dots cannot be measured
+// from photographs here (MeasureDetections can, from detections made elsewhere).
+targets::DotDetection DetectPhotographDots(const targets::GreyImage& /*image*/,
+                                           const targets::FieldDots& /*dots*/) {
+  throw InvalidArgumentError("project targets: dots",
+                             "a build with the dot detector (targets::DetectDots)",
+                             "none in this build");
+}
+
+// A photograph kept, its detections, and whether its points take their own sigmas.
+struct KeptPhotograph {
+  std::size_t image = 0;  // in the new project's images
+  const PhotographDetections* detections = nullptr;
+  bool own_sigmas = true;
+};
+
+// The dots of the kept photographs matched (measure::MeasureAutomatically), corrected for
+// eccentricity and added to their images' points; false when the reporter asked to stop.
+bool MatchDots(const std::vector<KeptPhotograph>& photographs, const Reporter& reporter,
+               PhotographMeasurement& measured) {
+  io::Project& project = measured.project;
+  const targets::TargetField& field = *project.targets;
+  std::vector<measure::MeasureImage> inputs;
+  for (const KeptPhotograph& kept : photographs) {
+    const io::ProjectImage& image = project.images[kept.image];
+    const auto camera =
+        std::find_if(project.cameras.begin(), project.cameras.end(),
+                     [&](const io::ProjectCamera& c) { return c.id == image.camera_id; });
+    if (camera == project.cameras.end() || !camera->calibration.sensor) {
+      throw InvalidArgumentError(fmt::format("image {} camera", image.id),
+                                 "a digital camera (with a sensor) for its dots",
+                                 "'" + image.camera_id + "'");
+    }
+    measure::MeasureImage in;
+    in.id = image.id;
+    in.model = camera->calibration.model;
+    in.sensor = *camera->calibration.sensor;
+    for (const auto& m : kept.detections->targets.points)
+      in.coded.push_back({m.point_id, m.pixel, m.sigma_px > 0 ? m.sigma_px : 0.1});
+    in.tag_quads_px = kept.detections->targets.tag_quads_px;
+    in.dots = kept.detections->dots.dots;
+    inputs.push_back(std::move(in));
+  }
+  std::vector<targets::KnownPoint> known = field.KnownPoints();
+  std::set<std::string> known_ids;
+  for (const auto& k : known) known_ids.insert(k.id);
+  for (const auto& c : project.control) {
+    if (known_ids.insert(c.control.point_id).second)
+      known.push_back({c.control.point_id, c.control.point_in_world});
+  }
+  measure::MatchingOptions options;
+  options.point_name = field.dots->point_name;
+  const measure::AutomaticMeasurement m =
+      measure::MeasureAutomatically(inputs, known, options, reporter);
+  if (m.cancelled) return false;
+  for (const auto& w : m.warnings) Warn(measured.warnings, reporter, w);
+  const measure::EccentricityCorrection eccentricity =
+      measure::CorrectEccentricity(inputs, m, field.dots->diameter_m);
+  DotMeasurementSummary summary;
+  for (std::size_t k = 0; k < photographs.size(); ++k) {
+    io::ProjectImage& image = project.images[photographs[k].image];
+    const measure::ImageMatches& matches = m.images[k];
+    for (std::size_t j = 0; j < matches.points.size(); ++j) {
+      io::ImagePointRecord record;
+      record.point_id = matches.points[j].point_id;
+      record.xy = eccentricity.corrected_px[k][j];
+      if (photographs[k].own_sigmas) record.sigma = matches.points[j].sigma_px;
+      image.points.push_back(std::move(record));
+    }
+    reporter.Log(LogLevel::kInfo,
+                 fmt::format("  image {}: {} dots, {} matched, {} ambiguous, {} near tags",
+                             image.id, matches.dots_found, matches.matched, matches.ambiguous,
+                             matches.dots_near_tags));
+    summary.images.push_back(matches);
+    summary.images.back().points.clear();
+  }
+  summary.points = static_cast<int>(m.points_in_world.size());
+  summary.eccentricity_rms_px = eccentricity.rms_px;
+  summary.eccentricity_largest_px = eccentricity.largest_px;
+  summary.eccentricity_corrected = eccentricity.corrected;
+  summary.eccentricity_skipped = eccentricity.skipped;
+  measured.dots = std::move(summary);
+  return true;
+}
+
 // What cannot be used is left out and the run goes on: an image without points cannot be
 // oriented, and a point that one image sees and no control holds would make the network
-// undetermined.
-PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporter& reporter) {
+// undetermined. `unread` gives why a photograph without detections has none.
+PhotographMeasurement Assemble(const io::Project& input,
+                               const std::vector<PhotographDetections>& detections,
+                               const std::map<std::string, std::string>& unread,
+                               const Reporter& reporter) {
   PhotographMeasurement measured;
   measured.project = input;
   io::Project& project = measured.project;
-  if (!project.targets) {
-    throw InvalidArgumentError("project targets", "a target definition for its photographs",
-                               "none");
-  }
   const targets::TargetField& field = *project.targets;
-  targets::TagDetectorOptions options;
-  options.family = field.family;
-  const targets::TagDetector detector(options);
+  std::map<std::string, const PhotographDetections*> by_image;
+  for (const auto& d : detections) by_image[d.image_id] = &d;
   std::vector<io::ProjectImage> kept;
-  const auto total = static_cast<std::int64_t>(project.images.size());
+  std::vector<KeptPhotograph> photographs;
   for (std::size_t i = 0; i < project.images.size(); ++i) {
     io::ProjectImage image = project.images[i];
-    // A cancel here stops before the stages, like one during any stage (run_project.h).
-    if (reporter.Report({"target detection", static_cast<std::int64_t>(i), total, image.id}) ==
-        ProgressAction::kCancel) {
-      measured.cancelled = true;
-      return measured;
-    }
     if (image.image_path.empty()) {
       kept.push_back(std::move(image));
       continue;
     }
     const std::string name = fmt::format("image {} ({})", image.id, image.image_path.string());
-    targets::ImageTargets found;
-    try {
-      found = targets::MeasureTargets(targets::ReadGreyImage(image.image_path), field, detector);
-    } catch (const InputError& e) {
-      Warn(measured.warnings, reporter, fmt::format("{}: {}; left out", name, e.problem()));
+    const auto it = by_image.find(image.id);
+    if (it == by_image.end()) {
+      const auto why = unread.find(image.id);
+      Warn(measured.warnings, reporter,
+           fmt::format("{}: {}; left out", name,
+                       why != unread.end() ? why->second : "no detections"));
       continue;
     }
+    const targets::ImageTargets& found = it->second->targets;
     for (const auto& w : found.warnings)
       Warn(measured.warnings, reporter, fmt::format("{}: {}", name, w));
+    const bool own_sigmas = !(image.sigma > 0);
     for (const auto& m : found.points) {
       io::ImagePointRecord record;
       record.point_id = m.point_id;
       record.xy = m.pixel;
-      if (!(image.sigma > 0)) record.sigma = m.sigma_px;
+      if (own_sigmas) record.sigma = m.sigma_px;
       image.points.push_back(std::move(record));
     }
     reporter.Log(LogLevel::kInfo, fmt::format("  {}: {} tags, {} points", name, found.tags_detected,
@@ -91,9 +174,14 @@ PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporte
       continue;
     }
     if (!(image.sigma > 0)) image.sigma = 1.0;  // unused: every point has its own sigma
+    photographs.push_back({kept.size(), it->second, own_sigmas});
     kept.push_back(std::move(image));
   }
   project.images = std::move(kept);
+  if (field.dots && !photographs.empty() && !MatchDots(photographs, reporter, measured)) {
+    measured.cancelled = true;
+    return measured;
+  }
 
   std::map<std::string, int> seen;
   for (const auto& image : project.images)
@@ -122,11 +210,77 @@ PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporte
                                 }),
                  points.end());
   }
+  // Scale bars: distances between points the photographs measure.
+  for (const targets::ScaleBar& bar : field.scale_bars) {
+    auto measured_point = [&](const std::string& id) {
+      return seen[id] > 1 || in_control.count(id) > 0;
+    };
+    if (!measured_point(bar.from) || !measured_point(bar.to)) {
+      Warn(measured.warnings, reporter,
+           fmt::format("scale bar {}–{}: an end is not measured in two photographs; left out",
+                       bar.from, bar.to));
+      continue;
+    }
+    project.distances.push_back({bar.from, bar.to, bar.length_m, bar.sigma_m});
+  }
   if (project.images.empty()) {
     throw InputError("none of the project's photographs gave target measurements",
                      {project.path.string(), 0, 0, "images"});
   }
   return measured;
+}
+
+void RequireTargets(const io::Project& project) {
+  if (!project.targets) {
+    throw InvalidArgumentError("project targets", "a target definition for its photographs",
+                               "none");
+  }
+}
+
+}  // namespace
+
+PhotographMeasurement MeasureDetections(const io::Project& project,
+                                        const std::vector<PhotographDetections>& detections,
+                                        const Reporter& reporter) {
+  RequireTargets(project);
+  return Assemble(project, detections, {}, reporter);
+}
+
+PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporter& reporter) {
+  RequireTargets(input);
+  const targets::TargetField& field = *input.targets;
+  targets::TagDetectorOptions options;
+  options.family = field.family;
+  const targets::TagDetector detector(options);
+  std::vector<PhotographDetections> detections;
+  std::map<std::string, std::string> unread;
+  const auto total = static_cast<std::int64_t>(input.images.size());
+  for (std::size_t i = 0; i < input.images.size(); ++i) {
+    const io::ProjectImage& image = input.images[i];
+    // A cancel here stops before the stages, like one during any stage (run_project.h).
+    if (reporter.Report({"target detection", static_cast<std::int64_t>(i), total, image.id}) ==
+        ProgressAction::kCancel) {
+      PhotographMeasurement cancelled;
+      cancelled.project = input;
+      cancelled.cancelled = true;
+      return cancelled;
+    }
+    if (image.image_path.empty()) continue;
+    try {
+      const targets::GreyImage grey = targets::ReadGreyImage(image.image_path);
+      PhotographDetections found;
+      found.image_id = image.id;
+      found.targets = targets::MeasureTargets(grey, field, detector);
+      if (field.dots) {
+        reporter.Report({"dot detection", static_cast<std::int64_t>(i), total, image.id});
+        found.dots = DetectPhotographDots(grey, *field.dots);
+      }
+      detections.push_back(std::move(found));
+    } catch (const InputError& e) {
+      unread[image.id] = e.problem();
+    }
+  }
+  return Assemble(input, detections, unread, reporter);
 }
 
 namespace {
@@ -387,6 +541,7 @@ bool RunStages(const io::Project& input, const Reporter& reporter, ProjectRun& r
     PhotographMeasurement measured = MeasurePhotographs(input, reporter);
     run.warnings = std::move(measured.warnings);
     if (measured.cancelled) return false;
+    run.dot_measurement = std::move(measured.dots);
     run.measured_project = std::move(measured.project);
   }
   const io::Project& project = run.StagesProject(input);

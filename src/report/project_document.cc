@@ -51,6 +51,63 @@ Section Summary(const Context& c) {
   return section;
 }
 
+// The photographs' automatic measurement (a field with dots): one row per image, at most
+// kMaxImageRows (the images with the lowest share of matched dots first beyond that), and the
+// totals.
+std::optional<Section> AutomaticMeasurement(const Context& c) {
+  const auto& m = c.Run().dot_measurement;
+  if (!m) return std::nullopt;
+  constexpr std::size_t kMaxImageRows = 50;
+  Section section{"Automatic measurement", 2, {}};
+  int found = 0, near = 0, matched = 0, ambiguous = 0, unmatched = 0, coded = 0, driven = 0;
+  for (const auto& i : m->images) {
+    found += i.dots_found;
+    near += i.dots_near_tags;
+    matched += i.matched;
+    ambiguous += i.ambiguous;
+    unmatched += i.unmatched;
+    coded += i.coded_points;
+    driven += i.oriented_by == "driveback";
+  }
+  section.Paragraph(fmt::format(
+      "{} photograph(s): {} coded target point(s) measured, {} dot(s) found, {} left out as inside "
+      "or near a tag, {} matched ({:.1f} %) into {} named point(s), {} held back as ambiguous, {} "
+      "unmatched. {} image(s) oriented by driveback (from matched dots).",
+      m->images.size(), coded, found, near, matched,
+      found > near ? 100.0 * matched / (found - near) : 0.0, m->points, ambiguous, unmatched,
+      driven));
+  section.Paragraph(fmt::format(
+      "Eccentricity correction (ellipse centre → image of the circle's centre): RMS {} px, "
+      "largest {} px, over {} measurement(s); {} left as measured.",
+      Fixed(m->eccentricity_rms_px, 3), Fixed(m->eccentricity_largest_px, 3),
+      m->eccentricity_corrected, m->eccentricity_skipped));
+  std::vector<const measure::ImageMatches*> rows;
+  for (const auto& i : m->images) rows.push_back(&i);
+  std::string caption = "Dots per photograph";
+  if (rows.size() > kMaxImageRows) {
+    auto share = [](const measure::ImageMatches* i) {
+      const int usable = i->dots_found - i->dots_near_tags;
+      return usable > 0 ? static_cast<double>(i->matched) / usable : 0.0;
+    };
+    std::stable_sort(rows.begin(), rows.end(),
+                     [&](const auto* a, const auto* b) { return share(a) < share(b); });
+    rows.resize(kMaxImageRows);
+    caption = fmt::format("Dots per photograph: the {} of {} with the lowest share matched",
+                          kMaxImageRows, m->images.size());
+  }
+  Table t{caption,
+          {"image", "coded points", "dots found", "near tags", "matched", "ambiguous", "unmatched",
+           "oriented by"}};
+  for (const auto* i : rows) {
+    t.rows.push_back({i->image_id, std::to_string(i->coded_points), std::to_string(i->dots_found),
+                      std::to_string(i->dots_near_tags), std::to_string(i->matched),
+                      std::to_string(i->ambiguous), std::to_string(i->unmatched),
+                      i->oriented_by.empty() ? "not oriented" : i->oriented_by});
+  }
+  section.Add(t);
+  return section;
+}
+
 Section Quality(const Context& c) {
   const auto& run = c.Run();
   const auto& s = run.adjustment.statistics;
@@ -350,6 +407,7 @@ Document ProjectDocument(const Context& c, const std::vector<Section>& surface_s
   Document doc{c.title, {}};
   doc.sections.push_back(Summary(c));
   for (const Section& s : surface_sections) doc.sections.push_back(s);
+  if (auto s = AutomaticMeasurement(c)) doc.sections.push_back(*s);
   doc.sections.push_back(Quality(c));
   doc.sections.push_back(Blunders(c));
   if (auto s = VarianceComponents(c)) doc.sections.push_back(*s);

@@ -301,6 +301,30 @@ json Surface(const pipeline::ProjectRun& run, const io::Project& project) {
   return out;
 }
 
+// The photographs' dot matching per image and the eccentricity correction; null without dots.
+json AutomaticMeasurement(const pipeline::ProjectRun& run) {
+  if (!run.dot_measurement) return nullptr;
+  const auto& m = *run.dot_measurement;
+  json images = json::array();
+  for (const auto& i : m.images) {
+    images.push_back({{"id", i.image_id},
+                      {"oriented_by", i.oriented_by},
+                      {"coded_points", i.coded_points},
+                      {"dots_found", i.dots_found},
+                      {"dots_near_tags", i.dots_near_tags},
+                      {"matched", i.matched},
+                      {"ambiguous", i.ambiguous},
+                      {"unmatched", i.unmatched}});
+  }
+  return {{"points", m.points},
+          {"images", images},
+          {"eccentricity_correction_px",
+           {{"rms", m.eccentricity_rms_px},
+            {"largest", m.eccentricity_largest_px},
+            {"corrected", m.eccentricity_corrected},
+            {"skipped", m.eccentricity_skipped}}}};
+}
+
 }  // namespace
 
 std::string ProjectResultsJson(const io::Project& project, const pipeline::ProjectRun& run,
@@ -353,6 +377,7 @@ std::string detail::ResultsJson(const detail::Context& c) {
   doc["check_points"] = checks;
   doc["interior_orientation"] = InteriorOrientations(run);
   doc["surface"] = Surface(run, c.Project());
+  doc["automatic_measurement"] = AutomaticMeasurement(run);
   doc["solver"] = Solver(run);
   // Ids and names come from user files: invalid UTF-8 is replaced rather than thrown on.
   return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";

@@ -17,6 +17,7 @@ ImageTargets MeasureTargets(const GreyImage& image, const TargetField& field,
   const std::vector<TagDetection> tags = detector.Detect(image);
   ImageTargets out;
   out.tags_detected = static_cast<int>(tags.size());
+  for (const auto& tag : tags) out.tag_quads_px.push_back(tag.corners_px);
   if (tags.empty()) {
     out.warnings.push_back(fmt::format("no {} tags found", field.family));
     return out;

@@ -15,15 +15,16 @@ namespace {
 
 using io::Field;
 
+void ReplaceAll(std::string& pattern, const std::string& key, const std::string& value) {
+  for (std::size_t at = pattern.find(key); at != std::string::npos;
+       at = pattern.find(key, at + value.size())) {
+    pattern.replace(at, key.size(), value);
+  }
+}
+
 std::string Substitute(std::string pattern, int id, int corner) {
-  auto replace = [&pattern](const std::string& key, const std::string& value) {
-    for (std::size_t at = pattern.find(key); at != std::string::npos;
-         at = pattern.find(key, at + value.size())) {
-      pattern.replace(at, key.size(), value);
-    }
-  };
-  replace("{id}", std::to_string(id));
-  if (corner >= 0) replace("{k}", std::to_string(corner));
+  ReplaceAll(pattern, "{id}", std::to_string(id));
+  if (corner >= 0) ReplaceAll(pattern, "{k}", std::to_string(corner));
   return pattern;
 }
 
@@ -46,9 +47,82 @@ Eigen::Vector3d BoardCorner(const Eigen::Vector3d& centre, double size_m, int k)
   return centre + Eigen::Vector3d(kSign[k][0], kSign[k][1], 0.0) * (0.5 * size_m);
 }
 
+// The names of the features `measure` names, of one tag.
+std::vector<std::string> MeasuredNames(const TargetField& field, const FieldTag& tag) {
+  std::vector<std::string> names;
+  if (field.measure != TagFeatures::kCorners) names.push_back(tag.centre_point);
+  if (field.measure != TagFeatures::kCentre)
+    names.insert(names.end(), tag.corner_points.begin(), tag.corner_points.end());
+  return names;
+}
+
+FieldDots ParseDots(const Field& d) {
+  d.OnlyKeys({"diameter", "centre", "point_name", "detector"});
+  FieldDots dots;
+  dots.diameter_m = d["diameter"].Length();
+  if (!(dots.diameter_m > 0)) d["diameter"]["value"].Fail("must be > 0");
+  if (d.Has("centre")) {
+    dots.detector.method =
+        d["centre"].Choice<DotCentreMethod>({{"grey-centroid", DotCentreMethod::kGreyCentroid},
+                                             {"ellipse-fit", DotCentreMethod::kEllipseFit}});
+  }
+  dots.point_name = d.StringOr("point_name", dots.point_name);
+  if (dots.point_name.find("{n}") == std::string::npos)
+    d["point_name"].Fail("must contain {n}, or every dot would have one name");
+  if (d.Has("detector")) {
+    const Field t = d["detector"];
+    t.OnlyKeys({"min_diameter_px", "max_diameter_px", "min_contrast", "min_axis_ratio",
+                "max_ellipse_rms_px"});
+    DotDetectorOptions& o = dots.detector;
+    o.min_diameter_px = t.PositiveOr("min_diameter_px", o.min_diameter_px);
+    o.max_diameter_px = t.PositiveOr("max_diameter_px", o.max_diameter_px);
+    if (!(o.max_diameter_px > o.min_diameter_px))
+      t["max_diameter_px"].Fail(fmt::format("must be > min_diameter_px ({})", o.min_diameter_px));
+    o.min_contrast = t.PositiveOr("min_contrast", o.min_contrast);
+    if (!(o.min_contrast < 1)) t["min_contrast"].Fail("must be < 1 (full scale)");
+    o.min_axis_ratio = t.PositiveOr("min_axis_ratio", o.min_axis_ratio);
+    if (!(o.min_axis_ratio <= 1)) t["min_axis_ratio"].Fail("must be <= 1");
+    o.max_ellipse_rms_px = t.PositiveOr("max_ellipse_rms_px", o.max_ellipse_rms_px);
+  }
+  return dots;
+}
+
+// Scale bars join the project's distances; their ends must be points the field measures.
+std::vector<ScaleBar> ParseScaleBars(const Field& list, const TargetField& field, int ncodes) {
+  if (!list.IsSequence()) list.Fail("must be a list of scale bars");
+  std::set<std::string> measured;
+  for (int id = 0; id < ncodes; ++id) {
+    if (const auto tag = field.Tag(id)) {
+      for (auto& n : MeasuredNames(field, *tag)) measured.insert(std::move(n));
+    }
+  }
+  std::vector<ScaleBar> bars;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const Field b = list[i];
+    b.OnlyKeys({"from", "to", "length", "sigma"});
+    ScaleBar bar;
+    bar.from = b["from"].String();
+    bar.to = b["to"].String();
+    for (const char* end : {"from", "to"}) {
+      if (!measured.count(b[end].String())) {
+        b[end].Fail(fmt::format("must name a measured point of the field's tags, got '{}'",
+                                b[end].String()));
+      }
+    }
+    if (bar.from == bar.to) b["to"].Fail("must differ from 'from'");
+    bar.length_m = b["length"].Length();
+    if (!(bar.length_m > 0)) b["length"]["value"].Fail("must be > 0");
+    bar.sigma_m = b["sigma"].Length();
+    if (!(bar.sigma_m > 0)) b["sigma"]["value"].Fail("must be > 0");
+    bars.push_back(std::move(bar));
+  }
+  return bars;
+}
+
 TargetField ParseField(const Field& root, const std::filesystem::path& source) {
   root.OnlyKeys({"rtcal_targets", "name", "description", "family", "tag_size", "measure",
-                 "point_names", "only_listed", "coordinates", "board", "tags"});
+                 "point_names", "only_listed", "coordinates", "board", "tags", "dots",
+                 "scale_bars"});
   const Field version = root["rtcal_targets"];
   if (version.Int("the schema version 1") != kTargetFieldSchemaVersion) {
     version.Fail(
@@ -166,17 +240,15 @@ TargetField ParseField(const Field& root, const std::filesystem::path& source) {
   }
   std::map<std::string, int> names;
   for (const auto& [id, tag] : field.tags) {
-    std::vector<std::string> mine;
-    if (field.measure != TagFeatures::kCorners) mine.push_back(tag.centre_point);
-    if (field.measure != TagFeatures::kCentre)
-      mine.insert(mine.end(), tag.corner_points.begin(), tag.corner_points.end());
-    for (const auto& n : mine) {
+    for (const auto& n : MeasuredNames(field, tag)) {
       const auto [it, inserted] = names.emplace(n, id);
       if (!inserted) {
         root.Fail(fmt::format("names point '{}' twice (tags {} and {})", n, it->second, id));
       }
     }
   }
+  if (root.Has("dots")) field.dots = ParseDots(root["dots"]);
+  if (root.Has("scale_bars")) field.scale_bars = ParseScaleBars(root["scale_bars"], field, ncodes);
   return field;
 }
 
@@ -187,6 +259,12 @@ std::optional<FieldTag> TargetField::Tag(int id) const {
   if (it != tags.end()) return it->second;
   if (only_listed) return std::nullopt;
   return NamedTag(*this, id);
+}
+
+std::string FieldDots::PointName(int n) const {
+  std::string name = point_name;
+  ReplaceAll(name, "{n}", std::to_string(n));
+  return name;
 }
 
 std::vector<KnownPoint> TargetField::KnownPoints() const {

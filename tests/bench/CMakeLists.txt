@@ -22,3 +22,9 @@ rtcal_target_warnings(rtcal_targets_bench)
 add_executable(rtcal_snooping_bench snooping_bench.cc)
 target_link_libraries(rtcal_snooping_bench PRIVATE rtcal::rtcal rtcal_test_network)
 rtcal_target_warnings(rtcal_snooping_bench)
+
+# The automatic measurement's matching: 50 images × about 2,000 dots (synthetic detections).
+add_executable(rtcal_measure_bench measure_bench.cc)
+target_link_libraries(rtcal_measure_bench PRIVATE rtcal::rtcal rtcal_test_dish_scene
+                                                  benchmark::benchmark)
+rtcal_target_warnings(rtcal_measure_bench)

@@ -113,7 +113,7 @@ rtcal_add_fuzzer(range_camera SOURCE range_fuzzer.cc FILE range/C1.csv
 rtcal_add_fuzzer(range_scenario SOURCE range_scenario_fuzzer.cc FILE range.yaml
   SEEDS calib/range.yaml)
 rtcal_add_fuzzer(target_field SOURCE target_field_fuzzer.cc FILE targets/board-10x7-30mm.yaml
-  SEEDS calib/targets/*.yaml)
+  SEEDS calib/targets/*.yaml tests/fuzz/seeds/target_field/*)
 rtcal_add_fuzzer(bal SOURCE bal_fuzzer.cc FILE fuzz/problem.txt SEEDS tests/fuzz/seeds/bal/*)
 rtcal_add_fuzzer(exposure_log SOURCE exposure_log_fuzzer.cc FILE range/C1-exposures.tsv
   SEEDS calib/range/*-exposures.tsv calib/wing/exposures.tsv)

@@ -2,6 +2,8 @@
 
 #include "rtcal/targets/target_field.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
@@ -95,6 +97,62 @@ TEST(TargetField, ErrorsNameFileLineAndField) {
               "is on the board", 7);
 }
 
+TEST(TargetField, DotsAndScaleBarsRead) {
+  const TargetField field =
+      ReadTargetField(std::string(RTCAL_SOURCE_DIR) +
+                      "/tests/fuzz/seeds/target_field/dish-dots-and-scale-bars.yaml");
+  ASSERT_TRUE(field.dots);
+  EXPECT_DOUBLE_EQ(field.dots->diameter_m, 0.012);
+  EXPECT_EQ(field.dots->detector.method, DotCentreMethod::kEllipseFit);
+  EXPECT_DOUBLE_EQ(field.dots->detector.min_diameter_px, 4.0);
+  EXPECT_DOUBLE_EQ(field.dots->detector.max_ellipse_rms_px, 0.3);
+  EXPECT_EQ(field.dots->PointName(17), "D17");
+  ASSERT_EQ(field.scale_bars.size(), 2u);
+  EXPECT_EQ(field.scale_bars[0].from, "BAR1A");
+  EXPECT_DOUBLE_EQ(field.scale_bars[0].length_m, 1.50012);
+  EXPECT_DOUBLE_EQ(field.scale_bars[0].sigma_m, 5e-5);
+  EXPECT_EQ(field.scale_bars[1].to, "C6");  // a tag not listed, by the default pattern
+
+  // Without the optional sections a field has no dots and no bars.
+  const TargetField plain =
+      ParseTargetField("rtcal_targets: 1\nname: x\ntag_size: {value: 3, unit: mm}\n", "x.yaml");
+  EXPECT_FALSE(plain.dots);
+  EXPECT_TRUE(plain.scale_bars.empty());
+}
+
+TEST(TargetField, DotAndScaleBarErrorsNameFileLineAndField) {
+  const std::string head = "rtcal_targets: 1\nname: x\ntag_size: {value: 3, unit: mm}\n";
+  ExpectError(head + "dots: {centre: ellipse-fit}\n", "dots.diameter", 4);
+  ExpectError(head + "dots: {diameter: {value: 0, unit: mm}}\n", "dots.diameter.value must be > 0",
+              4);
+  ExpectError(head + "dots: {diameter: {value: 5, unit: mm}, centre: blob}\n",
+              "dots.centre must be one of", 4);
+  ExpectError(head + "dots: {diameter: {value: 5, unit: mm}, point_name: D}\n",
+              "dots.point_name must contain {n}", 4);
+  ExpectError(head +
+                  "dots:\n  diameter: {value: 5, unit: mm}\n"
+                  "  detector: {min_diameter_px: 10, max_diameter_px: 8}\n",
+              "dots.detector.max_diameter_px must be > min_diameter_px", 6);
+  ExpectError(head + "dots:\n  diameter: {value: 5, unit: mm}\n  detector: {min_contrast: 2}\n",
+              "min_contrast must be < 1", 6);
+  ExpectError(head + "dots:\n  diameter: {value: 5, unit: mm}\n  detector: {speed: 2}\n",
+              "speed is not a known field", 6);
+  const std::string bar = "length: {value: 1, unit: m}, sigma: {value: 1, unit: mm}}\n";
+  ExpectError(head + "scale_bars:\n  - {from: T1, to: Q, " + bar,
+              "scale_bars[0].to must name a measured point of the field's tags, got 'Q'", 5);
+  ExpectError(head + "scale_bars:\n  - {from: T1, to: T1, " + bar, "must differ", 5);
+  ExpectError(head + "scale_bars:\n  - {from: T1, to: T1-0, " + bar, "got 'T1-0'", 5);
+  ExpectError(head +
+                  "scale_bars:\n  - {from: T1, to: T2, length: {value: -1, unit: m}, "
+                  "sigma: {value: 1, unit: mm}}\n",
+              "scale_bars[0].length.value must be > 0", 5);
+  ExpectError(head + "scale_bars:\n  - {from: T1, to: T2, length: {value: 1, unit: m}}\n",
+              "scale_bars[0].sigma", 5);
+  ExpectError(head + "scale_bars: {from: T1}\n", "must be a list of scale bars", 4);
+  ExpectError(head + "only_listed: true\nscale_bars:\n  - {from: T1, to: T2, " + bar, "got 'T1'",
+              6);
+}
+
 TEST(MeasureTargets, DuplicatesUnknownTagsAndEmptyImagesAreLeftOutWithWarnings) {
   // Tags 1 (twice), 2 and 3 on a plane; the field lists 1 and 2 only.
   std::vector<SceneTag> tags = TagsOnPlane(4, 1, 0, 0.045, 0.030);
@@ -118,6 +176,13 @@ tags: [{id: 1, point: ONE}, {id: 2, point: TWO}]
   const TagDetector detector;
   const ImageTargets found = MeasureTargets(rendered.image, field, detector);
   EXPECT_EQ(found.tags_detected, 4);
+  ASSERT_EQ(found.tag_quads_px.size(), 4u);  // every tag decoded, the left-out ones too
+  for (const auto& quad : found.tag_quads_px) {
+    const auto it = std::find_if(rendered.tags.begin(), rendered.tags.end(), [&](const auto& t) {
+      return (t.corners_px[0] - quad[0]).norm() < 0.5;
+    });
+    EXPECT_NE(it, rendered.tags.end());
+  }
   ASSERT_EQ(found.points.size(), 5u);  // tag 2: centre and four corners
   EXPECT_EQ(found.points[0].point_id, "TWO");
   EXPECT_EQ(found.points[1].point_id, "T2-0");

@@ -33,8 +33,10 @@
 #include "rtcal/core/progress.h"
 #include "rtcal/export.h"
 #include "rtcal/io/project.h"
+#include "rtcal/measure/automatic_measurement.h"
 #include "rtcal/orient/network_initialisation.h"
 #include "rtcal/surface/surface_analysis.h"
+#include "rtcal/targets/image_targets.h"
 
 namespace rtcal::pipeline {
 
@@ -53,6 +55,19 @@ struct SurfaceStage {
   surface::SurfaceAnalysis analysis;
 };
 
+/// The automatic measurement of a field with dots (targets::FieldDots), for the report: per
+/// photograph its counts (`measure::ImageMatches` without the points, which are in the
+/// project), and the size of the eccentricity correction.
+struct DotMeasurementSummary {
+  std::vector<measure::ImageMatches> images;  ///< `points` empty; counts and orientation only.
+  int points = 0;                             ///< Dots matched and named.
+  /// The eccentricity correction subtracted from the dots' measured centres, px.
+  double eccentricity_rms_px = 0.0;
+  double eccentricity_largest_px = 0.0;
+  int eccentricity_corrected = 0;  ///< Measurements corrected.
+  int eccentricity_skipped = 0;    ///< Left as measured (no plane of neighbours, edge-on).
+};
+
 /// Stage 0's result.
 struct PhotographMeasurement {
   /// The input project with the photographs' target points in its images (sigma from each
@@ -62,6 +77,15 @@ struct PhotographMeasurement {
   io::Project project;
   std::vector<std::string> warnings;  ///< What was left out, and why (also logged).
   bool cancelled = false;             ///< The reporter asked to stop; `project` is incomplete.
+  /// When the field has dots.
+  std::optional<DotMeasurementSummary> dots;
+};
+
+/// What the detectors found in one photograph of the project.
+struct PhotographDetections {
+  std::string image_id;
+  targets::ImageTargets targets;  ///< targets::MeasureTargets.
+  targets::DotDetection dots;     ///< targets::DetectDots; empty for a field without dots.
 };
 
 /// Whether any of the project's images is a photograph still to be measured.
@@ -73,14 +97,30 @@ RTCAL_EXPORT bool HasPhotographs(const io::Project& project);
 /// targets, tags seen twice in one photograph and points that only one image sees and no control
 /// holds are left out with a warning. Throws `InvalidArgumentError` for a project with
 /// photographs but no target definition, `InputError` when no photograph gives a measurement.
+///
+/// A field with dots (targets::FieldDots) has its photographs' dots detected too, and matched by
+/// `measure::MeasureAutomatically` (progress stage "dot matching"); the matched dots, named by the
+/// field's pattern, join the images' points with their eccentricity corrected
+/// (`measure::CorrectEccentricity`, the field's dot diameter), and `PhotographMeasurement::dots`
+/// says how it went. The field's scale bars whose ends some photograph sees become distances.
 RTCAL_EXPORT PhotographMeasurement MeasurePhotographs(const io::Project& project,
                                                       const Reporter& reporter = {});
+
+/// `MeasurePhotographs` from detections made already (one entry per photograph that could be
+/// read, by image id; a photograph without an entry counts as unreadable and is left out with a
+/// warning). Throws as `MeasurePhotographs`, and `InvalidArgumentError` for a photograph whose
+/// camera is not digital.
+RTCAL_EXPORT PhotographMeasurement
+MeasureDetections(const io::Project& project, const std::vector<PhotographDetections>& detections,
+                  const Reporter& reporter = {});
 
 /// What the stages found. The project is not in it: the report takes the project beside it
 /// (report::WriteProjectReport).
 struct ProjectRun {
   /// Stage 0's project, when the input listed photographs: what the later stages ran on.
   std::optional<io::Project> measured_project;
+  /// Stage 0's automatic measurement, when the target field has dots.
+  std::optional<DotMeasurementSummary> dot_measurement;
   std::vector<ImageReduction> interior;  ///< In the project's image order.
   orient::NetworkInitialisation initialisation;
   adjust::Network network;  ///< What was adjusted: start values from the initialisation.

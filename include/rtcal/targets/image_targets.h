@@ -6,6 +6,7 @@
 /// as hand-measured points in a project (rtcal/io/project.h), with a message for everything that
 /// was left out and why.
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ struct TargetMeasurement {
 struct ImageTargets {
   std::vector<TargetMeasurement> points;  ///< In tag id order, centre before corners.
   int tags_detected = 0;                  ///< Tags of the field's family apriltag decoded.
+  /// The outline (corners 0…3, px) of every tag decoded, used or not: what a dot detector finds
+  /// inside one is a tag's white cell, not a dot.
+  std::vector<std::array<Eigen::Vector2d, 4>> tag_quads_px;
   /// Why something was left out, one line each: "tag 17 is seen twice (…): both left out",
   /// "tag 80 is not in the target field", "no tags found".
   std::vector<std::string> warnings;

@@ -29,6 +29,14 @@
 ///   - {id: 61, corner_points: [A1, A2, A3, A4]}
 ///   - {id: 62, centre: [100, 0, 5]}           # known centre coordinates
 ///   - {id: 63, corners: [[..], [..], [..], [..]]}   # known corners 0…3 (tag_detector.h)
+/// dots:                                       # optional: uncoded retro-reflective dots
+///   diameter: {value: 12, unit: mm}           # of the printed circle (required)
+///   centre: ellipse-fit                       # grey-centroid | ellipse-fit (default)
+///   point_name: "D{n}"                        # names of matched dots, n = 1, 2, … (default)
+///   detector: {min_diameter_px: 3, max_diameter_px: 80, min_contrast: 0.05,
+///              min_axis_ratio: 0.25, max_ellipse_rms_px: 0.35}   # dot_detector.h, optional
+/// scale_bars:                                 # optional: distances between coded points
+///   - {from: T1, to: T2, length: {value: 1500.12, unit: mm}, sigma: {value: 0.05, unit: mm}}
 /// ```
 ///
 /// Inside: SI metres, right-handed. Corner numbering and the tag frame: tag_detector.h.
@@ -43,6 +51,7 @@
 #include <Eigen/Core>
 
 #include "rtcal/export.h"
+#include "rtcal/targets/dot_detector.h"
 
 namespace rtcal::targets {
 
@@ -67,6 +76,26 @@ struct KnownPoint {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
 };
 
+/// The field's uncoded dots: what the detector looks for and how matched dots are named.
+struct RTCAL_EXPORT FieldDots {
+  double diameter_m = 0.0;  ///< Of the printed circle, > 0.
+  /// The detector's settings; `method` from `centre`, the limits from `detector`.
+  DotDetectorOptions detector;
+  /// Name of the n-th matched dot (n = 1, 2, …); contains `{n}`.
+  std::string point_name = "D{n}";
+
+  /// `point_name` with `{n}` replaced by `n`.
+  std::string PointName(int n) const;
+};
+
+/// A scale bar: a calibrated distance between two coded-target points of the field.
+struct ScaleBar {
+  std::string from;  ///< Point names (a coded target's centre or corner).
+  std::string to;
+  double length_m = 0.0;  ///< > 0.
+  double sigma_m = 0.0;   ///< > 0.
+};
+
 /// A target field as read: SI, right-handed.
 struct RTCAL_EXPORT TargetField {
   std::filesystem::path path;  ///< Of the file (empty when built in memory).
@@ -79,7 +108,9 @@ struct RTCAL_EXPORT TargetField {
   bool only_listed = false;
   /// Per-axis sigma of the known coordinates, metres; 0: held fixed.
   double sigma_m = 0.0;
-  std::map<int, FieldTag> tags;  ///< Listed or on a board, by id.
+  std::map<int, FieldTag> tags;   ///< Listed or on a board, by id.
+  std::optional<FieldDots> dots;  ///< When the object carries uncoded dots too.
+  std::vector<ScaleBar> scale_bars;
 
   /// The tag's entry, or (unless `only_listed`) one with the default names; empty when the field
   /// ignores that id.
@@ -91,8 +122,10 @@ struct RTCAL_EXPORT TargetField {
 
 /// Reads and validates a target definition. Throws `InputError` naming file, line and field for
 /// a missing file, YAML syntax, missing or unknown fields, wrong units, a family apriltag does not
-/// have, a tag id outside the family, duplicate tag ids or point names, and a point name pattern
-/// without `{id}`.
+/// have, a tag id outside the family, duplicate tag ids or point names, a point name pattern
+/// without `{id}` (dots: without `{n}`), dot detector limits out of range, and a scale bar whose
+/// ends are not measured points of the field's tags, are one point, or whose length or sigma is
+/// not > 0.
 RTCAL_EXPORT TargetField ReadTargetField(const std::filesystem::path& path);
 
 /// As `ReadTargetField`, from text in memory; `source` names it in errors, and relative paths

@@ -1,0 +1,169 @@
+// The photographs of a dish survey measured from their detections (pipeline::MeasureDetections:
+// coded targets, dots, scale bars), then adjusted with data snooping: every correspondence is
+// compared with the truth, and bad photographs are left out with a warning.
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "rtcal/pipeline/run_project.h"
+#include "rtcal/targets/target_field.h"
+
+#include "dish_scene.h"
+
+namespace rtcal::pipeline {
+namespace {
+
+using measure::testing::DishScene;
+using measure::testing::DishSceneOptions;
+
+// The field: tags of 150 mm, the scene's known coded points, dots of 12 mm, one scale bar.
+targets::TargetField Field(const DishScene& scene) {
+  std::string tags;
+  for (const auto& k : scene.known) {
+    tags += fmt::format("  - {{id: {}, centre: [{:.17g}, {:.17g}, {:.17g}]}}\n",
+                        std::stoi(k.id.substr(1)), k.position_m.x(), k.position_m.y(),
+                        k.position_m.z());
+  }
+  const double bar_m = (scene.tags_in_world[1] - scene.tags_in_world[3]).norm();
+  return targets::ParseTargetField(
+      fmt::format("rtcal_targets: 1\nname: dish\ntag_size: {{value: 150, unit: mm}}\n"
+                  "coordinates: {{unit: m}}\ntags:\n{}"
+                  "dots: {{diameter: {{value: 12, unit: mm}}, point_name: \"D{{n}}\"}}\n"
+                  "scale_bars:\n"
+                  "  - {{from: T1, to: T3, length: {{value: {:.17g}, unit: m}}, "
+                  "sigma: {{value: 0.05, unit: mm}}}}\n"
+                  "  - {{from: T1, to: T100, length: {{value: 1, unit: m}}, "
+                  "sigma: {{value: 0.05, unit: mm}}}}\n",
+                  tags, bar_m),
+      "dish.yaml");
+}
+
+TEST(MeasureDetections, DishSurveyMatchedAndAdjustedWithoutAWrongCorrespondence) {
+  DishSceneOptions options;
+  options.cameras = 24;
+  options.few_coded_images = {5};
+  const DishScene scene = measure::testing::MakeDishScene(options);
+
+  io::Project project;
+  project.name = "dish survey";
+  io::ProjectCamera camera;
+  camera.id = "cam";
+  camera.calibration.kind = camera::CameraKind::kDigital;
+  camera.calibration.model = scene.images[0].model;
+  camera.calibration.sensor = scene.images[0].sensor;
+  project.cameras.push_back(camera);
+  project.targets = Field(scene);
+  std::vector<PhotographDetections> detections;
+  for (const auto& image : scene.images) {
+    io::ProjectImage p;
+    p.id = image.id;
+    p.camera_id = "cam";
+    p.frame = io::MeasurementFrame::kPixels;
+    p.image_path = "photos/" + image.id + ".tif";
+    project.images.push_back(p);
+    PhotographDetections d;
+    d.image_id = image.id;
+    for (const auto& c : image.coded)
+      d.targets.points.push_back(
+          {c.point_id, std::stoi(c.point_id.substr(1)), -1, c.pixel, c.sigma_px});
+    d.targets.tags_detected = static_cast<int>(image.coded.size());
+    d.targets.tag_quads_px = image.tag_quads_px;
+    d.dots.dots = image.dots;
+    detections.push_back(std::move(d));
+  }
+  // An unreadable photograph (no detections), and one of noise: no tags, random blobs.
+  for (const char* id : {"unreadable", "noise"}) {
+    io::ProjectImage p = project.images.front();
+    p.id = id;
+    project.images.push_back(p);
+  }
+  PhotographDetections noise;
+  noise.image_id = "noise";
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> u(0.0, 4000.0);
+  for (int k = 0; k < 300; ++k) {
+    targets::DotObservation blob;
+    blob.centre_px = {1.5 * u(random), u(random)};
+    blob.sigma_px = 0.05;
+    noise.dots.dots.push_back(blob);
+  }
+  noise.targets.warnings.push_back("no tag36h11 tags found");
+  detections.push_back(noise);
+
+  const PhotographMeasurement measured = MeasureDetections(project, detections);
+  auto warned = [&](const std::string& fragment) {
+    return std::any_of(measured.warnings.begin(), measured.warnings.end(),
+                       [&](const std::string& w) { return w.find(fragment) != std::string::npos; });
+  };
+  EXPECT_TRUE(warned("image unreadable (photos/IMG00.tif): no detections; left out"));
+  EXPECT_TRUE(warned("image noise (photos/IMG00.tif): no target points measured; left out"));
+  EXPECT_TRUE(warned("scale bar T1–T100"));
+  ASSERT_EQ(measured.project.images.size(), scene.images.size());
+  ASSERT_EQ(measured.project.distances.size(), 1u);
+  EXPECT_EQ(measured.project.distances[0].point_a, "T1");
+  ASSERT_TRUE(measured.dots);
+  EXPECT_GT(measured.dots->points, 1500);
+  EXPECT_GT(measured.dots->eccentricity_corrected, 0);
+  EXPECT_GE(measured.dots->eccentricity_largest_px, measured.dots->eccentricity_rms_px);
+  EXPECT_EQ(measured.dots->images[5].oriented_by, "driveback");
+
+  // Each named dot is one true dot: the detection nearest to its pixel (the eccentricity
+  // correction moves it by far less than kMovedPx here: 12 mm dots from 13 m).
+  constexpr double kMovedPx = 0.02;
+  RecordProperty("eccentricity_largest_px",
+                 fmt::format("{:.5f}", measured.dots->eccentricity_largest_px));
+  ASSERT_LT(measured.dots->eccentricity_largest_px, kMovedPx);
+  std::map<std::string, std::set<int>> truth_of;
+  for (std::size_t i = 0; i < scene.images.size(); ++i) {
+    std::vector<std::pair<double, int>> by_u;  // detections by u
+    for (std::size_t d = 0; d < scene.images[i].dots.size(); ++d)
+      by_u.emplace_back(scene.images[i].dots[d].centre_px.x(), static_cast<int>(d));
+    std::sort(by_u.begin(), by_u.end());
+    for (const auto& r : measured.project.images[i].points) {
+      if (r.point_id[0] != 'D') continue;
+      int found = -1;
+      for (auto it =
+               std::lower_bound(by_u.begin(), by_u.end(), std::make_pair(r.xy.x() - kMovedPx, -1));
+           it != by_u.end() && it->first <= r.xy.x() + kMovedPx; ++it) {
+        if ((scene.images[i].dots[it->second].centre_px - r.xy).norm() < kMovedPx)
+          found = it->second;
+      }
+      ASSERT_GE(found, 0) << r.point_id;
+      truth_of[r.point_id].insert(scene.truth[i][found]);
+    }
+  }
+  for (const auto& [name, truths] : truth_of) {
+    EXPECT_EQ(truths.size(), 1u) << name;
+    EXPECT_GE(*truths.begin(), 0) << name << " is clutter";
+  }
+
+  // The bundle adjustment with data snooping on the measured project.
+  io::Project stages = measured.project;
+  for (auto& image : stages.images) image.image_path.clear();
+  stages.adjustment.data_snooping.enabled = true;
+  stages.adjustment.data_snooping.level = adjust::SnoopingLevel::kFamily;
+  stages.adjustment.data_snooping.max_per_round = 20;
+  stages.adjustment.compute_covariance = false;
+  const ProjectRun run = RunProject(stages);
+  ASSERT_FALSE(run.cancelled);
+  RecordProperty("sigma0", fmt::format("{:.3f}", run.adjustment.statistics.sigma0));
+  RecordProperty("removed", static_cast<int>(run.adjustment.removed.size()));
+  EXPECT_LT(run.adjustment.statistics.sigma0, 1.5);
+  EXPECT_LT(run.adjustment.removed.size(), 10u);  // a family-wise α of 0.001: false alarms only
+  int compared = 0;
+  for (const auto& p : run.adjustment.points) {
+    const auto it = truth_of.find(p.id);
+    if (it == truth_of.end()) continue;
+    EXPECT_LT((p.point_in_world - scene.dots_in_world[*it->second.begin()]).norm(), 1e-3) << p.id;
+    ++compared;
+  }
+  EXPECT_EQ(compared, measured.dots->points);
+}
+
+}  // namespace
+}  // namespace rtcal::pipeline
