@@ -50,7 +50,8 @@ EccentricityCorrection CorrectEccentricity(const std::vector<MeasureImage>& imag
     for (const auto& p : m.points) {
       const auto it = measurement.points_in_world.find(p.point_id);
       if (it == measurement.points_in_world.end()) continue;
-      towards_cameras[p.point_id] += (centre - it->second).normalized();
+      towards_cameras.emplace(p.point_id, Eigen::Vector3d::Zero()).first->second +=
+          (centre - it->second).normalized();
     }
   }
   EccentricityCorrection out;

@@ -6,7 +6,7 @@ rtcal_test_target(rtcal_test_dish_scene)
 
 rtcal_add_gtest(measure automatic_measurement
   SOURCES automatic_measurement_test.cc
-  LIBS rtcal_test_dish_scene)
+  LIBS rtcal_test_dish_scene fmt::fmt)
 rtcal_add_gtest(measure dish_survey
   SOURCES dish_survey_test.cc
   LIBS rtcal_test_dish_scene fmt::fmt)

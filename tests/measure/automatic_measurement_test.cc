@@ -4,9 +4,11 @@
 
 #include "rtcal/measure/automatic_measurement.h"
 
+#include <cmath>
 #include <map>
 #include <set>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
@@ -138,6 +140,48 @@ TEST(MeasureAutomatically, AnImageWithTooFewCodedTargetsIsLeftOutWithAWarning) {
   EXPECT_NE(m.warnings[0].find("image IMG03: not oriented (2 coded points"), std::string::npos)
       << m.warnings[0];
   EXPECT_EQ(Compare(scene, m).wrong, 0);
+}
+
+TEST(CorrectEccentricity, TakesTheEllipseCentresToTheImagesOfTheDotCentres) {
+  testing::DishSceneOptions options;
+  options.cameras = 12;
+  options.few_coded_images = {};
+  options.noise_px = 0.0;        // so that the correction is all that differs
+  options.dot_diameter_m = 0.1;  // large dots: an eccentricity of a few hundredths of a pixel
+  const testing::DishScene scene = testing::MakeDishScene(options);
+  const AutomaticMeasurement m = MeasureAutomatically(scene.images, scene.known);
+  const EccentricityCorrection e = CorrectEccentricity(scene.images, m, options.dot_diameter_m);
+  ASSERT_EQ(e.corrected_px.size(), scene.images.size());
+  double before = 0.0;
+  double after = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < scene.images.size(); ++i) {
+    ASSERT_EQ(e.corrected_px[i].size(), m.images[i].points.size());
+    for (std::size_t j = 0; j < m.images[i].points.size(); ++j) {
+      const MatchedDot& p = m.images[i].points[j];
+      const Eigen::Vector2d truth = scene.centre_px[i][p.dot];
+      before += (p.pixel - truth).squaredNorm();
+      after += (e.corrected_px[i][j] - truth).squaredNorm();
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 10000);
+  before = std::sqrt(before / n);
+  after = std::sqrt(after / n);
+  RecordProperty("eccentricity_rms_px", fmt::format("{:.4f}", e.rms_px));
+  RecordProperty("residual_before_px", fmt::format("{:.4f}", before));
+  RecordProperty("residual_after_px", fmt::format("{:.4f}", after));
+  EXPECT_GT(e.rms_px, 0.005);
+  EXPECT_GE(e.largest_px, e.rms_px);
+  EXPECT_NEAR(e.rms_px, before, 0.2 * before);  // the correction is what the detections carry
+  EXPECT_LT(after, 0.2 * before);
+  // The normals from the neighbours' planes are the surface's, turned towards the cameras.
+  std::map<std::string, int> truth_of;
+  for (std::size_t i = 0; i < scene.images.size(); ++i)
+    for (const MatchedDot& p : m.images[i].points) truth_of[p.point_id] = scene.truth[i][p.dot];
+  for (const auto& [name, normal] : e.normals)
+    EXPECT_GT(normal.dot(scene.normals[truth_of.at(name)]), std::cos(5 * kDegree)) << name;
+  EXPECT_THROW(CorrectEccentricity(scene.images, m, 0.0), InvalidArgumentError);
 }
 
 TEST(MeasureAutomatically, CancelStopsAndSaysSo) {

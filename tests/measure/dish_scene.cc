@@ -81,7 +81,11 @@ DishScene MakeDishScene(const DishSceneOptions& o) {
       const bool under_tag = std::any_of(tags.begin(), tags.end(), [&](const Tag& t) {
         return (t.centre - p).norm() < 1.2 * kTagSizeM;
       });
-      if (!under_tag) scene.dots_in_world.push_back(p);
+      if (under_tag) continue;
+      scene.dots_in_world.push_back(p);
+      scene.normals.push_back(
+          Eigen::Vector3d(-x / (2 * o.focal_length_m), -y / (2 * o.focal_length_m), 1.0)
+              .normalized());
     }
   }
   // Cameras on two rings above the dish, looking at a point above the vertex.
@@ -108,6 +112,7 @@ DishScene MakeDishScene(const DishSceneOptions& o) {
     image.model = model;
     image.sensor = sensor;
     std::vector<int> truth;
+    std::vector<Eigen::Vector2d> centres;
     const bool few = std::find(o.few_coded_images.begin(), o.few_coded_images.end(), c) !=
                      o.few_coded_images.end();
     for (std::size_t t = 0; t < tags.size(); ++t) {
@@ -134,6 +139,7 @@ DishScene MakeDishScene(const DishSceneOptions& o) {
         blob.sigma_px = o.noise_px;
         image.dots.push_back(blob);
         truth.push_back(-1);
+        centres.push_back(blob.centre_px);
       }
     }
     for (std::size_t d = 0; d < scene.dots_in_world.size(); ++d) {
@@ -141,9 +147,14 @@ DishScene MakeDishScene(const DishSceneOptions& o) {
       if (!px || unit(random) < o.missing) continue;
       targets::DotObservation dot;
       dot.centre_px = *px + Eigen::Vector2d(noise(random), noise(random));
-      dot.sigma_px = o.noise_px;
+      if (o.dot_diameter_m > 0) {
+        dot.centre_px += targets::EccentricityOffsetPx(model, sensor, pose, scene.dots_in_world[d],
+                                                       scene.normals[d], o.dot_diameter_m);
+      }
+      dot.sigma_px = o.noise_px > 0 ? o.noise_px : 0.01;
       image.dots.push_back(dot);
       truth.push_back(static_cast<int>(d));
+      centres.push_back(*px);
     }
     const std::size_t real = image.dots.size();
     for (int t = 0; t < o.twins && real > 0; ++t) {
@@ -152,6 +163,7 @@ DishScene MakeDishScene(const DishSceneOptions& o) {
       twin.centre_px += Eigen::Vector2d(0.4, 0.0);
       image.dots.push_back(twin);
       truth.push_back(-1);
+      centres.push_back(twin.centre_px);
     }
     for (int k = 0; k < o.clutter; ++k) {
       targets::DotObservation blob;
@@ -160,9 +172,11 @@ DishScene MakeDishScene(const DishSceneOptions& o) {
       blob.sigma_px = o.noise_px;
       image.dots.push_back(blob);
       truth.push_back(-1);
+      centres.push_back(blob.centre_px);
     }
     scene.images.push_back(std::move(image));
     scene.truth.push_back(std::move(truth));
+    scene.centre_px.push_back(std::move(centres));
   }
   return scene;
 }

@@ -25,6 +25,9 @@ struct DishSceneOptions {
   int blobs_per_tag = 4;  // white cells found as dots inside each detected tag
   int known_coded = 8;    // coded targets with known coordinates
   std::vector<int> few_coded_images = {5, 17, 30};  // they keep three coded targets
+  /// > 0: the dots are circles of this diameter, and each detection is the centre of the
+  /// circle's image ellipse (targets::EccentricityOffsetPx added), as a real detector's.
+  double dot_diameter_m = 0.0;
   unsigned seed = 7;
 };
 
@@ -36,6 +39,10 @@ struct DishScene {
   std::vector<Rigid3d> cam_from_world;
   /// Per image and detection: the true dot, or −1 for clutter.
   std::vector<std::vector<int>> truth;
+  /// Per image and detection of a dot: the image of the dot's centre without noise.
+  std::vector<std::vector<Eigen::Vector2d>> centre_px;
+  /// The dots' unit normals (towards the cameras).
+  std::vector<Eigen::Vector3d> normals;
 };
 
 DishScene MakeDishScene(const DishSceneOptions& options = {});

@@ -840,3 +840,53 @@ TEST(ProjectReport, APanelAnalysisGetsItsFilesSectionAndJson) {
 
 }  // namespace
 }  // namespace rtcal::report
+
+namespace rtcal::report {
+namespace {
+
+// A run whose photographs were measured automatically: 70 images, image k with k ambiguous
+// dots; the report lists the 50 with the lowest share matched, results.json every image.
+TEST(ProjectReport, AutomaticMeasurementIsReportedPerImageAndBounded) {
+  ReportInput run = SimulatedRun();
+  pipeline::DotMeasurementSummary dots;
+  for (int k = 0; k < 70; ++k) {
+    measure::ImageMatches i;
+    i.image_id = fmt::format("P{:02d}", k);
+    i.oriented_by = k == 3 ? "driveback" : "coded targets";
+    i.coded_points = 12;
+    i.dots_found = 1000;
+    i.dots_near_tags = 40;
+    i.ambiguous = k;
+    i.matched = 900 - k;
+    i.unmatched = i.dots_found - i.dots_near_tags - i.matched - i.ambiguous;
+    dots.images.push_back(i);
+  }
+  dots.points = 1234;
+  dots.eccentricity_rms_px = 0.0123;
+  dots.eccentricity_largest_px = 0.0456;
+  dots.eccentricity_corrected = 62930;
+  run.dot_measurement = dots;
+
+  const json doc = json::parse(ProjectResultsJson(run));
+  const json& m = doc["automatic_measurement"];
+  ASSERT_TRUE(m.is_object());
+  EXPECT_EQ(m["points"], 1234);
+  ASSERT_EQ(m["images"].size(), 70u);
+  EXPECT_EQ(m["images"][3]["oriented_by"], "driveback");
+  EXPECT_EQ(m["images"][69]["ambiguous"], 69);
+  EXPECT_DOUBLE_EQ(m["eccentricity_correction_px"]["largest"].get<double>(), 0.0456);
+  EXPECT_TRUE(json::parse(ProjectResultsJson(SimulatedRun()))["automatic_measurement"].is_null());
+
+  ScratchDir scratch("automatic");
+  WriteProjectReport(run, scratch.path() / "out");
+  const std::string md = ReadFile(scratch.path() / "out" / "report.md");
+  EXPECT_NE(md.find("## Automatic measurement"), std::string::npos);
+  EXPECT_NE(md.find("RMS 0.012 px, largest 0.046 px"), std::string::npos);
+  EXPECT_NE(md.find("the 50 of 70 with the lowest share matched"), std::string::npos);
+  // The worst (most ambiguous) images are listed, the best 20 are not.
+  EXPECT_NE(md.find("| P69 |"), std::string::npos);
+  EXPECT_EQ(md.find("| P05 |"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rtcal::report
