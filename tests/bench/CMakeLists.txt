@@ -28,3 +28,9 @@ add_executable(rtcal_measure_bench measure_bench.cc)
 target_link_libraries(rtcal_measure_bench PRIVATE rtcal::rtcal rtcal_test_dish_scene
                                                   benchmark::benchmark)
 rtcal_target_warnings(rtcal_measure_bench)
+
+# Dot detection on a 45-megapixel image of the dish survey (dots_bench.cc says how).
+add_executable(rtcal_dots_bench dots_bench.cc)
+target_link_libraries(rtcal_dots_bench PRIVATE rtcal::rtcal rtcal_test_dish_survey
+                                               benchmark::benchmark)
+rtcal_target_warnings(rtcal_dots_bench)
