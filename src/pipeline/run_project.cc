@@ -10,6 +10,7 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/orient/absolute_orientation.h"
+#include "rtcal/targets/dot_detector.h"
 #include "rtcal/targets/image_targets.h"
 
 namespace rtcal::pipeline {
@@ -38,16 +39,6 @@ bool HasPhotographs(const io::Project& project) {
 }
 
 namespace {
-
-// The dots of one photograph. targets::DetectDots (dot_detector.h declares it) is implemented
-// on the branch of the dot detector; until that is merged, a field with dots cannot be measured
-// from photographs here (MeasureDetections can, from detections made elsewhere).
-targets::DotDetection DetectPhotographDots(const targets::GreyImage& /*image*/,
-                                           const targets::FieldDots& /*dots*/) {
-  throw InvalidArgumentError("project targets: dots",
-                             "a build with the dot detector (targets::DetectDots)",
-                             "none in this build");
-}
 
 // A photograph kept, its detections, and whether its points take their own sigmas.
 struct KeptPhotograph {
@@ -273,7 +264,7 @@ PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporte
       found.targets = targets::MeasureTargets(grey, field, detector);
       if (field.dots) {
         reporter.Report({"dot detection", static_cast<std::int64_t>(i), total, image.id});
-        found.dots = DetectPhotographDots(grey, *field.dots);
+        found.dots = targets::DetectDots(grey, field.dots->detector);
       }
       detections.push_back(std::move(found));
     } catch (const InputError& e) {

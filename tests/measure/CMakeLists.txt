@@ -10,3 +10,7 @@ rtcal_add_gtest(measure automatic_measurement
 rtcal_add_gtest(measure dish_survey
   SOURCES dish_survey_test.cc
   LIBS rtcal_test_dish_scene fmt::fmt)
+# From rendered photographs (the dot detector's dish survey) through MeasurePhotographs.
+rtcal_add_gtest(measure photograph_survey
+  SOURCES photograph_survey_test.cc
+  LIBS rtcal_test_dish_survey fmt::fmt)

@@ -27,7 +27,7 @@
 /// centre) are left out first: an AprilTag's white cells look like dots.
 ///
 /// Cost: each dot makes hypotheses only until it is matched, each hypothesis is checked with one
-/// grid look-up per image, so 50 images × 2,000 dots take about a second (tests/bench).
+/// grid look-up per image, so 50 images × 2,000 dots take about 2 s on one core (tests/bench).
 ///
 ///     std::vector<MeasureImage> images = …;          // coded points, tag quads, dots per image
 ///     const AutomaticMeasurement m = MeasureAutomatically(images, known, {}, reporter);
