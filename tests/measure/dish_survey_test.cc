@@ -13,6 +13,7 @@
 #include "rtcal/pipeline/run_project.h"
 #include "rtcal/targets/target_field.h"
 
+#include "adjust_measured.h"
 #include "dish_scene.h"
 
 namespace rtcal::pipeline {
@@ -143,13 +144,7 @@ TEST(MeasureDetections, DishSurveyMatchedAndAdjustedWithoutAWrongCorrespondence)
   }
 
   // The bundle adjustment with data snooping on the measured project.
-  io::Project stages = measured.project;
-  for (auto& image : stages.images) image.image_path.clear();
-  stages.adjustment.data_snooping.enabled = true;
-  stages.adjustment.data_snooping.level = adjust::SnoopingLevel::kFamily;
-  stages.adjustment.data_snooping.max_per_round = 20;
-  stages.adjustment.compute_covariance = false;
-  const ProjectRun run = RunProject(stages);
+  const ProjectRun run = measure::testing::AdjustMeasured(measured.project);
   ASSERT_FALSE(run.cancelled);
   RecordProperty("sigma0", fmt::format("{:.3f}", run.adjustment.statistics.sigma0));
   RecordProperty("removed", static_cast<int>(run.adjustment.removed.size()));

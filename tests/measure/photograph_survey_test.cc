@@ -18,6 +18,7 @@
 #include "rtcal/targets/grey_image.h"
 #include "rtcal/targets/target_field.h"
 
+#include "adjust_measured.h"
 #include "dish_survey.h"
 
 namespace rtcal::pipeline {
@@ -166,13 +167,7 @@ TEST(MeasurePhotographs, RenderedDishSurveyMatchedWithoutAWrongCorrespondence) {
   EXPECT_GT(matched_visible, 0.9 * visible) << matched_visible << " of " << visible;
 
   // The bundle adjustment runs on what was measured.
-  io::Project adjusted = measured.project;
-  for (auto& image : adjusted.images) image.image_path.clear();
-  adjusted.adjustment.data_snooping.enabled = true;
-  adjusted.adjustment.data_snooping.level = adjust::SnoopingLevel::kFamily;
-  adjusted.adjustment.data_snooping.max_per_round = 20;
-  adjusted.adjustment.compute_covariance = false;
-  const ProjectRun run = RunProject(adjusted);
+  const ProjectRun run = measure::testing::AdjustMeasured(measured.project);
   RecordProperty("sigma0", fmt::format("{:.3f}", run.adjustment.statistics.sigma0));
   RecordProperty("removed", static_cast<int>(run.adjustment.removed.size()));
   EXPECT_LT(run.adjustment.statistics.sigma0, 2.0);
