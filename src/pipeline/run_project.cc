@@ -83,8 +83,15 @@ bool MatchDots(const std::vector<KeptPhotograph>& photographs, const Reporter& r
   }
   measure::MatchingOptions options;
   options.point_name = field.dots->point_name;
-  const measure::AutomaticMeasurement m =
-      measure::MeasureAutomatically(inputs, known, options, reporter);
+  measure::AutomaticMeasurement m;
+  try {
+    m = measure::MeasureAutomatically(inputs, known, options, reporter);
+  } catch (const GeometryError& e) {
+    // The coded targets orient nothing the dots could be matched in; the coded points stay.
+    Warn(measured.warnings, reporter,
+         fmt::format("dots not matched: {}; the photographs keep their coded targets", e.what()));
+    return true;
+  }
   if (m.cancelled) return false;
   for (const auto& w : m.warnings) Warn(measured.warnings, reporter, w);
   const measure::EccentricityCorrection eccentricity =

@@ -160,5 +160,38 @@ TEST(MeasureDetections, DishSurveyMatchedAndAdjustedWithoutAWrongCorrespondence)
   EXPECT_EQ(compared, measured.dots->points);
 }
 
+TEST(MeasureDetections, DotsThatNothingOrientsAreLeftOutWithAWarning) {
+  DishSceneOptions options;
+  options.cameras = 4;
+  const DishScene scene = measure::testing::MakeDishScene(options);
+  io::Project project;
+  io::ProjectCamera camera;
+  camera.id = "cam";
+  camera.calibration.model = scene.images[0].model;
+  camera.calibration.sensor = scene.images[0].sensor;
+  project.cameras.push_back(camera);
+  // No known coordinates, one photograph: neither a resection nor a relative orientation.
+  project.targets = targets::ParseTargetField(
+      "rtcal_targets: 1\nname: dish\ntag_size: {value: 150, unit: mm}\n"
+      "dots: {diameter: {value: 12, unit: mm}}\n",
+      "dish.yaml");
+  io::ProjectImage image;
+  image.id = scene.images[0].id;
+  image.camera_id = "cam";
+  image.frame = io::MeasurementFrame::kPixels;
+  image.image_path = "photos/one.tif";
+  project.images.push_back(image);
+  PhotographDetections d;
+  d.image_id = image.id;
+  for (const auto& c : scene.images[0].coded)
+    d.targets.points.push_back({c.point_id, 0, -1, c.pixel, c.sigma_px});
+  d.dots.dots = scene.images[0].dots;
+  const PhotographMeasurement measured = MeasureDetections(project, {d});
+  EXPECT_FALSE(measured.dots);
+  EXPECT_TRUE(
+      std::any_of(measured.warnings.begin(), measured.warnings.end(),
+                  [](const std::string& w) { return w.rfind("dots not matched: ", 0) == 0; }));
+}
+
 }  // namespace
 }  // namespace rtcal::pipeline

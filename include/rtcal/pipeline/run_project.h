@@ -102,7 +102,9 @@ RTCAL_EXPORT bool HasPhotographs(const io::Project& project);
 /// `measure::MeasureAutomatically` (progress stage "dot matching"); the matched dots, named by the
 /// field's pattern, join the images' points with their eccentricity corrected
 /// (`measure::CorrectEccentricity`, the field's dot diameter), and `PhotographMeasurement::dots`
-/// says how it went. The field's scale bars whose ends some photograph sees become distances.
+/// says how it went; when the coded targets orient no photograph (`GeometryError` of the
+/// matching) the dots are left out with a warning and `dots` stays empty. The field's scale bars
+/// whose ends two photographs see (or the control holds) become distances.
 RTCAL_EXPORT PhotographMeasurement MeasurePhotographs(const io::Project& project,
                                                       const Reporter& reporter = {});
 
