@@ -113,6 +113,8 @@ bool MatchDots(const std::vector<KeptPhotograph>& photographs, const Reporter& r
                              matches.dots_near_tags));
     summary.images.push_back(matches);
     summary.images.back().points.clear();
+    summary.images.back().blobs_rejected =
+        static_cast<int>(photographs[k].detections->dots.rejected.size());
   }
   summary.points = static_cast<int>(m.points_in_world.size());
   summary.eccentricity_rms_px = eccentricity.rms_px;

@@ -10,7 +10,6 @@
 #include "rtcal/core/units.h"
 #include "rtcal/io/json_arrays.h"
 #include "rtcal/io/text_table.h"
-#include "rtcal/io/text_table.h"
 #include "rtcal/report/plot.h"
 #include "rtcal/report/svg.h"
 

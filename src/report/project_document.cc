@@ -60,7 +60,9 @@ std::optional<Section> AutomaticMeasurement(const Context& c) {
   constexpr std::size_t kMaxImageRows = 50;
   Section section{"Automatic measurement", 2, {}};
   int found = 0, near = 0, matched = 0, ambiguous = 0, unmatched = 0, coded = 0, driven = 0;
+  int rejected = 0;
   for (const auto& i : m->images) {
+    rejected += i.blobs_rejected;
     found += i.dots_found;
     near += i.dots_near_tags;
     matched += i.matched;
@@ -70,10 +72,11 @@ std::optional<Section> AutomaticMeasurement(const Context& c) {
     driven += i.oriented_by == "driveback";
   }
   section.Paragraph(fmt::format(
-      "{} photograph(s): {} coded target point(s) measured, {} dot(s) found, {} left out as inside "
+      "{} photograph(s): {} coded target point(s) measured, {} blob(s) rejected by the dot "
+      "detector, {} dot(s) found, {} left out as inside "
       "or near a tag, {} matched ({:.1f} %) into {} named point(s), {} held back as ambiguous, {} "
       "unmatched. {} image(s) oriented by driveback (from matched dots).",
-      m->images.size(), coded, found, near, matched,
+      m->images.size(), coded, rejected, found, near, matched,
       found > near ? 100.0 * matched / (found - near) : 0.0, m->points, ambiguous, unmatched,
       driven));
   section.Paragraph(fmt::format(
@@ -96,10 +99,11 @@ std::optional<Section> AutomaticMeasurement(const Context& c) {
                           kMaxImageRows, m->images.size());
   }
   Table t{caption,
-          {"image", "coded points", "dots found", "near tags", "matched", "ambiguous", "unmatched",
-           "oriented by"}};
+          {"image", "coded points", "blobs rejected", "dots found", "near tags", "matched",
+           "ambiguous", "unmatched", "oriented by"}};
   for (const auto* i : rows) {
-    t.rows.push_back({i->image_id, std::to_string(i->coded_points), std::to_string(i->dots_found),
+    t.rows.push_back({i->image_id, std::to_string(i->coded_points),
+                      std::to_string(i->blobs_rejected), std::to_string(i->dots_found),
                       std::to_string(i->dots_near_tags), std::to_string(i->matched),
                       std::to_string(i->ambiguous), std::to_string(i->unmatched),
                       i->oriented_by.empty() ? "not oriented" : i->oriented_by});

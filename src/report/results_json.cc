@@ -314,7 +314,8 @@ json AutomaticMeasurement(const pipeline::ProjectRun& run) {
                       {"dots_near_tags", i.dots_near_tags},
                       {"matched", i.matched},
                       {"ambiguous", i.ambiguous},
-                      {"unmatched", i.unmatched}});
+                      {"unmatched", i.unmatched},
+                      {"blobs_rejected", i.blobs_rejected}});
   }
   return {{"points", m.points},
           {"images", images},

@@ -859,6 +859,7 @@ TEST(ProjectReport, AutomaticMeasurementIsReportedPerImageAndBounded) {
     i.ambiguous = k;
     i.matched = 900 - k;
     i.unmatched = i.dots_found - i.dots_near_tags - i.matched - i.ambiguous;
+    i.blobs_rejected = 7;
     dots.images.push_back(i);
   }
   dots.points = 1234;
@@ -874,6 +875,7 @@ TEST(ProjectReport, AutomaticMeasurementIsReportedPerImageAndBounded) {
   ASSERT_EQ(m["images"].size(), 70u);
   EXPECT_EQ(m["images"][3]["oriented_by"], "driveback");
   EXPECT_EQ(m["images"][69]["ambiguous"], 69);
+  EXPECT_EQ(m["images"][69]["blobs_rejected"], 7);
   EXPECT_DOUBLE_EQ(m["eccentricity_correction_px"]["largest"].get<double>(), 0.0456);
   EXPECT_TRUE(json::parse(ProjectResultsJson(SimulatedRun()))["automatic_measurement"].is_null());
 
@@ -883,6 +885,7 @@ TEST(ProjectReport, AutomaticMeasurementIsReportedPerImageAndBounded) {
   EXPECT_NE(md.find("## Automatic measurement"), std::string::npos);
   EXPECT_NE(md.find("RMS 0.012 px, largest 0.046 px"), std::string::npos);
   EXPECT_NE(md.find("the 50 of 70 with the lowest share matched"), std::string::npos);
+  EXPECT_NE(md.find("490 blob(s) rejected by the dot detector"), std::string::npos);
   // The worst (most ambiguous) images are listed, the best 20 are not.
   EXPECT_NE(md.find("| P69 |"), std::string::npos);
   EXPECT_EQ(md.find("| P05 |"), std::string::npos);

@@ -118,6 +118,9 @@ struct ImageMatches {
   int matched = 0;                 ///< Dots matched (`points.size()`).
   int ambiguous = 0;               ///< Held back as ambiguous (and not matched later).
   int unmatched = 0;               ///< The rest: clutter, dots seen in too few images.
+  /// Blobs the detector left out (targets::DotDetection::rejected); set by the caller that ran
+  /// the detector (pipeline::MeasurePhotographs), 0 here.
+  int blobs_rejected = 0;
 };
 
 /// The outcome of `MeasureAutomatically`.
