@@ -14,3 +14,7 @@ rtcal_add_gtest(measure dish_survey
 rtcal_add_gtest(measure photograph_survey
   SOURCES photograph_survey_test.cc
   LIBS rtcal_test_dish_survey fmt::fmt)
+# The whole job on the 48 rendered photographs of the dish survey, against the truth.
+rtcal_add_gtest(measure rendered_dish
+  SOURCES rendered_dish_test.cc
+  LIBS rtcal_test_dish_survey fmt::fmt)
