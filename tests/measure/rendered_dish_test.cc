@@ -139,7 +139,7 @@ double ShapeRms(const std::vector<Eigen::Vector3d>& points,
   return std::sqrt((moved - b).colwise().squaredNorm().mean());
 }
 
-TEST(RenderedDish, TheWholeJobFindsMatchesAndMeasuresTheDots) {
+TEST(RenderedDish, TheWholeJobFindsMatchesMeasuresAndReportsTheDots) {
   const Job& j = Measured();
   ASSERT_FALSE(j.run.cancelled);
   ASSERT_TRUE(j.run.measured_project);
@@ -280,16 +280,15 @@ TEST(RenderedDish, TheWholeJobFindsMatchesAndMeasuresTheDots) {
               1e3 * measured_shape, 1e3 * exact_shape, measured_shape / exact_shape);
   RecordProperty("shape_ratio", fmt::format("{:.3f}", measured_shape / exact_shape));
   EXPECT_LE(measured_shape, 1.1 * exact_shape);
-}
 
-TEST(RenderedDish, TheReportSaysHowTheMeasurementWentAndStaysSmall) {
-  const Job& j = Measured();
+  // The report says how the measurement went, and its size does not grow with the image points
+  // (about 80,000 here). In this test, not one of its own: ctest runs each test in a process of
+  // its own, which would render and measure the survey again.
   const fs::path out = j.dir / "out";
   report::WriteProjectReport(j.project, j.run, out);
   std::ifstream in(out / "report.md");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("Automatic measurement"), std::string::npos);
-  // Bounded: not per image point (about 80,000 of them here).
   EXPECT_LT(fs::file_size(out / "report.html"), 4u << 20);
   fs::remove_all(j.dir);
 }
