@@ -126,3 +126,7 @@ rtcal_add_fuzzer(tag_detector SOURCE tag_detector_fuzzer.cc SEEDS tests/fuzz/see
 target_include_directories(fuzz_tag_detector PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../targets")
 rtcal_add_fuzzer(dot_detector SOURCE dot_detector_fuzzer.cc SEEDS tests/fuzz/seeds/dot_detector/*
   LIBS Eigen3::Eigen)
+# The calibrate command's inputs besides the photographs: board files and rig files.
+rtcal_add_fuzzer(calibration_board SOURCE calibration_board_fuzzer.cc
+  SEEDS calib/targets/opencv-stereo-board.yaml tests/fuzz/seeds/calibration_board/*)
+rtcal_add_fuzzer(rig_file SOURCE rig_file_fuzzer.cc SEEDS tests/fuzz/seeds/rig_file/*)
