@@ -145,6 +145,22 @@ void ScaleImagePlane(double s, adjust::Network* network, adjust::AdjustmentResul
   }
 }
 
+// σ0 of an adjustment as its inliers give it: 1.4826 × the median |w| of the image points (w
+// has unit variance when the sigmas are right). The adjustment's own σ0 counts the blunders the
+// snooping is still to remove; with it as the sigma, σ0 after the snooping would come out well
+// below 1 and the χ² test reject every calibration.
+double RobustSigma0(const adjust::AdjustmentResult& adjustment) {
+  std::vector<double> w;
+  for (const adjust::Residual& r : adjustment.residuals) {
+    if (r.kind == adjust::ObservationKind::kImagePoint && r.redundancy > 1e-6)
+      w.push_back(std::abs(r.standardised));
+  }
+  if (w.empty()) return adjustment.statistics.sigma0;
+  std::nth_element(w.begin(), w.begin() + w.size() / 2, w.end());
+  const double robust = 1.4826 * w[w.size() / 2];
+  return robust > 0 ? robust : adjustment.statistics.sigma0;
+}
+
 CameraResult CalibrateOne(const targets::CalibrationBoard& board, const CameraViews& camera,
                           const CalibrationOptions& options, const Reporter& reporter) {
   std::vector<int> used;
@@ -174,7 +190,7 @@ CameraResult CalibrateOne(const targets::CalibrationBoard& board, const CameraVi
                            adjustment, reporter);
   CameraResult result;
   result.id = camera.id;
-  result.sigma_px = options.sigma_px * first.statistics.sigma0;
+  result.sigma_px = options.sigma_px * RobustSigma0(first);
   std::vector<Rigid3d> poses;
   for (const adjust::AdjustedImage& image : first.images) poses.push_back(image.cam_from_world);
   adjustment.data_snooping.enabled = options.data_snooping;

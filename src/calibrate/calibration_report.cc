@@ -57,9 +57,12 @@ void CameraSection(report::Document& doc, const CameraResult& camera) {
   const adjust::Statistics& s = camera.adjustment.statistics;
   report::Section& section = doc.Add("Camera " + camera.id);
   section.Paragraph(fmt::format(
-      "{} of {} photographs used, {} image points; a-priori σ of a corner {:.4f} px (the first "
-      "adjustment's σ0 times the option's sigma); σ0 **{:.3f}** on {} degrees of freedom (χ² "
-      "{:.1f}, accepted between {:.1f} and {:.1f}: {}); RMS residual {:.4f} px (√(Σ|v|²/points)).",
+      "{} of {} photographs used, {} image points; a-priori σ of a corner {:.4f} px (estimated "
+      "from these photographs: the option's sigma times the first adjustment's σ0 as its inliers "
+      "give it, so the χ² test says how well the observations kept after snooping agree with "
+      "their core, not whether an independent sigma holds); σ0 **{:.3f}** on {} degrees of "
+      "freedom (χ² {:.1f}, accepted between {:.1f} and {:.1f}: {}); RMS residual {:.4f} px "
+      "(√(Σ|v|²/points)).",
       camera.adjustment.images.size(), camera.images.size(), camera.network.image_points.size(),
       camera.sigma_px, s.sigma0, s.redundancy, s.chi_square, s.chi_square_lower, s.chi_square_upper,
       s.chi_square_passed ? "passed" : "rejected", camera.rms_px));

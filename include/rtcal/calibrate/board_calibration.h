@@ -16,8 +16,9 @@
 /// World frame = the board frame, the board's corners held as control (their coordinates are
 /// the definition of the object space), one image per photograph in which the board was found.
 /// Start values from OpenCV (`cv::initCameraMatrix2D` with unit aspect, `cv::solvePnP` per
-/// view), then `adjust::AdjustBundle` twice: first with the a-priori `sigma_px`, whose σ0 then
-/// rescales the image points' sigma; then from that solution with data snooping (Baarda's
+/// view), then `adjust::AdjustBundle` twice: first with the a-priori `sigma_px`, whose σ0 as the
+/// inliers give it (1.4826 × the median |w|) then rescales the image points' sigma; then from
+/// that solution with data snooping (Baarda's
 /// w-test), so that the w-tests judge the observations by the sigma the board's detections
 /// actually have. The camera's parameters, their covariance (a posteriori: × σ0²), σ0 and the
 /// snooped observations are those of the second adjustment.
