@@ -553,9 +553,10 @@ SurfaceStage AnalyseAdjustedSurface(const io::Project& project,
 }
 
 // The stages into `run`, the photographs measured with `detection_cameras`; false when the
-// reporter asked to stop.
+// reporter asked to stop. A run the photographs' second measurement will replace
+// (`last_pass` false) stops after the adjustment: its surface analysis would be thrown away.
 bool RunStagesOnce(const io::Project& input, const Reporter& reporter,
-                   const DetectionCameras& detection_cameras, ProjectRun& run) {
+                   const DetectionCameras& detection_cameras, bool last_pass, ProjectRun& run) {
   if (HasPhotographs(input)) {
     PhotographMeasurement measured = MeasurePhotographs(input, reporter, detection_cameras);
     run.warnings = std::move(measured.warnings);
@@ -589,7 +590,7 @@ bool RunStagesOnce(const io::Project& input, const Reporter& reporter,
                      run.adjustment.statistics.sigma0));
   }
 
-  if (project.surface) {
+  if (project.surface && last_pass) {
     if (!BeginStage(reporter, 3, "surface analysis")) return false;
     run.surface = AnalyseAdjustedSurface(project, run.adjustment, reporter);
     if (run.surface->analysis.cancelled) return false;
@@ -601,42 +602,44 @@ bool RunStagesOnce(const io::Project& input, const Reporter& reporter,
   return true;
 }
 
-// The adjusted models of the cameras whose distortion (or affinity) the adjustment estimated
-// and whose photographs were measured: the images' distortion is then known better than the
-// calibration the photographs were first measured with.
-DetectionCameras SelfCalibratedDistortion(const io::Project& project,
-                                          const adjust::AdjustmentResult& adjustment) {
+// The cameras whose photographs are measured again after the adjustment: photographed, with
+// their distortion (or affinity) self-calibrated, so that the adjustment knows it better than
+// the calibration the photographs were first measured with.
+std::set<std::string> CamerasToMeasureAgain(const io::Project& project) {
   using Model = camera::CollinearityModel;
   std::set<std::string> photographed;
   for (const io::ProjectImage& image : project.images)
     if (!image.image_path.empty()) photographed.insert(image.camera_id);
-  DetectionCameras models;
-  for (const adjust::AdjustedCamera& camera : adjustment.cameras) {
-    const bool distortion_free =
-        std::any_of(camera.free_parameters.begin(), camera.free_parameters.end(),
-                    [](Model::Parameter p) { return p >= Model::kK1; });
-    if (distortion_free && photographed.count(camera.id)) models[camera.id] = camera.model;
+  std::set<std::string> ids;
+  for (const io::ProjectCamera& camera : project.cameras) {
+    if (photographed.count(camera.id) &&
+        std::any_of(camera.self_calibration.begin(), camera.self_calibration.end(),
+                    [](Model::Parameter p) { return p >= Model::kK1; })) {
+      ids.insert(camera.id);
+    }
   }
-  return models;
+  return ids;
 }
 
 }  // namespace
 
 ProjectRun RunProject(const io::Project& input, const Reporter& reporter) {
+  // Photographs measured with a distortion the adjustment then estimates afresh (a calibration
+  // from nominal values) are measured once more with the estimate, and the stages run again:
+  // the tags' edges are then fitted where they are straight. Once is enough: what is left is
+  // second order in the change of the distortion.
+  const std::set<std::string> again = CamerasToMeasureAgain(input);
   ProjectRun run;
-  run.cancelled = !RunStagesOnce(input, reporter, {}, run);
-  if (run.cancelled || !run.measured_project) return run;
-  // Photographs measured with a distortion the adjustment has since estimated afresh (a
-  // calibration from nominal values) are measured once more with the estimate, and the stages
-  // run again: the tags' edges are then fitted where they are straight. Once is enough: what
-  // is left is second order in the change of the distortion.
-  const DetectionCameras adjusted = SelfCalibratedDistortion(input, run.adjustment);
-  if (adjusted.empty()) return run;
+  run.cancelled = !RunStagesOnce(input, reporter, {}, again.empty(), run);
+  if (run.cancelled || again.empty()) return run;
+  DetectionCameras adjusted;
+  for (const adjust::AdjustedCamera& camera : run.adjustment.cameras)
+    if (again.count(camera.id)) adjusted[camera.id] = camera.model;
   reporter.Log(LogLevel::kInfo,
                "photographs measured again with the adjusted distortion of their cameras");
-  ProjectRun again;
-  again.cancelled = !RunStagesOnce(input, reporter, adjusted, again);
-  return again;
+  ProjectRun second;
+  second.cancelled = !RunStagesOnce(input, reporter, adjusted, true, second);
+  return second;
 }
 
 }  // namespace rtcal::pipeline
