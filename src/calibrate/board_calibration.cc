@@ -79,8 +79,7 @@ adjust::Network CameraNetwork(const targets::CalibrationBoard& board, const Came
                               const std::vector<int>& used, const Model& model,
                               const std::vector<Rigid3d>& poses,
                               const camera::DigitalSensor& sensor,
-                              const std::vector<Model::Parameter>& free, double sigma_px,
-                              const std::set<std::pair<int, int>>& excluded) {
+                              const std::vector<Model::Parameter>& free, double sigma_px) {
   adjust::Network network;
   network.cameras.push_back({camera.id, model, free});
   std::set<int> seen;
@@ -89,7 +88,6 @@ adjust::Network CameraNetwork(const targets::CalibrationBoard& board, const Came
     network.images.push_back({view.image_id, camera.id, poses[k]});
     for (std::size_t i = 0; i < view.detection.corners.size(); ++i) {
       const int corner = view.detection.corners[i];
-      if (excluded.count({used[k], corner}) != 0) continue;
       seen.insert(corner);
       network.image_points.push_back(adjust::ImagePointFromPixels(
           view.image_id, board.CornerId(corner), view.detection.pixels[i], sigma_px, sensor));
@@ -186,7 +184,7 @@ CameraResult CalibrateOne(const targets::CalibrationBoard& board, const CameraVi
   adjustment.num_threads = 1;
   const adjust::AdjustmentResult first =
       adjust::AdjustBundle(CameraNetwork(board, camera, used, start_model, start.cam_from_board,
-                                         sensor, free, options.sigma_px, {}),
+                                         sensor, free, options.sigma_px),
                            adjustment, reporter);
   CameraResult result;
   result.id = camera.id;
@@ -196,7 +194,7 @@ CameraResult CalibrateOne(const targets::CalibrationBoard& board, const CameraVi
   adjustment.data_snooping.enabled = options.data_snooping;
   adjustment.data_snooping.alpha = options.snooping_alpha;
   result.network = CameraNetwork(board, camera, used, first.cameras[0].model, poses, sensor, free,
-                                 result.sigma_px, {});
+                                 result.sigma_px);
   result.adjustment = adjust::AdjustBundle(result.network, adjustment, reporter);
   result.view_of_image = used;
   ScaleImagePlane(options.pixel_pitch_m / working_pitch, &result.network, &result.adjustment);
@@ -350,6 +348,16 @@ BoardCalibration CalibrateCameras(const targets::CalibrationBoard& board,
     out.cameras.push_back(CalibrateOne(board, views[i], options, reporter));
   }
   if (views.size() > 1 && options.rig) {
+    // The rig pairs photograph k of every camera as exposure k: lists of different lengths
+    // would pair the photographs of different exposures from the first gap on.
+    for (const CameraViews& v : views) {
+      if (v.views.size() != views[0].views.size()) {
+        throw InvalidArgumentError(fmt::format("camera {} photographs (for the rig)", v.id),
+                                   fmt::format("as many as camera {} has ({}), paired by position",
+                                               views[0].id, views[0].views.size()),
+                                   std::to_string(v.views.size()));
+      }
+    }
     reporter.Report({"calibration", steps - 1, steps, "rig"});
     out.rig = AdjustRig(views, out.cameras, &out.warnings, reporter);
   }

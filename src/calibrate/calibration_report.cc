@@ -270,20 +270,39 @@ std::vector<std::filesystem::path> WriteCalibrationFiles(const BoardCalibration&
     }
   }
   if (calibration.rig) {
+    // The relative poses were estimated together with the joint adjustment's interior
+    // orientations, not the single calibrations': the rig's cameras are those, in files of
+    // their own (<id>-rig.yaml), so that a project taking a rig camera gets the pair as solved.
     io::Rig rig;
     rig.name = calibration.board.name;
     rig.reference = calibration.rig->reference_id;
     rig.in_squares = calibration.board.in_squares;
-    rig.cameras.push_back({rig.reference, rig.reference + ".yaml", Rigid3d{}, {}});
-    for (const RigCameraResult& c : calibration.rig->cameras) {
-      rig.cameras.push_back({c.id, c.id + ".yaml", c.cam_from_ref, c.covariance});
+    for (std::size_t i = 0; i < calibration.cameras.size(); ++i) {
+      camera::CameraCalibration joint = calibration.cameras[i].calibration;
+      joint.model = calibration.rig->models.at(i);
+      joint.description += "; interior orientation of the rig's joint adjustment";
+      const std::string file = joint.name + "-rig.yaml";
+      files.push_back({file, camera::CameraCalibrationYaml(joint)});
+      if (calibration.cameras[i].id == rig.reference) {
+        rig.cameras.insert(rig.cameras.begin(), {rig.reference, file, Rigid3d{}, {}});
+      }
+      for (const RigCameraResult& c : calibration.rig->cameras) {
+        if (c.id == calibration.cameras[i].id)
+          rig.cameras.push_back({c.id, file, c.cam_from_ref, c.covariance});
+      }
     }
     files.push_back({"rig.yaml", io::RigFileYaml(rig)});
   }
   const report::Document doc = CalibrationReport(calibration);
   files.push_back({"report.md", doc.Markdown()});
   files.push_back({"report.html", doc.Html()});
-  files.push_back({"residuals.svg", CalibrationResidualSvg(calibration)});
+  // The report's figure is the residual plot: its SVG, drawn once.
+  for (const report::Section& section : doc.sections) {
+    for (const report::Block& block : section.blocks) {
+      if (block.kind == report::Block::Kind::kFigure && block.figure.file == "residuals.svg")
+        files.push_back({"residuals.svg", block.figure.svg});
+    }
+  }
   return report::WriteFiles(directory, files);
 }
 

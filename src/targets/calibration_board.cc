@@ -184,7 +184,8 @@ BoardDetection DetectBoard(const GreyImage& image, const CalibrationBoard& board
   std::vector<cv::Point2f> corners;
   std::vector<int> ids;
   cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, grey, charuco, corners, ids);
-  if (static_cast<int>(ids.size()) < options.min_charuco_corners) return detection;
+  // Two at least: the refinement's window comes from the spacing of neighbouring corners.
+  if (static_cast<int>(ids.size()) < std::max(2, options.min_charuco_corners)) return detection;
   // OpenCV 4.6's interpolateCornersCharuco returns its refined corners half a pixel down and to
   // the right of the saddle point (on a drawn board: 360.0 for a corner at 359.5, where
   // cornerSubPix itself finds 359.5), which a calibration takes for a principal-point shift and

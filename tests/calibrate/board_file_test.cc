@@ -84,7 +84,7 @@ TEST(CalibrationBoardFile, RefusesMalformedBoardsWithLocatedErrors) {
   ExpectError(head +
                   "type: chessboard\ninner_corners: {columns: 9, rows: 6}\n"
                   "square: {value: 1, unit: square}\nsquares: 3\n",
-              "squares", "");
+              "squares", "is not a known field here");
 }
 
 }  // namespace

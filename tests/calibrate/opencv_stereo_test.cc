@@ -250,7 +250,7 @@ TEST(OpenCvStereo, RigMatchesStereoCalibrateWithinThreeSigma) {
   for (int i = 0; i < 6; ++i) {
     const double a = i < 3 ? delta[i] : t_rtcal[i - 3];
     const double b = i < 3 ? 0.0 : t_cv[i - 3];
-    std::printf("| %s | %.6f | %.3g | %.6f | %+.3f |\n", names[i], i < 3 ? a : a, sigma[i], b,
+    std::printf("| %s | %.6f | %.3g | %.6f | %+.3f |\n", names[i], a, sigma[i], b,
                 (a - b) / sigma[i]);
     EXPECT_TRUE(std::isfinite(sigma[i]) && sigma[i] > 0) << names[i];
     EXPECT_LT(std::abs(a - b), 3 * sigma[i]) << names[i];
