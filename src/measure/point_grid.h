@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -78,11 +79,30 @@ class PointGrid {
     if (!(length < 1e12)) return;  // not finite
     const Eigen::Vector2d along = length > 0 ? Eigen::Vector2d(ab / length) : Eigen::Vector2d(1, 0);
     const double step = 0.5 * cell_;
-    const int samples = static_cast<int>(length / step) + 1;
     const double reach = half_width + 0.5 * step;
+    // Only the stretch of the segment over the grid (grown by the reach) is sampled: an
+    // epipolar segment can run far beyond the image, and sampling all of it would cost
+    // length / step look-ups of the edge cells.
+    double s_low = 0.0, s_high = length;
+    const Eigen::Vector2d low = origin_ - Eigen::Vector2d::Constant(reach);
+    const Eigen::Vector2d high =
+        origin_ + cell_ * Eigen::Vector2d(columns_, rows_) + Eigen::Vector2d::Constant(reach);
+    for (int axis = 0; axis < 2; ++axis) {
+      if (along[axis] == 0.0) {
+        if (a[axis] < low[axis] || a[axis] > high[axis]) return;
+        continue;
+      }
+      double t0 = (low[axis] - a[axis]) / along[axis];
+      double t1 = (high[axis] - a[axis]) / along[axis];
+      if (t0 > t1) std::swap(t0, t1);
+      s_low = std::max(s_low, t0);
+      s_high = std::min(s_high, t1);
+    }
+    if (!(s_low <= s_high)) return;
+    const long samples = static_cast<long>((s_high - s_low) / step) + 1;
     ++generation_;
-    for (int s = 0; s <= samples; ++s) {
-      const Eigen::Vector2d at = a + along * std::min(length, s * step);
+    for (long s = 0; s <= samples; ++s) {
+      const Eigen::Vector2d at = a + along * std::min(s_high, s_low + s * step);
       const auto [c0, r0] = Clamped(at - Eigen::Vector2d::Constant(reach));
       const auto [c1, r1] = Clamped(at + Eigen::Vector2d::Constant(reach));
       for (int r = r0; r <= r1; ++r) {

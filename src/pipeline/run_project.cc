@@ -267,15 +267,18 @@ PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporte
   std::vector<PhotographDetections> detections;
   std::map<std::string, std::string> unread;
   const auto total = static_cast<std::int64_t>(input.images.size());
+  // A cancel stops before the stages, like one during any stage (run_project.h).
+  const auto cancelled = [&] {
+    PhotographMeasurement out;
+    out.project = input;
+    out.cancelled = true;
+    return out;
+  };
   for (std::size_t i = 0; i < input.images.size(); ++i) {
     const io::ProjectImage& image = input.images[i];
-    // A cancel here stops before the stages, like one during any stage (run_project.h).
     if (reporter.Report({"target detection", static_cast<std::int64_t>(i), total, image.id}) ==
         ProgressAction::kCancel) {
-      PhotographMeasurement cancelled;
-      cancelled.project = input;
-      cancelled.cancelled = true;
-      return cancelled;
+      return cancelled();
     }
     if (image.image_path.empty()) continue;
     const auto detector = detectors.find(image.camera_id);
@@ -289,7 +292,10 @@ PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporte
       found.image_id = image.id;
       found.targets = targets::MeasureTargets(grey, field, detector->second);
       if (field.dots) {
-        reporter.Report({"dot detection", static_cast<std::int64_t>(i), total, image.id});
+        if (reporter.Report({"dot detection", static_cast<std::int64_t>(i), total, image.id}) ==
+            ProgressAction::kCancel) {
+          return cancelled();
+        }
         found.dots = targets::DetectDots(grey, field.dots->detector);
       }
       detections.push_back(std::move(found));
