@@ -95,6 +95,18 @@ bool MatchDots(const std::vector<KeptPhotograph>& photographs, const DetectionCa
   }
   if (m.cancelled) return false;
   for (const auto& w : m.warnings) Warn(measured.warnings, reporter, w);
+  // A dot named as a coded point or control point is would silently become that point.
+  std::set<std::string> taken = known_ids;
+  for (const measure::MeasureImage& in : inputs)
+    for (const measure::CodedPoint& c : in.coded) taken.insert(c.point_id);
+  for (const auto& [name, position] : m.points_in_world) {
+    if (taken.count(name)) {
+      throw InputError(fmt::format("matched dot {} has the name of a coded target's or control "
+                                   "point; give the dots a pattern of their own",
+                                   name),
+                       {field.path.string(), 0, 0, "dots.point_name"});
+    }
+  }
   const measure::EccentricityCorrection eccentricity =
       measure::CorrectEccentricity(inputs, m, field.dots->diameter_m);
   DotMeasurementSummary summary;

@@ -160,6 +160,43 @@ TEST(MeasureDetections, DishSurveyMatchedAndAdjustedWithoutAWrongCorrespondence)
   EXPECT_EQ(compared, measured.dots->points);
 }
 
+TEST(MeasureDetections, DotsNamedLikeCodedPointsAreRefused) {
+  DishSceneOptions options;
+  options.cameras = 8;
+  const DishScene scene = measure::testing::MakeDishScene(options);
+  io::Project project;
+  io::ProjectCamera camera;
+  camera.id = "cam";
+  camera.calibration.model = scene.images[0].model;
+  camera.calibration.sensor = scene.images[0].sensor;
+  project.cameras.push_back(camera);
+  project.targets = Field(scene);
+  project.targets->dots->point_name = "T{n}";  // the coded targets' centres are T<id>
+  std::vector<PhotographDetections> detections;
+  for (const auto& image : scene.images) {
+    io::ProjectImage p;
+    p.id = image.id;
+    p.camera_id = "cam";
+    p.frame = io::MeasurementFrame::kPixels;
+    p.image_path = "photos/" + image.id + ".tif";
+    project.images.push_back(p);
+    PhotographDetections d;
+    d.image_id = image.id;
+    for (const auto& c : image.coded)
+      d.targets.points.push_back(
+          {c.point_id, std::stoi(c.point_id.substr(1)), -1, c.pixel, c.sigma_px});
+    d.targets.tag_quads_px = image.tag_quads_px;
+    d.dots.dots = image.dots;
+    detections.push_back(std::move(d));
+  }
+  try {
+    MeasureDetections(project, detections);
+    FAIL() << "dots named like the coded points were accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location().field, "dots.point_name") << e.what();
+  }
+}
+
 TEST(MeasureDetections, DotsThatNothingOrientsAreLeftOutWithAWarning) {
   DishSceneOptions options;
   options.cameras = 4;

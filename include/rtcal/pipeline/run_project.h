@@ -111,7 +111,9 @@ RTCAL_EXPORT bool HasPhotographs(const io::Project& project);
 /// (`measure::CorrectEccentricity`, the field's dot diameter), and `PhotographMeasurement::dots`
 /// says how it went; when the coded targets orient no photograph (`GeometryError` of the
 /// matching) the dots are left out with a warning and `dots` stays empty. The field's scale bars
-/// whose ends two photographs see (or the control holds) become distances.
+/// whose ends two photographs see (or the control holds) become distances. A matched dot whose
+/// name (the field's pattern) is a coded target's or control point's is an `InputError` at
+/// `dots.point_name`: it would silently become that point.
 RTCAL_EXPORT PhotographMeasurement
 MeasurePhotographs(const io::Project& project, const Reporter& reporter = {},
                    const DetectionCameras& detection_cameras = {});
