@@ -27,11 +27,6 @@ namespace {
 using Model = camera::CollinearityModel;
 namespace fs = std::filesystem;
 
-void Warn(const Reporter& reporter, std::vector<std::string>* warnings, const std::string& text) {
-  reporter.Log(LogLevel::kWarning, text);
-  if (warnings != nullptr) warnings->push_back(text);
-}
-
 // OpenCV's start: the camera matrix from the views' homographies (unit aspect), then each view's
 // pose by PnP without distortion.
 struct StartValues {
@@ -103,11 +98,6 @@ adjust::Network CameraNetwork(const targets::CalibrationBoard& board, const Came
 }
 
 double Square(double x) { return x * x; }
-
-// How each interior parameter scales when image-plane lengths are multiplied by `s`.
-std::array<double, Model::kNumParameters> ParameterScale(double s) {
-  return {s, s, s, 1 / (s * s), 1 / std::pow(s, 4), 1 / std::pow(s, 6), 1 / s, 1 / s, 1, 1};
-}
 
 Model ScaledModel(const Model& model, double s) {
   const auto scale = ParameterScale(s);
@@ -363,6 +353,15 @@ BoardCalibration CalibrateCameras(const targets::CalibrationBoard& board,
   }
   reporter.Report({"calibration", steps, steps, "done"});
   return out;
+}
+
+std::array<double, Model::kNumParameters> ParameterScale(double s) {
+  return {s, s, s, 1 / (s * s), 1 / std::pow(s, 4), 1 / std::pow(s, 6), 1 / s, 1 / s, 1, 1};
+}
+
+void Warn(const Reporter& reporter, std::vector<std::string>* warnings, const std::string& text) {
+  reporter.Log(LogLevel::kWarning, text);
+  if (warnings != nullptr) warnings->push_back(text);
 }
 
 }  // namespace rtcal::calibrate

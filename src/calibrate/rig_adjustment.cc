@@ -130,8 +130,7 @@ RigResult AdjustRig(const std::vector<CameraViews>& views, const std::vector<Cam
             "exposures' by {:.0f}°",
             views[c].views[k].image_id, cameras[c].id,
             RotationAngle(relative.rotation, start[c].rotation) * 180.0 / M_PI);
-        reporter.Log(LogLevel::kWarning, text);
-        if (warnings != nullptr) warnings->push_back(text);
+        Warn(reporter, warnings, text);
       }
     }
     if (!have) {
@@ -139,8 +138,7 @@ RigResult AdjustRig(const std::vector<CameraViews>& views, const std::vector<Cam
       const std::string text =
           fmt::format("rig: camera {} never saw the board together with {}: left out of the rig",
                       cameras[c].id, cameras[0].id);
-      reporter.Log(LogLevel::kWarning, text);
-      if (warnings != nullptr) warnings->push_back(text);
+      Warn(reporter, warnings, text);
     }
   }
   // Board pose per exposure, in the reference camera: its own, else through the first other.
@@ -171,8 +169,7 @@ RigResult AdjustRig(const std::vector<CameraViews>& views, const std::vector<Cam
     const CameraResult& cam = cameras[c];
     const Model::ParameterVector& start_intrinsics = cam.adjustment.cameras[0].model.parameters();
     const double c0 = start_intrinsics[Model::kC];
-    const std::array<double, Model::kNumParameters> scale{
-        c0, c0, c0, 1 / (c0 * c0), 1 / std::pow(c0, 4), 1 / std::pow(c0, 6), 1 / c0, 1 / c0, 1, 1};
+    const std::array<double, Model::kNumParameters> scale = ParameterScale(c0);
     scales[c] = scale;
     for (int i = 0; i < Model::kNumParameters; ++i) {
       intrinsics[c][i] = start_intrinsics[i] / scale[i];
