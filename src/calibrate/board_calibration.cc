@@ -356,7 +356,10 @@ BoardCalibration CalibrateCameras(const targets::CalibrationBoard& board,
 }
 
 std::array<double, Model::kNumParameters> ParameterScale(double s) {
-  return {s, s, s, 1 / (s * s), 1 / std::pow(s, 4), 1 / std::pow(s, 6), 1 / s, 1 / s, 1, 1};
+  std::array<double, Model::kNumParameters> scale{};
+  for (int i = 0; i < Model::kNumParameters; ++i)
+    scale[i] = std::pow(s, Model::PowerOfLength(static_cast<Model::Parameter>(i)));
+  return scale;
 }
 
 void Warn(const Reporter& reporter, std::vector<std::string>* warnings, const std::string& text) {

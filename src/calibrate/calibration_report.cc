@@ -22,23 +22,9 @@ using report::Align;
 
 // A parameter in the camera file's units (mm): its scale from SI and the unit's name.
 std::pair<double, const char*> FileUnit(Model::Parameter p) {
-  switch (p) {
-    case Model::kC:
-    case Model::kX0:
-    case Model::kY0:
-      return {1e3, "mm"};
-    case Model::kK1:
-      return {1e-6, "mm⁻²"};
-    case Model::kK2:
-      return {1e-12, "mm⁻⁴"};
-    case Model::kK3:
-      return {1e-18, "mm⁻⁶"};
-    case Model::kP1:
-    case Model::kP2:
-      return {1e-3, "mm⁻¹"};
-    default:
-      return {1.0, "1"};
-  }
+  static const char* const kNames[Model::kNumParameters] = {"mm",   "mm",   "mm",   "mm⁻²", "mm⁻⁴",
+                                                            "mm⁻⁶", "mm⁻¹", "mm⁻¹", "1",    "1"};
+  return {std::pow(1e-3, -Model::PowerOfLength(p)), kNames[p]};
 }
 
 // The camera as OpenCV's intrinsics (the OpenCV file's numbers).

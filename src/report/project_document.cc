@@ -291,8 +291,9 @@ Section Cameras(const Context& c) {
       // Every term in millimetres, as camera files and calibration certificates give them: c, x0,
       // y0 in mm, K1…K3 in mm⁻², mm⁻⁴, mm⁻⁶, P1, P2 in mm⁻¹ (the model holds them in metres).
       const bool length = k <= camera::CollinearityModel::kY0;
-      static constexpr int kPowerOfLength[] = {1, 1, 1, -2, -4, -6, -1, -1, 0, 0};
-      const double scale = std::pow(kMillimetre, -kPowerOfLength[k]);
+      const double scale =
+          std::pow(kMillimetre, -camera::CollinearityModel::PowerOfLength(
+                                    static_cast<camera::CollinearityModel::Parameter>(k)));
       const char* units[] = {"mm", "mm", "mm", "mm⁻²", "mm⁻⁴", "mm⁻⁶", "mm⁻¹", "mm⁻¹", "1", "1"};
       const double value = camera.model.parameters()[static_cast<size_t>(k)];
       std::string adjusted = length ? Fixed(value * scale, 4) : Sig(value * scale, 6);

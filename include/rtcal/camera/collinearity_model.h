@@ -108,6 +108,13 @@ class RTCAL_EXPORT CollinearityModel {
   using ParameterVector = std::array<double, kNumParameters>;
   /// The parameter's name as files and reports write it: "c", "x0", "y0", "K1", …, "B2".
   static const char* ParameterName(Parameter parameter) noexcept;
+  /// The parameter's dimension as a power of length: c, x0, y0 1; K1, K2, K3 −2, −4, −6; P1, P2
+  /// −1; B1, B2 0. With image-plane lengths in a unit of u metres (or multiplied by u), the
+  /// parameter's value is multiplied by u^−power (by u^power).
+  static constexpr int PowerOfLength(Parameter parameter) noexcept {
+    constexpr int kPowers[kNumParameters] = {1, 1, 1, -2, -4, -6, -1, -1, 0, 0};
+    return kPowers[parameter];
+  }
 
   /// The normalised ideal camera: c = 1 m, no distortion. Mostly a placeholder to assign to.
   CollinearityModel();
