@@ -27,6 +27,10 @@ struct BalArguments {
   std::string output;  // empty: BalOutput's default
   int threads = 0;
   int max_iterations = io::BalSolveOptions{}.max_iterations;
+  double function_tolerance = io::BalSolveOptions{}.function_tolerance;
+  double gradient_tolerance = io::BalSolveOptions{}.gradient_tolerance;
+  double parameter_tolerance = io::BalSolveOptions{}.parameter_tolerance;
+  bool keep_at_limit = false;
   bool quiet = false;
 };
 
@@ -81,6 +85,10 @@ int RunBal(const BalArguments& args) {
   io::BalSolveOptions options;
   options.num_threads = args.threads;
   options.max_iterations = args.max_iterations;
+  options.function_tolerance = args.function_tolerance;
+  options.gradient_tolerance = args.gradient_tolerance;
+  options.parameter_tolerance = args.parameter_tolerance;
+  options.estimates_at_iteration_limit = args.keep_at_limit;
   const io::BalSolution solution =
       io::SolveBalProblem(problem, options, StderrReporter(args.quiet));
   // The output's directory is made when missing, as every command's output directory's parent.
@@ -118,7 +126,8 @@ int RunBal(const BalArguments& args) {
   costs("initial cost", solution.initial_cost, solution.initial_cost_kept);
   costs("final cost", solution.final_cost, solution.final_cost_kept);
   fmt::print("  iterations              {}\n", solution.iterations);
-  fmt::print("  termination             {}\n", solution.solver.termination);
+  fmt::print("  termination             {}{}\n", solution.solver.termination,
+             solution.solver.at_iteration_limit ? " (not converged; kept: --keep-at-limit)" : "");
   fmt::print("  solve time              {:.3f} s ({} threads)\n", solution.solver.solve_seconds,
              ResolveThreads(args.threads));
   fmt::print("  whole time              {:.3f} s\n", whole_seconds);
@@ -144,9 +153,24 @@ void AddBalCommand(CLI::App& app, std::function<int()>& run) {
   command
       ->add_option("--max-iterations", args->max_iterations,
                    fmt::format("Levenberg–Marquardt iterations at most (default {}); a solve that "
-                               "stops there gives no result (exit 4)",
+                               "stops there gives no result (exit 4) unless --keep-at-limit",
                                args->max_iterations))
       ->check(CLI::Range(1, 100000));
+  // Ceres' convergence tests, as Ceres words them (its bundle_adjuster example runs at function
+  // and gradient tolerance 1e-16, parameter tolerance 1e-8, 50 iterations).
+  const auto tolerance = [&](const char* name, double* value, const char* what) {
+    command->add_option(name, *value, fmt::format("{} (default {:g})", what, *value))
+        ->check(CLI::Range(0.0, 1.0));
+  };
+  tolerance("--function-tolerance", &args->function_tolerance,
+            "converged when |cost change| / cost falls to this");
+  tolerance("--gradient-tolerance", &args->gradient_tolerance,
+            "converged when the gradient's max norm falls to this");
+  tolerance("--parameter-tolerance", &args->parameter_tolerance,
+            "converged when |step| / (|x| + tolerance) falls to this");
+  command->add_flag("--keep-at-limit", args->keep_at_limit,
+                    "at --max-iterations short of convergence, write the last point reached (as "
+                    "Ceres does) instead of failing");
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   command->callback([args, &run] { run = [args] { return RunBal(*args); }; });
 }

@@ -139,8 +139,8 @@ int NetworkPointIndex(const Network& network, const std::string& id, const std::
 }
 
 /// Checks a minimisation's end and records it in `solver` (the first solve's initial cost).
-void RecordSolve(bool failed, bool converged, double initial_cost, double final_cost,
-                 const std::string& message, SolverSummary* solver) {
+void RecordSolve(bool failed, bool converged, bool at_iteration_limit, double initial_cost,
+                 double final_cost, const std::string& message, SolverSummary* solver) {
   if (failed || !std::isfinite(final_cost)) {
     throw SolveError("the bundle adjustment failed: " + message);
   }
@@ -148,6 +148,7 @@ void RecordSolve(bool failed, bool converged, double initial_cost, double final_
   solver->final_cost = final_cost;
   solver->termination = message;
   solver->converged = converged && !solver->cancelled;
+  solver->at_iteration_limit = at_iteration_limit && !solver->cancelled;
 }
 
 /// The `count` largest of `items` (value, index), largest first, one line each as `line` words
@@ -236,9 +237,11 @@ std::string RunawayPoints(const AdjustmentModel& model, std::size_t count) {
 /// stopped short of convergence (the iteration or time limit), since they describe a point on the
 /// way, not the solution. Throws `SolveError` saying so and naming the points that ran away and
 /// the worst observations.
-void RequireConvergence(const SolverSummary& solver, const AdjustmentModel& model,
-                        ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids) {
+void RequireConvergence(const SolverSummary& solver, const AdjustmentOptions& options,
+                        const AdjustmentModel& model, ceres::Problem& problem,
+                        const std::vector<ceres::ResidualBlockId>& ids) {
   if (solver.converged || solver.cancelled) return;
+  if (solver.at_iteration_limit && options.estimates_at_iteration_limit) return;
   const std::string runaway = RunawayPoints(model, 5);
   std::vector<std::pair<double, std::size_t>> misfits = Misfits(model, problem, ids);
   double worst = 0.0;
@@ -449,7 +452,8 @@ void Adjustment::SolveReduced(ceres::Problem& problem,
   const internal::LevenbergMarquardtSummary summary =
       internal::MinimiseLevenbergMarquardt(model_, problem, ids, start, minimiser, reporter);
   RecordSolve(summary.termination == internal::Termination::kFailure,
-              summary.termination == internal::Termination::kConvergence, summary.initial_cost,
+              summary.termination == internal::Termination::kConvergence,
+              summary.termination == internal::Termination::kNoConvergence, summary.initial_cost,
               summary.final_cost, summary.message, &result->solver);
 }
 
@@ -489,8 +493,10 @@ void Adjustment::SolveWithCeres(ceres::Problem& problem, LinearSolver linear_sol
   solver.callbacks.push_back(&callback);
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
+  // Ceres' NO_CONVERGENCE is its iteration or time limit; rtcal sets no time limit.
   RecordSolve(summary.termination_type == ceres::FAILURE,
-              summary.termination_type == ceres::CONVERGENCE, summary.initial_cost,
+              summary.termination_type == ceres::CONVERGENCE,
+              summary.termination_type == ceres::NO_CONVERGENCE, summary.initial_cost,
               summary.final_cost, summary.message, &result->solver);
 }
 
@@ -508,25 +514,25 @@ void Adjustment::ComputeResiduals(const ReducedNormalEquations& normal,
     first[k + 1] =
         first[k] + (observations[k].active ? static_cast<std::size_t>(observations[k].size) : 0);
   }
+  // The whitened residuals at the solution and the diagonal of J Q Jᵀ, from one more
+  // evaluation of the Jacobians (none are kept: at a million observations they would be the
+  // largest thing in memory).
+  std::vector<double> whitened(first.back(), 0.0);
   std::vector<double> predicted(first.back(), 0.0);
-  ParallelFor(NumThreads(options_), observations.size(),
-              [&](int, std::size_t begin, std::size_t end) {
-                for (std::size_t k = begin; k < end; ++k) {
-                  if (!observations[k].active) continue;
-                  const Eigen::MatrixXd q = covariance.Predicted(normal.jacobians()[k]);
-                  const Eigen::Index rows = std::min<Eigen::Index>(q.rows(), observations[k].size);
-                  for (Eigen::Index c = 0; c < rows; ++c) {
-                    predicted[first[k] + static_cast<std::size_t>(c)] = q(c, c);
-                  }
-                }
-              });
+  normal.VisitJacobians([&](std::size_t k, const internal::ObservationJacobian& jacobian) {
+    const Eigen::MatrixXd q = covariance.Predicted(k, jacobian);
+    const Eigen::Index rows = std::min<Eigen::Index>(q.rows(), observations[k].size);
+    for (Eigen::Index c = 0; c < rows; ++c) {
+      predicted[first[k] + static_cast<std::size_t>(c)] = q(c, c);
+      whitened[first[k] + static_cast<std::size_t>(c)] = jacobian.residual(c);
+    }
+  });
   result->residuals.reserve(first.back());
   for (std::size_t k = 0; k < observations.size(); ++k) {
     const ObservationBlock& o = observations[k];
     if (!o.active) continue;
-    // The whitened residuals at the solution, as the Jacobian pass evaluated them.
-    const Eigen::VectorXd& v = normal.jacobians()[k].residual;
     for (int c = 0; c < o.size; ++c) {
+      const double v = whitened[first[k] + static_cast<std::size_t>(c)];
       Residual r;
       r.kind =
           o.kind == ObservationKind::kDirection && c == 1 ? ObservationKind::kZenithAngle : o.kind;
@@ -535,13 +541,13 @@ void Adjustment::ComputeResiduals(const ReducedNormalEquations& normal,
                     : o.kind == ObservationKind::kImagePoint ? c
                                                              : 0;
       r.sigma = model_.Sigma(o, c);
-      r.residual = v(c) * r.sigma;
+      r.residual = v * r.sigma;
       const double p = predicted[first[k] + static_cast<std::size_t>(c)];
       r.redundancy = std::clamp(1.0 - p, 0.0, 1.0);
       // Below this the residual carries no information about the observation.
       constexpr double kRedundancyFloor = 1e-9;
       if (r.redundancy > kRedundancyFloor) {
-        r.standardised = v(c) / std::sqrt(r.redundancy);
+        r.standardised = v / std::sqrt(r.redundancy);
         r.minimal_detectable_blunder = r.sigma * delta0 / std::sqrt(r.redundancy);
       } else {
         r.standardised = 0.0;
@@ -836,20 +842,24 @@ AdjustmentResult Adjustment::Run() {
     std::unique_ptr<ceres::Problem> problem = model_.BuildProblem(loss_.get(), &ids);
     // The start values' normal equations: the rank check's, and rtcal's minimiser's first
     // iteration.
-    ReducedNormalEquations start(model_, *problem, ids, false, NumThreads(options_));
-    rank_ = CheckRank(start);
-    Solve(*problem, ids, &start, &result);
-    start.ReleaseScratch();
-    RequireConvergence(result.solver, model_, *problem, ids);
+    {
+      // Gone before the covariance's normal equations are formed: two at once would double the
+      // peak memory of a large network.
+      ReducedNormalEquations start(model_, *problem, ids, NumThreads(options_));
+      rank_ = CheckRank(start);
+      Solve(*problem, ids, &start, &result);
+    }
+    RequireConvergence(result.solver, options_, model_, *problem, ids);
     if (free_network && rank_.defect > 0) {
       internal::ApplyInnerConstraints(&model_, datum_points_, datum_start_, centroid_,
                                       rank_.similarity_coefficients);
     }
     FillEstimates(&result);
-    if (result.solver.cancelled || !need_statistics) break;
+    // Cancelled or stopped at the iteration limit: estimates only.
+    if (!result.solver.converged || !need_statistics) break;
 
     const auto covariance_start = Clock::now();
-    const ReducedNormalEquations normal(model_, *problem, ids, true, NumThreads(options_));
+    ReducedNormalEquations normal(model_, *problem, ids, NumThreads(options_));
     normal.ReleaseScratch();  // no steps are taken with it
     RequireDeterminedPoints(model_, normal);
     const BlockCovariance covariance(

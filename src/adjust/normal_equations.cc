@@ -129,12 +129,8 @@ void InvertPoint(EliminatedPoint* point) {
 ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
                                                ceres::Problem& problem,
                                                const std::vector<ceres::ResidualBlockId>& ids,
-                                               bool store_jacobians, int num_threads)
-    : model_(model),
-      problem_(problem),
-      ids_(ids),
-      store_jacobians_(store_jacobians),
-      num_threads_(std::max(1, num_threads)) {
+                                               int num_threads)
+    : model_(model), problem_(problem), ids_(ids), num_threads_(std::max(1, num_threads)) {
   const std::vector<ParameterBlock>& blocks = model.blocks();
   const std::vector<ObservationBlock>& observations = model.observations();
   reduced_offset_.assign(blocks.size(), -1);
@@ -224,9 +220,11 @@ Eigen::MatrixXd& ReducedNormalEquations::SquareScratch(Eigen::MatrixXd* matrix) 
   return *matrix;
 }
 
-void ReducedNormalEquations::ReleaseScratch() const {
+void ReducedNormalEquations::ReleaseScratch() {
   damped_schur_ = Eigen::MatrixXd();
   schur_parts_.clear();
+  partials_.clear();
+  unreduced_ = Eigen::MatrixXd();
 }
 
 void ReducedNormalEquations::Evaluate(bool reduce) {
@@ -246,8 +244,6 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
       }
     }
   }
-  if (store_jacobians_) jacobians_.assign(ids_.size(), {});
-
   // The threads take contiguous runs of groups with about equal numbers of observations.
   const std::size_t groups = group_start_.size() - 1;
   const int threads = std::max(1, std::min(num_threads_, static_cast<int>(groups)));
@@ -301,64 +297,65 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
   }
 }
 
-void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, Partial* partial) {
+void ReducedNormalEquations::EvaluateObservation(int k, ObservationJacobian* jacobian) const {
   const std::vector<ParameterBlock>& blocks = model_.blocks();
+  const ObservationBlock& o = model_.observations()[static_cast<std::size_t>(k)];
+  ObservationJacobian& e = *jacobian;
+  const std::size_t n = o.blocks.size();
+  e.blocks.resize(n);
+  e.ambient.resize(n);
+  e.ambient_pointers.assign(n, nullptr);
+  e.parameters.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t b = static_cast<std::size_t>(o.blocks[j]);
+    e.parameters[j] = blocks[b].data;
+    e.blocks[j].resize(o.size, block_size_[b]);
+    if (block_size_[b] == 0) continue;  // constant: Ceres is given a null Jacobian
+    // Euclidean blocks are evaluated straight into the tangent Jacobian.
+    ObservationJacobian::RowMatrix& target = plus_jacobian_[b].empty() ? e.blocks[j] : e.ambient[j];
+    target.resize(o.size, ambient_size_[b]);
+    e.ambient_pointers[j] = target.data();
+  }
+  e.residual.resize(o.size);
+  const ceres::CostFunction* cost =
+      problem_.GetCostFunctionForResidualBlock(ids_[static_cast<std::size_t>(k)]);
+  if (!cost->Evaluate(e.parameters.data(), e.residual.data(), e.ambient_pointers.data()) ||
+      !e.residual.allFinite()) {
+    throw SolveError("the Jacobian of " + model_.Describe(o) +
+                     " could not be evaluated (point behind the camera?)");
+  }
+  // J_tangent = J_ambient · (plus Jacobian), over the plus Jacobian's few nonzeros.
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t b = static_cast<std::size_t>(o.blocks[j]);
+    if (block_size_[b] == 0 || plus_jacobian_[b].empty()) continue;
+    e.blocks[j].setZero();
+    for (const PlusEntry& entry : plus_jacobian_[b]) {
+      e.blocks[j].col(entry.column) += entry.value * e.ambient[j].col(entry.row);
+    }
+  }
+}
+
+void ReducedNormalEquations::VisitJacobians(
+    const std::function<void(std::size_t, const ObservationJacobian&)>& visit) const {
+  ParallelFor(num_threads_, ids_.size(), [&](int, std::size_t begin, std::size_t end) {
+    ObservationJacobian jacobian;
+    for (std::size_t k = begin; k < end; ++k) {
+      if (ids_[k] == nullptr) continue;
+      EvaluateObservation(static_cast<int>(k), &jacobian);
+      visit(k, jacobian);
+    }
+  });
+}
+
+void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, Partial* partial) {
   const std::vector<ObservationBlock>& observations = model_.observations();
   Partial& s = *partial;
+  ObservationJacobian& evaluated = s.observation;
   s.unreduced.setZero(reduced_size_, reduced_size_);
   s.diagonal.setZero(reduced_size_);
   s.gradient.setZero(reduced_size_);
   s.cost = 0.0;
   double* const u = s.unreduced.data();
-
-  // The tangent Jacobians (row-major, into s.raw; null pointers for constant blocks) and the
-  // residuals of observation k.
-  std::vector<double*> raw_pointers;
-  const auto evaluate = [&](int k) {
-    const ObservationBlock& o = observations[static_cast<std::size_t>(k)];
-    const std::size_t n = o.blocks.size();
-    s.raw.resize(n);
-    s.ambient.resize(n);
-    raw_pointers.assign(n, nullptr);
-    s.ambient_pointers.assign(n, nullptr);
-    s.parameters.resize(n);
-    for (std::size_t j = 0; j < n; ++j) {
-      const std::size_t b = static_cast<std::size_t>(o.blocks[j]);
-      s.parameters[j] = blocks[b].data;
-      if (block_size_[b] == 0) continue;
-      s.raw[j].resize(o.size, block_size_[b]);
-      raw_pointers[j] = s.raw[j].data();
-      // Euclidean blocks are evaluated straight into the tangent Jacobian.
-      Partial::RowMatrix& target = plus_jacobian_[b].empty() ? s.raw[j] : s.ambient[j];
-      target.resize(o.size, ambient_size_[b]);
-      s.ambient_pointers[j] = target.data();
-    }
-    s.residual.resize(o.size);
-    const ceres::CostFunction* cost =
-        problem_.GetCostFunctionForResidualBlock(ids_[static_cast<std::size_t>(k)]);
-    if (!cost->Evaluate(s.parameters.data(), s.residual.data(), s.ambient_pointers.data()) ||
-        !s.residual.allFinite()) {
-      throw SolveError("the Jacobian of " + model_.Describe(o) +
-                       " could not be evaluated (point behind the camera?)");
-    }
-    // J_tangent = J_ambient · (plus Jacobian), over the plus Jacobian's few nonzeros.
-    for (std::size_t j = 0; j < n; ++j) {
-      const std::size_t b = static_cast<std::size_t>(o.blocks[j]);
-      if (raw_pointers[j] == nullptr || plus_jacobian_[b].empty()) continue;
-      s.raw[j].setZero();
-      for (const PlusEntry& entry : plus_jacobian_[b]) {
-        s.raw[j].col(entry.column) += entry.value * s.ambient[j].col(entry.row);
-      }
-    }
-    s.cost += 0.5 * s.residual.squaredNorm();
-    if (store_jacobians_) {
-      ObservationJacobian& jacobian = jacobians_[static_cast<std::size_t>(k)];
-      jacobian.residual = s.residual;
-      for (std::size_t j = 0; j < n; ++j) {
-        if (raw_pointers[j] != nullptr) jacobian.blocks.emplace_back(o.blocks[j], s.raw[j]);
-      }
-    }
-  };
 
   for (std::size_t g = begin; g < end; ++g) {
     const int point_index = static_cast<int>(g) - 1;
@@ -375,18 +372,19 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
     for (int n = group_start_[g]; n < group_start_[g + 1]; ++n) {
       const int k = order_[static_cast<std::size_t>(n)];
       const ObservationBlock& o = observations[static_cast<std::size_t>(k)];
-      evaluate(k);
+      EvaluateObservation(k, &evaluated);
+      s.cost += 0.5 * evaluated.residual.squaredNorm();
       for (std::size_t ja = 0; ja < o.blocks.size(); ++ja) {
-        if (raw_pointers[ja] == nullptr) continue;
+        if (evaluated.blocks[ja].cols() == 0) continue;
         const int a = o.blocks[ja];
         const bool a_eliminated = eliminated_index_[static_cast<std::size_t>(a)] >= 0;
-        const Partial::RowMatrix& ja_matrix = s.raw[ja];
+        const ObservationJacobian::RowMatrix& ja_matrix = evaluated.blocks[ja];
         const int ca = static_cast<int>(ja_matrix.cols());
         const int oa = reduced_offset_[static_cast<std::size_t>(a)];
         if (a_eliminated) {
-          point_gradient.noalias() += ja_matrix.transpose() * s.residual;
+          point_gradient.noalias() += ja_matrix.transpose() * evaluated.residual;
         } else {
-          s.gradient.segment(oa, ca).noalias() += ja_matrix.transpose() * s.residual;
+          s.gradient.segment(oa, ca).noalias() += ja_matrix.transpose() * evaluated.residual;
         }
         // The W block of this point for reduced block a.
         double* wa = nullptr;
@@ -397,15 +395,16 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
           }
         }
         for (std::size_t jb = 0; jb < o.blocks.size(); ++jb) {
-          if (raw_pointers[jb] == nullptr) continue;
+          const ObservationJacobian::RowMatrix& jb_matrix = evaluated.blocks[jb];
+          const int cb = static_cast<int>(jb_matrix.cols());
+          if (cb == 0) continue;
           const int b = o.blocks[jb];
           const bool b_eliminated = eliminated_index_[static_cast<std::size_t>(b)] >= 0;
-          const int cb = static_cast<int>(s.raw[jb].cols());
           if (a_eliminated && b_eliminated) {
-            Accumulate(ja_matrix.data(), ca, s.raw[jb].data(), cb, o.size, v.data(), t);
+            Accumulate(ja_matrix.data(), ca, jb_matrix.data(), cb, o.size, v.data(), t);
           } else if (!a_eliminated && !b_eliminated) {
             Accumulate(
-                ja_matrix.data(), ca, s.raw[jb].data(), cb, o.size,
+                ja_matrix.data(), ca, jb_matrix.data(), cb, o.size,
                 u + oa +
                     static_cast<std::ptrdiff_t>(reduced_offset_[static_cast<std::size_t>(b)]) *
                         reduced_size_,
@@ -413,7 +412,7 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
             if (ja == jb)
               s.diagonal.segment(oa, ca) += ja_matrix.colwise().squaredNorm().transpose();
           } else if (!a_eliminated) {
-            Accumulate(ja_matrix.data(), ca, s.raw[jb].data(), cb, o.size, wa, ca);
+            Accumulate(ja_matrix.data(), ca, jb_matrix.data(), cb, o.size, wa, ca);
           }
         }
       }
@@ -756,28 +755,36 @@ Eigen::MatrixXd BlockCovariance::Block(int a, int b) const {
   return Eigen::MatrixXd::Zero(size(a), size(b));
 }
 
-Eigen::MatrixXd BlockCovariance::Predicted(const ObservationJacobian& jacobian) const {
-  const int rows = jacobian.blocks.empty() ? 0 : static_cast<int>(jacobian.blocks[0].second.rows());
+Eigen::MatrixXd BlockCovariance::Predicted(std::size_t k,
+                                           const ObservationJacobian& jacobian) const {
+  const std::vector<int>& blocks = normal_.model().observations()[k].blocks;
+  const auto rows = jacobian.residual.size();
   Eigen::MatrixXd predicted = Eigen::MatrixXd::Zero(rows, rows);
-  for (const auto& [a, ja] : jacobian.blocks) {
+  for (std::size_t ja = 0; ja < blocks.size(); ++ja) {
+    const ObservationJacobian::RowMatrix& j_a = jacobian.blocks[ja];
+    if (j_a.cols() == 0) continue;
+    const int a = blocks[ja];
     const int oa = normal_.ReducedOffset(a);
     const int pa = normal_.EliminatedIndex(a);
-    for (const auto& [b, jb] : jacobian.blocks) {
+    for (std::size_t jb = 0; jb < blocks.size(); ++jb) {
+      const ObservationJacobian::RowMatrix& j_b = jacobian.blocks[jb];
+      if (j_b.cols() == 0) continue;
+      const int b = blocks[jb];
       const int ob = normal_.ReducedOffset(b);
       const int pb = normal_.EliminatedIndex(b);
       // The blocks are read in place (Block() copies): this runs once per observation.
       if (oa >= 0 && ob >= 0) {
         predicted.noalias() +=
-            ja * reduced_inverse_.block(oa, ob, ja.cols(), jb.cols()) * jb.transpose();
+            j_a * reduced_inverse_.block(oa, ob, j_a.cols(), j_b.cols()) * j_b.transpose();
       } else if (pa >= 0 && pa == pb) {
         predicted.noalias() +=
-            ja * point_covariance_[static_cast<std::size_t>(pa)] * jb.transpose();
+            j_a * point_covariance_[static_cast<std::size_t>(pa)] * j_b.transpose();
       } else if (oa >= 0 && pb >= 0) {
         const auto cross = Cross(a, static_cast<std::size_t>(pb));
-        if (cross.rows() > 0) predicted.noalias() += ja * cross * jb.transpose();
+        if (cross.rows() > 0) predicted.noalias() += j_a * cross * j_b.transpose();
       } else if (pa >= 0 && ob >= 0) {
         const auto cross = Cross(b, static_cast<std::size_t>(pa));
-        if (cross.rows() > 0) predicted.noalias() += ja * cross.transpose() * jb.transpose();
+        if (cross.rows() > 0) predicted.noalias() += j_a * cross.transpose() * j_b.transpose();
       }
     }
   }

@@ -20,6 +20,7 @@
 // 64 points — the rank update S −= Y Yᵀ, and Q_cc W V⁻¹ for the covariance: a 500-image ring of
 // 2,000 targets solved in 31 s instead of 75 s and its covariance took 13 s instead of 130 s.
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -35,11 +36,20 @@ namespace rtcal::adjust::internal {
 /// covariance (3 columns each).
 inline constexpr int kDenseBatch = 64;
 
-/// The Jacobian of one observation: (block index, size × tangent block) for each non-constant
-/// parameter block, whitened.
+/// One observation evaluated at the current values, as the assembly evaluates it: the whitened
+/// residuals (predicted − observed) / σ and, per parameter block of the observation (the model's
+/// `ObservationBlock::blocks`, in their order), the Jacobian in tangent coordinates, size × tangent
+/// size, row-major; no columns for a block held constant. Scratch that keeps its buffers' capacity
+/// from one observation to the next, so that evaluating allocates nothing once warm.
 struct ObservationJacobian {
-  std::vector<std::pair<int, Eigen::MatrixXd>> blocks;
-  Eigen::VectorXd residual;  ///< Whitened residuals (predicted − observed) / σ.
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::VectorXd residual;
+  std::vector<RowMatrix> blocks;
+  // The cost function's own: its Jacobians in ambient coordinates (where a manifold differs),
+  // and the pointers it is called with.
+  std::vector<RowMatrix> ambient;
+  std::vector<double*> ambient_pointers;
+  std::vector<const double*> parameters;
 };
 
 /// A point's block (t ≤ 3) and its part of a step, with fixed maximum sizes so that the assembly
@@ -67,18 +77,19 @@ struct TangentStep {
 
 class ReducedNormalEquations {
  public:
-  /// Evaluates every active observation's Jacobian at the current values and assembles S;
-  /// keeps the Jacobians (`jacobians()`) when asked, for the residual statistics. The Jacobians
-  /// are the cost functions' own, taken to tangent coordinates by the problem's manifolds; the
-  /// observations are split over `num_threads` threads (the loss function is not applied).
+  /// Evaluates every active observation's Jacobian at the current values and assembles S. The
+  /// Jacobians are the cost functions' own, taken to tangent coordinates by the problem's
+  /// manifolds; the observations are split over `num_threads` threads (the loss function is not
+  /// applied). No Jacobian is kept: `VisitJacobians` evaluates them again where they are wanted
+  /// (a million observations' Jacobians would be more memory than the rest of the adjustment).
   ReducedNormalEquations(const AdjustmentModel& model, ceres::Problem& problem,
-                         const std::vector<ceres::ResidualBlockId>& ids, bool store_jacobians,
-                         int num_threads = 1);
+                         const std::vector<ceres::ResidualBlockId>& ids, int num_threads = 1);
 
   /// Evaluates and assembles again at the current parameter values (same observations); forms
   /// the undamped S (`schur()`) only when `reduce`.
   void Evaluate(bool reduce);
 
+  const AdjustmentModel& model() const { return model_; }
   int num_threads() const { return num_threads_; }
   int reduced_size() const { return reduced_size_; }
   /// Offset of block `b` in the reduced vector, −1 when b is eliminated or constant.
@@ -100,9 +111,12 @@ class ReducedNormalEquations {
   /// convergent network): its block pairs are then most of S, and batched BLAS-3 products beat
   /// small products per pair.
   bool SeesMostOfReducedSystem(std::size_t i) const { return 2 * point_rows_[i] >= reduced_size_; }
-  /// Jacobians of the observations, parallel to model.observations() (empty for inactive ones;
-  /// empty altogether unless stored).
-  const std::vector<ObservationJacobian>& jacobians() const { return jacobians_; }
+  /// Evaluates each active observation (a residual block in `ids`) at the current values and
+  /// hands it to `visit(k, jacobian)`, k indexing model.observations(), on the threads: `visit`
+  /// runs concurrently and may write only what belongs to k. Throws `SolveError` as the
+  /// assembly does for an observation that cannot be evaluated.
+  void VisitJacobians(
+      const std::function<void(std::size_t, const ObservationJacobian&)>& visit) const;
   /// The reduced blocks, in offset order.
   const std::vector<int>& reduced_blocks() const { return reduced_blocks_; }
   /// W block k of the list (an eliminated point's are [w_begin, w_end)): the reduced block it
@@ -117,9 +131,10 @@ class ReducedNormalEquations {
   /// S_d = U + diag(d_c) − Σ W (V + diag(d_p))⁻¹ Wᵀ, with `damping` d given in the layout of a
   /// step. False when S_d is not numerically positive definite.
   bool SolveDamped(const TangentStep& damping, TangentStep* step) const;
-  /// Frees the scratch the steps keep between calls (two n_c × n_c matrices) once no more steps
-  /// are to come, so that they do not add to the peak of what follows.
-  void ReleaseScratch() const;
+  /// Frees what only the steps use once no more steps are to come (U, the damped system, the
+  /// threads' sums: a few n_c × n_c matrices), so that they do not add to the peak of what
+  /// follows; S, V, W and the gradient stay. A step after it needs an `Evaluate` first.
+  void ReleaseScratch();
 
   /// Multiplies the full normal matrix's generalised inverse (given by its reduced part
   /// `reduced_inverse`) with right-hand sides given per block: returns x = N⁻ b, both as
@@ -132,18 +147,16 @@ class ReducedNormalEquations {
   /// One thread's share of an evaluation: its sums and its scratch space (reused, so that the
   /// assembly allocates nothing per observation once warm).
   struct Partial {
-    using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     Eigen::MatrixXd unreduced;
     Eigen::VectorXd diagonal;
     Eigen::VectorXd gradient;
     double cost = 0.0;
-    std::vector<RowMatrix> ambient;  ///< The cost function's Jacobians, ambient coordinates.
-    std::vector<RowMatrix> raw;      ///< The same in tangent coordinates.
-    std::vector<double*> ambient_pointers;
-    std::vector<const double*> parameters;
-    Eigen::VectorXd residual;
+    ObservationJacobian observation;
   };
   void AssembleGroups(std::size_t begin, std::size_t end, Partial* partial);
+  /// Observation k at the current values into `jacobian`; throws `SolveError` when its cost
+  /// function fails or gives a non-finite residual.
+  void EvaluateObservation(int k, ObservationJacobian* jacobian) const;
   /// `matrix` as an n_c × n_c matrix: its storage kept when it has that size, else a new one
   /// asked to be backed by huge pages (core/huge_pages.h). Contents unspecified.
   Eigen::MatrixXd& SquareScratch(Eigen::MatrixXd* matrix) const;
@@ -156,7 +169,6 @@ class ReducedNormalEquations {
   const AdjustmentModel& model_;
   ceres::Problem& problem_;
   const std::vector<ceres::ResidualBlockId>& ids_;
-  bool store_jacobians_ = false;
   int num_threads_ = 1;
   int reduced_size_ = 0;
   std::vector<int> reduced_offset_;
@@ -194,7 +206,6 @@ class ReducedNormalEquations {
   std::vector<EliminatedPoint> eliminated_;
   /// Per eliminated point: the rows of the reduced system its W blocks span (Σ n_a).
   std::vector<int> point_rows_;
-  std::vector<ObservationJacobian> jacobians_;
   std::vector<Partial> partials_;  ///< One per thread.
   /// Scratch of the reductions, kept between calls (SquareScratch): the damped system of a step
   /// and the threads' parts of S.
@@ -218,8 +229,8 @@ class BlockCovariance {
   /// reduced block and an eliminated point it is connected to, and an eliminated point with
   /// itself; zero-sized for constant blocks.
   Eigen::MatrixXd Block(int a, int b) const;
-  /// Jᵀ-weighted prediction J Q Jᵀ of one observation (size × size).
-  Eigen::MatrixXd Predicted(const ObservationJacobian& jacobian) const;
+  /// The prediction J Q Jᵀ of observation k (size × size) from its Jacobian.
+  Eigen::MatrixXd Predicted(std::size_t k, const ObservationJacobian& jacobian) const;
   const Eigen::MatrixXd& reduced_inverse() const { return reduced_inverse_; }
 
  private:

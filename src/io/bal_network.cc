@@ -165,6 +165,7 @@ adjust::AdjustmentOptions BalAdjustmentOptions(const BalSolveOptions& options) {
   adjustment.function_tolerance = options.function_tolerance;
   adjustment.parameter_tolerance = options.parameter_tolerance;
   adjustment.gradient_tolerance = options.gradient_tolerance;
+  adjustment.estimates_at_iteration_limit = options.estimates_at_iteration_limit;
   return adjustment;
 }
 

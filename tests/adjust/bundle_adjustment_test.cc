@@ -4,6 +4,7 @@
 
 #include "rtcal/adjust/bundle_adjustment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -108,6 +109,32 @@ TEST(BundleAdjustment, OwnMinimiserAndCeresReachTheSameSolution) {
     EXPECT_THAT(e.what(), HasSubstr("did not converge (Maximum number of iterations"));
     EXPECT_THAT(e.what(), HasSubstr("in units of their sigma:\n  image point "));
   }
+  // Unless the last point is asked for, as Ceres gives it (for comparing solvers at equal
+  // iterations): rtcal's minimiser takes Ceres' first step, so both give the same point; no
+  // covariance or statistics come with it.
+  options.estimates_at_iteration_limit = true;
+  const AdjustmentResult stopped = AdjustBundle(simulated.network, options);
+  options.linear_solver = LinearSolver::kSparseSchur;
+  const AdjustmentResult ceres_stopped = AdjustBundle(simulated.network, options);
+  for (const AdjustmentResult* result : {&stopped, &ceres_stopped}) {
+    EXPECT_TRUE(result->solver.at_iteration_limit);
+    EXPECT_FALSE(result->solver.converged);
+    EXPECT_EQ(result->solver.iterations.size(), 2u);
+    EXPECT_LT(result->solver.final_cost, result->solver.initial_cost);
+    EXPECT_GT(result->solver.final_cost, own.solver.final_cost);
+    EXPECT_TRUE(result->residuals.empty());
+    EXPECT_EQ(result->statistics.redundancy, 0);
+    EXPECT_EQ(result->points.front().covariance.norm(), 0.0);
+  }
+  EXPECT_NEAR(stopped.solver.final_cost, ceres_stopped.solver.final_cost,
+              1e-9 * ceres_stopped.solver.final_cost);
+  double largest_difference = 0.0;
+  for (std::size_t p = 0; p < stopped.points.size(); ++p) {
+    largest_difference = std::max(
+        largest_difference,
+        (stopped.points[p].point_in_world - ceres_stopped.points[p].point_in_world).norm());
+  }
+  EXPECT_LT(largest_difference, 1e-9);
 }
 
 // Over 100 images the structure picks the solver: a convergent ring whose every image sees

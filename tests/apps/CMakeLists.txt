@@ -106,7 +106,7 @@ rtcal_bal_case(shrunk_ladybug solve ${shrunk} "")
 rtcal_bal_case(ladybug_49 solve ${bal_data}/problem-49-7776-pre.txt.bz2 adjusted.txt)
 rtcal_bal_case(trafalgar_21 solve ${bal_data}/problem-21-11315-pre.txt.bz2 adjusted.txt.bz2)
 rtcal_bal_case(trafalgar_39 solve ${bal_data}/problem-39-18060-pre.txt.bz2 adjusted.txt)
-foreach(case missing_file corrupt_text corrupt_bzip2 output_is_input iteration_limit)
+foreach(case missing_file corrupt_text corrupt_bzip2 output_is_input iteration_limit keep_at_limit)
   rtcal_bal_case(${case} ${case} ${shrunk} "")
 endforeach()
 rtcal_expect_exit(rtcal_ba.bal_bad_threads EXIT 2 STDERR "--threads"

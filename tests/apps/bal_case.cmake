@@ -9,7 +9,9 @@
 #                   exit 3 with the reader's message naming the file, and nothing written;
 #   output_is_input refused (exit 3) before any work, the input unchanged;
 #   iteration_limit a solve stopped by --max-iterations short of convergence: exit 4, nothing
-#                   written.
+#                   written;
+#   keep_at_limit   the same with --keep-at-limit: exit 0, the last point written, the printed
+#                   final cost its BalCost.
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 
@@ -137,6 +139,25 @@ elseif(CASE STREQUAL "iteration_limit")
   expect_exit(4)
   expect_stderr("solve error: the bundle adjustment did not converge")
   expect_only_in_work()
+elseif(CASE STREQUAL "keep_at_limit")
+  # Ceres' behaviour, for comparing solvers at equal iterations (its bundle_adjuster example's
+  # tolerances): the last point reached is written, said to be unconverged, its cost the file's.
+  run_bal("${INPUT}" --max-iterations 2 --keep-at-limit --function-tolerance 1e-16
+          --gradient-tolerance 1e-16 --parameter-tolerance 1e-8 --output "${WORK}/adjusted.txt")
+  expect_exit(0)
+  if(NOT out MATCHES "iterations +2\n +termination +Maximum number of iterations reached[^\n]*not converged")
+    message(FATAL_ERROR "${CASE}: not two iterations, said to be unconverged:\n${out}")
+  endif()
+  if(NOT out MATCHES "final cost +([^ ]+) px²")
+    message(FATAL_ERROR "${CASE}: no final cost in:\n${out}")
+  endif()
+  set(printed_final "${CMAKE_MATCH_1}")
+  bal_cost("${WORK}/adjusted.txt" final)
+  bal_cost("${INPUT}" initial)
+  if(NOT printed_final STREQUAL final OR NOT final LESS initial)
+    message(FATAL_ERROR "${CASE}: printed final cost ${printed_final}, BalCost of the input and "
+                        "the output ${initial} → ${final}")
+  endif()
 else()
   message(FATAL_ERROR "unknown CASE '${CASE}'")
 endif()

@@ -3,7 +3,7 @@
 //
 //   build/release/tests/bench/rtcal_adjust_bench [--threads N] [--repeats N] [--max-iterations N]
 //       [--function-tolerance T] [--sparse] [--problem FILE]... [--covariance-bal]
-//       [--project FILE]...
+//       [--project FILE]... [--solvers rtcal,iterative,sparse]
 //
 // --project: the whole job `rtcal_ba PROJECT` does, in process and without writing its files
 // (interior orientation, start values, the adjustment with the project's options — covariance of
@@ -11,7 +11,10 @@
 // and SPARSE_SCHUR solving the same image observations from the same start values at the
 // project's tolerances and the --threads given (the scale distances and weighted control are not
 // in the Ceres problem; its fully fixed control points are held). Networks to try:
-// `rtcal_ba sim tests/bench/networks/ring500.yaml --output R` and then --project R/project.yaml.
+// `rtcal_ba sim tests/bench/networks/ring500.yaml --output R` and then --project R/project.yaml
+// (also dish50x40000.yaml and dish100x38000.yaml there). Each runs in its own process, which
+// reports its peak resident memory; --solvers picks which run (SPARSE_SCHUR takes ten minutes on
+// ring500).
 //
 // Both solvers get the same problem: the observations of ToNetwork(problem) (those in front of
 // their camera; rtcal solves it through io::SolveBalProblem, as `rtcal_ba bal` does),
@@ -45,9 +48,13 @@
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "rtcal/adjust/bundle_adjustment.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/progress.h"
 #include "rtcal/io/bal_network.h"
 #include "rtcal/io/project.h"
 #include "rtcal/pipeline/run_project.h"
@@ -388,44 +395,118 @@ void BenchCovariance(const char* name, const adjust::Network& network, const Set
   std::fflush(stdout);
 }
 
-// The whole job on a project against plain Ceres' solvers on the same network and start.
-void BenchProject(const fs::path& path, const Settings& settings) {
+// What a child process measured: the seconds it reports (the whole job, or a solve), and its
+// peak resident memory.
+struct Measured {
+  bool ok = false;
+  double seconds = 0.0;
+  double peak_mib = 0.0;
+};
+
+// Runs `work` (returning the seconds to compare; it prints its own lines) in a child process, so
+// that each solver's peak resident memory is its own (getrusage of the child, ru_maxrss) and no
+// solver runs on memory another has fragmented. The parent holds only the project when it forks.
+template <typename Work>
+Measured InChildProcess(const Work& work) {
+  int channel[2];
+  if (pipe(channel) != 0) return {};
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid < 0) return {};
+  if (pid == 0) {
+    close(channel[0]);
+    double seconds = -1.0;
+    try {
+      seconds = work();
+    } catch (const std::exception& e) {
+      std::printf("  failed: %s\n", e.what());
+    }
+    std::fflush(stdout);
+    const ssize_t written = write(channel[1], &seconds, sizeof seconds);
+    _exit(written == sizeof seconds ? 0 : 1);
+  }
+  close(channel[1]);
+  double seconds = -1.0;
+  const bool read_back = read(channel[0], &seconds, sizeof seconds) == sizeof seconds;
+  close(channel[0]);
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  Measured measured;
+  measured.ok = read_back && seconds >= 0.0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  measured.seconds = seconds;
+  measured.peak_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB
+  return measured;
+}
+
+// The network RunProject adjusts (start values from the initialisation): the stages up to the
+// bundle adjustment, which is cancelled before it begins.
+adjust::Network StartNetwork(const io::Project& project) {
+  Reporter reporter;
+  reporter.OnProgress([](const Progress& progress) {
+    return progress.stage == "project" && progress.message == "bundle adjustment"
+               ? ProgressAction::kCancel
+               : ProgressAction::kContinue;
+  });
+  pipeline::ProjectRun run = pipeline::RunProject(project, reporter);
+  return std::move(run.network);
+}
+
+// The whole job on a project against plain Ceres' solvers on the same network and start, each in
+// its own process (`solvers`: "rtcal", "iterative", "sparse").
+void BenchProject(const fs::path& path, const Settings& settings,
+                  const std::vector<std::string>& solvers) {
   io::Project project = io::ReadProject(path);
   project.adjustment.num_threads = settings.num_threads;
-  const auto start = std::chrono::steady_clock::now();
-  const pipeline::ProjectRun run = pipeline::RunProject(project);
-  const double whole_job = SecondsSince(start);
-  const adjust::AdjustmentResult& a = run.adjustment;
-  std::printf("project %s: %zu images, %zu points, %zu image points, %d threads\n",
-              path.string().c_str(), run.network.images.size(), run.network.points.size(),
-              run.network.image_points.size(), settings.num_threads);
-  std::printf(
-      "  rtcal whole job %.2f s (adjustment: solve %.2f s, %zu iterations, covariance %.2f s), "
-      "final cost %.9e, %s\n",
-      whole_job, a.solver.solve_seconds, a.solver.iterations.size() - 1,
-      a.solver.covariance_seconds, a.solver.final_cost, a.solver.linear_solver.c_str());
-  std::fflush(stdout);
+  std::printf("project %s, %d threads\n", path.string().c_str(), settings.num_threads);
+  const auto wanted = [&](const char* solver) {
+    return std::find(solvers.begin(), solvers.end(), solver) != solvers.end();
+  };
+  std::optional<Measured> rtcal;
+  if (wanted("rtcal")) {
+    rtcal = InChildProcess([&] {
+      const auto start = std::chrono::steady_clock::now();
+      const pipeline::ProjectRun run = pipeline::RunProject(project);
+      const double whole_job = SecondsSince(start);
+      const adjust::AdjustmentResult& a = run.adjustment;
+      std::printf("  %zu images, %zu points, %zu image points\n", run.network.images.size(),
+                  run.network.points.size(), run.network.image_points.size());
+      std::printf(
+          "  rtcal whole job %.2f s (adjustment: solve %.2f s, %zu iterations, covariance %.2f "
+          "s), final cost %.9e, %s\n",
+          whole_job, a.solver.solve_seconds, a.solver.iterations.size() - 1,
+          a.solver.covariance_seconds, a.solver.final_cost, a.solver.linear_solver.c_str());
+      return whole_job;
+    });
+    std::printf("  rtcal peak memory %.0f MiB\n", rtcal->peak_mib);
+  }
   Settings ceres_settings = settings;
   ceres_settings.max_iterations = project.adjustment.max_iterations;
   ceres_settings.function_tolerance = project.adjustment.function_tolerance;
   ceres_settings.parameter_tolerance = project.adjustment.parameter_tolerance;
   ceres_settings.gradient_tolerance = project.adjustment.gradient_tolerance;
-  double best = 0.0;
-  for (const ceres::LinearSolverType type : {ceres::ITERATIVE_SCHUR, ceres::SPARSE_SCHUR}) {
-    CeresNetworkProblem ceres_network(run.network);
-    const Run ceres = SolveWithCeres(&ceres_network.problem(), ceres_network.VariablePoints(),
+  std::optional<Measured> best;
+  for (const auto& [name, type] :
+       {std::pair{"iterative", ceres::ITERATIVE_SCHUR}, std::pair{"sparse", ceres::SPARSE_SCHUR}}) {
+    if (!wanted(name)) continue;
+    const Measured ceres = InChildProcess([&, type = type] {
+      CeresNetworkProblem ceres_network(StartNetwork(project));
+      const Run run = SolveWithCeres(&ceres_network.problem(), ceres_network.VariablePoints(),
                                      ceres_network.ReducedBlocks(), ceres_settings, type);
-    std::printf("  Ceres %s: solve %.2f s, %d iterations, final cost %.9e, %s\n",
-                ceres::LinearSolverTypeToString(type), ceres.solve_seconds, ceres.iterations,
-                ceres.final_cost, ceres.note.c_str());
-    if (ceres.ok && (best == 0.0 || ceres.solve_seconds < best)) best = ceres.solve_seconds;
-    std::fflush(stdout);
+      std::printf("  Ceres %s: solve %.2f s, %d iterations, final cost %.9e, %s\n",
+                  ceres::LinearSolverTypeToString(type), run.solve_seconds, run.iterations,
+                  run.final_cost, run.note.c_str());
+      return run.ok ? run.solve_seconds : -1.0;
+    });
+    std::printf("  Ceres %s peak memory %.0f MiB (the start values' stages included)\n",
+                ceres::LinearSolverTypeToString(type), ceres.peak_mib);
+    if (ceres.ok && (!best || ceres.seconds < best->seconds)) best = ceres;
   }
-  if (best > 0.0) {
+  if (rtcal && rtcal->ok && best) {
     std::printf(
         "  rtcal whole job / Ceres' best solve: %.2f (target 1.2: the solve plus 20 %% for "
-        "statistics)\n",
-        whole_job / best);
+        "statistics); peak memory rtcal / that Ceres run: %.2f (target 1.5)\n",
+        rtcal->seconds / best->seconds, rtcal->peak_mib / best->peak_mib);
   }
 }
 
@@ -459,6 +540,7 @@ int main(int argc, char** argv) {
   std::vector<fs::path> problems;
   std::vector<fs::path> projects;
   bool covariance_bal = false;
+  std::vector<std::string> solvers = {"rtcal", "iterative", "sparse"};
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
     if (!std::strcmp(argv[i], "--threads") && has_value) {
@@ -477,6 +559,14 @@ int main(int argc, char** argv) {
       problems.emplace_back(argv[++i]);
     } else if (!std::strcmp(argv[i], "--project") && has_value) {
       projects.emplace_back(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--solvers") && has_value) {
+      solvers.clear();
+      std::string list = argv[++i];
+      for (std::size_t begin = 0; begin <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', begin), list.size());
+        solvers.push_back(list.substr(begin, comma - begin));
+        begin = comma + 1;
+      }
     } else if (!std::strcmp(argv[i], "--sparse")) {
       settings.sparse = true;
     } else if (!std::strcmp(argv[i], "--covariance-bal")) {
@@ -486,7 +576,7 @@ int main(int argc, char** argv) {
           stderr,
           "usage: %s [--threads N] [--repeats N] [--max-iterations N] [--function-tolerance T] "
           "[--problem FILE]... "
-          "[--covariance-bal] [--project FILE]...\n",
+          "[--covariance-bal] [--project FILE]... [--solvers rtcal,iterative,sparse]\n",
           argv[0]);
       return 2;
     }
@@ -506,7 +596,7 @@ int main(int argc, char** argv) {
               settings.sparse ? "SPARSE_SCHUR" : "DENSE_SCHUR");
   try {
     for (const fs::path& path : problems) BenchBalProblem(path, settings);
-    for (const fs::path& path : projects) BenchProject(path, settings);
+    for (const fs::path& path : projects) BenchProject(path, settings, solvers);
     if (covariance_bal) {
       const rtcal::io::BalProblem problem = rtcal::io::ReadBalProblem(
           bal_dir / "bal-ladybug-problem-49-7776-pre-shrink-1800.txt.bz2");

@@ -83,6 +83,12 @@ struct AdjustmentOptions {
   double function_tolerance = 1e-12;   ///< Ceres' relative cost change at convergence.
   double parameter_tolerance = 1e-12;  ///< Ceres' relative step at convergence.
   double gradient_tolerance = 1e-14;
+  /// Where the iteration limit ends a solve short of convergence, give its last point's estimates
+  /// (`SolverSummary::at_iteration_limit` set, `converged` false) with no covariance, statistics,
+  /// snooping or variance components, as Ceres does, instead of the `SolveError` of the
+  /// convergence contract. For comparing solvers at equal iterations (BAL benchmarks); a
+  /// photogrammetric job should never want it, since the estimates are a point on the way.
+  bool estimates_at_iteration_limit = false;
   /// Significance level of the global two-sided χ² test of σ0.
   double chi_square_alpha = 0.01;
   DataSnoopingOptions data_snooping;

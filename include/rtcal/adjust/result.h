@@ -145,7 +145,10 @@ struct Statistics {
 
 struct SolverSummary {
   bool converged = false;
-  bool cancelled = false;   ///< The progress callback asked to stop.
+  bool cancelled = false;  ///< The progress callback asked to stop.
+  /// The iteration limit ended the solve short of convergence (given back only with
+  /// `AdjustmentOptions::estimates_at_iteration_limit`; otherwise a `SolveError`).
+  bool at_iteration_limit = false;
   std::string termination;  ///< Why the minimiser stopped (Ceres' wording).
   std::string linear_solver;
   int solves = 0;  ///< Minimisations (one per data snooping or variance-component round).

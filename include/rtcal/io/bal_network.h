@@ -82,6 +82,10 @@ struct BalSolveOptions {
   double function_tolerance = 1e-6;
   double parameter_tolerance = 1e-8;
   double gradient_tolerance = 1e-10;
+  /// At `max_iterations` short of convergence, give the last point reached instead of throwing
+  /// (`adjust::AdjustmentOptions::estimates_at_iteration_limit`), as Ceres and its
+  /// bundle_adjuster example do: for comparing solvers at equal iterations.
+  bool estimates_at_iteration_limit = false;
   /// Dense Schur: rtcal's own Levenberg–Marquardt on the reduced camera system, as the benchmark
   /// compares it; `kAutomatic` chooses by size (options.h), `kSparseSchur` runs ceres::Solve.
   adjust::LinearSolver linear_solver = adjust::LinearSolver::kDenseSchur;
@@ -127,7 +131,7 @@ struct BalSolution {
 /// `BalAdjustmentOptions(options)` (progress through `reporter`, stage "bundle adjustment"),
 /// `FromAdjustment`. Throws what they throw: `InvalidArgumentError` for a problem `ToNetwork`
 /// refuses, `SolveError` for a solve that failed or stopped at `max_iterations` short of
-/// convergence (it gives no estimates then), `GeometryError` (`RankDefectError`) for one the
+/// convergence (it gives no estimates then, unless `estimates_at_iteration_limit`), `GeometryError` (`RankDefectError`) for one the
 /// observations leave undetermined beyond the gauge. A solve the reporter cancels returns where
 /// it stopped, with `solver.cancelled` set.
 RTCAL_EXPORT BalSolution SolveBalProblem(const BalProblem& problem,
