@@ -315,6 +315,8 @@ void AdjustmentModel::AddObservationBlocks() {
   }
   const int control_group = static_cast<int>(group_names_.size());
   group_names_.insert(group_names_.end(), {"control", "distances", "directions and zenith angles"});
+  observations_.reserve(network_.image_points.size() + 3 * network_.control.size() +
+                        network_.distances.size() + network_.theodolite.size());
   const auto add = [this](ObservationKind kind, std::size_t index, int axis, int size, int group,
                           std::vector<int> blocks) {
     observations_.push_back(

@@ -214,8 +214,29 @@ double ChiSquareQuantile(double p, double dof) {
   CheckProbability(p);
   CheckDof(dof);
   if (dof <= kExactChiSquareDof) {
-    return Quantile(p, dof + 10.0 * std::sqrt(2.0 * dof) + 50.0,
-                    [&](double x) { return ChiSquareCdf(x, dof); });
+    // Newton's method on the distribution function, its derivative the density, kept inside a
+    // bracket that each step narrows (bisecting where a step would leave it): a few evaluations
+    // where bisection took some fifty. Every start value of a dense network tests its σ0, so this
+    // ran 10⁵ times per start.
+    const double half = 0.5 * dof;
+    const double log_norm = half * std::log(2.0) + std::lgamma(half);
+    const auto density = [&](double x) {
+      return std::exp((half - 1.0) * std::log(x) - 0.5 * x - log_norm);
+    };
+    double low = 0.0;
+    double high = dof + 10.0 * std::sqrt(2.0 * dof) + 50.0;
+    while (ChiSquareCdf(high, dof) < p) high *= 2.0;
+    double x = std::clamp(dof, 0.5 * high * 1e-3, 0.5 * high);
+    for (int i = 0; i < 200; ++i) {
+      const double f = ChiSquareCdf(x, dof) - p;
+      (f < 0.0 ? low : high) = x;
+      const double d = density(x);
+      double next = d > 0.0 && std::isfinite(d) ? x - f / d : 0.5 * (low + high);
+      if (!(next > low && next < high)) next = 0.5 * (low + high);
+      if (std::abs(next - x) <= 1e-13 * next || high - low <= 1e-13 * high) return next;
+      x = next;
+    }
+    return x;
   }
   // Wilson–Hilferty: (χ²/ν)^(1/3) is nearly normal with mean 1 − 2/(9ν) and variance 2/(9ν).
   const double z = NormalQuantile(p);

@@ -54,22 +54,44 @@ struct Tracks {
   }
 };
 
-// Resects `image` on the points of `known` it sees; false (reason set) when it cannot.
-bool TryResect(const NetworkImage& image, const std::map<std::string, Eigen::Vector3d>& known,
+/// At most this many of an image's known points go into its start resection. A start needs a pose
+/// good enough for the intersections and the adjustment, not the best one: a few hundred points
+/// through the frame give it as well as the 40,000 of a densely targeted dish, whose resection
+/// (PnP, the candidate starts, the refinement, its covariance: each linear in the points) took
+/// 0.2 s per image.
+constexpr std::size_t kResectionSample = 300;
+
+// Resects `image` on the measurements `known` (indices into its measurements, each naming a point
+// `world(id)` places); false (reason set) when it cannot. First on every ⌈n / kResectionSample⌉-th
+// of them (the measurement order runs through the frame as the points were found), and when that
+// fails (a blunder weighs more among fewer points) on all of them.
+template <typename World>
+bool TryResect(const NetworkImage& image, const std::vector<std::size_t>& known, const World& world,
                Rigid3d* cam_from_world, std::string* reason) {
-  std::vector<ResectionPoint> points;
-  for (const ImageMeasurement& m : image.measurements) {
-    const auto it = known.find(m.point_id);
-    if (it != known.end()) points.push_back({m.point_id, it->second, m.image});
-  }
-  if (points.size() < kResectionMinimum) {
-    *reason = fmt::format("sees {} known points, needs {}", points.size(), kResectionMinimum);
+  if (known.size() < kResectionMinimum) {
+    *reason = fmt::format("sees {} known points, needs {}", known.size(), kResectionMinimum);
     return false;
   }
-  try {
+  const auto resect = [&](std::size_t stride) {
+    std::vector<ResectionPoint> points;
+    for (std::size_t k = 0; k < known.size(); k += stride) {
+      const ImageMeasurement& m = image.measurements[known[k]];
+      points.push_back({m.point_id, world(m.point_id), m.image});
+    }
     ResectionOptions options;
     options.max_sigma0 = kNetworkStartMaxSigma0;
     *cam_from_world = Resect(image.camera, points, options).cam_from_world;
+  };
+  const std::size_t stride = (known.size() + kResectionSample - 1) / kResectionSample;
+  try {
+    resect(stride);
+    return true;
+  } catch (const Error& e) {
+    *reason = e.what();
+  }
+  if (stride == 1) return false;
+  try {
+    resect(1);
     return true;
   } catch (const Error& e) {
     *reason = e.what();
@@ -101,6 +123,17 @@ constexpr double kParallaxEnough = 0.5 * kDegree;
 /// Median intersection angle of the model points at which a start pair is taken without trying
 /// more.
 constexpr double kStartAngleEnough = 5.0 * kDegree;
+
+/// At most about this many of a pair's common points judge its parallax and orient it relatively
+/// in the start pair search (the control points it sees besides): the growth that follows
+/// intersects every point, and a relative orientation on 40,000 points (with its covariance)
+/// took seconds.
+constexpr std::size_t kPairSample = 1000;
+
+/// The stride that takes at most `sample` of `count` items: ⌈count / sample⌉, at least 1.
+std::size_t SampleStride(std::size_t count, std::size_t sample) {
+  return std::max<std::size_t>(1, (count + sample - 1) / sample);
+}
 
 struct PairCandidate {
   std::size_t left = 0;   ///< Lower image index (the model frame's camera).
@@ -154,35 +187,35 @@ std::vector<PairCandidate> StartPairCandidates(const std::vector<NetworkImage>& 
 
   std::map<std::pair<std::size_t, std::size_t>, PairCandidate> candidates;
   for (const std::size_t a : first) {
-    // (other image, measurement in a, measurement in the other), grouped by the other image.
-    std::vector<std::array<std::size_t, 3>> shared;
-    for (std::size_t m = 0; m < tracks.point_of[a].size(); ++m) {
-      for (const auto& [b, n] : tracks.seen_by[tracks.point_of[a][m]]) {
-        if (b != a) shared.push_back({b, m, n});
+    // The points a shares with each other image, counted in full; the parallax from every
+    // ⌈common / kPairSample⌉-th of them (a median does not need 40,000 rays).
+    std::vector<std::size_t> common(images.size(), 0);
+    for (const std::size_t point : tracks.point_of[a]) {
+      for (const auto& [b, n] : tracks.seen_by[point]) {
+        if (b != a) ++common[b];
       }
     }
-    std::stable_sort(shared.begin(), shared.end(),
-                     [](const auto& x, const auto& y) { return x[0] < y[0]; });
-    for (auto group = shared.begin(); group != shared.end();) {
-      const std::size_t b = (*group)[0];
-      const auto end = std::find_if(group, shared.end(), [&](const auto& s) { return s[0] != b; });
-      PairCandidate pair{std::min(a, b), std::max(a, b), static_cast<std::size_t>(end - group)};
-      if (!candidates.count({pair.left, pair.right})) {
-        std::vector<Eigen::Vector3d> from_a;
-        std::vector<Eigen::Vector3d> from_b;
-        for (auto s = group; s != end; ++s) {
-          const Eigen::Vector3d& ray_a = rays[a][(*s)[1]];
-          const Eigen::Vector3d& ray_b = rays[b][(*s)[2]];
-          if (ray_a.isZero() || ray_b.isZero()) continue;
-          from_a.push_back(ray_a);
-          from_b.push_back(ray_b);
-        }
-        pair.parallax_rad = RotationFitResidual(from_a, from_b);
-        pair.score =
-            static_cast<double>(pair.common) * std::min(1.0, pair.parallax_rad / kParallaxEnough);
-        candidates.emplace(std::make_pair(pair.left, pair.right), pair);
+    std::vector<std::size_t> taken(images.size(), 0);
+    std::vector<std::vector<Eigen::Vector3d>> from_a(images.size());
+    std::vector<std::vector<Eigen::Vector3d>> from_b(images.size());
+    for (std::size_t m = 0; m < tracks.point_of[a].size(); ++m) {
+      for (const auto& [b, n] : tracks.seen_by[tracks.point_of[a][m]]) {
+        if (b == a || taken[b]++ % SampleStride(common[b], kPairSample) != 0) continue;
+        const Eigen::Vector3d& ray_a = rays[a][m];
+        const Eigen::Vector3d& ray_b = rays[b][n];
+        if (ray_a.isZero() || ray_b.isZero()) continue;
+        from_a[b].push_back(ray_a);
+        from_b[b].push_back(ray_b);
       }
-      group = end;
+    }
+    for (std::size_t b = 0; b < images.size(); ++b) {
+      if (common[b] == 0) continue;
+      PairCandidate pair{std::min(a, b), std::max(a, b), common[b]};
+      if (candidates.count({pair.left, pair.right})) continue;
+      pair.parallax_rad = RotationFitResidual(from_a[b], from_b[b]);
+      pair.score =
+          static_cast<double>(pair.common) * std::min(1.0, pair.parallax_rad / kParallaxEnough);
+      candidates.emplace(std::make_pair(pair.left, pair.right), pair);
     }
   }
   std::vector<PairCandidate> ranked;
@@ -213,7 +246,8 @@ struct StartPair {
 
 // Orients the best candidates relatively and keeps the first whose points intersect at
 // kStartAngleEnough, else the best of those tried (inliers × min(1, angle / enough)).
-StartPair OrientStartPair(const std::vector<NetworkImage>& images, const Tracks& tracks) {
+StartPair OrientStartPair(const std::vector<NetworkImage>& images, const Tracks& tracks,
+                          const std::map<std::string, Eigen::Vector3d>& control) {
   const std::vector<PairCandidate> candidates = StartPairCandidates(images, tracks);
   if (candidates.empty()) {
     throw GeometryError(
@@ -226,10 +260,15 @@ StartPair OrientStartPair(const std::vector<NetworkImage>& images, const Tracks&
   for (std::size_t k = 0; k < std::min(candidates.size(), kStartPairAttempts); ++k) {
     const NetworkImage& left = images[candidates[k].left];
     const NetworkImage& right = images[candidates[k].right];
+    // A sample of the common points and every control point among them (placing the model in
+    // the world needs those).
+    const std::size_t stride = SampleStride(candidates[k].common, kPairSample);
     std::vector<PointPair> pairs;
+    std::size_t shared = 0;
     for (std::size_t m = 0; m < right.measurements.size(); ++m) {
       for (const auto& [image, n] : tracks.seen_by[tracks.point_of[candidates[k].right][m]]) {
-        if (image == candidates[k].left) {
+        if (image != candidates[k].left) continue;
+        if (shared++ % stride == 0 || control.count(right.measurements[m].point_id)) {
           pairs.push_back({right.measurements[m].point_id, left.measurements[n].image,
                            right.measurements[m].image});
         }
@@ -246,7 +285,10 @@ StartPair OrientStartPair(const std::vector<NetworkImage>& images, const Tracks&
                         "point needs to be intersected",
                         angle / kDegree, least / kDegree));
       }
-      const double score = static_cast<double>(pair.model.model_points.size()) *
+      // The common points the model's inlier share stands for.
+      const double score = static_cast<double>(candidates[k].common) *
+                           static_cast<double>(pair.model.model_points.size()) /
+                           static_cast<double>(pairs.size()) *
                            std::min(1.0, angle / kStartAngleEnough);
       if (score > best_score) {
         best_score = score;
@@ -411,8 +453,13 @@ class Growth {
     for (const std::size_t image : candidates) {
       if (oriented_[image] || known_seen_[image] == tried_known_[image]) continue;
       tried_known_[image] = known_seen_[image];
+      std::vector<std::size_t> known;
+      for (std::size_t m = 0; m < images_[image].measurements.size(); ++m) {
+        if (known_[tracks_.point_of[image][m]]) known.push_back(m);
+      }
+      const auto world = [this](const std::string& id) { return result_.points_in_world.at(id); };
       Rigid3d pose;
-      if (TryResect(images_[image], result_.points_in_world, &pose, &image_reasons_[image])) {
+      if (TryResect(images_[image], known, world, &pose, &image_reasons_[image])) {
         result_.cam_from_world[images_[image].id] = pose;
         Orient(image);
         if (reporter.Report({kStage, static_cast<std::int64_t>(result_.cam_from_world.size()),
@@ -458,16 +505,23 @@ NetworkInitialisation InitialiseNetwork(const std::vector<NetworkImage>& images,
   const Tracks tracks(images);
 
   // 1. Images resected on control.
+  const auto control_point = [&result](const std::string& id) {
+    return result.points_in_world.at(id);
+  };
   for (const NetworkImage& image : images) {
+    std::vector<std::size_t> known;
+    for (std::size_t m = 0; m < image.measurements.size(); ++m) {
+      if (result.points_in_world.count(image.measurements[m].point_id)) known.push_back(m);
+    }
     Rigid3d pose;
     std::string reason;
-    if (TryResect(image, result.points_in_world, &pose, &reason)) {
+    if (TryResect(image, known, control_point, &pose, &reason)) {
       result.cam_from_world[image.id] = pose;
     }
   }
   // 2. Without any, the start pair, oriented relatively.
   if (result.cam_from_world.empty())
-    PlaceStartPair(images, OrientStartPair(images, tracks), result);
+    PlaceStartPair(images, OrientStartPair(images, tracks, result.points_in_world), result);
 
   // 3. Intersect and resect until nothing changes.
   Growth growth(images, tracks, result);

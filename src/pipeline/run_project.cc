@@ -326,6 +326,9 @@ std::vector<adjust::ImagePointObservation> ReduceImages(const io::Project& proje
   std::map<std::string, const io::ProjectCamera*> cameras;
   for (const auto& c : project.cameras) cameras[c.id] = &c;
   std::vector<adjust::ImagePointObservation> observations;
+  std::size_t measurements = 0;
+  for (const auto& image : project.images) measurements += image.points.size();
+  observations.reserve(measurements);
   for (const auto& image : project.images) {
     // RunProject takes hand-built projects too: what ReadProject checks is checked again here,
     // so that a wrong one is an error, not an out-of-range lookup or an empty optional.

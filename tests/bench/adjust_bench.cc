@@ -2,8 +2,8 @@
 // rtcal's engine against plain Ceres (not a test: no assertions, run by hand).
 //
 //   build/release/tests/bench/rtcal_adjust_bench [--threads N] [--repeats N] [--max-iterations N]
-//       [--function-tolerance T] [--sparse] [--problem FILE]... [--covariance-bal]
-//       [--project FILE]... [--solvers rtcal,iterative,sparse]
+//       [--function-tolerance T] [--sparse] [--problem FILE]... [--write-kept DIR]
+//       [--covariance-bal] [--project FILE]... [--solvers rtcal,iterative,sparse]
 //
 // --project: the whole job `rtcal_ba PROJECT` does, in process and without writing its files
 // (interior orientation, start values, the adjustment with the project's options — covariance of
@@ -20,11 +20,13 @@
 // their camera; rtcal solves it through io::SolveBalProblem, as `rtcal_ba bal` does),
 // Levenberg–Marquardt, the same linear solver class with the points eliminated (DENSE_SCHUR, the
 // dense reduced system rtcal's own minimiser factorises; --sparse: SPARSE_SCHUR for both, rtcal
-// then on ceres::Solve), the same tolerances and threads:
-//   function_tolerance 1e-6, parameter_tolerance 1e-8, gradient_tolerance 1e-10 (Ceres' defaults,
-//   which its bundle_adjuster example uses), max_iterations 100. With rtcal's default 1e-12
-//   (--function-tolerance 1e-12) plain Ceres runs problem-49-7776 into the 100-iteration limit
-//   for a final cost lower in the 6th digit, and takes up to twice as long on the others.
+// then on ceres::Solve), the same tolerances and threads, those of Ceres' bundle_adjuster example
+// (examples/bundle_adjuster.cc in Ceres' source):
+//   function_tolerance 1e-16, gradient_tolerance 1e-16, parameter_tolerance 1e-8, at most 50
+//   iterations, the last point kept where the limit stops a solve (rtcal's
+//   estimates_at_iteration_limit; `rtcal_ba bal --keep-at-limit` runs it so as a whole process).
+// --write-kept DIR writes each problem's kept observations as DIR/<stem>-kept.txt, so that other
+// solvers (the example's own binary) can be run, outside the project, on exactly that problem.
 // The baseline ("plain Ceres") is the classic BAL functor: 9-parameter angle-axis camera, 3-parameter
 // point, automatic differentiation, no normalisation or perturbation of the problem. Wall times
 // include building the problem (and for rtcal checking the network, the rank and the datum).
@@ -55,6 +57,7 @@
 #include "rtcal/adjust/bundle_adjustment.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/progress.h"
+#include "rtcal/io/bal_file.h"
 #include "rtcal/io/bal_network.h"
 #include "rtcal/io/project.h"
 #include "rtcal/pipeline/run_project.h"
@@ -101,10 +104,10 @@ struct BalReprojectionError {
 
 struct Settings {
   int num_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  int max_iterations = 100;
-  double function_tolerance = 1e-6;
+  int max_iterations = 50;
+  double function_tolerance = 1e-16;
   double parameter_tolerance = 1e-8;
-  double gradient_tolerance = 1e-10;
+  double gradient_tolerance = 1e-16;
   int repeats = 3;  // each solver runs this often, alternating; the run of median wall time counts
   bool sparse = false;  // SPARSE_SCHUR instead of DENSE_SCHUR for both
 };
@@ -208,6 +211,7 @@ io::BalSolveOptions BalOptions(const Settings& settings) {
   options.function_tolerance = settings.function_tolerance;
   options.parameter_tolerance = settings.parameter_tolerance;
   options.gradient_tolerance = settings.gradient_tolerance;
+  options.estimates_at_iteration_limit = true;  // as Ceres gives them
   return options;
 }
 
@@ -308,10 +312,17 @@ void Compare(const std::vector<Run>& ceres_runs, const std::vector<Run>& rtcal_r
   std::fflush(stdout);
 }
 
-void BenchBalProblem(const fs::path& path, const Settings& settings) {
+void BenchBalProblem(const fs::path& path, const Settings& settings, const fs::path& write_kept) {
   const io::BalProblem problem = io::ReadBalProblem(path);
   const io::BalNetwork converted = io::ToNetwork(problem);
   const io::BalProblem kept = io::KeptObservations(problem, converted);
+  if (!write_kept.empty()) {
+    fs::path name = path.filename();
+    if (name.extension() == ".bz2") name = name.stem();
+    const fs::path file = write_kept / (name.stem().string() + "-kept.txt");
+    io::WriteBalProblem(kept, file);
+    std::printf("wrote %s\n", file.c_str());
+  }
   std::printf(
       "%s: %zu cameras, %zu points, %zu observations; left out: %d observations behind their "
       "camera, %d points seen in front of fewer than 2 cameras (with %d observations); initial "
@@ -540,6 +551,7 @@ int main(int argc, char** argv) {
   std::vector<fs::path> problems;
   std::vector<fs::path> projects;
   bool covariance_bal = false;
+  fs::path write_kept;
   std::vector<std::string> solvers = {"rtcal", "iterative", "sparse"};
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
@@ -557,6 +569,8 @@ int main(int argc, char** argv) {
       ++i;
     } else if (!std::strcmp(argv[i], "--problem") && has_value) {
       problems.emplace_back(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--write-kept") && has_value) {
+      write_kept = argv[++i];
     } else if (!std::strcmp(argv[i], "--project") && has_value) {
       projects.emplace_back(argv[++i]);
     } else if (!std::strcmp(argv[i], "--solvers") && has_value) {
@@ -575,7 +589,7 @@ int main(int argc, char** argv) {
       std::fprintf(
           stderr,
           "usage: %s [--threads N] [--repeats N] [--max-iterations N] [--function-tolerance T] "
-          "[--problem FILE]... "
+          "[--problem FILE]... [--write-kept DIR] "
           "[--covariance-bal] [--project FILE]... [--solvers rtcal,iterative,sparse]\n",
           argv[0]);
       return 2;
@@ -595,7 +609,7 @@ int main(int argc, char** argv) {
               settings.parameter_tolerance, settings.gradient_tolerance,
               settings.sparse ? "SPARSE_SCHUR" : "DENSE_SCHUR");
   try {
-    for (const fs::path& path : problems) BenchBalProblem(path, settings);
+    for (const fs::path& path : problems) BenchBalProblem(path, settings, write_kept);
     for (const fs::path& path : projects) BenchProject(path, settings, solvers);
     if (covariance_bal) {
       const rtcal::io::BalProblem problem = rtcal::io::ReadBalProblem(

@@ -1,5 +1,6 @@
 #include "rtcal/core/statistics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -68,9 +69,12 @@ TEST(ChiSquare, DistributionFunctionMatchesClosedForms) {
 
 TEST(ChiSquare, QuantileInvertsTheDistributionFunction) {
   // Exact up to kExactChiSquareDof; the Wilson–Hilferty branch above it within its stated 3e-4.
-  for (const double dof : {1.0, 3.0, 10.0, 75.0, kExactChiSquareDof}) {
-    for (const double p : {0.01, 0.5, 0.95, 0.999}) {
-      EXPECT_NEAR(ChiSquareCdf(ChiSquareQuantile(p, dof), dof), p, 1e-10);
+  // Relative to the nearer tail, down to tails of 1e-9.
+  for (const double dof : {0.5, 1.0, 2.0, 3.0, 10.0, 75.0, kExactChiSquareDof}) {
+    for (const double p : {1e-9, 0.005, 0.01, 0.5, 0.95, 0.999, 1.0 - 1e-9}) {
+      EXPECT_NEAR(ChiSquareCdf(ChiSquareQuantile(p, dof), dof), p,
+                  1e-9 * std::min(p, 1.0 - p) + 1e-15)
+          << dof << " " << p;
     }
   }
   // χ²(1) quantile is the squared normal quantile.

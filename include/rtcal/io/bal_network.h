@@ -72,10 +72,12 @@ RTCAL_EXPORT BalProblem FromAdjustment(const BalProblem& problem, const BalNetwo
 /// Throws `InvalidArgumentError` when `converted` names an observation `problem` does not have.
 RTCAL_EXPORT BalProblem KeptObservations(const BalProblem& problem, const BalNetwork& converted);
 
-/// How `SolveBalProblem` runs. The tolerances default to those BAL solvers are compared at,
-/// Ceres' defaults, which its bundle_adjuster example uses, rather than rtcal's 1e-12 for a
-/// photogrammetric network's statistics: at 1e-12 plain Ceres runs problem-49-7776 into the
-/// 100-iteration limit for a final cost lower in the 6th digit (tests/bench/adjust_bench.cc).
+/// How `SolveBalProblem` runs. The tolerances default to Ceres' own (ceres::Solver::Options)
+/// rather than rtcal's 1e-12 for a photogrammetric network's statistics: at 1e-12 plain Ceres runs
+/// problem-49-7776 into the 100-iteration limit for a final cost lower in the 6th digit. Ceres'
+/// bundle_adjuster example runs at function and gradient tolerance 1e-16, parameter tolerance
+/// 1e-8, 50 iterations, keeping the last point at the limit (tests/bench/adjust_bench.cc compares
+/// so).
 struct BalSolveOptions {
   int num_threads = 0;  ///< 0: all hardware threads.
   int max_iterations = 100;
