@@ -1,5 +1,6 @@
 #include "rtcal/orient/network_initialisation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -172,6 +173,47 @@ TEST(InitialiseNetwork, ARingWhoseImagesAllSeeEveryPointStartsFromAWidePair) {
         world_from_model.MapPose(start.cam_from_world.at("img" + std::to_string(k)));
     EXPECT_LT((pose.OriginOfBInA() - network.poses[k].OriginOfBInA()).norm(),
               kNoiseFreeRelative * 15.0);
+  }
+}
+
+// A densely targeted network starts from samples (at most 300 points per resection, about 1,000
+// per start pair): noise-free, the start is the truth up to a similarity. A 10 mm blunder in an
+// image's first measurement (10⁴ σ) is in every sample its resection takes, whose σ0 then exceeds
+// the start's limit; the resection on all 2,500 points dilutes it below, so the image is still
+// oriented (without that fall-back it stays undetermined).
+TEST(InitialiseNetwork, ADenseNetworkStartsFromSamplesAndFallsBackToAllPoints) {
+  std::mt19937 rng(54);
+  Network network = MakeNetwork(2500, rng);
+  // Images 2 and 3 are the widest pair (the start pair); image 0 is resected.
+  ASSERT_EQ(network.images[0].measurements[0].point_id, "p0");
+  network.images[0].measurements[0].image.point_in_image_m.x() += 0.01;
+  const NetworkInitialisation start = InitialiseNetwork(network.images, {});
+  ASSERT_TRUE(start.undetermined.empty())
+      << start.undetermined.front().id << ": " << start.undetermined.front().reason;
+  EXPECT_EQ(start.cam_from_world.size(), network.images.size());
+  ASSERT_EQ(start.points_in_world.size(), network.points.size());
+  std::vector<Eigen::Vector3d> in_model;
+  std::vector<Eigen::Vector3d> truth;
+  for (std::size_t i = 1; i < network.points.size(); ++i) {
+    in_model.push_back(start.points_in_world.at("p" + std::to_string(i)));
+    truth.push_back(network.points[i]);
+  }
+  const Similarity3d world_from_model = SimilarityClosedForm(in_model, truth);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_LT((world_from_model * in_model[i] - truth[i]).norm(), kNoiseFreeRelative * 15.0);
+  }
+  // The points come from the start pair. The blunder moves image 0's centre by what one
+  // observation in 2,500 can: millimetres at 15 m, a start value for the adjustment to refine.
+  for (std::size_t k = 0; k < network.poses.size(); ++k) {
+    const Rigid3d pose =
+        world_from_model.MapPose(start.cam_from_world.at("img" + std::to_string(k)));
+    const double error = (pose.OriginOfBInA() - network.poses[k].OriginOfBInA()).norm();
+    if (k == 0) {
+      EXPECT_GT(error, kNoiseFreeRelative * 15.0);
+      EXPECT_LT(error, 0.02);
+    } else {
+      EXPECT_LT(error, kNoiseFreeRelative * 15.0) << k;
+    }
   }
 }
 

@@ -20,6 +20,13 @@
 ///      every image that sees ≥ 4 known points — trying again only what gained a ray or a known
 ///      point, so that the rounds cost what changed, with progress for each image oriented.
 ///
+/// Start values need not be the best estimates, so densely targeted networks are started from
+/// samples: a resection uses at most 300 of the image's known points (every k-th in measurement
+/// order; all of them when that fails), and a candidate start pair's parallax and relative
+/// orientation about 1,000 of its common points (every control point among them kept); every
+/// point is then intersected with all its rays (50 images of a dish with 40,000 targets: the
+/// whole project job took 42 s with every point in these solves, 30 s with the samples).
+///
 ///     NetworkInitialisation start = InitialiseNetwork(images, control, reporter);
 ///     for (const Undetermined& u : start.undetermined) { /* u.id, u.reason */ }
 
