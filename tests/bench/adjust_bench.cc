@@ -9,8 +9,8 @@
 // (interior orientation, start values, the adjustment with the project's options — covariance of
 // the points included — and the surface analysis), against Ceres ITERATIVE_SCHUR (Schur–Jacobi)
 // and SPARSE_SCHUR solving the same image observations from the same start values at the
-// project's tolerances and the --threads given (the scale distances and weighted control are not
-// in the Ceres problem; its fully fixed control points are held). Networks to try:
+// project's tolerances and the --threads given (the control and distances as rtcal takes them,
+// network_covariance_baseline.h: the same problem to the same cost). Networks to try:
 // `rtcal_ba sim tests/bench/networks/ring500.yaml --output R` and then --project R/project.yaml
 // (also dish50x40000.yaml and dish100x38000.yaml there). Each runs in its own process, which
 // reports its peak resident memory; --solvers picks which run (SPARSE_SCHUR takes ten minutes on
@@ -162,6 +162,7 @@ Run SolveWithCeres(ceres::Problem* problem, const std::vector<double*>& eliminat
   run.solve_seconds = summary.total_time_in_seconds;
   run.ok = summary.IsSolutionUsable();
   run.note = ceres::TerminationTypeToString(summary.termination_type);
+  if (!run.ok) run.note += ": " + summary.message;
   run.iterations = static_cast<int>(summary.iterations.size()) - 1;  // iteration 0 is the start
   run.initial_cost = summary.initial_cost;
   run.final_cost = summary.final_cost;
@@ -195,7 +196,7 @@ Run SolvePlainCeres(io::BalProblem problem, const Settings& settings) {
 Run SolvePlainCeresNetwork(const adjust::Network& network, const Settings& settings) {
   const auto start = std::chrono::steady_clock::now();
   CeresNetworkProblem ceres_network(network);
-  Run run = SolveWithCeres(&ceres_network.problem(), ceres_network.VariablePoints(),
+  Run run = SolveWithCeres(&ceres_network.problem(), ceres_network.EliminatedPoints(),
                            ceres_network.ReducedBlocks(), settings);
   run.wall_seconds = SecondsSince(start);
   return run;
@@ -502,7 +503,7 @@ void BenchProject(const fs::path& path, const Settings& settings,
     if (!wanted(name)) continue;
     const Measured ceres = InChildProcess([&, type = type] {
       CeresNetworkProblem ceres_network(StartNetwork(project));
-      const Run run = SolveWithCeres(&ceres_network.problem(), ceres_network.VariablePoints(),
+      const Run run = SolveWithCeres(&ceres_network.problem(), ceres_network.EliminatedPoints(),
                                      ceres_network.ReducedBlocks(), ceres_settings, type);
       std::printf("  Ceres %s: solve %.2f s, %d iterations, final cost %.9e, %s\n",
                   ceres::LinearSolverTypeToString(type), run.solve_seconds, run.iterations,

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -60,6 +62,32 @@ struct NetworkReprojectionError {
   Eigen::Vector2d observed_;
   double sigma_;
   CollinearityModel::ParameterVector scales_;
+};
+
+// A weighted control coordinate: (point[axis] − value) / σ.
+struct ControlCoordinateError {
+  int axis;
+  double value;
+  double sigma;
+  template <typename T>
+  bool operator()(const T* point, T* residual) const {
+    residual[0] = (point[axis] - value) / sigma;
+    return true;
+  }
+};
+
+// A measured distance: (|a − b| − d) / σ.
+struct DistanceError {
+  double distance;
+  double sigma;
+  template <typename T>
+  bool operator()(const T* a, const T* b, T* residual) const {
+    const T dx = a[0] - b[0];
+    const T dy = a[1] - b[1];
+    const T dz = a[2] - b[2];
+    residual[0] = (ceres::sqrt(dx * dx + dy * dy + dz * dz) - distance) / sigma;
+    return true;
+  }
 };
 
 template <typename T>
@@ -120,16 +148,46 @@ CeresNetworkProblem::CeresNetworkProblem(const adjust::Network& network)
                           new ceres::SubsetManifold(CollinearityModel::kNumParameters, constant));
     }
   }
+  // The control as rtcal takes it (rtcal/adjust/network.h): σ 0 holds an axis at its control
+  // coordinate, a finite σ weights it, kFreeAxis leaves it free; and the distances. Without
+  // either (a free network) the first two images are held (12 ≥ 7 constraints).
   bool control_datum = false;
   for (const adjust::ControlPoint& control : network.control) {
     Eigen::Vector3d& point = points_[point_index.at(control.point_id)];
-    if (control.check_only || control.sigma_m.norm() != 0.0 ||
-        !problem.HasParameterBlock(point.data())) {
-      continue;
+    if (control.check_only || !problem.HasParameterBlock(point.data())) continue;
+    std::vector<int> held;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double sigma = control.sigma_m[axis];
+      if (sigma == 0.0) {
+        point[axis] = control.point_in_world[axis];
+        held.push_back(axis);
+      } else if (std::isfinite(sigma)) {
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<ControlCoordinateError, 1, 3>(
+                new ControlCoordinateError{axis, control.point_in_world[axis], sigma}),
+            nullptr, point.data());
+        ++residuals_;
+      } else {
+        continue;
+      }
+      control_datum = true;
     }
-    // Held at its control coordinates, as rtcal holds a fixed control point.
-    point = control.point_in_world;
-    problem.SetParameterBlockConstant(point.data());
+    if (held.size() == 3) {
+      problem.SetParameterBlockConstant(point.data());
+    } else if (!held.empty()) {
+      problem.SetManifold(point.data(), new ceres::SubsetManifold(3, held));
+    }
+  }
+  for (const adjust::DistanceObservation& distance : network.distances) {
+    double* a = points_[point_index.at(distance.point_a)].data();
+    double* b = points_[point_index.at(distance.point_b)].data();
+    if (!problem.HasParameterBlock(a) || !problem.HasParameterBlock(b)) continue;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DistanceError, 1, 3, 3>(
+                                 new DistanceError{distance.distance_m, distance.sigma_m}),
+                             nullptr, a, b);
+    linked_.insert(a);
+    linked_.insert(b);
+    ++residuals_;
     control_datum = true;
   }
   for (std::size_t i = 0; i < poses_.size(); ++i) {
@@ -151,8 +209,19 @@ std::vector<double*> CeresNetworkProblem::VariablePoints() {
   return variable;
 }
 
+std::vector<double*> CeresNetworkProblem::EliminatedPoints() {
+  std::vector<double*> eliminated;
+  for (double* point : VariablePoints()) {
+    if (!linked_.count(point)) eliminated.push_back(point);
+  }
+  return eliminated;
+}
+
 std::vector<double*> CeresNetworkProblem::ReducedBlocks() {
   std::vector<double*> reduced;
+  for (double* point : VariablePoints()) {
+    if (linked_.count(point)) reduced.push_back(point);
+  }
   for (auto& pose : poses_) {
     if (problem_->HasParameterBlock(pose.data())) reduced.push_back(pose.data());
   }

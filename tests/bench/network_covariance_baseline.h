@@ -6,6 +6,7 @@
 
 #include <array>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include <Eigen/Core>
@@ -26,11 +27,12 @@ struct CeresCovarianceTiming {
   std::vector<Eigen::Matrix3d> point_covariance;
 };
 
-// `network`'s image points as a plain Ceres problem: collinearity model by automatic
-// differentiation, each camera's free parameters free on a subset manifold, poses as angle-axis +
-// translation, points free. The datum: the fully fixed control points held constant at their
-// control coordinates when the network has any (weighted control, distances and theodolite observations are ignored),
-// otherwise the first two images held fixed (12 ≥ 7 constraints).
+// `network` as a plain Ceres problem: the image points through the collinearity model by
+// automatic differentiation, each camera's free parameters free on a subset manifold, poses as
+// angle-axis + translation, points free; the control as rtcal takes it (an axis of σ 0 held at
+// its control coordinate, a weighted one a residual, a free one free) and the distances as
+// residuals, so that both solve the same problem to the same cost. Without control or distances
+// the first two images are held (12 ≥ 7 constraints). Theodolite observations are left out.
 class CeresNetworkProblem {
  public:
   explicit CeresNetworkProblem(const adjust::Network& network);
@@ -43,7 +45,10 @@ class CeresNetworkProblem {
   std::vector<double*> VariablePoints();
   /// Parallel to network.points; null for points outside the problem.
   const std::vector<double*>& point_blocks() const { return point_blocks_; }
-  /// The reduced blocks: poses and interior parameters in the problem.
+  /// The points to eliminate: the variable ones that no distance links to another (Ceres' Schur
+  /// solvers eliminate an independent set, as rtcal keeps linked points in the reduced system).
+  std::vector<double*> EliminatedPoints();
+  /// The reduced blocks: the linked points, poses and interior parameters in the problem.
   std::vector<double*> ReducedBlocks();
 
  private:
@@ -52,6 +57,7 @@ class CeresNetworkProblem {
   std::vector<std::array<double, 6>> poses_;
   std::vector<Eigen::Vector3d> points_;
   std::vector<double*> point_blocks_;
+  std::set<const double*> linked_;  ///< Points a distance links.
   int residuals_ = 0;
 };
 
