@@ -6,6 +6,8 @@
 #include <map>
 #include <random>
 #include <set>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -44,29 +46,39 @@ targets::TargetField Field(const DishScene& scene) {
       "dish.yaml");
 }
 
-TEST(MeasureDetections, DishSurveyMatchedAndAdjustedWithoutAWrongCorrespondence) {
-  DishSceneOptions options;
-  options.cameras = 24;
-  options.few_coded_images = {5};
-  const DishScene scene = measure::testing::MakeDishScene(options);
-
+// A project of the scene's photographs (one digital camera, the field `Field` gives, each image a
+// photograph in pixels) and the detections each photograph gives (its coded targets, tag
+// outlines and dots).
+struct Survey {
   io::Project project;
-  project.name = "dish survey";
+  std::vector<PhotographDetections> detections;
+};
+
+io::ProjectCamera SceneCamera(const DishScene& scene) {
   io::ProjectCamera camera;
   camera.id = "cam";
   camera.calibration.kind = camera::CameraKind::kDigital;
   camera.calibration.model = scene.images[0].model;
   camera.calibration.sensor = scene.images[0].sensor;
-  project.cameras.push_back(camera);
-  project.targets = Field(scene);
-  std::vector<PhotographDetections> detections;
+  return camera;
+}
+
+io::ProjectImage Photograph(const std::string& id, const std::string& file) {
+  io::ProjectImage image;
+  image.id = id;
+  image.camera_id = "cam";
+  image.frame = io::MeasurementFrame::kPixels;
+  image.image_path = "photos/" + file;
+  return image;
+}
+
+Survey SceneSurvey(const DishScene& scene) {
+  Survey survey;
+  survey.project.name = "dish survey";
+  survey.project.cameras.push_back(SceneCamera(scene));
+  survey.project.targets = Field(scene);
   for (const auto& image : scene.images) {
-    io::ProjectImage p;
-    p.id = image.id;
-    p.camera_id = "cam";
-    p.frame = io::MeasurementFrame::kPixels;
-    p.image_path = "photos/" + image.id + ".tif";
-    project.images.push_back(p);
+    survey.project.images.push_back(Photograph(image.id, image.id + ".tif"));
     PhotographDetections d;
     d.image_id = image.id;
     for (const auto& c : image.coded)
@@ -75,8 +87,19 @@ TEST(MeasureDetections, DishSurveyMatchedAndAdjustedWithoutAWrongCorrespondence)
     d.targets.tags_detected = static_cast<int>(image.coded.size());
     d.targets.tag_quads_px = image.tag_quads_px;
     d.dots.dots = image.dots;
-    detections.push_back(std::move(d));
+    survey.detections.push_back(std::move(d));
   }
+  return survey;
+}
+
+TEST(MeasureDetections, DishSurveyMatchedAndAdjustedWithoutAWrongCorrespondence) {
+  DishSceneOptions options;
+  options.cameras = 24;
+  options.few_coded_images = {5};
+  const DishScene scene = measure::testing::MakeDishScene(options);
+  Survey survey = SceneSurvey(scene);
+  io::Project& project = survey.project;
+  std::vector<PhotographDetections>& detections = survey.detections;
   // An unreadable photograph (no detections), and one of noise: no tags, random blobs.
   for (const char* id : {"unreadable", "noise"}) {
     io::ProjectImage p = project.images.front();
@@ -164,33 +187,10 @@ TEST(MeasureDetections, DotsNamedLikeCodedPointsAreRefused) {
   DishSceneOptions options;
   options.cameras = 8;
   const DishScene scene = measure::testing::MakeDishScene(options);
-  io::Project project;
-  io::ProjectCamera camera;
-  camera.id = "cam";
-  camera.calibration.model = scene.images[0].model;
-  camera.calibration.sensor = scene.images[0].sensor;
-  project.cameras.push_back(camera);
-  project.targets = Field(scene);
-  project.targets->dots->point_name = "T{n}";  // the coded targets' centres are T<id>
-  std::vector<PhotographDetections> detections;
-  for (const auto& image : scene.images) {
-    io::ProjectImage p;
-    p.id = image.id;
-    p.camera_id = "cam";
-    p.frame = io::MeasurementFrame::kPixels;
-    p.image_path = "photos/" + image.id + ".tif";
-    project.images.push_back(p);
-    PhotographDetections d;
-    d.image_id = image.id;
-    for (const auto& c : image.coded)
-      d.targets.points.push_back(
-          {c.point_id, std::stoi(c.point_id.substr(1)), -1, c.pixel, c.sigma_px});
-    d.targets.tag_quads_px = image.tag_quads_px;
-    d.dots.dots = image.dots;
-    detections.push_back(std::move(d));
-  }
+  Survey survey = SceneSurvey(scene);
+  survey.project.targets->dots->point_name = "T{n}";  // the coded targets' centres are T<id>
   try {
-    MeasureDetections(project, detections);
+    MeasureDetections(survey.project, survey.detections);
     FAIL() << "dots named like the coded points were accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.location().field, "dots.point_name") << e.what();
@@ -202,24 +202,15 @@ TEST(MeasureDetections, DotsThatNothingOrientsAreLeftOutWithAWarning) {
   options.cameras = 4;
   const DishScene scene = measure::testing::MakeDishScene(options);
   io::Project project;
-  io::ProjectCamera camera;
-  camera.id = "cam";
-  camera.calibration.model = scene.images[0].model;
-  camera.calibration.sensor = scene.images[0].sensor;
-  project.cameras.push_back(camera);
+  project.cameras.push_back(SceneCamera(scene));
   // No known coordinates, one photograph: neither a resection nor a relative orientation.
   project.targets = targets::ParseTargetField(
       "rtcal_targets: 1\nname: dish\ntag_size: {value: 150, unit: mm}\n"
       "dots: {diameter: {value: 12, unit: mm}}\n",
       "dish.yaml");
-  io::ProjectImage image;
-  image.id = scene.images[0].id;
-  image.camera_id = "cam";
-  image.frame = io::MeasurementFrame::kPixels;
-  image.image_path = "photos/one.tif";
-  project.images.push_back(image);
+  project.images.push_back(Photograph(scene.images[0].id, "one.tif"));
   PhotographDetections d;
-  d.image_id = image.id;
+  d.image_id = scene.images[0].id;
   for (const auto& c : scene.images[0].coded)
     d.targets.points.push_back({c.point_id, 0, -1, c.pixel, c.sigma_px});
   d.dots.dots = scene.images[0].dots;

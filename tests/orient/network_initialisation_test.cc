@@ -49,6 +49,23 @@ Network MakeNetwork(int count, std::mt19937& rng) {
   return network;
 }
 
+// The similarity taking the start's points [first, n) onto the truth, each of which it must put
+// within the noise-free tolerance of a 15 m network.
+Similarity3d ExpectTruthUpToASimilarity(const NetworkInitialisation& start, const Network& network,
+                                        std::size_t first = 0) {
+  std::vector<Eigen::Vector3d> in_model;
+  std::vector<Eigen::Vector3d> truth;
+  for (std::size_t i = first; i < network.points.size(); ++i) {
+    in_model.push_back(start.points_in_world.at("p" + std::to_string(i)));
+    truth.push_back(network.points[i]);
+  }
+  const Similarity3d world_from_model = SimilarityClosedForm(in_model, truth);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_LT((world_from_model * in_model[i] - truth[i]).norm(), kNoiseFreeRelative * 15.0);
+  }
+  return world_from_model;
+}
+
 TEST(InitialiseNetwork, ControlledNetworkIsDeterminedAndTheRestListed) {
   std::mt19937 rng(51);
   Network network = MakeNetwork(30, rng);
@@ -158,16 +175,7 @@ TEST(InitialiseNetwork, ARingWhoseImagesAllSeeEveryPointStartsFromAWidePair) {
     EXPECT_GT(std::acos(a.normalized().dot(b.normalized())), 30.0 * kDegree) << first << " " << k;
   }
   // Up to a similarity, the start is the truth.
-  std::vector<Eigen::Vector3d> in_model;
-  std::vector<Eigen::Vector3d> truth;
-  for (std::size_t i = 0; i < network.points.size(); ++i) {
-    in_model.push_back(start.points_in_world.at("p" + std::to_string(i)));
-    truth.push_back(network.points[i]);
-  }
-  const Similarity3d world_from_model = SimilarityClosedForm(in_model, truth);
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    EXPECT_LT((world_from_model * in_model[i] - truth[i]).norm(), kNoiseFreeRelative * 15.0);
-  }
+  const Similarity3d world_from_model = ExpectTruthUpToASimilarity(start, network);
   for (int k = 0; k < 300; k += 37) {
     const Rigid3d pose =
         world_from_model.MapPose(start.cam_from_world.at("img" + std::to_string(k)));
@@ -192,16 +200,7 @@ TEST(InitialiseNetwork, ADenseNetworkStartsFromSamplesAndFallsBackToAllPoints) {
       << start.undetermined.front().id << ": " << start.undetermined.front().reason;
   EXPECT_EQ(start.cam_from_world.size(), network.images.size());
   ASSERT_EQ(start.points_in_world.size(), network.points.size());
-  std::vector<Eigen::Vector3d> in_model;
-  std::vector<Eigen::Vector3d> truth;
-  for (std::size_t i = 1; i < network.points.size(); ++i) {
-    in_model.push_back(start.points_in_world.at("p" + std::to_string(i)));
-    truth.push_back(network.points[i]);
-  }
-  const Similarity3d world_from_model = SimilarityClosedForm(in_model, truth);
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    EXPECT_LT((world_from_model * in_model[i] - truth[i]).norm(), kNoiseFreeRelative * 15.0);
-  }
+  const Similarity3d world_from_model = ExpectTruthUpToASimilarity(start, network, 1);
   // The points come from the start pair. The blunder moves image 0's centre by what one
   // observation in 2,500 can: millimetres at 15 m, a start value for the adjustment to refine.
   for (std::size_t k = 0; k < network.poses.size(); ++k) {
