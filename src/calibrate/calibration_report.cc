@@ -22,9 +22,7 @@ using report::Align;
 
 // A parameter in the camera file's units (mm): its scale from SI and the unit's name.
 std::pair<double, const char*> FileUnit(Model::Parameter p) {
-  static const char* const kNames[Model::kNumParameters] = {"mm",   "mm",   "mm",   "mm⁻²", "mm⁻⁴",
-                                                            "mm⁻⁶", "mm⁻¹", "mm⁻¹", "1",    "1"};
-  return {std::pow(1e-3, -Model::PowerOfLength(p)), kNames[p]};
+  return {Model::MillimetreScale(p), Model::MillimetreUnit(p)};
 }
 
 // The camera as OpenCV's intrinsics (the OpenCV file's numbers).

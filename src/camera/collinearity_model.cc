@@ -31,6 +31,16 @@ const char* CollinearityModel::ParameterName(Parameter parameter) noexcept {
   return parameter >= 0 && parameter < kNumParameters ? kNames[parameter] : "?";
 }
 
+const char* CollinearityModel::MillimetreUnit(Parameter parameter) noexcept {
+  constexpr const char* kUnits[kNumParameters] = {"mm",   "mm",   "mm",   "mm⁻²", "mm⁻⁴",
+                                                  "mm⁻⁶", "mm⁻¹", "mm⁻¹", "1",    "1"};
+  return parameter >= 0 && parameter < kNumParameters ? kUnits[parameter] : "?";
+}
+
+double CollinearityModel::MillimetreScale(Parameter parameter) noexcept {
+  return std::pow(1e3, PowerOfLength(parameter));
+}
+
 const char* UndistortStatusName(UndistortStatus status) noexcept {
   // Indexed by UndistortStatus.
   static constexpr const char* kNames[] = {"converged", "not-converged", "outside-valid-region",

@@ -287,14 +287,12 @@ Section Cameras(const Context& c) {
     const Eigen::VectorXd sigma = camera.has_covariance
                                       ? Eigen::VectorXd(camera.StandardErrors() * c.sigma_scale)
                                       : Eigen::VectorXd();
-    for (int k = 0; k < camera::CollinearityModel::kNumParameters; ++k) {
+    for (int k = 0; k < CollinearityModel::kNumParameters; ++k) {
       // Every term in millimetres, as camera files and calibration certificates give them: c, x0,
       // y0 in mm, K1…K3 in mm⁻², mm⁻⁴, mm⁻⁶, P1, P2 in mm⁻¹ (the model holds them in metres).
-      const bool length = k <= camera::CollinearityModel::kY0;
-      const double scale =
-          std::pow(kMillimetre, -camera::CollinearityModel::PowerOfLength(
-                                    static_cast<camera::CollinearityModel::Parameter>(k)));
-      const char* units[] = {"mm", "mm", "mm", "mm⁻²", "mm⁻⁴", "mm⁻⁶", "mm⁻¹", "mm⁻¹", "1", "1"};
+      const bool length = k <= CollinearityModel::kY0;
+      const auto parameter = static_cast<CollinearityModel::Parameter>(k);
+      const double scale = CollinearityModel::MillimetreScale(parameter);
       const double value = camera.model.parameters()[static_cast<size_t>(k)];
       std::string adjusted = length ? Fixed(value * scale, 4) : Sig(value * scale, 6);
       const int f = FreeIndex(camera, k);
@@ -307,9 +305,9 @@ Section Cameras(const Context& c) {
         const double v = calibration->model.parameters()[static_cast<size_t>(k)];
         file = length ? Fixed(v * scale, 4) : Sig(v * scale, 6);
       }
-      t.rows.push_back(
-          {CollinearityModel::ParameterName(static_cast<CollinearityModel::Parameter>(k)), units[k],
-           file, adjusted, f >= 0 ? "yes" : "no"});
+      t.rows.push_back({CollinearityModel::ParameterName(parameter),
+                        CollinearityModel::MillimetreUnit(parameter), file, adjusted,
+                        f >= 0 ? "yes" : "no"});
     }
     section.Add(t);
     if (const AdjustedCameraFile* file = c.CameraFile(camera.id)) {

@@ -323,6 +323,26 @@ TEST(CameraCalibrationWriter, TheDefaultIsMillimetresAndMicrometres) {
   EXPECT_EQ(text.rfind("# ", 0), 0u) << "starts with the comment naming the writer";
 }
 
+// The millimetre terms reports print are the camera file's own numbers: the bundled full-frame
+// camera's file (in mm) read into SI and taken back by MillimetreScale.
+TEST(CollinearityModelUnits, MillimetreTermsAreTheCameraFilesNumbers) {
+  using Model = CollinearityModel;
+  const Model::ParameterVector p =
+      LoadCameraCalibration(CameraFile("fullframe-24mm.yaml")).model.parameters();
+  const std::pair<Model::Parameter, double> in_file[] = {
+      {Model::kC, 24.35},    {Model::kX0, 0.082},   {Model::kY0, -0.051},
+      {Model::kK1, -4.0e-5}, {Model::kK2, 6.0e-8},  {Model::kK3, -6.0e-11},
+      {Model::kP1, 2.1e-6},  {Model::kP2, -1.4e-6}, {Model::kB1, -2.0e-5}};
+  for (const auto& [parameter, value] : in_file) {
+    EXPECT_NEAR(p[parameter] * Model::MillimetreScale(parameter), value, 1e-14 * std::abs(value))
+        << Model::ParameterName(parameter);
+  }
+  EXPECT_STREQ(Model::MillimetreUnit(Model::kC), "mm");
+  EXPECT_STREQ(Model::MillimetreUnit(Model::kK3), "mm⁻⁶");
+  EXPECT_STREQ(Model::MillimetreUnit(Model::kP2), "mm⁻¹");
+  EXPECT_STREQ(Model::MillimetreUnit(Model::kB2), "1");
+}
+
 // A log-uniform magnitude in [10^low, 10^high] with a random sign; now and then an exact zero,
 // a negative zero, or a value from the other end of the range.
 double RandomValue(std::mt19937_64& random, double low, double high, bool signed_value = true) {

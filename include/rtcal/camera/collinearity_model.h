@@ -115,6 +115,11 @@ class RTCAL_EXPORT CollinearityModel {
     constexpr int kPowers[kNumParameters] = {1, 1, 1, -2, -4, -6, -1, -1, 0, 0};
     return kPowers[parameter];
   }
+  /// The parameter in the millimetre units camera files and calibration certificates give it:
+  /// its unit ("mm", "mm⁻²", "mm⁻⁴", "mm⁻⁶", "mm⁻¹", "1"), and the factor taking the model's SI
+  /// value into it (10^(3 · PowerOfLength)).
+  static const char* MillimetreUnit(Parameter parameter) noexcept;
+  static double MillimetreScale(Parameter parameter) noexcept;
 
   /// The normalised ideal camera: c = 1 m, no distortion. Mostly a placeholder to assign to.
   CollinearityModel();
