@@ -61,42 +61,40 @@ struct Tracks {
 /// 0.2 s per image.
 constexpr std::size_t kResectionSample = 300;
 
+/// The stride that takes at most `sample` of `count` items: ⌈count / sample⌉, at least 1.
+std::size_t SampleStride(std::size_t count, std::size_t sample) {
+  return std::max<std::size_t>(1, (count + sample - 1) / sample);
+}
+
 // Resects `image` on the measurements `known` (indices into its measurements, each naming a point
-// `world(id)` places); false (reason set) when it cannot. First on every ⌈n / kResectionSample⌉-th
-// of them (the measurement order runs through the frame as the points were found), and when that
+// of `points`); false (reason set) when it cannot. First on every ⌈n / kResectionSample⌉-th of
+// them (the measurement order runs through the frame as the points were found), and when that
 // fails (a blunder weighs more among fewer points) on all of them.
-template <typename World>
-bool TryResect(const NetworkImage& image, const std::vector<std::size_t>& known, const World& world,
-               Rigid3d* cam_from_world, std::string* reason) {
+bool TryResect(const NetworkImage& image, const std::vector<std::size_t>& known,
+               const std::map<std::string, Eigen::Vector3d>& points, Rigid3d* cam_from_world,
+               std::string* reason) {
   if (known.size() < kResectionMinimum) {
     *reason = fmt::format("sees {} known points, needs {}", known.size(), kResectionMinimum);
     return false;
   }
-  const auto resect = [&](std::size_t stride) {
-    std::vector<ResectionPoint> points;
+  const std::size_t sampled = SampleStride(known.size(), kResectionSample);
+  for (const std::size_t stride : {sampled, std::size_t{1}}) {
+    std::vector<ResectionPoint> chosen;
     for (std::size_t k = 0; k < known.size(); k += stride) {
       const ImageMeasurement& m = image.measurements[known[k]];
-      points.push_back({m.point_id, world(m.point_id), m.image});
+      chosen.push_back({m.point_id, points.at(m.point_id), m.image});
     }
-    ResectionOptions options;
-    options.max_sigma0 = kNetworkStartMaxSigma0;
-    *cam_from_world = Resect(image.camera, points, options).cam_from_world;
-  };
-  const std::size_t stride = (known.size() + kResectionSample - 1) / kResectionSample;
-  try {
-    resect(stride);
-    return true;
-  } catch (const Error& e) {
-    *reason = e.what();
+    try {
+      ResectionOptions options;
+      options.max_sigma0 = kNetworkStartMaxSigma0;
+      *cam_from_world = Resect(image.camera, chosen, options).cam_from_world;
+      return true;
+    } catch (const Error& e) {
+      *reason = e.what();
+    }
+    if (stride == 1) break;  // the sample was all of them
   }
-  if (stride == 1) return false;
-  try {
-    resect(1);
-    return true;
-  } catch (const Error& e) {
-    *reason = e.what();
-    return false;
-  }
+  return false;
 }
 
 // ---- The start pair -------------------------------------------------------------------------
@@ -129,11 +127,6 @@ constexpr double kStartAngleEnough = 5.0 * kDegree;
 /// intersects every point, and a relative orientation on 40,000 points (with its covariance)
 /// took seconds.
 constexpr std::size_t kPairSample = 1000;
-
-/// The stride that takes at most `sample` of `count` items: ⌈count / sample⌉, at least 1.
-std::size_t SampleStride(std::size_t count, std::size_t sample) {
-  return std::max<std::size_t>(1, (count + sample - 1) / sample);
-}
 
 struct PairCandidate {
   std::size_t left = 0;   ///< Lower image index (the model frame's camera).
@@ -457,9 +450,9 @@ class Growth {
       for (std::size_t m = 0; m < images_[image].measurements.size(); ++m) {
         if (known_[tracks_.point_of[image][m]]) known.push_back(m);
       }
-      const auto world = [this](const std::string& id) { return result_.points_in_world.at(id); };
       Rigid3d pose;
-      if (TryResect(images_[image], known, world, &pose, &image_reasons_[image])) {
+      if (TryResect(images_[image], known, result_.points_in_world, &pose,
+                    &image_reasons_[image])) {
         result_.cam_from_world[images_[image].id] = pose;
         Orient(image);
         if (reporter.Report({kStage, static_cast<std::int64_t>(result_.cam_from_world.size()),
@@ -505,9 +498,6 @@ NetworkInitialisation InitialiseNetwork(const std::vector<NetworkImage>& images,
   const Tracks tracks(images);
 
   // 1. Images resected on control.
-  const auto control_point = [&result](const std::string& id) {
-    return result.points_in_world.at(id);
-  };
   for (const NetworkImage& image : images) {
     std::vector<std::size_t> known;
     for (std::size_t m = 0; m < image.measurements.size(); ++m) {
@@ -515,7 +505,7 @@ NetworkInitialisation InitialiseNetwork(const std::vector<NetworkImage>& images,
     }
     Rigid3d pose;
     std::string reason;
-    if (TryResect(image, known, control_point, &pose, &reason)) {
+    if (TryResect(image, known, result.points_in_world, &pose, &reason)) {
       result.cam_from_world[image.id] = pose;
     }
   }
