@@ -95,7 +95,7 @@ bool MatchDots(const std::vector<KeptPhotograph>& photographs, const DetectionCa
   }
   if (m.cancelled) return false;
   for (const auto& w : m.warnings) Warn(measured.warnings, reporter, w);
-  // A dot named as a coded point or control point is would silently become that point.
+  // A dot given the name of a coded or control point would silently become that point.
   std::set<std::string> taken = known_ids;
   for (const measure::MeasureImage& in : inputs)
     for (const measure::CodedPoint& c : in.coded) taken.insert(c.point_id);
