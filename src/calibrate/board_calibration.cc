@@ -17,6 +17,7 @@
 #include "rtcal/adjust/bundle_adjustment.h"
 #include "rtcal/camera/opencv_intrinsics.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/statistics.h"
 #include "rtcal/targets/grey_image.h"
 
 #include "rig_adjustment.h"
@@ -141,11 +142,9 @@ double RobustSigma0(const adjust::AdjustmentResult& adjustment) {
   std::vector<double> w;
   for (const adjust::Residual& r : adjustment.residuals) {
     if (r.kind == adjust::ObservationKind::kImagePoint && r.redundancy > 1e-6)
-      w.push_back(std::abs(r.standardised));
+      w.push_back(r.standardised);
   }
-  if (w.empty()) return adjustment.statistics.sigma0;
-  std::nth_element(w.begin(), w.begin() + w.size() / 2, w.end());
-  const double robust = 1.4826 * w[w.size() / 2];
+  const double robust = RobustSigma(std::move(w));
   return robust > 0 ? robust : adjustment.statistics.sigma0;
 }
 

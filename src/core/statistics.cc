@@ -125,6 +125,11 @@ double Median(std::vector<double> values) {
   return 0.5 * (*middle + *std::max_element(values.begin(), middle));
 }
 
+double RobustSigma(std::vector<double> deviations) {
+  for (double& d : deviations) d = std::abs(d);
+  return 1.4826 * Median(std::move(deviations));
+}
+
 double SidakLevel(double family_alpha, int tests) {
   CheckProbability(family_alpha);
   if (tests < 1) throw InvalidArgumentError("number of tests", "at least 1", std::to_string(tests));

@@ -14,12 +14,12 @@
 namespace rtcal::surface::internal {
 namespace {
 
-// 1.4826 · median |e| of the active residuals: σ of normal errors, robust to outliers.
-double RobustSigma(const std::vector<double>& residuals, const std::vector<bool>& active) {
-  std::vector<double> magnitudes;
+// σ of the active residuals, robust to outliers (rtcal::RobustSigma).
+double ActiveRobustSigma(const std::vector<double>& residuals, const std::vector<bool>& active) {
+  std::vector<double> kept;
   for (size_t i = 0; i < residuals.size(); ++i)
-    if (active[i]) magnitudes.push_back(std::abs(residuals[i]));
-  return 1.4826 * Median(std::move(magnitudes));
+    if (active[i]) kept.push_back(residuals[i]);
+  return RobustSigma(std::move(kept));
 }
 
 // Pope's externally studentised residuals t_i = e_i / (s_(i) √r_i) for the active observations,
@@ -95,13 +95,13 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, Snoopin
     std::vector<double> residuals;
     Residuals(problem, &residuals);
     for (int pass = 0; pass < 3; ++pass) {
-      const double sigma = RobustSigma(residuals, out.active);
+      const double sigma = ActiveRobustSigma(residuals, out.active);
       if (!(sigma > 0)) break;
       out.iterations += Solve(problem, out.active, 2.385 * sigma);  // Cauchy's 95 % efficiency
       Residuals(problem, &residuals);
     }
     const double z = NormalCriticalValue(out.test_alpha);
-    const double sigma = RobustSigma(residuals, out.active);
+    const double sigma = ActiveRobustSigma(residuals, out.active);
     std::vector<std::pair<double, int>> suspects;
     for (int i = 0; i < n; ++i) {
       if (std::abs(residuals[i]) > z * sigma) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -104,6 +106,21 @@ TEST(ChiSquare, ApproximationAboveTheExactRangeAgreesWithTheDistributionFunction
       EXPECT_NEAR(ChiSquareCdf(q, dof), p, 3e-4 * std::sqrt(dof)) << dof << " " << p;
     }
   }
+}
+
+// The median of the magnitudes times 1/Φ⁻¹(¾); on normal deviations of σ 2 with a tenth of them
+// blunders of 100σ it stays near σ: the blunders take the median to the magnitudes' 5/9 quantile,
+// 1.13 σ, where the plain RMS would be 32 σ.
+TEST(Statistics, RobustSigmaIsTheNormalScaleOfTheMedianDeviation) {
+  EXPECT_DOUBLE_EQ(RobustSigma({-3.0, 1.0, 2.0, -4.0, 10.0}), 1.4826 * 3.0);
+  EXPECT_DOUBLE_EQ(RobustSigma({-1.0, 2.0}), 1.4826 * 1.5);
+  EXPECT_EQ(RobustSigma({}), 0.0);
+  EXPECT_NEAR(1.4826, 1.0 / NormalQuantile(0.75), 1e-4);
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0.0, 2.0);
+  std::vector<double> deviations;
+  for (int i = 0; i < 20000; ++i) deviations.push_back(i % 10 == 0 ? 200.0 : noise(random));
+  EXPECT_NEAR(RobustSigma(deviations), 2.0 * 1.135, 0.05);
 }
 
 TEST(Statistics, RejectsImpossibleArguments) {

@@ -30,6 +30,10 @@ RTCAL_EXPORT double SidakLevel(double family_alpha, int tests);
 /// The median (the mean of the two middle values for an even count); 0 for none.
 RTCAL_EXPORT double Median(std::vector<double> values);
 
+/// 1.4826 × the median of |deviations| (1.4826 = 1 / Φ⁻¹(¾)): the σ of zero-mean normal
+/// deviations, unmoved by up to half of them being blunders. 0 for none.
+RTCAL_EXPORT double RobustSigma(std::vector<double> deviations);
+
 /// Standard normal distribution function Φ(x).
 RTCAL_EXPORT double NormalCdf(double x);
 
