@@ -62,6 +62,6 @@ for problem in "$@"; do
     printf '%s, %d thread(s): example %.2f s (solve %.2f s, %d iterations, cost %.7e); rtcal %.2f s (solve %.2f s, %d iterations, cost %.7e); rtcal / example %.2f\n' \
       "$name" "$threads" "$example_wall" "$example_solve" "$example_steps" "$example_cost" \
       "$rtcal_wall" "$rtcal_solve" "$rtcal_steps" "$rtcal_cost" \
-      "$(echo "$rtcal_wall / $example_wall" | bc -l)"
+      "$(awk -v a="$rtcal_wall" -v b="$example_wall" 'BEGIN {print a / b}')"
   done
 done
