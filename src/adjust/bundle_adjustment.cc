@@ -863,7 +863,8 @@ AdjustmentResult Adjustment::Run() {
     normal.ReleaseScratch();  // no steps are taken with it
     RequireDeterminedPoints(model_, normal);
     const BlockCovariance covariance(
-        normal, internal::ReducedInverse(normal.schur(), rank_.held_coordinates));
+        normal,
+        internal::ReducedInverse(normal.schur(), rank_.held_coordinates, normal.num_threads()));
     ComputeResiduals(normal, covariance, &result);
     bool again = false;
     if (options_.estimate_variance_components &&

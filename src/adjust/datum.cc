@@ -13,6 +13,8 @@
 #include "rtcal/core/error.h"
 #include "rtcal/core/geometry.h"
 
+#include "adjust/dense_cholesky.h"
+
 namespace rtcal::adjust::internal {
 namespace {
 
@@ -102,7 +104,12 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
                : schur(i, i) > 0.0  ? 1.0 / std::sqrt(schur(i, i))
                                     : 1.0;
   }
-  const Eigen::MatrixXd scaled = scale.asDiagonal() * schur * scale.asDiagonal();
+  // Formed again for the full eigendecomposition below: the fast path changes it in place (each
+  // n_c × n_c copy is memory touched for the first time, which costs more than the arithmetic).
+  const auto scaled_schur = [&] {
+    return Eigen::MatrixXd(scale.asDiagonal() * schur * scale.asDiagonal());
+  };
+  Eigen::MatrixXd scaled = scaled_schur();
 
   // Similarity generators on the reduced coordinates, scaled like the matrix (x̃ = x / scale).
   Eigen::MatrixXd generators = Eigen::MatrixXd::Zero(n, kSimilarityDimension);
@@ -132,14 +139,14 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
       while (d < rank && small.eigenvalues()(d) <= limit) ++d;
       candidate = q * small.eigenvectors().leftCols(d);
     }
-    const Eigen::MatrixXd completed = scaled + candidate * candidate.transpose();
-    const Eigen::LLT<Eigen::MatrixXd> llt(completed);
-    const bool regular_elsewhere =
-        llt.info() == Eigen::Success && llt.matrixLLT().diagonal().cwiseAbs2().minCoeff() > limit;
+    // S̃ + N₀N₀ᵀ (upper triangle) and its factor, in place of S̃.
+    if (candidate.cols() > 0) scaled.selfadjointView<Eigen::Upper>().rankUpdate(candidate);
+    const bool regular_elsewhere = FactorUpper(scaled, normal.num_threads()) &&
+                                   scaled.diagonal().cwiseAbs2().minCoeff() > limit;
     if (regular_elsewhere) null_scaled = candidate;
   }
   if (null_scaled.rows() == 0) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled_schur());
     const Eigen::VectorXd& values = eigen.eigenvalues();  // ascending
     int d = 0;
     while (d < n && values(d) <= limit) ++d;
@@ -210,23 +217,27 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
   return analysis;
 }
 
-Eigen::MatrixXd ReducedInverse(const Eigen::MatrixXd& schur, const std::vector<int>& held) {
+Eigen::MatrixXd ReducedInverse(const Eigen::MatrixXd& schur, const std::vector<int>& held,
+                               int threads) {
   const int n = static_cast<int>(schur.rows());
   std::vector<int> kept;
   for (int i = 0; i < n; ++i) {
     if (!std::binary_search(held.begin(), held.end(), i)) kept.push_back(i);
   }
   const int m = static_cast<int>(kept.size());
-  const Eigen::MatrixXd sub = schur(kept, kept);
-  // Scaled Cholesky: the unscaled matrix mixes units over many orders of magnitude.
+  // Scaled Cholesky: the unscaled matrix mixes units over many orders of magnitude. The matrix
+  // is scaled and factored in place, and freed before the result is formed: each n_c × n_c
+  // matrix is 72 MB at 500 images.
+  Eigen::MatrixXd factor = schur(kept, kept);
   Eigen::VectorXd scale(m);
-  for (int i = 0; i < m; ++i) scale(i) = sub(i, i) > 0.0 ? 1.0 / std::sqrt(sub(i, i)) : 1.0;
-  const Eigen::MatrixXd scaled = scale.asDiagonal() * sub * scale.asDiagonal();
-  const Eigen::LLT<Eigen::MatrixXd> llt(scaled);
-  if (llt.info() != Eigen::Success) {
+  for (int i = 0; i < m; ++i) scale(i) = factor(i, i) > 0.0 ? 1.0 / std::sqrt(factor(i, i)) : 1.0;
+  factor = scale.asDiagonal() * factor * scale.asDiagonal();
+  if (!FactorUpper(factor, threads)) {
     throw SolveError("the reduced normal matrix is not positive definite after the datum");
   }
-  const Eigen::MatrixXd inverse_scaled = llt.solve(Eigen::MatrixXd::Identity(m, m));
+  Eigen::MatrixXd inverse_scaled = Eigen::MatrixXd::Identity(m, m);
+  SolveWithUpperFactor(factor, inverse_scaled, threads);
+  factor = Eigen::MatrixXd();
   Eigen::MatrixXd inverse = Eigen::MatrixXd::Zero(n, n);
   inverse(kept, kept) = scale.asDiagonal() * inverse_scaled * scale.asDiagonal();
   return inverse;
@@ -298,22 +309,25 @@ void ApplyInnerConstraints(AdjustmentModel* model, const std::vector<int>& datum
                            const std::vector<Eigen::Vector3d>& start,
                            const Eigen::Vector3d& centroid,
                            const Eigen::MatrixXd& similarity_coefficients) {
-  const int d = static_cast<int>(similarity_coefficients.cols());
   for (int iteration = 0; iteration < 10; ++iteration) {
     // a = (EᵀG)⁻¹ Eᵀ (x − x0): the datum points' departure from their start along the null
     // directions; remove it by the similarity −C a.
-    Eigen::MatrixXd etg = Eigen::MatrixXd::Zero(d, d);
-    Eigen::VectorXd etx = Eigen::VectorXd::Zero(d);
+    // Summed over the full generators G (fixed 3 × 7: a dynamic-size product per point cost
+    // more than the rest of a BAL problem's set-up), then E = G C: EᵀG = Cᵀ(ΣGᵀG)C.
+    Eigen::Matrix<double, kSimilarityDimension, kSimilarityDimension> gtg =
+        Eigen::Matrix<double, kSimilarityDimension, kSimilarityDimension>::Zero();
+    Eigen::Matrix<double, kSimilarityDimension, 1> gtx =
+        Eigen::Matrix<double, kSimilarityDimension, 1>::Zero();
     double size = 0.0;
     for (std::size_t k = 0; k < datum_points.size(); ++k) {
       const Eigen::Vector3d x = model->Point(datum_points[k]);
-      // Fixed maximum size (d ≤ 7): no allocation per point.
-      const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kSimilarityDimension> g =
-          PointGenerators(x, centroid) * similarity_coefficients;
-      etg.noalias() += g.transpose() * g;
-      etx.noalias() += g.transpose() * (x - start[k]);
+      const Eigen::Matrix<double, 3, kSimilarityDimension> g = PointGenerators(x, centroid);
+      gtg.noalias() += g.transpose() * g;
+      gtx.noalias() += g.transpose() * (x - start[k]);
       size = std::max(size, (x - centroid).norm());
     }
+    const Eigen::MatrixXd etg = similarity_coefficients.transpose() * gtg * similarity_coefficients;
+    const Eigen::VectorXd etx = similarity_coefficients.transpose() * gtx;
     const Eigen::VectorXd a = etg.fullPivLu().solve(etx);
     const Eigen::VectorXd motion = similarity_coefficients * a;  // t, ω, s
     const Eigen::Vector3d omega = motion.segment<3>(3);

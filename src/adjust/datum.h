@@ -55,8 +55,10 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
                          const Eigen::Vector3d& centroid, double tolerance);
 
 /// Q_cc: the inverse of the reduced matrix with the `held` coordinates removed (their rows and
-/// columns zero). Throws RankDefectError-free SolveError if the rest is not positive definite.
-Eigen::MatrixXd ReducedInverse(const Eigen::MatrixXd& schur, const std::vector<int>& held);
+/// columns zero), computed on `threads` threads. Throws SolveError if the rest is not positive
+/// definite.
+Eigen::MatrixXd ReducedInverse(const Eigen::MatrixXd& schur, const std::vector<int>& held,
+                               int threads);
 
 /// The S-transformation of a minimal-constraint covariance to the inner-constraint datum over
 /// the blocks `datum_blocks`.

@@ -10,6 +10,8 @@
 #include "rtcal/core/huge_pages.h"
 #include "rtcal/core/parallel.h"
 
+#include "adjust/dense_cholesky.h"
+
 namespace rtcal::adjust::internal {
 namespace {
 
@@ -206,6 +208,12 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
     }
     point.w_end = static_cast<int>(w_blocks_.size());
   }
+  // A point's elimination costs about one small product per pair of its W blocks.
+  elimination_work_.assign(eliminated_.size() + 1, 0.0);
+  for (std::size_t i = 0; i < eliminated_.size(); ++i) {
+    const double e = eliminated_[i].w_end - eliminated_[i].w_begin;
+    elimination_work_[i + 1] = elimination_work_[i] + 0.5 * e * (e + 1.0) + e + 1.0;
+  }
   // Not value-initialised: the assembly zeroes each point's blocks where it first writes them,
   // so the pages are touched once, by the thread that fills them.
   w_values_.reset(new double[w_size]);
@@ -220,8 +228,15 @@ Eigen::MatrixXd& ReducedNormalEquations::SquareScratch(Eigen::MatrixXd* matrix) 
   return *matrix;
 }
 
+const Eigen::MatrixXd& ReducedNormalEquations::schur() const {
+  if (!schur_current_) {
+    throw InternalError(
+        "ReducedNormalEquations::schur() after a step: Evaluate(true) forms it again");
+  }
+  return schur_;
+}
+
 void ReducedNormalEquations::ReleaseScratch() {
-  damped_schur_ = Eigen::MatrixXd();
   schur_parts_.clear();
   partials_.clear();
   unreduced_ = Eigen::MatrixXd();
@@ -247,19 +262,12 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
   // The threads take contiguous runs of groups with about equal numbers of observations.
   const std::size_t groups = group_start_.size() - 1;
   const int threads = std::max(1, std::min(num_threads_, static_cast<int>(groups)));
-  const auto bounds = [&](int t) {
-    const int target = static_cast<int>(static_cast<std::size_t>(group_start_.back()) *
-                                        static_cast<std::size_t>(t) / threads);
-    return t == threads
-               ? groups
-               : static_cast<std::size_t>(
-                     std::lower_bound(group_start_.begin(), group_start_.end() - 1, target) -
-                     group_start_.begin());
-  };
   // The partials are kept between evaluations, and swapped rather than moved, so that a later
   // evaluation allocates (and page-faults) nothing.
   partials_.resize(static_cast<std::size_t>(threads));
-  ParallelRanges(threads, bounds, [&](int t, std::size_t begin, std::size_t end) {
+  // The first thread sums into U's own storage: one n_c × n_c matrix fewer to keep.
+  partials_[0].unreduced.swap(unreduced_);
+  ParallelForWeighted(threads, group_start_, [&](int t, std::size_t begin, std::size_t end) {
     AssembleGroups(begin, end, &partials_[static_cast<std::size_t>(t)]);
   });
   unreduced_.swap(partials_[0].unreduced);
@@ -276,17 +284,19 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
 
   // S = U − Σ W V⁻¹ Wᵀ, undamped, for the rank analysis and the covariance.
   SquareScratch(&schur_) = unreduced_;
+  schur_current_ = true;
   schur_parts_.resize(static_cast<std::size_t>(num_threads_));
   std::vector<char> used(static_cast<std::size_t>(num_threads_), 0);
-  ParallelFor(num_threads_, eliminated_.size(), [&](int t, std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) InvertPoint(&eliminated_[i]);
-    Eigen::MatrixXd& part = schur_parts_[static_cast<std::size_t>(t)];
-    if (t > 0) {
-      SquareScratch(&part).setZero();
-      used[static_cast<std::size_t>(t)] = 1;
-    }
-    EliminatePoints(begin, end, nullptr, t == 0 ? &schur_ : &part, nullptr, nullptr);
-  });
+  ParallelForWeighted(
+      num_threads_, elimination_work_, [&](int t, std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) InvertPoint(&eliminated_[i]);
+        Eigen::MatrixXd& part = schur_parts_[static_cast<std::size_t>(t)];
+        if (t > 0) {
+          SquareScratch(&part).setZero();
+          used[static_cast<std::size_t>(t)] = 1;
+        }
+        EliminatePoints(begin, end, nullptr, t == 0 ? &schur_ : &part, nullptr, nullptr);
+      });
   for (std::size_t t = 1; t < schur_parts_.size(); ++t) {
     if (used[t]) schur_ += schur_parts_[t];
   }
@@ -518,8 +528,10 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
 
 bool ReducedNormalEquations::SolveDamped(const TangentStep& damping, TangentStep* step) const {
   // The n_c × n_c matrices of a step are kept from one step to the next: allocated afresh, each
-  // would fault its pages in again (72 MB, 0.16 s on a VM, for 500 images).
-  Eigen::MatrixXd& s = SquareScratch(&damped_schur_);
+  // would fault its pages in again (72 MB, 0.16 s on a VM, for 500 images). The damped system
+  // takes the undamped S's storage, which the steps do not use.
+  schur_current_ = false;
+  Eigen::MatrixXd& s = SquareScratch(&schur_);
   s = unreduced_;
   s.diagonal() += damping.reduced;
   Eigen::VectorXd rhs = -reduced_gradient_;
@@ -527,25 +539,26 @@ bool ReducedNormalEquations::SolveDamped(const TangentStep& damping, TangentStep
   schur_parts_.resize(static_cast<std::size_t>(num_threads_));
   std::vector<Eigen::VectorXd> rhs_parts(static_cast<std::size_t>(num_threads_));
   std::vector<char> used(static_cast<std::size_t>(num_threads_), 0);
-  ParallelFor(num_threads_, eliminated_.size(), [&](int t, std::size_t begin, std::size_t end) {
-    const std::size_t k = static_cast<std::size_t>(t);
-    if (t > 0) {
-      SquareScratch(&schur_parts_[k]).setZero();
-      rhs_parts[k] = Eigen::VectorXd::Zero(reduced_size_);
-      used[k] = 1;
-    }
-    EliminatePoints(begin, end, &damping, t == 0 ? &s : &schur_parts_[k],
-                    t == 0 ? &rhs : &rhs_parts[k], &inverses);
-  });
+  ParallelForWeighted(num_threads_, elimination_work_,
+                      [&](int t, std::size_t begin, std::size_t end) {
+                        const std::size_t k = static_cast<std::size_t>(t);
+                        if (t > 0) {
+                          SquareScratch(&schur_parts_[k]).setZero();
+                          rhs_parts[k] = Eigen::VectorXd::Zero(reduced_size_);
+                          used[k] = 1;
+                        }
+                        EliminatePoints(begin, end, &damping, t == 0 ? &s : &schur_parts_[k],
+                                        t == 0 ? &rhs : &rhs_parts[k], &inverses);
+                      });
   for (std::size_t t = 1; t < schur_parts_.size(); ++t) {
     if (!used[t]) continue;
     s += schur_parts_[t];
     rhs += rhs_parts[t];
   }
   // In place: the factor overwrites the damped system, which the next step forms again.
-  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Upper> cholesky(s);
-  if (cholesky.info() != Eigen::Success) return false;
-  step->reduced = cholesky.solve(rhs);
+  if (!FactorUpper(s, num_threads_)) return false;
+  SolveWithUpperFactor(s, rhs, 1);
+  step->reduced = std::move(rhs);
   if (!step->reduced.allFinite()) return false;
   // δ_p = (V + D_p)⁻¹ (−g_p − Wᵀ δ_c).
   step->eliminated.resize(eliminated_.size());
@@ -572,16 +585,21 @@ bool EvaluateCost(ceres::Problem& problem, const std::vector<ceres::ResidualBloc
   ParallelFor(num_threads, ids.size(), [&](int t, std::size_t begin, std::size_t end) {
     std::vector<double*> parameters;
     Eigen::VectorXd residual;
-    const std::size_t k = static_cast<std::size_t>(t);
-    for (std::size_t i = begin; i < end && ok[k]; ++i) {
+    // Summed in locals and stored once: the threads' neighbouring elements of `costs` share a
+    // cache line, and a store per residual into it kept the line moving between the cores.
+    double sum = 0.0;
+    bool finite = true;
+    for (std::size_t i = begin; i < end && finite; ++i) {
       if (ids[i] == nullptr) continue;
       problem.GetParameterBlocksForResidualBlock(ids[i], &parameters);
       const ceres::CostFunction* function = problem.GetCostFunctionForResidualBlock(ids[i]);
       residual.resize(function->num_residuals());
-      ok[k] =
+      finite =
           function->Evaluate(parameters.data(), residual.data(), nullptr) && residual.allFinite();
-      costs[k] += 0.5 * residual.squaredNorm();
+      sum += 0.5 * residual.squaredNorm();
     }
+    costs[static_cast<std::size_t>(t)] = sum;
+    ok[static_cast<std::size_t>(t)] = finite ? 1 : 0;
   });
   *cost = 0.0;
   for (std::size_t t = 0; t < costs.size(); ++t) {

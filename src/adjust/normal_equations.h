@@ -98,7 +98,9 @@ class ReducedNormalEquations {
   int BlockSize(int b) const { return block_size_[static_cast<std::size_t>(b)]; }
   /// Index into `eliminated()` of block `b`, −1 when it is not an eliminated point.
   int EliminatedIndex(int b) const { return eliminated_index_[static_cast<std::size_t>(b)]; }
-  const Eigen::MatrixXd& schur() const { return schur_; }
+  /// The undamped S of the last `Evaluate(true)`; a step (`SolveDamped`) takes its storage, so
+  /// that asking for it after one throws `InternalError`.
+  const Eigen::MatrixXd& schur() const;
   /// The diagonal of U (the reduced blocks' own information, before the points are eliminated):
   /// the scale against which the rank analysis measures what the elimination leaves.
   const Eigen::VectorXd& unreduced_diagonal() const { return unreduced_diagonal_; }
@@ -131,8 +133,8 @@ class ReducedNormalEquations {
   /// S_d = U + diag(d_c) − Σ W (V + diag(d_p))⁻¹ Wᵀ, with `damping` d given in the layout of a
   /// step. False when S_d is not numerically positive definite.
   bool SolveDamped(const TangentStep& damping, TangentStep* step) const;
-  /// Frees what only the steps use once no more steps are to come (U, the damped system, the
-  /// threads' sums: a few n_c × n_c matrices), so that they do not add to the peak of what
+  /// Frees what only the steps use once no more steps are to come (U and the threads' sums: a
+  /// few n_c × n_c matrices), so that they do not add to the peak of what
   /// follows; S, V, W and the gradient stay. A step after it needs an `Evaluate` first.
   void ReleaseScratch();
 
@@ -199,17 +201,19 @@ class ReducedNormalEquations {
   std::vector<WEntry> w_blocks_;
   std::unique_ptr<double[]> w_values_;
   Eigen::MatrixXd unreduced_;  ///< U.
-  Eigen::MatrixXd schur_;
+  /// S, undamped, or the damped system of the last step (then not `schur_current_`).
+  mutable Eigen::MatrixXd schur_;
+  mutable bool schur_current_ = false;
   Eigen::VectorXd unreduced_diagonal_;
   Eigen::VectorXd reduced_gradient_;
   double cost_ = 0.0;
   std::vector<EliminatedPoint> eliminated_;
   /// Per eliminated point: the rows of the reduced system its W blocks span (Σ n_a).
   std::vector<int> point_rows_;
+  /// Running sums of the points' elimination costs, for splitting them over the threads.
+  std::vector<double> elimination_work_;
   std::vector<Partial> partials_;  ///< One per thread.
-  /// Scratch of the reductions, kept between calls (SquareScratch): the damped system of a step
-  /// and the threads' parts of S.
-  mutable Eigen::MatrixXd damped_schur_;
+  /// Scratch of the reductions, kept between calls (SquareScratch): the threads' parts of S.
   mutable std::vector<Eigen::MatrixXd> schur_parts_;
 };
 

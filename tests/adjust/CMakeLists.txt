@@ -12,3 +12,8 @@ rtcal_add_gtest(adjust covariance
 target_include_directories(test_adjust_covariance PRIVATE "${RTCAL_STAGE_DIR}/private/adjust")
 rtcal_add_gtest(adjust statistics SOURCES statistics_test.cc LIBS rtcal_test_network fmt::fmt)
 rtcal_add_gtest(adjust pipeline SOURCES pipeline_test.cc LIBS rtcal_test_network fmt::fmt)
+# dense_cholesky_test includes the private src/adjust/dense_cholesky.h and compiles its source:
+# the library does not export it.
+rtcal_add_gtest(adjust dense_cholesky
+  SOURCES dense_cholesky_test.cc "${PROJECT_SOURCE_DIR}/src/adjust/dense_cholesky.cc")
+target_include_directories(test_adjust_dense_cholesky PRIVATE "${RTCAL_STAGE_DIR}/private/adjust")
