@@ -81,16 +81,31 @@ std::string Bunzip2(const std::string& compressed, const std::string& name) {
   return text;
 }
 
+// A field of the file by its parts ("observations", 3, "x"), named in full only for an error:
+// formatting a name for each of a million values cost more than reading them.
+struct Field {
+  const char* group;
+  int index = -1;  // < 0: `group` is the whole name
+  const char* member = nullptr;
+
+  std::string Name() const {
+    if (index < 0) return group;
+    return member == nullptr ? fmt::format("{}[{}]", group, index)
+                             : fmt::format("{}[{}].{}", group, index, member);
+  }
+};
+
 // Splits the text into white-space separated tokens, keeping track of line and column.
 class Scanner {
  public:
   Scanner(std::string_view text, std::string name) : text_(text), name_(std::move(name)) {}
 
   // The next token; throws when the text ends first, saying what was expected.
-  std::string_view Next(const std::string& field) {
+  std::string_view Next(const Field& field) {
     SkipSpace();
     if (pos_ >= text_.size()) {
-      throw InputError(fmt::format("file ends early, expected {}", field), Here(field));
+      throw InputError(fmt::format("file ends early, expected {}", field.Name()),
+                       Here(field.Name()));
     }
     token_line_ = line_;
     token_column_ = static_cast<int>(pos_ - line_start_) + 1;
@@ -99,17 +114,18 @@ class Scanner {
     return text_.substr(begin, pos_ - begin);
   }
 
-  double NextDouble(const std::string& field) {
+  double NextDouble(const Field& field) {
     const std::string_view token = Next(field);
     const std::optional<double> value = ParseNumber(token);
     if (!value) {
-      throw InputError(fmt::format("'{}' is not a finite number", token), TokenLocation(field));
+      throw InputError(fmt::format("'{}' is not a finite number", token),
+                       TokenLocation(field.Name()));
     }
     return *value;
   }
 
   // An integer in [minimum, maximum].
-  int NextInt(const std::string& field, long long minimum, long long maximum) {
+  int NextInt(const Field& field, long long minimum, long long maximum) {
     std::string_view token = Next(field);
     long long value = 0;
     const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
@@ -117,11 +133,11 @@ class Scanner {
         (error == std::errc() && end == token.data() + token.size() &&
          (value < minimum || value > maximum))) {
       throw InputError(
-          fmt::format("{} must be in [{}, {}], got {}", field, minimum, maximum, token),
-          TokenLocation(field));
+          fmt::format("{} must be in [{}, {}], got {}", field.Name(), minimum, maximum, token),
+          TokenLocation(field.Name()));
     }
     if (error != std::errc() || end != token.data() + token.size()) {
-      throw InputError(fmt::format("'{}' is not an integer", token), TokenLocation(field));
+      throw InputError(fmt::format("'{}' is not an integer", token), TokenLocation(field.Name()));
     }
     return static_cast<int>(value);
   }
@@ -129,7 +145,7 @@ class Scanner {
   void ExpectEnd() {
     SkipSpace();
     if (pos_ < text_.size()) {
-      const std::string_view rest = Next("");
+      const std::string_view rest = Next({""});
       throw InputError(fmt::format("unexpected '{}' after the last point",
                                    rest.substr(0, std::min<std::size_t>(rest.size(), 32))),
                        TokenLocation(""));
@@ -176,9 +192,9 @@ std::size_t SafeReserve(long long count, std::size_t values_each, std::size_t te
 
 // Throws InvalidArgumentError unless `value`, the problem's `field`, is finite: the reader
 // refuses anything else, so the writer must not write it.
-void RequireFinite(double value, const std::string& field) {
+void RequireFinite(double value, const Field& field) {
   if (!std::isfinite(value)) {
-    throw InvalidArgumentError(fmt::format("BAL problem {}", field), "a finite number",
+    throw InvalidArgumentError(fmt::format("BAL problem {}", field.Name()), "a finite number",
                                fmt::format("{}", value));
   }
 }
@@ -192,39 +208,40 @@ void RequireReadable(const BalProblem& problem) {
                     problem.points.size(), problem.observations.size()));
   }
   CheckBalIndices(problem);
-  for (std::size_t i = 0; i < problem.observations.size(); ++i) {
-    for (int k = 0; k < 2; ++k) {
-      RequireFinite(problem.observations[i].xy_px[k],
-                    fmt::format("observations[{}].{}", i, kAxisNames[k]));
+  const auto each = [](const auto& items, int size, const char* group, const char* const* members,
+                       const auto& value) {
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      for (int k = 0; k < size; ++k) {
+        RequireFinite(value(items[i], k), {group, static_cast<int>(i), members[k]});
+      }
     }
-  }
-  for (std::size_t i = 0; i < problem.cameras.size(); ++i) {
-    for (int k = 0; k < 9; ++k) {
-      RequireFinite(problem.cameras[i][k], fmt::format("cameras[{}].{}", i, kCameraFieldNames[k]));
-    }
-  }
-  for (std::size_t i = 0; i < problem.points.size(); ++i) {
-    for (int k = 0; k < 3; ++k) {
-      RequireFinite(problem.points[i][k], fmt::format("points[{}].{}", i, kAxisNames[k]));
-    }
-  }
+  };
+  each(problem.observations, 2, "observations", kAxisNames,
+       [](const BalObservation& o, int k) { return o.xy_px[k]; });
+  each(problem.cameras, 9, "cameras", kCameraFieldNames,
+       [](const BalCamera& camera, int k) { return camera[static_cast<std::size_t>(k)]; });
+  each(problem.points, 3, "points", kAxisNames,
+       [](const Eigen::Vector3d& point, int k) { return point[k]; });
 }
 
-// The file's text, laid out as the published problems are.
+// The file's text, laid out as the published problems are; numbers as FormatNumber writes them
+// (fmt's shortest round trip), formatted into one buffer.
 std::string BalText(const BalProblem& problem) {
-  std::string text = fmt::format("{} {} {}\n", problem.cameras.size(), problem.points.size(),
-                                 problem.observations.size());
+  fmt::memory_buffer text;
+  const auto out = std::back_inserter(text);
+  fmt::format_to(out, "{} {} {}\n", problem.cameras.size(), problem.points.size(),
+                 problem.observations.size());
   for (const BalObservation& observation : problem.observations) {
-    text += fmt::format("{} {} {} {}\n", observation.camera_index, observation.point_index,
-                        FormatNumber(observation.xy_px.x()), FormatNumber(observation.xy_px.y()));
+    fmt::format_to(out, "{} {} {} {}\n", observation.camera_index, observation.point_index,
+                   observation.xy_px.x(), observation.xy_px.y());
   }
   for (const BalCamera& camera : problem.cameras) {
-    for (const double value : camera) (text += FormatNumber(value)) += '\n';
+    for (const double value : camera) fmt::format_to(out, "{}\n", value);
   }
   for (const Eigen::Vector3d& point : problem.points) {
-    for (int k = 0; k < 3; ++k) (text += FormatNumber(point[k])) += '\n';
+    for (int k = 0; k < 3; ++k) fmt::format_to(out, "{}\n", point[k]);
   }
-  return text;
+  return fmt::to_string(text);
 }
 
 // `text` as one bzip2 stream (block size 900 k, bzip2's default), fed to libbz2 in pieces so
@@ -291,35 +308,31 @@ BalProblem ReadBalProblem(const std::filesystem::path& path) {
   if (IsBzip2(text)) text = Bunzip2(text, name);
   Scanner scanner(text, name);
 
-  const int num_cameras = scanner.NextInt("camera count", 1, INT_MAX);
-  const int num_points = scanner.NextInt("point count", 1, INT_MAX);
-  const int num_observations = scanner.NextInt("observation count", 1, INT_MAX);
+  const int num_cameras = scanner.NextInt({"camera count"}, 1, INT_MAX);
+  const int num_points = scanner.NextInt({"point count"}, 1, INT_MAX);
+  const int num_observations = scanner.NextInt({"observation count"}, 1, INT_MAX);
 
   BalProblem problem;
   problem.observations.reserve(SafeReserve(num_observations, 4, text.size()));
   for (int i = 0; i < num_observations; ++i) {
     BalObservation observation;
-    const std::string field = fmt::format("observations[{}]", i);
-    observation.camera_index = scanner.NextInt(field + ".camera", 0, num_cameras - 1);
-    observation.point_index = scanner.NextInt(field + ".point", 0, num_points - 1);
-    observation.xy_px.x() = scanner.NextDouble(field + ".x");
-    observation.xy_px.y() = scanner.NextDouble(field + ".y");
+    observation.camera_index = scanner.NextInt({"observations", i, "camera"}, 0, num_cameras - 1);
+    observation.point_index = scanner.NextInt({"observations", i, "point"}, 0, num_points - 1);
+    observation.xy_px.x() = scanner.NextDouble({"observations", i, "x"});
+    observation.xy_px.y() = scanner.NextDouble({"observations", i, "y"});
     problem.observations.push_back(observation);
   }
   problem.cameras.reserve(SafeReserve(num_cameras, 9, text.size()));
   for (int i = 0; i < num_cameras; ++i) {
     BalCamera camera;
-    for (int k = 0; k < 9; ++k) {
-      camera[k] = scanner.NextDouble(fmt::format("cameras[{}].{}", i, kCameraFieldNames[k]));
-    }
+    for (int k = 0; k < 9; ++k)
+      camera[k] = scanner.NextDouble({"cameras", i, kCameraFieldNames[k]});
     problem.cameras.push_back(camera);
   }
   problem.points.reserve(SafeReserve(num_points, 3, text.size()));
   for (int i = 0; i < num_points; ++i) {
     Eigen::Vector3d point;
-    for (int k = 0; k < 3; ++k) {
-      point[k] = scanner.NextDouble(fmt::format("points[{}].{}", i, kAxisNames[k]));
-    }
+    for (int k = 0; k < 3; ++k) point[k] = scanner.NextDouble({"points", i, kAxisNames[k]});
     problem.points.push_back(point);
   }
   scanner.ExpectEnd();
@@ -344,15 +357,50 @@ Eigen::Vector2d BalProject(const BalCamera& camera, const Eigen::Vector3d& point
   return camera[kBalF] * (1.0 + r2 * (camera[kBalK1] + r2 * camera[kBalK2])) * p;
 }
 
-double BalCost(const BalProblem& problem) {
+namespace {
+
+// ½·Σ‖residual‖² over the observations `index(0 … count − 1)` in that order, each camera's
+// rotation formed once (BalProject's arithmetic, so the same bits).
+template <typename Index>
+double SumOfSquares(const BalProblem& problem, std::size_t count, const Index& index) {
   CheckBalIndices(problem);
+  std::vector<Eigen::Quaterniond> rotations;
+  rotations.reserve(problem.cameras.size());
+  for (const BalCamera& camera : problem.cameras) rotations.push_back(BalRotation(camera));
   double sum = 0.0;
-  for (const BalObservation& observation : problem.observations) {
-    const Eigen::Vector2d predicted = BalProject(problem.cameras[observation.camera_index],
-                                                 problem.points[observation.point_index]);
+  for (std::size_t i = 0; i < count; ++i) {
+    const BalObservation& observation = problem.observations[index(i)];
+    const BalCamera& camera = problem.cameras[static_cast<std::size_t>(observation.camera_index)];
+    const Eigen::Vector3d p_cam =
+        rotations[static_cast<std::size_t>(observation.camera_index)] *
+            problem.points[static_cast<std::size_t>(observation.point_index)] +
+        Eigen::Vector3d(camera[kBalTx], camera[kBalTy], camera[kBalTz]);
+    const Eigen::Vector2d p = -p_cam.head<2>() / p_cam.z();
+    const double r2 = p.squaredNorm();
+    const Eigen::Vector2d predicted =
+        camera[kBalF] * (1.0 + r2 * (camera[kBalK1] + r2 * camera[kBalK2])) * p;
     sum += (predicted - observation.xy_px).squaredNorm();
   }
   return 0.5 * sum;
+}
+
+}  // namespace
+
+double BalCost(const BalProblem& problem) {
+  return SumOfSquares(problem, problem.observations.size(), [](std::size_t i) { return i; });
+}
+
+double BalCost(const BalProblem& problem, const std::vector<int>& observations) {
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    if (observations[i] < 0 || observations[i] >= static_cast<int>(problem.observations.size())) {
+      throw InvalidArgumentError(
+          fmt::format("BAL observation list [{}]", i),
+          fmt::format("an index < {}, the problem's observations", problem.observations.size()),
+          fmt::format("{}", observations[i]));
+    }
+  }
+  return SumOfSquares(problem, observations.size(),
+                      [&](std::size_t i) { return static_cast<std::size_t>(observations[i]); });
 }
 
 }  // namespace rtcal::io

@@ -181,8 +181,8 @@ BalSolution SolveBalProblem(const BalProblem& problem, const BalSolveOptions& op
   solution.adjusted = FromAdjustment(problem, converted, result);
   solution.initial_cost = BalCost(problem);
   solution.final_cost = BalCost(solution.adjusted);
-  solution.initial_cost_kept = BalCost(KeptObservations(problem, converted));
-  solution.final_cost_kept = BalCost(KeptObservations(solution.adjusted, converted));
+  solution.initial_cost_kept = BalCost(problem, converted.observation_index);
+  solution.final_cost_kept = BalCost(solution.adjusted, converted.observation_index);
   solution.kept_observations = static_cast<int>(converted.observation_index.size());
   solution.dropped_behind_camera = converted.dropped_behind_camera;
   solution.dropped_points = converted.dropped_points;

@@ -4,6 +4,7 @@
 /// The check every reader makes before it opens a file a user named.
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -48,7 +49,14 @@ inline std::string ReadRegularFile(const std::filesystem::path& path, const char
     throw InputError(fmt::format("cannot open the {}: {}", what, std::strerror(errno)),
                      {path.string(), 0, 0, ""});
   }
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Read at the size the file has now, in one piece (growing a string through an iterator
+  // copies it a dozen times on the way), then whatever it gained since.
+  std::error_code size_error;
+  const std::uintmax_t size = std::filesystem::file_size(path, size_error);
+  std::string bytes(size_error ? 0 : static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  if (!in.bad() && !in.eof()) bytes.append(std::istreambuf_iterator<char>(in), {});
   if (in.bad()) {
     throw InputError(fmt::format("cannot read the {}: {}", what, std::strerror(errno)),
                      {path.string(), 0, 0, ""});

@@ -119,6 +119,10 @@ RTCAL_EXPORT Eigen::Vector2d BalProject(const BalCamera& camera,
 /// Throws `InvalidArgumentError` when an observation's index is out of range (a problem built by
 /// hand; `ReadBalProblem` never returns one).
 RTCAL_EXPORT double BalCost(const BalProblem& problem);
+/// BalCost over the listed observations (indices into `problem.observations`, summed in that
+/// order): the same as BalCost of a problem holding only those. Throws `InvalidArgumentError` for
+/// an index out of range.
+RTCAL_EXPORT double BalCost(const BalProblem& problem, const std::vector<int>& observations);
 
 /// R of `P = R·X + t`, from the camera's Rodrigues vector (world → BAL camera).
 RTCAL_EXPORT Eigen::Quaterniond BalRotation(const BalCamera& camera);
