@@ -61,6 +61,28 @@ TEST(KeptObservations, AreTheNetworksImagePointsInTheirOrder) {
   EXPECT_THROW(KeptObservations(problem, converted), InvalidArgumentError);
 }
 
+// The cost over a list of observations is the cost of a problem holding only those, to the bit
+// (the solution's kept costs are computed so), and names an index out of range.
+TEST(BalCost, OverAListIsTheCostOfTheKeptProblemToTheBit) {
+  const BalProblem problem = ReadBalProblem(kShrunkLadybug);
+  BalNetwork converted = ToNetwork(problem);
+  EXPECT_EQ(BalCost(problem, converted.observation_index),
+            BalCost(KeptObservations(problem, converted)));
+  std::vector<int> all(problem.observations.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  EXPECT_EQ(BalCost(problem, all), BalCost(problem));
+  converted.observation_index = {7, 3, 10000};
+  EXPECT_EQ(BalCost(problem, converted.observation_index),
+            BalCost(KeptObservations(problem, converted)));
+  EXPECT_EQ(BalCost(problem, {}), 0.0);
+  try {
+    BalCost(problem, {0, -1});
+    FAIL() << "no exception";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("[1]"), std::string::npos) << e.what();
+  }
+}
+
 // The benchmark's path as it was before SolveBalProblem, spelt out: the network adjusted with the
 // options the benchmark set field by field (tests/bench/adjust_bench.cc at its defaults), converted
 // back, BAL's cost over the observations it kept. SolveBalProblem must reach the same cost.
