@@ -163,7 +163,13 @@ class Minimiser {
         normal_(*normal),
         options_(options),
         observer_(observer),
-        state_(model, problem, *normal) {}
+        state_(model, problem, *normal) {
+    double residuals = 0.0;
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      if (ids[k] != nullptr) residuals += model.observations()[k].size;
+    }
+    cost_rounding_ = std::sqrt(residuals) * std::numeric_limits<double>::epsilon();
+  }
 
   LevenbergMarquardtSummary Run();
 
@@ -182,6 +188,10 @@ class Minimiser {
   /// One iteration after the start: solve, try the step, take or reject it; true when the
   /// minimisation ends here (`step_norm` receives the step's length).
   bool Iterate(double* step_norm);
+  /// Moves the blocks by `step` (`step_norm` receives its length); true, having stopped the
+  /// minimisation, when that length is below the parameter tolerance. The caller restores the
+  /// blocks unless the step is taken.
+  bool ParameterToleranceReached(const TangentStep& step, double* step_norm);
   /// The trust region after a rejected or invalid step.
   void Shrink();
 
@@ -201,6 +211,9 @@ class Minimiser {
   double radius_ = kInitialRadius;
   double decrease_factor_ = 2.0;
   int invalid_steps_ = 0;  // consecutive
+  /// The relative rounding of a cost summed over m squares, about √m ε: a predicted decrease
+  /// below cost_rounding_ × cost cannot be told from the rounding of the cost it is judged by.
+  double cost_rounding_ = 0.0;
 };
 
 void Minimiser::TakeEvaluation() {
@@ -244,6 +257,18 @@ bool Minimiser::Finished(int iteration) {
   return false;
 }
 
+bool Minimiser::ParameterToleranceReached(const TangentStep& step, double* step_norm) {
+  const double x_norm = state_.Norm();
+  *step_norm = state_.Move(step);
+  if (!(*step_norm <= options_.parameter_tolerance * (x_norm + options_.parameter_tolerance))) {
+    return false;
+  }
+  return Stop(Termination::kConvergence,
+              fmt::format("Parameter tolerance reached. Relative step_norm: {:e} <= {:e}.",
+                          *step_norm / (x_norm + options_.parameter_tolerance),
+                          options_.parameter_tolerance));
+}
+
 void Minimiser::Shrink() {
   radius_ /= decrease_factor_;
   decrease_factor_ *= 2.0;
@@ -258,6 +283,12 @@ bool Minimiser::Iterate(double* step_norm) {
   const double model_decrease =
       solved ? 0.5 * (-Dot(gradient_, step) + WeightedSquare(damping, step)) : 0.0;
   if (!(model_decrease > 0.0)) {
+    // A step below the parameter tolerance ends the minimisation whatever the sign of its
+    // predicted decrease: at the optimum that decrease is rounding noise (−gᵀδ with g ≈ 0), and
+    // Ceres' rule, which tests the step's length only for valid steps, shrank the region without
+    // moving for six iterations on the shrunk Ladybug problem. (The step is not taken.)
+    if (solved && ParameterToleranceReached(step, step_norm)) return true;
+    state_.Restore();
     // Ceres' invalid step: shrink the region and try again, a few times at most.
     successful_ = false;
     Shrink();
@@ -266,18 +297,11 @@ bool Minimiser::Iterate(double* step_norm) {
                 fmt::format("Number of consecutive invalid steps more than {}", invalid_steps_));
   }
   invalid_steps_ = 0;
-  const double x_norm = state_.Norm();
-  *step_norm = state_.Move(step);
+  if (ParameterToleranceReached(step, step_norm)) return true;
   double candidate_cost = std::numeric_limits<double>::max();
   if (!std::isfinite(*step_norm) ||
       !EvaluateCost(problem_, ids_, normal_.num_threads(), &candidate_cost)) {
     candidate_cost = std::numeric_limits<double>::max();
-  }
-  if (*step_norm <= options_.parameter_tolerance * (x_norm + options_.parameter_tolerance)) {
-    return Stop(Termination::kConvergence,
-                fmt::format("Parameter tolerance reached. Relative step_norm: {:e} <= {:e}.",
-                            *step_norm / (x_norm + options_.parameter_tolerance),
-                            options_.parameter_tolerance));
   }
   const double cost_change = cost_ - candidate_cost;
   if (std::abs(cost_change) <= options_.function_tolerance * cost_) {
@@ -295,6 +319,15 @@ bool Minimiser::Iterate(double* step_norm) {
     decrease_factor_ = 2.0;
   } else {
     state_.Restore();
+    // Rejected because the cost rose by its own rounding: the model predicts less decrease than
+    // the cost can resolve, so no later step can be judged either. Ceres goes on shrinking the
+    // region step after step without moving (six iterations on the shrunk Ladybug problem at
+    // function tolerance 1e-16); this is MINPACK's "no further reduction is possible".
+    if (model_decrease <= cost_rounding_ * cost_) {
+      return Stop(Termination::kConvergence,
+                  fmt::format("Cost rounding reached. Predicted decrease: {:e} <= {:e} (√m·ε·cost)",
+                              model_decrease, cost_rounding_ * cost_));
+    }
     Shrink();
   }
   return false;

@@ -137,6 +137,35 @@ TEST(BundleAdjustment, OwnMinimiserAndCeresReachTheSameSolution) {
   EXPECT_LT(largest_difference, 1e-9);
 }
 
+// With every tolerance at 1e-16 nothing ends the minimisation but the cost's own rounding: the
+// model's predicted decrease falls below what a sum of m squares resolves (√m ε · cost), and a
+// step is then rejected only because the cost rose by rounding. rtcal stops there, converged at
+// the minimum the default tolerances reach; Ceres' rules would shrink the region step after
+// step without moving until the iteration limit.
+TEST(BundleAdjustment, StopsWhereTheCostsRoundingHidesAnyDecrease) {
+  NetworkSpec spec;
+  spec.self_calibration = true;
+  spec.control_points = 6;
+  spec.control_sigma_m = 0.002;
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  AdjustmentOptions options;
+  options.compute_covariance = false;
+  options.linear_solver = LinearSolver::kDenseSchur;
+  const AdjustmentResult reference = AdjustBundle(simulated.network, options);
+  ASSERT_TRUE(reference.solver.converged) << reference.solver.termination;
+  options.function_tolerance = 1e-16;
+  options.gradient_tolerance = 1e-300;
+  options.parameter_tolerance = 1e-300;
+  options.max_iterations = 200;
+  const AdjustmentResult result = AdjustBundle(simulated.network, options);
+  ASSERT_TRUE(result.solver.converged) << result.solver.termination;
+  EXPECT_THAT(result.solver.termination, HasSubstr("Cost rounding reached"));
+  EXPECT_LT(result.solver.iterations.size(), 60u);
+  EXPECT_NEAR(result.solver.final_cost, reference.solver.final_cost,
+              1e-9 * reference.solver.final_cost);
+  EXPECT_LE(result.solver.final_cost, reference.solver.final_cost * (1.0 + 1e-14));
+}
+
 // Over 100 images the structure picks the solver: a convergent ring whose every image sees
 // every target has a dense reduced camera system, solved by rtcal's dense Schur (sparse Schur
 // factorised it at about twice the time); a strip where each target is in a few images keeps
