@@ -40,6 +40,15 @@ double MaxPointError(const AdjustmentResult& result, const std::vector<Eigen::Ve
   return worst;
 }
 
+// A self-calibrating convergent network on six control points weighted at 2 mm.
+test::SimulatedNetwork SelfCalibratingWithWeightedControl() {
+  NetworkSpec spec;
+  spec.self_calibration = true;
+  spec.control_points = 6;
+  spec.control_sigma_m = 0.002;
+  return SimulateConvergentNetwork(spec);
+}
+
 TEST(BundleAdjustment, NoiseFreeNetworkWithControlConvergesToTheTruth) {
   NetworkSpec spec;
   spec.self_calibration = true;
@@ -71,11 +80,7 @@ TEST(BundleAdjustment, NoiseFreeNetworkWithControlConvergesToTheTruth) {
 // Dense Schur runs rtcal's own Levenberg–Marquardt (on threads here), sparse Schur ceres::Solve:
 // the same minimum, the same statistics, and a max-iterations stop reported as not converged.
 TEST(BundleAdjustment, OwnMinimiserAndCeresReachTheSameSolution) {
-  NetworkSpec spec;
-  spec.self_calibration = true;
-  spec.control_points = 6;
-  spec.control_sigma_m = 0.002;
-  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  const test::SimulatedNetwork simulated = SelfCalibratingWithWeightedControl();
   AdjustmentOptions options;
   options.num_threads = 2;
   options.linear_solver = LinearSolver::kDenseSchur;
@@ -143,11 +148,7 @@ TEST(BundleAdjustment, OwnMinimiserAndCeresReachTheSameSolution) {
 // the minimum the default tolerances reach; Ceres' rules would shrink the region step after
 // step without moving until the iteration limit.
 TEST(BundleAdjustment, StopsWhereTheCostsRoundingHidesAnyDecrease) {
-  NetworkSpec spec;
-  spec.self_calibration = true;
-  spec.control_points = 6;
-  spec.control_sigma_m = 0.002;
-  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  const test::SimulatedNetwork simulated = SelfCalibratingWithWeightedControl();
   AdjustmentOptions options;
   options.compute_covariance = false;
   options.linear_solver = LinearSolver::kDenseSchur;
