@@ -47,7 +47,10 @@ thread_local bool dispatching = false;
 // given threads of its own.
 class ThreadPool {
  public:
-  explicit ThreadPool(ThreadPool* before_fork) : before_fork_(before_fork) {}
+  explicit ThreadPool(ThreadPool* parent) : before_fork(parent) {}
+
+  /// In a forked child, the parent's pool: left alone, but kept reachable.
+  ThreadPool* const before_fork;
 
   // Runs the dispatch and returns true, or returns false at once when the pool is busy.
   bool TryRun(int count, void (*task)(void*, int), void* context) {
@@ -116,7 +119,6 @@ class ThreadPool {
   void* context_ = nullptr;
   int count_ = 0;
   std::atomic<int> remaining_{0};
-  ThreadPool* before_fork_;  // the parent's pool in a forked child, kept reachable
 };
 
 std::mutex pool_mutex;
