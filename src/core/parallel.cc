@@ -27,15 +27,27 @@ void Pause() {
 #endif
 }
 
-// Spins until done() or kSpin has passed; returns done().
+// Spins until done() or kSpin has passed; returns done(). With more threads than cores it yields
+// instead of pausing: a thread that spun on its core would keep the one it waits for from
+// running.
 template <typename Done>
-bool SpinUntil(const Done& done) {
+bool SpinUntil(const Done& done, bool oversubscribed) {
   const auto until = std::chrono::steady_clock::now() + kSpin;
   for (int i = 0;; ++i) {
     if (done()) return true;
-    if ((i & 63) == 63 && std::chrono::steady_clock::now() > until) return done();
-    Pause();
+    if ((i & 15) == 15 && std::chrono::steady_clock::now() > until) return done();
+    if (oversubscribed) {
+      std::this_thread::yield();
+    } else {
+      Pause();
+    }
   }
+}
+
+// More threads in a dispatch of `count` than the machine has cores.
+bool Oversubscribed(int count) {
+  static const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return count > cores;
 }
 
 // Set while this thread dispatches to the pool (a range of its own may call ParallelFor again:
@@ -75,7 +87,7 @@ class ThreadPool {
     task(context, 0);
     dispatching = false;
     const auto finished = [this] { return remaining_.load(std::memory_order_acquire) == 0; };
-    if (!SpinUntil(finished)) {
+    if (!SpinUntil(finished, Oversubscribed(count))) {
       std::unique_lock<std::mutex> lock(mutex_);
       done_.wait(lock, finished);
     }
@@ -84,12 +96,13 @@ class ThreadPool {
 
  private:
   void Work(int index, std::uint64_t seen) {
+    int last_count = 0;  // of the last dispatch seen: whether it had more threads than cores
     for (;;) {
       const auto dispatched = [&] { return generation_.load(std::memory_order_acquire) != seen; };
       std::unique_lock<std::mutex> lock(mutex_);
       if (!dispatched()) {
         lock.unlock();
-        SpinUntil(dispatched);
+        SpinUntil(dispatched, Oversubscribed(last_count));
         lock.lock();
         wake_.wait(lock, dispatched);
       }
@@ -100,6 +113,7 @@ class ThreadPool {
       void* const context = context_;
       const int count = count_;
       lock.unlock();
+      last_count = count;
       if (index >= count) continue;
       task(context, index);
       if (remaining_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
