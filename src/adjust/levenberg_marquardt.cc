@@ -191,7 +191,7 @@ class Minimiser {
   /// Moves the blocks by `step` (`step_norm` receives its length); true, having stopped the
   /// minimisation, when that length is below the parameter tolerance. The caller restores the
   /// blocks unless the step is taken.
-  bool ParameterToleranceReached(const TangentStep& step, double* step_norm);
+  bool MoveWithinParameterTolerance(const TangentStep& step, double* step_norm);
   /// The trust region after a rejected or invalid step.
   void Shrink();
 
@@ -257,7 +257,7 @@ bool Minimiser::Finished(int iteration) {
   return false;
 }
 
-bool Minimiser::ParameterToleranceReached(const TangentStep& step, double* step_norm) {
+bool Minimiser::MoveWithinParameterTolerance(const TangentStep& step, double* step_norm) {
   const double x_norm = state_.Norm();
   *step_norm = state_.Move(step);
   if (!(*step_norm <= options_.parameter_tolerance * (x_norm + options_.parameter_tolerance))) {
@@ -284,11 +284,12 @@ bool Minimiser::Iterate(double* step_norm) {
       solved ? 0.5 * (-Dot(gradient_, step) + WeightedSquare(damping, step)) : 0.0;
   if (!(model_decrease > 0.0)) {
     // A step below the parameter tolerance ends the minimisation whatever the sign of its
-    // predicted decrease: at the optimum that decrease is rounding noise (−gᵀδ with g ≈ 0), and
-    // Ceres' rule, which tests the step's length only for valid steps, shrank the region without
-    // moving for six iterations on the shrunk Ladybug problem. (The step is not taken.)
-    if (solved && ParameterToleranceReached(step, step_norm)) return true;
+    // predicted decrease: at the optimum that decrease is rounding noise (−gᵀδ with g ≈ 0), where
+    // Ceres, testing the step's length only for valid steps, shrinks its region without moving.
+    // (The step is not taken; the iteration reports no step, as before.)
+    if (solved && MoveWithinParameterTolerance(step, step_norm)) return true;
     state_.Restore();
+    *step_norm = 0.0;
     // Ceres' invalid step: shrink the region and try again, a few times at most.
     successful_ = false;
     Shrink();
@@ -297,7 +298,7 @@ bool Minimiser::Iterate(double* step_norm) {
                 fmt::format("Number of consecutive invalid steps more than {}", invalid_steps_));
   }
   invalid_steps_ = 0;
-  if (ParameterToleranceReached(step, step_norm)) return true;
+  if (MoveWithinParameterTolerance(step, step_norm)) return true;
   double candidate_cost = std::numeric_limits<double>::max();
   if (!std::isfinite(*step_norm) ||
       !EvaluateCost(problem_, ids_, normal_.num_threads(), &candidate_cost)) {

@@ -325,8 +325,9 @@ BalProblem ReadBalProblem(const std::filesystem::path& path) {
   problem.cameras.reserve(SafeReserve(num_cameras, 9, text.size()));
   for (int i = 0; i < num_cameras; ++i) {
     BalCamera camera;
-    for (int k = 0; k < 9; ++k)
+    for (int k = 0; k < 9; ++k) {
       camera[k] = scanner.NextDouble({"cameras", i, kCameraFieldNames[k]});
+    }
     problem.cameras.push_back(camera);
   }
   problem.points.reserve(SafeReserve(num_points, 3, text.size()));
@@ -345,22 +346,38 @@ void WriteBalProblem(const BalProblem& problem, const std::filesystem::path& pat
   WriteFileAtomically(path, path.extension() == ".bz2" ? Bzip2(text, path.string()) : text);
 }
 
-Eigen::Vector3d BalPointInCamera(const BalCamera& camera, const Eigen::Vector3d& point_in_world) {
-  return BalRotation(camera) * point_in_world +
+namespace {
+
+// BAL's P = R·X + t and projection, with R (`rotation`, BalRotation(camera)) given: a caller
+// projecting many points forms each camera's once.
+Eigen::Vector3d PointInCamera(const BalCamera& camera, const Eigen::Quaterniond& rotation,
+                              const Eigen::Vector3d& point_in_world) {
+  return rotation * point_in_world +
          Eigen::Vector3d(camera[kBalTx], camera[kBalTy], camera[kBalTz]);
 }
 
-Eigen::Vector2d BalProject(const BalCamera& camera, const Eigen::Vector3d& point_in_world) {
-  const Eigen::Vector3d p_cam = BalPointInCamera(camera, point_in_world);
+Eigen::Vector2d Project(const BalCamera& camera, const Eigen::Quaterniond& rotation,
+                        const Eigen::Vector3d& point_in_world) {
+  const Eigen::Vector3d p_cam = PointInCamera(camera, rotation, point_in_world);
   const Eigen::Vector2d p = -p_cam.head<2>() / p_cam.z();
   const double r2 = p.squaredNorm();
   return camera[kBalF] * (1.0 + r2 * (camera[kBalK1] + r2 * camera[kBalK2])) * p;
 }
 
+}  // namespace
+
+Eigen::Vector3d BalPointInCamera(const BalCamera& camera, const Eigen::Vector3d& point_in_world) {
+  return PointInCamera(camera, BalRotation(camera), point_in_world);
+}
+
+Eigen::Vector2d BalProject(const BalCamera& camera, const Eigen::Vector3d& point_in_world) {
+  return Project(camera, BalRotation(camera), point_in_world);
+}
+
 namespace {
 
 // ½·Σ‖residual‖² over the observations `index(0 … count − 1)` in that order, each camera's
-// rotation formed once (BalProject's arithmetic, so the same bits).
+// rotation formed once (the same bits as BalProject).
 template <typename Index>
 double SumOfSquares(const BalProblem& problem, std::size_t count, const Index& index) {
   CheckBalIndices(problem);
@@ -370,15 +387,10 @@ double SumOfSquares(const BalProblem& problem, std::size_t count, const Index& i
   double sum = 0.0;
   for (std::size_t i = 0; i < count; ++i) {
     const BalObservation& observation = problem.observations[index(i)];
-    const BalCamera& camera = problem.cameras[static_cast<std::size_t>(observation.camera_index)];
-    const Eigen::Vector3d p_cam =
-        rotations[static_cast<std::size_t>(observation.camera_index)] *
-            problem.points[static_cast<std::size_t>(observation.point_index)] +
-        Eigen::Vector3d(camera[kBalTx], camera[kBalTy], camera[kBalTz]);
-    const Eigen::Vector2d p = -p_cam.head<2>() / p_cam.z();
-    const double r2 = p.squaredNorm();
+    const auto c = static_cast<std::size_t>(observation.camera_index);
     const Eigen::Vector2d predicted =
-        camera[kBalF] * (1.0 + r2 * (camera[kBalK1] + r2 * camera[kBalK2])) * p;
+        Project(problem.cameras[c], rotations[c],
+                problem.points[static_cast<std::size_t>(observation.point_index)]);
     sum += (predicted - observation.xy_px).squaredNorm();
   }
   return 0.5 * sum;
