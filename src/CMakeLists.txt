@@ -96,7 +96,7 @@ rtcal_module(orient
 # adjust: cost_functions.h is header-only so that the tests can check its analytic Jacobians
 # against automatic differentiation.
 rtcal_module(adjust
-  SOURCES bundle_adjustment.cc datum.cc dense_cholesky.cc levenberg_marquardt.cc
+  SOURCES block_kernels.cc bundle_adjustment.cc datum.cc dense_cholesky.cc levenberg_marquardt.cc
           normal_equations.cc problem_builder.cc
   DEPENDS camera
   LIBS Ceres::ceres)

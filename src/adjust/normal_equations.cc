@@ -1,7 +1,6 @@
 #include "adjust/normal_equations.h"
 
 #include <algorithm>
-#include <type_traits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -10,6 +9,7 @@
 #include "rtcal/core/huge_pages.h"
 #include "rtcal/core/parallel.h"
 
+#include "adjust/block_kernels.h"
 #include "adjust/dense_cholesky.h"
 
 namespace rtcal::adjust::internal {
@@ -18,90 +18,6 @@ namespace {
 /// Relative smallest-eigenvalue bound below which a point's 3×3 normal block counts as singular
 /// (a point seen along one ray, or by rays meeting at a vanishing angle).
 constexpr double kPointConditionLimit = 1e-12;
-
-// target(i, j) += Σ_r a(r, i) b(r, j) for row-major a (rows × ca) and b (rows × cb) into a
-// column-major target with leading dimension `stride` (plain loops: the blocks are tiny and
-// Eigen's dynamic-size products spend more on dispatch than on arithmetic here). CA, CB > 0 fix
-// the sizes at compile time, so that the common blocks' loops unroll and vectorise; the pointers
-// never alias (__restrict__, which lets the compiler keep the blocks in registers).
-template <int CA, int CB>
-void AccumulateSized(const double* __restrict__ a, int ca, const double* __restrict__ b, int cb,
-                     int rows, double* __restrict__ target, int stride) {
-  if constexpr (CA > 0) ca = CA;
-  if constexpr (CB > 0) cb = CB;
-  for (int r = 0; r < rows; ++r) {
-    const double* ra = a + r * ca;
-    const double* rb = b + r * cb;
-    for (int j = 0; j < cb; ++j) {
-      double* column = target + static_cast<std::ptrdiff_t>(j) * stride;
-      const double bj = rb[j];
-      for (int i = 0; i < ca; ++i) column[i] += ra[i] * bj;
-    }
-  }
-}
-
-// target(i, j) −= Σ_k y(i, k) w(j, k) for column-major y (na × t) and w (nb × t), target as
-// above; sized like AccumulateSized, T > 0 fixing the point's tangent size t as well.
-template <int NA, int NB, int T>
-void SubtractSized(const double* __restrict__ y, int na, const double* __restrict__ w, int nb,
-                   int t, double* __restrict__ target, int stride) {
-  if constexpr (NA > 0) na = NA;
-  if constexpr (NB > 0) nb = NB;
-  if constexpr (T > 0) t = T;
-  for (int j = 0; j < nb; ++j) {
-    double* column = target + static_cast<std::ptrdiff_t>(j) * stride;
-    for (int k = 0; k < t; ++k) {
-      const double wjk = w[k * nb + j];
-      const double* yk = y + k * na;
-      for (int i = 0; i < na; ++i) column[i] -= yk[i] * wjk;
-    }
-  }
-}
-
-// y = w V⁻¹ for column-major w (na × t) and V⁻¹ (t × t), y column-major na × t; sized like
-// SubtractSized.
-template <int NA, int T>
-void TimesInverseSized(const double* __restrict__ w, int na, const double* __restrict__ inverse,
-                       int t, double* __restrict__ y) {
-  if constexpr (NA > 0) na = NA;
-  if constexpr (T > 0) t = T;
-  for (int k = 0; k < t; ++k) {
-    double* yk = y + k * na;
-    for (int r = 0; r < na; ++r) yk[r] = 0.0;
-    for (int l = 0; l < t; ++l) {
-      const double inverse_lk = inverse[k * t + l];
-      const double* wl = w + l * na;
-      for (int r = 0; r < na; ++r) yk[r] += wl[r] * inverse_lk;
-    }
-  }
-}
-
-// Calls f(std::integral_constant<int, N>{}) with N = n for the block sizes of poses (6), poses
-// with BAL's interior parameters (9) and points (3), N = 0 (run-time size) otherwise: the kernels
-// above take N as their compile-time size.
-template <typename F>
-void WithFixedSize(int n, const F& f) {
-  switch (n) {
-    case 3:
-      return f(std::integral_constant<int, 3>{});
-    case 6:
-      return f(std::integral_constant<int, 6>{});
-    case 9:
-      return f(std::integral_constant<int, 9>{});
-    default:
-      return f(std::integral_constant<int, 0>{});
-  }
-}
-
-void Accumulate(const double* a, int ca, const double* b, int cb, int rows, double* target,
-                int stride) {
-  WithFixedSize(ca, [&](auto fixed_ca) {
-    WithFixedSize(cb, [&](auto fixed_cb) {
-      AccumulateSized<decltype(fixed_ca)::value, decltype(fixed_cb)::value>(a, ca, b, cb, rows,
-                                                                            target, stride);
-    });
-  });
-}
 
 /// Decides whether a point's block V is invertible and, when it is, stores V⁻¹.
 void InvertPoint(EliminatedPoint* point) {
@@ -361,6 +277,7 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
   const std::vector<ObservationBlock>& observations = model_.observations();
   Partial& s = *partial;
   ObservationJacobian& evaluated = s.observation;
+  const BlockKernels& kernels = Kernels();
   s.unreduced.setZero(reduced_size_, reduced_size_);
   s.diagonal.setZero(reduced_size_);
   s.gradient.setZero(reduced_size_);
@@ -411,9 +328,10 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
           const int b = o.blocks[jb];
           const bool b_eliminated = eliminated_index_[static_cast<std::size_t>(b)] >= 0;
           if (a_eliminated && b_eliminated) {
-            Accumulate(ja_matrix.data(), ca, jb_matrix.data(), cb, o.size, v.data(), t);
+            kernels.add_transposed_product(ja_matrix.data(), ca, jb_matrix.data(), cb, o.size,
+                                           v.data(), t);
           } else if (!a_eliminated && !b_eliminated) {
-            Accumulate(
+            kernels.add_transposed_product(
                 ja_matrix.data(), ca, jb_matrix.data(), cb, o.size,
                 u + oa +
                     static_cast<std::ptrdiff_t>(reduced_offset_[static_cast<std::size_t>(b)]) *
@@ -422,7 +340,8 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
             if (ja == jb)
               s.diagonal.segment(oa, ca) += ja_matrix.colwise().squaredNorm().transpose();
           } else if (!a_eliminated) {
-            Accumulate(ja_matrix.data(), ca, jb_matrix.data(), cb, o.size, wa, ca);
+            kernels.add_transposed_product(ja_matrix.data(), ca, jb_matrix.data(), cb, o.size, wa,
+                                           ca);
           }
         }
       }
@@ -437,6 +356,7 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
                                              const TangentStep* damping, Eigen::MatrixXd* schur,
                                              Eigen::VectorXd* rhs,
                                              std::vector<SmallMatrix>* inverses) const {
+  const BlockKernels& kernels = Kernels();
   double y[16 * 3];  // W_a V⁻¹, n_a × t column-major (n_a ≤ 16: pose and interior parameters)
   // Points seen by most of the reduced blocks (a convergent network) go into one matrix
   // Y = [W_i L_i⁻ᵀ …] (V_i = L_i L_iᵀ) whose rank update S −= Y Yᵀ is a single BLAS-3 product
@@ -486,41 +406,25 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
         continue;
       }
     }
-    // S −= W V⁻¹ Wᵀ over the pairs of reduced blocks the point connects, upper triangle; a
-    // free point's tangent size (3) fixed at compile time.
-    const auto eliminate = [&](auto fixed_t) {
-      constexpr int kT = decltype(fixed_t)::value;
-      for (int ea = point.w_begin; ea < point.w_end; ++ea) {
-        const WEntry& a = w_blocks_[static_cast<std::size_t>(ea)];
-        const int na = a.rows;
-        WithFixedSize(na, [&](auto fixed_na) {
-          TimesInverseSized<decltype(fixed_na)::value, kT>(w_values_.get() + a.offset, na,
-                                                           inverse->data(), t, y);
-        });
-        const int oa = reduced_offset_[static_cast<std::size_t>(a.block)];
-        if (rhs != nullptr) {
-          for (int k = 0; k < t; ++k) {
-            for (int r = 0; r < na; ++r) (*rhs)(oa + r) += y[k * na + r] * point.gradient(k);
-          }
-        }
-        for (int eb = point.w_begin; eb < point.w_end; ++eb) {
-          const WEntry& b = w_blocks_[static_cast<std::size_t>(eb)];
-          const int ob = reduced_offset_[static_cast<std::size_t>(b.block)];
-          if (ob < oa) continue;
-          double* target = schur->data() + oa + static_cast<std::ptrdiff_t>(ob) * reduced_size_;
-          WithFixedSize(na, [&](auto fixed_na) {
-            WithFixedSize(b.rows, [&](auto fixed_nb) {
-              SubtractSized<decltype(fixed_na)::value, decltype(fixed_nb)::value, kT>(
-                  y, na, w_values_.get() + b.offset, b.rows, t, target, reduced_size_);
-            });
-          });
+    // S −= W V⁻¹ Wᵀ over the pairs of reduced blocks the point connects, upper triangle.
+    for (int ea = point.w_begin; ea < point.w_end; ++ea) {
+      const WEntry& a = w_blocks_[static_cast<std::size_t>(ea)];
+      const int na = a.rows;
+      kernels.product(w_values_.get() + a.offset, na, inverse->data(), t, y);
+      const int oa = reduced_offset_[static_cast<std::size_t>(a.block)];
+      if (rhs != nullptr) {
+        for (int k = 0; k < t; ++k) {
+          for (int r = 0; r < na; ++r) (*rhs)(oa + r) += y[k * na + r] * point.gradient(k);
         }
       }
-    };
-    if (t == 3) {
-      eliminate(std::integral_constant<int, 3>{});
-    } else {
-      eliminate(std::integral_constant<int, 0>{});
+      for (int eb = point.w_begin; eb < point.w_end; ++eb) {
+        const WEntry& b = w_blocks_[static_cast<std::size_t>(eb)];
+        const int ob = reduced_offset_[static_cast<std::size_t>(b.block)];
+        if (ob < oa) continue;
+        kernels.subtract_product(
+            y, na, w_values_.get() + b.offset, b.rows, t,
+            schur->data() + oa + static_cast<std::ptrdiff_t>(ob) * reduced_size_, reduced_size_);
+      }
     }
   }
   flush();

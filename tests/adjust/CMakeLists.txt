@@ -17,3 +17,7 @@ rtcal_add_gtest(adjust pipeline SOURCES pipeline_test.cc LIBS rtcal_test_network
 rtcal_add_gtest(adjust dense_cholesky
   SOURCES dense_cholesky_test.cc "${PROJECT_SOURCE_DIR}/src/adjust/dense_cholesky.cc")
 target_include_directories(test_adjust_dense_cholesky PRIVATE "${RTCAL_STAGE_DIR}/private/adjust")
+# block_kernels_test likewise: src/adjust/block_kernels.h is private.
+rtcal_add_gtest(adjust block_kernels
+  SOURCES block_kernels_test.cc "${PROJECT_SOURCE_DIR}/src/adjust/block_kernels.cc")
+target_include_directories(test_adjust_block_kernels PRIVATE "${RTCAL_STAGE_DIR}/private/adjust")

@@ -1,0 +1,47 @@
+#pragma once
+// The small dense products the normal equations are made of, in SIMD registers.
+//
+// Every observation adds JᵀJ products of its Jacobian blocks (2 × 9 and 2 × 3 for a BAL camera
+// and point) to the normal equations, and every eliminated point subtracts W V⁻¹ Wᵀ from the
+// reduced system block pair by block pair (9 × 3 times 3 × 9): tens of thousands of tiny
+// products per iteration. Eigen's products are built for larger matrices (their dispatch costs
+// more than a 9 × 9 block's arithmetic), and GCC leaves the plain loops scalar: a column of 9 is
+// not a whole number of pairs. These kernels hold each target column in registers, in packs of 2
+// (SSE2, NEON: every 64-bit target) or, where the processor has AVX2, of 4, and subtract or add
+// the terms into it in the plain loop's order, without fused multiply-adds: their results equal
+// the plain loops' to the last bit, on every processor.
+//
+// Blocks are column-major with a leading dimension ("stride"); the compiled sizes are those of
+// poses (6), BAL cameras (9) and points (3), any other size takes a general loop.
+
+namespace rtcal::adjust::internal {
+
+/// One implementation of the kernels.
+struct BlockKernels {
+  /// target(i, j) += Σ_r a(r, i) b(r, j) for row-major a (rows × ca) and b (rows × cb): the
+  /// product of an observation's Jacobian blocks.
+  void (*add_transposed_product)(const double* a, int ca, const double* b, int cb, int rows,
+                                 double* target, int stride);
+  /// target(i, j) −= Σ_k y(i, k) w(j, k) for column-major y (na × t) and w (nb × t): one block
+  /// pair's W V⁻¹ Wᵀ, with y = W V⁻¹.
+  void (*subtract_product)(const double* y, int na, const double* w, int nb, int t, double* target,
+                           int stride);
+  /// y(i, k) = Σ_l w(i, l) m(l, k) for column-major w (na × t) and m (t × t), y column-major
+  /// na × t (its stride na): a W block times its point's V⁻¹.
+  void (*product)(const double* w, int na, const double* m, int t, double* y);
+  /// What the implementation runs on, for benchmarks and tests ("packs of 2", "AVX2").
+  const char* name;
+};
+
+/// The kernels for this processor, chosen once: AVX2 where the processor has it and the build
+/// targets x86-64, else the portable ones.
+const BlockKernels& Kernels();
+
+/// The portable kernels: packs of 2, which every 64-bit target's compiler maps to its SIMD
+/// registers (or to scalars where it has none).
+const BlockKernels& PortableKernels();
+
+/// The AVX2 kernels, or null where the processor lacks AVX2 or the build is not for x86-64.
+const BlockKernels* Avx2Kernels();
+
+}  // namespace rtcal::adjust::internal

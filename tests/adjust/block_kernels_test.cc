@@ -1,0 +1,145 @@
+// The normal equations' block kernels against plain loops: the same results to the last bit, for
+// the compiled sizes and the general ones, on the portable kernels and (where the processor has
+// AVX2) the AVX2 ones, leaving every element outside the target block as it was.
+
+#include "adjust/block_kernels.h"
+
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace rtcal::adjust::internal {
+namespace {
+
+std::vector<const BlockKernels*> Implementations() {
+  std::vector<const BlockKernels*> all{&PortableKernels()};
+  if (Avx2Kernels() != nullptr) all.push_back(Avx2Kernels());
+  return all;
+}
+
+std::vector<double> Random(std::size_t n, std::mt19937* random) {
+  std::uniform_real_distribution<double> value(-2.0, 2.0);
+  std::vector<double> v(n);
+  for (double& x : v) x = value(*random);
+  return v;
+}
+
+// Bitwise equality, so that −0 and +0 or two NaNs are not confused.
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// The sizes compiled (3, 6, 9) and others, around the pack widths.
+const int kSizes[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 13, 16};
+
+// A target column-major with a stride larger than the block and an offset into it, so that
+// writes outside the block show.
+struct Target {
+  int rows;
+  int cols;
+  int stride;
+  int offset;
+  std::vector<double> values;
+  double* block() { return values.data() + offset; }
+};
+
+Target MakeTarget(int rows, int cols, std::mt19937* random) {
+  const int stride = rows + 3;
+  const int offset = 2 + stride;
+  return {rows, cols, stride, offset,
+          Random(static_cast<std::size_t>(offset + stride * (cols + 1)), random)};
+}
+
+TEST(BlockKernels, AddTransposedProductEqualsThePlainLoopToTheBit) {
+  std::mt19937 random(11);
+  for (const BlockKernels* kernels : Implementations()) {
+    for (const int ca : kSizes) {
+      for (const int cb : kSizes) {
+        for (const int rows : {1, 2, 3}) {
+          SCOPED_TRACE(std::string(kernels->name) + ": " + std::to_string(ca) + " × " +
+                       std::to_string(cb) + ", " + std::to_string(rows) + " rows");
+          const std::vector<double> a = Random(static_cast<std::size_t>(rows * ca), &random);
+          const std::vector<double> b = Random(static_cast<std::size_t>(rows * cb), &random);
+          Target computed = MakeTarget(ca, cb, &random);
+          Target expected = computed;
+          for (int r = 0; r < rows; ++r) {
+            for (int j = 0; j < cb; ++j) {
+              for (int i = 0; i < ca; ++i) {
+                expected.block()[i + j * expected.stride] += a[r * ca + i] * b[r * cb + j];
+              }
+            }
+          }
+          kernels->add_transposed_product(a.data(), ca, b.data(), cb, rows, computed.block(),
+                                          computed.stride);
+          EXPECT_TRUE(SameBits(computed.values, expected.values));
+        }
+      }
+    }
+  }
+}
+
+TEST(BlockKernels, SubtractProductEqualsThePlainLoopToTheBit) {
+  std::mt19937 random(12);
+  for (const BlockKernels* kernels : Implementations()) {
+    for (const int na : kSizes) {
+      for (const int nb : kSizes) {
+        for (const int t : {1, 2, 3}) {
+          SCOPED_TRACE(std::string(kernels->name) + ": " + std::to_string(na) + " × " +
+                       std::to_string(nb) + ", t = " + std::to_string(t));
+          const std::vector<double> y = Random(static_cast<std::size_t>(na * t), &random);
+          const std::vector<double> w = Random(static_cast<std::size_t>(nb * t), &random);
+          Target computed = MakeTarget(na, nb, &random);
+          Target expected = computed;
+          for (int j = 0; j < nb; ++j) {
+            for (int k = 0; k < t; ++k) {
+              for (int i = 0; i < na; ++i) {
+                expected.block()[i + j * expected.stride] -= y[k * na + i] * w[k * nb + j];
+              }
+            }
+          }
+          kernels->subtract_product(y.data(), na, w.data(), nb, t, computed.block(),
+                                    computed.stride);
+          EXPECT_TRUE(SameBits(computed.values, expected.values));
+        }
+      }
+    }
+  }
+}
+
+TEST(BlockKernels, ProductEqualsThePlainLoopToTheBit) {
+  std::mt19937 random(13);
+  for (const BlockKernels* kernels : Implementations()) {
+    for (const int na : kSizes) {
+      for (const int t : {1, 2, 3}) {
+        SCOPED_TRACE(std::string(kernels->name) + ": " + std::to_string(na) +
+                     " rows, t = " + std::to_string(t));
+        const std::vector<double> w = Random(static_cast<std::size_t>(na * t), &random);
+        const std::vector<double> m = Random(static_cast<std::size_t>(t * t), &random);
+        // One element past y shows a write beyond it.
+        std::vector<double> computed = Random(static_cast<std::size_t>(na * t + 1), &random);
+        std::vector<double> expected = computed;
+        for (int k = 0; k < t; ++k) {
+          for (int i = 0; i < na; ++i) {
+            double sum = 0.0;
+            for (int l = 0; l < t; ++l) sum += w[l * na + i] * m[k * t + l];
+            expected[k * na + i] = sum;
+          }
+        }
+        kernels->product(w.data(), na, m.data(), t, computed.data());
+        EXPECT_TRUE(SameBits(computed, expected));
+      }
+    }
+  }
+}
+
+TEST(BlockKernels, TheChosenKernelsAreAvx2WhereTheProcessorHasIt) {
+  const BlockKernels* avx2 = Avx2Kernels();
+  EXPECT_EQ(&Kernels(), avx2 != nullptr ? avx2 : &PortableKernels());
+  RecordProperty("kernels", Kernels().name);
+}
+
+}  // namespace
+}  // namespace rtcal::adjust::internal
