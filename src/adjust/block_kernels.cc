@@ -1,5 +1,6 @@
 #include "adjust/block_kernels.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstring>
 
@@ -126,6 +127,86 @@ RTCAL_KERNEL void ProductAny(const double* w, int na, const double* m, int t, do
 
 #undef RTCAL_SIZE_PAIRS
 
+// The panel product's register tile: kGroup rows (two packs) × kPanelColumns columns of
+// accumulators, 8 registers, with two for the panel's packs and one for a broadcast.
+template <typename Pack>
+constexpr int kGroup = 2 * kWidth<Pack>;
+constexpr int kPanelColumns = 4;
+
+template <typename Pack>
+RTCAL_KERNEL void PackPanelAny(const double* panel, int ld, int depth, int columns, int group_begin,
+                               int group_end, double* packed) {
+  constexpr int kRows = kGroup<Pack>;
+  for (int g = group_begin; g < group_end; ++g) {
+    double* out = packed + static_cast<std::ptrdiff_t>(g) * depth * kRows;
+    for (int l = 0; l < kRows; ++l) {
+      const int column = g * kRows + l;
+      if (column >= columns) {
+        for (int k = 0; k < depth; ++k) out[k * kRows + l] = 0.0;
+        continue;
+      }
+      const double* in = panel + static_cast<std::ptrdiff_t>(column) * ld;
+      for (int k = 0; k < depth; ++k) out[k * kRows + l] = in[k];
+    }
+  }
+}
+
+template <typename Pack>
+RTCAL_KERNEL void SubtractPanelProductAny(const double* packed, const double* panel, int ld,
+                                          int depth, int first, int columns, double* c, int ldc) {
+  constexpr int kW = kWidth<Pack>;
+  constexpr int kRows = kGroup<Pack>;
+  for (int j0 = 0; j0 < columns; j0 += kPanelColumns) {
+    const int nj = std::min(kPanelColumns, columns - j0);
+    // A missing column reads the last one again; its sums are not used.
+    const double* p[kPanelColumns];
+    for (int jj = 0; jj < kPanelColumns; ++jj) {
+      p[jj] = panel + static_cast<std::ptrdiff_t>(first + j0 + std::min(jj, nj - 1)) * ld;
+    }
+    const int row_end = first + j0 + nj;  // rows i ≤ first + j for some j of the group
+    for (int i0 = 0; i0 < row_end; i0 += kRows) {
+      Pack sum[2][kPanelColumns];
+      for (int jj = 0; jj < kPanelColumns; ++jj) {
+        Splat(&sum[0][jj], 0.0);
+        Splat(&sum[1][jj], 0.0);
+      }
+      const double* group = packed + static_cast<std::ptrdiff_t>(i0 / kRows) * depth * kRows;
+      for (int k = 0; k < depth; ++k) {
+        Pack low;
+        Pack high;
+        Load(&low, group + k * kRows);
+        Load(&high, group + k * kRows + kW);
+        for (int jj = 0; jj < kPanelColumns; ++jj) {
+          Pack pk;
+          Splat(&pk, p[jj][k]);
+          sum[0][jj] += low * pk;
+          sum[1][jj] += high * pk;
+        }
+      }
+      if (nj == kPanelColumns && i0 + kRows - 1 <= first + j0) {  // wholly in the upper part
+        for (int jj = 0; jj < kPanelColumns; ++jj) {
+          double* column = c + static_cast<std::ptrdiff_t>(j0 + jj) * ldc + i0;
+          Pack target;
+          Load(&target, column);
+          target -= sum[0][jj];
+          Store(column, target);
+          Load(&target, column + kW);
+          target -= sum[1][jj];
+          Store(column + kW, target);
+        }
+        continue;
+      }
+      for (int jj = 0; jj < nj; ++jj) {
+        double sums[kRows];
+        Store(sums, sum[0][jj]);
+        Store(sums + kW, sum[1][jj]);
+        double* column = c + static_cast<std::ptrdiff_t>(j0 + jj) * ldc;
+        for (int l = 0; l < kRows && i0 + l <= first + j0 + jj; ++l) column[i0 + l] -= sums[l];
+      }
+    }
+  }
+}
+
 // --- The entry points -------------------------------------------------------------------------
 
 void AddTransposedProductPortable(const double* a, int ca, const double* b, int cb, int rows,
@@ -138,6 +219,14 @@ void SubtractProductPortable(const double* y, int na, const double* w, int nb, i
 }
 void ProductPortable(const double* w, int na, const double* m, int t, double* y) {
   ProductAny<Pack2>(w, na, m, t, y);
+}
+void SubtractPanelProductPortable(const double* packed, const double* panel, int ld, int depth,
+                                  int first, int columns, double* c, int ldc) {
+  SubtractPanelProductAny<Pack2>(packed, panel, ld, depth, first, columns, c, ldc);
+}
+void PackPanelPortable(const double* panel, int ld, int depth, int columns, int group_begin,
+                       int group_end, double* packed) {
+  PackPanelAny<Pack2>(panel, ld, depth, columns, group_begin, group_end, packed);
 }
 
 #if defined(__x86_64__)
@@ -155,6 +244,14 @@ RTCAL_AVX2 void SubtractProductAvx2(const double* y, int na, const double* w, in
 RTCAL_AVX2 void ProductAvx2(const double* w, int na, const double* m, int t, double* y) {
   ProductAny<Pack4>(w, na, m, t, y);
 }
+RTCAL_AVX2 void SubtractPanelProductAvx2(const double* packed, const double* panel, int ld,
+                                         int depth, int first, int columns, double* c, int ldc) {
+  SubtractPanelProductAny<Pack4>(packed, panel, ld, depth, first, columns, c, ldc);
+}
+RTCAL_AVX2 void PackPanelAvx2(const double* panel, int ld, int depth, int columns, int group_begin,
+                              int group_end, double* packed) {
+  PackPanelAny<Pack4>(panel, ld, depth, columns, group_begin, group_end, packed);
+}
 #undef RTCAL_AVX2
 #endif
 
@@ -163,8 +260,13 @@ RTCAL_AVX2 void ProductAvx2(const double* w, int na, const double* m, int t, dou
 }  // namespace
 
 const BlockKernels& PortableKernels() {
-  static const BlockKernels kernels{AddTransposedProductPortable, SubtractProductPortable,
-                                    ProductPortable, "packs of 2"};
+  static const BlockKernels kernels{AddTransposedProductPortable,
+                                    SubtractProductPortable,
+                                    ProductPortable,
+                                    SubtractPanelProductPortable,
+                                    PackPanelPortable,
+                                    kGroup<Pack2>,
+                                    "packs of 2"};
   return kernels;
 }
 
@@ -175,7 +277,12 @@ const BlockKernels* Avx2Kernels() {
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx2") != 0;
   }();
-  static const BlockKernels kernels{AddTransposedProductAvx2, SubtractProductAvx2, ProductAvx2,
+  static const BlockKernels kernels{AddTransposedProductAvx2,
+                                    SubtractProductAvx2,
+                                    ProductAvx2,
+                                    SubtractPanelProductAvx2,
+                                    PackPanelAvx2,
+                                    kGroup<Pack4>,
                                     "AVX2"};
   return available ? &kernels : nullptr;
 #else

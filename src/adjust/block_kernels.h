@@ -6,7 +6,8 @@
 // reduced system block pair by block pair (9 × 3 times 3 × 9): tens of thousands of tiny
 // products per iteration. Eigen's products are built for larger matrices (their dispatch costs
 // more than a 9 × 9 block's arithmetic), and GCC leaves the plain loops scalar: a column of 9 is
-// not a whole number of pairs. These kernels hold each target column in registers, in packs of 2
+// not a whole number of pairs. The blocked Cholesky factorisation of the reduced system has its
+// trailing update here too: Eigen's products run at the build's SSE2 width. These kernels hold each target column in registers, in packs of 2
 // (SSE2, NEON: every 64-bit target) or, where the processor has AVX2, of 4, and subtract or add
 // the terms into it in the plain loop's order, without fused multiply-adds: their results equal
 // the plain loops' to the last bit, on every processor.
@@ -29,6 +30,20 @@ struct BlockKernels {
   /// y(i, k) = Σ_l w(i, l) m(l, k) for column-major w (na × t) and m (t × t), y column-major
   /// na × t (its stride na): a W block times its point's V⁻¹.
   void (*product)(const double* w, int na, const double* m, int t, double* y);
+  /// The trailing update of a blocked Cholesky factorisation over one tile's upper triangle:
+  /// c(i, j) −= Σ_k p(k, i) p(k, first + j) for j < columns and i ≤ first + j, with the panel
+  /// p (depth × first + columns) column-major with leading dimension ld, c column-major with
+  /// leading dimension ldc. `packed` holds the panel's columns as `pack_panel` wrote them. Each
+  /// element's sum runs over k in order from 0 and is then subtracted, on every implementation.
+  void (*subtract_panel_product)(const double* packed, const double* panel, int ld, int depth,
+                                 int first, int columns, double* c, int ldc);
+  /// Packs the panel's column groups [group_begin, group_end) of `panel_group` columns each (of
+  /// `columns` in all; the last group padded with zeros) for `subtract_panel_product`: group g
+  /// takes depth × panel_group doubles from packed + g · depth · panel_group.
+  void (*pack_panel)(const double* panel, int ld, int depth, int columns, int group_begin,
+                     int group_end, double* packed);
+  /// Columns per packed group of the panel.
+  int panel_group;
   /// What the implementation runs on, for benchmarks and tests ("packs of 2", "AVX2").
   const char* name;
 };

@@ -7,10 +7,12 @@
 
 #include "rtcal/core/parallel.h"
 
+#include "adjust/block_kernels.h"
+
 namespace rtcal::adjust::internal {
 namespace {
 
-// Columns per block and tile: wide enough for Eigen's products to run near their peak, narrow
+// Columns per block and tile: deep enough for the panel products to run near their peak, narrow
 // enough that the trailing update of a few hundred columns has tiles for two threads.
 constexpr int kBlock = 64;
 
@@ -36,6 +38,11 @@ bool FactorUpper(Eigen::Ref<Eigen::MatrixXd> a, int threads) {
   const int blocks = (n + kBlock - 1) / kBlock;
   const auto start = [](int block) { return block * kBlock; };
   const auto width = [&](int block) { return std::min(kBlock, n - block * kBlock); };
+  const int ld = static_cast<int>(a.outerStride());
+  const BlockKernels& kernels = Kernels();
+  // Kept from call to call on each thread: a fresh buffer would fault its pages in again. (The
+  // ranges below run on other threads, whose own copies are not this one: they take its data.)
+  thread_local std::vector<double> packed_panel;
   for (int k = 0; k < blocks; ++k) {
     const int s = start(k);
     const int kw = width(k);
@@ -51,23 +58,28 @@ bool FactorUpper(Eigen::Ref<Eigen::MatrixXd> a, int threads) {
           diagonal.triangularView<Eigen::Upper>().transpose().solveInPlace(tile);
         });
     // The trailing matrix's upper triangle: A_ij −= U_kiᵀ U_kj for k < i ≤ j, tile j being the
-    // rows above its diagonal block (one product) and its diagonal block (a rank update).
+    // rows above its diagonal block and its diagonal block's upper triangle, from the block row
+    // packed once for all tiles.
     const int trailing = start(k + 1);
+    const int columns = n - trailing;
+    const int groups = (columns + kernels.panel_group - 1) / kernels.panel_group;
+    const double* panel = &a(s, trailing);
+    const auto packed_size = static_cast<std::size_t>(groups) * kw * kernels.panel_group;
+    if (packed_panel.size() < packed_size) packed_panel.resize(packed_size);
+    double* const packed = packed_panel.data();
+    ParallelFor(threads, static_cast<std::size_t>(groups),
+                [&](int, std::size_t begin, std::size_t end) {
+                  kernels.pack_panel(panel, ld, kw, columns, static_cast<int>(begin),
+                                     static_cast<int>(end), packed);
+                });
     ForTiles(
         k + 1, blocks, threads,
         [&](int j) {
           return static_cast<double>(width(j)) * (start(j) - trailing + 0.5 * width(j));
         },
         [&](int j) {
-          const int c = start(j);
-          const int w = width(j);
-          if (c > trailing) {
-            a.block(trailing, c, c - trailing, w).noalias() -=
-                a.block(s, trailing, kw, c - trailing).transpose() * a.block(s, c, kw, w);
-          }
-          a.block(c, c, w, w)
-              .selfadjointView<Eigen::Upper>()
-              .rankUpdate(a.block(s, c, kw, w).transpose(), -1.0);
+          kernels.subtract_panel_product(packed, panel, ld, kw, start(j) - trailing, width(j),
+                                         &a(trailing, start(j)), ld);
         });
   }
   return true;

@@ -15,7 +15,8 @@ rtcal_add_gtest(adjust pipeline SOURCES pipeline_test.cc LIBS rtcal_test_network
 # dense_cholesky_test includes the private src/adjust/dense_cholesky.h and compiles its source:
 # the library does not export it.
 rtcal_add_gtest(adjust dense_cholesky
-  SOURCES dense_cholesky_test.cc "${PROJECT_SOURCE_DIR}/src/adjust/dense_cholesky.cc")
+  SOURCES dense_cholesky_test.cc "${PROJECT_SOURCE_DIR}/src/adjust/dense_cholesky.cc"
+          "${PROJECT_SOURCE_DIR}/src/adjust/block_kernels.cc")
 target_include_directories(test_adjust_dense_cholesky PRIVATE "${RTCAL_STAGE_DIR}/private/adjust")
 # block_kernels_test likewise: src/adjust/block_kernels.h is private.
 rtcal_add_gtest(adjust block_kernels

@@ -1,5 +1,5 @@
-// The normal equations' block kernels against plain loops: the same results to the last bit, for
-// the compiled sizes and the general ones, on the portable kernels and (where the processor has
+// The normal equations' block kernels and the Cholesky factorisation's panel product against plain
+// loops: the same results to the last bit, for the compiled sizes and the general ones, on the portable kernels and (where the processor has
 // AVX2) the AVX2 ones, leaving every element outside the target block as it was.
 
 #include "adjust/block_kernels.h"
@@ -130,6 +130,46 @@ TEST(BlockKernels, ProductEqualsThePlainLoopToTheBit) {
         }
         kernels->product(w.data(), na, m.data(), t, computed.data());
         EXPECT_TRUE(SameBits(computed, expected));
+      }
+    }
+  }
+}
+
+// The trailing update of a blocked Cholesky factorisation over one tile: each sum from 0 in k's
+// order, then subtracted, on the upper triangle only; a tile of the first columns (first = 0) and
+// tiles further right, of widths around the register tile's.
+TEST(BlockKernels, PanelProductEqualsThePlainLoopOnTheUpperTriangleToTheBit) {
+  std::mt19937 random(14);
+  for (const BlockKernels* kernels : Implementations()) {
+    for (const int depth : {1, 5, 64}) {
+      for (const int first : {0, 3, 16, 37}) {
+        for (const int columns : {1, 3, 4, 7, 8, 13, 64}) {
+          SCOPED_TRACE(std::string(kernels->name) + ": depth " + std::to_string(depth) +
+                       ", columns " + std::to_string(first) + " + " + std::to_string(columns));
+          const int panel_columns = first + columns;
+          const int ld = depth + 2;
+          const std::vector<double> panel =
+              Random(static_cast<std::size_t>(ld * panel_columns), &random);
+          const int group = kernels->panel_group;
+          const int groups = (panel_columns + group - 1) / group;
+          std::vector<double> packed(static_cast<std::size_t>(groups * depth * group));
+          kernels->pack_panel(panel.data(), ld, depth, panel_columns, 0, groups, packed.data());
+          Target computed = MakeTarget(panel_columns, columns, &random);
+          Target expected = computed;
+          for (int j = 0; j < columns; ++j) {
+            for (int i = 0; i <= first + j; ++i) {
+              double sum = 0.0;
+              for (int k = 0; k < depth; ++k) {
+                sum += panel[static_cast<std::size_t>(i * ld + k)] *
+                       panel[static_cast<std::size_t>((first + j) * ld + k)];
+              }
+              expected.block()[i + j * expected.stride] -= sum;
+            }
+          }
+          kernels->subtract_panel_product(packed.data(), panel.data(), ld, depth, first, columns,
+                                          computed.block(), computed.stride);
+          EXPECT_TRUE(SameBits(computed.values, expected.values));
+        }
       }
     }
   }
