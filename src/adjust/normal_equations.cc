@@ -60,8 +60,10 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
   w_blocks_.reserve(ids.size());
   plus_jacobian_.resize(blocks.size());
   std::vector<bool> present(blocks.size(), false);
+  cost_functions_.assign(ids.size(), nullptr);
   for (std::size_t k = 0; k < ids.size(); ++k) {
     if (ids[k] == nullptr) continue;
+    cost_functions_[k] = problem.GetCostFunctionForResidualBlock(ids[k]);
     for (const int b : observations[k].blocks) present[static_cast<std::size_t>(b)] = true;
   }
   for (std::size_t b = 0; b < blocks.size(); ++b) {
@@ -243,8 +245,7 @@ void ReducedNormalEquations::EvaluateObservation(int k, ObservationJacobian* jac
     e.ambient_pointers[j] = target.data();
   }
   e.residual.resize(o.size);
-  const ceres::CostFunction* cost =
-      problem_.GetCostFunctionForResidualBlock(ids_[static_cast<std::size_t>(k)]);
+  const ceres::CostFunction* cost = cost_functions_[static_cast<std::size_t>(k)];
   if (!cost->Evaluate(e.parameters.data(), e.residual.data(), e.ambient_pointers.data()) ||
       !e.residual.allFinite()) {
     throw SolveError("the Jacobian of " + model_.Describe(o) +
@@ -361,14 +362,21 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
   // Points seen by most of the reduced blocks (a convergent network) go into one matrix
   // Y = [W_i L_i⁻ᵀ …] (V_i = L_i L_iᵀ) whose rank update S −= Y Yᵀ is a single BLAS-3 product
   // per batch: the block pairs of such a point are all of S anyway, and small products per pair
-  // ran at a tenth of the speed.
-  Eigen::MatrixXd batch;
-  int batch_columns = 0;
+  // ran at a tenth of the speed. Yᵀ is kept (a batch row per column of Y), the panel of the
+  // kernels' panel product, which is the product.
+  Eigen::MatrixXd batch;  // Yᵀ, 3 · kDenseBatch × n_c
+  std::vector<double> packed;
+  int batch_rows = 0;
   const auto flush = [&] {
-    if (batch_columns == 0) return;
-    schur->selfadjointView<Eigen::Upper>().rankUpdate(batch.leftCols(batch_columns), -1.0);
-    batch.leftCols(batch_columns).setZero();
-    batch_columns = 0;
+    if (batch_rows == 0) return;
+    const int ld = static_cast<int>(batch.rows());
+    const int groups = (reduced_size_ + kernels.panel_group - 1) / kernels.panel_group;
+    packed.resize(static_cast<std::size_t>(groups) * batch_rows * kernels.panel_group);
+    kernels.pack_panel(batch.data(), ld, batch_rows, reduced_size_, 0, groups, packed.data());
+    kernels.subtract_panel_product(packed.data(), batch.data(), ld, batch_rows, 0, reduced_size_,
+                                   schur->data(), reduced_size_);
+    batch.topRows(batch_rows).setZero();
+    batch_rows = 0;
   };
   for (std::size_t i = begin; i < end; ++i) {
     const EliminatedPoint& point = eliminated_[i];
@@ -391,18 +399,17 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
     if (SeesMostOfReducedSystem(i)) {
       const Eigen::LLT<SmallMatrix> factor(damped);
       if (factor.info() == Eigen::Success) {
-        if (batch.size() == 0) batch = Eigen::MatrixXd::Zero(reduced_size_, 3 * kDenseBatch);
+        if (batch.size() == 0) batch = Eigen::MatrixXd::Zero(3 * kDenseBatch, reduced_size_);
         const SmallVector inverse_gradient = *inverse * point.gradient;
         for (int e = point.w_begin; e < point.w_end; ++e) {
           const WEntry& a = w_blocks_[static_cast<std::size_t>(e)];
           const int oa = reduced_offset_[static_cast<std::size_t>(a.block)];
           const Eigen::Map<const Eigen::MatrixXd> wa(w_values_.get() + a.offset, a.rows, a.cols);
-          batch.block(oa, batch_columns, a.rows, t) =
-              factor.matrixL().solve(wa.transpose()).transpose();
+          batch.block(batch_rows, oa, t, a.rows) = factor.matrixL().solve(wa.transpose());
           if (rhs != nullptr) rhs->segment(oa, a.rows).noalias() += wa * inverse_gradient;
         }
-        batch_columns += t;
-        if (batch_columns + 3 > batch.cols()) flush();
+        batch_rows += t;
+        if (batch_rows + 3 > batch.rows()) flush();
         continue;
       }
     }

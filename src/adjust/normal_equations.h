@@ -171,6 +171,9 @@ class ReducedNormalEquations {
   const AdjustmentModel& model_;
   ceres::Problem& problem_;
   const std::vector<ceres::ResidualBlockId>& ids_;
+  /// Each observation's cost function (null where its id is), looked up once: through Ceres it
+  /// was one more cache miss per observation and evaluation.
+  std::vector<const ceres::CostFunction*> cost_functions_;
   int num_threads_ = 1;
   int reduced_size_ = 0;
   std::vector<int> reduced_offset_;
