@@ -48,7 +48,7 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
                                                ceres::Problem& problem,
                                                const std::vector<ceres::ResidualBlockId>& ids,
                                                int num_threads)
-    : model_(model), problem_(problem), ids_(ids), num_threads_(std::max(1, num_threads)) {
+    : model_(model), ids_(ids), num_threads_(std::max(1, num_threads)) {
   const std::vector<ParameterBlock>& blocks = model.blocks();
   const std::vector<ObservationBlock>& observations = model.observations();
   reduced_offset_.assign(blocks.size(), -1);

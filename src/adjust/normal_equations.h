@@ -169,7 +169,6 @@ class ReducedNormalEquations {
                        std::vector<SmallMatrix>* inverses) const;
 
   const AdjustmentModel& model_;
-  ceres::Problem& problem_;
   const std::vector<ceres::ResidualBlockId>& ids_;
   /// Each observation's cost function (null where its id is), looked up once: through Ceres it
   /// was one more cache miss per observation and evaluation.
