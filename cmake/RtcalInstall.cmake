@@ -1,11 +1,13 @@
 # Installs the libraries, their headers and a relocatable CMake package:
 #   find_package(rtcal CONFIG REQUIRED)                   ->  rtcal::rtcal (every module)
 #   find_package(rtcal CONFIG REQUIRED COMPONENTS range)  ->  rtcal::range (the range component)
+#   find_package(rtcal CONFIG REQUIRED COMPONENTS adjust) ->  rtcal::adjust (the bundle adjustment)
+# rtcal::rtcal and rtcal::range stand on rtcal::adjust, which they link.
 include(CMakePackageConfigHelpers)
 
 set(RTCAL_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/rtcal")
 
-install(TARGETS rtcal rtcal_range
+install(TARGETS rtcal_adjust rtcal rtcal_range
   EXPORT rtcalTargets
   LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"
   ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}"
@@ -17,6 +19,8 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/rtcal" "${PROJECT_BINARY_DIR}/i
   DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
   FILES_MATCHING PATTERN "*.h")
 install(TARGETS rtcal_ba rtcal_capture RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+# rtcal_ba's commands but bal, opened by rtcal_ba from there.
+install(TARGETS rtcal_ba_commands LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/rtcal")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/calib/"
   DESTINATION "${CMAKE_INSTALL_DATADIR}/rtcal/calib")
 

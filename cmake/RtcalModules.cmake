@@ -131,12 +131,23 @@ function(rtcal_module_closure out_var)
   set(${out_var} ${ordered} PARENT_SCOPE)
 endfunction()
 
-# rtcal_shared_library(<target> <export name> MODULES <roots…>): a shared library of the modules
-# `roots` need. Its build-tree include path is those modules' staged headers only, so a program
-# built against a component in this tree cannot use a header whose code the library lacks.
+# rtcal_shared_library(<target> <export name> MODULES <roots…> [BASE <library>]): a shared
+# library of the modules `roots` need. Its build-tree include path is those modules' staged
+# headers only, so a program built against a component in this tree cannot use a header whose
+# code the library lacks. With BASE (a library made by this function before), the modules the base
+# holds stay in it: this library links it (publicly) instead of holding a copy.
 function(rtcal_shared_library target export_name)
-  cmake_parse_arguments(ARG "" "" "MODULES" ${ARGN})
+  cmake_parse_arguments(ARG "" "BASE" "MODULES" ${ARGN})
   rtcal_module_closure(modules ${ARG_MODULES})
+  set_property(GLOBAL PROPERTY RTCAL_LIBRARY_MODULES_${target} ${modules})
+  if(ARG_BASE)
+    get_property(base_modules GLOBAL PROPERTY RTCAL_LIBRARY_MODULES_${ARG_BASE})
+    if(NOT base_modules)
+      message(FATAL_ERROR "rtcal library ${target}: its base ${ARG_BASE} is not an rtcal library "
+                          "defined before it")
+    endif()
+    list(REMOVE_ITEM modules ${base_modules})
+  endif()
   add_library(${target} SHARED)
   add_library(rtcal::${export_name} ALIAS ${target})
   set_target_properties(${target} PROPERTIES
@@ -154,7 +165,7 @@ function(rtcal_shared_library target export_name)
     "$<BUILD_INTERFACE:${RTCAL_GENERATED_INCLUDE_DIR}>"
     "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
   # Public dependency: Eigen's types appear in rtcal's headers.
-  target_link_libraries(${target} PUBLIC Eigen3::Eigen)
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen ${ARG_BASE})
   target_compile_features(${target} INTERFACE cxx_std_17)
 endfunction()
 

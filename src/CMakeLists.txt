@@ -100,6 +100,12 @@ rtcal_module(adjust
           normal_equations.cc problem_builder.cc
   DEPENDS camera
   LIBS Ceres::ceres)
+# io, BAL problems as rtcal networks, solved by rtcal's adjustment (the BAL text format itself is
+# the toolkit's): made of adjust's types.
+rtcal_module(bal DIR io
+  HEADERS bal_network.h
+  SOURCES bal_network.cc
+  DEPENDS adjust)
 # targets: apriltag and OpenCV stay private: no public header of this module includes them.
 # The calibration boards (calibration_board.cc) bring calib3d (the chessboard detector) and the
 # contrib aruco module (ChArUco).
@@ -125,9 +131,9 @@ rtcal_module(measure
 # io, the formats of the main job (project files, surface jobs and results, BAL problems as
 # networks): they are made of the upper modules' types, so they sit above them.
 rtcal_module(io_formats DIR io
-  HEADERS bal_network.h colmap_project.h elevation_series_file.h panel_layout.h project.h
+  HEADERS colmap_project.h elevation_series_file.h panel_layout.h project.h
           surface_fields.h surface_job.h surface_results.h
-  SOURCES bal_network.cc colmap_project.cc elevation_series_file.cc panel_json.cc panel_layout.cc
+  SOURCES colmap_project.cc elevation_series_file.cc panel_json.cc panel_layout.cc
           project.cc project_tables.cc surface_fields.cc surface_job.cc surface_results.cc
   DEPENDS geo surface adjust targets
   LIBS nlohmann_json::nlohmann_json)
@@ -185,8 +191,14 @@ rtcal_module(range
 rtcal_check_headers_claimed()
 
 # --- The libraries ---------------------------------------------------------------------------------
-# librtcal: every module (shared, so that a program has one copy of the error types).
-rtcal_shared_library(rtcal rtcal MODULES ALL)
+# librtcal_adjust: the bundle adjustment and what it stands on (core, io's toolkit, camera, adjust,
+# BAL problems), with Ceres, yaml-cpp and glog, and no OpenCV, apriltag or libusb: the base the
+# other libraries link (shared, so that a program has one copy of the error types and the thread
+# pool), the component of programs that only adjust bundles (target rtcal::adjust), and all that
+# `rtcal_ba bal` loads.
+rtcal_shared_library(rtcal_adjust adjust MODULES bal)
+# librtcal: every other module, on librtcal_adjust.
+rtcal_shared_library(rtcal rtcal MODULES ALL BASE rtcal_adjust)
 # The image-codecs plug-in, built and installed beside librtcal, which opens it by that path.
 add_library(rtcal_image_codecs MODULE image_codecs/plugin.cc)
 target_include_directories(rtcal_image_codecs PRIVATE "${RTCAL_STAGE_DIR}/private/image_codecs")
@@ -197,4 +209,4 @@ add_dependencies(rtcal rtcal_image_codecs)
 # range files, and the bundle adjustment for orienting its cameras, without libusb, apriltag or
 # OpenCV's image codecs (find_package(rtcal COMPONENTS range), target rtcal::range). A program
 # links either it or rtcal::rtcal, not both.
-rtcal_shared_library(rtcal_range range MODULES range adjust)
+rtcal_shared_library(rtcal_range range MODULES range adjust BASE rtcal_adjust)

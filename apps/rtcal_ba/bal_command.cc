@@ -24,7 +24,7 @@
 #include "rtcal/io/bal_network.h"
 #include "rtcal/io/text_table.h"
 
-#include "commands.h"
+#include "command_line.h"
 
 namespace rtcal::app {
 namespace {

@@ -1,8 +1,9 @@
 #pragma once
 
 /// \file
-/// The subcommands of `rtcal_ba`, each added to the CLI11 app by its `Add…` function (its own
-/// source file), and what they share. Each `Add…` sets `run` to the chosen command's body.
+/// The subcommands of `rtcal_ba` but `bal` (command_line.h), each added to the CLI11 app by its
+/// `Add…` function (its own source file), and what they share. Each `Add…` sets `run` to the
+/// chosen command's body. They make the plug-in rtcal_ba_commands, on librtcal.
 
 #include <filesystem>
 #include <functional>
@@ -12,11 +13,10 @@
 #include <CLI/CLI.hpp>
 
 #include "rtcal/core/output_directory.h"
-#include "rtcal/core/progress.h"
 #include "rtcal/core/units.h"
 #include "rtcal/surface/surface_analysis.h"
 
-#include "exit_codes.h"  // every command returns one
+#include "command_line.h"
 
 namespace rtcal::app {
 
@@ -62,12 +62,6 @@ void AddElevationCommand(CLI::App& app, std::function<int()>& run);
 /// `app`. `run` is set to the chosen command's body.
 void AddRangeCommands(CLI::App& app, std::function<int()>& run);
 
-/// Adds `rtcal_ba bal FILE [--output FILE] [--threads N] [--max-iterations N] [--quiet]` to `app`:
-/// solves the BAL problem FILE (rtcal/io/bal_file.h) with rtcal's bundle adjustment
-/// (`io::SolveBalProblem`, rtcal/io/bal_network.h), prints its costs, iterations and times, and
-/// writes the adjusted problem (by default `<input stem>-adjusted.txt` in the working directory;
-/// never onto the input). `run` is set to the command's body when the subcommand is chosen.
-void AddBalCommand(CLI::App& app, std::function<int()>& run);
 /// Adds `rtcal_ba camera convert INPUT OUTPUT [--to rtcal-camera|opencv] [--pixel-pitch-um P]
 /// [--pixel-pitch-y-um P] [--name N] [--f-number N] [--unit mm|um|m] [--force]` to `app`: a camera
 /// calibration from an rtcal-camera, OpenCV FileStorage (YAML, XML) or Agisoft Metashape file into
@@ -89,10 +83,6 @@ void AddCalibrateCommand(CLI::App& app, std::function<int()>& run);
 
 // --- What the commands share ------------------------------------------------------------------
 
-/// The required first argument of a subcommand: a file (its reader reports one that is missing).
-void AddInputFile(CLI::App* command, const std::string& name, std::string& path,
-                  const std::string& description);
-
 /// A simulation's arguments: its scenario file, `-o,--output` for the directory it writes (by
 /// default named after the scenario, see `SimulationOutput`) and `-f,--force`.
 void AddScenarioArguments(CLI::App* command, std::string& scenario, std::string& output,
@@ -112,14 +102,6 @@ void AddForceFlag(CLI::App* command, bool& force);
 std::vector<std::filesystem::path> WriteOutput(
     const std::filesystem::path& directory, const OutputPolicy& policy,
     const std::function<std::vector<std::filesystem::path>(const std::filesystem::path&)>& write);
-
-/// What every command shows on stderr while it works (nothing when `quiet`): warnings and
-/// information from the log, and progress as "    12.3 s  bundle adjustment 4/100: …" with the
-/// time since the command started. On a terminal a stage's reports rewrite one line, which a log
-/// line, the next stage or the end of the run closes; elsewhere (a file, a pipe) a stage's report
-/// is printed when half a second has passed since its last one, and its first and last always.
-/// The progress of `told_by_log` (a stage whose steps the log already announces) is not shown.
-Reporter StderrReporter(bool quiet, std::string_view told_by_log = {});
 
 /// A length in `unit` with its symbol, for the terminal.
 std::string ShowLength(double metres, LengthUnit unit, int decimals = 1);
