@@ -77,3 +77,15 @@ foreach(unwanted usb apriltag imgcodecs highgui gdal rtcal\\.so)
   endif()
 endforeach()
 message(STATUS "librtcal_range needs: ${needed}")
+
+# librtcal_adjust, the base of the other two and all that `rtcal_ba bal` links: no OpenCV at all,
+# no libusb, no apriltag.
+file(GLOB adjust_library "${prefix}/lib*/librtcal_adjust.so.*.*")
+run_step("dynamic section of librtcal_adjust" "${READELF}" -d ${adjust_library})
+string(REGEX MATCHALL "\\[lib[^]]*\\]" adjust_needed "${out}")
+foreach(unwanted opencv usb apriltag rtcal\\.so rtcal_range)
+  if(adjust_needed MATCHES "${unwanted}")
+    message(FATAL_ERROR "librtcal_adjust needs '${unwanted}': ${adjust_needed}")
+  endif()
+endforeach()
+message(STATUS "librtcal_adjust needs: ${adjust_needed}")
