@@ -112,6 +112,30 @@ endforeach()
 rtcal_expect_exit(rtcal_ba.bal_bad_threads EXIT 2 STDERR "--threads"
                   COMMAND ${ba} bal ${shrunk} --threads -1)
 
+# rtcal_ba without its commands' plug-in (a copy of the executable alone, the build tree's
+# libraries found by its RPATH): `bal` still runs, and any other command line is an internal
+# error naming where the plug-in was looked for.
+set(lonely_ba ${CMAKE_CURRENT_BINARY_DIR}/without_plugin/rtcal_ba)
+add_test(NAME apps/rtcal_ba.copy_without_plugin
+         COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:rtcal_ba> ${lonely_ba})
+set_tests_properties(apps/rtcal_ba.copy_without_plugin PROPERTIES
+                     LABELS apps FIXTURES_SETUP ba_without_plugin)
+rtcal_expect_exit(rtcal_ba.bal_without_plugin EXIT 3 STDERR "input error:.*no-such-problem\\.txt"
+                  COMMAND ${lonely_ba} bal ${CMAKE_CURRENT_SOURCE_DIR}/data/no-such-problem.txt)
+rtcal_expect_exit(rtcal_ba.help_without_plugin EXIT 70
+                  STDERR "internal error: rtcal_ba cannot open its commands \\(rtcal_ba_commands.*without_plugin/rtcal_ba_commands.*without_plugin/\\.\\./"
+                  COMMAND ${lonely_ba} --help)
+set_tests_properties(apps/rtcal_ba.bal_without_plugin apps/rtcal_ba.help_without_plugin
+                     PROPERTIES FIXTURES_REQUIRED ba_without_plugin)
+
+# What the executable itself links (a BAL run loads nothing more): librtcal_adjust, not librtcal,
+# OpenCV, apriltag or libusb.
+add_test(NAME apps/rtcal_ba.links_the_adjustment_only
+         COMMAND ${CMAKE_COMMAND} -DFILE=$<TARGET_FILE:rtcal_ba>
+                 "-DUNWANTED=librtcal\\.so|opencv|apriltag|usb"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/needed_libraries.cmake)
+set_tests_properties(apps/rtcal_ba.links_the_adjustment_only PROPERTIES LABELS apps)
+
 # rtcal_ba camera convert: a bundled camera to OpenCV's YAML and back, Metashape's XML, refusals.
 add_test(NAME apps/rtcal_ba.camera_convert
          COMMAND ${CMAKE_COMMAND} -DBA=$<TARGET_FILE:rtcal_ba> -DSOURCE=${PROJECT_SOURCE_DIR}

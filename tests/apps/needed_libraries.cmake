@@ -1,0 +1,18 @@
+# cmake -DFILE=<executable or library> -DUNWANTED=<regex|regex…> -P needed_libraries.cmake
+# Fails when a DT_NEEDED entry of FILE matches one of the UNWANTED regexes (joined by |).
+find_program(READELF readelf REQUIRED)
+execute_process(COMMAND ${READELF} -d ${FILE} RESULT_VARIABLE status OUTPUT_VARIABLE out)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "readelf -d ${FILE} failed (${status})")
+endif()
+string(REGEX MATCHALL "\\[lib[^]]*\\]" needed "${out}")
+if(NOT needed)
+  message(FATAL_ERROR "no DT_NEEDED entries in ${FILE}:\n${out}")
+endif()
+string(REPLACE "|" ";" UNWANTED "${UNWANTED}")
+foreach(unwanted ${UNWANTED})
+  if(needed MATCHES "${unwanted}")
+    message(FATAL_ERROR "${FILE} needs '${unwanted}': ${needed}")
+  endif()
+endforeach()
+message(STATUS "${FILE} needs: ${needed}")
