@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <system_error>
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -92,6 +93,13 @@ void AddInputFile(CLI::App* command, const std::string& name, std::string& path,
   // No existence check here: a missing file is bad input (exit 3), which its reader reports
   // naming the file, not a usage error.
   command->add_option(name, path, description)->required();
+}
+
+std::optional<std::filesystem::path> ExecutableDirectory() {
+  std::error_code error;
+  const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return std::nullopt;
+  return executable.parent_path();
 }
 
 }  // namespace rtcal::app

@@ -6,7 +6,9 @@
 /// librtcal, which `main` opens for every command line but `rtcal_ba bal …`: a BAL run then loads
 /// neither OpenCV nor the other libraries of librtcal (half its start-up).
 
+#include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -36,6 +38,10 @@ void AddInputFile(CLI::App* command, const std::string& name, std::string& path,
 /// is printed when half a second has passed since its last one, and its first and last always.
 /// The progress of `told_by_log` (a stage whose steps the log already announces) is not shown.
 Reporter StderrReporter(bool quiet, std::string_view told_by_log = {});
+
+/// The directory of the running executable (/proc/self/exe, links resolved), or nothing where
+/// the system does not say. The plug-in and the installed share/ are found from it.
+std::optional<std::filesystem::path> ExecutableDirectory();
 
 /// The plug-in's entry point (commands_plugin.cc): adds every command but `bal` to `app`.
 using AddCommandsFunction = void (*)(CLI::App& app, std::function<int()>& run);

@@ -1,6 +1,8 @@
 // The plug-in rtcal_ba_commands: every command of rtcal_ba but `bal`, added to the executable's
 // CLI11 app through the one exported function below (command_line.h).
 
+#include <type_traits>
+
 #include "commands.h"
 
 extern "C" __attribute__((visibility("default"))) void rtcal_ba_add_commands(

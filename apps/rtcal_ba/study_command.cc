@@ -37,10 +37,9 @@ struct StudyArguments {
 // installed share/rtcal/calib beside the executable's prefix, else the checkout the executable was
 // built from (a build tree).
 fs::path BundledCalibDirectory() {
-  std::error_code error;
-  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
-  if (!error) {
-    const fs::path installed = executable.parent_path().parent_path() / "share" / "rtcal" / "calib";
+  if (const std::optional<fs::path> bin = ExecutableDirectory()) {
+    const fs::path installed = bin->parent_path() / "share" / "rtcal" / "calib";
+    std::error_code error;
     if (fs::is_directory(installed, error)) return installed;
   }
   return RTCAL_CHECKOUT_CALIB_DIR;
