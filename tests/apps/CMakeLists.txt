@@ -133,7 +133,7 @@ set_tests_properties(apps/rtcal_ba.bal_without_plugin apps/rtcal_ba.help_without
 add_test(NAME apps/rtcal_ba.links_the_adjustment_only
          COMMAND ${CMAKE_COMMAND} -DFILE=$<TARGET_FILE:rtcal_ba>
                  "-DUNWANTED=librtcal\\.so|opencv|apriltag|usb"
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/needed_libraries.cmake)
+                 -P ${PROJECT_SOURCE_DIR}/tests/needed_libraries.cmake)
 set_tests_properties(apps/rtcal_ba.links_the_adjustment_only PROPERTIES LABELS apps)
 
 # rtcal_ba camera convert: a bundled camera to OpenCV's YAML and back, Metashape's XML, refusals.

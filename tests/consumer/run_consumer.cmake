@@ -67,25 +67,11 @@ message(STATUS "range component link line: ${link_command}")
 run_step("run range component consumer" "${range_build}/rtcal_range_component"
          "${prefix}/share/rtcal/calib/range/range.yaml")
 
-find_program(READELF readelf REQUIRED)
+include("${CMAKE_CURRENT_LIST_DIR}/../needed_libraries.cmake")
 file(GLOB range_library "${prefix}/lib*/librtcal_range.so.*.*")
-run_step("dynamic section of librtcal_range" "${READELF}" -d ${range_library})
-string(REGEX MATCHALL "\\[lib[^]]*\\]" needed "${out}")
-foreach(unwanted usb apriltag imgcodecs highgui gdal rtcal\\.so)
-  if(needed MATCHES "${unwanted}")
-    message(FATAL_ERROR "librtcal_range needs '${unwanted}': ${needed}")
-  endif()
-endforeach()
-message(STATUS "librtcal_range needs: ${needed}")
+rtcal_expect_not_needed("${range_library}" usb apriltag imgcodecs highgui gdal "rtcal\\.so")
 
 # librtcal_adjust, the base of the other two and all that `rtcal_ba bal` links: no OpenCV at all,
 # no libusb, no apriltag.
 file(GLOB adjust_library "${prefix}/lib*/librtcal_adjust.so.*.*")
-run_step("dynamic section of librtcal_adjust" "${READELF}" -d ${adjust_library})
-string(REGEX MATCHALL "\\[lib[^]]*\\]" adjust_needed "${out}")
-foreach(unwanted opencv usb apriltag rtcal\\.so rtcal_range)
-  if(adjust_needed MATCHES "${unwanted}")
-    message(FATAL_ERROR "librtcal_adjust needs '${unwanted}': ${adjust_needed}")
-  endif()
-endforeach()
-message(STATUS "librtcal_adjust needs: ${adjust_needed}")
+rtcal_expect_not_needed("${adjust_library}" opencv usb apriltag "rtcal\\.so" rtcal_range)
