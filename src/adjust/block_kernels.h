@@ -15,6 +15,8 @@
 // Blocks are column-major with a leading dimension ("stride"); the compiled sizes are those of
 // poses (6), BAL cameras (9) and points (3), any other size takes a general loop.
 
+#include <cstddef>
+
 namespace rtcal::adjust::internal {
 
 /// One implementation of the kernels.
@@ -44,6 +46,12 @@ struct BlockKernels {
                      int group_end, double* packed);
   /// Columns per packed group of the panel.
   int panel_group;
+  /// The packed groups of a panel of `columns` columns, and the doubles they take at `depth`.
+  int PanelGroups(int columns) const { return (columns + panel_group - 1) / panel_group; }
+  std::size_t PackedPanelSize(int depth, int columns) const {
+    return static_cast<std::size_t>(PanelGroups(columns)) * static_cast<std::size_t>(depth) *
+           static_cast<std::size_t>(panel_group);
+  }
   /// What the implementation runs on, for benchmarks and tests ("packs of 2", "AVX2").
   const char* name;
 };

@@ -62,9 +62,9 @@ bool FactorUpper(Eigen::Ref<Eigen::MatrixXd> a, int threads) {
     // packed once for all tiles.
     const int trailing = start(k + 1);
     const int columns = n - trailing;
-    const int groups = (columns + kernels.panel_group - 1) / kernels.panel_group;
+    const int groups = kernels.PanelGroups(columns);
     const double* panel = &a(s, trailing);
-    const auto packed_size = static_cast<std::size_t>(groups) * kw * kernels.panel_group;
+    const std::size_t packed_size = kernels.PackedPanelSize(kw, columns);
     if (packed_panel.size() < packed_size) packed_panel.resize(packed_size);
     double* const packed = packed_panel.data();
     ParallelFor(threads, static_cast<std::size_t>(groups),

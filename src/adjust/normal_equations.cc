@@ -370,9 +370,9 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
   const auto flush = [&] {
     if (batch_rows == 0) return;
     const int ld = static_cast<int>(batch.rows());
-    const int groups = (reduced_size_ + kernels.panel_group - 1) / kernels.panel_group;
-    packed.resize(static_cast<std::size_t>(groups) * batch_rows * kernels.panel_group);
-    kernels.pack_panel(batch.data(), ld, batch_rows, reduced_size_, 0, groups, packed.data());
+    packed.resize(kernels.PackedPanelSize(batch_rows, reduced_size_));
+    kernels.pack_panel(batch.data(), ld, batch_rows, reduced_size_, 0,
+                       kernels.PanelGroups(reduced_size_), packed.data());
     kernels.subtract_panel_product(packed.data(), batch.data(), ld, batch_rows, 0, reduced_size_,
                                    schur->data(), reduced_size_);
     batch.topRows(batch_rows).setZero();

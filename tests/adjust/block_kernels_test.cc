@@ -150,10 +150,9 @@ TEST(BlockKernels, PanelProductEqualsThePlainLoopOnTheUpperTriangleToTheBit) {
           const int ld = depth + 2;
           const std::vector<double> panel =
               Random(static_cast<std::size_t>(ld * panel_columns), &random);
-          const int group = kernels->panel_group;
-          const int groups = (panel_columns + group - 1) / group;
-          std::vector<double> packed(static_cast<std::size_t>(groups * depth * group));
-          kernels->pack_panel(panel.data(), ld, depth, panel_columns, 0, groups, packed.data());
+          std::vector<double> packed(kernels->PackedPanelSize(depth, panel_columns));
+          kernels->pack_panel(panel.data(), ld, depth, panel_columns, 0,
+                              kernels->PanelGroups(panel_columns), packed.data());
           Target computed = MakeTarget(panel_columns, columns, &random);
           Target expected = computed;
           for (int j = 0; j < columns; ++j) {
