@@ -158,12 +158,7 @@ class Minimiser {
   Minimiser(const AdjustmentModel& model, ceres::Problem& problem,
             const std::vector<ceres::ResidualBlockId>& ids, ReducedNormalEquations* normal,
             const LevenbergMarquardtOptions& options, const IterationObserver& observer)
-      : problem_(problem),
-        ids_(ids),
-        normal_(*normal),
-        options_(options),
-        observer_(observer),
-        state_(model, problem, *normal) {
+      : normal_(*normal), options_(options), observer_(observer), state_(model, problem, *normal) {
     double residuals = 0.0;
     for (std::size_t k = 0; k < ids.size(); ++k) {
       if (ids[k] != nullptr) residuals += model.observations()[k].size;
@@ -195,8 +190,6 @@ class Minimiser {
   /// The trust region after a rejected or invalid step.
   void Shrink();
 
-  ceres::Problem& problem_;
-  const std::vector<ceres::ResidualBlockId>& ids_;
   ReducedNormalEquations& normal_;
   const LevenbergMarquardtOptions& options_;
   const IterationObserver& observer_;
@@ -300,8 +293,7 @@ bool Minimiser::Iterate(double* step_norm) {
   invalid_steps_ = 0;
   if (MoveWithinParameterTolerance(step, step_norm)) return true;
   double candidate_cost = std::numeric_limits<double>::max();
-  if (!std::isfinite(*step_norm) ||
-      !EvaluateCost(problem_, ids_, normal_.num_threads(), &candidate_cost)) {
+  if (!std::isfinite(*step_norm) || !normal_.EvaluateCost(&candidate_cost)) {
     candidate_cost = std::numeric_limits<double>::max();
   }
   const double cost_change = cost_ - candidate_cost;

@@ -82,6 +82,36 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
     }
   }
 
+  // U's blocks, in order of (a, b) so that a block column's blocks are near each other.
+  u_partners_.resize(blocks.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (ids[k] == nullptr) continue;
+    for (const int a : observations[k].blocks) {
+      const int oa = reduced_offset_[static_cast<std::size_t>(a)];
+      if (oa < 0) continue;
+      std::vector<std::pair<int, int>>& partners = u_partners_[static_cast<std::size_t>(a)];
+      for (const int b : observations[k].blocks) {
+        const int ob = reduced_offset_[static_cast<std::size_t>(b)];
+        if (ob < oa) continue;
+        const auto known = [b](const std::pair<int, int>& partner) { return partner.first == b; };
+        if (std::none_of(partners.begin(), partners.end(), known)) partners.push_back({b, -1});
+      }
+    }
+  }
+  std::size_t u_size = 0;
+  for (const int a : reduced_blocks_) {
+    std::vector<std::pair<int, int>>& partners = u_partners_[static_cast<std::size_t>(a)];
+    std::sort(partners.begin(), partners.end());
+    for (std::pair<int, int>& partner : partners) {
+      const auto b = static_cast<std::size_t>(partner.first);
+      partner.second = static_cast<int>(u_blocks_.size());
+      u_blocks_.push_back({reduced_offset_[static_cast<std::size_t>(a)], reduced_offset_[b],
+                           block_size_[static_cast<std::size_t>(a)], block_size_[b], u_size});
+      u_size += static_cast<std::size_t>(u_blocks_.back().rows * u_blocks_.back().cols);
+    }
+  }
+  unreduced_size_ = u_size;
+
   // The observations grouped by the eliminated point they touch (−1: none), so that each point's
   // V and W are accumulated in scratch space and eliminated at once.
   const auto eliminated_of = [&](const ObservationBlock& o) {
@@ -126,11 +156,36 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
     }
     point.w_end = static_cast<int>(w_blocks_.size());
   }
-  // A point's elimination costs about one small product per pair of its W blocks.
-  elimination_work_.assign(eliminated_.size() + 1, 0.0);
+  // The elimination's work per block column of S, for splitting the columns over the threads:
+  // about n_a n_b t per block pair (a, b) of a point, o_a ≤ o_b, or (o_b + n_b) n_b t for a point
+  // of the batched product, which fills the whole column above the diagonal.
+  std::vector<double> column_work(blocks.size(), 0.0);
+  std::vector<int> offsets;
   for (std::size_t i = 0; i < eliminated_.size(); ++i) {
-    const double e = eliminated_[i].w_end - eliminated_[i].w_begin;
-    elimination_work_[i + 1] = elimination_work_[i] + 0.5 * e * (e + 1.0) + e + 1.0;
+    const EliminatedPoint& point = eliminated_[i];
+    const double t = block_size_[static_cast<std::size_t>(point.block)];
+    offsets.clear();
+    for (int e = point.w_begin; e < point.w_end; ++e) {
+      offsets.push_back(
+          reduced_offset_[static_cast<std::size_t>(w_blocks_[static_cast<std::size_t>(e)].block)]);
+    }
+    std::sort(offsets.begin(), offsets.end());
+    for (int e = point.w_begin; e < point.w_end; ++e) {
+      const WEntry& b = w_blocks_[static_cast<std::size_t>(e)];
+      const int ob = reduced_offset_[static_cast<std::size_t>(b.block)];
+      const double above =
+          SeesMostOfReducedSystem(i)
+              ? ob
+              : static_cast<double>(std::lower_bound(offsets.begin(), offsets.end(), ob) -
+                                    offsets.begin()) *
+                    b.rows;
+      column_work[static_cast<std::size_t>(b.block)] += (above + b.rows) * b.rows * t;
+    }
+  }
+  column_work_.assign(reduced_blocks_.size() + 1, 0.0);
+  for (std::size_t k = 0; k < reduced_blocks_.size(); ++k) {
+    column_work_[k + 1] =
+        column_work_[k] + column_work[static_cast<std::size_t>(reduced_blocks_[k])] + 1.0;
   }
   // Not value-initialised: the assembly zeroes each point's blocks where it first writes them,
   // so the pages are touched once, by the thread that fills them.
@@ -146,6 +201,38 @@ Eigen::MatrixXd& ReducedNormalEquations::SquareScratch(Eigen::MatrixXd* matrix) 
   return *matrix;
 }
 
+void ReducedNormalEquations::FormReduced(const TangentStep* damping,
+                                         const std::vector<SmallMatrix>* inverses,
+                                         Eigen::MatrixXd* schur, Eigen::VectorXd* rhs) const {
+  const auto column = [this](std::size_t k) {
+    return k < reduced_blocks_.size()
+               ? reduced_offset_[static_cast<std::size_t>(reduced_blocks_[k])]
+               : reduced_size_;
+  };
+  ParallelForWeighted(num_threads_, column_work_, [&](int, std::size_t begin, std::size_t end) {
+    const int first = column(begin);
+    const int last = column(end);
+    if (last == first) return;
+    schur->middleCols(first, last - first).setZero();
+    for (const UBlock& block : u_blocks_) {
+      if (block.column < first || block.column >= last) continue;
+      schur->block(block.row, block.column, block.rows, block.cols) =
+          Eigen::Map<const Eigen::MatrixXd>(unreduced_.data() + block.offset, block.rows,
+                                            block.cols);
+    }
+    if (damping != nullptr) {
+      schur->diagonal().segment(first, last - first) +=
+          damping->reduced.segment(first, last - first);
+    }
+    EliminateColumns(first, last, damping, inverses, schur, rhs);
+  });
+}
+
+int ReducedNormalEquations::UnreducedBlock(int a, int b) const {
+  const std::vector<std::pair<int, int>>& partners = u_partners_[static_cast<std::size_t>(a)];
+  return std::lower_bound(partners.begin(), partners.end(), std::make_pair(b, -1))->second;
+}
+
 const Eigen::MatrixXd& ReducedNormalEquations::schur() const {
   if (!schur_current_) {
     throw InternalError(
@@ -155,9 +242,8 @@ const Eigen::MatrixXd& ReducedNormalEquations::schur() const {
 }
 
 void ReducedNormalEquations::ReleaseScratch() {
-  schur_parts_.clear();
   partials_.clear();
-  unreduced_ = Eigen::MatrixXd();
+  std::vector<double>().swap(unreduced_);
 }
 
 void ReducedNormalEquations::Evaluate(bool reduce) {
@@ -183,7 +269,7 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
   // The partials are kept between evaluations, and swapped rather than moved, so that a later
   // evaluation allocates (and page-faults) nothing.
   partials_.resize(static_cast<std::size_t>(threads));
-  // The first thread sums into U's own storage: one n_c × n_c matrix fewer to keep.
+  // The first thread sums into U's own storage.
   partials_[0].unreduced.swap(unreduced_);
   ParallelForWeighted(threads, group_start_, [&](int t, std::size_t begin, std::size_t end) {
     AssembleGroups(begin, end, &partials_[static_cast<std::size_t>(t)]);
@@ -193,7 +279,8 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
   reduced_gradient_.swap(partials_[0].gradient);
   cost_ = partials_[0].cost;
   for (std::size_t t = 1; t < partials_.size(); ++t) {
-    unreduced_ += partials_[t].unreduced;
+    const std::vector<double>& part = partials_[t].unreduced;
+    for (std::size_t i = 0; i < unreduced_.size(); ++i) unreduced_[i] += part[i];
     unreduced_diagonal_ += partials_[t].diagonal;
     reduced_gradient_ += partials_[t].gradient;
     cost_ += partials_[t].cost;
@@ -201,23 +288,11 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
   if (!reduce) return;
 
   // S = U − Σ W V⁻¹ Wᵀ, undamped, for the rank analysis and the covariance.
-  SquareScratch(&schur_) = unreduced_;
+  ParallelFor(num_threads_, eliminated_.size(), [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) InvertPoint(&eliminated_[i]);
+  });
+  FormReduced(nullptr, nullptr, &SquareScratch(&schur_), nullptr);
   schur_current_ = true;
-  schur_parts_.resize(static_cast<std::size_t>(num_threads_));
-  std::vector<char> used(static_cast<std::size_t>(num_threads_), 0);
-  ParallelForWeighted(
-      num_threads_, elimination_work_, [&](int t, std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) InvertPoint(&eliminated_[i]);
-        Eigen::MatrixXd& part = schur_parts_[static_cast<std::size_t>(t)];
-        if (t > 0) {
-          SquareScratch(&part).setZero();
-          used[static_cast<std::size_t>(t)] = 1;
-        }
-        EliminatePoints(begin, end, nullptr, t == 0 ? &schur_ : &part, nullptr, nullptr);
-      });
-  for (std::size_t t = 1; t < schur_parts_.size(); ++t) {
-    if (used[t]) schur_ += schur_parts_[t];
-  }
   // The lower triangle from the upper, in place (a transposed copy would cost a page-faulting
   // allocation of n² doubles).
   for (int j = 0; j < reduced_size_; ++j) {
@@ -279,7 +354,7 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
   Partial& s = *partial;
   ObservationJacobian& evaluated = s.observation;
   const BlockKernels& kernels = Kernels();
-  s.unreduced.setZero(reduced_size_, reduced_size_);
+  s.unreduced.assign(unreduced_size_, 0.0);
   s.diagonal.setZero(reduced_size_);
   s.gradient.setZero(reduced_size_);
   s.cost = 0.0;
@@ -332,12 +407,11 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
             kernels.add_transposed_product(ja_matrix.data(), ca, jb_matrix.data(), cb, o.size,
                                            v.data(), t);
           } else if (!a_eliminated && !b_eliminated) {
-            kernels.add_transposed_product(
-                ja_matrix.data(), ca, jb_matrix.data(), cb, o.size,
-                u + oa +
-                    static_cast<std::ptrdiff_t>(reduced_offset_[static_cast<std::size_t>(b)]) *
-                        reduced_size_,
-                reduced_size_);
+            // U's upper blocks only: the pair (b, a) adds the same numbers to the block (a, b).
+            if (reduced_offset_[static_cast<std::size_t>(b)] < oa) continue;
+            const UBlock& block = u_blocks_[static_cast<std::size_t>(UnreducedBlock(a, b))];
+            kernels.add_transposed_product(ja_matrix.data(), ca, jb_matrix.data(), cb, o.size,
+                                           u + block.offset, block.rows);
             if (ja == jb)
               s.diagonal.segment(oa, ca) += ja_matrix.colwise().squaredNorm().transpose();
           } else if (!a_eliminated) {
@@ -353,73 +427,67 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
   }
 }
 
-void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
-                                             const TangentStep* damping, Eigen::MatrixXd* schur,
-                                             Eigen::VectorXd* rhs,
-                                             std::vector<SmallMatrix>* inverses) const {
+void ReducedNormalEquations::EliminateColumns(int first, int last, const TangentStep* damping,
+                                              const std::vector<SmallMatrix>* inverses,
+                                              Eigen::MatrixXd* schur, Eigen::VectorXd* rhs) const {
   const BlockKernels& kernels = Kernels();
   double y[16 * 3];  // W_a V⁻¹, n_a × t column-major (n_a ≤ 16: pose and interior parameters)
   // Points seen by most of the reduced blocks (a convergent network) go into one matrix
   // Y = [W_i L_i⁻ᵀ …] (V_i = L_i L_iᵀ) whose rank update S −= Y Yᵀ is a single BLAS-3 product
   // per batch: the block pairs of such a point are all of S anyway, and small products per pair
   // ran at a tenth of the speed. Yᵀ is kept (a batch row per column of Y), the panel of the
-  // kernels' panel product, which is the product.
-  Eigen::MatrixXd batch;  // Yᵀ, 3 · kDenseBatch × n_c
+  // kernels' panel product, which is the product; of its columns, those left of `last`.
+  Eigen::MatrixXd batch;  // Yᵀ, 3 · kDenseBatch × last
   std::vector<double> packed;
   int batch_rows = 0;
   const auto flush = [&] {
     if (batch_rows == 0) return;
     const int ld = static_cast<int>(batch.rows());
-    packed.resize(kernels.PackedPanelSize(batch_rows, reduced_size_));
-    kernels.pack_panel(batch.data(), ld, batch_rows, reduced_size_, 0,
-                       kernels.PanelGroups(reduced_size_), packed.data());
-    kernels.subtract_panel_product(packed.data(), batch.data(), ld, batch_rows, 0, reduced_size_,
-                                   schur->data(), reduced_size_);
+    packed.resize(kernels.PackedPanelSize(batch_rows, last));
+    kernels.pack_panel(batch.data(), ld, batch_rows, last, 0, kernels.PanelGroups(last),
+                       packed.data());
+    kernels.subtract_panel_product(
+        packed.data(), batch.data(), ld, batch_rows, first, last - first,
+        schur->data() + static_cast<std::ptrdiff_t>(first) * reduced_size_, reduced_size_);
     batch.topRows(batch_rows).setZero();
     batch_rows = 0;
   };
-  for (std::size_t i = begin; i < end; ++i) {
+  for (std::size_t i = 0; i < eliminated_.size(); ++i) {
     const EliminatedPoint& point = eliminated_[i];
     const int t = static_cast<int>(point.v.rows());
-    const SmallMatrix* inverse = nullptr;
-    SmallMatrix damped;
-    if (damping != nullptr) {
-      damped = point.v;
-      damped.diagonal() += damping->eliminated[i];
-      // Damped, V is safely positive definite: the closed-form 3 × 3 inverse is accurate enough
-      // for a step (the undamped inverse of the rank analysis is by Cholesky, InvertPoint).
-      (*inverses)[i] = t == 3 ? SmallMatrix(Eigen::Matrix3d(damped).inverse())
-                              : SmallMatrix(damped.llt().solve(SmallMatrix::Identity(t, t)));
-      inverse = &(*inverses)[i];
-    } else {
-      if (!point.invertible) continue;
-      inverse = &point.v_inverse;
-      damped = point.v;
-    }
+    if (damping == nullptr && !point.invertible) continue;
+    const SmallMatrix& inverse = damping != nullptr ? (*inverses)[i] : point.v_inverse;
     if (SeesMostOfReducedSystem(i)) {
+      SmallMatrix damped = point.v;
+      if (damping != nullptr) damped.diagonal() += damping->eliminated[i];
       const Eigen::LLT<SmallMatrix> factor(damped);
       if (factor.info() == Eigen::Success) {
-        if (batch.size() == 0) batch = Eigen::MatrixXd::Zero(3 * kDenseBatch, reduced_size_);
-        const SmallVector inverse_gradient = *inverse * point.gradient;
+        if (batch.size() == 0) batch = Eigen::MatrixXd::Zero(3 * kDenseBatch, last);
+        const SmallVector inverse_gradient = inverse * point.gradient;
         for (int e = point.w_begin; e < point.w_end; ++e) {
           const WEntry& a = w_blocks_[static_cast<std::size_t>(e)];
           const int oa = reduced_offset_[static_cast<std::size_t>(a.block)];
+          if (oa >= last) continue;
           const Eigen::Map<const Eigen::MatrixXd> wa(w_values_.get() + a.offset, a.rows, a.cols);
           batch.block(batch_rows, oa, t, a.rows) = factor.matrixL().solve(wa.transpose());
-          if (rhs != nullptr) rhs->segment(oa, a.rows).noalias() += wa * inverse_gradient;
+          if (rhs != nullptr && oa >= first) {
+            rhs->segment(oa, a.rows).noalias() += wa * inverse_gradient;
+          }
         }
         batch_rows += t;
         if (batch_rows + 3 > batch.rows()) flush();
         continue;
       }
     }
-    // S −= W V⁻¹ Wᵀ over the pairs of reduced blocks the point connects, upper triangle.
+    // S −= W V⁻¹ Wᵀ over the pairs of reduced blocks the point connects, upper triangle, in
+    // the columns [first, last).
     for (int ea = point.w_begin; ea < point.w_end; ++ea) {
       const WEntry& a = w_blocks_[static_cast<std::size_t>(ea)];
       const int na = a.rows;
-      kernels.product(w_values_.get() + a.offset, na, inverse->data(), t, y);
       const int oa = reduced_offset_[static_cast<std::size_t>(a.block)];
-      if (rhs != nullptr) {
+      if (oa >= last) continue;
+      kernels.product(w_values_.get() + a.offset, na, inverse.data(), t, y);
+      if (rhs != nullptr && oa >= first) {
         for (int k = 0; k < t; ++k) {
           for (int r = 0; r < na; ++r) (*rhs)(oa + r) += y[k * na + r] * point.gradient(k);
         }
@@ -427,7 +495,7 @@ void ReducedNormalEquations::EliminatePoints(std::size_t begin, std::size_t end,
       for (int eb = point.w_begin; eb < point.w_end; ++eb) {
         const WEntry& b = w_blocks_[static_cast<std::size_t>(eb)];
         const int ob = reduced_offset_[static_cast<std::size_t>(b.block)];
-        if (ob < oa) continue;
+        if (ob < oa || ob < first || ob >= last) continue;
         kernels.subtract_product(
             y, na, w_values_.get() + b.offset, b.rows, t,
             schur->data() + oa + static_cast<std::ptrdiff_t>(ob) * reduced_size_, reduced_size_);
@@ -443,29 +511,20 @@ bool ReducedNormalEquations::SolveDamped(const TangentStep& damping, TangentStep
   // takes the undamped S's storage, which the steps do not use.
   schur_current_ = false;
   Eigen::MatrixXd& s = SquareScratch(&schur_);
-  s = unreduced_;
-  s.diagonal() += damping.reduced;
   Eigen::VectorXd rhs = -reduced_gradient_;
   std::vector<SmallMatrix> inverses(eliminated_.size());
-  schur_parts_.resize(static_cast<std::size_t>(num_threads_));
-  std::vector<Eigen::VectorXd> rhs_parts(static_cast<std::size_t>(num_threads_));
-  std::vector<char> used(static_cast<std::size_t>(num_threads_), 0);
-  ParallelForWeighted(num_threads_, elimination_work_,
-                      [&](int t, std::size_t begin, std::size_t end) {
-                        const std::size_t k = static_cast<std::size_t>(t);
-                        if (t > 0) {
-                          SquareScratch(&schur_parts_[k]).setZero();
-                          rhs_parts[k] = Eigen::VectorXd::Zero(reduced_size_);
-                          used[k] = 1;
-                        }
-                        EliminatePoints(begin, end, &damping, t == 0 ? &s : &schur_parts_[k],
-                                        t == 0 ? &rhs : &rhs_parts[k], &inverses);
-                      });
-  for (std::size_t t = 1; t < schur_parts_.size(); ++t) {
-    if (!used[t]) continue;
-    s += schur_parts_[t];
-    rhs += rhs_parts[t];
-  }
+  ParallelFor(num_threads_, eliminated_.size(), [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      // Damped, V is safely positive definite: the closed-form 3 × 3 inverse is accurate enough
+      // for a step (the undamped inverse of the rank analysis is by Cholesky, InvertPoint).
+      SmallMatrix damped = eliminated_[i].v;
+      damped.diagonal() += damping.eliminated[i];
+      inverses[i] = damped.rows() == 3 ? SmallMatrix(Eigen::Matrix3d(damped).inverse())
+                                       : SmallMatrix(damped.llt().solve(
+                                             SmallMatrix::Identity(damped.rows(), damped.rows())));
+    }
+  });
+  FormReduced(&damping, &inverses, &s, &rhs);
   // In place: the factor overwrites the damped system, which the next step forms again.
   if (!FactorUpper(s, num_threads_)) return false;
   SolveWithUpperFactor(s, rhs, 1);
@@ -489,21 +548,24 @@ bool ReducedNormalEquations::SolveDamped(const TangentStep& damping, TangentStep
   return true;
 }
 
-bool EvaluateCost(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
-                  int num_threads, double* cost) {
-  std::vector<double> costs(static_cast<std::size_t>(std::max(1, num_threads)), 0.0);
+bool ReducedNormalEquations::EvaluateCost(double* cost) const {
+  const std::vector<ParameterBlock>& blocks = model_.blocks();
+  std::vector<double> costs(static_cast<std::size_t>(num_threads_), 0.0);
   std::vector<char> ok(costs.size(), 1);
-  ParallelFor(num_threads, ids.size(), [&](int t, std::size_t begin, std::size_t end) {
-    std::vector<double*> parameters;
+  ParallelFor(num_threads_, ids_.size(), [&](int t, std::size_t begin, std::size_t end) {
+    std::vector<const double*> parameters;
     Eigen::VectorXd residual;
     // Summed in locals and stored once: the threads' neighbouring elements of `costs` share a
     // cache line, and a store per residual into it kept the line moving between the cores.
     double sum = 0.0;
     bool finite = true;
-    for (std::size_t i = begin; i < end && finite; ++i) {
-      if (ids[i] == nullptr) continue;
-      problem.GetParameterBlocksForResidualBlock(ids[i], &parameters);
-      const ceres::CostFunction* function = problem.GetCostFunctionForResidualBlock(ids[i]);
+    for (std::size_t k = begin; k < end && finite; ++k) {
+      const ceres::CostFunction* function = cost_functions_[k];
+      if (function == nullptr) continue;
+      parameters.clear();
+      for (const int b : model_.observations()[k].blocks) {
+        parameters.push_back(blocks[static_cast<std::size_t>(b)].data);
+      }
       residual.resize(function->num_residuals());
       finite =
           function->Evaluate(parameters.data(), residual.data(), nullptr) && residual.allFinite();

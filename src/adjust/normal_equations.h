@@ -108,6 +108,9 @@ class ReducedNormalEquations {
   const Eigen::VectorXd& reduced_gradient() const { return reduced_gradient_; }
   /// ½ vᵀv over the whitened residuals at the values of the last evaluation.
   double cost() const { return cost_; }
+  /// ½ vᵀv at the current values without evaluating anything else (a trial step's cost), split
+  /// over the threads; false when a cost function fails or gives a non-finite residual.
+  bool EvaluateCost(double* cost) const;
   const std::vector<EliminatedPoint>& eliminated() const { return eliminated_; }
   /// Whether eliminated point i's W blocks span at least half the reduced rows (every point of a
   /// convergent network): its block pairs are then most of S, and batched BLAS-3 products beat
@@ -133,9 +136,8 @@ class ReducedNormalEquations {
   /// S_d = U + diag(d_c) − Σ W (V + diag(d_p))⁻¹ Wᵀ, with `damping` d given in the layout of a
   /// step. False when S_d is not numerically positive definite.
   bool SolveDamped(const TangentStep& damping, TangentStep* step) const;
-  /// Frees what only the steps use once no more steps are to come (U and the threads' sums: a
-  /// few n_c × n_c matrices), so that they do not add to the peak of what
-  /// follows; S, V, W and the gradient stay. A step after it needs an `Evaluate` first.
+  /// Frees what only the steps use once no more steps are to come (U and the threads' sums), so
+  /// that they do not add to the peak of what follows; S, V, W and the gradient stay. A step after it needs an `Evaluate` first.
   void ReleaseScratch();
 
   /// Multiplies the full normal matrix's generalised inverse (given by its reduced part
@@ -149,7 +151,7 @@ class ReducedNormalEquations {
   /// One thread's share of an evaluation: its sums and its scratch space (reused, so that the
   /// assembly allocates nothing per observation once warm).
   struct Partial {
-    Eigen::MatrixXd unreduced;
+    std::vector<double> unreduced;  ///< U's blocks (`u_blocks_`)
     Eigen::VectorXd diagonal;
     Eigen::VectorXd gradient;
     double cost = 0.0;
@@ -162,11 +164,23 @@ class ReducedNormalEquations {
   /// `matrix` as an n_c × n_c matrix: its storage kept when it has that size, else a new one
   /// asked to be backed by huge pages (core/huge_pages.h). Contents unspecified.
   Eigen::MatrixXd& SquareScratch(Eigen::MatrixXd* matrix) const;
-  /// S += Σ over the points [begin, end) of −W (V + diag(d))⁻¹ Wᵀ (upper triangle of each block
-  /// pair), and rhs += W (V + diag(d))⁻¹ g_p; stores the inverses when `inverses` is not null.
-  void EliminatePoints(std::size_t begin, std::size_t end, const TangentStep* damping,
-                       Eigen::MatrixXd* schur, Eigen::VectorXd* rhs,
-                       std::vector<SmallMatrix>* inverses) const;
+  /// The index in `u_blocks_` of U's block (a, b), o_a ≤ o_b.
+  int UnreducedBlock(int a, int b) const;
+  /// Forms S = U + diag(d_c) − Σ W (V + diag(d_p))⁻¹ Wᵀ in `schur` (upper triangle; n_c × n_c
+  /// from SquareScratch) and, when `rhs` is not null, adds W (V + diag(d_p))⁻¹ g_p to it, with
+  /// `inverses` the points' (V + diag(d_p))⁻¹; undamped where `damping` is null (then the
+  /// points' own inverses, the points not invertible left out). The threads take the block
+  /// columns of S in contiguous runs of about equal work, each going through all the points for
+  /// the block pairs in its columns: no thread writes where another does, so that S needs no
+  /// n_c × n_c part per thread, summed at every step, and each element of it is summed in the
+  /// same order on any number of threads.
+  void FormReduced(const TangentStep* damping, const std::vector<SmallMatrix>* inverses,
+                   Eigen::MatrixXd* schur, Eigen::VectorXd* rhs) const;
+  /// FormReduced's elimination over the columns [first, last) of S (block boundaries), and
+  /// the rows [first, last) of rhs.
+  void EliminateColumns(int first, int last, const TangentStep* damping,
+                        const std::vector<SmallMatrix>* inverses, Eigen::MatrixXd* schur,
+                        Eigen::VectorXd* rhs) const;
 
   const AdjustmentModel& model_;
   const std::vector<ceres::ResidualBlockId>& ids_;
@@ -202,7 +216,23 @@ class ReducedNormalEquations {
   };
   std::vector<WEntry> w_blocks_;
   std::unique_ptr<double[]> w_values_;
-  Eigen::MatrixXd unreduced_;  ///< U.
+  /// U's blocks: the pairs of reduced blocks (a, b), o_a ≤ o_b, that an observation touches
+  /// together (an image's pose with itself, and with its camera's interior parameters), each
+  /// n_a × n_b column-major at `offset` in `unreduced_`. U has no other nonzeros: held dense, it
+  /// was an n_c × n_c matrix per thread, summed and copied at every iteration, for a BAL problem's
+  /// 49 blocks of 9 × 9 on the diagonal.
+  struct UBlock {
+    int row;  ///< Offsets in the reduced system.
+    int column;
+    int rows;
+    int cols;
+    std::size_t offset;
+  };
+  std::vector<UBlock> u_blocks_;
+  /// Per block a: (b, index into u_blocks_) of U's blocks (a, b), sorted by b.
+  std::vector<std::vector<std::pair<int, int>>> u_partners_;
+  std::size_t unreduced_size_ = 0;
+  std::vector<double> unreduced_;  ///< U's blocks' values.
   /// S, undamped, or the damped system of the last step (then not `schur_current_`).
   mutable Eigen::MatrixXd schur_;
   mutable bool schur_current_ = false;
@@ -212,17 +242,11 @@ class ReducedNormalEquations {
   std::vector<EliminatedPoint> eliminated_;
   /// Per eliminated point: the rows of the reduced system its W blocks span (Σ n_a).
   std::vector<int> point_rows_;
-  /// Running sums of the points' elimination costs, for splitting them over the threads.
-  std::vector<double> elimination_work_;
+  /// Running sums of the elimination's work per reduced block (in offset order), for splitting
+  /// S's columns over the threads.
+  std::vector<double> column_work_;
   std::vector<Partial> partials_;  ///< One per thread.
-  /// Scratch of the reductions, kept between calls (SquareScratch): the threads' parts of S.
-  mutable std::vector<Eigen::MatrixXd> schur_parts_;
 };
-
-/// ½ Σ vᵀv over the residual blocks `ids` (null ones skipped) at the current values, split over
-/// `num_threads` threads; false when a cost function fails or returns a non-finite residual.
-bool EvaluateCost(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
-                  int num_threads, double* cost);
 
 /// The covariance of every parameter block in tangent coordinates, from the reduced inverse.
 class BlockCovariance {

@@ -77,6 +77,37 @@ TEST(BundleAdjustment, NoiseFreeNetworkWithControlConvergesToTheTruth) {
   }
 }
 
+// rtcal's minimiser splits the reduced system's columns over the threads (each thread going
+// through all the points for its columns, in the batched product of a convergent network): on
+// any number of threads, including more than there are column blocks to share, the same minimum
+// and the same covariance as on one.
+TEST(BundleAdjustment, OwnMinimiserGivesTheSameSolutionOnAnyNumberOfThreads) {
+  NetworkSpec spec;
+  spec.images = 5;
+  spec.self_calibration = true;
+  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(spec);
+  AdjustmentOptions options;
+  options.linear_solver = LinearSolver::kDenseSchur;
+  options.num_threads = 1;
+  const AdjustmentResult one = AdjustBundle(simulated.network, options);
+  ASSERT_TRUE(one.solver.converged) << one.solver.termination;
+  for (const int threads : {2, 3, 16}) {
+    options.num_threads = threads;
+    const AdjustmentResult many = AdjustBundle(simulated.network, options);
+    ASSERT_TRUE(many.solver.converged) << threads << ": " << many.solver.termination;
+    EXPECT_NEAR(many.solver.final_cost, one.solver.final_cost, 1e-12 * one.solver.final_cost)
+        << threads;
+    for (std::size_t p = 0; p < one.points.size(); ++p) {
+      EXPECT_LT((many.points[p].point_in_world - one.points[p].point_in_world).norm(), 1e-12)
+          << threads << " threads, point " << p;
+      // (≤: the control points are held, their covariance zero.)
+      EXPECT_LE((many.points[p].covariance - one.points[p].covariance).norm(),
+                1e-9 * one.points[p].covariance.norm())
+          << threads << " threads, point " << p;
+    }
+  }
+}
+
 // Dense Schur runs rtcal's own Levenberg–Marquardt (on threads here), sparse Schur ceres::Solve:
 // the same minimum, the same statistics, and a max-iterations stop reported as not converged.
 TEST(BundleAdjustment, OwnMinimiserAndCeresReachTheSameSolution) {
