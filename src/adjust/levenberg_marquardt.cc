@@ -292,12 +292,19 @@ bool Minimiser::Iterate(double* step_norm) {
   }
   invalid_steps_ = 0;
   if (MoveWithinParameterTolerance(step, step_norm)) return true;
+  // After a taken step the next is mostly taken too: its point is then evaluated in full at once,
+  // the Jacobians with the cost, and the last evaluation kept for a rejection. After a rejected
+  // one only the cost is evaluated first, as Ceres does, and the Jacobians once it is taken.
+  const bool trial = successful_ && normal_.CanEvaluateTrial();
   double candidate_cost = std::numeric_limits<double>::max();
-  if (!std::isfinite(*step_norm) || !normal_.EvaluateCost(&candidate_cost)) {
-    candidate_cost = std::numeric_limits<double>::max();
-  }
+  const bool evaluated =
+      std::isfinite(*step_norm) &&
+      (trial ? normal_.EvaluateTrial(&candidate_cost) : normal_.EvaluateCost(&candidate_cost));
+  if (!evaluated) candidate_cost = std::numeric_limits<double>::max();
+  const bool trial_evaluated = trial && evaluated;
   const double cost_change = cost_ - candidate_cost;
   if (std::abs(cost_change) <= options_.function_tolerance * cost_) {
+    if (trial_evaluated) normal_.DiscardTrial();
     return Stop(Termination::kConvergence,
                 fmt::format("Function tolerance reached. |cost_change|/cost: {:e} <= {:e}",
                             std::abs(cost_change) / cost_, options_.function_tolerance));
@@ -305,12 +312,13 @@ bool Minimiser::Iterate(double* step_norm) {
   const double gain = cost_change / model_decrease;
   successful_ = gain > kMinRelativeDecrease;
   if (successful_) {
-    normal_.Evaluate(false);
+    if (!trial_evaluated) normal_.Evaluate(false);
     TakeEvaluation();
     radius_ =
         std::min(kMaxRadius, radius_ / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3)));
     decrease_factor_ = 2.0;
   } else {
+    if (trial_evaluated) normal_.DiscardTrial();
     state_.Restore();
     // Rejected because the cost rose by its own rounding: the model predicts less decrease than
     // the cost can resolve, so no later step can be judged either. Ceres goes on shrinking the

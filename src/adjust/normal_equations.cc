@@ -189,6 +189,7 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
   }
   // Not value-initialised: the assembly zeroes each point's blocks where it first writes them,
   // so the pages are touched once, by the thread that fills them.
+  w_size_ = w_size;
   w_values_.reset(new double[w_size]);
   Evaluate(true);
 }
@@ -298,6 +299,41 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
   for (int j = 0; j < reduced_size_; ++j) {
     for (int i = j + 1; i < reduced_size_; ++i) schur_(i, j) = schur_(j, i);
   }
+}
+
+bool ReducedNormalEquations::CanEvaluateTrial() const {
+  constexpr std::size_t kMaxTrialBytes = std::size_t{64} << 20;
+  return w_size_ * sizeof(double) <= kMaxTrialBytes;
+}
+
+bool ReducedNormalEquations::EvaluateTrial(double* cost) {
+  if (!spare_.w_values) {  // the first trial: the structure of the current evaluation
+    spare_.w_values.reset(new double[w_size_]);
+    spare_.eliminated = eliminated_;
+    spare_.plus_jacobian.resize(plus_jacobian_.size());
+  }
+  SwapWithSpare();
+  try {
+    Evaluate(false);
+  } catch (const SolveError&) {
+    SwapWithSpare();
+    return false;
+  } catch (...) {
+    SwapWithSpare();
+    throw;
+  }
+  *cost = cost_;
+  return true;
+}
+
+void ReducedNormalEquations::SwapWithSpare() {
+  w_values_.swap(spare_.w_values);
+  eliminated_.swap(spare_.eliminated);
+  unreduced_.swap(spare_.unreduced);
+  unreduced_diagonal_.swap(spare_.unreduced_diagonal);
+  reduced_gradient_.swap(spare_.reduced_gradient);
+  std::swap(cost_, spare_.cost);
+  plus_jacobian_.swap(spare_.plus_jacobian);
 }
 
 void ReducedNormalEquations::EvaluateObservation(int k, ObservationJacobian* jacobian) const {

@@ -111,6 +111,16 @@ class ReducedNormalEquations {
   /// ½ vᵀv at the current values without evaluating anything else (a trial step's cost), split
   /// over the threads; false when a cost function fails or gives a non-finite residual.
   bool EvaluateCost(double* cost) const;
+  /// Whether `EvaluateTrial` may be used: it keeps a second set of what an evaluation writes, W
+  /// above all, which is allowed up to 64 MiB (a few times S for the networks whose steps are
+  /// cheap enough for a cost evaluation to count).
+  bool CanEvaluateTrial() const;
+  /// `Evaluate(false)` at the current values (a trial step's point), the last evaluation kept
+  /// aside: the trial's is then the current one, unless `DiscardTrial` brings the last one back
+  /// (the parameter values are the caller's to restore). `cost` receives the trial's cost; false,
+  /// the last evaluation back, when an observation cannot be evaluated there.
+  bool EvaluateTrial(double* cost);
+  void DiscardTrial() { SwapWithSpare(); }
   const std::vector<EliminatedPoint>& eliminated() const { return eliminated_; }
   /// Whether eliminated point i's W blocks span at least half the reduced rows (every point of a
   /// convergent network): its block pairs are then most of S, and batched BLAS-3 products beat
@@ -215,6 +225,7 @@ class ReducedNormalEquations {
     std::size_t offset;
   };
   std::vector<WEntry> w_blocks_;
+  std::size_t w_size_ = 0;
   std::unique_ptr<double[]> w_values_;
   /// U's blocks: the pairs of reduced blocks (a, b), o_a ≤ o_b, that an observation touches
   /// together (an image's pose with itself, and with its camera's interior parameters), each
@@ -246,6 +257,18 @@ class ReducedNormalEquations {
   /// S's columns over the threads.
   std::vector<double> column_work_;
   std::vector<Partial> partials_;  ///< One per thread.
+  /// The other set of what an evaluation writes, for EvaluateTrial (empty until it is used).
+  struct Evaluation {
+    std::unique_ptr<double[]> w_values;
+    std::vector<EliminatedPoint> eliminated;
+    std::vector<double> unreduced;
+    Eigen::VectorXd unreduced_diagonal;
+    Eigen::VectorXd reduced_gradient;
+    double cost = 0.0;
+    std::vector<std::vector<PlusEntry>> plus_jacobian;
+  };
+  Evaluation spare_;
+  void SwapWithSpare();
 };
 
 /// The covariance of every parameter block in tangent coordinates, from the reduced inverse.
