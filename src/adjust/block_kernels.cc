@@ -30,6 +30,13 @@ RTCAL_KERNEL void Store(double* to, const Pack& pack) {
   std::memcpy(to, &pack, sizeof(Pack));
 }
 
+// A packed panel's row of one group: two packs.
+template <typename Pack>
+RTCAL_KERNEL void LoadGroupRow(Pack* low, Pack* high, const double* row) {
+  Load(low, row);
+  Load(high, row + kWidth<Pack>);
+}
+
 template <typename Pack>
 RTCAL_KERNEL void Splat(Pack* pack, double value) {
   *pack = Pack{};  // (the compiler sees no lane left unset)
@@ -151,6 +158,42 @@ RTCAL_KERNEL void PackPanelAny(const double* panel, int ld, int depth, int colum
   }
 }
 
+// Packs the groups as PackPanelAny, solves Uᵀ X = B in them by forward substitution (each row
+// x_r = (b_r − Σ_{i<r} u(i, r) x_i) / u(r, r), the sum in i's order), and writes X back.
+template <typename Pack>
+RTCAL_KERNEL void SolvePanelAny(const double* u, int ldu, double* panel, int ld, int depth,
+                                int columns, int group_begin, int group_end, double* packed) {
+  constexpr int kW = kWidth<Pack>;
+  constexpr int kRows = kGroup<Pack>;
+  PackPanelAny<Pack>(panel, ld, depth, columns, group_begin, group_end, packed);
+  for (int g = group_begin; g < group_end; ++g) {
+    double* x = packed + static_cast<std::ptrdiff_t>(g) * depth * kRows;
+    for (int r = 0; r < depth; ++r) {
+      const double* u_r = u + static_cast<std::ptrdiff_t>(r) * ldu;  // u(i, r), i ≤ r
+      Pack low;
+      Pack high;
+      LoadGroupRow(&low, &high, x + r * kRows);
+      for (int i = 0; i < r; ++i) {
+        Pack x_low;
+        Pack x_high;
+        Pack factor;
+        LoadGroupRow(&x_low, &x_high, x + i * kRows);
+        Splat(&factor, u_r[i]);
+        low -= x_low * factor;
+        high -= x_high * factor;
+      }
+      Pack diagonal;
+      Splat(&diagonal, u_r[r]);
+      Store(x + r * kRows, low / diagonal);
+      Store(x + r * kRows + kW, high / diagonal);
+    }
+    for (int l = 0; l < kRows && g * kRows + l < columns; ++l) {
+      double* out = panel + static_cast<std::ptrdiff_t>(g * kRows + l) * ld;
+      for (int k = 0; k < depth; ++k) out[k] = x[k * kRows + l];
+    }
+  }
+}
+
 template <typename Pack>
 RTCAL_KERNEL void SubtractPanelProductAny(const double* packed, const double* panel, int ld,
                                           int depth, int first, int columns, double* c, int ldc) {
@@ -174,8 +217,7 @@ RTCAL_KERNEL void SubtractPanelProductAny(const double* packed, const double* pa
       for (int k = 0; k < depth; ++k) {
         Pack low;
         Pack high;
-        Load(&low, group + k * kRows);
-        Load(&high, group + k * kRows + kW);
+        LoadGroupRow(&low, &high, group + k * kRows);
         for (int jj = 0; jj < kPanelColumns; ++jj) {
           Pack pk;
           Splat(&pk, p[jj][k]);
@@ -228,6 +270,10 @@ void PackPanelPortable(const double* panel, int ld, int depth, int columns, int 
                        int group_end, double* packed) {
   PackPanelAny<Pack2>(panel, ld, depth, columns, group_begin, group_end, packed);
 }
+void SolvePanelPortable(const double* u, int ldu, double* panel, int ld, int depth, int columns,
+                        int group_begin, int group_end, double* packed) {
+  SolvePanelAny<Pack2>(u, ldu, panel, ld, depth, columns, group_begin, group_end, packed);
+}
 
 #if defined(__x86_64__)
 // AVX2 without FMA (a separate feature, left off): a fused multiply-add rounds once where the
@@ -252,6 +298,10 @@ RTCAL_AVX2 void PackPanelAvx2(const double* panel, int ld, int depth, int column
                               int group_end, double* packed) {
   PackPanelAny<Pack4>(panel, ld, depth, columns, group_begin, group_end, packed);
 }
+RTCAL_AVX2 void SolvePanelAvx2(const double* u, int ldu, double* panel, int ld, int depth,
+                               int columns, int group_begin, int group_end, double* packed) {
+  SolvePanelAny<Pack4>(u, ldu, panel, ld, depth, columns, group_begin, group_end, packed);
+}
 #undef RTCAL_AVX2
 #endif
 
@@ -265,6 +315,7 @@ const BlockKernels& PortableKernels() {
                                     ProductPortable,
                                     SubtractPanelProductPortable,
                                     PackPanelPortable,
+                                    SolvePanelPortable,
                                     kGroup<Pack2>,
                                     "packs of 2"};
   return kernels;
@@ -282,6 +333,7 @@ const BlockKernels* Avx2Kernels() {
                                     ProductAvx2,
                                     SubtractPanelProductAvx2,
                                     PackPanelAvx2,
+                                    SolvePanelAvx2,
                                     kGroup<Pack4>,
                                     "AVX2"};
   return available ? &kernels : nullptr;

@@ -44,6 +44,14 @@ struct BlockKernels {
   /// takes depth × panel_group doubles from packed + g · depth · panel_group.
   void (*pack_panel)(const double* panel, int ld, int depth, int columns, int group_begin,
                      int group_end, double* packed);
+  /// The panel solve of a blocked Cholesky factorisation for the column groups [group_begin,
+  /// group_end): packs them as `pack_panel` does, solves Uᵀ X = B in the packs, B being the
+  /// panel (depth × columns, column-major, leading dimension ld) and U the diagonal block's
+  /// upper triangular factor (depth × depth, leading dimension ldu), and writes X over B, leaving
+  /// `packed` as `pack_panel` would of X. Forward substitution, each row's sum in order and then
+  /// divided by U's diagonal, on every implementation.
+  void (*solve_panel)(const double* u, int ldu, double* panel, int ld, int depth, int columns,
+                      int group_begin, int group_end, double* packed);
   /// Columns per packed group of the panel.
   int panel_group;
   /// The packed groups of a panel of `columns` columns, and the doubles they take at `depth`.

@@ -50,28 +50,23 @@ bool FactorUpper(Eigen::Ref<Eigen::MatrixXd> a, int threads) {
     const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Upper> llt(diagonal);
     if (llt.info() != Eigen::Success) return false;
     if (k + 1 == blocks) break;
-    // The panel (block row k right of the diagonal): U_kkᵀ⁻¹ A_kj.
-    ForTiles(
-        k + 1, blocks, threads, [&](int j) { return static_cast<double>(width(j)); },
-        [&](int j) {
-          auto tile = a.block(s, start(j), kw, width(j));
-          diagonal.triangularView<Eigen::Upper>().transpose().solveInPlace(tile);
-        });
-    // The trailing matrix's upper triangle: A_ij −= U_kiᵀ U_kj for k < i ≤ j, tile j being the
-    // rows above its diagonal block and its diagonal block's upper triangle, from the block row
-    // packed once for all tiles.
+    // The panel (block row k right of the diagonal): U_kkᵀ⁻¹ A_kj, solved in the packed groups
+    // the trailing update reads (Eigen's triangular solve ran at SSE2 width, at a fifth of the
+    // instructions' rate of the update), and written back.
     const int trailing = start(k + 1);
     const int columns = n - trailing;
     const int groups = kernels.PanelGroups(columns);
-    const double* panel = &a(s, trailing);
+    double* const panel = &a(s, trailing);
     const std::size_t packed_size = kernels.PackedPanelSize(kw, columns);
     if (packed_panel.size() < packed_size) packed_panel.resize(packed_size);
     double* const packed = packed_panel.data();
     ParallelFor(threads, static_cast<std::size_t>(groups),
                 [&](int, std::size_t begin, std::size_t end) {
-                  kernels.pack_panel(panel, ld, kw, columns, static_cast<int>(begin),
-                                     static_cast<int>(end), packed);
+                  kernels.solve_panel(diagonal.data(), ld, panel, ld, kw, columns,
+                                      static_cast<int>(begin), static_cast<int>(end), packed);
                 });
+    // The trailing matrix's upper triangle: A_ij −= U_kiᵀ U_kj for k < i ≤ j, tile j being the
+    // rows above its diagonal block and its diagonal block's upper triangle.
     ForTiles(
         k + 1, blocks, threads,
         [&](int j) {

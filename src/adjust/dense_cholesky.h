@@ -6,9 +6,9 @@
 // factored at every iteration, and with the points eliminated in parallel that factorisation
 // became the largest serial part of an iteration (a quarter of a 49-image BAL problem's time at
 // 2 threads). This is a right-looking blocked factorisation whose panel solves and trailing
-// updates run on the threads in column tiles: Eigen's LLT of the diagonal blocks and triangular
-// solves for the panels, and for the trailing update (most of the arithmetic) the panel product
-// of block_kernels.h, in AVX2 where the processor has it. The tiles are fixed by the matrix size
+// updates run on the threads in column groups and tiles: Eigen's LLT of the diagonal blocks, and
+// the panel solve and the trailing update (most of the arithmetic) from block_kernels.h, in AVX2
+// where the processor has it. The tiles are fixed by the matrix size
 // alone, so that the factor is the same to the last bit on any number of threads, and the
 // kernels agree to the bit, so that it is the same on any x86-64 processor too.
 

@@ -1,4 +1,4 @@
-// The normal equations' block kernels and the Cholesky factorisation's panel product against plain
+// The normal equations' block kernels and the Cholesky factorisation's panel solve and product against plain
 // loops: the same results to the last bit, for the compiled sizes and the general ones, on the portable kernels and (where the processor has
 // AVX2) the AVX2 ones, leaving every element outside the target block as it was.
 
@@ -169,6 +169,49 @@ TEST(BlockKernels, PanelProductEqualsThePlainLoopOnTheUpperTriangleToTheBit) {
                                           computed.block(), computed.stride);
           EXPECT_TRUE(SameBits(computed.values, expected.values));
         }
+      }
+    }
+  }
+}
+
+// The panel solve of the factorisation: Uᵀ X = B by forward substitution over a range of column
+// groups, each row's sum in order and then divided, to the bit; the columns of other groups and
+// the rows below the panel left as they were, the packs as pack_panel gives of X.
+TEST(BlockKernels, PanelSolveEqualsTheForwardSubstitutionToTheBit) {
+  std::mt19937 random(15);
+  for (const BlockKernels* kernels : Implementations()) {
+    for (const int depth : {1, 5, 64}) {
+      for (const int columns : {1, 3, 8, 13, 64}) {
+        SCOPED_TRACE(std::string(kernels->name) + ": depth " + std::to_string(depth) +
+                     ", columns " + std::to_string(columns));
+        const int ld = depth + 2;
+        // U upper triangular with a dominant diagonal (a factor's shape), leading dimension ld.
+        std::vector<double> u = Random(static_cast<std::size_t>(ld * depth), &random);
+        for (int r = 0; r < depth; ++r) u[static_cast<std::size_t>(r * ld + r)] = 3.0 + r;
+        const std::vector<double> b = Random(static_cast<std::size_t>(ld * columns), &random);
+        const int groups = kernels->PanelGroups(columns);
+        const int group_begin = groups > 1 ? 1 : 0;
+        std::vector<double> expected = b;
+        for (int g = group_begin; g < groups; ++g) {
+          for (int j = g * kernels->panel_group;
+               j < std::min(columns, (g + 1) * kernels->panel_group); ++j) {
+            double* x = expected.data() + j * ld;
+            for (int r = 0; r < depth; ++r) {
+              double value = x[r];
+              for (int i = 0; i < r; ++i) value -= u[static_cast<std::size_t>(r * ld + i)] * x[i];
+              x[r] = value / u[static_cast<std::size_t>(r * ld + r)];
+            }
+          }
+        }
+        std::vector<double> computed = b;
+        std::vector<double> packed(kernels->PackedPanelSize(depth, columns), -1.0);
+        kernels->solve_panel(u.data(), ld, computed.data(), ld, depth, columns, group_begin, groups,
+                             packed.data());
+        EXPECT_TRUE(SameBits(computed, expected));
+        std::vector<double> repacked(packed.size(), -1.0);
+        kernels->pack_panel(expected.data(), ld, depth, columns, group_begin, groups,
+                            repacked.data());
+        EXPECT_TRUE(SameBits(packed, repacked));
       }
     }
   }
