@@ -19,6 +19,36 @@ namespace {
 /// (a point seen along one ray, or by rays meeting at a vanishing angle).
 constexpr double kPointConditionLimit = 1e-12;
 
+/// g(c) += Σ_r j(r, c) v(r) for a row-major Jacobian block j (rows × cols): an observation's
+/// part of the gradient, the sum over its rows first and then added, as Eigen's matrix–vector
+/// product adds it, whose dispatch cost several times the product for a 2 × 9 block. Rows > 0
+/// fixes the rows at compile time (2: an image point).
+template <int Rows>
+void AddGradient(const double* j, int rows, int cols, const double* v, double* g) {
+  if constexpr (Rows > 0) rows = Rows;
+  for (int c = 0; c < cols; ++c) {
+    double sum = 0.0;
+    for (int r = 0; r < rows; ++r) sum += j[r * cols + c] * v[r];
+    g[c] += sum;
+  }
+}
+
+/// tangent = ambient · P for row-major Jacobian blocks (rows × ambient_size, rows × tangent_size)
+/// and the plus Jacobian P given by its nonzeros, each element summed in their order; Rows > 0
+/// fixes the rows at compile time.
+template <int Rows, typename Entries>
+void ToTangent(const Entries& plus, const double* ambient, int ambient_size, int rows,
+               int tangent_size, double* tangent) {
+  if constexpr (Rows > 0) rows = Rows;
+  std::fill(tangent, tangent + rows * tangent_size, 0.0);
+  for (const auto& entry : plus) {
+    for (int r = 0; r < rows; ++r) {
+      tangent[r * tangent_size + entry.column] +=
+          entry.value * ambient[r * ambient_size + entry.row];
+    }
+  }
+}
+
 /// Decides whether a point's block V is invertible and, when it is, stores V⁻¹.
 void InvertPoint(EliminatedPoint* point) {
   const int t = static_cast<int>(point->v.rows());
@@ -362,13 +392,17 @@ void ReducedNormalEquations::EvaluateObservation(int k, ObservationJacobian* jac
     throw SolveError("the Jacobian of " + model_.Describe(o) +
                      " could not be evaluated (point behind the camera?)");
   }
-  // J_tangent = J_ambient · (plus Jacobian), over the plus Jacobian's few nonzeros.
+  // J_tangent = J_ambient · (plus Jacobian), over the plus Jacobian's few nonzeros (on the raw
+  // row-major storage: Eigen's strided column views cost more than the arithmetic).
   for (std::size_t j = 0; j < n; ++j) {
     const std::size_t b = static_cast<std::size_t>(o.blocks[j]);
     if (block_size_[b] == 0 || plus_jacobian_[b].empty()) continue;
-    e.blocks[j].setZero();
-    for (const PlusEntry& entry : plus_jacobian_[b]) {
-      e.blocks[j].col(entry.column) += entry.value * e.ambient[j].col(entry.row);
+    if (o.size == 2) {
+      ToTangent<2>(plus_jacobian_[b], e.ambient[j].data(), ambient_size_[b], o.size, block_size_[b],
+                   e.blocks[j].data());
+    } else {
+      ToTangent<0>(plus_jacobian_[b], e.ambient[j].data(), ambient_size_[b], o.size, block_size_[b],
+                   e.blocks[j].data());
     }
   }
 }
@@ -420,10 +454,11 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
         const ObservationJacobian::RowMatrix& ja_matrix = evaluated.blocks[ja];
         const int ca = static_cast<int>(ja_matrix.cols());
         const int oa = reduced_offset_[static_cast<std::size_t>(a)];
-        if (a_eliminated) {
-          point_gradient.noalias() += ja_matrix.transpose() * evaluated.residual;
+        double* const gradient = a_eliminated ? point_gradient.data() : s.gradient.data() + oa;
+        if (o.size == 2) {
+          AddGradient<2>(ja_matrix.data(), o.size, ca, evaluated.residual.data(), gradient);
         } else {
-          s.gradient.segment(oa, ca).noalias() += ja_matrix.transpose() * evaluated.residual;
+          AddGradient<0>(ja_matrix.data(), o.size, ca, evaluated.residual.data(), gradient);
         }
         // The W block of this point for reduced block a.
         double* wa = nullptr;
