@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <ceres/rotation.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/sigma.h"
@@ -20,13 +21,8 @@
 namespace rtcal::orient {
 namespace {
 
+using internal::Centroid;
 using internal::IsCollinear;
-
-Eigen::Vector3d Centroid(const std::vector<Eigen::Vector3d>& points) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& p : points) mean += p;
-  return mean / static_cast<double>(points.size());
-}
 
 // The parameters: world = scale · exp([δ]×) · R0 · (model − reference) + position. R0 is the start
 // rotation, δ a small rotation about the world axes (angle-axis), `position` the world position
@@ -42,8 +38,6 @@ void WorldPoint(const T* scale, const T* delta, const T* position, const Eigen::
 
 // One coordinate axis of a control point.
 struct ControlAxisError {
-  ControlAxisError(Eigen::Vector3d rotated, int axis, double value, double sigma)
-      : rotated_(std::move(rotated)), axis_(axis), value_(value), sigma_(sigma) {}
   template <typename T>
   bool operator()(const T* scale, const T* delta, const T* position, T* residual) const {
     T world[3];
@@ -54,7 +48,7 @@ struct ControlAxisError {
   static ceres::CostFunction* Create(const Eigen::Vector3d& rotated, int axis, double value,
                                      double sigma) {
     return new ceres::AutoDiffCostFunction<ControlAxisError, 1, 1, 3, 3>(
-        new ControlAxisError(rotated, axis, value, sigma));
+        new ControlAxisError{rotated, axis, value, sigma});
   }
   Eigen::Vector3d rotated_;
   int axis_;
@@ -101,8 +95,6 @@ Eigen::Vector3d UpFromHeights(const std::vector<Eigen::Vector3d>& points,
 
 // A levelled point's height against its plane's.
 struct LevellingError {
-  LevellingError(Eigen::Vector3d rotated, double sigma)
-      : rotated_(std::move(rotated)), sigma_(sigma) {}
   template <typename T>
   bool operator()(const T* scale, const T* delta, const T* position, const T* height,
                   T* residual) const {
@@ -113,7 +105,7 @@ struct LevellingError {
   }
   static ceres::CostFunction* Create(const Eigen::Vector3d& rotated, double sigma) {
     return new ceres::AutoDiffCostFunction<LevellingError, 1, 1, 3, 3, 1>(
-        new LevellingError(rotated, sigma));
+        new LevellingError{rotated, sigma});
   }
   Eigen::Vector3d rotated_;
   double sigma_;
@@ -121,8 +113,6 @@ struct LevellingError {
 
 // A measured distance; only the scale acts on it.
 struct DistanceError {
-  DistanceError(double model_length, double distance, double sigma)
-      : model_length_(model_length), distance_(distance), sigma_(sigma) {}
   template <typename T>
   bool operator()(const T* scale, T* residual) const {
     residual[0] = (T(distance_) - scale[0] * T(model_length_)) / T(sigma_);
@@ -130,7 +120,7 @@ struct DistanceError {
   }
   static ceres::CostFunction* Create(double model_length, double distance, double sigma) {
     return new ceres::AutoDiffCostFunction<DistanceError, 1, 1>(
-        new DistanceError(model_length, distance, sigma));
+        new DistanceError{model_length, distance, sigma});
   }
   double model_length_;
   double distance_;
@@ -316,10 +306,10 @@ Determined WhatTheControlDetermines(const AbsoluteOrientationProblem& problem,
   }
   if (!determined.height) held.push_back("z");
   if (!held.empty() && !options.allow_free_datum) {
-    std::string names;
-    for (const std::string& name : held) names += (names.empty() ? "" : ", ") + name;
-    throw GeometryError("the control leaves " + names +
-                        " undetermined (AbsoluteOrientationOptions::allow_free_datum is off)");
+    throw GeometryError(
+        fmt::format("the control leaves {} undetermined (AbsoluteOrientationOptions::"
+                    "allow_free_datum is off)",
+                    fmt::join(held, ", ")));
   }
   return determined;
 }
@@ -354,11 +344,7 @@ struct StartValues {
 Eigen::Vector3d UpInModel(const ControlSets& sets, std::optional<double> distance_scale,
                           const Eigen::Vector3d& up_hint_in_model) {
   if (!sets.levelled.empty()) {
-    const Eigen::Vector3d mean = Centroid(sets.levelled[0]);
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (const Eigen::Vector3d& p : sets.levelled[0]) {
-      scatter += (p - mean) * (p - mean).transpose();
-    }
+    const Eigen::Matrix3d scatter = internal::ScatterAboutCentroid(sets.levelled[0]);
     Eigen::Vector3d up =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
     if (up.dot(up_hint_in_model) < 0.0) up = -up;

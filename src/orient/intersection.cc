@@ -1,6 +1,5 @@
 #include "rtcal/orient/intersection.h"
 
-#include <algorithm>
 #include <cmath>
 #include <vector>
 

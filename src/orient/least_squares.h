@@ -14,12 +14,10 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <ceres/ceres.h>
-#include <fmt/format.h>
 
 #include "rtcal/camera/collinearity_model.h"
 #include "rtcal/core/dependency_logging.h"
 #include "rtcal/core/error.h"
-#include "rtcal/core/sigma.h"
 #include "rtcal/core/statistics.h"
 #include "rtcal/orient/image_observation.h"
 
@@ -68,16 +66,27 @@ struct CollinearityError {
 // collinear (well above rounding of exactly collinear input, well below any usable geometry).
 constexpr double kCollinearRatio = 1e-6;
 
+// The mean of `points` (at least one).
+inline Eigen::Vector3d Centroid(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) mean += p;
+  return mean / static_cast<double>(points.size());
+}
+
+// Σ (p − c)(p − c)ᵀ over `points` about their centroid c.
+inline Eigen::Matrix3d ScatterAboutCentroid(const std::vector<Eigen::Vector3d>& points) {
+  const Eigen::Vector3d mean = Centroid(points);
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points) scatter += (p - mean) * (p - mean).transpose();
+  return scatter;
+}
+
 // Whether `points` (fewer than 3, coincident or on one line) leave a rotation about their line
 // undetermined.
 inline bool IsCollinear(const std::vector<Eigen::Vector3d>& points) {
   if (points.size() < 3) return true;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& p : points) scatter += (p - mean) * (p - mean).transpose();
-  const Eigen::Vector3d singular = Eigen::JacobiSVD<Eigen::Matrix3d>(scatter).singularValues();
+  const Eigen::Vector3d singular =
+      Eigen::JacobiSVD<Eigen::Matrix3d>(ScatterAboutCentroid(points)).singularValues();
   return !(singular(1) > kCollinearRatio * kCollinearRatio * singular(0));
 }
 

@@ -1,7 +1,6 @@
 #include "rtcal/orient/network_initialisation.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <map>
 #include <numeric>
