@@ -125,14 +125,10 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, Snoopin
                              ? StudentTQuantile(1 - out.test_alpha / 2, out.redundancy_total - 1)
                              : 0.0;
     TestValues(out.state, out.active, out.redundancy_total, &out.test_values, &out.redundancy);
-    const ProgressAction action = reporter.Report(
-        {stage, round, 0,
-         fmt::format("{}, {} set aside",
-                     problem.DescribeSigma0(
-                         out.redundancy_total > 0
-                             ? std::sqrt(out.state.weighted_square_sum / out.redundancy_total)
-                             : 0.0),
-                     out.set_aside.size())});
+    const ProgressAction action =
+        reporter.Report({stage, round, 0,
+                         fmt::format("{}, {} set aside", problem.DescribeSigma0(out.Sigma0()),
+                                     out.set_aside.size())});
     if (action == ProgressAction::kCancel) {
       out.cancelled = true;
       break;

@@ -4,6 +4,7 @@
 // iterative data snooping with Pope's studentised residuals, with re-admission of set-aside points
 // that fit the final solution.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,11 @@ struct SnoopingOutcome {
   int redundancy_total = 0;
   int iterations = 0;
   bool cancelled = false;  // the reporter asked to stop: the last round's solution, unfinished
+
+  // √(Σ w v² / redundancy) of the final solve; 0 without redundancy.
+  double Sigma0() const {
+    return redundancy_total > 0 ? std::sqrt(state.weighted_square_sum / redundancy_total) : 0.0;
+  }
 };
 
 // Throws InvalidArgumentError unless the data-snooping significance `alpha` is in [0, 1).

@@ -5,7 +5,6 @@
 #include <set>
 
 #include <Eigen/Cholesky>
-#include <Eigen/Geometry>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -13,8 +12,12 @@
 #include "rtcal/core/statistics.h"
 #include "rtcal/core/units.h"
 
+#include "paraboloid_model.h"
+
 namespace rtcal::surface {
 namespace {
+
+using internal::TiltRotation;
 
 constexpr double kDistinctElevation_rad = 1e-4;  // about 20″: closer surveys are one elevation
 constexpr double kTiltStep_rad = 1e-6;  // central differences: error ~ step², far below σ
@@ -29,12 +32,6 @@ void CheckElevation(double elevation_rad, const std::string& what) {
 // Tilts (x, y) of an axis given in some axes: a = Ry(ty) Rx(tx) ẑ.
 Eigen::Vector2d TiltsOf(const Eigen::Vector3d& axis) {
   return {std::atan2(-axis.y(), std::hypot(axis.x(), axis.z())), std::atan2(axis.x(), axis.z())};
-}
-
-Eigen::Matrix3d TiltRotation(double tilt_x, double tilt_y) {
-  return (Eigen::AngleAxisd(tilt_y, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(tilt_x, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
 }
 
 std::vector<double> DistinctElevations(const std::vector<ElevationSurvey>& surveys) {
@@ -125,13 +122,8 @@ void FitFamily(const std::vector<ElevationSurvey>& input, ElevationSeries& serie
   std::vector<Eigen::VectorXd> observations;
   for (std::size_t i = 0; i < series.surveys.size(); ++i) {
     const SurveyResult& s = series.surveys[i];
-    Eigen::MatrixXd c(p, p);
-    Eigen::VectorXd q(p);
-    for (int a = 0; a < p; ++a) {
-      q[a] = s.parameters.values[fitted[a]];
-      for (int b = 0; b < p; ++b) c(a, b) = s.parameters.covariance(fitted[a], fitted[b]);
-    }
-    const auto w = InverseOf(c);
+    const Eigen::VectorXd q = s.parameters.values(fitted);
+    const auto w = InverseOf(s.parameters.covariance(fitted, fitted));
     if (!w) {
       throw GeometryError(fmt::format(
           "survey '{}' at {:g}°: the covariance of its paraboloid parameters is singular, so it "
@@ -156,17 +148,15 @@ void FitFamily(const std::vector<ElevationSurvey>& input, ElevationSeries& serie
                     ElevationModelName(family.model), Degrees(DistinctElevations(input))));
   }
   const Eigen::VectorXd beta = *cofactor * rhs;
+  // The unknowns run parameter by parameter, m coefficients each; the family's rows hold 3.
+  std::vector<int> index;
   for (int a = 0; a < p; ++a) {
     for (int j = 0; j < m; ++j) {
       family.coefficients(fitted[a], j) = beta[a * m + j];
-      for (int b = 0; b < p; ++b) {
-        for (int l = 0; l < m; ++l) {
-          family.covariance(3 * fitted[a] + j, 3 * fitted[b] + l) =
-              (*cofactor)(a * m + j, b * m + l);
-        }
-      }
+      index.push_back(3 * fitted[a] + j);
     }
   }
+  family.covariance(index, index) = *cofactor;
   family.chi_square = 0.0;
   for (std::size_t i = 0; i < series.surveys.size(); ++i) {
     const Eigen::VectorXd v = observations[i] - designs[i] * beta;
@@ -377,22 +367,21 @@ ElevationSeries AnalyseElevationSeries(const std::vector<ElevationSurvey>& surve
   series.family.model = ResolveModel(options.model, distinct, surveys.size(), series.warnings);
   series.family.rigging_elevation_rad = options.rigging_elevation_rad;
 
-  const ElevationSurvey* reference = nullptr;
+  auto reference = surveys.begin();
   if (!options.reference_id.empty()) {
-    for (const ElevationSurvey& s : surveys) {
-      if (s.id == options.reference_id) reference = &s;
-    }
-    if (!reference) {
+    reference = std::find_if(surveys.begin(), surveys.end(), [&](const ElevationSurvey& s) {
+      return s.id == options.reference_id;
+    });
+    if (reference == surveys.end()) {
       throw InvalidArgumentError("reference survey", "the id of a survey of the series",
                                  "'" + options.reference_id + "'");
     }
   } else {
-    for (const ElevationSurvey& s : surveys) {
-      if (!reference || std::abs(s.elevation_rad - options.rigging_elevation_rad) <
-                            std::abs(reference->elevation_rad - options.rigging_elevation_rad)) {
-        reference = &s;
-      }
-    }
+    reference = std::min_element(
+        surveys.begin(), surveys.end(), [&](const ElevationSurvey& a, const ElevationSurvey& b) {
+          return std::abs(a.elevation_rad - options.rigging_elevation_rad) <
+                 std::abs(b.elevation_rad - options.rigging_elevation_rad);
+        });
   }
   series.reference_id = reference->id;
   series.reference_axes = ReferenceAxesOf(reference->analysis.best_fit.paraboloid);

@@ -35,32 +35,23 @@ void CheckPointsFinite(const std::vector<ErrorMapPoint>& points) {
   }
 }
 
-void CheckOptions(const ErrorMapOptions& options) {
-  if (!std::isfinite(options.iso_interval_m) || !(options.iso_interval_m > 0.0)) {
-    throw InvalidArgumentError("ErrorMapOptions::iso_interval_m", "> 0 m and finite",
-                               fmt::format("{} m", options.iso_interval_m));
-  }
-  if (!std::isfinite(options.aperture_radius_m) || options.aperture_radius_m < 0.0) {
-    throw InvalidArgumentError("ErrorMapOptions::aperture_radius_m",
-                               ">= 0 m and finite (0: from the points)",
-                               fmt::format("{} m", options.aperture_radius_m));
-  }
-  if (!(MetresPer(options.display_unit) > 0.0)) {
-    throw InvalidArgumentError("ErrorMapOptions::display_unit", "one of the LengthUnit values",
-                               fmt::format("{}", static_cast<int>(options.display_unit)));
-  }
-  if (options.image_size_px < 200 || options.image_size_px > 8000) {
-    throw InvalidArgumentError("ErrorMapOptions::image_size_px", "in [200, 8000] px",
-                               fmt::format("{}", options.image_size_px));
-  }
-  if (options.grid_size < 11 || options.grid_size > 2001) {
-    throw InvalidArgumentError("ErrorMapOptions::grid_size", "in [11, 2001] nodes per side",
-                               fmt::format("{}", options.grid_size));
-  }
-  if (!std::isfinite(options.smoothing) || options.smoothing < 0.0) {
-    throw InvalidArgumentError("ErrorMapOptions::smoothing", ">= 0 and finite",
-                               fmt::format("{}", options.smoothing));
-  }
+void CheckOptions(const ErrorMapOptions& o) {
+  const auto require = [](bool ok, const char* name, const char* expected,
+                          const std::string& found) {
+    if (!ok) throw InvalidArgumentError(fmt::format("ErrorMapOptions::{}", name), expected, found);
+  };
+  require(std::isfinite(o.iso_interval_m) && o.iso_interval_m > 0.0, "iso_interval_m",
+          "> 0 m and finite", fmt::format("{} m", o.iso_interval_m));
+  require(std::isfinite(o.aperture_radius_m) && o.aperture_radius_m >= 0.0, "aperture_radius_m",
+          ">= 0 m and finite (0: from the points)", fmt::format("{} m", o.aperture_radius_m));
+  require(MetresPer(o.display_unit) > 0.0, "display_unit", "one of the LengthUnit values",
+          fmt::format("{}", static_cast<int>(o.display_unit)));
+  require(o.image_size_px >= 200 && o.image_size_px <= 8000, "image_size_px", "in [200, 8000] px",
+          fmt::format("{}", o.image_size_px));
+  require(o.grid_size >= 11 && o.grid_size <= 2001, "grid_size", "in [11, 2001] nodes per side",
+          fmt::format("{}", o.grid_size));
+  require(std::isfinite(o.smoothing) && o.smoothing >= 0.0, "smoothing", ">= 0 and finite",
+          fmt::format("{}", o.smoothing));
 }
 
 // The spline needs the points to span the plane: the smaller principal spread of the positions

@@ -2,11 +2,12 @@
 
 #include <cmath>
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/statistics.h"
+
+#include "paraboloid_model.h"
 
 namespace rtcal::surface {
 namespace {
@@ -20,9 +21,7 @@ Paraboloid Moved(const Paraboloid& fitted, const Eigen::Matrix<double, 6, 1>& de
   Paraboloid moved = fitted;
   moved.vertex_m += fitted.data_from_dish * delta.head<3>();
   moved.data_from_dish =
-      fitted.data_from_dish * (Eigen::AngleAxisd(delta[kTiltY], Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(delta[kTiltX], Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
+      fitted.data_from_dish * internal::TiltRotation(delta[kTiltX], delta[kTiltY]);
   moved.focal_length_m += delta[kFocalLength];
   return moved;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -327,9 +328,7 @@ namespace {
 // One panel's design row: 1, u, v [, u² + v²].
 Eigen::RowVectorXd DesignRow(const Eigen::Vector2d& uv, int parameters) {
   Eigen::RowVectorXd row(parameters);
-  row(0) = 1;
-  row(1) = uv.x();
-  row(2) = uv.y();
+  row.head<3>() << 1, uv.x(), uv.y();
   if (parameters > 3) row(3) = uv.squaredNorm();
   return row;
 }
@@ -398,9 +397,8 @@ PanelFigures FiguresOf(const std::vector<double>& squares_normal,
   f.points = static_cast<int>(squares_normal.size());
   if (f.points == 0) return f;
   const auto rms = [&](const std::vector<double>& squares) {
-    double sum = 0;
-    for (double s : squares) sum += s;
-    return std::sqrt(std::max(0.0, sum / f.points));
+    return std::sqrt(
+        std::max(0.0, std::accumulate(squares.begin(), squares.end(), 0.0) / f.points));
   };
   f.rms_normal_m = rms(squares_normal);
   f.rms_half_path_m = rms(squares_half_path);

@@ -2,8 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
-#include <numeric>
+#include <utility>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -11,7 +10,6 @@
 #include "rtcal/core/error.h"
 #include "rtcal/core/huge_pages.h"
 #include "rtcal/core/parallel.h"
-#include "rtcal/core/statistics.h"
 
 #include "data_snooping.h"
 #include "paraboloid_model.h"
@@ -70,14 +68,19 @@ struct Round {
   double focal = 1;
 };
 
-Paraboloid ToParaboloid(const Paraboloid& start, const Round& round) {
-  Paraboloid out;
-  // R = Ry(tilt_y) Rx(tilt_x): start ← dish.
-  const double cx = std::cos(round.tilts[0]), sx = std::sin(round.tilts[0]);
-  const double cy = std::cos(round.tilts[1]), sy = std::sin(round.tilts[1]);
+// Ry(tilt_y) and Rx(tilt_x) of a round's tilts; R = Ry Rx: start ← dish.
+std::pair<Eigen::Matrix3d, Eigen::Matrix3d> TiltRotations(const double* tilts) {
+  const double cx = std::cos(tilts[0]), sx = std::sin(tilts[0]);
+  const double cy = std::cos(tilts[1]), sy = std::sin(tilts[1]);
   Eigen::Matrix3d rx, ry;
   rx << 1, 0, 0, 0, cx, -sx, 0, sx, cx;
   ry << cy, 0, sy, 0, 1, 0, -sy, 0, cy;
+  return {ry, rx};
+}
+
+Paraboloid ToParaboloid(const Paraboloid& start, const Round& round) {
+  Paraboloid out;
+  const auto [ry, rx] = TiltRotations(round.tilts);
   out.data_from_dish = start.data_from_dish * ry * rx;
   out.vertex_m =
       start.vertex_m +
@@ -189,15 +192,11 @@ class ParaboloidProblem : public internal::SnoopableProblem {
   /// axes: δθx = dtx, δθy = cos(tx) dty (the third component spins the dish about its own axis,
   /// which a paraboloid of revolution does not see).
   Eigen::Matrix<double, 6, 6> ToDishFrame() const {
-    const double cx = std::cos(round_.tilts[0]), sx = std::sin(round_.tilts[0]);
-    const double cy = std::cos(round_.tilts[1]), sy = std::sin(round_.tilts[1]);
-    Eigen::Matrix3d rx, ry;
-    rx << 1, 0, 0, 0, cx, -sx, 0, sx, cx;
-    ry << cy, 0, sy, 0, 1, 0, -sy, 0, cy;
+    const auto [ry, rx] = TiltRotations(round_.tilts);
     Eigen::Matrix<double, 6, 6> j = Eigen::Matrix<double, 6, 6>::Zero();
     j.topLeftCorner<3, 3>() = (ry * rx).transpose();
     j(kTiltX, kTiltX) = 1;
-    j(kTiltY, kTiltY) = cx;
+    j(kTiltY, kTiltY) = rx(1, 1);  // cos(tilt_x)
     j(kFocalLength, kFocalLength) = 1;
     return j;
   }
@@ -339,8 +338,7 @@ ParaboloidFit FitParaboloid(const MeasuredPoints& points, const ParaboloidFitOpt
   fit.estimated = problem.Free();
   fit.observations = outcome.state.used;
   fit.redundancy = outcome.redundancy_total;
-  fit.sigma0 =
-      fit.redundancy > 0 ? std::sqrt(outcome.state.weighted_square_sum / fit.redundancy) : 0.0;
+  fit.sigma0 = outcome.Sigma0();
   fit.test_alpha = outcome.test_alpha;
   fit.critical_value = outcome.critical_value;
   fit.iterations = outcome.iterations;

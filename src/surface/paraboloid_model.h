@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 namespace rtcal::surface::internal {
 
 // Signed deviations of a point given in the dish frame (x, y, z) from z = r²/(4f) (DeviationInDish
@@ -105,6 +107,14 @@ inline DeviationDerivatives NormalDeviationDerivatives(double x, double y, doubl
 }
 
 // Rotation start-frame ← dish for the two tilts: R = Ry(tilt_y) · Rx(tilt_x). Applies Rᵀ to v.
+/// Ry(tilt_y) Rx(tilt_x): a dish frame turned about its x axis, then its y axis (the tilts of
+/// ParaboloidFit's covariance and of the elevation series).
+inline Eigen::Matrix3d TiltRotation(double tilt_x, double tilt_y) {
+  return (Eigen::AngleAxisd(tilt_y, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(tilt_x, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
 template <typename T>
 void RotateIntoDish(const T* tilts, const T* v, T* out) {
   using std::cos;

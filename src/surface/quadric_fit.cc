@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <iterator>
-#include <memory>
 
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
@@ -383,8 +382,7 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
     coefficients = problem.Coefficients();
     fit.observations = outcome.state.used;
     fit.redundancy = outcome.redundancy_total;
-    const double sigma0 =
-        fit.redundancy > 0 ? std::sqrt(outcome.state.weighted_square_sum / fit.redundancy) : 0.0;
+    const double sigma0 = outcome.Sigma0();
     covariance = sigma0 * sigma0 * problem.TangentBasis() * outcome.state.cofactor *
                  problem.TangentBasis().transpose();
     fit.sigma0_m = sigma0 / scale;
