@@ -96,25 +96,22 @@ bool InsideGrownQuad(const std::array<Eigen::Vector2d, 4>& quad, double grow,
 }
 
 void CheckOptions(const MatchingOptions& o) {
-  auto positive = [](const char* name, double v) {
-    if (!(v > 0)) throw InvalidArgumentError(name, "> 0", fmt::format("{}", v));
+  const auto require = [](bool ok, const char* name, const char* expected,
+                          const std::string& found) {
+    if (!ok) throw InvalidArgumentError(fmt::format("MatchingOptions::{}", name), expected, found);
   };
-  positive("MatchingOptions::tolerance_px", o.tolerance_px);
-  positive("MatchingOptions::epipolar_tolerance_px", o.epipolar_tolerance_px);
-  positive("MatchingOptions::min_intersection_angle_rad", o.min_intersection_angle_rad);
-  if (o.min_rays < 3)
-    throw InvalidArgumentError("MatchingOptions::min_rays", ">= 3", std::to_string(o.min_rays));
-  if (!(o.min_support_fraction >= 0 && o.min_support_fraction <= 1))
-    throw InvalidArgumentError("MatchingOptions::min_support_fraction", "in [0, 1]",
-                               fmt::format("{}", o.min_support_fraction));
-  if (o.partners < 1)
-    throw InvalidArgumentError("MatchingOptions::partners", ">= 1", std::to_string(o.partners));
-  if (!(o.tag_margin >= 0))
-    throw InvalidArgumentError("MatchingOptions::tag_margin", ">= 0",
-                               fmt::format("{}", o.tag_margin));
-  if (o.point_name.find("{n}") == std::string::npos)
-    throw InvalidArgumentError("MatchingOptions::point_name", "a pattern containing {n}",
-                               o.point_name);
+  require(o.tolerance_px > 0, "tolerance_px", "> 0", fmt::format("{}", o.tolerance_px));
+  require(o.epipolar_tolerance_px > 0, "epipolar_tolerance_px", "> 0",
+          fmt::format("{}", o.epipolar_tolerance_px));
+  require(o.min_intersection_angle_rad > 0, "min_intersection_angle_rad", "> 0",
+          fmt::format("{}", o.min_intersection_angle_rad));
+  require(o.min_rays >= 3, "min_rays", ">= 3", std::to_string(o.min_rays));
+  require(o.min_support_fraction >= 0 && o.min_support_fraction <= 1, "min_support_fraction",
+          "in [0, 1]", fmt::format("{}", o.min_support_fraction));
+  require(o.partners >= 1, "partners", ">= 1", std::to_string(o.partners));
+  require(o.tag_margin >= 0, "tag_margin", ">= 0", fmt::format("{}", o.tag_margin));
+  require(o.point_name.find("{n}") != std::string::npos, "point_name", "a pattern containing {n}",
+          o.point_name);
 }
 
 class Matcher {
@@ -261,23 +258,32 @@ class Matcher {
     return support >= options_.min_rays && support >= options_.min_support_fraction * h.expected;
   }
 
+  // The point nearest to the rays (image, dot).
+  std::optional<Eigen::Vector3d> Intersect(const std::vector<std::pair<int, int>>& rays) const {
+    std::vector<Eigen::Vector3d> centres;
+    std::vector<Eigen::Vector3d> directions;
+    for (const auto& [i, d] : rays) {
+      centres.push_back(states_[i].centre);
+      directions.push_back(states_[i].RayInWorld(d));
+    }
+    return NearestToRays(centres, directions);
+  }
+
+  // Whether `x` projects within the tolerance of dot `d` of image `i`.
+  bool Agrees(int i, int d, const Eigen::Vector3d& x) const {
+    const auto px = states_[i].Project(x);
+    return px && (*px - states_[i].pixel[d]).norm() <= options_.tolerance_px;
+  }
+
   // Re-intersects from all rays, keeps those within the tolerance, collects agreement again.
   std::optional<Hypothesis> Refine(Hypothesis h) const {
     for (int pass = 0; pass < 2; ++pass) {
-      std::vector<Eigen::Vector3d> centres;
-      std::vector<Eigen::Vector3d> directions;
-      for (const auto& [i, d] : h.rays) {
-        centres.push_back(states_[i].centre);
-        directions.push_back(states_[i].RayInWorld(d));
-      }
-      const auto x = NearestToRays(centres, directions);
+      const auto x = Intersect(h.rays);
       if (!x) return std::nullopt;
       h.position = *x;
       std::vector<std::pair<int, int>> kept;
       for (const auto& [i, d] : h.rays) {
-        const auto px = states_[i].Project(*x);
-        if (px && (*px - states_[i].pixel[d]).norm() <= options_.tolerance_px)
-          kept.emplace_back(i, d);
+        if (Agrees(i, d, *x)) kept.emplace_back(i, d);
       }
       if (kept.size() < 2) return std::nullopt;
       h.rays = std::move(kept);
@@ -445,17 +451,10 @@ class Matcher {
     for (std::size_t p = 0; p < points_.size(); ++p) {
       Point& point = points_[p];
       if (!point.alive) continue;
-      std::vector<Eigen::Vector3d> centres;
-      std::vector<Eigen::Vector3d> directions;
-      for (const auto& [i, d] : point.rays) {
-        centres.push_back(states_[i].centre);
-        directions.push_back(states_[i].RayInWorld(d));
-      }
-      if (const auto x = NearestToRays(centres, directions)) point.position = *x;
+      if (const auto x = Intersect(point.rays)) point.position = *x;
       std::vector<std::pair<int, int>> kept;
       for (const auto& [i, d] : point.rays) {
-        const auto px = states_[i].Project(point.position);
-        if (px && (*px - states_[i].pixel[d]).norm() <= options_.tolerance_px) {
+        if (Agrees(i, d, point.position)) {
           kept.emplace_back(i, d);
         } else {
           states_[i].point[d] = -1;
@@ -516,9 +515,8 @@ class Matcher {
   // The free dots within `radius` of the projections of the known points, unambiguous ones.
   std::vector<orient::ResectionPoint> AssignTentatively(const ImageState& s, const Rigid3d& pose,
                                                         double radius) const {
-    std::vector<orient::ResectionPoint> found;
+    std::vector<orient::ResectionPoint> found = ControlOf(s);
     const double pitch = s.in->sensor.mean_pitch_m();
-    for (const auto& c : ControlOf(s)) found.push_back(c);
     for (const auto& point : points_) {
       if (!point.alive) continue;
       const auto px = ProjectInto(*s.in, pose, point.position);
