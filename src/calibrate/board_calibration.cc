@@ -3,7 +3,6 @@
 
 #include "rtcal/calibrate/board_calibration.h"
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -61,12 +60,8 @@ StartValues OpenCvStart(const targets::CalibrationBoard& board, const CameraView
                                       camera.views[used[v]].image_id));
     }
     const Eigen::Vector3d r(rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2));
-    const double angle = r.norm();
-    Rigid3d pose;
-    pose.rotation = angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, r / angle))
-                              : Eigen::Quaterniond::Identity();
-    pose.translation = {tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)};
-    start.cam_from_board.push_back(pose);
+    const Eigen::Vector3d t(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    start.cam_from_board.push_back({RotationFromVector(r), t});
   }
   return start;
 }
@@ -359,6 +354,12 @@ std::array<double, Model::kNumParameters> ParameterScale(double s) {
   for (int i = 0; i < Model::kNumParameters; ++i)
     scale[i] = std::pow(s, Model::PowerOfLength(static_cast<Model::Parameter>(i)));
   return scale;
+}
+
+Eigen::Quaterniond RotationFromVector(const Eigen::Vector3d& v) {
+  const double angle = v.norm();
+  return angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, v / angle))
+                   : Eigen::Quaterniond::Identity();
 }
 
 void Warn(const Reporter& reporter, std::vector<std::string>* warnings, const std::string& text) {

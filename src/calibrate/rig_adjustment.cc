@@ -7,7 +7,6 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <memory>
 #include <set>
 
 #include <Eigen/Geometry>
@@ -125,20 +124,18 @@ RigResult AdjustRig(const std::vector<CameraViews>& views, const std::vector<Cam
         have = true;
       } else if (RotationAngle(relative.rotation, start[c].rotation) > 10.0 * M_PI / 180.0) {
         left_out[c].insert(k);
-        const std::string text = fmt::format(
-            "rig: exposure {} of camera {} left out: its board pose disagrees with the other "
-            "exposures' by {:.0f}°",
-            views[c].views[k].image_id, cameras[c].id,
-            RotationAngle(relative.rotation, start[c].rotation) * 180.0 / M_PI);
-        Warn(reporter, warnings, text);
+        Warn(reporter, warnings,
+             fmt::format("rig: exposure {} of camera {} left out: its board pose disagrees with "
+                         "the other exposures' by {:.0f}°",
+                         views[c].views[k].image_id, cameras[c].id,
+                         RotationAngle(relative.rotation, start[c].rotation) * 180.0 / M_PI));
       }
     }
     if (!have) {
       in_rig[c] = false;
-      const std::string text =
-          fmt::format("rig: camera {} never saw the board together with {}: left out of the rig",
-                      cameras[c].id, cameras[0].id);
-      Warn(reporter, warnings, text);
+      Warn(reporter, warnings,
+           fmt::format("rig: camera {} never saw the board together with {}: left out of the rig",
+                       cameras[c].id, cameras[0].id));
     }
   }
   // Board pose per exposure, in the reference camera: its own, else through the first other.
@@ -161,7 +158,6 @@ RigResult AdjustRig(const std::vector<CameraViews>& views, const std::vector<Cam
   std::vector<std::array<double, 10>> intrinsics(n_cameras);
   std::vector<std::array<double, 10>> scales(n_cameras);
   std::vector<Eigen::Matrix<double, 6, 1>> rig(n_cameras, Eigen::Matrix<double, 6, 1>::Zero());
-  int observations = 0;
   std::vector<double> block_sigma_px;  // per residual block
   int points = 0;
   for (std::size_t c = 0; c < n_cameras; ++c) {
@@ -196,7 +192,6 @@ RigResult AdjustRig(const std::vector<CameraViews>& views, const std::vector<Cam
                                  board_pose[e].data(), rig[c].data());
       }
       block_sigma_px.push_back(cam.sigma_px);
-      observations += 2;
       ++points;
     }
     std::vector<int> fixed;
@@ -211,7 +206,7 @@ RigResult AdjustRig(const std::vector<CameraViews>& views, const std::vector<Cam
   }
   result.unknowns += 6 * static_cast<int>(board_pose.size());
   result.exposures = static_cast<int>(board_pose.size());
-  result.observations = observations;
+  result.observations = 2 * points;
 
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_SCHUR;
@@ -250,12 +245,8 @@ RigResult AdjustRig(const std::vector<CameraViews>& views, const std::vector<Cam
     if (c == 0 || !in_rig[c]) continue;
     RigCameraResult camera;
     camera.id = cameras[c].id;
-    const Eigen::Vector3d delta = rig[c].head<3>();
-    const double angle = delta.norm();
-    const Eigen::Quaterniond exp_delta =
-        angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, delta / angle))
-                  : Eigen::Quaterniond::Identity();
-    camera.cam_from_ref.rotation = (exp_delta * start[c].rotation).normalized();
+    camera.cam_from_ref.rotation =
+        (RotationFromVector(rig[c].head<3>()) * start[c].rotation).normalized();
     camera.cam_from_ref.translation = rig[c].tail<3>();
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> block;
     covariance.GetCovarianceBlock(rig[c].data(), rig[c].data(), block.data());
