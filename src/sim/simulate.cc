@@ -3,12 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <random>
-#include <set>
+#include <numeric>
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "rtcal/core/geometry.h"
 #include "rtcal/core/measured_point.h"
@@ -177,7 +175,7 @@ std::vector<Eigen::Vector2d> DrawBlunders(const BlunderSpec& blunders, double im
   const auto count = static_cast<std::size_t>(
       std::llround(blunders.fraction * static_cast<double>(measured.size())));
   std::vector<std::size_t> order(measured.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::iota(order.begin(), order.end(), std::size_t{0});
   for (std::size_t k = 0; k < count; ++k) {
     std::swap(order[k], order[k + random.Index(order.size() - k)]);
   }

@@ -1,7 +1,5 @@
 #include "rtcal/targets/grey_image.h"
 
-#include <algorithm>
-#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <vector>
