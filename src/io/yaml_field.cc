@@ -6,6 +6,7 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
 #include "rtcal/core/input_file.h"
@@ -21,12 +22,6 @@ namespace {
 
 std::string Join(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
-}
-
-std::string JoinList(std::initializer_list<const char*> names) {
-  std::string list;
-  for (const char* name : names) list += (list.empty() ? "" : ", ") + std::string(name);
-  return list;
 }
 
 InputLocation LocationOf(const YAML::Node& node, const std::string& file,
@@ -188,7 +183,7 @@ std::string Field::Choice(std::initializer_list<const char*> choices) const {
   for (const char* c : choices) {
     if (value == c) return value;
   }
-  Fail(fmt::format("must be one of {}, got '{}'", JoinList(choices), value));
+  Fail(fmt::format("must be one of {}, got '{}'", fmt::join(choices, ", "), value));
 }
 
 double Field::Length() const {
@@ -275,10 +270,9 @@ void Field::OnlyKeys(const std::vector<std::string>& known) const {
                        LocationOf(entry.first, file_, field));
     }
     if (!allowed.count(key)) {
-      std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw InputError(fmt::format("{} is not a known field here (known: {})", field, list),
-                       LocationOf(entry.first, file_, field));
+      throw InputError(
+          fmt::format("{} is not a known field here (known: {})", field, fmt::join(known, ", ")),
+          LocationOf(entry.first, file_, field));
     }
   }
 }
