@@ -669,9 +669,7 @@ void WriteConstructionAxes(YamlWriter& out, const surface::ConstructionAxes& axe
     // In the project's unit and handedness, as ReadSurface reads it.
     const Eigen::Vector3d vertex =
         FromRightHanded(axes.given.vertex_m, project.handedness) / MetresPer(project.unit);
-    out.Key("vertex").BeginList(Style::kFlow);
-    for (int k = 0; k < 3; ++k) out.Value(vertex[k]);
-    out.EndList();
+    out.Key("vertex").Numbers({vertex.x(), vertex.y(), vertex.z()});
   }
   out.Key("estimate_vertex_height").Value(axes.estimate_vertex_height);
   out.EndMap();

@@ -19,10 +19,13 @@ constexpr const char* kFrames = "right-handed";
 
 std::vector<double> AsList(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
-void Numbers(YamlWriter& out, const std::vector<double>& values) {
-  out.BeginList(YamlWriter::Style::kFlow);
-  for (double v : values) out.Value(v);
-  out.EndList();
+// A covariance of (small rotation, translation) with the translation's rows and columns times
+// `scale` (a change of length unit).
+Eigen::Matrix<double, 6, 6> ScaledCovariance(const Eigen::Matrix<double, 6, 6>& covariance,
+                                             double scale) {
+  Eigen::Matrix<double, 6, 1> s;
+  s << Eigen::Vector3d::Ones(), Eigen::Vector3d::Constant(scale);
+  return s.asDiagonal() * covariance * s.asDiagonal();
 }
 
 Rig RigFromField(const Field& root, const std::string& source) {
@@ -67,17 +70,13 @@ Rig RigFromField(const Field& root, const std::string& source) {
                     : Eigen::Quaterniond::Identity();
       camera.cam_from_ref.translation = pose["translation"].Vector3() * scale;
       const std::vector<double> covariance = pose["covariance"].Numbers(36);
-      Eigen::Matrix<double, 6, 6> sym;
-      for (int r = 0; r < 6; ++r) {
-        for (int k = 0; k < 6; ++k) sym(r, k) = covariance[6 * r + k];
-      }
+      const Eigen::Matrix<double, 6, 6> sym =  // written row by row
+          Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(covariance.data());
       if ((sym - sym.transpose()).cwiseAbs().maxCoeff() > 1e-12 * sym.cwiseAbs().maxCoeff() ||
           (sym.diagonal().array() < 0).any()) {
         pose["covariance"].Fail("must be symmetric with a non-negative diagonal");
       }
-      Eigen::Matrix<double, 6, 1> s;
-      s << Eigen::Vector3d::Ones(), Eigen::Vector3d::Constant(scale);
-      camera.covariance = s.asDiagonal() * sym * s.asDiagonal();
+      camera.covariance = ScaledCovariance(sym, scale);
     }
     rig.cameras.push_back(std::move(camera));
   }
@@ -129,26 +128,16 @@ std::string RigFileYaml(const Rig& rig) {
     if (c.id != rig.reference) {
       out.Key("cam_from_ref").BeginMap();
       const Eigen::AngleAxisd aa(c.cam_from_ref.rotation.normalized());
-      out.Key("rotation_vector");
-      Numbers(out, AsList(aa.axis() * aa.angle()));
-      out.Key("translation");
-      Numbers(out, AsList(c.cam_from_ref.translation * scale));
-      Eigen::Matrix<double, 6, 1> s;
-      s << Eigen::Vector3d::Ones(), Eigen::Vector3d::Constant(scale);
-      const Eigen::Matrix<double, 6, 6> covariance = s.asDiagonal() * c.covariance * s.asDiagonal();
+      out.Key("rotation_vector").Numbers(AsList(aa.axis() * aa.angle()));
+      out.Key("translation").Numbers(AsList(c.cam_from_ref.translation * scale));
+      const Eigen::Matrix<double, 6, 6> covariance = ScaledCovariance(c.covariance, scale);
       const Eigen::VectorXd sigma = covariance.diagonal().cwiseSqrt();
       out.Key("sigma").BeginMap(YamlWriter::Style::kFlow);
-      out.Key("rotation");
-      Numbers(out, AsList(sigma.head<3>()));
-      out.Key("translation");
-      Numbers(out, AsList(sigma.tail<3>()));
+      out.Key("rotation").Numbers(AsList(sigma.head<3>()));
+      out.Key("translation").Numbers(AsList(sigma.tail<3>()));
       out.EndMap();
-      out.Key("covariance");
-      std::vector<double> all;
-      for (int r = 0; r < 6; ++r) {
-        for (int k = 0; k < 6; ++k) all.push_back(covariance(r, k));
-      }
-      Numbers(out, all);
+      const Eigen::Matrix<double, 6, 6, Eigen::RowMajor> rows = covariance;  // row by row
+      out.Key("covariance").Numbers({rows.data(), rows.data() + rows.size()});
       out.EndMap();
     }
     out.EndMap();

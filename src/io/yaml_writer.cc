@@ -68,6 +68,12 @@ YamlWriter& YamlWriter::Strings(const std::vector<std::string>& texts, Style sty
   return EndList();
 }
 
+YamlWriter& YamlWriter::Numbers(const std::vector<double>& values, Style style) {
+  BeginList(style);
+  for (const double value : values) Value(value);
+  return EndList();
+}
+
 std::string YamlWriter::str() const {
   if (!emitter_->out.good()) {
     throw InternalError(fmt::format("YAML emitter: {}", emitter_->out.GetLastError()));

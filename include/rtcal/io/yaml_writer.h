@@ -53,6 +53,8 @@ class RTCAL_EXPORT YamlWriter {
   YamlWriter& Length(double metres, LengthUnit unit);
   /// A list of texts, flow style by default.
   YamlWriter& Strings(const std::vector<std::string>& texts, Style style = Style::kFlow);
+  /// A list of numbers, each as `Value(double)` writes it; flow style by default.
+  YamlWriter& Numbers(const std::vector<double>& values, Style style = Style::kFlow);
 
   /// The document so far; throws `InternalError` when the calls did not form one (an unclosed
   /// mapping, a key without a value).
