@@ -54,15 +54,18 @@ geo::Geodetic ReadSite(const Field& site) {
   return g;
 }
 
+// A sigma given as a length, at least kSmallestSigma.
+double ReadSigmaLength(const Field& sigma) {
+  const double value = sigma.Length();
+  if (!(value >= kSmallestSigma)) {
+    sigma["value"].Fail(fmt::format("must be at least {:g} m", kSmallestSigma));
+  }
+  return value;
+}
+
 // An image's default sigma: {value, unit: px} for pixels, a length otherwise.
 double ReadImageSigma(const Field& sigma, bool pixels) {
-  if (!pixels) {
-    const double value = sigma.Length();
-    if (!(value >= kSmallestSigma)) {
-      sigma["value"].Fail(fmt::format("must be at least {:g} m", kSmallestSigma));
-    }
-    return value;
-  }
+  if (!pixels) return ReadSigmaLength(sigma);
   sigma.OnlyKeys({"value", "unit"});
   if (sigma["unit"].String() != "px") sigma["unit"].Fail("must be px for pixel measurements");
   return sigma["value"].Positive();
@@ -166,10 +169,7 @@ std::vector<adjust::DistanceObservation> ReadDistances(const Field& list) {
     if (distance.point_a == distance.point_b) d["to"].Fail("is the same point as from");
     distance.distance_m = d["distance"].Length();
     if (!(distance.distance_m > 0)) d["distance"]["value"].Fail("must be > 0");
-    distance.sigma_m = d["sigma"].Length();
-    if (!(distance.sigma_m >= kSmallestSigma)) {
-      d["sigma"]["value"].Fail(fmt::format("must be at least {:g} m", kSmallestSigma));
-    }
+    distance.sigma_m = ReadSigmaLength(d["sigma"]);
     distances.push_back(distance);
   }
   return distances;
@@ -200,9 +200,7 @@ void ReadDataSnooping(const Field& d, adjust::DataSnoopingOptions& snooping) {
   d.OnlyKeys({"alpha", "level", "power", "max_removals", "max_per_round"});
   snooping.enabled = true;
   ReadBelow(d, "alpha", 0.5, snooping.alpha);
-  if (d.Has("level")) {
-    snooping.level = ReadSnoopingLevel(d["level"]);
-  }
+  if (d.Has("level")) snooping.level = ReadSnoopingLevel(d["level"]);
   ReadBelow(d, "power", 1, snooping.power);
   ReadCount(d, "max_removals", snooping.max_removals);
   ReadCount(d, "max_per_round", snooping.max_per_round, 0);  // 0: no limit
