@@ -65,17 +65,19 @@ std::optional<OpenCvIntrinsics> IntrinsicsOf(const ColmapCamera& camera, std::st
   return std::nullopt;
 }
 
+// Throws InvalidArgumentError unless the option `name` is finite and > 0 (or 0, where
+// `zero_allowed`).
+void RequireOption(const char* name, double value, bool zero_allowed = false,
+                   const char* expected = "> 0") {
+  if (!std::isfinite(value) || !(value > 0.0 || (zero_allowed && value == 0.0))) {
+    throw InvalidArgumentError(name, expected, fmt::format("{}", value));
+  }
+}
+
 void CheckImportOptions(const ColmapImportOptions& options) {
-  if (!(options.pixel_pitch_m > 0.0) || !std::isfinite(options.pixel_pitch_m)) {
-    throw InvalidArgumentError("pixel_pitch_m", "> 0", fmt::format("{}", options.pixel_pitch_m));
-  }
-  if (!(options.sigma_px > 0.0) || !std::isfinite(options.sigma_px)) {
-    throw InvalidArgumentError("sigma_px", "> 0", fmt::format("{}", options.sigma_px));
-  }
-  if (!(options.f_number >= 0.0) || !std::isfinite(options.f_number)) {
-    throw InvalidArgumentError("f_number", ">= 0 (0: not stated)",
-                               fmt::format("{}", options.f_number));
-  }
+  RequireOption("pixel_pitch_m", options.pixel_pitch_m);
+  RequireOption("sigma_px", options.sigma_px);
+  RequireOption("f_number", options.f_number, true, ">= 0 (0: not stated)");
 }
 
 }  // namespace
@@ -287,9 +289,7 @@ DigitalSensor PixelGridOf(const camera::CameraCalibration& calibration,
                           const ColmapExportOptions& options) {
   if (calibration.sensor) return *calibration.sensor;
   const double pitch = options.plate_pixel_pitch_m;
-  if (!(pitch > 0.0) || !std::isfinite(pitch)) {
-    throw InvalidArgumentError("plate_pixel_pitch_m", "> 0", fmt::format("{}", pitch));
-  }
+  RequireOption("plate_pixel_pitch_m", pitch);
   const Eigen::Vector2d size = calibration.format_size_m();
   return DigitalSensor(std::max(1, static_cast<int>(std::ceil(size.x() / pitch))),
                        std::max(1, static_cast<int>(std::ceil(size.y() / pitch))), pitch, pitch);
@@ -393,22 +393,18 @@ ColmapExport ColmapFromAdjustment(const Project& project, const adjust::Network&
     const auto p = point_index.find(network.image_points[k].point_id);
     if (p != point_index.end() && !removed[k]) imaged[p->second] = true;
   }
-  std::vector<std::size_t> exported;  // result.points index of each COLMAP point
-  std::vector<int> colmap_point(result.points.size(), -1);
+  std::vector<int> colmap_point(result.points.size(), -1);  // index into out.model.points
   for (std::size_t p = 0; p < result.points.size(); ++p) {
     if (!imaged[p]) continue;
-    colmap_point[p] = static_cast<int>(exported.size());
-    exported.push_back(p);
+    colmap_point[p] = static_cast<int>(out.model.points.size());
     out.point_ids.push_back(result.points[p].id);
-  }
-  const std::vector<std::uint64_t> point_ids = ColmapPointIds(out.point_ids);
-  for (std::size_t k = 0; k < exported.size(); ++k) {
     ColmapPoint3D point;
-    point.id = point_ids[k];
-    point.xyz = result.points[exported[k]].point_in_world;
+    point.xyz = result.points[p].point_in_world;
     point.rgb = {128, 128, 128};
     out.model.points.push_back(std::move(point));
   }
+  const std::vector<std::uint64_t> point_ids = ColmapPointIds(out.point_ids);
+  for (std::size_t k = 0; k < point_ids.size(); ++k) out.model.points[k].id = point_ids[k];
 
   std::unordered_map<std::string, std::size_t> image_index;
   std::set<std::string> names;
@@ -430,7 +426,7 @@ ColmapExport ColmapFromAdjustment(const Project& project, const adjust::Network&
     colmap.name = ColmapName(image.id, names);
     out.model.images.push_back(std::move(colmap));
   }
-  std::vector<double> error_sum(exported.size(), 0.0);
+  std::vector<double> error_sum(out.model.points.size(), 0.0);
   for (std::size_t k = 0; k < network.image_points.size(); ++k) {
     const adjust::ImagePointObservation& observation = network.image_points[k];
     const auto i = image_index.find(observation.image_id);
@@ -454,7 +450,7 @@ ColmapExport ColmapFromAdjustment(const Project& project, const adjust::Network&
     }
     image.points.push_back(point);
   }
-  for (std::size_t k = 0; k < exported.size(); ++k) {
+  for (std::size_t k = 0; k < out.model.points.size(); ++k) {
     ColmapPoint3D& point = out.model.points[k];
     point.error =
         point.track.empty() ? -1.0 : error_sum[k] / static_cast<double>(point.track.size());

@@ -222,10 +222,7 @@ std::vector<ColmapImage> ParseImages(std::string_view text, const std::string& f
     image.line = line.number;
     image.id = static_cast<std::uint32_t>(fields.Unsigned("IMAGE_ID", kMaxUint32));
     Eigen::Vector4d q;  // w, x, y, z
-    q[0] = fields.Number("QW");
-    q[1] = fields.Number("QX");
-    q[2] = fields.Number("QY");
-    q[3] = fields.Number("QZ");
+    for (int k = 0; k < 4; ++k) q[k] = fields.Number(fmt::format("Q{}", "WXYZ"[k]));
     if (std::abs(q.norm() - 1.0) > 1e-6) {
       throw InputError(
           fmt::format("the rotation quaternion has length {:.9g}; expected a unit quaternion",
@@ -380,10 +377,6 @@ void CheckReferences(const ColmapModel& model, const std::string& images_file,
   }
 }
 
-std::string ReadColmapFile(const fs::path& path) {
-  return ReadRegularFile(path, "COLMAP model file");
-}
-
 }  // namespace
 
 ColmapModel ParseColmapModel(const std::string& cameras_text, const std::string& images_text,
@@ -401,9 +394,9 @@ ColmapModel ParseColmapModel(const std::string& cameras_text, const std::string&
 
 ColmapModel ReadColmapModel(const fs::path& directory) {
   // One after the other: a missing file is reported in the files' order.
-  const std::string cameras = ReadColmapFile(directory / "cameras.txt");
-  const std::string images = ReadColmapFile(directory / "images.txt");
-  const std::string points = ReadColmapFile(directory / "points3D.txt");
+  const std::string cameras = ReadRegularFile(directory / "cameras.txt", "COLMAP model file");
+  const std::string images = ReadRegularFile(directory / "images.txt", "COLMAP model file");
+  const std::string points = ReadRegularFile(directory / "points3D.txt", "COLMAP model file");
   return ParseColmapModel(cameras, images, points, directory);
 }
 
@@ -510,9 +503,8 @@ std::string ColmapPoints3DText(const ColmapModel& model) {
 
 std::vector<fs::path> WriteColmapModel(const ColmapModel& model, const fs::path& directory) {
   // Every text first, so that a model that cannot be written leaves no file behind.
-  const std::string cameras = ColmapCamerasText(model);
-  const std::string images = ColmapImagesText(model);
-  const std::string points = ColmapPoints3DText(model);
+  const std::string texts[] = {ColmapCamerasText(model), ColmapImagesText(model),
+                               ColmapPoints3DText(model)};
   std::error_code error;
   fs::create_directories(directory, error);
   if (error) {
@@ -521,9 +513,7 @@ std::vector<fs::path> WriteColmapModel(const ColmapModel& model, const fs::path&
   }
   const std::vector<fs::path> files = {directory / "cameras.txt", directory / "images.txt",
                                        directory / "points3D.txt"};
-  WriteFileAtomically(files[0], cameras);
-  WriteFileAtomically(files[1], images);
-  WriteFileAtomically(files[2], points);
+  for (std::size_t k = 0; k < files.size(); ++k) WriteFileAtomically(files[k], texts[k]);
   return files;
 }
 
