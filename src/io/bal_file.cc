@@ -28,24 +28,26 @@ constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 
 bool IsBzip2(const std::string& bytes) { return bytes.compare(0, 3, "BZh") == 0; }
 
+// Points `stream` at `data` from `at` on, as much of it as libbz2's unsigned counter holds.
+void Feed(bz_stream& stream, std::string_view data, std::size_t at) {
+  // bzlib's interface is not const-correct; it never writes through next_in.
+  stream.next_in = const_cast<char*>(data.data() + at);
+  stream.avail_in = static_cast<unsigned>(
+      std::min<std::size_t>(data.size() - at, std::numeric_limits<unsigned>::max()));
+}
+
 // Decompresses every concatenated bzip2 stream of `compressed` (what `bzip2 -c a b` writes).
 std::string Bunzip2(const std::string& compressed, const std::string& name) {
   std::string text;
   std::array<char, 1 << 16> chunk;
   std::size_t consumed = 0;
-  // bzlib's interface is not const-correct; it never writes through next_in.
-  auto feed = [&](bz_stream& stream) {
-    stream.next_in = const_cast<char*>(compressed.data() + consumed);
-    stream.avail_in = static_cast<unsigned>(
-        std::min<std::size_t>(compressed.size() - consumed, std::numeric_limits<unsigned>::max()));
-  };
   while (consumed < compressed.size()) {
     bz_stream stream;
     std::memset(&stream, 0, sizeof(stream));
     if (BZ2_bzDecompressInit(&stream, 0, 0) != BZ_OK) {
       throw InputError("cannot start bzip2 decompression (out of memory)", {name, 0, 0, ""});
     }
-    feed(stream);
+    Feed(stream, compressed, consumed);
     int status = BZ_OK;
     while (status == BZ_OK) {
       stream.next_out = chunk.data();
@@ -56,7 +58,7 @@ std::string Bunzip2(const std::string& compressed, const std::string& name) {
       consumed += in_before - stream.avail_in;
       if (status == BZ_OK && stream.avail_in == 0 && stream.avail_out != 0) {
         if (consumed < compressed.size()) {
-          feed(stream);
+          Feed(stream, compressed, consumed);
           continue;
         }
         BZ2_bzDecompressEnd(&stream);
@@ -258,10 +260,7 @@ std::string Bzip2(std::string_view text, const std::string& name) {
   int status = BZ_RUN_OK;
   while (status != BZ_STREAM_END) {
     if (stream.avail_in == 0 && fed < text.size()) {
-      // bzlib's interface is not const-correct; it never writes through next_in.
-      stream.next_in = const_cast<char*>(text.data() + fed);
-      stream.avail_in = static_cast<unsigned>(
-          std::min<std::size_t>(text.size() - fed, std::numeric_limits<unsigned>::max()));
+      Feed(stream, text, fed);
       fed += stream.avail_in;
     }
     stream.next_out = chunk.data();
