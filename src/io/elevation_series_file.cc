@@ -32,15 +32,14 @@ ElevationSeriesEntry ReadSurvey(const Field& item, const std::filesystem::path& 
   if (item.Has("surface") == item.Has("project")) {
     item.Fail("must give exactly one of 'surface' (a surface job) and 'project' (a project)");
   }
+  const Field file = item[item.Has("surface") ? "surface" : "project"];
+  entry.path = (base / file.String()).lexically_normal();
   if (item.Has("surface")) {
-    entry.path = (base / item["surface"].String()).lexically_normal();
     entry.surface_job = ReadSurfaceJob(entry.path);
   } else {
-    const Field project = item["project"];
-    entry.path = (base / project.String()).lexically_normal();
     entry.project = ReadProject(entry.path);
     if (!entry.project->surface) {
-      project.Fail(
+      file.Fail(
           fmt::format("names {}, which has no surface section to analyse", entry.path.string()));
     }
   }

@@ -127,15 +127,15 @@ std::string WithoutOpenCvDirective(const std::string& text) {
 class StorageReader {
  public:
   StorageReader(const std::string& text, const std::string& source) : source_(source) {
-    if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    const std::size_t start = text.find_first_not_of(" \t\r\n");
+    if (start == std::string::npos) {
       throw InputError("not an OpenCV FileStorage document: it is empty", {source, 0, 0, ""});
     }
     if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
       const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + nul, '\n'));
       throw InputError("the file holds a NUL byte (is this a text file?)", {source, line, 0, ""});
     }
-    const char first = text[text.find_first_not_of(" \t\r\n")];
-    if (first == '<') {
+    if (text[start] == '<') {
       if (xml_.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
         throw InputError(fmt::format("not a well-formed XML document: {}", xml_.ErrorStr()),
                          {source, xml_.ErrorLineNum(), 0, ""});
@@ -148,7 +148,7 @@ class StorageReader {
             {source, root ? root->GetLineNum() : 0, 0, ""});
       }
       root_.emplace(root, source);
-    } else if (text.compare(text.find_first_not_of(" \t\r\n"), 5, "%YAML") == 0) {
+    } else if (text.compare(start, 5, "%YAML") == 0) {
       root_.emplace(Field::Parse(WithoutOpenCvDirective(text), source));
       if (!root_->IsMap()) {
         throw InputError("not an OpenCV FileStorage document: the YAML must be a mapping",
@@ -277,15 +277,9 @@ class StorageReader {
 };
 
 bool IsDistortionCount(int count) {
-  for (const int known : {4, 5, 8, 12, 14}) {
-    if (count == known) return true;
-  }
-  return false;
+  constexpr int kCounts[] = {4, 5, 8, 12, 14};
+  return std::find(std::begin(kCounts), std::end(kCounts), count) != std::end(kCounts);
 }
-
-}  // namespace
-
-namespace {
 
 camera::CameraCalibration ReadStorage(const std::string& text, const std::string& source,
                                       const CameraImportOptions& options) {

@@ -88,12 +88,9 @@ Layout ParseHeader(const std::vector<std::string>& names, const PointsFileOption
       continue;
     }
     // Only known columns carry a unit suffix; others ("point_code", "std_dev") are ignored.
-    const auto underscore = names[i].rfind('_');
-    const std::string base = names[i].substr(0, underscore);
-    if (!SlotOf(layout, base) && !SlotOf(layout, names[i])) continue;
+    int* slot = SlotOf(layout, names[i].substr(0, names[i].rfind('_')));
+    if (slot == nullptr) continue;
     const ColumnName column = SplitColumnName(names[i], where);
-    int* slot = SlotOf(layout, column.base);
-    if (slot == nullptr) continue;  // other columns (comments, codes) are carried by nobody
     assign(slot, i);
     if (column.unit) {
       if (found_unit && *found_unit != *column.unit) {

@@ -107,20 +107,18 @@ json Quadric(const surface::QuadricFit& fit) {
   for (auto type : fit.classification.consistent_types) {
     consistent.push_back(surface::QuadricTypeName(type));
   }
-  json out = {
-      {"coefficients", io::JsonVector<json>(fit.quadric.coefficients)},
-      {"type", surface::QuadricTypeName(fit.classification.type)},
-      {"consistent_types", consistent},
-      {"shape_decides_type", !fit.classification.Ambiguous()},
-      {"eigenvalues", JsonVector(fit.classification.eigenvalues)},
-      {"eigenvalue_standard_errors", JsonVector(fit.classification.eigenvalue_standard_errors)},
-      {"axes", JsonMatrix(fit.classification.axes)},
-      {"sigma0_m", fit.sigma0_m},
-      {"redundancy", fit.redundancy},
-      {"blunders", fit.blunders}};
-  out["centre_m"] =
-      fit.classification.centre ? JsonVector(*fit.classification.centre) : json(nullptr);
-  return out;
+  return {{"coefficients", io::JsonVector<json>(fit.quadric.coefficients)},
+          {"type", surface::QuadricTypeName(fit.classification.type)},
+          {"consistent_types", consistent},
+          {"shape_decides_type", !fit.classification.Ambiguous()},
+          {"eigenvalues", JsonVector(fit.classification.eigenvalues)},
+          {"eigenvalue_standard_errors", JsonVector(fit.classification.eigenvalue_standard_errors)},
+          {"axes", JsonMatrix(fit.classification.axes)},
+          {"sigma0_m", fit.sigma0_m},
+          {"redundancy", fit.redundancy},
+          {"blunders", fit.blunders},
+          {"centre_m",
+           fit.classification.centre ? JsonVector(*fit.classification.centre) : json(nullptr)}};
 }
 
 json Paper(const PaperModeResult& paper) {

@@ -221,8 +221,7 @@ TextTable ParseTable(std::istream& in, const std::string& source, const char* wh
   table.path = source;
   std::string text;
   int line = 0;
-  char separator = ' ';
-  bool separator_known = false;
+  std::optional<char> separator;                  // the header's, or the first row's
   if (!columns.empty()) table.columns = columns;  // no header row: every row is a record
   while (std::getline(in, text)) {
     ++line;
@@ -233,16 +232,15 @@ TextTable ParseTable(std::istream& in, const std::string& source, const char* wh
     if (!text.empty() && text.back() == '\r') text.pop_back();
     if (IsBlankOrComment(text)) continue;
     const InputLocation where{source, line, 0, ""};
-    if (!separator_known) {
+    if (!separator) {
       separator = DetectSeparator(text);
-      separator_known = true;
       if (columns.empty()) {
-        table.columns = SplitFields(text, separator, where);
+        table.columns = SplitFields(text, *separator, where);
         table.header_line = line;
         continue;
       }
     }
-    std::vector<std::string> fields = SplitFields(text, separator, where);
+    std::vector<std::string> fields = SplitFields(text, *separator, where);
     // Empty fields past the last column (a trailing separator) say nothing.
     while (fields.size() > table.columns.size() && fields.back().empty()) fields.pop_back();
     if (fields.size() > table.columns.size()) {
