@@ -21,26 +21,18 @@ constexpr double kMm = 1e3;  // metres → millimetres
 constexpr double kUm = 1e6;  // metres → micrometres
 
 bool IsDynamic(const DeflectionAnalysis& a, const std::string& epoch_id) {
-  for (const EpochSummary& e : a.epochs) {
-    if (e.id == epoch_id) return e.time_s.has_value();
-  }
-  return false;
+  return std::any_of(a.epochs.begin(), a.epochs.end(), [&](const EpochSummary& e) {
+    return e.id == epoch_id && e.time_s.has_value();
+  });
 }
 
 const char* YesNo(bool value) { return value ? "yes" : "no"; }
 
 /// Every column but the first right-aligned (numbers).
-std::vector<Align> NumberColumns(std::size_t columns) {
-  std::vector<Align> align(columns, Align::kRight);
-  if (!align.empty()) align[0] = Align::kLeft;
-  return align;
-}
-
 Table NumberTable(std::vector<std::string> header) {
-  Table t;
-  t.align = NumberColumns(header.size());
-  t.header = std::move(header);
-  return t;
+  std::vector<Align> align(header.size(), Align::kRight);
+  if (!align.empty()) align[0] = Align::kLeft;
+  return Table{"", std::move(header), std::move(align)};
 }
 
 Table EpochTable(const DeflectionAnalysis& a) {
@@ -169,12 +161,10 @@ std::string PlanViewSvg(const DeflectionAnalysis& a, const EpochComparison& c) {
   const double circle_px_per_m = vertical > 0 ? 16.0 / vertical : 0.0;
   const std::string down = report::SeriesColour(0), up = report::SeriesColour(1);
   report::Svg svg(width, height);
-  report::TextStyle title = report::Font(14, report::Anchor::kMiddle);
-  title.bold = true;
   svg.Text(width / 2, 24,
            fmt::format("Displacements {} − {}, plan view (x right, y up, {})", c.epoch_id,
                        a.reference_id, LengthUnitSymbol(a.model.unit)),
-           title);
+           report::Bold(report::Font(14, report::Anchor::kMiddle)));
   if (!a.model.outline_m.empty()) {
     std::vector<std::pair<double, double>> outline;
     for (const Eigen::Vector2d& v : a.model.outline_m) outline.emplace_back(sx(v.x()), sy(v.y()));

@@ -93,12 +93,10 @@ std::string PlanSvg(const RangeJob& job, const RangeRun& run) {
   auto sx = [&](double e) { return 50.0 + (e - centre.x() + span / 2) / span * size; };
   auto sy = [&](double n) { return 70.0 + (centre.y() + span / 2 - n) / span * size; };
   report::Svg svg(700, 720);
-  report::TextStyle title = report::Font(14, report::Anchor::kMiddle);
-  title.bold = true;
   svg.Text(
       350, 22,
       fmt::format("Plan view (site frame, east → right, north ↑; square {:.0f} m across)", span),
-      title);
+      report::Bold(report::Font(14, report::Anchor::kMiddle)));
   svg.Text(350, 40, fs::path(job.source).filename().string(),
            report::Font(11, report::Anchor::kMiddle));
   std::vector<std::pair<double, double>> line;

@@ -1,7 +1,5 @@
 #include "rtcal/range/range_simulation.h"
 
-#include <cmath>
-
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 

@@ -103,17 +103,15 @@ std::string MarkdownBlock(const Block& b) {
       const Table& t = b.table;
       std::string out;
       if (!t.caption.empty()) out += fmt::format("**{}**\n\n", t.caption);
-      std::string head = "|", rule = "|";
-      for (std::size_t c = 0; c < t.header.size(); ++c) {
-        head += " " + MdCell(t.header[c]) + " |";
-        rule += MdRule(AlignOf(t, c));
-      }
-      out += head + "\n" + rule + "\n";
-      for (const auto& row : t.rows) {
-        std::string line = "|";
-        for (const auto& cell : row) line += " " + MdCell(cell) + " |";
-        out += line + "\n";
-      }
+      const auto line = [](const std::vector<std::string>& cells) {
+        std::string text = "|";
+        for (const auto& cell : cells) text += " " + MdCell(cell) + " |";
+        return text + "\n";
+      };
+      std::string rule = "|";
+      for (std::size_t c = 0; c < t.header.size(); ++c) rule += MdRule(AlignOf(t, c));
+      out += line(t.header) + rule + "\n";
+      for (const auto& row : t.rows) out += line(row);
       return out + "\n";
     }
   }
@@ -139,18 +137,15 @@ std::string HtmlBlock(const Block& b) {
       const Table& t = b.table;
       std::string out = "<table>\n";
       if (!t.caption.empty()) out += "<caption>" + HtmlText(t.caption) + "</caption>\n";
-      out += "<tr>";
-      for (std::size_t c = 0; c < t.header.size(); ++c) {
-        out += HtmlCellTag("th", AlignOf(t, c), t.header[c]);
-      }
-      out += "</tr>\n";
-      for (const auto& row : t.rows) {
+      const auto line = [&](const char* tag, const std::vector<std::string>& cells) {
         out += "<tr>";
-        for (std::size_t c = 0; c < row.size(); ++c) {
-          out += HtmlCellTag("td", AlignOf(t, c), row[c]);
+        for (std::size_t c = 0; c < cells.size(); ++c) {
+          out += HtmlCellTag(tag, AlignOf(t, c), cells[c]);
         }
         out += "</tr>\n";
-      }
+      };
+      line("th", t.header);
+      for (const auto& row : t.rows) line("td", row);
       return out + "</table>\n";
     }
   }
@@ -238,24 +233,21 @@ std::string Document::Html() const {
 
 std::vector<std::filesystem::path> WriteFiles(const std::filesystem::path& directory,
                                               const std::vector<OutputFile>& files) {
-  std::error_code error;
-  std::filesystem::create_directories(directory, error);
-  if (error) {
-    throw OutputError(
-        fmt::format("cannot write output (create the directory: {})", error.message()),
-        directory.string());
-  }
+  const auto create = [](const std::filesystem::path& folder) {
+    std::error_code error;
+    std::filesystem::create_directories(folder, error);
+    if (error) {
+      throw OutputError(
+          fmt::format("cannot write output (create the directory: {})", error.message()),
+          folder.string());
+    }
+  };
+  create(directory);
   std::vector<std::filesystem::path> written;
   for (const OutputFile& file : files) {
     written.push_back(directory / file.name);
-    if (written.back().parent_path() != directory) {  // a file in a folder ("colmap/images.txt")
-      std::filesystem::create_directories(written.back().parent_path(), error);
-      if (error) {
-        throw OutputError(
-            fmt::format("cannot write output (create the directory: {})", error.message()),
-            written.back().parent_path().string());
-      }
-    }
+    // A file in a folder ("colmap/images.txt").
+    if (written.back().parent_path() != directory) create(written.back().parent_path());
     WriteFileAtomically(written.back(), file.content);
   }
   return written;

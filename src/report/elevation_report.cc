@@ -61,13 +61,13 @@ Curve Sample(const std::function<std::pair<double, double>(double)>& value_and_s
   return c;
 }
 
-// The curve as a ±1σ band and a line over it.
 /// The legend's name of a parameter: "vertex z" without the "(axial)" the axis label gives.
 std::string ShortLabel(const Shown& s) {
   const std::string label = s.label;
   return label.substr(0, label.find(" ("));
 }
 
+// The curve as a ±1σ band and a line over it.
 void AddCurve(Plot& plot, const Curve& c, const std::string& colour, const std::string& label) {
   Series band;
   band.kind = Series::Kind::kBand;

@@ -105,11 +105,7 @@ std::string PanelMapSvg(const PanelAnalysis& a, const std::string& title) {
   constexpr double kSide = 620, kLeft = 30, kTop = 70, kBarWidth = 22, kWidth = kSide + 150;
   constexpr double kHeight = kSide + kTop + 40;
   Svg svg(kWidth, kHeight);
-  svg.Text(kWidth / 2, 26, title, [] {
-    TextStyle t = Font(16, Anchor::kMiddle);
-    t.bold = true;
-    return t;
-  }());
+  svg.Text(kWidth / 2, 26, title, Bold(Font(16, Anchor::kMiddle)));
   svg.Text(kWidth / 2, 48,
            fmt::format("fitted piston per panel, adjuster corrections in mm (+ towards the focus); "
                        "predicted RMS {:.3f} mm, from {:.3f} mm",

@@ -2,8 +2,6 @@
 
 #include "panel_section.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
 
 #include "rtcal/report/panel_files.h"

@@ -289,9 +289,7 @@ std::string ChartSvg(const Chart& chart) {
   const double height = header + rows * chart.panel_height;
   Svg svg(chart.width, height, chart.xml_declaration);
   if (!chart.title.empty()) {
-    TextStyle t = Font(14, Anchor::kMiddle);
-    t.bold = true;
-    svg.Text(chart.width / 2, 22, chart.title, t);
+    svg.Text(chart.width / 2, 22, chart.title, Bold(Font(14, Anchor::kMiddle)));
   }
   if (!chart.subtitle.empty()) {
     svg.Text(chart.width / 2, chart.title.empty() ? 22 : 40, chart.subtitle,

@@ -202,10 +202,8 @@ std::string ResidualPlotSvg(const Context& context) {
   constexpr double kHistogramHeight = 260;
   height += 30 + kHistogramHeight + 60;
   Svg svg(kCanvasWidth, std::round(height));
-  TextStyle title = Font(15);
-  title.bold = true;
   // The project's name on a line of its own: a long one ran off the canvas with the rest.
-  svg.Text(kMargin, kMargin + 6, context.title, title);
+  svg.Text(kMargin, kMargin + 6, context.title, Bold(Font(15)));
   svg.Text(kMargin, kMargin + 26,
            fmt::format("Image residuals, magnified {} times (vectors from the measured point)",
                        MagnificationText(magnification)),

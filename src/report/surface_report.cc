@@ -49,44 +49,41 @@ std::string Verdict(const surface::FocalLengthComparison& c) {
 
 Section FocalLengthSection(const SurfaceReportInput& in) {
   const surface::SurfaceAnalysis& a = in.analysis;
-  const surface::ParaboloidFit& fit = a.best_fit;
-  const double f = fit.paraboloid.focal_length_m;
-  const double sf = fit.standard_errors[surface::kFocalLength];
   const double design = a.best_fit_axes.design.focal_length_m;  // the design f the analysis used
   Section section{"Focal length", 3, {}};
   Table t{"",
           {"", "m", "ft", "|d|/σ", "verdict"},
           {Align::kLeft, Align::kRight, Align::kRight, Align::kRight, Align::kLeft}};
-  t.rows.push_back(
-      {"best-fit paraboloid (axes B)", WithSigma(f, sf), WithSigma(f / kFoot, sf / kFoot), "", ""});
+  // A focal length (or a comparison's difference of two) with its σ, in metres and in feet.
+  const auto row = [&](std::string name, double value, double sigma, std::string test = "",
+                       std::string verdict = "") {
+    t.rows.push_back({std::move(name), WithSigma(value, sigma),
+                      WithSigma(value / kFoot, sigma / kFoot), std::move(test),
+                      std::move(verdict)});
+  };
+  const auto comparison = [&](std::string name, const surface::FocalLengthComparison& c) {
+    row(std::move(name), c.difference_m, c.sigma_m, Fixed(c.test_value, 2), Verdict(c));
+  };
+  row("best-fit paraboloid (axes B)", a.best_fit.paraboloid.focal_length_m,
+      a.best_fit.standard_errors[surface::kFocalLength]);
   t.rows.push_back({"design", Fixed(design, 4), Fixed(design / kFoot, 3), "", ""});
-  const auto& vs_design = a.focal_length_vs_design;
-  t.rows.push_back({"best fit − design", WithSigma(vs_design.difference_m, vs_design.sigma_m),
-                    WithSigma(vs_design.difference_m / kFoot, vs_design.sigma_m / kFoot),
-                    Fixed(vs_design.test_value, 2), Verdict(vs_design)});
+  comparison("best fit − design", a.focal_length_vs_design);
   if (const auto& published = in.options.published_focal_length) {
-    const std::string name =
-        published->source.empty() ? std::string("published") : "published: " + published->source;
-    t.rows.push_back({name, WithSigma(published->focal_length_m, published->sigma_m),
-                      WithSigma(published->focal_length_m / kFoot, published->sigma_m / kFoot), "",
-                      ""});
+    row(published->source.empty() ? std::string("published") : "published: " + published->source,
+        published->focal_length_m, published->sigma_m);
     if (const auto& c = a.focal_length_vs_published) {
-      t.rows.push_back({"best fit − published (σ combined)", WithSigma(c->difference_m, c->sigma_m),
-                        WithSigma(c->difference_m / kFoot, c->sigma_m / kFoot),
-                        Fixed(c->test_value, 2), Verdict(*c)});
+      comparison("best fit − published (σ combined)", *c);
     }
   }
   const auto& fl = a.focal_lengths;
   if (fl.points > 0) {
-    t.rows.push_back({fmt::format("mean of p/4 = r²/4z over {} points", fl.points),
-                      WithSigma(fl.mean_m, fl.standard_error_m),
-                      WithSigma(fl.mean_m / kFoot, fl.standard_error_m / kFoot), "", ""});
+    row(fmt::format("mean of p/4 = r²/4z over {} points", fl.points), fl.mean_m,
+        fl.standard_error_m);
     for (const auto& z : fl.zones) {
       if (z.points == 0) continue;
-      t.rows.push_back({fmt::format("  zone r = {:.2f}–{:.2f} m ({} points)", z.inner_radius_m,
-                                    z.outer_radius_m, z.points),
-                        WithSigma(z.mean_m, z.standard_error_m),
-                        WithSigma(z.mean_m / kFoot, z.standard_error_m / kFoot), "", ""});
+      row(fmt::format("  zone r = {:.2f}–{:.2f} m ({} points)", z.inner_radius_m, z.outer_radius_m,
+                      z.points),
+          z.mean_m, z.standard_error_m);
     }
   }
   section.Add(t);

@@ -6,7 +6,6 @@
 #include <optional>
 #include <set>
 
-#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"

@@ -171,9 +171,7 @@ void AddModernTable(report::Document& doc, const std::string& title,
                     const std::vector<ModernResult>& results) {
   Table t{"",
           {"images", "targets", "noise (px)", "predicted RMS (µm)", "empirical RMS (µm)",
-           "relative precision", "predicted", "empirical / predicted"},
-          {},
-          {}};
+           "relative precision", "predicted", "empirical / predicted"}};
   for (const ModernResult& r : results) t.rows.push_back(ModernRow(r));
   doc.Add(title, 3).Add(t);
 }
@@ -206,9 +204,7 @@ std::vector<StudyFile> PaperStudyFiles(const PaperStudy& study) {
           {"set-up", "camera", "distance / base (m)", "foreground control", "paper",
            "reading error alone per coordinate / z", "predicted σ per coordinate",
            "empirical RMS per coordinate", "predicted σ_z", "empirical RMS z",
-           "empirical / predicted", "mean σ0"},
-          {},
-          {}};
+           "empirical / predicted", "mean σ0"}};
   for (const PaperVariant& v : study.variants) {
     const PointPrecision& p = v.precision;
     t.rows.push_back(
@@ -266,9 +262,7 @@ std::vector<StudyFile> AxesStudyFiles(const AxesStudy& study) {
     Table t{"",
             {"method", "trials", "mean tilt (″)", "tilt spread (″)", "the fit's own tilt σ (″)",
              "mean vertex x, y, z (mm)", "vertex spread across (mm)", "the fit's own σ across (mm)",
-             "vertex spread along (mm)"},
-            {},
-            {}};
+             "vertex spread along (mm)"}};
     for (const AxisSpread& m : c.methods) {
       const bool reported = m.reported_tilt_sigma_rad > 0.0;
       t.rows.push_back(
@@ -347,7 +341,7 @@ StudyFile HonestPrecisionFile(const PaperStudy& paper, const AxesStudy& axes,
       "For every configuration of the accuracy studies, the RMS of the errors against the truth "
       "divided by the standard error the adjustment (or fit) predicted, with its Monte Carlo "
       "standard error. 1 within that uncertainty: the stated precision is the real one.");
-  Table t{"", {"study", "configuration", "trials", "per coordinate", "z (along the axis)"}, {}, {}};
+  Table t{"", {"study", "configuration", "trials", "per coordinate", "z (along the axis)"}};
   auto row = [&](const std::string& name, const std::string& configuration,
                  const PointPrecision& p) {
     t.rows.push_back({name, configuration, std::to_string(p.trials),

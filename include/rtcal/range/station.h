@@ -39,23 +39,13 @@ struct SurveyedPosition {
   Eigen::Vector3d point_in_ecef = Eigen::Vector3d::Zero();  ///< kEcef, metres.
 
   static SurveyedPosition Geodetic(const geo::Geodetic& geodetic) {
-    SurveyedPosition p;
-    p.system = System::kGeodetic;
-    p.geodetic = geodetic;
-    return p;
+    return {System::kGeodetic, geodetic, {}};
   }
   static SurveyedPosition UtmUps(const geo::UtmUps& grid, double height_m) {
-    SurveyedPosition p;
-    p.system = System::kUtmUps;
-    p.grid = grid;
-    p.grid_height_m = height_m;
-    return p;
+    return {System::kUtmUps, {}, grid, height_m};
   }
   static SurveyedPosition Ecef(const Eigen::Vector3d& point_in_ecef) {
-    SurveyedPosition p;
-    p.system = System::kEcef;
-    p.point_in_ecef = point_in_ecef;
-    return p;
+    return {System::kEcef, {}, {}, 0.0, point_in_ecef};
   }
 };
 

@@ -103,6 +103,12 @@ inline TextStyle Font(double size, Anchor anchor = Anchor::kStart, std::string f
   return t;
 }
 
+/// `style` in bold (a picture's title).
+inline TextStyle Bold(TextStyle style) {
+  style.bold = true;
+  return style;
+}
+
 /// One SVG document, white background, sans-serif text.
 class RTCAL_EXPORT Svg {
  public:
