@@ -356,12 +356,6 @@ std::array<double, Model::kNumParameters> ParameterScale(double s) {
   return scale;
 }
 
-Eigen::Quaterniond RotationFromVector(const Eigen::Vector3d& v) {
-  const double angle = v.norm();
-  return angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, v / angle))
-                   : Eigen::Quaterniond::Identity();
-}
-
 void Warn(const Reporter& reporter, std::vector<std::string>* warnings, const std::string& text) {
   reporter.Log(LogLevel::kWarning, text);
   if (warnings != nullptr) warnings->push_back(text);

@@ -5,8 +5,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "rtcal/calibrate/board_calibration.h"
 
 namespace rtcal::calibrate {
@@ -16,9 +14,6 @@ namespace rtcal::calibrate {
 std::array<double, camera::CollinearityModel::kNumParameters> ParameterScale(double s);
 
 // Logs `text` as a warning and keeps it in `warnings` (when not null).
-// The rotation exp([v]×) of the rotation vector `v` (axis × angle in radians).
-Eigen::Quaterniond RotationFromVector(const Eigen::Vector3d& v);
-
 void Warn(const Reporter& reporter, std::vector<std::string>* warnings, const std::string& text);
 
 // Adjusts the cameras of `views` as one rig, the first camera the reference, from the start

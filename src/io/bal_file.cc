@@ -18,6 +18,7 @@
 #include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/input_file.h"
+#include "rtcal/core/rigid.h"
 #include "rtcal/io/text_table.h"
 
 namespace rtcal::io {
@@ -280,10 +281,7 @@ std::string Bzip2(std::string_view text, const std::string& name) {
 }  // namespace
 
 Eigen::Quaterniond BalRotation(const BalCamera& camera) {
-  const Eigen::Vector3d rodrigues(camera[kBalRx], camera[kBalRy], camera[kBalRz]);
-  const double angle = rodrigues.norm();
-  if (angle == 0.0) return Eigen::Quaterniond::Identity();
-  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, rodrigues / angle));
+  return RotationFromVector({camera[kBalRx], camera[kBalRy], camera[kBalRz]});
 }
 
 void CheckBalIndices(const BalProblem& problem) {

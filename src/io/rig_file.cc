@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/rigid.h"
 #include "rtcal/io/yaml_field.h"
 #include "rtcal/io/yaml_writer.h"
 
@@ -63,11 +64,7 @@ Rig RigFromField(const Field& root, const std::string& source) {
     } else {
       const Field pose = c["cam_from_ref"];
       pose.OnlyKeys({"rotation_vector", "translation", "sigma", "covariance"});
-      const Eigen::Vector3d rotation = pose["rotation_vector"].Vector3();
-      const double angle = rotation.norm();
-      camera.cam_from_ref.rotation =
-          angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation / angle))
-                    : Eigen::Quaterniond::Identity();
+      camera.cam_from_ref.rotation = RotationFromVector(pose["rotation_vector"].Vector3());
       camera.cam_from_ref.translation = pose["translation"].Vector3() * scale;
       const std::vector<double> covariance = pose["covariance"].Numbers(36);
       const Eigen::Matrix<double, 6, 6> sym =  // written row by row

@@ -105,6 +105,15 @@ Similarity3<T> operator*(const Rigid3<T>& c_from_b, const Similarity3<T>& b_from
   return Similarity3<T>::FromRigid(c_from_b) * b_from_a;
 }
 
+/// The rotation exp([v]×) of the rotation vector `v` (unit axis × angle in radians, Rodrigues'
+/// vector as BAL, OpenCV and rig files give it); the identity for v = 0, not finite where v is
+/// not.
+inline Eigen::Quaterniond RotationFromVector(const Eigen::Vector3d& v) {
+  const double angle = v.norm();
+  if (angle == 0.0) return Eigen::Quaterniond::Identity();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, v / angle));
+}
+
 using Rigid3d = Rigid3<double>;
 using Similarity3d = Similarity3<double>;
 
