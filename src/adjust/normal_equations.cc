@@ -112,7 +112,9 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
     }
   }
 
-  // U's blocks, in order of (a, b) so that a block column's blocks are near each other.
+  // U's blocks, in order of (a, b) so that a block column's blocks are near each other. Each
+  // block's partners are kept sorted as they are found: a camera's interior block has one per
+  // image, and every observation looks its pair up.
   u_partners_.resize(blocks.size());
   for (std::size_t k = 0; k < ids.size(); ++k) {
     if (ids[k] == nullptr) continue;
@@ -121,18 +123,15 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
       if (oa < 0) continue;
       std::vector<std::pair<int, int>>& partners = u_partners_[static_cast<std::size_t>(a)];
       for (const int b : observations[k].blocks) {
-        const int ob = reduced_offset_[static_cast<std::size_t>(b)];
-        if (ob < oa) continue;
-        const auto known = [b](const std::pair<int, int>& partner) { return partner.first == b; };
-        if (std::none_of(partners.begin(), partners.end(), known)) partners.push_back({b, -1});
+        if (reduced_offset_[static_cast<std::size_t>(b)] < oa) continue;
+        const auto at = std::lower_bound(partners.begin(), partners.end(), std::make_pair(b, -1));
+        if (at == partners.end() || at->first != b) partners.insert(at, {b, -1});
       }
     }
   }
   std::size_t u_size = 0;
   for (const int a : reduced_blocks_) {
-    std::vector<std::pair<int, int>>& partners = u_partners_[static_cast<std::size_t>(a)];
-    std::sort(partners.begin(), partners.end());
-    for (std::pair<int, int>& partner : partners) {
+    for (std::pair<int, int>& partner : u_partners_[static_cast<std::size_t>(a)]) {
       const auto b = static_cast<std::size_t>(partner.first);
       partner.second = static_cast<int>(u_blocks_.size());
       u_blocks_.push_back({reduced_offset_[static_cast<std::size_t>(a)], reduced_offset_[b],
@@ -465,7 +464,10 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
         if (!a_eliminated && point != nullptr) {
           for (int e = point->w_begin; e < point->w_end; ++e) {
             const WEntry& entry = w_blocks_[static_cast<std::size_t>(e)];
-            if (entry.block == a) wa = w_values_.get() + entry.offset;
+            if (entry.block == a) {
+              wa = w_values_.get() + entry.offset;
+              break;
+            }
           }
         }
         for (std::size_t jb = 0; jb < o.blocks.size(); ++jb) {
