@@ -305,15 +305,22 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
     AssembleGroups(begin, end, &partials_[static_cast<std::size_t>(t)]);
   });
   unreduced_.swap(partials_[0].unreduced);
-  unreduced_diagonal_.swap(partials_[0].diagonal);
   reduced_gradient_.swap(partials_[0].gradient);
   cost_ = partials_[0].cost;
   for (std::size_t t = 1; t < partials_.size(); ++t) {
     const std::vector<double>& part = partials_[t].unreduced;
     for (std::size_t i = 0; i < unreduced_.size(); ++i) unreduced_[i] += part[i];
-    unreduced_diagonal_ += partials_[t].diagonal;
     reduced_gradient_ += partials_[t].gradient;
     cost_ += partials_[t].cost;
+  }
+  // diag(U), from U's diagonal blocks (every reduced block has one: it is in an observation).
+  unreduced_diagonal_.resize(reduced_size_);
+  for (const UBlock& block : u_blocks_) {
+    if (block.row != block.column) continue;
+    for (int i = 0; i < block.rows; ++i) {
+      unreduced_diagonal_(block.row + i) =
+          unreduced_[block.offset + static_cast<std::size_t>(i * block.rows + i)];
+    }
   }
   if (!reduce) return;
 
@@ -424,7 +431,6 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
   ObservationJacobian& evaluated = s.observation;
   const BlockKernels& kernels = Kernels();
   s.unreduced.assign(unreduced_size_, 0.0);
-  s.diagonal.setZero(reduced_size_);
   s.gradient.setZero(reduced_size_);
   s.cost = 0.0;
   double* const u = s.unreduced.data();
@@ -485,8 +491,6 @@ void ReducedNormalEquations::AssembleGroups(std::size_t begin, std::size_t end, 
             const UBlock& block = u_blocks_[static_cast<std::size_t>(UnreducedBlock(a, b))];
             kernels.add_transposed_product(ja_matrix.data(), ca, jb_matrix.data(), cb, o.size,
                                            u + block.offset, block.rows);
-            if (ja == jb)
-              s.diagonal.segment(oa, ca) += ja_matrix.colwise().squaredNorm().transpose();
           } else if (!a_eliminated) {
             kernels.add_transposed_product(ja_matrix.data(), ca, jb_matrix.data(), cb, o.size, wa,
                                            ca);

@@ -162,7 +162,6 @@ class ReducedNormalEquations {
   /// assembly allocates nothing per observation once warm).
   struct Partial {
     std::vector<double> unreduced;  ///< U's blocks (`u_blocks_`)
-    Eigen::VectorXd diagonal;
     Eigen::VectorXd gradient;
     double cost = 0.0;
     ObservationJacobian observation;
