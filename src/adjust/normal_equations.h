@@ -147,7 +147,8 @@ class ReducedNormalEquations {
   /// step. False when S_d is not numerically positive definite.
   bool SolveDamped(const TangentStep& damping, TangentStep* step) const;
   /// Frees what only the steps use once no more steps are to come (U and the threads' sums), so
-  /// that they do not add to the peak of what follows; S, V, W and the gradient stay. A step after it needs an `Evaluate` first.
+  /// that they do not add to the peak of what follows; S, V, W and the gradient stay. A step
+  /// after it needs an `Evaluate` first.
   void ReleaseScratch();
 
   /// Multiplies the full normal matrix's generalised inverse (given by its reduced part
