@@ -312,20 +312,39 @@ void ApplyInnerConstraints(AdjustmentModel* model, const std::vector<int>& datum
   for (int iteration = 0; iteration < 10; ++iteration) {
     // a = (EᵀG)⁻¹ Eᵀ (x − x0): the datum points' departure from their start along the null
     // directions; remove it by the similarity −C a.
-    // Summed over the full generators G (fixed 3 × 7: a dynamic-size product per point cost
-    // more than the rest of a BAL problem's set-up), then E = G C: EᵀG = Cᵀ(ΣGᵀG)C.
-    Eigen::Matrix<double, kSimilarityDimension, kSimilarityDimension> gtg =
-        Eigen::Matrix<double, kSimilarityDimension, kSimilarityDimension>::Zero();
-    Eigen::Matrix<double, kSimilarityDimension, 1> gtx =
-        Eigen::Matrix<double, kSimilarityDimension, 1>::Zero();
+    // Summed over the full generators G = [I, −[d]×, d] (d = x − centroid) and then E = G C:
+    // EᵀG = Cᵀ(ΣGᵀG)C. ΣGᵀG and ΣGᵀ(x − x0) come from the points' moments (Σd, Σddᵀ, Σ|d|²,
+    // Σr, Σd × r, Σdᵀr for r = x − x0), in closed form: a 3 × 7 product per point cost as much
+    // as the rest of a BAL problem's set-up.
+    Eigen::Vector3d sum_d = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d sum_ddt = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d sum_r = Eigen::Vector3d::Zero();
+    Eigen::Vector3d sum_d_cross_r = Eigen::Vector3d::Zero();
+    double sum_d_dot_r = 0.0;
     double size = 0.0;
     for (std::size_t k = 0; k < datum_points.size(); ++k) {
-      const Eigen::Vector3d x = model->Point(datum_points[k]);
-      const Eigen::Matrix<double, 3, kSimilarityDimension> g = PointGenerators(x, centroid);
-      gtg.noalias() += g.transpose() * g;
-      gtx.noalias() += g.transpose() * (x - start[k]);
-      size = std::max(size, (x - centroid).norm());
+      const Eigen::Vector3d d = model->Point(datum_points[k]) - centroid;
+      const Eigen::Vector3d r = model->Point(datum_points[k]) - start[k];
+      sum_d += d;
+      sum_ddt.noalias() += d * d.transpose();
+      sum_r += r;
+      sum_d_cross_r += d.cross(r);
+      sum_d_dot_r += d.dot(r);
+      size = std::max(size, d.norm());
     }
+    const double sum_d_squared = sum_ddt.trace();
+    Eigen::Matrix<double, kSimilarityDimension, kSimilarityDimension> gtg;
+    gtg.block<3, 3>(0, 0) = static_cast<double>(datum_points.size()) * Eigen::Matrix3d::Identity();
+    gtg.block<3, 3>(0, 3) = -Skew(sum_d);
+    gtg.block<3, 3>(3, 0) = Skew(sum_d);
+    gtg.block<3, 1>(0, 6) = sum_d;
+    gtg.block<1, 3>(6, 0) = sum_d.transpose();
+    gtg.block<3, 3>(3, 3) = sum_d_squared * Eigen::Matrix3d::Identity() - sum_ddt;
+    gtg.block<3, 1>(3, 6).setZero();  // Σ [d]× d = 0
+    gtg.block<1, 3>(6, 3).setZero();
+    gtg(6, 6) = sum_d_squared;
+    Eigen::Matrix<double, kSimilarityDimension, 1> gtx;
+    gtx << sum_r, sum_d_cross_r, sum_d_dot_r;
     const Eigen::MatrixXd etg = similarity_coefficients.transpose() * gtg * similarity_coefficients;
     const Eigen::VectorXd etx = similarity_coefficients.transpose() * gtx;
     const Eigen::VectorXd a = etg.fullPivLu().solve(etx);
