@@ -24,10 +24,11 @@ std::unordered_map<std::string, int> IndexIds(const Items& items, const char* wh
   std::unordered_map<std::string, int> index;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string& id = id_of(items[i]);
-    const std::string field = fmt::format("{}[{}].id", what, i);
-    if (id.empty()) throw InvalidArgumentError(field, "a non-empty id", "an empty one");
+    // The field name only for a message: this runs per point.
+    const auto field = [&] { return fmt::format("{}[{}].id", what, i); };
+    if (id.empty()) throw InvalidArgumentError(field(), "a non-empty id", "an empty one");
     if (!index.emplace(id, static_cast<int>(i)).second) {
-      throw InvalidArgumentError(field, "an id unique among the " + std::string(what),
+      throw InvalidArgumentError(field(), "an id unique among the " + std::string(what),
                                  "'" + id + "' a second time");
     }
   }

@@ -13,6 +13,7 @@
 
 #include <Eigen/Geometry>
 #include <bzlib.h>
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include "rtcal/core/atomic_file.h"
@@ -230,19 +231,21 @@ void RequireReadable(const BalProblem& problem) {
 // The file's text, laid out as the published problems are; numbers as FormatNumber writes them
 // (fmt's shortest round trip), formatted into one buffer.
 std::string BalText(const BalProblem& problem) {
+  // Compiled format strings: parsing "{} {} {} {}" at run time cost more than formatting the
+  // numbers (a tenth of a large problem's whole solve). The output is the same.
   fmt::memory_buffer text;
   const auto out = std::back_inserter(text);
-  fmt::format_to(out, "{} {} {}\n", problem.cameras.size(), problem.points.size(),
+  fmt::format_to(out, FMT_COMPILE("{} {} {}\n"), problem.cameras.size(), problem.points.size(),
                  problem.observations.size());
   for (const BalObservation& observation : problem.observations) {
-    fmt::format_to(out, "{} {} {} {}\n", observation.camera_index, observation.point_index,
-                   observation.xy_px.x(), observation.xy_px.y());
+    fmt::format_to(out, FMT_COMPILE("{} {} {} {}\n"), observation.camera_index,
+                   observation.point_index, observation.xy_px.x(), observation.xy_px.y());
   }
   for (const BalCamera& camera : problem.cameras) {
-    for (const double value : camera) fmt::format_to(out, "{}\n", value);
+    for (const double value : camera) fmt::format_to(out, FMT_COMPILE("{}\n"), value);
   }
   for (const Eigen::Vector3d& point : problem.points) {
-    for (int k = 0; k < 3; ++k) fmt::format_to(out, "{}\n", point[k]);
+    for (int k = 0; k < 3; ++k) fmt::format_to(out, FMT_COMPILE("{}\n"), point[k]);
   }
   return fmt::to_string(text);
 }

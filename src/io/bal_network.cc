@@ -85,9 +85,11 @@ BalNetwork ToNetwork(const BalProblem& problem) {
   converted.observation_index.reserve(in_front.size());
   for (const int i : in_front) {
     const BalObservation& observation = problem.observations[i];
-    if (network_index[observation.point_index] < 0) continue;
-    network.image_points.push_back({CameraId(observation.camera_index),
-                                    PointId(observation.point_index),
+    const int point = network_index[observation.point_index];
+    if (point < 0) continue;
+    // The ids copied from the images and points, formatted once each.
+    network.image_points.push_back({network.images[observation.camera_index].id,
+                                    network.points[point].id,
                                     {observation.xy_px.x(), -observation.xy_px.y()},
                                     1.0});
     converted.observation_index.push_back(i);
