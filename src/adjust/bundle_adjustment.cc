@@ -27,6 +27,7 @@ namespace {
 using internal::AdjustmentModel;
 using internal::BlockCovariance;
 using internal::BlockKind;
+using internal::Equations;
 using internal::ObservationBlock;
 using internal::RankAnalysis;
 using internal::ReducedNormalEquations;
@@ -166,18 +167,21 @@ std::string LargestFirst(std::vector<std::pair<double, std::size_t>> items, std:
 
 /// Each observation's distance from the model at the current values, in units of its sigma,
 /// with its index (infinite where it cannot be evaluated).
-std::vector<std::pair<double, std::size_t>> Misfits(
-    const AdjustmentModel& model, ceres::Problem& problem,
-    const std::vector<ceres::ResidualBlockId>& ids) {
+std::vector<std::pair<double, std::size_t>> Misfits(const AdjustmentModel& model,
+                                                    const Equations& equations) {
   std::vector<std::pair<double, std::size_t>> misfits;
   std::vector<double> residual;
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    if (ids[k] == nullptr) continue;
+  std::vector<const double*> parameters;
+  for (std::size_t k = 0; k < equations.costs.size(); ++k) {
+    if (!equations.Active(k)) continue;
     residual.assign(static_cast<std::size_t>(model.observations()[k].size), 0.0);
+    parameters.clear();
+    for (const int b : model.observations()[k].blocks) {
+      parameters.push_back(model.blocks()[static_cast<std::size_t>(b)].data);
+    }
     // The cost functions whiten: their residuals are in units of σ already.
-    double cost = 0.0;
     const bool evaluated =
-        problem.EvaluateResidualBlock(ids[k], false, &cost, residual.data(), nullptr);
+        equations.costs[k]->Evaluate(parameters.data(), residual.data(), nullptr);
     const double misfit = Eigen::Map<const Eigen::VectorXd>(
                               residual.data(), static_cast<Eigen::Index>(residual.size()))
                               .norm();
@@ -238,12 +242,11 @@ std::string RunawayPoints(const AdjustmentModel& model, std::size_t count) {
 /// way, not the solution. Throws `SolveError` saying so and naming the points that ran away and
 /// the worst observations.
 void RequireConvergence(const SolverSummary& solver, const AdjustmentOptions& options,
-                        const AdjustmentModel& model, ceres::Problem& problem,
-                        const std::vector<ceres::ResidualBlockId>& ids) {
+                        const AdjustmentModel& model, const Equations& equations) {
   if (solver.converged || solver.cancelled) return;
   if (solver.at_iteration_limit && options.estimates_at_iteration_limit) return;
   const std::string runaway = RunawayPoints(model, 5);
-  std::vector<std::pair<double, std::size_t>> misfits = Misfits(model, problem, ids);
+  std::vector<std::pair<double, std::size_t>> misfits = Misfits(model, equations);
   double worst = 0.0;
   for (const auto& [misfit, k] : misfits) worst = std::max(worst, misfit);
   const std::string stopped = fmt::format(
@@ -313,13 +316,12 @@ class Adjustment {
   RankAnalysis CheckRank(const ReducedNormalEquations& normal) const;
   /// rtcal's own Levenberg–Marquardt (levenberg_marquardt.h) from `start`, the normal
   /// equations at the start values, for dense Schur without a robust loss; ceres::Solve else.
-  void Solve(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
-             ReducedNormalEquations* start, AdjustmentResult* result);
-  void SolveWithCeres(ceres::Problem& problem, LinearSolver linear_solver,
+  void Solve(const Equations& equations, ReducedNormalEquations* start, AdjustmentResult* result);
+  /// ceres::Solve on a problem built from `equations`.
+  void SolveWithCeres(const Equations& equations, LinearSolver linear_solver,
                       const internal::IterationObserver& reporter, AdjustmentResult* result) const;
-  void SolveReduced(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
-                    ReducedNormalEquations* start, const internal::IterationObserver& reporter,
-                    AdjustmentResult* result) const;
+  void SolveReduced(const Equations& equations, ReducedNormalEquations* start,
+                    const internal::IterationObserver& reporter, AdjustmentResult* result) const;
   void ComputeResiduals(const ReducedNormalEquations& normal, const BlockCovariance& covariance,
                         AdjustmentResult* result) const;
   bool UpdateVarianceComponents(AdjustmentResult* result);
@@ -402,8 +404,8 @@ RankAnalysis Adjustment::CheckRank(const ReducedNormalEquations& normal) const {
   return rank;
 }
 
-void Adjustment::Solve(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
-                       ReducedNormalEquations* start, AdjustmentResult* result) {
+void Adjustment::Solve(const Equations& equations, ReducedNormalEquations* start,
+                       AdjustmentResult* result) {
   const auto images = std::count_if(
       model_.blocks().begin(), model_.blocks().end(),
       [](const internal::ParameterBlock& block) { return block.kind == BlockKind::kPose; });
@@ -430,17 +432,15 @@ void Adjustment::Solve(ceres::Problem& problem, const std::vector<ceres::Residua
   const auto start_time = Clock::now();
   // rtcal's minimiser has no loss function (Triggs' correction is Ceres' business).
   if (linear_solver == LinearSolver::kDenseSchur && loss_ == nullptr) {
-    SolveReduced(problem, ids, start, reporter, result);
+    SolveReduced(equations, start, reporter, result);
   } else {
-    SolveWithCeres(problem, linear_solver, reporter, result);
+    SolveWithCeres(equations, linear_solver, reporter, result);
   }
   result->solver.solve_seconds += std::chrono::duration<double>(Clock::now() - start_time).count();
   ++result->solver.solves;
 }
 
-void Adjustment::SolveReduced(ceres::Problem& problem,
-                              const std::vector<ceres::ResidualBlockId>& ids,
-                              ReducedNormalEquations* start,
+void Adjustment::SolveReduced(const Equations& equations, ReducedNormalEquations* start,
                               const internal::IterationObserver& reporter,
                               AdjustmentResult* result) const {
   result->solver.linear_solver = "dense Schur";
@@ -450,16 +450,17 @@ void Adjustment::SolveReduced(ceres::Problem& problem,
   minimiser.parameter_tolerance = options_.parameter_tolerance;
   minimiser.gradient_tolerance = options_.gradient_tolerance;
   const internal::LevenbergMarquardtSummary summary =
-      internal::MinimiseLevenbergMarquardt(model_, problem, ids, start, minimiser, reporter);
+      internal::MinimiseLevenbergMarquardt(model_, equations, start, minimiser, reporter);
   RecordSolve(summary.termination == internal::Termination::kFailure,
               summary.termination == internal::Termination::kConvergence,
               summary.termination == internal::Termination::kNoConvergence, summary.initial_cost,
               summary.final_cost, summary.message, &result->solver);
 }
 
-void Adjustment::SolveWithCeres(ceres::Problem& problem, LinearSolver linear_solver,
+void Adjustment::SolveWithCeres(const Equations& equations, LinearSolver linear_solver,
                                 const internal::IterationObserver& reporter,
                                 AdjustmentResult* result) const {
+  const std::unique_ptr<ceres::Problem> problem = model_.BuildProblem(equations, loss_.get());
   ceres::Solver::Options solver;
   switch (linear_solver) {
     case LinearSolver::kDenseSchur:
@@ -477,7 +478,7 @@ void Adjustment::SolveWithCeres(ceres::Problem& problem, LinearSolver linear_sol
   }
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   for (const internal::ParameterBlock& block : model_.blocks()) {
-    if (problem.HasParameterBlock(block.data)) {
+    if (problem->HasParameterBlock(block.data)) {
       ordering->AddElementToGroup(block.data, block.eliminated ? 0 : 1);
     }
   }
@@ -492,7 +493,7 @@ void Adjustment::SolveWithCeres(ceres::Problem& problem, LinearSolver linear_sol
   CeresProgressCallback callback(reporter);
   solver.callbacks.push_back(&callback);
   ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
+  ceres::Solve(solver, problem.get(), &summary);
   // Ceres' NO_CONVERGENCE is its iteration or time limit; rtcal sets no time limit.
   RecordSolve(summary.termination_type == ceres::FAILURE,
               summary.termination_type == ceres::CONVERGENCE,
@@ -838,18 +839,17 @@ AdjustmentResult Adjustment::Run() {
   const bool need_statistics = options_.compute_covariance || options_.data_snooping.enabled ||
                                options_.estimate_variance_components;
   while (true) {
-    std::vector<ceres::ResidualBlockId> ids;
-    std::unique_ptr<ceres::Problem> problem = model_.BuildProblem(loss_.get(), &ids);
+    const Equations equations = model_.BuildEquations();
     // The start values' normal equations: the rank check's, and rtcal's minimiser's first
     // iteration.
     {
       // Gone before the covariance's normal equations are formed: two at once would double the
       // peak memory of a large network.
-      ReducedNormalEquations start(model_, *problem, ids, NumThreads(options_));
+      ReducedNormalEquations start(model_, equations, NumThreads(options_));
       rank_ = CheckRank(start);
-      Solve(*problem, ids, &start, &result);
+      Solve(equations, &start, &result);
     }
-    RequireConvergence(result.solver, options_, model_, *problem, ids);
+    RequireConvergence(result.solver, options_, model_, equations);
     if (free_network && rank_.defect > 0) {
       internal::ApplyInnerConstraints(&model_, datum_points_, datum_start_, centroid_,
                                       rank_.similarity_coefficients);
@@ -859,7 +859,7 @@ AdjustmentResult Adjustment::Run() {
     if (!result.solver.converged || !need_statistics) break;
 
     const auto covariance_start = Clock::now();
-    ReducedNormalEquations normal(model_, *problem, ids, NumThreads(options_));
+    ReducedNormalEquations normal(model_, equations, NumThreads(options_));
     normal.ReleaseScratch();  // no steps are taken with it
     RequireDeterminedPoints(model_, normal);
     const BlockCovariance covariance(

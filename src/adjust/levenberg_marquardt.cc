@@ -24,14 +24,13 @@ constexpr int kMaxConsecutiveInvalidSteps = 5;
 /// The variable parameter blocks, their values and the manifolds that move them.
 class State {
  public:
-  State(const AdjustmentModel& model, ceres::Problem& problem,
+  State(const AdjustmentModel& model, const Equations& equations,
         const ReducedNormalEquations& normal) {
     for (std::size_t b = 0; b < model.blocks().size(); ++b) {
       const int tangent = normal.BlockSize(static_cast<int>(b));
       if (tangent == 0) continue;
-      double* data = model.blocks()[b].data;
-      blocks_.push_back({data, problem.ParameterBlockSize(data), tangent, problem.GetManifold(data),
-                         normal.ReducedOffset(static_cast<int>(b)),
+      blocks_.push_back({model.blocks()[b].data, equations.ambient_sizes[b], tangent,
+                         equations.manifolds[b].get(), normal.ReducedOffset(static_cast<int>(b)),
                          normal.EliminatedIndex(static_cast<int>(b)), size_});
       size_ += blocks_.back().ambient;
     }
@@ -155,13 +154,16 @@ double WeightedSquare(const TangentStep& d, const TangentStep& step) {
 /// The iteration loop and its state; one object per minimisation.
 class Minimiser {
  public:
-  Minimiser(const AdjustmentModel& model, ceres::Problem& problem,
-            const std::vector<ceres::ResidualBlockId>& ids, ReducedNormalEquations* normal,
-            const LevenbergMarquardtOptions& options, const IterationObserver& observer)
-      : normal_(*normal), options_(options), observer_(observer), state_(model, problem, *normal) {
+  Minimiser(const AdjustmentModel& model, const Equations& equations,
+            ReducedNormalEquations* normal, const LevenbergMarquardtOptions& options,
+            const IterationObserver& observer)
+      : normal_(*normal),
+        options_(options),
+        observer_(observer),
+        state_(model, equations, *normal) {
     double residuals = 0.0;
-    for (std::size_t k = 0; k < ids.size(); ++k) {
-      if (ids[k] != nullptr) residuals += model.observations()[k].size;
+    for (std::size_t k = 0; k < equations.costs.size(); ++k) {
+      if (equations.Active(k)) residuals += model.observations()[k].size;
     }
     cost_rounding_ = std::sqrt(residuals) * std::numeric_limits<double>::epsilon();
   }
@@ -359,12 +361,11 @@ LevenbergMarquardtSummary Minimiser::Run() {
 }  // namespace
 
 LevenbergMarquardtSummary MinimiseLevenbergMarquardt(const AdjustmentModel& model,
-                                                     ceres::Problem& problem,
-                                                     const std::vector<ceres::ResidualBlockId>& ids,
+                                                     const Equations& equations,
                                                      ReducedNormalEquations* normal,
                                                      const LevenbergMarquardtOptions& options,
                                                      const IterationObserver& observer) {
-  Minimiser minimiser(model, problem, ids, normal, options, observer);
+  Minimiser minimiser(model, equations, normal, options, observer);
   return minimiser.Run();
 }
 

@@ -20,7 +20,7 @@
 //               parameter_tolerance · (‖x‖ + parameter_tolerance), ambient coordinates; μ below
 //               1e-32. A step that meets the function or parameter test is not taken.
 //
-// ⊞ is the ceres::Manifold of each parameter block as the problem holds it. No loss function:
+// ⊞ is the ceres::Manifold of each parameter block as the equations hold it. No loss function:
 // robust adjustments go to ceres::Solve, which applies the loss by Triggs' correction.
 
 #include <functional>
@@ -56,12 +56,11 @@ struct LevenbergMarquardtSummary {
 /// false stops the minimisation (kUserStop).
 using IterationObserver = std::function<bool(const IterationRecord&)>;
 
-/// Minimises ½ vᵀv over the problem's residual blocks `ids` from the values `normal` was last
+/// Minimises ½ vᵀv over the active observations of `equations` from the values `normal` was last
 /// evaluated at (its undamped S is left as it was), moving the parameter blocks' values in place
 /// to the best point found. `normal` is evaluated again at each accepted point.
 LevenbergMarquardtSummary MinimiseLevenbergMarquardt(const AdjustmentModel& model,
-                                                     ceres::Problem& problem,
-                                                     const std::vector<ceres::ResidualBlockId>& ids,
+                                                     const Equations& equations,
                                                      ReducedNormalEquations* normal,
                                                      const LevenbergMarquardtOptions& options,
                                                      const IterationObserver& observer);

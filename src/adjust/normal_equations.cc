@@ -75,10 +75,8 @@ void InvertPoint(EliminatedPoint* point) {
 }  // namespace
 
 ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
-                                               ceres::Problem& problem,
-                                               const std::vector<ceres::ResidualBlockId>& ids,
-                                               int num_threads)
-    : model_(model), ids_(ids), num_threads_(std::max(1, num_threads)) {
+                                               const Equations& equations, int num_threads)
+    : model_(model), num_threads_(std::max(1, num_threads)) {
   const std::vector<ParameterBlock>& blocks = model.blocks();
   const std::vector<ObservationBlock>& observations = model.observations();
   reduced_offset_.assign(blocks.size(), -1);
@@ -87,20 +85,16 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
   ambient_size_.assign(blocks.size(), 0);
   manifolds_.assign(blocks.size(), nullptr);
   eliminated_.reserve(blocks.size());
-  w_blocks_.reserve(ids.size());
+  const std::size_t count = observations.size();
+  w_blocks_.reserve(count);
   plus_jacobian_.resize(blocks.size());
-  std::vector<bool> present(blocks.size(), false);
-  cost_functions_.assign(ids.size(), nullptr);
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    if (ids[k] == nullptr) continue;
-    cost_functions_[k] = problem.GetCostFunctionForResidualBlock(ids[k]);
-    for (const int b : observations[k].blocks) present[static_cast<std::size_t>(b)] = true;
-  }
+  cost_functions_.assign(count, nullptr);
+  for (std::size_t k = 0; k < count; ++k) cost_functions_[k] = equations.costs[k].get();
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    if (!present[b] || blocks[b].tangent_size == 0) continue;
+    if (equations.ambient_sizes[b] == 0 || blocks[b].tangent_size == 0) continue;
     block_size_[b] = blocks[b].tangent_size;
-    ambient_size_[b] = problem.ParameterBlockSize(blocks[b].data);
-    manifolds_[b] = problem.GetManifold(blocks[b].data);
+    ambient_size_[b] = equations.ambient_sizes[b];
+    manifolds_[b] = equations.manifolds[b].get();
     if (blocks[b].eliminated) {
       eliminated_index_[b] = static_cast<int>(eliminated_.size());
       eliminated_.emplace_back();
@@ -116,8 +110,8 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
   // block's partners are kept sorted as they are found: a camera's interior block has one per
   // image, and every observation looks its pair up.
   u_partners_.resize(blocks.size());
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    if (ids[k] == nullptr) continue;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (!equations.Active(k)) continue;
     for (const int a : observations[k].blocks) {
       const int oa = reduced_offset_[static_cast<std::size_t>(a)];
       if (oa < 0) continue;
@@ -151,15 +145,15 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
     return -1;
   };
   group_start_.assign(eliminated_.size() + 2, 0);
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    if (ids[k] != nullptr)
+  for (std::size_t k = 0; k < count; ++k) {
+    if (equations.Active(k))
       ++group_start_[static_cast<std::size_t>(eliminated_of(observations[k]) + 2)];
   }
   for (std::size_t g = 1; g < group_start_.size(); ++g) group_start_[g] += group_start_[g - 1];
   order_.resize(static_cast<std::size_t>(group_start_.back()));
   std::vector<int> next(group_start_.begin(), group_start_.end() - 1);
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    if (ids[k] == nullptr) continue;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (!equations.Active(k)) continue;
     order_[static_cast<std::size_t>(
         next[static_cast<std::size_t>(eliminated_of(observations[k]) + 1)]++)] =
         static_cast<int>(k);
@@ -415,10 +409,10 @@ void ReducedNormalEquations::EvaluateObservation(int k, ObservationJacobian* jac
 
 void ReducedNormalEquations::VisitJacobians(
     const std::function<void(std::size_t, const ObservationJacobian&)>& visit) const {
-  ParallelFor(num_threads_, ids_.size(), [&](int, std::size_t begin, std::size_t end) {
+  ParallelFor(num_threads_, cost_functions_.size(), [&](int, std::size_t begin, std::size_t end) {
     ObservationJacobian jacobian;
     for (std::size_t k = begin; k < end; ++k) {
-      if (ids_[k] == nullptr) continue;
+      if (cost_functions_[k] == nullptr) continue;
       EvaluateObservation(static_cast<int>(k), &jacobian);
       visit(k, jacobian);
     }
@@ -629,7 +623,7 @@ bool ReducedNormalEquations::EvaluateCost(double* cost) const {
   const std::vector<ParameterBlock>& blocks = model_.blocks();
   std::vector<double> costs(static_cast<std::size_t>(num_threads_), 0.0);
   std::vector<char> ok(costs.size(), 1);
-  ParallelFor(num_threads_, ids_.size(), [&](int t, std::size_t begin, std::size_t end) {
+  ParallelFor(num_threads_, cost_functions_.size(), [&](int t, std::size_t begin, std::size_t end) {
     std::vector<const double*> parameters;
     Eigen::VectorXd residual;
     // Summed in locals and stored once: the threads' neighbouring elements of `costs` share a

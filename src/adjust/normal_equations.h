@@ -78,12 +78,12 @@ struct TangentStep {
 class ReducedNormalEquations {
  public:
   /// Evaluates every active observation's Jacobian at the current values and assembles S. The
-  /// Jacobians are the cost functions' own, taken to tangent coordinates by the problem's
+  /// Jacobians are the cost functions' own, taken to tangent coordinates by the equations'
   /// manifolds; the observations are split over `num_threads` threads (the loss function is not
   /// applied). No Jacobian is kept: `VisitJacobians` evaluates them again where they are wanted
   /// (a million observations' Jacobians would be more memory than the rest of the adjustment).
-  ReducedNormalEquations(const AdjustmentModel& model, ceres::Problem& problem,
-                         const std::vector<ceres::ResidualBlockId>& ids, int num_threads = 1);
+  ReducedNormalEquations(const AdjustmentModel& model, const Equations& equations,
+                         int num_threads = 1);
 
   /// Evaluates and assembles again at the current parameter values (same observations); forms
   /// the undamped S (`schur()`) only when `reduce`.
@@ -193,9 +193,7 @@ class ReducedNormalEquations {
                         Eigen::VectorXd* rhs) const;
 
   const AdjustmentModel& model_;
-  const std::vector<ceres::ResidualBlockId>& ids_;
-  /// Each observation's cost function (null where its id is), looked up once: through Ceres it
-  /// was one more cache miss per observation and evaluation.
+  /// Each observation's cost function (null: inactive), a plain array for the threads.
   std::vector<const ceres::CostFunction*> cost_functions_;
   int num_threads_ = 1;
   int reduced_size_ = 0;

@@ -460,29 +460,24 @@ ceres::CostFunction* AdjustmentModel::MakeCost(const ObservationBlock& o) const 
   return nullptr;
 }
 
-std::unique_ptr<ceres::Problem> AdjustmentModel::BuildProblem(
-    const ceres::LossFunction* loss, std::vector<ceres::ResidualBlockId>* ids) const {
-  ceres::Problem::Options problem_options;
-  // The loss is shared by every residual block and owned by the caller.
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.manifold_ownership = ceres::TAKE_OWNERSHIP;
-  auto problem = std::make_unique<ceres::Problem>(problem_options);
-  ids->assign(observations_.size(), nullptr);
-  std::vector<bool> added(blocks_.size(), false);
-  std::vector<double*> parameters;
+Equations AdjustmentModel::BuildEquations() const {
+  Equations equations;
+  equations.costs.resize(observations_.size());
+  equations.manifolds.resize(blocks_.size());
+  equations.ambient_sizes.assign(blocks_.size(), 0);
   for (std::size_t k = 0; k < observations_.size(); ++k) {
     const ObservationBlock& o = observations_[k];
     if (!o.active) continue;
-    parameters.clear();
-    for (const int b : o.blocks) parameters.push_back(blocks_[static_cast<std::size_t>(b)].data);
-    (*ids)[k] =
-        problem->AddResidualBlock(MakeCost(o), const_cast<ceres::LossFunction*>(loss), parameters);
-    for (const int b : o.blocks) added[static_cast<std::size_t>(b)] = true;
+    equations.costs[k].reset(MakeCost(o));
+    const std::vector<int32_t>& sizes = equations.costs[k]->parameter_block_sizes();
+    for (std::size_t j = 0; j < o.blocks.size(); ++j) {
+      equations.ambient_sizes[static_cast<std::size_t>(o.blocks[j])] = sizes[j];
+    }
   }
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
-    if (!added[b]) continue;
+    const int ambient = equations.ambient_sizes[b];
     const ParameterBlock& block = blocks_[b];
-    const int ambient = problem->ParameterBlockSize(block.data);
+    if (ambient == 0 || block.tangent_size == 0) continue;
     const auto held = [&block](int size) {
       std::vector<int> constant;
       for (int a = 0; a < size; ++a) {
@@ -500,21 +495,43 @@ std::unique_ptr<ceres::Problem> AdjustmentModel::BuildProblem(
           ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>,
                                  ceres::SubsetManifold>;
       if (ambient == kPoseSize) {
-        problem->SetManifold(block.data, new Pose);
+        equations.manifolds[b] = std::make_unique<Pose>();
       } else {
-        problem->SetManifold(
-            block.data,
-            new PoseWithIntrinsics(
-                ceres::EigenQuaternionManifold{}, ceres::EuclideanManifold<3>{},
-                ceres::SubsetManifold(Model::kNumParameters, held(Model::kNumParameters))));
+        equations.manifolds[b] = std::make_unique<PoseWithIntrinsics>(
+            ceres::EigenQuaternionManifold{}, ceres::EuclideanManifold<3>{},
+            ceres::SubsetManifold(Model::kNumParameters, held(Model::kNumParameters)));
       }
+    } else if (static_cast<int>(block.free_indices.size()) < ambient) {
+      equations.manifolds[b] = std::make_unique<ceres::SubsetManifold>(ambient, held(ambient));
     }
-    if (block.tangent_size == 0) {
-      problem->SetParameterBlockConstant(block.data);
-      continue;
+  }
+  return equations;
+}
+
+std::unique_ptr<ceres::Problem> AdjustmentModel::BuildProblem(
+    const Equations& equations, const ceres::LossFunction* loss) const {
+  ceres::Problem::Options problem_options;
+  // The equations own the cost functions and manifolds; the loss is the caller's.
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  auto problem = std::make_unique<ceres::Problem>(problem_options);
+  std::vector<double*> parameters;
+  for (std::size_t k = 0; k < observations_.size(); ++k) {
+    if (!equations.Active(k)) continue;
+    parameters.clear();
+    for (const int b : observations_[k].blocks) {
+      parameters.push_back(blocks_[static_cast<std::size_t>(b)].data);
     }
-    if (block.kind != BlockKind::kPose && static_cast<int>(block.free_indices.size()) < ambient) {
-      problem->SetManifold(block.data, new ceres::SubsetManifold(ambient, held(ambient)));
+    problem->AddResidualBlock(equations.costs[k].get(), const_cast<ceres::LossFunction*>(loss),
+                              parameters);
+  }
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    if (equations.ambient_sizes[b] == 0) continue;
+    if (blocks_[b].tangent_size == 0) {
+      problem->SetParameterBlockConstant(blocks_[b].data);
+    } else if (equations.manifolds[b] != nullptr) {
+      problem->SetManifold(blocks_[b].data, equations.manifolds[b].get());
     }
   }
   return problem;

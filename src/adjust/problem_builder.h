@@ -22,6 +22,22 @@
 
 namespace rtcal::adjust::internal {
 
+/// The observation equations of an adjustment's active observations and the manifolds of the
+/// parameter blocks they use: what rtcal's minimiser and normal equations evaluate, and what a
+/// Ceres problem is made of when Ceres solves. Built without a ceres::Problem, whose
+/// construction and destruction (a residual block and its bookkeeping per observation) cost as
+/// much as a few iterations on a BAL problem, all of it serial.
+struct Equations {
+  /// Per observation; null for an inactive one.
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  /// Per parameter block; null: Euclidean (or the block is in no active observation).
+  std::vector<std::unique_ptr<ceres::Manifold>> manifolds;
+  /// Per parameter block: its ambient size, 0 when it is in no active observation.
+  std::vector<int> ambient_sizes;
+
+  bool Active(std::size_t observation) const { return costs[observation] != nullptr; }
+};
+
 /// What a parameter block is, for naming it in messages and mapping covariance back.
 /// kPose: an image's rotation (quaternion tangent, 3) and projection centre (3), followed, for a
 /// camera used by that image alone, by the camera's free interior parameters.
@@ -89,11 +105,13 @@ class AdjustmentModel {
   /// "image point P12 in image left", "control rim1 z", …
   std::string Describe(const ObservationBlock& observation) const;
 
-  /// Builds a Ceres problem over the active observations with the current values and group
-  /// factors; the loss (null: none) applies to every residual block, in units of σ. `ids`
-  /// receives the residual block of each observation (nullptr for inactive ones).
-  std::unique_ptr<ceres::Problem> BuildProblem(const ceres::LossFunction* loss,
-                                               std::vector<ceres::ResidualBlockId>* ids) const;
+  /// The cost functions of the active observations with the current group factors, and the
+  /// manifolds of the blocks they use.
+  Equations BuildEquations() const;
+  /// A Ceres problem over `equations` (which it refers to and does not own) at the current
+  /// values; the loss (null: none) applies to every residual block, in units of σ.
+  std::unique_ptr<ceres::Problem> BuildProblem(const Equations& equations,
+                                               const ceres::LossFunction* loss) const;
 
   /// The scalar sigma of component `k` of an observation, including its group factor.
   double Sigma(const ObservationBlock& observation, int k) const;
