@@ -10,7 +10,7 @@ file(REMOVE_RECURSE "${RTCAL_STAGE_DIR}")  # headers deleted since the last conf
 # --- Foundation ------------------------------------------------------------------------------
 rtcal_module(core
   SOURCES atomic_file.cc dependency_logging.cc error.cc geometry.cc huge_pages.cc
-          output_directory.cc parallel.cc progress.cc
+          option_check.cc output_directory.cc parallel.cc progress.cc
           statistics.cc units.cc version.cc
   LIBS glog::glog
   PUBLIC_LIBS Eigen3::Eigen)

@@ -12,6 +12,7 @@
 
 #include "rtcal/camera/opencv_intrinsics.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/option_check.h"
 #include "rtcal/core/output_directory.h"
 #include "rtcal/io/text_table.h"
 
@@ -65,19 +66,13 @@ std::optional<OpenCvIntrinsics> IntrinsicsOf(const ColmapCamera& camera, std::st
   return std::nullopt;
 }
 
-// Throws InvalidArgumentError unless the option `name` is finite and > 0 (or 0, where
-// `zero_allowed`).
-void RequireOption(const char* name, double value, bool zero_allowed = false,
-                   const char* expected = "> 0") {
-  if (!std::isfinite(value) || !(value > 0.0 || (zero_allowed && value == 0.0))) {
-    throw InvalidArgumentError(name, expected, fmt::format("{}", value));
-  }
-}
-
-void CheckImportOptions(const ColmapImportOptions& options) {
-  RequireOption("pixel_pitch_m", options.pixel_pitch_m);
-  RequireOption("sigma_px", options.sigma_px);
-  RequireOption("f_number", options.f_number, true, ">= 0 (0: not stated)");
+void CheckImportOptions(const ColmapImportOptions& o) {
+  const OptionCheck require;
+  require(std::isfinite(o.pixel_pitch_m) && o.pixel_pitch_m > 0, "pixel_pitch_m", "> 0",
+          o.pixel_pitch_m);
+  require(std::isfinite(o.sigma_px) && o.sigma_px > 0, "sigma_px", "> 0", o.sigma_px);
+  require(std::isfinite(o.f_number) && o.f_number >= 0, "f_number", ">= 0 (0: not stated)",
+          o.f_number);
 }
 
 }  // namespace
@@ -289,7 +284,7 @@ DigitalSensor PixelGridOf(const camera::CameraCalibration& calibration,
                           const ColmapExportOptions& options) {
   if (calibration.sensor) return *calibration.sensor;
   const double pitch = options.plate_pixel_pitch_m;
-  RequireOption("plate_pixel_pitch_m", pitch);
+  OptionCheck()(std::isfinite(pitch) && pitch > 0, "plate_pixel_pitch_m", "> 0", pitch);
   const Eigen::Vector2d size = calibration.format_size_m();
   return DigitalSensor(std::max(1, static_cast<int>(std::ceil(size.x() / pitch))),
                        std::max(1, static_cast<int>(std::ceil(size.y() / pitch))), pitch, pitch);

@@ -10,6 +10,7 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/geometry.h"
+#include "rtcal/core/option_check.h"
 #include "rtcal/orient/network_initialisation.h"
 #include "rtcal/orient/resection.h"
 
@@ -96,20 +97,16 @@ bool InsideGrownQuad(const std::array<Eigen::Vector2d, 4>& quad, double grow,
 }
 
 void CheckOptions(const MatchingOptions& o) {
-  const auto require = [](bool ok, const char* name, const char* expected,
-                          const std::string& found) {
-    if (!ok) throw InvalidArgumentError(fmt::format("MatchingOptions::{}", name), expected, found);
-  };
-  require(o.tolerance_px > 0, "tolerance_px", "> 0", fmt::format("{}", o.tolerance_px));
-  require(o.epipolar_tolerance_px > 0, "epipolar_tolerance_px", "> 0",
-          fmt::format("{}", o.epipolar_tolerance_px));
+  const OptionCheck require("MatchingOptions");
+  require(o.tolerance_px > 0, "tolerance_px", "> 0", o.tolerance_px);
+  require(o.epipolar_tolerance_px > 0, "epipolar_tolerance_px", "> 0", o.epipolar_tolerance_px);
   require(o.min_intersection_angle_rad > 0, "min_intersection_angle_rad", "> 0",
-          fmt::format("{}", o.min_intersection_angle_rad));
-  require(o.min_rays >= 3, "min_rays", ">= 3", std::to_string(o.min_rays));
+          o.min_intersection_angle_rad);
+  require(o.min_rays >= 3, "min_rays", ">= 3", o.min_rays);
   require(o.min_support_fraction >= 0 && o.min_support_fraction <= 1, "min_support_fraction",
-          "in [0, 1]", fmt::format("{}", o.min_support_fraction));
-  require(o.partners >= 1, "partners", ">= 1", std::to_string(o.partners));
-  require(o.tag_margin >= 0, "tag_margin", ">= 0", fmt::format("{}", o.tag_margin));
+          "in [0, 1]", o.min_support_fraction);
+  require(o.partners >= 1, "partners", ">= 1", o.partners);
+  require(o.tag_margin >= 0, "tag_margin", ">= 0", o.tag_margin);
   require(o.point_name.find("{n}") != std::string::npos, "point_name", "a pattern containing {n}",
           o.point_name);
 }

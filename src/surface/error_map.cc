@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/option_check.h"
 
 #include "surface/iso_lines.h"
 #include "surface/thin_plate_spline.h"
@@ -36,22 +37,19 @@ void CheckPointsFinite(const std::vector<ErrorMapPoint>& points) {
 }
 
 void CheckOptions(const ErrorMapOptions& o) {
-  const auto require = [](bool ok, const char* name, const char* expected,
-                          const std::string& found) {
-    if (!ok) throw InvalidArgumentError(fmt::format("ErrorMapOptions::{}", name), expected, found);
-  };
+  const OptionCheck require("ErrorMapOptions");
   require(std::isfinite(o.iso_interval_m) && o.iso_interval_m > 0.0, "iso_interval_m",
           "> 0 m and finite", fmt::format("{} m", o.iso_interval_m));
   require(std::isfinite(o.aperture_radius_m) && o.aperture_radius_m >= 0.0, "aperture_radius_m",
           ">= 0 m and finite (0: from the points)", fmt::format("{} m", o.aperture_radius_m));
   require(MetresPer(o.display_unit) > 0.0, "display_unit", "one of the LengthUnit values",
-          fmt::format("{}", static_cast<int>(o.display_unit)));
+          static_cast<int>(o.display_unit));
   require(o.image_size_px >= 200 && o.image_size_px <= 8000, "image_size_px", "in [200, 8000] px",
-          fmt::format("{}", o.image_size_px));
+          o.image_size_px);
   require(o.grid_size >= 11 && o.grid_size <= 2001, "grid_size", "in [11, 2001] nodes per side",
-          fmt::format("{}", o.grid_size));
+          o.grid_size);
   require(std::isfinite(o.smoothing) && o.smoothing >= 0.0, "smoothing", ">= 0 and finite",
-          fmt::format("{}", o.smoothing));
+          o.smoothing);
 }
 
 // The spline needs the points to span the plane: the smaller principal spread of the positions

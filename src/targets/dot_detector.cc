@@ -24,6 +24,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/option_check.h"
 #include "rtcal/core/parallel.h"
 
 #include "targets/grey_image_cv.h"
@@ -47,12 +48,7 @@ constexpr std::uint8_t kFar = 255;
 constexpr std::size_t kMinEdgePoints = 8;
 
 void CheckOptions(const DotDetectorOptions& o) {
-  const auto require = [](bool ok, const char* name, const char* expected, double value) {
-    if (!ok) {
-      throw InvalidArgumentError(fmt::format("DotDetectorOptions::{}", name), expected,
-                                 fmt::format("{}", value));
-    }
-  };
+  const OptionCheck require("DotDetectorOptions");
   require(o.min_diameter_px >= 1 && std::isfinite(o.min_diameter_px), "min_diameter_px", ">= 1",
           o.min_diameter_px);
   require(o.max_diameter_px >= o.min_diameter_px && o.max_diameter_px <= 1000, "max_diameter_px",

@@ -22,6 +22,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/option_check.h"
 #include "rtcal/core/seeded_random.h"
 #include "rtcal/targets/dot_detector.h"
 
@@ -34,12 +35,7 @@ constexpr int kStrutGridPx = 8;       // rays of the strut pass: exact at these 
 constexpr int kStrutSegments = 64;    // pieces of a strut's axis for its band in the image
 
 void CheckOptions(const DotRenderOptions& o) {
-  const auto require = [](bool ok, const char* name, const char* expected, double value) {
-    if (!ok) {
-      throw InvalidArgumentError(fmt::format("DotRenderOptions::{}", name), expected,
-                                 fmt::format("{}", value));
-    }
-  };
+  const OptionCheck require("DotRenderOptions");
   require(o.supersampling >= 1 && o.supersampling <= 32, "supersampling", "1 … 32",
           o.supersampling);
   require(o.dot_brightness >= 0 && std::isfinite(o.dot_brightness), "dot_brightness", ">= 0",

@@ -7,10 +7,10 @@
 
 #include <Eigen/Dense>
 #include <apriltag/apriltag.h>
-#include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/option_check.h"
 
 #include "targets/grey_image_cv.h"
 #include "targets/tag_family.h"
@@ -332,9 +332,7 @@ struct TagDetector::Impl {
 
 TagDetector::TagDetector(const TagDetectorOptions& options) : impl_(std::make_unique<Impl>()) {
   // The whole numbers among the options print as integers through double too.
-  auto require = [](bool ok, const char* name, const char* expected, double value) {
-    if (!ok) throw InvalidArgumentError(name, expected, fmt::format("{}", value));
-  };
+  const OptionCheck require;
   require(options.max_bit_errors >= 0 && options.max_bit_errors <= 3, "max_bit_errors", "0 … 3",
           options.max_bit_errors);
   require(options.decimate >= 1.0, "decimate", ">= 1", options.decimate);

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/option_check.h"
 #include "rtcal/core/seeded_random.h"
 
 #include "targets/grey_image_cv.h"
@@ -83,9 +84,7 @@ class Sampler {
 };
 
 void CheckOptions(const TagRenderOptions& o) {
-  auto require = [](bool ok, const char* name, const char* expected, double value) {
-    if (!ok) throw InvalidArgumentError(name, expected, fmt::format("{}", value));
-  };
+  const OptionCheck require;
   require(o.supersampling >= 1 && o.supersampling <= 32, "supersampling", "1 … 32",
           o.supersampling);
   require(o.blur_sigma_px >= 0, "blur_sigma_px", ">= 0", o.blur_sigma_px);
