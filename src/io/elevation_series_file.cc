@@ -8,6 +8,8 @@
 #include "rtcal/core/units.h"
 #include "rtcal/io/yaml_field.h"
 
+#include "io/schema_version.h"
+
 namespace rtcal::io {
 namespace {
 
@@ -52,11 +54,7 @@ ElevationSeriesFile ReadElevationSeriesFile(const std::filesystem::path& path) {
   const Field root = Field::LoadFile(path, "elevation series file");
   root.OnlyKeys({"rtcal_elevation_series", "name", "rigging_elevation", "model", "reference",
                  "output", "surveys"});
-  const Field version = root["rtcal_elevation_series"];
-  if (version.Int("the schema version 1") != kElevationSeriesSchemaVersion) {
-    version.Fail(fmt::format("must be {} (the schema this rtcal reads), got {}",
-                             kElevationSeriesSchemaVersion, version.Int()));
-  }
+  RequireSchemaVersion(root, "rtcal_elevation_series", kElevationSeriesSchemaVersion);
   const std::filesystem::path base = path.parent_path();
   ElevationSeriesFile series;
   series.path = path;

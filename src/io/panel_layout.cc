@@ -2,11 +2,11 @@
 
 #include <optional>
 
-#include <fmt/format.h>
-
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
 #include "rtcal/io/yaml_field.h"
+
+#include "io/schema_version.h"
 
 namespace rtcal::io {
 namespace {
@@ -93,10 +93,7 @@ Panel ReadPanel(const Field& p, const Units& units) {
 
 PanelLayout ReadLayout(const Field& root) {
   root.OnlyKeys({"rtcal_panels", "name", "frame", "unit", "angle_unit", "rings", "panels"});
-  const Field version = root["rtcal_panels"];
-  if (version.Int("the schema version 1") != 1) {
-    version.Fail(fmt::format("must be 1 (the schema this rtcal reads), got {}", version.Int()));
-  }
+  RequireSchemaVersion(root, "rtcal_panels", 1);
   root["frame"].Choice({"dish"});
   Units units;
   units.root = &root;

@@ -19,6 +19,7 @@
 #include "rtcal/io/yaml_writer.h"
 
 #include "io/project_tables.h"
+#include "io/schema_version.h"
 
 namespace rtcal::io {
 namespace {
@@ -460,11 +461,7 @@ Project ReadProject(const fs::path& path) {
   const Field root = Field::LoadFile(path, "project file");
   root.OnlyKeys({"rtcal_project", "name", "description", "frame", "site", "cameras", "images",
                  "targets", "control", "distances", "adjustment", "surface", "output"});
-  const Field version = root["rtcal_project"];
-  if (version.Int("the schema version 1") != kProjectSchemaVersion) {
-    version.Fail(fmt::format("must be {} (the schema this rtcal reads), got {}",
-                             kProjectSchemaVersion, version.Int()));
-  }
+  RequireSchemaVersion(root, "rtcal_project", kProjectSchemaVersion);
   const fs::path base = fs::absolute(path).parent_path();
   Project project;
   project.path = path;

@@ -1,10 +1,10 @@
 #include "rtcal/io/surface_job.h"
 
-#include <fmt/format.h>
-
 #include "rtcal/core/error.h"
 #include "rtcal/io/surface_fields.h"
 #include "rtcal/io/yaml_field.h"
+
+#include "io/schema_version.h"
 
 namespace rtcal::io {
 
@@ -12,10 +12,7 @@ SurfaceJob ReadSurfaceJob(const std::filesystem::path& path) {
   const Field root = Field::LoadFile(path, "surface job file");
   root.OnlyKeys(
       WithSurfaceAnalysisKeys({"rtcal_surface", "name", "points", "paper_mode", "output"}));
-  const Field version = root["rtcal_surface"];
-  if (version.Int("the schema version 1") != 1) {
-    version.Fail(fmt::format("must be 1 (the schema this rtcal reads), got {}", version.Int()));
-  }
+  RequireSchemaVersion(root, "rtcal_surface", 1);
   const std::filesystem::path base = path.parent_path();
   SurfaceJob job;
   job.path = path;
