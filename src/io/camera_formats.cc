@@ -73,17 +73,12 @@ camera::CameraCalibration ImportedCalibration(const camera::CollinearityModel& m
 }  // namespace detail
 
 const char* CameraFileFormatName(CameraFileFormat format) noexcept {
-  switch (format) {
-    case CameraFileFormat::kRtcalCamera:
-      return "rtcal-camera";
-    case CameraFileFormat::kOpenCvYaml:
-      return "OpenCV YAML";
-    case CameraFileFormat::kOpenCvXml:
-      return "OpenCV XML";
-    case CameraFileFormat::kMetashapeXml:
-      return "Agisoft Metashape XML";
-  }
-  return "?";
+  // Indexed by CameraFileFormat.
+  static constexpr const char* kNames[] = {"rtcal-camera", "OpenCV YAML", "OpenCV XML",
+                                           "Agisoft Metashape XML"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(CameraFileFormat::kMetashapeXml) + 1);
+  const auto k = static_cast<std::size_t>(format);
+  return k < std::size(kNames) ? kNames[k] : "?";
 }
 
 namespace {

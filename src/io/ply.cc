@@ -12,15 +12,10 @@ namespace rtcal::io {
 namespace {
 
 const char* TypeName(PlyType type) {
-  switch (type) {
-    case PlyType::kInt:
-      return "int";
-    case PlyType::kUchar:
-      return "uchar";
-    case PlyType::kDouble:
-      break;
-  }
-  return "double";
+  static constexpr const char* kNames[] = {"double", "int", "uchar"};  // indexed by PlyType
+  static_assert(std::size(kNames) == static_cast<std::size_t>(PlyType::kUchar) + 1);
+  const auto k = static_cast<std::size_t>(type);
+  return k < std::size(kNames) ? kNames[k] : "double";
 }
 
 void CheckName(const std::string& name, const char* what) {

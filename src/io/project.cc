@@ -371,27 +371,18 @@ void CheckReferences(const Project& project, const Field& root) {
 }  // namespace
 
 const char* MeasurementFrameName(MeasurementFrame frame) noexcept {
-  switch (frame) {
-    case MeasurementFrame::kComparator:
-      return "comparator";
-    case MeasurementFrame::kImage:
-      return "image";
-    case MeasurementFrame::kPixels:
-      return "pixels";
-  }
-  return "?";
+  static constexpr const char* kNames[] = {"comparator", "image", "pixels"};  // by MeasurementFrame
+  static_assert(std::size(kNames) == static_cast<std::size_t>(MeasurementFrame::kPixels) + 1);
+  const auto k = static_cast<std::size_t>(frame);
+  return k < std::size(kNames) ? kNames[k] : "?";
 }
 
 const char* DatumKeyword(adjust::DatumKind kind) noexcept {
-  switch (kind) {
-    case adjust::DatumKind::kControl:
-      return "control";
-    case adjust::DatumKind::kMinimalConstraints:
-      return "minimal_constraints";
-    case adjust::DatumKind::kInnerConstraints:
-      return "free_network";
-  }
-  return "control";
+  static constexpr const char* kNames[] = {"control", "minimal_constraints", "free_network"};
+  static_assert(std::size(kNames) ==
+                static_cast<std::size_t>(adjust::DatumKind::kInnerConstraints) + 1);
+  const auto k = static_cast<std::size_t>(kind);
+  return k < std::size(kNames) ? kNames[k] : "control";
 }
 
 std::vector<ProjectCamera> ReadCameraList(const Field& cameras, const fs::path& base) {
