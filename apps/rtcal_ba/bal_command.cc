@@ -33,13 +33,8 @@ namespace fs = std::filesystem;
 
 struct BalArguments {
   std::string file;
-  std::string output;  // empty: BalOutput's default
-  int threads = 0;
-  int max_iterations = io::BalSolveOptions{}.max_iterations;
-  double function_tolerance = io::BalSolveOptions{}.function_tolerance;
-  double gradient_tolerance = io::BalSolveOptions{}.gradient_tolerance;
-  double parameter_tolerance = io::BalSolveOptions{}.parameter_tolerance;
-  bool keep_at_limit = false;
+  std::string output;         // empty: BalOutput's default
+  io::BalSolveOptions solve;  // the command line's threads, iterations, tolerances, keep-at-limit
   bool quiet = false;
 };
 
@@ -120,16 +115,8 @@ int RunBal(const BalArguments& args) {
     fmt::print(std::cerr, "rtcal_ba bal: {} ({} cameras, {} points, {} observations)\n", args.file,
                problem.cameras.size(), problem.points.size(), problem.observations.size());
   }
-
-  io::BalSolveOptions options;
-  options.num_threads = args.threads;
-  options.max_iterations = args.max_iterations;
-  options.function_tolerance = args.function_tolerance;
-  options.gradient_tolerance = args.gradient_tolerance;
-  options.parameter_tolerance = args.parameter_tolerance;
-  options.estimates_at_iteration_limit = args.keep_at_limit;
   const io::BalSolution solution =
-      io::SolveBalProblem(problem, options, StderrReporter(args.quiet));
+      io::SolveBalProblem(problem, args.solve, StderrReporter(args.quiet));
   // The output's directory is made when missing, as every command's output directory's parent.
   std::error_code error;
   if (output.has_parent_path() && !fs::create_directories(output.parent_path(), error) && error) {
@@ -168,7 +155,7 @@ int RunBal(const BalArguments& args) {
   fmt::print("  termination             {}{}\n", solution.solver.termination,
              solution.solver.at_iteration_limit ? " (not converged; kept: --keep-at-limit)" : "");
   fmt::print("  solve time              {:.3f} s ({} threads)\n", solution.solver.solve_seconds,
-             ResolveThreads(args.threads));
+             ResolveThreads(args.solve.num_threads));
   fmt::print("  whole time              {:.3f} s\n", whole_seconds);
   fmt::print("  wrote                   {}\n", output.string());
   return kExitSuccess;
@@ -187,13 +174,14 @@ void AddBalCommand(CLI::App& app, std::function<int()>& run) {
   command->add_option("-o,--output", args->output,
                       "adjusted problem, BAL text; bzip2 when the name ends in .bz2 (default: "
                       "<input stem>-adjusted.txt in the working directory)");
-  command->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")
+  command
+      ->add_option("-j,--threads", args->solve.num_threads, "worker threads (default: all cores)")
       ->check(CLI::Range(0, 1024));
   command
-      ->add_option("--max-iterations", args->max_iterations,
+      ->add_option("--max-iterations", args->solve.max_iterations,
                    fmt::format("Levenberg–Marquardt iterations at most (default {}); a solve that "
                                "stops there gives no result (exit 4) unless --keep-at-limit",
-                               args->max_iterations))
+                               args->solve.max_iterations))
       ->check(CLI::Range(1, 100000));
   // Ceres' convergence tests, as Ceres words them (its bundle_adjuster example runs at function
   // and gradient tolerance 1e-16, parameter tolerance 1e-8, 50 iterations).
@@ -201,13 +189,13 @@ void AddBalCommand(CLI::App& app, std::function<int()>& run) {
     command->add_option(name, *value, fmt::format("{} (default {:g})", what, *value))
         ->check(CLI::Range(0.0, 1.0));
   };
-  tolerance("--function-tolerance", &args->function_tolerance,
+  tolerance("--function-tolerance", &args->solve.function_tolerance,
             "converged when |cost change| / cost falls to this");
-  tolerance("--gradient-tolerance", &args->gradient_tolerance,
+  tolerance("--gradient-tolerance", &args->solve.gradient_tolerance,
             "converged when the gradient's max norm falls to this");
-  tolerance("--parameter-tolerance", &args->parameter_tolerance,
+  tolerance("--parameter-tolerance", &args->solve.parameter_tolerance,
             "converged when |step| / (|x| + tolerance) falls to this");
-  command->add_flag("--keep-at-limit", args->keep_at_limit,
+  command->add_flag("--keep-at-limit", args->solve.estimates_at_iteration_limit,
                     "at --max-iterations short of convergence, write the last point reached (as "
                     "Ceres does) instead of failing");
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
