@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <system_error>
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -95,11 +94,8 @@ void AddInputFile(CLI::App* command, const std::string& name, std::string& path,
   command->add_option(name, path, description)->required();
 }
 
-std::optional<std::filesystem::path> ExecutableDirectory() {
-  std::error_code error;
-  const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (error) return std::nullopt;
-  return executable.parent_path();
+std::filesystem::path ExecutableDirectory(std::error_code& error) {
+  return std::filesystem::read_symlink("/proc/self/exe", error).parent_path();
 }
 
 }  // namespace rtcal::app

@@ -8,9 +8,9 @@
 
 #include <filesystem>
 #include <functional>
-#include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 
@@ -39,9 +39,10 @@ void AddInputFile(CLI::App* command, const std::string& name, std::string& path,
 /// The progress of `told_by_log` (a stage whose steps the log already announces) is not shown.
 Reporter StderrReporter(bool quiet, std::string_view told_by_log = {});
 
-/// The directory of the running executable (/proc/self/exe, links resolved), or nothing where
-/// the system does not say. The plug-in and the installed share/ are found from it.
-std::optional<std::filesystem::path> ExecutableDirectory();
+/// The directory of the running executable (/proc/self/exe, links resolved); empty, with `error`
+/// saying why, where the system does not say. The plug-in and the installed share/ are found
+/// from it.
+std::filesystem::path ExecutableDirectory(std::error_code& error);
 
 /// The plug-in's entry point (commands_plugin.cc): adds every command but `bal` to `app`.
 using AddCommandsFunction = void (*)(CLI::App& app, std::function<int()>& run);

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 #include <iostream>
-#include <optional>
 #include <string_view>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 #include <dlfcn.h>
@@ -34,11 +34,15 @@ constexpr const char* kExitCodeHelp =
 // commands' code is in it.
 void AddPluginCommands(CLI::App& app, std::function<int()>& run) {
   namespace fs = std::filesystem;
-  const std::optional<fs::path> bin = rtcal::app::ExecutableDirectory();
-  if (!bin) throw rtcal::InternalError("rtcal_ba cannot find its own path (/proc/self/exe)");
+  std::error_code error;
+  const fs::path bin = rtcal::app::ExecutableDirectory(error);
+  if (error) {
+    throw rtcal::InternalError(
+        "rtcal_ba cannot find its own path (/proc/self/exe: " + error.message() + ")");
+  }
   std::string tried;
   for (const fs::path& candidate :
-       {*bin / RTCAL_BA_COMMANDS_FILE, *bin / RTCAL_BA_COMMANDS_INSTALLED}) {
+       {bin / RTCAL_BA_COMMANDS_FILE, bin / RTCAL_BA_COMMANDS_INSTALLED}) {
     void* plugin = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (plugin == nullptr) {
       tried += fmt::format("\n  {}", dlerror());

@@ -37,9 +37,10 @@ struct StudyArguments {
 // installed share/rtcal/calib beside the executable's prefix, else the checkout the executable was
 // built from (a build tree).
 fs::path BundledCalibDirectory() {
-  if (const std::optional<fs::path> bin = ExecutableDirectory()) {
-    const fs::path installed = bin->parent_path() / "share" / "rtcal" / "calib";
-    std::error_code error;
+  std::error_code error;
+  const fs::path bin = ExecutableDirectory(error);
+  if (!error) {
+    const fs::path installed = bin.parent_path() / "share" / "rtcal" / "calib";
     if (fs::is_directory(installed, error)) return installed;
   }
   return RTCAL_CHECKOUT_CALIB_DIR;
