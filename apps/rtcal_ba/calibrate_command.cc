@@ -27,17 +27,13 @@ namespace {
 namespace fs = std::filesystem;
 using Model = camera::CollinearityModel;
 
-struct CalibrateArguments {
-  std::string board;
-  std::vector<std::string> cameras;  // ID=PATTERN
-  std::string output;
+struct CalibrateArguments : JobArguments {  // the input: the board definition
+  std::vector<std::string> cameras;         // ID=PATTERN
   std::string model = "brown";
   double pixel_pitch_um = 5.0;
   double sigma_px = 0.1;
   bool no_snooping = false;
   bool no_rig = false;
-  bool force = false;
-  bool quiet = false;
 };
 
 // The files a PATTERN names: a file, or a glob in the last path component ("data/left*.jpg").
@@ -81,9 +77,9 @@ std::vector<calibrate::CameraPhotographs> Photographs(const std::vector<std::str
 }
 
 int RunCalibrate(const CalibrateArguments& args) {
-  const targets::CalibrationBoard board = targets::ReadCalibrationBoard(args.board);
+  const targets::CalibrationBoard board = targets::ReadCalibrationBoard(args.input);
   const std::vector<calibrate::CameraPhotographs> photographs = Photographs(args.cameras);
-  OutputPolicy policy{args.force, {args.board}};
+  OutputPolicy policy{args.force, {args.input}};
   for (const auto& c : photographs) {
     policy.inputs.insert(policy.inputs.end(), c.images.begin(), c.images.end());
   }
@@ -143,7 +139,7 @@ void AddCalibrateCommand(CLI::App& app, std::function<int()>& run) {
       "calibrate",
       "Cameras and rigs from photographs of a calibration board (docs/calibration.md)");
   command
-      ->add_option("-b,--board", args->board,
+      ->add_option("-b,--board", args->input,
                    "board definition (schema: rtcal/targets/calibration_board.h)")
       ->required();
   command

@@ -83,10 +83,23 @@ void AddCalibrateCommand(CLI::App& app, std::function<int()>& run);
 
 // --- What the commands share ------------------------------------------------------------------
 
-/// A simulation's arguments: its scenario file, `-o,--output` for the directory it writes (by
-/// default named after the scenario, see `SimulationOutput`) and `-f,--force`.
-void AddScenarioArguments(CLI::App* command, std::string& scenario, std::string& output,
-                          bool& force, const std::string& description);
+/// What most commands take: their input file, the directory they write and whether to replace
+/// it, and whether to show progress.
+struct JobArguments {
+  std::string input;
+  std::string output;
+  bool force = false;
+  bool quiet = false;
+};
+
+/// Adds `args` to `command` in that order: the input as the first argument `name`
+/// (`input_help`), then `-o,--output` (`output_help`), `-f,--force` and `-q,--quiet`.
+void AddJobArguments(CLI::App* command, JobArguments& args, const std::string& name,
+                     const std::string& input_help, const std::string& output_help);
+
+/// A simulation's arguments: its scenario file (`args.input`), `-o,--output` for the directory it
+/// writes (by default named after the scenario, see `SimulationOutput`) and `-f,--force`.
+void AddScenarioArguments(CLI::App* command, JobArguments& args, const std::string& description);
 
 /// Where a simulation writes: `output` when given, else the scenario's path without its extension
 /// (`calib/ohio40.yaml` → `calib/ohio40`), so that the directory written whole never holds the

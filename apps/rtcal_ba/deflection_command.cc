@@ -21,12 +21,8 @@
 namespace rtcal::app {
 namespace {
 
-struct DeflectionArguments {
-  std::string epochs;
-  std::string output;
+struct DeflectionArguments : JobArguments {  // the input: the epoch file
   std::optional<double> alpha;
-  bool force = false;
-  bool quiet = false;
 };
 
 /// The files a deflection run reads: the epoch file, the exposure log, each epoch's project and
@@ -42,10 +38,10 @@ std::vector<std::filesystem::path> EpochSetInputFiles(const deflection::EpochSet
 }
 
 int RunDeflection(const DeflectionArguments& args) {
-  deflection::EpochSet set = deflection::ReadEpochSet(args.epochs);
+  deflection::EpochSet set = deflection::ReadEpochSet(args.input);
   if (args.alpha) set.analysis.alpha = *args.alpha;
   const std::filesystem::path directory =
-      args.output.empty() ? std::filesystem::path(args.epochs).parent_path() / "deflection"
+      args.output.empty() ? std::filesystem::path(args.input).parent_path() / "deflection"
                           : std::filesystem::path(args.output);
   const OutputPolicy policy{args.force, EpochSetInputFiles(set)};
   CheckOutputDirectory(directory, policy);  // before the work, not after it
@@ -81,16 +77,10 @@ int RunDeflection(const DeflectionArguments& args) {
   return kExitSuccess;
 }
 
-struct DeflectionSimArguments {
-  std::string scenario;
-  std::string output;
-  bool force = false;
-};
-
-int RunDeflectionSim(const DeflectionSimArguments& args) {
-  const deflection::WingScenario scenario = deflection::ReadWingScenario(args.scenario);
-  const std::filesystem::path directory = SimulationOutput(args.output, args.scenario);
-  OutputPolicy policy{args.force, {args.scenario}};
+int RunDeflectionSim(const JobArguments& args) {
+  const deflection::WingScenario scenario = deflection::ReadWingScenario(args.input);
+  const std::filesystem::path directory = SimulationOutput(args.output, args.input);
+  OutputPolicy policy{args.force, {args.input}};
   CheckOutputDirectory(directory, policy);
   const deflection::SimulatedWing wing = deflection::SimulateWing(scenario);
   for (const io::ProjectCamera& camera : wing.projects.front().project.cameras) {
@@ -113,8 +103,7 @@ void AddDeflectionCommands(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<DeflectionArguments>();
   CLI::App* command = app.add_subcommand(
       "deflection", "Deflection measurement: displacements between epochs of a model under load");
-  AddInputFile(command, "epochs", args->epochs,
-               "epoch file (schema: rtcal/deflection/epoch_set.h)");
+  AddInputFile(command, "epochs", args->input, "epoch file (schema: rtcal/deflection/epoch_set.h)");
   command->add_option("-o,--output", args->output,
                       "report directory (default: 'deflection' beside the epoch file)");
   AddForceFlag(command, args->force);
@@ -124,11 +113,10 @@ void AddDeflectionCommands(CLI::App& app, std::function<int()>& run) {
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   command->callback([args, &run] { run = [args] { return RunDeflection(*args); }; });
 
-  auto sim_args = std::make_shared<DeflectionSimArguments>();
+  auto sim_args = std::make_shared<JobArguments>();
   CLI::App* sim = app.add_subcommand(
       "deflection-sim", "Simulate the epochs of a wing-deflection scenario with known truth");
-  AddScenarioArguments(sim, sim_args->scenario, sim_args->output, sim_args->force,
-                       "scenario file (schema: rtcal/deflection/wing_simulation.h)");
+  AddScenarioArguments(sim, *sim_args, "scenario file (schema: rtcal/deflection/wing_simulation.h)");
   sim->callback([sim_args, &run] { run = [sim_args] { return RunDeflectionSim(*sim_args); }; });
 }
 

@@ -17,15 +17,8 @@
 namespace rtcal::app {
 namespace {
 
-struct ElevationArguments {
-  std::string series;
-  std::string output;
-  bool force = false;
-  bool quiet = false;
-};
-
-int RunElevation(const ElevationArguments& args) {
-  const io::ElevationSeriesFile file = io::ReadElevationSeriesFile(args.series);
+int RunElevation(const JobArguments& args) {
+  const io::ElevationSeriesFile file = io::ReadElevationSeriesFile(args.input);
   const std::filesystem::path directory =
       args.output.empty() ? file.output_directory : std::filesystem::path(args.output);
   const OutputPolicy policy{args.force, io::ElevationSeriesInputFiles(file)};
@@ -92,15 +85,12 @@ int RunElevation(const ElevationArguments& args) {
 }  // namespace
 
 void AddElevationCommand(CLI::App& app, std::function<int()>& run) {
-  auto args = std::make_shared<ElevationArguments>();
+  auto args = std::make_shared<JobArguments>();
   CLI::App* command = app.add_subcommand(
       "elevation", "Elevation series: the best-fit paraboloid of surveys at several elevations");
-  AddInputFile(command, "series", args->series,
-               "elevation series file (schema: rtcal/io/elevation_series_file.h)");
-  command->add_option("-o,--output", args->output,
-                      "report directory (default: the series' output.directory)");
-  AddForceFlag(command, args->force);
-  command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
+  AddJobArguments(command, *args, "series",
+                  "elevation series file (schema: rtcal/io/elevation_series_file.h)",
+                  "report directory (default: the series' output.directory)");
   command->callback([args, &run] { run = [args] { return RunElevation(*args); }; });
 }
 

@@ -18,17 +18,14 @@
 namespace rtcal::app {
 namespace {
 
-struct ImportArguments {
-  std::string model;
-  std::string output;
+struct ImportArguments : JobArguments {  // the input: the model's folder
   double pixel_pitch_um = 1.0;
   double sigma_px = 1.0;
   std::vector<std::string> self_calibration;
-  bool force = false;
 };
 
 int RunImportColmap(const ImportArguments& args) {
-  const std::filesystem::path model_directory(args.model);
+  const std::filesystem::path model_directory(args.input);
   // The folder's own name, whichever way it is given ("sparse/0/", ".", "..").
   std::filesystem::path named = std::filesystem::absolute(model_directory).lexically_normal();
   if (named.filename().empty()) named = named.parent_path();
@@ -75,7 +72,7 @@ void AddImportCommands(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<ImportArguments>();
   CLI::App* colmap = import->add_subcommand(
       "colmap", "A COLMAP text model (cameras.txt, images.txt, points3D.txt) as an rtcal project");
-  colmap->add_option("model", args->model, "the folder holding the model's three text files")
+  colmap->add_option("model", args->input, "the folder holding the model's three text files")
       ->required();
   colmap->add_option("-o,--output", args->output,
                      "the project's directory (default: the model folder's name + '-rtcal')");

@@ -22,12 +22,8 @@
 namespace rtcal::app {
 namespace {
 
-struct ProjectArguments {
-  std::string project;
-  std::string output;
-  std::vector<std::string> exports;  // added to the project's output.exports
-  bool force = false;
-  bool quiet = false;
+struct ProjectArguments : JobArguments {  // the input: the project file
+  std::vector<std::string> exports;       // added to the project's output.exports
 };
 
 void PrintSummary(const io::Project& project, const pipeline::ProjectRun& run) {
@@ -59,11 +55,11 @@ void PrintSummary(const io::Project& project, const pipeline::ProjectRun& run) {
 }
 
 int RunProjectCommand(const ProjectArguments& args) {
-  io::Project project = io::ReadProject(args.project);
+  io::Project project = io::ReadProject(args.input);
   for (const std::string& name : args.exports) *project.exports.Named(name) = true;
   if (project.exports.colmap) {
     if (const std::string why = io::ColmapExportRefusal(project); !why.empty()) {
-      throw InputError("--export colmap: " + why, {args.project, 0, 0, "--export"});
+      throw InputError("--export colmap: " + why, {args.input, 0, 0, "--export"});
     }
   }
   const std::filesystem::path output =
@@ -104,7 +100,7 @@ void AddProjectCommand(CLI::App& app, std::function<int()>& run) {
                            fmt::join(names, ", "));
       },
       "PROJECT");
-  app.add_option("project", args->project,
+  app.add_option("project", args->input,
                  "calibration project to run (YAML; schema: docs/project-format.md)")
       ->check(project_or_subcommand);
   app.add_option("-o,--output", args->output,
@@ -118,7 +114,7 @@ void AddProjectCommand(CLI::App& app, std::function<int()>& run) {
   app.add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   app.final_callback([args, &app, &run] {
     if (app.get_subcommands().empty()) {
-      if (!args->project.empty()) run = [args] { return RunProjectCommand(*args); };
+      if (!args->input.empty()) run = [args] { return RunProjectCommand(*args); };
       return;
     }
     // Options before a subcommand's name are the project run's: refused rather than ignored,

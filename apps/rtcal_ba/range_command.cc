@@ -18,17 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RangeArguments {
-  std::string file;
-  std::string output = "range-report";
-  bool force = false;
-  bool quiet = false;
-};
-
-struct RangeSimArguments {
-  std::string scenario;
-  std::string output;
-  bool force = false;
+struct RangeSimArguments : JobArguments {  // the input: the scenario
   std::optional<std::uint64_t> seed;
 };
 
@@ -39,16 +29,16 @@ void PrintTruth(const char* what, const range::TruthComparison& t) {
       what, t.rms_error_m, t.rms_predicted_m, t.ratio);
 }
 
-int RunRange(const RangeArguments& args) {
-  const range::RangeJob job = range::ReadRangeFile(args.file);
-  const OutputPolicy policy{args.force, {args.file}};
+int RunRange(const JobArguments& args) {
+  const range::RangeJob job = range::ReadRangeFile(args.input);
+  const OutputPolicy policy{args.force, {args.input}};
   CheckOutputDirectory(args.output, policy);  // before the work, not after it
   const Reporter reporter = StderrReporter(args.quiet);
   const range::RangeRun run = range::RunRangeJob(job, reporter);
   const auto written = WriteOutput(args.output, policy, [&](const fs::path& temporary) {
     return range::WriteRangeReport(job, run, temporary);
   });
-  fmt::print("{}\n  {} stations, {} epochs, relative precision 1 : {:.0f} (median)\n", args.file,
+  fmt::print("{}\n  {} stations, {} epochs, relative precision 1 : {:.0f} (median)\n", args.input,
              run.stations.size(), run.track.points.size(), run.precision.median);
   if (run.smoothed_precision) {
     fmt::print("  smoothed: relative precision 1 : {:.0f} (median)\n",
@@ -70,17 +60,17 @@ int RunRange(const RangeArguments& args) {
 }
 
 int RunRangeSim(const RangeSimArguments& args) {
-  const range::RangeScenario scenario = range::ReadRangeScenario(args.scenario);
-  const fs::path directory = SimulationOutput(args.output, args.scenario);
-  const OutputPolicy policy{args.force, {args.scenario}};
+  const range::RangeScenario scenario = range::ReadRangeScenario(args.input);
+  const fs::path directory = SimulationOutput(args.output, args.input);
+  const OutputPolicy policy{args.force, {args.input}};
   CheckOutputDirectory(directory, policy);
   const std::uint64_t seed = args.seed.value_or(scenario.seed);
   const range::SimulatedRange simulated = range::SimulateRange(scenario, seed);
   const auto written = WriteOutput(directory, policy, [&](const fs::path& temporary) {
     return range::WriteSimulatedRange(scenario, simulated, temporary);
   });
-  fmt::print("{} (seed {}): {} theodolite and {} camera stations, {} instrument(s)\n",
-             args.scenario, seed, simulated.job.theodolites.size(), simulated.job.cameras.size(),
+  fmt::print("{} (seed {}): {} theodolite and {} camera stations, {} instrument(s)\n", args.input,
+             seed, simulated.job.theodolites.size(), simulated.job.cameras.size(),
              simulated.job.instruments.size());
   for (const fs::path& path : written) fmt::print("  wrote {}\n", path.string());
   return kExitSuccess;
@@ -89,22 +79,20 @@ int RunRangeSim(const RangeSimArguments& args) {
 }  // namespace
 
 void AddRangeCommands(CLI::App& app, std::function<int()>& run) {
-  auto args = std::make_shared<RangeArguments>();
+  auto args = std::make_shared<JobArguments>();
+  args->output = "range-report";
   CLI::App* command = app.add_subcommand(
       "range",
       "Triangulate a moving target from a range file (rtcal_range: 1), smooth the "
       "track, evaluate other instruments and write the report");
-  AddInputFile(command, "range_file", args->file, "range file (schema: docs/range.md)");
-  command->add_option("-o,--output", args->output, "report directory (default: range-report)");
-  AddForceFlag(command, args->force);
-  command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
+  AddJobArguments(command, *args, "range_file", "range file (schema: docs/range.md)",
+                  "report directory (default: range-report)");
   command->callback([args, &run] { run = [args] { return RunRange(*args); }; });
 
   auto sim = std::make_shared<RangeSimArguments>();
   CLI::App* sim_command = app.add_subcommand(
       "range-sim", "Write the simulated range of a scenario (rtcal_range_scenario: 1)");
-  AddScenarioArguments(sim_command, sim->scenario, sim->output, sim->force,
-                       "scenario file (see docs/range.md)");
+  AddScenarioArguments(sim_command, *sim, "scenario file (see docs/range.md)");
   sim_command->add_option("--seed", sim->seed, "seed (default: the scenario's)");
   sim_command->callback([sim, &run] { run = [sim] { return RunRangeSim(*sim); }; });
 }

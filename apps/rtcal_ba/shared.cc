@@ -6,12 +6,19 @@
 
 namespace rtcal::app {
 
-void AddScenarioArguments(CLI::App* command, std::string& scenario, std::string& output,
-                          bool& force, const std::string& description) {
-  AddInputFile(command, "scenario", scenario, description);
-  command->add_option("-o,--output", output,
+void AddScenarioArguments(CLI::App* command, JobArguments& args, const std::string& description) {
+  AddInputFile(command, "scenario", args.input, description);
+  command->add_option("-o,--output", args.output,
                       "output directory (default: the scenario's path without .yaml)");
-  AddForceFlag(command, force);
+  AddForceFlag(command, args.force);
+}
+
+void AddJobArguments(CLI::App* command, JobArguments& args, const std::string& name,
+                     const std::string& input_help, const std::string& output_help) {
+  AddInputFile(command, name, args.input, input_help);
+  command->add_option("-o,--output", args.output, output_help);
+  AddForceFlag(command, args.force);
+  command->add_flag("-q,--quiet", args.quiet, "no progress on stderr");
 }
 
 std::filesystem::path SimulationOutput(const std::string& output, const std::string& scenario) {

@@ -15,17 +15,10 @@
 namespace rtcal::app {
 namespace {
 
-struct SimArguments {
-  std::string scenario;
-  std::string output;
-  bool force = false;
-  bool quiet = false;
-};
-
-int RunSim(const SimArguments& args) {
-  const sim::Scenario scenario = sim::ReadScenario(args.scenario);
-  const std::filesystem::path directory = SimulationOutput(args.output, args.scenario);
-  OutputPolicy policy{args.force, {args.scenario}};
+int RunSim(const JobArguments& args) {
+  const sim::Scenario scenario = sim::ReadScenario(args.input);
+  const std::filesystem::path directory = SimulationOutput(args.output, args.input);
+  OutputPolicy policy{args.force, {args.input}};
   CheckOutputDirectory(directory, policy);
   if (!args.quiet) {
     fmt::print(std::cerr, "rtcal_ba sim: {} (seed {})\n", scenario.name, scenario.seed);
@@ -62,11 +55,10 @@ int RunSim(const SimArguments& args) {
 }  // namespace
 
 void AddSimCommand(CLI::App& app, std::function<int()>& run) {
-  auto args = std::make_shared<SimArguments>();
+  auto args = std::make_shared<JobArguments>();
   CLI::App* command = app.add_subcommand(
       "sim", "Simulate a calibration project with known truth from a scenario file (YAML)");
-  AddScenarioArguments(command, args->scenario, args->output, args->force,
-                       "scenario file (schema: rtcal/sim/scenario.h)");
+  AddScenarioArguments(command, *args, "scenario file (schema: rtcal/sim/scenario.h)");
   command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   command->callback([args, &run] { run = [args] { return RunSim(*args); }; });
 }

@@ -19,17 +19,10 @@
 namespace rtcal::app {
 namespace {
 
-struct SurfaceArguments {
-  std::string job;
-  std::string output;
-  bool force = false;
-  bool quiet = false;
-};
-
-int RunSurface(const SurfaceArguments& args) {
-  io::SurfaceJob job = io::ReadSurfaceJob(args.job);
+int RunSurface(const JobArguments& args) {
+  io::SurfaceJob job = io::ReadSurfaceJob(args.input);
   if (!args.output.empty()) job.output_directory = args.output;
-  const OutputPolicy policy{args.force, {args.job, job.points_file}};
+  const OutputPolicy policy{args.force, {args.input, job.points_file}};
   CheckOutputDirectory(job.output_directory, policy);  // before the work, not after it
   const io::SurfaceJobPoints read = io::ReadSurfaceJobPoints(job);
   const io::PointsTable& table = read.table;
@@ -67,14 +60,11 @@ int RunSurface(const SurfaceArguments& args) {
 }  // namespace
 
 void AddSurfaceCommand(CLI::App& app, std::function<int()>& run) {
-  auto args = std::make_shared<SurfaceArguments>();
+  auto args = std::make_shared<JobArguments>();
   CLI::App* command = app.add_subcommand(
       "surface", "Fit and analyse a measured reflector surface described by a job file (YAML)");
-  AddInputFile(command, "job", args->job, "surface job file (schema: rtcal/io/surface_job.h)");
-  command->add_option("-o,--output", args->output,
-                      "output directory (default: the job's output.directory)");
-  AddForceFlag(command, args->force);
-  command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
+  AddJobArguments(command, *args, "job", "surface job file (schema: rtcal/io/surface_job.h)",
+                  "output directory (default: the job's output.directory)");
   command->callback([args, &run] { run = [args] { return RunSurface(*args); }; });
 }
 
