@@ -64,13 +64,9 @@ int RunElevation(const JobArguments& args) {
     std::string line =
         fmt::format("  {:<13} p_r {:.3f} ± {:.3f} mm", surface::ParaboloidParameterName(k),
                     1e3 * family.coefficients(k, 0), 1e3 * family.StandardError(k, 0));
-    if (m >= 2) {
-      line += fmt::format(", a {:+.3f} ± {:.3f} mm", 1e3 * family.coefficients(k, 1),
-                          1e3 * family.StandardError(k, 1));
-    }
-    if (m >= 3) {
-      line += fmt::format(", b {:+.3f} ± {:.3f} mm", 1e3 * family.coefficients(k, 2),
-                          1e3 * family.StandardError(k, 2));
+    for (int j = 1; j < m; ++j) {  // a, then b
+      line += fmt::format(", {} {:+.3f} ± {:.3f} mm", "ab"[j - 1], 1e3 * family.coefficients(k, j),
+                          1e3 * family.StandardError(k, j));
     }
     fmt::print("{}\n", line);
   }
