@@ -11,6 +11,7 @@
 #include <tinyxml2.h>
 
 #include "rtcal/core/input_file.h"
+#include "rtcal/core/option_check.h"
 
 #include "io/camera_import.h"
 
@@ -18,21 +19,14 @@ namespace rtcal::io {
 
 namespace detail {
 
-void CheckImportOptions(const CameraImportOptions& options) {
-  const double x = options.pixel_pitch_x_m;
-  const double y = options.pixel_pitch_y_m;
-  if (!(x > 0.0) || !std::isfinite(x)) {
-    throw InvalidArgumentError("pixel pitch x", "finite and > 0 m (the file gives none)",
-                               fmt::format("{}", x));
-  }
-  if (!(y >= 0.0) || !std::isfinite(y)) {
-    throw InvalidArgumentError("pixel pitch y", "finite and > 0 m, or 0 for square pixels",
-                               fmt::format("{}", y));
-  }
-  if (!(options.f_number >= 0.0) || !std::isfinite(options.f_number)) {
-    throw InvalidArgumentError("f-number", "finite and > 0, or 0 for not stated",
-                               fmt::format("{}", options.f_number));
-  }
+void CheckImportOptions(const CameraImportOptions& o) {
+  const OptionCheck require;
+  require(o.pixel_pitch_x_m > 0.0 && std::isfinite(o.pixel_pitch_x_m), "pixel pitch x",
+          "finite and > 0 m (the file gives none)", o.pixel_pitch_x_m);
+  require(o.pixel_pitch_y_m >= 0.0 && std::isfinite(o.pixel_pitch_y_m), "pixel pitch y",
+          "finite and > 0 m, or 0 for square pixels", o.pixel_pitch_y_m);
+  require(o.f_number >= 0.0 && std::isfinite(o.f_number), "f-number",
+          "finite and > 0, or 0 for not stated", o.f_number);
 }
 
 camera::DigitalSensor ImportedSensor(int width_px, int height_px,

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <string_view>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/option_check.h"
 #include "rtcal/io/text_table.h"
 
 namespace rtcal::io {
@@ -169,10 +169,8 @@ const char* HandednessName(Handedness handedness) noexcept {
 }
 
 PointsTable ReadPointsTable(const std::filesystem::path& path, const PointsFileOptions& options) {
-  if (!(options.scale_denominator > 0.0) || !std::isfinite(options.scale_denominator)) {
-    throw InvalidArgumentError("scale denominator", "a finite number > 0",
-                               fmt::format("{}", options.scale_denominator));
-  }
+  OptionCheck()(options.scale_denominator > 0.0 && std::isfinite(options.scale_denominator),
+                "scale denominator", "a finite number > 0", options.scale_denominator);
   const TextTable file = ReadTextTable(path, "points file", /*allow_empty=*/true, options.columns);
   if (file.rows.empty()) {
     throw InputError("file has no points", {file.path, file.header_line, 0, ""});
