@@ -1,8 +1,6 @@
 #include <filesystem>
-#include <iostream>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include <fmt/format.h>
 

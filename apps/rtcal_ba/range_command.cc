@@ -1,11 +1,9 @@
 #include <filesystem>
-#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include <fmt/format.h>
-#include <fmt/ostream.h>
 
 #include "rtcal/core/units.h"
 #include "rtcal/range/range_file.h"

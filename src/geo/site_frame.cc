@@ -1,6 +1,5 @@
 #include "rtcal/geo/site_frame.h"
 
-#include <cmath>
 #include <vector>
 
 #include <GeographicLib/Geocentric.hpp>

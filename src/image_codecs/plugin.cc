@@ -3,7 +3,6 @@
 
 #include <cstring>
 #include <exception>
-#include <string>
 
 #include <opencv2/imgcodecs.hpp>
 

@@ -1,7 +1,6 @@
 // OpenCV's calibration files (rtcal/io/camera_formats.h): written by cv::FileStorage, read by
 // rtcal's own YAML reader and tinyxml2 (why: the comment above StorageValue).
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <initializer_list>
 #include <optional>

@@ -2,7 +2,6 @@
 
 #include "rtcal/io/rig_file.h"
 
-#include <cmath>
 #include <set>
 
 #include <Eigen/Geometry>

@@ -1,7 +1,5 @@
 #include "rtcal/io/surface_results.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 

@@ -1,7 +1,6 @@
 #include "rtcal/io/yaml_field.h"
 
 #include <cctype>
-#include <cmath>
 #include <limits>
 #include <set>
 
