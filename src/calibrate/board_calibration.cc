@@ -227,14 +227,12 @@ CameraResult CalibrateOne(const targets::CalibrationBoard& board, const CameraVi
 }  // namespace
 
 const char* CalibrationModelName(CalibrationModel model) noexcept {
-  switch (model) {
-    case CalibrationModel::kBrownAspect:
-      return "brown+aspect";
-    case CalibrationModel::kBrownAffinity:
-      return "brown+affinity";
-    default:
-      return "brown";
-  }
+  // Indexed by CalibrationModel.
+  static constexpr const char* kNames[] = {"brown", "brown+aspect", "brown+affinity"};
+  static_assert(std::size(kNames) ==
+                static_cast<std::size_t>(CalibrationModel::kBrownAffinity) + 1);
+  const auto k = static_cast<std::size_t>(model);
+  return k < std::size(kNames) ? kNames[k] : "brown";
 }
 
 CalibrationModel ParseCalibrationModel(const std::string& text, const std::string& what) {

@@ -36,15 +36,11 @@ constexpr int kLengthQuantum = 10;  // decimals of metres
 constexpr int kUnitQuantum = 12;    // decimals of quaternions and affine coefficients
 
 const char* DeviationName(DeviationKind kind) {
-  switch (kind) {
-    case DeviationKind::kTable:
-      return "table";
-    case DeviationKind::kRandom:
-      return "random";
-    case DeviationKind::kNone:
-      break;
-  }
-  return "none";
+  // Indexed by DeviationKind.
+  static constexpr const char* kNames[] = {"none", "table", "random"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(DeviationKind::kRandom) + 1);
+  const auto k = static_cast<std::size_t>(kind);
+  return k < std::size(kNames) ? kNames[k] : "none";
 }
 
 }  // namespace

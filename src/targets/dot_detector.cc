@@ -582,31 +582,20 @@ class BlobMeasurer {
 }  // namespace
 
 const char* DotCentreMethodName(DotCentreMethod method) noexcept {
-  switch (method) {
-    case DotCentreMethod::kGreyCentroid:
-      return "grey-centroid";
-    case DotCentreMethod::kEllipseFit:
-      return "ellipse-fit";
-  }
-  return "unknown";
+  // Indexed by DotCentreMethod.
+  static constexpr const char* kNames[] = {"grey-centroid", "ellipse-fit"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(DotCentreMethod::kEllipseFit) + 1);
+  const auto k = static_cast<std::size_t>(method);
+  return k < std::size(kNames) ? kNames[k] : "unknown";
 }
 
 const char* DotRejectionName(DotRejection reason) noexcept {
-  switch (reason) {
-    case DotRejection::kTouchesBorder:
-      return "touches the border";
-    case DotRejection::kSaturated:
-      return "saturated";
-    case DotRejection::kTooSmall:
-      return "too small";
-    case DotRejection::kTooLarge:
-      return "too large";
-    case DotRejection::kLowContrast:
-      return "low contrast";
-    case DotRejection::kNotElliptical:
-      return "not elliptical";
-  }
-  return "unknown";
+  // Indexed by DotRejection.
+  static constexpr const char* kNames[] = {"touches the border", "saturated",    "too small",
+                                           "too large",          "low contrast", "not elliptical"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(DotRejection::kNotElliptical) + 1);
+  const auto k = static_cast<std::size_t>(reason);
+  return k < std::size(kNames) ? kNames[k] : "unknown";
 }
 
 DotDetection DetectDots(const GreyImage& image, const DotDetectorOptions& options) {

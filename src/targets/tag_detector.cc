@@ -310,15 +310,11 @@ std::optional<Eigen::Vector2d> DiagonalsCrossing(const std::array<Eigen::Vector2
 }  // namespace
 
 const char* CornerRefinementName(CornerRefinement refinement) noexcept {
-  switch (refinement) {
-    case CornerRefinement::kNone:
-      return "none";
-    case CornerRefinement::kCornerSubPix:
-      return "cornersubpix";
-    case CornerRefinement::kEdgeLines:
-      return "edge_lines";
-  }
-  return "?";
+  // Indexed by CornerRefinement.
+  static constexpr const char* kNames[] = {"none", "cornersubpix", "edge_lines"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(CornerRefinement::kEdgeLines) + 1);
+  const auto k = static_cast<std::size_t>(refinement);
+  return k < std::size(kNames) ? kNames[k] : "?";
 }
 
 struct TagDetector::Impl {
