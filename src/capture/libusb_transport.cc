@@ -32,18 +32,16 @@ static_assert(static_cast<int>(UsbErrorCode::kOther) == LIBUSB_ERROR_OTHER);
 
 namespace {
 
-DeviceError UsbError(const std::string& operation, int code) {
-  return DeviceError(operation, code, libusb_error_name(code), libusb_strerror(code));
+// libusb's text for `code`, followed by "(detail)" when one is given.
+DeviceError UsbError(const std::string& operation, int code, const std::string& detail = "") {
+  const std::string text = libusb_strerror(code);
+  return DeviceError(operation, code, libusb_error_name(code),
+                     detail.empty() ? text : fmt::format("{} ({})", text, detail));
 }
 
 // "LIBUSB_ERROR_ACCESS: Access denied (insufficient permissions)" for messages and logs.
 std::string ErrorText(int code) {
   return fmt::format("{}: {}", libusb_error_name(code), libusb_strerror(code));
-}
-
-DeviceError UsbError(const std::string& operation, int code, const std::string& detail) {
-  return DeviceError(operation, code, libusb_error_name(code),
-                     fmt::format("{} ({})", libusb_strerror(code), detail));
 }
 
 // A completed transfer's status: its name, and the error code it stands for (0: none).
@@ -383,22 +381,21 @@ class LibusbTransport final : public UsbTransport {
   static void Fill(Slot& slot, const LibusbDevice& device) {
     UsbTransfer& t = *slot.request;
     const int bytes = t.in ? t.length : static_cast<int>(t.data.size());
-    if (t.type == UsbTransferType::kControl) {
-      slot.buffer.assign(LIBUSB_CONTROL_SETUP_SIZE + static_cast<std::size_t>(bytes), 0);
+    const bool control = t.type == UsbTransferType::kControl;
+    // A control transfer's data follow its setup packet in the one buffer.
+    const std::size_t offset = control ? std::size_t{LIBUSB_CONTROL_SETUP_SIZE} : 0;
+    slot.buffer.assign(offset + static_cast<std::size_t>(bytes), 0);
+    if (!t.in && bytes > 0) std::memcpy(slot.buffer.data() + offset, t.data.data(), t.data.size());
+    const auto timeout = static_cast<unsigned>(t.timeout_ms);
+    if (control) {
       libusb_fill_control_setup(slot.buffer.data(), t.setup.request_type, t.setup.request,
                                 t.setup.value, t.setup.index, static_cast<std::uint16_t>(bytes));
-      if (!t.in && bytes > 0) {
-        std::memcpy(slot.buffer.data() + LIBUSB_CONTROL_SETUP_SIZE, t.data.data(), t.data.size());
-      }
       libusb_fill_control_transfer(slot.transfer, device.handle(), slot.buffer.data(),
-                                   &OnTransferDone, &slot, static_cast<unsigned>(t.timeout_ms));
-      return;
+                                   &OnTransferDone, &slot, timeout);
+    } else {
+      libusb_fill_interrupt_transfer(slot.transfer, device.handle(), t.endpoint, slot.buffer.data(),
+                                     bytes, &OnTransferDone, &slot, timeout);
     }
-    slot.buffer.assign(static_cast<std::size_t>(bytes), 0);
-    if (!t.in && bytes > 0) std::memcpy(slot.buffer.data(), t.data.data(), t.data.size());
-    libusb_fill_interrupt_transfer(slot.transfer, device.handle(), t.endpoint, slot.buffer.data(),
-                                   bytes, &OnTransferDone, &slot,
-                                   static_cast<unsigned>(t.timeout_ms));
   }
 
   // Runs libusb's event loop until every submitted transfer is back. libusb cancels each transfer
