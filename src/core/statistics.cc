@@ -24,6 +24,19 @@ void CheckDof(double dof) {
   }
 }
 
+constexpr double kTiny = 1e-300;  // for the modified Lentz method's guards against zero
+
+// One step of the modified Lentz method through a continued fraction's term an / (b + …): the
+// factor its value takes.
+double LentzStep(double an, double b, double& c, double& d) {
+  d = an * d + b;
+  if (std::abs(d) < kTiny) d = kTiny;
+  c = b + an / c;
+  if (std::abs(c) < kTiny) c = kTiny;
+  d = 1.0 / d;
+  return d * c;
+}
+
 // Regularised lower incomplete gamma P(a, x): the series below a + 1, the continued fraction
 // (modified Lentz) above it, where each converges fast (Numerical Recipes §6.2).
 double RegularisedGammaP(double a, double x) {
@@ -38,20 +51,13 @@ double RegularisedGammaP(double a, double x) {
     }
     return sum * std::exp(log_prefix);
   }
-  constexpr double kTiny = 1e-300;
   double b = x + 1.0 - a;
   double c = 1.0 / kTiny;
   double d = 1.0 / b;
   double h = d;
   for (int i = 1; i < 1000; ++i) {
-    const double an = -i * (i - a);
     b += 2.0;
-    d = an * d + b;
-    if (std::abs(d) < kTiny) d = kTiny;
-    c = b + an / c;
-    if (std::abs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    const double delta = d * c;
+    const double delta = LentzStep(-i * (i - a), b, c, d);
     h *= delta;
     if (std::abs(delta - 1.0) < 1e-16) break;
   }
@@ -61,25 +67,16 @@ double RegularisedGammaP(double a, double x) {
 // Continued fraction of the regularised incomplete beta function (modified Lentz, Numerical
 // Recipes §6.4), converging for x < (a + 1) / (a + b + 2).
 double BetaContinuedFraction(double a, double b, double x) {
-  constexpr double kTiny = 1e-300;
   double c = 1.0;
   double d = 1.0 - (a + b) * x / (a + 1.0);
   if (std::abs(d) < kTiny) d = kTiny;
   d = 1.0 / d;
   double h = d;
-  // One Lentz step with the coefficient `aa`: the factor h takes.
-  const auto step = [&](double aa) {
-    d = 1.0 + aa * d;
-    if (std::abs(d) < kTiny) d = kTiny;
-    c = 1.0 + aa / c;
-    if (std::abs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    return d * c;
-  };
   for (int m = 1; m < 1000; ++m) {
     const double m2 = 2.0 * m;
-    h *= step(m * (b - m) * x / ((a + m2 - 1.0) * (a + m2)));
-    const double delta = step(-(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0)));
+    h *= LentzStep(m * (b - m) * x / ((a + m2 - 1.0) * (a + m2)), 1.0, c, d);
+    const double delta =
+        LentzStep(-(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0)), 1.0, c, d);
     h *= delta;
     if (std::abs(delta - 1.0) < 1e-16) break;
   }
