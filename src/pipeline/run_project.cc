@@ -31,6 +31,19 @@ void Warn(std::vector<std::string>& warnings, const Reporter& reporter, std::str
   warnings.push_back(std::move(text));
 }
 
+// The camera of `image`. RunProject takes hand-built projects too: what ReadProject checks is
+// checked again here, so that a wrong one is an error, not an out-of-range lookup.
+const io::ProjectCamera& CameraOf(const io::Project& project, const io::ProjectImage& image) {
+  const auto camera =
+      std::find_if(project.cameras.begin(), project.cameras.end(),
+                   [&](const io::ProjectCamera& c) { return c.id == image.camera_id; });
+  if (camera == project.cameras.end()) {
+    throw InvalidArgumentError(fmt::format("image {} camera", image.id),
+                               "one of the project's cameras", "'" + image.camera_id + "'");
+  }
+  return *camera;
+}
+
 }  // namespace
 
 bool HasPhotographs(const io::Project& project) {
@@ -56,19 +69,17 @@ bool MatchDots(const std::vector<KeptPhotograph>& photographs, const DetectionCa
   std::vector<measure::MeasureImage> inputs;
   for (const KeptPhotograph& kept : photographs) {
     const io::ProjectImage& image = project.images[kept.image];
-    const auto camera =
-        std::find_if(project.cameras.begin(), project.cameras.end(),
-                     [&](const io::ProjectCamera& c) { return c.id == image.camera_id; });
-    if (camera == project.cameras.end() || !camera->calibration.sensor) {
+    const io::ProjectCamera& camera = CameraOf(project, image);
+    if (!camera.calibration.sensor) {
       throw InvalidArgumentError(fmt::format("image {} camera", image.id),
                                  "a digital camera (with a sensor) for its dots",
                                  "'" + image.camera_id + "'");
     }
     measure::MeasureImage in;
     in.id = image.id;
-    const auto given = models.find(camera->id);
-    in.model = given != models.end() ? given->second : camera->calibration.model;
-    in.sensor = *camera->calibration.sensor;
+    const auto given = models.find(camera.id);
+    in.model = given != models.end() ? given->second : camera.calibration.model;
+    in.sensor = *camera.calibration.sensor;
     for (const auto& m : kept.detections->targets.points)
       in.coded.push_back({m.point_id, m.pixel, m.sigma_px > 0 ? m.sigma_px : 0.1});
     in.tag_quads_px = kept.detections->targets.tag_quads_px;
@@ -293,16 +304,12 @@ PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporte
       return cancelled();
     }
     if (image.image_path.empty()) continue;
-    const auto detector = detectors.find(image.camera_id);
-    if (detector == detectors.end()) {
-      throw InvalidArgumentError(fmt::format("image {} camera", image.id),
-                                 "one of the project's cameras", "'" + image.camera_id + "'");
-    }
+    const targets::TagDetector& detector = detectors.at(CameraOf(input, image).id);
     try {
       const targets::GreyImage grey = targets::ReadGreyImage(image.image_path);
       PhotographDetections found;
       found.image_id = image.id;
-      found.targets = targets::MeasureTargets(grey, field, detector->second);
+      found.targets = targets::MeasureTargets(grey, field, detector);
       if (field.dots) {
         if (reporter.Report({"dot detection", static_cast<std::int64_t>(i), total, image.id}) ==
             ProgressAction::kCancel) {
@@ -323,21 +330,14 @@ namespace {
 // Stage 1: every image's measurements in the image frame (metres), with their sigmas.
 std::vector<adjust::ImagePointObservation> ReduceImages(const io::Project& project,
                                                         ProjectRun& run) {
-  std::map<std::string, const io::ProjectCamera*> cameras;
-  for (const auto& c : project.cameras) cameras[c.id] = &c;
   std::vector<adjust::ImagePointObservation> observations;
   std::size_t measurements = 0;
   for (const auto& image : project.images) measurements += image.points.size();
   observations.reserve(measurements);
   for (const auto& image : project.images) {
-    // RunProject takes hand-built projects too: what ReadProject checks is checked again here,
-    // so that a wrong one is an error, not an out-of-range lookup or an empty optional.
-    const auto camera = cameras.find(image.camera_id);
-    if (camera == cameras.end()) {
-      throw InvalidArgumentError(fmt::format("image {} camera", image.id),
-                                 "one of the project's cameras", "'" + image.camera_id + "'");
-    }
-    const camera::CameraCalibration& calibration = camera->second->calibration;
+    // As for the camera (CameraOf), a frame without its calibration section is an error, not an
+    // empty optional.
+    const camera::CameraCalibration& calibration = CameraOf(project, image).calibration;
     if (image.frame == io::MeasurementFrame::kComparator && !calibration.plate) {
       throw InvalidArgumentError(fmt::format("image {} frame", image.id),
                                  "comparator only for a plate camera", "a digital camera");
