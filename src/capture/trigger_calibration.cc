@@ -1,14 +1,11 @@
 #include "rtcal/capture/trigger_calibration.h"
 
-#include <cerrno>
 #include <cmath>
 #include <fstream>
 #include <locale>
 #include <sstream>
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include "rtcal/core/atomic_file.h"
 #include "rtcal/core/error.h"

@@ -5,8 +5,6 @@
 #include <fmt/format.h>
 #include <time.h>
 
-#include "rtcal/core/error.h"
-
 namespace rtcal::capture {
 namespace {
 

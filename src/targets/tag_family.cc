@@ -11,7 +11,6 @@
 #include <apriltag/tagStandard52h13.h>
 
 #include "rtcal/core/error.h"
-#include "rtcal/targets/tag_detector.h"
 
 namespace rtcal::targets {
 namespace {
