@@ -68,16 +68,10 @@ constexpr const char* kImagePlaneUnits = "a length unit for the image plane: m, 
 // converted by shifting their decimal exponent (io::ParseScaledNumber), which rounds once, so that
 // what WriteCameraCalibration writes in any of these units reads back bit for bit.
 std::optional<int> ImagePlaneExponent(LengthUnit unit) {
-  switch (unit) {
-    case LengthUnit::kMetres:
-      return 0;
-    case LengthUnit::kMillimetres:
-      return -3;
-    case LengthUnit::kMicrometres:
-      return -6;
-    default:
-      return std::nullopt;
-  }
+  if (unit == LengthUnit::kMetres) return 0;
+  if (unit == LengthUnit::kMillimetres) return -3;
+  if (unit == LengthUnit::kMicrometres) return -6;
+  return std::nullopt;
 }
 
 int ImagePlaneExponent(const Field& field) {
