@@ -54,18 +54,13 @@ class PointGrid {
   template <typename Visit>
   void ForEachWithin(const Eigen::Vector2d& at, double radius, Visit&& visit) const {
     if (index_.empty()) return;
-    const auto [c0, r0] = Clamped(at - Eigen::Vector2d::Constant(radius));
-    const auto [c1, r1] = Clamped(at + Eigen::Vector2d::Constant(radius));
-    for (int r = r0; r <= r1; ++r) {
-      for (int c = c0; c <= c1; ++c) {
-        const std::size_t cell = static_cast<std::size_t>(r) * columns_ + c;
-        for (int k = start_[cell]; k < start_[cell + 1]; ++k) {
-          const int i = index_[k];
-          const double d = ((*points_)[i] - at).norm();
-          if (d <= radius) visit(i, d);
-        }
+    ForEachCell(at, radius, [&](std::size_t cell) {
+      for (int k = start_[cell]; k < start_[cell + 1]; ++k) {
+        const int i = index_[k];
+        const double d = ((*points_)[i] - at).norm();
+        if (d <= radius) visit(i, d);
       }
-    }
+    });
   }
 
   /// Calls `visit(i, distance from the line, parameter along it in [0, 1])` once for every
@@ -103,26 +98,30 @@ class PointGrid {
     ++generation_;
     for (long s = 0; s <= samples; ++s) {
       const Eigen::Vector2d at = a + along * std::min(s_high, s_low + s * step);
-      const auto [c0, r0] = Clamped(at - Eigen::Vector2d::Constant(reach));
-      const auto [c1, r1] = Clamped(at + Eigen::Vector2d::Constant(reach));
-      for (int r = r0; r <= r1; ++r) {
-        for (int c = c0; c <= c1; ++c) {
-          const std::size_t cell = static_cast<std::size_t>(r) * columns_ + c;
-          if (stamp_[cell] == generation_) continue;
-          stamp_[cell] = generation_;
-          for (int k = start_[cell]; k < start_[cell + 1]; ++k) {
-            const int i = index_[k];
-            const Eigen::Vector2d ap = (*points_)[i] - a;
-            const double t = length > 0 ? ap.dot(along) / length : 0.0;
-            const double d = std::abs(ap.x() * along.y() - ap.y() * along.x());
-            if (d <= half_width && t >= 0.0 && t <= 1.0) visit(i, d, t);
-          }
+      ForEachCell(at, reach, [&](std::size_t cell) {
+        if (stamp_[cell] == generation_) return;
+        stamp_[cell] = generation_;
+        for (int k = start_[cell]; k < start_[cell + 1]; ++k) {
+          const int i = index_[k];
+          const Eigen::Vector2d ap = (*points_)[i] - a;
+          const double t = length > 0 ? ap.dot(along) / length : 0.0;
+          const double d = std::abs(ap.x() * along.y() - ap.y() * along.x());
+          if (d <= half_width && t >= 0.0 && t <= 1.0) visit(i, d, t);
         }
-      }
+      });
     }
   }
 
  private:
+  // Calls `visit(cell)` for every cell of the square of half side `reach` about `at`, row by row.
+  template <typename Visit>
+  void ForEachCell(const Eigen::Vector2d& at, double reach, Visit&& visit) const {
+    const auto [c0, r0] = Clamped(at - Eigen::Vector2d::Constant(reach));
+    const auto [c1, r1] = Clamped(at + Eigen::Vector2d::Constant(reach));
+    for (int r = r0; r <= r1; ++r) {
+      for (int c = c0; c <= c1; ++c) visit(static_cast<std::size_t>(r) * columns_ + c);
+    }
+  }
   std::size_t Cell(const Eigen::Vector2d& p) const {
     const auto [c, r] = Clamped(p);
     return static_cast<std::size_t>(r) * columns_ + c;
