@@ -60,6 +60,14 @@ struct KeptPhotograph {
   bool own_sigmas = true;
 };
 
+// A point measured in a photograph, with its own sigma unless the image gives one for all.
+io::ImagePointRecord PhotographPoint(const std::string& id, const Eigen::Vector2d& pixel,
+                                     double sigma_px, bool own_sigma) {
+  io::ImagePointRecord record{id, pixel, std::nullopt};
+  if (own_sigma) record.sigma = sigma_px;
+  return record;
+}
+
 // The dots of the kept photographs matched (measure::MeasureAutomatically), corrected for
 // eccentricity and added to their images' points; false when the reporter asked to stop.
 bool MatchDots(const std::vector<KeptPhotograph>& photographs, const DetectionCameras& models,
@@ -125,11 +133,9 @@ bool MatchDots(const std::vector<KeptPhotograph>& photographs, const DetectionCa
     io::ProjectImage& image = project.images[photographs[k].image];
     const measure::ImageMatches& matches = m.images[k];
     for (std::size_t j = 0; j < matches.points.size(); ++j) {
-      io::ImagePointRecord record;
-      record.point_id = matches.points[j].point_id;
-      record.xy = eccentricity.corrected_px[k][j];
-      if (photographs[k].own_sigmas) record.sigma = matches.points[j].sigma_px;
-      image.points.push_back(std::move(record));
+      image.points.push_back(
+          PhotographPoint(matches.points[j].point_id, eccentricity.corrected_px[k][j],
+                          matches.points[j].sigma_px, photographs[k].own_sigmas));
     }
     reporter.Log(LogLevel::kInfo,
                  fmt::format("  image {}: {} dots, {} matched, {} ambiguous, {} near tags",
@@ -183,13 +189,8 @@ PhotographMeasurement Assemble(const io::Project& input,
     for (const auto& w : found.warnings)
       Warn(measured.warnings, reporter, fmt::format("{}: {}", name, w));
     const bool own_sigmas = !(image.sigma > 0);
-    for (const auto& m : found.points) {
-      io::ImagePointRecord record;
-      record.point_id = m.point_id;
-      record.xy = m.pixel;
-      if (own_sigmas) record.sigma = m.sigma_px;
-      image.points.push_back(std::move(record));
-    }
+    for (const auto& m : found.points)
+      image.points.push_back(PhotographPoint(m.point_id, m.pixel, m.sigma_px, own_sigmas));
     reporter.Log(LogLevel::kInfo, fmt::format("  {}: {} tags, {} points", name, found.tags_detected,
                                               image.points.size()));
     if (image.points.empty()) {
@@ -220,12 +221,15 @@ PhotographMeasurement Assemble(const io::Project& input,
     project.control.push_back(control);
     in_control.insert(known.id);
   }
+  // Seen in two photographs or held by control.
+  const auto measured_point = [&](const std::string& id) {
+    return seen[id] > 1 || in_control.count(id) > 0;
+  };
   for (auto& image : project.images) {
     auto& points = image.points;
     points.erase(std::remove_if(points.begin(), points.end(),
                                 [&](const io::ImagePointRecord& p) {
-                                  if (seen[p.point_id] > 1 || in_control.count(p.point_id))
-                                    return false;
+                                  if (measured_point(p.point_id)) return false;
                                   Warn(measured.warnings, reporter,
                                        fmt::format("point {} is seen in image {} only and has no "
                                                    "control; left out",
@@ -236,9 +240,6 @@ PhotographMeasurement Assemble(const io::Project& input,
   }
   // Scale bars: distances between points the photographs measure.
   for (const targets::ScaleBar& bar : field.scale_bars) {
-    auto measured_point = [&](const std::string& id) {
-      return seen[id] > 1 || in_control.count(id) > 0;
-    };
     if (!measured_point(bar.from) || !measured_point(bar.to)) {
       Warn(measured.warnings, reporter,
            fmt::format("scale bar {}–{}: an end is not measured in two photographs; left out",
