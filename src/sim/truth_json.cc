@@ -53,23 +53,20 @@ std::string TruthJson(const Truth& truth) {
   root["frame"] =
       truth.flat ? "world: right-handed, metres, the model's plane z = 0, z up out of it"
                  : "world: right-handed, metres, origin at the design vertex, z along the axis";
-  Json reflector;
-  reflector["design_focal_length_m"] = Round(truth.design_focal_length_m, kLengthQuantum);
-  reflector["diameter_m"] = Round(truth.diameter_m, kLengthQuantum);
-  reflector["best_fit_focal_length_m"] = truth.best_fit_focal_length_m
-                                             ? Json(Round(*truth.best_fit_focal_length_m, 9))
-                                             : Json(nullptr);
-  reflector["deviations"] = DeviationName(truth.deviations);
-  root["reflector"] = reflector;
+  root["reflector"] = {
+      {"design_focal_length_m", Round(truth.design_focal_length_m, kLengthQuantum)},
+      {"diameter_m", Round(truth.diameter_m, kLengthQuantum)},
+      {"best_fit_focal_length_m", truth.best_fit_focal_length_m
+                                      ? Json(Round(*truth.best_fit_focal_length_m, 9))
+                                      : Json(nullptr)},
+      {"deviations", DeviationName(truth.deviations)}};
 
   Json points = Json::array();
   for (const TruePoint& p : truth.points) {
-    Json point;
-    point["id"] = p.id;
-    point["role"] = p.role == PointRole::kTarget ? "target" : "foreground";
-    point["position_m"] = Vector(p.position_m, kLengthQuantum);
-    point["dz_m"] = Round(p.dz_m, kLengthQuantum);
-    points.push_back(point);
+    points.push_back({{"id", p.id},
+                      {"role", p.role == PointRole::kTarget ? "target" : "foreground"},
+                      {"position_m", Vector(p.position_m, kLengthQuantum)},
+                      {"dz_m", Round(p.dz_m, kLengthQuantum)}});
   }
   root["points"] = points;
 
