@@ -1,7 +1,6 @@
 #include "rtcal/report/project_report.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -41,6 +40,11 @@ const AdjustedCameraFile* Context::CameraFile(const std::string& camera_id) cons
   return it == camera_files.end() ? nullptr : &*it;
 }
 
+namespace {
+
+// One file per camera of the run with free parameters and a calibration in the project, in the
+// run's order: its calibration with the adjusted model, the adjusted parts' status calibrated,
+// named after the camera id (characters a file name should not hold made '_', a repeat numbered).
 std::vector<AdjustedCameraFile> AdjustedCameraFiles(const io::Project& project,
                                                     const pipeline::ProjectRun& run) {
   using camera::CollinearityModel;
@@ -79,6 +83,8 @@ std::vector<AdjustedCameraFile> AdjustedCameraFiles(const io::Project& project,
   }
   return files;
 }
+
+}  // namespace
 
 const adjust::Image* Context::NetworkImage(const std::string& image_id) const {
   const auto& images = Run().network.images;
@@ -214,6 +220,111 @@ std::string Number(double value) {
   return std::isfinite(value) ? fmt::format("{:.12g}", value) : std::string();
 }
 
+std::string ResidualsCsvText(const detail::Context& c) {
+  std::string out;
+  out += fmt::format("# rtcal {} image residuals: {}\n", VersionString(), c.title);
+  out += "# image frame of each image: x right, y down, origin the fiducial centre (plates) or\n";
+  out += "# the sensor centre (digital); x, y in mm; v = adjusted - measured, micrometres;\n";
+  out += "# w = v / (sigma sqrt(redundancy)), the standardised residual; 0 where the redundancy\n";
+  out +=
+      fmt::format("# is 0; beyond +-{:.3f} rejected by the w-test (alpha = {:g})\n",
+                  c.Run().adjustment.statistics.w_critical, c.Run().adjustment.statistics.w_alpha);
+  out += "image,point,x_mm,y_mm,vx_um,vy_um,wx,wy\n";
+  for (const detail::ImagePointResidual& r : detail::ImagePointResiduals(c.Run())) {
+    out += CsvField(r.image_id) + "," + CsvField(r.point_id);
+    for (int k = 0; k < 2; ++k) out += "," + Number(r.point_in_image_m[k] / kMillimetre);
+    for (int k = 0; k < 2; ++k) out += "," + Number(r.residual_m[k] / kMicrometre);
+    for (int k = 0; k < 2; ++k) out += "," + Number(r.standardised[k]);
+    out += "\n";
+  }
+  return out;
+}
+
+std::string PointsCsvText(const detail::Context& c) {
+  const pipeline::ProjectRun& run = c.Run();
+  const std::string& u = c.unit_symbol;
+  std::string out;
+  out += fmt::format("# rtcal {} adjusted points: {}\n", VersionString(), c.title);
+  out += fmt::format("# frame: the project's site (world) frame, right-handed{}; lengths in {}\n",
+                     c.Project().handedness == io::Handedness::kLeft
+                         ? " (the project files are left-handed: y here is their -y)"
+                         : "",
+                     u);
+  out += fmt::format(
+      "# sx, sy, sz: standard errors; a >= b >= c: semi-axes of the 1-sigma error ellipsoid; {}\n",
+      c.aposteriori ? "a posteriori (a priori x sigma0)" : "a priori (sigma0 = 1)");
+  out += fmt::format("# datum: {}\n", run.adjustment.datum);
+  out +=
+      fmt::format("id,x_{0},y_{0},z_{0},sx_{0},sy_{0},sz_{0},a_{0},b_{0},c_{0},images,role\n", u);
+  for (const auto& p : run.adjustment.points) {
+    std::string row = CsvField(p.id);
+    for (int k = 0; k < 3; ++k) row += "," + Number(c.L(p.point_in_world[k]));
+    if (p.has_covariance) {
+      const Eigen::Vector3d s = p.StandardErrors() * c.sigma_scale;
+      const Eigen::Vector3d axes = p.Ellipsoid().semi_axes_m * c.sigma_scale;
+      for (int k = 0; k < 3; ++k) row += "," + Number(c.L(s[k]));
+      for (int k = 0; k < 3; ++k) row += "," + Number(c.L(axes[k]));
+    } else {
+      row += ",,,,,,";
+    }
+    row += fmt::format(",{},{}\n", p.image_count, c.Role(p.id));
+    out += row;
+  }
+  return out;
+}
+
+std::string ImagesCsvText(const detail::Context& c) {
+  const pipeline::ProjectRun& run = c.Run();
+  const std::string& u = c.unit_symbol;
+  std::string out;
+  out += fmt::format("# rtcal {} adjusted image orientations: {}\n", VersionString(), c.title);
+  out += fmt::format(
+      "# X0, Y0, Z0: projection centre in the project's site (world) frame, right-handed{}, {}\n",
+      c.Project().handedness == io::Handedness::kLeft
+          ? " (the project files are left-handed: y here is their -y)"
+          : "",
+      u);
+  out +=
+      "# qw, qx, qy, qz: the unit quaternion (Hamilton) of cam_from_world, camera frame x right,\n";
+  out += "# y down, z into the scene (COLMAP's and OpenCV's)\n";
+  out +=
+      "# omega, phi, kappa: world_from_photo = Rx(omega) Ry(phi) Rz(kappa), photo frame x right,\n";
+  out += "# y up, z back (the camera frame turned 180 deg about x); degrees\n";
+  out += fmt::format("# s...: standard errors, {}; empty where held or undetermined\n",
+                     c.aposteriori ? "a posteriori (a priori x sigma0)" : "a priori (sigma0 = 1)");
+  out += fmt::format(
+      "image,camera,X0_{0},Y0_{0},Z0_{0},sX0_{0},sY0_{0},sZ0_{0},qw,qx,qy,qz,omega_deg,phi_deg,"
+      "kappa_deg,somega_deg,sphi_deg,skappa_deg\n",
+      u);
+  for (const adjust::AdjustedImage& image : run.adjustment.images) {
+    const adjust::Image* network_image = c.NetworkImage(image.id);
+    std::string row = CsvField(image.id) + "," +
+                      CsvField(network_image ? network_image->camera_id : std::string());
+    const Eigen::Vector3d centre = image.centre_in_world();
+    for (int k = 0; k < 3; ++k) row += "," + Number(c.L(centre[k]));
+    const Eigen::Matrix<double, 6, 6> covariance =
+        image.covariance * (c.sigma_scale * c.sigma_scale);
+    for (int k = 0; k < 3; ++k) {
+      row += "," + (image.has_covariance
+                        ? Number(c.L(std::sqrt(std::max(0.0, covariance(3 + k, 3 + k)))))
+                        : std::string());
+    }
+    const Eigen::Quaterniond q = image.cam_from_world.rotation.normalized();
+    row += fmt::format(",{},{},{},{}", Number(q.w()), Number(q.x()), Number(q.y()), Number(q.z()));
+    const camera::OmegaPhiKappa angles = camera::OmegaPhiKappaOf(q);
+    row += fmt::format(",{},{},{}", Number(angles.omega_rad / kDegree),
+                       Number(angles.phi_rad / kDegree), Number(angles.kappa_rad / kDegree));
+    if (const std::optional<Eigen::Vector3d> s = detail::OmegaPhiKappaSigmas(c, image)) {
+      row += fmt::format(",{},{},{}", Number((*s)[0] / kDegree), Number((*s)[1] / kDegree),
+                         Number((*s)[2] / kDegree));
+    } else {
+      row += ",,,";
+    }
+    out += row + "\n";
+  }
+  return out;
+}
+
 /// Rethrows `e` as the same kind of error with the output file it stopped named in front.
 [[noreturn]] void RethrowNamingFile(const Error& e, const std::string& file) {
   const std::string message = fmt::format("{}: {}", file, e.what());
@@ -232,9 +343,9 @@ std::string Number(double value) {
 std::vector<fs::path> WriteReportFiles(const detail::Context& context, const fs::path& temp) {
   const pipeline::ProjectRun& run = context.Run();
   std::vector<OutputFile> files{{"results.json", detail::ResultsJson(context)},
-                                {"points.csv", detail::PointsCsvText(context)},
-                                {"images.csv", detail::ImagesCsvText(context)},
-                                {"residuals.csv", detail::ResidualsCsvText(context)}};
+                                {"points.csv", PointsCsvText(context)},
+                                {"images.csv", ImagesCsvText(context)},
+                                {"residuals.csv", ResidualsCsvText(context)}};
   std::vector<Section> surface_sections;
   if (run.surface) {
     // A surface stage without the project's section (a run put together by hand): its defaults.
@@ -297,65 +408,12 @@ std::vector<fs::path> WriteProjectReport(const io::Project& project,
 
 std::string PointsCsv(const io::Project& project, const pipeline::ProjectRun& run,
                       const ReportOptions& options) {
-  return detail::PointsCsvText(detail::MakeContext(project, run, options));
+  return PointsCsvText(detail::MakeContext(project, run, options));
 }
 
 std::string ResidualsCsv(const io::Project& project, const pipeline::ProjectRun& run,
                          const ReportOptions& options) {
-  return detail::ResidualsCsvText(detail::MakeContext(project, run, options));
-}
-
-std::string detail::ResidualsCsvText(const detail::Context& c) {
-  std::string out;
-  out += fmt::format("# rtcal {} image residuals: {}\n", VersionString(), c.title);
-  out += "# image frame of each image: x right, y down, origin the fiducial centre (plates) or\n";
-  out += "# the sensor centre (digital); x, y in mm; v = adjusted - measured, micrometres;\n";
-  out += "# w = v / (sigma sqrt(redundancy)), the standardised residual; 0 where the redundancy\n";
-  out +=
-      fmt::format("# is 0; beyond +-{:.3f} rejected by the w-test (alpha = {:g})\n",
-                  c.Run().adjustment.statistics.w_critical, c.Run().adjustment.statistics.w_alpha);
-  out += "image,point,x_mm,y_mm,vx_um,vy_um,wx,wy\n";
-  for (const detail::ImagePointResidual& r : detail::ImagePointResiduals(c.Run())) {
-    out += CsvField(r.image_id) + "," + CsvField(r.point_id);
-    for (int k = 0; k < 2; ++k) out += "," + Number(r.point_in_image_m[k] / kMillimetre);
-    for (int k = 0; k < 2; ++k) out += "," + Number(r.residual_m[k] / kMicrometre);
-    for (int k = 0; k < 2; ++k) out += "," + Number(r.standardised[k]);
-    out += "\n";
-  }
-  return out;
-}
-
-std::string detail::PointsCsvText(const detail::Context& c) {
-  const pipeline::ProjectRun& run = c.Run();
-  const std::string& u = c.unit_symbol;
-  std::string out;
-  out += fmt::format("# rtcal {} adjusted points: {}\n", VersionString(), c.title);
-  out += fmt::format("# frame: the project's site (world) frame, right-handed{}; lengths in {}\n",
-                     c.Project().handedness == io::Handedness::kLeft
-                         ? " (the project files are left-handed: y here is their -y)"
-                         : "",
-                     u);
-  out += fmt::format(
-      "# sx, sy, sz: standard errors; a >= b >= c: semi-axes of the 1-sigma error ellipsoid; {}\n",
-      c.aposteriori ? "a posteriori (a priori x sigma0)" : "a priori (sigma0 = 1)");
-  out += fmt::format("# datum: {}\n", run.adjustment.datum);
-  out +=
-      fmt::format("id,x_{0},y_{0},z_{0},sx_{0},sy_{0},sz_{0},a_{0},b_{0},c_{0},images,role\n", u);
-  for (const auto& p : run.adjustment.points) {
-    std::string row = CsvField(p.id);
-    for (int k = 0; k < 3; ++k) row += "," + Number(c.L(p.point_in_world[k]));
-    if (p.has_covariance) {
-      const Eigen::Vector3d s = p.StandardErrors() * c.sigma_scale;
-      const Eigen::Vector3d axes = p.Ellipsoid().semi_axes_m * c.sigma_scale;
-      for (int k = 0; k < 3; ++k) row += "," + Number(c.L(s[k]));
-      for (int k = 0; k < 3; ++k) row += "," + Number(c.L(axes[k]));
-    } else {
-      row += ",,,,,,";
-    }
-    row += fmt::format(",{},{}\n", p.image_count, c.Role(p.id));
-    out += row;
-  }
-  return out;
+  return ResidualsCsvText(detail::MakeContext(project, run, options));
 }
 
 std::optional<Eigen::Vector3d> detail::OmegaPhiKappaSigmas(const detail::Context& c,
@@ -366,58 +424,6 @@ std::optional<Eigen::Vector3d> detail::OmegaPhiKappaSigmas(const detail::Context
       image.covariance.topLeftCorner<3, 3>() * (c.sigma_scale * c.sigma_scale));
   if (!sigmas.allFinite()) return std::nullopt;
   return sigmas;
-}
-
-std::string detail::ImagesCsvText(const detail::Context& c) {
-  const pipeline::ProjectRun& run = c.Run();
-  const std::string& u = c.unit_symbol;
-  std::string out;
-  out += fmt::format("# rtcal {} adjusted image orientations: {}\n", VersionString(), c.title);
-  out += fmt::format(
-      "# X0, Y0, Z0: projection centre in the project's site (world) frame, right-handed{}, {}\n",
-      c.Project().handedness == io::Handedness::kLeft
-          ? " (the project files are left-handed: y here is their -y)"
-          : "",
-      u);
-  out +=
-      "# qw, qx, qy, qz: the unit quaternion (Hamilton) of cam_from_world, camera frame x right,\n";
-  out += "# y down, z into the scene (COLMAP's and OpenCV's)\n";
-  out +=
-      "# omega, phi, kappa: world_from_photo = Rx(omega) Ry(phi) Rz(kappa), photo frame x right,\n";
-  out += "# y up, z back (the camera frame turned 180 deg about x); degrees\n";
-  out += fmt::format("# s...: standard errors, {}; empty where held or undetermined\n",
-                     c.aposteriori ? "a posteriori (a priori x sigma0)" : "a priori (sigma0 = 1)");
-  out += fmt::format(
-      "image,camera,X0_{0},Y0_{0},Z0_{0},sX0_{0},sY0_{0},sZ0_{0},qw,qx,qy,qz,omega_deg,phi_deg,"
-      "kappa_deg,somega_deg,sphi_deg,skappa_deg\n",
-      u);
-  for (const adjust::AdjustedImage& image : run.adjustment.images) {
-    const adjust::Image* network_image = c.NetworkImage(image.id);
-    std::string row = CsvField(image.id) + "," +
-                      CsvField(network_image ? network_image->camera_id : std::string());
-    const Eigen::Vector3d centre = image.centre_in_world();
-    for (int k = 0; k < 3; ++k) row += "," + Number(c.L(centre[k]));
-    const Eigen::Matrix<double, 6, 6> covariance =
-        image.covariance * (c.sigma_scale * c.sigma_scale);
-    for (int k = 0; k < 3; ++k) {
-      row += "," + (image.has_covariance
-                        ? Number(c.L(std::sqrt(std::max(0.0, covariance(3 + k, 3 + k)))))
-                        : std::string());
-    }
-    const Eigen::Quaterniond q = image.cam_from_world.rotation.normalized();
-    row += fmt::format(",{},{},{},{}", Number(q.w()), Number(q.x()), Number(q.y()), Number(q.z()));
-    const camera::OmegaPhiKappa angles = camera::OmegaPhiKappaOf(q);
-    row += fmt::format(",{},{},{}", Number(angles.omega_rad / kDegree),
-                       Number(angles.phi_rad / kDegree), Number(angles.kappa_rad / kDegree));
-    if (const std::optional<Eigen::Vector3d> s = detail::OmegaPhiKappaSigmas(c, image)) {
-      row += fmt::format(",{},{},{}", Number((*s)[0] / kDegree), Number((*s)[1] / kDegree),
-                         Number((*s)[2] / kDegree));
-    } else {
-      row += ",,,";
-    }
-    out += row + "\n";
-  }
-  return out;
 }
 
 }  // namespace rtcal::report

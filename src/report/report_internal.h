@@ -25,12 +25,6 @@ struct AdjustedCameraFile {
   std::string problem;
 };
 
-/// One file per camera of the run with free parameters and a calibration in the project, in the
-/// run's order: its calibration with the adjusted model, the adjusted parts' status calibrated,
-/// named after the camera id (characters a file name should not hold made '_', a repeat numbered).
-std::vector<AdjustedCameraFile> AdjustedCameraFiles(const io::Project& project,
-                                                    const pipeline::ProjectRun& run);
-
 /// What every writer needs, built once per report: the project the stages ran on, the run and
 /// the resolved options.
 struct Context {
@@ -107,19 +101,15 @@ int FreeIndex(const adjust::AdjustedCamera& camera, int parameter);
 /// the project does not say.
 std::optional<Eigen::Vector2d> FormatSize(const Context& context, const std::string& image_id);
 
-/// results.json, points.csv and residuals.csv (rtcal/report/project_report.h).
+/// results.json (rtcal/report/project_report.h).
 std::string ResultsJson(const Context& context);
-std::string PointsCsvText(const Context& context);
 /// The standard errors of `image`'s ω φ κ (rtcal/camera/omega_phi_kappa.h), radians, scaled as
 /// the context scales them; empty without a covariance and at φ = ±90°, where they are infinite.
 std::optional<Eigen::Vector3d> OmegaPhiKappaSigmas(const Context& context,
                                                    const adjust::AdjustedImage& image);
-/// images.csv: the adjusted orientations with quaternions and ω φ κ (project_report.h).
-std::string ImagesCsvText(const Context& context);
 /// The exports the project asks for (`io::ProjectExports`): points.ply, cameras.ply,
 /// points-vstars-<unit>.txt, colmap/{cameras,images,points3D}.txt.
 std::vector<OutputFile> ExportFiles(const Context& context);
-std::string ResidualsCsvText(const Context& context);
 /// The residual plot (standalone SVG document).
 std::string ResidualPlotSvg(const Context& context);
 
