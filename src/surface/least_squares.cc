@@ -111,6 +111,36 @@ NormalSums SumNormalEquations(const LeastSquaresProblem& problem, const std::vec
   return sum;
 }
 
+// N⁻¹ of symmetric positive-definite normal equations, equilibrated first so that the rank test
+// does not depend on units. Throws GeometryError naming the parameters (`names`, one per row) that
+// a rank defect leaves undetermined, with `remedy` appended.
+Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
+                                      const std::vector<std::string>& names,
+                                      const std::string& what, const std::string& remedy) {
+  const Eigen::VectorXd scale = normal.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scale.asDiagonal() * normal *
+                                                             scale.asDiagonal());
+  const Eigen::VectorXd& values = eigen.eigenvalues();
+  if (!(values.minCoeff() > 1e-12 * values.maxCoeff())) {
+    std::string undetermined;
+    for (Eigen::Index k = 0; k < values.size(); ++k) {
+      if (values[k] > 1e-12 * values.maxCoeff()) continue;
+      for (Eigen::Index j = 0; j < values.size(); ++j) {
+        if (std::abs(eigen.eigenvectors()(j, k)) > 0.1 &&
+            undetermined.find(names[j]) == std::string::npos) {
+          undetermined += (undetermined.empty() ? "" : ", ") + names[j];
+        }
+      }
+    }
+    throw GeometryError(
+        fmt::format("{} normal equations have a rank defect: the points do not "
+                    "determine {}; {}",
+                    what, undetermined, remedy));
+  }
+  return scale.asDiagonal() * eigen.eigenvectors() * values.cwiseInverse().asDiagonal() *
+         eigen.eigenvectors().transpose() * scale.asDiagonal();
+}
+
 }  // namespace
 
 int Solve(LeastSquaresProblem& problem, const std::vector<bool>& active, double cauchy_scale) {
@@ -182,33 +212,6 @@ void Evaluate(const LeastSquaresProblem& problem, const std::vector<bool>& activ
   state->used = sums.used;
   state->cofactor = InvertNormalEquations(sums.normal, problem.ParameterNames(), problem.What(),
                                           problem.RankDefectRemedy());
-}
-
-Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
-                                      const std::vector<std::string>& names,
-                                      const std::string& what, const std::string& remedy) {
-  const Eigen::VectorXd scale = normal.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scale.asDiagonal() * normal *
-                                                             scale.asDiagonal());
-  const Eigen::VectorXd& values = eigen.eigenvalues();
-  if (!(values.minCoeff() > 1e-12 * values.maxCoeff())) {
-    std::string undetermined;
-    for (Eigen::Index k = 0; k < values.size(); ++k) {
-      if (values[k] > 1e-12 * values.maxCoeff()) continue;
-      for (Eigen::Index j = 0; j < values.size(); ++j) {
-        if (std::abs(eigen.eigenvectors()(j, k)) > 0.1 &&
-            undetermined.find(names[j]) == std::string::npos) {
-          undetermined += (undetermined.empty() ? "" : ", ") + names[j];
-        }
-      }
-    }
-    throw GeometryError(
-        fmt::format("{} normal equations have a rank defect: the points do not "
-                    "determine {}; {}",
-                    what, undetermined, remedy));
-  }
-  return scale.asDiagonal() * eigen.eigenvectors() * values.cwiseInverse().asDiagonal() *
-         eigen.eigenvectors().transpose() * scale.asDiagonal();
 }
 
 }  // namespace rtcal::surface::internal

@@ -68,16 +68,9 @@ int Solve(LeastSquaresProblem& problem, const std::vector<bool>& active, double 
 void Residuals(const LeastSquaresProblem& problem, std::vector<double>* residuals);
 
 // Residuals and Jacobian of every observation at the current estimate, and the cofactor matrix of
-// the active ones (InvertNormalEquations), into `state` (whose buffers a later call reuses).
+// the active ones, into `state` (whose buffers a later call reuses).
 void Evaluate(const LeastSquaresProblem& problem, const std::vector<bool>& active,
               LeastSquaresState* state);
-
-// N⁻¹ of symmetric positive-definite normal equations, equilibrated first so that the rank test
-// does not depend on units. Throws GeometryError naming the parameters (`names`, one per row) that
-// a rank defect leaves undetermined, with `remedy` appended.
-Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
-                                      const std::vector<std::string>& names,
-                                      const std::string& what, const std::string& remedy);
 
 // Observations per chunk of a pass.
 constexpr int kChunkSize = 4096;
