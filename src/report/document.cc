@@ -59,11 +59,10 @@ std::string HtmlText(const std::string& text) {
 }
 
 std::string HtmlCellTag(const char* tag, Align a, const std::string& text) {
-  const char* style = a == Align::kLeft     ? " style=\"text-align:left\""
-                      : a == Align::kRight  ? " style=\"text-align:right\""
-                      : a == Align::kCentre ? " style=\"text-align:center\""
-                                            : "";
-  return fmt::format("<{0}{1}>{2}</{0}>", tag, style, HtmlText(text));
+  static constexpr const char* kStyles[] = {"", " style=\"text-align:left\"",
+                                            " style=\"text-align:right\"",
+                                            " style=\"text-align:center\""};  // as Align
+  return fmt::format("<{0}{1}>{2}</{0}>", tag, kStyles[static_cast<int>(a)], HtmlText(text));
 }
 
 std::string MarkdownFigure(const Figure& f) {

@@ -218,32 +218,17 @@ void FitRms(ElevationSeries& series) {
 
 }  // namespace
 
+// In the order of ElevationModel.
 const char* ElevationModelName(ElevationModel model) {
-  switch (model) {
-    case ElevationModel::kAuto:
-      return "auto";
-    case ElevationModel::kHomologous:
-      return "homologous";
-    case ElevationModel::kLinear:
-      return "linear";
-    case ElevationModel::kConstant:
-      return "constant";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"auto", "homologous", "linear", "constant"};
+  const auto k = static_cast<std::size_t>(model);
+  return k < std::size(kNames) ? kNames[k] : "unknown";
 }
 
 int CoefficientsOf(ElevationModel model) {
-  switch (model) {
-    case ElevationModel::kHomologous:
-      return 3;
-    case ElevationModel::kLinear:
-      return 2;
-    case ElevationModel::kConstant:
-      return 1;
-    case ElevationModel::kAuto:
-      break;
-  }
-  return 0;
+  static constexpr int kCoefficients[] = {0, 3, 2, 1};
+  const auto k = static_cast<std::size_t>(model);
+  return k < std::size(kCoefficients) ? kCoefficients[k] : 0;
 }
 
 Paraboloid ReferenceAxesOf(const Paraboloid& reference_fit) {

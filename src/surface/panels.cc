@@ -312,15 +312,9 @@ const char* PanelParameterName(int parameter) {
 }
 
 const char* Sigma0SourceName(Sigma0Source source) {
-  switch (source) {
-    case Sigma0Source::kAPriori:
-      return "a_priori";
-    case Sigma0Source::kOwnPanel:
-      return "panel";
-    case Sigma0Source::kPooled:
-      break;
-  }
-  return "pooled";
+  static const char* const kNames[] = {"a_priori", "pooled", "panel"};  // in the enum's order
+  const auto k = static_cast<std::size_t>(source);
+  return k < std::size(kNames) ? kNames[k] : "pooled";
 }
 
 namespace {
