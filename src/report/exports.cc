@@ -13,6 +13,7 @@
 #include "rtcal/io/ply.h"
 
 #include "report_internal.h"
+#include "text_format.h"
 
 namespace rtcal::report::detail {
 
@@ -83,15 +84,10 @@ std::string CamerasPly(const Context& c) {
   return io::PlyText(comments, {vertices});
 }
 
-// Decimals that resolve 0.1 µm in the output unit.
-int VstarsDecimals(double metres_per_unit) {
-  return std::clamp(static_cast<int>(std::ceil(std::log10(metres_per_unit / 1e-7))), 0, 12);
-}
-
 // label X Y Z σX σY σZ per line, white-space separated, no header (V-STARS' plain 3-D point
 // text); the file's name states the unit. A label's white space becomes '_'.
 std::string VstarsText(const Context& c) {
-  const int d = VstarsDecimals(c.metres_per_unit);
+  const int d = DecimalsResolving(1e-7, c.metres_per_unit, 12);  // 0.1 µm
   std::string out;
   auto to = std::back_inserter(out);
   for (const adjust::AdjustedPoint& p : c.Run().adjustment.points) {

@@ -22,12 +22,6 @@ using camera::CollinearityModel;
 
 std::string Um(double metres) { return Fixed(metres / kMicrometre, 2); }
 
-/// Decimals that resolve a micrometre in the output unit.
-int LengthDecimals(const Context& c) {
-  return std::clamp(static_cast<int>(std::ceil(std::log10(c.metres_per_unit / kMicrometre) - 1e-9)),
-                    0, 9);
-}
-
 Section Summary(const Context& c) {
   const auto& run = c.Run();
   const auto& s = run.adjustment.statistics;
@@ -237,7 +231,7 @@ std::optional<Section> Interior(const Context& c) {
 Section Exterior(const Context& c, const std::vector<ImagePointResidual>& image_residuals) {
   const auto& run = c.Run();
   const std::string u = c.unit_symbol;
-  const int d = LengthDecimals(c);
+  const int d = DecimalsResolving(kMicrometre, c.metres_per_unit, 9);
   Section section{"Exterior orientation", 2, {}};
   Table t{"Projection centres (site frame) and rotations cam_from_world",
           {"image", "X (" + u + ")", "Y (" + u + ")", "Z (" + u + ")", "σX, σY, σZ (" + u + ")",
@@ -346,7 +340,7 @@ std::optional<Section> CheckPoints(const Context& c) {
   Table t{"Adjusted − known coordinates",
           {"point", "dx (" + u + ")", "dy (" + u + ")", "dz (" + u + ")", "σx, σy, σz (" + u + ")",
            "|d| (" + u + ")"}};
-  const int d = LengthDecimals(c);
+  const int d = DecimalsResolving(kMicrometre, c.metres_per_unit, 9);
   for (const auto& p : checks) {
     const Eigen::Vector3d s = p.sigma_m * c.sigma_scale;
     t.rows.push_back({p.point_id, Fixed(c.L(p.difference_m.x()), d),

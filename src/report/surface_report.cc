@@ -36,9 +36,7 @@ struct Units {
   std::string symbol() const { return LengthUnitSymbol(unit); }
   double L(double metres) const { return metres * per_metre(); }
   /// Decimals that resolve 10 µm in this unit (2 in mm, 5 in m).
-  int Decimals() const {
-    return std::clamp(static_cast<int>(std::ceil(-std::log10(L(1e-5)) - 1e-9)), 0, 9);
-  }
+  int Decimals() const { return detail::DecimalsResolving(1e-5, MetresPer(unit), 9); }
 };
 
 std::string Verdict(const surface::FocalLengthComparison& c) {

@@ -25,6 +25,12 @@ inline std::string Fixed(double value, int decimals) {
   return std::isfinite(value) ? fmt::format("{:.{}f}", value, decimals) : Dash();
 }
 
+/// The decimals that resolve `resolution_m` in a unit of `metres_per_unit` metres, at most `most`.
+inline int DecimalsResolving(double resolution_m, double metres_per_unit, int most) {
+  return std::clamp(static_cast<int>(std::ceil(std::log10(metres_per_unit / resolution_m) - 1e-9)),
+                    0, most);
+}
+
 inline std::string Sig(double value, int digits = 3) {
   return std::isfinite(value) ? fmt::format("{:.{}g}", value, digits) : Dash();
 }
