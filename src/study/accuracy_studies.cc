@@ -305,10 +305,7 @@ PooledErrors IntersectionPrecision(const sim::SimulatedProject& simulated) {
     sum_z += covariance(2, 2);
   }
   const auto count = static_cast<double>(information.size());
-  PooledErrors pooled;
-  pooled.rms_m = std::sqrt(sum / count);
-  pooled.rms_z_m = std::sqrt(sum_z / count);
-  return pooled;
+  return {std::sqrt(sum / count), std::sqrt(sum_z / count)};  // rms_m, rms_z_m
 }
 
 PaperStudy RunPaperStudy(const PaperStudyOptions& options, const Reporter& reporter) {

@@ -34,9 +34,7 @@ FinishedTrial RunOneTrial(const TrialPlan& plan, int trial) {
   // The trials are the parallel work; one thread each keeps the machine's cores busy without
   // oversubscribing them.
   simulated.project.adjustment.num_threads = 1;
-  FinishedTrial finished{trial, pipeline::RunProject(simulated.project),
-                         std::move(simulated.truth)};
-  return finished;
+  return {trial, pipeline::RunProject(simulated.project), std::move(simulated.truth)};
 }
 
 double Mean(const std::vector<double>& values) {

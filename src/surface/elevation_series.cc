@@ -314,11 +314,7 @@ FamilyPrediction ElevationFamily::Predict(double elevation_rad) const {
   const Eigen::Vector3d x = ElevationBasis(model, elevation_rad, rigging_elevation_rad);
   Eigen::Matrix<double, 6, 18> design = Eigen::Matrix<double, 6, 18>::Zero();
   for (int k = 0; k < kParaboloidParameters; ++k) design.block<1, 3>(k, 3 * k) = x.transpose();
-  FamilyPrediction out;
-  out.elevation_rad = elevation_rad;
-  out.values = coefficients * x;
-  out.covariance = design * covariance * design.transpose();
-  return out;
+  return {elevation_rad, coefficients * x, design * covariance * design.transpose()};
 }
 
 double RmsModel::Predict(double elevation_rad, double* sigma_m) const {

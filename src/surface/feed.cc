@@ -43,10 +43,7 @@ Figures InDesignAxes(const Paraboloid& p, const Paraboloid& design) {
 template <int N>
 Estimate<N> Part(const Figures& value, const Eigen::Matrix<double, kFigures, kFigures>& covariance,
                  int first) {
-  Estimate<N> e;
-  e.value = value.segment<N>(first);
-  e.covariance = covariance.block<N, N>(first, first);
-  return e;
+  return {value.segment<N>(first), covariance.block<N, N>(first, first)};
 }
 
 }  // namespace

@@ -54,11 +54,7 @@ Paraboloid InitialParaboloid(const std::vector<Eigen::Vector3d>& points) {
   const double x0 = -c[1] / (2 * c[0]);
   const double y0 = -c[2] / (2 * c[0]);
   const double z0 = c[3] - c[0] * (x0 * x0 + y0 * y0);
-  Paraboloid start;
-  start.data_from_dish = frame;
-  start.vertex_m = centroid + frame * Eigen::Vector3d(x0, y0, z0);
-  start.focal_length_m = 1 / (4 * c[0]);
-  return start;
+  return {centroid + frame * Eigen::Vector3d(x0, y0, z0), frame, 1 / (4 * c[0])};
 }
 
 // Everything one least-squares round needs and produces.
