@@ -32,11 +32,9 @@ SurveyedPosition ReadPosition(const Field& f) {
   }
   if (f.Has("utm_zone")) {
     f.OnlyKeys({"utm_zone", "hemisphere", "easting_m", "northing_m", "height_m"});
-    geo::UtmUps grid;
-    grid.zone = f["utm_zone"].Int("a zone number 0-60");
-    grid.northern_hemisphere = f["hemisphere"].Choice({"north", "south"}) == "north";
-    grid.easting_m = f["easting_m"].Number();
-    grid.northing_m = f["northing_m"].Number();
+    const geo::UtmUps grid{f["utm_zone"].Int("a zone number 0-60"),
+                           f["hemisphere"].Choice({"north", "south"}) == "north",
+                           f["easting_m"].Number(), f["northing_m"].Number()};
     return SurveyedPosition::UtmUps(grid, f["height_m"].Number());
   }
   if (f.Has("ecef_m")) {

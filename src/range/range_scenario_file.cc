@@ -59,6 +59,9 @@ SimulatedStation ReadStation(const Field& f, const fs::path& file) {
 // A cell of a simulated CSV, with enough digits for the simulated precision.
 io::TableCell Digits(double value) { return io::TableCell::Digits(value, 12); }
 
+// An azimuth in degrees from 0 to 360, as the observation files give it.
+double AzimuthDegrees(double rad) { return rad < 0.0 ? rad / kDegree + 360.0 : rad / kDegree; }
+
 std::string PositionYaml(const SurveyedPosition& p) {
   switch (p.system) {
     case SurveyedPosition::System::kUtmUps:
@@ -203,9 +206,8 @@ std::vector<fs::path> WriteSimulatedRange(const RangeScenario& scenario,
           t.level_sigma_rad / kArcSecond, t.id);
       io::TableWriter csv({"time_s", "azimuth_deg", "elevation_deg"});
       for (const DirectionSample& d : t.samples) {
-        double azimuth = d.azimuth_rad / kDegree;
-        if (azimuth < 0.0) azimuth += 360.0;
-        csv.Row({Digits(d.time_s), Digits(azimuth), Digits(d.elevation_rad / kDegree)});
+        csv.Row({Digits(d.time_s), Digits(AzimuthDegrees(d.azimuth_rad)),
+                 Digits(d.elevation_rad / kDegree)});
       }
       write(t.id + ".csv", csv.text());
       continue;
@@ -250,10 +252,8 @@ std::vector<fs::path> WriteSimulatedRange(const RangeScenario& scenario,
         r.id);
     io::TableWriter csv({"time_s", "azimuth_deg", "elevation_deg", "range_m"});
     for (const InstrumentSample& s : r.samples) {
-      double azimuth = s.value.x() / kDegree;
-      if (azimuth < 0.0) azimuth += 360.0;
-      csv.Row(
-          {Digits(s.time_s), Digits(azimuth), Digits(s.value.y() / kDegree), Digits(s.value.z())});
+      csv.Row({Digits(s.time_s), Digits(AzimuthDegrees(s.value.x())), Digits(s.value.y() / kDegree),
+               Digits(s.value.z())});
     }
     write(r.id + ".csv", csv.text());
   }

@@ -71,14 +71,8 @@ orient::ResectionResult RangeSession::AddCameraByResection(
 std::vector<StationInfo> RangeSession::Stations() const {
   std::vector<StationInfo> out;
   for (const StationModel& s : impl_->stations) {
-    StationInfo info;
-    info.id = s.id();
-    info.camera = s.camera();
-    info.position_in_site = s.position_in_site();
-    info.samples = static_cast<int>(s.times_s().size());
-    info.first_time_s = s.times_s().front();
-    info.last_time_s = s.times_s().back();
-    out.push_back(info);
+    out.push_back({s.id(), s.camera(), s.position_in_site(), static_cast<int>(s.times_s().size()),
+                   s.times_s().front(), s.times_s().back()});
   }
   return out;
 }

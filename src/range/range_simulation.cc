@@ -177,12 +177,9 @@ SimulatedRange SimulateRange(const RangeScenario& scenario, std::uint64_t seed) 
   job.track = scenario.track;
   job.smoothing = scenario.smoothing;
   for (const double time : SampleTimes(scenario.truth_rate_hz, 0.0, scenario.duration_s)) {
-    TruthSample t;
-    t.time_s = time;
-    t.position_in_site = TruePosition(scenario, time);
-    t.velocity_in_site =
-        scenario.start_velocity + Eigen::Vector3d(0.0, 0.0, -scenario.gravity_m_s2 * time);
-    job.truth.push_back(t);
+    job.truth.push_back(
+        {time, TruePosition(scenario, time),
+         scenario.start_velocity + Eigen::Vector3d(0.0, 0.0, -scenario.gravity_m_s2 * time)});
   }
   return simulated;
 }

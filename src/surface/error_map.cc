@@ -181,10 +181,7 @@ ErrorMap ComputeErrorMap(const std::vector<ErrorMapPoint>& points, const ErrorMa
   const auto level_count = static_cast<std::int64_t>(last - first) + 1;
   for (std::int64_t step = 0; step < level_count; ++step) {
     const double k = first + static_cast<double>(step);
-    IsoLevel level;
-    level.level_m = k * interval;
-    level.polylines = internal::TraceIsoLines(grid, level.level_m, radius_m);
-    map.levels.push_back(std::move(level));
+    map.levels.push_back({k * interval, internal::TraceIsoLines(grid, k * interval, radius_m)});
   }
   return map;
 }
