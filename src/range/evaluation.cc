@@ -27,14 +27,11 @@ ReferenceAt Interpolate(const std::vector<SmoothedPoint>& points, double time_s)
                        [](const SmoothedPoint& p, double t) { return p.time_s < t; });
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(points.size());
   const std::ptrdiff_t next = std::clamp<std::ptrdiff_t>(after - points.begin(), 1, count - 1);
-  ReferenceAt r;
-  r.position = CubicPositionAt(points, next, time_s);
   const SmoothedPoint& a = points[next - 1];
   const SmoothedPoint& b = points[next];
   const double u = std::clamp((time_s - a.time_s) / (b.time_s - a.time_s), 0.0, 1.0);
-  r.covariance = (1.0 - u) * a.covariance_m2 + u * b.covariance_m2;
-  r.systematic = (1.0 - u) * a.systematic_covariance_m2 + u * b.systematic_covariance_m2;
-  return r;
+  return {CubicPositionAt(points, next, time_s), (1.0 - u) * a.covariance_m2 + u * b.covariance_m2,
+          (1.0 - u) * a.systematic_covariance_m2 + u * b.systematic_covariance_m2};
 }
 
 const char* const kPositionNames[3] = {"east", "north", "up"};

@@ -139,12 +139,9 @@ RelativePrecision TrackRelativePrecision(const Track& track) {
     n.push_back(p.mean_range_m / std::sqrt(p.covariance_m2.trace() / 3.0));
   }
   std::sort(n.begin(), n.end());
-  RelativePrecision r;
-  r.worst = n.front();
-  r.best = n.back();
   const std::size_t mid = n.size() / 2;
-  r.median = n.size() % 2 == 1 ? n[mid] : 0.5 * (n[mid - 1] + n[mid]);
-  return r;
+  const double median = n.size() % 2 == 1 ? n[mid] : 0.5 * (n[mid - 1] + n[mid]);
+  return {median, n.front(), n.back()};  // median, worst, best
 }
 
 namespace {

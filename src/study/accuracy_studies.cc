@@ -171,11 +171,9 @@ AxesStudyCase MeasureAxes(const sim::Scenario& scenario, std::string surface_nam
       if (trial[k]) samples[k].Add(*trial[k]);
     }
   }
-  AxesStudyCase result;
-  result.surface = std::move(surface_name);
-  result.methods = {samples[0].Spread("general quadric"), samples[1].Spread("paraboloid fit"),
-                    samples[2].Spread("levelled rim")};
-  return result;
+  return {std::move(surface_name),
+          {samples[0].Spread("general quadric"), samples[1].Spread("paraboloid fit"),
+           samples[2].Spread("levelled rim")}};
 }
 
 ModernResult MeasureModern(const sim::Scenario& base, const ModernConfiguration& configuration,

@@ -75,13 +75,10 @@ Paraboloid AxesFromRim(const MeasuredPoints& points, const std::vector<std::stri
   const double radius2 = centre_2d.squaredNorm() - circle[2];
   if (!(radius2 > 0)) throw GeometryError("the rim points do not lie on a circle");
 
-  Paraboloid axes;
-  axes.data_from_dish = frame;
-  axes.focal_length_m = design_focal_length_m;
   const Eigen::Vector3d rim_centre =
       centroid + frame * Eigen::Vector3d(centre_2d.x(), centre_2d.y(), 0);
-  axes.vertex_m = rim_centre - frame.col(2) * radius2 / (4 * design_focal_length_m);
-  return axes;
+  return {rim_centre - frame.col(2) * radius2 / (4 * design_focal_length_m), frame,
+          design_focal_length_m};
 }
 
 std::vector<SurfaceDeviation> DeviationsFrom(const Paraboloid& design,
