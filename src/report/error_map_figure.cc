@@ -25,10 +25,7 @@ namespace rtcal::report {
 namespace {
 
 using surface::ErrorMap;
-using surface::ErrorMapOptions;
 using surface::ErrorMapPoint;
-using surface::IsoLevel;
-using surface::IsoPolyline;
 
 constexpr Rgb kBlack{0, 0, 0};
 constexpr Rgb kWhite{255, 255, 255};
@@ -265,11 +262,11 @@ class Picture {
     const double largest = std::max(std::abs(map.min_deviation_m), std::abs(map.max_deviation_m));
     const double interval = map.options.iso_interval_m;
     colour_limit_m_ = std::max(interval, std::ceil(largest / interval - 1e-9) * interval);
-    for (const IsoLevel& level : map.levels) {
+    for (const surface::IsoLevel& level : map.levels) {
       LevelPx& drawn = levels_.emplace_back();
       drawn.level = &level;
       drawn.text = FixedLabel(Display(level.level_m), DecimalsFor(Display(interval)));
-      for (const IsoPolyline& line : level.polylines) {
+      for (const surface::IsoPolyline& line : level.polylines) {
         std::vector<cv::Point2d>& px = drawn.lines_px.emplace_back();
         for (const Eigen::Vector2d& v : line.vertices_m) px.push_back(ToPx(v.x(), v.y()));
       }
@@ -309,7 +306,7 @@ class Picture {
 
   // An iso-level as drawn: its label and its lines in pixels (parallel to its polylines).
   struct LevelPx {
-    const IsoLevel* level = nullptr;
+    const surface::IsoLevel* level = nullptr;
     std::string text;
     std::vector<std::vector<cv::Point2d>> lines_px;
   };
@@ -358,7 +355,7 @@ class Picture {
           fmt::format("class=\"iso-line\" data-level-{}=\"{}\"", unit_, drawn.text);
       for (std::size_t k = 0; k < drawn.lines_px.size(); ++k) {
         const std::vector<cv::Point2d>& px = drawn.lines_px[k];
-        const IsoPolyline& line = drawn.level->polylines[k];
+        const surface::IsoPolyline& line = drawn.level->polylines[k];
         if (px.size() < 2) continue;
         // The traced lines have a vertex on every cell edge they cross; a quarter pixel of
         // Douglas-Peucker simplification keeps the look and shrinks the SVG several times.
@@ -610,7 +607,7 @@ class Picture {
 
 // A hand-made or modified ErrorMap must still be drawable without reading out of bounds.
 void CheckDrawable(const ErrorMap& map) {
-  const ErrorMapOptions& o = map.options;
+  const surface::ErrorMapOptions& o = map.options;
   const std::size_t nodes = static_cast<std::size_t>(std::max(o.grid_size, 0)) *
                             static_cast<std::size_t>(std::max(o.grid_size, 0));
   if (o.grid_size < 2 || map.grid_deviation_m.size() != nodes || map.grid_inside.size() != nodes) {

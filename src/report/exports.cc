@@ -19,17 +19,15 @@ namespace rtcal::report::detail {
 
 namespace {
 
-using io::PlyType;
-
 // x y z, their standard errors and the six distinct covariance entries (metres, m²), and whether
 // there is a covariance: one vertex layout for points and projection centres.
 io::PlyElement CovarianceVertices() {
   io::PlyElement vertices{"vertex", {}, {}};
   for (const char* name :
        {"x", "y", "z", "sx", "sy", "sz", "cxx", "cxy", "cxz", "cyy", "cyz", "czz"}) {
-    vertices.properties.push_back({name, PlyType::kDouble});
+    vertices.properties.push_back({name, io::PlyType::kDouble});
   }
-  vertices.properties.push_back({"has_covariance", PlyType::kUchar});
+  vertices.properties.push_back({"has_covariance", io::PlyType::kUchar});
   return vertices;
 }
 
