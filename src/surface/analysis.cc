@@ -24,6 +24,17 @@ void CheckSameSize(const std::vector<SurfaceDeviation>& deviations, const Measur
   }
 }
 
+// (4π ε / λ)², the exponent of Ruze's formula.
+double RuzeExponent(double rms_half_path_m, double frequency_hz) {
+  if (!(frequency_hz > 0) || !std::isfinite(frequency_hz) || !(rms_half_path_m >= 0) ||
+      !std::isfinite(rms_half_path_m)) {
+    throw InvalidArgumentError("Ruze gain loss", "a finite frequency > 0 Hz and RMS >= 0 m",
+                               fmt::format("{} Hz, {} m", frequency_hz, rms_half_path_m));
+  }
+  const double phase = 4 * kPi * rms_half_path_m * frequency_hz / kSpeedOfLight;
+  return phase * phase;
+}
+
 }  // namespace
 
 Paraboloid AxesFromRim(const MeasuredPoints& points, const std::vector<std::string>& rim_ids,
@@ -184,21 +195,6 @@ SurfaceFigures FiguresOf(const std::vector<SurfaceDeviation>& deviations,
       figures.rms_half_path_m > 0 ? figures.diameter_m / figures.rms_half_path_m : 0;
   return figures;
 }
-
-namespace {
-
-// (4π ε / λ)², the exponent of Ruze's formula.
-double RuzeExponent(double rms_half_path_m, double frequency_hz) {
-  if (!(frequency_hz > 0) || !std::isfinite(frequency_hz) || !(rms_half_path_m >= 0) ||
-      !std::isfinite(rms_half_path_m)) {
-    throw InvalidArgumentError("Ruze gain loss", "a finite frequency > 0 Hz and RMS >= 0 m",
-                               fmt::format("{} Hz, {} m", frequency_hz, rms_half_path_m));
-  }
-  const double phase = 4 * kPi * rms_half_path_m * frequency_hz / kSpeedOfLight;
-  return phase * phase;
-}
-
-}  // namespace
 
 double RuzeGainFactor(double rms_half_path_m, double frequency_hz) {
   return std::exp(-RuzeExponent(rms_half_path_m, frequency_hz));
