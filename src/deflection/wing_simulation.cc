@@ -105,11 +105,9 @@ void ShareControl(const std::vector<io::ProjectControlPoint>& surveyed, const Wi
                   io::Project& project) {
   project.control = surveyed;
   for (const HeightPlug& plug : s.plugs) {
-    adjust::ControlPoint check;
-    check.point_id = plug.id;
-    check.point_in_world = Eigen::Vector3d(plug.xy_m.x(), plug.xy_m.y(), plug.height_m);
-    check.sigma_m = Eigen::Vector3d::Constant(adjust::kFreeAxis);
-    check.check_only = true;
+    const adjust::ControlPoint check{
+        plug.id, Eigen::Vector3d(plug.xy_m.x(), plug.xy_m.y(), plug.height_m),
+        Eigen::Vector3d::Constant(adjust::kFreeAxis), /*check_only=*/true};
     project.control.push_back({check, 0});
   }
 }
