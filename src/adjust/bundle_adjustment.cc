@@ -13,6 +13,7 @@
 #include <fmt/ranges.h>
 
 #include "rtcal/core/dependency_logging.h"
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/parallel.h"
 #include "rtcal/core/statistics.h"
 
@@ -918,12 +919,9 @@ RankDefectError::RankDefectError(int defect, std::vector<std::string> undetermin
       undetermined_(std::move(undetermined)) {}
 
 const char* ObservationKindName(ObservationKind kind) noexcept {
-  // Indexed by ObservationKind.
   static constexpr const char* kNames[] = {"image point", "control", "distance", "direction",
                                            "zenith angle"};
-  static_assert(std::size(kNames) == static_cast<std::size_t>(ObservationKind::kZenithAngle) + 1);
-  const auto k = static_cast<std::size_t>(kind);
-  return k < std::size(kNames) ? kNames[k] : "unknown";
+  return EnumName<ObservationKind::kZenithAngle>(kNames, kind, "unknown");
 }
 
 std::string DescribeResidual(const Network& network, const Residual& r) {

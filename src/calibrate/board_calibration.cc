@@ -15,6 +15,7 @@
 
 #include "rtcal/adjust/bundle_adjustment.h"
 #include "rtcal/camera/opencv_intrinsics.h"
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/statistics.h"
 #include "rtcal/targets/grey_image.h"
@@ -227,12 +228,8 @@ CameraResult CalibrateOne(const targets::CalibrationBoard& board, const CameraVi
 }  // namespace
 
 const char* CalibrationModelName(CalibrationModel model) noexcept {
-  // Indexed by CalibrationModel.
   static constexpr const char* kNames[] = {"brown", "brown+aspect", "brown+affinity"};
-  static_assert(std::size(kNames) ==
-                static_cast<std::size_t>(CalibrationModel::kBrownAffinity) + 1);
-  const auto k = static_cast<std::size_t>(model);
-  return k < std::size(kNames) ? kNames[k] : "brown";
+  return EnumName<CalibrationModel::kBrownAffinity>(kNames, model, "brown");
 }
 
 CalibrationModel ParseCalibrationModel(const std::string& text, const std::string& what) {

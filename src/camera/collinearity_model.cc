@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 #include <fmt/format.h>
 
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/error.h"
 
 namespace rtcal::camera {
@@ -42,12 +43,9 @@ double CollinearityModel::MillimetreScale(Parameter parameter) noexcept {
 }
 
 const char* UndistortStatusName(UndistortStatus status) noexcept {
-  // Indexed by UndistortStatus.
   static constexpr const char* kNames[] = {"converged", "not-converged", "outside-valid-region",
                                            "non-finite"};
-  static_assert(std::size(kNames) == static_cast<std::size_t>(UndistortStatus::kNonFinite) + 1);
-  const auto k = static_cast<std::size_t>(status);
-  return k < std::size(kNames) ? kNames[k] : "unknown";
+  return EnumName<UndistortStatus::kNonFinite>(kNames, status, "unknown");
 }
 
 CollinearityModel::CollinearityModel() : parameters_{} { parameters_[kC] = 1.0; }

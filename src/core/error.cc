@@ -5,15 +5,14 @@
 
 #include <fmt/format.h>
 
+#include "rtcal/core/enum_name.h"
+
 namespace rtcal {
 
 const char* ErrorKindName(ErrorKind kind) noexcept {
-  // Indexed by ErrorKind.
   static constexpr const char* kNames[] = {"invalid-argument", "input",  "geometry", "solve",
                                            "device",           "output", "internal"};
-  static_assert(std::size(kNames) == static_cast<std::size_t>(ErrorKind::kInternal) + 1);
-  const auto k = static_cast<std::size_t>(kind);
-  return k < std::size(kNames) ? kNames[k] : "unknown";
+  return EnumName<ErrorKind::kInternal>(kNames, kind, "unknown");
 }
 
 std::string InputLocation::ToString() const {

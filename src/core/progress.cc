@@ -2,14 +2,13 @@
 
 #include <iterator>
 
+#include "rtcal/core/enum_name.h"
+
 namespace rtcal {
 
 const char* LogLevelName(LogLevel level) noexcept {
-  // Indexed by LogLevel.
   static constexpr const char* kNames[] = {"debug", "info", "warning"};
-  static_assert(std::size(kNames) == static_cast<std::size_t>(LogLevel::kWarning) + 1);
-  const auto k = static_cast<std::size_t>(level);
-  return k < std::size(kNames) ? kNames[k] : "unknown";
+  return EnumName<LogLevel::kWarning>(kNames, level, "unknown");
 }
 
 void Reporter::Log(LogLevel level, std::string_view text) const {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <tinyxml2.h>
 
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/input_file.h"
 #include "rtcal/core/option_check.h"
 
@@ -67,12 +68,9 @@ camera::CameraCalibration ImportedCalibration(const camera::CollinearityModel& m
 }  // namespace detail
 
 const char* CameraFileFormatName(CameraFileFormat format) noexcept {
-  // Indexed by CameraFileFormat.
   static constexpr const char* kNames[] = {"rtcal-camera", "OpenCV YAML", "OpenCV XML",
                                            "Agisoft Metashape XML"};
-  static_assert(std::size(kNames) == static_cast<std::size_t>(CameraFileFormat::kMetashapeXml) + 1);
-  const auto k = static_cast<std::size_t>(format);
-  return k < std::size(kNames) ? kNames[k] : "?";
+  return EnumName<CameraFileFormat::kMetashapeXml>(kNames, format, "?");
 }
 
 namespace {

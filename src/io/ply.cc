@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/error.h"
 
 namespace rtcal::io {
@@ -13,9 +14,7 @@ namespace {
 
 const char* TypeName(PlyType type) {
   static constexpr const char* kNames[] = {"double", "int", "uchar"};  // indexed by PlyType
-  static_assert(std::size(kNames) == static_cast<std::size_t>(PlyType::kUchar) + 1);
-  const auto k = static_cast<std::size_t>(type);
-  return k < std::size(kNames) ? kNames[k] : "double";
+  return EnumName<PlyType::kUchar>(kNames, type, "double");
 }
 
 void CheckName(const std::string& name, const char* what) {

@@ -8,6 +8,7 @@
 #include <fmt/ranges.h>
 
 #include "rtcal/core/atomic_file.h"
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/sigma.h"
 #include "rtcal/core/significance.h"
@@ -372,17 +373,12 @@ void CheckReferences(const Project& project, const Field& root) {
 
 const char* MeasurementFrameName(MeasurementFrame frame) noexcept {
   static constexpr const char* kNames[] = {"comparator", "image", "pixels"};  // by MeasurementFrame
-  static_assert(std::size(kNames) == static_cast<std::size_t>(MeasurementFrame::kPixels) + 1);
-  const auto k = static_cast<std::size_t>(frame);
-  return k < std::size(kNames) ? kNames[k] : "?";
+  return EnumName<MeasurementFrame::kPixels>(kNames, frame, "?");
 }
 
 const char* DatumKeyword(adjust::DatumKind kind) noexcept {
   static constexpr const char* kNames[] = {"control", "minimal_constraints", "free_network"};
-  static_assert(std::size(kNames) ==
-                static_cast<std::size_t>(adjust::DatumKind::kInnerConstraints) + 1);
-  const auto k = static_cast<std::size_t>(kind);
-  return k < std::size(kNames) ? kNames[k] : "control";
+  return EnumName<adjust::DatumKind::kInnerConstraints>(kNames, kind, "control");
 }
 
 std::vector<ProjectCamera> ReadCameraList(const Field& cameras, const fs::path& base) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "rtcal/core/enum_name.h"
 #include "rtcal/io/text_table.h"
 #include "rtcal/sim/simulate.h"
 
@@ -36,11 +37,8 @@ constexpr int kLengthQuantum = 10;  // decimals of metres
 constexpr int kUnitQuantum = 12;    // decimals of quaternions and affine coefficients
 
 const char* DeviationName(DeviationKind kind) {
-  // Indexed by DeviationKind.
   static constexpr const char* kNames[] = {"none", "table", "random"};
-  static_assert(std::size(kNames) == static_cast<std::size_t>(DeviationKind::kRandom) + 1);
-  const auto k = static_cast<std::size_t>(kind);
-  return k < std::size(kNames) ? kNames[k] : "none";
+  return EnumName<DeviationKind::kRandom>(kNames, kind, "none");
 }
 
 }  // namespace

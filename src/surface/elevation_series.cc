@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/statistics.h"
 #include "rtcal/core/units.h"
@@ -221,8 +222,7 @@ void FitRms(ElevationSeries& series) {
 // In the order of ElevationModel.
 const char* ElevationModelName(ElevationModel model) {
   static constexpr const char* kNames[] = {"auto", "homologous", "linear", "constant"};
-  const auto k = static_cast<std::size_t>(model);
-  return k < std::size(kNames) ? kNames[k] : "unknown";
+  return EnumName<ElevationModel::kConstant>(kNames, model, "unknown");
 }
 
 int CoefficientsOf(ElevationModel model) {

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/units.h"
 #include "rtcal/surface/analysis.h"
@@ -313,8 +314,7 @@ const char* PanelParameterName(int parameter) {
 
 const char* Sigma0SourceName(Sigma0Source source) {
   static const char* const kNames[] = {"a_priori", "pooled", "panel"};  // in the enum's order
-  const auto k = static_cast<std::size_t>(source);
-  return k < std::size(kNames) ? kNames[k] : "pooled";
+  return EnumName<Sigma0Source::kOwnPanel>(kNames, source, "pooled");
 }
 
 namespace {

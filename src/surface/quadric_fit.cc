@@ -9,6 +9,7 @@
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/huge_pages.h"
 #include "rtcal/core/parallel.h"
@@ -243,8 +244,7 @@ const char* QuadricTypeName(QuadricType type) {
                                            "hyperbolic cylinder",
                                            "parabolic cylinder",
                                            "degenerate"};
-  const auto k = static_cast<std::size_t>(type);
-  return k < std::size(kNames) ? kNames[k] : "unknown";
+  return EnumName<QuadricType::kDegenerate>(kNames, type, "unknown");
 }
 
 QuadricClassification ClassifyQuadric(const Quadric& quadric, const Matrix10d& covariance,

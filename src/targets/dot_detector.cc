@@ -23,6 +23,7 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/option_check.h"
 #include "rtcal/core/parallel.h"
@@ -582,20 +583,14 @@ class BlobMeasurer {
 }  // namespace
 
 const char* DotCentreMethodName(DotCentreMethod method) noexcept {
-  // Indexed by DotCentreMethod.
   static constexpr const char* kNames[] = {"grey-centroid", "ellipse-fit"};
-  static_assert(std::size(kNames) == static_cast<std::size_t>(DotCentreMethod::kEllipseFit) + 1);
-  const auto k = static_cast<std::size_t>(method);
-  return k < std::size(kNames) ? kNames[k] : "unknown";
+  return EnumName<DotCentreMethod::kEllipseFit>(kNames, method, "unknown");
 }
 
 const char* DotRejectionName(DotRejection reason) noexcept {
-  // Indexed by DotRejection.
   static constexpr const char* kNames[] = {"touches the border", "saturated",    "too small",
                                            "too large",          "low contrast", "not elliptical"};
-  static_assert(std::size(kNames) == static_cast<std::size_t>(DotRejection::kNotElliptical) + 1);
-  const auto k = static_cast<std::size_t>(reason);
-  return k < std::size(kNames) ? kNames[k] : "unknown";
+  return EnumName<DotRejection::kNotElliptical>(kNames, reason, "unknown");
 }
 
 DotDetection DetectDots(const GreyImage& image, const DotDetectorOptions& options) {

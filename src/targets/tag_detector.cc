@@ -9,6 +9,7 @@
 #include <apriltag/apriltag.h>
 #include <opencv2/imgproc.hpp>
 
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/error.h"
 #include "rtcal/core/option_check.h"
 
@@ -310,11 +311,8 @@ std::optional<Eigen::Vector2d> DiagonalsCrossing(const std::array<Eigen::Vector2
 }  // namespace
 
 const char* CornerRefinementName(CornerRefinement refinement) noexcept {
-  // Indexed by CornerRefinement.
   static constexpr const char* kNames[] = {"none", "cornersubpix", "edge_lines"};
-  static_assert(std::size(kNames) == static_cast<std::size_t>(CornerRefinement::kEdgeLines) + 1);
-  const auto k = static_cast<std::size_t>(refinement);
-  return k < std::size(kNames) ? kNames[k] : "?";
+  return EnumName<CornerRefinement::kEdgeLines>(kNames, refinement, "?");
 }
 
 struct TagDetector::Impl {
