@@ -14,6 +14,7 @@
 
 #include "rtcal/core/dependency_logging.h"
 #include "rtcal/core/enum_name.h"
+#include "rtcal/core/geometry.h"
 #include "rtcal/core/parallel.h"
 #include "rtcal/core/statistics.h"
 
@@ -102,13 +103,9 @@ int NumThreads(const AdjustmentOptions& options) { return ResolveThreads(options
 /// The object points' largest extent along their principal axes.
 double ObjectSize(const std::vector<Eigen::Vector3d>& points) {
   if (points.size() < 2) return 0.0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::Vector3d mean = Centroid(points);
   const Eigen::Matrix3d axes =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(ScatterAboutCentroid(points)).eigenvectors();
   double extent = 0.0;
   for (int k = 0; k < 3; ++k) {
     double low = INFINITY;

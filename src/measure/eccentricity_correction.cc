@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/geometry.h"
 #include "rtcal/measure/automatic_measurement.h"
 
 namespace rtcal::measure {
@@ -16,12 +17,7 @@ namespace {
 // (nearly) collinear.
 std::optional<Eigen::Vector3d> PlaneNormal(const std::vector<Eigen::Vector3d>& neighbours) {
   if (neighbours.size() < 3) return std::nullopt;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : neighbours) mean += p;
-  mean /= static_cast<double>(neighbours.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const auto& p : neighbours) scatter += (p - mean) * (p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(ScatterAboutCentroid(neighbours));
   const Eigen::Vector3d values = eigen.eigenvalues();  // ascending
   if (!(values(1) > 1e-6 * values(2))) return std::nullopt;
   return eigen.eigenvectors().col(0).normalized();

@@ -21,7 +21,6 @@
 namespace rtcal::orient {
 namespace {
 
-using internal::Centroid;
 using internal::IsCollinear;
 
 // The parameters: world = scale · exp([δ]×) · R0 · (model − reference) + position. R0 is the start
@@ -344,7 +343,7 @@ struct StartValues {
 Eigen::Vector3d UpInModel(const ControlSets& sets, std::optional<double> distance_scale,
                           const Eigen::Vector3d& up_hint_in_model) {
   if (!sets.levelled.empty()) {
-    const Eigen::Matrix3d scatter = internal::ScatterAboutCentroid(sets.levelled[0]);
+    const Eigen::Matrix3d scatter = ScatterAboutCentroid(sets.levelled[0]);
     Eigen::Vector3d up =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
     if (up.dot(up_hint_in_model) < 0.0) up = -up;

@@ -18,6 +18,7 @@
 #include "rtcal/camera/collinearity_model.h"
 #include "rtcal/core/dependency_logging.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/geometry.h"
 #include "rtcal/core/statistics.h"
 #include "rtcal/orient/image_observation.h"
 
@@ -65,21 +66,6 @@ struct CollinearityError {
 // Spread across the principal axis, relative to the spread along it, below which points count as
 // collinear (well above rounding of exactly collinear input, well below any usable geometry).
 constexpr double kCollinearRatio = 1e-6;
-
-// The mean of `points` (at least one).
-inline Eigen::Vector3d Centroid(const std::vector<Eigen::Vector3d>& points) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& p : points) mean += p;
-  return mean / static_cast<double>(points.size());
-}
-
-// Σ (p − c)(p − c)ᵀ over `points` about their centroid c.
-inline Eigen::Matrix3d ScatterAboutCentroid(const std::vector<Eigen::Vector3d>& points) {
-  const Eigen::Vector3d mean = Centroid(points);
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& p : points) scatter += (p - mean) * (p - mean).transpose();
-  return scatter;
-}
 
 // Whether `points` (fewer than 3, coincident or on one line) leave a rotation about their line
 // undetermined.

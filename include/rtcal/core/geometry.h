@@ -48,6 +48,22 @@ RTCAL_EXPORT Eigen::Matrix3d CamFromWorldLookingAt(const Eigen::Vector3d& centre
 /// intersection geometry's strength. 0 for fewer than two.
 RTCAL_EXPORT double LargestAngleBetween(const std::vector<Eigen::Vector3d>& directions);
 
+/// The mean of `points` (at least one).
+inline Eigen::Vector3d Centroid(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) mean += p;
+  return mean / static_cast<double>(points.size());
+}
+
+/// Σ (p − c)(p − c)ᵀ over `points` about their centroid c: its eigenvectors are their principal
+/// axes.
+inline Eigen::Matrix3d ScatterAboutCentroid(const std::vector<Eigen::Vector3d>& points) {
+  const Eigen::Vector3d mean = Centroid(points);
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points) scatter += (p - mean) * (p - mean).transpose();
+  return scatter;
+}
+
 /// (azimuth, elevation) of `direction_in_local` (any length > 0), radians, in the convention of
 /// this file's comment.
 inline Eigen::Vector2d AzimuthElevationOf(const Eigen::Vector3d& direction_in_local) {
