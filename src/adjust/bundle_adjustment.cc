@@ -14,6 +14,7 @@
 
 #include "rtcal/core/dependency_logging.h"
 #include "rtcal/core/enum_name.h"
+#include "rtcal/core/find_by.h"
 #include "rtcal/core/geometry.h"
 #include "rtcal/core/parallel.h"
 #include "rtcal/core/statistics.h"
@@ -129,12 +130,11 @@ Eigen::MatrixXd Embed(const Eigen::MatrixXd& tangent, const std::vector<int>& fr
 
 /// The index of the network's point `id`; `field` names the id in the error.
 int NetworkPointIndex(const Network& network, const std::string& id, const std::string& field) {
-  const auto it = std::find_if(network.points.begin(), network.points.end(),
-                               [&](const ObjectPoint& p) { return p.id == id; });
-  if (it == network.points.end()) {
+  const ObjectPoint* point = FindBy(network.points, &ObjectPoint::id, id);
+  if (!point) {
     throw InvalidArgumentError(field, "the id of one of the network's points", "'" + id + "'");
   }
-  return static_cast<int>(it - network.points.begin());
+  return static_cast<int>(point - network.points.data());
 }
 
 /// Checks a minimisation's end and records it in `solver` (the first solve's initial cost).

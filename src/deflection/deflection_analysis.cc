@@ -9,6 +9,7 @@
 #include <fmt/ranges.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/find_by.h"
 #include "rtcal/core/statistics.h"
 #include "rtcal/pipeline/run_project.h"
 
@@ -212,10 +213,8 @@ EpochComparison Compare(const EpochWork& reference, const EpochWork& epoch,
   const double normal_critical = NormalCriticalValue(alpha);
   for (const adjust::AdjustedPoint& point : now.points) {
     if (control.count(point.id)) continue;
-    const auto match =
-        std::find_if(ref.points.begin(), ref.points.end(),
-                     [&](const adjust::AdjustedPoint& p) { return p.id == point.id; });
-    if (match == ref.points.end() || !match->has_covariance || !point.has_covariance) continue;
+    const adjust::AdjustedPoint* match = FindBy(ref.points, &adjust::AdjustedPoint::id, point.id);
+    if (!match || !match->has_covariance || !point.has_covariance) continue;
     comparison.points.push_back(Displace(*match, point, chi_critical, normal_critical));
     if (comparison.points.back().significant) ++comparison.significant;
   }
@@ -252,18 +251,16 @@ void BuildSeries(const EpochSet& set, DeflectionAnalysis& analysis,
                                : set.model.series_points;
   for (std::size_t k : dynamic) {
     const EpochSummary& summary = analysis.epochs[k];
-    const auto comparison =
-        std::find_if(analysis.comparisons.begin(), analysis.comparisons.end(),
-                     [&](const EpochComparison& c) { return c.epoch_id == summary.id; });
-    if (comparison == analysis.comparisons.end()) continue;  // the reference itself
+    const EpochComparison* comparison =
+        FindBy(analysis.comparisons, &EpochComparison::epoch_id, summary.id);
+    if (!comparison) continue;  // the reference itself
     SeriesSample sample;
     sample.epoch_id = summary.id;
     sample.time_s = *summary.time_s;
     sample.simultaneity_s = *summary.simultaneity_s;
     for (const std::string& id : analysis.series_points) {
-      const auto point = std::find_if(comparison->points.begin(), comparison->points.end(),
-                                      [&](const PointDisplacement& d) { return d.point_id == id; });
-      if (point == comparison->points.end()) {
+      const PointDisplacement* point = FindBy(comparison->points, &PointDisplacement::point_id, id);
+      if (!point) {
         throw InvalidArgumentError(
             fmt::format("series point '{}' is not a point of epoch {}", id, summary.id));
       }

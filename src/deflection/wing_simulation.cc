@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/find_by.h"
 #include "rtcal/core/seeded_random.h"
 #include "rtcal/core/units.h"
 
@@ -86,10 +87,8 @@ sim::Scenario EpochScenario(const WingScenario& s, const Layout& layout, const s
   std::vector<sim::ForegroundPoint>& grid = scenario.control.foreground;
   for (const MovedControl& moved : s.moved_control) {
     if (moved.epoch_id != epoch) continue;
-    const auto point = std::find_if(grid.begin(), grid.end(), [&](const sim::ForegroundPoint& p) {
-      return p.id == moved.point_id;
-    });
-    if (point == grid.end()) {
+    sim::ForegroundPoint* point = FindBy(grid, &sim::ForegroundPoint::id, moved.point_id);
+    if (!point) {
       throw InvalidArgumentError("moved_control.point", "a grid control point",
                                  "'" + moved.point_id + "'");
     }

@@ -11,6 +11,7 @@
 
 #include "rtcal/camera/opencv_intrinsics.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/find_by.h"
 #include "rtcal/core/option_check.h"
 #include "rtcal/core/output_directory.h"
 #include "rtcal/io/text_table.h"
@@ -348,9 +349,8 @@ ColmapExport ColmapFromAdjustment(const Project& project, const adjust::Network&
   std::unordered_map<std::string, DigitalSensor> sensors;
   for (std::size_t c = 0; c < network.cameras.size(); ++c) {
     const std::string& id = network.cameras[c].id;
-    const auto calibration = std::find_if(project.cameras.begin(), project.cameras.end(),
-                                          [&](const ProjectCamera& pc) { return pc.id == id; });
-    if (calibration == project.cameras.end() || result.cameras[c].id != id) {
+    const ProjectCamera* calibration = FindBy(project.cameras, &ProjectCamera::id, id);
+    if (!calibration || result.cameras[c].id != id) {
       throw InvalidArgumentError("network", "the cameras of the project", "camera " + id);
     }
     const DigitalSensor sensor = PixelGridOf(calibration->calibration, options);

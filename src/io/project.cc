@@ -10,6 +10,7 @@
 #include "rtcal/core/atomic_file.h"
 #include "rtcal/core/enum_name.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/find_by.h"
 #include "rtcal/core/sigma.h"
 #include "rtcal/core/significance.h"
 #include "rtcal/geo/site_frame.h"
@@ -79,9 +80,8 @@ ProjectImage ReadImage(const Field& m, const Project& project, const fs::path& b
   ProjectImage image;
   image.id = m["id"].String();
   image.camera_id = m["camera"].String();
-  const auto camera = std::find_if(project.cameras.begin(), project.cameras.end(),
-                                   [&](const ProjectCamera& c) { return c.id == image.camera_id; });
-  if (camera == project.cameras.end()) {
+  const ProjectCamera* camera = FindBy(project.cameras, &ProjectCamera::id, image.camera_id);
+  if (!camera) {
     m["camera"].Fail(
         fmt::format("names camera '{}', which the project's cameras do not list", image.camera_id));
   }

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/error.h"
+#include "rtcal/core/find_by.h"
 #include "rtcal/orient/absolute_orientation.h"
 #include "rtcal/targets/dot_detector.h"
 #include "rtcal/targets/image_targets.h"
@@ -34,10 +35,9 @@ void Warn(std::vector<std::string>& warnings, const Reporter& reporter, std::str
 // The camera of `image`. RunProject takes hand-built projects too: what ReadProject checks is
 // checked again here, so that a wrong one is an error, not an out-of-range lookup.
 const io::ProjectCamera& CameraOf(const io::Project& project, const io::ProjectImage& image) {
-  const auto camera =
-      std::find_if(project.cameras.begin(), project.cameras.end(),
-                   [&](const io::ProjectCamera& c) { return c.id == image.camera_id; });
-  if (camera == project.cameras.end()) {
+  const io::ProjectCamera* camera =
+      FindBy(project.cameras, &io::ProjectCamera::id, image.camera_id);
+  if (!camera) {
     throw InvalidArgumentError(fmt::format("image {} camera", image.id),
                                "one of the project's cameras", "'" + image.camera_id + "'");
   }

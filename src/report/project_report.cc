@@ -9,6 +9,7 @@
 #include "rtcal/camera/camera_calibration.h"
 #include "rtcal/camera/omega_phi_kappa.h"
 #include "rtcal/core/error.h"
+#include "rtcal/core/find_by.h"
 #include "rtcal/core/output_directory.h"
 #include "rtcal/core/version.h"
 #include "rtcal/report/error_map_figure.h"
@@ -28,16 +29,12 @@ std::string Context::Role(const std::string& point_id) const {
 }
 
 const camera::CameraCalibration* Context::Calibration(const std::string& camera_id) const {
-  const auto& cameras = Project().cameras;
-  const auto it = std::find_if(cameras.begin(), cameras.end(),
-                               [&](const auto& camera) { return camera.id == camera_id; });
-  return it == cameras.end() ? nullptr : &it->calibration;
+  const io::ProjectCamera* camera = FindBy(Project().cameras, &io::ProjectCamera::id, camera_id);
+  return camera ? &camera->calibration : nullptr;
 }
 
 const AdjustedCameraFile* Context::CameraFile(const std::string& camera_id) const {
-  const auto it = std::find_if(camera_files.begin(), camera_files.end(),
-                               [&](const auto& file) { return file.camera_id == camera_id; });
-  return it == camera_files.end() ? nullptr : &*it;
+  return FindBy(camera_files, &AdjustedCameraFile::camera_id, camera_id);
 }
 
 namespace {
@@ -52,15 +49,14 @@ std::vector<AdjustedCameraFile> AdjustedCameraFiles(const io::Project& project,
   std::set<std::string> taken;
   for (const adjust::AdjustedCamera& adjusted : run.adjustment.cameras) {
     if (adjusted.free_parameters.empty()) continue;
-    const auto it =
-        std::find_if(project.cameras.begin(), project.cameras.end(),
-                     [&](const io::ProjectCamera& camera) { return camera.id == adjusted.id; });
-    if (it == project.cameras.end()) continue;  // a run put together without its project
+    const io::ProjectCamera* in_project =
+        FindBy(project.cameras, &io::ProjectCamera::id, adjusted.id);
+    if (!in_project) continue;  // a run put together without its project
     AdjustedCameraFile file;
     file.camera_id = adjusted.id;
     file.path = "cameras/" + UniqueFileStem(adjusted.id, "camera", taken) + ".yaml";
 
-    camera::CameraCalibration calibration = it->calibration;
+    camera::CameraCalibration calibration = in_project->calibration;
     calibration.model = adjusted.model;
     std::string free;
     for (const CollinearityModel::Parameter p : adjusted.free_parameters) {
@@ -87,10 +83,7 @@ std::vector<AdjustedCameraFile> AdjustedCameraFiles(const io::Project& project,
 }  // namespace
 
 const adjust::Image* Context::NetworkImage(const std::string& image_id) const {
-  const auto& images = Run().network.images;
-  const auto it = std::find_if(images.begin(), images.end(),
-                               [&](const adjust::Image& image) { return image.id == image_id; });
-  return it == images.end() ? nullptr : &*it;
+  return FindBy(Run().network.images, &adjust::Image::id, image_id);
 }
 
 Context MakeContext(const io::Project& project, const pipeline::ProjectRun& run,
