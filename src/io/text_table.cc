@@ -356,7 +356,8 @@ TableWriter::TableWriter(const std::vector<std::string>& columns, char separator
                          const std::vector<std::string>& comments)
     : columns_(columns.size()), separator_(separator) {
   for (const std::string& comment : comments) text_ += "# " + comment + "\n";
-  Line(columns);
+  for (std::size_t i = 0; i < columns.size(); ++i) Field(i, columns[i]);
+  text_ += '\n';
 }
 
 void TableWriter::Row(const std::vector<TableCell>& cells) {
@@ -364,35 +365,33 @@ void TableWriter::Row(const std::vector<TableCell>& cells) {
     throw InvalidArgumentError("table row", fmt::format("{} cells", columns_),
                                std::to_string(cells.size()));
   }
-  std::vector<std::string> fields;
-  for (const TableCell& cell : cells) fields.push_back(cell.text);
-  Line(fields);
+  for (std::size_t i = 0; i < cells.size(); ++i) Field(i, cells[i].text);
+  text_ += '\n';
 }
 
-void TableWriter::Line(const std::vector<std::string>& fields) {
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    const std::string& field = fields[i];
-    if (field.find_first_of(std::string("\r\n\0", 3)) != std::string::npos) {
-      throw InvalidArgumentError("table field", "text on one line without NUL bytes",
-                                 "'" + field + "'");
-    }
-    const bool spaced =
-        !field.empty() && (std::isspace(static_cast<unsigned char>(field.front())) ||
-                           std::isspace(static_cast<unsigned char>(field.back())));
-    const bool quote = field.find_first_of(std::string("\"") + separator_) != std::string::npos ||
-                       spaced || (separator_ == ' ' && field.find('\t') != std::string::npos) ||
-                       (separator_ == ' ' && field.empty()) ||
-                       (i == 0 && !field.empty() && field.front() == '#');
-    if (i > 0) text_ += separator_;
-    if (!quote) {
-      text_ += field;
-      continue;
-    }
-    text_ += '"';
-    for (const char c : field) text_ += c == '"' ? std::string("\"\"") : std::string(1, c);
-    text_ += '"';
+void TableWriter::Field(std::size_t i, const std::string& field) {
+  if (field.find_first_of(std::string("\r\n\0", 3)) != std::string::npos) {
+    throw InvalidArgumentError("table field", "text on one line without NUL bytes",
+                               "'" + field + "'");
   }
-  text_ += '\n';
+  const char special[] = {'"', separator_, '\0'};
+  const bool spaced = !field.empty() && (std::isspace(static_cast<unsigned char>(field.front())) ||
+                                         std::isspace(static_cast<unsigned char>(field.back())));
+  const bool quote = field.find_first_of(special) != std::string::npos || spaced ||
+                     (separator_ == ' ' && field.find('\t') != std::string::npos) ||
+                     (separator_ == ' ' && field.empty()) ||
+                     (i == 0 && !field.empty() && field.front() == '#');
+  if (i > 0) text_ += separator_;
+  if (!quote) {
+    text_ += field;
+    return;
+  }
+  text_ += '"';
+  for (const char c : field) {
+    if (c == '"') text_ += '"';  // doubled, as RFC 4180 escapes it
+    text_ += c;
+  }
+  text_ += '"';
 }
 
 }  // namespace rtcal::io

@@ -12,6 +12,7 @@
 #include "rtcal/core/find_by.h"
 #include "rtcal/core/output_directory.h"
 #include "rtcal/core/version.h"
+#include "rtcal/io/text_table.h"
 #include "rtcal/report/error_map_figure.h"
 #include "rtcal/report/surface_report.h"
 #include "rtcal/surface/error_map.h"
@@ -196,126 +197,114 @@ std::optional<Eigen::Vector2d> FormatSize(const Context& context, const std::str
 
 namespace {
 
-std::string CsvField(const std::string& text) {
-  // Quoted as RFC 4180 says; also an id starting with '#', which would read as a comment line.
-  if (text.find_first_of(",\"\r\n") == std::string::npos && (text.empty() || text[0] != '#')) {
-    return text;
-  }
-  std::string out = "\"";
-  for (const char ch : text) {
-    if (ch == '"') out += '"';
-    out += ch;
-  }
-  return out + "\"";
-}
-
-std::string Number(double value) {
-  return std::isfinite(value) ? fmt::format("{:.12g}", value) : std::string();
+// `value` to 12 significant digits; empty where it is not finite.
+io::TableCell Number(double value) {
+  return std::isfinite(value) ? io::TableCell::Digits(value, 12) : io::TableCell("");
 }
 
 std::string ResidualsCsvText(const detail::Context& c) {
-  std::string out;
-  out += fmt::format("# rtcal {} image residuals: {}\n", VersionString(), c.title);
-  out += "# image frame of each image: x right, y down, origin the fiducial centre (plates) or\n";
-  out += "# the sensor centre (digital); x, y in mm; v = adjusted - measured, micrometres;\n";
-  out += "# w = v / (sigma sqrt(redundancy)), the standardised residual; 0 where the redundancy\n";
-  out +=
-      fmt::format("# is 0; beyond +-{:.3f} rejected by the w-test (alpha = {:g})\n",
-                  c.Run().adjustment.statistics.w_critical, c.Run().adjustment.statistics.w_alpha);
-  out += "image,point,x_mm,y_mm,vx_um,vy_um,wx,wy\n";
+  const adjust::Statistics& s = c.Run().adjustment.statistics;
+  io::TableWriter csv(
+      {"image", "point", "x_mm", "y_mm", "vx_um", "vy_um", "wx", "wy"}, ',',
+      {fmt::format("rtcal {} image residuals: {}", VersionString(), c.title),
+       "image frame of each image: x right, y down, origin the fiducial centre (plates) or",
+       "the sensor centre (digital); x, y in mm; v = adjusted - measured, micrometres;",
+       "w = v / (sigma sqrt(redundancy)), the standardised residual; 0 where the redundancy",
+       fmt::format("is 0; beyond +-{:.3f} rejected by the w-test (alpha = {:g})", s.w_critical,
+                   s.w_alpha)});
   for (const detail::ImagePointResidual& r : detail::ImagePointResiduals(c.Run())) {
-    out += CsvField(r.image_id) + "," + CsvField(r.point_id);
-    for (int k = 0; k < 2; ++k) out += "," + Number(r.point_in_image_m[k] / kMillimetre);
-    for (int k = 0; k < 2; ++k) out += "," + Number(r.residual_m[k] / kMicrometre);
-    for (int k = 0; k < 2; ++k) out += "," + Number(r.standardised[k]);
-    out += "\n";
+    const Eigen::Vector2d xy = r.point_in_image_m / kMillimetre;
+    const Eigen::Vector2d v = r.residual_m / kMicrometre;
+    csv.Row({r.image_id, r.point_id, Number(xy.x()), Number(xy.y()), Number(v.x()), Number(v.y()),
+             Number(r.standardised.x()), Number(r.standardised.y())});
   }
-  return out;
+  return csv.text();
+}
+
+// The frame line of the points' and images' tables.
+std::string FrameNote(const detail::Context& c, const char* what) {
+  return fmt::format("{}the project's site (world) frame, right-handed{}", what,
+                     c.Project().handedness == io::Handedness::kLeft
+                         ? " (the project files are left-handed: y here is their -y)"
+                         : "");
+}
+
+const char* SigmaKind(const detail::Context& c) {
+  return c.aposteriori ? "a posteriori (a priori x sigma0)" : "a priori (sigma0 = 1)";
 }
 
 std::string PointsCsvText(const detail::Context& c) {
   const pipeline::ProjectRun& run = c.Run();
   const std::string& u = c.unit_symbol;
-  std::string out;
-  out += fmt::format("# rtcal {} adjusted points: {}\n", VersionString(), c.title);
-  out += fmt::format("# frame: the project's site (world) frame, right-handed{}; lengths in {}\n",
-                     c.Project().handedness == io::Handedness::kLeft
-                         ? " (the project files are left-handed: y here is their -y)"
-                         : "",
-                     u);
-  out += fmt::format(
-      "# sx, sy, sz: standard errors; a >= b >= c: semi-axes of the 1-sigma error ellipsoid; {}\n",
-      c.aposteriori ? "a posteriori (a priori x sigma0)" : "a priori (sigma0 = 1)");
-  out += fmt::format("# datum: {}\n", run.adjustment.datum);
-  out +=
-      fmt::format("id,x_{0},y_{0},z_{0},sx_{0},sy_{0},sz_{0},a_{0},b_{0},c_{0},images,role\n", u);
+  std::vector<std::string> columns{"id"};
+  for (const char* name : {"x", "y", "z", "sx", "sy", "sz", "a", "b", "c"})
+    columns.push_back(fmt::format("{}_{}", name, u));
+  columns.insert(columns.end(), {"images", "role"});
+  io::TableWriter csv(
+      columns, ',',
+      {fmt::format("rtcal {} adjusted points: {}", VersionString(), c.title),
+       FrameNote(c, "frame: ") + "; lengths in " + u,
+       fmt::format("sx, sy, sz: standard errors; a >= b >= c: semi-axes of the 1-sigma error "
+                   "ellipsoid; {}",
+                   SigmaKind(c)),
+       "datum: " + run.adjustment.datum});
   for (const auto& p : run.adjustment.points) {
-    std::string row = CsvField(p.id);
-    for (int k = 0; k < 3; ++k) row += "," + Number(c.L(p.point_in_world[k]));
+    std::vector<io::TableCell> row{p.id};
+    for (int k = 0; k < 3; ++k) row.push_back(Number(c.L(p.point_in_world[k])));
     if (p.has_covariance) {
       const Eigen::Vector3d s = p.StandardErrors() * c.sigma_scale;
       const Eigen::Vector3d axes = p.Ellipsoid().semi_axes_m * c.sigma_scale;
-      for (int k = 0; k < 3; ++k) row += "," + Number(c.L(s[k]));
-      for (int k = 0; k < 3; ++k) row += "," + Number(c.L(axes[k]));
+      for (const Eigen::Vector3d& v : {s, axes}) {
+        for (int k = 0; k < 3; ++k) row.push_back(Number(c.L(v[k])));
+      }
     } else {
-      row += ",,,,,,";
+      row.resize(row.size() + 6, io::TableCell(""));
     }
-    row += fmt::format(",{},{}\n", p.image_count, c.Role(p.id));
-    out += row;
+    row.insert(row.end(), {std::to_string(p.image_count), c.Role(p.id)});
+    csv.Row(row);
   }
-  return out;
+  return csv.text();
 }
 
 std::string ImagesCsvText(const detail::Context& c) {
-  const pipeline::ProjectRun& run = c.Run();
   const std::string& u = c.unit_symbol;
-  std::string out;
-  out += fmt::format("# rtcal {} adjusted image orientations: {}\n", VersionString(), c.title);
-  out += fmt::format(
-      "# X0, Y0, Z0: projection centre in the project's site (world) frame, right-handed{}, {}\n",
-      c.Project().handedness == io::Handedness::kLeft
-          ? " (the project files are left-handed: y here is their -y)"
-          : "",
-      u);
-  out +=
-      "# qw, qx, qy, qz: the unit quaternion (Hamilton) of cam_from_world, camera frame x right,\n";
-  out += "# y down, z into the scene (COLMAP's and OpenCV's)\n";
-  out +=
-      "# omega, phi, kappa: world_from_photo = Rx(omega) Ry(phi) Rz(kappa), photo frame x right,\n";
-  out += "# y up, z back (the camera frame turned 180 deg about x); degrees\n";
-  out += fmt::format("# s...: standard errors, {}; empty where held or undetermined\n",
-                     c.aposteriori ? "a posteriori (a priori x sigma0)" : "a priori (sigma0 = 1)");
-  out += fmt::format(
-      "image,camera,X0_{0},Y0_{0},Z0_{0},sX0_{0},sY0_{0},sZ0_{0},qw,qx,qy,qz,omega_deg,phi_deg,"
-      "kappa_deg,somega_deg,sphi_deg,skappa_deg\n",
-      u);
-  for (const adjust::AdjustedImage& image : run.adjustment.images) {
+  std::vector<std::string> columns{"image", "camera"};
+  for (const char* name : {"X0", "Y0", "Z0", "sX0", "sY0", "sZ0"})
+    columns.push_back(fmt::format("{}_{}", name, u));
+  for (const char* name : {"qw", "qx", "qy", "qz", "omega_deg", "phi_deg", "kappa_deg",
+                           "somega_deg", "sphi_deg", "skappa_deg"})
+    columns.emplace_back(name);
+  io::TableWriter csv(
+      columns, ',',
+      {fmt::format("rtcal {} adjusted image orientations: {}", VersionString(), c.title),
+       FrameNote(c, "X0, Y0, Z0: projection centre in ") + ", " + u,
+       "qw, qx, qy, qz: the unit quaternion (Hamilton) of cam_from_world, camera frame x right,",
+       "y down, z into the scene (COLMAP's and OpenCV's)",
+       "omega, phi, kappa: world_from_photo = Rx(omega) Ry(phi) Rz(kappa), photo frame x right,",
+       "y up, z back (the camera frame turned 180 deg about x); degrees",
+       fmt::format("s...: standard errors, {}; empty where held or undetermined", SigmaKind(c))});
+  for (const adjust::AdjustedImage& image : c.Run().adjustment.images) {
     const adjust::Image* network_image = c.NetworkImage(image.id);
-    std::string row = CsvField(image.id) + "," +
-                      CsvField(network_image ? network_image->camera_id : std::string());
+    std::vector<io::TableCell> row{image.id, network_image ? network_image->camera_id : ""};
     const Eigen::Vector3d centre = image.centre_in_world();
-    for (int k = 0; k < 3; ++k) row += "," + Number(c.L(centre[k]));
+    for (int k = 0; k < 3; ++k) row.push_back(Number(c.L(centre[k])));
     const Eigen::Matrix<double, 6, 6> covariance =
         image.covariance * (c.sigma_scale * c.sigma_scale);
     for (int k = 0; k < 3; ++k) {
-      row += "," + (image.has_covariance
+      row.push_back(image.has_covariance
                         ? Number(c.L(std::sqrt(std::max(0.0, covariance(3 + k, 3 + k)))))
-                        : std::string());
+                        : "");
     }
     const Eigen::Quaterniond q = image.cam_from_world.rotation.normalized();
-    row += fmt::format(",{},{},{},{}", Number(q.w()), Number(q.x()), Number(q.y()), Number(q.z()));
     const camera::OmegaPhiKappa angles = camera::OmegaPhiKappaOf(q);
-    row += fmt::format(",{},{},{}", Number(angles.omega_rad / kDegree),
-                       Number(angles.phi_rad / kDegree), Number(angles.kappa_rad / kDegree));
-    if (const std::optional<Eigen::Vector3d> s = detail::OmegaPhiKappaSigmas(c, image)) {
-      row += fmt::format(",{},{},{}", Number((*s)[0] / kDegree), Number((*s)[1] / kDegree),
-                         Number((*s)[2] / kDegree));
-    } else {
-      row += ",,,";
-    }
-    out += row + "\n";
+    const std::optional<Eigen::Vector3d> s = detail::OmegaPhiKappaSigmas(c, image);
+    for (const double value : {q.w(), q.x(), q.y(), q.z(), angles.omega_rad / kDegree,
+                               angles.phi_rad / kDegree, angles.kappa_rad / kDegree})
+      row.push_back(Number(value));
+    for (int k = 0; k < 3; ++k) row.push_back(s ? Number((*s)[k] / kDegree) : "");
+    csv.Row(row);
   }
-  return out;
+  return csv.text();
 }
 
 /// Rethrows `e` as the same kind of error with the output file it stopped named in front.

@@ -24,6 +24,7 @@
 #include "rtcal/core/output_directory.h"
 #include "rtcal/core/units.h"
 #include "rtcal/io/colmap_text.h"
+#include "rtcal/io/text_table.h"
 #include "rtcal/report/document.h"
 #include "rtcal/surface/surface_analysis.h"
 
@@ -518,6 +519,44 @@ TEST(ProjectReport, PointsCsvRowsAreTheAdjustedPointsInTheOutputUnit) {
       EXPECT_EQ(row[11], p.id.rfind('C', 0) == 0 ? (p.id == "C3" ? "check" : "control") : "target");
     }
   }
+}
+
+// Ids are free text in a project: one holding the separator and a quote, and one starting with
+// the comment mark, come back from the tables through io's reader as they went in.
+TEST(ProjectReport, CsvTablesQuoteIdsThatTheirReaderWouldSplitOrSkip) {
+  ReportInput run = SimulatedRunWithoutSurface();
+  const std::string point = run.adjustment.points.front().id;
+  const std::string image = run.adjustment.images.front().id;
+  const std::string odd_point = "#7, \"north\" rim";
+  const std::string odd_image = "#left, 1959";
+  for (auto& p : run.network.points) p.id = p.id == point ? odd_point : p.id;
+  for (auto& p : run.adjustment.points) p.id = p.id == point ? odd_point : p.id;
+  for (auto& i : run.network.images) i.id = i.id == image ? odd_image : i.id;
+  for (auto& i : run.adjustment.images) i.id = i.id == image ? odd_image : i.id;
+  for (auto& o : run.network.image_points) {
+    if (o.point_id == point) o.point_id = odd_point;
+    if (o.image_id == image) o.image_id = odd_image;
+  }
+  const io::TextTable points = io::ParseTextTable(PointsCsv(run), "points.csv", "points table");
+  ASSERT_EQ(points.rows.size(), run.adjustment.points.size());
+  EXPECT_EQ(points.rows.front().fields.front(), odd_point);
+  EXPECT_EQ(points.rows.front().fields.size(), points.columns.size());
+
+  const io::TextTable residuals =
+      io::ParseTextTable(ResidualsCsv(run.project, run), "residuals.csv", "residuals table");
+  std::size_t odd_rows = 0;
+  for (const io::TextTable::Row& row : residuals.rows) {
+    ASSERT_EQ(row.fields.size(), residuals.columns.size()) << row.line;
+    odd_rows += row.fields[0] == odd_image && row.fields[1] == odd_point ? 1 : 0;
+  }
+  std::size_t odd_observations = 0;  // with residuals: the snooped blunder has none
+  for (const adjust::Residual& r : run.adjustment.residuals) {
+    if (r.kind != adjust::ObservationKind::kImagePoint || r.component != 0) continue;
+    const auto& o = run.network.image_points[static_cast<std::size_t>(r.index)];
+    odd_observations += o.image_id == odd_image && o.point_id == odd_point ? 1 : 0;
+  }
+  EXPECT_EQ(odd_observations, 1u);
+  EXPECT_EQ(odd_rows, odd_observations);
 }
 
 TEST(ProjectReport, ResidualsCsvHasEveryImageResidualInItsUnits) {

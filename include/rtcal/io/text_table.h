@@ -110,8 +110,10 @@ struct RTCAL_EXPORT TableCell {
   std::string text;
 };
 
-/// Writes a table that `ReadTextTable` reads back field for field: fields that hold the separator,
-/// a quote, a line break or surrounding spaces are quoted.
+/// Writes a table that `ReadTextTable` reads back field for field: fields that hold the separator
+/// or a quote, have surrounding spaces or, first in a row, start with '#' are quoted; a field
+/// with a line break or a NUL byte, which no line of the table could hold, is an
+/// `InvalidArgumentError`.
 class RTCAL_EXPORT TableWriter {
  public:
   /// A table with `columns`, after `comments` (each written as a `# ` line).
@@ -123,7 +125,8 @@ class RTCAL_EXPORT TableWriter {
   const std::string& text() const { return text_; }
 
  private:
-  void Line(const std::vector<std::string>& fields);
+  /// Appends field `i` of the current line.
+  void Field(std::size_t i, const std::string& field);
   std::size_t columns_;
   char separator_;
   std::string text_;
