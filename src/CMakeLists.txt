@@ -145,7 +145,7 @@ rtcal_module(pipeline
 rtcal_module(report_figures DIR report
   HEADERS error_map_figure.h
   SOURCES error_map_figure.cc
-  DEPENDS report surface image_codecs
+  DEPENDS report surface image_codecs io
   LIBS opencv_core opencv_imgproc)
 rtcal_module(report_surface DIR report
   HEADERS panel_files.h surface_report.h

@@ -18,6 +18,7 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/image_codecs/image_codecs.h"
+#include "rtcal/io/text_table.h"
 #include "rtcal/report/plot.h"
 #include "rtcal/report/svg.h"
 
@@ -676,9 +677,29 @@ std::vector<OutputFile> ErrorMapPictureFiles(const ErrorMap& map, const std::str
 }
 
 std::vector<OutputFile> ErrorMapFiles(const ErrorMap& map, LengthUnit unit) {
-  std::vector<OutputFile> files{{"deviations.csv", surface::DeviationsCsv(map.points, unit)}};
+  std::vector<OutputFile> files{{"deviations.csv", DeviationsCsv(map.points, unit)}};
   for (OutputFile& f : ErrorMapPictureFiles(map, "error-map")) files.push_back(std::move(f));
   return files;
+}
+
+std::string DeviationsCsv(const std::vector<ErrorMapPoint>& points, LengthUnit unit) {
+  const double per_metre = MetresPer(unit);
+  if (!(per_metre > 0.0)) {
+    throw InvalidArgumentError("unit", "one of the LengthUnit values",
+                               fmt::format("{}", static_cast<int>(unit)));
+  }
+  const std::string u = LengthUnitSymbol(unit);
+  io::TableWriter csv({"id", "x_" + u, "y_" + u, "deviation_" + u, "flagged"});
+  for (const ErrorMapPoint& p : points) {
+    if (!std::isfinite(p.x_m) || !std::isfinite(p.y_m) || !std::isfinite(p.deviation_m)) {
+      throw InvalidArgumentError(fmt::format("point '{}'", p.id), "finite x, y and deviation",
+                                 fmt::format("{}, {}, {}", p.x_m, p.y_m, p.deviation_m));
+    }
+    csv.Row({p.id, io::TableCell::Digits(p.x_m / per_metre, 9),
+             io::TableCell::Digits(p.y_m / per_metre, 9),
+             io::TableCell::Digits(p.deviation_m / per_metre, 9), p.flagged ? "true" : "false"});
+  }
+  return csv.text();
 }
 
 }  // namespace rtcal::report

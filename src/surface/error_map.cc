@@ -186,30 +186,4 @@ ErrorMap ComputeErrorMap(const std::vector<ErrorMapPoint>& points, const ErrorMa
   return map;
 }
 
-std::string DeviationsCsv(const std::vector<ErrorMapPoint>& points, LengthUnit unit) {
-  const double per_metre = MetresPer(unit);
-  if (!(per_metre > 0.0)) {
-    throw InvalidArgumentError("unit", "one of the LengthUnit values",
-                               fmt::format("{}", static_cast<int>(unit)));
-  }
-  CheckPointsFinite(points);
-  const char* symbol = LengthUnitSymbol(unit);
-  std::string csv = fmt::format("id,x_{0},y_{0},deviation_{0},flagged\n", symbol);
-  for (const ErrorMapPoint& point : points) {
-    std::string id = point.id;
-    if (id.find_first_of(",\"\r\n") != std::string::npos) {
-      std::string quoted = "\"";
-      for (const char c : id) {
-        if (c == '"') quoted += '"';
-        quoted += c;
-      }
-      id = quoted + "\"";
-    }
-    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{}\n", id, point.x_m / per_metre,
-                       point.y_m / per_metre, point.deviation_m / per_metre,
-                       point.flagged ? "true" : "false");
-  }
-  return csv;
-}
-
 }  // namespace rtcal::surface

@@ -23,11 +23,34 @@ namespace {
 
 using namespace surface::test;  // NOLINT: the shared points and options
 using surface::ComputeErrorMap;
-using surface::DeviationsCsv;
 using surface::ErrorMap;
 using surface::ErrorMapOptions;
 using surface::ErrorMapPoint;
 using surface::IsoLevel;
+
+TEST(ErrorMap, DeviationsCsvHasUnitsInTheHeaderAndOneRowPerPoint) {
+  const std::vector<ErrorMapPoint> points{{"1", 0.5, -0.25, 0.012, false},
+                                          {"2", -1.5, 2.0, -0.003, true},
+                                          {"ring, \"outer\"", 0.0, 0.0, 0.0, false}};
+  const std::string csv = DeviationsCsv(points, LengthUnit::kMillimetres);
+  EXPECT_EQ(csv,
+            "id,x_mm,y_mm,deviation_mm,flagged\n"
+            "1,500,-250,12,false\n"
+            "2,-1500,2000,-3,true\n"
+            "\"ring, \"\"outer\"\"\",0,0,0,false\n");
+  const std::string in_feet = DeviationsCsv(points, LengthUnit::kFeet);
+  EXPECT_EQ(in_feet.substr(0, in_feet.find('\n')), "id,x_ft,y_ft,deviation_ft,flagged");
+  EXPECT_EQ(Count(in_feet, "\n"), 4);
+  std::vector<ErrorMapPoint> bad = points;
+  bad[1].deviation_m = std::nan("");
+  EXPECT_THROW(DeviationsCsv(bad, LengthUnit::kMillimetres), InvalidArgumentError);
+  // The table's reader reads an id with a leading '#' as a comment, and none with a line break.
+  std::vector<ErrorMapPoint> odd = points;
+  odd[0].id = "#1";
+  EXPECT_NE(DeviationsCsv(odd, LengthUnit::kMillimetres).find("\n\"#1\",500,"), std::string::npos);
+  odd[0].id = "1\n2";
+  EXPECT_THROW(DeviationsCsv(odd, LengthUnit::kMillimetres), InvalidArgumentError);
+}
 
 TEST(ErrorMap, ManyPointsAreDrawnWithoutIds) {
   ErrorMapOptions options = SyntheticOptions();

@@ -162,24 +162,6 @@ TEST(ErrorMap, ApertureDefaultsToTheLargestPointRadius) {
   EXPECT_EQ(map.points.size(), points.size());
 }
 
-TEST(ErrorMap, CsvHasUnitsInTheHeaderAndOneRowPerPoint) {
-  const std::vector<ErrorMapPoint> points{{"1", 0.5, -0.25, 0.012, false},
-                                          {"2", -1.5, 2.0, -0.003, true},
-                                          {"ring, \"outer\"", 0.0, 0.0, 0.0, false}};
-  const std::string csv = DeviationsCsv(points, LengthUnit::kMillimetres);
-  EXPECT_EQ(csv,
-            "id,x_mm,y_mm,deviation_mm,flagged\n"
-            "1,500,-250,12,false\n"
-            "2,-1500,2000,-3,true\n"
-            "\"ring, \"\"outer\"\"\",0,0,0,false\n");
-  const std::string in_feet = DeviationsCsv(points, LengthUnit::kFeet);
-  EXPECT_EQ(in_feet.substr(0, in_feet.find('\n')), "id,x_ft,y_ft,deviation_ft,flagged");
-  EXPECT_EQ(Count(in_feet, "\n"), 4);
-  std::vector<ErrorMapPoint> bad = points;
-  bad[1].deviation_m = std::nan("");
-  EXPECT_THROW(DeviationsCsv(bad, LengthUnit::kMillimetres), InvalidArgumentError);
-}
-
 TEST(ErrorMap, BadOptionsThrowNamingTheFieldAndValue) {
   const std::vector<ErrorMapPoint> points = SyntheticPoints(20, 31);
   const auto with = [&points](auto change) {

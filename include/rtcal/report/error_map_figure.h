@@ -38,8 +38,16 @@ RTCAL_EXPORT std::vector<std::uint8_t> ErrorMapPng(const surface::ErrorMap& map)
 RTCAL_EXPORT std::vector<OutputFile> ErrorMapPictureFiles(const surface::ErrorMap& map,
                                                           const std::string& stem);
 
-/// `deviations.csv` (surface::DeviationsCsv of the map's points in `unit`), `error-map.svg` and
+/// `deviations.csv` (DeviationsCsv of the map's points in `unit`), `error-map.svg` and
 /// `error-map.png`, for `WriteFiles`.
 RTCAL_EXPORT std::vector<OutputFile> ErrorMapFiles(const surface::ErrorMap& map, LengthUnit unit);
+
+/// The per-point deviations as CSV (io::TableWriter): a header `id,x_<u>,y_<u>,deviation_<u>,
+/// flagged` (u the unit's symbol, e.g. `x_mm`), then one row per point in the given order,
+/// lengths in `unit` to 9 significant digits, `flagged` as `true`/`false`; ids quoted where the
+/// table's reader needs it. Throws `InvalidArgumentError` for a non-finite value or an id with a
+/// line break.
+RTCAL_EXPORT std::string DeviationsCsv(const std::vector<surface::ErrorMapPoint>& points,
+                                       LengthUnit unit);
 
 }  // namespace rtcal::report

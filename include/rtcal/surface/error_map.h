@@ -155,12 +155,6 @@ struct ErrorMap {
 RTCAL_EXPORT ErrorMap ComputeErrorMap(const std::vector<ErrorMapPoint>& points,
                                       const ErrorMapOptions& options);
 
-/// The per-point deviations as CSV: a header `id,x_<u>,y_<u>,deviation_<u>,flagged` (u the unit's
-/// symbol, e.g. `x_mm`), then one row per point in the given order, lengths in `unit` to 9
-/// significant digits, `flagged` as `true`/`false`; ids with a comma, quote or line break are
-/// quoted as RFC 4180 says. Throws `InvalidArgumentError` for a non-finite value.
-RTCAL_EXPORT std::string DeviationsCsv(const std::vector<ErrorMapPoint>& points, LengthUnit unit);
-
 /// The error map of a surface analysis' axial deviations from the design, over the aperture
 /// plane of the chosen axes (construction axes when asked for and present, else the best-fit
 /// axes); the points the paraboloid fit's data snooping set aside are flagged.
