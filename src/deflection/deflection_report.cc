@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/units.h"
+#include "rtcal/io/text_table.h"
 #include "rtcal/report/document.h"
 #include "rtcal/report/plot.h"
 #include "rtcal/report/svg.h"
@@ -304,19 +305,20 @@ void SeriesSection(const DeflectionAnalysis& a, report::Section& section) {
 }
 
 std::string DisplacementsCsv(const DeflectionAnalysis& a) {
-  std::string csv =
-      "epoch,point,dx_mm,dy_mm,dz_mm,sx_mm,sy_mm,sz_mm,T,displaced,w_z,vertical_displaced\n";
+  using Cell = io::TableCell;
+  io::TableWriter csv({"epoch", "point", "dx_mm", "dy_mm", "dz_mm", "sx_mm", "sy_mm", "sz_mm", "T",
+                       "displaced", "w_z", "vertical_displaced"});
   for (const EpochComparison& c : a.comparisons) {
     for (const PointDisplacement& d : c.points) {
-      const Eigen::Vector3d s = d.StandardErrors();
-      csv += fmt::format("{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.4f},{},{:.4f},{}\n",
-                         c.epoch_id, d.point_id, kMm * d.displacement_m.x(),
-                         kMm * d.displacement_m.y(), kMm * d.displacement_m.z(), kMm * s.x(),
-                         kMm * s.y(), kMm * s.z(), d.test_statistic, d.significant ? 1 : 0,
-                         d.w_vertical, d.vertical_significant ? 1 : 0);
+      const Eigen::Vector3d dx = kMm * d.displacement_m;
+      const Eigen::Vector3d s = kMm * d.StandardErrors();
+      csv.Row({c.epoch_id, d.point_id, Cell::Fixed(dx.x(), 6), Cell::Fixed(dx.y(), 6),
+               Cell::Fixed(dx.z(), 6), Cell::Fixed(s.x(), 6), Cell::Fixed(s.y(), 6),
+               Cell::Fixed(s.z(), 6), Cell::Fixed(d.test_statistic, 4), d.significant ? "1" : "0",
+               Cell::Fixed(d.w_vertical, 4), d.vertical_significant ? "1" : "0"});
     }
   }
-  return csv;
+  return csv.text();
 }
 
 }  // namespace

@@ -352,6 +352,10 @@ TableCell TableCell::Digits(double value, int digits) {
   return TableCell(fmt::format("{:.{}g}", value, digits));
 }
 
+TableCell TableCell::Fixed(double value, int decimals) {
+  return TableCell(fmt::format("{:.{}f}", value, decimals));
+}
+
 TableWriter::TableWriter(const std::vector<std::string>& columns, char separator,
                          const std::vector<std::string>& comments)
     : columns_(columns.size()), separator_(separator) {

@@ -107,6 +107,8 @@ struct RTCAL_EXPORT TableCell {
   /// `value` to `digits` significant digits (printf's %.<digits>g), where a file's numbers are
   /// meant to be read by people more than to round-trip.
   static TableCell Digits(double value, int digits);
+  /// `value` with `decimals` places (printf's %.<decimals>f), for quantities of a fixed resolution.
+  static TableCell Fixed(double value, int decimals);
   std::string text;
 };
 
