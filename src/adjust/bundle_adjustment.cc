@@ -697,12 +697,10 @@ void Adjustment::FillEstimates(AdjustmentResult* result) const {
   }
   result->images.clear();
   for (std::size_t i = 0; i < network.images.size(); ++i) {
-    AdjustedImage image;
-    image.id = network.images[i].id;
-    image.cam_from_world = model_.PoseBlock(static_cast<int>(i)) >= 0
-                               ? model_.CamFromWorld(static_cast<int>(i))
-                               : network.images[i].cam_from_world;
-    result->images.push_back(image);
+    const int image = static_cast<int>(i);
+    result->images.push_back({network.images[i].id, model_.PoseBlock(image) >= 0
+                                                        ? model_.CamFromWorld(image)
+                                                        : network.images[i].cam_from_world});
   }
   result->points.clear();
   for (std::size_t p = 0; p < network.points.size(); ++p) {

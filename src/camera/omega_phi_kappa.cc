@@ -20,11 +20,8 @@ Eigen::Matrix3d PhotoFromWorld(const Eigen::Quaterniond& cam_from_world) {
 
 OmegaPhiKappa OmegaPhiKappaOf(const Eigen::Quaterniond& cam_from_world) {
   const Eigen::Matrix3d m = PhotoFromWorld(cam_from_world);
-  OmegaPhiKappa angles;
-  angles.phi_rad = std::asin(std::clamp(m(2, 0), -1.0, 1.0));
-  angles.omega_rad = std::atan2(-m(2, 1), m(2, 2));
-  angles.kappa_rad = std::atan2(-m(1, 0), m(0, 0));
-  return angles;
+  return {std::atan2(-m(2, 1), m(2, 2)), std::asin(std::clamp(m(2, 0), -1.0, 1.0)),
+          std::atan2(-m(1, 0), m(0, 0))};  // ω, φ, κ
 }
 
 Eigen::Quaterniond CamFromWorldOf(const OmegaPhiKappa& angles) {

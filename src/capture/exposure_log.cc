@@ -59,12 +59,7 @@ std::string FormatRecord(const ExposureRecord& r) {
 ExposureRecord MakeExposureRecord(std::int64_t counter, std::string image_id,
                                   const ExposureEvent& event,
                                   const TriggerCalibration& calibration) {
-  ExposureRecord record;
-  record.counter = counter;
-  record.image_id = std::move(image_id);
-  record.event = event;
-  record.instant = calibration.Apply(event.camera, event.complete_ns);
-  return record;
+  return {counter, std::move(image_id), event, calibration.Apply(event.camera, event.complete_ns)};
 }
 
 ExposureLog::ExposureLog(std::string path, int fd, std::int64_t next_counter)
