@@ -1,7 +1,6 @@
 #include "rtcal/camera/collinearity_model.h"
 
 #include <cmath>
-#include <iterator>
 #include <limits>
 
 #include <Eigen/LU>

@@ -1,7 +1,5 @@
 #include "rtcal/core/progress.h"
 
-#include <iterator>
-
 #include "rtcal/core/enum_name.h"
 
 namespace rtcal {

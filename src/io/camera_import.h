@@ -3,7 +3,6 @@
 // What the readers of other programs' camera files share (rtcal/io/camera_formats.h): the
 // options' checks, the sensor and calibration they make, reading a file's text.
 
-#include <filesystem>
 #include <string>
 
 #include "rtcal/camera/camera_calibration.h"

@@ -22,7 +22,6 @@
 /// non-zero skew or distortion terms beyond k3 (k4 … τ). Converting back needs the pixel pitch of
 /// the sensor, because OpenCV's fx and fy mix c with it; c is taken from fy.
 
-#include <array>
 #include <sstream>
 #include <string>
 

@@ -20,7 +20,6 @@
 /// predicted standard error with its Monte Carlo uncertainty (monte_carlo.h). `study_report.h`
 /// writes the tables and plots; `rtcal_ba study NAME` runs them.
 
-#include <optional>
 #include <string>
 #include <vector>
 

@@ -52,7 +52,6 @@
 /// Gaussian deviations and larger for heavy-tailed ones.
 
 #include <array>
-#include <optional>
 #include <string>
 #include <vector>
 

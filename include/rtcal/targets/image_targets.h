@@ -7,7 +7,6 @@
 /// was left out and why.
 
 #include <array>
-#include <filesystem>
 #include <string>
 #include <vector>
 
