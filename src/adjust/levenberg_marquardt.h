@@ -25,7 +25,6 @@
 
 #include <functional>
 #include <string>
-#include <vector>
 
 #include <ceres/ceres.h>
 

@@ -4,7 +4,6 @@
 /// The check every reader makes before it opens a file a user named.
 
 #include <cerrno>
-#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>

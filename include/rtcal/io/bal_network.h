@@ -9,7 +9,6 @@
 /// benchmark (tests/bench/adjust_bench.cc) run it; `ToNetwork` and `FromAdjustment` are its
 /// halves, for a caller that adjusts the network its own way.
 
-#include <string>
 #include <vector>
 
 #include "rtcal/adjust/network.h"

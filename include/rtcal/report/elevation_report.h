@@ -16,7 +16,6 @@
 /// elevation.
 
 #include <filesystem>
-#include <string>
 #include <vector>
 
 #include "rtcal/export.h"

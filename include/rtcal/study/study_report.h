@@ -10,7 +10,6 @@
 ///     study::WriteStudyFiles(study::PaperStudyFiles(paper), "docs/studies");
 
 #include <filesystem>
-#include <string>
 #include <vector>
 
 #include "rtcal/export.h"

@@ -10,7 +10,6 @@
 /// matrix M = [[A, D/2, E/2], [D/2, B, F/2], [E/2, F/2, C]] and b = (G, H, I).
 
 #include <optional>
-#include <string>
 
 #include <Eigen/Core>
 

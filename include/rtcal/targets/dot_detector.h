@@ -15,7 +15,6 @@
 ///
 /// The library never prints; everything left out is in `rejected`, with its reason.
 
-#include <string>
 #include <vector>
 
 #include <Eigen/Core>

@@ -4,7 +4,6 @@
 /// A grey-value image as the targets module reads, renders and measures it, without OpenCV in the
 /// interface: row-major floats, 0 black … 1 the format's full scale.
 
-#include <cstdint>
 #include <filesystem>
 #include <vector>
 
