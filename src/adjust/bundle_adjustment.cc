@@ -168,22 +168,13 @@ std::string LargestFirst(std::vector<std::pair<double, std::size_t>> items, std:
 std::vector<std::pair<double, std::size_t>> Misfits(const AdjustmentModel& model,
                                                     const Equations& equations) {
   std::vector<std::pair<double, std::size_t>> misfits;
-  std::vector<double> residual;
+  Eigen::VectorXd residual;
   std::vector<const double*> parameters;
   for (std::size_t k = 0; k < equations.costs.size(); ++k) {
     if (!equations.Active(k)) continue;
-    residual.assign(static_cast<std::size_t>(model.observations()[k].size), 0.0);
-    parameters.clear();
-    for (const int b : model.observations()[k].blocks) {
-      parameters.push_back(model.blocks()[static_cast<std::size_t>(b)].data);
-    }
-    // The cost functions whiten: their residuals are in units of σ already.
-    const bool evaluated =
-        equations.costs[k]->Evaluate(parameters.data(), residual.data(), nullptr);
-    const double misfit = Eigen::Map<const Eigen::VectorXd>(
-                              residual.data(), static_cast<Eigen::Index>(residual.size()))
-                              .norm();
-    misfits.emplace_back(evaluated && std::isfinite(misfit) ? misfit : INFINITY, k);
+    residual.resize(static_cast<Eigen::Index>(model.observations()[k].size));
+    const bool evaluated = equations.Residuals(model, k, &parameters, residual.data());
+    misfits.emplace_back(evaluated ? residual.norm() : INFINITY, k);
   }
   return misfits;
 }

@@ -323,8 +323,9 @@ void ApplyInnerConstraints(AdjustmentModel* model, const std::vector<int>& datum
     double sum_d_dot_r = 0.0;
     double size = 0.0;
     for (std::size_t k = 0; k < datum_points.size(); ++k) {
-      const Eigen::Vector3d d = model->Point(datum_points[k]) - centroid;
-      const Eigen::Vector3d r = model->Point(datum_points[k]) - start[k];
+      const Eigen::Vector3d x = model->Point(datum_points[k]);
+      const Eigen::Vector3d d = x - centroid;
+      const Eigen::Vector3d r = x - start[k];
       sum_d += d;
       sum_ddt.noalias() += d * d.transpose();
       sum_r += r;

@@ -76,7 +76,7 @@ void InvertPoint(EliminatedPoint* point) {
 
 ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
                                                const Equations& equations, int num_threads)
-    : model_(model), num_threads_(std::max(1, num_threads)) {
+    : model_(model), equations_(equations), num_threads_(std::max(1, num_threads)) {
   const std::vector<ParameterBlock>& blocks = model.blocks();
   const std::vector<ObservationBlock>& observations = model.observations();
   reduced_offset_.assign(blocks.size(), -1);
@@ -88,8 +88,6 @@ ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
   const std::size_t count = observations.size();
   w_blocks_.reserve(count);
   plus_jacobian_.resize(blocks.size());
-  cost_functions_.assign(count, nullptr);
-  for (std::size_t k = 0; k < count; ++k) cost_functions_[k] = equations.costs[k].get();
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     if (equations.ambient_sizes[b] == 0 || blocks[b].tangent_size == 0) continue;
     block_size_[b] = blocks[b].tangent_size;
@@ -386,7 +384,7 @@ void ReducedNormalEquations::EvaluateObservation(int k, ObservationJacobian* jac
     e.ambient_pointers[j] = target.data();
   }
   e.residual.resize(o.size);
-  const ceres::CostFunction* cost = cost_functions_[static_cast<std::size_t>(k)];
+  const ceres::CostFunction* cost = equations_.costs[static_cast<std::size_t>(k)].get();
   if (!cost->Evaluate(e.parameters.data(), e.residual.data(), e.ambient_pointers.data()) ||
       !e.residual.allFinite()) {
     throw SolveError("the Jacobian of " + model_.Describe(o) +
@@ -409,10 +407,10 @@ void ReducedNormalEquations::EvaluateObservation(int k, ObservationJacobian* jac
 
 void ReducedNormalEquations::VisitJacobians(
     const std::function<void(std::size_t, const ObservationJacobian&)>& visit) const {
-  ParallelFor(num_threads_, cost_functions_.size(), [&](int, std::size_t begin, std::size_t end) {
+  ParallelFor(num_threads_, equations_.costs.size(), [&](int, std::size_t begin, std::size_t end) {
     ObservationJacobian jacobian;
     for (std::size_t k = begin; k < end; ++k) {
-      if (cost_functions_[k] == nullptr) continue;
+      if (!equations_.Active(k)) continue;
       EvaluateObservation(static_cast<int>(k), &jacobian);
       visit(k, jacobian);
     }
@@ -620,10 +618,10 @@ bool ReducedNormalEquations::SolveDamped(const TangentStep& damping, TangentStep
 }
 
 bool ReducedNormalEquations::EvaluateCost(double* cost) const {
-  const std::vector<ParameterBlock>& blocks = model_.blocks();
   std::vector<double> costs(static_cast<std::size_t>(num_threads_), 0.0);
   std::vector<char> ok(costs.size(), 1);
-  ParallelFor(num_threads_, cost_functions_.size(), [&](int t, std::size_t begin, std::size_t end) {
+  const std::size_t count = equations_.costs.size();
+  ParallelFor(num_threads_, count, [&](int t, std::size_t begin, std::size_t end) {
     std::vector<const double*> parameters;
     Eigen::VectorXd residual;
     // Summed in locals and stored once: the threads' neighbouring elements of `costs` share a
@@ -631,15 +629,9 @@ bool ReducedNormalEquations::EvaluateCost(double* cost) const {
     double sum = 0.0;
     bool finite = true;
     for (std::size_t k = begin; k < end && finite; ++k) {
-      const ceres::CostFunction* function = cost_functions_[k];
-      if (function == nullptr) continue;
-      parameters.clear();
-      for (const int b : model_.observations()[k].blocks) {
-        parameters.push_back(blocks[static_cast<std::size_t>(b)].data);
-      }
-      residual.resize(function->num_residuals());
-      finite =
-          function->Evaluate(parameters.data(), residual.data(), nullptr) && residual.allFinite();
+      if (!equations_.Active(k)) continue;
+      residual.resize(equations_.costs[k]->num_residuals());
+      finite = equations_.Residuals(model_, k, &parameters, residual.data());
       sum += 0.5 * residual.squaredNorm();
     }
     costs[static_cast<std::size_t>(t)] = sum;

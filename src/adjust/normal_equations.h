@@ -193,8 +193,9 @@ class ReducedNormalEquations {
                         Eigen::VectorXd* rhs) const;
 
   const AdjustmentModel& model_;
-  /// Each observation's cost function (null: inactive), a plain array for the threads.
-  std::vector<const ceres::CostFunction*> cost_functions_;
+  /// The cost function of each observation (null: inactive) and the manifolds; the caller keeps
+  /// them alive as long as this.
+  const Equations& equations_;
   int num_threads_ = 1;
   int reduced_size_ = 0;
   std::vector<int> reduced_offset_;

@@ -508,6 +508,18 @@ Equations AdjustmentModel::BuildEquations() const {
   return equations;
 }
 
+bool Equations::Residuals(const AdjustmentModel& model, std::size_t observation,
+                          std::vector<const double*>* parameters, double* residuals) const {
+  parameters->clear();
+  for (const int b : model.observations()[observation].blocks) {
+    parameters->push_back(model.blocks()[static_cast<std::size_t>(b)].data);
+  }
+  const ceres::CostFunction& cost = *costs[observation];
+  return cost.Evaluate(parameters->data(), residuals, nullptr) &&
+         std::all_of(residuals, residuals + cost.num_residuals(),
+                     [](double r) { return std::isfinite(r); });
+}
+
 std::unique_ptr<ceres::Problem> AdjustmentModel::BuildProblem(
     const Equations& equations, const ceres::LossFunction* loss) const {
   ceres::Problem::Options problem_options;

@@ -22,6 +22,8 @@
 
 namespace rtcal::adjust::internal {
 
+class AdjustmentModel;
+
 /// The observation equations of an adjustment's active observations and the manifolds of the
 /// parameter blocks they use: what rtcal's minimiser and normal equations evaluate, and what a
 /// Ceres problem is made of when Ceres solves. Built without a ceres::Problem, whose
@@ -36,6 +38,11 @@ struct Equations {
   std::vector<int> ambient_sizes;
 
   bool Active(std::size_t observation) const { return costs[observation] != nullptr; }
+  /// Evaluates the active `observation`'s residuals at `model`'s current values into
+  /// `residuals` (as many as it has; the cost functions whiten, so they are in units of its σ);
+  /// false where they cannot be evaluated or are not finite. `parameters` is the caller's scratch.
+  bool Residuals(const AdjustmentModel& model, std::size_t observation,
+                 std::vector<const double*>* parameters, double* residuals) const;
 };
 
 /// What a parameter block is, for naming it in messages and mapping covariance back.
