@@ -74,10 +74,7 @@ EpochSet ReadEpochSet(const std::filesystem::path& path) {
   const Field root = Field::LoadFile(path, "epoch file");
   root.OnlyKeys(
       {"rtcal_epochs", "name", "reference", "exposure_log", "model", "analysis", "epochs"});
-  const Field version = root["rtcal_epochs"];
-  if (version.Int("an integer") != kEpochSchemaVersion) {
-    version.Fail(fmt::format("must be {}, got {}", kEpochSchemaVersion, version.Number()));
-  }
+  root.RequireSchemaVersion("rtcal_epochs", kEpochSchemaVersion);
   const std::filesystem::path base = path.parent_path();
   EpochSet set;
   set.path = path;

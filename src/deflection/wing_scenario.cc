@@ -61,8 +61,7 @@ WingScenario ReadWingScenario(const std::filesystem::path& path) {
   root.OnlyKeys({"rtcal_deflection_scenario", "name", "description", "seed", "unit", "camera",
                  "stations", "noise", "wing", "board", "plugs", "loads", "dynamic", "moved_control",
                  "analysis"});
-  const Field version = root["rtcal_deflection_scenario"];
-  if (version.Int("an integer") != 1) version.Fail("must be 1");
+  root.RequireSchemaVersion("rtcal_deflection_scenario", 1);
   WingScenario s;
   s.path = path;
   s.name = root["name"].String();

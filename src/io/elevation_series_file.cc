@@ -8,8 +8,6 @@
 #include "rtcal/core/units.h"
 #include "rtcal/io/yaml_field.h"
 
-#include "io/schema_version.h"
-
 namespace rtcal::io {
 namespace {
 
@@ -54,7 +52,7 @@ ElevationSeriesFile ReadElevationSeriesFile(const std::filesystem::path& path) {
   const Field root = Field::LoadFile(path, "elevation series file");
   root.OnlyKeys({"rtcal_elevation_series", "name", "rigging_elevation", "model", "reference",
                  "output", "surveys"});
-  RequireSchemaVersion(root, "rtcal_elevation_series", kElevationSeriesSchemaVersion);
+  root.RequireSchemaVersion("rtcal_elevation_series", kElevationSeriesSchemaVersion);
   const std::filesystem::path base = path.parent_path();
   ElevationSeriesFile series;
   series.path = path;

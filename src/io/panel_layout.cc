@@ -6,8 +6,6 @@
 #include "rtcal/core/units.h"
 #include "rtcal/io/yaml_field.h"
 
-#include "io/schema_version.h"
-
 namespace rtcal::io {
 namespace {
 
@@ -93,7 +91,7 @@ Panel ReadPanel(const Field& p, const Units& units) {
 
 PanelLayout ReadLayout(const Field& root) {
   root.OnlyKeys({"rtcal_panels", "name", "frame", "unit", "angle_unit", "rings", "panels"});
-  RequireSchemaVersion(root, "rtcal_panels", 1);
+  root.RequireSchemaVersion("rtcal_panels", 1);
   root["frame"].Choice({"dish"});
   Units units;
   units.root = &root;

@@ -21,7 +21,6 @@
 #include "rtcal/io/yaml_writer.h"
 
 #include "io/project_tables.h"
-#include "io/schema_version.h"
 
 namespace rtcal::io {
 namespace {
@@ -448,7 +447,7 @@ Project ReadProject(const fs::path& path) {
   const Field root = Field::LoadFile(path, "project file");
   root.OnlyKeys({"rtcal_project", "name", "description", "frame", "site", "cameras", "images",
                  "targets", "control", "distances", "adjustment", "surface", "output"});
-  RequireSchemaVersion(root, "rtcal_project", kProjectSchemaVersion);
+  root.RequireSchemaVersion("rtcal_project", kProjectSchemaVersion);
   const fs::path base = fs::absolute(path).parent_path();
   Project project;
   project.path = path;

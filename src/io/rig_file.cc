@@ -30,7 +30,7 @@ Eigen::Matrix<double, 6, 6> ScaledCovariance(const Eigen::Matrix<double, 6, 6>& 
 
 Rig RigFromField(const Field& root, const std::string& source) {
   root.OnlyKeys({"rtcal_rig", "name", "units", "frames", "reference", "cameras"});
-  if (root["rtcal_rig"].Int() != 1) root["rtcal_rig"].Fail("must be 1");
+  root.RequireSchemaVersion("rtcal_rig", 1);
   Rig rig;
   rig.source = source;
   rig.name = root["name"].String();

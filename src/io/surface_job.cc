@@ -4,15 +4,13 @@
 #include "rtcal/io/surface_fields.h"
 #include "rtcal/io/yaml_field.h"
 
-#include "io/schema_version.h"
-
 namespace rtcal::io {
 
 SurfaceJob ReadSurfaceJob(const std::filesystem::path& path) {
   const Field root = Field::LoadFile(path, "surface job file");
   root.OnlyKeys(
       WithSurfaceAnalysisKeys({"rtcal_surface", "name", "points", "paper_mode", "output"}));
-  RequireSchemaVersion(root, "rtcal_surface", 1);
+  root.RequireSchemaVersion("rtcal_surface", 1);
   const std::filesystem::path base = path.parent_path();
   SurfaceJob job;
   job.path = path;

@@ -252,6 +252,14 @@ bool Field::BoolOr(const std::string& key, bool fallback) const {
   return Has(key) ? (*this)[key].Bool() : fallback;
 }
 
+void Field::RequireSchemaVersion(const std::string& key, int version) const {
+  const Field field = (*this)[key];
+  const int found = field.Int(fmt::format("the schema version {}", version).c_str());
+  if (found != version) {
+    field.Fail(fmt::format("must be {} (the schema this rtcal reads), got {}", version, found));
+  }
+}
+
 void Field::OnlyKeys(const std::vector<std::string>& known) const {
   if (!node_->yaml.IsMap()) Fail("must be a mapping");
   const std::set<std::string> allowed(known.begin(), known.end());

@@ -11,9 +11,7 @@ namespace rtcal::range {
 
 // Checks `version_key: 1` and `units: {length: m, angle: deg, time: s}`.
 inline void CheckVersionAndUnits(const io::Field& root, const char* version_key) {
-  if (root[version_key].Int("the format version 1") != 1) {
-    root[version_key].Fail("must be 1 (the only version)");
-  }
+  root.RequireSchemaVersion(version_key, 1);
   const io::Field units = root["units"];
   units.OnlyKeys({"length", "angle", "time"});
   units["length"].Choice({"m"});

@@ -420,10 +420,7 @@ Scenario ReadScenario(const std::filesystem::path& path) {
   const Field root = Field::LoadFile(path, "scenario file");
   root.OnlyKeys({"rtcal_scenario", "name", "description", "seed", "reflector", "targets", "cameras",
                  "stations", "noise", "control", "adjustment", "blunders", "surface"});
-  const Field version = root["rtcal_scenario"];
-  if (version.Int("the schema version 1") != kScenarioSchemaVersion) {
-    version.Fail(fmt::format("must be 1 (the schema this rtcal reads), got {}", version.Int()));
-  }
+  root.RequireSchemaVersion("rtcal_scenario", kScenarioSchemaVersion);
   const std::filesystem::path base = path.parent_path();
   Scenario s;
   s.path = path;

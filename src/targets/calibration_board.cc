@@ -95,7 +95,7 @@ namespace {
 CalibrationBoard BoardFromField(const io::Field& root, const std::string& source) {
   root.OnlyKeys({"rtcal_board", "name", "description", "type", "inner_corners", "square", "marker",
                  "dictionary"});
-  if (root["rtcal_board"].Int() != 1) root["rtcal_board"].Fail("must be 1");
+  root.RequireSchemaVersion("rtcal_board", 1);
   CalibrationBoard board;
   board.source = source;
   board.name = root["name"].String();

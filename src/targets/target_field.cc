@@ -123,11 +123,7 @@ TargetField ParseField(const Field& root, const std::filesystem::path& source) {
   root.OnlyKeys({"rtcal_targets", "name", "description", "family", "tag_size", "measure",
                  "point_names", "only_listed", "coordinates", "board", "tags", "dots",
                  "scale_bars"});
-  const Field version = root["rtcal_targets"];
-  if (version.Int("the schema version 1") != kTargetFieldSchemaVersion) {
-    version.Fail(
-        fmt::format("must be {} (the schema this rtcal reads)", kTargetFieldSchemaVersion));
-  }
+  root.RequireSchemaVersion("rtcal_targets", kTargetFieldSchemaVersion);
   TargetField field;
   field.path = source;
   field.name = root["name"].String();

@@ -79,6 +79,20 @@ TEST(YamlField, UnknownKeyNamesItsLineAndTheKnownOnes) {
   EXPECT_THAT(e.what(), HasSubstr("c is not a known field here (known: a, b)"));
 }
 
+TEST(YamlField, SchemaVersionIsTheOneThisRtcalReads) {
+  const Field root = Field::Parse("name: a\nrtcal_thing: 2\n", "doc.yaml");
+  EXPECT_NO_THROW(root.RequireSchemaVersion("rtcal_thing", 2));
+  const InputError e = ErrorOf([&] { root.RequireSchemaVersion("rtcal_thing", 1); });
+  EXPECT_EQ(e.location().line, 2);
+  EXPECT_EQ(e.location().field, "rtcal_thing");
+  EXPECT_THAT(e.what(), HasSubstr("rtcal_thing must be 1 (the schema this rtcal reads), got 2"));
+  const Field text = Field::Parse("rtcal_thing: one\n", "doc.yaml");
+  EXPECT_THAT(ErrorOf([&] { text.RequireSchemaVersion("rtcal_thing", 1); }).what(),
+              HasSubstr("the schema version 1"));
+  EXPECT_THAT(ErrorOf([&] { root.RequireSchemaVersion("rtcal_other", 1); }).what(),
+              HasSubstr("rtcal_other"));
+}
+
 TEST(YamlField, DuplicateKeyIsAnError) {
   const Field root = Field::Parse("points:\n  a: 1\n  a: 2\n", "doc.yaml");
   const InputError e = ErrorOf([&] { root["points"].OnlyKeys({"a"}); });

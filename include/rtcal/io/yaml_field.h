@@ -110,6 +110,11 @@ class RTCAL_EXPORT Field {
   template <typename ParseFn>
   auto Parsed(ParseFn&& parse) const -> decltype(parse(std::string(), std::string()));
 
+  /// Fails at `this[key]` unless it is the whole number `version`, the schema version of the
+  /// format this document is read as: "rtcal_project must be 1 (the schema this rtcal reads),
+  /// got 2".
+  void RequireSchemaVersion(const std::string& key, int version) const;
+
   /// Rejects keys that the schema does not know, and keys given twice: a typo must not be
   /// silently ignored, and YAML would silently keep one of two equal keys.
   void OnlyKeys(const std::vector<std::string>& known) const;
