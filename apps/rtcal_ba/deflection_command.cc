@@ -101,20 +101,18 @@ void AddDeflectionCommands(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<DeflectionArguments>();
   CLI::App* command = app.add_subcommand(
       "deflection", "Deflection measurement: displacements between epochs of a model under load");
-  AddInputFile(command, "epochs", args->input, "epoch file (schema: rtcal/deflection/epoch_set.h)");
-  command->add_option("-o,--output", args->output,
-                      "report directory (default: 'deflection' beside the epoch file)");
-  AddForceFlag(command, args->force);
+  AddJobArguments(command, *args, "epochs", "epoch file (schema: rtcal/deflection/epoch_set.h)",
+                  "report directory (default: 'deflection' beside the epoch file)");
   command
       ->add_option("--alpha", args->alpha, "significance level of the tests (default: the file's)")
       ->check(CLI::Range(1e-6, 0.5));
-  command->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   command->callback([args, &run] { run = [args] { return RunDeflection(*args); }; });
 
   auto sim_args = std::make_shared<JobArguments>();
   CLI::App* sim = app.add_subcommand(
       "deflection-sim", "Simulate the epochs of a wing-deflection scenario with known truth");
-  AddScenarioArguments(sim, *sim_args, "scenario file (schema: rtcal/deflection/wing_simulation.h)");
+  AddScenarioArguments(sim, *sim_args,
+                       "scenario file (schema: rtcal/deflection/wing_simulation.h)");
   sim->callback([sim_args, &run] { run = [sim_args] { return RunDeflectionSim(*sim_args); }; });
 }
 

@@ -6,18 +6,26 @@
 
 namespace rtcal::app {
 
-void AddScenarioArguments(CLI::App* command, JobArguments& args, const std::string& description) {
-  AddInputFile(command, "scenario", args.input, description);
-  command->add_option("-o,--output", args.output,
-                      "output directory (default: the scenario's path without .yaml)");
+namespace {
+
+// The input as the first argument `name`, then `-o,--output` and `-f,--force`.
+void AddInputAndOutput(CLI::App* command, JobArguments& args, const std::string& name,
+                       const std::string& input_help, const std::string& output_help) {
+  AddInputFile(command, name, args.input, input_help);
+  command->add_option("-o,--output", args.output, output_help);
   AddForceFlag(command, args.force);
+}
+
+}  // namespace
+
+void AddScenarioArguments(CLI::App* command, JobArguments& args, const std::string& description) {
+  AddInputAndOutput(command, args, "scenario", description,
+                    "output directory (default: the scenario's path without .yaml)");
 }
 
 void AddJobArguments(CLI::App* command, JobArguments& args, const std::string& name,
                      const std::string& input_help, const std::string& output_help) {
-  AddInputFile(command, name, args.input, input_help);
-  command->add_option("-o,--output", args.output, output_help);
-  AddForceFlag(command, args.force);
+  AddInputAndOutput(command, args, name, input_help, output_help);
   command->add_flag("-q,--quiet", args.quiet, "no progress on stderr");
 }
 
