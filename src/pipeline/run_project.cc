@@ -305,6 +305,7 @@ PhotographMeasurement MeasurePhotographs(const io::Project& input, const Reporte
       return cancelled();
     }
     if (image.image_path.empty()) continue;
+    // Every camera has its detector (above); CameraOf refuses an image of no camera.
     const targets::TagDetector& detector = detectors.at(CameraOf(input, image).id);
     try {
       const targets::GreyImage grey = targets::ReadGreyImage(image.image_path);

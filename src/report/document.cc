@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "rtcal/core/atomic_file.h"
+#include "rtcal/core/enum_name.h"
 #include "rtcal/core/error.h"
 #include "rtcal/report/svg.h"
 
@@ -61,8 +62,9 @@ std::string HtmlText(const std::string& text) {
 std::string HtmlCellTag(const char* tag, Align a, const std::string& text) {
   static constexpr const char* kStyles[] = {"", " style=\"text-align:left\"",
                                             " style=\"text-align:right\"",
-                                            " style=\"text-align:center\""};  // as Align
-  return fmt::format("<{0}{1}>{2}</{0}>", tag, kStyles[static_cast<int>(a)], HtmlText(text));
+                                            " style=\"text-align:center\""};
+  return fmt::format("<{0}{1}>{2}</{0}>", tag, EnumName<Align::kCentre>(kStyles, a, ""),
+                     HtmlText(text));
 }
 
 std::string MarkdownFigure(const Figure& f) {
