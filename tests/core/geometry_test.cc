@@ -15,6 +15,18 @@
 namespace rtcal {
 namespace {
 
+TEST(Centroid, IsTheMeanAndTheScatterIsAboutIt) {
+  const std::vector<Eigen::Vector3d> points{{1, 0, 0}, {-1, 0, 0}, {0, 2, 0}, {0, -2, 0}};
+  const Eigen::Vector3d shift(10, -20, 30);
+  std::vector<Eigen::Vector3d> shifted;
+  for (const Eigen::Vector3d& p : points) shifted.push_back(p + shift);
+  EXPECT_LT((Centroid(shifted) - shift).norm(), 1e-14);
+  // Σ (p − c)(p − c)ᵀ: 2 along x, 8 along y, nothing along z, wherever the points are.
+  const Eigen::Matrix3d expected = Eigen::Vector3d(2, 8, 0).asDiagonal();
+  EXPECT_LT((ScatterAboutCentroid(points) - expected).norm(), 1e-14);
+  EXPECT_LT((ScatterAboutCentroid(shifted) - expected).norm(), 1e-12);
+}
+
 TEST(Skew, IsTheCrossProductMatrix) {
   const Eigen::Vector3d a(0.3, -1.7, 2.2);
   const Eigen::Vector3d b(-4.0, 0.5, 1.25);

@@ -6,8 +6,10 @@
 
 #include "rtcal/core/statistics.h"
 #include "rtcal/core/units.h"
+#include "rtcal/deflection/deflection_report.h"
 #include "rtcal/deflection/epoch_set.h"
 #include "rtcal/deflection/wing_simulation.h"
+#include "rtcal/io/text_table.h"
 
 #include "wing_test_util.h"
 
@@ -51,6 +53,38 @@ TEST(DeflectionAnalysis, RecoversSimulatedDeflectionsWithinTheirStandardErrors) 
   const double mean_w2 = sum_w2 / n;
   EXPECT_GT(mean_w2, ChiSquareQuantile(0.0005, n) / n);
   EXPECT_LT(mean_w2, ChiSquareQuantile(0.9995, n) / n);
+}
+
+// Epoch and point ids are free text: displacements.csv quotes one with a comma, a quote or a
+// leading '#', so that io's reader gives every row its twelve fields and the ids as they were.
+TEST(DeflectionReport, DisplacementsCsvReadsBackWithIdsThatNeedQuoting) {
+  const SimulatedWing wing = SimulateWing(TestScenario({{"ref", 0.0}, {"P", -1.0e-3}}, 11));
+  DeflectionAnalysis analysis = AnalyseDeflection(wing.set);
+  ASSERT_EQ(analysis.comparisons.size(), 1u);
+  EpochComparison& comparison = analysis.comparisons.front();
+  ASSERT_FALSE(comparison.points.empty());
+  const std::string epoch = "P, 1 g";
+  const std::string point = "#tip \"left\"";
+  for (EpochSummary& summary : analysis.epochs) {
+    if (summary.id == comparison.epoch_id) summary.id = epoch;
+  }
+  comparison.epoch_id = epoch;
+  comparison.points.front().point_id = point;
+  std::string csv;
+  for (const report::OutputFile& file : DeflectionReportFiles(analysis)) {
+    if (file.name == "displacements.csv") csv = file.content;
+  }
+  ASSERT_FALSE(csv.empty());
+  const io::TextTable table = io::ParseTextTable(csv, "displacements.csv", "displacements");
+  ASSERT_EQ(table.columns.size(), 12u);
+  ASSERT_EQ(table.rows.size(), comparison.points.size());
+  for (const io::TextTable::Row& row : table.rows) {
+    ASSERT_EQ(row.fields.size(), 12u) << row.line;
+    EXPECT_EQ(row.fields[0], epoch);
+  }
+  EXPECT_EQ(table.rows.front().fields[1], point);
+  EXPECT_NEAR(table.Number(table.rows.front(), 4) * 1e-3,
+              comparison.points.front().displacement_m.z(), 1e-9);  // dz_mm to 6 decimals
 }
 
 TEST(DeflectionAnalysis, CongruenceTestCatchesAndLocalisesAMovedControlPoint) {

@@ -232,6 +232,8 @@ TEST(TextTable, WriterRoundTripsFieldsAndDoublesExactly) {
     }
   }
   EXPECT_EQ(TableCell::Digits(1.0 / 3.0, 4).text, "0.3333");
+  EXPECT_EQ(TableCell::Fixed(-2.0 / 3.0, 4).text, "-0.6667");
+  EXPECT_EQ(TableCell::Fixed(12345.5, 0).text, "12346");
   TableWriter writer({"a", "b"});
   EXPECT_THROW(writer.Row({1.0}), InvalidArgumentError);
   EXPECT_THROW(writer.Row({"two\nlines", 1.0}), InvalidArgumentError);
