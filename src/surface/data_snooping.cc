@@ -9,6 +9,7 @@
 
 #include "rtcal/core/error.h"
 #include "rtcal/core/huge_pages.h"
+#include "rtcal/core/parallel.h"
 #include "rtcal/core/statistics.h"
 
 namespace rtcal::surface::internal {
@@ -27,27 +28,27 @@ double ActiveRobustSigma(const std::vector<double>& residuals, const std::vector
 // (Student t with redundancy − 1 dof); for set-aside ones the prediction statistic
 // e_i / (s √(1 + jᵀ N⁻¹ j)).
 void TestValues(const LeastSquaresState& s, const std::vector<bool>& active, int redundancy,
-                std::vector<double>* values, std::vector<double>* redundancy_numbers) {
+                int threads, std::vector<double>* values, std::vector<double>* redundancy_numbers) {
   const size_t n = s.residuals.size();
   AssignLarge(*values, n, 0.0);
   AssignLarge(*redundancy_numbers, n, 0.0);
   const double variance = redundancy > 0 ? s.weighted_square_sum / redundancy : 0.0;
-  for (size_t i = 0; i < n; ++i) {
-    const double leverage =
-        s.jacobian.row(static_cast<Eigen::Index>(i))
-            .dot(s.cofactor * s.jacobian.row(static_cast<Eigen::Index>(i)).transpose());
-    const double e = s.residuals[i];
-    if (!active[i]) {
-      if (variance > 0) (*values)[i] = e / std::sqrt(variance * (1 + leverage));
-      continue;
+  ParallelFor(threads, n, [&](int, std::size_t begin, std::size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      const double leverage = s.leverages[i];
+      const double e = s.residuals[i];
+      if (!active[i]) {
+        if (variance > 0) (*values)[i] = e / std::sqrt(variance * (1 + leverage));
+        continue;
+      }
+      const double r = 1 - leverage;
+      (*redundancy_numbers)[i] = r;
+      // An observation with (almost) no redundancy controls itself: its residual says nothing.
+      if (redundancy < 2 || r < 1e-6) continue;
+      const double without = (s.weighted_square_sum - e * e / r) / (redundancy - 1);
+      if (without > 0) (*values)[i] = e / std::sqrt(without * r);
     }
-    const double r = 1 - leverage;
-    (*redundancy_numbers)[i] = r;
-    // An observation with (almost) no redundancy controls itself: its residual says nothing.
-    if (redundancy < 2 || r < 1e-6) continue;
-    const double without = (s.weighted_square_sum - e * e / r) / (redundancy - 1);
-    if (without > 0) (*values)[i] = e / std::sqrt(without * r);
-  }
+  });
 }
 
 // Observations per unknown above which a round's decisions are taken together (redundancy numbers
@@ -97,7 +98,8 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, Snoopin
     for (int pass = 0; pass < 3; ++pass) {
       const double sigma = ActiveRobustSigma(residuals, out.active);
       if (!(sigma > 0)) break;
-      out.iterations += Solve(problem, out.active, 2.385 * sigma);  // Cauchy's 95 % efficiency
+      // Cauchy's 95 % efficiency; converged only as far as a start needs.
+      out.iterations += Solve(problem, out.active, 2.385 * sigma, kStartStepTolerance).iterations;
       Residuals(problem, &residuals);
     }
     const double z = NormalCriticalValue(out.test_alpha);
@@ -118,13 +120,15 @@ SnoopingOutcome RunDataSnooping(SnoopableProblem& problem, double alpha, Snoopin
 
   for (int round = 1;; ++round) {
     problem.UpdateWeights();
-    out.iterations += Solve(problem, out.active, 0.0);
-    Evaluate(problem, out.active, &out.state);
+    SolveOutcome solved = Solve(problem, out.active, 0.0);
+    out.iterations += solved.iterations;
+    Evaluate(problem, solved.at_estimate, &out.state);
     out.redundancy_total = out.state.used - unknowns;
     out.critical_value = snooping && out.redundancy_total > 1
                              ? StudentTQuantile(1 - out.test_alpha / 2, out.redundancy_total - 1)
                              : 0.0;
-    TestValues(out.state, out.active, out.redundancy_total, &out.test_values, &out.redundancy);
+    TestValues(out.state, out.active, out.redundancy_total, problem.Threads(), &out.test_values,
+               &out.redundancy);
     const ProgressAction action =
         reporter.Report({stage, round, 0,
                          fmt::format("{}, {} set aside", problem.DescribeSigma0(out.Sigma0()),

@@ -12,22 +12,11 @@
 namespace rtcal::surface::internal {
 namespace {
 
-// Relative size of a step at which a solve has converged.
-constexpr double kStepTolerance = 1e-12;
 // Relative change of the cost below which it does not resolve a step (its rounding error, summed
 // over up to millions of observations, is about 1e-14).
 constexpr double kCostResolution = 1e-13;
 // Iterations (accepted or not) of one solve; Ceres' bound for the surface fits was the same.
 constexpr int kMaxIterations = 100;
-
-// The normal equations of one pass: Σ w j jᵀ, Σ w r j and the cost ½ Σ ρ(r²), with
-// w = ρ'(r²) the weight of iteratively reweighted least squares (1 without a loss).
-struct NormalSums {
-  Eigen::MatrixXd normal;  // lower triangle until summed
-  Eigen::VectorXd gradient;
-  double cost = 0;
-  int used = 0;
-};
 
 // Rows a pass linearises at a time: its buffers stay on the stack (a heap buffer per chunk costs
 // page faults, a fresh mapping each time, more than the arithmetic).
@@ -35,23 +24,15 @@ constexpr int kBlockRows = 128;
 constexpr int kMaxUnknowns = 10;
 
 // Adds Σ w j jᵀ, Σ w r j and ½ Σ ρ(r²) of the active observations [begin, end) to `sums`, with
-// the weights of Cauchy's loss of scale² b2 (none when 0); `store_residuals` and `store_jacobian`
-// (when not null) receive the residuals and rows of every observation of the range, active or
-// not, as the problem gives them (before the loss's weights).
+// the weights of Cauchy's loss of scale² b2 (none when 0).
 void AccumulateRange(const LeastSquaresProblem& problem, const std::vector<bool>& active, double b2,
-                     int begin, int end, NormalSums* sums, double* store_residuals,
-                     double* store_jacobian) {
+                     int begin, int end, NormalEquations* sums) {
   const int unknowns = problem.Unknowns();
   double residuals[kBlockRows];
   double jacobian[kBlockRows * kMaxUnknowns];
   for (int first = begin; first < end; first += kBlockRows) {
     const int rows = std::min(kBlockRows, end - first);
-    double* r = store_residuals ? store_residuals + (first - begin) : residuals;
-    double* j =
-        store_jacobian ? store_jacobian + std::ptrdiff_t{first - begin} * unknowns : jacobian;
-    problem.Linearise(first, first + rows, r, j);
-    if (store_residuals) std::copy(r, r + rows, residuals);
-    if (store_jacobian) std::copy(j, j + rows * unknowns, jacobian);
+    problem.Linearise(first, first + rows, residuals, jacobian);
     for (int k = 0; k < rows; ++k) {
       double* row = jacobian + k * unknowns;
       if (!active[static_cast<std::size_t>(first + k)]) {
@@ -77,31 +58,31 @@ void AccumulateRange(const LeastSquaresProblem& problem, const std::vector<bool>
   }
 }
 
-// The normal equations of one pass over every chunk, summed in chunk order; `state` (when not
-// null) receives every residual and Jacobian row.
-NormalSums SumNormalEquations(const LeastSquaresProblem& problem, const std::vector<bool>& active,
-                              double cauchy_scale, LeastSquaresState* state = nullptr) {
-  const int unknowns = problem.Unknowns();
-  if (unknowns > kMaxUnknowns) {
+void CheckUnknowns(const LeastSquaresProblem& problem) {
+  if (problem.Unknowns() > kMaxUnknowns) {
     throw InternalError(fmt::format("{} fit: {} parameters, more than the surface solver's {}",
-                                    problem.What(), unknowns, kMaxUnknowns));
+                                    problem.What(), problem.Unknowns(), kMaxUnknowns));
   }
+}
+
+// The normal equations of one pass over every chunk, summed in chunk order.
+NormalEquations SumNormalEquations(const LeastSquaresProblem& problem,
+                                   const std::vector<bool>& active, double cauchy_scale) {
+  CheckUnknowns(problem);
+  const int unknowns = problem.Unknowns();
   const double b2 = cauchy_scale * cauchy_scale;
-  const std::vector<NormalSums> parts =
-      ForEachChunk<NormalSums>(problem.Size(), problem.Threads(), [&](int begin, int end) {
-        NormalSums part;
+  const std::vector<NormalEquations> parts =
+      ForEachChunk<NormalEquations>(problem.Size(), problem.Threads(), [&](int begin, int end) {
+        NormalEquations part;
         part.normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
         part.gradient = Eigen::VectorXd::Zero(unknowns);
-        AccumulateRange(
-            problem, active, b2, begin, end, &part,
-            state ? state->residuals.data() + begin : nullptr,
-            state ? state->jacobian.data() + std::ptrdiff_t{begin} * unknowns : nullptr);
+        AccumulateRange(problem, active, b2, begin, end, &part);
         return part;
       });
-  NormalSums sum;
+  NormalEquations sum;
   sum.normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
   sum.gradient = Eigen::VectorXd::Zero(unknowns);
-  for (const NormalSums& part : parts) {
+  for (const NormalEquations& part : parts) {
     sum.normal += part.normal;
     sum.gradient += part.gradient;
     sum.cost += part.cost;
@@ -143,8 +124,9 @@ Eigen::MatrixXd InvertNormalEquations(const Eigen::MatrixXd& normal,
 
 }  // namespace
 
-int Solve(LeastSquaresProblem& problem, const std::vector<bool>& active, double cauchy_scale) {
-  NormalSums current = SumNormalEquations(problem, active, cauchy_scale);
+SolveOutcome Solve(LeastSquaresProblem& problem, const std::vector<bool>& active,
+                   double cauchy_scale, double step_tolerance) {
+  NormalEquations current = SumNormalEquations(problem, active, cauchy_scale);
   if (!std::isfinite(current.cost) || !current.normal.allFinite()) {
     throw SolveError(
         fmt::format("{} fit failed: the residuals at the start are not finite", problem.What()));
@@ -165,9 +147,9 @@ int Solve(LeastSquaresProblem& problem, const std::vector<bool>& active, double 
       growth *= 2;
       continue;
     }
-    if (step.norm() <= kStepTolerance * (estimate.norm() + kStepTolerance)) break;
+    if (step.norm() <= step_tolerance * (estimate.norm() + step_tolerance)) break;
     const double predicted = -(current.gradient.dot(step) + 0.5 * step.dot(current.normal * step));
-    NormalSums next;
+    NormalEquations next;
     const bool inside = problem.Plus(step);
     if (inside) next = SumNormalEquations(problem, active, cauchy_scale);
     // Near the minimum the cost no longer resolves a step (its change is rounding): a step the
@@ -188,7 +170,8 @@ int Solve(LeastSquaresProblem& problem, const std::vector<bool>& active, double 
     current = std::move(next);
     estimate = problem.Parameters();
   }
-  return iteration;
+  // `current` is always the pass at the estimate the problem holds: a rejected step restores it.
+  return {iteration, std::move(current)};
 }
 
 void Residuals(const LeastSquaresProblem& problem, std::vector<double>* residuals) {
@@ -199,19 +182,34 @@ void Residuals(const LeastSquaresProblem& problem, std::vector<double>* residual
   });
 }
 
-void Evaluate(const LeastSquaresProblem& problem, const std::vector<bool>& active,
+void Evaluate(const LeastSquaresProblem& problem, const NormalEquations& at_estimate,
               LeastSquaresState* state) {
-  AssignLarge(state->residuals, static_cast<std::size_t>(problem.Size()));
-  if (state->jacobian.rows() != problem.Size() || state->jacobian.cols() != problem.Unknowns()) {
-    state->jacobian.resize(problem.Size(), problem.Unknowns());
-    AdviseHugePages(state->jacobian.data(),
-                    static_cast<std::size_t>(state->jacobian.size()) * sizeof(double));
-  }
-  const NormalSums sums = SumNormalEquations(problem, active, 0.0, state);
-  state->weighted_square_sum = 2 * sums.cost;
-  state->used = sums.used;
-  state->cofactor = InvertNormalEquations(sums.normal, problem.ParameterNames(), problem.What(),
-                                          problem.RankDefectRemedy());
+  CheckUnknowns(problem);
+  state->weighted_square_sum = 2 * at_estimate.cost;
+  state->used = at_estimate.used;
+  state->cofactor = InvertNormalEquations(at_estimate.normal, problem.ParameterNames(),
+                                          problem.What(), problem.RankDefectRemedy());
+  const int size = problem.Size();
+  const int unknowns = problem.Unknowns();
+  AssignLarge(state->residuals, static_cast<std::size_t>(size));
+  AssignLarge(state->leverages, static_cast<std::size_t>(size));
+  // The cofactor as a fixed-size block, so that the products per row stay on the stack.
+  Eigen::Matrix<double, kMaxUnknowns, kMaxUnknowns> cofactor =
+      Eigen::Matrix<double, kMaxUnknowns, kMaxUnknowns>::Zero();
+  cofactor.topLeftCorner(unknowns, unknowns) = state->cofactor;
+  ForEachChunk<bool>(size, problem.Threads(), [&](int begin, int end) {
+    double jacobian[kBlockRows * kMaxUnknowns];
+    for (int first = begin; first < end; first += kBlockRows) {
+      const int rows = std::min(kBlockRows, end - first);
+      problem.Linearise(first, first + rows, state->residuals.data() + first, jacobian);
+      for (int k = 0; k < rows; ++k) {
+        Eigen::Matrix<double, kMaxUnknowns, 1> row = Eigen::Matrix<double, kMaxUnknowns, 1>::Zero();
+        std::copy(jacobian + k * unknowns, jacobian + (k + 1) * unknowns, row.data());
+        state->leverages[static_cast<std::size_t>(first + k)] = row.dot(cofactor * row);
+      }
+    }
+    return true;
+  });
 }
 
 }  // namespace rtcal::surface::internal

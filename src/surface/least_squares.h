@@ -15,7 +15,7 @@
 
 #include <Eigen/Core>
 
-#include "rtcal/core/parallel.h"
+#include "chunks.h"
 
 namespace rtcal::surface::internal {
 
@@ -47,48 +47,57 @@ class LeastSquaresProblem {
   virtual int Threads() const = 0;
 };
 
-// The state at an estimate: what the tests and the covariance need.
+// The normal equations of the active observations at an estimate: Σ w j jᵀ, Σ w r j and the cost
+// ½ Σ ρ(r²), with w = ρ'(r²) the weight of iteratively reweighted least squares (1 without a
+// loss).
+struct NormalEquations {
+  Eigen::MatrixXd normal;
+  Eigen::VectorXd gradient;
+  double cost = 0;
+  int used = 0;  // active observations
+};
+
+// What a solve leaves: its iterations, and the normal equations at the estimate it reached (the
+// last pass it made), which `Evaluate` turns into the statistics without another pass.
+struct SolveOutcome {
+  int iterations = 0;
+  NormalEquations at_estimate;
+};
+
+// The state at an estimate: what the tests and the covariance need. The Jacobian is not kept (at
+// 10⁶ observations it was 48 MB written once and read once): each observation's leverage
+// jᵀ N⁻¹ j is taken while its rows are at hand.
 struct LeastSquaresState {
   std::vector<double> residuals;   // weighted (unit variance × σ0), every observation
-  RowMatrix jacobian;              // weighted Jacobian rows over the free parameters, every one
+  std::vector<double> leverages;   // jᵀ N⁻¹ j of every observation, active or not
   Eigen::MatrixXd cofactor;        // N⁻¹ of the active observations
   double weighted_square_sum = 0;  // over the active observations
   int used = 0;                    // active observations
 };
 
+// Relative step (|δ| / |estimate|) at which a solve has converged: exactly, as the statistics
+// need the minimum, or well enough for a start (the robust passes before data snooping, whose
+// iteratively reweighted steps converge only linearly: the last digits cost most of their
+// iterations and only move residuals by a part in 10⁸ of the estimate).
+constexpr double kExactStepTolerance = 1e-12;
+constexpr double kStartStepTolerance = 1e-8;
+
 // Minimises ½ Σ ρ(r²) over the active observations from the current estimate, which it updates:
 // ρ(s) = s, or Cauchy's b² log(1 + s/b²) when cauchy_scale = b > 0 (Ceres' CauchyLoss). Stops
-// at a relative cost change of 1e-14 or a relative step of 1e-14, as the surface fits always
-// have (their statistics need the exact minimum). Returns the iterations taken; throws
-// SolveError naming What() when no finite estimate is reached.
-int Solve(LeastSquaresProblem& problem, const std::vector<bool>& active, double cauchy_scale);
+// at a relative step of `step_tolerance`, or where a step's change of the cost is its rounding,
+// or after 100 iterations. Throws SolveError naming What() when no finite estimate is reached.
+SolveOutcome Solve(LeastSquaresProblem& problem, const std::vector<bool>& active,
+                   double cauchy_scale, double step_tolerance = kExactStepTolerance);
 
 // The weighted residual of every observation at the current estimate into `residuals` (one pass,
 // no Jacobian).
 void Residuals(const LeastSquaresProblem& problem, std::vector<double>* residuals);
 
-// Residuals and Jacobian of every observation at the current estimate, and the cofactor matrix of
-// the active ones, into `state` (whose buffers a later call reuses).
-void Evaluate(const LeastSquaresProblem& problem, const std::vector<bool>& active,
+// The cofactor matrix of the active observations from `at_estimate` (the normal equations of a
+// plain solve, cauchy_scale 0, at the current estimate: what `Solve` returned), then every
+// observation's residual and leverage in one pass, into `state` (whose buffers a later call
+// reuses). Throws GeometryError naming the undetermined parameters at a rank defect.
+void Evaluate(const LeastSquaresProblem& problem, const NormalEquations& at_estimate,
               LeastSquaresState* state);
-
-// Observations per chunk of a pass.
-constexpr int kChunkSize = 4096;
-
-// Runs work(begin, end) → Result over the observations [0, size) in chunks of kChunkSize, on
-// `threads` threads, and returns the chunks' results in order, so that a caller summing them in
-// that order gets the same bits on any number of threads.
-template <typename Result, typename Work>
-std::vector<Result> ForEachChunk(int size, int threads, const Work& work) {
-  const int chunks = (size + kChunkSize - 1) / kChunkSize;
-  std::vector<Result> results(static_cast<std::size_t>(chunks));
-  ParallelFor(threads, results.size(), [&](int, std::size_t first, std::size_t last) {
-    for (std::size_t c = first; c < last; ++c) {
-      const int begin = static_cast<int>(c) * kChunkSize;
-      results[c] = work(begin, std::min(size, begin + kChunkSize));
-    }
-  });
-  return results;
-}
 
 }  // namespace rtcal::surface::internal

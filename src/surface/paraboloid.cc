@@ -22,24 +22,29 @@ using internal::DeviationInDish;
 
 // The starting frame: a plane fit gives the axis (a shallow dish is nearly flat), oriented so the
 // dish opens towards +z; a linear fit of z = c r² + b·(x, y) + d in that frame gives f and vertex.
-Paraboloid InitialParaboloid(const std::vector<Eigen::Vector3d>& points) {
+Paraboloid InitialParaboloid(const std::vector<Eigen::Vector3d>& points, int threads) {
   const internal::PlaneFit plane = internal::FitPlane(
-      points, "the surface points are collinear: they do not determine a paraboloid");
+      points, "the surface points are collinear: they do not determine a paraboloid", threads);
   const Eigen::Vector3d& centroid = plane.centroid;
   Eigen::Matrix3d frame = plane.frame;
 
   // Normal equations of the linear fit, summed in one pass (a start only: the refinement makes it
   // exact, so their squared condition number does not matter).
+  using Sums = Eigen::Matrix<double, 4, 5>;  // N, then the right-hand side
   auto fit_in = [&](const Eigen::Matrix3d& start_from_data_t) {
-    Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
-    Eigen::Vector4d right = Eigen::Vector4d::Zero();
-    for (const Eigen::Vector3d& p : points) {
-      const Eigen::Vector3d q = start_from_data_t.transpose() * (p - centroid);
-      const Eigen::Vector4d row(q.x() * q.x() + q.y() * q.y(), q.x(), q.y(), 1.0);
-      normal.selfadjointView<Eigen::Lower>().rankUpdate(row);
-      right += q.z() * row;
-    }
-    return Eigen::Vector4d(normal.selfadjointView<Eigen::Lower>().ldlt().solve(right));
+    const Sums sums = internal::SumOverChunks<Sums>(
+        static_cast<int>(points.size()), threads, Sums::Zero(), [&](int begin, int end) {
+          Sums part = Sums::Zero();
+          for (int i = begin; i < end; ++i) {
+            const Eigen::Vector3d q = start_from_data_t.transpose() * (points[i] - centroid);
+            const Eigen::Vector4d row(q.x() * q.x() + q.y() * q.y(), q.x(), q.y(), 1.0);
+            part.leftCols<4>().noalias() += row * row.transpose();
+            part.col(4) += q.z() * row;
+          }
+          return part;
+        });
+    const Eigen::Matrix4d normal = sums.leftCols<4>();
+    return Eigen::Vector4d(normal.ldlt().solve(sums.col(4)));
   };
   Eigen::Vector4d c = fit_in(frame);
   if (c[0] < 0) {  // opens towards −z: turn the frame over (x and z negated keeps it right-handed)
@@ -143,30 +148,49 @@ class ParaboloidProblem : public internal::SnoopableProblem {
     if (options.fixed_focal_length_m) free_[kFocalLength] = false;
     for (int k = 0; k < 6; ++k)
       if (free_[k]) columns_.push_back(k);
-    internal::CheckPositionsFinite(points);
-    AssignLarge(positions_, points.size(), Eigen::Vector3d::Zero().eval());
-    for (std::size_t i = 0; i < points.size(); ++i) positions_[i] = points[i].position_m;
+    threads_ = ResolveThreads(options.num_threads);
+    CopyPositions();
     if (Size() < Unknowns() + 1) {
       throw GeometryError(
           fmt::format("a paraboloid fit with {} free parameters needs at least {} points, got {}",
                       Unknowns(), Unknowns() + 1, points.size()));
     }
-    start_ = options.initial ? *options.initial : InitialParaboloid(positions_);
+    start_ = options.initial ? *options.initial : InitialParaboloid(positions_, threads_);
     round_.focal =
         options.fixed_focal_length_m ? *options.fixed_focal_length_m : start_.focal_length_m;
-    double max_radius = 0;
-    AssignLarge(in_start_, positions_.size(), Eigen::Vector3d::Zero().eval());
-    for (std::size_t i = 0; i < positions_.size(); ++i) {
-      in_start_[i] = start_.ToDish(positions_[i]);
-      max_radius = std::max(max_radius, in_start_[i].head<2>().squaredNorm());
-    }
-    max_radius = std::sqrt(max_radius);
+    ResizeLarge(in_start_, positions_.size());
+    std::vector<double> max_radius2(static_cast<std::size_t>(threads_), 0.0);
+    ParallelFor(threads_, positions_.size(), [&](int thread, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        in_start_[i] = start_.ToDish(positions_[i]);
+        max_radius2[thread] = std::max(max_radius2[thread], in_start_[i].head<2>().squaredNorm());
+      }
+    });
+    const double max_radius = std::sqrt(*std::max_element(max_radius2.begin(), max_radius2.end()));
     aperture_ = options.taper.aperture_radius_m > 0 ? options.taper.aperture_radius_m : max_radius;
     AssignLarge(sqrt_weights_, points.size(), 1.0);
-    threads_ = ResolveThreads(options.num_threads);
-    weighted_ = options.use_point_covariances &&
-                std::any_of(points.begin(), points.end(),
-                            [](const MeasuredPoint& p) { return p.covariance_m2.has_value(); });
+  }
+
+  // The points' positions into positions_, in one pass on the threads that also checks them
+  // (CheckPositionsFinite's message, for the first point in input order) and notes whether any
+  // point has a covariance to weight by.
+  void CopyPositions() {
+    const std::size_t n = points_.size();
+    ResizeLarge(positions_, n);
+    std::vector<std::size_t> first_bad(static_cast<std::size_t>(threads_), n);
+    std::vector<char> has_covariance(static_cast<std::size_t>(threads_), 0);
+    ParallelFor(threads_, n, [&](int thread, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        const MeasuredPoint& point = points_[i];
+        positions_[i] = point.position_m;
+        if (!point.position_m.allFinite() && first_bad[thread] == n) first_bad[thread] = i;
+        if (point.covariance_m2) has_covariance[thread] = 1;
+      }
+    });
+    const std::size_t bad = *std::min_element(first_bad.begin(), first_bad.end());
+    if (bad < n) internal::CheckPositionsFinite({points_[bad]});
+    weighted_ = options_.use_point_covariances &&
+                std::find(has_covariance.begin(), has_covariance.end(), 1) != has_covariance.end();
   }
 
   std::string DescribeSigma0(double sigma0) const override {

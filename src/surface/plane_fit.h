@@ -11,6 +11,8 @@
 
 #include "rtcal/core/error.h"
 
+#include "chunks.h"
+
 namespace rtcal::surface::internal {
 
 struct PlaneFit {
@@ -21,17 +23,28 @@ struct PlaneFit {
 
 /// Throws `GeometryError` with `collinear_message` when the points lie on a line (the second
 /// principal spread below 1e-7 of the first). The axes are the eigenvectors of the centred scatter
-/// matrix, summed in one pass (the SVD of the n × 3 matrix of centred points gives the same axes
-/// and costs a copy of every point).
+/// matrix, summed over the points' chunks on `threads` threads (the SVD of the n × 3 matrix of
+/// centred points gives the same axes and costs a copy of every point).
 inline PlaneFit FitPlane(const std::vector<Eigen::Vector3d>& points,
-                         const std::string& collinear_message) {
+                         const std::string& collinear_message, int threads = 1) {
   PlaneFit fit;
-  for (const auto& p : points) fit.centroid += p;
-  fit.centroid /= static_cast<double>(points.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) {
-    scatter.selfadjointView<Eigen::Lower>().rankUpdate(Eigen::Vector3d(p - fit.centroid));
-  }
+  const int n = static_cast<int>(points.size());
+  fit.centroid = SumOverChunks<Eigen::Vector3d>(n, threads, Eigen::Vector3d::Zero(),
+                                                [&](int begin, int end) {
+                                                  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+                                                  for (int i = begin; i < end; ++i)
+                                                    sum += points[i];
+                                                  return sum;
+                                                }) /
+                 static_cast<double>(n);
+  const Eigen::Matrix3d scatter =
+      SumOverChunks<Eigen::Matrix3d>(n, threads, Eigen::Matrix3d::Zero(), [&](int begin, int end) {
+        Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+        for (int i = begin; i < end; ++i) {
+          sum.selfadjointView<Eigen::Lower>().rankUpdate(Eigen::Vector3d(points[i] - fit.centroid));
+        }
+        return sum;
+      });
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);  // lower triangle
   const Eigen::Vector3d& spread = eigen.eigenvalues();                  // ascending
   if (!(spread[1] > 1e-14 * spread[2])) throw GeometryError(collinear_message);

@@ -1,9 +1,11 @@
 #include "rtcal/surface/paraboloid.h"
 
+#include <limits>
 #include <random>
 #include <set>
 
 #include <ceres/jet.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
@@ -340,6 +342,54 @@ TEST(ParaboloidFit, DegenerateInputIsAnError) {
   bad.fixed_focal_length_m = -1;
   std::mt19937 rng(3);
   EXPECT_THROW(FitParaboloid(MakeDish({}, rng), bad), InvalidArgumentError);
+}
+
+// Σ r_i over the points used equals their redundancy n − u (the trace of the residuals' projector),
+// whatever is set aside, and a set-aside point's redundancy number is 0: the leverages are each
+// point's own jᵀ N⁻¹ j, taken in the pass after the solve.
+TEST(ParaboloidFit, RedundancyNumbersSumToTheRedundancy) {
+  std::mt19937 rng(17);
+  DishScenario s;
+  s.points = 9000;  // several chunks of points
+  s.blunders = 12;
+  const MeasuredPoints points = MakeDish(s, rng);
+  ParaboloidFitOptions options;
+  options.num_threads = 2;
+  options.snooping_alpha = 0.001;
+  const ParaboloidFit fit = FitParaboloid(points, options);
+  ASSERT_GE(fit.blunders.size(), 12u);
+  double sum = 0;
+  for (const ParaboloidPointResult& point : fit.points) {
+    if (point.blunder) {
+      EXPECT_EQ(point.redundancy, 0.0) << point.id;
+      continue;
+    }
+    EXPECT_GT(point.redundancy, 0.0) << point.id;
+    EXPECT_LE(point.redundancy, 1.0) << point.id;
+    sum += point.redundancy;
+  }
+  EXPECT_EQ(fit.observations, static_cast<int>(points.size() - fit.blunders.size()));
+  EXPECT_NEAR(sum, fit.redundancy, 1e-9 * fit.redundancy);
+}
+
+// A non-finite coordinate is named by the first such point in input order, wherever the threads'
+// ranges split the points.
+TEST(ParaboloidFit, NamesTheFirstNonFinitePoint) {
+  std::mt19937 rng(19);
+  DishScenario s;
+  s.points = 10000;
+  MeasuredPoints points = MakeDish(s, rng);
+  points[3000].position_m.y() = std::nan("");  // the first of two threads' ranges
+  points[8000].position_m.x() = std::numeric_limits<double>::infinity();  // the second's
+  points[9000].position_m.z() = std::nan("");
+  ParaboloidFitOptions options;
+  options.num_threads = 2;
+  try {
+    FitParaboloid(points, options);
+    ADD_FAILURE() << "no error";
+  } catch (const InvalidArgumentError& error) {
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("'" + points[3000].id + "'"));
+  }
 }
 
 }  // namespace

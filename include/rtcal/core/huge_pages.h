@@ -33,4 +33,18 @@ void AssignLarge(std::vector<T>& vector, std::size_t size, const T& value = T())
   vector.assign(size, value);
 }
 
+/// `vector` resized to `size` default-constructed elements, its storage advised first when it is
+/// new: for element types whose default constructor leaves them unwritten (Eigen's fixed-size
+/// matrices), so that the threads that then fill the elements are the first to touch their pages
+/// (a serial fill of zeros first would fault every page on one thread).
+template <typename T>
+void ResizeLarge(std::vector<T>& vector, std::size_t size) {
+  if (vector.capacity() < size) {
+    std::vector<T>().swap(vector);
+    vector.reserve(size);
+    AdviseHugePages(vector.data(), size * sizeof(T));
+  }
+  vector.resize(size);
+}
+
 }  // namespace rtcal
