@@ -97,7 +97,7 @@ rtcal_module(orient
 # against automatic differentiation.
 rtcal_module(adjust
   SOURCES block_kernels.cc bundle_adjustment.cc datum.cc dense_cholesky.cc levenberg_marquardt.cc
-          normal_equations.cc problem_builder.cc
+          normal_equations.cc problem_builder.cc reduced_inverse.cc
   DEPENDS camera
   LIBS Ceres::ceres)
 # io, BAL problems as rtcal networks, solved by rtcal's adjustment (the BAL text format itself is

@@ -33,6 +33,7 @@ using internal::BlockKind;
 using internal::Equations;
 using internal::ObservationBlock;
 using internal::RankAnalysis;
+using internal::ReducedForm;
 using internal::ReducedNormalEquations;
 using Clock = std::chrono::steady_clock;
 
@@ -303,6 +304,8 @@ class Adjustment {
                                                                   const AdjustmentOptions& options);
   void SelectDatumPoints();
   RankAnalysis CheckRank(const ReducedNormalEquations& normal) const;
+  /// The form of the statistics' reduced system (AdjustmentOptions::statistics_form).
+  internal::ReducedForm StatisticsForm() const;
   /// rtcal's own Levenberg–Marquardt (levenberg_marquardt.h) from `start`, the normal
   /// equations at the start values, for dense Schur without a robust loss; ceres::Solve else.
   void Solve(const Equations& equations, ReducedNormalEquations* start, AdjustmentResult* result);
@@ -384,6 +387,30 @@ void Adjustment::SelectDatumPoints() {
   if (!datum_points_.empty()) centroid_ /= static_cast<double>(datum_points_.size());
 }
 
+ReducedForm Adjustment::StatisticsForm() const {
+  switch (options_.statistics_form) {
+    case ReducedSystemForm::kDense:
+      return ReducedForm::kDense;
+    case ReducedSystemForm::kSparse:
+      return ReducedForm::kSparse;
+    case ReducedSystemForm::kAutomatic:
+      break;
+  }
+  const auto images = std::count_if(
+      model_.blocks().begin(), model_.blocks().end(),
+      [](const internal::ParameterBlock& block) { return block.kind == BlockKind::kPose; });
+  const LinearSolver solver =
+      ChooseLinearSolver(options_, static_cast<int>(images), model_.ImageCounts());
+  int reduced = 0;
+  for (const internal::ParameterBlock& block : model_.blocks()) {
+    if (!block.eliminated) reduced += block.tangent_size;
+  }
+  // Below 2,000 reduced unknowns the dense form takes a second or less.
+  constexpr int kSparseFrom = 2000;
+  return solver != LinearSolver::kDenseSchur && reduced >= kSparseFrom ? ReducedForm::kSparse
+                                                                       : ReducedForm::kDense;
+}
+
 RankAnalysis Adjustment::CheckRank(const ReducedNormalEquations& normal) const {
   RankAnalysis rank = internal::AnalyseRank(model_, normal, centroid_, options_.rank_tolerance);
   const bool free_network = options_.datum.kind == DatumKind::kInnerConstraints;
@@ -421,7 +448,12 @@ void Adjustment::Solve(const Equations& equations, ReducedNormalEquations* start
   const auto start_time = Clock::now();
   // rtcal's minimiser has no loss function (Triggs' correction is Ceres' business).
   if (linear_solver == LinearSolver::kDenseSchur && loss_ == nullptr) {
-    SolveReduced(equations, start, reporter, result);
+    if (start->sparse()) {  // the statistics' form asked for; the steps need the dense one
+      ReducedNormalEquations dense(model_, equations, NumThreads(options_));
+      SolveReduced(equations, &dense, reporter, result);
+    } else {
+      SolveReduced(equations, start, reporter, result);
+    }
   } else {
     SolveWithCeres(equations, linear_solver, reporter, result);
   }
@@ -825,6 +857,8 @@ AdjustmentResult Adjustment::Run() {
   const bool free_network = options_.datum.kind == DatumKind::kInnerConstraints;
   const bool need_statistics = options_.compute_covariance || options_.data_snooping.enabled ||
                                options_.estimate_variance_components;
+  const ReducedForm statistics_form = StatisticsForm();
+  result.solver.statistics_form = statistics_form == ReducedForm::kSparse ? "sparse" : "dense";
   while (true) {
     const Equations equations = model_.BuildEquations();
     // The start values' normal equations: the rank check's, and rtcal's minimiser's first
@@ -832,7 +866,7 @@ AdjustmentResult Adjustment::Run() {
     {
       // Gone before the covariance's normal equations are formed: two at once would double the
       // peak memory of a large network.
-      ReducedNormalEquations start(model_, equations, NumThreads(options_));
+      ReducedNormalEquations start(model_, equations, NumThreads(options_), statistics_form);
       rank_ = CheckRank(start);
       Solve(equations, &start, &result);
     }
@@ -846,12 +880,15 @@ AdjustmentResult Adjustment::Run() {
     if (!result.solver.converged || !need_statistics) break;
 
     const auto covariance_start = Clock::now();
-    ReducedNormalEquations normal(model_, equations, NumThreads(options_));
+    ReducedNormalEquations normal(model_, equations, NumThreads(options_), statistics_form);
     normal.ReleaseScratch();  // no steps are taken with it
     RequireDeterminedPoints(model_, normal);
     const BlockCovariance covariance(
         normal,
-        internal::ReducedInverse(normal.schur(), rank_.held_coordinates, normal.num_threads()));
+        normal.sparse()
+            ? internal::ReducedInverse::Sparse(normal.sparse_schur(), rank_.held_coordinates)
+            : internal::ReducedInverse::Dense(normal.schur(), rank_.held_coordinates,
+                                              normal.num_threads()));
     ComputeResiduals(normal, covariance, &result);
     bool again = false;
     if (options_.estimate_variance_components &&

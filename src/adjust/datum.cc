@@ -32,6 +32,43 @@ Eigen::Matrix<double, 3, 7> PointGenerators(const Eigen::Vector3d& x,
 /// generators counts as a datum direction.
 constexpr double kDatumResidualLimit = 1e-6;
 
+/// Reduced unknowns up to which a sparse-form rank analysis that finds more than the datum's
+/// null directions forms the dense matrix to find and name them (1 GB at 11,000).
+constexpr int kDenseRankAnalysisLimit = 6000;
+
+/// The columns of the eigenvectors of `scaled` (symmetric) whose eigenvalues are ≤ `limit`.
+Eigen::MatrixXd NullDirections(const Eigen::MatrixXd& scaled, double limit) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+  const Eigen::VectorXd& values = eigen.eigenvalues();  // ascending
+  int d = 0;
+  while (d < values.size() && values(d) <= limit) ++d;
+  return eigen.eigenvectors().leftCols(d);
+}
+
+/// The coordinates to hold for a minimal-constraint generalised inverse of a matrix with the
+/// null directions `null` (n × d): those a pivoted QR of its transpose picks (the largest
+/// independent components), sorted.
+std::vector<int> HeldCoordinates(const Eigen::MatrixXd& null) {
+  std::vector<int> held;
+  if (null.cols() == 0) return held;
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(null.transpose());
+  for (int k = 0; k < null.cols(); ++k) held.push_back(qr.colsPermutation().indices()(k));
+  std::sort(held.begin(), held.end());
+  return held;
+}
+
+/// The name of reduced coordinate `coordinate` ("image 12 centre x").
+std::string CoordinateOf(const AdjustmentModel& model, const ReducedNormalEquations& normal,
+                         int coordinate) {
+  for (const int b : normal.reduced_blocks()) {
+    const int offset = normal.ReducedOffset(b);
+    if (coordinate >= offset && coordinate < offset + normal.BlockSize(b)) {
+      return model.CoordinateName(b, coordinate - offset);
+    }
+  }
+  return fmt::format("reduced coordinate {}", coordinate);
+}
+
 }  // namespace
 
 const char* SimilarityName(int k) {
@@ -96,20 +133,16 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
   // diagonal instead would divide by the result of the elimination's cancellation: in a two-image
   // network almost all of a centre's information is datum, and the roundoff of S ≈ 0 along it
   // (~1e-9 of U) would be magnified above any sensible tolerance.
-  const Eigen::MatrixXd& schur = normal.schur();
+  const Eigen::VectorXd schur_diagonal = normal.sparse()
+                                             ? Eigen::VectorXd(normal.sparse_schur().diagonal())
+                                             : Eigen::VectorXd(normal.schur().diagonal());
   const Eigen::VectorXd& information = normal.unreduced_diagonal();
   Eigen::VectorXd scale(n);
   for (int i = 0; i < n; ++i) {
-    scale(i) = information(i) > 0.0 ? 1.0 / std::sqrt(information(i))
-               : schur(i, i) > 0.0  ? 1.0 / std::sqrt(schur(i, i))
-                                    : 1.0;
+    scale(i) = information(i) > 0.0      ? 1.0 / std::sqrt(information(i))
+               : schur_diagonal(i) > 0.0 ? 1.0 / std::sqrt(schur_diagonal(i))
+                                         : 1.0;
   }
-  // Formed again for the full eigendecomposition below: the fast path changes it in place (each
-  // n_c × n_c copy is memory touched for the first time, which costs more than the arithmetic).
-  const auto scaled_schur = [&] {
-    return Eigen::MatrixXd(scale.asDiagonal() * schur * scale.asDiagonal());
-  };
-  Eigen::MatrixXd scaled = scaled_schur();
 
   // Similarity generators on the reduced coordinates, scaled like the matrix (x̃ = x / scale).
   Eigen::MatrixXd generators = Eigen::MatrixXd::Zero(n, kSimilarityDimension);
@@ -118,39 +151,82 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
         SimilarityGenerators(model, b, centroid);
   }
   const Eigen::MatrixXd generators_scaled = scale.cwiseInverse().asDiagonal() * generators;
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> generator_qr(generators_scaled);
+  // The null combinations of the generators (a 7 × 7 eigenproblem on q, an orthonormal basis of
+  // the generators' span): the candidates for the null space, below `limit` (‖S̃‖_F bounds the
+  // largest eigenvalue).
+  const auto candidates = [&](const Eigen::MatrixXd& scaled_times_basis,
+                              const Eigen::MatrixXd& basis, double limit) {
+    if (basis.cols() == 0) return Eigen::MatrixXd(n, 0);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> small(basis.transpose() *
+                                                               scaled_times_basis);
+    int d = 0;
+    while (d < basis.cols() && small.eigenvalues()(d) <= limit) ++d;
+    return Eigen::MatrixXd(basis * small.eigenvectors().leftCols(d));
+  };
+  const int generator_rank = static_cast<int>(generator_qr.rank());
+  const Eigen::MatrixXd generator_basis =
+      generator_rank > 0 ? Eigen::MatrixXd(generator_qr.householderQ() *
+                                           Eigen::MatrixXd::Identity(n, generator_rank))
+                         : Eigen::MatrixXd(n, 0);
 
   // Fast path: the null directions of a photogrammetric network are as a rule similarity
-  // motions, known in advance. Find the null combinations of the generators (a 7 × 7
-  // eigenproblem), then confirm that the matrix is regular on the rest with one Cholesky
-  // factorisation of S̃ + N₀N₀ᵀ: n³/3 operations instead of the ~9n³ of a full
-  // eigendecomposition (seconds instead of minutes at a thousand images). Only when that fails
-  // is the full eigendecomposition computed, to find and name the other null directions.
-  const double limit = tolerance * scaled.norm();  // ‖S̃‖_F bounds the largest eigenvalue
+  // motions, known in advance. Find the null combinations of the generators, then confirm that
+  // the matrix is regular on the rest with one Cholesky factorisation: n³/3 operations instead
+  // of the ~9n³ of a full eigendecomposition (seconds instead of minutes at a thousand images).
+  // Only when that fails is the full eigendecomposition computed, to find and name the other null
+  // directions.
   Eigen::MatrixXd null_scaled;
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> generator_qr(generators_scaled);
-  {
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr = generator_qr;
-    const int rank = static_cast<int>(qr.rank());
-    Eigen::MatrixXd candidate(n, 0);
-    if (rank > 0) {
-      const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(n, rank);
-      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> small(q.transpose() * scaled * q);
-      int d = 0;
-      while (d < rank && small.eigenvalues()(d) <= limit) ++d;
-      candidate = q * small.eigenvectors().leftCols(d);
+  if (normal.sparse()) {
+    // The sparse form: S̃'s upper triangle, and regularity on the rest from a sparse factor of S̃
+    // without the coordinates a minimal datum would hold for the candidates (regular exactly when
+    // the candidates are the whole null space).
+    const Eigen::SparseMatrix<double> scaled =
+        scale.asDiagonal() * normal.sparse_schur() * scale.asDiagonal();
+    double squares = 0.0;
+    for (int j = 0; j < scaled.outerSize(); ++j) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(scaled, j); it; ++it) {
+        squares += (it.row() == j ? 1.0 : 2.0) * it.value() * it.value();
+      }
     }
+    const double limit = tolerance * std::sqrt(squares);
+    const Eigen::MatrixXd candidate = candidates(
+        scaled.selfadjointView<Eigen::Upper>() * generator_basis, generator_basis, limit);
+    int weakest = -1;
+    if (SparseRegularWithout(scaled, HeldCoordinates(candidate), limit, &weakest)) {
+      null_scaled = candidate;
+    } else if (n <= kDenseRankAnalysisLimit) {
+      const Eigen::SparseMatrix<double> full = scaled.selfadjointView<Eigen::Upper>();
+      null_scaled = NullDirections(Eigen::MatrixXd(full), limit);
+    } else {
+      // Too large to find the other null directions: name the coordinate the factor found
+      // weakest, with the datum directions the candidates hold.
+      analysis.defect = static_cast<int>(candidate.cols()) + 1;
+      analysis.datum_only = false;
+      analysis.undetermined.push_back(
+          weakest < 0 ? std::string("the reduced normal matrix is singular beyond the datum")
+                      : "undetermined, at least: " + CoordinateOf(model, normal, weakest));
+      return analysis;
+    }
+  } else {
+    // Formed again for the full eigendecomposition: the fast path changes it in place (each
+    // n_c × n_c copy is memory touched for the first time, which costs more than the arithmetic).
+    const auto scaled_schur = [&] {
+      return Eigen::MatrixXd(scale.asDiagonal() * normal.schur() * scale.asDiagonal());
+    };
+    Eigen::MatrixXd scaled = scaled_schur();
+    const double limit = tolerance * scaled.norm();
+    const Eigen::MatrixXd candidate = candidates(scaled * generator_basis, generator_basis, limit);
     // S̃ + N₀N₀ᵀ (upper triangle) and its factor, in place of S̃.
     if (candidate.cols() > 0) scaled.selfadjointView<Eigen::Upper>().rankUpdate(candidate);
     const bool regular_elsewhere = FactorUpper(scaled, normal.num_threads()) &&
                                    scaled.diagonal().cwiseAbs2().minCoeff() > limit;
-    if (regular_elsewhere) null_scaled = candidate;
-  }
-  if (null_scaled.rows() == 0) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled_schur());
-    const Eigen::VectorXd& values = eigen.eigenvalues();  // ascending
-    int d = 0;
-    while (d < n && values(d) <= limit) ++d;
-    null_scaled = eigen.eigenvectors().leftCols(d);
+    if (regular_elsewhere) {
+      null_scaled = candidate;
+    } else {
+      scaled = Eigen::MatrixXd();
+      null_scaled = NullDirections(scaled_schur(), limit);
+    }
   }
   const int defect = static_cast<int>(null_scaled.cols());
   analysis.defect = defect;
@@ -196,51 +272,14 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
       for (int j = 0; j < std::min(n, 3); ++j) {
         const int coordinate = order[static_cast<std::size_t>(j)];
         if (std::abs(direction(coordinate)) < 0.1 * std::abs(direction(order[0]))) break;
-        for (const int b : normal.reduced_blocks()) {
-          const int offset = normal.ReducedOffset(b);
-          if (coordinate >= offset && coordinate < offset + normal.BlockSize(b)) {
-            names += (names.empty() ? "" : ", ") + model.CoordinateName(b, coordinate - offset);
-          }
-        }
+        names += (names.empty() ? "" : ", ") + CoordinateOf(model, normal, coordinate);
       }
       analysis.undetermined.push_back("undetermined combination of " + names);
     }
   }
 
-  // The coordinates to hold for a minimal-constraint generalised inverse: those a pivoted QR of
-  // the null space's transpose picks (the largest independent components).
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> null_qr(null_scaled.transpose());
-  for (int k = 0; k < defect; ++k) {
-    analysis.held_coordinates.push_back(null_qr.colsPermutation().indices()(k));
-  }
-  std::sort(analysis.held_coordinates.begin(), analysis.held_coordinates.end());
+  analysis.held_coordinates = HeldCoordinates(null_scaled);
   return analysis;
-}
-
-Eigen::MatrixXd ReducedInverse(const Eigen::MatrixXd& schur, const std::vector<int>& held,
-                               int threads) {
-  const int n = static_cast<int>(schur.rows());
-  std::vector<int> kept;
-  for (int i = 0; i < n; ++i) {
-    if (!std::binary_search(held.begin(), held.end(), i)) kept.push_back(i);
-  }
-  const int m = static_cast<int>(kept.size());
-  // Scaled Cholesky: the unscaled matrix mixes units over many orders of magnitude. The matrix
-  // is scaled and factored in place, and freed before the result is formed: each n_c × n_c
-  // matrix is 72 MB at 500 images.
-  Eigen::MatrixXd factor = schur(kept, kept);
-  Eigen::VectorXd scale(m);
-  for (int i = 0; i < m; ++i) scale(i) = factor(i, i) > 0.0 ? 1.0 / std::sqrt(factor(i, i)) : 1.0;
-  factor = scale.asDiagonal() * factor * scale.asDiagonal();
-  if (!FactorUpper(factor, threads)) {
-    throw SolveError("the reduced normal matrix is not positive definite after the datum");
-  }
-  Eigen::MatrixXd inverse_scaled = Eigen::MatrixXd::Identity(m, m);
-  SolveWithUpperFactor(factor, inverse_scaled, threads);
-  factor = Eigen::MatrixXd();
-  Eigen::MatrixXd inverse = Eigen::MatrixXd::Zero(n, n);
-  inverse(kept, kept) = scale.asDiagonal() * inverse_scaled * scale.asDiagonal();
-  return inverse;
 }
 
 InnerConstraintTransform::InnerConstraintTransform(const AdjustmentModel& model,

@@ -50,15 +50,12 @@ struct RankAnalysis {
 };
 
 /// Analyses the rank of `normal` (eigenvalues of the Jacobi-scaled reduced matrix below
-/// `tolerance` × the largest count as null).
+/// `tolerance` × the largest count as null), dense or sparse form. The sparse form confirms the
+/// datum's null directions by a sparse factor of the rest (its pivots against the same bound);
+/// more null directions than the datum's are found and named through the dense matrix up to
+/// 6,000 reduced unknowns, and beyond by the weakest pivot's coordinate only.
 RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquations& normal,
                          const Eigen::Vector3d& centroid, double tolerance);
-
-/// Q_cc: the inverse of the reduced matrix with the `held` coordinates removed (their rows and
-/// columns zero), computed on `threads` threads. Throws SolveError if the rest is not positive
-/// definite.
-Eigen::MatrixXd ReducedInverse(const Eigen::MatrixXd& schur, const std::vector<int>& held,
-                               int threads);
 
 /// The S-transformation of a minimal-constraint covariance to the inner-constraint datum over
 /// the blocks `datum_blocks`.

@@ -75,8 +75,9 @@ void InvertPoint(EliminatedPoint* point) {
 }  // namespace
 
 ReducedNormalEquations::ReducedNormalEquations(const AdjustmentModel& model,
-                                               const Equations& equations, int num_threads)
-    : model_(model), equations_(equations), num_threads_(std::max(1, num_threads)) {
+                                               const Equations& equations, int num_threads,
+                                               ReducedForm form)
+    : model_(model), form_(form), equations_(equations), num_threads_(std::max(1, num_threads)) {
   const std::vector<ParameterBlock>& blocks = model.blocks();
   const std::vector<ObservationBlock>& observations = model.observations();
   reduced_offset_.assign(blocks.size(), -1);
@@ -256,11 +257,126 @@ int ReducedNormalEquations::UnreducedBlock(int a, int b) const {
 }
 
 const Eigen::MatrixXd& ReducedNormalEquations::schur() const {
+  if (sparse()) throw InternalError("ReducedNormalEquations::schur() of the sparse form");
   if (!schur_current_) {
     throw InternalError(
         "ReducedNormalEquations::schur() after a step: Evaluate(true) forms it again");
   }
   return schur_;
+}
+
+const Eigen::SparseMatrix<double>& ReducedNormalEquations::sparse_schur() const {
+  if (!sparse()) throw InternalError("ReducedNormalEquations::sparse_schur() of the dense form");
+  return sparse_schur_;
+}
+
+void ReducedNormalEquations::FormSparseReduced() {
+  const std::size_t count = reduced_blocks_.size();
+  std::vector<int> index_of(model_.blocks().size(), -1);  // block → index in reduced_blocks_
+  for (std::size_t k = 0; k < count; ++k) {
+    index_of[static_cast<std::size_t>(reduced_blocks_[k])] = static_cast<int>(k);
+  }
+  const auto size_of = [&](int k) {
+    return block_size_[static_cast<std::size_t>(reduced_blocks_[static_cast<std::size_t>(k)])];
+  };
+  // U's blocks are listed by offsets: their block indices.
+  std::vector<int> index_at(static_cast<std::size_t>(reduced_size_), -1);
+  for (std::size_t k = 0; k < count; ++k) {
+    index_at[static_cast<std::size_t>(
+        reduced_offset_[static_cast<std::size_t>(reduced_blocks_[k])])] = static_cast<int>(k);
+  }
+  const auto index_at_offset = [&](int offset) {
+    return index_at[static_cast<std::size_t>(offset)];
+  };
+  if (sparse_partners_.empty()) {
+    std::vector<std::vector<int>> partners(count);
+    for (const UBlock& block : u_blocks_) {
+      partners[static_cast<std::size_t>(index_at_offset(block.column))].push_back(
+          index_at_offset(block.row));
+    }
+    for (const EliminatedPoint& point : eliminated_) {
+      for (int ea = point.w_begin; ea < point.w_end; ++ea) {
+        const int ka = index_of[static_cast<std::size_t>(WBlock(ea))];
+        for (int eb = point.w_begin; eb < point.w_end; ++eb) {
+          const int kb = index_of[static_cast<std::size_t>(WBlock(eb))];
+          if (ka <= kb) partners[static_cast<std::size_t>(kb)].push_back(ka);
+        }
+      }
+    }
+    sparse_partners_.resize(count);
+    std::size_t size = 0;
+    for (std::size_t kb = 0; kb < count; ++kb) {
+      std::vector<int>& list = partners[kb];
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+      for (const int ka : list) {
+        sparse_partners_[kb].push_back({ka, size});
+        size += static_cast<std::size_t>(size_of(ka) * size_of(static_cast<int>(kb)));
+      }
+    }
+    sparse_values_.resize(size);
+  }
+  const auto block_at = [&](int ka, int kb) {
+    const auto& list = sparse_partners_[static_cast<std::size_t>(kb)];
+    return sparse_values_.data() +
+           std::lower_bound(list.begin(), list.end(), std::make_pair(ka, std::size_t{0}))->second;
+  };
+  ParallelForWeighted(num_threads_, column_work_, [&](int, std::size_t begin, std::size_t end) {
+    const auto first = static_cast<int>(begin);
+    const auto last = static_cast<int>(end);
+    for (int kb = first; kb < last; ++kb) {
+      for (const auto& [ka, offset] : sparse_partners_[static_cast<std::size_t>(kb)]) {
+        std::fill_n(sparse_values_.data() + offset, size_of(ka) * size_of(kb), 0.0);
+      }
+    }
+    for (const UBlock& block : u_blocks_) {
+      const int kb = index_at_offset(block.column);
+      if (kb < first || kb >= last) continue;
+      Eigen::Map<Eigen::MatrixXd>(block_at(index_at_offset(block.row), kb), block.rows,
+                                  block.cols) =
+          Eigen::Map<const Eigen::MatrixXd>(unreduced_.data() + block.offset, block.rows,
+                                            block.cols);
+    }
+    Eigen::MatrixXd y;
+    for (const EliminatedPoint& point : eliminated_) {
+      if (!point.invertible) continue;
+      for (int ea = point.w_begin; ea < point.w_end; ++ea) {
+        const int ka = index_of[static_cast<std::size_t>(WBlock(ea))];
+        bool computed = false;
+        for (int eb = point.w_begin; eb < point.w_end; ++eb) {
+          const int kb = index_of[static_cast<std::size_t>(WBlock(eb))];
+          if (kb < ka || kb < first || kb >= last) continue;
+          if (!computed) {
+            y.noalias() = W(ea) * point.v_inverse;
+            computed = true;
+          }
+          Eigen::Map<Eigen::MatrixXd>(block_at(ka, kb), size_of(ka), size_of(kb)).noalias() -=
+              y * W(eb).transpose();
+        }
+      }
+    }
+  });
+  // The upper triangle, column by column in order, rows ascending (partners sorted by offset).
+  sparse_schur_.resize(reduced_size_, reduced_size_);
+  sparse_schur_.reserve(static_cast<Eigen::Index>(sparse_values_.size()));
+  for (std::size_t kb = 0; kb < count; ++kb) {
+    const int nb = size_of(static_cast<int>(kb));
+    const int ob = reduced_offset_[static_cast<std::size_t>(reduced_blocks_[kb])];
+    for (int c = 0; c < nb; ++c) {
+      sparse_schur_.startVec(ob + c);
+      for (const auto& [ka, offset] : sparse_partners_[kb]) {
+        const int na = size_of(ka);
+        const int oa = reduced_offset_[static_cast<std::size_t>(
+            reduced_blocks_[static_cast<std::size_t>(ka)])];
+        const int rows = ka == static_cast<int>(kb) ? c + 1 : na;
+        for (int r = 0; r < rows; ++r) {
+          sparse_schur_.insertBack(oa + r, ob + c) =
+              sparse_values_[offset + static_cast<std::size_t>(c * na + r)];
+        }
+      }
+    }
+  }
+  sparse_schur_.finalize();
 }
 
 void ReducedNormalEquations::ReleaseScratch() {
@@ -320,6 +436,10 @@ void ReducedNormalEquations::Evaluate(bool reduce) {
   ParallelFor(num_threads_, eliminated_.size(), [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) InvertPoint(&eliminated_[i]);
   });
+  if (sparse()) {
+    FormSparseReduced();
+    return;
+  }
   FormReduced(nullptr, nullptr, &SquareScratch(&schur_), nullptr);
   schur_current_ = true;
   // The lower triangle from the upper, in place (a transposed copy would cost a page-faulting
@@ -575,6 +695,7 @@ void ReducedNormalEquations::EliminateColumns(int first, int last, const Tangent
 }
 
 bool ReducedNormalEquations::SolveDamped(const TangentStep& damping, TangentStep* step) const {
+  if (sparse()) throw InternalError("ReducedNormalEquations::SolveDamped() of the sparse form");
   // The n_c × n_c matrices of a step are kept from one step to the next: allocated afresh, each
   // would fault its pages in again (72 MB, 0.16 s on a VM, for 500 images). The damped system
   // takes the undamped S's storage, which the steps do not use.
@@ -645,7 +766,7 @@ bool ReducedNormalEquations::EvaluateCost(double* cost) const {
   return true;
 }
 
-void ReducedNormalEquations::Solve(const Eigen::MatrixXd& reduced_inverse,
+void ReducedNormalEquations::Solve(const ReducedInverse& reduced_inverse,
                                    const Eigen::MatrixXd& b_reduced,
                                    const std::vector<Eigen::MatrixXd>& b_eliminated,
                                    Eigen::MatrixXd* x_reduced,
@@ -661,7 +782,7 @@ void ReducedNormalEquations::Solve(const Eigen::MatrixXd& reduced_inverse,
           wa * vb;
     }
   }
-  *x_reduced = reduced_inverse * rhs;
+  *x_reduced = reduced_inverse.Apply(rhs);
   x_eliminated->resize(eliminated_.size());
   for (std::size_t i = 0; i < eliminated_.size(); ++i) {
     const EliminatedPoint& point = eliminated_[i];
@@ -677,7 +798,7 @@ void ReducedNormalEquations::Solve(const Eigen::MatrixXd& reduced_inverse,
 }
 
 BlockCovariance::BlockCovariance(const ReducedNormalEquations& normal,
-                                 Eigen::MatrixXd reduced_inverse)
+                                 ReducedInverse reduced_inverse)
     : normal_(normal), reduced_inverse_(std::move(reduced_inverse)) {
   const std::vector<EliminatedPoint>& points = normal_.eliminated();
   point_covariance_.resize(points.size());
@@ -697,8 +818,9 @@ BlockCovariance::BlockCovariance(const ReducedNormalEquations& normal,
       std::sort(cross_index_[i].begin(), cross_index_[i].end());
       cross_[i].resize(rows, point.v.rows());
       // A point seen by most of the images is one column block of a GEMM with all of Q_cc,
-      // batched over points; one seen by few is cheaper block by block.
-      if (normal_.SeesMostOfReducedSystem(i)) {
+      // batched over points; one seen by few is cheaper block by block (and every point is, from
+      // the selected inverse).
+      if (reduced_inverse_.dense() && normal_.SeesMostOfReducedSystem(i)) {
         dense.push_back(i);
       } else {
         SparseCross(i);
@@ -731,9 +853,8 @@ void BlockCovariance::SparseCross(std::size_t i) {
     for (int eb = point.w_begin; eb < point.w_end; ++eb) {
       const int nb = normal_.BlockSize(normal_.WBlock(eb));
       y.topRows(nb).noalias() = normal_.W(eb) * point.v_inverse;
-      sum.topRows(na).noalias() +=
-          reduced_inverse_.block(oa, normal_.ReducedOffset(normal_.WBlock(eb)), na, nb) *
-          y.topRows(nb);
+      AddReducedProduct(oa, na, normal_.ReducedOffset(normal_.WBlock(eb)), nb, y.topRows(nb),
+                        sum.topRows(na));
     }
     y.topRows(na).noalias() = normal_.W(ea) * point.v_inverse;
     q_pp.noalias() += y.topRows(na).transpose() * sum.topRows(na);
@@ -761,7 +882,7 @@ void BlockCovariance::DenseCross(const std::size_t* batch, std::size_t count,
     }
   }
   Eigen::MatrixXd& product = *product_buffer;
-  product.noalias() = reduced_inverse_ * y;  // T of every point, all rows
+  product.noalias() = reduced_inverse_.matrix() * y;  // T of every point, all rows
   for (std::size_t j = 0; j < count; ++j) {
     const std::size_t i = batch[j];
     const EliminatedPoint& point = normal_.eliminated()[i];
@@ -796,7 +917,7 @@ Eigen::MatrixXd BlockCovariance::Block(int a, int b) const {
   const int pa = normal_.EliminatedIndex(a);
   const int pb = normal_.EliminatedIndex(b);
   const auto size = [this](int block) { return normal_.BlockSize(block); };
-  if (oa >= 0 && ob >= 0) return reduced_inverse_.block(oa, ob, size(a), size(b));
+  if (oa >= 0 && ob >= 0) return reduced_inverse_.Block(oa, size(a), ob, size(b));
   if (pa >= 0 && pa == pb) return point_covariance_[static_cast<std::size_t>(pa)];
   if (oa >= 0 && pb >= 0) {
     const auto cross = Cross(a, static_cast<std::size_t>(pb));
@@ -828,8 +949,16 @@ Eigen::MatrixXd BlockCovariance::Predicted(std::size_t k,
       const int pb = normal_.EliminatedIndex(b);
       // The blocks are read in place (Block() copies): this runs once per observation.
       if (oa >= 0 && ob >= 0) {
-        predicted.noalias() +=
-            j_a * reduced_inverse_.block(oa, ob, j_a.cols(), j_b.cols()) * j_b.transpose();
+        if (reduced_inverse_.dense()) {
+          predicted.noalias() += j_a *
+                                 reduced_inverse_.matrix().block(oa, ob, j_a.cols(), j_b.cols()) *
+                                 j_b.transpose();
+        } else {
+          predicted.noalias() += j_a *
+                                 reduced_inverse_.Block(oa, static_cast<int>(j_a.cols()), ob,
+                                                        static_cast<int>(j_b.cols())) *
+                                 j_b.transpose();
+        }
       } else if (pa >= 0 && pa == pb) {
         predicted.noalias() +=
             j_a * point_covariance_[static_cast<std::size_t>(pa)] * j_b.transpose();

@@ -25,9 +25,11 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <ceres/ceres.h>
 
 #include "adjust/problem_builder.h"
+#include "adjust/reduced_inverse.h"
 
 namespace rtcal::adjust::internal {
 
@@ -75,6 +77,11 @@ struct TangentStep {
   std::vector<SmallVector> eliminated;
 };
 
+/// How S is held for the rank analysis and the covariance: dense (n_c × n_c), or sparse (its
+/// block pairs that observations connect), for large networks whose points are each seen by few
+/// images. Levenberg–Marquardt steps (`SolveDamped`) need the dense form.
+enum class ReducedForm { kDense, kSparse };
+
 class ReducedNormalEquations {
  public:
   /// Evaluates every active observation's Jacobian at the current values and assembles S. The
@@ -83,7 +90,7 @@ class ReducedNormalEquations {
   /// applied). No Jacobian is kept: `VisitJacobians` evaluates them again where they are wanted
   /// (a million observations' Jacobians would be more memory than the rest of the adjustment).
   ReducedNormalEquations(const AdjustmentModel& model, const Equations& equations,
-                         int num_threads = 1);
+                         int num_threads = 1, ReducedForm form = ReducedForm::kDense);
 
   /// Evaluates and assembles again at the current parameter values (same observations); forms
   /// the undamped S (`schur()`) only when `reduce`.
@@ -98,9 +105,14 @@ class ReducedNormalEquations {
   int BlockSize(int b) const { return block_size_[static_cast<std::size_t>(b)]; }
   /// Index into `eliminated()` of block `b`, −1 when it is not an eliminated point.
   int EliminatedIndex(int b) const { return eliminated_index_[static_cast<std::size_t>(b)]; }
-  /// The undamped S of the last `Evaluate(true)`; a step (`SolveDamped`) takes its storage, so
-  /// that asking for it after one throws `InternalError`.
+  /// The undamped S of the last `Evaluate(true)`, dense form; a step (`SolveDamped`) takes its
+  /// storage, so that asking for it after one throws `InternalError`, as does the sparse form.
   const Eigen::MatrixXd& schur() const;
+  bool sparse() const { return form_ == ReducedForm::kSparse; }
+  /// The undamped S of the last `Evaluate(true)`, sparse form: its upper triangle, with every
+  /// entry of the block pairs that observations connect (numerical zeros included, so that the
+  /// pattern is the structure's).
+  const Eigen::SparseMatrix<double>& sparse_schur() const;
   /// The diagonal of U (the reduced blocks' own information, before the points are eliminated):
   /// the scale against which the rank analysis measures what the elimination leaves.
   const Eigen::VectorXd& unreduced_diagonal() const { return unreduced_diagonal_; }
@@ -154,7 +166,7 @@ class ReducedNormalEquations {
   /// Multiplies the full normal matrix's generalised inverse (given by its reduced part
   /// `reduced_inverse`) with right-hand sides given per block: returns x = N⁻ b, both as
   /// (reduced vector, eliminated point vectors).
-  void Solve(const Eigen::MatrixXd& reduced_inverse, const Eigen::MatrixXd& b_reduced,
+  void Solve(const ReducedInverse& reduced_inverse, const Eigen::MatrixXd& b_reduced,
              const std::vector<Eigen::MatrixXd>& b_eliminated, Eigen::MatrixXd* x_reduced,
              std::vector<Eigen::MatrixXd>* x_eliminated) const;
 
@@ -191,8 +203,18 @@ class ReducedNormalEquations {
   void EliminateColumns(int first, int last, const TangentStep* damping,
                         const std::vector<SmallMatrix>* inverses, Eigen::MatrixXd* schur,
                         Eigen::VectorXd* rhs) const;
+  /// The sparse form's S: its block pattern on first use, then U's blocks less each point's
+  /// W V⁻¹ Wᵀ, the threads taking runs of block columns as FormReduced does, into
+  /// `sparse_schur_`.
+  void FormSparseReduced();
 
   const AdjustmentModel& model_;
+  ReducedForm form_ = ReducedForm::kDense;
+  /// The sparse form's block pattern: per reduced block (in offset order) its partners k ≤ it as
+  /// (index in reduced_blocks_, offset of the n_k × n_b block in `sparse_values_`), sorted.
+  std::vector<std::vector<std::pair<int, std::size_t>>> sparse_partners_;
+  std::vector<double> sparse_values_;
+  Eigen::SparseMatrix<double> sparse_schur_;
   /// The cost function of each observation (null: inactive) and the manifolds; the caller keeps
   /// them alive as long as this.
   const Equations& equations_;
@@ -274,8 +296,8 @@ class ReducedNormalEquations {
 class BlockCovariance {
  public:
   /// `reduced_inverse` is Q_cc (S⁻¹, or a generalised inverse with zero rows and columns for
-  /// the coordinates a minimal datum holds).
-  BlockCovariance(const ReducedNormalEquations& normal, Eigen::MatrixXd reduced_inverse);
+  /// the coordinates a minimal datum holds), dense or selected (sparse).
+  BlockCovariance(const ReducedNormalEquations& normal, ReducedInverse reduced_inverse);
 
   /// The tangent covariance between blocks a and b. Defined for any two reduced blocks, a
   /// reduced block and an eliminated point it is connected to, and an eliminated point with
@@ -283,7 +305,7 @@ class BlockCovariance {
   Eigen::MatrixXd Block(int a, int b) const;
   /// The prediction J Q Jᵀ of observation k (size × size) from its Jacobian.
   Eigen::MatrixXd Predicted(std::size_t k, const ObservationJacobian& jacobian) const;
-  const Eigen::MatrixXd& reduced_inverse() const { return reduced_inverse_; }
+  const ReducedInverse& reduced_inverse() const { return reduced_inverse_; }
 
  private:
   /// Q_pp and Q_cp of point i block by block (a point seen by few of the reduced blocks), or of
@@ -296,8 +318,19 @@ class BlockCovariance {
   Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> Cross(int reduced_block,
                                                                    std::size_t point) const;
 
+  /// Q_cc's block (oa … + na, ob … + nb) times `right` added to `sum`: in place from the dense
+  /// form, through the selected inverse from the sparse one.
+  template <typename Right, typename Sum>
+  void AddReducedProduct(int oa, int na, int ob, int nb, const Right& right, Sum&& sum) const {
+    if (reduced_inverse_.dense()) {
+      sum.noalias() += reduced_inverse_.matrix().block(oa, ob, na, nb) * right;
+    } else {
+      sum.noalias() += reduced_inverse_.Block(oa, na, ob, nb) * right;
+    }
+  }
+
   const ReducedNormalEquations& normal_;
-  Eigen::MatrixXd reduced_inverse_;
+  ReducedInverse reduced_inverse_;
   /// Per eliminated point: Q_pp, and Q_cp over its connected reduced blocks as one matrix
   /// (Σ n_a × t, in the point's W order) with its (block, first row) index sorted by block.
   std::vector<Eigen::MatrixXd> point_covariance_;

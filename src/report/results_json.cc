@@ -269,6 +269,7 @@ json Solver(const pipeline::ProjectRun& run) {
           {"cancelled", s.cancelled},
           {"termination", s.termination},
           {"linear_solver", s.linear_solver},
+          {"statistics_form", s.statistics_form},
           {"solves", s.solves},
           {"iterations", s.iterations.size()},
           {"initial_cost", Finite(s.initial_cost)},

@@ -22,3 +22,11 @@ target_include_directories(test_adjust_dense_cholesky PRIVATE "${RTCAL_STAGE_DIR
 rtcal_add_gtest(adjust block_kernels
   SOURCES block_kernels_test.cc "${PROJECT_SOURCE_DIR}/src/adjust/block_kernels.cc")
 target_include_directories(test_adjust_block_kernels PRIVATE "${RTCAL_STAGE_DIR}/private/adjust")
+# sparse_statistics_test includes the private src/adjust/reduced_inverse.h and compiles its
+# source (the library does not export it) beside the adjustments it compares.
+rtcal_add_gtest(adjust sparse_statistics
+  SOURCES sparse_statistics_test.cc "${PROJECT_SOURCE_DIR}/src/adjust/reduced_inverse.cc"
+          "${PROJECT_SOURCE_DIR}/src/adjust/dense_cholesky.cc"
+          "${PROJECT_SOURCE_DIR}/src/adjust/block_kernels.cc"
+  LIBS rtcal_test_network fmt::fmt)
+target_include_directories(test_adjust_sparse_statistics PRIVATE "${RTCAL_STAGE_DIR}/private/adjust")

@@ -300,16 +300,8 @@ TEST(BundleAdjustment, PointInOneImageIsNamedNotSolved) {
 TEST(BundleAdjustment, ImageSeeingTwoPointsIsARankDefectNamingIt) {
   // A defect that is no datum motion: an image with two points leaves two of its six
   // orientation parameters free, whatever the control.
-  const test::SimulatedNetwork simulated = SimulateConvergentNetwork(NetworkSpec{});
-  Network network = simulated.network;
-  Image sparse = network.images[0];
-  sparse.id = "sparse";
-  network.images.push_back(sparse);
-  for (const ImagePointObservation& o : simulated.truth.image_points) {
-    if (o.image_id == network.images[0].id && (o.point_id == "T0" || o.point_id == "T1")) {
-      network.image_points.push_back({"sparse", o.point_id, o.point_in_image_m, o.sigma_m});
-    }
-  }
+  const Network network =
+      test::WithImageSeeingTwoPoints(SimulateConvergentNetwork(NetworkSpec{}), "sparse");
   try {
     AdjustBundle(network);
     FAIL() << "an image with two points was solved";

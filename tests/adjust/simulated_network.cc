@@ -1,6 +1,7 @@
 #include "simulated_network.h"
 
 #include <cmath>
+#include <map>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -137,6 +138,35 @@ void RedrawImageNoise(const SimulatedNetwork& simulated, double sigma_m, std::mt
                                                 Eigen::Vector2d(noise(random), noise(random));
     network->image_points[k].sigma_m = sigma_m;
   }
+}
+
+void KeepNeighbouringRays(int rays, SimulatedNetwork* simulated) {
+  std::map<std::string, int> point_number, image_number;
+  for (const auto& p : simulated->network.points)
+    point_number.emplace(p.id, static_cast<int>(point_number.size()));
+  for (const auto& i : simulated->network.images)
+    image_number.emplace(i.id, static_cast<int>(image_number.size()));
+  const int images = static_cast<int>(image_number.size());
+  std::vector<adjust::ImagePointObservation> kept;
+  for (const adjust::ImagePointObservation& o : simulated->network.image_points) {
+    const int offset =
+        (image_number.at(o.image_id) - point_number.at(o.point_id) % images + images) % images;
+    if (offset < rays) kept.push_back(o);
+  }
+  simulated->network.image_points = kept;
+}
+
+adjust::Network WithImageSeeingTwoPoints(const SimulatedNetwork& simulated, const std::string& id) {
+  adjust::Network network = simulated.network;
+  adjust::Image weak = network.images[0];
+  weak.id = id;
+  network.images.push_back(weak);
+  for (const adjust::ImagePointObservation& o : simulated.truth.image_points) {
+    if (o.image_id == network.images[0].id && (o.point_id == "T0" || o.point_id == "T1")) {
+      network.image_points.push_back({id, o.point_id, o.point_in_image_m, o.sigma_m});
+    }
+  }
+  return network;
 }
 
 }  // namespace rtcal::test

@@ -6,6 +6,7 @@
 // with distortion, Gaussian image noise and perturbed start values.
 
 #include <random>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -45,5 +46,15 @@ SimulatedNetwork SimulateConvergentNetwork(const NetworkSpec& spec, std::mt19937
 /// Draws new image noise on the truth's image points (same geometry, new trial).
 void RedrawImageNoise(const SimulatedNetwork& simulated, double sigma_m, std::mt19937_64& random,
                       adjust::Network* network);
+
+/// Keeps each point's observations in `rays` neighbouring images of the ring only (a different
+/// run of images per point), so that the reduced camera system is sparse — a strip's structure
+/// on the ring's geometry (the control stays).
+void KeepNeighbouringRays(int rays, SimulatedNetwork* simulated);
+
+/// The network with one more image, `id`, at the pose of the first one, seeing only the targets
+/// T0 and T1 (noise-free): two of its six orientation parameters stay free whatever the control,
+/// a rank defect that is no datum motion.
+adjust::Network WithImageSeeingTwoPoints(const SimulatedNetwork& simulated, const std::string& id);
 
 }  // namespace rtcal::test

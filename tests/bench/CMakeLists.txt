@@ -34,3 +34,8 @@ add_executable(rtcal_dots_bench dots_bench.cc)
 target_link_libraries(rtcal_dots_bench PRIVATE rtcal::rtcal rtcal_test_dish_survey
                                                benchmark::benchmark)
 rtcal_target_warnings(rtcal_dots_bench)
+
+# The statistics of a large sparse network in the dense and the sparse form (the file says how).
+add_executable(rtcal_sparse_statistics_bench sparse_statistics_bench.cc)
+target_link_libraries(rtcal_sparse_statistics_bench PRIVATE rtcal::rtcal rtcal_test_network)
+rtcal_target_warnings(rtcal_sparse_statistics_bench)

@@ -52,6 +52,16 @@ enum class RobustLoss { kNone, kHuber, kCauchy };
 /// set); the others run ceres::Solve. All follow Ceres' definitions of the tolerances below.
 enum class LinearSolver { kAutomatic, kDenseSchur, kSparseSchur, kIterativeSchur };
 
+/// How the statistics — rank analysis, covariance, redundancy numbers — hold the reduced camera
+/// system S: dense (n_c × n_c: n_c² memory and n_c³ time, fast for convergent networks, whose S is
+/// dense anyway, and for any network of a few thousand reduced unknowns), or sparse: a
+/// fill-reducing sparse Cholesky factor and the selected inverse on its pattern, which holds every
+/// covariance block the statistics read (points, images, cameras, observations), in about the
+/// factor's work and memory. kAutomatic: sparse where the solve runs Ceres' sparse or iterative
+/// Schur and S has 2,000 unknowns or more (strips and blocks of hundreds of images), dense
+/// otherwise. The results agree to rounding (the tests compare the two).
+enum class ReducedSystemForm { kAutomatic, kDense, kSparse };
+
 /// What `DataSnoopingOptions::alpha` is the significance level of (core/significance.h): each
 /// w-test, or the family of a round's w-tests over the active scalar observations.
 using SnoopingLevel = ::rtcal::SnoopingLevel;
@@ -78,6 +88,7 @@ struct AdjustmentOptions {
   RobustLoss robust_loss = RobustLoss::kNone;
   double robust_loss_scale = 3.0;  ///< In units of the observation's sigma.
   LinearSolver linear_solver = LinearSolver::kAutomatic;
+  ReducedSystemForm statistics_form = ReducedSystemForm::kAutomatic;
   int num_threads = 0;  ///< 0: all hardware threads.
   int max_iterations = 100;
   double function_tolerance = 1e-12;   ///< Ceres' relative cost change at convergence.

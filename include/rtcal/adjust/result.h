@@ -151,6 +151,9 @@ struct SolverSummary {
   bool at_iteration_limit = false;
   std::string termination;  ///< Why the minimiser stopped (Ceres' wording).
   std::string linear_solver;
+  /// How the statistics held the reduced camera system: "dense" or "sparse" (selected inverse);
+  /// AdjustmentOptions::statistics_form.
+  std::string statistics_form;
   int solves = 0;  ///< Minimisations (one per data snooping or variance-component round).
   double initial_cost = 0.0;
   double final_cost = 0.0;
