@@ -30,9 +30,15 @@ using Vector10d = Eigen::Matrix<double, 10, 1>;
 // SphereManifold<10>, so that the covariance is in the coordinates Ceres would use).
 class QuadricProblem : public internal::SnoopableProblem {
  public:
-  QuadricProblem(const MeasuredPoints& points, const Eigen::Vector3d& centroid, double scale,
-                 const Vector10d& start, int threads)
-      : points_(points), centroid_(centroid), scale_(scale), threads_(threads) {
+  // `positions` are the points' positions, copied contiguously (NormalisedMomentsOf): each pass
+  // then reads 24 bytes a point instead of a MeasuredPoint's cache lines.
+  QuadricProblem(const MeasuredPoints& points, const std::vector<Eigen::Vector3d>& positions,
+                 const Eigen::Vector3d& centroid, double scale, const Vector10d& start, int threads)
+      : points_(points),
+        positions_(positions),
+        centroid_(centroid),
+        scale_(scale),
+        threads_(threads) {
     SetParameters(start);
   }
 
@@ -85,8 +91,7 @@ class QuadricProblem : public internal::SnoopableProblem {
   void Linearise(int begin, int end, double* residuals, double* jacobian) const override {
     Vector10d ambient;
     for (int i = begin; i < end; ++i) {
-      const Eigen::Vector3d p =
-          scale_ * (points_[static_cast<std::size_t>(i)].position_m - centroid_);
+      const Eigen::Vector3d p = scale_ * (positions_[static_cast<std::size_t>(i)] - centroid_);
       residuals[i - begin] = internal::QuadricDistanceWithDerivative(
           coefficients_, p, jacobian == nullptr ? nullptr : &ambient);
       if (jacobian == nullptr) continue;
@@ -97,6 +102,7 @@ class QuadricProblem : public internal::SnoopableProblem {
 
  private:
   const MeasuredPoints& points_;
+  const std::vector<Eigen::Vector3d>& positions_;
   Eigen::Vector3d centroid_;
   double scale_;  // normalised coordinates per metre
   int threads_;
@@ -178,14 +184,17 @@ QuadricType TypeOf(const Eigen::Vector3d& lambda, const std::array<bool, 3>& zer
 // of q = p − o about a provisional origin o (the mean of a sample of the points, so that the
 // moments stay small) holds the centroid and the spread too, and m(p') = Aᵀ m(q) for the
 // coefficient map A from the normalised frame to q's (FrameChange), so Σ m(p') m(p')ᵀ = Aᵀ S A.
+// The same pass copies the positions into `positions`, for the passes that follow.
 struct NormalisedMoments {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   double scale = 1;
   Matrix10d scatter = Matrix10d::Zero();
 };
 
-NormalisedMoments NormalisedMomentsOf(const MeasuredPoints& points, int threads) {
+NormalisedMoments NormalisedMomentsOf(const MeasuredPoints& points, int threads,
+                                      std::vector<Eigen::Vector3d>* positions) {
   const int n = static_cast<int>(points.size());
+  ResizeLarge(*positions, points.size());
   const int stride = std::max(1, n / 1024);
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   int sampled = 0;
@@ -195,16 +204,22 @@ NormalisedMoments NormalisedMomentsOf(const MeasuredPoints& points, int threads)
   const std::vector<Matrix10d> parts =
       internal::ForEachChunk<Matrix10d>(n, threads, [&](int begin, int end) {
         Matrix10d part = Matrix10d::Zero();
-        // Blocks of monomials on the stack, each added by a rank update (BLAS syrk).
+        // Blocks of monomials on the stack, one row per monomial, each pair of rows added as a
+        // dot product (Eigen's rank update packed the block first, a third of the pass).
         constexpr int kBlock = 128;
-        Eigen::Matrix<double, 10, kBlock> monomials;
+        Eigen::Matrix<double, 10, kBlock, Eigen::RowMajor> monomials =
+            Eigen::Matrix<double, 10, kBlock, Eigen::RowMajor>::Zero();
         for (int first = begin; first < end; first += kBlock) {
           const int count = std::min(kBlock, end - first);
           for (int k = 0; k < count; ++k) {
-            monomials.col(k) = QuadricMonomials<double>(
-                points[static_cast<std::size_t>(first + k)].position_m - origin);
+            const auto i = static_cast<std::size_t>(first + k);
+            (*positions)[i] = points[i].position_m;
+            monomials.col(k) = QuadricMonomials<double>(points[i].position_m - origin);
           }
-          part.selfadjointView<Eigen::Lower>().rankUpdate(monomials.leftCols(count));
+          if (count < kBlock) monomials.rightCols(kBlock - count).setZero();
+          for (int a = 0; a < 10; ++a) {
+            for (int b = 0; b <= a; ++b) part(a, b) += monomials.row(a).dot(monomials.row(b));
+          }
         }
         return part;
       });
@@ -337,7 +352,8 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
   internal::CheckSnoopingAlpha(options.snooping_alpha);
   // 1.–2. Centre, scale to unit RMS radius, and the scatter matrix of the monomials there.
   const int threads = ResolveThreads(options.num_threads);
-  const NormalisedMoments moments = NormalisedMomentsOf(points, threads);
+  std::vector<Eigen::Vector3d> positions;
+  const NormalisedMoments moments = NormalisedMomentsOf(points, threads, &positions);
   const Eigen::Vector3d& centroid = moments.centroid;
   const double scale = moments.scale;
   const Matrix10d& scatter = moments.scatter;
@@ -349,7 +365,7 @@ QuadricFit FitQuadric(const MeasuredPoints& points, const QuadricFitOptions& opt
         "(the algebraic fit has several equally good solutions)");
   }
   const Vector10d start = algebraic.eigenvectors().col(0);
-  QuadricProblem problem(points, centroid, scale, start, threads);
+  QuadricProblem problem(points, positions, centroid, scale, start, threads);
   if (options.geometric_refinement && options.snooping_alpha > 0) {
     // The algebraic fit has no robustness: a group of blunders can turn it into another surface
     // altogether. A surface measured for calibration is usually a dish, so the robust
