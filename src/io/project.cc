@@ -209,7 +209,8 @@ void ReadDataSnooping(const Field& d, adjust::DataSnoopingOptions& snooping) {
 
 adjust::AdjustmentOptions ReadAdjustment(const Field& a) {
   a.OnlyKeys({"datum", "fixed_coordinates", "inner_constraint_points", "robust_loss",
-              "data_snooping", "variance_components", "chi_square_alpha", "max_iterations"});
+              "data_snooping", "variance_components", "chi_square_alpha", "max_iterations",
+              "linear_solver", "statistics_form"});
   adjust::AdjustmentOptions options;
   if (a.Has("datum")) {
     using D = adjust::DatumKind;
@@ -247,6 +248,18 @@ adjust::AdjustmentOptions ReadAdjustment(const Field& a) {
       a.BoolOr("variance_components", options.estimate_variance_components);
   ReadBelow(a, "chi_square_alpha", 0.5, options.chi_square_alpha);
   ReadCount(a, "max_iterations", options.max_iterations);
+  if (a.Has("linear_solver")) {
+    using S = adjust::LinearSolver;
+    options.linear_solver = a["linear_solver"].Choice<S>({{"automatic", S::kAutomatic},
+                                                          {"dense_schur", S::kDenseSchur},
+                                                          {"sparse_schur", S::kSparseSchur},
+                                                          {"iterative_schur", S::kIterativeSchur}});
+  }
+  if (a.Has("statistics_form")) {
+    using F = adjust::ReducedSystemForm;
+    options.statistics_form = a["statistics_form"].Choice<F>(
+        {{"automatic", F::kAutomatic}, {"dense", F::kDense}, {"sparse", F::kSparse}});
+  }
   return options;
 }
 
@@ -373,6 +386,17 @@ void CheckReferences(const Project& project, const Field& root) {
 const char* MeasurementFrameName(MeasurementFrame frame) noexcept {
   static constexpr const char* kNames[] = {"comparator", "image", "pixels"};  // by MeasurementFrame
   return EnumName<MeasurementFrame::kPixels>(kNames, frame, "?");
+}
+
+const char* LinearSolverKeyword(adjust::LinearSolver solver) noexcept {
+  static constexpr const char* kNames[] = {"automatic", "dense_schur", "sparse_schur",
+                                           "iterative_schur"};
+  return EnumName<adjust::LinearSolver::kIterativeSchur>(kNames, solver, "automatic");
+}
+
+const char* StatisticsFormKeyword(adjust::ReducedSystemForm form) noexcept {
+  static constexpr const char* kNames[] = {"automatic", "dense", "sparse"};
+  return EnumName<adjust::ReducedSystemForm::kSparse>(kNames, form, "automatic");
 }
 
 const char* DatumKeyword(adjust::DatumKind kind) noexcept {
@@ -636,6 +660,13 @@ void WriteAdjustment(YamlWriter& out, const adjust::AdjustmentOptions& a) {
   out.Key("variance_components").Value(a.estimate_variance_components);
   out.Key("chi_square_alpha").Value(a.chi_square_alpha);
   out.Key("max_iterations").Value(a.max_iterations);
+  // Only where they differ from their defaults, so that earlier projects write back unchanged.
+  if (a.linear_solver != adjust::LinearSolver::kAutomatic) {
+    out.Key("linear_solver").Value(LinearSolverKeyword(a.linear_solver));
+  }
+  if (a.statistics_form != adjust::ReducedSystemForm::kAutomatic) {
+    out.Key("statistics_form").Value(StatisticsFormKeyword(a.statistics_form));
+  }
   out.EndMap();
 }
 

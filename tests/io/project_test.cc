@@ -382,6 +382,12 @@ TEST_F(ProjectSectionTest, AdjustmentOptions) {
         a.estimate_variance_components = snooping;
         a.chi_square_alpha = 0.01;
         a.max_iterations = 33;
+        a.linear_solver = loss == L::kNone    ? adjust::LinearSolver::kAutomatic
+                          : loss == L::kHuber ? adjust::LinearSolver::kSparseSchur
+                                              : adjust::LinearSolver::kIterativeSchur;
+        a.statistics_form = datum == D::kControl ? adjust::ReducedSystemForm::kAutomatic
+                            : snooping           ? adjust::ReducedSystemForm::kSparse
+                                                 : adjust::ReducedSystemForm::kDense;
         const adjust::AdjustmentOptions b = RoundTrip(p).adjustment;
         EXPECT_EQ(b.datum.kind, a.datum.kind);
         ASSERT_EQ(b.datum.fixed_coordinates.size(), 2u);
@@ -403,6 +409,8 @@ TEST_F(ProjectSectionTest, AdjustmentOptions) {
         EXPECT_EQ(b.estimate_variance_components, a.estimate_variance_components);
         EXPECT_EQ(b.chi_square_alpha, a.chi_square_alpha);
         EXPECT_EQ(b.max_iterations, a.max_iterations);
+        EXPECT_EQ(b.linear_solver, a.linear_solver);
+        EXPECT_EQ(b.statistics_form, a.statistics_form);
       }
     }
   }
