@@ -294,12 +294,24 @@ void ReducedNormalEquations::FormSparseReduced() {
       partners[static_cast<std::size_t>(index_at_offset(block.column))].push_back(
           index_at_offset(block.row));
     }
+    // Each point adds its pairs; a list is made unique whenever it has doubled since, so that
+    // points seen by many images (every pair again) keep it within twice its final size.
+    const auto make_unique = [](std::vector<int>* list) {
+      std::sort(list->begin(), list->end());
+      list->erase(std::unique(list->begin(), list->end()), list->end());
+    };
+    std::vector<std::size_t> unique_size(count, 0);
     for (const EliminatedPoint& point : eliminated_) {
-      for (int ea = point.w_begin; ea < point.w_end; ++ea) {
-        const int ka = index_of[static_cast<std::size_t>(WBlock(ea))];
-        for (int eb = point.w_begin; eb < point.w_end; ++eb) {
-          const int kb = index_of[static_cast<std::size_t>(WBlock(eb))];
-          if (ka <= kb) partners[static_cast<std::size_t>(kb)].push_back(ka);
+      for (int eb = point.w_begin; eb < point.w_end; ++eb) {
+        const auto kb = static_cast<std::size_t>(index_of[static_cast<std::size_t>(WBlock(eb))]);
+        std::vector<int>& list = partners[kb];
+        for (int ea = point.w_begin; ea < point.w_end; ++ea) {
+          const int ka = index_of[static_cast<std::size_t>(WBlock(ea))];
+          if (ka <= static_cast<int>(kb)) list.push_back(ka);
+        }
+        if (list.size() > 2 * unique_size[kb] + 64) {
+          make_unique(&list);
+          unique_size[kb] = list.size();
         }
       }
     }
@@ -307,8 +319,7 @@ void ReducedNormalEquations::FormSparseReduced() {
     std::size_t size = 0;
     for (std::size_t kb = 0; kb < count; ++kb) {
       std::vector<int>& list = partners[kb];
-      std::sort(list.begin(), list.end());
-      list.erase(std::unique(list.begin(), list.end()), list.end());
+      make_unique(&list);
       for (const int ka : list) {
         sparse_partners_[kb].push_back({ka, size});
         size += static_cast<std::size_t>(size_of(ka) * size_of(static_cast<int>(kb)));

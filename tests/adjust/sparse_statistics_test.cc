@@ -26,6 +26,16 @@ double RelativeDifference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).norm() / b.norm();
 }
 
+// `sparse` against `dense` to 1e-9 relative; both zero for a held block (a fixed control point).
+void ExpectSameCovariance(const Eigen::MatrixXd& sparse, const Eigen::MatrixXd& dense,
+                          const std::string& what) {
+  if (dense.norm() == 0.0) {
+    EXPECT_EQ(sparse.norm(), 0.0) << what;
+  } else {
+    EXPECT_LT(RelativeDifference(sparse, dense), 1e-9) << what;
+  }
+}
+
 AdjustmentResult Adjust(const Network& network, AdjustmentOptions options, ReducedSystemForm form) {
   options.statistics_form = form;
   return AdjustBundle(network, options);
@@ -39,17 +49,17 @@ void ExpectSameStatistics(const AdjustmentResult& dense, const AdjustmentResult&
   ASSERT_EQ(dense.points.size(), sparse.points.size());
   for (std::size_t p = 0; p < dense.points.size(); ++p) {
     ASSERT_TRUE(sparse.points[p].has_covariance);
-    EXPECT_LT(RelativeDifference(sparse.points[p].covariance, dense.points[p].covariance), 1e-9)
-        << "point " << dense.points[p].id;
+    ExpectSameCovariance(sparse.points[p].covariance, dense.points[p].covariance,
+                         "point " + dense.points[p].id);
   }
   for (std::size_t i = 0; i < dense.images.size(); ++i) {
-    EXPECT_LT(RelativeDifference(sparse.images[i].covariance, dense.images[i].covariance), 1e-9)
-        << "image " << i;
+    ExpectSameCovariance(sparse.images[i].covariance, dense.images[i].covariance,
+                         "image " + dense.images[i].id);
   }
   for (std::size_t c = 0; c < dense.cameras.size(); ++c) {
     if (dense.cameras[c].covariance.size() == 0) continue;
-    EXPECT_LT(RelativeDifference(sparse.cameras[c].covariance, dense.cameras[c].covariance), 1e-9)
-        << "camera " << c;
+    ExpectSameCovariance(sparse.cameras[c].covariance, dense.cameras[c].covariance,
+                         "camera " + std::to_string(c));
   }
   ASSERT_EQ(dense.residuals.size(), sparse.residuals.size());
   double redundancy_numbers = 0;
@@ -75,6 +85,19 @@ TEST(SparseStatistics, EqualsDenseOnASelfCalibratingNetworkWithControl) {
   const AdjustmentResult sparse = Adjust(simulated.network, {}, ReducedSystemForm::kSparse);
   ASSERT_TRUE(dense.solver.converged);
   ExpectSameStatistics(dense, sparse);
+}
+
+// A convergent network (every target in every image) in the sparse form, which the automatic
+// choice never takes: its points each connect every image pair, and are computed block by block
+// instead of batched against the dense Q_cc.
+TEST(SparseStatistics, EqualsDenseOnAConvergentNetwork) {
+  test::NetworkSpec spec;
+  spec.images = 24;
+  spec.targets = 60;
+  spec.self_calibration = true;
+  const test::SimulatedNetwork simulated = test::SimulateConvergentNetwork(spec);
+  ExpectSameStatistics(Adjust(simulated.network, {}, ReducedSystemForm::kDense),
+                       Adjust(simulated.network, {}, ReducedSystemForm::kSparse));
 }
 
 // The free network: the sparse rank analysis finds the seven datum directions and the held
