@@ -152,7 +152,7 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
   }
   const Eigen::MatrixXd generators_scaled = scale.cwiseInverse().asDiagonal() * generators;
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> generator_qr(generators_scaled);
-  // The null combinations of the generators (a 7 × 7 eigenproblem on q, an orthonormal basis of
+  // The null combinations of the generators (a 7 × 7 eigenproblem on `basis`, orthonormal in
   // the generators' span): the candidates for the null space, below `limit` (‖S̃‖_F bounds the
   // largest eigenvalue).
   const auto candidates = [&](const Eigen::MatrixXd& scaled_times_basis,
