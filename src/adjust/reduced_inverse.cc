@@ -157,6 +157,7 @@ struct ReducedInverse::SelectedInverse {
 
   Eigen::MatrixXd Apply(const Eigen::MatrixXd& rhs) const {
     const int m = static_cast<int>(kept.size());
+    if (m == 0) return Eigen::MatrixXd::Zero(rhs.rows(), rhs.cols());
     Eigen::MatrixXd b(m, rhs.cols());
     for (int i = 0; i < m; ++i) b.row(i) = scale(i) * rhs.row(kept[static_cast<std::size_t>(i)]);
     const Eigen::MatrixXd x = factor.solve(b);
@@ -203,6 +204,7 @@ ReducedInverse ReducedInverse::Sparse(const Eigen::SparseMatrix<double>& upper,
   SelectedInverse& s = *out.sparse_;
   KeptCoordinates(out.size_, held, &s.kept, &s.position);
   const int m = static_cast<int>(s.kept.size());
+  if (m == 0) return out;  // nothing left to invert: every entry is zero (Entry, Apply)
   const SparseMatrix scaled = ScaledKept(upper, s.position, m, &s.scale);
   s.factor.compute(scaled);
   if (s.factor.info() != Eigen::Success || !(s.factor.vectorD().minCoeff() > 0.0)) {

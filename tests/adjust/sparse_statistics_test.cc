@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "rtcal/adjust/bundle_adjustment.h"
+#include "rtcal/core/error.h"
 
 #include "adjust/reduced_inverse.h"
 #include "simulated_network.h"
@@ -179,6 +180,24 @@ TEST(SelectedInverse, EqualsTheDenseInverse) {
   Eigen::SparseMatrix<double> singular_upper =
       singular.triangularView<Eigen::Upper>().toDenseMatrix().sparseView();
   EXPECT_FALSE(internal::SparseRegularWithout(singular_upper, held, 1e-9, &weakest));
+}
+
+// Every coordinate held: nothing is inverted and the inverse is zero; a matrix that is not
+// positive definite after the datum is a SolveError in both forms, never NaNs.
+TEST(SelectedInverse, EverythingHeldIsZeroAndAnIndefiniteMatrixIsAnError) {
+  Eigen::MatrixXd full(3, 3);
+  full << 4, 1, 0, 1, 3, 1, 0, 1, 2;
+  const Eigen::SparseMatrix<double> upper =
+      full.triangularView<Eigen::Upper>().toDenseMatrix().sparseView();
+  const internal::ReducedInverse held = internal::ReducedInverse::Sparse(upper, {0, 1, 2});
+  EXPECT_EQ(held.Block(0, 3, 0, 3).norm(), 0.0);
+  EXPECT_EQ(held.Apply(Eigen::MatrixXd::Ones(3, 2)).norm(), 0.0);
+  Eigen::MatrixXd indefinite = full;
+  indefinite(2, 2) = -5;
+  const Eigen::SparseMatrix<double> indefinite_upper =
+      indefinite.triangularView<Eigen::Upper>().toDenseMatrix().sparseView();
+  EXPECT_THROW(internal::ReducedInverse::Sparse(indefinite_upper, {}), SolveError);
+  EXPECT_THROW(internal::ReducedInverse::Dense(indefinite, {}, 1), SolveError);
 }
 
 }  // namespace
