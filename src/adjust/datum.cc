@@ -152,14 +152,13 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
   }
   const Eigen::MatrixXd generators_scaled = scale.cwiseInverse().asDiagonal() * generators;
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> generator_qr(generators_scaled);
-  // The null combinations of the generators (a 7 × 7 eigenproblem on `basis`, orthonormal in
-  // the generators' span): the candidates for the null space, below `limit` (‖S̃‖_F bounds the
-  // largest eigenvalue).
-  const auto candidates = [&](const Eigen::MatrixXd& scaled_times_basis,
-                              const Eigen::MatrixXd& basis, double limit) {
+  // The null combinations of the generators (the 7 × 7 eigenproblem of S̃ `projected` on
+  // `basis`, orthonormal in the generators' span): the candidates for the null space, below
+  // `limit` (‖S̃‖_F bounds the largest eigenvalue).
+  const auto candidates = [&](const Eigen::MatrixXd& projected, const Eigen::MatrixXd& basis,
+                              double limit) {
     if (basis.cols() == 0) return Eigen::MatrixXd(n, 0);
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> small(basis.transpose() *
-                                                               scaled_times_basis);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> small(projected);
     int d = 0;
     while (d < basis.cols() && small.eigenvalues()(d) <= limit) ++d;
     return Eigen::MatrixXd(basis * small.eigenvectors().leftCols(d));
@@ -191,7 +190,8 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
     }
     const double limit = tolerance * std::sqrt(squares);
     const Eigen::MatrixXd candidate = candidates(
-        scaled.selfadjointView<Eigen::Upper>() * generator_basis, generator_basis, limit);
+        generator_basis.transpose() * (scaled.selfadjointView<Eigen::Upper>() * generator_basis),
+        generator_basis, limit);
     int weakest = -1;
     if (SparseRegularWithout(scaled, HeldCoordinates(candidate), limit, &weakest)) {
       null_scaled = candidate;
@@ -216,7 +216,8 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
     };
     Eigen::MatrixXd scaled = scaled_schur();
     const double limit = tolerance * scaled.norm();
-    const Eigen::MatrixXd candidate = candidates(scaled * generator_basis, generator_basis, limit);
+    const Eigen::MatrixXd candidate =
+        candidates(generator_basis.transpose() * scaled * generator_basis, generator_basis, limit);
     // S̃ + N₀N₀ᵀ (upper triangle) and its factor, in place of S̃.
     if (candidate.cols() > 0) scaled.selfadjointView<Eigen::Upper>().rankUpdate(candidate);
     const bool regular_elsewhere = FactorUpper(scaled, normal.num_threads()) &&
