@@ -71,23 +71,12 @@ NormalEquations SumNormalEquations(const LeastSquaresProblem& problem,
   CheckUnknowns(problem);
   const int unknowns = problem.Unknowns();
   const double b2 = cauchy_scale * cauchy_scale;
-  const std::vector<NormalEquations> parts =
-      ForEachChunk<NormalEquations>(problem.Size(), problem.Threads(), [&](int begin, int end) {
-        NormalEquations part;
-        part.normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
-        part.gradient = Eigen::VectorXd::Zero(unknowns);
-        AccumulateRange(problem, active, b2, begin, end, &part);
-        return part;
-      });
-  NormalEquations sum;
-  sum.normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
-  sum.gradient = Eigen::VectorXd::Zero(unknowns);
-  for (const NormalEquations& part : parts) {
-    sum.normal += part.normal;
-    sum.gradient += part.gradient;
-    sum.cost += part.cost;
-    sum.used += part.used;
-  }
+  NormalEquations sum = SumOverChunks(problem.Size(), problem.Threads(),
+                                      NormalEquations::Zero(unknowns), [&](int begin, int end) {
+                                        NormalEquations part = NormalEquations::Zero(unknowns);
+                                        AccumulateRange(problem, active, b2, begin, end, &part);
+                                        return part;
+                                      });
   sum.normal.triangularView<Eigen::StrictlyUpper>() = sum.normal.transpose();
   return sum;
 }

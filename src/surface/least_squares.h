@@ -55,6 +55,19 @@ struct NormalEquations {
   Eigen::VectorXd gradient;
   double cost = 0;
   int used = 0;  // active observations
+
+  // Zero sums over `unknowns` parameters.
+  static NormalEquations Zero(int unknowns) {
+    return {Eigen::MatrixXd::Zero(unknowns, unknowns), Eigen::VectorXd::Zero(unknowns), 0.0, 0};
+  }
+  // Adds another part's sums (SumOverChunks).
+  NormalEquations& operator+=(const NormalEquations& part) {
+    normal += part.normal;
+    gradient += part.gradient;
+    cost += part.cost;
+    used += part.used;
+    return *this;
+  }
 };
 
 // What a solve leaves: its iterations, and the normal equations at the estimate it reached (the

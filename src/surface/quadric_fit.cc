@@ -201,8 +201,8 @@ NormalisedMoments NormalisedMomentsOf(const MeasuredPoints& points, int threads,
   for (int i = 0; i < n; i += stride, ++sampled)
     origin += points[static_cast<std::size_t>(i)].position_m;
   origin /= sampled;
-  const std::vector<Matrix10d> parts =
-      internal::ForEachChunk<Matrix10d>(n, threads, [&](int begin, int end) {
+  Matrix10d about_origin =
+      internal::SumOverChunks<Matrix10d>(n, threads, Matrix10d::Zero(), [&](int begin, int end) {
         Matrix10d part = Matrix10d::Zero();
         // Blocks of monomials on the stack, one row per monomial, each pair of rows added as a
         // dot product (Eigen's rank update packed the block first, a third of the pass).
@@ -223,8 +223,6 @@ NormalisedMoments NormalisedMomentsOf(const MeasuredPoints& points, int threads,
         }
         return part;
       });
-  Matrix10d about_origin = Matrix10d::Zero();
-  for (const Matrix10d& part : parts) about_origin += part;
   about_origin.triangularView<Eigen::StrictlyUpper>() = about_origin.transpose();
   if (!about_origin.allFinite()) {
     internal::CheckPositionsFinite(points);
