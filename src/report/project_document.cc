@@ -391,8 +391,8 @@ Section Solver(const Context& c) {
   t.rows.push_back({"cost initial → final",
                     fmt::format("{} → {}", Sig(s.initial_cost, 6), Sig(s.final_cost, 6))});
   t.rows.push_back({"linear solver", s.linear_solver.empty() ? Dash() : s.linear_solver});
-  t.rows.push_back({"reduced system of the statistics",
-                    s.statistics_form.empty() ? Dash() : s.statistics_form});
+  t.rows.push_back(
+      {"reduced system of the statistics", s.statistics_form.empty() ? Dash() : s.statistics_form});
   t.rows.push_back({"solve / covariance time (s)",
                     fmt::format("{:.3f} / {:.3f}", s.solve_seconds, s.covariance_seconds)});
   section.Add(t);
