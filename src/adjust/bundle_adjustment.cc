@@ -304,11 +304,20 @@ class Adjustment {
                                                                   const AdjustmentOptions& options);
   void SelectDatumPoints();
   RankAnalysis CheckRank(const ReducedNormalEquations& normal) const;
-  /// The form of the statistics' reduced system (AdjustmentOptions::statistics_form).
-  internal::ReducedForm StatisticsForm() const;
+  /// The linear solver the options ask for, automatic resolved by the current observations.
+  LinearSolver ResolvedLinearSolver() const;
+  /// Whether `linear_solver` is run by rtcal's own Levenberg–Marquardt (dense Schur without a
+  /// robust loss, whose steps need the dense form of the normal equations) or by ceres::Solve.
+  bool OwnMinimiser(LinearSolver linear_solver) const {
+    return linear_solver == LinearSolver::kDenseSchur && loss_ == nullptr;
+  }
+  /// The form of the statistics' reduced system (AdjustmentOptions::statistics_form) for a solve
+  /// by `linear_solver`.
+  internal::ReducedForm StatisticsForm(LinearSolver linear_solver) const;
   /// rtcal's own Levenberg–Marquardt (levenberg_marquardt.h) from `start`, the normal
-  /// equations at the start values, for dense Schur without a robust loss; ceres::Solve else.
-  void Solve(const Equations& equations, ReducedNormalEquations* start, AdjustmentResult* result);
+  /// equations at the start values (dense form), where OwnMinimiser; ceres::Solve else.
+  void Solve(const Equations& equations, LinearSolver linear_solver, ReducedNormalEquations* start,
+             AdjustmentResult* result);
   /// ceres::Solve on a problem built from `equations`.
   void SolveWithCeres(const Equations& equations, LinearSolver linear_solver,
                       const internal::IterationObserver& reporter, AdjustmentResult* result) const;
@@ -387,7 +396,14 @@ void Adjustment::SelectDatumPoints() {
   if (!datum_points_.empty()) centroid_ /= static_cast<double>(datum_points_.size());
 }
 
-ReducedForm Adjustment::StatisticsForm() const {
+LinearSolver Adjustment::ResolvedLinearSolver() const {
+  const auto images = std::count_if(
+      model_.blocks().begin(), model_.blocks().end(),
+      [](const internal::ParameterBlock& block) { return block.kind == BlockKind::kPose; });
+  return ChooseLinearSolver(options_, static_cast<int>(images), model_.ImageCounts());
+}
+
+ReducedForm Adjustment::StatisticsForm(LinearSolver linear_solver) const {
   switch (options_.statistics_form) {
     case ReducedSystemForm::kDense:
       return ReducedForm::kDense;
@@ -396,19 +412,14 @@ ReducedForm Adjustment::StatisticsForm() const {
     case ReducedSystemForm::kAutomatic:
       break;
   }
-  const auto images = std::count_if(
-      model_.blocks().begin(), model_.blocks().end(),
-      [](const internal::ParameterBlock& block) { return block.kind == BlockKind::kPose; });
-  const LinearSolver solver =
-      ChooseLinearSolver(options_, static_cast<int>(images), model_.ImageCounts());
   int reduced = 0;
   for (const internal::ParameterBlock& block : model_.blocks()) {
     if (!block.eliminated) reduced += block.tangent_size;
   }
   // Below 2,000 reduced unknowns the dense form takes a second or less.
   constexpr int kSparseFrom = 2000;
-  return solver != LinearSolver::kDenseSchur && reduced >= kSparseFrom ? ReducedForm::kSparse
-                                                                       : ReducedForm::kDense;
+  return linear_solver != LinearSolver::kDenseSchur && reduced >= kSparseFrom ? ReducedForm::kSparse
+                                                                              : ReducedForm::kDense;
 }
 
 RankAnalysis Adjustment::CheckRank(const ReducedNormalEquations& normal) const {
@@ -420,13 +431,8 @@ RankAnalysis Adjustment::CheckRank(const ReducedNormalEquations& normal) const {
   return rank;
 }
 
-void Adjustment::Solve(const Equations& equations, ReducedNormalEquations* start,
-                       AdjustmentResult* result) {
-  const auto images = std::count_if(
-      model_.blocks().begin(), model_.blocks().end(),
-      [](const internal::ParameterBlock& block) { return block.kind == BlockKind::kPose; });
-  const LinearSolver linear_solver =
-      ChooseLinearSolver(options_, static_cast<int>(images), model_.ImageCounts());
+void Adjustment::Solve(const Equations& equations, LinearSolver linear_solver,
+                       ReducedNormalEquations* start, AdjustmentResult* result) {
   result->solver.iterations.clear();
   // Records each iteration and passes it to the reporter; false when the reporter cancels. The
   // figures shown are dimensionless: the cost, and the RMS whitened residual it means (the step
@@ -447,13 +453,8 @@ void Adjustment::Solve(const Equations& equations, ReducedNormalEquations* start
   };
   const auto start_time = Clock::now();
   // rtcal's minimiser has no loss function (Triggs' correction is Ceres' business).
-  if (linear_solver == LinearSolver::kDenseSchur && loss_ == nullptr) {
-    if (start->sparse()) {  // the statistics' form asked for; the steps need the dense one
-      ReducedNormalEquations dense(model_, equations, NumThreads(options_));
-      SolveReduced(equations, &dense, reporter, result);
-    } else {
-      SolveReduced(equations, start, reporter, result);
-    }
+  if (OwnMinimiser(linear_solver)) {
+    SolveReduced(equations, start, reporter, result);
   } else {
     SolveWithCeres(equations, linear_solver, reporter, result);
   }
@@ -857,18 +858,22 @@ AdjustmentResult Adjustment::Run() {
   const bool free_network = options_.datum.kind == DatumKind::kInnerConstraints;
   const bool need_statistics = options_.compute_covariance || options_.data_snooping.enabled ||
                                options_.estimate_variance_components;
-  const ReducedForm statistics_form = StatisticsForm();
-  result.solver.statistics_form = statistics_form == ReducedForm::kSparse ? "sparse" : "dense";
   while (true) {
     const Equations equations = model_.BuildEquations();
+    const LinearSolver linear_solver = ResolvedLinearSolver();
+    const ReducedForm statistics_form = StatisticsForm(linear_solver);
     // The start values' normal equations: the rank check's, and rtcal's minimiser's first
     // iteration.
     {
       // Gone before the covariance's normal equations are formed: two at once would double the
       // peak memory of a large network.
-      ReducedNormalEquations start(model_, equations, NumThreads(options_), statistics_form);
+      // rtcal's minimiser steps through the dense form; a Ceres solve leaves the start's normal
+      // equations to the rank check, in the statistics' form.
+      ReducedNormalEquations start(
+          model_, equations, NumThreads(options_),
+          OwnMinimiser(linear_solver) ? ReducedForm::kDense : statistics_form);
       rank_ = CheckRank(start);
-      Solve(equations, &start, &result);
+      Solve(equations, linear_solver, &start, &result);
     }
     RequireConvergence(result.solver, options_, model_, equations);
     if (free_network && rank_.defect > 0) {
@@ -883,6 +888,7 @@ AdjustmentResult Adjustment::Run() {
     ReducedNormalEquations normal(model_, equations, NumThreads(options_), statistics_form);
     normal.ReleaseScratch();  // no steps are taken with it
     RequireDeterminedPoints(model_, normal);
+    result.solver.statistics_form = normal.sparse() ? "sparse" : "dense";
     const BlockCovariance covariance(
         normal,
         normal.sparse()

@@ -182,13 +182,9 @@ RankAnalysis AnalyseRank(const AdjustmentModel& model, const ReducedNormalEquati
     // the candidates are the whole null space).
     const Eigen::SparseMatrix<double> scaled =
         scale.asDiagonal() * normal.sparse_schur() * scale.asDiagonal();
-    double squares = 0.0;
-    for (int j = 0; j < scaled.outerSize(); ++j) {
-      for (Eigen::SparseMatrix<double>::InnerIterator it(scaled, j); it; ++it) {
-        squares += (it.row() == j ? 1.0 : 2.0) * it.value() * it.value();
-      }
-    }
-    const double limit = tolerance * std::sqrt(squares);
+    // ‖S̃‖_F from its upper triangle: the off-diagonal entries count twice.
+    const double limit =
+        tolerance * std::sqrt(2.0 * scaled.squaredNorm() - scaled.diagonal().squaredNorm());
     const Eigen::MatrixXd candidate = candidates(
         generator_basis.transpose() * (scaled.selfadjointView<Eigen::Upper>() * generator_basis),
         generator_basis, limit);

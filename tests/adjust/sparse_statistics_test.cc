@@ -37,8 +37,11 @@ void ExpectSameCovariance(const Eigen::MatrixXd& sparse, const Eigen::MatrixXd& 
   }
 }
 
+// Solved by Ceres' sparse Schur in both forms, so that the estimates are the same and the start's
+// rank analysis runs in the form asked for (rtcal's own minimiser steps through the dense form).
 AdjustmentResult Adjust(const Network& network, AdjustmentOptions options, ReducedSystemForm form) {
   options.statistics_form = form;
+  options.linear_solver = LinearSolver::kSparseSchur;
   return AdjustBundle(network, options);
 }
 
@@ -174,10 +177,20 @@ TEST(SelectedInverse, EqualsTheDenseInverse) {
   // Without the held coordinates the rest is regular; without them kept, it is not.
   int weakest = -2;
   EXPECT_TRUE(internal::SparseRegularWithout(upper, held, 1e-9, &weakest));
+  EXPECT_EQ(weakest, -1);
+  // Coordinate 12 nearly undetermined: its pivot is below the limit, and it is the one named.
+  Eigen::MatrixXd weak = full;
+  weak.row(12) *= 1e-6;
+  weak.col(12) *= 1e-6;
+  const Eigen::SparseMatrix<double> weak_upper =
+      weak.triangularView<Eigen::Upper>().toDenseMatrix().sparseView();
+  EXPECT_FALSE(internal::SparseRegularWithout(weak_upper, held, 1e-9, &weakest));
+  EXPECT_EQ(weakest, 12);
+  // An exact zero stops the factorisation: not regular, no coordinate to name.
   Eigen::MatrixXd singular = full;
   singular.row(12).setZero();
   singular.col(12).setZero();
-  Eigen::SparseMatrix<double> singular_upper =
+  const Eigen::SparseMatrix<double> singular_upper =
       singular.triangularView<Eigen::Upper>().toDenseMatrix().sparseView();
   EXPECT_FALSE(internal::SparseRegularWithout(singular_upper, held, 1e-9, &weakest));
 }

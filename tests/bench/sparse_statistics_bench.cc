@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--form")) {
       form = argv[i + 1];
+      if (std::strcmp(form, "dense") && std::strcmp(form, "sparse")) {
+        std::fprintf(stderr, "--form must be dense or sparse, got %s\n", form);
+        return 2;
+      }
     } else if (!std::strcmp(argv[i], "--images")) {
       spec.images = std::atoi(argv[i + 1]);
     } else if (!std::strcmp(argv[i], "--targets")) {

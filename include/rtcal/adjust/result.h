@@ -152,7 +152,7 @@ struct SolverSummary {
   std::string termination;  ///< Why the minimiser stopped (Ceres' wording).
   std::string linear_solver;
   /// How the statistics held the reduced camera system: "dense" or "sparse" (selected inverse);
-  /// AdjustmentOptions::statistics_form.
+  /// AdjustmentOptions::statistics_form. Empty where no statistics were computed.
   std::string statistics_form;
   int solves = 0;  ///< Minimisations (one per data snooping or variance-component round).
   double initial_cost = 0.0;
