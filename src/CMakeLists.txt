@@ -82,7 +82,7 @@ rtcal_module(image_codecs
 # --- Computation ---------------------------------------------------------------------------------
 rtcal_module(surface
   SOURCES analysis.cc data_snooping.cc elevation_series.cc error_map.cc feed.cc iso_lines.cc
-          panels.cc paper_quadric.cc paraboloid.cc quadric.cc quadric_fit.cc least_squares.cc
+          box_grid.cc panel_index.cc panels.cc paper_quadric.cc paraboloid.cc quadric.cc quadric_fit.cc least_squares.cc
           surface_analysis.cc surface_error_map.cc thin_plate_spline.cc
   DEPENDS core
   LIBS Ceres::ceres)

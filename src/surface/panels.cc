@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <numeric>
+#include <string_view>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -13,6 +15,8 @@
 #include "rtcal/core/units.h"
 #include "rtcal/surface/analysis.h"
 #include "rtcal/surface/surface_analysis.h"
+
+#include "panel_index.h"
 
 namespace rtcal::surface {
 namespace {
@@ -102,6 +106,93 @@ std::string ShapeProblem(const Panel& panel) {
   return {};
 }
 
+// The index of the first adjuster whose id an earlier one has; the count when none has.
+std::size_t FirstRepeatedId(const std::vector<PanelAdjuster>& adjusters) {
+  std::vector<std::string_view> ids;
+  ids.reserve(adjusters.size());
+  for (const PanelAdjuster& a : adjusters) ids.push_back(a.id);
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) == ids.end()) return adjusters.size();
+  for (std::size_t k = 1; k < adjusters.size(); ++k) {  // a repeat: find it in order
+    for (std::size_t j = 0; j < k; ++j) {
+      if (adjusters[j].id == adjusters[k].id) return k;
+    }
+  }
+  return adjusters.size();
+}
+
+// Points a little inside a panel, which the overlap search looks for in other panels: an interior
+// point, and the outline's vertices and edge midpoints drawn 2 % of the way towards it. A
+// polygon's interior point is its centroid. A ring sector's is its middle radius and azimuth, and
+// its points are drawn in (radius, azimuth), where the sector is a rectangle: the centroid of a
+// sector wider than a half turn lies outside it, in the hole or in a panel it does not overlap.
+std::vector<Eigen::Vector2d> ProbesOf(const Panel& panel) {
+  constexpr double kInwards = 0.02;
+  std::vector<Eigen::Vector2d> out;
+  if (panel.shape == Panel::Shape::kPolygon) {
+    const Eigen::Vector2d centre = panel.Centre();
+    const std::vector<Eigen::Vector2d>& outline = panel.polygon_m;
+    out.push_back(centre);
+    for (std::size_t i = 0; i < outline.size(); ++i) {
+      const Eigen::Vector2d mid = (outline[i] + outline[(i + 1) % outline.size()]) / 2;
+      out.push_back(outline[i] + kInwards * (centre - outline[i]));
+      out.push_back(mid + kInwards * (centre - mid));
+    }
+    return out;
+  }
+  const RingSector& s = panel.sector;
+  const double width = s.end_azimuth_rad - s.start_azimuth_rad;
+  const Eigen::Vector2d middle((s.inner_radius_m + s.outer_radius_m) / 2,
+                               s.start_azimuth_rad + width / 2);
+  const auto inwards = [&](double r, double a) {
+    const Eigen::Vector2d polar =
+        Eigen::Vector2d(r, a) + kInwards * (middle - Eigen::Vector2d(r, a));
+    return Eigen::Vector2d(polar.x() * std::cos(polar.y()), polar.x() * std::sin(polar.y()));
+  };
+  out.push_back(inwards(middle.x(), middle.y()));
+  // Arcs in steps of at most 0.05 rad, vertices and midpoints.
+  const int steps = std::max(1, static_cast<int>(std::ceil(width / 0.1)));
+  for (int k = 0; k <= 2 * steps; ++k) {
+    const double a = s.start_azimuth_rad + width * k / (2 * steps);
+    out.push_back(inwards(s.outer_radius_m, a));
+    out.push_back(inwards(s.inner_radius_m, a));
+  }
+  // The radial edges' midpoints.
+  out.push_back(inwards(middle.x(), s.start_azimuth_rad));
+  out.push_back(inwards(middle.x(), s.end_azimuth_rad));
+  return out;
+}
+
+// Whether two ring sectors may share a probe (`ProbesOf`): each sector's probes lie at least 1 %
+// of its radial and azimuthal extent inside it, so two sectors whose (radius, azimuth) rectangles
+// meet in less than that — neighbours sharing an edge, the common case — cannot, and their
+// probes (trigonometry each) need not be tested. Shrunk by a little less than 1 %, and the other
+// widened by the tolerance of `Panel::Contains`, so that rounding only ever keeps a pair.
+bool SectorsMayShareAProbe(const RingSector& a, const RingSector& b) {
+  constexpr double kInside = 0.0099;
+  constexpr double kAngleSlack = 1e-9;
+  const auto may = [](const RingSector& probed, const RingSector& holder) {
+    const double dr = kInside * (probed.outer_radius_m - probed.inner_radius_m);
+    const double radial_slack = kAngleSlack * (1 + holder.outer_radius_m);
+    if (probed.inner_radius_m + dr > holder.outer_radius_m + radial_slack ||
+        probed.outer_radius_m - dr < holder.inner_radius_m - radial_slack) {
+      return false;
+    }
+    const double width = probed.end_azimuth_rad - probed.start_azimuth_rad;
+    const double holder_width = holder.end_azimuth_rad - holder.start_azimuth_rad;
+    if (holder_width >= kTwoPi) return true;
+    // The holder's start a turn-reduced distance d ahead of the probed sector's: it spans
+    // [d, d + holder_width] and a turn before; the probes span [da, width − da].
+    double d = std::fmod(holder.start_azimuth_rad - probed.start_azimuth_rad, kTwoPi);
+    if (d < 0) d += kTwoPi;
+    const double da = kInside * width;
+    const double low = da - kAngleSlack, high = width - da + kAngleSlack;
+    return (d <= high && d + holder_width >= low) ||
+           (d - kTwoPi <= high && d - kTwoPi + holder_width >= low);
+  };
+  return may(a, b) || may(b, a);
+}
+
 }  // namespace
 
 bool Panel::Contains(const Eigen::Vector2d& xy_m, double tolerance_m) const {
@@ -156,32 +247,46 @@ std::vector<Eigen::Vector2d> Panel::Outline(double max_arc_step_rad) const {
 }
 
 std::string Panel::Problem() const {
-  const std::string name = fmt::format("panel '{}'", id);
+  const auto name = [&] { return fmt::format("panel '{}'", id); };
   if (id.empty()) return "a panel has an empty id";
-  if (!AllFinite(*this)) return name + " has a number that is not finite";
+  if (!AllFinite(*this)) return name() + " has a number that is not finite";
   if (const std::string shape_problem = ShapeProblem(*this); !shape_problem.empty()) {
-    return name + " " + shape_problem;
+    return name() + " " + shape_problem;
   }
   if (adjusters.size() < 3) {
-    return fmt::format("{} has {} adjusters; a rigid panel needs at least 3", name,
+    return fmt::format("{} has {} adjusters; a rigid panel needs at least 3", name(),
                        adjusters.size());
   }
-  Eigen::MatrixXd plane(adjusters.size(), 3);
-  std::map<std::string, int> ids;
+  const std::size_t repeated = FirstRepeatedId(adjusters);
+  const Eigen::Vector2d centre = Centre();
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
   for (std::size_t k = 0; k < adjusters.size(); ++k) {
     const PanelAdjuster& a = adjusters[k];
-    if (a.id.empty()) return fmt::format("{} has an adjuster with an empty id", name);
-    if (ids[a.id]++ > 0) return fmt::format("{} lists adjuster '{}' twice", name, a.id);
+    if (a.id.empty()) return fmt::format("{} has an adjuster with an empty id", name());
+    if (k == repeated) return fmt::format("{} lists adjuster '{}' twice", name(), a.id);
     if (!Contains(a.position_m, kAdjusterTolerance_m)) {
-      return fmt::format("{}: adjuster '{}' at ({:.4f}, {:.4f}) m lies outside the panel", name,
+      return fmt::format("{}: adjuster '{}' at ({:.4f}, {:.4f}) m lies outside the panel", name(),
                          a.id, a.position_m.x(), a.position_m.y());
     }
-    plane.row(k) << 1.0, a.position_m.x() - Centre().x(), a.position_m.y() - Centre().y();
+    const Eigen::Vector3d row(1.0, a.position_m.x() - centre.x(), a.position_m.y() - centre.y());
+    normal += row * row.transpose();
+  }
+  // The rank of the design rows [1, u, v] (can the adjusters set piston and both tilts): clear
+  // from the normal matrix's eigenvalues unless they are far apart; then the rows' pivoted QR
+  // at kRankThreshold decides. (Its last pivot is at least σ_min, its first at most σ_max, so a
+  // σ_min / σ_max above 1e-6 is rank 3 with room for the squared matrix's rounding.)
+  const Eigen::Vector3d eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(normal, Eigen::EigenvaluesOnly).eigenvalues();
+  if (eigenvalues(0) > 1e-12 * eigenvalues(2)) return {};
+  Eigen::MatrixXd plane(adjusters.size(), 3);
+  for (std::size_t k = 0; k < adjusters.size(); ++k) {
+    plane.row(k) << 1.0, adjusters[k].position_m.x() - centre.x(),
+        adjusters[k].position_m.y() - centre.y();
   }
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(plane);
   qr.setThreshold(kRankThreshold);
   if (qr.rank() < 3) {
-    return name + " has its adjusters on one line: they cannot set both tilts";
+    return name() + " has its adjusters on one line: they cannot set both tilts";
   }
   return {};
 }
@@ -193,37 +298,31 @@ int PanelLayout::PanelAt(const Eigen::Vector2d& xy_m) const {
   return -1;
 }
 
-int PanelLayout::OverlapOf(int index) const {
-  const auto probes = [](const Panel& panel) {
-    const Eigen::Vector2d centre = panel.Centre();
-    const std::vector<Eigen::Vector2d> outline = panel.Outline(0.1);
-    std::vector<Eigen::Vector2d> out{centre};
-    for (std::size_t i = 0; i < outline.size(); ++i) {
-      const Eigen::Vector2d mid = (outline[i] + outline[(i + 1) % outline.size()]) / 2;
-      out.push_back(outline[i] + 0.02 * (centre - outline[i]));
-      out.push_back(mid + 0.02 * (centre - mid));
-    }
-    return out;
-  };
-  const Panel& panel = panels[index];
-  const std::vector<Eigen::Vector2d> mine = probes(panel);
-  for (int k = 0; k < index; ++k) {
-    const Panel& other = panels[k];
-    const bool overlap =
-        std::any_of(mine.begin(), mine.end(), [&](const auto& p) { return other.Contains(p); }) ||
-        [&] {
-          const std::vector<Eigen::Vector2d> theirs = probes(other);
-          return std::any_of(theirs.begin(), theirs.end(),
-                             [&](const auto& p) { return panel.Contains(p); });
-        }();
-    if (overlap) return k;
-  }
-  return -1;
-}
-
 std::optional<PanelLayout::Problem> PanelLayout::FirstProblem() const {
   if (panels.empty()) return Problem{-1, "a panel layout needs at least one panel, got none"};
+  if (panels.size() > static_cast<std::size_t>(kMaxLayoutPanels)) {
+    return Problem{-1, fmt::format("a panel layout holds at most {} panels, got {}",
+                                   kMaxLayoutPanels, panels.size())};
+  }
+  // Only panels the index finds near each other are tested for overlap; a panel with a problem
+  // of its shape is not indexed (it ends the search before any later panel is compared with it).
+  std::vector<bool> usable(panels.size());
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    usable[k] = AllFinite(panels[k]) && ShapeProblem(panels[k]).empty();
+  }
+  const PanelIndex index(panels, usable);
+  // Each panel's probes, made when a pair first needs them.
+  std::vector<std::vector<Eigen::Vector2d>> probes(panels.size());
+  const auto probes_of = [&](int k) -> const std::vector<Eigen::Vector2d>& {
+    if (probes[k].empty()) probes[k] = ProbesOf(panels[k]);
+    return probes[k];
+  };
+  const auto holds_one_of = [](const Panel& panel, const std::vector<Eigen::Vector2d>& points) {
+    return std::any_of(points.begin(), points.end(),
+                       [&](const Eigen::Vector2d& p) { return panel.Contains(p); });
+  };
   std::map<std::string, int> ids;
+  std::vector<int> near;
   for (int k = 0; k < static_cast<int>(panels.size()); ++k) {
     if (std::string problem = panels[k].Problem(); !problem.empty()) {
       return Problem{k, std::move(problem)};
@@ -231,9 +330,18 @@ std::optional<PanelLayout::Problem> PanelLayout::FirstProblem() const {
     if (!ids.emplace(panels[k].id, k).second) {
       return Problem{k, fmt::format("panel id '{}' is given twice", panels[k].id)};
     }
-    if (const int other = OverlapOf(k); other >= 0) {
-      return Problem{k,
-                     fmt::format("panels '{}' and '{}' overlap", panels[other].id, panels[k].id)};
+    index.Near(k, near);
+    for (const int other : near) {
+      if (other >= k) break;  // ascending: the earlier panels are done
+      if (panels[k].shape == Panel::Shape::kRingSector &&
+          panels[other].shape == Panel::Shape::kRingSector &&
+          !SectorsMayShareAProbe(panels[k].sector, panels[other].sector)) {
+        continue;
+      }
+      if (holds_one_of(panels[other], probes_of(k)) || holds_one_of(panels[k], probes_of(other))) {
+        return Problem{k,
+                       fmt::format("panels '{}' and '{}' overlap", panels[other].id, panels[k].id)};
+      }
     }
   }
   return std::nullopt;
@@ -270,13 +378,30 @@ PanelLayout RingSectorLayout(const std::vector<double>& ring_radii_m,
                                  fmt::format("({}, {})", f.x(), f.y()));
     }
   }
+  if (adjuster_fractions.size() > static_cast<std::size_t>(kMaxSectorAdjusters)) {
+    throw InvalidArgumentError("adjuster fractions", fmt::format("at most {}", kMaxSectorAdjusters),
+                               fmt::format("{}", adjuster_fractions.size()));
+  }
+  // Checked before any panel is made: the counts multiply, and a file may ask for billions.
+  std::int64_t panel_count = 0;
+  for (std::size_t ring = 0; ring < sectors_per_ring.size(); ++ring) {
+    if (sectors_per_ring[ring] < 1) {
+      throw InvalidArgumentError(fmt::format("sectors of ring {}", ring + 1), ">= 1",
+                                 fmt::format("{}", sectors_per_ring[ring]));
+    }
+    panel_count += sectors_per_ring[ring];
+  }
+  const auto adjuster_count = panel_count * static_cast<std::int64_t>(adjuster_fractions.size());
+  if (panel_count > kMaxLayoutPanels || adjuster_count > kMaxLayoutAdjusters) {
+    throw InvalidArgumentError(
+        "rings × sectors",
+        fmt::format("at most {} panels and {} adjusters", kMaxLayoutPanels, kMaxLayoutAdjusters),
+        fmt::format("{} panels of {} adjusters each", panel_count, adjuster_fractions.size()));
+  }
   PanelLayout layout;
+  layout.panels.reserve(static_cast<std::size_t>(panel_count));
   for (std::size_t ring = 0; ring < sectors_per_ring.size(); ++ring) {
     const int sectors = sectors_per_ring[ring];
-    if (sectors < 1) {
-      throw InvalidArgumentError(fmt::format("sectors of ring {}", ring + 1), ">= 1",
-                                 fmt::format("{}", sectors));
-    }
     for (int k = 0; k < sectors; ++k) {
       Panel panel;
       panel.id = fmt::format("R{}S{}", ring + 1, k + 1);
@@ -438,6 +563,16 @@ PanelAnalysis AnalysePanels(const MeasuredPoints& points, const Paraboloid& refe
   std::vector<std::vector<int>> members(panels.size());
   std::vector<Eigen::Vector2d> centres;
   for (const Panel& panel : panels) centres.push_back(panel.Centre());
+  // The first panel holding a point, as `PanelAt`, among those the index finds near it.
+  const PanelIndex index(panels, std::vector<bool>(panels.size(), true));  // validated above
+  std::vector<int> holding;
+  const auto panel_at = [&](const Eigen::Vector2d& xy) {
+    index.Holding(xy, holding);
+    for (const int k : holding) {
+      if (panels[k].Contains(xy)) return k;
+    }
+    return -1;
+  };
   const double f = reference.focal_length_m;
   for (std::size_t i = 0; i < points.size(); ++i) {
     PanelPoint& p = out.points[i];
@@ -445,7 +580,7 @@ PanelAnalysis AnalysePanels(const MeasuredPoints& points, const Paraboloid& refe
     const SurfaceDeviation deviation = DeviationFrom(reference, points[i].position_m);
     p.deviation_m = p.residual_after_m = deviation.normal_m;
     half_path_factor[i] = 1 / std::sqrt(1 + std::pow(deviation.radius_m / (2 * f), 2));
-    p.panel = options.layout.PanelAt(xy);
+    p.panel = panel_at(xy);
     if (out.weighted_by_covariances) {
       p.sigma_m = NormalSigma(reference, points[i]).value_or(0.0);
       if (!(p.sigma_m > 0)) {

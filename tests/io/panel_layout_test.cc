@@ -112,6 +112,13 @@ TEST(PanelLayoutFile, EveryProblemNamesFileLineAndField) {
   EXPECT_EQ(e.location().field, "rings");
   EXPECT_EQ(e.location().line, 7);
 
+  // Rings × sectors that would make millions of panels: refused before any is made.
+  e = ErrorFor(With(kRings, "[8, 16, 24]", "[8, 16, 2400000]"));
+  EXPECT_THAT(e.what(), HasSubstr("at most 100000 panels"));
+  EXPECT_THAT(e.what(), HasSubstr("got 2400024 panels of 4 adjusters each"));
+  EXPECT_EQ(e.location().field, "rings");
+  EXPECT_EQ(e.location().line, 7);
+
   e = ErrorFor(With(kRings, "adjusters: corners", "adjusters: [[0, 0], [1, 1]]"));
   EXPECT_THAT(e.what(), HasSubstr("panel 'R1S1' has 2 adjusters; a rigid panel needs at least 3"));
 

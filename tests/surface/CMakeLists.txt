@@ -12,4 +12,9 @@ foreach(target test_surface_paraboloid test_surface_model)
   target_include_directories(${target} PRIVATE "${RTCAL_STAGE_DIR}/private/surface")
 endforeach()
 rtcal_add_gtest(surface elevation_series SOURCES elevation_series_test.cc)
-rtcal_add_gtest(surface panels SOURCES panels_test.cc)
+rtcal_add_gtest(surface panels SOURCES panels_test.cc LIBS fmt::fmt)
+# box_grid_test includes the private src/surface/box_grid.h and compiles its source: the library
+# does not export it.
+rtcal_add_gtest(surface box_grid
+  SOURCES box_grid_test.cc "${PROJECT_SOURCE_DIR}/src/surface/box_grid.cc")
+target_include_directories(test_surface_box_grid PRIVATE "${RTCAL_STAGE_DIR}/private/surface")

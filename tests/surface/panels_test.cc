@@ -6,6 +6,7 @@
 #include <random>
 
 #include <Eigen/Dense>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "rtcal/core/error.h"
@@ -330,6 +331,83 @@ TEST(PanelLayout, RingSectorsTileTheApertureAndNameTheirParts) {
   EXPECT_TRUE(square.Contains({3, 1.5}));
   EXPECT_FALSE(square.Contains({3.01, 1.5}));
   EXPECT_TRUE(square.Contains({3.0005, 1.5}, 1e-3));
+}
+
+TEST(PanelLayout, SectorsWiderThanAHalfTurnDoNotOverlapTheCentre) {
+  // A half ring's centroid (0.99 m here) lies in its hole, in the central disc; a full ring's at
+  // the centre. Neither overlaps the disc. (Adjusters inside the sectors: a full disc's corners
+  // are one point at the centre and one on the rim.)
+  const std::vector<Eigen::Vector2d> inside{{0.5, 0.1}, {1, 0.4}, {0.5, 0.7}};
+  EXPECT_NO_THROW(RingSectorLayout({0, 1, 2}, {1, 2}, 0, inside).Validate());
+  EXPECT_NO_THROW(RingSectorLayout({0, 1, 2, 3}, {1, 1, 3}, 0.3, inside).Validate());
+  // A half ring reaching into the disc does overlap it.
+  PanelLayout layout = RingSectorLayout({0, 1, 2}, {1, 2}, 0, inside);
+  layout.panels[2].sector.inner_radius_m = 0.5;
+  ASSERT_TRUE(layout.FirstProblem());
+  EXPECT_EQ(layout.FirstProblem()->message, "panels 'R1S1' and 'R2S2' overlap");
+}
+
+// The overlap search compares only panels whose boxes meet: an Arecibo-sized layout (its 38,778
+// panels) is checked whole, and a panel laid over it is found against the first panel it covers.
+TEST(PanelLayout, LargeLayoutsAreCheckedWholeAndNameTheFirstPanelOverlapped) {
+  const std::vector<int> sectors{24, 48, 96, 192, 384, 768, 1536, 3072, 6144, 12288, 15000};
+  std::vector<double> radii{0};
+  for (std::size_t k = 0; k < sectors.size(); ++k) radii.push_back(10.0 * (k + 1));
+  PanelLayout layout = RingSectorLayout(radii, sectors, 0.05);
+  ASSERT_EQ(layout.panels.size(), 39552u);
+  EXPECT_FALSE(layout.FirstProblem());
+  // A square over the sectors of ring 3 (20–30 m) from azimuth 0.05 rad on.
+  Panel square;
+  square.id = "over";
+  square.shape = Panel::Shape::kPolygon;
+  const Eigen::Vector2d at = 25 * Eigen::Vector2d(std::cos(0.1), std::sin(0.1));
+  for (const Eigen::Vector2d& corner : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1),
+                                        Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1)}) {
+    square.polygon_m.push_back(at + corner);
+    square.adjusters.push_back({fmt::format("a{}", square.adjusters.size()), at + 0.5 * corner});
+  }
+  int first_covered = -1;
+  for (int k = 0; k < static_cast<int>(layout.panels.size()) && first_covered < 0; ++k) {
+    const Eigen::Vector2d c = layout.panels[k].Centre();
+    if (square.Contains(c) || layout.panels[k].Contains(at)) first_covered = k;
+  }
+  ASSERT_GE(first_covered, 0);
+  layout.panels.push_back(square);
+  ASSERT_TRUE(layout.FirstProblem());
+  EXPECT_EQ(layout.FirstProblem()->panel, static_cast<int>(layout.panels.size()) - 1);
+  EXPECT_EQ(layout.FirstProblem()->message,
+            fmt::format("panels '{}' and 'over' overlap", layout.panels[first_covered].id));
+}
+
+TEST(PanelLayout, RingsTimesSectorsAreBoundedBeforeAnyPanelIsMade) {
+  const auto message = [](auto&& make) {
+    try {
+      make();
+    } catch (const InvalidArgumentError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // Two billion panels would be made, and their overlaps searched, before this bound.
+  EXPECT_NE(message([] {
+              RingSectorLayout({0, 1, 2}, {8, 2000000000});
+            }).find("2000000008 panels of 4 adjusters each"),
+            std::string::npos);
+  EXPECT_NE(message([] {
+              RingSectorLayout({0, 1}, {kMaxLayoutPanels + 1});
+            }).find("at most"),
+            std::string::npos);
+  const std::vector<Eigen::Vector2d> many(kMaxSectorAdjusters + 1, Eigen::Vector2d(0.5, 0.5));
+  EXPECT_NE(message([&] {
+              RingSectorLayout({1, 2}, {4}, 0, many);
+            }).find("adjuster fractions"),
+            std::string::npos);
+  EXPECT_NO_THROW(RingSectorLayout({0, 1}, {kMaxLayoutPanels}));
+  PanelLayout layout;
+  layout.panels.resize(kMaxLayoutPanels + 1);
+  ASSERT_TRUE(layout.FirstProblem());
+  EXPECT_EQ(layout.FirstProblem()->panel, -1);
+  EXPECT_NE(layout.FirstProblem()->message.find("at most"), std::string::npos);
 }
 
 TEST(PanelLayout, ValidateNamesWhatIsWrong) {

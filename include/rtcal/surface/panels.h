@@ -98,19 +98,28 @@ struct RTCAL_EXPORT Panel {
   std::string Problem() const;
 };
 
+/// The most panels a layout may hold: a bound on what a file can ask for (a rings × sectors line
+/// multiplies), well above the largest reflectors built (Arecibo's 38,778 panels).
+constexpr int kMaxLayoutPanels = 100000;
+/// The most adjusters a rings × sectors layout may place (`RingSectorLayout`), all panels
+/// together, and the most adjuster positions it may give each sector.
+constexpr int kMaxLayoutAdjusters = 1000000;
+constexpr int kMaxSectorAdjusters = 64;
+
 /// The panels of a reflector, in the dish frame of the reference paraboloid.
 struct RTCAL_EXPORT PanelLayout {
   std::vector<Panel> panels;
 
   /// Index of the first panel containing (x, y); -1 when none does.
   int PanelAt(const Eigen::Vector2d& xy_m) const;
-  /// Index of an earlier panel that panel `index` overlaps, -1 when none: tested at each panel's
-  /// centroid and at its outline's vertices and edge midpoints drawn 2% towards the centroid
-  /// (panels that share an edge do not overlap).
-  int OverlapOf(int index) const;
-  /// The first problem of the layout: a panel's `Problem`, a repeated panel id or two panels
-  /// that overlap, naming them, with the index of the (later) panel it is about; none when the
-  /// layout is usable. No panels at all is a problem of panel -1.
+  /// The first problem of the layout: more than `kMaxLayoutPanels` panels, a panel's `Problem`, a
+  /// repeated panel id or two panels that overlap, naming them, with the index of the (later)
+  /// panel it is about; none when the layout is usable. No panels at all is a problem of panel
+  /// -1, and so is a layout of too many. Two panels overlap when one holds a point a little inside
+  /// the other: its interior point (a polygon's centroid, a ring sector's middle radius and
+  /// azimuth) or a vertex or edge midpoint of its outline drawn 2% towards that point (in radius
+  /// and azimuth for a ring sector), so panels that share an edge do not. Only panels whose
+  /// bounding boxes meet are compared: time near-linear in the panels.
   struct Problem {
     int panel = -1;
     std::string message;
@@ -126,8 +135,9 @@ struct RTCAL_EXPORT PanelLayout {
 /// inner radius and start azimuth); by default the four corners. Ids are "R<ring>S<sector>"
 /// (from 1) and "A1", "A2", … in the order of `adjuster_fractions`, a position that repeats an
 /// earlier one of the panel left out (the inner corners of a sector at radius 0: 3 adjusters). Throws
-/// `InvalidArgumentError` for radii that do not ascend, a count that is not ≥ 1 per ring, or
-/// fractions outside [0, 1].
+/// `InvalidArgumentError` for radii that do not ascend, a count that is not ≥ 1 per ring,
+/// fractions outside [0, 1], more than `kMaxSectorAdjusters` fractions, or more panels or
+/// adjusters in all than `kMaxLayoutPanels` and `kMaxLayoutAdjusters`.
 RTCAL_EXPORT PanelLayout RingSectorLayout(const std::vector<double>& ring_radii_m,
                                           const std::vector<int>& sectors_per_ring,
                                           double start_azimuth_rad = 0.0,
