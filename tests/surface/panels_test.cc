@@ -347,6 +347,17 @@ TEST(PanelLayout, SectorsWiderThanAHalfTurnDoNotOverlapTheCentre) {
   EXPECT_EQ(layout.FirstProblem()->message, "panels 'R1S1' and 'R2S2' overlap");
 }
 
+TEST(PanelLayout, SectorsOfATenthOfARadianAtLargeRadiiDoNotOverlapTheirNeighbours) {
+  // 1 m sectors at 90–110 m: probes on the chords of an outline drawn in steps of 0.1 rad lay
+  // 0.11 m inside the arc, 0.01 m into the ring below even after being drawn 2 % inwards, and
+  // the layout was refused as "panels 'R1S1' and 'R2S1' overlap".
+  EXPECT_FALSE(RingSectorLayout({90, 100, 110}, {60, 66}, 0.01).FirstProblem());
+  PanelLayout layout = RingSectorLayout({90, 100, 110}, {60, 66}, 0.01);
+  layout.panels[60].sector.inner_radius_m = 99.5;  // now half a metre into R1S1
+  ASSERT_TRUE(layout.FirstProblem());
+  EXPECT_EQ(layout.FirstProblem()->message, "panels 'R1S1' and 'R2S1' overlap");
+}
+
 // The overlap search compares only panels whose boxes meet: an Arecibo-sized layout (its 38,778
 // panels) is checked whole, and a panel laid over it is found against the first panel it covers.
 TEST(PanelLayout, LargeLayoutsAreCheckedWholeAndNameTheFirstPanelOverlapped) {
