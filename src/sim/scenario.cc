@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
 
 #include <fmt/format.h>
@@ -77,7 +78,15 @@ const ScenarioCamera& StationCamera(const Scenario& scenario) {
 std::vector<PlannedTarget> PlanTargets(const TargetSpec& targets, double diameter_m) {
   std::vector<PlannedTarget> planned;
   switch (targets.layout) {
-    case TargetLayout::kRings:
+    case TargetLayout::kRings: {
+      std::int64_t count = 0;
+      for (const TargetRing& r : targets.rings) count += r.count;
+      if (count > kMaxPlannedTargets) {
+        throw InvalidArgumentError("targets.rings",
+                                   fmt::format("at most {} targets in all", kMaxPlannedTargets),
+                                   fmt::format("{}", count));
+      }
+      planned.reserve(static_cast<std::size_t>(std::max<std::int64_t>(count, 0)) + 1);
       for (std::size_t ring = 0; ring < targets.rings.size(); ++ring) {
         const TargetRing& r = targets.rings[ring];
         // Alternate rings are staggered by half a step so that no two targets line up radially.
@@ -89,16 +98,17 @@ std::vector<PlannedTarget> PlanTargets(const TargetSpec& targets, double diamete
         }
       }
       break;
+    }
     case TargetLayout::kGrid: {
       if (!(targets.grid_spacing_m > 0)) {
         throw InvalidArgumentError("targets.grid_spacing_m", "> 0",
                                    fmt::format("{}", targets.grid_spacing_m));
       }
       const double radius = 0.5 * diameter_m;
-      // At most kMaxSteps spacings across the radius (about 8·10⁵ targets): a finer grid is no
-      // network anyone adjusts, and the step count must fit an int (a fuzzed 2·10⁵¹ m dish made
-      // the conversion undefined).
-      constexpr double kMaxSteps = 500;
+      // At most kMaxSteps spacings across the radius (π·250² ≈ 196,000 ≤ kMaxPlannedTargets
+      // targets): a finer grid is no network anyone adjusts, and the step count must fit an int
+      // (a fuzzed 2·10⁵¹ m dish made the conversion undefined).
+      constexpr double kMaxSteps = 250;
       const double steps = radius / targets.grid_spacing_m;
       if (!(steps <= kMaxSteps)) {
         throw InvalidArgumentError(
@@ -188,6 +198,7 @@ TargetSpec ReadTargets(const Field& targets, const ReflectorSpec& reflector,
   if (spec.layout == TargetLayout::kRings) {
     const Field rings = targets["rings"];
     if (!rings.IsSequence() || rings.size() == 0) rings.Fail("must be a list of rings");
+    std::int64_t total = 0;
     for (std::size_t k = 0; k < rings.size(); ++k) {
       const Field ring = rings[k];
       ring.OnlyKeys({"radius", "count"});
@@ -196,6 +207,11 @@ TargetSpec ReadTargets(const Field& targets, const ReflectorSpec& reflector,
         ring["radius"].Fail("must be between 0 and half the diameter");
       }
       if (r.count < 1) ring["count"].Fail("must be >= 1");
+      total += r.count;
+      if (total > kMaxPlannedTargets) {
+        ring["count"].Fail(fmt::format("brings the rings to {} targets; at most {} in all", total,
+                                       kMaxPlannedTargets));
+      }
       spec.rings.push_back(r);
     }
   } else if (spec.layout == TargetLayout::kGrid) {
@@ -225,7 +241,9 @@ StationSpec ReadStations(const Field& stations, const std::vector<ScenarioCamera
     spec.base_m = stations["base"].PositiveLength();
   } else {
     spec.images = stations["images"].Int();
-    if (spec.images < 2) stations["images"].Fail("must be >= 2");
+    if (spec.images < 2 || spec.images > kMaxConvergentImages) {
+      stations["images"].Fail(fmt::format("must be 2 … {}", kMaxConvergentImages));
+    }
     const double elevation = stations["elevation_deg"].Number();
     if (!(elevation > 0 && elevation <= 90)) stations["elevation_deg"].Fail("must be in (0, 90]");
     spec.elevation_rad = elevation * kDegree;

@@ -162,9 +162,35 @@ TEST_F(ScenarioFile, AGridTooFineForItsDishIsRefusedAtTheTargets) {
                "{radius: {value: 6, unit: m}, count: 12}\n  centre_target: C",
                grid),
       9, "targets");
-  EXPECT_NE(message.find("at most 500 spacings across the dish's radius"), std::string::npos)
+  EXPECT_NE(message.find("at most 250 spacings across the dish's radius"), std::string::npos)
       << message;
   EXPECT_NE(message.find("609.6 (radius 6.096 m, spacing 0.01 m)"), std::string::npos) << message;
+}
+
+// Found by fuzzing the panel layouts, the same here: a count mistyped by a few digits planned
+// fifty million targets (a timeout) or two billion (out of memory) before anything was refused.
+TEST_F(ScenarioFile, RingsOfTooManyTargetsAreRefusedAtTheCountThatExceeds) {
+  const std::string message =
+      ExpectError(Scenario("count: 12}", "count: 199993}"), 12, "targets.rings[1].count");
+  EXPECT_NE(message.find("brings the rings to 200001 targets; at most 200000 in all"),
+            std::string::npos)
+      << message;
+  ExpectError(Scenario("count: 8}", "count: 2000000000}"), 11, "targets.rings[0].count");
+  // The library's own bound, for a scenario made in memory.
+  sim::TargetSpec spec;
+  spec.rings = {{1.0, 150000}, {2.0, 150000}};
+  EXPECT_THROW(sim::PlanTargets(spec, 10.0), InvalidArgumentError);
+  spec.rings = {{1.0, 100000}, {2.0, 100000}};
+  EXPECT_EQ(sim::PlanTargets(spec, 10.0).size(), 200000u);
+}
+
+TEST_F(ScenarioFile, ConvergentStationsAreBounded) {
+  const std::string convergent =
+      "  kind: convergent\n  camera: p30\n  images: 20000\n  elevation_deg: 30\n";
+  const std::string message = ExpectError(
+      Scenario("  kind: stereo_normal\n  camera: p30\n  base: {value: 7, unit: m}\n", convergent),
+      19, "stations.images");
+  EXPECT_NE(message.find("must be 2 … 10000"), std::string::npos) << message;
 }
 
 TEST_F(ScenarioFile, MissingRequiredField) {

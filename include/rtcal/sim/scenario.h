@@ -22,9 +22,9 @@
 ///   kind: file                          # rings | grid | file
 ///   rings:                              # rings: ids R1-01, R1-02, …, ring 1 first, target
 ///                                       # 01 on +x (R2, R4, …: half a step on)
-///     - {radius: {value: 2, unit: m}, count: 8}
+///     - {radius: {value: 2, unit: m}, count: 8}   # at most 200,000 targets in all
 ///   spacing: {value: 1, unit: m}        # grid: ids G1, G2, … row by row from −y, inside
-///                                       # the diameter
+///                                       # the diameter; at most 250 spacings to the rim
 ///   file: table2_model_coordinates.tsv  # file: its x, y (z ignored); io::ReadPointsTable
 ///   unit: mm                            #   when the columns carry no unit suffix
 ///   scale: 60                           #   model 1:N → full scale (default 1)
@@ -39,7 +39,8 @@
 ///   base: {value: 7, unit: m}           # stereo_normal: along world x, left image at −base/2
 ///   distance: {value: 25.5, unit: m}    # stereo_normal: projection centres above the vertex;
 ///                                       # convergent: from the aim point
-///   images: 12                          # convergent: stations on a ring, alternately rolled 90°
+///   images: 12                          # convergent: 2 … 10,000 stations on a ring, alternately
+///                                       # rolled 90°
 ///   elevation_deg: 55                   # convergent: of the stations above the aperture plane
 ///   aim_height: {value: 0.8, unit: m}   # convergent: aim point on the axis (default: depth / 2)
 /// noise:
@@ -240,9 +241,16 @@ RTCAL_EXPORT Scenario ReadScenario(const std::filesystem::path& path);
 /// scenario's cameras (a scenario built in memory; `ReadScenario` refuses one).
 RTCAL_EXPORT const ScenarioCamera& StationCamera(const Scenario& scenario);
 
+/// The most targets a scenario's rings or grid may plan (5 times the largest network rtcal is
+/// benchmarked on), and the most convergent stations: bounds on what a file can ask for, checked
+/// before anything is made.
+constexpr int kMaxPlannedTargets = 200000;
+constexpr int kMaxConvergentImages = 10000;
+
 /// The targets of `targets` in the dish frame (x, y; heights come from the reflector), in a
 /// fixed order: the layout's, then the centre target. Throws `InvalidArgumentError` for a
-/// layout without targets or duplicate ids.
+/// layout without targets, more than `kMaxPlannedTargets` in its rings, a grid of more than 250
+/// spacings across the radius (about as many targets), or duplicate ids.
 RTCAL_EXPORT std::vector<PlannedTarget> PlanTargets(const TargetSpec& targets, double diameter_m);
 
 }  // namespace rtcal::sim
