@@ -107,8 +107,13 @@ CalibrationBoard BoardFromField(const io::Field& root, const std::string& source
   corners.OnlyKeys({"columns", "rows"});
   board.columns = corners["columns"].Int();
   board.rows = corners["rows"].Int();
-  if (board.columns < 2) corners["columns"].Fail("must be >= 2");
-  if (board.rows < 2) corners["rows"].Fail("must be >= 2");
+  for (const char* side : {"columns", "rows"}) {
+    const int count = corners[side].Int();
+    if (count < 2) corners[side].Fail("must be >= 2");
+    if (count > kMaxBoardInnerCorners) {
+      corners[side].Fail(fmt::format("must be at most {}", kMaxBoardInnerCorners));
+    }
+  }
   board.square_m = BoardLength(root["square"], &board.in_squares);
   if (board.in_squares && board.square_m != 1.0) {
     root["square"]["value"].Fail("must be 1 when the unit is square");

@@ -182,9 +182,11 @@ TargetField ParseField(const Field& root, const std::filesystem::path& source) {
     if (columns < 1) b["columns"].Fail("must be >= 1");
     if (rows < 1) b["rows"].Fail("must be >= 1");
     const int first = b.Has("first_id") ? check_id(b["first_id"]) : 0;
-    if (first + columns * rows > ncodes)
-      b.Fail(fmt::format("needs ids {} … {}, beyond the family's {}", first,
-                         first + columns * rows - 1, ncodes - 1));
+    // In 64 bits: columns × rows of a mistyped file would overflow an int (and wrap past the check).
+    const std::int64_t ids = std::int64_t{columns} * rows;
+    if (first + ids > ncodes)
+      b.Fail(fmt::format("needs ids {} … {}, beyond the family's {}", first, first + ids - 1,
+                         ncodes - 1));
     const double pitch = b["pitch"].Length();
     if (!(pitch > field.tag_size_m)) b["pitch"].Fail("must be larger than the tag size");
     const Eigen::Vector3d origin =

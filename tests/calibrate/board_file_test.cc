@@ -57,6 +57,17 @@ TEST(CalibrationBoardFile, RefusesMalformedBoardsWithLocatedErrors) {
                   "type: chessboard\ninner_corners: {columns: 1, rows: 6}\n"
                   "square: {value: 1, unit: square}\n",
               "inner_corners.columns", ">= 2");
+  // A side too many to print, and one whose (columns + 1) × (rows + 1) overflowed an int when the
+  // charuco board's markers were counted.
+  ExpectError(head +
+                  "type: chessboard\ninner_corners: {columns: 9, rows: 1001}\n"
+                  "square: {value: 1, unit: square}\n",
+              "inner_corners.rows", "at most 1000");
+  ExpectError(head +
+                  "type: charuco\ninner_corners: {columns: 2147483647, rows: 6}\n"
+                  "square: {value: 25, unit: mm}\nmarker: {value: 20, unit: mm}\n"
+                  "dictionary: DICT_4X4_50\n",
+              "inner_corners.columns", "at most 1000");
   ExpectError(head +
                   "type: chessboard\ninner_corners: {columns: 9, rows: 6}\n"
                   "square: {value: 2, unit: square}\n",

@@ -95,6 +95,11 @@ TEST(TargetField, ErrorsNameFileLineAndField) {
                   "board: {columns: 2, rows: 2, pitch: {value: 40, unit: mm}}\n"
                   "tags:\n  - {id: 1, centre: [0, 0, 0]}\n",
               "is on the board", 7);
+  // 65536 × 65536 wrapped to 0 in an int, passed the family's bound, and set 4·10⁹ tags.
+  ExpectError(head +
+                  "tag_size: {value: 3, unit: mm}\n"
+                  "board: {columns: 65536, rows: 65536, pitch: {value: 40, unit: mm}}\n",
+              "needs ids 0 … 4294967295, beyond the family's 586", 4);
 }
 
 TEST(TargetField, DotsAndScaleBarsRead) {

@@ -48,6 +48,10 @@ enum class BoardType { kChessboard, kCharuco };
 /// "chessboard" or "charuco".
 RTCAL_EXPORT const char* BoardTypeName(BoardType type) noexcept;
 
+/// The most inner corners a board file may give a side: far beyond any printed board (OpenCV's
+/// largest ArUco dictionary holds 1000 markers), and small enough that corner counts stay ints.
+inline constexpr int kMaxBoardInnerCorners = 1000;
+
 struct RTCAL_EXPORT CalibrationBoard {
   std::string source;  ///< The file it was read from (or the name given to the parser).
   std::string name;
