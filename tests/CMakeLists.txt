@@ -20,6 +20,7 @@ function(rtcal_add_gtest module name)
   target_link_libraries(${target} PRIVATE rtcal::rtcal GTest::gtest GTest::gmock GTest::gtest_main
                                           ${ARG_LIBS})
   rtcal_test_target(${target})
+  target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # edited_copy.h
   gtest_discover_tests(${target}
     TEST_PREFIX "${module}/"
     DISCOVERY_MODE PRE_TEST

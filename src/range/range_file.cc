@@ -114,11 +114,21 @@ TheodoliteStation ReadTheodolite(const Field& f, const fs::path& file) {
   return s;
 }
 
-// Exposure instants by image id, seconds after `origin_ns` on the log's clock.
-std::map<std::string, double> ExposureTimes(const fs::path& log, std::int64_t origin_ns) {
+// Exposure instants by image id, seconds after the camera's `exposure_log_origin_ns` on the log's
+// clock (0 where it gives none). The difference is taken in 64 bits, exact to the nanosecond, and
+// refused where it leaves them (two fuzzed extremes overflowed it).
+std::map<std::string, double> ExposureTimes(const fs::path& log, const Field& camera) {
+  const char* const key = "exposure_log_origin_ns";
+  const std::int64_t origin_ns = camera.Has(key) ? camera[key].Int64("ns") : 0;
   std::map<std::string, double> times;
   for (const capture::ExposureRecord& r : capture::ReadExposureLog(log.string()).records) {
-    times[r.image_id] = static_cast<double>(r.instant.mid_ns - origin_ns) * 1e-9;
+    std::int64_t since_origin_ns = 0;
+    if (__builtin_sub_overflow(r.instant.mid_ns, origin_ns, &since_origin_ns)) {
+      camera[key].Fail(
+          fmt::format("is too far from image '{}''s exposure at {} ns on the log's clock",
+                      r.image_id, r.instant.mid_ns));
+    }
+    times[r.image_id] = static_cast<double>(since_origin_ns) * 1e-9;
   }
   return times;
 }
@@ -164,9 +174,7 @@ CameraStationInput ReadCamera(const Field& f, const fs::path& file) {
   int image_column = -1;
   int time_column = -1;
   if (f.Has("exposure_log")) {
-    const std::int64_t origin =
-        f.Has("exposure_log_origin_ns") ? f["exposure_log_origin_ns"].Int64("ns") : 0;
-    exposure_times = ExposureTimes(Beside(file, f["exposure_log"].String()), origin);
+    exposure_times = ExposureTimes(Beside(file, f["exposure_log"].String()), f);
     image_column = table.Require("image_id", "the image id of the exposure log");
   } else {
     time_column = table.Require("time_s", "the exposure time in s (or give an exposure_log)");

@@ -1,5 +1,6 @@
 // The scenario file of the simulated range and the files a simulation writes.
 
+#include <algorithm>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -20,13 +21,26 @@ namespace {
 namespace fs = std::filesystem;
 using io::Field;
 
-SimulatedStation ReadStation(const Field& f, const fs::path& file) {
+// Refuses a rate that would sample more than kMaxSimulatedSamples times: SampleTimes steps from
+// the time offset to the end of the target's duration.
+void CheckSampleCount(const Field& rate, double rate_hz, double offset_s, double duration_s) {
+  const double samples = std::max(0.0, duration_s - offset_s) * rate_hz;
+  if (!(samples <= kMaxSimulatedSamples)) {
+    rate.Fail(
+        fmt::format("gives {:.4g} samples over the target's {} s (from a time offset of {} "
+                    "s); at most {:.0f}",
+                    samples, duration_s, offset_s, kMaxSimulatedSamples));
+  }
+}
+
+SimulatedStation ReadStation(const Field& f, const fs::path& file, double duration_s) {
   SimulatedStation s;
   s.id = f["id"].String();
   s.camera = f["kind"].Choice({"theodolite", "camera"}) == "camera";
   s.position_in_site = f["position_m"].Vector3();
   s.rate_hz = f["rate_hz"].Positive();
   s.time_offset_s = f.NumberOr("time_offset_s", 0.0);
+  CheckSampleCount(f["rate_hz"], s.rate_hz, s.time_offset_s, duration_s);
   if (s.camera) {
     f.OnlyKeys({"id", "kind", "position_m", "rate_hz", "time_offset_s", "camera", "image_sigma_px",
                 "control_points", "control_distance_m", "exposure_log"});
@@ -35,6 +49,9 @@ SimulatedStation ReadStation(const Field& f, const fs::path& file) {
     s.image_sigma_px = f["image_sigma_px"].Positive();
     s.control_points = f["control_points"].Int();
     if (s.control_points < 4) f["control_points"].Fail("must be >= 4 (a resection needs 4)");
+    if (s.control_points > kMaxSimulatedControlPoints) {
+      f["control_points"].Fail(fmt::format("must be at most {}", kMaxSimulatedControlPoints));
+    }
     const Field range = f["control_distance_m"];
     if (!range.IsSequence() || range.size() != 2) range.Fail("must be [min, max] in m");
     s.control_min_distance_m = range[0].Positive();
@@ -130,12 +147,17 @@ RangeScenario ReadRangeScenario(const fs::path& path) {
   scenario.start_in_site = target["start_m"].Vector3();
   scenario.start_velocity = target["velocity_m_s"].Vector3();
   scenario.duration_s = target["duration_s"].Positive();
+  if (scenario.duration_s > kMaxSimulatedDurationS) {
+    target["duration_s"].Fail(fmt::format("must be at most {} s", kMaxSimulatedDurationS));
+  }
   scenario.gravity_m_s2 = target.NumberOr("gravity_m_s2", scenario.gravity_m_s2);
   scenario.truth_rate_hz = root.PositiveOr("truth_rate_hz", 100.0);
+  CheckSampleCount(root.Has("truth_rate_hz") ? root["truth_rate_hz"] : target["duration_s"],
+                   scenario.truth_rate_hz, 0.0, scenario.duration_s);
   const Field stations = root["stations"];
   if (!stations.IsSequence() || stations.size() < 2) stations.Fail("must list >= 2 stations");
   for (std::size_t k = 0; k < stations.size(); ++k) {
-    scenario.stations.push_back(ReadStation(stations[k], path));
+    scenario.stations.push_back(ReadStation(stations[k], path, scenario.duration_s));
   }
   if (root.Has("instrument")) {
     const Field f = root["instrument"];
@@ -145,6 +167,7 @@ RangeScenario ReadRangeScenario(const fs::path& path) {
     r.position_in_site = f["position_m"].Vector3();
     r.rate_hz = f["rate_hz"].Positive();
     r.time_offset_s = f.NumberOr("time_offset_s", 0.0);
+    CheckSampleCount(f["rate_hz"], r.rate_hz, r.time_offset_s, scenario.duration_s);
     const Field sigma = f["sigma"];
     sigma.OnlyKeys({"azimuth_arcsec", "elevation_arcsec", "range_m"});
     r.sigma << sigma["azimuth_arcsec"].Positive() * kArcSecond,

@@ -2,6 +2,7 @@
 // smoothed and evaluated; the relative precision of the network as 1 : N and the radar's known
 // bias.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,8 @@
 #include "rtcal/core/units.h"
 #include "rtcal/range/range_file.h"
 #include "rtcal/range/range_simulation.h"
+
+#include "edited_copy.h"
 
 namespace rtcal::range {
 namespace {
@@ -142,18 +145,16 @@ TEST(RangeFile, BadRowsAndRepeatedIdsNameFileLineAndField) {
         Case{"C1-control.csv", "\nC1-2,", "\nC1-1,", "id", 3,
              "control point 'C1-1' is given twice"},
         Case{"range.yaml", "id: T2\n", "id: T1\n", "stations[1].id", 17,
-             "station or instrument id 'T1' is given twice"}}) {
+             "station or instrument id 'T1' is given twice"},
+        // 1e12 ns − (1 − 2⁶³ ns) overflowed the 64-bit difference (UB).
+        Case{"range.yaml", "exposure_log_origin_ns: 1000000000000",
+             "exposure_log_origin_ns: -9223372036854775807", "stations[2].exposure_log_origin_ns",
+             33, "is too far from image 'C1-00001''s exposure at 1000000000000 ns"}}) {
     fs::remove_all(root);
     fs::create_directories(dir);
     fs::copy(kExample, dir, fs::copy_options::recursive);
     fs::copy(kExample.parent_path() / "cameras", root / "cameras", fs::copy_options::recursive);
-    std::ifstream in(dir / c.file);
-    std::string text((std::istreambuf_iterator<char>(in)), {});
-    in.close();
-    const std::size_t at = text.find(c.find);
-    ASSERT_NE(at, std::string::npos) << c.find;
-    text.replace(at, std::string(c.find).size(), c.replace);
-    std::ofstream(dir / c.file) << text;
+    test::WriteEditedCopy(dir / c.file, dir / c.file, c.find, c.replace);
     try {
       ReadRangeFile(dir / "range.yaml");
       ADD_FAILURE() << c.replace << " in " << c.file << " was accepted";
@@ -168,4 +169,50 @@ TEST(RangeFile, BadRowsAndRepeatedIdsNameFileLineAndField) {
 }
 
 }  // namespace
+TEST(RangeScenario, RunawayRatesAndCountsAreRefusedAtTheirField) {
+  // A scenario whose rate, duration or control count would simulate for hours (or overflow the
+  // sample index) is refused where the number is, before anything is simulated.
+  const fs::path root = fs::temp_directory_path() / "rtcal-range-scenario-bounds-test";
+  using Case = test::RefusedEdit;
+  for (const Case& c : {
+           Case{"rate_hz: 20, time_offset_s: 0.0, sigma", "rate_hz: 1e9, time_offset_s: 0.0, sigma",
+                "stations[0].rate_hz", "samples over the target's 30 s"},
+           Case{"time_offset_s: 0.0, sigma", "time_offset_s: -1e9, sigma", "stations[0].rate_hz",
+                "at most 1000000"},
+           Case{"control_points: 10,\n     control_distance_m: [300.0, 1200.0], exposure_log",
+                "control_points: 2000000000,\n     control_distance_m: [300.0, 1200.0], "
+                "exposure_log",
+                "stations[2].control_points", "must be at most 10000"},
+           Case{"rate_hz: 10\n  time_offset_s: 0.037", "rate_hz: 1e7\n  time_offset_s: 0.037",
+                "instrument.rate_hz", "at most 1000000"},
+           Case{"truth_rate_hz: 100\n", "truth_rate_hz: 1e6\n", "truth_rate_hz", "at most 1000000"},
+           Case{"truth_rate_hz: 100\n", "", "target.duration_s", "1e+08 samples"},
+           Case{"duration_s: 30.0", "duration_s: 1e7", "target.duration_s",
+                "must be at most 1000000 s"},
+       }) {
+    fs::remove_all(root);
+    fs::create_directories(root);
+    fs::copy(kExample.parent_path() / "cameras", root / "cameras", fs::copy_options::recursive);
+    const fs::path file = root / "range.yaml";
+    const int line =
+        test::WriteEditedCopy(kExample.parent_path() / "range.yaml", file, c.find, c.replace);
+    const bool truth_rate_removed = std::string(c.replace).empty();
+    if (truth_rate_removed) {
+      // Without a truth rate (100 Hz by default), a long duration is refused at the duration.
+      test::WriteEditedCopy(file, file, "duration_s: 30.0", "duration_s: 1e6");
+    }
+    try {
+      ReadRangeScenario(file);
+      ADD_FAILURE() << c.replace << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.location().field, c.field) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+      if (!truth_rate_removed) {
+        EXPECT_EQ(e.location().line, line) << e.what();
+      }
+    }
+  }
+  fs::remove_all(root);
+}
+
 }  // namespace rtcal::range

@@ -29,6 +29,15 @@
 
 namespace rtcal::range {
 
+/// Bounds ReadRangeScenario holds a scenario to, so that a mistyped rate or count is refused at
+/// its field rather than simulating for hours (or overflowing a sample index): samples per station,
+/// instrument or truth track over the target's duration (from the first sample's time offset), and
+/// control points per camera, and the target's flight (whose nanosecond time tags must stay far
+/// inside 64 bits).
+inline constexpr double kMaxSimulatedSamples = 1'000'000;
+inline constexpr double kMaxSimulatedDurationS = 1'000'000;
+inline constexpr int kMaxSimulatedControlPoints = 10'000;
+
 /// One station of a scenario.
 struct SimulatedStation {
   std::string id;
