@@ -1,5 +1,7 @@
 // Reading the wing-deflection scenario (wing_simulation.h).
 
+#include <cmath>
+#include <cstdint>
 #include <set>
 
 #include <fmt/format.h>
@@ -42,6 +44,9 @@ void ReadDynamic(const Field& dynamic, WingScenario& scenario) {
   DynamicSeries series;
   series.samples = PositiveCount(dynamic["samples"]);
   if (series.samples < 2) dynamic["samples"].Fail("must be ≥ 2");
+  if (series.samples > kMaxDynamicSamples) {
+    dynamic["samples"].Fail(fmt::format("must be at most {}", kMaxDynamicSamples));
+  }
   series.interval_s = dynamic["interval_s"].Positive();
   series.frequency_hz = dynamic["frequency_hz"].Positive();
   series.damping_per_s = dynamic.NumberOr("damping_per_s", series.damping_per_s);
@@ -90,6 +95,11 @@ WingScenario ReadWingScenario(const std::filesystem::path& path) {
   s.span_m = scale * wing["span"].Positive();
   s.chord_targets = PositiveCount(wing["chord_targets"]);
   s.span_targets = PositiveCount(wing["span_targets"]);
+  const std::int64_t wing_targets = std::int64_t{s.chord_targets} * s.span_targets;
+  if (wing_targets > sim::kMaxPlannedTargets) {
+    wing.Fail(fmt::format("chord_targets × span_targets gives {} targets; at most {}", wing_targets,
+                          sim::kMaxPlannedTargets));
+  }
 
   const Field board = root["board"];
   board.OnlyKeys({"half_width", "half_length", "grid", "control_every", "sigma"});
@@ -98,6 +108,17 @@ WingScenario ReadWingScenario(const std::filesystem::path& path) {
   s.grid_m = scale * board["grid"].Positive();
   if (board.Has("control_every")) s.control_every = PositiveCount(board["control_every"]);
   s.control_sigma_m = board["sigma"].PositiveLength();
+  // The control grid's intersections, counted as PlanLayout steps through them (in doubles: a
+  // tiny grid would overflow the int steps).
+  const double step = s.grid_m * s.control_every;
+  const double grid_points = (2.0 * std::floor(s.board_half_width_m / step + 1e-9) + 1.0) *
+                             (2.0 * std::floor(s.board_half_length_m / step + 1e-9) + 1.0);
+  if (!(grid_points <= sim::kMaxPlannedTargets)) {
+    board["grid"].Fail(
+        fmt::format("gives {:.4g} control intersections on the board (every {} "
+                    "lines); at most {}",
+                    grid_points, s.control_every, sim::kMaxPlannedTargets));
+  }
   if (2.0 * s.board_half_width_m <= s.chord_m || 2.0 * s.board_half_length_m <= s.span_m) {
     board.Fail("must be larger than the wing (half_width > chord / 2, half_length > span / 2)");
   }

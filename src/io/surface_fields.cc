@@ -152,6 +152,9 @@ SurfaceAnalysisFields ReadSurfaceAnalysisFields(const Field& section,
     const Field zones = section["focal_zones"];
     out.analysis.focal_lengths.zones = zones.Int();
     if (out.analysis.focal_lengths.zones < 1) zones.Fail("must be >= 1");
+    if (out.analysis.focal_lengths.zones > surface::kMaxFocalZones) {
+      zones.Fail(fmt::format("must be at most {}", surface::kMaxFocalZones));
+    }
   }
   if (section.Has("ruze_frequencies")) {
     out.analysis.ruze_frequencies_hz = ReadRuzeFrequencies(section["ruze_frequencies"]);

@@ -111,8 +111,9 @@ double VertexHeightOffset(const std::vector<SurfaceDeviation>& deviations,
 
 FocalLengths FocalLengthsFrom(const Paraboloid& axes, const MeasuredPoints& points,
                               const FocalLengthOptions& options) {
-  if (options.zones < 1) {
-    throw InvalidArgumentError("focal zones", ">= 1", fmt::format("{}", options.zones));
+  if (options.zones < 1 || options.zones > kMaxFocalZones) {
+    throw InvalidArgumentError("focal zones", fmt::format("1 … {}", kMaxFocalZones),
+                               fmt::format("{}", options.zones));
   }
   FocalLengths out;
   std::vector<Eigen::Vector3d> dish;

@@ -1,5 +1,6 @@
 # deflection: epochs, displacements and their tests, congruence, plugs, series, report, simulation.
 rtcal_add_gtest(deflection epoch_set SOURCES epoch_set_test.cc)
+rtcal_add_gtest(deflection wing_scenario SOURCES wing_scenario_test.cc)
 # The simulated wing of both suites, compiled once.
 add_library(rtcal_test_wing STATIC wing_test_util.cc)
 target_link_libraries(rtcal_test_wing PUBLIC rtcal::rtcal)

@@ -116,6 +116,11 @@ TEST_F(BadSurfaceJob, EveryProblemNamesItsFieldAndLine) {
 
   e = ErrorFor(std::string(kMinimal) + "focal_zones: many\n");
   EXPECT_THAT(e.what(), HasSubstr("focal_zones must be a whole number, got 'many'"));
+
+  // A mistyped count once allocated its zones: 2·10⁹ of them is about 130 GB.
+  e = ErrorFor(std::string(kMinimal) + "focal_zones: 2000000000\n");
+  EXPECT_THAT(e.what(), HasSubstr("focal_zones must be at most 1000"));
+  EXPECT_EQ(e.location().line, 4);
 }
 
 TEST(SurfaceJob, MissingFileIsAnInputError) {

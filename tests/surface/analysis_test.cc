@@ -87,6 +87,15 @@ TEST(FocalLengths, PerPointAndZonesOfAPerfectParaboloidAreItsFocalLength) {
   for (size_t i = 0; i < points.size(); ++i) inner += !f.per_point_m[i].has_value();
   EXPECT_GT(inner, 0);
   EXPECT_EQ(inner + f.points, static_cast<int>(points.size()));
+  // A zone count outside 1 … kMaxFocalZones is refused before anything is allocated; the bound
+  // itself is taken.
+  options.zones = kMaxFocalZones;
+  EXPECT_EQ(FocalLengthsFrom(TruthOf(s), points, options).zones.size(),
+            static_cast<std::size_t>(kMaxFocalZones));
+  for (const int zones : {0, kMaxFocalZones + 1}) {
+    options.zones = zones;
+    EXPECT_THROW(FocalLengthsFrom(TruthOf(s), points, options), InvalidArgumentError) << zones;
+  }
 }
 
 TEST(SurfaceFigures, RmsAndTaperWeighting) {

@@ -112,7 +112,12 @@ struct WingScenario {
   AnalysisSettings analysis;  ///< Written into the epoch file.
 };
 
-/// Reads and validates a scenario. Throws `InputError` naming file, line and field.
+/// The most samples a dynamic series may ask for (each simulates two photographs' projects).
+inline constexpr int kMaxDynamicSamples = 10'000;
+
+/// Reads and validates a scenario. Throws `InputError` naming file, line and field. The wing's
+/// targets and the board's control grid are each held to `sim::kMaxPlannedTargets`, a dynamic
+/// series to `kMaxDynamicSamples`.
 RTCAL_EXPORT WingScenario ReadWingScenario(const std::filesystem::path& path);
 
 /// The cantilever shape: deflection at span distance `s_m` from the root for tip deflection

@@ -64,8 +64,12 @@ struct FocalLengths {
   std::vector<FocalZone> zones;
 };
 
+/// The most focal-length zones an analysis may ask for: rings of a thousandth of the radius are
+/// already finer than any survey's targets; beyond, a mistyped count only allocates.
+inline constexpr int kMaxFocalZones = 1000;
+
 struct FocalLengthOptions {
-  int zones = 4;                     ///< Equal-width rings from the axis to the largest radius.
+  int zones = 4;  ///< Equal-width rings from the axis to the largest radius; 1 … kMaxFocalZones.
   double min_radius_fraction = 0.2;  ///< p = r²/z is unstable near the vertex (z → 0).
   std::set<std::string> exclude;     ///< E.g. blunders.
 };
