@@ -4,6 +4,7 @@
 #include <charconv>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <utility>
 
 #include <fcntl.h>
@@ -129,7 +130,10 @@ ExposureLog ExposureLog::Open(const std::string& path) {
 }
 
 void ExposureLog::UseCounter(std::int64_t counter) noexcept {
-  if (counter >= next_counter_) next_counter_ = counter + 1;
+  // At the largest counter (which no log file holds: the reader refuses it) the next stays.
+  if (counter >= next_counter_) {
+    next_counter_ = counter < std::numeric_limits<std::int64_t>::max() ? counter + 1 : counter;
+  }
 }
 
 void ExposureLog::Append(const ExposureRecord& record) {
@@ -190,6 +194,8 @@ ExposureLogContents ReadExposureLog(const std::string& path) {
     };
     ExposureRecord r;
     r.counter = integer(0);
+    // The next record's counter is one more: the largest int64 would leave it no room.
+    if (r.counter == std::numeric_limits<std::int64_t>::max()) fail(0, "a counter below 2^63 − 1");
     r.image_id = f[1];
     r.event.camera = f[2];
     r.event.device_id = f[3];

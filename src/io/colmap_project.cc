@@ -280,14 +280,21 @@ std::vector<fs::path> WriteImportedProject(const ColmapImport& imported,
 
 namespace {
 
+// As the camera files bound a digital sensor's side.
+constexpr double kMaxPlatePixels = 1e6;
+
 DigitalSensor PixelGridOf(const camera::CameraCalibration& calibration,
                           const ColmapExportOptions& options) {
   if (calibration.sensor) return *calibration.sensor;
   const double pitch = options.plate_pixel_pitch_m;
   OptionCheck()(std::isfinite(pitch) && pitch > 0, "plate_pixel_pitch_m", "> 0", pitch);
-  const Eigen::Vector2d size = calibration.format_size_m();
-  return DigitalSensor(std::max(1, static_cast<int>(std::ceil(size.x() / pitch))),
-                       std::max(1, static_cast<int>(std::ceil(size.y() / pitch))), pitch, pitch);
+  // In doubles first: a large plate at a fine pitch would overflow the int pixel counts.
+  const Eigen::Vector2d pixels = (calibration.format_size_m() / pitch).array().ceil();
+  OptionCheck()(pixels.maxCoeff() <= kMaxPlatePixels, "plate_pixel_pitch_m",
+                "a pitch giving at most 1000000 pixels a side of the plate's format",
+                fmt::format("{} m, {:.4g} pixels", pitch, pixels.maxCoeff()));
+  return DigitalSensor(std::max(1, static_cast<int>(pixels.x())),
+                       std::max(1, static_cast<int>(pixels.y())), pitch, pitch);
 }
 
 // The COLMAP ids of the points: the rtcal ids themselves where every one is a whole number COLMAP

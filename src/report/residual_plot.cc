@@ -99,8 +99,10 @@ std::vector<Arrow> PanelArrows(const Panel& panel, double critical, std::string*
     return arrows;
   }
   const int columns = kCellColumns;
-  const int rows = std::max(
-      1, static_cast<int>(std::lround(kCellColumns * panel.size_m.y() / panel.size_m.x())));
+  // Square cells over the format, at most four times as many rows as columns: a format a
+  // million times taller than wide (camera files bound neither side) asked for millions of cells.
+  const int rows = static_cast<int>(std::lround(
+      std::clamp(kCellColumns * panel.size_m.y() / panel.size_m.x(), 1.0, 4.0 * kCellColumns)));
   struct Cell {
     Eigen::Vector2d point_sum = Eigen::Vector2d::Zero();
     Eigen::Vector2d residual_sum = Eigen::Vector2d::Zero();

@@ -182,6 +182,20 @@ TEST_F(ExposureLogTest, RefusesFilesThatAreNotLogs) {
     EXPECT_EQ(e.location().line, 4);
     EXPECT_EQ(e.location().field, "counter");
   }
+  // The largest int64 as a counter: reopening the log to append once overflowed its successor.
+  {
+    std::ofstream last(Path("last.tsv"));
+    last << Slurp(Path("log.tsv")).substr(0, Slurp(Path("log.tsv")).rfind("x\t"))
+         << "9223372036854775807\timg\tleft\tBITFT\t1\t1\t2\t3\t4\tok\t01\t5\t5\t5\tuncalibrated\n";
+  }
+  try {
+    ExposureLog::Open(Path("last.tsv"));
+    ADD_FAILURE() << "the largest counter accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location().line, 4);
+    EXPECT_EQ(e.location().field, "counter");
+    EXPECT_NE(std::string(e.what()).find("a counter below 2^63"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(ExposureLogTest, OneWriterAtATime) {

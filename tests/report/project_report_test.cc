@@ -631,6 +631,23 @@ TEST(ProjectReport, TheResidualPlotOfALargeNetworkShowsTheWorstImagesAsCellMeans
   }
   EXPECT_LE(vectors, 12u * (16u * 16u + 100u));
   EXPECT_LT(svg.size(), 2'000'000u);
+
+  // A format a million times taller than wide (camera files bound neither side) keeps its cells
+  // to four times as many rows as columns; it once asked for sixteen million of them per image.
+  for (const adjust::Camera& network_camera : run.network.cameras) {
+    io::ProjectCamera camera;
+    camera.id = network_camera.id;
+    camera.calibration.kind = camera::CameraKind::kPlate;
+    camera.calibration.model = network_camera.model;
+    camera.calibration.plate = camera::PlateFormat{};
+    camera.calibration.plate->plate_width_m = camera.calibration.plate->format_width_m = 1e-6;
+    camera.calibration.plate->plate_height_m = camera.calibration.plate->format_height_m = 1.0;
+    run.project.cameras.push_back(camera);
+  }
+  WriteProjectReport(run, scratch.path() / "tall");
+  const std::string tall = ReadFile(scratch.path() / "tall" / "residuals.svg");
+  EXPECT_NE(tall.find("mean residual of 16 × 64 cells"), std::string::npos);
+  EXPECT_LT(tall.size(), 2'000'000u);
 }
 
 TEST(ProjectReport, ReportHasTheTablesAnEngineerAsksFor) {

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "rtcal/camera/collinearity_model.h"
+#include "rtcal/core/error.h"
 #include "rtcal/io/colmap_project.h"
 #include "rtcal/io/colmap_text.h"
 #include "rtcal/io/project.h"
@@ -151,6 +152,29 @@ TEST(ColmapRoundTrip, ReproducesTheAdjustment) {
                      a.cameras[0].StandardErrors()[3]),
             1e-6);
   fs::remove_all(directory);
+}
+
+// A plate camera is written as a pixel grid over its format; a grid past a million pixels a side
+// (a fine pitch or a mistyped format) is refused, not cast into an overflowing int.
+TEST(ColmapExport, APlatePixelGridPastAMillionPixelsIsRefused) {
+  io::Project project = io::ReadProject(RTCAL_SOURCE_DIR "/calib/ohio40/project.yaml");
+  project.surface.reset();
+  project.adjustment.num_threads = 1;
+  ASSERT_FALSE(project.cameras[0].calibration.sensor.has_value());
+  const pipeline::ProjectRun run = pipeline::RunProject(project);
+  io::ColmapExportOptions options;
+  const io::ColmapExport exported =
+      io::ColmapFromAdjustment(project, run.network, run.adjustment, options);
+  ASSERT_FALSE(exported.model.cameras.empty());
+  const Eigen::Vector2d format = project.cameras[0].calibration.format_size_m();
+  EXPECT_EQ(exported.model.cameras[0].width,
+            static_cast<std::uint64_t>(std::ceil(format.x() / options.plate_pixel_pitch_m)));
+  options.plate_pixel_pitch_m = format.maxCoeff() / 2e6;
+  EXPECT_THROW(io::ColmapFromAdjustment(project, run.network, run.adjustment, options),
+               InvalidArgumentError);
+  options.plate_pixel_pitch_m = 1e-15;  // 2·10¹⁴ pixels: past an int
+  EXPECT_THROW(io::ColmapFromAdjustment(project, run.network, run.adjustment, options),
+               InvalidArgumentError);
 }
 
 }  // namespace
