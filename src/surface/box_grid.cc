@@ -143,24 +143,23 @@ void BoxGrid::AppendHolding(const Eigen::Vector2d& point, std::vector<int>& out)
       [&](const Eigen::AlignedBox2d& b) { return b.contains(point); }, out);
 }
 
-namespace {
-std::vector<int> SortedOnce(std::vector<int> found) {
-  std::sort(found.begin(), found.end());
-  found.erase(std::unique(found.begin(), found.end()), found.end());
-  return found;
+void SortOnce(std::vector<int>& indices) {
+  std::sort(indices.begin(), indices.end());
+  indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
 }
-}  // namespace
 
 std::vector<int> BoxGrid::Meeting(const Eigen::AlignedBox2d& box) const {
   std::vector<int> out;
   AppendMeeting(box, out);
-  return SortedOnce(std::move(out));
+  SortOnce(out);
+  return out;
 }
 
 std::vector<int> BoxGrid::Holding(const Eigen::Vector2d& point) const {
   std::vector<int> out;
   AppendHolding(point, out);
-  return SortedOnce(std::move(out));
+  SortOnce(out);
+  return out;
 }
 
 }  // namespace rtcal::surface

@@ -8,7 +8,8 @@
 /// points × panels.
 ///
 /// Written here because none of rtcal's dependencies offers a box index (OpenCV's FLANN indexes
-/// points; Boost.Geometry's R-tree would bring Boost in for this alone), and a grid suits panels,
+/// points; Boost.Geometry's R-tree would bring Boost in for this alone), nor does rtcal (measure's
+/// PointGrid holds points, each in one cell; a box spans several), and a grid suits panels,
 /// whose sizes vary little across a dish. Ring sectors, which are thin or curved in x and y,
 /// are indexed by their rectangles in (radius, azimuth) in a grid of their own.
 
@@ -56,5 +57,8 @@ class BoxGrid {
   std::vector<int> first_;
   std::vector<int> entries_;
 };
+
+/// `indices` sorted, each once: the answer of several `Append…` queries.
+void SortOnce(std::vector<int>& indices);
 
 }  // namespace rtcal::surface

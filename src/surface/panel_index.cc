@@ -156,12 +156,6 @@ void PanelIndex::ToPanels(std::vector<int>& found, std::size_t from,
   for (std::size_t i = from; i < found.size(); ++i) found[i] = owner[found[i]];
 }
 
-void PanelIndex::SortOnce(std::vector<int>& found, int panel) {
-  std::sort(found.begin(), found.end());
-  found.erase(std::unique(found.begin(), found.end()), found.end());
-  found.erase(std::remove(found.begin(), found.end(), panel), found.end());
-}
-
 void PanelIndex::Near(int panel, std::vector<int>& out) const {
   out.clear();
   if (!usable_[panel]) return;
@@ -171,7 +165,8 @@ void PanelIndex::Near(int panel, std::vector<int>& out) const {
   const std::size_t sectors_from = out.size();
   for (const Eigen::AlignedBox2d& polar : q.polar) sectors_.AppendMeeting(polar, out);
   ToPanels(out, sectors_from, sector_of_box_);
-  SortOnce(out, panel);
+  SortOnce(out);
+  out.erase(std::remove(out.begin(), out.end(), panel), out.end());
 }
 
 void PanelIndex::Holding(const Eigen::Vector2d& xy_m, std::vector<int>& out) const {
@@ -189,7 +184,7 @@ void PanelIndex::Holding(const Eigen::Vector2d& xy_m, std::vector<int>& out) con
     sectors_.AppendHolding({r, a < 0 ? a + kTwoPi : a}, out);
   }
   ToPanels(out, sectors_from, sector_of_box_);
-  SortOnce(out, -1);
+  SortOnce(out);
 }
 
 }  // namespace rtcal::surface

@@ -38,8 +38,6 @@ class PanelIndex {
   static Query QueryOf(const Panel& panel);
   // `found[from…]` from box to panel indices, by `owner`.
   static void ToPanels(std::vector<int>& found, std::size_t from, const std::vector<int>& owner);
-  // Sorted and once each, `panel` itself left out.
-  static void SortOnce(std::vector<int>& found, int panel);
 
   std::vector<bool> usable_;
   std::vector<Query> queries_;

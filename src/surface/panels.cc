@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <map>
 #include <numeric>
-#include <string_view>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -106,19 +105,19 @@ std::string ShapeProblem(const Panel& panel) {
   return {};
 }
 
-// The index of the first adjuster whose id an earlier one has; the count when none has.
+// The index of the first adjuster whose id an earlier one has; the count when none has. The
+// adjusters in order of id, stably: each later one of a run of equal ids repeats an earlier, and
+// the smallest such index is the first repeat (n log n, without a string copied).
 std::size_t FirstRepeatedId(const std::vector<PanelAdjuster>& adjusters) {
-  std::vector<std::string_view> ids;
-  ids.reserve(adjusters.size());
-  for (const PanelAdjuster& a : adjusters) ids.push_back(a.id);
-  std::sort(ids.begin(), ids.end());
-  if (std::adjacent_find(ids.begin(), ids.end()) == ids.end()) return adjusters.size();
-  for (std::size_t k = 1; k < adjusters.size(); ++k) {  // a repeat: find it in order
-    for (std::size_t j = 0; j < k; ++j) {
-      if (adjusters[j].id == adjusters[k].id) return k;
-    }
+  std::vector<std::size_t> by_id(adjusters.size());
+  std::iota(by_id.begin(), by_id.end(), std::size_t{0});
+  std::stable_sort(by_id.begin(), by_id.end(),
+                   [&](std::size_t a, std::size_t b) { return adjusters[a].id < adjusters[b].id; });
+  std::size_t first = adjusters.size();
+  for (std::size_t k = 1; k < by_id.size(); ++k) {
+    if (adjusters[by_id[k]].id == adjusters[by_id[k - 1]].id) first = std::min(first, by_id[k]);
   }
-  return adjusters.size();
+  return first;
 }
 
 // Points a little inside a panel, which the overlap search looks for in other panels: an interior
@@ -259,6 +258,10 @@ std::string Panel::Problem() const {
   }
   const std::size_t repeated = FirstRepeatedId(adjusters);
   const Eigen::Vector2d centre = Centre();
+  // An adjuster's row of the design matrix [1, u, v] of piston and both tilts about the centre.
+  const auto design_row = [&](const PanelAdjuster& a) {
+    return Eigen::RowVector3d(1.0, a.position_m.x() - centre.x(), a.position_m.y() - centre.y());
+  };
   Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
   for (std::size_t k = 0; k < adjusters.size(); ++k) {
     const PanelAdjuster& a = adjusters[k];
@@ -268,8 +271,7 @@ std::string Panel::Problem() const {
       return fmt::format("{}: adjuster '{}' at ({:.4f}, {:.4f}) m lies outside the panel", name(),
                          a.id, a.position_m.x(), a.position_m.y());
     }
-    const Eigen::Vector3d row(1.0, a.position_m.x() - centre.x(), a.position_m.y() - centre.y());
-    normal += row * row.transpose();
+    normal += design_row(a).transpose() * design_row(a);
   }
   // The rank of the design rows [1, u, v] (can the adjusters set piston and both tilts): clear
   // from the normal matrix's eigenvalues unless they are far apart; then the rows' pivoted QR
@@ -279,10 +281,7 @@ std::string Panel::Problem() const {
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(normal, Eigen::EigenvaluesOnly).eigenvalues();
   if (eigenvalues(0) > 1e-12 * eigenvalues(2)) return {};
   Eigen::MatrixXd plane(adjusters.size(), 3);
-  for (std::size_t k = 0; k < adjusters.size(); ++k) {
-    plane.row(k) << 1.0, adjusters[k].position_m.x() - centre.x(),
-        adjusters[k].position_m.y() - centre.y();
-  }
+  for (std::size_t k = 0; k < adjusters.size(); ++k) plane.row(k) = design_row(adjusters[k]);
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(plane);
   qr.setThreshold(kRankThreshold);
   if (qr.rank() < 3) {

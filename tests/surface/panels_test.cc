@@ -447,6 +447,13 @@ TEST(PanelLayout, ValidateNamesWhatIsWrong) {
   layout = RingSectorLayout({1, 2}, {4});
   layout.panels[3].id = "R1S1";
   EXPECT_NE(message(layout).find("'R1S1' is given twice"), std::string::npos);
+  // The first repeat in the panel's order ('B' at the third adjuster), not the first in sorted
+  // order ('A').
+  layout = RingSectorLayout({1, 2}, {4});
+  const std::string ids = "BABA";
+  for (std::size_t k = 0; k < ids.size(); ++k) layout.panels[1].adjusters[k].id = ids.substr(k, 1);
+  EXPECT_NE(message(layout).find("panel 'R1S2' lists adjuster 'B' twice"), std::string::npos)
+      << message(layout);
   layout = RingSectorLayout({1, 2}, {4});
   layout.panels[0].sector.outer_radius_m = 1;
   EXPECT_NE(message(layout).find("inner radius < outer radius"), std::string::npos);
