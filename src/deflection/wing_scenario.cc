@@ -1,6 +1,5 @@
 // Reading the wing-deflection scenario (wing_simulation.h).
 
-#include <cmath>
 #include <cstdint>
 #include <set>
 
@@ -12,6 +11,7 @@
 #include "rtcal/io/yaml_field.h"
 
 #include "deflection/analysis_field.h"
+#include "deflection/control_grid.h"
 
 namespace rtcal::deflection {
 namespace {
@@ -108,11 +108,7 @@ WingScenario ReadWingScenario(const std::filesystem::path& path) {
   s.grid_m = scale * board["grid"].Positive();
   if (board.Has("control_every")) s.control_every = PositiveCount(board["control_every"]);
   s.control_sigma_m = board["sigma"].PositiveLength();
-  // The control grid's intersections, counted as PlanLayout steps through them (in doubles: a
-  // tiny grid would overflow the int steps).
-  const double step = s.grid_m * s.control_every;
-  const double grid_points = (2.0 * std::floor(s.board_half_width_m / step + 1e-9) + 1.0) *
-                             (2.0 * std::floor(s.board_half_length_m / step + 1e-9) + 1.0);
+  const double grid_points = internal::ControlGridOf(s).Intersections();
   if (!(grid_points <= sim::kMaxPlannedTargets)) {
     board["grid"].Fail(
         fmt::format("gives {:.4g} control intersections on the board (every {} "

@@ -13,6 +13,8 @@
 #include "rtcal/core/seeded_random.h"
 #include "rtcal/core/units.h"
 
+#include "deflection/control_grid.h"
+
 namespace rtcal::deflection {
 namespace {
 
@@ -23,6 +25,15 @@ struct Layout {
 };
 
 Layout PlanLayout(const WingScenario& s) {
+  // A scenario built in memory has not been through the reader's bounds.
+  const internal::ControlGridLines grid = internal::ControlGridOf(s);
+  const double wing_targets = static_cast<double>(s.chord_targets) * s.span_targets;
+  if (!(wing_targets <= sim::kMaxPlannedTargets &&
+        grid.Intersections() <= sim::kMaxPlannedTargets)) {
+    throw InvalidArgumentError("wing targets and control intersections",
+                               fmt::format("at most {} each", sim::kMaxPlannedTargets),
+                               fmt::format("{} and {:.4g}", wing_targets, grid.Intersections()));
+  }
   Layout layout;
   const double inset = 0.5 * s.grid_m;  // targets half a grid step inside the chord edges
   for (int j = 1; j <= s.span_targets; ++j) {
@@ -37,8 +48,8 @@ Layout PlanLayout(const WingScenario& s) {
   }
   // Grid intersections every `control_every` lines, off the wing by at least half a step.
   const double step = s.grid_m * s.control_every;
-  const int columns = static_cast<int>(std::floor(s.board_half_width_m / step + 1e-9));
-  const int rows = static_cast<int>(std::floor(s.board_half_length_m / step + 1e-9));
+  const int columns = static_cast<int>(grid.across);
+  const int rows = static_cast<int>(grid.along);
   for (int r = -rows; r <= rows; ++r) {
     for (int c = -columns; c <= columns; ++c) {
       const Eigen::Vector2d xy(c * step, r * step);

@@ -1,6 +1,5 @@
 // The scenario file of the simulated range and the files a simulation writes.
 
-#include <algorithm>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -14,6 +13,7 @@
 #include "rtcal/range/range_simulation.h"
 
 #include "range/range_fields.h"
+#include "range/sample_steps.h"
 
 namespace rtcal::range {
 namespace {
@@ -24,7 +24,7 @@ using io::Field;
 // Refuses a rate that would sample more than kMaxSimulatedSamples times: SampleTimes steps from
 // the time offset to the end of the target's duration.
 void CheckSampleCount(const Field& rate, double rate_hz, double offset_s, double duration_s) {
-  const double samples = std::max(0.0, duration_s - offset_s) * rate_hz;
+  const double samples = SampleSteps(rate_hz, offset_s, duration_s);
   if (!(samples <= kMaxSimulatedSamples)) {
     rate.Fail(
         fmt::format("gives {:.4g} samples over the target's {} s (from a time offset of {} "

@@ -9,6 +9,7 @@
 #include "rtcal/core/units.h"
 #include "rtcal/geo/site_frame.h"
 
+#include "range/sample_steps.h"
 #include "range/station_model.h"
 
 namespace rtcal::range {
@@ -16,6 +17,12 @@ namespace {
 
 // Sample times of a station: offset + k / rate inside [0, duration].
 std::vector<double> SampleTimes(double rate_hz, double offset_s, double duration_s) {
+  // A scenario built in memory has not been through the reader's bound (the int k would overflow).
+  if (!(SampleSteps(rate_hz, offset_s, duration_s) <= kMaxSimulatedSamples)) {
+    throw InvalidArgumentError("sample rate × (duration − time offset)",
+                               fmt::format("at most {:.0f} samples", kMaxSimulatedSamples),
+                               fmt::format("{} Hz × ({} s − {} s)", rate_hz, duration_s, offset_s));
+  }
   std::vector<double> times;
   for (int k = 0;; ++k) {
     const double t = offset_s + k / rate_hz;

@@ -45,5 +45,15 @@ TEST(WingScenario, RunawayCountsAreRefusedAtTheirField) {
   fs::remove_all(root);
 }
 
+TEST(WingScenario, ASimulationBuiltInMemoryIsHeldToTheReadersBounds) {
+  const WingScenario bundled = ReadWingScenario(fs::path(RTCAL_SOURCE_DIR) / "calib" / "wing.yaml");
+  WingScenario fine_grid = bundled;
+  fine_grid.grid_m = 1e-12;  // int steps overflowed laying the grid out
+  EXPECT_THROW(SimulateWing(fine_grid), InvalidArgumentError);
+  WingScenario many_targets = bundled;
+  many_targets.chord_targets = many_targets.span_targets = 65536;
+  EXPECT_THROW(SimulateWing(many_targets), InvalidArgumentError);
+}
+
 }  // namespace
 }  // namespace rtcal::deflection

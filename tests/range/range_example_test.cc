@@ -213,6 +213,12 @@ TEST(RangeScenario, RunawayRatesAndCountsAreRefusedAtTheirField) {
     }
   }
   fs::remove_all(root);
+
+  // A scenario built in memory has not been through the reader: the simulation refuses the same
+  // rate itself.
+  RangeScenario scenario = ReadRangeScenario(kExample.parent_path() / "range.yaml");
+  scenario.stations[0].rate_hz = 1e9;
+  EXPECT_THROW(SimulateRange(scenario, scenario.seed), InvalidArgumentError);
 }
 
 }  // namespace rtcal::range

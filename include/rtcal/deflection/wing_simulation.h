@@ -134,7 +134,8 @@ struct SimulatedWing {
 /// Simulates every epoch. Epoch k uses seed `seed + k`; a dynamic epoch's two images come from
 /// two simulations at the two cameras' instants (seeds `seed + 1000 + 2i` and `+ 1`), so that
 /// the simultaneity offset moves the model between the two exposures; its truth is the first
-/// camera's. Throws what `sim::SimulateProject` throws.
+/// camera's. Throws what `sim::SimulateProject` throws, and `InvalidArgumentError` for more wing
+/// targets or control intersections than `ReadWingScenario` allows (a scenario built in memory).
 RTCAL_EXPORT SimulatedWing SimulateWing(const WingScenario& scenario);
 
 /// Writes `directory`/epochs.yaml, each epoch's project with its truth.json under

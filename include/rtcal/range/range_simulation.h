@@ -100,7 +100,8 @@ struct SimulatedRange {
 };
 
 /// Simulates the scenario with `seed`. Throws `InvalidArgumentError` for a scenario that leaves
-/// the target outside a camera's view at every epoch, or a station inside the target's path.
+/// the target outside a camera's view at every epoch, a station inside the target's path, or a
+/// rate past `kMaxSimulatedSamples` (a scenario built in memory, which the reader would refuse).
 RTCAL_EXPORT SimulatedRange SimulateRange(const RangeScenario& scenario, std::uint64_t seed);
 
 /// Writes `simulated` into `directory`: range.yaml, one observation table per station
